@@ -1,0 +1,53 @@
+# The two set-up commands of the README:
+#   make demo   install what is missing, build, run `twoview pose` on the shipped sample pair
+#   make test   install what is missing, build, run every test (ctest)
+# Other targets: deps, build, bench, clean. TORCH=0 skips the optional libtorch packages.
+
+BUILD_DIR ?= build
+JOBS ?= 2
+TORCH ?= 1
+CMAKE_ARGS ?=
+
+PACKAGES := cmake ninja-build g++ pkg-config ccache libeigen3-dev libopengv-dev libceres-dev \
+  libopencv-dev libopencv-contrib-dev colmap sqlite3 libsqlite3-dev libgtest-dev libgmock-dev \
+  libbenchmark-dev nlohmann-json3-dev libcli11-dev python3-matplotlib
+ifeq ($(TORCH),1)
+PACKAGES += libtorch-dev python3-torch
+endif
+
+SAMPLE := data/sample/tum_fr3
+TWOVIEW := $(BUILD_DIR)/bin/twoview
+
+.PHONY: all deps configure build demo test bench clean
+
+all: build
+
+deps:
+	@bash scripts/install_deps.sh $(PACKAGES)
+
+$(BUILD_DIR)/build.ninja:
+	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release \
+	  $$(command -v ccache >/dev/null && echo -DCMAKE_CXX_COMPILER_LAUNCHER=ccache) $(CMAKE_ARGS)
+
+configure: deps $(BUILD_DIR)/build.ninja
+
+build: configure
+	cmake --build $(BUILD_DIR) -j $(JOBS)
+
+demo: build
+	$(TWOVIEW) pose --image0 $(SAMPLE)/rgb0.png --image1 $(SAMPLE)/rgb1.png \
+	  --intrinsics $$(cat $(SAMPLE)/intrinsics.txt) --gt-pose $(SAMPLE)/T_0to1.txt \
+	  --output $(BUILD_DIR)/demo_pose.json
+	@cat $(BUILD_DIR)/demo_pose.json; echo
+	$(TWOVIEW) depth --image0 $(SAMPLE)/rgb0.png --image1 $(SAMPLE)/rgb1.png \
+	  --intrinsics $$(cat $(SAMPLE)/intrinsics.txt) --pose $(BUILD_DIR)/demo_pose.json \
+	  --output-dir $(BUILD_DIR)/demo_depth 2>/dev/null && echo "depth written to $(BUILD_DIR)/demo_depth" || true
+
+test: build
+	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 600
+
+bench: build
+	@for b in $(BUILD_DIR)/bin/bench_*; do echo "== $$b"; $$b; done
+
+clean:
+	rm -rf $(BUILD_DIR)

@@ -1,0 +1,31 @@
+// Baselines that produce the same PoseResult as our pipeline, so that one table holds all.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "geometry/camera.h"
+#include "geometry/estimate_relative_pose.h"
+#include "geometry/types.h"
+
+namespace twoview {
+
+struct BaselineInput {
+  std::string image0_path, image1_path;  // original files (COLMAP reads them itself)
+  cv::Mat image0, image1;                // 8-bit, possibly downsampled (cameras match these)
+  Camera camera0, camera1;               // intrinsics of image0 / image1 as given here
+  double scale = 1.0;                    // image0/1 = original * scale (for COLMAP on the originals)
+  std::string matcher = "dis";           // for baselines that run on our matches
+  std::string mask = "sift";
+  RelativePoseOptions estimator;         // threshold_px, seed, ...
+};
+
+// Names accepted by `twoview pose --baseline`.
+std::vector<std::string> BaselineNames();
+// Runs the named baseline; throws std::invalid_argument for an unknown name or when a needed
+// tool (colmap) is missing, naming the package. Degenerate results are a status.
+PoseResult RunBaseline(const std::string& name, const BaselineInput& input);
+
+}  // namespace twoview

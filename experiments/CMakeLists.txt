@@ -1,0 +1,28 @@
+# Library part (datasets, study runner, reports, pipelines) + the `twoview` program.
+file(GLOB TWOVIEW_EXPERIMENTS_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/datasets/*.cc)
+add_library(twoview_experiments STATIC ${TWOVIEW_EXPERIMENTS_SOURCES})
+target_include_directories(twoview_experiments PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(twoview_experiments PUBLIC twoview_baselines twoview_learned twoview_geometry
+  ${OpenCV_LIBS} nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads)
+
+# Subcommands register themselves through static objects, so cli/*.cc are compiled into the
+# executable itself (a static library would drop the unreferenced registrars).
+file(GLOB TWOVIEW_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)
+add_executable(twoview ${TWOVIEW_CLI_SOURCES})
+target_link_libraries(twoview PRIVATE twoview_experiments)
+set_target_properties(twoview PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+if(TWOVIEW_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    file(GLOB TWOVIEW_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cc)
+    foreach(src ${TWOVIEW_BENCH_SOURCES})
+      get_filename_component(name ${src} NAME_WE)
+      add_executable(${name} ${src})
+      target_link_libraries(${name} PRIVATE twoview_experiments benchmark::benchmark)
+      set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+    endforeach()
+  endif()
+endif()

@@ -1,0 +1,41 @@
+// `twoview`: one program, one subcommand per job (pose, synth, solve, flow, depth, ...).
+#include <exception>
+#include <iostream>
+
+#include "experiments/cli/command.h"
+
+namespace twoview::cli {
+std::vector<CommandInfo>& Registry() {
+  static std::vector<CommandInfo> registry;
+  return registry;
+}
+}  // namespace twoview::cli
+
+int main(int argc, char** argv) {
+  CLI::App app{"twoview: two-view structure from motion (pose, depth, studies)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "twoview 0.1.0");
+  std::function<int()> run;
+  for (auto& info : twoview::cli::Registry()) {
+    CLI::App* sub = app.add_subcommand(info.name, info.description);
+    auto runner = info.setup(*sub);
+    sub->callback([&run, runner] { run = runner; });
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help/--version exit 0; usage errors exit 2 with one line.
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::cerr << "twoview: " << e.what() << " (see --help)\n";
+    return 2;
+  }
+  try {
+    return run ? run() : 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "twoview: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "twoview: internal error: " << e.what() << "\n";
+    return 1;
+  }
+}

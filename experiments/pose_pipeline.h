@@ -1,0 +1,44 @@
+// The whole pose job on two images: matcher -> mask -> robust estimation (or a baseline).
+// Used by `twoview pose`, the study runner and the tests, so they all run the same code.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
+#include "geometry/camera.h"
+#include "geometry/estimate_relative_pose.h"
+#include "geometry/types.h"
+
+namespace twoview {
+
+struct PosePipelineOptions {
+  std::string matcher = "dis";   // dense flow spec or sparse matcher spec
+  std::string mask = "sift";     // ignored for sparse matchers
+  std::string baseline;          // empty = our pipeline
+  int max_size = 0;              // longer image side after downsampling, 0 = keep
+  RelativePoseOptions estimator;
+};
+
+struct PosePipelineInput {
+  std::string image0_path, image1_path;
+  cv::Mat image0, image1;        // loaded if empty
+  Camera camera0, camera1;
+  std::optional<RelativePose> gt_cam1_from_cam0;  // any translation scale
+};
+
+struct PosePipelineOutput {
+  PoseResult result;
+  nlohmann::json json;  // the object `twoview pose` writes
+};
+
+// Throws std::invalid_argument (message names the input) on bad input.
+PosePipelineOutput RunPosePipeline(const PosePipelineInput& input,
+                                   const PosePipelineOptions& options);
+
+// Reads an image (8-bit, colour kept); throws naming the path when missing or unreadable.
+cv::Mat ReadImageOrThrow(const std::string& path, const std::string& what);
+
+}  // namespace twoview

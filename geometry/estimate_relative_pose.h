@@ -1,0 +1,61 @@
+// The pose path of the paper after matching: five-point LO-RANSAC -> pose from E with
+// cheirality -> Ceres refinement, with degeneracy checks. Thresholds are in pixels.
+#pragma once
+
+#include <cstdint>
+
+#include "geometry/camera.h"
+#include "geometry/types.h"
+
+namespace twoview {
+
+enum class RobustLoss { kNone, kHuber, kCauchy };
+
+struct RansacOptions {
+  double threshold_px = 1.0;     // Sampson error threshold (pixels) for MSAC scoring
+  double confidence = 0.9999;    // for the adaptive number of iterations
+  int min_iterations = 50;
+  int max_iterations = 10000;
+  uint64_t seed = 0;
+  bool local_optimization = true;
+  bool use_prosac = true;        // when matches carry a confidence
+};
+
+struct RefineOptions {
+  bool enabled = true;
+  RobustLoss loss = RobustLoss::kCauchy;
+  double loss_scale_px = 1.0;
+  // Refinement uses the matches within threshold_factor * RANSAC threshold (a looser set
+  // than RANSAC's inliers; refining on the tight set biases the result).
+  double threshold_factor = 3.0;
+  int max_iterations = 50;
+};
+
+struct DegeneracyOptions {
+  int min_matches = 15;          // fewer -> degenerate ("too few matches")
+  int min_inliers = 12;
+  // Pure rotation: when the rotation-only model (x1 ~ K1 R K0^-1 x0) explains at least this
+  // fraction of the E inliers, the translation is unobservable.
+  double rotation_inlier_ratio = 0.9;
+  // Median triangulation angle (deg) of the inliers below this is also reported as
+  // translation unobservable.
+  double min_median_triangulation_angle_deg = 0.25;
+  // Planar: when a homography explains at least this fraction of the E inliers the result is
+  // still returned but flagged ("planar scene") in PoseResult::detail.
+  double planar_inlier_ratio = 0.9;
+};
+
+struct RelativePoseOptions {
+  RansacOptions ransac;
+  RefineOptions refine;
+  DegeneracyOptions degeneracy;
+};
+
+// Estimates cam1_from_cam0 from pixel correspondences. Never throws on degenerate geometry
+// (that is a status); throws std::invalid_argument on invalid input (sizes differ, NaN, bad
+// intrinsics). Fills timings_ms with "ransac", "refine", "degeneracy".
+PoseResult EstimateRelativePose(const Camera& cam0, const Camera& cam1,
+                                const Correspondences& matches,
+                                const RelativePoseOptions& options = {});
+
+}  // namespace twoview

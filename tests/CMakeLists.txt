@@ -1,0 +1,14 @@
+# One GoogleTest executable per tests/test_*.cc file; each test case is registered with ctest.
+include(GoogleTest)
+file(GLOB TWOVIEW_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cc)
+foreach(src ${TWOVIEW_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE twoview_experiments GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    TWOVIEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    TWOVIEW_BINARY="$<TARGET_FILE:twoview>"
+    TWOVIEW_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+  add_dependencies(${name} twoview)
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+endforeach()
