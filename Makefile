@@ -10,7 +10,7 @@ CMAKE_ARGS ?=
 
 PACKAGES := cmake ninja-build g++ pkg-config ccache libeigen3-dev libopengv-dev libceres-dev \
   libopencv-dev libopencv-contrib-dev colmap sqlite3 libsqlite3-dev libgtest-dev libgmock-dev \
-  libbenchmark-dev nlohmann-json3-dev libcli11-dev python3-matplotlib
+  libbenchmark-dev nlohmann-json3-dev libcli11-dev libyaml-cpp-dev python3-matplotlib
 ifeq ($(TORCH),1)
 PACKAGES += libtorch-dev python3-torch
 endif

@@ -1,11 +1,13 @@
 # Library part (datasets, study runner, reports, pipelines) + the `twoview` program.
+# yaml-cpp (Debian libyaml-cpp-dev) parses study configs.
+find_package(yaml-cpp REQUIRED)
 file(GLOB TWOVIEW_EXPERIMENTS_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/datasets/*.cc)
 add_library(twoview_experiments STATIC ${TWOVIEW_EXPERIMENTS_SOURCES})
 target_include_directories(twoview_experiments PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(twoview_experiments PUBLIC twoview_baselines twoview_learned twoview_geometry
-  ${OpenCV_LIBS} nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads)
+  ${OpenCV_LIBS} nlohmann_json::nlohmann_json CLI11::CLI11 yaml-cpp Threads::Threads)
 
 # Subcommands register themselves through static objects, so cli/*.cc are compiled into the
 # executable itself (a static library would drop the unreferenced registrars).
