@@ -1,0 +1,140 @@
+#include "experiments/pose_pipeline.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "baselines/baseline.h"
+#include "experiments/pose_json.h"
+#include "learned/flow_matcher.h"
+#include "learned/match_mask.h"
+#include "learned/sparse_matcher.h"
+
+namespace twoview {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double MsSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+std::string SizeText(const cv::Mat& m) { return std::to_string(m.cols) + "x" + std::to_string(m.rows); }
+
+nlohmann::json CameraJson(const Camera& c) { return {c.fx, c.fy, c.cx, c.cy}; }
+
+}  // namespace
+
+cv::Mat ReadImageOrThrow(const std::string& path, const std::string& what) {
+  if (path.empty()) throw std::invalid_argument(what + ": no image path given");
+  if (!std::filesystem::is_regular_file(path))
+    throw std::invalid_argument(what + " " + path + ": file does not exist");
+  cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
+  if (image.empty()) throw std::invalid_argument(what + " " + path + ": cannot decode the image");
+  return image;
+}
+
+PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePipelineOptions& options) {
+  const auto t_start = Clock::now();
+  std::map<std::string, double> timings;
+
+  auto t0 = Clock::now();
+  const cv::Mat original0 = input.image0.empty() ? ReadImageOrThrow(input.image0_path, "--image0") : input.image0;
+  const cv::Mat original1 = input.image1.empty() ? ReadImageOrThrow(input.image1_path, "--image1") : input.image1;
+  timings["load"] = MsSince(t0);
+  if (original0.size() != original1.size())
+    throw std::invalid_argument("--image1 " + input.image1_path + ": size " + SizeText(original1) +
+                                " differs from --image0 " + input.image0_path + " (" + SizeText(original0) + ")");
+  input.camera0.Validate("--intrinsics");
+  input.camera1.Validate("--intrinsics1");
+  if (options.max_size < 0) throw std::invalid_argument("--max-size: must be positive, got " + std::to_string(options.max_size));
+
+  // Downsample so that the longer side is at most max_size; intrinsics follow, the pose is
+  // unaffected.
+  cv::Mat image0 = original0, image1 = original1;
+  Camera cam0 = input.camera0, cam1 = input.camera1;
+  double scale = 1.0;
+  const int longer = std::max(original0.cols, original0.rows);
+  if (options.max_size > 0 && longer > options.max_size) {
+    t0 = Clock::now();
+    const double s = double(options.max_size) / longer;
+    const cv::Size size(int(std::lround(original0.cols * s)), int(std::lround(original0.rows * s)));
+    cv::resize(original0, image0, size, 0, 0, cv::INTER_AREA);
+    cv::resize(original1, image1, size, 0, 0, cv::INTER_AREA);
+    scale = double(size.width) / original0.cols;
+    cam0 = cam0.Scaled(scale);
+    cam1 = cam1.Scaled(scale);
+    timings["resize"] = MsSince(t0);
+  }
+  cam0.width = cam1.width = image0.cols;
+  cam0.height = cam1.height = image0.rows;
+
+  PosePipelineOutput out;
+  nlohmann::json method;
+  PoseResult& result = out.result;
+  if (!options.baseline.empty()) {
+    BaselineInput b;
+    b.image0_path = input.image0_path;
+    b.image1_path = input.image1_path;
+    b.image0 = image0;
+    b.image1 = image1;
+    b.camera0 = cam0;
+    b.camera1 = cam1;
+    b.scale = scale;
+    b.matcher = options.matcher;
+    b.mask = options.mask;
+    b.estimator = options.estimator;
+    result = RunBaseline(options.baseline, b);
+    method = {{"baseline", options.baseline}, {"matcher", options.matcher}, {"mask", options.mask}};
+  } else {
+    Correspondences matches;
+    std::map<std::string, double> counts;
+    if (IsSparseMatcherSpec(options.matcher)) {
+      auto matcher = MakeSparseMatcher(options.matcher);
+      t0 = Clock::now();
+      matches = matcher->Match(image0, image1, &counts);
+      timings["matcher"] = MsSince(t0);
+      method = {{"matcher", matcher->Name()}, {"matcher_parameters", matcher->Parameters()}, {"mask", "-"}};
+    } else {
+      auto matcher = MakeFlowMatcher(options.matcher);
+      const MaskSpec mask = MaskSpec::Parse(options.mask);
+      t0 = Clock::now();
+      const FlowField flow = matcher->Compute(image0, image1);
+      timings["matcher"] = MsSince(t0);
+      t0 = Clock::now();
+      MaskContext context;
+      context.image0 = &image0;
+      context.image1 = &image1;
+      context.matcher = matcher.get();
+      context.seed = options.estimator.ransac.seed;
+      const MaskResult kept = ApplyMask(mask, flow, context);
+      matches = SampleFlow(flow, kept);
+      timings["mask"] = MsSince(t0);
+      counts["mask_candidates"] = kept.num_candidates;
+      counts["mask_kept"] = double(kept.locations.size());
+      method = {{"matcher", matcher->Name()}, {"matcher_parameters", matcher->Parameters()},
+                {"mask", mask.text}, {"mask_parameters", kept.parameters}};
+    }
+    result = EstimateRelativePose(cam0, cam1, matches, options.estimator);
+    for (const auto& [k, v] : counts) result.counts[k] = v;
+  }
+  for (const auto& [k, v] : timings) result.timings_ms[k] = v;
+  result.timings_ms["total"] = MsSince(t_start);
+
+  std::optional<RelativePose> gt = input.gt_cam1_from_cam0;
+  out.json = PoseResultToJson(result, gt);
+  out.json["method"] = method;
+  out.json["estimator"] = {{"threshold_px", options.estimator.ransac.threshold_px},
+                           {"seed", options.estimator.ransac.seed},
+                           {"refine", options.estimator.refine.enabled}};
+  out.json["images"] = {{"image0", input.image0_path}, {"image1", input.image1_path},
+                        {"width", image0.cols}, {"height", image0.rows}, {"scale", scale}};
+  out.json["intrinsics"] = {{"camera0", CameraJson(cam0)}, {"camera1", CameraJson(cam1)}};
+  return out;
+}
+
+}  // namespace twoview
