@@ -1,0 +1,78 @@
+// `twoview eval-trajectory`: KITTI devkit t_err / r_err and ATE RMSE of an estimated
+// trajectory against the ground truth (geometry/trajectory_metrics.h has the protocol).
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "experiments/cli/command.h"
+#include "experiments/pose_json.h"
+#include "geometry/trajectory_metrics.h"
+
+namespace twoview::cli {
+namespace {
+
+struct Args {
+  std::string gt, est, format = "kitti", align = "7dof", output = "-";
+  double max_dt = 0.02;
+  std::vector<double> lengths = {100, 200, 300, 400, 500, 600, 700, 800};
+  int step = 10;
+};
+
+int Run(const Args& a) {
+  TrajectoryEvalOptions options;
+  options.alignment = TrajectoryAlignmentFromString(a.align);
+  options.segment_lengths = a.lengths;
+  options.step_frames = a.step;
+  options.max_dt = a.max_dt;
+  if (a.step < 1) throw std::invalid_argument("--step must be at least 1");
+  if (!(a.max_dt > 0)) throw std::invalid_argument("--max-dt must be positive");
+  for (double l : a.lengths)
+    if (!(l > 0)) throw std::invalid_argument("--segment-lengths must be positive");
+  const Trajectory gt = ReadTrajectory(a.gt, a.format);
+  const Trajectory est = ReadTrajectory(a.est, a.format);
+  const TrajectoryErrors e = a.format == "kitti" ? EvaluateKittiTrajectory(gt, est, options)
+                                                 : EvaluateTumTrajectory(gt, est, options);
+  nlohmann::json j;
+  j["format"] = a.format;
+  j["alignment"] = ToString(options.alignment);
+  j["num_segments"] = e.num_segments;
+  // No segment (a trajectory shorter than the shortest length): the segment errors are null.
+  j["t_err_percent"] = e.num_segments ? nlohmann::json(e.t_err_percent) : nlohmann::json();
+  j["r_err_deg_per_100m"] =
+      e.num_segments ? nlohmann::json(e.r_err_deg_per_100m) : nlohmann::json();
+  j["ate_rmse_m"] = e.ate_rmse_m;
+  j["num_matched"] = e.num_matched;
+  j["num_gt"] = gt.size();
+  j["num_est"] = est.size();
+  j["alignment_scale"] = e.alignment_scale;
+  if (a.format == "tum") j["max_dt"] = a.max_dt;
+  WriteFileAtomic(a.output, j.dump(2) + "\n");
+  return 0;
+}
+
+CommandRegistrar reg{
+    "eval-trajectory",
+    "KITTI odometry t_err/r_err and ATE RMSE of an estimated trajectory vs ground truth",
+    [](CLI::App& app) -> std::function<int()> {
+      auto a = std::make_shared<Args>();
+      app.add_option("--gt", a->gt, "ground-truth trajectory file")->required();
+      app.add_option("--est", a->est, "estimated trajectory file")->required();
+      app.add_option("--format", a->format, "kitti (3x4 rows, optional frame index) | tum")
+          ->check(CLI::IsMember({"kitti", "tum"}))
+          ->capture_default_str();
+      app.add_option("--align", a->align, "none | scale | 6dof | 7dof (Umeyama)")
+          ->check(CLI::IsMember({"none", "scale", "6dof", "7dof"}))
+          ->capture_default_str();
+      app.add_option("--max-dt", a->max_dt, "TUM association: max |dt| in seconds")
+          ->capture_default_str();
+      app.add_option("--segment-lengths", a->lengths, "segment lengths in metres")
+          ->delimiter(',');
+      app.add_option("--step", a->step, "segment start every N GT frames")->capture_default_str();
+      app.add_option("--output", a->output, "JSON output file (default stdout)");
+      return [a] { return Run(*a); };
+    }};
+
+}  // namespace
+}  // namespace twoview::cli
