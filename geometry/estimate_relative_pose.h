@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "geometry/camera.h"
+#include "geometry/essential_solvers.h"
 #include "geometry/types.h"
 
 namespace twoview {
@@ -19,6 +20,7 @@ struct RansacOptions {
   uint64_t seed = 0;
   bool local_optimization = true;
   bool use_prosac = true;        // when matches carry a confidence
+  MinimalSolver solver = MinimalSolver::kStewenius;  // OpenGV five-point solver
 };
 
 struct RefineOptions {
@@ -43,6 +45,10 @@ struct DegeneracyOptions {
   // Planar: when a homography explains at least this fraction of the E inliers the result is
   // still returned but flagged ("planar scene") in PoseResult::detail.
   double planar_inlier_ratio = 0.9;
+  // The rotation-only and homography models count a match when its transfer error in image 1
+  // is below this factor times the RANSAC (Sampson) threshold: a transfer error is 2-D and
+  // one-sided, so it is larger than the Sampson distance of the same match.
+  double model_threshold_factor = 2.0;
 };
 
 struct RelativePoseOptions {

@@ -1,0 +1,168 @@
+#include "geometry/estimate_relative_pose.h"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "geometry/degeneracy.h"
+#include "geometry/lo_ransac.h"
+#include "geometry/pose_from_essential.h"
+#include "geometry/refine_relative_pose.h"
+#include "geometry/sampson_error.h"
+
+namespace twoview {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double MsSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+void ValidateInput(const Camera& cam0, const Camera& cam1, const Correspondences& matches,
+                   const RelativePoseOptions& o) {
+  cam0.Validate("camera 0 intrinsics");
+  cam1.Validate("camera 1 intrinsics");
+  if (matches.x0.size() != matches.x1.size()) {
+    std::ostringstream msg;
+    msg << "matches: x0 has " << matches.x0.size() << " points but x1 has " << matches.x1.size();
+    throw std::invalid_argument(msg.str());
+  }
+  if (!matches.confidence.empty() && matches.confidence.size() != matches.x0.size()) {
+    throw std::invalid_argument("matches: confidence must be empty or one value per match");
+  }
+  for (size_t i = 0; i < matches.size(); ++i) {
+    if (!matches.x0[i].allFinite() || !matches.x1[i].allFinite() ||
+        (!matches.confidence.empty() && !std::isfinite(matches.confidence[i]))) {
+      throw std::invalid_argument("matches: non-finite value at match " + std::to_string(i));
+    }
+  }
+  if (!(o.ransac.threshold_px > 0) || !std::isfinite(o.ransac.threshold_px)) {
+    throw std::invalid_argument("--threshold-px: must be a positive number");
+  }
+  if (!(o.ransac.confidence > 0 && o.ransac.confidence < 1)) {
+    throw std::invalid_argument("RANSAC confidence: must be in (0, 1)");
+  }
+  if (o.ransac.max_iterations < 1 || o.ransac.min_iterations < 0) {
+    throw std::invalid_argument("RANSAC iterations: need max_iterations >= 1, min_iterations >= 0");
+  }
+  if (o.refine.enabled && (!(o.refine.loss_scale_px > 0) || !(o.refine.threshold_factor > 0))) {
+    throw std::invalid_argument("refinement: loss scale and threshold factor must be positive");
+  }
+}
+
+std::vector<int> IndicesBelow(const Eigen::Matrix3d& E, const NormalizedMatches& m,
+                              double thr_px) {
+  std::vector<int> idx;
+  const double thr_sq = thr_px * thr_px;
+  for (size_t i = 0; i < m.size(); ++i) {
+    if (SampsonErrorSqPx(E, m, i) < thr_sq) idx.push_back(static_cast<int>(i));
+  }
+  return idx;
+}
+
+}  // namespace
+
+PoseResult EstimateRelativePose(const Camera& cam0, const Camera& cam1,
+                                const Correspondences& matches,
+                                const RelativePoseOptions& options) {
+  ValidateInput(cam0, cam1, matches, options);
+  PoseResult result;
+  const int n = static_cast<int>(matches.size());
+  result.num_matches = n;
+  const int min_matches = std::max(options.degeneracy.min_matches, 5);
+  if (n < min_matches) {
+    result.status = PoseStatus::kDegenerate;
+    result.detail = "too few matches: " + std::to_string(n) + " < " + std::to_string(min_matches);
+    result.inliers.assign(n, 0);
+    result.cam1_from_cam0.t.setZero();
+    return result;
+  }
+
+  // RANSAC on the five-point solver.
+  auto t0 = Clock::now();
+  const NormalizedMatches m = NormalizeMatches(cam0, cam1, matches.x0, matches.x1);
+  opengv::bearingVectors_t f0(n), f1(n);
+  for (int i = 0; i < n; ++i) {
+    f0[i] = Eigen::Vector3d(m.x0[i].x(), m.x0[i].y(), 1.0).normalized();
+    f1[i] = Eigen::Vector3d(m.x1[i].x(), m.x1[i].y(), 1.0).normalized();
+  }
+  LoRansacOptions ro;
+  ro.threshold_px = options.ransac.threshold_px;
+  ro.confidence = options.ransac.confidence;
+  ro.min_iterations = options.ransac.min_iterations;
+  ro.max_iterations = options.ransac.max_iterations;
+  ro.seed = options.ransac.seed;
+  ro.local_optimization = options.ransac.local_optimization;
+  ro.use_prosac = options.ransac.use_prosac;
+  ro.solver = options.ransac.solver;
+  const LoRansacResult ransac = EstimateEssentialLoRansac(m, f0, f1, matches.confidence, ro);
+  result.ransac_iterations = ransac.iterations;
+  result.counts["local_optimizations"] = ransac.num_local_optimizations;
+  if (!ransac.success) {
+    result.timings_ms["ransac"] = MsSince(t0);
+    result.status = PoseStatus::kFailed;
+    result.detail = "no essential matrix found";
+    result.inliers.assign(n, 0);
+    return result;
+  }
+  Eigen::Matrix3d E = ransac.E;
+  std::vector<int> inliers = IndicesBelow(E, m, ro.threshold_px);
+  RelativePose pose = PoseFromEssential(E, m.x0, m.x1, inliers);
+  result.timings_ms["ransac"] = MsSince(t0);
+
+  // Refinement on a looser set than RANSAC's inliers.
+  t0 = Clock::now();
+  if (options.refine.enabled && static_cast<int>(inliers.size()) >= options.degeneracy.min_inliers) {
+    const std::vector<int> loose =
+        IndicesBelow(E, m, options.refine.threshold_factor * ro.threshold_px);
+    RelativePose refined = pose;
+    if (RefineRelativePose(m, loose, options.refine, &refined)) {
+      const Eigen::Matrix3d E_ref = Skew(refined.t) * refined.R;
+      std::vector<int> inliers_ref = IndicesBelow(E_ref, m, ro.threshold_px);
+      // Guard against a refinement that drifted off (it should keep the support).
+      if (2 * inliers_ref.size() >= inliers.size()) {
+        pose = refined;
+        E = E_ref / E_ref.norm();
+        inliers.swap(inliers_ref);
+      }
+    }
+  }
+  result.timings_ms["refine"] = MsSince(t0);
+
+  result.E = E;
+  result.inliers.assign(n, 0);
+  for (int i : inliers) result.inliers[i] = 1;
+  result.num_inliers = static_cast<int>(inliers.size());
+  result.cam1_from_cam0 = pose;
+  result.counts["in_front"] = CountInFront(pose, m.x0, m.x1, inliers);
+
+  if (result.num_inliers < options.degeneracy.min_inliers) {
+    result.status = PoseStatus::kDegenerate;
+    result.detail = "too few inliers: " + std::to_string(result.num_inliers) + " < " +
+                    std::to_string(options.degeneracy.min_inliers);
+    result.cam1_from_cam0.t.setZero();
+    return result;
+  }
+
+  t0 = Clock::now();
+  const DegeneracyReport report =
+      AnalyzeDegeneracy(m, inliers, pose, ro.threshold_px, options.degeneracy);
+  result.timings_ms["degeneracy"] = MsSince(t0);
+  result.counts["rotation_only_fraction"] = report.rotation_fraction;
+  result.counts["homography_fraction"] = report.homography_fraction;
+  result.counts["median_triangulation_angle_deg"] = report.median_triangulation_angle_deg;
+  result.detail = report.detail;
+  if (report.degenerate()) {
+    // The translation is not observable: report the rotation we trust and no direction.
+    result.status = PoseStatus::kDegenerate;
+    if (report.pure_rotation) result.cam1_from_cam0.R = report.rotation_only_R;
+    result.cam1_from_cam0.t.setZero();
+    return result;
+  }
+  result.status = PoseStatus::kOk;
+  return result;
+}
+
+}  // namespace twoview

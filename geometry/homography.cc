@@ -1,0 +1,113 @@
+#include "geometry/homography.h"
+
+#include <cmath>
+#include <functional>
+
+#include <Eigen/Eigenvalues>
+#include <opengv/relative_pose/CentralRelativeAdapter.hpp>
+#include <opengv/relative_pose/methods.hpp>
+
+namespace twoview {
+
+Eigen::Matrix3d FitRotationOnly(const NormalizedMatches& m, const std::vector<int>& idx) {
+  opengv::bearingVectors_t f0(m.size()), f1(m.size());
+  for (int i : idx) {
+    f0[i] = Eigen::Vector3d(m.x0[i].x(), m.x0[i].y(), 1.0).normalized();
+    f1[i] = Eigen::Vector3d(m.x1[i].x(), m.x1[i].y(), 1.0).normalized();
+  }
+  opengv::relative_pose::CentralRelativeAdapter adapter(f0, f1);
+  // OpenGV returns the rotation with f0 ~ R' f1, i.e. our R transposed.
+  return opengv::relative_pose::rotationOnly(adapter, idx).transpose();
+}
+
+bool FitHomography(const NormalizedMatches& m, const std::vector<int>& idx, Eigen::Matrix3d* H) {
+  if (idx.size() < 4) return false;
+  // Hartley normalization of both point sets.
+  auto similarity = [&](const std::vector<Eigen::Vector2d>& x) {
+    Eigen::Vector2d c = Eigen::Vector2d::Zero();
+    for (int i : idx) c += x[i];
+    c /= idx.size();
+    double d = 0;
+    for (int i : idx) d += (x[i] - c).norm();
+    d /= idx.size();
+    const double s = d > 0 ? M_SQRT2 / d : 1.0;
+    Eigen::Matrix3d T;
+    T << s, 0, -s * c.x(), 0, s, -s * c.y(), 0, 0, 1;
+    return T;
+  };
+  const Eigen::Matrix3d T0 = similarity(m.x0), T1 = similarity(m.x1);
+  Eigen::Matrix<double, 9, 9> AtA = Eigen::Matrix<double, 9, 9>::Zero();
+  Eigen::Matrix<double, 9, 1> r1, r2;
+  for (int i : idx) {
+    const Eigen::Vector3d p = T0 * Eigen::Vector3d(m.x0[i].x(), m.x0[i].y(), 1.0);
+    const Eigen::Vector3d q = T1 * Eigen::Vector3d(m.x1[i].x(), m.x1[i].y(), 1.0);
+    // q x (H p) = 0, two independent rows (H row-major).
+    r1 << 0, 0, 0, -q.z() * p.x(), -q.z() * p.y(), -q.z() * p.z(), q.y() * p.x(), q.y() * p.y(),
+        q.y() * p.z();
+    r2 << q.z() * p.x(), q.z() * p.y(), q.z() * p.z(), 0, 0, 0, -q.x() * p.x(), -q.x() * p.y(),
+        -q.x() * p.z();
+    AtA.selfadjointView<Eigen::Lower>().rankUpdate(r1);
+    AtA.selfadjointView<Eigen::Lower>().rankUpdate(r2);
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 9, 9>> eig(AtA);
+  if (eig.info() != Eigen::Success) return false;
+  const Eigen::Matrix<double, 9, 1> h = eig.eigenvectors().col(0);
+  Eigen::Matrix3d Hn;
+  Hn << h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), h(8);
+  *H = T1.inverse() * Hn * T0;
+  if (!H->allFinite() || H->norm() == 0) return false;
+  *H /= H->norm();
+  return true;
+}
+
+double TransferErrorSqPx(const Eigen::Matrix3d& H, const NormalizedMatches& m, int i) {
+  const Eigen::Vector3d p = H * Eigen::Vector3d(m.x0[i].x(), m.x0[i].y(), 1.0);
+  if (!(std::abs(p.z()) > 0)) return std::numeric_limits<double>::infinity();
+  const double dx = (p.x() / p.z() - m.x1[i].x()), dy = (p.y() / p.z() - m.x1[i].y());
+  return dx * dx / m.inv_fx1_sq + dy * dy / m.inv_fy1_sq;
+}
+
+namespace {
+
+ModelSupport IteratedSupport(
+    const NormalizedMatches& m, const std::vector<int>& idx, double threshold_px,
+    const std::function<bool(const std::vector<int>&, Eigen::Matrix3d*)>& fit) {
+  ModelSupport best;
+  if (idx.empty()) return best;
+  const double thr_sq = threshold_px * threshold_px;
+  std::vector<int> subset = idx;
+  for (int round = 0; round < 5; ++round) {
+    Eigen::Matrix3d H;
+    if (!fit(subset, &H)) break;
+    std::vector<int> inliers;
+    for (int i : idx) {
+      if (TransferErrorSqPx(H, m, i) < thr_sq) inliers.push_back(i);
+    }
+    if (static_cast<int>(inliers.size()) <= best.num_inliers) break;
+    best.model = H;
+    best.num_inliers = static_cast<int>(inliers.size());
+    subset.swap(inliers);
+  }
+  best.fraction = static_cast<double>(best.num_inliers) / idx.size();
+  return best;
+}
+
+}  // namespace
+
+ModelSupport RotationOnlySupport(const NormalizedMatches& m, const std::vector<int>& idx,
+                                 double threshold_px) {
+  return IteratedSupport(m, idx, threshold_px, [&](const std::vector<int>& s, Eigen::Matrix3d* R) {
+    if (s.size() < 2) return false;
+    *R = FitRotationOnly(m, s);
+    return R->allFinite();
+  });
+}
+
+ModelSupport HomographySupport(const NormalizedMatches& m, const std::vector<int>& idx,
+                               double threshold_px) {
+  return IteratedSupport(m, idx, threshold_px, [&](const std::vector<int>& s, Eigen::Matrix3d* H) {
+    return FitHomography(m, s, H);
+  });
+}
+
+}  // namespace twoview
