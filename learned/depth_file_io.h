@@ -1,0 +1,38 @@
+// Depth / disparity file formats: PFM (float32), NPY (2-D numeric arrays), 16-bit PNG with a
+// scale, and the ground-truth encodings of TUM, Middlebury and KITTI. Readers return CV_32FC1
+// with NaN for unknown pixels and throw std::invalid_argument naming the file on failure.
+// Writers go through a temporary file and a rename.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+namespace twoview {
+
+cv::Mat ReadPfm(const std::string& path);  // "Pf" (1 channel) or "PF" (3 channels, first kept)
+void WritePfm(const std::string& path, const cv::Mat& image);  // CV_32FC1, little endian
+cv::Mat ReadNpy(const std::string& path);  // float32/64, (u)int8/16/32, H x W or H x W x 1
+void WriteNpy(const std::string& path, const cv::Mat& image);  // CV_32FC1 -> '<f4'
+// value / scale; 0 -> NaN.
+cv::Mat ReadScaledPng(const std::string& path, double scale);
+// round(depth * scale) clamped to 1..65535; NaN or <= 0 -> 0.
+void WriteScaledPng(const std::string& path, const cv::Mat& depth, double scale);
+// By extension: .pfm, .npy, .png (16-bit, divided by png_scale).
+cv::Mat ReadDepthFile(const std::string& path, double png_scale = 1000.0);
+
+enum class DepthGtFormat { kPfm, kNpy, kTumPng, kMiddleburyDisparity, kKittiPng };
+// "pfm" | "npy" | "tum-png" | "middlebury-disparity" | "kitti-png"; throws.
+DepthGtFormat DepthGtFormatFromString(const std::string& text);
+// Ground-truth depth: TUM PNG / 5000; KITTI depth PNG / 256; Middlebury disparity
+// (value / disparity_scale, 0 unknown) turned into depth = focal_baseline / disparity.
+cv::Mat ReadGroundTruthDepth(const std::string& path, DepthGtFormat format,
+                             double disparity_scale = 1.0, double focal_baseline = 1.0);
+
+// Calls write(tmp) with a temporary path next to `path` (same extension), then renames it
+// onto `path`; removes the temporary file when write throws.
+void WriteThroughTemporary(const std::string& path,
+                           const std::function<void(const std::string&)>& write);
+
+}  // namespace twoview
