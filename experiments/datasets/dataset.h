@@ -1,0 +1,56 @@
+// Datasets as lists of image pairs with ground truth, in one form for every source (pairs
+// lists, TUM RGB-D, Strecha, Middlebury, KITTI odometry, generic lists, synthetic scenes).
+// Conventions: cameras are OpenCV pinholes; T_0to1 maps camera-0 points to camera 1
+// (X1 = R X0 + t), with a unit translation and the metric length kept in gt_baseline.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "geometry/camera.h"
+#include "geometry/synthetic_scene.h"
+#include "geometry/types.h"
+
+namespace twoview {
+
+// A dense ground-truth map stored in a file. The metric value is stored value * scale
+// (TUM depth PNG: 1/5000 m; Middlebury disparity PGM: 1/8 px ...); 0 marks unknown pixels
+// unless the format says otherwise (.flo: |u| or |v| > 1e9).
+struct GroundTruthMap {
+  enum class Kind { kDepth, kDisparity, kFlow };
+  Kind kind = Kind::kDepth;
+  std::string path;
+  std::string format;  // "png16" | "pgm" | "png8" | "pfm" | "flo"
+  double scale = 1.0;
+  double offset = 0;   // disparity offset to add before depth = f * baseline / (d + offset)
+};
+const char* ToString(GroundTruthMap::Kind kind);  // "depth" | "disparity" | "flow"
+
+struct DatasetPair {
+  std::string dataset;  // the dataset's name in the study
+  std::string id;       // unique within the dataset
+  std::string image0, image1;
+  Camera K0, K1;
+  bool intrinsics_known = true;        // false for Middlebury sets without calibration
+  std::optional<RelativePose> T_0to1;  // unit translation (pure rotation: t = 0)
+  double gt_baseline = 0;              // |t| of T_0to1 in metres; 0 when only the direction is known
+  std::optional<GroundTruthMap> gt_map0, gt_map1;  // for image0 / image1
+  std::optional<SyntheticSceneOptions> synthetic;  // synthetic pairs have no image files
+  // Frame indices in a sequence (TUM, KITTI: for chaining into a trajectory); -1 otherwise.
+  int frame0 = -1, frame1 = -1;
+  double stamp0 = 0, stamp1 = 0;       // seconds (TUM) when known
+};
+
+// A dataset entry of a study config: {"type": ..., "path": ..., "name": ..., options...}.
+// Options common to every type: "name" (default: the type), "max_pairs" (keep the first N),
+// "every" (keep every k-th pair). Paths are relative to `base_dir` unless absolute.
+// Throws std::invalid_argument naming the dataset and the option on an unknown type or key.
+std::vector<DatasetPair> LoadDataset(const nlohmann::json& config, const std::string& base_dir);
+
+// Types LoadDataset accepts, with their options, for `--help` and docs.
+std::vector<std::string> DatasetTypes();
+
+}  // namespace twoview

@@ -1,0 +1,80 @@
+// KITTI odometry sequences and KITTI calibration files.
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+#include "experiments/datasets/readers.h"
+#include "experiments/datasets/text_lines.h"
+#include "geometry/trajectory_chain.h"
+#include "geometry/trajectory_io.h"
+
+namespace twoview::datasets {
+
+Eigen::Matrix<double, 3, 4> ReadKittiProjection(const std::string& path, int index) {
+  if (index < 0 || index > 3) throw std::invalid_argument("KITTI camera index must be 0..3");
+  const std::string odom_key = "P" + std::to_string(index) + ":";
+  const std::string raw_key = "P_rect_0" + std::to_string(index) + ":";
+  for (const TextLine& line : ReadTokenLines(path)) {
+    if (line.tokens.empty() || (line.tokens[0] != odom_key && line.tokens[0] != raw_key)) continue;
+    if (line.tokens.size() != 13) ThrowAt(path, line.number, line.tokens[0] + " needs 12 numbers");
+    const std::vector<double> v = ParseNumbers(line, 1, 12, path);
+    Eigen::Matrix<double, 3, 4> P;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c) P(r, c) = v[4 * r + c];
+    if (!(P(0, 0) > 0) || !(P(1, 1) > 0)) ThrowAt(path, line.number, "focal lengths must be positive");
+    return P;
+  }
+  throw std::invalid_argument(path + ": no " + odom_key + " or " + raw_key + " line");
+}
+
+std::vector<DatasetPair> ReadKittiOdometry(const KittiOdometryOptions& options) {
+  namespace fs = std::filesystem;
+  const std::string& dir = options.path;
+  if (!IsDirectory(dir)) throw std::invalid_argument("KITTI sequence folder " + dir + " does not exist");
+  if (options.gap < 1) throw std::invalid_argument("KITTI " + dir + ": gap must be at least 1");
+  const std::string seq = fs::path(dir).lexically_normal().filename().string();
+  std::string poses = options.poses.empty() ? "" : ResolvePath(dir, options.poses);
+  if (poses.empty()) {
+    for (const std::string& c : {"../../poses/" + seq + ".txt", std::string("poses.txt")}) {
+      if (IsFile(ResolvePath(dir, c))) {
+        poses = ResolvePath(dir, c);
+        break;
+      }
+    }
+    if (poses.empty()) throw std::invalid_argument("KITTI " + dir + ": no poses file (set the poses option)");
+  }
+  const std::string calib = ResolvePath(dir, options.calib.empty() ? "calib.txt" : options.calib);
+  const Eigen::Matrix<double, 3, 4> P = ReadKittiProjection(calib, options.camera);
+  const Camera K(P(0, 0), P(1, 1), P(0, 2), P(1, 2));
+  // Rectified camera c relative to camera 0: P_c = K [I | t_c], so cam_c_from_cam0 = [I | t_c].
+  Eigen::Matrix4d c_from_0 = Eigen::Matrix4d::Identity();
+  c_from_0.topRightCorner<3, 1>() = K.K().inverse() * P.col(3);
+  const Trajectory traj = ReadKittiTrajectory(poses);  // camera 0, world = camera 0 at frame 0
+
+  std::vector<DatasetPair> pairs;
+  const std::string image_dir = ResolvePath(dir, "image_" + std::to_string(options.camera));
+  for (size_t a = 0; a + options.gap < traj.size(); ++a) {
+    const size_t b = a + options.gap;
+    const int f0 = static_cast<int>(traj.stamps[a]), f1 = static_cast<int>(traj.stamps[b]);
+    char name0[32], name1[32];
+    std::snprintf(name0, sizeof(name0), "%06d", f0);
+    std::snprintf(name1, sizeof(name1), "%06d", f1);
+    DatasetPair pair;
+    pair.image0 = ResolvePath(image_dir, std::string(name0) + ".png");
+    pair.image1 = ResolvePath(image_dir, std::string(name1) + ".png");
+    pair.id = std::string(name0) + "__" + name1;
+    pair.K0 = pair.K1 = K;
+    const Eigen::Matrix4d w_from_c0 = traj.world_from_cam[a] * c_from_0.inverse();
+    const Eigen::Matrix4d w_from_c1 = traj.world_from_cam[b] * c_from_0.inverse();
+    RelativePose p = RelativePoseBetween(w_from_c0, w_from_c1);
+    pair.gt_baseline = p.t.norm();
+    if (pair.gt_baseline > 0) p.t /= pair.gt_baseline;
+    pair.T_0to1 = p;
+    pair.frame0 = f0;
+    pair.frame1 = f1;
+    pairs.push_back(std::move(pair));
+  }
+  return pairs;
+}
+
+}  // namespace twoview::datasets

@@ -1,0 +1,81 @@
+#include "experiments/datasets/options_reader.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <stdexcept>
+
+namespace twoview::datasets {
+
+double JsonNumber(const nlohmann::json& v, const std::string& what) {
+  if (v.is_number()) return v.get<double>();
+  if (v.is_string()) {
+    const std::string s = v.get<std::string>();
+    char* end = nullptr;
+    const double d = std::strtod(s.c_str(), &end);
+    if (!s.empty() && end == s.c_str() + s.size() && std::isfinite(d)) return d;
+  }
+  throw std::invalid_argument(what + ": expected a number, got " + v.dump());
+}
+
+bool JsonBool(const nlohmann::json& v, const std::string& what) {
+  if (v.is_boolean()) return v.get<bool>();
+  if (v.is_string()) {
+    const std::string s = v.get<std::string>();
+    if (s == "true" || s == "yes" || s == "on" || s == "1") return true;
+    if (s == "false" || s == "no" || s == "off" || s == "0") return false;
+  }
+  if (v.is_number_integer()) return v.get<long>() != 0;
+  throw std::invalid_argument(what + ": expected true or false, got " + v.dump());
+}
+
+std::string JsonString(const nlohmann::json& v) {
+  return v.is_string() ? v.get<std::string>() : v.dump();
+}
+
+OptionsReader::OptionsReader(const nlohmann::json& object, std::string what)
+    : object_(object), what_(std::move(what)) {
+  if (!object_.is_object()) throw std::invalid_argument(what_ + ": expected a mapping of options");
+}
+
+bool OptionsReader::Has(const std::string& key) const { return object_.contains(key); }
+
+const nlohmann::json* OptionsReader::Find(const std::string& key) {
+  used_.insert(key);
+  const auto it = object_.find(key);
+  if (it == object_.end() || it->is_null()) return nullptr;
+  return &*it;
+}
+
+void OptionsReader::Bad(const std::string& key, const std::string& why) const {
+  throw std::invalid_argument(what_ + ": option '" + key + "' " + why);
+}
+
+std::string OptionsReader::String(const std::string& key, const std::string& fallback) {
+  const nlohmann::json* v = Find(key);
+  if (!v) return fallback;
+  if (v->is_object() || v->is_array()) Bad(key, "must be a single value");
+  return JsonString(*v);
+}
+
+double OptionsReader::Number(const std::string& key, double fallback) {
+  const nlohmann::json* v = Find(key);
+  return v ? JsonNumber(*v, what_ + ": option '" + key + "'") : fallback;
+}
+
+int OptionsReader::Int(const std::string& key, int fallback) {
+  const double d = Number(key, fallback);
+  if (d != std::floor(d) || std::abs(d) > 2e9) Bad(key, "must be an integer");
+  return static_cast<int>(d);
+}
+
+bool OptionsReader::Bool(const std::string& key, bool fallback) {
+  const nlohmann::json* v = Find(key);
+  return v ? JsonBool(*v, what_ + ": option '" + key + "'") : fallback;
+}
+
+void OptionsReader::RejectUnknown() const {
+  for (const auto& [key, value] : object_.items())
+    if (!used_.count(key)) Bad(key, "is unknown");
+}
+
+}  // namespace twoview::datasets

@@ -1,0 +1,44 @@
+// Typed access to the options of a config entry (JSON; values from YAML configs arrive as
+// strings, so numbers and booleans are also accepted in string form). Unknown keys are an
+// error so that a typo in a config does not silently fall back to a default.
+#pragma once
+
+#include <set>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace twoview::datasets {
+
+class OptionsReader {
+ public:
+  // `what` names the entry in error messages, e.g. "dataset 'tum' (study.yaml)".
+  OptionsReader(const nlohmann::json& object, std::string what);
+
+  bool Has(const std::string& key) const;
+  std::string String(const std::string& key, const std::string& fallback);
+  double Number(const std::string& key, double fallback);
+  int Int(const std::string& key, int fallback);
+  bool Bool(const std::string& key, bool fallback);
+  // Marks a key as known without reading it.
+  void Ignore(const std::string& key) { used_.insert(key); }
+  // Throws std::invalid_argument naming the first key that was never read.
+  void RejectUnknown() const;
+
+  const std::string& what() const { return what_; }
+
+ private:
+  const nlohmann::json* Find(const std::string& key);
+  [[noreturn]] void Bad(const std::string& key, const std::string& why) const;
+
+  const nlohmann::json& object_;
+  std::string what_;
+  std::set<std::string> used_;
+};
+
+// Number / bool parsing of a JSON value that may be a string; throws naming `what`.
+double JsonNumber(const nlohmann::json& v, const std::string& what);
+bool JsonBool(const nlohmann::json& v, const std::string& what);
+std::string JsonString(const nlohmann::json& v);  // strings as-is, other scalars dumped
+
+}  // namespace twoview::datasets

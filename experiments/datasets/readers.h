@@ -1,0 +1,103 @@
+// One reader per dataset format (see ../shared/data/README.md for the conventions). Every
+// reader throws std::invalid_argument naming the file (and line) on malformed input. Relative
+// image paths in list files are relative to `images_dir` (default: the list's folder).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "experiments/datasets/dataset.h"
+
+namespace twoview::datasets {
+
+// Relative pose from a 4x4 T_0to1 (row-major 16 numbers): unit translation + its length.
+// Throws naming `where` when the last row is not 0 0 0 1 or R is not a rotation.
+RelativePose PoseFromMatrix(const Eigen::Matrix4d& T, const std::string& where, double* baseline);
+
+// SuperGlue / ScanNet pairs lists: `img0 img1 rot0 rot1 K0[9] K1[9] T_0to1[16]` (38 fields)
+// or without the pose (22 fields). EXIF rotation codes other than 0 are rejected.
+struct PairsListOptions {
+  std::string path;
+  std::string images_dir;  // default: <list dir>/images when it exists, else the list's folder
+};
+std::vector<DatasetPair> ReadPairsList(const PairsListOptions& options);
+
+// Generic list: `img0 img1 fx fy cx cy [T_0to1 16 numbers]` (6 or 22 fields).
+struct GenericListOptions {
+  std::string path;
+  std::string images_dir;  // default: the list's folder
+};
+std::vector<DatasetPair> ReadGenericList(const GenericListOptions& options);
+
+// TUM RGB-D sequence: rgb.txt (+ depth.txt) and groundtruth.txt (camera-to-world,
+// `t tx ty tz qx qy qz qw`). Each RGB frame gets the GT pose interpolated at its time (linear
+// position, slerp rotation, bracketing samples at most max_gap apart) or the nearest GT pose
+// within max_dt; frames without either are dropped. Pairs: (i, i + gap) of the kept frames.
+// Depth: nearest depth frame within depth_max_dt, metres = value / 5000.
+struct TumOptions {
+  std::string path;         // the sequence folder (holding rgb.txt)
+  std::string rgb;          // default: path/rgb.txt
+  std::string depth;        // default: path/depth.txt when it exists; "none" to skip
+  std::string groundtruth;  // default: path/groundtruth.txt, else path/../groundtruth.txt
+  std::string intrinsics;   // "fx,fy,cx,cy" or fr1 | fr2 | fr3; default: from "freiburgN"/"frN" in the path
+  int gap = 1;
+  double max_dt = 0.02, max_gap = 0.05, depth_max_dt = 0.02;
+};
+std::vector<DatasetPair> ReadTumRgbd(const TumOptions& options);
+// TUM's published intrinsics of fr1/fr2/fr3 (RGB camera).
+Camera TumIntrinsics(const std::string& name_or_values);
+
+// Strecha-style `.camera` files (26 numbers: K, 3 zeros, R camera-to-world, C, width height);
+// image `<images>/<name>` for camera file `<name>.camera`. pairs: "adjacent" or "all".
+struct StrechaOptions {
+  std::string path;     // folder holding gt_dense_cameras/ and images/
+  std::string cameras;  // default: path/gt_dense_cameras
+  std::string images;   // default: path/images
+  std::string pairs = "adjacent";
+};
+std::vector<DatasetPair> ReadStrecha(const StrechaOptions& options);
+
+// Middlebury stereo: one folder per scene (or `path` itself is a scene). Layout 2001-2006:
+// left image im<k> with GT disparity disp<k> (the smallest such k), right image the
+// highest-numbered im<j>, j > k; disparity divisor per scene (tsukuba 16, teddy/cones 4,
+// others 8) unless `disparity_divisor` is set. Layout 2014: im0/im1, disp0.pfm, calib.txt
+// (cam0/cam1 matrices, baseline in mm) giving intrinsics and a metric baseline.
+// Pose: R = I, t = (-1, 0, 0) (the right camera is displaced along +x).
+struct MiddleburyStereoOptions {
+  std::string path;
+  double disparity_divisor = 0;  // 0 = per-scene default
+  std::string intrinsics;        // "fx,fy,cx,cy" for scenes without calib.txt
+};
+std::vector<DatasetPair> ReadMiddleburyStereo(const MiddleburyStereoOptions& options);
+
+// Middlebury flow: one folder per sequence with frame<k>.png, frame<k+1>.png, flow<k>.flo.
+struct MiddleburyFlowOptions {
+  std::string path;
+};
+std::vector<DatasetPair> ReadMiddleburyFlow(const MiddleburyFlowOptions& options);
+
+// KITTI calibration files: odometry calib.txt (`P0: 12 numbers`) or raw calib_cam_to_cam.txt
+// (`P_rect_00: 12 numbers`); returns the 3x4 projection of camera `index`.
+Eigen::Matrix<double, 3, 4> ReadKittiProjection(const std::string& path, int index);
+
+// KITTI odometry sequence: image_<camera>/NNNNNN.png, calib.txt, poses (3x4 rows of camera 0,
+// 12 numbers or 13 with a leading frame index). Pairs (i, i + gap) of frames with poses.
+struct KittiOdometryOptions {
+  std::string path;    // sequences/NN
+  std::string poses;   // default: path/../../poses/NN.txt, else path/poses.txt
+  std::string calib;   // default: path/calib.txt
+  int camera = 0;      // 0..3
+  int gap = 1;
+};
+std::vector<DatasetPair> ReadKittiOdometry(const KittiOdometryOptions& options);
+
+// Synthetic pairs: MakeSyntheticScene with seeds seed, seed + 1, ... (no image files).
+struct SyntheticDatasetOptions {
+  int count = 100;
+  SyntheticSceneOptions scene;  // scene.seed is the first seed
+};
+std::vector<DatasetPair> MakeSyntheticDataset(const SyntheticDatasetOptions& options);
+
+}  // namespace twoview::datasets
