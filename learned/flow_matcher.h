@@ -22,10 +22,16 @@ class FlowMatcher {
   virtual std::string Name() const = 0;
   // Parameters as a flat "key=value,..." string for result files.
   virtual std::string Parameters() const { return ""; }
+  // Flow of image 1 -> image 0 for the forward-backward check. By default Compute(image1,
+  // image0); matchers that cannot recompute (precomputed files) override it.
+  virtual FlowField ComputeBackward(const cv::Mat& image0, const cv::Mat& image1) {
+    return Compute(image1, image0);
+  }
 };
 
 // Creates a matcher from its command-line spec, e.g. "dis", "dis-fast", "deepflow",
-// "file:flow.flo", "torchscript:model.pt". Throws std::invalid_argument for an unknown spec.
+// "file:flow.flo", "torchscript:model.pt" (full list and parameters: docs/matchers.md).
+// Throws std::invalid_argument for an unknown spec.
 std::unique_ptr<FlowMatcher> MakeFlowMatcher(const std::string& spec);
 // True when `spec` names a dense flow matcher (as opposed to a sparse one like "sift").
 bool IsFlowMatcherSpec(const std::string& spec);

@@ -3,18 +3,25 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
 #include "geometry/types.h"
 #include "learned/flow_matcher.h"
+#include "learned/spec_params.h"
 
 namespace twoview {
 
 // Parses a mask spec such as "sift", "grid", "none", "sift+fb" with optional parameters
-// (documented in docs/); throws std::invalid_argument naming the spec when invalid.
+// (documented in docs/matchers.md), e.g. "sift:max=2000+fb:tau=1.0+border:px=8";
+// throws std::invalid_argument naming the spec when invalid.
+// Components: an optional source first (sift | grid | none; "none" is implied when absent),
+// then filters applied left to right (fb | confidence | random | border).
 struct MaskSpec {
   std::string text;  // as given
+  std::vector<SpecParams> components;  // parsed and validated, in order
   static MaskSpec Parse(const std::string& text);
 };
 
@@ -23,15 +30,21 @@ struct MaskContext {
   const cv::Mat* image1 = nullptr;    // for a backward flow when the mask needs it
   FlowMatcher* matcher = nullptr;     // to compute the backward flow (fb)
   uint64_t seed = 0;
+  const FlowField* backward = nullptr;  // precomputed flow 1 -> 0; else fb uses `matcher`
 };
 
 struct MaskResult {
   Vec2List locations;             // kept locations in image 0 (pixels, may be sub-pixel)
   std::vector<double> score;      // per location, higher = more reliable (for PROSAC), may be empty
-  int num_candidates = 0;         // before masking
+  int num_candidates = 0;         // before masking: every pixel of the flow (W x H)
   std::string parameters;         // resolved parameters for result files
+  // Number of locations left after each component, e.g. {{"sift", 2000}, {"fb", 1432}}.
+  std::vector<std::pair<std::string, int>> kept_after;
+  int num_kept() const { return static_cast<int>(locations.size()); }
 };
 
+// `score` is the matcher's confidence at each kept location when the flow has one, else
+// 1 / (1 + forward-backward error) when an fb component ran, else empty.
 MaskResult ApplyMask(const MaskSpec& spec, const FlowField& flow, const MaskContext& context);
 
 // Samples the flow bilinearly at `locations`; drops locations whose flow is unknown (NaN)
