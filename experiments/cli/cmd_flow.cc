@@ -1,0 +1,158 @@
+// twoview flow: dense flow of two images with any flow matcher, written in any supported
+// format, with a Middlebury colour-wheel picture and, given a ground truth, its accuracy.
+#include <chrono>
+#include <iostream>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "experiments/cli/command.h"
+#include "experiments/pose_json.h"
+#include "experiments/pose_pipeline.h"
+#include "learned/flow_io.h"
+#include "learned/flow_matcher.h"
+#include "learned/flow_metrics.h"
+#include "learned/flow_sampling.h"
+
+namespace twoview::cli {
+namespace {
+
+struct FlowArgs {
+  std::string image0, image1, matcher = "dis", output, visualize, gt, confidence, backward;
+  double max_flow = 0;
+};
+
+std::string Lower(std::string s) {
+  for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && Lower(s.substr(s.size() - suffix.size())) == suffix;
+}
+
+void CheckExtension(const std::string& path, const std::string& option,
+                    std::initializer_list<const char*> exts) {
+  if (path.empty()) return;
+  std::string list;
+  for (const char* e : exts) {
+    if (EndsWith(path, e)) return;
+    list += std::string(list.empty() ? "" : ", ") + e;
+  }
+  throw std::invalid_argument(option + " " + path + ": unsupported extension (use " + list + ")");
+}
+
+double MsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+nlohmann::json StatsJson(const FlowErrorStats& s) {
+  return {{"epe", s.epe}, {"over1_pct", s.over1_pct}, {"over3_pct", s.over3_pct},
+          {"num_evaluated", s.num_evaluated}, {"num_gt_valid", s.num_gt_valid},
+          {"coverage", s.coverage()}};
+}
+
+std::function<int()> SetupFlow(CLI::App& app) {
+  auto a = std::make_shared<FlowArgs>();
+  app.add_option("--image0", a->image0, "first image")->required();
+  app.add_option("--image1", a->image1, "second image (same size)")->required();
+  app.add_option("--matcher", a->matcher,
+                 "dis|dis-fast|dis-ultrafast|deepflow|rlof|pcaflow|farneback|file:PATH|"
+                 "torchscript:MODEL.pt (docs/matchers.md)")
+      ->capture_default_str();
+  app.add_option("--output", a->output, "flow file: .flo, .pfm, .png (KITTI 16-bit) or .npy")
+      ->required();
+  app.add_option("--visualize", a->visualize, "Middlebury colour-wheel picture (.png/.jpg)");
+  app.add_option("--max-flow", a->max_flow,
+                 "flow magnitude of full saturation in the picture (default: largest)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--gt", a->gt, "ground-truth flow (.flo/.pfm/.png/.npy): report EPE");
+  app.add_option("--confidence", a->confidence,
+                 "write the matcher's confidence map (.pfm/.npy), when it has one");
+  app.add_option("--backward", a->backward,
+                 "also compute the backward flow (image 1 -> 0) into this file; the JSON "
+                 "then reports the forward-backward consistency");
+  return [a]() {
+    // Validate every output name first so a bad one leaves no file behind.
+    CheckExtension(a->output, "--output", {".flo", ".pfm", ".png", ".npy"});
+    CheckExtension(a->backward, "--backward", {".flo", ".pfm", ".png", ".npy"});
+    CheckExtension(a->visualize, "--visualize", {".png", ".jpg", ".jpeg", ".ppm", ".bmp"});
+    CheckExtension(a->confidence, "--confidence", {".pfm", ".npy"});
+    const cv::Mat image0 = ReadImageOrThrow(a->image0, "--image0");
+    const cv::Mat image1 = ReadImageOrThrow(a->image1, "--image1");
+    if (image0.size() != image1.size()) {
+      throw std::invalid_argument("--image1 " + a->image1 + ": size differs from --image0 " +
+                                  a->image0);
+    }
+    const cv::Mat gt = a->gt.empty() ? cv::Mat() : ReadFlowFile(a->gt);
+    if (!gt.empty() && gt.size() != image0.size()) {
+      throw std::invalid_argument("--gt " + a->gt + ": flow is " + std::to_string(gt.cols) +
+                                  "x" + std::to_string(gt.rows) + " but the images are " +
+                                  std::to_string(image0.cols) + "x" +
+                                  std::to_string(image0.rows));
+    }
+    auto matcher = MakeFlowMatcher(a->matcher);
+    nlohmann::json out;
+    out["matcher"] = matcher->Name();
+    out["matcher_parameters"] = matcher->Parameters();
+    out["width"] = image0.cols;
+    out["height"] = image0.rows;
+    auto t0 = std::chrono::steady_clock::now();
+    const FlowField flow = matcher->Compute(image0, image1);
+    out["timings_ms"]["flow"] = MsSince(t0);
+    if (flow.flow.size() != image0.size() || flow.flow.type() != CV_32FC2) {
+      throw std::runtime_error("matcher " + a->matcher + " returned a flow of the wrong size");
+    }
+    FlowField backward;
+    if (!a->backward.empty()) {
+      t0 = std::chrono::steady_clock::now();
+      backward = matcher->ComputeBackward(image0, image1);
+      out["timings_ms"]["backward_flow"] = MsSince(t0);
+      const cv::Mat fb = ForwardBackwardError(flow.flow, backward.flow);
+      cv::Mat known = fb == fb;  // not NaN
+      cv::Mat under1 = (fb < 1.0f) & known;
+      const int n = cv::countNonZero(known);
+      out["forward_backward"] = {
+          {"mean_error_px", n ? cv::mean(fb, known)[0] : 0.0},
+          {"consistent_1px_pct", n ? 100.0 * cv::countNonZero(under1) / n : 0.0},
+          {"known_pct", 100.0 * n / double(fb.total())}};
+    }
+    std::vector<uchar> picture;
+    if (!a->visualize.empty()) {
+      const std::string ext = a->visualize.substr(a->visualize.find_last_of('.'));
+      if (!cv::imencode(ext, FlowToColor(flow.flow, a->max_flow), picture)) {
+        throw std::runtime_error("--visualize " + a->visualize + ": encoding failed");
+      }
+    }
+    if (!gt.empty()) out["gt"] = StatsJson(CompareFlow(flow.flow, gt));
+
+    WriteFlowFile(a->output, flow.flow);
+    out["output"] = a->output;
+    if (!a->backward.empty()) {
+      WriteFlowFile(a->backward, backward.flow);
+      out["backward"] = a->backward;
+    }
+    if (!a->visualize.empty()) {
+      WriteFileAtomic(a->visualize, std::string(picture.begin(), picture.end()));
+      out["visualize"] = a->visualize;
+    }
+    if (!a->confidence.empty()) {
+      if (flow.confidence.empty()) {
+        std::cerr << "twoview flow: matcher " << a->matcher
+                  << " gives no confidence; --confidence not written\n";
+      } else {
+        WriteConfidenceFile(a->confidence, flow.confidence);
+        out["confidence"] = a->confidence;
+      }
+    }
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  };
+}
+
+CommandRegistrar reg{"flow", "dense optical flow of two images (write, visualize, evaluate)",
+                     SetupFlow};
+
+}  // namespace
+}  // namespace twoview::cli
