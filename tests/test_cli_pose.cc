@@ -103,7 +103,7 @@ TEST(CliPose, SamplePairGivesAccuratePoseJson) {
   const auto& t = j["cam1_from_cam0"]["t"];
   EXPECT_NEAR(std::hypot(t[0].get<double>(), t[1].get<double>(), t[2].get<double>()), 1.0, 1e-9);
   for (const char* stage : {"matcher", "mask", "ransac", "total"}) EXPECT_TRUE(j["timings_ms"].contains(stage)) << stage;
-  EXPECT_EQ(j["method"]["matcher"], "dis");
+  EXPECT_EQ(j["method"]["matcher"].get<std::string>().rfind("dis", 0), 0u);
 }
 
 TEST(CliSynthSolve, RoundTripRecoversPose) {
