@@ -112,6 +112,8 @@ class ProsacSampler {
     DrawDistinct(rng, range, num_random, out);
   }
 
+  int n() const { return n_; }
+
   static void DrawDistinct(std::mt19937_64& rng, int range, int count, int* out) {
     std::uniform_int_distribution<int> pick(0, range - 1);
     for (int k = 0; k < count; ++k) {
@@ -244,11 +246,22 @@ LoRansacResult EstimateEssentialLoRansac(const NormalizedMatches& m,
       estimator.LocalOptimize(&best_E, &best_cost);
       ++result.num_local_optimizations;
     }
-    // Inlier count of the best model for the adaptive stopping criterion.
-    int inl = 0;
-    for (int i = 0; i < n; ++i) inl += SampsonErrorSqPx(best_E, m, i) < thr_sq;
-    required = RequiredIterations(static_cast<double>(inl) / n, o.confidence, kSampleSize,
-                                  o.min_iterations, o.max_iterations);
+    // Adaptive stopping from the best model's inlier ratio. PROSAC draws from the n most
+    // confident matches, so there the ratio within those n is what counts (an uninformative
+    // confidence makes it the global ratio again).
+    double ratio;
+    if (prosac) {
+      const int top = std::min(n, std::max(prosac_sampler.n(), 50));
+      int inl = 0;
+      for (int k = 0; k < top; ++k) inl += SampsonErrorSqPx(best_E, m, sorted[k]) < thr_sq;
+      ratio = static_cast<double>(inl) / top;
+    } else {
+      int inl = 0;
+      for (int i = 0; i < n; ++i) inl += SampsonErrorSqPx(best_E, m, i) < thr_sq;
+      ratio = static_cast<double>(inl) / n;
+    }
+    required = RequiredIterations(ratio, o.confidence, kSampleSize, o.min_iterations,
+                                  o.max_iterations);
   }
   result.iterations = it;
   if (!found) return result;

@@ -1,0 +1,129 @@
+// Degenerate geometry is a status with a detail, never an exception or a garbage pose.
+#include <gtest/gtest.h>
+
+#include "geometry/degeneracy.h"
+#include "geometry/estimate_relative_pose.h"
+#include "geometry/homography.h"
+#include "geometry/pose_metrics.h"
+#include "geometry/synthetic_scene.h"
+
+namespace twoview {
+namespace {
+
+SyntheticScene Scene(SceneType type, uint64_t seed, int n = 2000, double baseline = 1.0) {
+  SyntheticSceneOptions o;
+  o.type = type;
+  o.seed = seed;
+  o.num_points = n;
+  o.baseline = baseline;
+  return MakeSyntheticScene(o);
+}
+
+bool Contains(const std::string& s, const std::string& what) {
+  return s.find(what) != std::string::npos;
+}
+
+TEST(Degeneracy, TooFewMatches) {
+  const SyntheticScene s = Scene(SceneType::kGeneral, 0, 10);
+  const PoseResult r = EstimateRelativePose(s.camera0, s.camera1, s.matches);
+  EXPECT_EQ(r.status, PoseStatus::kDegenerate);
+  EXPECT_TRUE(Contains(r.detail, "too few matches")) << r.detail;
+  EXPECT_EQ(r.num_matches, 10);
+  EXPECT_EQ(r.cam1_from_cam0.t.norm(), 0.0);
+  Correspondences none;
+  EXPECT_EQ(EstimateRelativePose(s.camera0, s.camera1, none).status, PoseStatus::kDegenerate);
+}
+
+TEST(Degeneracy, TooFewInliers) {
+  // Only outliers: RANSAC's best model explains a handful of matches.
+  SyntheticSceneOptions o;
+  o.num_points = 40;
+  o.outlier_ratio = 1.0;
+  const SyntheticScene s = MakeSyntheticScene(o);
+  RelativePoseOptions opt;
+  opt.degeneracy.min_inliers = 30;
+  const PoseResult r = EstimateRelativePose(s.camera0, s.camera1, s.matches, opt);
+  EXPECT_EQ(r.status, PoseStatus::kDegenerate);
+  EXPECT_TRUE(Contains(r.detail, "too few inliers")) << r.detail;
+}
+
+TEST(Degeneracy, PureRotationIsReportedWithTheRotation) {
+  for (uint64_t seed = 0; seed < 4; ++seed) {
+    const SyntheticScene s = Scene(SceneType::kRotation, seed);
+    ASSERT_EQ(s.gt_cam1_from_cam0.t.norm(), 0.0);
+    const PoseResult r = EstimateRelativePose(s.camera0, s.camera1, s.matches);
+    EXPECT_EQ(r.status, PoseStatus::kDegenerate);
+    EXPECT_TRUE(Contains(r.detail, "pure rotation")) << r.detail;
+    EXPECT_EQ(r.cam1_from_cam0.t.norm(), 0.0);  // no garbage direction
+    EXPECT_LT(RotationErrorDeg(s.gt_cam1_from_cam0.R, r.cam1_from_cam0.R), 0.1);
+    EXPECT_GT(r.counts.at("rotation_only_fraction"), 0.9);
+  }
+}
+
+TEST(Degeneracy, TinyBaselineIsTranslationUnobservable) {
+  // 1 mm baseline at 2..10 m: sub-pixel parallax, the translation cannot be measured.
+  const SyntheticScene s = Scene(SceneType::kGeneral, 1, 2000, 1e-3);
+  const PoseResult r = EstimateRelativePose(s.camera0, s.camera1, s.matches);
+  EXPECT_EQ(r.status, PoseStatus::kDegenerate);
+  EXPECT_TRUE(Contains(r.detail, "pure rotation") || Contains(r.detail, "unobservable"))
+      << r.detail;
+  EXPECT_LT(RotationErrorDeg(s.gt_cam1_from_cam0.R, r.cam1_from_cam0.R), 0.2);
+}
+
+TEST(Degeneracy, PlanarSceneIsFlaggedButKept) {
+  for (uint64_t seed = 0; seed < 6; ++seed) {
+    const SyntheticScene s = Scene(SceneType::kPlanar, seed);
+    const PoseResult r = EstimateRelativePose(s.camera0, s.camera1, s.matches);
+    EXPECT_EQ(r.status, PoseStatus::kOk) << r.detail;
+    EXPECT_TRUE(Contains(r.detail, "planar scene")) << r.detail;
+    EXPECT_GT(r.counts.at("homography_fraction"), 0.9);
+    EXPECT_NEAR(r.cam1_from_cam0.t.norm(), 1.0, 1e-9);
+    // A plane seen from two views has a two-fold ambiguity (both poses explain every match),
+    // so only consistency is asserted: the pose keeps the true inliers.
+    int true_pos = 0, num_true = 0;
+    for (size_t i = 0; i < s.matches.size(); ++i) {
+      num_true += s.is_inlier[i];
+      true_pos += s.is_inlier[i] && r.inliers[i];
+    }
+    EXPECT_GT(true_pos, 0.85 * num_true);
+  }
+}
+
+TEST(Degeneracy, GeneralScenesAreNotFlagged) {
+  for (SceneType type : {SceneType::kGeneral, SceneType::kForward, SceneType::kSideways}) {
+    for (uint64_t seed = 0; seed < 3; ++seed) {
+      const SyntheticScene s = Scene(type, seed);
+      const PoseResult r = EstimateRelativePose(s.camera0, s.camera1, s.matches);
+      EXPECT_EQ(r.status, PoseStatus::kOk) << ToString(type) << ": " << r.detail;
+      EXPECT_TRUE(r.detail.empty()) << r.detail;
+      EXPECT_LT(r.counts.at("rotation_only_fraction"), 0.5);
+      EXPECT_LT(r.counts.at("homography_fraction"), 0.5);
+      EXPECT_GT(r.counts.at("median_triangulation_angle_deg"), 1.0);
+    }
+  }
+}
+
+TEST(HomographyModels, FitExactModels) {
+  // Rotation scene, noise free: the rotation-only model and the homography K R K^-1 fit.
+  SyntheticSceneOptions o;
+  o.type = SceneType::kRotation;
+  o.noise_px = 0;
+  o.outlier_ratio = 0;
+  o.num_points = 100;
+  const SyntheticScene s = MakeSyntheticScene(o);
+  const NormalizedMatches m = NormalizeMatches(s.camera0, s.camera1, s.matches.x0, s.matches.x1);
+  std::vector<int> idx(100);
+  for (int i = 0; i < 100; ++i) idx[i] = i;
+  const Eigen::Matrix3d R = FitRotationOnly(m, idx);
+  EXPECT_LT(RotationErrorDeg(s.gt_cam1_from_cam0.R, R), 1e-6);
+  Eigen::Matrix3d H;
+  ASSERT_TRUE(FitHomography(m, idx, &H));
+  for (int i = 0; i < 100; ++i) EXPECT_LT(TransferErrorSqPx(H, m, i), 1e-12);
+  EXPECT_FALSE(FitHomography(m, {0, 1, 2}, &H));
+  const ModelSupport sup = RotationOnlySupport(m, idx, 1.0);
+  EXPECT_EQ(sup.num_inliers, 100);
+  EXPECT_DOUBLE_EQ(sup.fraction, 1.0);
+}
+
+}  // namespace
+}  // namespace twoview
