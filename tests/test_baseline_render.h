@@ -3,6 +3,7 @@
 // cv::warpPerspective, nearest plane last.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -21,11 +22,12 @@ struct RenderedPair {
   RelativePose gt_cam1_from_cam0;  // unit t
 };
 
-// Blob-like texture with structure at several scales (SIFT finds plenty of features on it).
-inline cv::Mat RandomTexture(int size, double size_m, cv::RNG& rng) {
+// Blob-like texture with structure at several scales (SIFT finds plenty of features on it);
+// `cells_per_m` sets the finest scale.
+inline cv::Mat RandomTexture(int size, double size_m, double cells_per_m, cv::RNG& rng) {
   cv::Mat acc(size, size, CV_32F, cv::Scalar(0));
-  for (double cells_per_m : {2.0, 6.0, 18.0, 40.0}) {
-    const int cells = static_cast<int>(cells_per_m * size_m);
+  for (double f : {1.0 / 9, 1.0 / 3, 1.0}) {
+    const int cells = std::max(2, static_cast<int>(f * cells_per_m * size_m));
     cv::Mat coarse(cells, cells, CV_32F);
     rng.fill(coarse, cv::RNG::UNIFORM, 0.0, 1.0);
     cv::Mat up;
@@ -67,9 +69,10 @@ inline void DrawPlane(const TexturedPlane& p, const cv::Mat& texture, const Came
 // camera1 differs from camera0 when `different_intrinsics`.
 inline RenderedPair RenderTexturedPlanes(uint64_t seed, bool different_intrinsics = false) {
   RenderedPair pair;
-  const int w = 640, h = 480;
-  pair.camera0 = Camera(520, 520, 319.5, 239.5, w, h);
-  pair.camera1 = different_intrinsics ? Camera(600, 590, 330.0, 232.0, w, h) : pair.camera0;
+  // Small images keep COLMAP's CPU SIFT quick in the test suite.
+  const int w = 480, h = 360;
+  pair.camera0 = Camera(390, 390, 239.5, 179.5, w, h);
+  pair.camera1 = different_intrinsics ? Camera(450, 442, 247.0, 174.0, w, h) : pair.camera0;
   const Eigen::Matrix3d R =
       Eigen::AngleAxisd(4.0 * M_PI / 180, Eigen::Vector3d(0.2, 1.0, 0.1).normalized())
           .toRotationMatrix();
@@ -90,7 +93,7 @@ inline RenderedPair RenderTexturedPlanes(uint64_t seed, bool different_intrinsic
   pair.image0 = cv::Mat(h, w, CV_8U, cv::Scalar(0));
   pair.image1 = cv::Mat(h, w, CV_8U, cv::Scalar(0));
   for (const auto& p : planes) {
-    const cv::Mat texture = RandomTexture(p.size_m > 10 ? 2400 : 600, p.size_m, rng);
+    const cv::Mat texture = RandomTexture(p.size_m > 10 ? 2400 : 600, p.size_m, 60.0 / p.origin.z(), rng);
     DrawPlane(p, texture, pair.camera0, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(),
               &pair.image0);
     DrawPlane(p, texture, pair.camera1, R, t, &pair.image1);
