@@ -1,0 +1,54 @@
+// `twoview report`: summary tables of study results (experiments/report_table.h).
+#include <iostream>
+
+#include "experiments/cli/command.h"
+#include "experiments/pose_json.h"
+#include "experiments/report_table.h"
+
+namespace twoview::cli {
+namespace {
+
+struct Args {
+  std::vector<std::string> inputs;
+  ReportOptions options;
+  std::string output = "-";
+};
+
+int Run(const Args& a) {
+  int duplicates = 0;
+  const auto lines = ReadResultLines(a.inputs, &duplicates);
+  if (lines.empty()) throw std::invalid_argument("no result lines in the given results files");
+  if (duplicates > 0)
+    std::cerr << "twoview report: " << duplicates << " repeated (dataset, pair, method) lines ignored\n";
+  const auto groups = SummarizeResults(lines, a.options.group_by);
+  WriteFileAtomic(a.output, FormatReport(groups, a.options));
+  return 0;
+}
+
+CommandRegistrar reg{
+    "report", "Tables (Markdown, LaTeX booktabs, CSV) of study results: median errors, AUC, failures",
+    [](CLI::App& app) -> std::function<int()> {
+      auto a = std::make_shared<Args>();
+      app.add_option("results", a->inputs, "results.jsonl files (shards are concatenated)")->required();
+      app.add_option("--format", a->options.format, "md | latex | csv")
+          ->check(CLI::IsMember({"md", "latex", "csv"}))
+          ->capture_default_str();
+      app.add_option("--group-by", a->options.group_by,
+                     "fields: dataset, method, status, params.<name> (comma-separated)")
+          ->delimiter(',')
+          ->capture_default_str();
+      app.add_option("--columns", a->options.columns,
+                     "rot, trans, auc5, auc10, auc20, fail, time, n (comma-separated)")
+          ->delimiter(',')
+          ->capture_default_str();
+      app.add_option("--layout", a->options.layout,
+                     "LaTeX: wide (one column block per dataset, as the paper) | long")
+          ->check(CLI::IsMember({"wide", "long"}))
+          ->capture_default_str();
+      app.add_option("--caption", a->options.caption, "LaTeX table caption");
+      app.add_option("--output", a->output, "output file (default stdout)");
+      return [a] { return Run(*a); };
+    }};
+
+}  // namespace
+}  // namespace twoview::cli
