@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <Eigen/LU>
+
 namespace twoview {
 
 std::vector<double> PlaneSweepDepths(double d_min, int num_hypotheses) {

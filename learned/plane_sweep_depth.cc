@@ -5,12 +5,17 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
 
+#include <Eigen/LU>
 #include <opencv2/core/eigen.hpp>
 #include <opencv2/imgproc.hpp>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #include "geometry/plane_sweep_geometry.h"
 #include "learned/spec_params.h"
@@ -34,10 +39,11 @@ constexpr int16_t kSentinel = 16000;  // > any path cost, small enough that +P1 
 // Everything the cost stage needs for one sweep direction (image a -> image b).
 struct Sweep {
   cv::Mat gray_a, gray_b;        // CV_32F
-  cv::Mat mu_a, var_a;           // box statistics of image a (ZNCC)
+  cv::Mat mu_a, inv_sigma_a;     // box mean and 1 / deviation (0 where flat) of image a
   cv::Mat census_a;              // CV_64F bits reinterpret (census), else empty
   std::vector<Eigen::Matrix3d> homographies;  // a -> b per hypothesis
   int width = 0, height = 0, num = 0;
+  int stride = 0;  // hypotheses per pixel in the volume: num rounded up to a multiple of 8
 };
 
 cv::Mat Box(const cv::Mat& src, int r) {
@@ -77,71 +83,135 @@ cv::Mat ToCv(const Eigen::Matrix3d& H) {
   return m;
 }
 
+// Columns [*x0, *x1) of row y whose warp through H lands inside image b (all constraints
+// are linear in x for a fixed row: w > 0, 0 <= u <= (W-1) w, 0 <= v <= (H-1) w).
+void VisibleColumns(const Eigen::Matrix3d& H, int y, int W, int Hb, int* x0, int* x1) {
+  double lo = 0, hi = W - 1;
+  auto constrain = [&](double a, double b, bool strict) {  // a x + b >= 0 (> 0 if strict)
+    const double eps = strict ? 1e-9 : 0.0;
+    if (std::abs(a) < 1e-15) {
+      if (b < eps) lo = 1, hi = 0;
+      return;
+    }
+    const double root = (eps - b) / a;
+    if (a > 0) lo = std::max(lo, root);
+    else hi = std::min(hi, root);
+  };
+  const double u0 = H(0, 1) * y + H(0, 2), v0 = H(1, 1) * y + H(1, 2), w0 = H(2, 1) * y + H(2, 2);
+  constrain(H(2, 0), w0, true);
+  constrain(H(0, 0), u0, false);
+  constrain((W - 1) * H(2, 0) - H(0, 0), (W - 1) * w0 - u0, false);
+  constrain(H(1, 0), v0, false);
+  constrain((Hb - 1) * H(2, 0) - H(1, 0), (Hb - 1) * w0 - v0, false);
+  if (lo > hi) {
+    *x0 = *x1 = 0;
+    return;
+  }
+  *x0 = std::clamp(static_cast<int>(std::ceil(lo - 1e-9)), 0, W);
+  *x1 = std::clamp(static_cast<int>(std::floor(hi + 1e-9)) + 1, *x0, W);
+}
+
+// ZNCC cost of one row: 500 * (1 - rho), rho = cov / (sigma_a sigma_b), with the inverse
+// deviations set to 0 where the window is flat (rho = 0: no evidence).
+void ZnccRow(const float* ma, const float* isa, const float* mb, const float* m11,
+             const float* m01, int x0, int x1, int16_t* out) {
+  const float half = 0.5f * kCostMax;
+  int x = x0;
+#ifdef __SSE2__
+  const __m128 vmin = _mm_set1_ps(kMinVariance), one = _mm_set1_ps(1.f), neg = _mm_set1_ps(-1.f);
+  const __m128 vhalf = _mm_set1_ps(half), round = _mm_set1_ps(0.5f);
+  for (; x + 8 <= x1; x += 8) {
+    __m128i packed[2];
+    for (int k = 0; k < 2; ++k) {
+      const int i = x + 4 * k;
+      const __m128 b = _mm_loadu_ps(mb + i);
+      const __m128 varb = _mm_sub_ps(_mm_loadu_ps(m11 + i), _mm_mul_ps(b, b));
+      const __m128 ok = _mm_cmpge_ps(varb, vmin);
+      const __m128 isb = _mm_and_ps(_mm_rsqrt_ps(_mm_max_ps(varb, vmin)), ok);
+      const __m128 cov = _mm_sub_ps(_mm_loadu_ps(m01 + i), _mm_mul_ps(_mm_loadu_ps(ma + i), b));
+      __m128 rho = _mm_mul_ps(_mm_mul_ps(cov, _mm_loadu_ps(isa + i)), isb);
+      rho = _mm_min_ps(_mm_max_ps(rho, neg), one);
+      const __m128 cost = _mm_add_ps(_mm_mul_ps(vhalf, _mm_sub_ps(one, rho)), round);
+      packed[k] = _mm_cvttps_epi32(cost);
+    }
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + x), _mm_packs_epi32(packed[0], packed[1]));
+  }
+#endif
+  for (; x < x1; ++x) {
+    const float varb = m11[x] - mb[x] * mb[x];
+    const float isb = varb >= kMinVariance ? 1.0f / std::sqrt(varb) : 0.0f;
+    const float rho = std::clamp((m01[x] - ma[x] * mb[x]) * isa[x] * isb, -1.0f, 1.0f);
+    out[x] = static_cast<int16_t>(half * (1.0f - rho) + 0.5f);
+  }
+}
+
 // Fills the cost volume rows [y0, y1) for all hypotheses (one task of the parallel loop).
+// Hypotheses are computed 8 at a time and interleaved into the pixel-major volume, so each
+// pixel's cache line is written once per group.
 void ComputeBandCosts(const Sweep& s, const PlaneSweepOptions& o, int y0, int y1,
                       int16_t* volume) {
-  const int W = s.width, H = s.height, L = s.num, r = o.window_radius;
+  const int W = s.width, H = s.height, L = s.num, Lv = s.stride, r = o.window_radius;
   const bool census = o.cost == SweepCost::kCensus;
   const int margin = r + (census ? kCensusRadius : 0);
   const int e0 = std::max(0, y0 - margin), e1 = std::min(H, y1 + margin);
   const int h0 = std::max(0, y0 - r), h1 = std::min(H, y1 + r);  // rows needing a census
-  cv::Mat warped, sq, prod, ham;
+  const int rows = y1 - y0;
+  constexpr int kGroup = 8;
+  std::vector<int16_t> group(static_cast<size_t>(kGroup) * rows * W);
+  cv::Mat warped, sq, prod, ham, mu_b, m11, m01, hbox;
   const cv::Mat gray_a = s.gray_a.rowRange(e0, e1);
-  for (int l = 0; l < L; ++l) {
-    Eigen::Matrix3d Hb = s.homographies[l];
-    Eigen::Matrix3d shift = Eigen::Matrix3d::Identity();
-    shift(1, 2) = e0;
-    cv::warpPerspective(s.gray_b, warped, ToCv(Hb * shift), cv::Size(W, e1 - e0),
-                        cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REPLICATE);
-    cv::Mat mu_b, var_b, cov, hbox;
-    if (!census) {
-      mu_b = Box(warped, r);
-      cv::multiply(warped, warped, sq);
-      var_b = Box(sq, r);
-      cv::multiply(gray_a, warped, prod);
-      cov = Box(prod, r);
-    } else {
-      const cv::Mat codes_b = Census(warped, h0 - e0, h1 - e0);
-      ham.create(h1 - h0, W, CV_32F);
-      for (int y = h0; y < h1; ++y) {
-        const uint64_t* ca = s.census_a.ptr<uint64_t>(y);
-        const uint64_t* cb = codes_b.ptr<uint64_t>(y - h0);
-        float* out = ham.ptr<float>(y - h0);
-        for (int x = 0; x < W; ++x) out[x] = static_cast<float>(__builtin_popcountll(ca[x] ^ cb[x]));
+  for (int g = 0; g < Lv; g += kGroup) {
+    for (int k = 0; k < kGroup; ++k) {
+      int16_t* slice = group.data() + static_cast<size_t>(k) * rows * W;
+      const int l = g + k;
+      if (l >= L) {  // padding of the volume to a multiple of 8: never chosen
+        std::fill(slice, slice + static_cast<size_t>(rows) * W, static_cast<int16_t>(kCostMax));
+        continue;
       }
-      hbox = Box(ham, r);
-    }
-    const double* h = Hb.data();  // column-major
-    for (int y = y0; y < y1; ++y) {
-      int16_t* out = volume + (static_cast<size_t>(y) * W) * L + l;
-      const float* ma = s.mu_a.ptr<float>(y);
-      const float* va = s.var_a.ptr<float>(y);
-      const float* mb = census ? nullptr : mu_b.ptr<float>(y - e0);
-      const float* vb = census ? nullptr : var_b.ptr<float>(y - e0);
-      const float* cab = census ? nullptr : cov.ptr<float>(y - e0);
-      const float* hb = census ? hbox.ptr<float>(y - h0) : nullptr;
-      for (int x = 0; x < W; ++x, out += L) {
-        const double u = h[0] * x + h[3] * y + h[6];
-        const double v = h[1] * x + h[4] * y + h[7];
-        const double w = h[2] * x + h[5] * y + h[8];
-        if (!(w > 0) || u < 0 || v < 0 || u > (W - 1) * w || v > (H - 1) * w) {
-          *out = kOutsideCost;
-          continue;
+      const Eigen::Matrix3d& Hb = s.homographies[l];
+      Eigen::Matrix3d shift = Eigen::Matrix3d::Identity();
+      shift(1, 2) = e0;
+      cv::warpPerspective(s.gray_b, warped, ToCv(Hb * shift), cv::Size(W, e1 - e0),
+                          cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REPLICATE);
+      if (!census) {
+        mu_b = Box(warped, r);
+        cv::multiply(warped, warped, sq);
+        m11 = Box(sq, r);
+        cv::multiply(gray_a, warped, prod);
+        m01 = Box(prod, r);
+      } else {
+        const cv::Mat codes_b = Census(warped, h0 - e0, h1 - e0);
+        ham.create(h1 - h0, W, CV_32F);
+        for (int y = h0; y < h1; ++y) {
+          const uint64_t* ca = s.census_a.ptr<uint64_t>(y);
+          const uint64_t* cb = codes_b.ptr<uint64_t>(y - h0);
+          float* out = ham.ptr<float>(y - h0);
+          for (int x = 0; x < W; ++x) out[x] = static_cast<float>(__builtin_popcountll(ca[x] ^ cb[x]));
         }
-        float cost;
+        hbox = Box(ham, r);
+      }
+      for (int y = y0; y < y1; ++y) {
+        int16_t* out = slice + static_cast<size_t>(y - y0) * W;
+        int x0, x1;
+        VisibleColumns(Hb, y, W, H, &x0, &x1);
+        std::fill(out, out + x0, kOutsideCost);
+        std::fill(out + x1, out + W, kOutsideCost);
         if (census) {
-          cost = hb[x] * (kCostMax / 48.0f);
+          const float* hb = hbox.ptr<float>(y - h0);
+          for (int x = x0; x < x1; ++x)
+            out[x] = static_cast<int16_t>(hb[x] * (kCostMax / 48.0f) + 0.5f);
         } else {
-          const float vara = va[x];
-          const float varb = vb[x] - mb[x] * mb[x];
-          if (vara < kMinVariance || varb < kMinVariance) {
-            cost = 0.5f * kCostMax;
-          } else {
-            const float rho = (cab[x] - ma[x] * mb[x]) / std::sqrt(vara * varb);
-            cost = 0.5f * kCostMax * (1.0f - std::clamp(rho, -1.0f, 1.0f));
-          }
+          ZnccRow(s.mu_a.ptr<float>(y), s.inv_sigma_a.ptr<float>(y), mu_b.ptr<float>(y - e0),
+                  m11.ptr<float>(y - e0), m01.ptr<float>(y - e0), x0, x1, out);
         }
-        *out = static_cast<int16_t>(cost + 0.5f);
+      }
+    }
+    // Interleave the group into the volume.
+    for (int y = y0; y < y1; ++y) {
+      for (int x = 0; x < W; ++x) {
+        int16_t* dst = volume + (static_cast<size_t>(y) * W + x) * Lv + g;
+        const size_t src = static_cast<size_t>(y - y0) * W + x;
+        for (int k = 0; k < kGroup; ++k) dst[k] = group[static_cast<size_t>(k) * rows * W + src];
       }
     }
   }
@@ -149,20 +219,39 @@ void ComputeBandCosts(const Sweep& s, const PlaneSweepOptions& o, int y0, int y1
 
 // One SGM path update for all hypotheses: out = C + min(prev, prev(d +- 1) + P1,
 // min(prev) + P2) - min(prev). `prev` and `out` point at arrays with a sentinel before and
-// after the L values. Returns min(out).
+// after the Lv values (Lv a multiple of 8). Returns min(out).
 inline int16_t PathStep(const int16_t* __restrict prev, int16_t prev_min,
-                        const int16_t* __restrict cost, int16_t* __restrict out, int L,
+                        const int16_t* __restrict cost, int16_t* __restrict out, int Lv,
                         int16_t p1, int16_t p2) {
+#ifdef __SSE2__
+  const __m128i base = _mm_set1_epi16(static_cast<int16_t>(prev_min + p2));
+  const __m128i pm = _mm_set1_epi16(prev_min), vp1 = _mm_set1_epi16(p1);
+  __m128i mn = _mm_set1_epi16(std::numeric_limits<int16_t>::max());
+  for (int d = 0; d < Lv; d += 8) {
+    const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(prev + 1 + d));
+    const __m128i lo = _mm_loadu_si128(reinterpret_cast<const __m128i*>(prev + d));
+    const __m128i hi = _mm_loadu_si128(reinterpret_cast<const __m128i*>(prev + 2 + d));
+    const __m128i nb = _mm_add_epi16(_mm_min_epi16(lo, hi), vp1);
+    __m128i v = _mm_min_epi16(_mm_min_epi16(a, nb), base);
+    v = _mm_sub_epi16(_mm_add_epi16(v, _mm_loadu_si128(reinterpret_cast<const __m128i*>(cost + d))), pm);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + 1 + d), v);
+    mn = _mm_min_epi16(mn, v);
+  }
+  mn = _mm_min_epi16(mn, _mm_srli_si128(mn, 8));
+  mn = _mm_min_epi16(mn, _mm_srli_si128(mn, 4));
+  mn = _mm_min_epi16(mn, _mm_srli_si128(mn, 2));
+  return static_cast<int16_t>(_mm_cvtsi128_si32(mn));
+#else
   const int16_t base = static_cast<int16_t>(prev_min + p2);
   int16_t mn = std::numeric_limits<int16_t>::max();
-  for (int d = 0; d < L; ++d) {
-    const int16_t a = prev[d + 1];
+  for (int d = 0; d < Lv; ++d) {
     const int16_t nb = static_cast<int16_t>(std::min(prev[d], prev[d + 2]) + p1);
-    const int16_t v = static_cast<int16_t>(std::min(std::min(a, nb), base) + cost[d] - prev_min);
+    const int16_t v = static_cast<int16_t>(std::min(std::min(prev[d + 1], nb), base) + cost[d] - prev_min);
     out[d + 1] = v;
     mn = std::min(mn, v);
   }
   return mn;
+#endif
 }
 
 // Forward pass: paths from the left, top, top-left and top-right (the backward pass mirrors
@@ -225,7 +314,8 @@ SweepResult RunSweep(const cv::Mat& gray_a, const cv::Mat& gray_b, const Camera&
   SweepResult res;
   const int W = gray_a.cols, H = gray_a.rows, L = static_cast<int>(depths.size());
   Sweep s;
-  s.gray_a = gray_a, s.gray_b = gray_b, s.width = W, s.height = H, s.num = L;
+  const int Lv = (L + 7) / 8 * 8;
+  s.gray_a = gray_a, s.gray_b = gray_b, s.width = W, s.height = H, s.num = L, s.stride = Lv;
   for (double d : depths) s.homographies.push_back(PlaneSweepHomography(cam_a, cam_b, b_from_a, d));
   auto t0 = Clock::now();
   if (o.cost == SweepCost::kCensus) {
@@ -234,32 +324,39 @@ SweepResult RunSweep(const cv::Mat& gray_a, const cv::Mat& gray_b, const Camera&
     cv::Mat sq;
     s.mu_a = Box(gray_a, o.window_radius);
     cv::multiply(gray_a, gray_a, sq);
-    s.var_a = Box(sq, o.window_radius) - s.mu_a.mul(s.mu_a);
+    const cv::Mat var_a = Box(sq, o.window_radius) - s.mu_a.mul(s.mu_a);
+    cv::Mat sigma;
+    cv::sqrt(cv::max(var_a, kMinVariance), sigma);
+    cv::divide(1.0, sigma, s.inv_sigma_a);
+    s.inv_sigma_a.setTo(0.0f, var_a < kMinVariance);
   }
-  const size_t n = static_cast<size_t>(W) * H * L;
-  std::vector<int16_t> volume(n);
+  const size_t n = static_cast<size_t>(W) * H * Lv;
+  // Uninitialized on purpose: every element is written before it is read.
+  std::unique_ptr<int16_t[]> volume_buf(new int16_t[n]);
+  int16_t* volume = volume_buf.get();
   const int band = std::max(16, (H + 15) / 16);
   const int num_bands = (H + band - 1) / band;
   cv::parallel_for_(cv::Range(0, num_bands), [&](const cv::Range& range) {
     for (int b = range.start; b < range.end; ++b)
-      ComputeBandCosts(s, o, b * band, std::min(H, (b + 1) * band), volume.data());
+      ComputeBandCosts(s, o, b * band, std::min(H, (b + 1) * band), volume);
   });
   res.timings_ms["cost"] = MsSince(t0);
 
   t0 = Clock::now();
-  std::vector<uint16_t> agg_f, agg_b;
+  std::unique_ptr<uint16_t[]> agg_f, agg_b;
   const bool sgm = o.aggregation == SweepAggregation::kSgm8 || o.aggregation == SweepAggregation::kSgm4;
   if (sgm) {
     const bool diag = o.aggregation == SweepAggregation::kSgm8;
-    agg_f.resize(n), agg_b.resize(n);
+    agg_f.reset(new uint16_t[n]);
+    agg_b.reset(new uint16_t[n]);
     const auto p1 = static_cast<int16_t>(o.p1), p2 = static_cast<int16_t>(o.p2);
-    auto backward = [&] { SgmPass(volume.data(), agg_b.data(), W, H, L, p1, p2, false, diag); };
+    auto backward = [&] { SgmPass(volume, agg_b.get(), W, H, Lv, p1, p2, false, diag); };
     if (cv::getNumThreads() > 1) {
       std::thread worker(backward);
-      SgmPass(volume.data(), agg_f.data(), W, H, L, p1, p2, true, diag);
+      SgmPass(volume, agg_f.get(), W, H, Lv, p1, p2, true, diag);
       worker.join();
     } else {
-      SgmPass(volume.data(), agg_f.data(), W, H, L, p1, p2, true, diag);
+      SgmPass(volume, agg_f.get(), W, H, Lv, p1, p2, true, diag);
       backward();
     }
   } else if (o.aggregation == SweepAggregation::kBox && o.box_radius > 0) {
@@ -269,11 +366,11 @@ SweepResult RunSweep(const cv::Mat& gray_a, const cv::Mat& gray_b, const Camera&
       for (int l = range.start; l < range.end; ++l) {
         for (int y = 0; y < H; ++y)
           for (int x = 0; x < W; ++x)
-            slice.at<float>(y, x) = volume[(static_cast<size_t>(y) * W + x) * L + l];
+            slice.at<float>(y, x) = volume[(static_cast<size_t>(y) * W + x) * Lv + l];
         const cv::Mat m = Box(slice, o.box_radius);
         for (int y = 0; y < H; ++y)
           for (int x = 0; x < W; ++x)
-            volume[(static_cast<size_t>(y) * W + x) * L + l] =
+            volume[(static_cast<size_t>(y) * W + x) * Lv + l] =
                 static_cast<int16_t>(m.at<float>(y, x) + 0.5f);
       }
     });
@@ -293,7 +390,7 @@ SweepResult RunSweep(const cv::Mat& gray_a, const cv::Mat& gray_b, const Camera&
       float* dep = res.depth.ptr<float>(y);
       float* conf = res.confidence.ptr<float>(y);
       for (int x = 0; x < W; ++x) {
-        const size_t idx = (static_cast<size_t>(y) * W + x) * L;
+        const size_t idx = (static_cast<size_t>(y) * W + x) * Lv;
         if (sgm) {
           for (int d = 0; d < L; ++d) total[d] = agg_f[idx + d] + agg_b[idx + d];
         } else {
@@ -411,7 +508,8 @@ size_t PlaneSweepVolumeBytes(int width, int height, int num_hypotheses,
                              const PlaneSweepOptions& options) {
   const bool sgm = options.aggregation == SweepAggregation::kSgm8 ||
                    options.aggregation == SweepAggregation::kSgm4;
-  return static_cast<size_t>(width) * height * num_hypotheses * sizeof(int16_t) * (sgm ? 3 : 1);
+  const size_t stride = (num_hypotheses + 7) / 8 * 8;
+  return static_cast<size_t>(width) * height * stride * sizeof(int16_t) * (sgm ? 3 : 1);
 }
 
 DepthMap PlaneSweepDepth::Estimate(const DepthInput& input) {

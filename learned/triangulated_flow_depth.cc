@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include <Eigen/Geometry>
+#include <Eigen/LU>
 
 #include <opencv2/core.hpp>
 

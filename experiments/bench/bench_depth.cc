@@ -1,0 +1,130 @@
+// Plane sweep speed at 640x480 with L = 64 next to OpenCV's StereoSGBM on the same rectified
+// Middlebury pair (teddy, resized), printed as a ratio; and the 1242x375, L = 128 case whose
+// peak memory is measured with `/usr/bin/time -v bench_depth --benchmark_filter=Kitti`.
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <string>
+
+#include <benchmark/benchmark.h>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "learned/plane_sweep_depth.h"
+
+namespace {
+
+// The shared data pack: $TWOVIEW_SHARED_DATA, else ../shared/data beside the source tree.
+std::string SharedData() {
+  if (const char* env = std::getenv("TWOVIEW_SHARED_DATA")) return env;
+  const std::string src = __FILE__;  // .../experiments/bench/bench_depth.cc
+  return src.substr(0, src.rfind("/experiments/")) + "/../shared/data";
+}
+
+struct Pair {
+  cv::Mat left, right;
+};
+
+Pair LoadTeddy(cv::Size size) {
+  const std::string dir = SharedData() + "/middlebury_stereo/teddy/";
+  Pair p;
+  p.left = cv::imread(dir + "im2.png", cv::IMREAD_COLOR);
+  p.right = cv::imread(dir + "im6.png", cv::IMREAD_COLOR);
+  if (p.left.empty() || p.right.empty()) {
+    // Without the data pack: a random texture shifted by 20 px.
+    cv::Mat noise(size, CV_8UC3);
+    cv::randu(noise, 0, 255);
+    cv::GaussianBlur(noise, p.left, cv::Size(0, 0), 1.0);
+    const cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, -20, 0, 1, 0);
+    cv::warpAffine(p.left, p.right, shift, size, cv::INTER_LINEAR, cv::BORDER_REFLECT);
+    return p;
+  }
+  cv::resize(p.left, p.left, size, 0, 0, cv::INTER_AREA);
+  cv::resize(p.right, p.right, size, 0, 0, cv::INTER_AREA);
+  return p;
+}
+
+// Rectified pair: camera 1 one baseline to the right, x_right = x_left - f / z.
+twoview::DepthInput RectifiedInput(const Pair& p, double max_disparity, int L) {
+  twoview::DepthInput in;
+  in.image0 = p.left, in.image1 = p.right;
+  const double f = 1.2 * p.left.cols;
+  in.camera0 = in.camera1 =
+      twoview::Camera(f, f, (p.left.cols - 1) / 2.0, (p.left.rows - 1) / 2.0, p.left.cols, p.left.rows);
+  in.cam1_from_cam0.t = Eigen::Vector3d(-1, 0, 0);
+  in.min_depth = f / max_disparity;
+  in.num_hypotheses = L;
+  return in;
+}
+
+constexpr double kMaxDisparity640 = 80;  // teddy's 52.75 px at 450 wide, scaled to 640
+
+void BM_PlaneSweep_640x480_L64(benchmark::State& state) {
+  const Pair p = LoadTeddy(cv::Size(640, 480));
+  const twoview::DepthInput in = RectifiedInput(p, kMaxDisparity640, 64);
+  twoview::PlaneSweepDepth sweep;
+  for (auto _ : state) {
+    const twoview::DepthMap m = sweep.Estimate(in);
+    for (const auto& [stage, ms] : m.timings_ms) state.counters[stage + "_ms"] = ms;
+  }
+}
+
+void BM_StereoSGBM_640x480_D80(benchmark::State& state) {
+  const Pair p = LoadTeddy(cv::Size(640, 480));
+  cv::Mat l, r, disp;
+  cv::cvtColor(p.left, l, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(p.right, r, cv::COLOR_BGR2GRAY);
+  const int block = 5;
+  auto sgbm = cv::StereoSGBM::create(0, static_cast<int>(kMaxDisparity640), block, 8 * block * block,
+                                     32 * block * block, 1, 0, 10, 100, 1,
+                                     static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    sgbm->compute(l, r, disp);
+    benchmark::DoNotOptimize(disp.data);
+  }
+}
+
+void BM_PlaneSweep_Kitti_1242x375_L128(benchmark::State& state) {
+  const Pair p = LoadTeddy(cv::Size(1242, 375));
+  const twoview::DepthInput in = RectifiedInput(p, 150, 128);
+  twoview::PlaneSweepDepth sweep;
+  for (auto _ : state) {
+    const twoview::DepthMap m = sweep.Estimate(in);
+    state.counters["volume_mib"] = m.counts.at("volume_mib");
+  }
+}
+
+BENCHMARK(BM_PlaneSweep_640x480_L64)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_StereoSGBM_640x480_D80)->Arg(cv::StereoSGBM::MODE_SGBM)->Arg(cv::StereoSGBM::MODE_HH)
+    ->Arg(cv::StereoSGBM::MODE_SGBM_3WAY)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_PlaneSweep_Kitti_1242x375_L128)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+// Collects the mean real time per benchmark so the ratio can be printed at the end.
+class RatioReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    ConsoleReporter::ReportRuns(runs);
+    for (const Run& r : runs)
+      if (r.run_type == Run::RT_Iteration) ms_[r.benchmark_name()] = r.GetAdjustedRealTime();
+  }
+  std::map<std::string, double> ms_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  RatioReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  const auto sweep = reporter.ms_.find("BM_PlaneSweep_640x480_L64");
+  if (sweep != reporter.ms_.end()) {
+    for (const auto& [name, ms] : reporter.ms_) {
+      if (name.rfind("BM_StereoSGBM", 0) != 0) continue;
+      std::printf("ratio plane-sweep / %s = %.2f (%.1f ms vs %.1f ms)\n", name.c_str(),
+                  sweep->second / ms, sweep->second, ms);
+    }
+  }
+  benchmark::Shutdown();
+  return 0;
+}
