@@ -118,7 +118,11 @@ PoseResult EstimateRelativePose(const Camera& cam0, const Camera& cam1,
     const std::vector<int> loose =
         IndicesBelow(E, m, options.refine.threshold_factor * ro.threshold_px);
     RelativePose refined = pose;
-    if (RefineRelativePose(m, loose, options.refine, &refined)) {
+    RefineSummary summary;
+    const bool ok = RefineRelativePose(m, loose, options.refine, &refined, &summary);
+    result.counts["refine_iterations"] = summary.iterations;
+    result.counts["refine_matches"] = static_cast<double>(loose.size());
+    if (ok) {
       const Eigen::Matrix3d E_ref = Skew(refined.t) * refined.R;
       std::vector<int> inliers_ref = IndicesBelow(E_ref, m, ro.threshold_px);
       // Guard against a refinement that drifted off (it should keep the support).

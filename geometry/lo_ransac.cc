@@ -55,13 +55,20 @@ ScoringData MakeScoringData(const NormalizedMatches& m, std::mt19937_64& rng) {
   return d;
 }
 
-// MSAC cost sum_i min(e_i^2, thr^2); returns +inf as soon as it exceeds `bail`.
+// MSAC cost sum_i min(e_i^2, thr^2); returns +inf as soon as it exceeds `bail`, or, since the
+// matches are in random order, as soon as the partial cost exceeds the same fraction of `bail`
+// by more than 4 standard deviations (each term lies in [0, thr^2], so its standard deviation
+// is at most thr^2 / 2). A model as good as the best one survives that test with probability
+// ~1 - 3e-5 per block; a wrong model is dropped after the first block of 64 matches instead of
+// after a third of all matches.
 double MsacCost(const Eigen::Matrix3d& E, const ScoringData& d, double thr_sq, double bail) {
   const double e00 = E(0, 0), e01 = E(0, 1), e02 = E(0, 2);
   const double e10 = E(1, 0), e11 = E(1, 1), e12 = E(1, 2);
   const double e20 = E(2, 0), e21 = E(2, 1), e22 = E(2, 2);
   const size_t n = d.size();
   constexpr size_t kBlock = 64;
+  const bool preemptive = std::isfinite(bail);
+  const double bail_per_match = preemptive ? bail / n : 0.0;
   double cost = 0.0;
   for (size_t start = 0; start < n; start += kBlock) {
     const size_t end = std::min(n, start + kBlock);
@@ -81,6 +88,10 @@ double MsacCost(const Eigen::Matrix3d& E, const ScoringData& d, double thr_sq, d
     }
     cost += block;
     if (cost > bail) return std::numeric_limits<double>::infinity();
+    if (preemptive && end < n &&
+        cost > bail_per_match * end + 2.0 * thr_sq * std::sqrt(static_cast<double>(end))) {
+      return std::numeric_limits<double>::infinity();
+    }
   }
   return cost;
 }
