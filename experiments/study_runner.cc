@@ -110,6 +110,15 @@ nlohmann::json RunStudyJob(const StudyConfig& config, const StudyJob& job) {
   line["method"] = method.name;
   line["method_index"] = method.index;
   line["params"] = method.params;
+  if (pair.frame0 >= 0) {
+    // Sequence pairs: frames and times, so results can be chained into a trajectory.
+    line["frame0"] = pair.frame0;
+    line["frame1"] = pair.frame1;
+    if (pair.stamp0 != 0 || pair.stamp1 != 0) {
+      line["stamp0"] = pair.stamp0;
+      line["stamp1"] = pair.stamp1;
+    }
+  }
   if (job.max_size != method.options.max_size) line["params"]["max_size"] = job.max_size;
   const auto t0 = std::chrono::steady_clock::now();
   try {

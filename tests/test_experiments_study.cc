@@ -12,6 +12,10 @@
 #include "experiments/study_config.h"
 #include "experiments/study_output.h"
 #include "experiments/study_runner.h"
+#include "experiments/study_trajectory.h"
+#include "experiments/pose_json.h"
+#include "geometry/trajectory_chain.h"
+#include "geometry/trajectory_metrics.h"
 
 namespace twoview {
 namespace {
@@ -245,6 +249,39 @@ TEST(StudyCommand, RunsAndReportsFromTheCommandLine) {
             "synth,t0.75,6,0\nsynth,t1.5,6,0\nsynth,norefine,6,0\n"
             "planar,t0.75,2,0\nplanar,t1.5,2,0\nplanar,norefine,2,0\n");
   EXPECT_EQ(WEXITSTATUS(std::system((bin + " study --config " + dir + "/s.yaml --shard 0/2 2>/dev/null").c_str())), 2);
+}
+
+TEST(StudyTrajectory, ChainsConsecutivePairsWithGtScale) {
+  // A curved path of 30 frames, 0.5 m apart; results of pairs (k, k+1) with unit translations.
+  PoseList gt;
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  for (int i = 0; i < 30; ++i) {
+    gt.push_back(T);
+    Eigen::Matrix4d step = Eigen::Matrix4d::Identity();
+    step.topLeftCorner<3, 3>() = Eigen::AngleAxisd(0.03, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    step(2, 3) = 0.5;
+    T = T * step;
+  }
+  std::vector<nlohmann::json> lines;
+  for (int k = 28; k >= 0; --k) {  // any order
+    RelativePose p = RelativePoseBetween(gt[k], gt[k + 1]);
+    const double b = p.t.norm();
+    p.t /= b;
+    lines.push_back({{"dataset", "seq"}, {"method", "m"}, {"pair", std::to_string(k)}, {"status", "ok"},
+                     {"frame0", 10 + k}, {"frame1", 11 + k}, {"gt_baseline", b},
+                     {"stamp0", 100.0 + k}, {"stamp1", 101.0 + k}, {"cam1_from_cam0", PoseToJson(p)}});
+  }
+  lines.push_back({{"dataset", "seq"}, {"method", "other"}, {"pair", "0"}});
+  const Trajectory est = ChainStudyResults(lines, "seq", "m", false);
+  ASSERT_EQ(est.size(), 30u);
+  EXPECT_EQ(est.stamps.front(), 10.0);  // frame indices
+  for (size_t i = 0; i < gt.size(); ++i)
+    EXPECT_LT((est.world_from_cam[i] - gt[i]).cwiseAbs().maxCoeff(), 1e-9) << i;
+  EXPECT_EQ(ChainStudyResults(lines, "seq", "m", true).stamps.back(), 129.0);  // times
+  // A gap in the chain is an error naming the frame.
+  lines.erase(lines.begin() + 5);
+  EXPECT_NE(ErrorOf([&] { ChainStudyResults(lines, "seq", "m", false); }).find("frame"), std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ChainStudyResults(lines, "seq", "x", false); }).find("no results"), std::string::npos);
 }
 
 }  // namespace

@@ -8,6 +8,8 @@
 
 #include "experiments/cli/command.h"
 #include "experiments/pose_json.h"
+#include "experiments/report_table.h"
+#include "experiments/study_trajectory.h"
 #include "geometry/trajectory_metrics.h"
 
 namespace twoview::cli {
@@ -15,6 +17,8 @@ namespace {
 
 struct Args {
   std::string gt, est, format = "kitti", align = "7dof", output = "-";
+  std::vector<std::string> results;  // study results to chain instead of --est
+  std::string dataset, method, write_est;
   double max_dt = 0.02;
   std::vector<double> lengths = {100, 200, 300, 400, 500, 600, 700, 800};
   int step = 10;
@@ -31,7 +35,18 @@ int Run(const Args& a) {
   for (double l : a.lengths)
     if (!(l > 0)) throw std::invalid_argument("--segment-lengths must be positive");
   const Trajectory gt = ReadTrajectory(a.gt, a.format);
-  const Trajectory est = ReadTrajectory(a.est, a.format);
+  if (a.est.empty() == a.results.empty())
+    throw std::invalid_argument("give either --est or --results (with --dataset and --method)");
+  Trajectory est;
+  if (!a.est.empty()) {
+    est = ReadTrajectory(a.est, a.format);
+  } else {
+    if (a.dataset.empty() || a.method.empty())
+      throw std::invalid_argument("--results needs --dataset and --method");
+    est = ChainStudyResults(ReadResultLines(a.results), a.dataset, a.method, a.format == "tum");
+  }
+  if (!a.write_est.empty())
+    WriteFileAtomic(a.write_est, a.format == "kitti" ? KittiTrajectoryText(est) : TumTrajectoryText(est));
   const TrajectoryErrors e = a.format == "kitti" ? EvaluateKittiTrajectory(gt, est, options)
                                                  : EvaluateTumTrajectory(gt, est, options);
   nlohmann::json j;
@@ -58,7 +73,13 @@ CommandRegistrar reg{
     [](CLI::App& app) -> std::function<int()> {
       auto a = std::make_shared<Args>();
       app.add_option("--gt", a->gt, "ground-truth trajectory file")->required();
-      app.add_option("--est", a->est, "estimated trajectory file")->required();
+      app.add_option("--est", a->est, "estimated trajectory file");
+      app.add_option("--results", a->results,
+                     "study results (JSONL) whose consecutive pairs are chained, scaled by the GT "
+                     "baseline of each pair");
+      app.add_option("--dataset", a->dataset, "with --results: the sequence dataset's name");
+      app.add_option("--method", a->method, "with --results: the method's name");
+      app.add_option("--write-est", a->write_est, "write the (chained) estimate in --format");
       app.add_option("--format", a->format, "kitti (3x4 rows, optional frame index) | tum")
           ->check(CLI::IsMember({"kitti", "tum"}))
           ->capture_default_str();

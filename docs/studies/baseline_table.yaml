@@ -1,0 +1,14 @@
+# Our pipeline against the classical baselines on every pose pair of ../shared/data.
+#   twoview study --config docs/studies/baseline_table.yaml --jobs 2
+#   twoview report docs/studies/baseline_table.results.jsonl --format latex
+name: baseline_table
+output: baseline_table.results.jsonl
+defaults: {threshold_px: 1.0, seed: 0}
+datasets:
+  - {name: tum_fr3_1hz, type: tum, path: ../../../shared/data/tum_fr3_long_office_household/seq_1hz}
+  - {name: strecha_fountain, type: strecha, path: ../../../shared/data/strecha_fountain-P11, max_size: 1600}
+  - {name: scannet, type: scannet, path: ../../../shared/data/scannet_superglue/pairs_with_gt.txt, max_size: 640}
+methods:
+  - {matcher: dis, mask: sift, name: "ours (dis+sift)"}
+  - {matcher: deepflow, mask: sift, name: "ours (deepflow+sift)"}
+  - baseline: [sift-5pt, sift-mutual-5pt, opencv-ransac, opencv-lmeds, opencv-magsac, colmap-two-view]
