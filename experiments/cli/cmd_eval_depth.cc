@@ -1,0 +1,103 @@
+// twoview eval-depth: KITTI / DeMoN depth metrics of a predicted depth map against ground
+// truth (definitions in DESIGN.md and geometry/depth_metrics.h), printed as JSON.
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+#include <opencv2/imgproc.hpp>
+
+#include "experiments/cli/command.h"
+#include "experiments/pose_json.h"
+#include "geometry/depth_metrics.h"
+#include "learned/depth_file_io.h"
+
+namespace twoview::cli {
+namespace {
+
+struct EvalDepthArgs {
+  std::string pred, gt, gt_format, scale = "median", crop = "none", output;
+  double min_depth = 1e-3, max_depth = 80, focal_baseline = 0, gt_scale = 1, pred_png_scale = 1000;
+};
+
+std::string GuessFormat(const std::string& path) {
+  const auto dot = path.rfind('.');
+  const std::string ext = dot == std::string::npos ? "" : path.substr(dot + 1);
+  if (ext == "pfm") return "pfm";
+  if (ext == "npy") return "npy";
+  throw std::invalid_argument("--gt " + path + ": give --gt-format (pfm, npy, tum-png, "
+                              "middlebury-disparity, kitti-png)");
+}
+
+nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+int RunEvalDepth(const EvalDepthArgs& a) {
+  DepthEvalOptions o;
+  o.scale = DepthScale::Parse(a.scale);
+  o.crop = DepthCropFromString(a.crop);
+  o.min_depth = a.min_depth;
+  o.max_depth = a.max_depth;
+  o.focal_baseline = a.focal_baseline;
+  if (!(a.min_depth >= 0) || !(a.max_depth > a.min_depth))
+    throw std::invalid_argument("--min-depth/--max-depth: need 0 <= min < max");
+  if (a.focal_baseline < 0) throw std::invalid_argument("--focal-baseline: must be positive");
+  const DepthGtFormat format = DepthGtFormatFromString(a.gt_format.empty() ? GuessFormat(a.gt) : a.gt_format);
+  const cv::Mat pred = ReadDepthFile(a.pred, a.pred_png_scale);
+  // Middlebury disparity becomes depth = fb / d (fb = 1 when not given: depth up to scale).
+  const cv::Mat gt = ReadGroundTruthDepth(a.gt, format, a.gt_scale, a.focal_baseline > 0 ? a.focal_baseline : 1.0);
+  if (pred.size() != gt.size())
+    throw std::invalid_argument("--pred " + a.pred + ": size " + std::to_string(pred.cols) + "x" +
+                                std::to_string(pred.rows) + " differs from --gt (" + std::to_string(gt.cols) +
+                                "x" + std::to_string(gt.rows) + ")");
+  const DepthMetrics m = ComputeDepthMetrics(pred.ptr<float>(), gt.ptr<float>(), gt.cols, gt.rows, o);
+  nlohmann::json j;
+  j["pred"] = a.pred;
+  j["gt"] = a.gt;
+  j["options"] = {{"scale", a.scale}, {"crop", a.crop}, {"min_depth", a.min_depth},
+                  {"max_depth", a.max_depth}, {"focal_baseline", a.focal_baseline}};
+  j["abs_rel"] = Num(m.abs_rel);
+  j["sq_rel"] = Num(m.sq_rel);
+  j["rmse"] = Num(m.rmse);
+  j["rmse_log"] = Num(m.rmse_log);
+  j["a1"] = Num(m.a1);
+  j["a2"] = Num(m.a2);
+  j["a3"] = Num(m.a3);
+  j["l1_inv"] = Num(m.l1_inv);
+  j["sc_inv"] = Num(m.sc_inv);
+  j["l1_rel"] = Num(m.l1_rel);
+  if (m.has_disparity) {
+    j["d1_all"] = Num(m.d1_all);
+    for (const auto& [t, v] : m.bad_rates) {
+      std::ostringstream key;
+      key << "bad_" << t;
+      j[key.str()] = Num(v);
+    }
+  }
+  j["scale"] = Num(m.scale);
+  j["num_valid"] = m.num_valid;
+  j["num_gt_valid"] = m.num_gt_valid;
+  j["coverage"] = m.coverage;
+  WriteFileAtomic(a.output, j.dump(2) + "\n");
+  return m.num_valid > 0 ? 0 : 3;
+}
+
+std::function<int()> SetupEvalDepth(CLI::App& app) {
+  auto a = std::make_shared<EvalDepthArgs>();
+  app.add_option("--pred", a->pred, "predicted depth (.pfm, .npy or 16-bit .png / --pred-png-scale)")->required();
+  app.add_option("--pred-png-scale", a->pred_png_scale, "PNG prediction: depth = value / scale")->capture_default_str();
+  app.add_option("--gt", a->gt, "ground truth file")->required();
+  app.add_option("--gt-format", a->gt_format, "pfm|npy|tum-png (/5000)|middlebury-disparity (/--gt-scale)|kitti-png (/256)");
+  app.add_option("--gt-scale", a->gt_scale, "middlebury-disparity: disparity = value / scale (tsukuba 16, venus 8, teddy 4)")
+      ->capture_default_str();
+  app.add_option("--scale", a->scale, "prediction scale: gt:ALPHA | median | none")->capture_default_str();
+  app.add_option("--min-depth", a->min_depth, "ground truth kept above, prediction clamped")->capture_default_str();
+  app.add_option("--max-depth", a->max_depth, "ground truth kept below, prediction clamped")->capture_default_str();
+  app.add_option("--crop", a->crop, "none|garg|eigen (KITTI crops)")->capture_default_str();
+  app.add_option("--focal-baseline", a->focal_baseline, "focal * baseline: enables D1-all and bad-N rates (disparity = FB / depth)");
+  app.add_option("--output", a->output, "JSON file (stdout when absent)");
+  return [a]() { return RunEvalDepth(*a); };
+}
+
+CommandRegistrar reg{"eval-depth", "depth metrics (KITTI, DeMoN) of a depth map against ground truth", SetupEvalDepth};
+
+}  // namespace
+}  // namespace twoview::cli
