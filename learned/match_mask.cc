@@ -86,20 +86,35 @@ std::string Resolved(const SpecParams& c) {
   return "border:px=" + std::to_string(c.GetInt("px", kBorderPx));
 }
 
-struct Candidate {
-  Eigen::Vector2d p;
-  float fb_error = std::numeric_limits<float>::quiet_NaN();
+// Locations in source order with, once an fb component ran, their forward-backward error.
+struct Candidates {
+  Vec2List p;
+  std::vector<float> fb_error;  // empty until fb ran, then aligned with p
+
+  size_t size() const { return p.size(); }
+  // Keeps the entries whose flag is set, in order.
+  void Keep(const std::vector<char>& keep) {
+    size_t j = 0;
+    for (size_t i = 0; i < p.size(); ++i) {
+      if (!keep[i]) continue;
+      p[j] = p[i];
+      if (!fb_error.empty()) fb_error[j] = fb_error[i];
+      ++j;
+    }
+    p.resize(j);
+    if (!fb_error.empty()) fb_error.resize(j);
+  }
 };
 
-void StridedGrid(int width, int height, int stride, std::vector<Candidate>* out) {
+void StridedGrid(int width, int height, int stride, Vec2List* out) {
+  out->reserve(static_cast<size_t>(width / stride + 1) * (height / stride + 1));
   for (int y = stride / 2; y < height; y += stride) {
-    for (int x = stride / 2; x < width; x += stride) out->push_back({Eigen::Vector2d(x, y)});
+    for (int x = stride / 2; x < width; x += stride) out->emplace_back(x, y);
   }
 }
 
-std::vector<Candidate> Generate(const SpecParams& c, const FlowField& flow,
-                                const MaskContext& ctx) {
-  std::vector<Candidate> out;
+Vec2List Generate(const SpecParams& c, const FlowField& flow, const MaskContext& ctx) {
+  Vec2List out;
   const int w = flow.flow.cols, h = flow.flow.rows;
   if (c.name == "sift") {
     if (!ctx.image0 || ctx.image0->empty()) {
@@ -108,16 +123,12 @@ std::vector<Candidate> Generate(const SpecParams& c, const FlowField& flow,
     if (ctx.image0->size() != flow.flow.size()) {
       throw std::invalid_argument("mask 'sift': image 0 and the flow differ in size");
     }
-    for (const auto& p : DetectSiftLocations(*ctx.image0, c.GetInt("max", kSiftMax),
-                                             c.GetDouble("response", 0))) {
-      out.push_back({p});
-    }
+    out = DetectSiftLocations(*ctx.image0, c.GetInt("max", kSiftMax), c.GetDouble("response", 0));
   } else if (c.name == "grid") {
     StridedGrid(w, h, c.GetInt("stride", kGridStride), &out);
   } else {  // none: every pixel, or the smallest stride that keeps the count under `max`
     const double max = c.GetInt("max", kNoneMax);
     const int stride = std::max(1, static_cast<int>(std::ceil(std::sqrt(double(w) * h / max))));
-    out.reserve(static_cast<size_t>(w / stride + 1) * (h / stride + 1));
     StridedGrid(w, h, stride, &out);
   }
   return out;
@@ -142,16 +153,19 @@ const FlowField& Backward(const MaskContext& ctx, FlowField* storage, const Flow
 }
 
 void Filter(const SpecParams& c, const FlowField& flow, const MaskContext& ctx,
-            std::vector<Candidate>* cands) {
-  std::vector<Candidate> kept;
-  kept.reserve(cands->size());
+            Candidates* cands) {
+  const size_t n = cands->size();
+  std::vector<char> keep(n, 0);
   if (c.name == "fb") {
     FlowField storage;
     const FlowField& bwd = Backward(ctx, &storage, flow);
     const float tau = static_cast<float>(c.GetDouble("tau", kFbTau));
-    for (auto& cand : *cands) {
-      cand.fb_error = ForwardBackwardErrorAt(flow.flow, bwd.flow, cand.p.x(), cand.p.y());
-      if (cand.fb_error < tau) kept.push_back(cand);  // NaN (unknown) is rejected
+    cands->fb_error.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+      const float e = ForwardBackwardErrorAt(flow.flow, bwd.flow, cands->p[i].x(), cands->p[i].y());
+      // A later fb keeps the larger error, so the score reflects the strictest check.
+      cands->fb_error[i] = std::isnan(cands->fb_error[i]) ? e : std::max(e, cands->fb_error[i]);
+      keep[i] = e < tau;  // NaN (unknown) is rejected
     }
   } else if (c.name == "confidence") {
     if (flow.confidence.empty()) {
@@ -159,54 +173,45 @@ void Filter(const SpecParams& c, const FlowField& flow, const MaskContext& ctx,
           "mask 'confidence': the matcher gives no confidence map (use 'fb' instead, or a "
           "matcher/file with a confidence)");
     }
-    std::vector<float> conf(cands->size());
-    for (size_t i = 0; i < cands->size(); ++i) {
+    constexpr float kNone = -std::numeric_limits<float>::infinity();
+    std::vector<float> conf(n);
+    for (size_t i = 0; i < n; ++i) {
       float v;
-      conf[i] = BilinearAt(flow.confidence, (*cands)[i].p.x(), (*cands)[i].p.y(), &v)
-                    ? v
-                    : -std::numeric_limits<float>::infinity();
+      conf[i] = BilinearAt(flow.confidence, cands->p[i].x(), cands->p[i].y(), &v) ? v : kNone;
     }
     if (c.Has("top")) {
-      const size_t k = std::min<size_t>(c.GetInt("top", 1), cands->size());
-      std::vector<size_t> idx(cands->size());
+      const size_t k = std::min<size_t>(c.GetInt("top", 1), n);
+      std::vector<size_t> idx(n);
       std::iota(idx.begin(), idx.end(), 0);
       std::stable_sort(idx.begin(), idx.end(), [&](size_t a, size_t b) { return conf[a] > conf[b]; });
-      idx.resize(k);
-      std::sort(idx.begin(), idx.end());  // keep the source order
-      for (size_t i : idx) {
-        if (conf[i] > -std::numeric_limits<float>::infinity()) kept.push_back((*cands)[i]);
-      }
+      for (size_t r = 0; r < k; ++r) keep[idx[r]] = conf[idx[r]] > kNone;
     } else {
       const float tau = static_cast<float>(c.GetDouble("tau", kConfidenceTau));
-      for (size_t i = 0; i < cands->size(); ++i) {
-        if (conf[i] > tau) kept.push_back((*cands)[i]);
-      }
+      for (size_t i = 0; i < n; ++i) keep[i] = conf[i] > tau;
     }
   } else if (c.name == "random") {
     const size_t k = c.GetInt("k", kRandomK);
-    if (cands->size() <= k) return;
+    if (n <= k) return;
     // Partial Fisher-Yates with a fixed generator: the same seed picks the same subset on
     // every platform.
     std::mt19937_64 rng(ctx.seed * 0x9E3779B97F4A7C15ULL + c.GetInt("seed", 0));
-    std::vector<size_t> idx(cands->size());
+    std::vector<size_t> idx(n);
     std::iota(idx.begin(), idx.end(), 0);
-    for (size_t i = 0; i < k; ++i) std::swap(idx[i], idx[i + rng() % (idx.size() - i)]);
-    idx.resize(k);
-    std::sort(idx.begin(), idx.end());
-    for (size_t i : idx) kept.push_back((*cands)[i]);
+    for (size_t i = 0; i < k; ++i) std::swap(idx[i], idx[i + rng() % (n - i)]);
+    for (size_t i = 0; i < k; ++i) keep[idx[i]] = 1;
   } else {  // border: both ends of the match at least px from the image border
     const double m = c.GetInt("px", kBorderPx);
     const double xmax = flow.flow.cols - 1 - m, ymax = flow.flow.rows - 1 - m;
-    for (const auto& cand : *cands) {
+    for (size_t i = 0; i < n; ++i) {
+      const Eigen::Vector2d& p = cands->p[i];
       float f[2];
-      if (cand.p.x() < m || cand.p.y() < m || cand.p.x() > xmax || cand.p.y() > ymax) continue;
-      if (!BilinearAt(flow.flow, cand.p.x(), cand.p.y(), f)) continue;
-      const double x1 = cand.p.x() + f[0], y1 = cand.p.y() + f[1];
-      if (x1 < m || y1 < m || x1 > xmax || y1 > ymax) continue;
-      kept.push_back(cand);
+      if (p.x() < m || p.y() < m || p.x() > xmax || p.y() > ymax) continue;
+      if (!BilinearAt(flow.flow, p.x(), p.y(), f)) continue;
+      const double x1 = p.x() + f[0], y1 = p.y() + f[1];
+      keep[i] = x1 >= m && y1 >= m && x1 <= xmax && y1 <= ymax;
     }
   }
-  cands->swap(kept);
+  cands->Keep(keep);
 }
 
 }  // namespace
@@ -247,30 +252,31 @@ MaskResult ApplyMask(const MaskSpec& spec_in, const FlowField& flow, const MaskC
 
   MaskResult result;
   result.num_candidates = flow.flow.rows * flow.flow.cols;
-  std::vector<Candidate> cands = Generate(comps.front(), flow, ctx);
+  Candidates cands;
+  cands.p = Generate(comps.front(), flow, ctx);
   result.kept_after.emplace_back(comps.front().name, static_cast<int>(cands.size()));
-  bool fb_ran = false;
   for (size_t i = 1; i < comps.size(); ++i) {
+    if (comps[i].name == "fb" && cands.fb_error.empty()) {
+      cands.fb_error.assign(cands.size(), std::numeric_limits<float>::quiet_NaN());
+    }
     Filter(comps[i], flow, ctx, &cands);
-    fb_ran |= comps[i].name == "fb";
     result.kept_after.emplace_back(comps[i].name, static_cast<int>(cands.size()));
   }
   for (size_t i = 0; i < comps.size(); ++i) {
     result.parameters += (i ? "+" : "") + Resolved(comps[i]);
   }
 
-  result.locations.reserve(cands.size());
-  for (const auto& c : cands) result.locations.push_back(c.p);
   if (!flow.confidence.empty()) {
     result.score.reserve(cands.size());
-    for (const auto& c : cands) {
+    for (const auto& p : cands.p) {
       float v = 0;
-      result.score.push_back(BilinearAt(flow.confidence, c.p.x(), c.p.y(), &v) ? v : 0.0);
+      result.score.push_back(BilinearAt(flow.confidence, p.x(), p.y(), &v) ? v : 0.0);
     }
-  } else if (fb_ran) {
+  } else if (!cands.fb_error.empty()) {
     result.score.reserve(cands.size());
-    for (const auto& c : cands) result.score.push_back(1.0 / (1.0 + c.fb_error));
+    for (float e : cands.fb_error) result.score.push_back(1.0 / (1.0 + e));
   }
+  result.locations = std::move(cands.p);
   return result;
 }
 
