@@ -16,7 +16,9 @@ namespace twoview {
 
 struct PosePipelineOptions {
   std::string matcher = "dis";   // dense flow spec or sparse matcher spec
-  std::string mask = "sift";     // ignored for sparse matchers
+  // SIFT keypoint locations (the paper) + forward-backward check: measured better on TUM
+  // (AUC@5 70.8 vs 61.2) and equal on Strecha; see docs/results.md.
+  std::string mask = "sift+fb";  // ignored for sparse matchers
   std::string baseline;          // empty = our pipeline
   int max_size = 0;              // longer image side after downsampling, 0 = keep
   RelativePoseOptions estimator;
