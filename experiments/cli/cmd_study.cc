@@ -58,6 +58,9 @@ CommandRegistrar reg{
       app.add_flag("--fsync", a->fsync, "fsync after every result line");
       app.add_flag("--dry-run", a->dry_run, "print the number of jobs and exit");
       app.add_flag("--quiet", a->quiet, "no progress output");
+      std::string types = "Dataset types (options):";
+      for (const std::string& t : DatasetTypes()) types += "\n  " + t;
+      app.footer(types + "\nConfig format: docs/experiments.md");
       return [a] { return Run(*a); };
     }};
 
