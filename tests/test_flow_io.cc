@@ -12,6 +12,7 @@
 
 #include "learned/file_flow.h"
 #include "learned/flow_io.h"
+#include "learned/match_mask.h"
 
 namespace twoview {
 namespace {
@@ -237,6 +238,24 @@ TEST_F(FlowIoTest, FileMatcherChecksImageSizeAndReadsBackwardCompanion) {
   cv::Mat bwd = -flow;
   WriteFlowFile(Path("m.bwd.flo"), bwd);
   EXPECT_EQ(MaxDiff(matcher->ComputeBackward(img, img).flow, bwd), 0.0);
+}
+
+TEST_F(FlowIoTest, FileMatcherConfidenceFeedsTheConfidenceMask) {
+  const cv::Mat flow = cv::Mat::zeros(23, 37, CV_32FC2);
+  cv::Mat conf(flow.size(), CV_32FC1);
+  for (int y = 0; y < conf.rows; ++y)
+    for (int x = 0; x < conf.cols; ++x) conf.at<float>(y, x) = (x == 7 && y == 3) ? 2.0f : 0.1f;
+  WriteFlowFile(Path("k.pfm"), flow);
+  WriteConfidenceFile(Path("k.conf.pfm"), conf);
+  auto matcher = MakeFlowMatcher("file:" + Path("k.pfm"));
+  const cv::Mat img(23, 37, CV_8UC1, cv::Scalar(0));
+  const FlowField f = matcher->Compute(img, img);
+  ASSERT_FALSE(f.confidence.empty());
+  const MaskResult m = ApplyMask(MaskSpec::Parse("confidence:top=1"), f, MaskContext());
+  ASSERT_EQ(m.num_kept(), 1);
+  EXPECT_EQ(m.locations[0], Eigen::Vector2d(7, 3));
+  ASSERT_EQ(m.score.size(), 1u);
+  EXPECT_FLOAT_EQ(m.score[0], 2.0f);
 }
 
 }  // namespace
