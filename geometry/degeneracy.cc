@@ -16,13 +16,23 @@ std::string Percent(double f) {
 }
 }  // namespace
 
-DegeneracyReport AnalyzeDegeneracy(const NormalizedMatches& m, const std::vector<int>& inliers,
+DegeneracyReport AnalyzeDegeneracy(const NormalizedMatches& m, const std::vector<int>& all_inliers,
                                    const RelativePose& pose, double threshold_px,
                                    const DegeneracyOptions& options) {
   DegeneracyReport r;
-  if (inliers.empty()) return r;
+  if (all_inliers.empty()) return r;
+  // The fractions below are statistics: an evenly spread subset of dense matches gives the
+  // same answer at a fraction of the cost.
+  constexpr size_t kMaxMatches = 20000;
+  std::vector<int> inliers;
+  if (all_inliers.size() <= kMaxMatches) {
+    inliers = all_inliers;
+  } else {
+    const double step = static_cast<double>(all_inliers.size()) / kMaxMatches;
+    for (size_t k = 0; k < kMaxMatches; ++k) inliers.push_back(all_inliers[static_cast<size_t>(k * step)]);
+  }
   const double model_thr = options.model_threshold_factor * threshold_px;
-  const std::string of_inliers = " of " + std::to_string(inliers.size()) + " inliers";
+  const std::string of_inliers = " of " + std::to_string(all_inliers.size()) + " inliers";
 
   const ModelSupport rot = RotationOnlySupport(m, inliers, model_thr);
   r.rotation_fraction = rot.fraction;

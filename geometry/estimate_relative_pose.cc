@@ -62,6 +62,16 @@ std::vector<int> IndicesBelow(const Eigen::Matrix3d& E, const NormalizedMatches&
   return idx;
 }
 
+// At most `max_count` of `idx`, evenly spaced (deterministic, keeps the spatial spread of
+// raster-ordered dense matches); max_count <= 0 keeps all.
+std::vector<int> EvenSubset(std::vector<int> idx, int max_count) {
+  if (max_count <= 0 || static_cast<int>(idx.size()) <= max_count) return idx;
+  std::vector<int> out(max_count);
+  const double step = static_cast<double>(idx.size()) / max_count;
+  for (int k = 0; k < max_count; ++k) out[k] = idx[static_cast<size_t>(k * step)];
+  return out;
+}
+
 }  // namespace
 
 PoseResult EstimateRelativePose(const Camera& cam0, const Camera& cam1,
@@ -115,8 +125,9 @@ PoseResult EstimateRelativePose(const Camera& cam0, const Camera& cam1,
   // Refinement on a looser set than RANSAC's inliers.
   t0 = Clock::now();
   if (options.refine.enabled && static_cast<int>(inliers.size()) >= options.degeneracy.min_inliers) {
-    const std::vector<int> loose =
-        IndicesBelow(E, m, options.refine.threshold_factor * ro.threshold_px);
+    const std::vector<int> loose = EvenSubset(
+        IndicesBelow(E, m, options.refine.threshold_factor * ro.threshold_px),
+        options.refine.max_matches);
     RelativePose refined = pose;
     RefineSummary summary;
     const bool ok = RefineRelativePose(m, loose, options.refine, &refined, &summary);

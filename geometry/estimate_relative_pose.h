@@ -31,6 +31,10 @@ struct RefineOptions {
   // than RANSAC's inliers; refining on the tight set biases the result).
   double threshold_factor = 3.0;
   int max_iterations = 50;
+  // At most this many matches (evenly spread over the looser set) enter the refinement; dense
+  // matchers give 10^5 matches whose extra precision is far below their systematic errors.
+  // 0 = no limit.
+  int max_matches = 20000;
 };
 
 struct DegeneracyOptions {

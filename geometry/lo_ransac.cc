@@ -21,6 +21,7 @@ int RequiredIterations(double inlier_ratio, double confidence, int sample_size, 
 namespace {
 
 constexpr int kSampleSize = 5;
+constexpr size_t kMaxLocalMatches = 20000;  // matches entering one local-optimization fit
 
 // Matches in a fixed random order, structure of arrays, for cache-friendly scoring with an
 // early exit (a bad model is abandoned as soon as its partial cost exceeds the best cost).
@@ -174,6 +175,17 @@ class Estimator {
         w_.push_back(1.0 / den);
       }
       if (idx_.size() < 8) return;
+      if (idx_.size() > kMaxLocalMatches) {
+        // Dense matches: an evenly spread subset fits as well at a fraction of the cost.
+        const double step = static_cast<double>(idx_.size()) / kMaxLocalMatches;
+        for (size_t k = 0; k < kMaxLocalMatches; ++k) {
+          const size_t j = static_cast<size_t>(k * step);
+          idx_[k] = idx_[j];
+          w_[k] = w_[j];
+        }
+        idx_.resize(kMaxLocalMatches);
+        w_.resize(kMaxLocalMatches);
+      }
       // Normalize the weights to keep the normal matrix well scaled.
       const double mean_w = std::accumulate(w_.begin(), w_.end(), 0.0) / w_.size();
       for (double& w : w_) w /= mean_w;

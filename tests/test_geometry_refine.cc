@@ -105,6 +105,24 @@ TEST(RefineRelativePose, LowersTheErrorOfTheRobustEstimate) {
   EXPECT_LT(sum_after / seeds, 0.05);
 }
 
+TEST(RefineRelativePose, CapsTheNumberOfMatchesForDenseInput) {
+  SyntheticSceneOptions so;
+  so.num_points = 8000;
+  so.seed = 21;
+  const SyntheticScene s = MakeSyntheticScene(so);
+  RelativePoseOptions o;
+  o.refine.max_matches = 1000;
+  const PoseResult capped = EstimateRelativePose(s.camera0, s.camera1, s.matches, o);
+  ASSERT_EQ(capped.status, PoseStatus::kOk);
+  EXPECT_EQ(capped.counts.at("refine_matches"), 1000);
+  o.refine.max_matches = 0;
+  const PoseResult all = EstimateRelativePose(s.camera0, s.camera1, s.matches, o);
+  EXPECT_GT(all.counts.at("refine_matches"), 5000);
+  // Both accurate; the subset is spread over the image, so the loss in accuracy is small.
+  EXPECT_LT(RotationErrorDeg(s.gt_cam1_from_cam0.R, capped.cam1_from_cam0.R), 0.1);
+  EXPECT_LT(RotationErrorDeg(s.gt_cam1_from_cam0.R, all.cam1_from_cam0.R), 0.1);
+}
+
 TEST(RefineRelativePose, RefusesTooFewMatches) {
   const SyntheticScene s = Scene(0, 0.0, 0.0);
   const NormalizedMatches m = NormalizeMatches(s.camera0, s.camera1, s.matches.x0, s.matches.x1);
