@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <map>
 #include <string>
 #include <vector>
@@ -53,8 +54,15 @@ const std::vector<Problem>& Problems() {
   return problems;
 }
 
+// CPU time of this thread: robust against other processes sharing the cores.
+double ThreadCpuMs() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * ts.tv_sec + 1e-6 * ts.tv_nsec;
+}
+
 struct Record {
-  std::vector<double> ms;
+  std::vector<double> ms, cpu_ms;
   std::vector<double> rot, trans;  // one per problem (first pass)
 };
 std::map<std::string, Record>& Records() {
@@ -77,7 +85,9 @@ void RunPoseBenchmark(benchmark::State& state, const std::string& name, Solve so
   for (auto _ : state) {
     const Problem& p = problems[k % problems.size()];
     const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = ThreadCpuMs();
     const RelativePose pose = solve(p);
+    rec.cpu_ms.push_back(ThreadCpuMs() - c0);
     rec.ms.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     benchmark::DoNotOptimize(pose.R.data());
@@ -88,6 +98,7 @@ void RunPoseBenchmark(benchmark::State& state, const std::string& name, Solve so
     ++k;
   }
   state.counters["median_ms"] = Median(rec.ms);
+  state.counters["median_cpu_ms"] = Median(rec.cpu_ms);
   state.counters["median_rot_err_deg"] = Median(rec.rot);
   state.counters["median_t_err_deg"] = Median(rec.trans);
   Records()[name] = std::move(rec);
@@ -185,18 +196,20 @@ void PrintSummary() {
   if (rec.empty()) return;
   std::printf("\nSummary over %d synthetic problems (2000 matches, 30%% outliers, 0.5 px, f=500, "
               "640x480), %d timed runs each:\n", kNumProblems, kPasses);
-  std::printf("%-36s %12s %16s %16s\n", "method", "median ms", "median R err deg",
-              "median t err deg");
+  std::printf("%-36s %10s %10s %16s %16s\n", "method", "median ms", "median cpu",
+              "median R err deg", "median t err deg");
   for (const auto& [name, r] : rec) {
-    std::printf("%-36s %12.3f %16.4f %16.4f\n", name.c_str(), Median(r.ms), Median(r.rot),
-                Median(r.trans));
+    std::printf("%-36s %10.3f %10.3f %16.4f %16.4f\n", name.c_str(), Median(r.ms),
+                Median(r.cpu_ms), Median(r.rot), Median(r.trans));
   }
   const auto cv = rec.find("opencv USAC_MAGSAC + recoverPose");
   if (cv == rec.end()) return;
   for (const auto& [name, r] : rec) {
     if (name == cv->first) continue;
-    std::printf("ratio %-30s / opencv: time %.3fx, R err %.3fx, t err %.3fx\n", name.c_str(),
-                Median(r.ms) / Median(cv->second.ms), Median(r.rot) / Median(cv->second.rot),
+    std::printf("ratio %-30s / opencv: time %.3fx (cpu %.3fx), R err %.3fx, t err %.3fx\n",
+                name.c_str(), Median(r.ms) / Median(cv->second.ms),
+                Median(r.cpu_ms) / Median(cv->second.cpu_ms),
+                Median(r.rot) / Median(cv->second.rot),
                 Median(r.trans) / Median(cv->second.trans));
   }
 }
