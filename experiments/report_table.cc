@@ -325,6 +325,24 @@ std::vector<nlohmann::json> ReadResultLines(const std::vector<std::string>& path
   return lines;
 }
 
+std::vector<nlohmann::json> SelectMethods(const std::vector<nlohmann::json>& lines,
+                                          const std::vector<std::string>& methods) {
+  std::map<std::string, int> position;
+  for (size_t i = 0; i < methods.size(); ++i) position.emplace(methods[i], static_cast<int>(i));
+  std::vector<nlohmann::json> out;
+  std::set<std::string> found;
+  for (const nlohmann::json& line : lines) {
+    const auto it = position.find(GroupField(line, "method"));
+    if (it == position.end()) continue;
+    found.insert(it->first);
+    out.push_back(line);
+    out.back()["method_index"] = it->second;
+  }
+  for (const std::string& m : methods)
+    if (!found.count(m)) throw std::invalid_argument("--methods: no result line of method '" + m + "'");
+  return out;
+}
+
 std::string GroupField(const nlohmann::json& line, const std::string& field) {
   const nlohmann::json* v = nullptr;
   if (field.rfind("params.", 0) == 0) {

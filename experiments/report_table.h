@@ -16,6 +16,12 @@ namespace twoview {
 std::vector<nlohmann::json> ReadResultLines(const std::vector<std::string>& paths,
                                             int* duplicates = nullptr);
 
+// Keeps the lines of the listed methods and orders them as listed (method_index = position),
+// e.g. to build one table from results of several studies. Throws naming a listed method
+// that has no line.
+std::vector<nlohmann::json> SelectMethods(const std::vector<nlohmann::json>& lines,
+                                          const std::vector<std::string>& methods);
+
 // Value of a group-by field of a result line: a top-level field ("dataset", "method",
 // "status") or a method parameter ("params.mask"); "-" when absent.
 std::string GroupField(const nlohmann::json& line, const std::string& field);

@@ -91,6 +91,15 @@ TEST(ReportTable, FormatsWithBestValuesInBold) {
   EXPECT_THROW(FormatReport(groups, o), std::invalid_argument);
 }
 
+TEST(ReportTable, SelectMethodsFiltersAndOrders) {
+  const auto picked = SelectMethods(Lines(), {"B", "A"});
+  EXPECT_EQ(picked.size(), 6u);
+  const auto groups = SummarizeResults(picked, {"method"});
+  EXPECT_EQ(groups[0].key[0], "B");  // listed first
+  EXPECT_EQ(SelectMethods(Lines(), {"A"}).size(), 4u);
+  EXPECT_THROW(SelectMethods(Lines(), {"A", "C"}), std::invalid_argument);
+}
+
 TEST(ReportTable, MoreThanHalfFailedGivesInfiniteMedian) {
   std::vector<nlohmann::json> lines = {Line("d", "A", "p1", "ok", 1, 1, 1, 1, 0),
                                        Line("d", "A", "p2", "failed", 0, 0, 0, 1, 0),

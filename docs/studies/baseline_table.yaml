@@ -9,6 +9,6 @@ datasets:
   - {name: strecha_fountain, type: strecha, path: ../../../shared/data/strecha_fountain-P11, max_size: 1600}
   - {name: scannet, type: scannet, path: ../../../shared/data/scannet_superglue/pairs_with_gt.txt, max_size: 640}
 methods:
-  - {matcher: dis, mask: sift, name: "ours (dis+sift)"}
-  - {matcher: deepflow, mask: sift, name: "ours (deepflow+sift)"}
+  # Ours: five-point LO-RANSAC + refinement on flow matches at SIFT locations.
+  - {matcher: [dis, deepflow], mask: sift}
   - baseline: [sift-5pt, sift-mutual-5pt, opencv-ransac, opencv-lmeds, opencv-magsac, colmap-two-view]

@@ -9,14 +9,15 @@ namespace twoview::cli {
 namespace {
 
 struct Args {
-  std::vector<std::string> inputs;
+  std::vector<std::string> inputs, methods;
   ReportOptions options;
   std::string output = "-";
 };
 
 int Run(const Args& a) {
   int duplicates = 0;
-  const auto lines = ReadResultLines(a.inputs, &duplicates);
+  auto lines = ReadResultLines(a.inputs, &duplicates);
+  if (!a.methods.empty()) lines = SelectMethods(lines, a.methods);
   if (lines.empty()) throw std::invalid_argument("no result lines in the given results files");
   if (duplicates > 0)
     std::cerr << "twoview report: " << duplicates << " repeated (dataset, pair, method) lines ignored\n";
@@ -45,6 +46,9 @@ CommandRegistrar reg{
                      "LaTeX: wide (one column block per dataset, as the paper) | long")
           ->check(CLI::IsMember({"wide", "long"}))
           ->capture_default_str();
+      app.add_option("--methods", a->methods,
+                     "only these methods, in this order (comma-separated)")
+          ->delimiter(',');
       app.add_option("--caption", a->options.caption, "LaTeX table caption");
       app.add_option("--output", a->output, "output file (default stdout)");
       return [a] { return Run(*a); };
