@@ -1,6 +1,7 @@
 #include "baselines/colmap_on_our_matches.h"
 
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 #include <stdexcept>
 
@@ -25,6 +26,8 @@ PoseResult VerifyMatchesWithColmap(const Camera& camera0, const Camera& camera1,
   camera1.Validate("camera1 intrinsics");
   if (matches.x0.size() != matches.x1.size())
     throw std::invalid_argument("matches: x0 and x1 have different sizes");
+  if (!(options.ransac.threshold_px > 0))
+    throw std::invalid_argument("estimator threshold_px must be positive");
   PoseResult result;
   result.num_matches = static_cast<int>(matches.size());
   if (result.num_matches < std::max(5, options.degeneracy.min_matches)) {
@@ -54,10 +57,14 @@ PoseResult VerifyMatchesWithColmap(const Camera& camera0, const Camera& camera1,
   result.timings_ms["colmap_import"] = MsSince(t0);
   t0 = std::chrono::steady_clock::now();
   // matches_importer caps a pair at SiftMatching.max_num_matches; lift it to keep all of ours.
+  // The estimator comparison runs at our threshold (COLMAP's default max_error is 4 px).
+  char threshold[32];
+  std::snprintf(threshold, sizeof(threshold), "%.9g", options.ransac.threshold_px);
   ws.RunOrThrow({"matches_importer", "--database_path", ws.database().string(),
                  "--match_list_path", match_file.string(), "--match_type", "raw",
                  "--SiftMatching.use_gpu", "0", "--SiftMatching.max_num_matches",
-                 std::to_string(std::max<size_t>(32768, matches.size())), "--random_seed",
+                 std::to_string(std::max<size_t>(32768, matches.size())),
+                 "--SiftMatching.max_error", threshold, "--random_seed",
                  std::to_string(options.ransac.seed)});
   result.timings_ms["colmap_matches_importer"] = MsSince(t0);
   t0 = std::chrono::steady_clock::now();

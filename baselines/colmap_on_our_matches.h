@@ -2,7 +2,8 @@
 // our dense matches (input.matcher + input.mask, or a sparse matcher) are written as
 // keypoints into a fresh COLMAP database and imported with `colmap matches_importer
 // --match_type raw`, which runs COLMAP's two-view verification (E / F / H RANSAC); (R, t) is
-// then read back as in colmap-two-view. The controlled comparison of estimators.
+// then read back as in colmap-two-view. The controlled comparison of estimators: COLMAP's
+// max_error is set to our threshold (options.ransac.threshold_px).
 #pragma once
 
 #include "baselines/baseline.h"
