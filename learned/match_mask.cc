@@ -116,7 +116,9 @@ void StridedGrid(int width, int height, int stride, Vec2List* out) {
 Vec2List Generate(const SpecParams& c, const FlowField& flow, const MaskContext& ctx) {
   Vec2List out;
   const int w = flow.flow.cols, h = flow.flow.rows;
-  if (c.name == "sift") {
+  if (c.name == "sift" && ctx.prepared && ctx.prepared->has_locations) {
+    out = ctx.prepared->locations;
+  } else if (c.name == "sift") {
     if (!ctx.image0 || ctx.image0->empty()) {
       throw std::invalid_argument("mask 'sift' needs image 0 (MaskContext::image0)");
     }
@@ -236,6 +238,17 @@ MaskSpec MaskSpec::Parse(const std::string& text) {
     }
   }
   return spec;
+}
+
+PreparedMask PrepareMask(const MaskSpec& spec_in, const cv::Mat& image0) {
+  const MaskSpec spec = spec_in.components.empty() ? MaskSpec::Parse(spec_in.text) : spec_in;
+  PreparedMask p;
+  const SpecParams& c = spec.components.front();
+  if (c.name != "sift") return p;
+  if (image0.empty()) throw std::invalid_argument("mask 'sift' needs image 0");
+  p.locations = DetectSiftLocations(image0, c.GetInt("max", kSiftMax), c.GetDouble("response", 0));
+  p.has_locations = true;
+  return p;
 }
 
 MaskResult ApplyMask(const MaskSpec& spec_in, const FlowField& flow, const MaskContext& ctx) {

@@ -25,12 +25,24 @@ struct MaskSpec {
   static MaskSpec Parse(const std::string& text);
 };
 
+// What a mask needs from image 0 alone (the SIFT detection of a `sift` source), so a caller
+// can compute it concurrently with the flow, e.g.
+//   auto prep = std::async(std::launch::async, [&] { return PrepareMask(spec, image0); });
+//   FlowField flow = matcher->Compute(image0, image1);
+//   PreparedMask p = prep.get(); context.prepared = &p;
+struct PreparedMask {
+  bool has_locations = false;  // true when the spec's source is sift
+  Vec2List locations;          // the source's locations, as ApplyMask would detect them
+};
+PreparedMask PrepareMask(const MaskSpec& spec, const cv::Mat& image0);
+
 struct MaskContext {
   const cv::Mat* image0 = nullptr;    // 8-bit, for SIFT detection
   const cv::Mat* image1 = nullptr;    // for a backward flow when the mask needs it
   FlowMatcher* matcher = nullptr;     // to compute the backward flow (fb)
   uint64_t seed = 0;
   const FlowField* backward = nullptr;  // precomputed flow 1 -> 0; else fb uses `matcher`
+  const PreparedMask* prepared = nullptr;  // from PrepareMask(spec, *image0), optional
 };
 
 struct MaskResult {

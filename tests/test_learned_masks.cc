@@ -212,6 +212,16 @@ TEST(Mask, SiftLocationsAreCappedStrongestFirstAndThresholded) {
   EXPECT_EQ(m.locations, top);
   EXPECT_EQ(m.parameters, "sift:max=200,response=0");
   EXPECT_THROW(ApplyMask(MaskSpec::Parse("sift"), f, MaskContext()), std::invalid_argument);
+
+  // Prepared (e.g. concurrently with the flow): the same result without detecting again.
+  const MaskSpec spec = MaskSpec::Parse("sift:max=200+border:px=4");
+  const PreparedMask prep = PrepareMask(spec, img);
+  ASSERT_TRUE(prep.has_locations);
+  EXPECT_EQ(prep.locations, top);
+  MaskContext pctx;
+  pctx.prepared = &prep;
+  EXPECT_EQ(ApplyMask(spec, f, pctx).locations, ApplyMask(spec, f, ctx).locations);
+  EXPECT_FALSE(PrepareMask(MaskSpec::Parse("grid+fb"), img).has_locations);
 }
 
 }  // namespace
