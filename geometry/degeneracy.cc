@@ -1,6 +1,7 @@
 #include "geometry/degeneracy.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "geometry/homography.h"
@@ -14,6 +15,24 @@ std::string Percent(double f) {
   std::snprintf(buf, sizeof(buf), "%.0f%%", 100.0 * f);
   return buf;
 }
+// Smallest standard deviation (pixels) of the indexed points over all directions: the square
+// root of the smaller eigenvalue of their 2x2 covariance.
+double MinSpreadPx(const std::vector<Eigen::Vector2d>& xn, const std::vector<int>& idx, double fx,
+                   double fy) {
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (int i : idx) mean += Eigen::Vector2d(fx * xn[i].x(), fy * xn[i].y());
+  mean /= idx.size();
+  Eigen::Matrix2d C = Eigen::Matrix2d::Zero();
+  for (int i : idx) {
+    const Eigen::Vector2d d = Eigen::Vector2d(fx * xn[i].x(), fy * xn[i].y()) - mean;
+    C += d * d.transpose();
+  }
+  C /= idx.size();
+  const double tr = C.trace(), det = C.determinant();
+  const double lmin = 0.5 * tr - std::sqrt(std::max(0.0, 0.25 * tr * tr - det));
+  return std::sqrt(std::max(0.0, lmin));
+}
+
 }  // namespace
 
 DegeneracyReport AnalyzeDegeneracy(const NormalizedMatches& m, const std::vector<int>& all_inliers,
@@ -32,6 +51,21 @@ DegeneracyReport AnalyzeDegeneracy(const NormalizedMatches& m, const std::vector
     for (size_t k = 0; k < kMaxMatches; ++k) inliers.push_back(all_inliers[static_cast<size_t>(k * step)]);
   }
   const double model_thr = options.model_threshold_factor * threshold_px;
+
+  // Inliers on one image line (or at one point) lie on a plane through a camera centre: the
+  // epipolar geometry is undetermined whatever RANSAC returned.
+  r.min_spread_px = std::min(MinSpreadPx(m.x0, inliers, 1.0 / std::sqrt(m.inv_fx0_sq),
+                                         1.0 / std::sqrt(m.inv_fy0_sq)),
+                             MinSpreadPx(m.x1, inliers, 1.0 / std::sqrt(m.inv_fx1_sq),
+                                         1.0 / std::sqrt(m.inv_fy1_sq)));
+  if (r.min_spread_px < 2.0 * threshold_px) {
+    r.collinear = true;
+    char buf[128];
+    std::snprintf(buf, sizeof(buf),
+                  "collinear matches: inliers spread only %.2f px across a line", r.min_spread_px);
+    r.detail = buf;
+    return r;
+  }
   const std::string of_inliers = " of " + std::to_string(all_inliers.size()) + " inliers";
 
   const ModelSupport rot = RotationOnlySupport(m, inliers, model_thr);

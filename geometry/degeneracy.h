@@ -12,15 +12,17 @@
 namespace twoview {
 
 struct DegeneracyReport {
+  bool collinear = false;        // inliers on a line (or one point) in an image: E undefined
   bool pure_rotation = false;    // rotation-only model explains the inliers
   bool low_parallax = false;     // median triangulation angle too small
   bool planar = false;           // a homography explains the inliers (pose still valid)
   double rotation_fraction = 0;  // of inliers explained by the rotation-only model
   double homography_fraction = 0;
   double median_triangulation_angle_deg = 0;
+  double min_spread_px = 0;      // smallest standard deviation of the inliers in either image
   Eigen::Matrix3d rotation_only_R = Eigen::Matrix3d::Identity();  // cam1_from_cam0
   std::string detail;            // human-readable summary of what was found
-  bool degenerate() const { return pure_rotation || low_parallax; }
+  bool degenerate() const { return collinear || pure_rotation || low_parallax; }
 };
 
 // `inliers`: indices of the pose's inliers; `threshold_px`: the RANSAC threshold.

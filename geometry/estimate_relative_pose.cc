@@ -168,6 +168,7 @@ PoseResult EstimateRelativePose(const Camera& cam0, const Camera& cam1,
   result.counts["rotation_only_fraction"] = report.rotation_fraction;
   result.counts["homography_fraction"] = report.homography_fraction;
   result.counts["median_triangulation_angle_deg"] = report.median_triangulation_angle_deg;
+  result.counts["min_spread_px"] = report.min_spread_px;
   result.detail = report.detail;
   if (report.degenerate()) {
     // The translation is not observable: report the rotation we trust and no direction.
@@ -176,6 +177,18 @@ PoseResult EstimateRelativePose(const Camera& cam0, const Camera& cam1,
     result.cam1_from_cam0.t.setZero();
     return result;
   }
+  // A correct E puts nearly all inliers in front of both cameras; when most are behind, the
+  // model is an artefact (e.g. of random matches) and no pose can be trusted. Checked after
+  // the degeneracy analysis: rays without parallax (pure rotation) cannot be triangulated.
+  const double in_front = result.counts["in_front"];
+  if (in_front < 0.5 * result.num_inliers) {
+    result.status = PoseStatus::kFailed;
+    result.detail = "cheirality: only " + std::to_string(static_cast<int>(in_front)) + " of " +
+                    std::to_string(result.num_inliers) + " inliers in front of both cameras";
+    result.cam1_from_cam0.t.setZero();
+    return result;
+  }
+
   result.status = PoseStatus::kOk;
   return result;
 }

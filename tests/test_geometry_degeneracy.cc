@@ -1,4 +1,6 @@
 // Degenerate geometry is a status with a detail, never an exception or a garbage pose.
+#include <random>
+
 #include <gtest/gtest.h>
 
 #include "geometry/degeneracy.h"
@@ -45,6 +47,27 @@ TEST(Degeneracy, TooFewInliers) {
   const PoseResult r = EstimateRelativePose(s.camera0, s.camera1, s.matches, opt);
   EXPECT_EQ(r.status, PoseStatus::kDegenerate);
   EXPECT_TRUE(Contains(r.detail, "too few inliers")) << r.detail;
+}
+
+TEST(Degeneracy, CollinearAndCoincidentMatches) {
+  const Camera cam(500, 500, 319.5, 239.5, 640, 480);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0, 600);
+  Correspondences line, point;
+  for (int i = 0; i < 200; ++i) {
+    const double x = u(rng);
+    line.x0.emplace_back(x, 200);
+    line.x1.emplace_back(x + 5, 210);
+    point.x0.emplace_back(100, 100);
+    point.x1.emplace_back(120, 100);
+  }
+  for (const Correspondences* c : {&line, &point}) {
+    const PoseResult r = EstimateRelativePose(cam, cam, *c);
+    EXPECT_EQ(r.status, PoseStatus::kDegenerate);
+    EXPECT_TRUE(Contains(r.detail, "collinear")) << r.detail;
+    EXPECT_EQ(r.cam1_from_cam0.t.norm(), 0.0);
+    EXPECT_LT(r.counts.at("min_spread_px"), 1e-6);
+  }
 }
 
 TEST(Degeneracy, PureRotationIsReportedWithTheRotation) {
