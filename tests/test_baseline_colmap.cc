@@ -108,6 +108,38 @@ TEST(ColmapBaselines, RenderedPairDifferentIntrinsics) {
   ExpectAccurate("colmap-on-our-matches", in, gt, 0.3, 2.0);
 }
 
+TEST(ColmapBaselines, DownsampledThroughThePipeline) {
+  // --max-size: COLMAP gets the downsampled images with the scaled intrinsics.
+  const test::RenderedPair pair = test::RenderTexturedPlanes(11);
+  PosePipelineInput in;
+  in.image0 = pair.image0;
+  in.image1 = pair.image1;
+  in.camera0 = pair.camera0;
+  in.camera1 = pair.camera1;
+  PosePipelineOptions options;
+  options.baseline = "colmap-two-view";
+  options.max_size = 320;
+  const PoseResult r = RunPosePipeline(in, options).result;
+  ASSERT_EQ(r.status, PoseStatus::kOk) << r.detail;
+  const Errors e = PoseErrors(pair.gt_cam1_from_cam0, r);
+  EXPECT_LT(e.r, 0.3);
+  EXPECT_LT(e.t, 2.0);
+}
+
+TEST(ColmapBaselines, UnrelatedImagesAreAStatusNotAnException) {
+  cv::RNG rng(5);
+  BaselineInput in;
+  in.image0 = test::RandomTexture(240, 10.0, 3.0, rng);
+  in.image1 = test::RandomTexture(240, 10.0, 3.0, rng);
+  in.camera0 = in.camera1 = Camera(200, 200, 119.5, 119.5, 240, 240);
+  const PoseResult two_view = RunBaseline("colmap-two-view", in);
+  EXPECT_EQ(two_view.status, PoseStatus::kDegenerate) << two_view.detail;
+  EXPECT_FALSE(two_view.detail.empty());
+  const PoseResult mapper = RunBaseline("colmap-mapper", in);
+  EXPECT_NE(mapper.status, PoseStatus::kOk);
+  EXPECT_NE(mapper.detail.find("mapper"), std::string::npos) << mapper.detail;
+}
+
 TEST(ColmapBaselines, ReadsTextModel) {
   // images.txt lines: IMAGE_ID QW QX QY QZ TX TY TZ CAMERA_ID NAME, then the 2D points.
   const std::string path = ::testing::TempDir() + "/images.txt";
