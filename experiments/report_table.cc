@@ -108,12 +108,15 @@ std::map<std::string, double> BestValues(const std::vector<const GroupSummary*>&
       best[id] = b;
       continue;
     }
+    bool all_equal = true;
     for (const GroupSummary* g : rows) {
       const double v = Value(*g, id);
       if (std::isnan(v)) continue;
+      if (!std::isnan(b) && v != b) all_equal = false;
       if (std::isnan(b) || (c.higher_better ? v > b : v < b)) b = v;
     }
-    best[id] = b;
+    // A column where every row ties has no best value to point out.
+    best[id] = all_equal ? std::numeric_limits<double>::quiet_NaN() : b;
   }
   return best;
 }

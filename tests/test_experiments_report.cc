@@ -141,6 +141,13 @@ TEST(ReportTable, ReadsFilesSkipsDuplicatesAndNamesBadLines) {
   std::ifstream in(out);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_EQ(text, "| method | pairs | fail |\n|---|---:|---:|\n| A | 4 | 1 |\n| B | 2 | **0** |\n");
+  // A column where all rows tie has no bold value.
+  const auto tie = SummarizeResults({Line("d", "A", "p1", "ok", 1, 1, 1, 5, 0), Line("d", "B", "p1", "ok", 2, 1, 2, 5, 1)},
+                                    {"method"});
+  ReportOptions o;
+  o.group_by = {"method"};
+  o.columns = {"rot", "fail"};
+  EXPECT_EQ(FormatReport(tie, o), "| method | rot (deg) | fail |\n|---|---:|---:|\n| A | **1.000** | 0 |\n| B | 2.000 | 0 |\n");
 }
 
 }  // namespace
