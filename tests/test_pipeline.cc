@@ -1,5 +1,7 @@
 // The pose pipeline in-process on the shipped real pair: every route (dense + mask, sparse,
 // downsampled) against the ground truth, and its input checks.
+#include <cctype>
+
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -48,7 +50,13 @@ TEST_P(PipelineRoute, RecoversGroundTruthOnSamplePair) {
 
 INSTANTIATE_TEST_SUITE_P(Sample, PipelineRoute,
                          ::testing::Values(Route{"dis", "sift", 0, 0.5, 5.0}, Route{"dis", "grid", 0, 0.5, 5.0},
-                                           Route{"sift", "", 0, 0.5, 5.0}, Route{"dis", "sift", 480, 0.7, 7.0}));
+                                           Route{"sift", "", 0, 0.5, 5.0}, Route{"dis", "sift", 480, 0.7, 7.0}),
+                         [](const ::testing::TestParamInfo<Route>& info) {
+                           std::string name = info.param.matcher + "_" + info.param.mask + "_" +
+                                              std::to_string(info.param.max_size);
+                           for (char& c : name) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+                           return name;
+                         });
 
 TEST(Pipeline, SameSeedSameResult) {
   PosePipelineOptions options;
