@@ -159,6 +159,7 @@ bool RefineRelativePose(const NormalizedMatches& m, const std::vector<int>& idx,
   ceres::Problem::Options problem_options;
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   problem_options.evaluation_callback = &callback;
+  problem_options.disable_all_safety_checks = true;  // blocks are built here, known valid
   ceres::Problem problem(problem_options);
   for (int i : idx) {
     problem.AddResidualBlock(new SampsonCost(m.x0[i], m.x1[i], m, &callback), loss.get(), q,
@@ -173,7 +174,7 @@ bool RefineRelativePose(const NormalizedMatches& m, const std::vector<int>& idx,
   solver_options.num_threads = 1;
   solver_options.logging_type = ceres::SILENT;
   solver_options.minimizer_progress_to_stdout = false;
-  solver_options.function_tolerance = 1e-7;
+  solver_options.function_tolerance = 1e-6;
   solver_options.gradient_tolerance = 1e-12;
   solver_options.parameter_tolerance = 1e-8;
   ceres::Solver::Summary ceres_summary;
