@@ -42,6 +42,7 @@ cv::UsacParams UsacParamsFor(OpenCvEssentialMethod method, const RansacOptions& 
   p.randomGeneratorState = static_cast<int>(ransac.seed & 0x7fffffff);
   p.isParallel = false;
   p.sampler = cv::SAMPLING_UNIFORM;
+  p.neighborsSearch = cv::NEIGH_GRID;  // the flag path's default (graph-cut LO uses it)
   if (method == OpenCvEssentialMethod::kMagsac) {
     p.score = cv::SCORE_METHOD_MAGSAC;
     p.loMethod = cv::LOCAL_OPTIM_SIGMA;
@@ -154,7 +155,8 @@ PoseResult RunOpenCvBaseline(const BaselineInput& input, OpenCvEssentialMethod m
       EstimateRelativePoseOpenCv(input.camera0, input.camera1, matches, method, input.estimator);
   for (const auto& [k, v] : timings) result.timings_ms[k] = v;
   for (const auto& [k, v] : counts) result.counts[k] = v;
-  result.counts["raw_matches"] = result.num_matches;
+  // A sparse matcher reports its own raw (pre-ratio-test) count; dense matches are all raw.
+  if (!result.counts.count("raw_matches")) result.counts["raw_matches"] = result.num_matches;
   result.counts["inliers"] = result.num_inliers;
   return result;
 }

@@ -40,8 +40,8 @@ void ExpectInlierFlags(const PoseResult& r, const std::vector<char>& truth) {
   }
   EXPECT_EQ(flagged, r.num_inliers);
   EXPECT_GT(double(tp) / flagged, 0.95);
-  // USAC counts inliers with a stricter error than RANSAC at the same threshold (about 2/3 of
-  // the true inliers at threshold = 2 sigma); the pose is what matters.
+  // USAC counts E inliers by the symmetric epipolar distance, stricter than RANSAC's Sampson
+  // error (2/3 of the true inliers at threshold = 2 sigma); the pose is what matters.
   EXPECT_GT(double(tp) / actual, 0.6);
 }
 
