@@ -94,6 +94,7 @@ DegeneracyReport AnalyzeDegeneracy(const NormalizedMatches& m, const std::vector
 
   const ModelSupport hom = HomographySupport(m, inliers, model_thr);
   r.homography_fraction = hom.fraction;
+  r.homography = hom.model;
   if (hom.fraction >= options.planar_inlier_ratio) {
     r.planar = true;
     r.detail = "planar scene: homography explains " + Percent(hom.fraction) + of_inliers;

@@ -21,6 +21,7 @@ struct DegeneracyReport {
   double median_triangulation_angle_deg = 0;
   double min_spread_px = 0;      // smallest standard deviation of the inliers in either image
   Eigen::Matrix3d rotation_only_R = Eigen::Matrix3d::Identity();  // cam1_from_cam0
+  Eigen::Matrix3d homography = Eigen::Matrix3d::Identity();       // normalized, x1 ~ H x0
   std::string detail;            // human-readable summary of what was found
   bool degenerate() const { return collinear || pure_rotation || low_parallax; }
 };

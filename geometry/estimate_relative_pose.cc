@@ -6,8 +6,10 @@
 #include <stdexcept>
 
 #include "geometry/degeneracy.h"
+#include "geometry/homography.h"
 #include "geometry/lo_ransac.h"
 #include "geometry/pose_from_essential.h"
+#include "geometry/pose_metrics.h"
 #include "geometry/refine_relative_pose.h"
 #include "geometry/sampson_error.h"
 
@@ -70,6 +72,54 @@ std::vector<int> EvenSubset(std::vector<int> idx, int max_count) {
   const double step = static_cast<double>(idx.size()) / max_count;
   for (int k = 0; k < max_count; ++k) out[k] = idx[static_cast<size_t>(k * step)];
   return out;
+}
+
+// A plane seen in two views fits two poses equally well; the five-point RANSAC returns either.
+// The homography's decompositions give both: take the one with clearly more inliers in front
+// of the cameras (refined like the main estimate), and say so when both remain possible.
+void ResolvePlanarAmbiguity(const NormalizedMatches& m, const Eigen::Matrix3d& H,
+                            const RelativePoseOptions& options, RelativePose* pose,
+                            Eigen::Matrix3d* E, std::vector<int>* inliers, PoseResult* result) {
+  const double thr = options.ransac.threshold_px;
+  const int current_front = CountInFront(*pose, m.x0, m.x1, *inliers);
+  const int n = static_cast<int>(inliers->size());
+  int best_front = -1;
+  RelativePose best;
+  bool ambiguous = false;
+  for (const RelativePose& cand : DecomposeHomography(H, m, *inliers)) {
+    const int front = CountInFront(cand, m.x0, m.x1, *inliers);
+    if (front > best_front) {
+      best_front = front;
+      best = cand;
+    }
+    if (front >= 0.98 * n && RotationErrorDeg(cand.R, pose->R) > 1.0) ambiguous = true;
+  }
+  if (best_front > current_front + 0.02 * n) {
+    RelativePose refined = best;
+    if (options.refine.enabled) {
+      const std::vector<int> loose = EvenSubset(
+          IndicesBelow(Skew(best.t) * best.R, m, options.refine.threshold_factor * thr),
+          options.refine.max_matches);
+      if (!RefineRelativePose(m, loose, options.refine, &refined)) refined = best;
+    }
+    const Eigen::Matrix3d E_new = Skew(refined.t) * refined.R;
+    std::vector<int> inliers_new = IndicesBelow(E_new, m, thr);
+    const int front_new = CountInFront(refined, m.x0, m.x1, inliers_new);
+    if (inliers_new.size() >= 0.9 * inliers->size() && front_new > current_front) {
+      *pose = refined;
+      *E = E_new / E_new.norm();
+      inliers->swap(inliers_new);
+      result->E = *E;
+      result->cam1_from_cam0 = *pose;
+      result->inliers.assign(result->inliers.size(), 0);
+      for (int i : *inliers) result->inliers[i] = 1;
+      result->num_inliers = static_cast<int>(inliers->size());
+      result->counts["in_front"] = front_new;
+      result->detail += "; pose chosen by cheirality among the homography's decompositions";
+      ambiguous = false;
+    }
+  }
+  if (ambiguous) result->detail += "; two-fold planar ambiguity (both poses in front)";
 }
 
 }  // namespace
@@ -177,6 +227,10 @@ PoseResult EstimateRelativePose(const Camera& cam0, const Camera& cam1,
     result.cam1_from_cam0.t.setZero();
     return result;
   }
+  if (report.planar) {
+    ResolvePlanarAmbiguity(m, report.homography, options, &pose, &E, &inliers, &result);
+  }
+
   // A correct E puts nearly all inliers in front of both cameras; when most are behind, the
   // model is an artefact (e.g. of random matches) and no pose can be trusted. Checked after
   // the degeneracy analysis: rays without parallax (pure rotation) cannot be triangulated.

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include "geometry/sampson_error.h"
+#include "geometry/types.h"
 
 namespace twoview {
 
@@ -20,6 +21,13 @@ bool FitHomography(const NormalizedMatches& m, const std::vector<int>& idx, Eige
 
 // Squared transfer error |x1 - H x0| in pixels^2 of image 1 (H in normalized coordinates).
 double TransferErrorSqPx(const Eigen::Matrix3d& H, const NormalizedMatches& m, int i);
+
+// The (up to) four poses cam1_from_cam0 of a homography between normalized points,
+// H ~ R + t n^T / d for the plane n^T X0 = d (Ma, Soatto, Kosecka, Sastry, "An Invitation to
+// 3-D Vision", sec. 5.3.3), unit t; all four are returned, cheirality is the caller's test.
+// The sign of H is fixed with the matches `idx` of `m` (x1^T H x0 > 0 for points in front).
+std::vector<RelativePose> DecomposeHomography(const Eigen::Matrix3d& H, const NormalizedMatches& m,
+                                              const std::vector<int>& idx);
 
 struct ModelSupport {
   Eigen::Matrix3d model = Eigen::Matrix3d::Identity();

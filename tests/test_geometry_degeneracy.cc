@@ -6,6 +6,7 @@
 #include "geometry/degeneracy.h"
 #include "geometry/estimate_relative_pose.h"
 #include "geometry/homography.h"
+#include "geometry/pose_from_essential.h"
 #include "geometry/pose_metrics.h"
 #include "geometry/synthetic_scene.h"
 
@@ -109,6 +110,42 @@ TEST(Degeneracy, PlanarSceneIsFlaggedButKept) {
       true_pos += s.is_inlier[i] && r.inliers[i];
     }
     EXPECT_GT(true_pos, 0.85 * num_true);
+    // When cheirality resolves the ambiguity (no "ambiguity" in the detail) the pose is right.
+    if (!Contains(r.detail, "ambiguity")) {
+      EXPECT_LT(RotationErrorDeg(s.gt_cam1_from_cam0.R, r.cam1_from_cam0.R), 0.5) << r.detail;
+      EXPECT_LT(TranslationErrorDeg(s.gt_cam1_from_cam0.t, r.cam1_from_cam0.t), 2.0) << r.detail;
+    }
+  }
+}
+
+TEST(HomographyModels, DecompositionContainsTheTruePose) {
+  for (uint64_t seed = 0; seed < 6; ++seed) {
+    SyntheticSceneOptions o;
+    o.type = SceneType::kPlanar;
+    o.noise_px = 0;
+    o.outlier_ratio = 0;
+    o.num_points = 200;
+    o.seed = seed;
+    const SyntheticScene s = MakeSyntheticScene(o);
+    const NormalizedMatches m =
+        NormalizeMatches(s.camera0, s.camera1, s.matches.x0, s.matches.x1);
+    std::vector<int> idx(200);
+    for (int i = 0; i < 200; ++i) idx[i] = i;
+    Eigen::Matrix3d H;
+    ASSERT_TRUE(FitHomography(m, idx, &H));
+    const std::vector<RelativePose> poses = DecomposeHomography(H, m, idx);
+    ASSERT_EQ(poses.size(), 4u);
+    int matches = 0;
+    for (const RelativePose& p : poses) {
+      if (RotationErrorDeg(s.gt_cam1_from_cam0.R, p.R) < 1e-6 &&
+          TranslationErrorDeg(s.gt_cam1_from_cam0.t, p.t) < 1e-6) {
+        ++matches;
+        EXPECT_EQ(CountInFront(p, m.x0, m.x1, idx), 200);
+      }
+    }
+    EXPECT_EQ(matches, 1) << "seed " << seed;
+    // The sign of H does not matter.
+    EXPECT_EQ(DecomposeHomography(-2.0 * H, m, idx).size(), 4u);
   }
 }
 
