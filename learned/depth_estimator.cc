@@ -32,8 +32,8 @@ class FileDepth : public DepthEstimator {
     }
     out.depth = d;
     out.confidence = cv::Mat(size, CV_32F, cv::Scalar(1.0f));
-    out.confidence.setTo(0.0f, d != d);
-    out.counts["valid_pixels"] = cv::countNonZero(d == d);
+    out.confidence.setTo(0.0f, ValidDepthMask(d) == 0);
+    out.counts["valid_pixels"] = CountValidDepth(d);
     return out;
   }
   std::string Name() const override { return "file"; }
@@ -69,6 +69,19 @@ void DepthInput::Validate(bool check_hypotheses) const {
                                   std::to_string(num_hypotheses));
   }
 }
+
+cv::Mat ValidDepthMask(const cv::Mat& depth) {
+  CV_Assert(depth.type() == CV_32FC1);
+  cv::Mat mask(depth.size(), CV_8U);
+  for (int y = 0; y < depth.rows; ++y) {
+    const float* d = depth.ptr<float>(y);
+    uchar* m = mask.ptr<uchar>(y);
+    for (int x = 0; x < depth.cols; ++x) m[x] = std::isfinite(d[x]) && d[x] > 0 ? 255 : 0;
+  }
+  return mask;
+}
+
+int CountValidDepth(const cv::Mat& depth) { return cv::countNonZero(ValidDepthMask(depth)); }
 
 cv::Mat ToGrayFloat(const cv::Mat& image) {
   cv::Mat gray, out;

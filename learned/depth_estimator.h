@@ -54,6 +54,11 @@ std::unique_ptr<DepthEstimator> MakeDepthEstimator(const std::string& spec);
 // Implemented in depth_torchscript_torch.cc (built only with libtorch).
 std::unique_ptr<DepthEstimator> MakeTorchScriptDepthEstimator(const std::string& path);
 
+// 255 where the depth is finite and > 0, else 0. (cv::compare(m, m, CMP_NE) does not flag
+// NaN reliably on the vectorized path, so masks of unknown depth go through this.)
+cv::Mat ValidDepthMask(const cv::Mat& depth);
+int CountValidDepth(const cv::Mat& depth);
+
 // Converts an 8-bit BGR/gray image to CV_32FC1 gray in [0, 255].
 cv::Mat ToGrayFloat(const cv::Mat& image);
 

@@ -94,10 +94,10 @@ class TorchScriptDepth : public DepthEstimator {
     if (o.dim() == 2) {
       cv::Mat d = ToMat(o);
       if (d.size() != input.image0.size()) cv::resize(d, d, input.image0.size(), 0, 0, cv::INTER_LINEAR);
-      d.setTo(std::numeric_limits<float>::quiet_NaN(), d <= 0);
+      d.setTo(std::numeric_limits<float>::quiet_NaN(), ValidDepthMask(d) == 0);
       out.depth = d;
       out.confidence = cv::Mat(d.size(), CV_32F, cv::Scalar(1.0f));
-      out.confidence.setTo(0.0f, d != d);
+      out.confidence.setTo(0.0f, ValidDepthMask(d) == 0);
     } else if (o.dim() == 3 && o.size(0) == L) {
       out.depth.create(H, W, CV_32F);
       out.confidence.create(H, W, CV_32F);
@@ -128,7 +128,7 @@ class TorchScriptDepth : public DepthEstimator {
       throw std::runtime_error("TorchScript depth model '" + path_ +
                                "': output must be a depth map or a 1 x L x H x W cost volume");
     }
-    out.counts["valid_pixels"] = cv::countNonZero(out.depth == out.depth);
+    out.counts["valid_pixels"] = CountValidDepth(out.depth);
     return out;
   }
   std::string Name() const override { return "torchscript"; }

@@ -29,17 +29,18 @@ double MsSince(Clock::time_point t0) {
 }
 
 constexpr int kCostMax = 1000;
-// Cost of a hypothesis whose warp leaves image 1: a little worse than "uncorrelated", so
-// it loses against real evidence but lets the aggregation fill occluded borders.
-constexpr int16_t kOutsideCost = 600;
-constexpr float kMinVariance = 1.0f;  // gray-level variance below which ZNCC is undefined
+// Cost of a hypothesis whose warp leaves image 1: no evidence, like an uncorrelated window,
+// so the aggregation fills out-of-view borders from their neighbours.
+constexpr int16_t kOutsideCost = kCostMax / 2;
+// Peak ratio 1 - best / second best at or below which a pixel counts as a tie (rejected).
+constexpr double kMinPeakRatio = 0.005;
 constexpr int kCensusRadius = 3;      // 7x7 census, 48 bits
 constexpr int16_t kSentinel = 16000;  // > any path cost, small enough that +P1 fits int16
 
 // Everything the cost stage needs for one sweep direction (image a -> image b).
 struct Sweep {
   cv::Mat gray_a, gray_b;        // CV_32F
-  cv::Mat mu_a, inv_sigma_a;     // box mean and 1 / deviation (0 where flat) of image a
+  cv::Mat mu_a, inv_sigma_a;     // box mean and 1 / sqrt(variance + eps) of image a
   cv::Mat census_a;              // CV_64F bits reinterpret (census), else empty
   std::vector<Eigen::Matrix3d> homographies;  // a -> b per hypothesis
   int width = 0, height = 0, num = 0;
@@ -111,14 +112,17 @@ void VisibleColumns(const Eigen::Matrix3d& H, int y, int W, int Hb, int* x0, int
   *x1 = std::clamp(static_cast<int>(std::floor(hi + 1e-9)) + 1, *x0, W);
 }
 
-// ZNCC cost of one row: 500 * (1 - rho), rho = cov / (sigma_a sigma_b), with the inverse
-// deviations set to 0 where the window is flat (rho = 0: no evidence).
+// ZNCC cost of one row: 500 * (1 - rho) with the regularized correlation
+// rho = cov / sqrt((var_a + eps) (var_b + eps)): windows whose variance is at the level of
+// the image noise (eps) get rho near 0, no evidence, instead of a random correlation.
+// `isa` holds 1 / sqrt(var_a + eps).
 void ZnccRow(const float* ma, const float* isa, const float* mb, const float* m11,
-             const float* m01, int x0, int x1, int16_t* out) {
+             const float* m01, float eps, int x0, int x1, int16_t* out) {
   const float half = 0.5f * kCostMax;
   int x = x0;
 #ifdef __SSE2__
-  const __m128 vmin = _mm_set1_ps(kMinVariance), one = _mm_set1_ps(1.f), neg = _mm_set1_ps(-1.f);
+  const __m128 veps = _mm_set1_ps(eps), zero = _mm_setzero_ps(), one = _mm_set1_ps(1.f),
+               neg = _mm_set1_ps(-1.f);
   const __m128 vhalf = _mm_set1_ps(half), round = _mm_set1_ps(0.5f);
   for (; x + 8 <= x1; x += 8) {
     __m128i packed[2];
@@ -126,8 +130,7 @@ void ZnccRow(const float* ma, const float* isa, const float* mb, const float* m1
       const int i = x + 4 * k;
       const __m128 b = _mm_loadu_ps(mb + i);
       const __m128 varb = _mm_sub_ps(_mm_loadu_ps(m11 + i), _mm_mul_ps(b, b));
-      const __m128 ok = _mm_cmpge_ps(varb, vmin);
-      const __m128 isb = _mm_and_ps(_mm_rsqrt_ps(_mm_max_ps(varb, vmin)), ok);
+      const __m128 isb = _mm_rsqrt_ps(_mm_add_ps(_mm_max_ps(varb, zero), veps));
       const __m128 cov = _mm_sub_ps(_mm_loadu_ps(m01 + i), _mm_mul_ps(_mm_loadu_ps(ma + i), b));
       __m128 rho = _mm_mul_ps(_mm_mul_ps(cov, _mm_loadu_ps(isa + i)), isb);
       rho = _mm_min_ps(_mm_max_ps(rho, neg), one);
@@ -139,7 +142,7 @@ void ZnccRow(const float* ma, const float* isa, const float* mb, const float* m1
 #endif
   for (; x < x1; ++x) {
     const float varb = m11[x] - mb[x] * mb[x];
-    const float isb = varb >= kMinVariance ? 1.0f / std::sqrt(varb) : 0.0f;
+    const float isb = 1.0f / std::sqrt(std::max(varb, 0.0f) + eps);
     const float rho = std::clamp((m01[x] - ma[x] * mb[x]) * isa[x] * isb, -1.0f, 1.0f);
     out[x] = static_cast<int16_t>(half * (1.0f - rho) + 0.5f);
   }
@@ -202,7 +205,8 @@ void ComputeBandCosts(const Sweep& s, const PlaneSweepOptions& o, int y0, int y1
             out[x] = static_cast<int16_t>(hb[x] * (kCostMax / 48.0f) + 0.5f);
         } else {
           ZnccRow(s.mu_a.ptr<float>(y), s.inv_sigma_a.ptr<float>(y), mu_b.ptr<float>(y - e0),
-                  m11.ptr<float>(y - e0), m01.ptr<float>(y - e0), x0, x1, out);
+                  m11.ptr<float>(y - e0), m01.ptr<float>(y - e0),
+                  static_cast<float>(o.zncc_eps), x0, x1, out);
         }
       }
     }
@@ -326,9 +330,8 @@ SweepResult RunSweep(const cv::Mat& gray_a, const cv::Mat& gray_b, const Camera&
     cv::multiply(gray_a, gray_a, sq);
     const cv::Mat var_a = Box(sq, o.window_radius) - s.mu_a.mul(s.mu_a);
     cv::Mat sigma;
-    cv::sqrt(cv::max(var_a, kMinVariance), sigma);
+    cv::sqrt(cv::max(var_a, 0.0) + o.zncc_eps, sigma);
     cv::divide(1.0, sigma, s.inv_sigma_a);
-    s.inv_sigma_a.setTo(0.0f, var_a < kMinVariance);
   }
   const size_t n = static_cast<size_t>(W) * H * Lv;
   // Uninitialized on purpose: every element is written before it is read.
@@ -381,14 +384,15 @@ SweepResult RunSweep(const cv::Mat& gray_a, const cv::Mat& gray_b, const Camera&
   t0 = Clock::now();
   res.depth.create(H, W, CV_32F);
   res.confidence.create(H, W, CV_32F);
+  cv::Mat rejected(H, W, CV_8U);
   const Eigen::Matrix3d Ka_inv = cam_a.K().inverse();
   const RelativePose pose = NormalizedPose(b_from_a);
-  const float nan = std::numeric_limits<float>::quiet_NaN();
   cv::parallel_for_(cv::Range(0, H), [&](const cv::Range& range) {
     std::vector<int> total(L);
     for (int y = range.start; y < range.end; ++y) {
       float* dep = res.depth.ptr<float>(y);
       float* conf = res.confidence.ptr<float>(y);
+      uchar* rej = rejected.ptr<uchar>(y);
       for (int x = 0; x < W; ++x) {
         const size_t idx = (static_cast<size_t>(y) * W + x) * Lv;
         if (sgm) {
@@ -415,13 +419,18 @@ SweepResult RunSweep(const cv::Mat& gray_a, const cv::Mat& gray_b, const Camera&
           const Eigen::Vector2d pb = cam_b.Project(Xb);
           visible = pb.x() >= -0.5 && pb.y() >= -0.5 && pb.x() <= W - 0.5 && pb.y() <= H - 0.5;
         }
-        dep[x] = visible ? static_cast<float>(depth) : nan;
+        dep[x] = static_cast<float>(depth);  // kept: filled from the neighbours by SGM
         conf[x] = visible && second > 0 && second < std::numeric_limits<int>::max()
                       ? static_cast<float>(std::clamp(1.0 - double(total[best]) / second, 0.0, 1.0))
                       : 0.f;
+        // A winner on the bound of the swept range, or a tie, locates no minimum.
+        rej[x] = best == 0 || best == L - 1 || !(conf[x] > kMinPeakRatio) ? 255 : 0;
       }
     }
   });
+  if (o.median_size > 1) cv::medianBlur(res.depth, res.depth, o.median_size);  // speckles
+  res.depth.setTo(std::numeric_limits<float>::quiet_NaN(), rejected);
+  res.confidence.setTo(0.0f, rejected);
   res.timings_ms["wta"] = MsSince(t0);
   return res;
 }
@@ -456,13 +465,34 @@ int LeftRightCheck(cv::Mat& depth_a, cv::Mat& conf_a, const cv::Mat& depth_b,
   return dropped;
 }
 
+// Fills NaN pixels with the depth of the nearest accepted pixel (L2 distance), a choice
+// that favours neither the foreground nor the background. Returns the number filled.
+int FillWithNearest(cv::Mat& depth) {
+  const cv::Mat invalid = ValidDepthMask(depth) == 0;
+  const int n = cv::countNonZero(invalid);
+  if (n == 0 || n == static_cast<int>(depth.total())) return 0;
+  cv::Mat dist, labels;
+  // Zero pixels of the source are the accepted ones; each gets its own label.
+  cv::distanceTransform(invalid, dist, labels, cv::DIST_L2, cv::DIST_MASK_5, cv::DIST_LABEL_PIXEL);
+  double max_label;
+  cv::minMaxLoc(labels, nullptr, &max_label);
+  std::vector<float> value(static_cast<size_t>(max_label) + 1, std::numeric_limits<float>::quiet_NaN());
+  for (int y = 0; y < depth.rows; ++y)
+    for (int x = 0; x < depth.cols; ++x)
+      if (!invalid.at<uchar>(y, x)) value[labels.at<int>(y, x)] = depth.at<float>(y, x);
+  for (int y = 0; y < depth.rows; ++y)
+    for (int x = 0; x < depth.cols; ++x)
+      if (invalid.at<uchar>(y, x)) depth.at<float>(y, x) = value[labels.at<int>(y, x)];
+  return n;
+}
+
 }  // namespace
 
 PlaneSweepOptions PlaneSweepOptions::FromSpec(const std::string& spec) {
   const SpecParams p = ParseSpecParams(spec, "--method");
   if (p.name != "plane-sweep") throw std::invalid_argument("--method '" + spec + "': not a plane sweep");
   p.CheckKeys({"cost", "window", "agg", "box", "p1", "p2", "subpixel", "lr", "lr_tol", "budget_mb",
-               "threads"});
+               "threads", "eps", "median", "fill"});
   PlaneSweepOptions o;
   if (p.Has("cost")) {
     const std::string c = p.values.at("cost");
@@ -483,14 +513,18 @@ PlaneSweepOptions PlaneSweepOptions::FromSpec(const std::string& spec) {
   o.p1 = p.GetInt("p1", o.p1);
   o.p2 = p.GetInt("p2", o.p2);
   o.subpixel = p.GetInt("subpixel", 1) != 0;
-  o.left_right_check = p.GetInt("lr", 0) != 0;
+  o.left_right_check = p.GetInt("lr", o.left_right_check ? 1 : 0) != 0;
+  o.fill_rejected = p.GetInt("fill", o.fill_rejected ? 1 : 0) != 0;
   o.lr_tolerance = p.GetDouble("lr_tol", o.lr_tolerance);
   o.memory_budget_mb = p.GetDouble("budget_mb", o.memory_budget_mb);
   o.threads = p.GetInt("threads", o.threads);
+  o.zncc_eps = p.GetDouble("eps", o.zncc_eps);
+  o.median_size = p.GetInt("median", o.median_size);
   if (o.window_radius < 1 || o.window_radius > 15 || o.box_radius < 0 || o.p1 < 0 || o.p2 < o.p1 ||
-      o.p2 > 4000 || o.lr_tolerance <= 0 || o.memory_budget_mb <= 0 || o.threads < 0)
+      o.p2 > 4000 || o.lr_tolerance <= 0 || o.memory_budget_mb <= 0 || o.threads < 0 || !(o.zncc_eps > 0) ||
+      (o.median_size != 0 && o.median_size != 1 && o.median_size != 3 && o.median_size != 5))
     throw std::invalid_argument("'" + spec + "': parameter out of range (window 1..15, box >= 0, "
-                                "0 <= p1 <= p2 <= 4000, lr_tol > 0, budget_mb > 0, threads >= 0)");
+                                "0 <= p1 <= p2 <= 4000, lr_tol > 0, budget_mb > 0, threads >= 0, eps > 0, median 0|3|5)");
   return o;
 }
 
@@ -499,8 +533,9 @@ std::string PlaneSweepOptions::ToString() const {
   std::ostringstream s;
   s << "cost=" << (cost == SweepCost::kZncc ? "zncc" : "census") << ",window=" << window_radius
     << ",agg=" << kAgg[static_cast<int>(aggregation)] << ",box=" << box_radius << ",p1=" << p1
-    << ",p2=" << p2 << ",subpixel=" << subpixel << ",lr=" << left_right_check
-    << ",lr_tol=" << lr_tolerance << ",budget_mb=" << memory_budget_mb;
+    << ",p2=" << p2 << ",subpixel=" << subpixel << ",lr=" << left_right_check << ",fill=" << fill_rejected
+    << ",lr_tol=" << lr_tolerance << ",budget_mb=" << memory_budget_mb << ",eps=" << zncc_eps
+    << ",median=" << median_size;
   return s.str();
 }
 
@@ -551,9 +586,11 @@ DepthMap PlaneSweepDepth::Estimate(const DepthInput& input) {
         LeftRightCheck(r0.depth, r0.confidence, r1.depth, input.camera0, input.camera1, pose,
                        1.0 / (L * input.min_depth), options_.lr_tolerance);
   }
+  out.counts["rejected"] = static_cast<double>(r0.depth.total()) - CountValidDepth(r0.depth);
+  if (options_.fill_rejected) FillWithNearest(r0.depth);
   out.depth = r0.depth;
   out.confidence = r0.confidence;
-  out.counts["valid_pixels"] = cv::countNonZero(out.depth == out.depth);
+  out.counts["valid_pixels"] = CountValidDepth(out.depth);
   out.counts["volume_mib"] = bytes / (1024.0 * 1024.0);
   out.timings_ms["total"] = MsSince(t_start);
   return out;

@@ -64,7 +64,7 @@ DepthMap TriangulateFlow(const cv::Mat& flow, const Camera& cam0, const Camera& 
       }
     }
   });
-  out.counts["valid_pixels"] = cv::countNonZero(out.depth == out.depth);
+  out.counts["valid_pixels"] = CountValidDepth(out.depth);
   return out;
 }
 

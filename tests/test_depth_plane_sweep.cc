@@ -145,6 +145,21 @@ TEST(PlaneSweep, SubHypothesisRefinementBeatsTheHypothesisGrid) {
   EXPECT_LT(m1, 0.5 * m0);
 }
 
+TEST(PlaneSweep, RejectedPixelsAreNaNOrFilled) {
+  // Image 1 sees only part of image 0: the out-of-view pixels fail the left-right check.
+  const PlaneScene s = RenderPlane(Eigen::Vector3d::UnitZ(), 5.0, 200, 150, 7);
+  const DepthMap holes = MakeDepthEstimator("plane-sweep")->Estimate(MakeInput(s, 3.0, 64));
+  const int unknown = static_cast<int>(holes.depth.total()) - CountValidDepth(holes.depth);
+  EXPECT_GT(unknown, 0.1 * holes.depth.total());
+  EXPECT_EQ(holes.counts.at("rejected"), unknown);
+  const DepthMap filled = MakeDepthEstimator("plane-sweep:fill=1")->Estimate(MakeInput(s, 3.0, 64));
+  EXPECT_EQ(CountValidDepth(filled.depth), static_cast<int>(filled.depth.total()));
+  // Filled pixels keep confidence 0 and take plausible (plane) depths here.
+  const cv::Mat plausible = (filled.depth > 4.0) & (filled.depth < 6.5);
+  EXPECT_GT(cv::countNonZero(plausible), 0.93 * filled.depth.total());
+  EXPECT_EQ(cv::countNonZero(filled.confidence > 0), cv::countNonZero(holes.confidence > 0));
+}
+
 TEST(PlaneSweep, MemoryBudgetAndBadInput) {
   const PlaneScene s = RenderPlane(Eigen::Vector3d::UnitZ(), 5.0, 120, 90, 4);
   EXPECT_EQ(PlaneSweepVolumeBytes(120, 90, 64, PlaneSweepOptions{}), 120u * 90 * 64 * 2 * 3);
