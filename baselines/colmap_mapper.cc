@@ -97,7 +97,7 @@ PoseResult RunColmapMapper(const BaselineInput& input) {
   std::vector<std::string> args = {"mapper", "--database_path", ws.database().string(),
                                    "--image_path", ws.images().string(), "--output_path",
                                    sparse.string(), "--random_seed",
-                                   std::to_string(input.estimator.ransac.seed)};
+                                   ColmapSeedArg(input.estimator.ransac.seed)};
   args.insert(args.end(), kTwoViewMapperOptions.begin(), kTwoViewMapperOptions.end());
   const int rc = ws.Run(args);
   timings["colmap_mapper"] = MsSince(t0);

@@ -65,7 +65,7 @@ PoseResult VerifyMatchesWithColmap(const Camera& camera0, const Camera& camera1,
                  "--SiftMatching.use_gpu", "0", "--SiftMatching.max_num_matches",
                  std::to_string(std::max<size_t>(32768, matches.size())),
                  "--SiftMatching.max_error", threshold, "--random_seed",
-                 std::to_string(options.ransac.seed)});
+                 ColmapSeedArg(options.ransac.seed)});
   result.timings_ms["colmap_matches_importer"] = MsSince(t0);
   t0 = std::chrono::steady_clock::now();
   ColmapDatabase db(ws.database().string());

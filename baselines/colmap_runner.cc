@@ -33,6 +33,8 @@ std::string FindColmapOrThrow(const std::string& baseline) {
       baseline + " needs the 'colmap' program (Debian package colmap); it is not on PATH");
 }
 
+std::string ColmapSeedArg(uint64_t seed) { return std::to_string(seed % 2147483647ULL); }
+
 ColmapWorkspace::ColmapWorkspace(const std::string& baseline)
     : colmap_(FindColmapOrThrow(baseline)) {
   std::random_device rd;

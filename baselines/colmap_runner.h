@@ -2,6 +2,7 @@
 // workspace: a folder with images/, database.db and colmap.log, removed afterwards.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -11,6 +12,9 @@ namespace twoview {
 // Full path of `colmap` found on PATH; throws std::invalid_argument naming the Debian package
 // when it is missing (the COLMAP baselines never fall back silently).
 std::string FindColmapOrThrow(const std::string& baseline = "colmap-two-view");
+
+// `--random_seed` value for a 64-bit seed (COLMAP parses an int).
+std::string ColmapSeedArg(uint64_t seed);
 
 class ColmapWorkspace {
  public:

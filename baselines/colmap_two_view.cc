@@ -78,7 +78,7 @@ void RunColmapSiftMatching(const ColmapWorkspace& ws, const BaselineInput& input
   t0 = std::chrono::steady_clock::now();
   ws.RunOrThrow({"exhaustive_matcher", "--database_path", ws.database().string(),
                  "--SiftMatching.use_gpu", "0", "--random_seed",
-                 std::to_string(input.estimator.ransac.seed)});
+                 ColmapSeedArg(input.estimator.ransac.seed)});
   (*timings_ms)["colmap_exhaustive_matcher"] = MsSince(t0);
 }
 

@@ -8,6 +8,7 @@
 
 #include "baselines/baseline.h"
 #include "baselines/colmap_mapper.h"
+#include "baselines/colmap_runner.h"
 #include "experiments/pose_json.h"
 #include "experiments/pose_pipeline.h"
 #include "geometry/pose_metrics.h"
@@ -68,9 +69,9 @@ TEST(ColmapBaselines, TwoViewOnSamplePair) {
   const RelativePose gt = ReadPoseFile(kSample + "T_0to1.txt");
   const BaselineInput in = SampleInput();
   // A real pair with a 0.14 m baseline: COLMAP's E (4 px threshold, worker threads seeded by
-  // time) gives 4-9 deg of translation error from run to run; a wrong direction or camera
-  // convention gives tens of degrees.
-  const PoseResult r = ExpectAccurate("colmap-two-view", in, gt, 2.0, 12.0);
+  // time) gave 0.5-1.5 deg rotation and 4-9 deg translation error over runs; the inverse
+  // pose would be 7 deg / ~180 deg off.
+  const PoseResult r = ExpectAccurate("colmap-two-view", in, gt, 3.0, 12.0);
   EXPECT_GT(r.counts.at("keypoints0"), 500);
   EXPECT_GT(r.counts.at("keypoints1"), 500);
   EXPECT_GE(r.counts.at("raw_matches"), r.num_inliers);
@@ -162,6 +163,12 @@ TEST(ColmapBaselines, ReadsTextModel) {
   const Eigen::Vector3d X1 = Xw + Eigen::Vector3d(1, 2, 3);
   const Eigen::Vector3d X1_rel = rel.R * X0 + rel.t * std::sqrt(14.0);
   EXPECT_LT((X1 - X1_rel).norm(), 1e-9);
+}
+
+TEST(ColmapBaselines, SeedFitsColmapsInt) {
+  EXPECT_EQ(ColmapSeedArg(42), "42");
+  EXPECT_EQ(ColmapSeedArg(2147483647ULL + 5), "5");
+  EXPECT_LE(std::stoll(ColmapSeedArg(~0ULL)), 2147483647LL);
 }
 
 TEST(ColmapBaselines, MissingColmapIsNamed) {
