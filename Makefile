@@ -15,6 +15,9 @@ ifeq ($(TORCH),1)
 PACKAGES += libtorch-dev python3-torch
 endif
 
+# Relative paths in ccache's hash, so that a second clone reuses the first one's objects.
+export CCACHE_BASEDIR := $(CURDIR)
+
 SAMPLE := data/sample/tum_fr3
 TWOVIEW := $(BUILD_DIR)/bin/twoview
 
