@@ -188,12 +188,8 @@ StudyRunSummary RunStudy(const StudyConfig& config, const StudyRunOptions& optio
   // OpenCV's own thread pool would oversubscribe the cores when J workers run.
   const int previous_threads = cv::getNumThreads();
   if (options.jobs > 1) cv::setNumThreads(1);
-  StudyProgress* progress = nullptr;
-  std::unique_ptr<StudyProgress> progress_owner;
-  if (options.progress) {
-    progress_owner = std::make_unique<StudyProgress>(static_cast<int>(todo.size()), summary.skipped);
-    progress = progress_owner.get();
-  }
+  std::unique_ptr<StudyProgress> progress;
+  if (options.progress) progress = std::make_unique<StudyProgress>(static_cast<int>(todo.size()), summary.skipped);
   std::atomic<size_t> next{0};
   std::atomic<int> not_ok{0}, errors{0};
   std::exception_ptr write_error;
