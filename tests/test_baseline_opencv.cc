@@ -1,6 +1,9 @@
 // OpenCV essential-matrix baselines on synthetic matches with known pose and outliers, the
 // SIFT + five-point baseline on a rendered pair, and the baseline registry.
 #include <algorithm>
+#include <cmath>
+
+#include <opencv2/calib3d.hpp>
 
 #include <gtest/gtest.h>
 
@@ -97,6 +100,34 @@ TEST(OpenCvUsac, SeedMakesItRepeatable) {
     const PoseResult b = EstimateRelativePoseOpenCv(s.camera0, s.camera1, s.matches, m, Options(3));
     EXPECT_EQ(a.inliers, b.inliers) << ToString(m);
     EXPECT_EQ((a.E - b.E).norm(), 0.0) << ToString(m);
+  }
+}
+
+TEST(OpenCvUsac, SameAsOpenCvsFlagsAtSeedZero) {
+  // The flag path runs with random state 0 and at most 1000 iterations: with the same
+  // settings, our UsacParams must reproduce it exactly.
+  const SyntheticScene s = Scene(12);
+  std::vector<cv::Point2d> p0, p1;
+  for (size_t i = 0; i < s.matches.size(); ++i) {
+    p0.emplace_back(s.matches.x0[i].x(), s.matches.x0[i].y());
+    p1.emplace_back(s.matches.x1[i].x(), s.matches.x1[i].y());
+  }
+  cv::Mat K(3, 3, CV_64F);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) K.at<double>(r, c) = s.camera0.K()(r, c);
+  RelativePoseOptions o = Options(0);
+  o.ransac.max_iterations = 1000;
+  for (auto [m, flag] : {std::pair{OpenCvEssentialMethod::kMagsac, int(cv::USAC_MAGSAC)},
+                         std::pair{OpenCvEssentialMethod::kAccurate, int(cv::USAC_ACCURATE)}}) {
+    cv::Mat mask;
+    const cv::Mat E = cv::findEssentialMat(p0, p1, K, flag, 0.999, 1.0, mask);
+    const PoseResult r = EstimateRelativePoseOpenCv(s.camera0, s.camera1, s.matches, m, o);
+    ASSERT_EQ(E.rows, 3);
+    EXPECT_EQ(r.num_inliers, cv::countNonZero(mask)) << ToString(m);
+    double diff = 0;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) diff = std::max(diff, std::abs(E.at<double>(i, j) - r.E(i, j)));
+    EXPECT_LT(diff, 1e-12) << ToString(m);
   }
 }
 
