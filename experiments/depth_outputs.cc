@@ -102,8 +102,6 @@ cv::Mat RenderDepthPreview(const cv::Mat& depth) {
     cv::putText(canvas, s.str(), {depth.cols + pad + bar_w + 6, y + 4}, cv::FONT_HERSHEY_SIMPLEX,
                 font, cv::Scalar::all(0), 1, cv::LINE_AA);
   }
-  cv::putText(canvas, "depth", {depth.cols + pad, std::min(depth.rows - 1, bottom + 9)},
-              cv::FONT_HERSHEY_SIMPLEX, font * 0.8, cv::Scalar::all(0), 1, cv::LINE_AA);
   return canvas;
 }
 

@@ -60,10 +60,13 @@ twoview::DepthInput RectifiedInput(const Pair& p, double max_disparity, int L) {
 
 constexpr double kMaxDisparity640 = 80;  // teddy's 52.75 px at 450 wide, scaled to 640
 
+// Arg 1: the default (with the left-right check, two sweeps); arg 0: one sweep (lr=0).
 void BM_PlaneSweep_640x480_L64(benchmark::State& state) {
   const Pair p = LoadTeddy(cv::Size(640, 480));
   const twoview::DepthInput in = RectifiedInput(p, kMaxDisparity640, 64);
-  twoview::PlaneSweepDepth sweep;
+  twoview::PlaneSweepOptions options;
+  options.left_right_check = state.range(0) != 0;
+  twoview::PlaneSweepDepth sweep(options);
   for (auto _ : state) {
     const twoview::DepthMap m = sweep.Estimate(in);
     for (const auto& [stage, ms] : m.timings_ms) state.counters[stage + "_ms"] = ms;
@@ -95,7 +98,7 @@ void BM_PlaneSweep_Kitti_1242x375_L128(benchmark::State& state) {
   }
 }
 
-BENCHMARK(BM_PlaneSweep_640x480_L64)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_PlaneSweep_640x480_L64)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_StereoSGBM_640x480_D80)->Arg(cv::StereoSGBM::MODE_SGBM)->Arg(cv::StereoSGBM::MODE_HH)
     ->Arg(cv::StereoSGBM::MODE_SGBM_3WAY)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_PlaneSweep_Kitti_1242x375_L128)->Unit(benchmark::kMillisecond)->Iterations(2);
@@ -117,12 +120,12 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   RatioReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
-  const auto sweep = reporter.ms_.find("BM_PlaneSweep_640x480_L64");
-  if (sweep != reporter.ms_.end()) {
+  for (const auto& [sweep_name, sweep_ms] : reporter.ms_) {
+    if (sweep_name.rfind("BM_PlaneSweep_640x480", 0) != 0) continue;
     for (const auto& [name, ms] : reporter.ms_) {
       if (name.rfind("BM_StereoSGBM", 0) != 0) continue;
-      std::printf("ratio plane-sweep / %s = %.2f (%.1f ms vs %.1f ms)\n", name.c_str(),
-                  sweep->second / ms, sweep->second, ms);
+      std::printf("ratio %s / %s = %.2f (%.1f ms vs %.1f ms)\n", sweep_name.c_str(), name.c_str(),
+                  sweep_ms / ms, sweep_ms, ms);
     }
   }
   benchmark::Shutdown();
