@@ -151,6 +151,33 @@ TEST(DepthEstimatorFactory, FileMethodAndTorchscriptWithoutModel) {
   fs::remove_all(dir);
 }
 
+#ifdef TWOVIEW_HAVE_TORCH
+TEST(DepthEstimatorFactory, TorchScriptDepthMapAndCostVolume) {
+  // Models from tests/data/depth/make_torchscript_depth.py.
+  DepthInput in;
+  in.image0 = cv::Mat(24, 32, CV_8UC3, cv::Scalar(1, 2, 3));
+  in.image1 = in.image0.clone();
+  in.camera0 = in.camera1 = Camera(30, 30, 16, 12);
+  in.cam1_from_cam0.t = Eigen::Vector3d(2, 0, 0);
+  in.min_depth = 1.5;
+  in.num_hypotheses = 16;
+  const DepthMap a = MakeDepthEstimator("torchscript:" + kFixtures + "const_depth.pt")->Estimate(in);
+  ASSERT_EQ(a.depth.size(), cv::Size(32, 24));  // upsampled from 16 x 12
+  EXPECT_NEAR(a.depth.at<float>(23, 31), 16 * 1.5 / 9, 1e-5);  // hypotheses[8] = L d_min / 9
+  const DepthMap b = MakeDepthEstimator("torchscript:" + kFixtures + "cost_volume.pt")->Estimate(in);
+  EXPECT_NEAR(b.depth.at<float>(5, 7), 16 * 1.5 / 5, 1e-5);  // minimum at index 4: l = 5
+}
+#else
+TEST(DepthEstimatorFactory, TorchScriptNeedsLibtorch) {
+  try {
+    MakeDepthEstimator("torchscript:" + kFixtures + "const_depth.pt");
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("libtorch"), std::string::npos);
+  }
+}
+#endif
+
 DepthOutputs SmallOutputs() {
   DepthOutputs o;
   const int W = 40, H = 30;
