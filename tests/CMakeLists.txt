@@ -4,7 +4,13 @@ file(GLOB TWOVIEW_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tes
 foreach(src ${TWOVIEW_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE twoview_experiments GTest::gtest_main)
+  # Pure-geometry suites link only the geometry library: every test case runs in its own
+  # process, and a binary that links OpenCV + libtorch spends ~0.8 s CPU just loading them.
+  if(name MATCHES "^test_(geometry|trajectory|depth_metrics)")
+    target_link_libraries(${name} PRIVATE twoview_geometry GTest::gtest_main)
+  else()
+    target_link_libraries(${name} PRIVATE twoview_experiments GTest::gtest_main)
+  endif()
   target_compile_definitions(${name} PRIVATE
     TWOVIEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     TWOVIEW_BINARY="$<TARGET_FILE:twoview>"
