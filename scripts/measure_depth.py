@@ -71,6 +71,8 @@ def run(cmd):
 
 
 def depth_and_eval(tv, work, name, method, img0, img1, intr, pose_json, gt, gt_args, fb):
+    """Runs `twoview depth` and `eval-depth`; for triangulate also on the pixels the plane
+    sweep kept (equal coverage, key "same_pixels")."""
     out = os.path.join(work, "%s_%s" % (name, method))
     cmd = [tv, "depth", "--image0", img0, "--image1", img1, "--intrinsics", intr, "--method", method,
            "--output-dir", out]
@@ -81,6 +83,11 @@ def depth_and_eval(tv, work, name, method, img0, img1, intr, pose_json, gt, gt_a
     m = json.loads(run([tv, "eval-depth", "--pred", os.path.join(out, "depth.pfm"), "--gt", gt,
                         "--scale", "median", "--focal-baseline", str(fb)] + gt_args))
     m["time_ms"] = res["timings_ms"]["depth"]
+    other = os.path.join(work, "%s_plane-sweep" % name, "depth.pfm")
+    if method != "plane-sweep" and os.path.exists(other):
+        m["same_pixels"] = json.loads(run([tv, "eval-depth", "--pred", os.path.join(out, "depth.pfm"),
+                                           "--gt", gt, "--scale", "median", "--focal-baseline", str(fb),
+                                           "--same-pixels-as", other] + gt_args))
     return m
 
 
@@ -115,7 +122,7 @@ def main():
                 rows.append(("middlebury/" + name, m, depth_and_eval(
                     a.twoview, a.work, name, m, os.path.join(d, l), os.path.join(d, r), intr, None,
                     os.path.join(d, gt), ["--gt-format", "middlebury-disparity", "--gt-scale", str(s)], 1.0)))
-            except RuntimeError as e:
+            except (RuntimeError, OSError) as e:
                 rows.append(("middlebury/" + name, m, {"error": str(e)}))
 
     # TUM fr3 clip: frames 3..15 have ground truth; pairs 9..12 frames apart.
@@ -136,7 +143,7 @@ def main():
                     a.twoview, a.work, "tum_%d_%d" % (i, j), m, os.path.join(clip, rgb[i][1]),
                     os.path.join(clip, rgb[j][1]), intr, pose, os.path.join(clip, dep[i][1]),
                     ["--gt-format", "tum-png"], 535.4 * baseline)))
-            except RuntimeError as e:
+            except (RuntimeError, OSError) as e:
                 rows.append(("tum %d->%d" % (i, j), m, {"error": str(e)}))
 
     print("| pair | method | Abs Rel | δ<1.25 | bad-1 px | bad-2 px | D1-all | coverage | time ms |")
@@ -150,6 +157,11 @@ def main():
             pair, m, r["abs_rel"], r["a1"], r["bad_1"], r["bad_2"], r["d1_all"], r["coverage"], r["time_ms"]))
         key = (pair.split()[0].split("/")[0], m)
         sums.setdefault(key, []).append(r["abs_rel"])
+        if "same_pixels" in r:
+            s = r["same_pixels"]
+            print("| %s | %s on plane-sweep pixels | %.4f | %.4f | %.4f | %.4f | %.4f | %.3f | |" % (
+                pair, m, s["abs_rel"], s["a1"], s["bad_1"], s["bad_2"], s["d1_all"], s["coverage"]))
+            sums.setdefault((key[0], m + " (plane-sweep pixels)"), []).append(s["abs_rel"])
     for (ds, m), v in sorted(sums.items()):
         print("mean Abs Rel %s %s: %.4f over %d pairs" % (ds, m, sum(v) / len(v), len(v)))
 

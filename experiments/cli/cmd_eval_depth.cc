@@ -2,6 +2,7 @@
 // truth (definitions in DESIGN.md and geometry/depth_metrics.h), printed as JSON.
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #include <opencv2/imgproc.hpp>
@@ -9,13 +10,14 @@
 #include "experiments/cli/command.h"
 #include "experiments/pose_json.h"
 #include "geometry/depth_metrics.h"
+#include "learned/depth_estimator.h"
 #include "learned/depth_file_io.h"
 
 namespace twoview::cli {
 namespace {
 
 struct EvalDepthArgs {
-  std::string pred, gt, gt_format, scale = "median", crop = "none", output;
+  std::string pred, gt, gt_format, scale = "median", crop = "none", output, same_pixels_as;
   double min_depth = 1e-3, max_depth = 80, focal_baseline = 0, gt_scale = 1, pred_png_scale = 1000;
 };
 
@@ -41,7 +43,14 @@ int RunEvalDepth(const EvalDepthArgs& a) {
     throw std::invalid_argument("--min-depth/--max-depth: need 0 <= min < max");
   if (a.focal_baseline < 0) throw std::invalid_argument("--focal-baseline: must be positive");
   const DepthGtFormat format = DepthGtFormatFromString(a.gt_format.empty() ? GuessFormat(a.gt) : a.gt_format);
-  const cv::Mat pred = ReadDepthFile(a.pred, a.pred_png_scale);
+  cv::Mat pred = ReadDepthFile(a.pred, a.pred_png_scale);
+  if (!a.same_pixels_as.empty()) {
+    // Compare methods at equal coverage: drop pixels the other prediction does not have.
+    const cv::Mat other = ReadDepthFile(a.same_pixels_as, a.pred_png_scale);
+    if (other.size() != pred.size())
+      throw std::invalid_argument("--same-pixels-as " + a.same_pixels_as + ": size differs from --pred");
+    pred.setTo(std::numeric_limits<float>::quiet_NaN(), ValidDepthMask(other) == 0);
+  }
   // Middlebury disparity becomes depth = fb / d (fb = 1 when not given: depth up to scale).
   const cv::Mat gt = ReadGroundTruthDepth(a.gt, format, a.gt_scale, a.focal_baseline > 0 ? a.focal_baseline : 1.0);
   if (pred.size() != gt.size())
@@ -93,6 +102,8 @@ std::function<int()> SetupEvalDepth(CLI::App& app) {
   app.add_option("--max-depth", a->max_depth, "ground truth kept below, prediction clamped")->capture_default_str();
   app.add_option("--crop", a->crop, "none|garg|eigen (KITTI crops)")->capture_default_str();
   app.add_option("--focal-baseline", a->focal_baseline, "focal * baseline: enables D1-all and bad-N rates (disparity = FB / depth)");
+  app.add_option("--same-pixels-as", a->same_pixels_as,
+                 "evaluate only pixels where this other prediction is known (equal coverage)");
   app.add_option("--output", a->output, "JSON file (stdout when absent)");
   return [a]() { return RunEvalDepth(*a); };
 }
