@@ -11,9 +11,7 @@
 
 #include "baselines/baseline.h"
 #include "experiments/pose_json.h"
-#include "learned/flow_matcher.h"
-#include "learned/match_mask.h"
-#include "learned/sparse_matcher.h"
+#include "learned/compute_matches.h"
 
 namespace twoview {
 namespace {
@@ -91,36 +89,12 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePip
     result = RunBaseline(options.baseline, b);
     method = {{"baseline", options.baseline}, {"matcher", options.matcher}, {"mask", options.mask}};
   } else {
-    Correspondences matches;
-    std::map<std::string, double> counts;
-    if (IsSparseMatcherSpec(options.matcher)) {
-      auto matcher = MakeSparseMatcher(options.matcher);
-      t0 = Clock::now();
-      matches = matcher->Match(image0, image1, &counts);
-      timings["matcher"] = MsSince(t0);
-      method = {{"matcher", matcher->Name()}, {"matcher_parameters", matcher->Parameters()}, {"mask", "-"}};
-    } else {
-      auto matcher = MakeFlowMatcher(options.matcher);
-      const MaskSpec mask = MaskSpec::Parse(options.mask);
-      t0 = Clock::now();
-      const FlowField flow = matcher->Compute(image0, image1);
-      timings["matcher"] = MsSince(t0);
-      t0 = Clock::now();
-      MaskContext context;
-      context.image0 = &image0;
-      context.image1 = &image1;
-      context.matcher = matcher.get();
-      context.seed = options.estimator.ransac.seed;
-      const MaskResult kept = ApplyMask(mask, flow, context);
-      matches = SampleFlow(flow, kept);
-      timings["mask"] = MsSince(t0);
-      counts["mask_candidates"] = kept.num_candidates;
-      counts["mask_kept"] = double(kept.locations.size());
-      method = {{"matcher", matcher->Name()}, {"matcher_parameters", matcher->Parameters()},
-                {"mask", mask.text}, {"mask_parameters", kept.parameters}};
-    }
-    result = EstimateRelativePose(cam0, cam1, matches, options.estimator);
-    for (const auto& [k, v] : counts) result.counts[k] = v;
+    MatchingOutput m = ComputeMatches(image0, image1, options.matcher, options.mask, options.estimator.ransac.seed);
+    for (const auto& [k, v] : m.timings_ms) timings[k] = v;
+    method = {{"matcher", m.matcher_name}, {"matcher_parameters", m.matcher_parameters},
+              {"mask", m.mask}, {"mask_parameters", m.mask_parameters}};
+    result = EstimateRelativePose(cam0, cam1, m.matches, options.estimator);
+    for (const auto& [k, v] : m.counts) result.counts[k] = v;
   }
   for (const auto& [k, v] : timings) result.timings_ms[k] = v;
   result.timings_ms["total"] = MsSince(t_start);
