@@ -1,5 +1,6 @@
 #include "experiments/study_config.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -59,9 +60,11 @@ std::string DefaultName(const nlohmann::ordered_json& combo, const std::vector<s
                         const StudyMethod& m) {
   std::string name;
   if (!m.options.baseline.empty()) {
+    // A baseline's matcher and mask join its name only when they vary in this entry.
     name = m.options.baseline;
-    if (combo.contains("matcher")) name += ":" + m.options.matcher;
-    if (combo.contains("mask")) name += "+" + m.options.mask;
+    const auto varies = [&](const char* key) { return std::find(axes.begin(), axes.end(), key) != axes.end(); };
+    if (varies("matcher")) name += ":" + m.options.matcher;
+    if (varies("mask")) name += "+" + m.options.mask;
   } else {
     name = m.options.matcher;
     if (!IsSparseMatcherSpec(m.options.matcher)) name += "+" + m.options.mask;

@@ -74,8 +74,13 @@ methods:
     refine: [true, false]
   - {matcher: sift, threshold_px: 1.0}
   - {matcher: dis, mask: sift, seed: [1, 2], name: "s{seed}"}
+  - {baseline: opencv-ransac, mask: sift}
+  - {baseline: opencv-ransac, mask: [grid, none]}
 )", "inline", "/base");
-  ASSERT_EQ(c.methods.size(), 9u);
+  ASSERT_EQ(c.methods.size(), 12u);
+  EXPECT_EQ(c.methods[9].name, "opencv-ransac");  // a fixed mask stays out of the name
+  EXPECT_EQ(c.methods[9].params["mask"], "sift");
+  EXPECT_EQ(c.methods[11].name, "opencv-ransac+none");
   // Document order: mask is the outer axis, refine the inner one.
   EXPECT_EQ(c.methods[0].name, "dis+sift,refine=true");
   EXPECT_EQ(c.methods[1].name, "dis+sift,refine=false");
@@ -92,7 +97,7 @@ methods:
   EXPECT_EQ(c.name, "inline");
   // JSON is YAML too.
   const StudyConfig j = ParseStudyConfig(
-      R"({"name": "j", "datasets": [{"type": "synthetic"}], "methods": [{"threshold_px": [1, 2]}]})",
+      R"({"name": "j", "datasets": [{"type": "synthetic"}], "methods": [{"mask": "sift", "threshold_px": [1, 2]}]})",
       "j.json", "");
   EXPECT_EQ(j.methods.size(), 2u);
   EXPECT_EQ(j.methods[1].name, "dis+sift,threshold_px=2");

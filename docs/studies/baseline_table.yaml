@@ -3,7 +3,8 @@
 #   twoview report docs/studies/baseline_table.results.jsonl --format latex
 name: baseline_table
 output: baseline_table.results.jsonl
-defaults: {threshold_px: 1.0, seed: 0}
+# matcher and mask also apply to the baselines that run on our matches (opencv-*).
+defaults: {threshold_px: 1.0, seed: 0, matcher: dis, mask: sift}
 datasets:
   - {name: tum_fr3_1hz, type: tum, path: ../../../shared/data/tum_fr3_long_office_household/seq_1hz}
   - {name: strecha_fountain, type: strecha, path: ../../../shared/data/strecha_fountain-P11, max_size: 1600}
