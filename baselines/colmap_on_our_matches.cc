@@ -9,6 +9,7 @@
 #include "baselines/colmap_runner.h"
 #include "baselines/colmap_two_view.h"
 #include "baselines/essential_to_pose.h"
+#include "baselines/estimator_input.h"
 #include "baselines/our_matches.h"
 
 namespace twoview {
@@ -22,19 +23,9 @@ PoseResult VerifyMatchesWithColmap(const Camera& camera0, const Camera& camera1,
                                    int width0, int height0, int width1, int height1,
                                    const Correspondences& matches,
                                    const RelativePoseOptions& options) {
-  camera0.Validate("camera0 intrinsics");
-  camera1.Validate("camera1 intrinsics");
-  if (matches.x0.size() != matches.x1.size())
-    throw std::invalid_argument("matches: x0 and x1 have different sizes");
-  if (!(options.ransac.threshold_px > 0))
-    throw std::invalid_argument("estimator threshold_px must be positive");
+  if (auto too_few = CheckEstimatorInput(camera0, camera1, matches, options)) return *too_few;
   PoseResult result;
   result.num_matches = static_cast<int>(matches.size());
-  if (result.num_matches < std::max(5, options.degeneracy.min_matches)) {
-    result.status = PoseStatus::kDegenerate;
-    result.detail = "too few matches: " + std::to_string(result.num_matches);
-    return result;
-  }
   ColmapWorkspace ws("colmap-on-our-matches");
   auto t0 = std::chrono::steady_clock::now();
   {

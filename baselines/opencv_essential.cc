@@ -7,6 +7,7 @@
 #include <opencv2/core/eigen.hpp>
 
 #include "baselines/essential_to_pose.h"
+#include "baselines/estimator_input.h"
 #include "baselines/our_matches.h"
 
 namespace twoview {
@@ -73,20 +74,9 @@ PoseResult EstimateRelativePoseOpenCv(const Camera& camera0, const Camera& camer
                                       const Correspondences& matches,
                                       OpenCvEssentialMethod method,
                                       const RelativePoseOptions& options) {
-  camera0.Validate("camera0 intrinsics");
-  camera1.Validate("camera1 intrinsics");
-  if (matches.x0.size() != matches.x1.size())
-    throw std::invalid_argument("matches: x0 and x1 have different sizes");
-  if (!(options.ransac.threshold_px > 0))
-    throw std::invalid_argument("estimator threshold_px must be positive");
-
+  if (auto too_few = CheckEstimatorInput(camera0, camera1, matches, options)) return *too_few;
   PoseResult result;
   result.num_matches = static_cast<int>(matches.size());
-  if (result.num_matches < std::max(5, options.degeneracy.min_matches)) {
-    result.status = PoseStatus::kDegenerate;
-    result.detail = "too few matches: " + std::to_string(result.num_matches);
-    return result;
-  }
 
   const auto t0 = std::chrono::steady_clock::now();
   cv::Mat E_cv, mask;
