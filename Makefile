@@ -44,7 +44,8 @@ demo: build
 	@cat $(BUILD_DIR)/demo_pose.json; echo
 	$(TWOVIEW) depth --image0 $(SAMPLE)/rgb0.png --image1 $(SAMPLE)/rgb1.png \
 	  --intrinsics $$(cat $(SAMPLE)/intrinsics.txt) --pose $(BUILD_DIR)/demo_pose.json \
-	  --output-dir $(BUILD_DIR)/demo_depth 2>/dev/null && echo "depth written to $(BUILD_DIR)/demo_depth" || true
+	  --output-dir $(BUILD_DIR)/demo_depth
+	@echo "pose: $(BUILD_DIR)/demo_pose.json; depth, confidence, point cloud, COLMAP model: $(BUILD_DIR)/demo_depth/"
 
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 600
