@@ -256,6 +256,26 @@ TEST(StudyCommand, RunsAndReportsFromTheCommandLine) {
   EXPECT_EQ(WEXITSTATUS(std::system((bin + " study --config " + dir + "/s.yaml --shard 0/2 2>/dev/null").c_str())), 2);
 }
 
+TEST(StudyRunner, RealPairThroughThePosePipeline) {
+  // The shipped TUM sample pair (0.14 m, 3.6 deg) through the real pipeline for two methods.
+  const std::string dir = TempDir("sample");
+  const StudyConfig c = LoadStudyConfig(std::string(TWOVIEW_SOURCE_DIR) + "/tests/data/experiments/sample_study.yaml");
+  StudyRunOptions o;
+  o.jobs = 2;
+  o.progress = false;
+  o.output = dir + "/r.jsonl";
+  EXPECT_EQ(RunStudy(c, o).ran, 2);
+  const auto lines = ReadResultLines({o.output});
+  ASSERT_EQ(lines.size(), 2u);
+  for (const auto& l : lines) {
+    ASSERT_EQ(l["status"], "ok") << l.dump();
+    EXPECT_LT(l["errors"]["rotation_deg"].get<double>(), 0.5) << l["method"];  // measured 0.10
+    EXPECT_LT(l["errors"]["translation_deg"].get<double>(), 6.0) << l["method"];  // measured 3.2-3.6
+    EXPECT_NEAR(l["gt_baseline"].get<double>(), 0.1376, 1e-3);
+    EXPECT_GT(l["num_inliers"].get<int>(), 50);
+  }
+}
+
 TEST(StudyTrajectory, ChainsConsecutivePairsWithGtScale) {
   // A curved path of 30 frames, 0.5 m apart; results of pairs (k, k+1) with unit translations.
   PoseList gt;
