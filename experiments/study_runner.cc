@@ -163,11 +163,11 @@ StudyRunSummary RunStudy(const StudyConfig& config, const StudyRunOptions& optio
   StudyRunSummary summary;
   summary.total = static_cast<int>(jobs.size());
   const auto done = ReadFinishedResults(options.output);
-  std::vector<StudyJob> todo;
+  std::vector<StudyJob> pending;
   for (const StudyJob& job : jobs) {
     const auto it = done.find(StudyResultKey(job.pair->dataset, job.pair->id, job.method->name));
     if (it == done.end()) {
-      todo.push_back(job);
+      pending.push_back(job);
       continue;
     }
     nlohmann::json expected = job.method->params;
@@ -181,7 +181,7 @@ StudyRunSummary RunStudy(const StudyConfig& config, const StudyRunOptions& optio
   if (!note.empty()) std::cerr << "study: " << note << "\n";
   if (options.dry_run) {
     std::cerr << "study: " << summary.total << " jobs (" << summary.skipped << " done, "
-              << todo.size() << " to run) over " << config.methods.size() << " methods\n";
+              << pending.size() << " to run) over " << config.methods.size() << " methods\n";
     return summary;
   }
   ResultsAppender appender(options.output, options.fsync);
@@ -189,14 +189,14 @@ StudyRunSummary RunStudy(const StudyConfig& config, const StudyRunOptions& optio
   const int previous_threads = cv::getNumThreads();
   if (options.jobs > 1) cv::setNumThreads(1);
   std::unique_ptr<StudyProgress> progress;
-  if (options.progress) progress = std::make_unique<StudyProgress>(static_cast<int>(todo.size()), summary.skipped);
+  if (options.progress) progress = std::make_unique<StudyProgress>(static_cast<int>(pending.size()), summary.skipped);
   std::atomic<size_t> next{0};
   std::atomic<int> not_ok{0}, errors{0};
   std::exception_ptr write_error;
   std::mutex error_mutex;
   auto worker = [&] {
-    for (size_t k; (k = next.fetch_add(1)) < todo.size();) {
-      const nlohmann::json line = RunStudyJob(config, todo[k]);
+    for (size_t k; (k = next.fetch_add(1)) < pending.size();) {
+      const nlohmann::json line = RunStudyJob(config, pending[k]);
       const bool ok = line.value("status", "") == "ok";
       if (!ok) ++not_ok;
       if (line.value("status", "") == "error") ++errors;
@@ -205,20 +205,20 @@ StudyRunSummary RunStudy(const StudyConfig& config, const StudyRunOptions& optio
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
         if (!write_error) write_error = std::current_exception();
-        next = todo.size();  // stop taking jobs
+        next = pending.size();  // stop taking jobs
         return;
       }
       if (progress) progress->JobDone(ok);
     }
   };
   std::vector<std::thread> threads;
-  const int workers = std::min<int>(options.jobs, std::max<size_t>(1, todo.size()));
+  const int workers = std::min<int>(options.jobs, std::max<size_t>(1, pending.size()));
   for (int w = 0; w < workers; ++w) threads.emplace_back(worker);
   for (auto& t : threads) t.join();
   if (options.jobs > 1) cv::setNumThreads(previous_threads);
   if (progress) progress->Finish();
   if (write_error) std::rethrow_exception(write_error);
-  summary.ran = static_cast<int>(todo.size());
+  summary.ran = static_cast<int>(pending.size());
   summary.not_ok = not_ok;
   summary.errors = errors;
   return summary;
