@@ -1,5 +1,5 @@
 # The two set-up commands of the README:
-#   make demo   install what is missing, build, run `twoview pose` on the shipped sample pair
+#   make demo   install what is missing, build, run `twoview pose` then `twoview depth` on the shipped pair
 #   make test   install what is missing, build, run every test (ctest)
 # Other targets: deps, build, bench, clean. TORCH=0 skips the optional libtorch packages.
 
