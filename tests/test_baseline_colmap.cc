@@ -30,14 +30,7 @@ BaselineInput SampleInput() {
 }
 
 BaselineInput RenderedInput(bool different_intrinsics, RelativePose* gt) {
-  const test::RenderedPair pair = test::RenderTexturedPlanes(7, different_intrinsics);
-  BaselineInput in;
-  in.image0 = pair.image0;
-  in.image1 = pair.image1;
-  in.camera0 = pair.camera0;
-  in.camera1 = pair.camera1;
-  *gt = pair.gt_cam1_from_cam0;
-  return in;
+  return test::RenderedBaselineInput(7, different_intrinsics, gt);
 }
 
 struct Errors {

@@ -140,16 +140,7 @@ TEST(OpenCvUsac, RejectsBadThreshold) {
                std::invalid_argument);
 }
 
-BaselineInput Rendered(RelativePose* gt) {
-  const test::RenderedPair pair = test::RenderTexturedPlanes(3);
-  BaselineInput in;
-  in.image0 = pair.image0;
-  in.image1 = pair.image1;
-  in.camera0 = pair.camera0;
-  in.camera1 = pair.camera1;
-  *gt = pair.gt_cam1_from_cam0;
-  return in;
-}
+BaselineInput Rendered(RelativePose* gt) { return test::RenderedBaselineInput(3, false, gt); }
 
 TEST(BaselinesOnImages, SiftFivePointAndOpenCvOnRenderedPair) {
   RelativePose gt;

@@ -11,6 +11,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "baselines/baseline.h"
 #include "geometry/camera.h"
 #include "geometry/types.h"
 
@@ -99,6 +100,18 @@ inline RenderedPair RenderTexturedPlanes(uint64_t seed, bool different_intrinsic
     DrawPlane(p, texture, pair.camera1, R, t, &pair.image1);
   }
   return pair;
+}
+
+// Baseline input on a rendered pair (seed, optional different intrinsics) and its ground truth.
+inline BaselineInput RenderedBaselineInput(uint64_t seed, bool different_intrinsics, RelativePose* gt) {
+  const RenderedPair pair = RenderTexturedPlanes(seed, different_intrinsics);
+  BaselineInput in;
+  in.image0 = pair.image0;
+  in.image1 = pair.image1;
+  in.camera0 = pair.camera0;
+  in.camera1 = pair.camera1;
+  *gt = pair.gt_cam1_from_cam0;
+  return in;
 }
 
 }  // namespace twoview::test
