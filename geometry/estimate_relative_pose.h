@@ -35,6 +35,8 @@ struct RefineOptions {
   // matchers give 10^5 matches whose extra precision is far below their systematic errors.
   // 0 = no limit.
   int max_matches = 20000;
+  // false: the translation direction stays fixed and only the rotation is refined.
+  bool refine_translation = true;
 };
 
 struct DegeneracyOptions {

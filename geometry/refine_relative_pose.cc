@@ -167,6 +167,7 @@ bool RefineRelativePose(const NormalizedMatches& m, const std::vector<int>& idx,
   }
   problem.SetManifold(q, new ceres::EigenQuaternionManifold());
   problem.SetManifold(t.data(), new ceres::SphereManifold<3>());
+  if (!options.refine_translation) problem.SetParameterBlockConstant(t.data());
 
   ceres::Solver::Options solver_options;
   solver_options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;

@@ -70,7 +70,8 @@ def run(cmd):
     return r.stdout
 
 
-def depth_and_eval(tv, work, name, method, img0, img1, intr, pose_json, gt, gt_args, fb):
+def depth_and_eval(tv, work, name, method, img0, img1, intr, pose_json, gt, gt_args, fb,
+                   extra=()):
     """Runs `twoview depth` and `eval-depth`; for triangulate also on the pixels the plane
     sweep kept (equal coverage, key "same_pixels")."""
     out = os.path.join(work, "%s_%s" % (name, method))
@@ -78,7 +79,7 @@ def depth_and_eval(tv, work, name, method, img0, img1, intr, pose_json, gt, gt_a
            "--output-dir", out]
     if pose_json:
         cmd += ["--pose", pose_json]
-    run(cmd)
+    run(cmd + list(extra))
     res = json.load(open(os.path.join(out, "result.json")))
     m = json.loads(run([tv, "eval-depth", "--pred", os.path.join(out, "depth.pfm"), "--gt", gt,
                         "--scale", "median", "--focal-baseline", str(fb)] + gt_args))
@@ -99,6 +100,8 @@ def main():
     ap.add_argument("--work", default=tempfile.mkdtemp(prefix="measure_depth_"))
     ap.add_argument("--focal-factor", type=float, default=1.2,
                     help="Middlebury has no calibration: f = factor * width")
+    ap.add_argument("--refine-pose", default="none", choices=["none", "rotation", "full"],
+                    help="`twoview depth --refine-pose` for the TUM pairs (ground-truth pose polished on the images)")
     a = ap.parse_args()
     os.makedirs(a.work, exist_ok=True)
     rows = []
@@ -142,7 +145,7 @@ def main():
                 rows.append(("tum %d->%d (%.1f cm)" % (i, j, 100 * baseline), m, depth_and_eval(
                     a.twoview, a.work, "tum_%d_%d" % (i, j), m, os.path.join(clip, rgb[i][1]),
                     os.path.join(clip, rgb[j][1]), intr, pose, os.path.join(clip, dep[i][1]),
-                    ["--gt-format", "tum-png"], 535.4 * baseline)))
+                    ["--gt-format", "tum-png"], 535.4 * baseline, ["--refine-pose", a.refine_pose])))
             except (RuntimeError, OSError) as e:
                 rows.append(("tum %d->%d" % (i, j), m, {"error": str(e)}))
 

@@ -20,16 +20,24 @@ using testing::SampleIntrinsics;
 using testing::SamplePath;
 using testing::TempDir;
 
-// The sample's ground-truth pose as the JSON `twoview pose` writes.
-std::string WriteGtPoseJson(const TempDir& dir) {
+// The sample's ground-truth pose as the JSON `twoview pose` writes, its rotation optionally
+// turned by `turn_deg` about the optical axis.
+std::string WriteGtPoseJson(const TempDir& dir, double turn_deg = 0, const std::string& name = "pose.json") {
   std::ifstream in(SamplePath("T_0to1.txt"));
   double T[16];
   for (double& v : T) in >> v;
+  const double c = std::cos(turn_deg * M_PI / 180), s = std::sin(turn_deg * M_PI / 180);
+  double R[9];
+  for (int j = 0; j < 3; ++j) {  // Rz(turn) * R
+    R[j] = c * T[j] - s * T[4 + j];
+    R[3 + j] = s * T[j] + c * T[4 + j];
+    R[6 + j] = T[8 + j];
+  }
   nlohmann::json j;
   j["status"] = "ok";
-  j["cam1_from_cam0"]["R"] = {{T[0], T[1], T[2]}, {T[4], T[5], T[6]}, {T[8], T[9], T[10]}};
+  j["cam1_from_cam0"]["R"] = {{R[0], R[1], R[2]}, {R[3], R[4], R[5]}, {R[6], R[7], R[8]}};
   j["cam1_from_cam0"]["t"] = {T[3], T[7], T[11]};
-  const std::string path = dir / "pose.json";
+  const std::string path = dir / name;
   std::ofstream(path) << j.dump();
   return path;
 }
@@ -114,6 +122,27 @@ TEST(DepthCli, TriangulatedFlowAndEvalDepth) {
   EXPECT_EQ(r.exit_code, 2);
 }
 
+TEST(DepthCli, RefinePosePolishesAWrongRotation) {
+  // The ground truth with 0.5 deg of extra roll: about 1.5 px of epipolar error at the image
+  // border. Rotation-only polishing takes most of it out and keeps t.
+  TempDir dir;
+  const std::string pose = WriteGtPoseJson(dir, 0.5), out = dir / "tri";
+  auto r = RunTwoview(DepthArgs(pose, out) + " --max-size 320 --method triangulate --refine-pose rotation");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(testing::ReadAll(out + "/result.json"));
+  const nlohmann::json& p = j["pose_refinement"];
+  EXPECT_EQ(p["mode"], "rotation");
+  EXPECT_TRUE(p["ok"].get<bool>());
+  EXPECT_GT(p["matches"].get<int>(), 300);
+  EXPECT_GT(p["rotation_change_deg"].get<double>(), 0.3);
+  EXPECT_LT(p["rotation_change_deg"].get<double>(), 0.7);
+  EXPECT_LT(p["translation_change_deg"].get<double>(), 1e-9);
+  EXPECT_LT(p["median_sampson_after_px"].get<double>(), 0.5 * p["median_sampson_before_px"].get<double>());
+  // The depth used the polished pose, not the given one.
+  const double r_used = j["cam1_from_cam0"]["R"][0][1], r_given = p["cam1_from_cam0_given"]["R"][0][1];
+  EXPECT_GT(std::abs(r_used - r_given), 1e-3);
+}
+
 TEST(DepthCli, BadInputExitsTwoAndWritesNothing) {
   TempDir dir;
   const std::string pose = WriteGtPoseJson(dir), out = dir / "out";
@@ -129,7 +158,8 @@ TEST(DepthCli, BadInputExitsTwoAndWritesNothing) {
        {DepthArgs(dir / "broken.json", out), DepthArgs(dir / "nopose.json", out),
         DepthArgs(dir / "missing.json", out), DepthArgs(pose, out) + " --min-depth -1",
         DepthArgs(pose, out) + " --min-depth 0", DepthArgs(pose, out) + " --method bogus",
-        DepthArgs(pose, out) + " --num-hypotheses 1", sizes_differ}) {
+        DepthArgs(pose, out) + " --num-hypotheses 1", DepthArgs(pose, out) + " --refine-pose bogus",
+        sizes_differ}) {
     SCOPED_TRACE(args);
     const auto r = RunTwoview(args);
     EXPECT_EQ(r.exit_code, 2) << r.err;

@@ -14,6 +14,8 @@
 #include "experiments/pose_json.h"
 #include "experiments/pose_pipeline.h"
 #include "geometry/plane_sweep_geometry.h"
+#include "geometry/polish_pose.h"
+#include "learned/compute_matches.h"
 #include "learned/depth_estimator.h"
 #include "learned/flow_matcher.h"
 #include "learned/sparse_matcher.h"
@@ -33,6 +35,7 @@ struct DepthArgs {
   bool min_depth_given = false;
   int max_size = 0;
   float min_confidence = 0;
+  std::string refine_pose = "none";  // none | rotation | full
   PosePipelineOptions pipeline;
   EstimatorFlags estimator;
 };
@@ -66,6 +69,8 @@ int RunDepth(DepthArgs& a) {
     throw std::invalid_argument("--num-hypotheses: must be at least 2, got " + std::to_string(a.num_hypotheses));
   if (a.min_depth < 0 || !std::isfinite(a.min_depth) || (a.min_depth == 0 && a.min_depth_given))
     throw std::invalid_argument("--min-depth: must be positive, got " + std::to_string(a.min_depth));
+  if (a.refine_pose != "none" && a.refine_pose != "rotation" && a.refine_pose != "full")
+    throw std::invalid_argument("--refine-pose: must be none, rotation or full, got '" + a.refine_pose + "'");
   auto estimator = MakeDepthEstimator(a.method);
   Camera cam0 = Camera::FromString(a.intrinsics, "--intrinsics");
   Camera cam1 = a.intrinsics1.empty() ? cam0 : Camera::FromString(a.intrinsics1, "--intrinsics1");
@@ -131,6 +136,27 @@ int RunDepth(DepthArgs& a) {
     }
     pose = p.result.cam1_from_cam0;
     result["pose_source"] = "estimated";
+  }
+  if (a.refine_pose != "none") {
+    // Polish the pose on dense matches (grid of the flow, forward-backward checked): a pose
+    // from another source can be off the images' epipolar geometry by pixels at short baselines.
+    t0 = Clock::now();
+    const MatchingOutput mo = ComputeMatches(image0, image1, a.pipeline.matcher, "grid+fb", 0);
+    PolishOptions po;
+    po.refine_translation = a.refine_pose == "full";
+    const PolishResult pr = PolishPose(cam0, cam1, mo.matches, pose, po);
+    timings["refine_pose"] = MsSince(t0);
+    result["pose_refinement"] = {{"mode", a.refine_pose}, {"ok", pr.ok}, {"matches", pr.num_matches},
+                                 {"median_sampson_before_px", pr.median_sampson_before_px},
+                                 {"median_sampson_after_px", pr.median_sampson_after_px},
+                                 {"rotation_change_deg", pr.rotation_change_deg},
+                                 {"translation_change_deg", pr.translation_change_deg},
+                                 {"cam1_from_cam0_given", PoseToJson(pose)}};
+    if (!pr.ok) {
+      std::cerr << "twoview: depth: " << pr.detail << "; no depth written\n";
+      return 3;
+    }
+    pose = pr.cam1_from_cam0;
   }
   pose = NormalizedPose(pose);
 
@@ -208,7 +234,10 @@ std::function<int()> SetupDepth(CLI::App& app) {
   app.add_option("--max-size", a->max_size, "downsample so the longer side is at most PX (intrinsics follow)");
   app.add_option("--min-confidence", a->min_confidence, "leave less confident pixels out of cloud.ply and the COLMAP model")
       ->capture_default_str();
-  app.add_option("--matcher", a->pipeline.matcher, "pose estimation without --pose: matcher")->capture_default_str();
+  app.add_option("--refine-pose", a->refine_pose,
+                 "polish the pose on dense flow matches before the depth: none | rotation (t direction kept) | full")
+      ->capture_default_str();
+  app.add_option("--matcher", a->pipeline.matcher, "flow for pose estimation (without --pose) and --refine-pose")->capture_default_str();
   app.add_option("--mask", a->pipeline.mask, "pose estimation without --pose: mask")->capture_default_str();
   app.add_option("--output-dir", a->output_dir, "output folder (replaced atomically)")->required();
   AddEstimatorFlags(app, &a->estimator);
