@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include "experiments/pose_json.h"
@@ -41,6 +42,34 @@ MinDepthResult ChooseMinDepth(const cv::Mat& image0, const cv::Mat& image1, cons
 }
 
 }  // namespace
+
+nlohmann::json DepthMetricsToJson(const DepthMetrics& m) {
+  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  nlohmann::json j;
+  j["abs_rel"] = num(m.abs_rel);
+  j["sq_rel"] = num(m.sq_rel);
+  j["rmse"] = num(m.rmse);
+  j["rmse_log"] = num(m.rmse_log);
+  j["a1"] = num(m.a1);
+  j["a2"] = num(m.a2);
+  j["a3"] = num(m.a3);
+  j["l1_inv"] = num(m.l1_inv);
+  j["sc_inv"] = num(m.sc_inv);
+  j["l1_rel"] = num(m.l1_rel);
+  if (m.has_disparity) {
+    j["d1_all"] = num(m.d1_all);
+    for (const auto& [t, v] : m.bad_rates) {
+      std::ostringstream key;
+      key << "bad_" << t;
+      j[key.str()] = num(v);
+    }
+  }
+  j["scale"] = num(m.scale);
+  j["num_valid"] = m.num_valid;
+  j["num_gt_valid"] = m.num_gt_valid;
+  j["coverage"] = m.coverage;
+  return j;
+}
 
 void DepthPipelineOptions::Validate() const {
   if (num_hypotheses < 2)
@@ -110,6 +139,7 @@ DepthPipelineOutput RunDepthPipeline(const cv::Mat& image0, const cv::Mat& image
     in.min_depth = r.d_min;
     hyp["d_min_source"] = source;
     hyp["triangulated_points"] = r.num_points;
+    hyp["near_outliers"] = r.num_near_outliers;
     hyp["median_sparse_depth"] = r.median_depth;
   }
   if (in.min_depth > 0) {

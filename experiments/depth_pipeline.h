@@ -10,6 +10,7 @@
 #include <opencv2/core.hpp>
 
 #include "geometry/camera.h"
+#include "geometry/depth_metrics.h"
 #include "geometry/types.h"
 #include "learned/depth_estimator.h"
 
@@ -42,5 +43,9 @@ struct DepthPipelineOutput {
 DepthPipelineOutput RunDepthPipeline(const cv::Mat& image0, const cv::Mat& image1, const Camera& camera0,
                                      const Camera& camera1, const RelativePose& cam1_from_cam0,
                                      const DepthPipelineOptions& options, DepthEstimator* estimator = nullptr);
+
+// The metrics as `twoview eval-depth` prints them: abs_rel ... l1_rel, d1_all and bad_N (with
+// a focal-baseline), scale, num_valid, num_gt_valid, coverage; NaN becomes null.
+nlohmann::json DepthMetricsToJson(const DepthMetrics& m);
 
 }  // namespace twoview

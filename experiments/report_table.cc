@@ -48,14 +48,29 @@ const std::vector<Column>& AllColumns() {
       {"rot", "rot (deg)", "Rot", false},     {"trans", "trans (deg)", "Tran", false},
       {"auc5", "AUC@5", "AUC@5", true},       {"auc10", "AUC@10", "AUC@10", true},
       {"auc20", "AUC@20", "AUC@20", true},    {"fail", "fail", "Fail", false},
-      {"time", "time (ms)", "Time (ms)", false}, {"n", "pairs", "Pairs", true}};
+      {"time", "time (ms)", "Time (ms)", false}, {"n", "pairs", "Pairs", true},
+      {"absrel", "Abs Rel", "Abs Rel", false}, {"sqrel", "Sq Rel", "Sq Rel", false},
+      {"rmse", "RMSE", "RMSE", false},         {"rmselog", "RMSE log", "RMSE log", false},
+      {"a1", "δ<1.25", "$\\delta<1.25$", true}, {"a2", "δ<1.25²", "$\\delta<1.25^2$", true},
+      {"a3", "δ<1.25³", "$\\delta<1.25^3$", true}, {"cover", "coverage", "Coverage", true}};
   return cols;
 }
+
+// Column id -> depth_metrics key.
+const std::map<std::string, std::string>& DepthKeys() {
+  static const std::map<std::string, std::string> keys = {
+      {"absrel", "abs_rel"}, {"sqrel", "sq_rel"}, {"rmse", "rmse"}, {"rmselog", "rmse_log"},
+      {"a1", "a1"},          {"a2", "a2"},        {"a3", "a3"},     {"cover", "coverage"}};
+  return keys;
+}
+
+bool IsDepthLine(const nlohmann::json& line) { return GroupField(line, "params.depth") != "-"; }
 const Column& FindColumn(const std::string& id) {
   for (const Column& c : AllColumns())
     if (c.id == id) return c;
   throw std::invalid_argument("unknown report column '" + id +
-                              "' (rot, trans, auc5, auc10, auc20, fail, time, n)");
+                              "' (rot, trans, auc5, auc10, auc20, fail, time, n, absrel, sqrel, rmse, "
+                              "rmselog, a1, a2, a3, cover)");
 }
 
 double Value(const GroupSummary& g, const std::string& id) {
@@ -66,6 +81,11 @@ double Value(const GroupSummary& g, const std::string& id) {
   if (id == "auc20") return 100 * g.auc20;
   if (id == "fail") return g.num_failures;
   if (id == "time") return g.median_time_ms;
+  const auto dk = DepthKeys().find(id);
+  if (dk != DepthKeys().end()) {
+    const auto it = g.depth_mean.find(dk->second);
+    return it == g.depth_mean.end() ? std::numeric_limits<double>::quiet_NaN() : it->second;
+  }
   return g.num_pairs;
 }
 
@@ -75,7 +95,9 @@ std::string Text(double v, const std::string& id, const std::string& format) {
   char buf[64];
   if (id == "fail" || id == "n") std::snprintf(buf, sizeof(buf), "%d", static_cast<int>(v));
   else if (id == "time") std::snprintf(buf, sizeof(buf), "%.1f", v);
-  else if (id == "rot" || id == "trans") std::snprintf(buf, sizeof(buf), "%.3f", v);
+  else if (id == "rot" || id == "trans" || id == "a1" || id == "a2" || id == "a3" || id == "cover")
+    std::snprintf(buf, sizeof(buf), "%.3f", v);
+  else if (DepthKeys().count(id)) std::snprintf(buf, sizeof(buf), "%.4f", v);
   else std::snprintf(buf, sizeof(buf), "%.2f", v);
   return buf;
 }
@@ -188,7 +210,9 @@ std::string LongTable(const std::vector<GroupSummary>& groups, const ReportOptio
     const std::map<std::string, std::string> csv_names = {
         {"rot", "median_rotation_deg"}, {"trans", "median_translation_deg"}, {"auc5", "auc5_percent"},
         {"auc10", "auc10_percent"}, {"auc20", "auc20_percent"}, {"fail", "failures"},
-        {"time", "median_time_ms"}, {"n", "pairs"}};
+        {"time", "median_time_ms"}, {"n", "pairs"}, {"absrel", "mean_abs_rel"}, {"sqrel", "mean_sq_rel"},
+        {"rmse", "mean_rmse"}, {"rmselog", "mean_rmse_log"}, {"a1", "mean_a1"}, {"a2", "mean_a2"},
+        {"a3", "mean_a3"}, {"cover", "mean_coverage"}};
     for (const std::string& c : o.columns) out << "," << csv_names.at(c);
     out << "\n";
     for (const GroupSummary& g : groups) {
@@ -369,7 +393,8 @@ std::vector<GroupSummary> SummarizeResults(const std::vector<nlohmann::json>& li
     std::vector<std::string> key;
     std::vector<std::pair<double, std::string>> order;  // per field: (study index, text)
     std::vector<double> rot, trans, pose, time;
-    int failures = 0;
+    int failures = 0, lines = 0;
+    std::map<std::string, std::vector<double>> depth;  // depth_metrics key -> values
   };
   std::map<std::string, Acc> acc;
   for (const nlohmann::json& line : lines) {
@@ -396,9 +421,20 @@ std::vector<GroupSummary> SummarizeResults(const std::vector<nlohmann::json>& li
           a.order[i].first = std::min(a.order[i].first, NumberOr(line, "method_index", kInf));
       }
     }
+    ++a.lines;
     const auto errors = line.find("errors");
     const bool ok = GroupField(line, "status") == "ok" && errors != line.end() && errors->is_object();
-    if (ok) {
+    if (IsDepthLine(line)) {
+      const auto dm = line.find("depth_metrics");
+      if (GroupField(line, "status") == "ok" && dm != line.end() && dm->is_object()) {
+        for (const auto& [id, key] : DepthKeys()) {
+          const auto v = dm->find(key);
+          if (v != dm->end() && v->is_number()) a.depth[key].push_back(v->get<double>());
+        }
+      } else {
+        ++a.failures;
+      }
+    } else if (ok) {
       const double r = NumberOr(*errors, "rotation_deg", kInf);
       const double t = NumberOr(*errors, "translation_deg", kInf);
       a.rot.push_back(r);
@@ -420,14 +456,23 @@ std::vector<GroupSummary> SummarizeResults(const std::vector<nlohmann::json>& li
   for (const Acc* a : sorted) {
     GroupSummary g;
     g.key = a->key;
-    g.num_pairs = static_cast<int>(a->rot.size());
+    g.num_pairs = a->lines;
     g.num_failures = a->failures;
     g.median_rotation_deg = Median(a->rot);
     g.median_translation_deg = Median(a->trans);
-    const std::vector<double> auc = PoseAuc(a->pose, {5.0, 10.0, 20.0});
-    g.auc5 = auc[0];
-    g.auc10 = auc[1];
-    g.auc20 = auc[2];
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    g.auc5 = g.auc10 = g.auc20 = nan;  // no pose lines (depth only): empty cells
+    if (!a->pose.empty()) {
+      const std::vector<double> auc = PoseAuc(a->pose, {5.0, 10.0, 20.0});
+      g.auc5 = auc[0];
+      g.auc10 = auc[1];
+      g.auc20 = auc[2];
+    }
+    for (const auto& [key, v] : a->depth) {
+      double sum = 0;
+      for (double x : v) sum += x;
+      g.depth_mean[key] = sum / v.size();
+    }
     g.median_time_ms = Median(a->time);
     out.push_back(std::move(g));
   }
@@ -436,6 +481,17 @@ std::vector<GroupSummary> SummarizeResults(const std::vector<nlohmann::json>& li
 
 std::vector<std::string> DefaultReportColumns() {
   return {"rot", "trans", "auc5", "auc10", "auc20", "fail", "time"};
+}
+
+std::vector<std::string> DefaultDepthReportColumns() {
+  return {"absrel", "sqrel", "rmse", "rmselog", "a1", "cover", "fail", "time"};
+}
+
+bool AllDepthResults(const std::vector<nlohmann::json>& lines) {
+  if (lines.empty()) return false;
+  for (const auto& line : lines)
+    if (!IsDepthLine(line)) return false;
+  return true;
 }
 
 std::string FormatReport(const std::vector<GroupSummary>& groups, const ReportOptions& options) {

@@ -1,8 +1,11 @@
 // Summary tables of study results (results.jsonl): per group median rotation / translation
 // error, pose AUC@5/10/20 (SuperGlue; failures count as infinite error), failure count and
-// median time, as Markdown, LaTeX (booktabs, best value in bold) or CSV.
+// median time, as Markdown, LaTeX (booktabs, best value in bold) or CSV. Depth lines (a
+// `depth_metrics` object, experiments/study_depth.h) give per-group means of the depth
+// metrics over the evaluated pairs; their pose columns stay empty.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -34,6 +37,9 @@ struct GroupSummary {
   double median_translation_deg = 0;  // failures count as +inf
   double auc5 = 0, auc10 = 0, auc20 = 0;  // in [0, 1]
   double median_time_ms = 0;
+  // Depth lines: mean over the evaluated pairs of abs_rel, sq_rel, rmse, rmse_log, a1, a2,
+  // a3, coverage (eval-depth's keys); empty without depth lines.
+  std::map<std::string, double> depth_mean;
 };
 
 // Groups lines by the fields. Groups are ordered field by field: "dataset" and "method" by
@@ -42,8 +48,12 @@ struct GroupSummary {
 std::vector<GroupSummary> SummarizeResults(const std::vector<nlohmann::json>& lines,
                                            const std::vector<std::string>& group_by);
 
-// Columns: rot, trans, auc5, auc10, auc20, fail, time, n.
+// Columns: rot, trans, auc5, auc10, auc20, fail, time, n; for depth absrel, sqrel, rmse,
+// rmselog, a1, a2, a3, cover.
 std::vector<std::string> DefaultReportColumns();
+std::vector<std::string> DefaultDepthReportColumns();  // absrel, sqrel, rmse, rmselog, a1, cover, fail, time
+// True when every line is a depth job (its params carry a `depth` method).
+bool AllDepthResults(const std::vector<nlohmann::json>& lines);
 struct ReportOptions {
   std::string format = "md";  // md | latex | csv
   std::vector<std::string> group_by = {"dataset", "method"};

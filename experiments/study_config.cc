@@ -11,6 +11,7 @@
 
 #include "experiments/datasets/options_reader.h"
 #include "experiments/datasets/text_lines.h"
+#include "learned/depth_estimator.h"
 #include "learned/flow_matcher.h"
 #include "learned/match_mask.h"
 #include "learned/sparse_matcher.h"
@@ -59,7 +60,12 @@ std::string ScalarText(const nlohmann::ordered_json& v) {
 std::string DefaultName(const nlohmann::ordered_json& combo, const std::vector<std::string>& axes,
                         const StudyMethod& m) {
   std::string name;
-  if (!m.options.baseline.empty()) {
+  if (m.is_depth) {
+    // A depth method is named by its depth spec; other varying keys are appended below.
+    name = m.depth.method;
+    for (const std::string& a : axes)
+      if (a == "matcher" || a == "mask") name += "," + a + "=" + ScalarText(combo[a]);
+  } else if (!m.options.baseline.empty()) {
     // A baseline's matcher and mask join its name only when they vary in this entry.
     name = m.options.baseline;
     const auto varies = [&](const char* key) { return std::find(axes.begin(), axes.end(), key) != axes.end(); };
@@ -70,7 +76,7 @@ std::string DefaultName(const nlohmann::ordered_json& combo, const std::vector<s
     if (!IsSparseMatcherSpec(m.options.matcher)) name += "+" + m.options.mask;
   }
   for (const std::string& a : axes) {
-    if (a == "matcher" || a == "mask" || a == "baseline") continue;
+    if (a == "matcher" || a == "mask" || a == "baseline" || (m.is_depth && a == "depth")) continue;
     name += "," + a + "=" + ScalarText(combo[a]);
   }
   return name;
@@ -148,7 +154,28 @@ StudyMethod ResolveMethod(const nlohmann::ordered_json& entry, const std::string
   e.degeneracy.min_median_triangulation_angle_deg =
       o.Number("min_triangulation_angle_deg", e.degeneracy.min_median_triangulation_angle_deg);
   e.degeneracy.planar_inlier_ratio = o.Number("planar_inlier_ratio", e.degeneracy.planar_inlier_ratio);
+  m.is_depth = o.Has("depth");
+  m.depth.method = o.String("depth", m.depth.method);
+  const std::string depth_pose = o.String("depth_pose", "gt");
+  m.depth.refine_pose = o.String("refine_pose", m.depth.refine_pose);
+  m.depth.num_hypotheses = o.Int("num_hypotheses", m.depth.num_hypotheses);
+  m.depth.min_depth = o.Number("min_depth", m.depth.min_depth);
   o.RejectUnknown();
+  if (!m.is_depth && (o.Has("depth_pose") || o.Has("refine_pose") || o.Has("num_hypotheses") || o.Has("min_depth")))
+    throw std::invalid_argument(what + ": depth_pose, refine_pose, num_hypotheses and min_depth need a 'depth' method");
+  if (depth_pose != "gt" && depth_pose != "estimated")
+    throw std::invalid_argument(what + ": depth_pose must be gt or estimated, got '" + depth_pose + "'");
+  m.depth_gt_pose = depth_pose == "gt";
+  if (m.is_depth) {
+    if (!p.baseline.empty()) throw std::invalid_argument(what + ": a depth method cannot have a baseline");
+    if (IsFlowMatcherSpec(p.matcher)) m.depth.matcher = p.matcher;
+    try {
+      m.depth.Validate();
+      MakeDepthEstimator(m.depth.method);  // checks the spec (and loads a model or file once)
+    } catch (const std::invalid_argument& err) {
+      throw std::invalid_argument(what + ": " + err.what());
+    }
+  }
 
   if (!(e.ransac.threshold_px > 0)) throw std::invalid_argument(what + ": threshold_px must be positive");
   if (p.max_size < 0) throw std::invalid_argument(what + ": max_size must be >= 0");
@@ -185,6 +212,13 @@ StudyMethod ResolveMethod(const nlohmann::ordered_json& entry, const std::string
               {"rotation_inlier_ratio", e.degeneracy.rotation_inlier_ratio},
               {"min_triangulation_angle_deg", e.degeneracy.min_median_triangulation_angle_deg},
               {"planar_inlier_ratio", e.degeneracy.planar_inlier_ratio}};
+  if (m.is_depth) {
+    m.params["depth"] = m.depth.method;
+    m.params["depth_pose"] = depth_pose;
+    m.params["refine_pose"] = m.depth.refine_pose;
+    m.params["num_hypotheses"] = m.depth.num_hypotheses;
+    m.params["min_depth"] = m.depth.min_depth;
+  }
   return m;
 }
 

@@ -11,11 +11,15 @@
 //       mask: [sift, grid, none]      # a list is a grid axis
 //       name: "dis+{mask}"            # {key} placeholders; default name built from the axes
 //     - {baseline: colmap, name: colmap}
+//     - depth: [plane-sweep, triangulate]   # a depth method: evaluated on ground-truth depth
+//       depth_pose: gt                      # gt (default) | estimated (matcher, mask, ... apply)
+//       refine_pose: rotation               # none | rotation | full (experiments/depth_pipeline.h)
 //
 // Method keys: matcher, mask, baseline, max_size, threshold_px, seed, confidence,
 // min_iterations, max_iterations, local_optimization, prosac, refine, loss (none|huber|
 // cauchy), loss_scale_px, refine_threshold_factor, refine_max_iterations, min_matches,
-// min_inliers, rotation_inlier_ratio, min_triangulation_angle_deg, planar_inlier_ratio.
+// min_inliers, rotation_inlier_ratio, min_triangulation_angle_deg, planar_inlier_ratio;
+// depth methods also: depth, depth_pose, refine_pose, num_hypotheses, min_depth.
 // A dataset's max_size applies to methods that do not set max_size themselves.
 #pragma once
 
@@ -24,6 +28,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "experiments/depth_pipeline.h"
 #include "experiments/pose_pipeline.h"
 
 namespace twoview {
@@ -34,6 +39,11 @@ struct StudyMethod {
   PosePipelineOptions options;
   bool max_size_set = false;     // false: the dataset's max_size applies
   nlohmann::json params;         // resolved parameters as written to results
+  // Depth methods (a `depth` key): the depth path after the pose, evaluated on the pairs'
+  // ground-truth depth or disparity of image 0.
+  bool is_depth = false;
+  DepthPipelineOptions depth;
+  bool depth_gt_pose = true;     // false: the pose is estimated with `options`
 };
 
 struct StudyConfig {

@@ -13,6 +13,7 @@
 
 #include "experiments/datasets/options_reader.h"
 #include "experiments/pose_json.h"
+#include "experiments/study_depth.h"
 #include "experiments/study_output.h"
 #include "experiments/study_progress.h"
 #include "geometry/estimate_relative_pose.h"
@@ -45,7 +46,7 @@ std::vector<StudyJob> BuildStudyJobs(const StudyConfig& config,
                                      const std::vector<std::vector<DatasetPair>>& pairs,
                                      std::string* skipped_note) {
   std::vector<StudyJob> jobs;
-  int no_intrinsics = 0, synthetic_baseline = 0;
+  int no_intrinsics = 0, synthetic_baseline = 0, no_depth_gt = 0;
   for (size_t d = 0; d < pairs.size(); ++d) {
     const int dataset_max_size = DatasetMaxSize(config.datasets[d]);
     for (const DatasetPair& pair : pairs[d]) {
@@ -56,6 +57,10 @@ std::vector<StudyJob> BuildStudyJobs(const StudyConfig& config,
       for (const StudyMethod& m : config.methods) {
         if (pair.synthetic && !m.options.baseline.empty()) {
           ++synthetic_baseline;
+          continue;
+        }
+        if (m.is_depth && !HasDepthGroundTruth(pair)) {
+          ++no_depth_gt;
           continue;
         }
         StudyJob job;
@@ -74,6 +79,9 @@ std::vector<StudyJob> BuildStudyJobs(const StudyConfig& config,
     if (synthetic_baseline)
       *skipped_note += std::to_string(synthetic_baseline) +
                        " jobs of baselines on synthetic pairs (no images) left out; ";
+    if (no_depth_gt)
+      *skipped_note += std::to_string(no_depth_gt) +
+                       " jobs of depth methods on pairs without ground-truth depth left out; ";
   }
   return jobs;
 }
@@ -122,7 +130,10 @@ nlohmann::json RunStudyJob(const StudyConfig& config, const StudyJob& job) {
   if (job.max_size != method.options.max_size) line["params"]["max_size"] = job.max_size;
   const auto t0 = std::chrono::steady_clock::now();
   try {
-    if (pair.synthetic) {
+    if (method.is_depth) {
+      RunDepthStudyJob(method, pair, job.max_size, &line);
+      if (pair.T_0to1) line["gt_baseline"] = pair.gt_baseline;
+    } else if (pair.synthetic) {
       const SyntheticScene scene = MakeSyntheticScene(*pair.synthetic);
       const PoseResult r =
           EstimateRelativePose(scene.camera0, scene.camera1, scene.matches, method.options.estimator);

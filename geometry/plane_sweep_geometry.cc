@@ -87,10 +87,14 @@ MinDepthResult MinDepthFromMatches(const Camera& cam0, const Camera& cam1,
   r.num_points = static_cast<int>(depths.size());
   if (r.num_points < options.min_points) return r;
   std::sort(depths.begin(), depths.end());
-  const size_t k = std::min(depths.size() - 1,
-                            static_cast<size_t>(options.percentile * depths.size()));
-  r.d_min = options.margin * depths[k];
   r.median_depth = depths[depths.size() / 2];
+  const auto first = std::lower_bound(depths.begin(), depths.end(), r.median_depth / options.max_depth_ratio);
+  r.num_near_outliers = static_cast<int>(first - depths.begin());
+  depths.erase(depths.begin(), first);
+  const size_t k = std::min(depths.size() - 1,
+                            std::max(static_cast<size_t>(options.min_rank),
+                                     static_cast<size_t>(options.percentile * depths.size())));
+  r.d_min = options.margin * depths[k];
   return r;
 }
 

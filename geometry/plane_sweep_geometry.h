@@ -44,11 +44,17 @@ struct MinDepthOptions {
   double percentile = 0.02;          // robust "minimum" of the inlier depths
   double margin = 0.8;               // d_min = margin * percentile depth
   int min_points = 8;
+  // Depths below median / max_depth_ratio are mismatches, not scene: with few points the
+  // percentile is the minimum, and one gross outlier would move every hypothesis plane in
+  // front of the scene (measured on a TUM pair: d_min 1.4 against a median of 96).
+  double max_depth_ratio = 20;
+  int min_rank = 2;                  // the percentile depth is at least the 3rd smallest
 };
 
 struct MinDepthResult {
   double d_min = 0;     // 0 when too few points triangulated well
-  int num_points = 0;   // points that passed the checks
+  int num_points = 0;   // points that passed the checks (before the depth-ratio gate)
+  int num_near_outliers = 0;  // points dropped by max_depth_ratio
   double median_depth = 0;
 };
 

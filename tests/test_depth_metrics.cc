@@ -137,6 +137,7 @@ TEST(PlaneSweepGeometry, HomographyMapsPlanePointsWithUnitTranslation) {
 
 TEST(PlaneSweepGeometry, MidpointTriangulationAndMinDepth) {
   SyntheticSceneOptions so;
+  so.type = SceneType::kSideways;  // a point close to camera 0 stays in front of camera 1
   so.noise_px = 0;
   so.outlier_ratio = 0;
   so.num_points = 500;
@@ -155,6 +156,23 @@ TEST(PlaneSweepGeometry, MidpointTriangulationAndMinDepth) {
   ASSERT_EQ(r.num_points, static_cast<int>(depths.size()));
   EXPECT_NEAR(r.d_min, mo.margin * depths[static_cast<size_t>(mo.percentile * depths.size())], 1e-6);
   EXPECT_NEAR(r.median_depth, depths[depths.size() / 2], 1e-6);
+  EXPECT_EQ(r.num_near_outliers, 0);
+  // One gross mismatch far in front of the scene (a point at 1/25 of the median depth, seen
+  // by both cameras) does not drag d_min with it.
+  Correspondences with_outlier = s.matches;
+  const double near_z = depths[depths.size() / 2] * s.gt_baseline / 25;
+  for (const Eigen::Vector3d& X : s.points0) {
+    const Eigen::Vector3d near = X * (near_z / X.z());
+    const Eigen::Vector3d near1 = s.gt_cam1_from_cam0.R * near + s.gt_cam1_from_cam0.t * s.gt_baseline;
+    if (near1.z() < 0.5 * near_z) continue;
+    with_outlier.x0.push_back(s.camera0.Project(near));
+    with_outlier.x1.push_back(s.camera1.Project(near1));
+    break;
+  }
+  ASSERT_EQ(with_outlier.size(), s.matches.size() + 1);
+  const MinDepthResult ro = MinDepthFromMatches(s.camera0, s.camera1, s.gt_cam1_from_cam0, with_outlier, mo);
+  EXPECT_EQ(ro.num_near_outliers, 1);
+  EXPECT_NEAR(ro.d_min, r.d_min, 1e-6);
   // Too few matches: d_min stays 0 (the caller must ask for --min-depth).
   Correspondences few;
   few.x0 = {s.matches.x0[0]};

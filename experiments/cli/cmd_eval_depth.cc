@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "experiments/cli/command.h"
+#include "experiments/depth_pipeline.h"
 #include "experiments/pose_json.h"
 #include "geometry/depth_metrics.h"
 #include "learned/depth_estimator.h"
@@ -29,8 +30,6 @@ std::string GuessFormat(const std::string& path) {
   throw std::invalid_argument("--gt " + path + ": give --gt-format (pfm, npy, tum-png, "
                               "middlebury-disparity, kitti-png)");
 }
-
-nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 int RunEvalDepth(const EvalDepthArgs& a) {
   DepthEvalOptions o;
@@ -63,28 +62,7 @@ int RunEvalDepth(const EvalDepthArgs& a) {
   j["gt"] = a.gt;
   j["options"] = {{"scale", a.scale}, {"crop", a.crop}, {"min_depth", a.min_depth},
                   {"max_depth", a.max_depth}, {"focal_baseline", a.focal_baseline}};
-  j["abs_rel"] = Num(m.abs_rel);
-  j["sq_rel"] = Num(m.sq_rel);
-  j["rmse"] = Num(m.rmse);
-  j["rmse_log"] = Num(m.rmse_log);
-  j["a1"] = Num(m.a1);
-  j["a2"] = Num(m.a2);
-  j["a3"] = Num(m.a3);
-  j["l1_inv"] = Num(m.l1_inv);
-  j["sc_inv"] = Num(m.sc_inv);
-  j["l1_rel"] = Num(m.l1_rel);
-  if (m.has_disparity) {
-    j["d1_all"] = Num(m.d1_all);
-    for (const auto& [t, v] : m.bad_rates) {
-      std::ostringstream key;
-      key << "bad_" << t;
-      j[key.str()] = Num(v);
-    }
-  }
-  j["scale"] = Num(m.scale);
-  j["num_valid"] = m.num_valid;
-  j["num_gt_valid"] = m.num_gt_valid;
-  j["coverage"] = m.coverage;
+  j.update(DepthMetricsToJson(m));
   WriteFileAtomic(a.output, j.dump(2) + "\n");
   return m.num_valid > 0 ? 0 : 3;
 }

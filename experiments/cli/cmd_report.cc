@@ -12,6 +12,7 @@ struct Args {
   std::vector<std::string> inputs, methods;
   ReportOptions options;
   std::string output = "-";
+  bool columns_given = false;
 };
 
 int Run(const Args& a) {
@@ -21,8 +22,10 @@ int Run(const Args& a) {
   if (lines.empty()) throw std::invalid_argument("no result lines in the given results files");
   if (duplicates > 0)
     std::cerr << "twoview report: " << duplicates << " repeated (dataset, pair, method) lines ignored\n";
-  const auto groups = SummarizeResults(lines, a.options.group_by);
-  WriteFileAtomic(a.output, FormatReport(groups, a.options));
+  ReportOptions options = a.options;
+  if (!a.columns_given && AllDepthResults(lines)) options.columns = DefaultDepthReportColumns();
+  const auto groups = SummarizeResults(lines, options.group_by);
+  WriteFileAtomic(a.output, FormatReport(groups, options));
   return 0;
 }
 
@@ -39,7 +42,8 @@ CommandRegistrar reg{
           ->delimiter(',')
           ->capture_default_str();
       app.add_option("--columns", a->options.columns,
-                     "rot, trans, auc5, auc10, auc20, fail, time, n (comma-separated)")
+                     "rot, trans, auc5, auc10, auc20, fail, time, n; depth: absrel, sqrel, rmse, rmselog, a1, a2, "
+                     "a3, cover (comma-separated; default for depth-only results: absrel,sqrel,rmse,rmselog,a1,cover,fail,time)")
           ->delimiter(',')
           ->capture_default_str();
       app.add_option("--layout", a->options.layout,
@@ -51,7 +55,11 @@ CommandRegistrar reg{
           ->delimiter(',');
       app.add_option("--caption", a->options.caption, "LaTeX table caption");
       app.add_option("--output", a->output, "output file (default stdout)");
-      return [a] { return Run(*a); };
+      CLI::App* sub = &app;
+      return [a, sub] {
+        a->columns_given = sub->count("--columns") > 0;
+        return Run(*a);
+      };
     }};
 
 }  // namespace

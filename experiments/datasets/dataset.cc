@@ -25,7 +25,7 @@ std::vector<std::string> DatasetTypes() {
           "list (img0 img1 fx fy cx cy [T 16]; path, images)",
           "tum (path, rgb, depth, groundtruth, intrinsics, gap, max_dt, max_gap, depth_max_dt)",
           "strecha (path, cameras, images, pairs: adjacent|all)",
-          "middlebury-stereo (path, disparity_divisor, intrinsics)",
+          "middlebury-stereo (path, disparity_divisor, intrinsics, focal_factor)",
           "middlebury-flow (path)",
           "kitti (path, poses, calib, camera, gap)",
           "synthetic (count, seed, scene, num_points, width, height, focal, noise_px, "
@@ -81,6 +81,8 @@ std::vector<DatasetPair> ReadByType(const std::string& type, OptionsReader& o,
     opt.path = path(true);
     opt.disparity_divisor = o.Number("disparity_divisor", 0);
     opt.intrinsics = o.String("intrinsics", "");
+    opt.focal_factor = o.Number("focal_factor", 0);
+    if (opt.focal_factor < 0) throw std::invalid_argument(o.what() + ": focal_factor must be positive");
     return datasets::ReadMiddleburyStereo(opt);
   }
   if (type == "middlebury-flow") {

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "experiments/datasets/readers.h"
 #include "experiments/datasets/text_lines.h"
 
@@ -136,7 +138,12 @@ bool ReadScene(const std::string& dir, const MiddleburyStereoOptions& options, D
                                     : 1.0 / (options.disparity_divisor > 0 ? options.disparity_divisor
                                                                            : DefaultDivisor(scene));
     pair->gt_map0 = map;
-    if (options.intrinsics.empty()) {
+    if (options.intrinsics.empty() && options.focal_factor > 0) {
+      const cv::Mat image = cv::imread(pair->image0, cv::IMREAD_UNCHANGED);
+      if (image.empty()) throw std::invalid_argument("Middlebury image " + pair->image0 + ": cannot read");
+      const double f = options.focal_factor * image.cols;
+      pair->K0 = pair->K1 = Camera(f, f, (image.cols - 1) / 2.0, (image.rows - 1) / 2.0, image.cols, image.rows);
+    } else if (options.intrinsics.empty()) {
       pair->intrinsics_known = false;
     } else {
       pair->K0 = pair->K1 = Camera::FromString(options.intrinsics, "middlebury intrinsics");

@@ -70,6 +70,9 @@ struct MiddleburyStereoOptions {
   std::string path;
   double disparity_divisor = 0;  // 0 = per-scene default
   std::string intrinsics;        // "fx,fy,cx,cy" for scenes without calib.txt
+  // Scenes without calib.txt and without `intrinsics`: when > 0, f = focal_factor * width and
+  // the principal point at the image centre (a guess for an uncalibrated rectified pair).
+  double focal_factor = 0;
 };
 std::vector<DatasetPair> ReadMiddleburyStereo(const MiddleburyStereoOptions& options);
 
