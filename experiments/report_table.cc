@@ -52,7 +52,9 @@ const std::vector<Column>& AllColumns() {
       {"absrel", "Abs Rel", "Abs Rel", false}, {"sqrel", "Sq Rel", "Sq Rel", false},
       {"rmse", "RMSE", "RMSE", false},         {"rmselog", "RMSE log", "RMSE log", false},
       {"a1", "δ<1.25", "$\\delta<1.25$", true}, {"a2", "δ<1.25²", "$\\delta<1.25^2$", true},
-      {"a3", "δ<1.25³", "$\\delta<1.25^3$", true}, {"cover", "coverage", "Coverage", true}};
+      {"a3", "δ<1.25³", "$\\delta<1.25^3$", true}, {"cover", "coverage", "Coverage", true},
+      {"bad1", "bad-1px", "Bad-1", false},      {"bad2", "bad-2px", "Bad-2", false},
+      {"bad3", "bad-3px", "Bad-3", false},      {"d1", "D1-all", "D1-all", false}};
   return cols;
 }
 
@@ -60,7 +62,8 @@ const std::vector<Column>& AllColumns() {
 const std::map<std::string, std::string>& DepthKeys() {
   static const std::map<std::string, std::string> keys = {
       {"absrel", "abs_rel"}, {"sqrel", "sq_rel"}, {"rmse", "rmse"}, {"rmselog", "rmse_log"},
-      {"a1", "a1"},          {"a2", "a2"},        {"a3", "a3"},     {"cover", "coverage"}};
+      {"a1", "a1"},          {"a2", "a2"},        {"a3", "a3"},     {"cover", "coverage"},
+      {"bad1", "bad_1"},     {"bad2", "bad_2"},   {"bad3", "bad_3"}, {"d1", "d1_all"}};
   return keys;
 }
 
@@ -70,7 +73,7 @@ const Column& FindColumn(const std::string& id) {
     if (c.id == id) return c;
   throw std::invalid_argument("unknown report column '" + id +
                               "' (rot, trans, auc5, auc10, auc20, fail, time, n, absrel, sqrel, rmse, "
-                              "rmselog, a1, a2, a3, cover)");
+                              "rmselog, a1, a2, a3, cover, bad1, bad2, bad3, d1)");
 }
 
 double Value(const GroupSummary& g, const std::string& id) {
@@ -95,7 +98,8 @@ std::string Text(double v, const std::string& id, const std::string& format) {
   char buf[64];
   if (id == "fail" || id == "n") std::snprintf(buf, sizeof(buf), "%d", static_cast<int>(v));
   else if (id == "time") std::snprintf(buf, sizeof(buf), "%.1f", v);
-  else if (id == "rot" || id == "trans" || id == "a1" || id == "a2" || id == "a3" || id == "cover")
+  else if (id == "rot" || id == "trans" || id == "a1" || id == "a2" || id == "a3" || id == "cover" ||
+           id == "bad1" || id == "bad2" || id == "bad3" || id == "d1")
     std::snprintf(buf, sizeof(buf), "%.3f", v);
   else if (DepthKeys().count(id)) std::snprintf(buf, sizeof(buf), "%.4f", v);
   else std::snprintf(buf, sizeof(buf), "%.2f", v);
@@ -212,7 +216,8 @@ std::string LongTable(const std::vector<GroupSummary>& groups, const ReportOptio
         {"auc10", "auc10_percent"}, {"auc20", "auc20_percent"}, {"fail", "failures"},
         {"time", "median_time_ms"}, {"n", "pairs"}, {"absrel", "mean_abs_rel"}, {"sqrel", "mean_sq_rel"},
         {"rmse", "mean_rmse"}, {"rmselog", "mean_rmse_log"}, {"a1", "mean_a1"}, {"a2", "mean_a2"},
-        {"a3", "mean_a3"}, {"cover", "mean_coverage"}};
+        {"a3", "mean_a3"}, {"cover", "mean_coverage"}, {"bad1", "mean_bad_1"}, {"bad2", "mean_bad_2"},
+        {"bad3", "mean_bad_3"}, {"d1", "mean_d1_all"}};
     for (const std::string& c : o.columns) out << "," << csv_names.at(c);
     out << "\n";
     for (const GroupSummary& g : groups) {

@@ -38,7 +38,7 @@ struct GroupSummary {
   double auc5 = 0, auc10 = 0, auc20 = 0;  // in [0, 1]
   double median_time_ms = 0;
   // Depth lines: mean over the evaluated pairs of abs_rel, sq_rel, rmse, rmse_log, a1, a2,
-  // a3, coverage (eval-depth's keys); empty without depth lines.
+  // a3, coverage, bad_1..3, d1_all (eval-depth's keys, when present); empty without depth lines.
   std::map<std::string, double> depth_mean;
 };
 
@@ -49,7 +49,7 @@ std::vector<GroupSummary> SummarizeResults(const std::vector<nlohmann::json>& li
                                            const std::vector<std::string>& group_by);
 
 // Columns: rot, trans, auc5, auc10, auc20, fail, time, n; for depth absrel, sqrel, rmse,
-// rmselog, a1, a2, a3, cover.
+// rmselog, a1, a2, a3, cover, bad1, bad2, bad3 (|disparity error| > N px), d1 (KITTI D1-all).
 std::vector<std::string> DefaultReportColumns();
 std::vector<std::string> DefaultDepthReportColumns();  // absrel, sqrel, rmse, rmselog, a1, cover, fail, time
 // True when every line is a depth job (its params carry a `depth` method).
