@@ -107,6 +107,8 @@ DepthPipelineOutput RunDepthPipeline(const cv::Mat& image0, const cv::Mat& image
                                    {"median_sampson_after_px", pr.median_sampson_after_px},
                                    {"rotation_change_deg", pr.rotation_change_deg},
                                    {"translation_change_deg", pr.translation_change_deg},
+                                   {"observability", {pr.observability(0), pr.observability(1), pr.observability(2)}},
+                                   {"refined_directions", pr.refined_directions},
                                    {"cam1_from_cam0_given", PoseToJson(pose)}};
     if (!pr.ok) {
       out.detail = pr.detail;

@@ -157,12 +157,18 @@ StudyMethod ResolveMethod(const nlohmann::ordered_json& entry, const std::string
   m.is_depth = o.Has("depth");
   m.depth.method = o.String("depth", m.depth.method);
   const std::string depth_pose = o.String("depth_pose", "gt");
+  const std::string depth_scale = o.String("depth_scale", "median");
   m.depth.refine_pose = o.String("refine_pose", m.depth.refine_pose);
   m.depth.num_hypotheses = o.Int("num_hypotheses", m.depth.num_hypotheses);
   m.depth.min_depth = o.Number("min_depth", m.depth.min_depth);
   o.RejectUnknown();
-  if (!m.is_depth && (o.Has("depth_pose") || o.Has("refine_pose") || o.Has("num_hypotheses") || o.Has("min_depth")))
-    throw std::invalid_argument(what + ": depth_pose, refine_pose, num_hypotheses and min_depth need a 'depth' method");
+  if (!m.is_depth && (o.Has("depth_pose") || o.Has("depth_scale") || o.Has("refine_pose") ||
+                      o.Has("num_hypotheses") || o.Has("min_depth")))
+    throw std::invalid_argument(what + ": depth_pose, depth_scale, refine_pose, num_hypotheses and min_depth "
+                                "need a 'depth' method");
+  if (depth_scale != "median" && depth_scale != "gt")
+    throw std::invalid_argument(what + ": depth_scale must be median or gt, got '" + depth_scale + "'");
+  m.depth_gt_scale = depth_scale == "gt";
   if (depth_pose != "gt" && depth_pose != "estimated")
     throw std::invalid_argument(what + ": depth_pose must be gt or estimated, got '" + depth_pose + "'");
   m.depth_gt_pose = depth_pose == "gt";
@@ -215,6 +221,7 @@ StudyMethod ResolveMethod(const nlohmann::ordered_json& entry, const std::string
   if (m.is_depth) {
     m.params["depth"] = m.depth.method;
     m.params["depth_pose"] = depth_pose;
+    m.params["depth_scale"] = depth_scale;
     m.params["refine_pose"] = m.depth.refine_pose;
     m.params["num_hypotheses"] = m.depth.num_hypotheses;
     m.params["min_depth"] = m.depth.min_depth;

@@ -19,7 +19,7 @@
 // min_iterations, max_iterations, local_optimization, prosac, refine, loss (none|huber|
 // cauchy), loss_scale_px, refine_threshold_factor, refine_max_iterations, min_matches,
 // min_inliers, rotation_inlier_ratio, min_triangulation_angle_deg, planar_inlier_ratio;
-// depth methods also: depth, depth_pose, refine_pose, num_hypotheses, min_depth.
+// depth methods also: depth, depth_pose, depth_scale, refine_pose, num_hypotheses, min_depth.
 // A dataset's max_size applies to methods that do not set max_size themselves.
 #pragma once
 
@@ -44,6 +44,9 @@ struct StudyMethod {
   bool is_depth = false;
   DepthPipelineOptions depth;
   bool depth_gt_pose = true;     // false: the pose is estimated with `options`
+  // Scale of the unit-baseline depth for the metrics: median (per image) or gt (|t_gt|, the
+  // paper's protocol; needs a metric baseline).
+  bool depth_gt_scale = false;
 };
 
 struct StudyConfig {

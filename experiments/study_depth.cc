@@ -36,6 +36,8 @@ cv::Mat ReadGroundTruthDepthMap(const DatasetPair& pair, double* focal_baseline)
     img.convertTo(raw, CV_32F);
   }
   const bool disparity = map.kind == GroundTruthMap::Kind::kDisparity;
+  const double metric_fb = pair.gt_baseline > 0 ? pair.K0.fx * pair.gt_baseline : 0.0;
+  const double fb = disparity ? (metric_fb > 0 ? metric_fb : 1.0) : metric_fb;
   cv::Mat depth(raw.size(), CV_32F);
   const float nan = std::numeric_limits<float>::quiet_NaN();
   for (int y = 0; y < raw.rows; ++y) {
@@ -48,16 +50,22 @@ cv::Mat ReadGroundTruthDepthMap(const DatasetPair& pair, double* focal_baseline)
         continue;
       }
       const double v = r[x] * map.scale;
-      d[x] = disparity ? static_cast<float>(1.0 / (v + map.offset)) : static_cast<float>(v);
+      d[x] = disparity ? static_cast<float>(fb / (v + map.offset)) : static_cast<float>(v);
     }
   }
-  *focal_baseline = disparity ? 1.0 : (pair.gt_baseline > 0 ? pair.K0.fx * pair.gt_baseline : 0.0);
+  *focal_baseline = fb;
   return depth;
 }
 
 void RunDepthStudyJob(const StudyMethod& method, const DatasetPair& pair, int max_size, nlohmann::json* line) {
   double focal_baseline = 0;
   const cv::Mat gt = ReadGroundTruthDepthMap(pair, &focal_baseline);
+  (*line)["depth_scale"] = method.depth_gt_scale ? "gt" : "median";
+  if (method.depth_gt_scale && !(pair.gt_baseline > 0)) {
+    (*line)["status"] = "failed";
+    (*line)["detail"] = "depth_scale gt: the pair has no metric baseline";
+    return;
+  }
   cv::Mat image0 = ReadImageOrThrow(pair.image0, "image0");
   cv::Mat image1 = ReadImageOrThrow(pair.image1, "image1");
   if (image0.size() != gt.size())
@@ -113,8 +121,12 @@ void RunDepthStudyJob(const StudyMethod& method, const DatasetPair& pair, int ma
   }
   cv::Mat pred = d.depth.depth;
   if (pred.size() != gt.size()) cv::resize(pred, pred, gt.size(), 0, 0, cv::INTER_NEAREST);
-  DepthEvalOptions eval;  // median scaling, monodepth2's caps
+  DepthEvalOptions eval;  // monodepth2's caps
   eval.focal_baseline = focal_baseline;
+  if (method.depth_gt_scale) {
+    eval.scale.mode = DepthScaleMode::kGroundTruth;  // depth at unit baseline times |t_gt|
+    eval.scale.alpha = pair.gt_baseline;
+  }
   const DepthMetrics m = ComputeDepthMetrics(pred.ptr<float>(), gt.ptr<float>(), gt.cols, gt.rows, eval);
   (*line)["depth_metrics"] = DepthMetricsToJson(m);
   (*line)["status"] = m.num_valid > 0 ? "ok" : "failed";

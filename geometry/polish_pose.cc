@@ -5,6 +5,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+
 #include "geometry/essential_solvers.h"
 #include "geometry/pose_metrics.h"
 #include "geometry/refine_relative_pose.h"
@@ -41,6 +44,57 @@ std::vector<int> Gate(const Eigen::Matrix3d& E, const NormalizedMatches& m, doub
   return idx;
 }
 
+// Signed Sampson residual in pixels (the sign of x1^T E x0).
+double SignedSampsonPx(const Eigen::Matrix3d& E, const NormalizedMatches& m, size_t i) {
+  const double e = std::sqrt(SampsonErrorSqPx(E, m, i));
+  const Eigen::Vector3d x0(m.x0[i].x(), m.x0[i].y(), 1.0), x1(m.x1[i].x(), m.x1[i].y(), 1.0);
+  return x1.dot(E * x0) >= 0 ? e : -e;
+}
+
+// Rotation-only robust Gauss-Newton restricted to the well-observed directions (see the
+// header). Left perturbation R <- exp([d]x) R; forward-difference Jacobians.
+void PolishRotation(const NormalizedMatches& m, const std::vector<int>& idx, const Eigen::Vector3d& t,
+                    const PolishOptions& o, Eigen::Matrix3d* R, PolishResult* out) {
+  const double s2 = o.refine.loss_scale_px * o.refine.loss_scale_px;
+  const bool robust = o.refine.loss != RobustLoss::kNone;
+  const double h = 1e-7;
+  const Eigen::Matrix3d T = Skew(t);
+  for (int it = 0; it < o.max_iterations; ++it) {
+    const Eigen::Matrix3d E = T * *R;
+    Eigen::Matrix3d Ek[3];
+    for (int k = 0; k < 3; ++k)
+      Ek[k] = T * Eigen::AngleAxisd(h, Eigen::Vector3d::Unit(k)).toRotationMatrix() * *R;
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    for (int i : idx) {
+      const double r = SignedSampsonPx(E, m, i);
+      Eigen::Vector3d J;
+      for (int k = 0; k < 3; ++k) J(k) = (SignedSampsonPx(Ek[k], m, i) - r) / h;
+      // Cauchy IRLS weight (Huber's is close enough near the optimum for this purpose).
+      const double w = robust ? 1.0 / (1.0 + r * r / s2) : 1.0;
+      H.noalias() += w * J * J.transpose();
+      g.noalias() += w * r * J;
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(H);
+    const Eigen::Vector3d lambda = eig.eigenvalues();  // ascending
+    if (!(lambda(2) > 0)) return;
+    Eigen::Vector3d step = Eigen::Vector3d::Zero();
+    int kept = 0;
+    for (int k = 0; k < 3; ++k) {
+      if (lambda(k) < o.min_observability * lambda(2)) continue;
+      const Eigen::Vector3d v = eig.eigenvectors().col(k);
+      step -= (v.dot(g) / lambda(k)) * v;
+      ++kept;
+    }
+    out->observability = Eigen::Vector3d(lambda(2), lambda(1), lambda(0)) / lambda(2);
+    out->refined_directions = kept;
+    *R = Eigen::AngleAxisd(step.norm(), step.norm() > 0 ? step.normalized() : Eigen::Vector3d::UnitZ())
+             .toRotationMatrix() *
+         *R;
+    if (step.norm() < 1e-10) break;
+  }
+}
+
 }  // namespace
 
 PolishResult PolishPose(const Camera& cam0, const Camera& cam1, const Correspondences& matches,
@@ -74,9 +128,13 @@ PolishResult PolishPose(const Camera& cam0, const Camera& cam1, const Correspond
       out.detail = s.str();
       return out;
     }
-    if (!RefineRelativePose(m, idx, refine, &pose)) {
-      out.detail = "pose polishing: the refinement failed";
-      return out;
+    if (options.refine_translation) {
+      if (!RefineRelativePose(m, idx, refine, &pose)) {
+        out.detail = "pose polishing: the refinement failed";
+        return out;
+      }
+    } else {
+      PolishRotation(m, idx, pose.t, options, &pose.R, &out);
     }
   }
   Gate(Skew(pose.t) * pose.R, m, options.gate_px, 0, &median);  // same set as "before"

@@ -3,6 +3,7 @@
 // the config checks of the depth keys.
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 #include <string>
 
@@ -15,6 +16,7 @@
 #include "experiments/study_config.h"
 #include "experiments/study_depth.h"
 #include "experiments/study_runner.h"
+#include "learned/depth_file_io.h"
 
 namespace twoview {
 namespace {
@@ -29,9 +31,8 @@ std::string TempDir(const std::string& name) {
 }
 
 // A slanted plane seen by a rectified pair: disparity d(x, y) = 20 + 0.05 x + 0.02 y, so
-// image1(x - d, y) = image0(x, y) (an affine warp). Written as im2.png, im6.png and
-// disp2.png (disparity * 4), the Middlebury 2003 layout.
-void WriteRectifiedScene(const std::string& dir) {
+// image1(x - d, y) = image0(x, y) (an affine warp).
+void RenderRectified(cv::Mat* image0_out, cv::Mat* image1_out, cv::Mat* disparity) {
   const int w = 320, h = 240;
   cv::RNG rng(5);
   cv::Mat acc(h, w + 80, CV_32F, cv::Scalar(0));
@@ -49,13 +50,36 @@ void WriteRectifiedScene(const std::string& dir) {
   const cv::Mat A = (cv::Mat_<double>(2, 3) << 0.95, -0.02, -20.0, 0.0, 1.0, 0.0);
   cv::Mat image1;
   cv::warpAffine(texture(cv::Rect(0, 0, w + 80, h)), image1, A, cv::Size(w, h), cv::INTER_LINEAR, cv::BORDER_REFLECT);
-  cv::Mat disp(h, w, CV_8U);
+  disparity->create(h, w, CV_32F);
   for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) disp.at<uchar>(y, x) = cv::saturate_cast<uchar>(4 * (20 + 0.05 * x + 0.02 * y));
+    for (int x = 0; x < w; ++x) disparity->at<float>(y, x) = static_cast<float>(20 + 0.05 * x + 0.02 * y);
+  *image0_out = image0;
+  *image1_out = image1;
+}
+
+// The Middlebury 2003 layout: im2.png, im6.png and disp2.png (disparity * 4), no calibration.
+void WriteRectifiedScene(const std::string& dir) {
+  cv::Mat image0, image1, disparity, disp8;
+  RenderRectified(&image0, &image1, &disparity);
+  disparity.convertTo(disp8, CV_8U, 4.0);  // rounds to 1/4 px
   fs::create_directories(dir);
   cv::imwrite(dir + "/im2.png", image0);
   cv::imwrite(dir + "/im6.png", image1);
-  cv::imwrite(dir + "/disp2.png", disp);
+  cv::imwrite(dir + "/disp2.png", disp8);
+}
+
+// The Middlebury 2014 layout: im0.png, im1.png, disp0.pfm and calib.txt (f = 300 px,
+// baseline 100 mm), so depth is metric: Z = 300 * 0.1 / d.
+void WriteCalibratedScene(const std::string& dir) {
+  cv::Mat image0, image1, disparity;
+  RenderRectified(&image0, &image1, &disparity);
+  fs::create_directories(dir);
+  cv::imwrite(dir + "/im0.png", image0);
+  cv::imwrite(dir + "/im1.png", image1);
+  WritePfm(dir + "/disp0.pfm", disparity);
+  std::ofstream(dir + "/calib.txt") << "cam0=[300 0 159.5; 0 300 119.5; 0 0 1]\n"
+                                       "cam1=[300 0 159.5; 0 300 119.5; 0 0 1]\n"
+                                       "doffs=0\nbaseline=100\nwidth=320\nheight=240\n";
 }
 
 std::string Config(const std::string& root) {
@@ -131,6 +155,38 @@ TEST(StudyDepth, GroundTruthMapsBecomeDepth) {
   EXPECT_NEAR(depth.at<float>(50, 100), 1.0 / 26.0, 1e-7);
 }
 
+TEST(StudyDepth, GroundTruthScaleOnACalibratedPair) {
+  // The paper's protocol: depth at unit baseline times |t_gt|, no per-image alignment.
+  const std::string dir = TempDir("gtscale");
+  WriteCalibratedScene(dir + "/scenes/calibrated");
+  WriteRectifiedScene(dir + "/scenes/uncalibrated");
+  const std::string config =
+      "datasets:\n"
+      "  - {type: middlebury-stereo, path: " + dir + "/scenes, disparity_divisor: 4, intrinsics: \"300,300,159.5,119.5\"}\n"
+      "methods:\n"
+      "  - {depth: plane-sweep, depth_scale: gt}\n";
+  const StudyConfig c = ParseStudyConfig(config, dir + "/s.yaml", dir);
+  StudyRunOptions o;
+  o.progress = false;
+  o.output = dir + "/r.jsonl";
+  RunStudy(c, o);
+  const auto lines = ReadResultLines({o.output});
+  ASSERT_EQ(lines.size(), 2u);
+  for (const auto& l : lines) {
+    SCOPED_TRACE(l.dump());
+    EXPECT_EQ(l["depth_scale"], "gt");
+    if (l["pair"] == "calibrated") {
+      ASSERT_EQ(l["status"], "ok");
+      EXPECT_NEAR(l["depth_metrics"]["scale"].get<double>(), 0.1, 1e-12);  // |t_gt| = 100 mm
+      EXPECT_LT(l["depth_metrics"]["abs_rel"].get<double>(), 0.005);  // measured 0.0020
+      EXPECT_LT(l["depth_metrics"]["bad_1"].get<double>(), 0.01);  // fb = 300 * 0.1: pixels; measured 0.001
+    } else {
+      EXPECT_EQ(l["status"], "failed");  // no metric baseline
+      EXPECT_NE(l["detail"].get<std::string>().find("no metric baseline"), std::string::npos);
+    }
+  }
+}
+
 TEST(StudyDepth, ConfigErrorsNameTheEntry) {
   auto error = [](const std::string& methods) {
     try {
@@ -143,6 +199,8 @@ TEST(StudyDepth, ConfigErrorsNameTheEntry) {
   EXPECT_NE(error("  - {depth: plane-sweep, depth_pose: sideways}\n").find("depth_pose must be gt or estimated"),
             std::string::npos);
   EXPECT_NE(error("  - {refine_pose: rotation}\n").find("need a 'depth' method"), std::string::npos);
+  EXPECT_NE(error("  - {depth: triangulate, depth_scale: mean}\n").find("depth_scale must be median or gt"),
+            std::string::npos);
   EXPECT_NE(error("  - {depth: plane-sweep, refine_pose: twice}\n").find("--refine-pose"), std::string::npos);
   EXPECT_NE(error("  - {depth: bogus}\n").find("c.yaml: method 1"), std::string::npos);
   EXPECT_NE(error("  - {depth: plane-sweep, baseline: opencv-magsac}\n").find("cannot have a baseline"),

@@ -23,20 +23,21 @@ SyntheticScene Scene(double baseline, uint64_t seed) {
   return MakeSyntheticScene(o);
 }
 
-// The scene's pose at its true scale with the rotation turned by `deg` about a fixed axis.
-RelativePose WrongRotation(const SyntheticScene& s, double deg) {
+// The scene's pose at its true scale with the rotation turned by `deg` about `axis`.
+RelativePose WrongRotation(const SyntheticScene& s, double deg,
+                           const Eigen::Vector3d& axis = Eigen::Vector3d(0.3, 1, -0.2)) {
   RelativePose p = s.gt_cam1_from_cam0;
   p.t *= s.gt_baseline;
-  p.R = Eigen::AngleAxisd(deg * M_PI / 180, Eigen::Vector3d(0.3, 1, -0.2).normalized()) * p.R;
+  p.R = Eigen::AngleAxisd(deg * M_PI / 180, axis.normalized()) * p.R;
   return p;
 }
 
-TEST(PolishPose, RotationOnlyRecoversTheRotationAndKeepsTranslation) {
-  // Short baseline (2 % of the nearest depth): 0.3 deg of rotation error moves points by
-  // ~2.6 px, comparable to the parallax (~10 px at the nearest depth).
+TEST(PolishPose, RotationOnlyRecoversTheObservedRotationAndKeepsTranslation) {
+  // Short sideways baseline (2 % of the nearest depth): 0.3 deg about x and z moves points
+  // by ~2.6 px across the (horizontal) epipolar lines, comparable to the ~10 px parallax.
   for (uint64_t seed = 0; seed < 3; ++seed) {
     const SyntheticScene s = Scene(0.04, seed);
-    const RelativePose given = WrongRotation(s, 0.3);
+    const RelativePose given = WrongRotation(s, 0.3, Eigen::Vector3d(1, 0, 0.6));
     PolishOptions o;
     o.refine_translation = false;
     const PolishResult r = PolishPose(s.camera0, s.camera1, s.matches, given, o);
@@ -48,7 +49,31 @@ TEST(PolishPose, RotationOnlyRecoversTheRotationAndKeepsTranslation) {
     EXPECT_GT(r.median_sampson_before_px, 0.4);  // within the 3 px gate
     EXPECT_LT(r.median_sampson_after_px, 0.25);
     EXPECT_GT(r.num_matches, 1000);
+    EXPECT_EQ(r.refined_directions, 2);
   }
+}
+
+TEST(PolishPose, RotationOnlyLeavesTheDirectionConfoundedWithTranslation) {
+  // A rotation about y moves points along the horizontal epipolar lines of a sideways
+  // baseline: the images barely observe it (it trades against the depths), so the polish
+  // keeps the given value there instead of fitting the matches' noise.
+  const SyntheticScene s = Scene(0.04, 4);
+  const RelativePose given = WrongRotation(s, 0.3, Eigen::Vector3d::UnitY());
+  PolishOptions o;
+  o.refine_translation = false;
+  const PolishResult r = PolishPose(s.camera0, s.camera1, s.matches, given, o);
+  ASSERT_TRUE(r.ok) << r.detail;
+  EXPECT_LT(r.observability(2), o.min_observability);
+  EXPECT_GT(r.observability(1), o.min_observability);
+  EXPECT_EQ(r.refined_directions, 2);
+  EXPECT_LT(r.rotation_change_deg, 0.03);
+  // With every direction refined (the threshold at 0) the noise-free-ish synthetic matches
+  // do pin it down: this is a choice for real, biased flow, not a limitation of the data here.
+  o.min_observability = 0;
+  const PolishResult all = PolishPose(s.camera0, s.camera1, s.matches, given, o);
+  ASSERT_TRUE(all.ok);
+  EXPECT_EQ(all.refined_directions, 3);
+  EXPECT_LT(RotationErrorDeg(s.gt_cam1_from_cam0.R, all.cam1_from_cam0.R), 0.05);
 }
 
 TEST(PolishPose, FullRefinesRotationAndTranslationDirection) {
