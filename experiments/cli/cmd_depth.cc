@@ -160,7 +160,7 @@ std::function<int()> SetupDepth(CLI::App& app) {
   app.add_option("--min-confidence", a->min_confidence, "leave less confident pixels out of cloud.ply and the COLMAP model")
       ->capture_default_str();
   app.add_option("--refine-pose", a->depth.refine_pose,
-                 "polish the pose on dense flow matches before the depth: none | rotation (t direction kept) | full")
+                 "polish the given pose on dense flow matches first: none | rotation (the directions the images observe; t kept) | full (R and t direction)")
       ->capture_default_str();
   app.add_option("--matcher", a->pipeline.matcher, "flow for pose estimation (without --pose) and --refine-pose")->capture_default_str();
   app.add_option("--mask", a->pipeline.mask, "pose estimation without --pose: mask")->capture_default_str();
