@@ -150,5 +150,60 @@ TEST(ReportTable, ReadsFilesSkipsDuplicatesAndNamesBadLines) {
   EXPECT_EQ(FormatReport(tie, o), "| method | rot (deg) | fail |\n|---|---:|---:|\n| A | **1.000** | 0 |\n| B | 2.000 | 0 |\n");
 }
 
+// Depth lines as the study writes them (experiments/study_depth.h).
+nlohmann::json DepthLine(const std::string& method, const std::string& pair, double abs_rel, int method_index) {
+  return {{"dataset", "tum_clip"}, {"pair", pair}, {"method", method}, {"status", "ok"}, {"time_ms", 5.0},
+          {"method_index", method_index}, {"dataset_index", 0}, {"params", {{"depth", "plane-sweep"}}},
+          {"depth_metrics", {{"abs_rel", abs_rel}, {"a1", 0.9}, {"coverage", 0.8}, {"bad_1", 0.1}}}};
+}
+
+TEST(ReportTable, DepthLinesGiveMeansAndDepthColumns) {
+  std::vector<nlohmann::json> lines = {DepthLine("ps_(gt) & 100%", "p1", 0.10, 0), DepthLine("ps_(gt) & 100%", "p2", 0.20, 0),
+                                       DepthLine("tri", "p1", 0.12, 1)};
+  lines.push_back(DepthLine("tri", "p2", 0.0, 1));
+  lines.back()["status"] = "failed";  // counted in fail, not in the mean
+  lines.back().erase("depth_metrics");
+  ASSERT_TRUE(AllDepthResults(lines));
+  EXPECT_FALSE(AllDepthResults(Lines()));
+  const auto groups = SummarizeResults(lines, {"dataset", "method"});
+  ASSERT_EQ(groups.size(), 2u);
+  EXPECT_NEAR(groups[0].depth_mean.at("abs_rel"), 0.15, 1e-12);
+  EXPECT_EQ(groups[0].num_failures, 0);
+  EXPECT_NEAR(groups[1].depth_mean.at("abs_rel"), 0.12, 1e-12);
+  EXPECT_EQ(groups[1].num_failures, 1);
+  EXPECT_EQ(groups[1].num_pairs, 2);
+  ReportOptions o;
+  o.columns = {"absrel", "a1", "bad1", "fail"};
+  EXPECT_EQ(FormatReport(groups, o),
+            "| dataset | method | Abs Rel | δ<1.25 | bad-1px | fail |\n"
+            "|---|---|---:|---:|---:|---:|\n"
+            "| tum_clip | ps_(gt) & 100% | 0.1500 | 0.900 | 0.100 | **0** |\n"
+            "| tum_clip | tri | **0.1200** | 0.900 | 0.100 | 1 |\n");
+}
+
+// The LaTeX tables compile (booktabs, escaped names, both layouts) where pdflatex is
+// installed; elsewhere the test is skipped. Checked with Debian 12's TeX Live 2022.
+TEST(ReportTable, LatexCompilesWithPdflatex) {
+  if (std::system("command -v pdflatex > /dev/null 2>&1") != 0) GTEST_SKIP() << "pdflatex not installed";
+  const std::string dir = testing::TempDir() + "/twoview_report_latex";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::vector<nlohmann::json> depth = {DepthLine("ps_(gt) & 100%", "p1", 0.1, 0), DepthLine("tri {x}", "p1", 0.2, 1)};
+  ReportOptions o;
+  o.format = "latex";
+  o.caption = "Pose & depth_tables";
+  std::ofstream(dir + "/pose_wide.tex") << FormatReport(SummarizeResults(Lines(), o.group_by), o);
+  o.columns = DefaultDepthReportColumns();
+  std::ofstream(dir + "/depth_wide.tex") << FormatReport(SummarizeResults(depth, o.group_by), o);
+  o.layout = "long";
+  std::ofstream(dir + "/depth_long.tex") << FormatReport(SummarizeResults(depth, o.group_by), o);
+  std::ofstream(dir + "/main.tex") << "\\documentclass{article}\n\\usepackage{booktabs}\n\\begin{document}\n"
+                                      "\\input{pose_wide.tex}\n\\input{depth_wide.tex}\n\\input{depth_long.tex}\n"
+                                      "\\end{document}\n";
+  const std::string cmd = "cd " + dir + " && pdflatex -interaction=nonstopmode -halt-on-error main.tex > log.txt 2>&1";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << "see " << dir << "/log.txt";
+  EXPECT_TRUE(std::filesystem::exists(dir + "/main.pdf"));
+}
+
 }  // namespace
 }  // namespace twoview
