@@ -70,7 +70,7 @@ void PolishRotation(const NormalizedMatches& m, const std::vector<int>& idx, con
       const double r = SignedSampsonPx(E, m, i);
       Eigen::Vector3d J;
       for (int k = 0; k < 3; ++k) J(k) = (SignedSampsonPx(Ek[k], m, i) - r) / h;
-      // Cauchy IRLS weight (Huber's is close enough near the optimum for this purpose).
+      // Cauchy IRLS weight for either robust loss (Huber and Cauchy agree near the optimum).
       const double w = robust ? 1.0 / (1.0 + r * r / s2) : 1.0;
       H.noalias() += w * J * J.transpose();
       g.noalias() += w * r * J;
