@@ -55,21 +55,9 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePip
   // unaffected.
   cv::Mat image0 = original0, image1 = original1;
   Camera cam0 = input.camera0, cam1 = input.camera1;
-  double scale = 1.0;
-  const int longer = std::max(original0.cols, original0.rows);
-  if (options.max_size > 0 && longer > options.max_size) {
-    t0 = Clock::now();
-    const double s = double(options.max_size) / longer;
-    const cv::Size size(int(std::lround(original0.cols * s)), int(std::lround(original0.rows * s)));
-    cv::resize(original0, image0, size, 0, 0, cv::INTER_AREA);
-    cv::resize(original1, image1, size, 0, 0, cv::INTER_AREA);
-    scale = double(size.width) / original0.cols;
-    cam0 = cam0.Scaled(scale);
-    cam1 = cam1.Scaled(scale);
-    timings["resize"] = MsSince(t0);
-  }
-  cam0.width = cam1.width = image0.cols;
-  cam0.height = cam1.height = image0.rows;
+  t0 = Clock::now();
+  const double scale = DownsampleToMaxSize(options.max_size, &image0, &image1, &cam0, &cam1);
+  if (scale != 1.0) timings["resize"] = MsSince(t0);
 
   PosePipelineOutput out;
   nlohmann::json method;
@@ -109,6 +97,26 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePip
                         {"width", image0.cols}, {"height", image0.rows}, {"scale", scale}};
   out.json["intrinsics"] = {{"camera0", CameraJson(cam0)}, {"camera1", CameraJson(cam1)}};
   return out;
+}
+
+double DownsampleToMaxSize(int max_size, cv::Mat* image0, cv::Mat* image1, Camera* camera0, Camera* camera1) {
+  double scale = 1.0;
+  const int longer = std::max(image0->cols, image0->rows);
+  if (max_size > 0 && longer > max_size) {
+    const double s = static_cast<double>(max_size) / longer;
+    const cv::Size size(static_cast<int>(std::lround(image0->cols * s)), static_cast<int>(std::lround(image0->rows * s)));
+    scale = static_cast<double>(size.width) / image0->cols;
+    cv::Mat small0, small1;
+    cv::resize(*image0, small0, size, 0, 0, cv::INTER_AREA);
+    cv::resize(*image1, small1, size, 0, 0, cv::INTER_AREA);
+    *image0 = small0;
+    *image1 = small1;
+    *camera0 = camera0->Scaled(scale);
+    *camera1 = camera1->Scaled(scale);
+  }
+  camera0->width = camera1->width = image0->cols;
+  camera0->height = camera1->height = image0->rows;
+  return scale;
 }
 
 }  // namespace twoview

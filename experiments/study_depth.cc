@@ -71,17 +71,7 @@ void RunDepthStudyJob(const StudyMethod& method, const DatasetPair& pair, int ma
   if (image0.size() != gt.size())
     throw std::invalid_argument("ground truth " + pair.gt_map0->path + ": size differs from image " + pair.image0);
   Camera cam0 = pair.K0, cam1 = pair.K1;
-  const int longer = std::max(image0.cols, image0.rows);
-  if (max_size > 0 && longer > max_size) {
-    const double s = static_cast<double>(max_size) / longer;
-    const cv::Size size(static_cast<int>(std::lround(image0.cols * s)), static_cast<int>(std::lround(image0.rows * s)));
-    cam0 = cam0.Scaled(static_cast<double>(size.width) / image0.cols);
-    cam1 = cam1.Scaled(static_cast<double>(size.width) / image1.cols);
-    cv::resize(image0, image0, size, 0, 0, cv::INTER_AREA);
-    cv::resize(image1, image1, size, 0, 0, cv::INTER_AREA);
-  }
-  cam0.width = cam1.width = image0.cols;
-  cam0.height = cam1.height = image0.rows;
+  DownsampleToMaxSize(max_size, &image0, &image1, &cam0, &cam1);
 
   RelativePose pose;
   if (method.depth_gt_pose) {

@@ -64,16 +64,6 @@ std::vector<int> IndicesBelow(const Eigen::Matrix3d& E, const NormalizedMatches&
   return idx;
 }
 
-// At most `max_count` of `idx`, evenly spaced (deterministic, keeps the spatial spread of
-// raster-ordered dense matches); max_count <= 0 keeps all.
-std::vector<int> EvenSubset(std::vector<int> idx, int max_count) {
-  if (max_count <= 0 || static_cast<int>(idx.size()) <= max_count) return idx;
-  std::vector<int> out(max_count);
-  const double step = static_cast<double>(idx.size()) / max_count;
-  for (int k = 0; k < max_count; ++k) out[k] = idx[static_cast<size_t>(k * step)];
-  return out;
-}
-
 // A plane seen in two views fits two poses equally well; the five-point RANSAC returns either.
 // The homography's decompositions give both: take the one with clearly more inliers in front
 // of the cameras (refined like the main estimate), and say so when both remain possible.

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
@@ -35,13 +36,7 @@ std::vector<int> Gate(const Eigen::Matrix3d& E, const NormalizedMatches& m, doub
     std::nth_element(kept.begin(), kept.begin() + kept.size() / 2, kept.end());
     *median_px = kept[kept.size() / 2];
   }
-  if (max_count > 0 && static_cast<int>(idx.size()) > max_count) {
-    std::vector<int> sub(max_count);
-    const double step = static_cast<double>(idx.size()) / max_count;
-    for (int k = 0; k < max_count; ++k) sub[k] = idx[static_cast<size_t>(k * step)];
-    idx.swap(sub);
-  }
-  return idx;
+  return EvenSubset(std::move(idx), max_count);
 }
 
 // Signed Sampson residual in pixels (the sign of x1^T E x0).

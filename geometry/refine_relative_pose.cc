@@ -146,6 +146,14 @@ std::unique_ptr<ceres::LossFunction> MakeLoss(RobustLoss loss, double scale_px) 
 
 }  // namespace
 
+std::vector<int> EvenSubset(std::vector<int> idx, int max_count) {
+  if (max_count <= 0 || static_cast<int>(idx.size()) <= max_count) return idx;
+  std::vector<int> out(max_count);
+  const double step = static_cast<double>(idx.size()) / max_count;
+  for (int k = 0; k < max_count; ++k) out[k] = idx[static_cast<size_t>(k * step)];
+  return out;
+}
+
 bool RefineRelativePose(const NormalizedMatches& m, const std::vector<int>& idx,
                         const RefineOptions& options, RelativePose* pose,
                         RefineSummary* summary) {

@@ -17,6 +17,10 @@ struct RefineSummary {
   bool usable = false;  // Ceres returned a usable solution
 };
 
+// At most `max_count` of `idx`, evenly spaced (deterministic, keeps the spatial spread of
+// raster-ordered dense matches); max_count <= 0 keeps all. Picks the refinement set.
+std::vector<int> EvenSubset(std::vector<int> idx, int max_count);
+
 // Refines *pose (unit t) over the matches `idx` of `m`. Returns false (pose untouched) when
 // there are too few matches or Ceres fails.
 bool RefineRelativePose(const NormalizedMatches& m, const std::vector<int>& idx,

@@ -74,20 +74,7 @@ int RunDepth(DepthArgs& a) {
   if (!std::filesystem::is_directory(out_parent))
     throw std::invalid_argument("--output-dir " + a.output_dir + ": parent folder does not exist");
 
-  double scale = 1.0;
-  const int original_width = image0.cols;
-  const int longer = std::max(image0.cols, image0.rows);
-  if (a.max_size > 0 && longer > a.max_size) {
-    const double s = static_cast<double>(a.max_size) / longer;
-    const cv::Size size(static_cast<int>(std::lround(image0.cols * s)), static_cast<int>(std::lround(image0.rows * s)));
-    cv::resize(image0, image0, size, 0, 0, cv::INTER_AREA);
-    cv::resize(image1, image1, size, 0, 0, cv::INTER_AREA);
-    scale = static_cast<double>(size.width) / original_width;
-    cam0 = cam0.Scaled(scale);
-    cam1 = cam1.Scaled(scale);
-  }
-  cam0.width = cam1.width = image0.cols;
-  cam0.height = cam1.height = image0.rows;
+  const double scale = DownsampleToMaxSize(a.max_size, &image0, &image1, &cam0, &cam1);
 
   nlohmann::json result;
   std::map<std::string, double> timings;
