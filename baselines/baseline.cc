@@ -5,11 +5,11 @@
 #include <stdexcept>
 #include <utility>
 
-#include "baselines/colmap_mapper.h"
-#include "baselines/colmap_on_our_matches.h"
-#include "baselines/colmap_two_view.h"
-#include "baselines/opencv_essential.h"
-#include "baselines/sift_five_point.h"
+#include "baselines/colmap/colmap_mapper.h"
+#include "baselines/colmap/colmap_on_our_matches.h"
+#include "baselines/colmap/colmap_two_view.h"
+#include "baselines/opencv/opencv_essential.h"
+#include "baselines/sift/sift_five_point.h"
 
 namespace twoview {
 namespace {

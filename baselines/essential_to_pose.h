@@ -6,8 +6,8 @@
 
 #include <opencv2/core.hpp>
 
-#include "geometry/camera.h"
-#include "geometry/types.h"
+#include "geometry/core/camera.h"
+#include "geometry/core/types.h"
 
 namespace twoview {
 

@@ -3,9 +3,9 @@
 
 #include <optional>
 
-#include "geometry/camera.h"
-#include "geometry/estimate_relative_pose.h"
-#include "geometry/types.h"
+#include "geometry/core/camera.h"
+#include "geometry/pose/estimate_relative_pose.h"
+#include "geometry/core/types.h"
 
 namespace twoview {
 

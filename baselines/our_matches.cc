@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "learned/compute_matches.h"
+#include "learned/matching/compute_matches.h"
 
 namespace twoview {
 Correspondences ComputeOurMatches(const BaselineInput& input,

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "baselines/baseline.h"
-#include "geometry/types.h"
+#include "geometry/core/types.h"
 
 namespace twoview {
 

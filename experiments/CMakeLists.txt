@@ -2,8 +2,11 @@
 # yaml-cpp (Debian libyaml-cpp-dev) parses study configs.
 find_package(yaml-cpp REQUIRED)
 file(GLOB TWOVIEW_EXPERIMENTS_SOURCES CONFIGURE_DEPENDS
-  ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
-  ${CMAKE_CURRENT_SOURCE_DIR}/datasets/*.cc)
+  ${CMAKE_CURRENT_SOURCE_DIR}/datasets/*.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/pipelines/*.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/reports/*.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/studies/*.cc)
 add_library(twoview_experiments STATIC ${TWOVIEW_EXPERIMENTS_SOURCES})
 target_include_directories(twoview_experiments PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(twoview_experiments PUBLIC twoview_baselines twoview_learned twoview_geometry

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Writes the tiny TorchScript flow models used by tests/test_learned_torch.cc.
+"""Writes the tiny TorchScript flow models used by tests/learned/test_learned_torch.cc.
 
 Both follow twoview's TorchScript input contract (docs/matchers.md): forward(image0, image1)
 with float32 tensors 1 x 3 x H' x W' (RGB, values 0..255, H' and W' padded to multiples of 8

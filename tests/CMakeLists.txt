@@ -1,6 +1,6 @@
 # One GoogleTest executable per tests/test_*.cc file; each test case is registered with ctest.
 include(GoogleTest)
-file(GLOB TWOVIEW_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cc)
+file(GLOB_RECURSE TWOVIEW_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cc)
 foreach(src ${TWOVIEW_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})

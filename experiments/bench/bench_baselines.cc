@@ -18,8 +18,8 @@
 
 #include "baselines/baseline.h"
 #include "experiments/datasets/readers.h"
-#include "experiments/pose_pipeline.h"
-#include "geometry/pose_metrics.h"
+#include "experiments/pipelines/pose_pipeline.h"
+#include "geometry/metrics/pose_metrics.h"
 
 namespace {
 

@@ -11,7 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "learned/plane_sweep_depth.h"
+#include "learned/depth/plane_sweep_depth.h"
 
 namespace {
 

@@ -11,9 +11,9 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "learned/flow_matcher.h"
-#include "learned/keypoint_locations.h"
-#include "learned/match_mask.h"
+#include "learned/flow/flow_matcher.h"
+#include "learned/masks/keypoint_locations.h"
+#include "learned/masks/match_mask.h"
 
 namespace twoview {
 namespace {

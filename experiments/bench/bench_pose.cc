@@ -15,10 +15,10 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>  // after Eigen
 
-#include "geometry/essential_solvers.h"
-#include "geometry/estimate_relative_pose.h"
-#include "geometry/pose_metrics.h"
-#include "geometry/synthetic_scene.h"
+#include "geometry/solvers/essential_solvers.h"
+#include "geometry/pose/estimate_relative_pose.h"
+#include "geometry/metrics/pose_metrics.h"
+#include "geometry/synthetic/synthetic_scene.h"
 
 namespace twoview {
 namespace {

@@ -10,13 +10,13 @@
 
 #include "experiments/cli/command.h"
 #include "experiments/cli/common.h"
-#include "experiments/depth_outputs.h"
-#include "experiments/depth_pipeline.h"
-#include "experiments/pose_json.h"
-#include "experiments/pose_pipeline.h"
-#include "geometry/plane_sweep_geometry.h"
-#include "learned/depth_estimator.h"
-#include "learned/flow_matcher.h"
+#include "experiments/pipelines/depth_outputs.h"
+#include "experiments/pipelines/depth_pipeline.h"
+#include "experiments/io/pose_json.h"
+#include "experiments/pipelines/pose_pipeline.h"
+#include "geometry/structure/plane_sweep_geometry.h"
+#include "learned/depth/depth_estimator.h"
+#include "learned/flow/flow_matcher.h"
 
 namespace twoview::cli {
 namespace {

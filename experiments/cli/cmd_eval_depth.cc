@@ -1,5 +1,5 @@
 // twoview eval-depth: KITTI / DeMoN depth metrics of a predicted depth map against ground
-// truth (definitions in DESIGN.md and geometry/depth_metrics.h), printed as JSON.
+// truth (definitions in DESIGN.md and geometry/metrics/depth_metrics.h), printed as JSON.
 #include <cmath>
 #include <iostream>
 #include <limits>
@@ -8,11 +8,11 @@
 #include <opencv2/imgproc.hpp>
 
 #include "experiments/cli/command.h"
-#include "experiments/depth_pipeline.h"
-#include "experiments/pose_json.h"
-#include "geometry/depth_metrics.h"
-#include "learned/depth_estimator.h"
-#include "learned/depth_file_io.h"
+#include "experiments/pipelines/depth_pipeline.h"
+#include "experiments/io/pose_json.h"
+#include "geometry/metrics/depth_metrics.h"
+#include "learned/depth/depth_estimator.h"
+#include "learned/depth/depth_file_io.h"
 
 namespace twoview::cli {
 namespace {

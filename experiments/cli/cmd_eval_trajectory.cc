@@ -1,5 +1,5 @@
 // `twoview eval-trajectory`: KITTI devkit t_err / r_err and ATE RMSE of an estimated
-// trajectory against the ground truth (geometry/trajectory_metrics.h has the protocol).
+// trajectory against the ground truth (geometry/trajectory/trajectory_metrics.h has the protocol).
 #include <cmath>
 #include <iostream>
 #include <sstream>
@@ -7,10 +7,10 @@
 #include <nlohmann/json.hpp>
 
 #include "experiments/cli/command.h"
-#include "experiments/pose_json.h"
-#include "experiments/report_table.h"
-#include "experiments/study_trajectory.h"
-#include "geometry/trajectory_metrics.h"
+#include "experiments/io/pose_json.h"
+#include "experiments/reports/report_table.h"
+#include "experiments/studies/study_trajectory.h"
+#include "geometry/trajectory/trajectory_metrics.h"
 
 namespace twoview::cli {
 namespace {

@@ -8,12 +8,12 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "experiments/cli/command.h"
-#include "experiments/pose_json.h"
-#include "experiments/pose_pipeline.h"
-#include "learned/flow_io.h"
-#include "learned/flow_matcher.h"
-#include "learned/flow_metrics.h"
-#include "learned/flow_sampling.h"
+#include "experiments/io/pose_json.h"
+#include "experiments/pipelines/pose_pipeline.h"
+#include "learned/flow/flow_io.h"
+#include "learned/flow/flow_matcher.h"
+#include "learned/flow/flow_metrics.h"
+#include "learned/flow/flow_sampling.h"
 
 namespace twoview::cli {
 namespace {

@@ -5,8 +5,8 @@
 #include "baselines/baseline.h"
 #include "experiments/cli/command.h"
 #include "experiments/cli/common.h"
-#include "experiments/pose_json.h"
-#include "experiments/pose_pipeline.h"
+#include "experiments/io/pose_json.h"
+#include "experiments/pipelines/pose_pipeline.h"
 
 namespace twoview::cli {
 namespace {

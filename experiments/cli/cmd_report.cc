@@ -1,9 +1,9 @@
-// `twoview report`: summary tables of study results (experiments/report_table.h).
+// `twoview report`: summary tables of study results (experiments/reports/report_table.h).
 #include <iostream>
 
 #include "experiments/cli/command.h"
-#include "experiments/pose_json.h"
-#include "experiments/report_table.h"
+#include "experiments/io/pose_json.h"
+#include "experiments/reports/report_table.h"
 
 namespace twoview::cli {
 namespace {

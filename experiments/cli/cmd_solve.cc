@@ -1,8 +1,8 @@
 // twoview solve: runs the robust estimator on the correspondences of a scene.json.
 #include "experiments/cli/command.h"
 #include "experiments/cli/common.h"
-#include "experiments/pose_json.h"
-#include "experiments/scene_json.h"
+#include "experiments/io/pose_json.h"
+#include "experiments/io/scene_json.h"
 
 namespace twoview::cli {
 namespace {

@@ -1,9 +1,9 @@
-// `twoview study`: runs a study config (experiments/study_config.h) over its datasets.
+// `twoview study`: runs a study config (experiments/studies/study_config.h) over its datasets.
 #include <filesystem>
 #include <iostream>
 
 #include "experiments/cli/command.h"
-#include "experiments/study_runner.h"
+#include "experiments/studies/study_runner.h"
 
 namespace twoview::cli {
 namespace {

@@ -1,7 +1,7 @@
 // twoview synth: writes a synthetic two-view problem (scene.json) for `twoview solve`.
 #include "experiments/cli/command.h"
-#include "experiments/pose_json.h"
-#include "experiments/scene_json.h"
+#include "experiments/io/pose_json.h"
+#include "experiments/io/scene_json.h"
 
 namespace twoview::cli {
 namespace {

@@ -5,8 +5,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "geometry/estimate_relative_pose.h"
-#include "geometry/types.h"
+#include "geometry/pose/estimate_relative_pose.h"
+#include "geometry/core/types.h"
 
 namespace twoview::cli {
 

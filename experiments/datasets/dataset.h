@@ -10,9 +10,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "geometry/camera.h"
-#include "geometry/synthetic_scene.h"
-#include "geometry/types.h"
+#include "geometry/core/camera.h"
+#include "geometry/synthetic/synthetic_scene.h"
+#include "geometry/core/types.h"
 
 namespace twoview {
 

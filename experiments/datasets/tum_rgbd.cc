@@ -6,8 +6,8 @@
 
 #include "experiments/datasets/readers.h"
 #include "experiments/datasets/text_lines.h"
-#include "geometry/trajectory_chain.h"
-#include "geometry/trajectory_io.h"
+#include "geometry/trajectory/trajectory_chain.h"
+#include "geometry/trajectory/trajectory_io.h"
 
 namespace twoview::datasets {
 namespace {

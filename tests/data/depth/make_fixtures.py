@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Writes the small depth-file fixtures of tests/test_depth_io.cc (generated, no licence
+"""Writes the small depth-file fixtures of tests/learned/test_depth_io.cc (generated, no licence
 concerns): foreign byte orders and dtypes that our own writers never produce.
   depth_be.pfm      3 x 2 'Pf', big endian (scale +1), rows stored bottom to top
   depth_f8_be.npy   2 x 3 '>f8' (NPY 1.0)

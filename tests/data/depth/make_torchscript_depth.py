@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Writes two tiny TorchScript depth models for tests/test_depth_io.cc (the contract of
+"""Writes two tiny TorchScript depth models for tests/learned/test_depth_io.cc (the contract of
 docs/depth.md): const_depth.pt returns, for every pixel, the middle hypothesis as a
 1 x 1 x H x W depth map at half resolution; cost_volume.pt returns a 1 x L x H x W cost volume
 |l - L/4| (its minimum at hypothesis L/4)."""

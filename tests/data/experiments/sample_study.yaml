@@ -1,4 +1,4 @@
-# A two-method study on the shipped sample pair (tests/test_experiments_study.cc).
+# A two-method study on the shipped sample pair (tests/experiments/test_experiments_study.cc).
 name: sample
 datasets:
   - {name: sample, type: list, path: sample_pairs.txt, images: ../../../data/sample/tum_fr3}

@@ -1,0 +1,237 @@
+#include "experiments/pipelines/depth_outputs.h"
+
+#include <stdlib.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+
+#include <Eigen/Geometry>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "geometry/structure/plane_sweep_geometry.h"
+#include "learned/depth/depth_file_io.h"
+
+namespace twoview {
+namespace fs = std::filesystem;
+namespace {
+
+std::vector<float> FiniteValues(const cv::Mat& depth) {
+  std::vector<float> v;
+  v.reserve(depth.total());
+  for (int y = 0; y < depth.rows; ++y) {
+    const float* p = depth.ptr<float>(y);
+    for (int x = 0; x < depth.cols; ++x)
+      if (std::isfinite(p[x]) && p[x] > 0) v.push_back(p[x]);
+  }
+  return v;
+}
+
+float Percentile(std::vector<float>& v, double q) {
+  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1)));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
+}
+
+cv::Vec3b Colour(const cv::Mat& image, int x, int y) {
+  if (image.channels() == 1) {
+    const uchar g = image.at<uchar>(y, x);
+    return {g, g, g};
+  }
+  return image.at<cv::Vec3b>(y, x);  // BGR
+}
+
+void WriteText(const std::string& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary);
+  f << text;
+  if (!f) throw std::runtime_error(path + ": write failed");
+}
+
+}  // namespace
+
+cv::Mat RenderDepthPreview(const cv::Mat& depth) {
+  std::vector<float> v = FiniteValues(depth);
+  float near = 1, far = 2;
+  if (!v.empty()) {
+    near = Percentile(v, 0.02);
+    far = Percentile(v, 0.98);
+    if (!(far > near)) far = near * 1.01f + 1e-6f;
+  }
+  // Inverse depth is what the sweep samples uniformly: map it linearly to the colours.
+  const float inv_lo = 1.0f / far, inv_hi = 1.0f / near;
+  cv::Mat u8(depth.size(), CV_8U), valid(depth.size(), CV_8U);
+  for (int y = 0; y < depth.rows; ++y)
+    for (int x = 0; x < depth.cols; ++x) {
+      const float d = depth.at<float>(y, x);
+      const bool ok = std::isfinite(d) && d > 0;
+      valid.at<uchar>(y, x) = ok ? 255 : 0;
+      const float t = ok ? std::clamp((1.0f / d - inv_lo) / (inv_hi - inv_lo), 0.0f, 1.0f) : 0;
+      u8.at<uchar>(y, x) = static_cast<uchar>(std::lround(255 * t));
+    }
+  cv::Mat colour;
+  cv::applyColorMap(u8, colour, cv::COLORMAP_TURBO);
+  colour.setTo(cv::Scalar::all(0), valid == 0);
+
+  // Scale bar: a colour strip (near at the top) with five depth labels.
+  const int bar_w = 24, label_w = 72, pad = 8;
+  cv::Mat canvas(depth.rows, depth.cols + pad + bar_w + label_w, CV_8UC3, cv::Scalar::all(255));
+  colour.copyTo(canvas(cv::Rect(0, 0, depth.cols, depth.rows)));
+  const int top = 10, bottom = std::max(top + 2, depth.rows - 10);
+  cv::Mat strip(bottom - top, 1, CV_8U);
+  for (int i = 0; i < strip.rows; ++i)
+    strip.at<uchar>(i) = static_cast<uchar>(std::lround(255.0 * (strip.rows - 1 - i) / std::max(1, strip.rows - 1)));
+  cv::Mat strip_colour;
+  cv::applyColorMap(strip, strip_colour, cv::COLORMAP_TURBO);
+  cv::resize(strip_colour, strip_colour, cv::Size(bar_w, strip.rows), 0, 0, cv::INTER_NEAREST);
+  strip_colour.copyTo(canvas(cv::Rect(depth.cols + pad, top, bar_w, strip.rows)));
+  const double font = std::clamp(depth.rows / 600.0, 0.3, 0.6);
+  for (int k = 0; k <= 4; ++k) {
+    const double t = 1.0 - k / 4.0;  // colour value at this label
+    const double inv = inv_lo + t * (inv_hi - inv_lo);
+    const int y = top + static_cast<int>(std::lround(k / 4.0 * (strip.rows - 1)));
+    std::ostringstream s;
+    s << std::setprecision(3) << 1.0 / inv;
+    cv::line(canvas, {depth.cols + pad + bar_w, y}, {depth.cols + pad + bar_w + 4, y}, cv::Scalar::all(0));
+    cv::putText(canvas, s.str(), {depth.cols + pad + bar_w + 6, y + 4}, cv::FONT_HERSHEY_SIMPLEX,
+                font, cv::Scalar::all(0), 1, cv::LINE_AA);
+  }
+  return canvas;
+}
+
+void WritePointCloudPly(const std::string& path, const cv::Mat& depth, const cv::Mat& confidence,
+                        const cv::Mat& image, const Camera& camera, float min_confidence) {
+  struct Vertex {
+    float x, y, z;
+    uint8_t r, g, b;
+  };
+  std::vector<Vertex> verts;
+  for (int y = 0; y < depth.rows; ++y)
+    for (int x = 0; x < depth.cols; ++x) {
+      const float d = depth.at<float>(y, x);
+      if (!std::isfinite(d) || d <= 0) continue;
+      if (!confidence.empty() && confidence.at<float>(y, x) < min_confidence) continue;
+      const Eigen::Vector2d n = camera.PixelToNormalized({x, y});
+      const cv::Vec3b c = Colour(image, x, y);
+      verts.push_back({static_cast<float>(n.x() * d), static_cast<float>(n.y() * d), d, c[2], c[1], c[0]});
+    }
+  std::ofstream f(path, std::ios::binary);
+  f << "ply\nformat binary_little_endian 1.0\ncomment twoview depth of image 0, camera-0 "
+       "coordinates, unit baseline\nelement vertex "
+    << verts.size()
+    << "\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\n"
+       "property uchar green\nproperty uchar blue\nend_header\n";
+  for (const Vertex& v : verts) {
+    f.write(reinterpret_cast<const char*>(&v.x), 12);
+    f.write(reinterpret_cast<const char*>(&v.r), 3);
+  }
+  if (!f) throw std::runtime_error(path + ": write failed");
+}
+
+void WriteColmapTextModel(const std::string& dir, const DepthOutputs& o) {
+  const RelativePose pose = NormalizedPose(o.cam1_from_cam0);
+  const cv::Mat& depth = o.depth.depth;
+  const int W = depth.cols, H = depth.rows;
+  const int stride = std::max(1, static_cast<int>(std::ceil(
+                                     std::sqrt(static_cast<double>(W) * H / std::max(1, o.colmap_max_points)))));
+  struct Point {
+    Eigen::Vector3d X;
+    Eigen::Vector2d p0, p1;
+    cv::Vec3b bgr;
+  };
+  std::vector<Point> points;
+  for (int y = stride / 2; y < H; y += stride)
+    for (int x = stride / 2; x < W; x += stride) {
+      const float d = depth.at<float>(y, x);
+      if (!std::isfinite(d) || d <= 0) continue;
+      if (!o.depth.confidence.empty() && o.depth.confidence.at<float>(y, x) < o.min_confidence) continue;
+      const Eigen::Vector3d X = d * o.camera0.PixelToNormalized({x, y}).homogeneous();
+      const Eigen::Vector3d X1 = pose.R * X + pose.t;
+      if (X1.z() <= 0) continue;
+      const Eigen::Vector2d p1 = o.camera1.Project(X1);
+      if (p1.x() < -0.5 || p1.y() < -0.5 || p1.x() > W - 0.5 || p1.y() > H - 0.5) continue;
+      points.push_back({X, Eigen::Vector2d(x, y), p1, Colour(o.image0, x, y)});
+    }
+  std::ostringstream cams, imgs, pts;
+  cams << std::setprecision(17);
+  cams << "# Camera list with one line of data per camera:\n"
+          "#   CAMERA_ID, MODEL, WIDTH, HEIGHT, PARAMS[]\n# Number of cameras: 2\n";
+  const Camera* c[2] = {&o.camera0, &o.camera1};
+  for (int i = 0; i < 2; ++i)  // COLMAP pixel centres are at +0.5
+    cams << i + 1 << " PINHOLE " << W << " " << H << " " << c[i]->fx << " " << c[i]->fy << " "
+         << c[i]->cx + 0.5 << " " << c[i]->cy + 0.5 << "\n";
+  Eigen::Quaterniond q(pose.R);
+  if (q.w() < 0) q.coeffs() *= -1;
+  imgs << std::setprecision(17);
+  imgs << "# Image list with two lines of data per image:\n"
+          "#   IMAGE_ID, QW, QX, QY, QZ, TX, TY, TZ, CAMERA_ID, NAME\n"
+          "#   POINTS2D[] as (X, Y, POINT3D_ID)\n# Number of images: 2, mean observations per image: "
+       << points.size() << "\n";
+  imgs << "1 1 0 0 0 0 0 0 1 " << o.image0_name << "\n";
+  for (size_t i = 0; i < points.size(); ++i)
+    imgs << (i ? " " : "") << points[i].p0.x() + 0.5 << " " << points[i].p0.y() + 0.5 << " " << i + 1;
+  imgs << "\n2 " << q.w() << " " << q.x() << " " << q.y() << " " << q.z() << " " << pose.t.x() << " "
+       << pose.t.y() << " " << pose.t.z() << " 2 " << o.image1_name << "\n";
+  for (size_t i = 0; i < points.size(); ++i)
+    imgs << (i ? " " : "") << points[i].p1.x() + 0.5 << " " << points[i].p1.y() + 0.5 << " " << i + 1;
+  imgs << "\n";
+  pts << std::setprecision(9);
+  pts << "# 3D point list with one line of data per point:\n"
+         "#   POINT3D_ID, X, Y, Z, R, G, B, ERROR, TRACK[] as (IMAGE_ID, POINT2D_IDX)\n"
+         "# Number of points: "
+      << points.size() << ", mean track length: 2\n";
+  for (size_t i = 0; i < points.size(); ++i) {
+    const Point& p = points[i];
+    pts << i + 1 << " " << p.X.x() << " " << p.X.y() << " " << p.X.z() << " " << int(p.bgr[2]) << " "
+        << int(p.bgr[1]) << " " << int(p.bgr[0]) << " 0 1 " << i << " 2 " << i << "\n";
+  }
+  fs::create_directories(dir);
+  WriteText(dir + "/cameras.txt", cams.str());
+  WriteText(dir + "/images.txt", imgs.str());
+  WriteText(dir + "/points3D.txt", pts.str());
+}
+
+void WriteDepthOutputs(const std::string& dir, const DepthOutputs& o) {
+  const fs::path target = fs::absolute(fs::path(dir)).lexically_normal();
+  fs::path parent = target.parent_path();
+  if (!fs::is_directory(parent))
+    throw std::invalid_argument("--output-dir " + dir + ": parent folder does not exist");
+  std::string tmpl = target.string() + ".tmp-XXXXXX";
+  if (!::mkdtemp(tmpl.data())) throw std::runtime_error("--output-dir " + dir + ": cannot create a temporary folder");
+  const fs::path tmp(tmpl);
+  try {
+    WritePfm((tmp / "depth.pfm").string(), o.depth.depth);
+    WritePfm((tmp / "confidence.pfm").string(), o.depth.confidence);
+    if (!cv::imwrite((tmp / "depth.png").string(), RenderDepthPreview(o.depth.depth)))
+      throw std::runtime_error("depth.png: write failed");
+    WritePointCloudPly((tmp / "cloud.ply").string(), o.depth.depth, o.depth.confidence, o.image0,
+                       o.camera0, o.min_confidence);
+    WriteColmapTextModel((tmp / "colmap").string(), o);
+    WriteText((tmp / "result.json").string(), o.result.dump(2) + "\n");
+    fs::permissions(tmp, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
+                             fs::perms::others_read | fs::perms::others_exec);
+    // Replace an existing folder: move it aside, move the new one in, then delete the old.
+    fs::path old;
+    if (fs::exists(target)) {
+      std::string old_tmpl = target.string() + ".old-XXXXXX";
+      if (!::mkdtemp(old_tmpl.data())) throw std::runtime_error("cannot move the old output aside");
+      old = old_tmpl;
+      fs::remove(old);
+      fs::rename(target, old);
+    }
+    fs::rename(tmp, target);
+    if (!old.empty()) fs::remove_all(old);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+}
+
+}  // namespace twoview

@@ -1,0 +1,162 @@
+#include "experiments/pipelines/depth_pipeline.h"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "experiments/io/pose_json.h"
+#include "geometry/structure/plane_sweep_geometry.h"
+#include "geometry/refine/polish_pose.h"
+#include "learned/matching/compute_matches.h"
+#include "learned/flow/flow_matcher.h"
+#include "learned/sparse/sparse_matcher.h"
+
+namespace twoview {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double MsSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// Matches for d_min: SIFT, and a grid of the flow when SIFT finds too few.
+MinDepthResult ChooseMinDepth(const cv::Mat& image0, const cv::Mat& image1, const Camera& cam0,
+                              const Camera& cam1, const RelativePose& pose, const std::string& matcher,
+                              std::string* source) {
+  const Correspondences sift = MakeSparseMatcher("sift")->Match(image0, image1);
+  MinDepthResult r = MinDepthFromMatches(cam0, cam1, pose, sift);
+  *source = "sift";
+  if (r.d_min > 0) return r;
+  const FlowField flow = MakeFlowMatcher(matcher)->Compute(image0, image1);
+  Correspondences grid;
+  for (int y = 4; y < flow.flow.rows; y += 8)
+    for (int x = 4; x < flow.flow.cols; x += 8) {
+      const cv::Vec2f f = flow.flow.at<cv::Vec2f>(y, x);
+      if (!std::isfinite(f[0]) || !std::isfinite(f[1])) continue;
+      grid.x0.emplace_back(x, y);
+      grid.x1.emplace_back(x + f[0], y + f[1]);
+    }
+  *source = matcher + "-grid";
+  return MinDepthFromMatches(cam0, cam1, pose, grid);
+}
+
+}  // namespace
+
+nlohmann::json DepthMetricsToJson(const DepthMetrics& m) {
+  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  nlohmann::json j;
+  j["abs_rel"] = num(m.abs_rel);
+  j["sq_rel"] = num(m.sq_rel);
+  j["rmse"] = num(m.rmse);
+  j["rmse_log"] = num(m.rmse_log);
+  j["a1"] = num(m.a1);
+  j["a2"] = num(m.a2);
+  j["a3"] = num(m.a3);
+  j["l1_inv"] = num(m.l1_inv);
+  j["sc_inv"] = num(m.sc_inv);
+  j["l1_rel"] = num(m.l1_rel);
+  if (m.has_disparity) {
+    j["d1_all"] = num(m.d1_all);
+    for (const auto& [t, v] : m.bad_rates) {
+      std::ostringstream key;
+      key << "bad_" << t;
+      j[key.str()] = num(v);
+    }
+  }
+  j["scale"] = num(m.scale);
+  j["num_valid"] = m.num_valid;
+  j["num_gt_valid"] = m.num_gt_valid;
+  j["coverage"] = m.coverage;
+  return j;
+}
+
+void DepthPipelineOptions::Validate() const {
+  if (num_hypotheses < 2)
+    throw std::invalid_argument("--num-hypotheses: must be at least 2, got " + std::to_string(num_hypotheses));
+  if (min_depth < 0 || !std::isfinite(min_depth))
+    throw std::invalid_argument("--min-depth: must be positive, got " + std::to_string(min_depth));
+  if (refine_pose != "none" && refine_pose != "rotation" && refine_pose != "full")
+    throw std::invalid_argument("--refine-pose: must be none, rotation or full, got '" + refine_pose + "'");
+  if (!IsFlowMatcherSpec(matcher))
+    throw std::invalid_argument("--matcher '" + matcher + "': the depth path needs a dense flow matcher");
+}
+
+DepthPipelineOutput RunDepthPipeline(const cv::Mat& image0, const cv::Mat& image1, const Camera& camera0,
+                                     const Camera& camera1, const RelativePose& cam1_from_cam0,
+                                     const DepthPipelineOptions& options, DepthEstimator* estimator) {
+  options.Validate();
+  std::unique_ptr<DepthEstimator> owned;
+  if (estimator == nullptr) {
+    owned = MakeDepthEstimator(options.method);
+    estimator = owned.get();
+  }
+  if (!(cam1_from_cam0.t.norm() > 0)) throw std::invalid_argument("pose: zero translation");
+  DepthPipelineOutput out;
+  RelativePose pose = cam1_from_cam0;
+  auto t0 = Clock::now();
+  if (options.refine_pose != "none") {
+    // A grid of the flow, forward-backward checked: evenly spread, few outliers.
+    const MatchingOutput mo = ComputeMatches(image0, image1, options.matcher, "grid+fb", 0);
+    PolishOptions po;
+    po.refine_translation = options.refine_pose == "full";
+    const PolishResult pr = PolishPose(camera0, camera1, mo.matches, pose, po);
+    out.timings_ms["refine_pose"] = MsSince(t0);
+    out.json["pose_refinement"] = {{"mode", options.refine_pose}, {"ok", pr.ok}, {"matches", pr.num_matches},
+                                   {"median_sampson_before_px", pr.median_sampson_before_px},
+                                   {"median_sampson_after_px", pr.median_sampson_after_px},
+                                   {"rotation_change_deg", pr.rotation_change_deg},
+                                   {"translation_change_deg", pr.translation_change_deg},
+                                   {"observability", {pr.observability(0), pr.observability(1), pr.observability(2)}},
+                                   {"refined_directions", pr.refined_directions},
+                                   {"cam1_from_cam0_given", PoseToJson(pose)}};
+    if (!pr.ok) {
+      out.detail = pr.detail;
+      return out;
+    }
+    pose = pr.cam1_from_cam0;
+  }
+  pose = NormalizedPose(pose);
+  out.cam1_from_cam0 = pose;
+
+  DepthInput in;
+  in.image0 = image0, in.image1 = image1;
+  in.camera0 = camera0, in.camera1 = camera1;
+  in.cam1_from_cam0 = pose;
+  in.num_hypotheses = options.num_hypotheses;
+  nlohmann::json hyp = {{"num", options.num_hypotheses}};
+  if (options.min_depth > 0) {
+    in.min_depth = options.min_depth;
+    hyp["d_min_source"] = "--min-depth";
+  } else if (estimator->UsesHypotheses()) {
+    t0 = Clock::now();
+    std::string source;
+    const MinDepthResult r = ChooseMinDepth(image0, image1, camera0, camera1, pose, options.matcher, &source);
+    out.timings_ms["min_depth"] = MsSince(t0);
+    if (!(r.d_min > 0)) {
+      out.detail = "too few triangulated matches to choose d_min (" + std::to_string(r.num_points) +
+                   "); give --min-depth";
+      return out;
+    }
+    in.min_depth = r.d_min;
+    hyp["d_min_source"] = source;
+    hyp["triangulated_points"] = r.num_points;
+    hyp["near_outliers"] = r.num_near_outliers;
+    hyp["median_sparse_depth"] = r.median_depth;
+  }
+  if (in.min_depth > 0) {
+    hyp["d_min"] = in.min_depth;
+    hyp["d_max"] = in.min_depth * in.num_hypotheses;
+  }
+  t0 = Clock::now();
+  out.depth = estimator->Estimate(in);
+  out.timings_ms["depth"] = MsSince(t0);
+  for (const auto& [k, v] : out.depth.timings_ms) out.timings_ms["depth_" + k] = v;
+  out.json["hypotheses"] = hyp;
+  out.json["method"] = {{"spec", options.method}, {"name", estimator->Name()}, {"parameters", estimator->Parameters()}};
+  out.json["counts"] = out.depth.counts;
+  out.ok = true;
+  return out;
+}
+
+}  // namespace twoview

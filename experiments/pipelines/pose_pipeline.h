@@ -1,0 +1,51 @@
+// The whole pose job on two images: matcher -> mask -> robust estimation (or a baseline).
+// Used by `twoview pose`, the study runner and the tests, so they all run the same code.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
+#include "geometry/core/camera.h"
+#include "geometry/pose/estimate_relative_pose.h"
+#include "geometry/core/types.h"
+
+namespace twoview {
+
+struct PosePipelineOptions {
+  std::string matcher = "dis";   // dense flow spec or sparse matcher spec
+  // SIFT keypoint locations (the paper) + forward-backward check: measured better on TUM
+  // (AUC@5 70.8 vs 61.2) and equal on Strecha; see docs/results.md.
+  std::string mask = "sift+fb";  // ignored for sparse matchers
+  std::string baseline;          // empty = our pipeline
+  int max_size = 0;              // longer image side after downsampling, 0 = keep
+  RelativePoseOptions estimator;
+};
+
+struct PosePipelineInput {
+  std::string image0_path, image1_path;
+  cv::Mat image0, image1;        // loaded if empty
+  Camera camera0, camera1;
+  std::optional<RelativePose> gt_cam1_from_cam0;  // any translation scale
+};
+
+struct PosePipelineOutput {
+  PoseResult result;
+  nlohmann::json json;  // the object `twoview pose` writes
+};
+
+// Throws std::invalid_argument (message names the input) on bad input.
+PosePipelineOutput RunPosePipeline(const PosePipelineInput& input,
+                                   const PosePipelineOptions& options);
+
+// Reads an image (8-bit, colour kept); throws naming the path when missing or unreadable.
+cv::Mat ReadImageOrThrow(const std::string& path, const std::string& what);
+
+// Downsamples both images (INTER_AREA) so the longer side of image 0 is at most max_size
+// (0 = keep) and scales the intrinsics with them; sets the cameras' width and height to the
+// result. Returns the scale (new width / old width). Images of equal size expected.
+double DownsampleToMaxSize(int max_size, cv::Mat* image0, cv::Mat* image1, Camera* camera0, Camera* camera1);
+
+}  // namespace twoview

@@ -1,0 +1,126 @@
+#include "experiments/studies/study_depth.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "experiments/pipelines/depth_pipeline.h"
+#include "experiments/io/pose_json.h"
+#include "experiments/pipelines/pose_pipeline.h"
+#include "geometry/metrics/depth_metrics.h"
+#include "learned/depth/depth_file_io.h"
+
+namespace twoview {
+
+bool HasDepthGroundTruth(const DatasetPair& pair) {
+  return !pair.synthetic && pair.gt_map0 &&
+         (pair.gt_map0->kind == GroundTruthMap::Kind::kDepth ||
+          pair.gt_map0->kind == GroundTruthMap::Kind::kDisparity);
+}
+
+cv::Mat ReadGroundTruthDepthMap(const DatasetPair& pair, double* focal_baseline) {
+  if (!HasDepthGroundTruth(pair))
+    throw std::invalid_argument("pair " + pair.id + ": no ground-truth depth or disparity of image 0");
+  const GroundTruthMap& map = *pair.gt_map0;
+  cv::Mat raw;
+  if (map.format == "pfm") {
+    raw = ReadPfm(map.path);
+  } else {
+    const cv::Mat img = cv::imread(map.path, cv::IMREAD_UNCHANGED);
+    if (img.empty() || img.channels() != 1)
+      throw std::invalid_argument("ground truth " + map.path + ": cannot read a one-channel image");
+    img.convertTo(raw, CV_32F);
+  }
+  const bool disparity = map.kind == GroundTruthMap::Kind::kDisparity;
+  const double metric_fb = pair.gt_baseline > 0 ? pair.K0.fx * pair.gt_baseline : 0.0;
+  const double fb = disparity ? (metric_fb > 0 ? metric_fb : 1.0) : metric_fb;
+  cv::Mat depth(raw.size(), CV_32F);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int y = 0; y < raw.rows; ++y) {
+    const float* r = raw.ptr<float>(y);
+    float* d = depth.ptr<float>(y);
+    for (int x = 0; x < raw.cols; ++x) {
+      // 0 (and non-finite values in PFM) mark unknown pixels.
+      if (!(std::isfinite(r[x]) && r[x] > 0)) {
+        d[x] = nan;
+        continue;
+      }
+      const double v = r[x] * map.scale;
+      d[x] = disparity ? static_cast<float>(fb / (v + map.offset)) : static_cast<float>(v);
+    }
+  }
+  *focal_baseline = fb;
+  return depth;
+}
+
+void RunDepthStudyJob(const StudyMethod& method, const DatasetPair& pair, int max_size, nlohmann::json* line) {
+  double focal_baseline = 0;
+  const cv::Mat gt = ReadGroundTruthDepthMap(pair, &focal_baseline);
+  (*line)["depth_scale"] = method.depth_gt_scale ? "gt" : "median";
+  if (method.depth_gt_scale && !(pair.gt_baseline > 0)) {
+    (*line)["status"] = "failed";
+    (*line)["detail"] = "depth_scale gt: the pair has no metric baseline";
+    return;
+  }
+  cv::Mat image0 = ReadImageOrThrow(pair.image0, "image0");
+  cv::Mat image1 = ReadImageOrThrow(pair.image1, "image1");
+  if (image0.size() != gt.size())
+    throw std::invalid_argument("ground truth " + pair.gt_map0->path + ": size differs from image " + pair.image0);
+  Camera cam0 = pair.K0, cam1 = pair.K1;
+  DownsampleToMaxSize(max_size, &image0, &image1, &cam0, &cam1);
+
+  RelativePose pose;
+  if (method.depth_gt_pose) {
+    if (!pair.T_0to1 || !(pair.T_0to1->t.norm() > 0))
+      throw std::invalid_argument("pair " + pair.id + ": no ground-truth pose with a translation (depth_pose: gt)");
+    pose = *pair.T_0to1;
+    (*line)["pose_source"] = "gt";
+  } else {
+    PosePipelineInput in;
+    in.image0_path = pair.image0, in.image1_path = pair.image1;
+    in.image0 = image0, in.image1 = image1;
+    in.camera0 = cam0, in.camera1 = cam1;
+    in.gt_cam1_from_cam0 = pair.T_0to1;
+    PosePipelineOptions options = method.options;
+    options.max_size = 0;  // resized above
+    const PosePipelineOutput p = RunPosePipeline(in, options);
+    (*line)["pose_source"] = "estimated";
+    (*line)["pose_estimate"] = {{"status", p.json.value("status", "")}};
+    if (p.json.contains("errors")) (*line)["pose_estimate"]["errors"] = p.json["errors"];
+    if (p.result.status != PoseStatus::kOk) {
+      (*line)["status"] = ToString(p.result.status);
+      (*line)["detail"] = "pose estimation: " + p.result.detail;
+      return;
+    }
+    pose = p.result.cam1_from_cam0;
+  }
+  const DepthPipelineOutput d = RunDepthPipeline(image0, image1, cam0, cam1, pose, method.depth);
+  for (const auto& [k, v] : d.json.items()) {
+    if (k == "method") (*line)["resolved"] = v;  // "method" is the study's method name
+    else (*line)[k] = v;
+  }
+  (*line)["timings_ms"] = d.timings_ms;
+  if (!d.ok) {
+    (*line)["status"] = "failed";
+    (*line)["detail"] = d.detail;
+    return;
+  }
+  cv::Mat pred = d.depth.depth;
+  if (pred.size() != gt.size()) cv::resize(pred, pred, gt.size(), 0, 0, cv::INTER_NEAREST);
+  DepthEvalOptions eval;  // monodepth2's caps
+  eval.focal_baseline = focal_baseline;
+  if (method.depth_gt_scale) {
+    eval.scale.mode = DepthScaleMode::kGroundTruth;  // depth at unit baseline times |t_gt|
+    eval.scale.alpha = pair.gt_baseline;
+  }
+  const DepthMetrics m = ComputeDepthMetrics(pred.ptr<float>(), gt.ptr<float>(), gt.cols, gt.rows, eval);
+  (*line)["depth_metrics"] = DepthMetricsToJson(m);
+  (*line)["status"] = m.num_valid > 0 ? "ok" : "failed";
+  if (m.num_valid == 0) (*line)["detail"] = "no pixel with both a prediction and ground truth";
+}
+
+}  // namespace twoview

@@ -1,0 +1,240 @@
+#include "geometry/pose/estimate_relative_pose.h"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "geometry/pose/degeneracy.h"
+#include "geometry/estimators/homography.h"
+#include "geometry/robust/lo_ransac.h"
+#include "geometry/pose/pose_from_essential.h"
+#include "geometry/metrics/pose_metrics.h"
+#include "geometry/refine/refine_relative_pose.h"
+#include "geometry/estimators/sampson_error.h"
+
+namespace twoview {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double MsSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+void ValidateInput(const Camera& cam0, const Camera& cam1, const Correspondences& matches,
+                   const RelativePoseOptions& o) {
+  cam0.Validate("camera 0 intrinsics");
+  cam1.Validate("camera 1 intrinsics");
+  if (matches.x0.size() != matches.x1.size()) {
+    std::ostringstream msg;
+    msg << "matches: x0 has " << matches.x0.size() << " points but x1 has " << matches.x1.size();
+    throw std::invalid_argument(msg.str());
+  }
+  if (!matches.confidence.empty() && matches.confidence.size() != matches.x0.size()) {
+    throw std::invalid_argument("matches: confidence must be empty or one value per match");
+  }
+  for (size_t i = 0; i < matches.size(); ++i) {
+    if (!matches.x0[i].allFinite() || !matches.x1[i].allFinite() ||
+        (!matches.confidence.empty() && !std::isfinite(matches.confidence[i]))) {
+      throw std::invalid_argument("matches: non-finite value at match " + std::to_string(i));
+    }
+  }
+  if (!(o.ransac.threshold_px > 0) || !std::isfinite(o.ransac.threshold_px)) {
+    throw std::invalid_argument("--threshold-px: must be a positive number");
+  }
+  if (!(o.ransac.confidence > 0 && o.ransac.confidence < 1)) {
+    throw std::invalid_argument("RANSAC confidence: must be in (0, 1)");
+  }
+  if (o.ransac.max_iterations < 1 || o.ransac.min_iterations < 0) {
+    throw std::invalid_argument("RANSAC iterations: need max_iterations >= 1, min_iterations >= 0");
+  }
+  if (o.refine.enabled && (!(o.refine.loss_scale_px > 0) || !(o.refine.threshold_factor > 0))) {
+    throw std::invalid_argument("refinement: loss scale and threshold factor must be positive");
+  }
+}
+
+std::vector<int> IndicesBelow(const Eigen::Matrix3d& E, const NormalizedMatches& m,
+                              double thr_px) {
+  std::vector<int> idx;
+  const double thr_sq = thr_px * thr_px;
+  for (size_t i = 0; i < m.size(); ++i) {
+    if (SampsonErrorSqPx(E, m, i) < thr_sq) idx.push_back(static_cast<int>(i));
+  }
+  return idx;
+}
+
+// A plane seen in two views fits two poses equally well; the five-point RANSAC returns either.
+// The homography's decompositions give both: take the one with clearly more inliers in front
+// of the cameras (refined like the main estimate), and say so when both remain possible.
+void ResolvePlanarAmbiguity(const NormalizedMatches& m, const Eigen::Matrix3d& H,
+                            const RelativePoseOptions& options, RelativePose* pose,
+                            Eigen::Matrix3d* E, std::vector<int>* inliers, PoseResult* result) {
+  const double thr = options.ransac.threshold_px;
+  const int current_front = CountInFront(*pose, m.x0, m.x1, *inliers);
+  const int n = static_cast<int>(inliers->size());
+  int best_front = -1;
+  RelativePose best;
+  bool ambiguous = false;
+  for (const RelativePose& cand : DecomposeHomography(H, m, *inliers)) {
+    const int front = CountInFront(cand, m.x0, m.x1, *inliers);
+    if (front > best_front) {
+      best_front = front;
+      best = cand;
+    }
+    if (front >= 0.98 * n && RotationErrorDeg(cand.R, pose->R) > 1.0) ambiguous = true;
+  }
+  if (best_front > current_front + 0.02 * n) {
+    RelativePose refined = best;
+    if (options.refine.enabled) {
+      const std::vector<int> loose = EvenSubset(
+          IndicesBelow(Skew(best.t) * best.R, m, options.refine.threshold_factor * thr),
+          options.refine.max_matches);
+      if (!RefineRelativePose(m, loose, options.refine, &refined)) refined = best;
+    }
+    const Eigen::Matrix3d E_new = Skew(refined.t) * refined.R;
+    std::vector<int> inliers_new = IndicesBelow(E_new, m, thr);
+    const int front_new = CountInFront(refined, m.x0, m.x1, inliers_new);
+    if (inliers_new.size() >= 0.9 * inliers->size() && front_new > current_front) {
+      *pose = refined;
+      *E = E_new / E_new.norm();
+      inliers->swap(inliers_new);
+      result->E = *E;
+      result->cam1_from_cam0 = *pose;
+      result->inliers.assign(result->inliers.size(), 0);
+      for (int i : *inliers) result->inliers[i] = 1;
+      result->num_inliers = static_cast<int>(inliers->size());
+      result->counts["in_front"] = front_new;
+      result->detail += "; pose chosen by cheirality among the homography's decompositions";
+      ambiguous = false;
+    }
+  }
+  if (ambiguous) result->detail += "; two-fold planar ambiguity (both poses in front)";
+}
+
+}  // namespace
+
+PoseResult EstimateRelativePose(const Camera& cam0, const Camera& cam1,
+                                const Correspondences& matches,
+                                const RelativePoseOptions& options) {
+  ValidateInput(cam0, cam1, matches, options);
+  PoseResult result;
+  const int n = static_cast<int>(matches.size());
+  result.num_matches = n;
+  const int min_matches = std::max(options.degeneracy.min_matches, 5);
+  if (n < min_matches) {
+    result.status = PoseStatus::kDegenerate;
+    result.detail = "too few matches: " + std::to_string(n) + " < " + std::to_string(min_matches);
+    result.inliers.assign(n, 0);
+    result.cam1_from_cam0.t.setZero();
+    return result;
+  }
+
+  // RANSAC on the five-point solver.
+  auto t0 = Clock::now();
+  const NormalizedMatches m = NormalizeMatches(cam0, cam1, matches.x0, matches.x1);
+  opengv::bearingVectors_t f0(n), f1(n);
+  for (int i = 0; i < n; ++i) {
+    f0[i] = Eigen::Vector3d(m.x0[i].x(), m.x0[i].y(), 1.0).normalized();
+    f1[i] = Eigen::Vector3d(m.x1[i].x(), m.x1[i].y(), 1.0).normalized();
+  }
+  LoRansacOptions ro;
+  ro.threshold_px = options.ransac.threshold_px;
+  ro.confidence = options.ransac.confidence;
+  ro.min_iterations = options.ransac.min_iterations;
+  ro.max_iterations = options.ransac.max_iterations;
+  ro.seed = options.ransac.seed;
+  ro.local_optimization = options.ransac.local_optimization;
+  ro.use_prosac = options.ransac.use_prosac;
+  ro.solver = options.ransac.solver;
+  const LoRansacResult ransac = EstimateEssentialLoRansac(m, f0, f1, matches.confidence, ro);
+  result.ransac_iterations = ransac.iterations;
+  result.counts["local_optimizations"] = ransac.num_local_optimizations;
+  if (!ransac.success) {
+    result.timings_ms["ransac"] = MsSince(t0);
+    result.status = PoseStatus::kFailed;
+    result.detail = "no essential matrix found";
+    result.inliers.assign(n, 0);
+    return result;
+  }
+  Eigen::Matrix3d E = ransac.E;
+  std::vector<int> inliers = IndicesBelow(E, m, ro.threshold_px);
+  RelativePose pose = PoseFromEssential(E, m.x0, m.x1, inliers);
+  result.timings_ms["ransac"] = MsSince(t0);
+
+  // Refinement on a looser set than RANSAC's inliers.
+  t0 = Clock::now();
+  if (options.refine.enabled && static_cast<int>(inliers.size()) >= options.degeneracy.min_inliers) {
+    const std::vector<int> loose = EvenSubset(
+        IndicesBelow(E, m, options.refine.threshold_factor * ro.threshold_px),
+        options.refine.max_matches);
+    RelativePose refined = pose;
+    RefineSummary summary;
+    const bool ok = RefineRelativePose(m, loose, options.refine, &refined, &summary);
+    result.counts["refine_iterations"] = summary.iterations;
+    result.counts["refine_matches"] = static_cast<double>(loose.size());
+    if (ok) {
+      const Eigen::Matrix3d E_ref = Skew(refined.t) * refined.R;
+      std::vector<int> inliers_ref = IndicesBelow(E_ref, m, ro.threshold_px);
+      // Guard against a refinement that drifted off (it should keep the support).
+      if (2 * inliers_ref.size() >= inliers.size()) {
+        pose = refined;
+        E = E_ref / E_ref.norm();
+        inliers.swap(inliers_ref);
+      }
+    }
+  }
+  result.timings_ms["refine"] = MsSince(t0);
+
+  result.E = E;
+  result.inliers.assign(n, 0);
+  for (int i : inliers) result.inliers[i] = 1;
+  result.num_inliers = static_cast<int>(inliers.size());
+  result.cam1_from_cam0 = pose;
+  result.counts["in_front"] = CountInFront(pose, m.x0, m.x1, inliers);
+
+  if (result.num_inliers < options.degeneracy.min_inliers) {
+    result.status = PoseStatus::kDegenerate;
+    result.detail = "too few inliers: " + std::to_string(result.num_inliers) + " < " +
+                    std::to_string(options.degeneracy.min_inliers);
+    result.cam1_from_cam0.t.setZero();
+    return result;
+  }
+
+  t0 = Clock::now();
+  const DegeneracyReport report =
+      AnalyzeDegeneracy(m, inliers, pose, ro.threshold_px, options.degeneracy);
+  result.timings_ms["degeneracy"] = MsSince(t0);
+  result.counts["rotation_only_fraction"] = report.rotation_fraction;
+  result.counts["homography_fraction"] = report.homography_fraction;
+  result.counts["median_triangulation_angle_deg"] = report.median_triangulation_angle_deg;
+  result.counts["min_spread_px"] = report.min_spread_px;
+  result.detail = report.detail;
+  if (report.degenerate()) {
+    // The translation is not observable: report the rotation we trust and no direction.
+    result.status = PoseStatus::kDegenerate;
+    if (report.pure_rotation) result.cam1_from_cam0.R = report.rotation_only_R;
+    result.cam1_from_cam0.t.setZero();
+    return result;
+  }
+  if (report.planar) {
+    ResolvePlanarAmbiguity(m, report.homography, options, &pose, &E, &inliers, &result);
+  }
+
+  // A correct E puts nearly all inliers in front of both cameras; when most are behind, the
+  // model is an artefact (e.g. of random matches) and no pose can be trusted. Checked after
+  // the degeneracy analysis: rays without parallax (pure rotation) cannot be triangulated.
+  const double in_front = result.counts["in_front"];
+  if (in_front < 0.5 * result.num_inliers) {
+    result.status = PoseStatus::kFailed;
+    result.detail = "cheirality: only " + std::to_string(static_cast<int>(in_front)) + " of " +
+                    std::to_string(result.num_inliers) + " inliers in front of both cameras";
+    result.cam1_from_cam0.t.setZero();
+    return result;
+  }
+
+  result.status = PoseStatus::kOk;
+  return result;
+}
+
+}  // namespace twoview

@@ -1,0 +1,185 @@
+#include "geometry/synthetic/synthetic_scene.h"
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include <Eigen/Geometry>
+
+namespace twoview {
+
+SceneType SceneTypeFromString(const std::string& s) {
+  if (s == "general") return SceneType::kGeneral;
+  if (s == "forward") return SceneType::kForward;
+  if (s == "sideways") return SceneType::kSideways;
+  if (s == "planar") return SceneType::kPlanar;
+  if (s == "rotation") return SceneType::kRotation;
+  throw std::invalid_argument("--scene: unknown scene '" + s +
+                              "' (expected general|forward|sideways|planar|rotation)");
+}
+
+const char* ToString(SceneType t) {
+  switch (t) {
+    case SceneType::kGeneral: return "general";
+    case SceneType::kForward: return "forward";
+    case SceneType::kSideways: return "sideways";
+    case SceneType::kPlanar: return "planar";
+    case SceneType::kRotation: return "rotation";
+  }
+  return "general";
+}
+
+namespace {
+
+constexpr double kDegToRad = M_PI / 180.0;
+
+Eigen::Vector3d RandomUnitVector(std::mt19937_64& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  Eigen::Vector3d v;
+  do {
+    v = Eigen::Vector3d(n(rng), n(rng), n(rng));
+  } while (v.norm() < 1e-9);
+  return v.normalized();
+}
+
+Eigen::Matrix3d RandomRotation(std::mt19937_64& rng, double max_angle_deg) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double angle = max_angle_deg * kDegToRad * u(rng);
+  return Eigen::AngleAxisd(angle, RandomUnitVector(rng)).toRotationMatrix();
+}
+
+void ValidateOptions(const SyntheticSceneOptions& o) {
+  if (o.num_points < 0) throw std::invalid_argument("--num-points: must not be negative");
+  if (o.width <= 0 || o.height <= 0) throw std::invalid_argument("image size: must be positive");
+  if (!(o.focal > 0) || !std::isfinite(o.focal)) throw std::invalid_argument("focal: must be positive");
+  if (!(o.noise_px >= 0) || !std::isfinite(o.noise_px)) {
+    throw std::invalid_argument("--noise-px: must be a non-negative number");
+  }
+  if (!(o.outlier_ratio >= 0 && o.outlier_ratio <= 1)) {
+    throw std::invalid_argument("--outlier-ratio: must be in [0, 1]");
+  }
+  if (!(o.min_depth > 0 && o.max_depth >= o.min_depth)) {
+    throw std::invalid_argument("depth range: need 0 < min_depth <= max_depth");
+  }
+  if (!(o.baseline >= 0) || !std::isfinite(o.baseline)) {
+    throw std::invalid_argument("baseline: must be a non-negative number");
+  }
+}
+
+}  // namespace
+
+SyntheticScene MakeSyntheticScene(const SyntheticSceneOptions& o) {
+  ValidateOptions(o);
+  std::mt19937_64 rng(o.seed);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::normal_distribution<double> noise(0.0, 1.0);
+
+  SyntheticScene scene;
+  const double cx = 0.5 * (o.width - 1), cy = 0.5 * (o.height - 1);
+  scene.camera0 = Camera(o.focal, o.focal, cx, cy, o.width, o.height);
+  scene.camera1 = scene.camera0;
+
+  // Motion: camera 1's centre c1 in camera-0 coordinates, t = -R c1.
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d c1 = Eigen::Vector3d::Zero();
+  switch (o.type) {
+    case SceneType::kGeneral:
+    case SceneType::kPlanar:
+      R = RandomRotation(rng, o.max_rotation_deg);
+      c1 = o.baseline * RandomUnitVector(rng);
+      break;
+    case SceneType::kForward: {
+      // KITTI-like: small rotation, motion mostly along the optical axis.
+      R = RandomRotation(rng, std::min(o.max_rotation_deg, 5.0));
+      const Eigen::Vector3d dir = Eigen::Vector3d(0.05 * noise(rng), 0.02 * noise(rng), 1.0);
+      c1 = o.baseline * dir.normalized();
+      break;
+    }
+    case SceneType::kSideways: {
+      R = RandomRotation(rng, std::min(o.max_rotation_deg, 5.0));
+      const Eigen::Vector3d dir = Eigen::Vector3d(1.0, 0.02 * noise(rng), 0.05 * noise(rng));
+      c1 = o.baseline * dir.normalized();
+      break;
+    }
+    case SceneType::kRotation:
+      R = RandomRotation(rng, o.max_rotation_deg);
+      break;
+  }
+  const Eigen::Vector3d t = -R * c1;
+  scene.gt_baseline = t.norm();
+  scene.gt_cam1_from_cam0.R = R;
+  scene.gt_cam1_from_cam0.t = scene.gt_baseline > 0 ? Eigen::Vector3d(t / scene.gt_baseline)
+                                                    : Eigen::Vector3d::Zero();
+
+  // Plane for planar scenes: n^T X = d in camera 0, tilted up to 30 degrees, facing the camera.
+  Eigen::Vector3d plane_n = Eigen::Vector3d::UnitZ();
+  if (o.type == SceneType::kPlanar) {
+    plane_n = (Eigen::AngleAxisd(30.0 * kDegToRad * u01(rng), RandomUnitVector(rng)) *
+               Eigen::Vector3d::UnitZ()).normalized();
+    if (plane_n.z() < 0) plane_n = -plane_n;
+  }
+  const double plane_d = 0.5 * (o.min_depth + o.max_depth) * plane_n.z();
+
+  const int num_outliers = static_cast<int>(std::lround(o.outlier_ratio * o.num_points));
+  const int num_inliers = o.num_points - num_outliers;
+  const Camera& cam0 = scene.camera0;
+  const Camera& cam1 = scene.camera1;
+  auto inside = [&](const Eigen::Vector2d& p) {
+    return p.x() >= 0 && p.y() >= 0 && p.x() <= o.width - 1 && p.y() <= o.height - 1;
+  };
+
+  Correspondences inl;
+  Vec3List pts;
+  const long max_attempts = 1000L * std::max(1, num_inliers) + 1000;
+  for (long attempt = 0; static_cast<int>(inl.size()) < num_inliers && attempt < max_attempts;
+       ++attempt) {
+    const Eigen::Vector2d p0(u01(rng) * (o.width - 1), u01(rng) * (o.height - 1));
+    const Eigen::Vector2d xn = cam0.PixelToNormalized(p0);
+    const Eigen::Vector3d ray(xn.x(), xn.y(), 1.0);
+    double depth;
+    if (o.type == SceneType::kPlanar) {
+      const double denom = plane_n.dot(ray);
+      if (denom <= 1e-6) continue;
+      depth = plane_d / denom;
+      if (depth <= 0) continue;
+    } else {
+      depth = o.min_depth + u01(rng) * (o.max_depth - o.min_depth);
+    }
+    const Eigen::Vector3d X0 = depth * ray;
+    const Eigen::Vector3d X1 = R * X0 + t;
+    if (X1.z() <= 1e-3 * o.min_depth) continue;
+    const Eigen::Vector2d p1 = cam1.Project(X1);
+    if (!inside(p1)) continue;
+    inl.x0.push_back(p0 + o.noise_px * Eigen::Vector2d(noise(rng), noise(rng)));
+    inl.x1.push_back(p1 + o.noise_px * Eigen::Vector2d(noise(rng), noise(rng)));
+    pts.push_back(X0);
+  }
+  if (static_cast<int>(inl.size()) < num_inliers) {
+    throw std::invalid_argument("synthetic scene: could not place the requested points in both "
+                                "images (check depth range, baseline and rotation)");
+  }
+
+  // Interleave inliers and outliers in a random order so no estimator can exploit the order.
+  const int n = o.num_points;
+  std::vector<char> flags(n, 0);
+  std::fill(flags.begin(), flags.begin() + num_inliers, 1);
+  std::shuffle(flags.begin(), flags.end(), rng);
+  const Eigen::Vector3d nan3 = Eigen::Vector3d::Constant(std::nan(""));
+  int next = 0;
+  for (int i = 0; i < n; ++i) {
+    if (flags[i]) {
+      scene.matches.x0.push_back(inl.x0[next]);
+      scene.matches.x1.push_back(inl.x1[next]);
+      scene.points0.push_back(pts[next]);
+      ++next;
+    } else {
+      scene.matches.x0.emplace_back(u01(rng) * (o.width - 1), u01(rng) * (o.height - 1));
+      scene.matches.x1.emplace_back(u01(rng) * (o.width - 1), u01(rng) * (o.height - 1));
+      scene.points0.push_back(nan3);
+    }
+  }
+  scene.is_inlier = std::move(flags);
+  return scene;
+}
+
+}  // namespace twoview

@@ -1,0 +1,41 @@
+// Synthetic two-view problems shared by tests and benchmarks (in the spirit of PoseLib's and
+// COLMAP's generators): random 3D points seen by two pinhole cameras, pixel noise, outliers.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "geometry/core/camera.h"
+#include "geometry/core/types.h"
+
+namespace twoview {
+
+enum class SceneType { kGeneral, kForward, kSideways, kPlanar, kRotation };
+SceneType SceneTypeFromString(const std::string& s);  // throws std::invalid_argument
+const char* ToString(SceneType t);
+
+struct SyntheticSceneOptions {
+  SceneType type = SceneType::kGeneral;
+  int num_points = 2000;
+  int width = 640, height = 480;
+  double focal = 500.0;
+  double noise_px = 0.5;
+  double outlier_ratio = 0.3;
+  double min_depth = 2.0, max_depth = 10.0;  // of the points in camera 0
+  double baseline = 1.0;                      // |t|; 0 for rotation scenes
+  double max_rotation_deg = 15.0;
+  uint64_t seed = 0;
+};
+
+struct SyntheticScene {
+  Camera camera0, camera1;
+  RelativePose gt_cam1_from_cam0;  // unit t (except rotation scenes, where t = 0)
+  double gt_baseline = 0;          // |t| before normalization
+  Correspondences matches;         // pixels, outliers included (visible in both images)
+  std::vector<char> is_inlier;     // ground-truth inlier flags
+  Vec3List points0;                // 3D points in camera 0 for inliers (NaN for outliers)
+};
+
+SyntheticScene MakeSyntheticScene(const SyntheticSceneOptions& options);
+
+}  // namespace twoview

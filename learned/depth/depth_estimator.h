@@ -1,0 +1,65 @@
+// Dense depth interface for image 0 given the relative pose (pluggable like the flow
+// matchers): plane sweep, triangulated flow, TorchScript models, precomputed files.
+// Depth is at unit baseline: the pose's translation is normalized to |t| = 1.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "geometry/core/camera.h"
+#include "geometry/core/types.h"
+
+namespace twoview {
+
+struct DepthInput {
+  cv::Mat image0, image1;       // 8-bit BGR or grayscale, same size (checked by Validate)
+  Camera camera0, camera1;
+  RelativePose cam1_from_cam0;  // any |t| > 0; normalized inside
+  double min_depth = 0;         // d_min of the sweep at unit baseline (> 0, see below)
+  int num_hypotheses = 64;      // L
+
+  // Throws std::invalid_argument naming the input: empty images, sizes differ, zero
+  // translation, bad intrinsics, and (when check_hypotheses) d_min <= 0 or L < 2.
+  void Validate(bool check_hypotheses = true) const;
+};
+
+struct DepthMap {
+  cv::Mat depth;       // CV_32FC1, depth of image 0 at unit baseline; NaN = unknown
+  cv::Mat confidence;  // CV_32FC1 in [0, 1], higher = more reliable
+  std::vector<double> hypotheses;            // plane depths used (empty when none)
+  std::map<std::string, double> timings_ms;  // stage -> milliseconds
+  std::map<std::string, double> counts;      // extra numbers for result files
+};
+
+class DepthEstimator {
+ public:
+  virtual ~DepthEstimator() = default;
+  virtual DepthMap Estimate(const DepthInput& input) = 0;
+  virtual std::string Name() const = 0;
+  virtual std::string Parameters() const { return ""; }
+  // False for estimators that ignore the hypotheses (files, triangulation): the caller may
+  // then skip choosing d_min.
+  virtual bool UsesHypotheses() const { return true; }
+};
+
+// "plane-sweep[:key=value,...]", "triangulate[:flow=dis]", "torchscript:PATH",
+// "file:PATH[,scale=S]" (PFM, NPY or 16-bit PNG divided by S). Throws std::invalid_argument
+// for an unknown spec; "torchscript:" throws when the build has no libtorch.
+std::unique_ptr<DepthEstimator> MakeDepthEstimator(const std::string& spec);
+
+// Implemented in depth_torchscript_torch.cc (built only with libtorch).
+std::unique_ptr<DepthEstimator> MakeTorchScriptDepthEstimator(const std::string& path);
+
+// 255 where the depth is finite and > 0, else 0. (cv::compare(m, m, CMP_NE) does not flag
+// NaN reliably on the vectorized path, so masks of unknown depth go through this.)
+cv::Mat ValidDepthMask(const cv::Mat& depth);
+int CountValidDepth(const cv::Mat& depth);
+
+// Converts an 8-bit BGR/gray image to CV_32FC1 gray in [0, 255].
+cv::Mat ToGrayFloat(const cv::Mat& image);
+
+}  // namespace twoview

@@ -1,0 +1,93 @@
+#include "learned/depth/triangulated_flow_depth.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+
+#include <opencv2/core.hpp>
+
+#include "geometry/structure/plane_sweep_geometry.h"
+#include "learned/flow/flow_matcher.h"
+
+namespace twoview {
+namespace {
+
+Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+}  // namespace
+
+DepthMap TriangulateFlow(const cv::Mat& flow, const Camera& cam0, const Camera& cam1,
+                         const RelativePose& cam1_from_cam0,
+                         const TriangulatedFlowOptions& options) {
+  if (flow.type() != CV_32FC2) throw std::invalid_argument("flow: expected CV_32FC2");
+  const RelativePose pose = NormalizedPose(cam1_from_cam0);
+  // Fundamental matrix for the epipolar distance of each match.
+  const Eigen::Matrix3d F =
+      cam1.K().inverse().transpose() * Skew(pose.t) * pose.R * cam0.K().inverse();
+  const double cos_min = std::cos(options.min_angle_deg * M_PI / 180.0);
+  const Eigen::Vector3d c1 = -pose.R.transpose() * pose.t;
+  DepthMap out;
+  out.depth.create(flow.size(), CV_32F);
+  out.confidence.create(flow.size(), CV_32F);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  cv::parallel_for_(cv::Range(0, flow.rows), [&](const cv::Range& range) {
+    for (int y = range.start; y < range.end; ++y) {
+      const cv::Vec2f* f = flow.ptr<cv::Vec2f>(y);
+      float* dep = out.depth.ptr<float>(y);
+      float* conf = out.confidence.ptr<float>(y);
+      for (int x = 0; x < flow.cols; ++x) {
+        dep[x] = nan;
+        conf[x] = 0;
+        if (!std::isfinite(f[x][0]) || !std::isfinite(f[x][1])) continue;
+        const Eigen::Vector2d p0(x, y), p1(x + f[x][0], y + f[x][1]);
+        const Eigen::Vector3d l = F * p0.homogeneous();
+        const double epi = std::abs(l.dot(p1.homogeneous())) / std::hypot(l.x(), l.y());
+        if (!(epi <= options.max_epipolar_px)) continue;
+        bool ok = false;
+        const Eigen::Vector3d X =
+            TriangulateMidpoint(cam0.PixelToBearing(p0), cam1.PixelToBearing(p1), pose, &ok);
+        if (!ok || X.z() <= 0 || (pose.R * X + pose.t).z() <= 0) continue;
+        const double cos_angle = X.normalized().dot((X - c1).normalized());
+        if (cos_angle > cos_min) continue;
+        dep[x] = static_cast<float>(X.z());
+        // Gaussian in the epipolar distance (sigma 1 px) times a parallax factor.
+        const double angle = std::acos(std::min(1.0, cos_angle)) * 180.0 / M_PI;
+        conf[x] = static_cast<float>(std::exp(-0.5 * epi * epi) * std::min(1.0, angle / 1.0));
+      }
+    }
+  });
+  out.counts["valid_pixels"] = CountValidDepth(out.depth);
+  return out;
+}
+
+std::string TriangulatedFlowDepth::Parameters() const {
+  std::ostringstream s;
+  s << "flow=" << options_.flow << ",max_epipolar_px=" << options_.max_epipolar_px
+    << ",min_angle_deg=" << options_.min_angle_deg;
+  return s.str();
+}
+
+DepthMap TriangulatedFlowDepth::Estimate(const DepthInput& input) {
+  input.Validate(false);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto matcher = MakeFlowMatcher(options_.flow);
+  const FlowField field = matcher->Compute(input.image0, input.image1);
+  const auto t1 = std::chrono::steady_clock::now();
+  DepthMap out = TriangulateFlow(field.flow, input.camera0, input.camera1, input.cam1_from_cam0,
+                                 options_);
+  const auto t2 = std::chrono::steady_clock::now();
+  out.timings_ms["flow"] = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  out.timings_ms["triangulation"] = std::chrono::duration<double, std::milli>(t2 - t1).count();
+  out.timings_ms["total"] = std::chrono::duration<double, std::milli>(t2 - t0).count();
+  return out;
+}
+
+}  // namespace twoview

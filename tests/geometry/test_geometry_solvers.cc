@@ -1,0 +1,172 @@
+// Minimal and non-minimal essential-matrix solvers and the decomposition of E, on noise-free
+// synthetic scenes: every solver must recover the true pose to numerical precision.
+#include <algorithm>
+#include <numeric>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include "geometry/solvers/essential_solvers.h"
+#include "geometry/pose/pose_from_essential.h"
+#include "geometry/metrics/pose_metrics.h"
+#include "geometry/estimators/sampson_error.h"
+#include "geometry/synthetic/synthetic_scene.h"
+
+namespace twoview {
+namespace {
+
+struct Problem {
+  SyntheticScene scene;
+  NormalizedMatches m;
+  opengv::bearingVectors_t f0, f1;
+};
+
+Problem MakeProblem(SceneType type, uint64_t seed, int n = 100) {
+  SyntheticSceneOptions o;
+  o.type = type;
+  o.num_points = n;
+  o.noise_px = 0;
+  o.outlier_ratio = 0;
+  o.seed = seed;
+  Problem p;
+  p.scene = MakeSyntheticScene(o);
+  p.m = NormalizeMatches(p.scene.camera0, p.scene.camera1, p.scene.matches.x0,
+                         p.scene.matches.x1);
+  for (size_t i = 0; i < p.m.size(); ++i) {
+    p.f0.push_back(Eigen::Vector3d(p.m.x0[i].x(), p.m.x0[i].y(), 1).normalized());
+    p.f1.push_back(Eigen::Vector3d(p.m.x1[i].x(), p.m.x1[i].y(), 1).normalized());
+  }
+  return p;
+}
+
+// Best rotation / translation error over the candidates, after choosing the pose by cheirality.
+std::pair<double, double> BestError(const Problem& p, const std::vector<Eigen::Matrix3d>& Es) {
+  double best_r = 1e9, best_t = 1e9;
+  for (const Eigen::Matrix3d& E : Es) {
+    const RelativePose pose = PoseFromEssential(E, p.m.x0, p.m.x1, {});
+    const double r = RotationErrorDeg(p.scene.gt_cam1_from_cam0.R, pose.R);
+    const double t = TranslationErrorDeg(p.scene.gt_cam1_from_cam0.t, pose.t);
+    if (r + t < best_r + best_t) {
+      best_r = r;
+      best_t = t;
+    }
+  }
+  return {best_r, best_t};
+}
+
+class FivePointTest : public ::testing::TestWithParam<MinimalSolver> {};
+
+TEST_P(FivePointTest, RecoversNoiseFreePose) {
+  for (SceneType type : {SceneType::kGeneral, SceneType::kForward, SceneType::kSideways}) {
+    for (uint64_t seed = 0; seed < 5; ++seed) {
+      const Problem p = MakeProblem(type, seed);
+      std::vector<Eigen::Matrix3d> Es;
+      const int n = FivePoint(GetParam(), p.f0, p.f1, {0, 1, 2, 3, 4}, &Es);
+      ASSERT_GT(n, 0);
+      ASSERT_EQ(static_cast<size_t>(n), Es.size());
+      ASSERT_LE(n, 10);
+      for (const auto& E : Es) EXPECT_NEAR(E.norm(), 1.0, 1e-12);
+      const auto [r, t] = BestError(p, Es);
+      EXPECT_LT(r, 1e-6) << ToString(type) << " seed " << seed;
+      EXPECT_LT(t, 1e-5) << ToString(type) << " seed " << seed;
+      // Every candidate satisfies the five sample constraints.
+      for (const auto& E : Es) {
+        for (int i = 0; i < 5; ++i) {
+          EXPECT_NEAR(p.f1[i].dot(E * p.f0[i]), 0.0, 1e-9);
+        }
+      }
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Solvers, FivePointTest,
+                         ::testing::Values(MinimalSolver::kStewenius, MinimalSolver::kNister));
+
+TEST(EightPoint, WeightedAndOpenGvRecoverNoiseFreePose) {
+  for (uint64_t seed = 0; seed < 5; ++seed) {
+    const Problem p = MakeProblem(SceneType::kGeneral, seed, 50);
+    std::vector<int> idx(p.m.size());
+    std::iota(idx.begin(), idx.end(), 0);
+    Eigen::Matrix3d E;
+    ASSERT_TRUE(EightPointWeighted(p.m.x0, p.m.x1, idx, {}, &E));
+    auto [r, t] = BestError(p, {E});
+    EXPECT_LT(r, 1e-6);
+    EXPECT_LT(t, 1e-5);
+    // Weights do not move an exact solution.
+    std::vector<double> w(idx.size());
+    for (size_t k = 0; k < w.size(); ++k) w[k] = 0.5 + (k % 7);
+    ASSERT_TRUE(EightPointWeighted(p.m.x0, p.m.x1, idx, w, &E));
+    std::tie(r, t) = BestError(p, {E});
+    EXPECT_LT(r, 1e-6);
+    const Eigen::Matrix3d E_gv = EightPointOpenGV(p.f0, p.f1, idx);
+    std::tie(r, t) = BestError(p, {E_gv});
+    EXPECT_LT(r, 1e-6);
+    EXPECT_LT(t, 1e-5);
+  }
+  Eigen::Matrix3d E;
+  const Problem p = MakeProblem(SceneType::kGeneral, 0, 20);
+  EXPECT_FALSE(EightPointWeighted(p.m.x0, p.m.x1, {0, 1, 2, 3, 4, 5, 6}, {}, &E));
+}
+
+TEST(Essential, ProjectionHasEssentialSingularValues) {
+  const Eigen::Matrix3d M = Eigen::Matrix3d::Random();
+  const Eigen::Matrix3d E = ProjectToEssential(M);
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(E);
+  EXPECT_NEAR(svd.singularValues()(0), svd.singularValues()(1), 1e-12);
+  EXPECT_NEAR(svd.singularValues()(2), 0.0, 1e-12);
+  EXPECT_NEAR(E.norm(), 1.0, 1e-12);
+}
+
+TEST(PoseFromEssential, CheiralityPicksTheRightOneOfFour) {
+  for (uint64_t seed = 0; seed < 10; ++seed) {
+    const Problem p = MakeProblem(SceneType::kGeneral, seed, 60);
+    const RelativePose& gt = p.scene.gt_cam1_from_cam0;
+    const Eigen::Matrix3d E = Skew(gt.t) * gt.R;
+    const std::array<RelativePose, 4> poses = DecomposeEssential(E);
+    // Exactly one of the four is the ground truth; all points are in front only for it.
+    int matching = -1;
+    for (int k = 0; k < 4; ++k) {
+      EXPECT_NEAR(poses[k].R.determinant(), 1.0, 1e-12);
+      EXPECT_NEAR(poses[k].t.norm(), 1.0, 1e-12);
+      const bool same = RotationErrorDeg(gt.R, poses[k].R) < 1e-6 &&
+                        TranslationErrorDeg(gt.t, poses[k].t) < 1e-6;
+      if (same) {
+        EXPECT_EQ(matching, -1);
+        matching = k;
+      }
+      const int in_front = CountInFront(poses[k], p.m.x0, p.m.x1, {});
+      if (same) {
+        EXPECT_EQ(in_front, 60);
+      } else {
+        EXPECT_LT(in_front, 60);
+      }
+    }
+    ASSERT_GE(matching, 0);
+    int count = 0;
+    const RelativePose chosen = PoseFromEssential(-3.0 * E, p.m.x0, p.m.x1, {}, &count);
+    EXPECT_EQ(count, 60);
+    EXPECT_LT(RotationErrorDeg(gt.R, chosen.R), 1e-6);
+    EXPECT_LT(TranslationErrorDeg(gt.t, chosen.t), 1e-6);
+  }
+}
+
+TEST(SampsonError, EqualsPixelSampsonOfTheFundamentalMatrix) {
+  // Different focal lengths per axis and camera, so a wrong scaling would show.
+  const Camera c0(400, 450, 300, 200), c1(600, 550, 320, 260);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.2, Eigen::Vector3d(0.3, 1, 0.1).normalized()).matrix();
+  const Eigen::Vector3d t = Eigen::Vector3d(0.5, -0.2, 0.8).normalized();
+  const Eigen::Matrix3d E = Skew(t) * R;
+  const Eigen::Matrix3d F = c1.K().inverse().transpose() * E * c0.K().inverse();
+  const Vec2List p0 = {{10, 20}, {300, 200}, {550, 30}}, p1 = {{40, 60}, {310, 190}, {500, 400}};
+  const NormalizedMatches m = NormalizeMatches(c0, c1, p0, p1);
+  for (size_t i = 0; i < p0.size(); ++i) {
+    const Eigen::Vector3d x0 = p0[i].homogeneous(), x1 = p1[i].homogeneous();
+    const Eigen::Vector3d Fx0 = F * x0, Ftx1 = F.transpose() * x1;
+    const double r = x1.dot(Fx0);
+    const double expected = r * r / (Fx0.head<2>().squaredNorm() + Ftx1.head<2>().squaredNorm());
+    EXPECT_NEAR(SampsonErrorSqPx(E, m, i), expected, 1e-9 * std::max(1.0, expected));
+  }
+}
+
+}  // namespace
+}  // namespace twoview

@@ -1,0 +1,220 @@
+// Plane sweep and triangulated flow on rendered textured planes with a known pose.
+#include <cmath>
+#include <random>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "geometry/structure/plane_sweep_geometry.h"
+#include "learned/depth/plane_sweep_depth.h"
+#include "learned/depth/triangulated_flow_depth.h"
+
+namespace twoview {
+namespace {
+
+struct PlaneScene {
+  cv::Mat image0, image1, gt_depth;  // gt at unit baseline
+  Camera camera;
+  RelativePose pose;
+};
+
+// Renders the plane n^T X = d (camera-0 coordinates) carrying a random texture into both
+// views; the texture is a function of the position on the plane, so the views agree.
+PlaneScene RenderPlane(const Eigen::Vector3d& normal, double d, int w, int h, uint64_t seed) {
+  PlaneScene s;
+  s.camera = Camera(300, 300, (w - 1) / 2.0, (h - 1) / 2.0, w, h);
+  s.pose.R = Eigen::AngleAxisd(3.0 * M_PI / 180, Eigen::Vector3d(0.2, 1, 0.1).normalized())
+                 .toRotationMatrix();
+  s.pose.t = Eigen::Vector3d(-1, 0.15, 0.1).normalized();
+  cv::Mat noise(256, 256, CV_32F);
+  cv::RNG rng(seed);
+  rng.fill(noise, cv::RNG::UNIFORM, 0, 255);
+  cv::Mat texture;
+  cv::GaussianBlur(noise, texture, cv::Size(0, 0), 0.8);
+  const Eigen::Vector3d n = normal.normalized();
+  const Eigen::Vector3d e1 = n.cross(Eigen::Vector3d::UnitY()).normalized(), e2 = n.cross(e1);
+  const double texels_per_unit = 30;
+  auto render = [&](const Eigen::Matrix3d& R, const Eigen::Vector3d& t, cv::Mat* depth) {
+    // Camera k sees X0 = R^T (lambda f - t); the plane gives lambda.
+    cv::Mat mx(h, w, CV_32F), my(h, w, CV_32F);
+    if (depth) depth->create(h, w, CV_32F);
+    const Eigen::Vector3d nr = R * n;  // n^T R^T = (R n)^T
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const Eigen::Vector3d f = s.camera.K().inverse() * Eigen::Vector3d(x, y, 1);
+        const double lambda = (d + nr.dot(t)) / nr.dot(f);
+        const Eigen::Vector3d X0 = R.transpose() * (lambda * f - t);
+        mx.at<float>(y, x) = static_cast<float>(X0.dot(e1) * texels_per_unit + 128);
+        my.at<float>(y, x) = static_cast<float>(X0.dot(e2) * texels_per_unit + 128);
+        if (depth) depth->at<float>(y, x) = static_cast<float>(X0.z());
+      }
+    }
+    cv::Mat img, img8;
+    cv::remap(texture, img, mx, my, cv::INTER_LINEAR, cv::BORDER_WRAP);
+    img.convertTo(img8, CV_8U);
+    return img8;
+  };
+  s.image0 = render(Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), &s.gt_depth);
+  s.image1 = render(s.pose.R, s.pose.t, nullptr);
+  return s;
+}
+
+// Fraction of finite pixels (in the central region) within `tol` relative error, and the
+// median relative error.
+// Only pixels whose ground-truth point is seen by camera 1 count.
+void DepthAccuracy(const PlaneScene& s, const cv::Mat& depth, double tol, double* frac,
+                   double* median) {
+  const cv::Mat& gt = s.gt_depth;
+  std::vector<double> err;
+  int within = 0, total = 0;
+  for (int y = depth.rows / 8; y < depth.rows * 7 / 8; ++y) {
+    for (int x = depth.cols / 8; x < depth.cols * 7 / 8; ++x) {
+      const Eigen::Vector3d X =
+          gt.at<float>(y, x) * (s.camera.K().inverse() * Eigen::Vector3d(x, y, 1));
+      const Eigen::Vector2d p = s.camera.Project(s.pose.R * X + s.pose.t);
+      if (p.x() < 4 || p.y() < 4 || p.x() > depth.cols - 5 || p.y() > depth.rows - 5) continue;
+      ++total;
+      const float d = depth.at<float>(y, x);
+      if (!std::isfinite(d)) continue;
+      const double e = std::abs(d - gt.at<float>(y, x)) / gt.at<float>(y, x);
+      err.push_back(e);
+      within += e < tol;
+    }
+  }
+  *frac = static_cast<double>(within) / total;
+  std::nth_element(err.begin(), err.begin() + err.size() / 2, err.end());
+  *median = err.empty() ? 1e9 : err[err.size() / 2];
+}
+
+DepthInput MakeInput(const PlaneScene& s, double d_min, int L) {
+  DepthInput in;
+  in.image0 = s.image0, in.image1 = s.image1;
+  in.camera0 = in.camera1 = s.camera;
+  in.cam1_from_cam0 = s.pose;
+  in.cam1_from_cam0.t *= 3.7;  // any |t|: the sweep normalizes it
+  in.min_depth = d_min;
+  in.num_hypotheses = L;
+  return in;
+}
+
+TEST(PlaneSweep, RecoversFrontoParallelPlane) {
+  const PlaneScene s = RenderPlane(Eigen::Vector3d::UnitZ(), 5.0, 240, 180, 1);
+  PlaneSweepDepth sweep;
+  const DepthMap m = sweep.Estimate(MakeInput(s, 3.0, 64));
+  ASSERT_EQ(m.depth.size(), s.image0.size());
+  ASSERT_EQ(m.hypotheses.size(), 64u);
+  EXPECT_DOUBLE_EQ(m.hypotheses.back(), 3.0);
+  double frac, med;
+  DepthAccuracy(s, m.depth, 0.03, &frac, &med);
+  EXPECT_GT(frac, 0.95);
+  EXPECT_LT(med, 0.01);
+}
+
+TEST(PlaneSweep, RecoversSlantedPlaneWithEachCostAndAggregation) {
+  const PlaneScene s = RenderPlane(Eigen::Vector3d(0.3, -0.2, 1), 4.0, 240, 180, 2);
+  for (const char* spec : {"plane-sweep", "plane-sweep:agg=sgm4", "plane-sweep:agg=box",
+                           "plane-sweep:cost=census", "plane-sweep:lr=1"}) {
+    SCOPED_TRACE(spec);
+    auto est = MakeDepthEstimator(spec);
+    const DepthMap m = est->Estimate(MakeInput(s, 2.0, 64));
+    double frac, med;
+    DepthAccuracy(s, m.depth, 0.05, &frac, &med);
+    EXPECT_GT(frac, 0.85);
+    EXPECT_LT(med, 0.02);
+    // Confidence is a fraction.
+    double lo, hi;
+    cv::minMaxLoc(m.confidence, &lo, &hi);
+    EXPECT_GE(lo, 0.0);
+    EXPECT_LE(hi, 1.0);
+  }
+}
+
+TEST(PlaneSweep, SubHypothesisRefinementBeatsTheHypothesisGrid) {
+  const PlaneScene s = RenderPlane(Eigen::Vector3d::UnitZ(), 5.0, 240, 180, 3);
+  // 1/d_l = l / (L d_min) = l / 302.5: the plane's 1/5 = 60.5 / 302.5 lies half-way between
+  // two hypotheses (about 1 px apart in image 1).
+  const double d_min = 2.5;
+  const int L = 121;
+  auto coarse = MakeDepthEstimator("plane-sweep:subpixel=0")->Estimate(MakeInput(s, d_min, L));
+  auto fine = MakeDepthEstimator("plane-sweep")->Estimate(MakeInput(s, d_min, L));
+  double f0, m0, f1, m1;
+  DepthAccuracy(s, coarse.depth, 0.03, &f0, &m0);
+  DepthAccuracy(s, fine.depth, 0.03, &f1, &m1);
+  EXPECT_GT(m0, 0.006);  // half a step: 5 vs 302.5 / 60 = 5.04 or 302.5 / 61 = 4.96
+  EXPECT_LT(m1, 0.5 * m0);
+}
+
+TEST(PlaneSweep, RejectedPixelsAreNaNOrFilled) {
+  // Image 1 sees only part of image 0: the out-of-view pixels fail the left-right check.
+  const PlaneScene s = RenderPlane(Eigen::Vector3d::UnitZ(), 5.0, 200, 150, 7);
+  const DepthMap holes = MakeDepthEstimator("plane-sweep")->Estimate(MakeInput(s, 3.0, 64));
+  const int unknown = static_cast<int>(holes.depth.total()) - CountValidDepth(holes.depth);
+  EXPECT_GT(unknown, 0.1 * holes.depth.total());
+  EXPECT_EQ(holes.counts.at("rejected"), unknown);
+  const DepthMap filled = MakeDepthEstimator("plane-sweep:fill=1")->Estimate(MakeInput(s, 3.0, 64));
+  EXPECT_EQ(CountValidDepth(filled.depth), static_cast<int>(filled.depth.total()));
+  // Filled pixels keep confidence 0 and take plausible (plane) depths here.
+  const cv::Mat plausible = (filled.depth > 4.0) & (filled.depth < 6.5);
+  EXPECT_GT(cv::countNonZero(plausible), 0.93 * filled.depth.total());
+  EXPECT_EQ(cv::countNonZero(filled.confidence > 0), cv::countNonZero(holes.confidence > 0));
+}
+
+TEST(PlaneSweep, MemoryBudgetAndBadInput) {
+  const PlaneScene s = RenderPlane(Eigen::Vector3d::UnitZ(), 5.0, 120, 90, 4);
+  EXPECT_EQ(PlaneSweepVolumeBytes(120, 90, 64, PlaneSweepOptions{}), 120u * 90 * 64 * 2 * 3);
+  PlaneSweepOptions tiny;
+  tiny.memory_budget_mb = 0.5;
+  EXPECT_THROW(PlaneSweepDepth(tiny).Estimate(MakeInput(s, 3.0, 64)), std::invalid_argument);
+  PlaneSweepDepth sweep;
+  EXPECT_THROW(sweep.Estimate(MakeInput(s, 0.0, 64)), std::invalid_argument);
+  EXPECT_THROW(sweep.Estimate(MakeInput(s, -1.0, 64)), std::invalid_argument);
+  DepthInput bad = MakeInput(s, 3.0, 64);
+  cv::resize(bad.image1, bad.image1, cv::Size(100, 90));
+  EXPECT_THROW(sweep.Estimate(bad), std::invalid_argument);
+  bad = MakeInput(s, 3.0, 64);
+  bad.cam1_from_cam0.t.setZero();
+  EXPECT_THROW(sweep.Estimate(bad), std::invalid_argument);
+  EXPECT_THROW(MakeDepthEstimator("plane-sweep:cost=sad"), std::invalid_argument);
+  EXPECT_THROW(MakeDepthEstimator("plane-sweep:bogus=1"), std::invalid_argument);
+  EXPECT_THROW(MakeDepthEstimator("nonsense"), std::invalid_argument);
+}
+
+TEST(TriangulatedFlow, ExactFlowGivesExactDepth) {
+  const PlaneScene s = RenderPlane(Eigen::Vector3d(0.1, 0.2, 1), 6.0, 120, 90, 5);
+  // Flow from the ground truth depth: project every pixel's point into image 1.
+  cv::Mat flow(s.gt_depth.size(), CV_32FC2);
+  for (int y = 0; y < flow.rows; ++y)
+    for (int x = 0; x < flow.cols; ++x) {
+      const Eigen::Vector3d X = s.gt_depth.at<float>(y, x) *
+                                (s.camera.K().inverse() * Eigen::Vector3d(x, y, 1));
+      const Eigen::Vector2d p = s.camera.Project(s.pose.R * X + s.pose.t);
+      flow.at<cv::Vec2f>(y, x) = cv::Vec2f(p.x() - x, p.y() - y);
+    }
+  flow.at<cv::Vec2f>(0, 0) = cv::Vec2f(NAN, NAN);
+  RelativePose scaled = s.pose;
+  scaled.t *= 0.25;
+  const DepthMap m = TriangulateFlow(flow, s.camera, s.camera, scaled);
+  EXPECT_TRUE(std::isnan(m.depth.at<float>(0, 0)));
+  double frac, med;
+  DepthAccuracy(s, m.depth, 1e-3, &frac, &med);
+  EXPECT_GT(frac, 0.999);
+  EXPECT_LT(med, 1e-4);
+  // A match 10 px off its epipolar line is dropped.
+  flow.at<cv::Vec2f>(45, 60)[1] += 10;
+  const DepthMap m2 = TriangulateFlow(flow, s.camera, s.camera, scaled);
+  EXPECT_TRUE(std::isnan(m2.depth.at<float>(45, 60)));
+}
+
+TEST(TriangulatedFlow, DisFlowOnTexturedPlane) {
+  // 12 px of flow, which DIS follows on a small image.
+  const PlaneScene s = RenderPlane(Eigen::Vector3d::UnitZ(), 25.0, 240, 180, 6);
+  const DepthMap m = MakeDepthEstimator("triangulate")->Estimate(MakeInput(s, 3.0, 64));
+  double frac, med;
+  DepthAccuracy(s, m.depth, 0.05, &frac, &med);
+  EXPECT_GT(frac, 0.6);
+  EXPECT_LT(med, 0.05);
+}
+
+}  // namespace
+}  // namespace twoview
