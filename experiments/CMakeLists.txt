@@ -1,22 +1,16 @@
-# Library part (datasets, study runner, reports, pipelines) + the `twoview` program.
-# yaml-cpp (Debian libyaml-cpp-dev) parses study configs.
+# Datasets, pipelines, studies and reports (twoview_experiments), the `twoview` program and the
+# benchmarks. yaml-cpp (Debian libyaml-cpp-dev) parses study configs.
 find_package(yaml-cpp REQUIRED)
-file(GLOB TWOVIEW_EXPERIMENTS_SOURCES CONFIGURE_DEPENDS
-  ${CMAKE_CURRENT_SOURCE_DIR}/datasets/*.cc
-  ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cc
-  ${CMAKE_CURRENT_SOURCE_DIR}/pipelines/*.cc
-  ${CMAKE_CURRENT_SOURCE_DIR}/reports/*.cc
-  ${CMAKE_CURRENT_SOURCE_DIR}/studies/*.cc)
-add_library(twoview_experiments STATIC ${TWOVIEW_EXPERIMENTS_SOURCES})
-target_include_directories(twoview_experiments PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(twoview_experiments PUBLIC twoview_baselines twoview_learned twoview_geometry
-  ${OpenCV_LIBS} nlohmann_json::nlohmann_json CLI11::CLI11 yaml-cpp Threads::Threads)
+twoview_library(twoview_experiments
+  DIRS datasets io pipelines reports studies
+  LINK twoview_baselines twoview_learned twoview_geometry ${OpenCV_LIBS}
+       nlohmann_json::nlohmann_json
+  PRIVATE yaml-cpp Threads::Threads)
 
-# Subcommands register themselves through static objects, so cli/*.cc are compiled into the
-# executable itself (a static library would drop the unreferenced registrars).
+# Each subcommand registers itself (cli/command.h); the files are compiled into the program.
 file(GLOB TWOVIEW_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)
 add_executable(twoview ${TWOVIEW_CLI_SOURCES})
-target_link_libraries(twoview PRIVATE twoview_experiments)
+target_link_libraries(twoview PRIVATE twoview_experiments CLI11::CLI11 Threads::Threads)
 set_target_properties(twoview PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 if(TWOVIEW_BUILD_BENCH)

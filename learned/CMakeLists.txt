@@ -1,18 +1,21 @@
-# Matchers, masks and depth models. Files ending in _torch.cc need libtorch and are only
-# compiled when it was found (they are the only translation units that include Torch headers).
-file(GLOB_RECURSE TWOVIEW_LEARNED_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-file(GLOB_RECURSE TWOVIEW_LEARNED_TORCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_torch.cc)
-if(TWOVIEW_LEARNED_TORCH_SOURCES)
-  list(REMOVE_ITEM TWOVIEW_LEARNED_SOURCES ${TWOVIEW_LEARNED_TORCH_SOURCES})
-endif()
-add_library(twoview_learned STATIC ${TWOVIEW_LEARNED_SOURCES})
-target_include_directories(twoview_learned PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(twoview_learned PUBLIC twoview_geometry ${OpenCV_LIBS})
-target_include_directories(twoview_learned PUBLIC ${OpenCV_INCLUDE_DIRS})
-if(TWOVIEW_HAVE_TORCH AND TWOVIEW_LEARNED_TORCH_SOURCES)
-  add_library(twoview_learned_torch STATIC ${TWOVIEW_LEARNED_TORCH_SOURCES})
-  target_include_directories(twoview_learned_torch PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(twoview_learned_torch PRIVATE ${TORCH_LIBRARIES} PUBLIC twoview_geometry ${OpenCV_LIBS})
+# Matchers, masks and depth models on images (OpenCV). Files ending in _torch.cc are the only
+# ones that include Torch headers (about 20 s and 1.2 GiB each to compile); they are compiled
+# into the library only when libtorch is found, and register their matchers and depth models
+# themselves, so nothing else refers to Torch.
+set(TWOVIEW_LEARNED_DIRS image flow masks sparse depth matching)
+twoview_library(twoview_learned
+  DIRS ${TWOVIEW_LEARNED_DIRS}
+  EXCLUDE "_torch\\.cc$"
+  LINK twoview_geometry ${OpenCV_LIBS}
+  PRIVATE Threads::Threads)
+target_include_directories(twoview_learned SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+if(TWOVIEW_HAVE_TORCH)
+  set(torch_sources)
+  foreach(dir ${TWOVIEW_LEARNED_DIRS})
+    file(GLOB found CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_torch.cc)
+    list(APPEND torch_sources ${found})
+  endforeach()
+  target_sources(twoview_learned PRIVATE ${torch_sources})
+  target_link_libraries(twoview_learned PRIVATE ${TORCH_LIBRARIES})
   target_compile_definitions(twoview_learned PUBLIC TWOVIEW_HAVE_TORCH=1)
-  target_link_libraries(twoview_learned PUBLIC twoview_learned_torch)
 endif()

@@ -1,20 +1,9 @@
-# One GoogleTest executable per tests/test_*.cc file; each test case is registered with ctest.
+# One GoogleTest executable per test file, in the folder mirroring what it tests; each links
+# only the layer it tests (every test case runs in its own process, and loading OpenCV and
+# libtorch costs ~0.8 s CPU per process, so pure-geometry suites link twoview_geometry alone).
 include(GoogleTest)
-file(GLOB_RECURSE TWOVIEW_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cc)
-foreach(src ${TWOVIEW_TEST_SOURCES})
-  get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src})
-  # Pure-geometry suites link only the geometry library: every test case runs in its own
-  # process, and a binary that links OpenCV + libtorch spends ~0.8 s CPU just loading them.
-  if(name MATCHES "^test_(geometry|trajectory|depth_metrics)")
-    target_link_libraries(${name} PRIVATE twoview_geometry GTest::gtest_main)
-  else()
-    target_link_libraries(${name} PRIVATE twoview_experiments GTest::gtest_main)
-  endif()
-  target_compile_definitions(${name} PRIVATE
-    TWOVIEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    TWOVIEW_BINARY="$<TARGET_FILE:twoview>"
-    TWOVIEW_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
-  add_dependencies(${name} twoview)
-  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
-endforeach()
+add_subdirectory(baselines)
+add_subdirectory(cli)
+add_subdirectory(experiments)
+add_subdirectory(geometry)
+add_subdirectory(learned)

@@ -15,7 +15,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>  // after Eigen
 
-#include "geometry/solvers/essential_solvers.h"
+#include "geometry/solvers/essential_solver.h"
 #include "geometry/pose/estimate_relative_pose.h"
 #include "geometry/metrics/pose_metrics.h"
 #include "geometry/synthetic/synthetic_scene.h"
@@ -163,8 +163,8 @@ BENCHMARK(BM_Ours_NoRefine)->Iterations(kIterations)->Unit(benchmark::kMilliseco
 BENCHMARK(BM_OpenCv_UsacMagsac_RecoverPose)->Iterations(kIterations)->Unit(benchmark::kMillisecond);
 
 // One five-point minimal solve (PoseLib reports 5.5 us for its relpose_5pt).
-template <MinimalSolver kSolver>
-void BM_FivePoint(benchmark::State& state) {
+void BM_FivePoint(benchmark::State& state, const char* solver) {
+  const EssentialSolveFn solve = EssentialSolvers().Get(solver, "solver").solve;
   SyntheticSceneOptions o;
   o.noise_px = 0;
   o.outlier_ratio = 0;
@@ -182,14 +182,14 @@ void BM_FivePoint(benchmark::State& state) {
   for (auto _ : state) {
     for (int j = 0; j < 5; ++j) idx[j] = static_cast<int>((5 * k + j) % f0.size());
     Es.clear();
-    solutions += FivePoint(kSolver, f0, f1, idx, &Es);
+    solutions += solve(f0, f1, idx, &Es);
     benchmark::DoNotOptimize(Es.data());
     ++k;
   }
   state.counters["solutions_per_call"] = static_cast<double>(solutions) / std::max<size_t>(1, k);
 }
-BENCHMARK_TEMPLATE(BM_FivePoint, MinimalSolver::kStewenius)->Unit(benchmark::kMicrosecond);
-BENCHMARK_TEMPLATE(BM_FivePoint, MinimalSolver::kNister)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_FivePoint, stewenius, "stewenius")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_FivePoint, nister, "nister")->Unit(benchmark::kMicrosecond);
 
 void PrintSummary() {
   const auto& rec = Records();

@@ -2,25 +2,19 @@
 
 namespace twoview {
 
-NormalizedMatches NormalizeMatches(const Camera& cam0, const Camera& cam1,
-                                   const std::vector<Eigen::Vector2d>& px0,
-                                   const std::vector<Eigen::Vector2d>& px1) {
-  NormalizedMatches m;
-  m.x0.resize(px0.size());
-  m.x1.resize(px1.size());
-  for (size_t i = 0; i < px0.size(); ++i) m.x0[i] = cam0.PixelToNormalized(px0[i]);
-  for (size_t i = 0; i < px1.size(); ++i) m.x1[i] = cam1.PixelToNormalized(px1[i]);
-  m.inv_fx0_sq = 1.0 / (cam0.fx * cam0.fx);
-  m.inv_fy0_sq = 1.0 / (cam0.fy * cam0.fy);
-  m.inv_fx1_sq = 1.0 / (cam1.fx * cam1.fx);
-  m.inv_fy1_sq = 1.0 / (cam1.fy * cam1.fy);
-  return m;
-}
-
 void SampsonErrorsSqPx(const Eigen::Matrix3d& E, const NormalizedMatches& m,
                        std::vector<double>* errors_sq) {
   errors_sq->resize(m.size());
   for (size_t i = 0; i < m.size(); ++i) (*errors_sq)[i] = SampsonErrorSqPx(E, m, i);
+}
+
+std::vector<int> IndicesBelow(const Eigen::Matrix3d& E, const NormalizedMatches& m, double thr_px) {
+  std::vector<int> idx;
+  const double thr_sq = thr_px * thr_px;
+  for (size_t i = 0; i < m.size(); ++i) {
+    if (SampsonErrorSqPx(E, m, i) < thr_sq) idx.push_back(static_cast<int>(i));
+  }
+  return idx;
 }
 
 }  // namespace twoview

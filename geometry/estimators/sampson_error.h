@@ -7,21 +7,9 @@
 
 #include <Eigen/Core>
 
-#include "geometry/core/camera.h"
+#include "geometry/core/normalized_matches.h"
 
 namespace twoview {
-
-// Normalized correspondences plus the per-axis pixel scales needed for pixel-unit errors.
-struct NormalizedMatches {
-  std::vector<Eigen::Vector2d> x0, x1;   // normalized image coordinates (z = 1)
-  double inv_fx0_sq = 1, inv_fy0_sq = 1;  // 1 / f^2 of camera 0
-  double inv_fx1_sq = 1, inv_fy1_sq = 1;  // 1 / f^2 of camera 1
-  size_t size() const { return x0.size(); }
-};
-
-NormalizedMatches NormalizeMatches(const Camera& cam0, const Camera& cam1,
-                                   const std::vector<Eigen::Vector2d>& px0,
-                                   const std::vector<Eigen::Vector2d>& px1);
 
 // Squared Sampson error in pixels^2 of match i.
 inline double SampsonErrorSqPx(const Eigen::Matrix3d& E, const NormalizedMatches& m, size_t i) {
@@ -41,5 +29,8 @@ inline double SampsonErrorSqPx(const Eigen::Matrix3d& E, const NormalizedMatches
 // Squared Sampson errors (pixels^2) of all matches.
 void SampsonErrorsSqPx(const Eigen::Matrix3d& E, const NormalizedMatches& m,
                        std::vector<double>* errors_sq);
+
+// Indices of the matches whose Sampson error is below thr_px.
+std::vector<int> IndicesBelow(const Eigen::Matrix3d& E, const NormalizedMatches& m, double thr_px);
 
 }  // namespace twoview

@@ -1,13 +1,36 @@
 #include "geometry/pose/degeneracy.h"
 
+#include <Eigen/LU>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
-#include "geometry/estimators/homography.h"
+#include "geometry/estimators/homography_estimator.h"
+#include "geometry/estimators/rotation_estimator.h"
 #include "geometry/structure/triangulation.h"
 
 namespace twoview {
+
+const OptionTable<DegeneracyOptions>& DegeneracyOptions::Table() {
+  using O = DegeneracyOptions;
+  static const OptionTable<O> table =
+      OptionTable<O>()
+          .Add("min_matches", &O::min_matches, "fewer matches: degenerate (too few matches; at least 5 apply)", AtLeast(0))
+          .Add("min_inliers", &O::min_inliers, "fewer inliers: degenerate (too few inliers)", AtLeast(1))
+          .Add("rotation_inlier_ratio", &O::rotation_inlier_ratio,
+               "pure rotation when the rotation-only model explains this fraction of the inliers",
+               InRange(0, 1))
+          .Add("min_triangulation_angle_deg", &O::min_median_triangulation_angle_deg,
+               "translation unobservable below this median triangulation angle", NonNegative())
+          .Add("planar_inlier_ratio", &O::planar_inlier_ratio,
+               "planar scene (flagged) when a homography explains this fraction of the inliers",
+               InRange(0, 1))
+          .Add("model_threshold_factor", &O::model_threshold_factor,
+               "rotation/homography transfer-error threshold as a factor of the RANSAC threshold",
+               Positive());
+  return table;
+}
 
 namespace {
 std::string Percent(double f) {
@@ -68,7 +91,7 @@ DegeneracyReport AnalyzeDegeneracy(const NormalizedMatches& m, const std::vector
   }
   const std::string of_inliers = " of " + std::to_string(all_inliers.size()) + " inliers";
 
-  const ModelSupport rot = RotationOnlySupport(m, inliers, model_thr);
+  const auto rot = RotationOnlySupport(m, inliers, model_thr);
   r.rotation_fraction = rot.fraction;
   r.rotation_only_R = rot.model;
   if (rot.fraction >= options.rotation_inlier_ratio) {
@@ -92,7 +115,7 @@ DegeneracyReport AnalyzeDegeneracy(const NormalizedMatches& m, const std::vector
     return r;
   }
 
-  const ModelSupport hom = HomographySupport(m, inliers, model_thr);
+  const auto hom = HomographySupport(m, inliers, model_thr);
   r.homography_fraction = hom.fraction;
   r.homography = hom.model;
   if (hom.fraction >= options.planar_inlier_ratio) {

@@ -5,11 +5,33 @@
 #include <string>
 #include <vector>
 
-#include "geometry/pose/estimate_relative_pose.h"
-#include "geometry/estimators/sampson_error.h"
+#include <Eigen/Core>
+
+#include "geometry/core/normalized_matches.h"
 #include "geometry/core/types.h"
+#include "geometry/util/options.h"
 
 namespace twoview {
+
+struct DegeneracyOptions {
+  int min_matches = 15;          // fewer -> degenerate ("too few matches")
+  int min_inliers = 12;
+  // Pure rotation: when the rotation-only model (x1 ~ K1 R K0^-1 x0) explains at least this
+  // fraction of the E inliers, the translation is unobservable.
+  double rotation_inlier_ratio = 0.9;
+  // Median triangulation angle (deg) of the inliers below this is also reported as
+  // translation unobservable.
+  double min_median_triangulation_angle_deg = 0.25;
+  // Planar: when a homography explains at least this fraction of the E inliers the result is
+  // still returned but flagged ("planar scene") in PoseResult::detail.
+  double planar_inlier_ratio = 0.9;
+  // The rotation-only and homography models count a match when its transfer error in image 1
+  // is below this factor times the RANSAC (Sampson) threshold: a transfer error is 2-D and
+  // one-sided, so it is larger than the Sampson distance of the same match.
+  double model_threshold_factor = 2.0;
+
+  static const OptionTable<DegeneracyOptions>& Table();
+};
 
 struct DegeneracyReport {
   bool collinear = false;        // inliers on a line (or one point) in an image: E undefined

@@ -1,26 +1,39 @@
 #include "geometry/pose/estimate_relative_pose.h"
 
-#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
-#include "geometry/pose/degeneracy.h"
-#include "geometry/estimators/homography.h"
-#include "geometry/robust/lo_ransac.h"
-#include "geometry/pose/pose_from_essential.h"
-#include "geometry/metrics/pose_metrics.h"
-#include "geometry/refine/refine_relative_pose.h"
+#include "geometry/estimators/essential_estimator.h"
 #include "geometry/estimators/sampson_error.h"
+#include "geometry/metrics/pose_metrics.h"
+#include "geometry/pose/homography_decomposition.h"
+#include "geometry/pose/pose_from_essential.h"
+#include "geometry/robust/lo_ransac.h"
+#include "geometry/solvers/essential_matrix.h"
+#include "geometry/solvers/essential_solver.h"
+#include "geometry/util/timer.h"
 
 namespace twoview {
 
-namespace {
-
-using Clock = std::chrono::steady_clock;
-double MsSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+const OptionTable<RelativePoseOptions>& RelativePoseOptions::Table() {
+  using O = RelativePoseOptions;
+  static const OptionTable<O> table =
+      OptionTable<O>()
+          .Include(&O::ransac, RansacOptions::Table())
+          .Add("solver", &O::solver,
+               "minimal solver inside RANSAC: " + EssentialSolvers().Known("|"),
+               [](const std::string& name) {
+                 return EssentialSolvers().Find(name)
+                            ? std::string()
+                            : "unknown solver '" + name + "' (known: " + EssentialSolvers().Known() + ")";
+               })
+          .Include(&O::refine, RefineOptions::Table())
+          .Include(&O::degeneracy, DegeneracyOptions::Table());
+  return table;
 }
+
+namespace {
 
 void ValidateInput(const Camera& cam0, const Camera& cam1, const Correspondences& matches,
                    const RelativePoseOptions& o) {
@@ -40,28 +53,7 @@ void ValidateInput(const Camera& cam0, const Camera& cam1, const Correspondences
       throw std::invalid_argument("matches: non-finite value at match " + std::to_string(i));
     }
   }
-  if (!(o.ransac.threshold_px > 0) || !std::isfinite(o.ransac.threshold_px)) {
-    throw std::invalid_argument("--threshold-px: must be a positive number");
-  }
-  if (!(o.ransac.confidence > 0 && o.ransac.confidence < 1)) {
-    throw std::invalid_argument("RANSAC confidence: must be in (0, 1)");
-  }
-  if (o.ransac.max_iterations < 1 || o.ransac.min_iterations < 0) {
-    throw std::invalid_argument("RANSAC iterations: need max_iterations >= 1, min_iterations >= 0");
-  }
-  if (o.refine.enabled && (!(o.refine.loss_scale_px > 0) || !(o.refine.threshold_factor > 0))) {
-    throw std::invalid_argument("refinement: loss scale and threshold factor must be positive");
-  }
-}
-
-std::vector<int> IndicesBelow(const Eigen::Matrix3d& E, const NormalizedMatches& m,
-                              double thr_px) {
-  std::vector<int> idx;
-  const double thr_sq = thr_px * thr_px;
-  for (size_t i = 0; i < m.size(); ++i) {
-    if (SampsonErrorSqPx(E, m, i) < thr_sq) idx.push_back(static_cast<int>(i));
-  }
-  return idx;
+  RelativePoseOptions::Table().Validate(o);
 }
 
 // A plane seen in two views fits two poses equally well; the five-point RANSAC returns either.
@@ -130,40 +122,33 @@ PoseResult EstimateRelativePose(const Camera& cam0, const Camera& cam1,
     return result;
   }
 
-  // RANSAC on the five-point solver.
-  auto t0 = Clock::now();
+  // RANSAC on the minimal solver.
+  Stopwatch watch;
   const NormalizedMatches m = NormalizeMatches(cam0, cam1, matches.x0, matches.x1);
   opengv::bearingVectors_t f0(n), f1(n);
   for (int i = 0; i < n; ++i) {
     f0[i] = Eigen::Vector3d(m.x0[i].x(), m.x0[i].y(), 1.0).normalized();
     f1[i] = Eigen::Vector3d(m.x1[i].x(), m.x1[i].y(), 1.0).normalized();
   }
-  LoRansacOptions ro;
-  ro.threshold_px = options.ransac.threshold_px;
-  ro.confidence = options.ransac.confidence;
-  ro.min_iterations = options.ransac.min_iterations;
-  ro.max_iterations = options.ransac.max_iterations;
-  ro.seed = options.ransac.seed;
-  ro.local_optimization = options.ransac.local_optimization;
-  ro.use_prosac = options.ransac.use_prosac;
-  ro.solver = options.ransac.solver;
-  const LoRansacResult ransac = EstimateEssentialLoRansac(m, f0, f1, matches.confidence, ro);
+  const RansacOptions& ro = options.ransac;
+  EssentialEstimator estimator(m, f0, f1, EssentialSolvers().Get(options.solver, "solver"));
+  const auto ransac = RunLoRansac(estimator, ro, matches.confidence, MsacScorer(ro.threshold_px));
   result.ransac_iterations = ransac.iterations;
   result.counts["local_optimizations"] = ransac.num_local_optimizations;
   if (!ransac.success) {
-    result.timings_ms["ransac"] = MsSince(t0);
+    result.timings_ms["ransac"] = watch.ElapsedMs();
     result.status = PoseStatus::kFailed;
     result.detail = "no essential matrix found";
     result.inliers.assign(n, 0);
     return result;
   }
-  Eigen::Matrix3d E = ransac.E;
+  Eigen::Matrix3d E = ransac.model / ransac.model.norm();
   std::vector<int> inliers = IndicesBelow(E, m, ro.threshold_px);
   RelativePose pose = PoseFromEssential(E, m.x0, m.x1, inliers);
-  result.timings_ms["ransac"] = MsSince(t0);
+  result.timings_ms["ransac"] = watch.ElapsedMs();
 
   // Refinement on a looser set than RANSAC's inliers.
-  t0 = Clock::now();
+  watch.Restart();
   if (options.refine.enabled && static_cast<int>(inliers.size()) >= options.degeneracy.min_inliers) {
     const std::vector<int> loose = EvenSubset(
         IndicesBelow(E, m, options.refine.threshold_factor * ro.threshold_px),
@@ -184,7 +169,7 @@ PoseResult EstimateRelativePose(const Camera& cam0, const Camera& cam1,
       }
     }
   }
-  result.timings_ms["refine"] = MsSince(t0);
+  result.timings_ms["refine"] = watch.ElapsedMs();
 
   result.E = E;
   result.inliers.assign(n, 0);
@@ -201,10 +186,10 @@ PoseResult EstimateRelativePose(const Camera& cam0, const Camera& cam1,
     return result;
   }
 
-  t0 = Clock::now();
+  watch.Restart();
   const DegeneracyReport report =
       AnalyzeDegeneracy(m, inliers, pose, ro.threshold_px, options.degeneracy);
-  result.timings_ms["degeneracy"] = MsSince(t0);
+  result.timings_ms["degeneracy"] = watch.ElapsedMs();
   result.counts["rotation_only_fraction"] = report.rotation_fraction;
   result.counts["homography_fraction"] = report.homography_fraction;
   result.counts["median_triangulation_angle_deg"] = report.median_triangulation_angle_deg;

@@ -9,7 +9,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
-#include "geometry/solvers/essential_solvers.h"
+#include "geometry/solvers/essential_matrix.h"
 #include "geometry/metrics/pose_metrics.h"
 #include "geometry/refine/refine_relative_pose.h"
 #include "geometry/estimators/sampson_error.h"

@@ -146,12 +146,24 @@ std::unique_ptr<ceres::LossFunction> MakeLoss(RobustLoss loss, double scale_px) 
 
 }  // namespace
 
-std::vector<int> EvenSubset(std::vector<int> idx, int max_count) {
-  if (max_count <= 0 || static_cast<int>(idx.size()) <= max_count) return idx;
-  std::vector<int> out(max_count);
-  const double step = static_cast<double>(idx.size()) / max_count;
-  for (int k = 0; k < max_count; ++k) out[k] = idx[static_cast<size_t>(k * step)];
-  return out;
+const OptionTable<RefineOptions>& RefineOptions::Table() {
+  using O = RefineOptions;
+  static const OptionTable<O> table =
+      OptionTable<O>()
+          .Add("refine", &O::enabled, "Ceres refinement of the pose on a looser set of matches")
+          .AddChoice("refine_loss", &O::loss,
+                     {{"none", RobustLoss::kNone}, {"huber", RobustLoss::kHuber}, {"cauchy", RobustLoss::kCauchy}},
+                     "robust loss of the refinement")
+          .Alias("loss")
+          .Add("loss_scale_px", &O::loss_scale_px, "scale of the robust loss in pixels", Positive())
+          .Add("refine_threshold_factor", &O::threshold_factor,
+               "refine on the matches within this factor times the RANSAC threshold", Positive())
+          .Add("refine_max_iterations", &O::max_iterations, "Ceres iteration cap", PositiveInt())
+          .Add("refine_max_matches", &O::max_matches,
+               "at most this many matches (evenly spread) enter the refinement; 0 = all", AtLeast(0))
+          .Add("refine_translation", &O::refine_translation,
+               "refine the translation direction too (false: rotation only)");
+  return table;
 }
 
 bool RefineRelativePose(const NormalizedMatches& m, const std::vector<int>& idx,

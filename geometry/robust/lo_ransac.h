@@ -1,52 +1,234 @@
-// LO-RANSAC for the essential matrix over OpenGV's five-point solvers (we own the loop because
-// OpenGV's RANSAC cannot be seeded). MSAC scoring on the Sampson error in pixels, adaptive
-// number of iterations, local optimization by iteratively reweighted eight-point on the
-// inliers, seeded sampling, PROSAC ordering when matches carry a confidence.
+// One robust loop for every estimator: LO-RANSAC with seeded uniform or PROSAC sampling, a
+// pluggable scorer (MSAC by default), adaptive stopping, preemptive rejection of bad models
+// and local optimisation by a non-minimal refit (COLMAP's LORANSAC<Estimator, ...>,
+// PoseLib's generate / score / refine, in one template).
+//
+// The Estimator concept (see docs/design.md, "How to add an estimator"):
+//   using Model = ...;
+//   size_t size() const;                       // number of data
+//   int SampleSize() const;                    // minimal sample
+//   void MinimalSolve(const std::vector<int>& sample, std::vector<Model>* models) const;
+//   double ErrorSq(const Model& model, size_t i) const;   // squared residual (px^2) of datum i
+// Optional:
+//   int RefitSize() const;                     // data a non-minimal fit needs (default: sample)
+//   bool Refit(const Model& model, const std::vector<int>& inliers, Model* refit) const;
+//       // non-minimal fit on the inliers of `model` (local optimisation)
+//   void PrepareScoring(const std::vector<int>& order);
+//   Kernel ScoringKernel(const Model& model) const;   // kernel(k, cap_sq) = min(r^2, cap_sq)
+//       // for datum order[k]: a fast structure-of-arrays path for the hot loop
 #pragma once
 
-#include <cstdint>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <random>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
-#include <Eigen/Core>
-#include <opengv/types.hpp>
-
-#include "geometry/solvers/essential_solvers.h"
-#include "geometry/estimators/sampson_error.h"
+#include "geometry/robust/ransac_options.h"
+#include "geometry/robust/samplers.h"
+#include "geometry/robust/scorers.h"
+#include "geometry/util/even_subset.h"
 
 namespace twoview {
 
-struct LoRansacOptions {
-  double threshold_px = 1.0;
-  double confidence = 0.9999;
-  int min_iterations = 50;
-  int max_iterations = 10000;
-  uint64_t seed = 0;
-  bool local_optimization = true;
-  bool use_prosac = true;  // only used when a confidence is given
-  MinimalSolver solver = MinimalSolver::kStewenius;
-  int lo_iterations = 4;   // reweighted eight-point refits per local optimization
-};
-
-struct LoRansacResult {
+template <class Model>
+struct RansacResult {
   bool success = false;
-  Eigen::Matrix3d E = Eigen::Matrix3d::Zero();  // x1^T E x0 = 0, unit Frobenius norm
-  std::vector<char> inliers;                    // Sampson error < threshold
+  Model model{};
+  std::vector<char> inliers;  // residual below the threshold, per datum
   int num_inliers = 0;
   int iterations = 0;
   int num_local_optimizations = 0;
-  double cost = 0;  // MSAC cost in px^2
+  double cost = 0;            // scorer's cost of the model (MSAC: px^2)
 };
 
-// `f0`, `f1`: unit bearing vectors of the same matches as `m`. `confidence`: empty or one
-// value per match (higher first in PROSAC).
-LoRansacResult EstimateEssentialLoRansac(const NormalizedMatches& m,
-                                         const opengv::bearingVectors_t& f0,
-                                         const opengv::bearingVectors_t& f1,
-                                         const std::vector<double>& confidence,
-                                         const LoRansacOptions& options);
+namespace ransac_detail {
 
-// Number of iterations for `confidence` given an inlier ratio and sample size.
-int RequiredIterations(double inlier_ratio, double confidence, int sample_size, int min_it,
-                       int max_it);
+template <class E, class = void>
+struct HasRefit : std::false_type {};
+template <class E>
+struct HasRefit<E, std::void_t<decltype(std::declval<const E&>().Refit(
+                       std::declval<const typename E::Model&>(), std::declval<const std::vector<int>&>(),
+                       std::declval<typename E::Model*>()))>> : std::true_type {};
+
+template <class E, class = void>
+struct HasKernel : std::false_type {};
+template <class E>
+struct HasKernel<E, std::void_t<decltype(std::declval<const E&>().ScoringKernel(
+                        std::declval<const typename E::Model&>()))>> : std::true_type {};
+
+template <class E, class = void>
+struct HasRefitSize : std::false_type {};
+template <class E>
+struct HasRefitSize<E, std::void_t<decltype(std::declval<const E&>().RefitSize())>> : std::true_type {};
+
+// Scores models on the data in a fixed random order: a bad model is abandoned as soon as its
+// partial cost exceeds the best cost, or, since the order is random, as soon as it exceeds
+// the same fraction of the best cost by more than 4 standard deviations (each loss lies in
+// [0, max_loss], so its standard deviation is at most max_loss / 2). A model as good as the
+// best one survives that test with probability ~1 - 3e-5 per block; a wrong model is dropped
+// after the first block of 64 data instead of after a third of them.
+template <class Estimator, class Scorer>
+class OrderedScorer {
+ public:
+  OrderedScorer(Estimator& est, const Scorer& scorer, std::vector<int> order)
+      : est_(est), scorer_(scorer), order_(std::move(order)) {
+    if constexpr (HasKernel<Estimator>::value) est_.PrepareScoring(order_);
+  }
+
+  double Cost(const typename Estimator::Model& model, double bail) const {
+    if constexpr (HasKernel<Estimator>::value) {
+      const auto kernel = est_.ScoringKernel(model);
+      return Accumulate([&](size_t k, double cap) { return kernel(k, cap); }, bail);
+    } else {
+      return Accumulate(
+          [&](size_t k, double cap) { return std::min(est_.ErrorSq(model, order_[k]), cap); }, bail);
+    }
+  }
+
+ private:
+  template <class Capped>
+  double Accumulate(const Capped& capped, double bail) const {
+    const size_t n = order_.size();
+    constexpr size_t kBlock = 64;
+    const double cap = scorer_.cap_sq(), max_loss = scorer_.max_loss();
+    const bool preemptive = std::isfinite(bail);
+    const double bail_per_datum = preemptive ? bail / n : 0.0;
+    double cost = 0.0;
+    for (size_t start = 0; start < n; start += kBlock) {
+      const size_t end = std::min(n, start + kBlock);
+      double block = 0.0;
+      for (size_t k = start; k < end; ++k) block += scorer_.Loss(capped(k, cap));
+      cost += block;
+      if (cost > bail) return std::numeric_limits<double>::infinity();
+      if (preemptive && end < n &&
+          cost > bail_per_datum * end + 2.0 * max_loss * std::sqrt(static_cast<double>(end))) {
+        return std::numeric_limits<double>::infinity();
+      }
+    }
+    return cost;
+  }
+
+  Estimator& est_;
+  const Scorer& scorer_;
+  std::vector<int> order_;
+};
+
+}  // namespace ransac_detail
+
+// `confidence`: empty or one value per datum (higher first in PROSAC).
+template <class Estimator, class Scorer = MsacScorer>
+RansacResult<typename Estimator::Model> RunLoRansac(Estimator& est, const RansacOptions& o,
+                                                    const std::vector<double>& confidence = {},
+                                                    const Scorer& scorer = Scorer(1.0)) {
+  using Model = typename Estimator::Model;
+  constexpr size_t kMaxLocalData = 20000;  // data entering one local-optimisation fit
+  RansacResult<Model> result;
+  const int n = static_cast<int>(est.size());
+  const int m = est.SampleSize();
+  if (n < m) return result;
+
+  std::mt19937_64 rng(o.seed);
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), rng);
+  const ransac_detail::OrderedScorer<Estimator, Scorer> scoring(est, scorer, std::move(order));
+  const auto is_inlier = [&](const Model& model, int i) { return scorer.IsInlier(est.ErrorSq(model, i)); };
+
+  // PROSAC order: most confident first (stable for ties, so it is deterministic).
+  const bool prosac = o.use_prosac && confidence.size() == est.size();
+  std::vector<int> sorted;
+  if (prosac) {
+    sorted.resize(n);
+    std::iota(sorted.begin(), sorted.end(), 0);
+    std::stable_sort(sorted.begin(), sorted.end(),
+                     [&](int a, int b) { return confidence[a] > confidence[b]; });
+  }
+  ProsacSampler prosac_sampler(n, m, o.max_iterations);
+  UniformSampler uniform_sampler(n, m);
+
+  // Local optimisation: refit on the inliers of the best model while the cost drops.
+  std::vector<int> lo_inliers;
+  const auto local_optimize = [&](Model* best, double* best_cost) {
+    if constexpr (ransac_detail::HasRefit<Estimator>::value) {
+      int refit_size = m;
+      if constexpr (ransac_detail::HasRefitSize<Estimator>::value) refit_size = est.RefitSize();
+      for (int it = 0; it < o.lo_iterations; ++it) {
+        lo_inliers.clear();
+        for (int i = 0; i < n; ++i)
+          if (is_inlier(*best, i)) lo_inliers.push_back(i);
+        if (static_cast<int>(lo_inliers.size()) < refit_size) return;
+        Model refit;
+        if (!est.Refit(*best, EvenSubset(lo_inliers, kMaxLocalData), &refit)) return;
+        const double c = scoring.Cost(refit, std::numeric_limits<double>::infinity());
+        if (!(c < *best_cost)) return;
+        const bool converged = c > *best_cost * (1.0 - 1e-6);
+        *best = refit;
+        *best_cost = c;
+        if (converged) return;
+      }
+    }
+  };
+
+  std::vector<int> sample(m), pos(m);
+  std::vector<Model> candidates;
+  Model best{};
+  double best_cost = n * scorer.max_loss();  // cost of a model without inliers
+  bool found = false;
+  int required = o.max_iterations;
+  int it = 0;
+  for (; it < std::min(required, o.max_iterations); ++it) {
+    if (prosac) {
+      prosac_sampler.Sample(rng, pos.data());
+      for (int k = 0; k < m; ++k) sample[k] = sorted[pos[k]];
+    } else {
+      uniform_sampler.Sample(rng, sample.data());
+    }
+    candidates.clear();
+    est.MinimalSolve(sample, &candidates);
+    bool improved = false;
+    for (const Model& model : candidates) {
+      const double c = scoring.Cost(model, best_cost);
+      if (c < best_cost) {
+        best_cost = c;
+        best = model;
+        improved = true;
+        found = true;
+      }
+    }
+    if (!improved) continue;
+    if (o.local_optimization && ransac_detail::HasRefit<Estimator>::value) {
+      local_optimize(&best, &best_cost);
+      ++result.num_local_optimizations;
+    }
+    // Adaptive stopping from the best model's inlier ratio. PROSAC draws from the n most
+    // confident data, so there the ratio within those n is what counts (an uninformative
+    // confidence makes it the global ratio again).
+    int top = n, inl = 0;
+    if (prosac) {
+      top = std::min(n, std::max(prosac_sampler.n(), 50));
+      for (int k = 0; k < top; ++k) inl += is_inlier(best, sorted[k]);
+    } else {
+      for (int i = 0; i < n; ++i) inl += is_inlier(best, i);
+    }
+    required = RequiredIterations(static_cast<double>(inl) / top, o.confidence, m,
+                                  o.min_iterations, o.max_iterations);
+  }
+  result.iterations = it;
+  if (!found) return result;
+
+  result.success = true;
+  result.model = best;
+  result.cost = best_cost;
+  result.inliers.assign(n, 0);
+  for (int i = 0; i < n; ++i) {
+    result.inliers[i] = is_inlier(best, i);
+    result.num_inliers += result.inliers[i];
+  }
+  return result;
+}
 
 }  // namespace twoview

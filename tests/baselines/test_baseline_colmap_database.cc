@@ -6,6 +6,7 @@
 #include <fstream>
 #include <set>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 

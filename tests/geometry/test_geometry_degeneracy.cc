@@ -5,7 +5,9 @@
 
 #include "geometry/pose/degeneracy.h"
 #include "geometry/pose/estimate_relative_pose.h"
-#include "geometry/estimators/homography.h"
+#include "geometry/estimators/homography_estimator.h"
+#include "geometry/estimators/rotation_estimator.h"
+#include "geometry/pose/homography_decomposition.h"
 #include "geometry/pose/pose_from_essential.h"
 #include "geometry/metrics/pose_metrics.h"
 #include "geometry/synthetic/synthetic_scene.h"
@@ -180,7 +182,7 @@ TEST(HomographyModels, FitExactModels) {
   ASSERT_TRUE(FitHomography(m, idx, &H));
   for (int i = 0; i < 100; ++i) EXPECT_LT(TransferErrorSqPx(H, m, i), 1e-12);
   EXPECT_FALSE(FitHomography(m, {0, 1, 2}, &H));
-  const ModelSupport sup = RotationOnlySupport(m, idx, 1.0);
+  const auto sup = RotationOnlySupport(m, idx, 1.0);
   EXPECT_EQ(sup.num_inliers, 100);
   EXPECT_DOUBLE_EQ(sup.fraction, 1.0);
 }

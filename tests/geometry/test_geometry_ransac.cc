@@ -4,7 +4,8 @@
 #include <gtest/gtest.h>
 
 #include "geometry/pose/estimate_relative_pose.h"
-#include "geometry/robust/lo_ransac.h"
+#include "geometry/robust/ransac_options.h"
+#include "geometry/solvers/essential_matrix.h"
 #include "geometry/metrics/pose_metrics.h"
 #include "geometry/synthetic/synthetic_scene.h"
 
@@ -121,10 +122,10 @@ TEST(EstimateRelativePose, ProsacUsesTheConfidenceOrder) {
 
 TEST(EstimateRelativePose, BothSolversAndNoLocalOptimizationWork) {
   const SyntheticScene s = Scene(SceneType::kGeneral, 11);
-  for (MinimalSolver solver : {MinimalSolver::kNister, MinimalSolver::kStewenius}) {
+  for (const char* solver : {"nister", "stewenius"}) {
     for (bool lo : {true, false}) {
       RelativePoseOptions o;
-      o.ransac.solver = solver;
+      o.solver = solver;
       o.ransac.local_optimization = lo;
       const PoseResult r = EstimateRelativePose(s.camera0, s.camera1, s.matches, o);
       ASSERT_EQ(r.status, PoseStatus::kOk);

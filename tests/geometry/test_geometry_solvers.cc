@@ -6,7 +6,9 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
-#include "geometry/solvers/essential_solvers.h"
+#include "geometry/solvers/eight_point.h"
+#include "geometry/solvers/essential_matrix.h"
+#include "geometry/solvers/essential_solver.h"
 #include "geometry/pose/pose_from_essential.h"
 #include "geometry/metrics/pose_metrics.h"
 #include "geometry/estimators/sampson_error.h"
@@ -54,14 +56,14 @@ std::pair<double, double> BestError(const Problem& p, const std::vector<Eigen::M
   return {best_r, best_t};
 }
 
-class FivePointTest : public ::testing::TestWithParam<MinimalSolver> {};
+class FivePointTest : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(FivePointTest, RecoversNoiseFreePose) {
   for (SceneType type : {SceneType::kGeneral, SceneType::kForward, SceneType::kSideways}) {
     for (uint64_t seed = 0; seed < 5; ++seed) {
       const Problem p = MakeProblem(type, seed);
       std::vector<Eigen::Matrix3d> Es;
-      const int n = FivePoint(GetParam(), p.f0, p.f1, {0, 1, 2, 3, 4}, &Es);
+      const int n = EssentialSolvers().Get(GetParam(), "solver").solve(p.f0, p.f1, {0, 1, 2, 3, 4}, &Es);
       ASSERT_GT(n, 0);
       ASSERT_EQ(static_cast<size_t>(n), Es.size());
       ASSERT_LE(n, 10);
@@ -80,7 +82,7 @@ TEST_P(FivePointTest, RecoversNoiseFreePose) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Solvers, FivePointTest,
-                         ::testing::Values(MinimalSolver::kStewenius, MinimalSolver::kNister));
+                         ::testing::Values("stewenius", "nister"));
 
 TEST(EightPoint, WeightedAndOpenGvRecoverNoiseFreePose) {
   for (uint64_t seed = 0; seed < 5; ++seed) {

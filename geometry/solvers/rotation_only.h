@@ -1,0 +1,17 @@
+// Least-squares rotation between bearing vectors (the rotation-only model x1 ~ R x0, i.e. the
+// infinite homography K1 R K0^-1), used to detect pure rotation.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "geometry/core/normalized_matches.h"
+
+namespace twoview {
+
+// Rotation with f1 ~ R f0 over the indexed matches (OpenGV's rotationOnly, Arun's method on
+// bearing vectors); >= 2 matches.
+Eigen::Matrix3d FitRotationOnly(const NormalizedMatches& m, const std::vector<int>& idx);
+
+}  // namespace twoview

@@ -1,0 +1,6 @@
+twoview_add_test(NAME test_experiments_datasets SOURCES test_experiments_datasets.cc LINK twoview_experiments)
+twoview_add_test(NAME test_experiments_report SOURCES test_experiments_report.cc LINK twoview_experiments)
+twoview_add_test(NAME test_experiments_study SOURCES test_experiments_study.cc LINK twoview_experiments)
+twoview_add_test(NAME test_experiments_study_depth SOURCES test_experiments_study_depth.cc LINK twoview_experiments)
+twoview_add_test(NAME test_pipeline SOURCES test_pipeline.cc LINK twoview_experiments)
+twoview_add_test(NAME test_pose_json SOURCES test_pose_json.cc LINK twoview_experiments)
