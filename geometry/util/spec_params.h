@@ -3,7 +3,10 @@
 
 #include <map>
 #include <set>
+#include <stdexcept>
 #include <string>
+
+#include "geometry/util/options.h"
 
 namespace twoview {
 
@@ -23,5 +26,40 @@ struct SpecParams {
 // "fb:tau=1.5" -> {name "fb", values {tau: "1.5"}}; "grid" -> {name "grid"}.
 // `what` names the input in error messages (e.g. "--mask").
 SpecParams ParseSpecParams(const std::string& text, const std::string& what);
+
+// The options of a spec component from its key=value pairs, read through the component's
+// options table (defaults from T{}). Unknown keys and bad values throw std::invalid_argument
+// "<what> '<spec>': ..." naming the key and the allowed ones.
+template <class T>
+T SpecOptions(const OptionTable<T>& table, const SpecParams& spec, const std::string& what) {
+  T options;
+  for (const auto& [key, value] : spec.values) {
+    if (!table.Has(key)) {
+      std::string allowed;
+      for (const OptionInfo& info : table.Infos()) allowed += (allowed.empty() ? "" : ", ") + info.key;
+      throw std::invalid_argument(what + " '" + spec.text + "': unknown parameter '" + key + "' for '" +
+                                  spec.name + "' (allowed: " + (allowed.empty() ? "none" : allowed) + ")");
+    }
+    try {
+      table.Set(&options, key, value);
+    } catch (const OptionValueError& e) {
+      throw std::invalid_argument(what + " '" + spec.text + "': " + key + " " + e.what());
+    }
+  }
+  table.Validate(options, [&](const std::string& key) { return what + " '" + spec.text + "': " + key; });
+  return options;
+}
+
+// "name:key=value,..." with every field of the table (as result files record a component).
+template <class T>
+std::string SpecText(const std::string& name, const OptionTable<T>& table, const T& options) {
+  std::string text = name;
+  char sep = ':';
+  for (const OptionInfo& info : table.Infos()) {
+    text += sep + info.key + "=" + table.Get(options, info.key);
+    sep = ',';
+  }
+  return text;
+}
 
 }  // namespace twoview

@@ -1,7 +1,9 @@
 // Masks that select reliable matches from a dense flow (the paper's central study), and the
-// sampling of the flow at the kept locations.
+// sampling of the flow at the kept locations. The components are registered classes
+// (learned/masks/mask_component.h); this file parses a spec and runs its chain.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -10,40 +12,31 @@
 
 #include "geometry/core/types.h"
 #include "learned/flow/flow_matcher.h"
-#include "geometry/util/spec_params.h"
+#include "learned/masks/mask_component.h"
 
 namespace twoview {
 
-// Parses a mask spec such as "sift", "grid", "none", "sift+fb" with optional parameters
-// (documented in docs/matchers.md), e.g. "sift:max=2000+fb:tau=1.0+border:px=8";
-// throws std::invalid_argument naming the spec when invalid.
-// Components: an optional source first (sift | grid | none; "none" is implied when absent),
-// then filters applied left to right (fb | confidence | random | border).
+// A mask spec such as "sift", "grid", "none", "sift+fb" with optional parameters
+// (docs/matchers.md), e.g. "sift:max=2000+fb:tau=1.0+border:px=8": an optional source first
+// ("none" is implied when absent), then filters applied left to right. Parse throws
+// std::invalid_argument naming the spec when invalid.
 struct MaskSpec {
-  std::string text;  // as given
-  std::vector<SpecParams> components;  // parsed and validated, in order
+  std::string text;                    // as given
+  std::vector<SpecParams> components;  // parsed, in order (the implied source not included)
+  std::vector<std::shared_ptr<const MaskComponent>> stages;  // source first (implied one too)
   static MaskSpec Parse(const std::string& text);
 };
 
-// What a mask needs from image 0 alone (the SIFT detection of a `sift` source), so a caller
-// can compute it concurrently with the flow, e.g.
+// What a mask needs from image 0 alone (a detector source), so a caller can compute it
+// concurrently with the flow, e.g.
 //   auto prep = std::async(std::launch::async, [&] { return PrepareMask(spec, image0); });
 //   FlowField flow = matcher->Compute(image0, image1);
 //   PreparedMask p = prep.get(); context.prepared = &p;
 struct PreparedMask {
-  bool has_locations = false;  // true when the spec's source is sift
+  bool has_locations = false;  // true when the spec's source needs only image 0
   Vec2List locations;          // the source's locations, as ApplyMask would detect them
 };
 PreparedMask PrepareMask(const MaskSpec& spec, const cv::Mat& image0);
-
-struct MaskContext {
-  const cv::Mat* image0 = nullptr;    // 8-bit, for SIFT detection
-  const cv::Mat* image1 = nullptr;    // for a backward flow when the mask needs it
-  FlowMatcher* matcher = nullptr;     // to compute the backward flow (fb)
-  uint64_t seed = 0;
-  const FlowField* backward = nullptr;  // precomputed flow 1 -> 0; else fb uses `matcher`
-  const PreparedMask* prepared = nullptr;  // from PrepareMask(spec, *image0), optional
-};
 
 struct MaskResult {
   Vec2List locations;             // kept locations in image 0 (pixels, may be sub-pixel)

@@ -9,3 +9,5 @@ twoview_add_test(NAME test_geometry_solvers SOURCES test_geometry_solvers.cc LIN
 twoview_add_test(NAME test_geometry_synthetic SOURCES test_geometry_synthetic.cc LINK twoview_geometry)
 twoview_add_test(NAME test_geometry_triangulation SOURCES test_geometry_triangulation.cc LINK twoview_geometry)
 twoview_add_test(NAME test_trajectory_metrics SOURCES test_trajectory_metrics.cc LINK twoview_geometry)
+twoview_add_test(NAME test_robust_loop SOURCES test_robust_loop.cc LINK twoview_geometry)
+twoview_add_test(NAME test_options_table SOURCES test_options_table.cc LINK twoview_geometry)
