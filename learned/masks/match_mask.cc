@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "learned/flow/flow_sampling.h"
+#include "learned/masks/dog_locations.h"
 #include "learned/masks/keypoint_locations.h"
 
 namespace twoview {
@@ -22,7 +23,9 @@ constexpr double kConfidenceTau = 0.5;
 constexpr int kRandomK = 2000;
 constexpr int kBorderPx = 8;
 
-bool IsSource(const std::string& name) { return name == "sift" || name == "grid" || name == "none"; }
+bool IsSource(const std::string& name) {
+  return name == "sift" || name == "dog" || name == "grid" || name == "none";
+}
 
 std::string Fmt(double v) {
   std::ostringstream s;
@@ -36,7 +39,7 @@ std::string Fmt(double v) {
 
 void Validate(const SpecParams& c) {
   const std::string& n = c.name;
-  if (n == "sift") {
+  if (n == "sift" || n == "dog") {
     c.CheckKeys({"max", "response"});
     if (c.GetInt("max", kSiftMax) < 1) Bad(c, "max must be >= 1");
     if (c.GetDouble("response", 0) < 0) Bad(c, "response must be >= 0");
@@ -62,14 +65,14 @@ void Validate(const SpecParams& c) {
     c.CheckKeys({"px"});
     if (c.GetInt("px", kBorderPx) < 0) Bad(c, "px must be >= 0");
   } else {
-    Bad(c, "unknown mask '" + n + "' (known: sift, grid, none, fb, confidence, random, border)");
+    Bad(c, "unknown mask '" + n + "' (known: sift, dog, grid, none, fb, confidence, random, border)");
   }
 }
 
 std::string Resolved(const SpecParams& c) {
   const std::string& n = c.name;
-  if (n == "sift") {
-    return "sift:max=" + std::to_string(c.GetInt("max", kSiftMax)) +
+  if (n == "sift" || n == "dog") {
+    return n + ":max=" + std::to_string(c.GetInt("max", kSiftMax)) +
            ",response=" + Fmt(c.GetDouble("response", 0));
   }
   if (n == "grid") return "grid:stride=" + std::to_string(c.GetInt("stride", kGridStride));
@@ -113,19 +116,31 @@ void StridedGrid(int width, int height, int stride, Vec2List* out) {
   }
 }
 
+// The locations of a `sift` (cv::SIFT) or `dog` (DetectDogLocations) source.
+Vec2List KeypointLocations(const SpecParams& c, const cv::Mat& image) {
+  if (c.name == "sift") {
+    return DetectSiftLocations(image, c.GetInt("max", kSiftMax), c.GetDouble("response", 0));
+  }
+  DogOptions o;
+  o.max_keypoints = c.GetInt("max", kSiftMax);
+  o.min_response = c.GetDouble("response", 0);
+  return DetectDogLocations(image, o);
+}
+
 Vec2List Generate(const SpecParams& c, const FlowField& flow, const MaskContext& ctx) {
   Vec2List out;
   const int w = flow.flow.cols, h = flow.flow.rows;
-  if (c.name == "sift" && ctx.prepared && ctx.prepared->has_locations) {
+  const bool keypoints = c.name == "sift" || c.name == "dog";
+  if (keypoints && ctx.prepared && ctx.prepared->has_locations) {
     out = ctx.prepared->locations;
-  } else if (c.name == "sift") {
+  } else if (keypoints) {
     if (!ctx.image0 || ctx.image0->empty()) {
-      throw std::invalid_argument("mask 'sift' needs image 0 (MaskContext::image0)");
+      throw std::invalid_argument("mask '" + c.name + "' needs image 0 (MaskContext::image0)");
     }
     if (ctx.image0->size() != flow.flow.size()) {
-      throw std::invalid_argument("mask 'sift': image 0 and the flow differ in size");
+      throw std::invalid_argument("mask '" + c.name + "': image 0 and the flow differ in size");
     }
-    out = DetectSiftLocations(*ctx.image0, c.GetInt("max", kSiftMax), c.GetDouble("response", 0));
+    out = KeypointLocations(c, *ctx.image0);
   } else if (c.name == "grid") {
     StridedGrid(w, h, c.GetInt("stride", kGridStride), &out);
   } else {  // none: every pixel, or the smallest stride that keeps the count under `max`
@@ -234,7 +249,7 @@ MaskSpec MaskSpec::Parse(const std::string& text) {
     if (IsSource(spec.components[i].name)) {
       throw std::invalid_argument("--mask '" + text + "': '" + spec.components[i].name +
                                   "' selects locations and must come first (at most one of "
-                                  "sift, grid, none)");
+                                  "sift, dog, grid, none)");
     }
   }
   return spec;
@@ -244,9 +259,9 @@ PreparedMask PrepareMask(const MaskSpec& spec_in, const cv::Mat& image0) {
   const MaskSpec spec = spec_in.components.empty() ? MaskSpec::Parse(spec_in.text) : spec_in;
   PreparedMask p;
   const SpecParams& c = spec.components.front();
-  if (c.name != "sift") return p;
-  if (image0.empty()) throw std::invalid_argument("mask 'sift' needs image 0");
-  p.locations = DetectSiftLocations(image0, c.GetInt("max", kSiftMax), c.GetDouble("response", 0));
+  if (c.name != "sift" && c.name != "dog") return p;
+  if (image0.empty()) throw std::invalid_argument("mask '" + c.name + "' needs image 0");
+  p.locations = KeypointLocations(c, image0);
   p.has_locations = true;
   return p;
 }

@@ -17,7 +17,7 @@ namespace twoview {
 // Parses a mask spec such as "sift", "grid", "none", "sift+fb" with optional parameters
 // (documented in docs/matchers.md), e.g. "sift:max=2000+fb:tau=1.0+border:px=8";
 // throws std::invalid_argument naming the spec when invalid.
-// Components: an optional source first (sift | grid | none; "none" is implied when absent),
+// Components: an optional source first (sift | dog | grid | none; "none" is implied when absent),
 // then filters applied left to right (fb | confidence | random | border).
 struct MaskSpec {
   std::string text;  // as given
@@ -31,7 +31,7 @@ struct MaskSpec {
 //   FlowField flow = matcher->Compute(image0, image1);
 //   PreparedMask p = prep.get(); context.prepared = &p;
 struct PreparedMask {
-  bool has_locations = false;  // true when the spec's source is sift
+  bool has_locations = false;  // true when the spec's source is sift or dog
   Vec2List locations;          // the source's locations, as ApplyMask would detect them
 };
 PreparedMask PrepareMask(const MaskSpec& spec, const cv::Mat& image0);
