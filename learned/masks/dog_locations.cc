@@ -60,6 +60,7 @@ void Validate(const cv::Mat& image, const DogOptions& o) {
   Check(o.sigma > 0 && std::isfinite(o.sigma), "sigma must be > 0");
   Check(o.contrast_threshold >= 0, "contrast_threshold must be >= 0");
   Check(o.edge_threshold > 0, "edge_threshold must be > 0");
+  Check(o.kernel_radius >= 1 && o.kernel_radius <= 8, "kernel_radius must be in 1..8 sigmas");
   Check(o.first_octave == -1 || o.first_octave == 0, "first_octave must be -1 or 0");
   Check(o.threads >= 0, "threads must be >= 0 (0 = OpenCV's thread count)");
 }
@@ -74,14 +75,21 @@ void ForStripes(int n, int stripes, const F& body) {
   cv::parallel_for_(cv::Range(0, n), [&](const cv::Range& r) { body(r); }, stripes);
 }
 
+// Gaussian blur with a kernel reaching `radius` sigmas (OpenCV's rule for its default
+// size, which reaches 4 sigmas for float images).
+void Blur(const cv::Mat& src, cv::Mat& dst, double s, double radius) {
+  const int k = cvRound(s * radius * 2 + 1) | 1;
+  cv::GaussianBlur(src, dst, cv::Size(k, k), s, s);
+}
+
 // *dst = Gaussian(src, s) in row stripes. cv::GaussianBlur on a row range of a larger image
 // reads the rows beyond the range (only the whole image's border is extrapolated), so the
 // stripes give the pixels of one call.
-void BlurLevel(const cv::Mat& src, double s, int stripes, cv::Mat* dst) {
+void BlurLevel(const cv::Mat& src, double s, double radius, int stripes, cv::Mat* dst) {
   dst->create(src.size(), CV_32F);
   ForStripes(src.rows, src.rows >= kMinStripedRows ? stripes : 1, [&](const cv::Range& r) {
     cv::Mat out = dst->rowRange(r);
-    cv::GaussianBlur(src.rowRange(r), out, cv::Size(), s, s);  // OpenCV's 4-sigma kernel, as SIFT
+    Blur(src.rowRange(r), out, s, radius);
   });
 }
 
@@ -124,7 +132,7 @@ int FirstLevel(const cv::Mat& gray8, const DogOptions& o, Grid* g, double* grid_
     }
   }
   g->gauss.resize(1);
-  cv::GaussianBlur(gray, g->gauss[0], cv::Size(), s, s);
+  Blur(gray, g->gauss[0], s, o.kernel_radius);
   return border;
 }
 
@@ -171,7 +179,8 @@ std::vector<Grid> BuildPyramid(const cv::Mat& gray8, const DogOptions& o, int st
     for (int i = 1; i < L + 3; ++i) {
       if (base + i < static_cast<int>(g.gauss.size())) continue;  // shared with octave k-1
       g.gauss.emplace_back();
-      BlurLevel(g.gauss[base + i - 1], sig[i] / grid_scale, stripes, &g.gauss.back());
+      BlurLevel(g.gauss[base + i - 1], sig[i] / grid_scale, o.kernel_radius, stripes,
+                &g.gauss.back());
     }
   }
   return grids;
@@ -265,9 +274,9 @@ bool IsExtremum(const Block& d, int c, float threshold) {
 }
 
 // Columns [c0, c1) of one DoG row that pass IsExtremum, appended to *cols. The vector loop
-// compares with the 8 neighbours in the layer without a branch (about 1 vector in 20 has a
-// survivor, so the branch after it is predictable), then with the 18 of the adjacent
-// layers; the result equals IsExtremum's.
+// compares with the 4 nearest neighbours in the layer first (about 1 vector in 8 has a
+// survivor), then the 4 diagonal ones, then the 18 of the adjacent layers; the result
+// equals IsExtremum's.
 void FindExtrema(const Block& d, int c0, int c1, float threshold, std::vector<int>* cols) {
   int c = c0;
 #if CV_SIMD
@@ -284,10 +293,13 @@ void FindExtrema(const Block& d, int c0, int c1, float threshold, std::vector<in
     };
     auto survivors = [&] { return ((v > hi_thr) & (v >= mx)) | ((v < lo_thr) & (v <= mn)); };
     fold(mid + c + 1);
-    for (int dc = -1; dc <= 1; ++dc) {
-      fold(up + c + dc);
-      fold(down + c + dc);
-    }
+    fold(up + c);
+    fold(down + c);
+    if (!cv::v_check_any(survivors())) continue;
+    fold(up + c - 1);
+    fold(up + c + 1);
+    fold(down + c - 1);
+    fold(down + c + 1);
     if (!cv::v_check_any(survivors())) continue;
     for (int l = 0; l < 3; l += 2) {
       for (int y = 0; y < 3; ++y) {

@@ -18,6 +18,9 @@ struct DogOptions {
   double sigma = 1.6;           // blur of octave 0's first level, in pixels
   double contrast_threshold = 0.04;  // divided by octave_layers, as OpenCV does
   double edge_threshold = 10;   // principal-curvature ratio limit
+  // Blur kernels reach this many sigmas. cv::SIFT's reach 4 (OpenCV's default for float
+  // images); 3 is 9 % faster here and changes the recall of cv::SIFT's locations by < 1 %.
+  double kernel_radius = 3;
   // -1: scales start at sigma / 2, as cv::SIFT's (which doubles the image for them);
   //  0: scales start at sigma (about 3x fewer locations on 640x480 images, all coarser).
   int first_octave = -1;

@@ -1,0 +1,14 @@
+# Keypoint locations for the keypoint mask: cv::SIFT detection (`sift`, the paper's) against
+# DetectDogLocations (`dog`, docs/matchers.md "DoG keypoint locations"), each alone and with
+# the forward-backward check, on the DIS-medium flow. Paths are relative to this file.
+#   twoview study --config docs/studies/dog_mask.yaml --jobs 2
+#   twoview report docs/studies/dog_mask.results.jsonl --columns rot,trans,auc5,auc10,auc20,fail
+name: dog_mask
+output: dog_mask.results.jsonl
+defaults: {threshold_px: 1.0, seed: 0, matcher: dis, mask: sift}
+datasets:
+  - {name: tum_fr3_1hz, type: tum, path: ../../../shared/data/tum_fr3_long_office_household/seq_1hz}
+  - {name: strecha_fountain, type: strecha, path: ../../../shared/data/strecha_fountain-P11, max_size: 1600}
+methods:
+  - matcher: dis
+    mask: [sift, sift+fb, dog, dog+fb]
