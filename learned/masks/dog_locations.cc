@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <unordered_set>
@@ -75,21 +76,16 @@ void ForStripes(int n, int stripes, const F& body) {
   cv::parallel_for_(cv::Range(0, n), [&](const cv::Range& r) { body(r); }, stripes);
 }
 
-// Gaussian blur with a kernel reaching `radius` sigmas (OpenCV's rule for its default
-// size, which reaches 4 sigmas for float images).
-void Blur(const cv::Mat& src, cv::Mat& dst, double s, double radius) {
-  const int k = cvRound(s * radius * 2 + 1) | 1;
-  cv::GaussianBlur(src, dst, cv::Size(k, k), s, s);
-}
-
-// *dst = Gaussian(src, s) in row stripes. cv::GaussianBlur on a row range of a larger image
-// reads the rows beyond the range (only the whole image's border is extrapolated), so the
-// stripes give the pixels of one call.
+// *dst = Gaussian(src, s) with a kernel reaching `radius` sigmas (OpenCV's rule for its
+// default size, which reaches 4 sigmas for float images), in row stripes. cv::GaussianBlur
+// on a row range of a larger image reads the rows beyond the range (only the whole image's
+// border is extrapolated), so the stripes give the pixels of one call.
 void BlurLevel(const cv::Mat& src, double s, double radius, int stripes, cv::Mat* dst) {
+  const int k = cvRound(s * radius * 2 + 1) | 1;
   dst->create(src.size(), CV_32F);
   ForStripes(src.rows, src.rows >= kMinStripedRows ? stripes : 1, [&](const cv::Range& r) {
     cv::Mat out = dst->rowRange(r);
-    Blur(src.rowRange(r), out, s, radius);
+    cv::GaussianBlur(src.rowRange(r), out, cv::Size(k, k), s, s);
   });
 }
 
@@ -111,7 +107,8 @@ std::vector<double> IncrementalSigmas(const DogOptions& o) {
 // resolution the same octave's blurs are half as wide in pixels and its border of 5 doubled
 // pixels is 3 native ones. Returns that octave's border; *grid_scale = SIFT-grid pixels per
 // grid pixel.
-int FirstLevel(const cv::Mat& gray8, const DogOptions& o, Grid* g, double* grid_scale) {
+int FirstLevel(const cv::Mat& gray8, const DogOptions& o, int stripes, Grid* g,
+               double* grid_scale) {
   cv::Mat gray;
   gray8.convertTo(gray, CV_32F);
   const double init2 = kInitSigma * kInitSigma;
@@ -132,7 +129,7 @@ int FirstLevel(const cv::Mat& gray8, const DogOptions& o, Grid* g, double* grid_
     }
   }
   g->gauss.resize(1);
-  Blur(gray, g->gauss[0], s, o.kernel_radius);
+  BlurLevel(gray, s, o.kernel_radius, stripes, &g->gauss[0]);
   return border;
 }
 
@@ -152,7 +149,7 @@ std::vector<Grid> BuildPyramid(const cv::Mat& gray8, const DogOptions& o, int st
   const std::vector<double> sig = IncrementalSigmas(o);
   std::vector<Grid> grids(1);
   double grid_scale;
-  int border = FirstLevel(gray8, o, &grids[0], &grid_scale);
+  int border = FirstLevel(gray8, o, stripes, &grids[0], &grid_scale);
   // cv::SIFT's octave count, from the size of its (doubled, for octave -1) first image.
   const double base_min = std::min(gray8.cols, gray8.rows) * std::pow(2.0, -o.first_octave);
   const int num_octaves = cvRound(std::log2(base_min) - 2) - o.first_octave;
@@ -321,8 +318,8 @@ void FindExtrema(const Block& d, int c0, int c1, float threshold, std::vector<in
 void ScanRows(const Grid& g, int r0, int r1, const ScanParams& p, std::vector<Candidate>* out) {
   const int levels = static_cast<int>(g.gauss.size()) - 1, cols = g.gauss[0].cols;
   const int rows = g.gauss[0].rows;
-  std::vector<float> ring(static_cast<size_t>(3) * levels * cols);
-  auto row = [&](int j, int y) { return ring.data() + (static_cast<size_t>(y % 3) * levels + j) * cols; };
+  const std::unique_ptr<float[]> ring(new float[static_cast<size_t>(3) * levels * cols]);
+  auto row = [&](int j, int y) { return ring.get() + (static_cast<size_t>(y % 3) * levels + j) * cols; };
   auto fill = [&](int y) {
     for (int j = 0; j < levels; ++j) {
       const float* a = g.gauss[j + 1].ptr<float>(y);
