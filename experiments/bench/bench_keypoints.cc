@@ -114,9 +114,12 @@ double Median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-// Every method once per iteration, in turn; medians and ratios to the flow (method 0).
+// Every method once per iteration, in turn; medians and ratios to the flow (method 0). The
+// upsampled detector is left out: its larger planes would replace the ones the detector
+// keeps for the next call on the 640 x 480 image (DetectDogLocations reuses them).
 void BM_Interleaved(benchmark::State& state) {
   auto methods = Methods();
+  methods.pop_back();
   for (auto& m : methods) m.second();
   std::vector<std::vector<double>> wall(methods.size()), cpu(methods.size());
   for (auto _ : state) {

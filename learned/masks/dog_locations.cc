@@ -76,16 +76,17 @@ void ForStripes(int n, int stripes, const F& body) {
   cv::parallel_for_(cv::Range(0, n), [&](const cv::Range& r) { body(r); }, stripes);
 }
 
-// *dst = Gaussian(src, s) with a kernel reaching `radius` sigmas (OpenCV's rule for its
-// default size, which reaches 4 sigmas for float images), in row stripes. cv::GaussianBlur
-// on a row range of a larger image reads the rows beyond the range (only the whole image's
+// *dst = Gaussian(src, s) as float (src 8-bit or float) with a kernel reaching `radius`
+// sigmas (OpenCV's rule for its default size, which reaches 4 sigmas for float images; what
+// cv::GaussianBlur does, with the kernel made once for all stripes). cv::sepFilter2D on a
+// row range of a larger image reads the rows beyond the range (only the whole image's
 // border is extrapolated), so the stripes give the pixels of one call.
 void BlurLevel(const cv::Mat& src, double s, double radius, int stripes, cv::Mat* dst) {
-  const int k = cvRound(s * radius * 2 + 1) | 1;
+  const cv::Mat kernel = cv::getGaussianKernel(cvRound(s * radius * 2 + 1) | 1, s, CV_32F);
   dst->create(src.size(), CV_32F);
   ForStripes(src.rows, src.rows >= kMinStripedRows ? stripes : 1, [&](const cv::Range& r) {
     cv::Mat out = dst->rowRange(r);
-    cv::GaussianBlur(src.rowRange(r), out, cv::Size(k, k), s, s);
+    cv::sepFilter2D(src.rowRange(r), out, CV_32F, kernel, kernel);
   });
 }
 
@@ -109,15 +110,17 @@ std::vector<double> IncrementalSigmas(const DogOptions& o) {
 // grid pixel.
 int FirstLevel(const cv::Mat& gray8, const DogOptions& o, int stripes, Grid* g,
                double* grid_scale) {
-  cv::Mat gray;
-  gray8.convertTo(gray, CV_32F);
+  cv::Mat gray = gray8;  // 8-bit: the first blur converts it to float
   const double init2 = kInitSigma * kInitSigma;
   double s = std::sqrt(std::max(o.sigma * o.sigma - init2, 0.01));
   int border = kSiftBorder;
   *grid_scale = 1;
+  g->to_image = 1;
+  g->offset = 0;
   if (o.first_octave < 0) {
     s = std::sqrt(std::max(o.sigma * o.sigma - 4 * init2, 0.01));
     if (o.upsample) {
+      gray8.convertTo(gray, CV_32F);  // doubled from float, as cv::SIFT
       cv::resize(gray, gray, cv::Size(gray.cols * 2, gray.rows * 2), 0, 0, cv::INTER_LINEAR);
       // Doubled pixel X samples the image at X / 2 - 0.25 (cv::resize's pixel centres).
       g->to_image = 0.5f;
@@ -128,32 +131,42 @@ int FirstLevel(const cv::Mat& gray8, const DogOptions& o, int stripes, Grid* g,
       border = (kSiftBorder + 1) / 2;
     }
   }
-  g->gauss.resize(1);
   BlurLevel(gray, s, o.kernel_radius, stripes, &g->gauss[0]);
   return border;
 }
 
 // Every second pixel (cv::SIFT's INTER_NEAREST halving; exact at odd sizes too).
-cv::Mat Halve(const cv::Mat& src) {
-  cv::Mat dst(src.rows / 2, src.cols / 2, CV_32F);
-  for (int y = 0; y < dst.rows; ++y) {
+void Halve(const cv::Mat& src, cv::Mat* dst) {
+  dst->create(src.rows / 2, src.cols / 2, CV_32F);
+  for (int y = 0; y < dst->rows; ++y) {
     const float* s = src.ptr<float>(2 * y);
-    float* d = dst.ptr<float>(y);
-    for (int x = 0; x < dst.cols; ++x) d[x] = s[2 * x];
+    float* d = dst->ptr<float>(y);
+    for (int x = 0; x < dst->cols; ++x) d[x] = s[2 * x];
   }
-  return dst;
 }
 
-std::vector<Grid> BuildPyramid(const cv::Mat& gray8, const DogOptions& o, int stripes) {
+// Builds the pyramid into *grids over the planes a previous call left there: a plane of the
+// same size is overwritten in place, so repeated calls on images of one size do not map and
+// page-fault fresh memory (that cost about a fifth of the time at 640 x 480).
+void BuildPyramid(const cv::Mat& gray8, const DogOptions& o, int stripes,
+                  std::vector<Grid>* grids) {
   const int L = o.octave_layers;
   const std::vector<double> sig = IncrementalSigmas(o);
-  std::vector<Grid> grids(1);
+  auto start_grid = [&](size_t i) -> Grid& {  // grid i, its previous planes kept
+    if (grids->size() <= i) grids->resize(i + 1);
+    Grid& g = (*grids)[i];
+    g.gauss.resize(std::max<size_t>(g.gauss.size(), 1));
+    g.base.clear();
+    g.border.clear();
+    return g;
+  };
+  size_t used = 1;
   double grid_scale;
-  int border = FirstLevel(gray8, o, stripes, &grids[0], &grid_scale);
+  int border = FirstLevel(gray8, o, stripes, &start_grid(0), &grid_scale);
   // cv::SIFT's octave count, from the size of its (doubled, for octave -1) first image.
   const double base_min = std::min(gray8.cols, gray8.rows) * std::pow(2.0, -o.first_octave);
   const int num_octaves = cvRound(std::log2(base_min) - 2) - o.first_octave;
-  int base = 0;
+  int base = 0, levels = 1;  // levels made on the current grid
   for (int k = 0; k < num_octaves; ++k) {
     if (k > 0 && grid_scale == 2) {
       // Octave 0 after the native-resolution octave -1: the same grid, from level L on.
@@ -161,26 +174,29 @@ std::vector<Grid> BuildPyramid(const cv::Mat& gray8, const DogOptions& o, int st
       grid_scale = 1;
       border = kSiftBorder;
     } else if (k > 0) {
-      Grid next;
-      next.gauss.push_back(Halve(grids.back().gauss[base + L]));
-      next.to_image = grids.back().to_image * 2;
-      next.offset = grids.back().offset;
-      if (std::min(next.gauss[0].rows, next.gauss[0].cols) <= 2 * kSiftBorder) break;
-      grids.push_back(std::move(next));
+      const cv::Mat& top = (*grids)[used - 1].gauss[0];
+      if (std::min(top.rows, top.cols) / 2 <= 2 * kSiftBorder) break;  // no pixel to test
+      (*grids)[used - 1].gauss.resize(levels);
+      Grid& g = start_grid(used++);
+      const Grid& prev = (*grids)[used - 2];
+      Halve(prev.gauss[base + L], &g.gauss[0]);
+      g.to_image = prev.to_image * 2;
+      g.offset = prev.offset;
       base = 0;
+      levels = 1;
       border = kSiftBorder;
     }
-    Grid& g = grids.back();
+    Grid& g = (*grids)[used - 1];
     g.base.push_back(base);
     g.border.push_back(border);
-    for (int i = 1; i < L + 3; ++i) {
-      if (base + i < static_cast<int>(g.gauss.size())) continue;  // shared with octave k-1
-      g.gauss.emplace_back();
-      BlurLevel(g.gauss[base + i - 1], sig[i] / grid_scale, o.kernel_radius, stripes,
-                &g.gauss.back());
+    for (int i = std::max(base + 1, levels); i < base + L + 3; ++i) {  // below: shared
+      if (static_cast<int>(g.gauss.size()) <= i) g.gauss.emplace_back();
+      BlurLevel(g.gauss[i - 1], sig[i - base] / grid_scale, o.kernel_radius, stripes, &g.gauss[i]);
+      levels = i + 1;
     }
   }
-  return grids;
+  (*grids)[used - 1].gauss.resize(levels);
+  grids->resize(used);
 }
 
 // DoG value at level j of a grid (the same float as a stored difference image).
@@ -394,7 +410,9 @@ Vec2List DetectDogLocations(const cv::Mat& image, const DogOptions& options,
     cv::cvtColor(image, gray, image.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
   }
   const int stripes = options.threads > 0 ? options.threads : std::max(1, cv::getNumThreads());
-  const std::vector<Grid> pyr = BuildPyramid(gray, options, stripes);
+  // The pyramid's planes are kept per calling thread for the next call (see BuildPyramid).
+  thread_local std::vector<Grid> pyr;
+  BuildPyramid(gray, options, stripes, &pyr);
 
   ScanParams p;
   p.layers = options.octave_layers;

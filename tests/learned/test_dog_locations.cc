@@ -156,6 +156,12 @@ TEST(DogLocations, SameResultForAnyThreadCountAndColourOrGray) {
   cv::cvtColor(img, bgra, cv::COLOR_BGR2BGRA);
   EXPECT_EQ(DetectDogLocations(gray, serial), a);
   EXPECT_EQ(DetectDogLocations(bgra, serial), a);
+  // The planes kept from earlier calls (other sizes and options) do not leak into a result.
+  DogOptions up = serial;
+  up.upsample = true;
+  DetectDogLocations(img, up);
+  DetectDogLocations(img(cv::Rect(10, 20, 300, 200)), serial);
+  EXPECT_EQ(DetectDogLocations(img, serial), a);
 }
 
 void ExpectThrowNaming(const cv::Mat& img, const DogOptions& o, const std::string& what) {
