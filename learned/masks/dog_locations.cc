@@ -21,6 +21,9 @@ constexpr double kInitSigma = 0.5;  // cv::SIFT's SIFT_INIT_SIGMA: the blur assu
 // Levels with fewer rows are blurred in one call: a stripe costs a task hand-off and the
 // kernel's overlap rows, more than it saves on a small image.
 constexpr int kMinStripedRows = 128;
+// Pyramids of larger first levels (pixels; 1920 x 1080) are freed after the call rather than
+// kept for the next one: about 44 bytes per pixel of the first level stay allocated.
+constexpr size_t kKeptPixels = 1920 * 1080;
 
 void Check(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("DoG locations: " + what);
@@ -194,6 +197,7 @@ Vec2List DetectDogLocations(const cv::Mat& image, const DogOptions& options,
   p.contrast_threshold = static_cast<float>(options.contrast_threshold);
   p.edge_threshold = static_cast<float>(options.edge_threshold);
   std::vector<Candidate> cands = ScanPyramid(pyr, p, stripes);
+  if (pyr[0].gauss[0].total() > kKeptPixels) pyr.clear();
 
   // Strongest first; ties by position so the order does not depend on the threads.
   std::sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) {

@@ -196,6 +196,7 @@ std::vector<Candidate> ScanPyramid(const std::vector<Grid>& grids, const ScanPar
   };
   std::vector<Task> tasks;
   for (int k = 0; k < static_cast<int>(grids.size()); ++k) {
+    if (grids[k].border.empty()) continue;  // an image too small for one octave
     const int rows = grids[k].gauss[0].rows;
     const int b = *std::min_element(grids[k].border.begin(), grids[k].border.end());
     for (int r = b; r < rows - b; r += kScanRowsPerTask) {

@@ -99,7 +99,8 @@ TEST(DogLocations, RecallsMostOfCvSiftsLocationsOnARealFrame) {
   EXPECT_LT(Recall(sift, DetectDogLocations(img, coarse), 1.0), 0.4);
 }
 
-// On the doubled image with OpenCV's kernel size the detector is cv::SIFT's: the same
+// On the doubled image with OpenCV's kernel size the detector is cv::SIFT's (OpenCV 4.6, whose
+// pyramid is float; later versions' fixed-point pyramid may need a looser bound): the same
 // locations (0.25 px apart, cv::SIFT's doubling offset) and responses.
 TEST(DogLocations, UpsampledReproducesCvSift) {
   const cv::Mat img = SampleFrame();
@@ -194,7 +195,13 @@ TEST(DogLocations, BadInputThrowsNamingIt) {
   o.threads = -2;
   ExpectThrowNaming(ok, o, "threads");
   // Tiny and flat images are valid and give no location.
-  EXPECT_TRUE(DetectDogLocations(cv::Mat(5, 7, CV_8U, cv::Scalar(3)), DogOptions()).empty());
+  DogOptions coarse;
+  coarse.first_octave = 0;
+  for (const cv::Size size : {cv::Size(1, 1), cv::Size(2, 3), cv::Size(7, 5), cv::Size(12, 12)}) {
+    const cv::Mat tiny(size, CV_8U, cv::Scalar(3));
+    EXPECT_TRUE(DetectDogLocations(tiny, DogOptions()).empty()) << size;
+    EXPECT_TRUE(DetectDogLocations(tiny, coarse).empty()) << size;
+  }
   EXPECT_TRUE(DetectDogLocations(ok, DogOptions()).empty());
 }
 
