@@ -105,9 +105,9 @@ bool IsExtremum(const Block& d, int c, float threshold) {
 }
 
 // Columns [c0, c1) of one DoG row that pass IsExtremum, appended to *cols. The vector loop
-// compares with the 4 nearest neighbours in the layer first (about 1 vector in 8 has a
-// survivor), then the 4 diagonal ones, then the 18 of the adjacent layers; the result
-// equals IsExtremum's.
+// compares with the 4 nearest neighbours in the layer first (3-9 % of the vectors have a
+// survivor on the TUM sample), then the 4 diagonal ones, then the 18 of the adjacent layers;
+// the result equals IsExtremum's.
 void FindExtrema(const Block& d, int c0, int c1, float threshold, std::vector<int>* cols) {
   int c = c0;
 #if CV_SIMD
