@@ -1,6 +1,14 @@
 # Library part (datasets, study runner, reports, pipelines) + the `twoview` program.
 # yaml-cpp (Debian libyaml-cpp-dev) parses study configs.
 find_package(yaml-cpp REQUIRED)
+# DeMoN's HDF5 test sets (experiments/datasets/demon*.cc): HDF5's C API (libhdf5-dev), LZ4
+# (liblz4-dev) for their depth maps and libwebp (libwebp-dev) for their images.
+enable_language(C)  # FindHDF5 probes the library with a C program
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_path(LZ4_INCLUDE_DIR lz4.h REQUIRED)
+find_library(LZ4_LIBRARY lz4 REQUIRED)
+find_path(WEBP_INCLUDE_DIR webp/decode.h REQUIRED)
+find_library(WEBP_LIBRARY webp REQUIRED)
 file(GLOB TWOVIEW_EXPERIMENTS_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/datasets/*.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cc
@@ -9,8 +17,13 @@ file(GLOB TWOVIEW_EXPERIMENTS_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/studies/*.cc)
 add_library(twoview_experiments STATIC ${TWOVIEW_EXPERIMENTS_SOURCES})
 target_include_directories(twoview_experiments PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(twoview_experiments PRIVATE ${HDF5_C_INCLUDE_DIRS} ${LZ4_INCLUDE_DIR} ${WEBP_INCLUDE_DIR})
 target_link_libraries(twoview_experiments PUBLIC twoview_baselines twoview_learned twoview_geometry
-  ${OpenCV_LIBS} nlohmann_json::nlohmann_json CLI11::CLI11 yaml-cpp Threads::Threads)
+  ${OpenCV_LIBS} nlohmann_json::nlohmann_json CLI11::CLI11 yaml-cpp Threads::Threads
+  ${HDF5_C_LIBRARIES} ${LZ4_LIBRARY} ${WEBP_LIBRARY})
+# `twoview report --reported paper:NAME` reads docs/paper/NAME.csv.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/reports/reported_rows.cc PROPERTIES
+  COMPILE_DEFINITIONS TWOVIEW_PAPER_DIR="${PROJECT_SOURCE_DIR}/docs/paper")
 
 # Subcommands register themselves through static objects, so cli/*.cc are compiled into the
 # executable itself (a static library would drop the unreferenced registrars).

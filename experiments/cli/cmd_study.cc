@@ -1,4 +1,5 @@
 // `twoview study`: runs a study config (experiments/studies/study_config.h) over its datasets.
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
@@ -9,12 +10,14 @@ namespace twoview::cli {
 namespace {
 
 struct Args {
-  std::string config, shard, output;
+  std::string config, shard, output, data_root;
   int jobs = 1;
   bool fsync = false, dry_run = false, quiet = false;
 };
 
 int Run(const Args& a) {
+  // ${TWOVIEW_DATA} in dataset paths (experiments/datasets/path_variables.h).
+  if (!a.data_root.empty()) setenv("TWOVIEW_DATA", std::filesystem::absolute(a.data_root).c_str(), 1);
   const StudyConfig config = LoadStudyConfig(a.config);
   StudyRunOptions o;
   o.jobs = a.jobs;
@@ -55,6 +58,7 @@ CommandRegistrar reg{
       app.add_option("--shard", a->shard, "run the i-th of N disjoint slices, i/N with 1 <= i <= N");
       app.add_option("--output,-o", a->output,
                      "results file, appended and resumed (default: the config's output)");
+      app.add_option("--data-root", a->data_root, "sets ${TWOVIEW_DATA} in dataset paths (docs/studies/paper/)");
       app.add_flag("--fsync", a->fsync, "fsync after every result line");
       app.add_flag("--dry-run", a->dry_run, "print the number of jobs and exit");
       app.add_flag("--quiet", a->quiet, "no progress output");

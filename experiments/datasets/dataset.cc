@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "experiments/datasets/options_reader.h"
+#include "experiments/datasets/path_variables.h"
 #include "experiments/datasets/readers.h"
 #include "experiments/datasets/text_lines.h"
 
@@ -28,6 +29,9 @@ std::vector<std::string> DatasetTypes() {
           "middlebury-stereo (path, disparity_divisor, intrinsics, focal_factor)",
           "middlebury-flow (path)",
           "kitti (path, poses, calib, camera, gap)",
+          "kitti_eigen (path, split, ground_truth: velodyne|annotated, depth_root, subset: all|sfm, "
+          "sfm_mask, min_translation, velodyne_depth: x|z, image_ext, crop, offset)",
+          "demon (path, extract_dir, width, height)",
           "synthetic (count, seed, scene, num_points, width, height, focal, noise_px, "
           "outlier_ratio, min_depth, max_depth, baseline, max_rotation_deg)"};
 }
@@ -99,6 +103,8 @@ std::vector<DatasetPair> ReadByType(const std::string& type, OptionsReader& o,
     opt.gap = o.Int("gap", opt.gap);
     return datasets::ReadKittiOdometry(opt);
   }
+  if (type == "kitti_eigen") return datasets::ReadKittiEigen(datasets::KittiEigenOptionsFrom(o, base_dir));
+  if (type == "demon") return datasets::ReadDemon(datasets::DemonOptionsFrom(o, base_dir));
   if (type == "synthetic") {
     datasets::SyntheticDatasetOptions opt;
     SyntheticSceneOptions& s = opt.scene;
@@ -119,12 +125,13 @@ std::vector<DatasetPair> ReadByType(const std::string& type, OptionsReader& o,
   }
   throw std::invalid_argument(o.what() + ": unknown dataset type '" + type +
                               "' (pairs|scannet|list|tum|strecha|middlebury-stereo|"
-                              "middlebury-flow|kitti|synthetic)");
+                              "middlebury-flow|kitti|kitti_eigen|demon|synthetic)");
 }
 
 }  // namespace
 
-std::vector<DatasetPair> LoadDataset(const nlohmann::json& config, const std::string& base_dir) {
+std::vector<DatasetPair> LoadDataset(const nlohmann::json& raw_config, const std::string& base_dir) {
+  const nlohmann::json config = datasets::ExpandVariables(raw_config, "dataset entry " + raw_config.dump());
   if (!config.is_object()) throw std::invalid_argument("dataset entry must be a mapping, got " + config.dump());
   const std::string type = config.contains("type") ? datasets::JsonString(config["type"]) : "";
   if (type.empty()) throw std::invalid_argument("dataset entry " + config.dump() + ": 'type' is required");

@@ -23,9 +23,17 @@ struct GroundTruthMap {
   enum class Kind { kDepth, kDisparity, kFlow };
   Kind kind = Kind::kDepth;
   std::string path;
-  std::string format;  // "png16" | "pgm" | "png8" | "pfm" | "flo"
+  std::string format;  // "png16" | "pgm" | "png8" | "pfm" | "flo" | "kitti-png" | "kitti-velodyne[-z]"
   double scale = 1.0;
   double offset = 0;   // disparity offset to add before depth = f * baseline / (d + offset)
+  // "kitti-velodyne" (depth = velodyne x) / "kitti-velodyne-z": `path` is the scan, projected
+  // through the calibration in `calib` to rectified `camera` (experiments/datasets/kitti_raw.h).
+  std::string calib;
+  int camera = 2;
+  // The benchmark's protocol for depth studies: crop "" | "garg" | "eigen", and the focal
+  // length times the stereo baseline that turns depth into disparity for D1-all (KITTI).
+  std::string crop;
+  double disparity_focal_baseline = 0;
 };
 const char* ToString(GroundTruthMap::Kind kind);  // "depth" | "disparity" | "flow"
 
@@ -46,7 +54,8 @@ struct DatasetPair {
 
 // A dataset entry of a study config: {"type": ..., "path": ..., "name": ..., options...}.
 // Options common to every type: "name" (default: the type), "max_pairs" (keep the first N),
-// "every" (keep every k-th pair). Paths are relative to `base_dir` unless absolute.
+// "every" (keep every k-th pair). ${NAME} in string options is taken from the environment
+// (experiments/datasets/path_variables.h). Paths are relative to `base_dir` unless absolute.
 // Throws std::invalid_argument naming the dataset and the option on an unknown type or key.
 std::vector<DatasetPair> LoadDataset(const nlohmann::json& config, const std::string& base_dir);
 

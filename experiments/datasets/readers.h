@@ -13,6 +13,8 @@
 
 namespace twoview::datasets {
 
+class OptionsReader;
+
 // Relative pose from a 4x4 T_0to1 (row-major 16 numbers): unit translation + its length.
 // Throws naming `where` when the last row is not 0 0 0 1 or R is not a rotation.
 RelativePose PoseFromMatrix(const Eigen::Matrix4d& T, const std::string& where, double* baseline);
@@ -96,6 +98,44 @@ struct KittiOdometryOptions {
   int gap = 1;
 };
 std::vector<DatasetPair> ReadKittiOdometry(const KittiOdometryOptions& options);
+
+// KITTI depth as the paper evaluates it (experiments/datasets/kitti_eigen.cc): the frames of an
+// Eigen split file under a KITTI raw root, each paired with its next frame (the previous one
+// at the end of a drive), the pose from the OXTS packets, the ground truth projected from the
+// velodyne scan (697-frame split) or read from KITTI's annotated maps (652-frame split), the
+// Garg crop and the stereo focal * baseline for D1-all. Split lines:
+// `<date>/<drive> <frame> [l|r]` (monodepth2) or `<date>/<drive>/image_0c/data/<frame>.<ext> ...`.
+struct KittiEigenOptions {
+  std::string path;                        // KITTI raw root (<date>/calib_*.txt, <date>/<drive>/...)
+  std::string split;                       // the split file (test_files.txt)
+  std::string ground_truth = "velodyne";   // velodyne | annotated
+  std::string depth_root;                  // annotated maps; default: path
+  std::string subset = "all";              // all | sfm (the Eigen SfM subset)
+  std::string sfm_mask;                    // boolean .npy, one entry per split line (652)
+  double min_translation = 0.5;            // subset sfm without a mask: pairs with |t_gt| below are dropped
+  std::string velodyne_depth = "x";        // x (monodepth2's export_gt_depth) | z
+  std::string image_ext = ".png";
+  std::string crop = "garg";               // none | garg | eigen
+  int offset = 1;                          // partner frame = frame + offset
+};
+std::vector<DatasetPair> ReadKittiEigen(const KittiEigenOptions& options);
+// The options of a study config's dataset entry (paths resolved against base_dir).
+KittiEigenOptions KittiEigenOptionsFrom(OptionsReader& o, const std::string& base_dir);
+// A 1-D .npy array of booleans or integers (nonzero = true); throws naming the file.
+std::vector<bool> ReadNpyMask(const std::string& path);
+
+// DeMoN's test sets (experiments/datasets/demon.cc): one pair per top-level group of a
+// multi-view HDF5 file (mvs_test.h5, scenes11_test.h5, sun3d_test.h5, rgbd_test.h5), views
+// v0 -> v1 (the first entry of t0's viewpoint_pairs). Images (WebP) and depth (LZ4 float16)
+// are decoded once into `extract_dir` as PNG and PFM files; intrinsics move to OpenCV's pixel
+// centres (DeMoN's are at +0.5); T_0to1 = R1 R0^T, t1 - R T_0to1 t0 of the world-to-camera poses.
+struct DemonOptions {
+  std::string path;          // the .h5 file
+  std::string extract_dir;   // default: <path without .h5>.twoview beside the file
+  int width = 640, height = 480;  // DeMoN's evaluation size (its reader resamples); 0 = as stored
+};
+std::vector<DatasetPair> ReadDemon(const DemonOptions& options);
+DemonOptions DemonOptionsFrom(OptionsReader& o, const std::string& base_dir);
 
 // Synthetic pairs: MakeSyntheticScene with seeds seed, seed + 1, ... (no image files).
 struct SyntheticDatasetOptions {

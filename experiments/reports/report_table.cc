@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "experiments/reports/report_columns.h"
 #include "geometry/metrics/pose_metrics.h"
 
 namespace twoview {
@@ -38,73 +39,29 @@ std::string ResultKey(const nlohmann::json& line) {
          GroupField(line, "method");
 }
 
-// Column metadata.
-struct Column {
-  std::string id, md, latex;
-  bool higher_better;
-};
-const std::vector<Column>& AllColumns() {
-  static const std::vector<Column> cols = {
-      {"rot", "rot (deg)", "Rot", false},     {"trans", "trans (deg)", "Tran", false},
-      {"auc5", "AUC@5", "AUC@5", true},       {"auc10", "AUC@10", "AUC@10", true},
-      {"auc20", "AUC@20", "AUC@20", true},    {"fail", "fail", "Fail", false},
-      {"time", "time (ms)", "Time (ms)", false}, {"n", "pairs", "Pairs", true},
-      {"absrel", "Abs Rel", "Abs Rel", false}, {"sqrel", "Sq Rel", "Sq Rel", false},
-      {"rmse", "RMSE", "RMSE", false},         {"rmselog", "RMSE log", "RMSE log", false},
-      {"a1", "δ<1.25", "$\\delta<1.25$", true}, {"a2", "δ<1.25²", "$\\delta<1.25^2$", true},
-      {"a3", "δ<1.25³", "$\\delta<1.25^3$", true}, {"cover", "coverage", "Coverage", true},
-      {"bad1", "bad-1px", "Bad-1", false},      {"bad2", "bad-2px", "Bad-2", false},
-      {"bad3", "bad-3px", "Bad-3", false},      {"d1", "D1-all", "D1-all", false}};
-  return cols;
-}
-
-// Column id -> depth_metrics key.
-const std::map<std::string, std::string>& DepthKeys() {
-  static const std::map<std::string, std::string> keys = {
-      {"absrel", "abs_rel"}, {"sqrel", "sq_rel"}, {"rmse", "rmse"}, {"rmselog", "rmse_log"},
-      {"a1", "a1"},          {"a2", "a2"},        {"a3", "a3"},     {"cover", "coverage"},
-      {"bad1", "bad_1"},     {"bad2", "bad_2"},   {"bad3", "bad_3"}, {"d1", "d1_all"}};
-  return keys;
-}
+using report::Column;
+using report::DepthKeys;
+using report::FindColumn;
+using report::Text;
+using report::Value;
 
 bool IsDepthLine(const nlohmann::json& line) { return GroupField(line, "params.depth") != "-"; }
-const Column& FindColumn(const std::string& id) {
-  for (const Column& c : AllColumns())
-    if (c.id == id) return c;
-  throw std::invalid_argument("unknown report column '" + id +
-                              "' (rot, trans, auc5, auc10, auc20, fail, time, n, absrel, sqrel, rmse, "
-                              "rmselog, a1, a2, a3, cover, bad1, bad2, bad3, d1)");
+
+// Mean of pose errors where a failure (+inf) counts as 180 deg, the largest possible error.
+double MeanCappedAt180(const std::vector<double>& v) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  double sum = 0;
+  for (double x : v) sum += std::min(x, 180.0);
+  return sum / v.size();
 }
 
-double Value(const GroupSummary& g, const std::string& id) {
-  if (id == "rot") return g.median_rotation_deg;
-  if (id == "trans") return g.median_translation_deg;
-  if (id == "auc5") return 100 * g.auc5;
-  if (id == "auc10") return 100 * g.auc10;
-  if (id == "auc20") return 100 * g.auc20;
-  if (id == "fail") return g.num_failures;
-  if (id == "time") return g.median_time_ms;
-  const auto dk = DepthKeys().find(id);
-  if (dk != DepthKeys().end()) {
-    const auto it = g.depth_mean.find(dk->second);
-    return it == g.depth_mean.end() ? std::numeric_limits<double>::quiet_NaN() : it->second;
-  }
-  return g.num_pairs;
+// "reported" / "measured" for the source column, shown when any row is a published one.
+bool AnyReported(const std::vector<GroupSummary>& groups) {
+  for (const GroupSummary& g : groups)
+    if (g.reported) return true;
+  return false;
 }
-
-std::string Text(double v, const std::string& id, const std::string& format) {
-  if (std::isnan(v)) return "-";
-  if (std::isinf(v)) return format == "latex" ? "$\\infty$" : "inf";
-  char buf[64];
-  if (id == "fail" || id == "n") std::snprintf(buf, sizeof(buf), "%d", static_cast<int>(v));
-  else if (id == "time") std::snprintf(buf, sizeof(buf), "%.1f", v);
-  else if (id == "rot" || id == "trans" || id == "a1" || id == "a2" || id == "a3" || id == "cover" ||
-           id == "bad1" || id == "bad2" || id == "bad3" || id == "d1")
-    std::snprintf(buf, sizeof(buf), "%.3f", v);
-  else if (DepthKeys().count(id)) std::snprintf(buf, sizeof(buf), "%.4f", v);
-  else std::snprintf(buf, sizeof(buf), "%.2f", v);
-  return buf;
-}
+const char* SourceOf(const GroupSummary& g) { return g.reported ? "reported" : "measured"; }
 
 std::string LatexEscape(const std::string& s) {
   std::string out;
@@ -208,20 +165,16 @@ std::string LongTable(const std::vector<GroupSummary>& groups, const ReportOptio
     const auto b = BestValues(block, o.columns);
     for (const GroupSummary* g : block) best[g] = b;
   }
+  const bool source = AnyReported(groups);
   std::ostringstream out;
   if (o.format == "csv") {
     for (size_t i = 0; i < o.group_by.size(); ++i) out << (i ? "," : "") << CsvQuote(o.group_by[i]);
-    const std::map<std::string, std::string> csv_names = {
-        {"rot", "median_rotation_deg"}, {"trans", "median_translation_deg"}, {"auc5", "auc5_percent"},
-        {"auc10", "auc10_percent"}, {"auc20", "auc20_percent"}, {"fail", "failures"},
-        {"time", "median_time_ms"}, {"n", "pairs"}, {"absrel", "mean_abs_rel"}, {"sqrel", "mean_sq_rel"},
-        {"rmse", "mean_rmse"}, {"rmselog", "mean_rmse_log"}, {"a1", "mean_a1"}, {"a2", "mean_a2"},
-        {"a3", "mean_a3"}, {"cover", "mean_coverage"}, {"bad1", "mean_bad_1"}, {"bad2", "mean_bad_2"},
-        {"bad3", "mean_bad_3"}, {"d1", "mean_d1_all"}};
-    for (const std::string& c : o.columns) out << "," << csv_names.at(c);
+    if (source) out << ",source";
+    for (const std::string& c : o.columns) out << "," << FindColumn(c).csv;
     out << "\n";
     for (const GroupSummary& g : groups) {
       for (size_t i = 0; i < g.key.size(); ++i) out << (i ? "," : "") << CsvQuote(g.key[i]);
+      if (source) out << "," << SourceOf(g);
       for (const std::string& c : o.columns) {
         char buf[64];
         const double v = Value(g, c);
@@ -235,14 +188,16 @@ std::string LongTable(const std::vector<GroupSummary>& groups, const ReportOptio
   if (o.format == "md") {
     out << "|";
     for (const std::string& f : o.group_by) out << " " << f << " |";
+    if (source) out << " source |";
     for (const std::string& c : o.columns) out << " " << FindColumn(c).md << " |";
     out << "\n|";
-    for (size_t i = 0; i < o.group_by.size(); ++i) out << "---|";
+    for (size_t i = 0; i < o.group_by.size() + source; ++i) out << "---|";
     for (size_t i = 0; i < o.columns.size(); ++i) out << "---:|";
     out << "\n";
     for (const GroupSummary& g : groups) {
       out << "|";
       for (const std::string& k : g.key) out << " " << k << " |";
+      if (source) out << " " << SourceOf(g) << " |";
       for (const std::string& c : o.columns) out << " " << Cell(g, c, "md", best[&g]) << " |";
       out << "\n";
     }
@@ -251,9 +206,10 @@ std::string LongTable(const std::vector<GroupSummary>& groups, const ReportOptio
   // LaTeX, one row per group.
   out << "\\begin{table}[t]\n\\centering\n";
   if (!o.caption.empty()) out << "\\caption{" << LatexEscape(o.caption) << "}\n";
-  out << "\\begin{tabular}{" << std::string(o.group_by.size(), 'l') << std::string(o.columns.size(), 'r')
+  out << "\\begin{tabular}{" << std::string(o.group_by.size() + source, 'l') << std::string(o.columns.size(), 'r')
       << "}\n\\toprule\n";
   for (size_t i = 0; i < o.group_by.size(); ++i) out << (i ? " & " : "") << LatexEscape(o.group_by[i]);
+  if (source) out << " & Source";
   for (const std::string& c : o.columns) out << " & " << FindColumn(c).latex;
   out << " \\\\\n\\midrule\n";
   std::string last_dataset;
@@ -262,6 +218,7 @@ std::string LongTable(const std::vector<GroupSummary>& groups, const ReportOptio
     if (dfield >= 0 && r > 0 && g.key[dfield] != last_dataset) out << "\\midrule\n";
     if (dfield >= 0) last_dataset = g.key[dfield];
     for (size_t i = 0; i < g.key.size(); ++i) out << (i ? " & " : "") << LatexEscape(g.key[i]);
+    if (source) out << " & " << SourceOf(g);
     for (const std::string& c : o.columns) out << " & " << Cell(g, c, "latex", best[&g]);
     out << " \\\\\n";
   }
@@ -273,7 +230,8 @@ std::string LongTable(const std::vector<GroupSummary>& groups, const ReportOptio
 std::string WideLatex(const std::vector<GroupSummary>& groups, const ReportOptions& o) {
   const int dfield = DatasetField(o.group_by);
   const auto blocks = Blocks(groups, dfield);
-  std::vector<std::string> datasets, rows;
+  const bool source = AnyReported(groups);
+  std::vector<std::string> datasets, rows;  // a row: its label, then \x1f and its source
   std::map<std::pair<std::string, std::string>, const GroupSummary*> cell;
   std::map<std::string, std::map<std::string, double>> best;  // per dataset
   for (const auto& block : blocks) {
@@ -281,7 +239,7 @@ std::string WideLatex(const std::vector<GroupSummary>& groups, const ReportOptio
     datasets.push_back(d);
     best[d] = BestValues(block, o.columns);
     for (const GroupSummary* g : block) {
-      const std::string row = JoinOthers(*g, dfield, " / ");
+      const std::string row = JoinOthers(*g, dfield, " / ") + "\x1f" + SourceOf(*g);
       if (std::find(rows.begin(), rows.end(), row) == rows.end()) rows.push_back(row);
       cell[{row, d}] = g;
     }
@@ -290,26 +248,30 @@ std::string WideLatex(const std::vector<GroupSummary>& groups, const ReportOptio
   std::ostringstream out;
   out << "\\begin{table*}[t]\n\\centering\n";
   if (!o.caption.empty()) out << "\\caption{" << LatexEscape(o.caption) << "}\n";
-  out << "\\begin{tabular}{l";
+  const size_t label_cols = source ? 2 : 1;
+  out << "\\begin{tabular}{" << std::string(label_cols, 'l');
   for (size_t d = 0; d < datasets.size(); ++d) out << std::string(nc, 'r');
   out << "}\n\\toprule\n";
+  if (source) out << " &";
   for (const std::string& d : datasets)
     out << " & \\multicolumn{" << nc << "}{c}{\\textbf{" << LatexEscape(d) << "}}";
   out << " \\\\\n";
   for (size_t d = 0; d < datasets.size(); ++d)
-    out << "\\cmidrule(lr){" << 2 + d * nc << "-" << 1 + (d + 1) * nc << "}";
+    out << "\\cmidrule(lr){" << label_cols + 1 + d * nc << "-" << label_cols + (d + 1) * nc << "}";
   out << "\n";
   std::string row_header;
   for (size_t i = 0; i < o.group_by.size(); ++i) {
     if (static_cast<int>(i) == dfield) continue;
     row_header += (row_header.empty() ? "" : " / ") + o.group_by[i];
   }
-  out << LatexEscape(row_header.empty() ? "Method" : row_header);
+  out << LatexEscape(row_header.empty() ? "Method" : row_header) << (source ? " & Source" : "");
   for (size_t d = 0; d < datasets.size(); ++d)
     for (const std::string& c : o.columns) out << " & " << FindColumn(c).latex;
   out << " \\\\\n\\midrule\n";
   for (const std::string& row : rows) {
-    out << LatexEscape(row);
+    const size_t sep = row.find('\x1f');
+    out << LatexEscape(row.substr(0, sep));
+    if (source) out << " & " << row.substr(sep + 1);
     for (const std::string& d : datasets) {
       const auto it = cell.find({row, d});
       for (const std::string& c : o.columns)
@@ -465,6 +427,8 @@ std::vector<GroupSummary> SummarizeResults(const std::vector<nlohmann::json>& li
     g.num_failures = a->failures;
     g.median_rotation_deg = Median(a->rot);
     g.median_translation_deg = Median(a->trans);
+    g.mean_rotation_deg = MeanCappedAt180(a->rot);
+    g.mean_translation_deg = MeanCappedAt180(a->trans);
     const double nan = std::numeric_limits<double>::quiet_NaN();
     g.auc5 = g.auc10 = g.auc20 = nan;  // no pose lines (depth only): empty cells
     if (!a->pose.empty()) {

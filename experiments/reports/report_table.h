@@ -35,11 +35,17 @@ struct GroupSummary {
   int num_failures = 0;         // status other than "ok" (or no pose error)
   double median_rotation_deg = 0;     // failures count as +inf
   double median_translation_deg = 0;  // failures count as +inf
+  double mean_rotation_deg = 0;       // DeMoN's statistic; failures count as 180 deg
+  double mean_translation_deg = 0;    // failures count as 180 deg
   double auc5 = 0, auc10 = 0, auc20 = 0;  // in [0, 1]
   double median_time_ms = 0;
   // Depth lines: mean over the evaluated pairs of abs_rel, sq_rel, rmse, rmse_log, a1, a2,
   // a3, coverage, bad_1..3, d1_all (eval-depth's keys, when present); empty without depth lines.
   std::map<std::string, double> depth_mean;
+  // Values by column id that override the computed ones: VO errors (report_trajectory.h) and
+  // the numbers of a published row.
+  std::map<std::string, double> values;
+  bool reported = false;  // a published row (reported_rows.h): only `values`, marked "reported"
 };
 
 // Groups lines by the fields. Groups are ordered field by field: "dataset" and "method" by
@@ -48,8 +54,11 @@ struct GroupSummary {
 std::vector<GroupSummary> SummarizeResults(const std::vector<nlohmann::json>& lines,
                                            const std::vector<std::string>& group_by);
 
-// Columns: rot, trans, auc5, auc10, auc20, fail, time, n; for depth absrel, sqrel, rmse,
-// rmselog, a1, a2, a3, cover, bad1, bad2, bad3 (|disparity error| > N px), d1 (KITTI D1-all).
+// Columns (experiments/reports/report_columns.h): rot, trans (medians), rotmean, transmean
+// (means), auc5, auc10, auc20, fail, time, n; for depth absrel, sqrel, rmse, rmselog, a1, a2,
+// a3, cover, bad1, bad2, bad3 (|disparity error| > N px), d1 (KITTI D1-all), l1inv, scinv,
+// l1rel (DeMoN's, at unit baseline); for sequences terr, rerr (KITTI devkit, chained pairs).
+// When a row is published (reported), a "source" column says reported / measured.
 std::vector<std::string> DefaultReportColumns();
 std::vector<std::string> DefaultDepthReportColumns();  // absrel, sqrel, rmse, rmselog, a1, cover, fail, time
 // True when every line is a depth job (its params carry a `depth` method).

@@ -11,6 +11,8 @@
 #include "experiments/pipelines/depth_pipeline.h"
 #include "experiments/io/pose_json.h"
 #include "experiments/pipelines/pose_pipeline.h"
+#include "experiments/datasets/kitti_raw.h"
+#include "geometry/metrics/demon_metrics.h"
 #include "geometry/metrics/depth_metrics.h"
 #include "learned/depth/depth_file_io.h"
 
@@ -29,6 +31,10 @@ cv::Mat ReadGroundTruthDepthMap(const DatasetPair& pair, double* focal_baseline)
   cv::Mat raw;
   if (map.format == "pfm") {
     raw = ReadPfm(map.path);
+  } else if (map.format == "kitti-velodyne" || map.format == "kitti-velodyne-z") {
+    raw = datasets::KittiVelodyneDepth(map.path, map.calib, map.camera, map.format == "kitti-velodyne");
+  } else if (map.format == "kitti-png") {
+    raw = datasets::ReadKittiDepthPng(map.path);
   } else {
     const cv::Mat img = cv::imread(map.path, cv::IMREAD_UNCHANGED);
     if (img.empty() || img.channels() != 1)
@@ -36,7 +42,10 @@ cv::Mat ReadGroundTruthDepthMap(const DatasetPair& pair, double* focal_baseline)
     img.convertTo(raw, CV_32F);
   }
   const bool disparity = map.kind == GroundTruthMap::Kind::kDisparity;
-  const double metric_fb = pair.gt_baseline > 0 ? pair.K0.fx * pair.gt_baseline : 0.0;
+  // Depth benchmarks with a stereo rig (KITTI) give their own focal * baseline for D1-all.
+  const double metric_fb = map.disparity_focal_baseline > 0 ? map.disparity_focal_baseline
+                           : pair.gt_baseline > 0      ? pair.K0.fx * pair.gt_baseline
+                                                       : 0.0;
   const double fb = disparity ? (metric_fb > 0 ? metric_fb : 1.0) : metric_fb;
   cv::Mat depth(raw.size(), CV_32F);
   const float nan = std::numeric_limits<float>::quiet_NaN();
@@ -113,12 +122,21 @@ void RunDepthStudyJob(const StudyMethod& method, const DatasetPair& pair, int ma
   if (pred.size() != gt.size()) cv::resize(pred, pred, gt.size(), 0, 0, cv::INTER_NEAREST);
   DepthEvalOptions eval;  // monodepth2's caps
   eval.focal_baseline = focal_baseline;
+  eval.crop = DepthCropFromString(pair.gt_map0->crop);
   if (method.depth_gt_scale) {
     eval.scale.mode = DepthScaleMode::kGroundTruth;  // depth at unit baseline times |t_gt|
     eval.scale.alpha = pair.gt_baseline;
   }
   const DepthMetrics m = ComputeDepthMetrics(pred.ptr<float>(), gt.ptr<float>(), gt.cols, gt.rows, eval);
   (*line)["depth_metrics"] = DepthMetricsToJson(m);
+  // DeMoN's errors: the unit-baseline prediction against the ground truth / |t_gt|.
+  const DemonDepthErrors de = ComputeDemonDepthErrors(pred.ptr<float>(), gt.ptr<float>(), gt.cols, gt.rows,
+                                                      pair.gt_baseline > 0 ? pair.gt_baseline : 1.0);
+  if (de.num_valid > 0) {
+    (*line)["depth_metrics"]["demon_l1_inv"] = de.l1_inv;
+    (*line)["depth_metrics"]["demon_sc_inv"] = de.sc_inv;
+    (*line)["depth_metrics"]["demon_l1_rel"] = de.l1_rel;
+  }
   (*line)["status"] = m.num_valid > 0 ? "ok" : "failed";
   if (m.num_valid == 0) (*line)["detail"] = "no pixel with both a prediction and ground truth";
 }
