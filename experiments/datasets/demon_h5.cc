@@ -1,6 +1,7 @@
 #include "experiments/datasets/demon_h5.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <stdexcept>
 
 #include <hdf5.h>
@@ -46,6 +47,7 @@ size_t ElementCount(hid_t space) {
 
 H5File::H5File(const std::string& path) : path_(path) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become exceptions, not stderr dumps
+  if (!std::filesystem::is_regular_file(path)) throw std::invalid_argument("DeMoN file " + path + ": does not exist");
   if (H5Fis_hdf5(path.c_str()) <= 0) throw std::invalid_argument("DeMoN file " + path + ": not an HDF5 file (or unreadable)");
   file_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (file_ < 0) throw std::invalid_argument("DeMoN file " + path + ": cannot open");

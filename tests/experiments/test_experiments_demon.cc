@@ -14,6 +14,8 @@
 #include "experiments/datasets/dataset.h"
 #include "experiments/datasets/readers.h"
 #include "experiments/studies/study_depth.h"
+#include "geometry/metrics/demon_metrics.h"
+#include "learned/depth/depth_file_io.h"
 #include "tests/support/cli_test_util.h"
 
 namespace twoview {
@@ -106,6 +108,53 @@ TEST(Demon, ResamplingKeepsNormalizedIntrinsics) {
   ASSERT_EQ(d.size(), cv::Size(16, 12));
   // Nearest neighbour: pixel (x, y) takes source pixel (2x, 2y).
   EXPECT_FLOAT_EQ(d.at<float>(2, 3), Depth(6, 4));
+}
+
+// End to end: `twoview study` with a precomputed depth of 1 at unit baseline gives DeMoN's
+// errors against the ground truth / |t_gt| of each pair; `twoview report` shows them beside
+// the published rows.
+TEST(Demon, StudyGivesDemonErrors) {
+  const testing::TempDir dir;
+  WritePfm(dir / "depth.pfm", cv::Mat(24, 32, CV_32F, cv::Scalar(1.0)));
+  std::ofstream(dir / "study.yaml") << "datasets:\n  - {name: mvs, type: demon, path: " << kData << "demon_small.h5, width: 0, "
+                                    << "height: 0, extract_dir: " << (dir / "x") << "}\nmethods:\n  - {depth: 'file:"
+                                    << (dir / "depth.pfm") << "', name: unit}\n";
+  const auto r = testing::RunTwoview("study --config " + (dir / "study.yaml") + " --output " + (dir / "r.jsonl") + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto pairs = Load(dir, 0, 0);
+  std::ifstream results(dir / "r.jsonl");
+  std::string text;
+  for (size_t k = 0; std::getline(results, text); ++k) {
+    const nlohmann::json line = nlohmann::json::parse(text);
+    ASSERT_EQ(line.value("status", ""), "ok") << line.dump();
+    double fb = 0;
+    const cv::Mat gt = ReadGroundTruthDepthMap(pairs[k], &fb);
+    const cv::Mat pred(gt.size(), CV_32F, cv::Scalar(1.0));
+    const DemonDepthErrors e = ComputeDemonDepthErrors(pred.ptr<float>(), gt.ptr<float>(), gt.cols, gt.rows, pairs[k].gt_baseline);
+    EXPECT_NEAR(line["depth_metrics"]["demon_l1_inv"].get<double>(), e.l1_inv, 1e-9);
+    EXPECT_NEAR(line["depth_metrics"]["demon_l1_rel"].get<double>(), e.l1_rel, 1e-9);
+    EXPECT_NEAR(line["depth_metrics"]["demon_sc_inv"].get<double>(), e.sc_inv, 1e-9);
+    EXPECT_GT(e.l1_rel, 0.1);
+  }
+  const auto rep = testing::RunTwoview("report " + (dir / "r.jsonl") + " --reported paper:demon");
+  ASSERT_EQ(rep.exit_code, 0) << rep.err;
+  EXPECT_NE(rep.out.find("| mvs | DeMoN | reported | 0.047 | 0.202 | 0.305 | 5.156 | 14.447 |"), std::string::npos) << rep.out;
+  EXPECT_NE(rep.out.find("| mvs | unit | measured |"), std::string::npos) << rep.out;
+}
+
+// The paper's study configs that read DeMoN files load on a data root holding the fixture
+// under DeMoN's file names.
+TEST(Demon, PaperStudyConfigsLoad) {
+  const testing::TempDir dir;
+  fs::create_directories(dir / "demon");
+  for (const char* name : {"mvs", "scenes11", "sun3d"})
+    fs::copy_file(kData + "demon_small.h5", dir / (std::string("demon/") + name + "_test.h5"));
+  for (const char* config : {"demon.yaml", "pose_from_flow.yaml"}) {
+    const auto r = testing::RunTwoview("study --config " + std::string(TWOVIEW_SOURCE_DIR) + "/docs/studies/paper/" + config +
+                                       " --data-root " + dir.path.string() + " --output " + (dir / "r.jsonl") + " --dry-run");
+    EXPECT_EQ(r.exit_code, 0) << config << ": " << r.err;
+    EXPECT_NE(r.err.find(std::string(config) == "demon.yaml" ? "study: 36 jobs" : "study: 14 jobs"), std::string::npos) << r.err;
+  }
 }
 
 TEST(Demon, MalformedFilesAreNamed) {

@@ -18,6 +18,7 @@
 #include "experiments/datasets/kitti_raw.h"
 #include "experiments/datasets/readers.h"
 #include "experiments/studies/study_depth.h"
+#include "learned/depth/depth_file_io.h"
 #include "tests/support/cli_test_util.h"
 
 namespace twoview {
@@ -50,14 +51,14 @@ std::string Frame(int f) {
   return buf;
 }
 
-// Camera 2: f = 8, principal point (4, 3), P[0][3] = -5.5; camera 3 one more metre to the
-// right (P[0][3] = -13.5): stereo focal * baseline = 8 * 1 = 8. Velodyne -> camera 0:
+// Camera 2: f = 8, principal point (4, 3), P[0][3] = -5.5; camera 3 two metres to the right
+// (P[0][3] = -21.5): stereo focal * baseline = 8 * 2 = 16. Velodyne -> camera 0:
 // x_cam = -y_velo, y_cam = -z_velo, z_cam = x_velo - 1. IMU = velodyne.
 void WriteCalibration(const std::string& dir, bool with_p2 = true) {
   std::string cam = "calib_time: 09-Jan-2012 13:57:47\nS_rect_02: 8.000000e+00 6.000000e+00\n"
                     "R_rect_00: 1 0 0 0 1 0 0 0 1\n";
   if (with_p2) cam += "P_rect_02: 8 0 4 -5.5 0 8 3 0 0 0 1 0\n";
-  cam += "S_rect_03: 8 6\nP_rect_03: 8 0 4 -13.5 0 8 3 0 0 0 1 0\n";
+  cam += "S_rect_03: 8 6\nP_rect_03: 8 0 4 -21.5 0 8 3 0 0 0 1 0\n";
   Write(dir + "/calib_cam_to_cam.txt", cam);
   Write(dir + "/calib_velo_to_cam.txt", "calib_time: 15-Mar-2012 11:37:16\nR: 0 -1 0 0 0 -1 1 0 0\nT: 0 0 -1\n");
   Write(dir + "/calib_imu_to_velo.txt", "calib_time: 25-May-2012 16:47:16\nR: 1 0 0 0 1 0 0 0 1\nT: 0 0 0\n");
@@ -138,7 +139,7 @@ TEST(KittiVelodyne, ProjectionMatchesHandComputedPixels) {
   const Eigen::Vector3d cam = (T * Eigen::Vector4d(5, 0, 0, 1)).head<3>();
   EXPECT_NEAR(cam.x(), -5.5 / 8, 1e-12);
   EXPECT_NEAR(cam.z(), 4.0, 1e-12);
-  EXPECT_NEAR(calib.StereoFocalBaseline(2), 8.0, 1e-12);
+  EXPECT_NEAR(calib.StereoFocalBaseline(2), 16.0, 1e-12);
 }
 
 TEST(KittiVelodyne, MalformedFilesAreNamed) {
@@ -178,7 +179,7 @@ TEST(KittiEigen, PairsPosesAndVelodyneGroundTruth) {
   EXPECT_EQ(p.gt_map0->crop, "garg");
   double fb = 0;
   const cv::Mat gt = ReadGroundTruthDepthMap(p, &fb);
-  EXPECT_DOUBLE_EQ(fb, 8.0);
+  EXPECT_DOUBLE_EQ(fb, 16.0);
   EXPECT_FLOAT_EQ(gt.at<float>(2, 2), 5.0f);
   EXPECT_TRUE(std::isnan(gt.at<float>(0, 0)));
   const auto z = tree.Load({{"velodyne_depth", "z"}});
@@ -251,6 +252,64 @@ TEST(KittiEigen, MalformedSplitAndOptions) {
   const auto pairs = tree.Load();
   ASSERT_EQ(pairs.size(), 1u);
   EXPECT_EQ(fs::path(pairs[0].image0).filename(), "0000000001.png");
+}
+
+// End to end through `twoview study` and `twoview report`: a precomputed depth of 2.5 at unit
+// baseline, the ground-truth scale |t_gt| = 1 m, the ground truth 5 m inside the Garg crop
+// (one more point on row 0 lies outside it), D1 with the stereo focal * baseline 16.
+TEST(KittiEigen, StudyUsesCropScaleAndStereoDisparity) {
+  const KittiTree tree;
+  std::vector<Eigen::Vector4f> scan = HandScan();
+  scan.push_back({5, 0, 1, 1});  // v = 1: row 0, outside the crop's rows 2..4
+  WriteScan(tree.root + "/" + kDate + "/" + kDrive + "/velodyne_points/data/" + Frame(0) + ".bin", scan);
+  Write(tree.split, std::string(kDate) + "/" + kDrive + " 0 l\n");
+  WritePfm(tree.dir / "depth.pfm", cv::Mat(6, 8, CV_32F, cv::Scalar(2.5)));
+  Write(tree.dir / "study.yaml", "datasets:\n  - {name: eigen, type: kitti_eigen, path: '${TWOVIEW_DATA}/raw', split: " +
+                                     tree.split + "}\nmethods:\n  - {depth: 'file:" + (tree.dir / "depth.pfm") +
+                                     "', depth_scale: gt, name: constant}\n");
+  const auto r = testing::RunTwoview("study --config " + (tree.dir / "study.yaml") + " --data-root " +
+                                     tree.dir.path.string() + " --output " + (tree.dir / "r.jsonl") + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json line = nlohmann::json::parse(testing::ReadAll(tree.dir / "r.jsonl"));
+  ASSERT_EQ(line.value("status", ""), "ok") << line.dump();
+  const nlohmann::json& m = line["depth_metrics"];
+  EXPECT_EQ(m["num_gt_valid"], 4);  // the row-0 point is cropped away
+  EXPECT_NEAR(m["abs_rel"].get<double>(), 0.5, 1e-6);
+  EXPECT_NEAR(m["d1_all"].get<double>(), 1.0, 1e-12);  // |16/5 - 16/2.5| = 3.2 px > 3 and > 5 %
+  EXPECT_NEAR(m["demon_l1_inv"].get<double>(), 0.2, 1e-6);  // |1/2.5 - 1/5|
+  EXPECT_NEAR(m["demon_sc_inv"].get<double>(), 0.0, 1e-6);
+  const auto rep = testing::RunTwoview("report " + (tree.dir / "r.jsonl") + " --reported paper:kitti_depth --format csv");
+  ASSERT_EQ(rep.exit_code, 0) << rep.err;
+  EXPECT_NE(rep.out.find("eigen,Ours,reported,0.055,0.224,2.273,0.091,0.107,0.956,0.984,0.993"), std::string::npos) << rep.out;
+  EXPECT_NE(rep.out.find("eigen,constant,measured,0.5,1.25,2.5,0.693147,1,0,0,0"), std::string::npos) << rep.out;
+}
+
+// The paper's KITTI study configs load on a data root laid out as docs/studies/paper/ says.
+TEST(KittiEigen, PaperStudyConfigsLoad) {
+  testing::TempDir dir;
+  const std::string data = dir.path.string();
+  WriteCalibration(data + "/kitti_raw/" + kDate);
+  WriteDrive(data + "/kitti_raw");
+  const std::string lines = std::string(kDate) + "/" + kDrive + " 0 l\n" + kDate + "/" + kDrive + " 1 l\n" + kDate + "/" +
+                            kDrive + " 3 l\n";
+  Write(data + "/splits/eigen/test_files.txt", lines);
+  Write(data + "/splits/eigen_benchmark/test_files.txt", lines);
+  fs::copy_file(std::string(TWOVIEW_SOURCE_DIR) + "/tests/data/kitti/sfm_mask_3.npy", data + "/splits/eigen_sfm_mask.npy");
+  const std::string annotated = data + "/kitti_depth_annotated/val/" + kDrive + "/proj_depth/groundtruth/image_02/";
+  fs::create_directories(annotated);
+  for (int f : {0, 1, 3}) cv::imwrite(annotated + Frame(f) + ".png", cv::Mat(6, 8, CV_16U, cv::Scalar(256)));
+  for (const char* seq : {"09", "10"}) {
+    Write(data + "/kitti_odometry/sequences/" + seq + "/calib.txt", "P0: 8 0 4 0 0 8 3 0 0 0 1 0\nP1: 8 0 4 -4 0 8 3 0 0 0 1 0\n"
+                                                                    "P2: 8 0 4 0.5 0 8 3 0 0 0 1 0\nP3: 8 0 4 -3.5 0 8 3 0 0 0 1 0\n");
+    Write(data + "/kitti_odometry/poses/" + seq + ".txt", "1 0 0 0 0 1 0 0 0 0 1 0\n1 0 0 0 0 1 0 0 0 0 1 1\n1 0 0 0 0 1 0 0 0 0 1 2\n");
+  }
+  // kitti_depth: 3 + 2 pairs x 3 methods; kitti_vo: 2 sequences x 2 pairs x 3 methods.
+  for (const auto& [config, jobs] : {std::pair<std::string, int>{"kitti_depth.yaml", 15}, {"kitti_vo.yaml", 12}}) {
+    const auto r = testing::RunTwoview("study --config " + std::string(TWOVIEW_SOURCE_DIR) + "/docs/studies/paper/" + config +
+                                       " --data-root " + data + " --output " + (dir / "r.jsonl") + " --dry-run");
+    EXPECT_EQ(r.exit_code, 0) << config << ": " << r.err;
+    EXPECT_NE(r.err.find("study: " + std::to_string(jobs) + " jobs"), std::string::npos) << config << ": " << r.err;
+  }
 }
 
 TEST(KittiEigen, CliExitsWithTwoNamingTheFile) {
