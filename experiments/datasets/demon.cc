@@ -1,7 +1,7 @@
 // DeMoN's test sets (readers.h, DemonOptions). Field by field, the layout follows DeMoN's
 // multivih5datareaderop/README.md and its reader (multivih5datareader.cpp): pairs from the
 // first entry of t0's viewpoint_pairs (test files: v0 -> v1), groups in name order (DeMoN's
-// test reader sorts them too), pixel centres at +0.5 in K (computeFlow uses x + 0.5), a zero
+// test reader sorts them and visits them from the last), pixel centres at +0.5 in K (computeFlow uses x + 0.5), a zero
 // depth is invalid, ray_length depth divided by |K^-1 (x + 0.5, y + 0.5, 1)|, pairs with
 // |t| < 1e-6 skipped, images resampled with INTER_AREA and depth with INTER_NEAREST to the
 // evaluation size keeping the normalized intrinsics (K / size).
