@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <string>
 
 #include <Eigen/Geometry>
@@ -149,11 +150,13 @@ TEST(Demon, PaperStudyConfigsLoad) {
   fs::create_directories(dir / "demon");
   for (const char* name : {"mvs", "scenes11", "sun3d"})
     fs::copy_file(kData + "demon_small.h5", dir / (std::string("demon/") + name + "_test.h5"));
-  for (const char* config : {"demon.yaml", "pose_from_flow.yaml"}) {
+  for (const char* config : {"demon.yaml", "pose_from_flow.yaml", "flow_finetune.yaml"}) {
     const auto r = testing::RunTwoview("study --config " + std::string(TWOVIEW_SOURCE_DIR) + "/docs/studies/paper/" + config +
                                        " --data-root " + dir.path.string() + " --output " + (dir / "r.jsonl") + " --dry-run");
     EXPECT_EQ(r.exit_code, 0) << config << ": " << r.err;
-    EXPECT_NE(r.err.find(std::string(config) == "demon.yaml" ? "study: 36 jobs" : "study: 14 jobs"), std::string::npos) << r.err;
+    const std::map<std::string, std::string> jobs = {
+        {"demon.yaml", "study: 36 jobs"}, {"pose_from_flow.yaml", "study: 14 jobs"}, {"flow_finetune.yaml", "study: 12 jobs"}};
+    EXPECT_NE(r.err.find(jobs.at(config)), std::string::npos) << r.err;
   }
 }
 
