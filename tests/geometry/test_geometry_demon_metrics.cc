@@ -2,12 +2,14 @@
 // compute_motion_errors).
 #include <cmath>
 #include <limits>
+#include <random>
 #include <vector>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include "geometry/metrics/demon_metrics.h"
+#include "geometry/metrics/pose_metrics.h"
 
 namespace twoview {
 namespace {
@@ -44,6 +46,22 @@ TEST(DemonMetrics, MotionErrors) {
   const DemonMotionErrors z = ComputeDemonMotionErrors(I, Eigen::Vector3d(1, 0, 0), I, Eigen::Vector3d(1e-7, 0, 0));
   EXPECT_NEAR(z.translation_deg, 90.0, 1e-4);
   EXPECT_NEAR(z.translation_distance, 1.0, 1e-6);
+}
+
+// The pose errors of result lines (pose_metrics.h, atan2 forms) are DeMoN's quantities: they
+// agree with its acos / quaternion code on random poses.
+TEST(DemonMetrics, AgreeWithThePoseErrorsOfResultLines) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n(0, 1);
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Vector3d a(n(rng), n(rng), n(rng)), b(n(rng), n(rng), n(rng));
+    const Eigen::Matrix3d Rg = Eigen::AngleAxisd(n(rng), a.normalized()).toRotationMatrix();
+    const Eigen::Matrix3d Re = Eigen::AngleAxisd(0.2 * n(rng), b.normalized()).toRotationMatrix() * Rg;
+    const Eigen::Vector3d tg(n(rng), n(rng), n(rng)), te = tg + 0.3 * Eigen::Vector3d(n(rng), n(rng), n(rng));
+    const DemonMotionErrors e = ComputeDemonMotionErrors(Rg, tg, Re, te);
+    EXPECT_NEAR(e.rotation_deg, RotationErrorDeg(Rg, Re), 1e-6);
+    EXPECT_NEAR(e.translation_deg, TranslationErrorDeg(tg, te), 1e-6);
+  }
 }
 
 }  // namespace
