@@ -131,7 +131,7 @@ std::vector<DatasetPair> ReadByType(const std::string& type, OptionsReader& o,
 }  // namespace
 
 std::vector<DatasetPair> LoadDataset(const nlohmann::json& raw_config, const std::string& base_dir) {
-  const nlohmann::json config = datasets::ExpandVariables(raw_config, "dataset entry " + raw_config.dump());
+  const nlohmann::json config = datasets::ExpandVariablesIn(raw_config, "dataset entry " + raw_config.dump());
   if (!config.is_object()) throw std::invalid_argument("dataset entry must be a mapping, got " + config.dump());
   const std::string type = config.contains("type") ? datasets::JsonString(config["type"]) : "";
   if (type.empty()) throw std::invalid_argument("dataset entry " + config.dump() + ": 'type' is required");

@@ -30,11 +30,11 @@ std::string ExpandVariables(const std::string& text, const std::string& what) {
   return out;
 }
 
-nlohmann::json ExpandVariables(const nlohmann::json& value, const std::string& what) {
+nlohmann::json ExpandVariablesIn(const nlohmann::json& value, const std::string& what) {
   if (value.is_string()) return ExpandVariables(value.get<std::string>(), what);
   if (!value.is_object() && !value.is_array()) return value;
   nlohmann::json out = value;
-  for (auto& item : out) item = ExpandVariables(item, what);
+  for (auto& item : out) item = ExpandVariablesIn(item, what);
   return out;
 }
 

@@ -14,6 +14,6 @@ namespace twoview::datasets {
 // empty, or when a "${" is not closed.
 std::string ExpandVariables(const std::string& text, const std::string& what);
 // The same for every string value of a JSON object or array, recursively.
-nlohmann::json ExpandVariables(const nlohmann::json& value, const std::string& what);
+nlohmann::json ExpandVariablesIn(const nlohmann::json& value, const std::string& what);
 
 }  // namespace twoview::datasets

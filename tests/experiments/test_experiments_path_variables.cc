@@ -24,7 +24,7 @@ TEST(PathVariables, ExpandsFromTheEnvironment) {
   EXPECT_EQ(ExpandVariables("${TWOVIEW_TEST_ROOT}/kitti/${TWOVIEW_TEST_ROOT}", "x"), "/data/root/kitti//data/root");
   EXPECT_EQ(ExpandVariables("no variables, $HOME stays", "x"), "no variables, $HOME stays");
   const nlohmann::json entry = {{"path", "${TWOVIEW_TEST_ROOT}/a"}, {"n", 3}, {"list", {"${TWOVIEW_TEST_ROOT}", 1}}};
-  const nlohmann::json out = ExpandVariables(entry, "x");
+  const nlohmann::json out = ExpandVariablesIn(entry, "x");
   EXPECT_EQ(out["path"], "/data/root/a");
   EXPECT_EQ(out["n"], 3);
   EXPECT_EQ(out["list"][0], "/data/root");
