@@ -1,11 +1,24 @@
 # Datasets, pipelines, studies and reports (twoview_experiments), the `twoview` program and the
-# benchmarks. yaml-cpp (Debian libyaml-cpp-dev) parses study configs.
+# benchmarks. yaml-cpp (Debian libyaml-cpp-dev) parses study configs. DeMoN's HDF5 test sets
+# (datasets/demon*.cc) need HDF5's C API (libhdf5-dev), LZ4 (liblz4-dev) for their depth maps
+# and libwebp (libwebp-dev) for their images.
 find_package(yaml-cpp REQUIRED)
+enable_language(C)  # FindHDF5 probes the library with a C program
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_path(LZ4_INCLUDE_DIR lz4.h REQUIRED)
+find_library(LZ4_LIBRARY lz4 REQUIRED)
+find_path(WEBP_INCLUDE_DIR webp/decode.h REQUIRED)
+find_library(WEBP_LIBRARY webp REQUIRED)
+
 twoview_library(twoview_experiments
   DIRS datasets io pipelines reports studies
   LINK twoview_baselines twoview_learned twoview_geometry ${OpenCV_LIBS}
        nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp Threads::Threads)
+  PRIVATE yaml-cpp Threads::Threads ${HDF5_C_LIBRARIES} ${LZ4_LIBRARY} ${WEBP_LIBRARY})
+target_include_directories(twoview_experiments PRIVATE ${HDF5_C_INCLUDE_DIRS} ${LZ4_INCLUDE_DIR} ${WEBP_INCLUDE_DIR})
+# `twoview report --reported paper:NAME` reads docs/paper/NAME.csv.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/reports/reported_rows.cc PROPERTIES
+  COMPILE_DEFINITIONS TWOVIEW_PAPER_DIR="${PROJECT_SOURCE_DIR}/docs/paper")
 
 # Each subcommand registers itself (cli/command.h); the files are compiled into the program.
 file(GLOB TWOVIEW_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)

@@ -4,3 +4,8 @@ twoview_add_test(NAME test_experiments_study SOURCES test_experiments_study.cc L
 twoview_add_test(NAME test_experiments_study_depth SOURCES test_experiments_study_depth.cc LINK twoview_experiments)
 twoview_add_test(NAME test_pipeline SOURCES test_pipeline.cc LINK twoview_experiments)
 twoview_add_test(NAME test_pose_json SOURCES test_pose_json.cc LINK twoview_experiments)
+twoview_add_test(NAME test_experiments_demon SOURCES test_experiments_demon.cc LINK twoview_experiments)
+twoview_add_test(NAME test_experiments_kitti_eigen SOURCES test_experiments_kitti_eigen.cc LINK twoview_experiments)
+twoview_add_test(NAME test_experiments_path_variables SOURCES test_experiments_path_variables.cc LINK twoview_experiments)
+twoview_add_test(NAME test_experiments_report_trajectory SOURCES test_experiments_report_trajectory.cc LINK twoview_experiments)
+twoview_add_test(NAME test_experiments_reported SOURCES test_experiments_reported.cc LINK twoview_experiments)

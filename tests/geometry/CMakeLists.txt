@@ -11,3 +11,4 @@ twoview_add_test(NAME test_geometry_triangulation SOURCES test_geometry_triangul
 twoview_add_test(NAME test_trajectory_metrics SOURCES test_trajectory_metrics.cc LINK twoview_geometry)
 twoview_add_test(NAME test_robust_loop SOURCES test_robust_loop.cc LINK twoview_geometry)
 twoview_add_test(NAME test_options_table SOURCES test_options_table.cc LINK twoview_geometry)
+twoview_add_test(NAME test_geometry_demon_metrics SOURCES test_geometry_demon_metrics.cc LINK twoview_geometry)
