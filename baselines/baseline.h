@@ -1,14 +1,16 @@
 // Baselines that produce the same PoseResult as our pipeline, so that one table holds all.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
 #include "geometry/core/camera.h"
-#include "geometry/pose/estimate_relative_pose.h"
+#include "geometry/pose/relative_pose_options.h"
 #include "geometry/core/types.h"
+#include "geometry/util/registry.h"
 
 namespace twoview {
 
@@ -21,6 +23,15 @@ struct BaselineInput {
   std::string mask = "sift";
   RelativePoseOptions estimator;         // threshold_px, seed, ...
 };
+
+// A registered baseline, one file that registers itself:
+//   TWOVIEW_REGISTER(Baselines(), (BaselineEntry{"my-baseline", "what it is", RunMine}))
+struct BaselineEntry {
+  std::string name;
+  std::string help;
+  std::function<PoseResult(const BaselineInput&)> run;
+};
+Registry<BaselineEntry>& Baselines();
 
 // Names accepted by `twoview pose --baseline`.
 std::vector<std::string> BaselineNames();

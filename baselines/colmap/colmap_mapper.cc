@@ -127,4 +127,7 @@ PoseResult RunColmapMapper(const BaselineInput& input) {
   return result;
 }
 
+TWOVIEW_REGISTER(Baselines(), (BaselineEntry{"colmap-mapper", "COLMAP's incremental mapper on the two images",
+                                             RunColmapMapper}))
+
 }  // namespace twoview

@@ -87,4 +87,8 @@ PoseResult RunColmapOnOurMatches(const BaselineInput& input) {
   return result;
 }
 
+TWOVIEW_REGISTER(Baselines(), (BaselineEntry{"colmap-on-our-matches",
+                                             "COLMAP's two-view geometry on our matcher's matches",
+                                             RunColmapOnOurMatches}))
+
 }  // namespace twoview

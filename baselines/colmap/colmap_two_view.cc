@@ -170,4 +170,8 @@ PoseResult RunColmapTwoView(const BaselineInput& input) {
   return result;
 }
 
+TWOVIEW_REGISTER(Baselines(), (BaselineEntry{"colmap-two-view",
+                                             "COLMAP: SIFT extraction, matching and two-view geometry (CLI + database)",
+                                             RunColmapTwoView}))
+
 }  // namespace twoview

@@ -9,6 +9,7 @@
 #include "baselines/essential_to_pose.h"
 #include "baselines/estimator_input.h"
 #include "baselines/our_matches.h"
+#include "geometry/pose/estimate_relative_pose.h"
 
 namespace twoview {
 namespace {
@@ -150,5 +151,22 @@ PoseResult RunOpenCvBaseline(const BaselineInput& input, OpenCvEssentialMethod m
   result.counts["inliers"] = result.num_inliers;
   return result;
 }
+
+TWOVIEW_REGISTER(Baselines(), (BaselineEntry{"opencv-ransac", "cv::findEssentialMat RANSAC on our matches",
+                                             [](const BaselineInput& in) {
+                                               return RunOpenCvBaseline(in, OpenCvEssentialMethod::kRansac);
+                                             }}))
+TWOVIEW_REGISTER(Baselines(), (BaselineEntry{"opencv-lmeds", "cv::findEssentialMat LMedS on our matches",
+                                             [](const BaselineInput& in) {
+                                               return RunOpenCvBaseline(in, OpenCvEssentialMethod::kLmeds);
+                                             }}))
+TWOVIEW_REGISTER(Baselines(), (BaselineEntry{"opencv-magsac", "cv::findEssentialMat USAC_MAGSAC on our matches",
+                                             [](const BaselineInput& in) {
+                                               return RunOpenCvBaseline(in, OpenCvEssentialMethod::kMagsac);
+                                             }}))
+TWOVIEW_REGISTER(Baselines(), (BaselineEntry{"opencv-accurate", "cv::findEssentialMat USAC_ACCURATE on our matches",
+                                             [](const BaselineInput& in) {
+                                               return RunOpenCvBaseline(in, OpenCvEssentialMethod::kAccurate);
+                                             }}))
 
 }  // namespace twoview

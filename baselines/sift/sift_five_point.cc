@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "learned/sparse/sparse_matcher.h"
+#include "geometry/pose/estimate_relative_pose.h"
 
 namespace twoview {
 
@@ -23,5 +24,10 @@ PoseResult RunSiftFivePoint(const BaselineInput& input, bool mutual) {
   result.counts["inliers"] = result.num_inliers;
   return result;
 }
+
+TWOVIEW_REGISTER(Baselines(), (BaselineEntry{"sift-5pt", "SIFT matching + our five-point LO-RANSAC",
+                                             [](const BaselineInput& in) { return RunSiftFivePoint(in, false); }}))
+TWOVIEW_REGISTER(Baselines(), (BaselineEntry{"sift-mutual-5pt", "mutual SIFT matching + our five-point LO-RANSAC",
+                                             [](const BaselineInput& in) { return RunSiftFivePoint(in, true); }}))
 
 }  // namespace twoview

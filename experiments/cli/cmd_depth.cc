@@ -10,6 +10,7 @@
 
 #include "experiments/cli/command.h"
 #include "experiments/cli/common.h"
+#include "experiments/cli/option_flags.h"
 #include "experiments/pipelines/depth_outputs.h"
 #include "experiments/pipelines/depth_pipeline.h"
 #include "experiments/io/pose_json.h"
@@ -28,12 +29,11 @@ double MsSince(Clock::time_point t0) {
 
 struct DepthArgs {
   std::string image0, image1, intrinsics, intrinsics1, pose, output_dir;
-  DepthPipelineOptions depth;  // method, hypotheses, d_min, refine_pose (matcher: pipeline's)
-  bool min_depth_given = false;
-  int max_size = 0;
   float min_confidence = 0;
+  std::unique_ptr<OptionFlags<DepthPipelineOptions>> depth_flags;
+  std::unique_ptr<OptionFlags<PosePipelineOptions>> pose_flags;
+  DepthPipelineOptions depth;  // method, hypotheses, d_min, refine_pose (matcher: pipeline's)
   PosePipelineOptions pipeline;
-  EstimatorFlags estimator;
 };
 
 nlohmann::json CameraJson(const Camera& c) { return {c.fx, c.fy, c.cx, c.cy}; }
@@ -42,8 +42,10 @@ int RunDepth(DepthArgs& a) {
   const auto t_start = Clock::now();
   // Validate everything before any work, so bad input writes nothing.
   // The flow for --refine-pose and the d_min fallback: the pose matcher when it is dense.
+  a.depth_flags->Apply(&a.depth);
+  a.pose_flags->Apply(&a.pipeline);
   if (IsFlowMatcherSpec(a.pipeline.matcher)) a.depth.matcher = a.pipeline.matcher;
-  if (a.min_depth_given && !(a.depth.min_depth > 0))
+  if (a.depth_flags->Given("min_depth") && !(a.depth.min_depth > 0))
     throw std::invalid_argument("--min-depth: must be positive, got " + std::to_string(a.depth.min_depth));
   a.depth.Validate();
   auto estimator = MakeDepthEstimator(a.depth.method);
@@ -68,13 +70,12 @@ int RunDepth(DepthArgs& a) {
     throw std::invalid_argument("--image1 " + a.image1 + ": size " + std::to_string(image1.cols) + "x" +
                                 std::to_string(image1.rows) + " differs from --image0 (" +
                                 std::to_string(image0.cols) + "x" + std::to_string(image0.rows) + ")");
-  if (a.max_size < 0) throw std::invalid_argument("--max-size: must be positive");
   const std::filesystem::path out_parent =
       std::filesystem::absolute(std::filesystem::path(a.output_dir)).lexically_normal().parent_path();
   if (!std::filesystem::is_directory(out_parent))
     throw std::invalid_argument("--output-dir " + a.output_dir + ": parent folder does not exist");
 
-  const double scale = DownsampleToMaxSize(a.max_size, &image0, &image1, &cam0, &cam1);
+  const double scale = DownsampleToMaxSize(a.pipeline.max_size, &image0, &image1, &cam0, &cam1);
 
   nlohmann::json result;
   std::map<std::string, double> timings;
@@ -86,9 +87,9 @@ int RunDepth(DepthArgs& a) {
     in.image0_path = a.image0, in.image1_path = a.image1;
     in.image0 = image0, in.image1 = image1;
     in.camera0 = cam0, in.camera1 = cam1;
-    a.pipeline.estimator = ResolveEstimatorFlags(a.estimator);
-    a.pipeline.max_size = 0;
-    const PosePipelineOutput p = RunPosePipeline(in, a.pipeline);
+    PosePipelineOptions pipeline = a.pipeline;
+    pipeline.max_size = 0;  // the images are downsampled already
+    const PosePipelineOutput p = RunPosePipeline(in, pipeline);
     timings["pose"] = MsSince(t0);
     result["pose_estimate"] = p.json;
     if (p.result.status != PoseStatus::kOk) {
@@ -138,30 +139,17 @@ std::function<int()> SetupDepth(CLI::App& app) {
   app.add_option("--intrinsics", a->intrinsics, "fx,fy,cx,cy of image 0 (and of image 1 unless --intrinsics1)")->required();
   app.add_option("--intrinsics1", a->intrinsics1, "fx,fy,cx,cy of image 1");
   app.add_option("--pose", a->pose, "result JSON of `twoview pose` (cam1_from_cam0); estimated when absent");
-  app.add_option("--method", a->depth.method,
-                 "plane-sweep[:key=value,...] | triangulate[:flow=SPEC] | torchscript:PATH | file:PATH[,scale=S]")
-      ->capture_default_str();
-  app.add_option("--num-hypotheses", a->depth.num_hypotheses, "L, planes d_l = L * d_min / l")->capture_default_str();
-  app.add_option("--min-depth", a->depth.min_depth, "d_min at unit baseline (default: from triangulated SIFT matches)");
-  app.add_option("--max-size", a->max_size, "downsample so the longer side is at most PX (intrinsics follow)");
   app.add_option("--min-confidence", a->min_confidence, "leave less confident pixels out of cloud.ply and the COLMAP model")
       ->capture_default_str();
-  app.add_option("--refine-pose", a->depth.refine_pose,
-                 "polish the given pose on dense flow matches first: none | rotation (the directions the images observe; t kept) | full (R and t direction)")
-      ->capture_default_str();
-  app.add_option("--matcher", a->pipeline.matcher, "flow for pose estimation (without --pose) and --refine-pose")->capture_default_str();
-  app.add_option("--mask", a->pipeline.mask, "pose estimation without --pose: mask")->capture_default_str();
   app.add_option("--output-dir", a->output_dir, "output folder (replaced atomically)")->required();
-  AddEstimatorFlags(app, &a->estimator);
-  CLI::App* sub = &app;
-  return [a, sub]() {
-    a->min_depth_given = sub->count("--min-depth") > 0;
-    return RunDepth(*a);
-  };
+  a->depth_flags = std::make_unique<OptionFlags<DepthPipelineOptions>>(app, DepthPipelineOptions::Table(), "Depth");
+  a->pose_flags = std::make_unique<OptionFlags<PosePipelineOptions>>(
+      app, PosePipelineOptions::Table(), "Pose estimation (without --pose; --matcher also serves --refine-pose)",
+      std::set<std::string>{"baseline"});
+  return [a]() { return RunDepth(*a); };
 }
 
-CommandRegistrar reg{"depth", "dense depth of image 0 at unit baseline (plane sweep, triangulated flow, ...)",
-                     SetupDepth};
+TWOVIEW_REGISTER(Commands(), (CommandEntry{"depth", "dense depth of image 0 at unit baseline (plane sweep, triangulated flow, ...)", SetupDepth}))
 
 }  // namespace
 }  // namespace twoview::cli

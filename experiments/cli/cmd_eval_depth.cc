@@ -86,7 +86,7 @@ std::function<int()> SetupEvalDepth(CLI::App& app) {
   return [a]() { return RunEvalDepth(*a); };
 }
 
-CommandRegistrar reg{"eval-depth", "depth metrics (KITTI, DeMoN) of a depth map against ground truth", SetupEvalDepth};
+TWOVIEW_REGISTER(Commands(), (CommandEntry{"eval-depth", "depth metrics (KITTI, DeMoN) of a depth map against ground truth", SetupEvalDepth}))
 
 }  // namespace
 }  // namespace twoview::cli

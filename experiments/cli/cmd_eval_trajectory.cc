@@ -67,10 +67,7 @@ int Run(const Args& a) {
   return 0;
 }
 
-CommandRegistrar reg{
-    "eval-trajectory",
-    "KITTI odometry t_err/r_err and ATE RMSE of an estimated trajectory vs ground truth",
-    [](CLI::App& app) -> std::function<int()> {
+std::function<int()> SetupEvalTrajectory(CLI::App& app) {
       auto a = std::make_shared<Args>();
       app.add_option("--gt", a->gt, "ground-truth trajectory file")->required();
       app.add_option("--est", a->est, "estimated trajectory file");
@@ -93,7 +90,9 @@ CommandRegistrar reg{
       app.add_option("--step", a->step, "segment start every N GT frames")->capture_default_str();
       app.add_option("--output", a->output, "JSON output file (default stdout)");
       return [a] { return Run(*a); };
-    }};
+}
+
+TWOVIEW_REGISTER(Commands(), (CommandEntry{"eval-trajectory", "KITTI odometry t_err/r_err and ATE RMSE of an estimated trajectory vs ground truth", SetupEvalTrajectory}))
 
 }  // namespace
 }  // namespace twoview::cli

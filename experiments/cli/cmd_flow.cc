@@ -151,8 +151,7 @@ std::function<int()> SetupFlow(CLI::App& app) {
   };
 }
 
-CommandRegistrar reg{"flow", "dense optical flow of two images (write, visualize, evaluate)",
-                     SetupFlow};
+TWOVIEW_REGISTER(Commands(), (CommandEntry{"flow", "dense optical flow of two images (write, visualize, evaluate)", SetupFlow}))
 
 }  // namespace
 }  // namespace twoview::cli

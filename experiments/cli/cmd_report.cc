@@ -52,9 +52,7 @@ int Run(const Args& a) {
   return 0;
 }
 
-CommandRegistrar reg{
-    "report", "Tables (Markdown, LaTeX booktabs, CSV) of study results: median errors, AUC, failures",
-    [](CLI::App& app) -> std::function<int()> {
+std::function<int()> SetupReport(CLI::App& app) {
       auto a = std::make_shared<Args>();
       app.add_option("results", a->inputs, "results.jsonl files (shards are concatenated)");
       app.add_option("--reported", a->reported,
@@ -89,7 +87,9 @@ CommandRegistrar reg{
         a->columns_given = sub->count("--columns") > 0;
         return Run(*a);
       };
-    }};
+}
+
+TWOVIEW_REGISTER(Commands(), (CommandEntry{"report", "Tables (Markdown, LaTeX booktabs, CSV) of study results: median errors, AUC, failures", SetupReport}))
 
 }  // namespace
 }  // namespace twoview::cli

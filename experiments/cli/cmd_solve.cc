@@ -1,8 +1,10 @@
 // twoview solve: runs the robust estimator on the correspondences of a scene.json.
 #include "experiments/cli/command.h"
 #include "experiments/cli/common.h"
+#include "experiments/cli/option_flags.h"
 #include "experiments/io/pose_json.h"
 #include "experiments/io/scene_json.h"
+#include "geometry/pose/estimate_relative_pose.h"
 
 namespace twoview::cli {
 namespace {
@@ -10,15 +12,15 @@ namespace {
 std::function<int()> SetupSolve(CLI::App& app) {
   auto matches = std::make_shared<std::string>();
   auto output = std::make_shared<std::string>();
-  auto flags = std::make_shared<EstimatorFlags>();
   app.add_option("--matches", *matches, "scene.json (from twoview synth, or your own matches)")->required();
   app.add_option("--output", *output, "result JSON (stdout when absent)");
-  AddEstimatorFlags(app, flags.get());
+  auto flags = std::make_shared<OptionFlags<RelativePoseOptions>>(app, RelativePoseOptions::Table(), "Estimator");
   return [matches, output, flags]() {
+    RelativePoseOptions options;
+    flags->Apply(&options);
     const nlohmann::json in = ReadJsonFile(*matches);
     const SyntheticScene scene = SceneFromJson(in, *matches);
-    const PoseResult result =
-        EstimateRelativePose(scene.camera0, scene.camera1, scene.matches, ResolveEstimatorFlags(*flags));
+    const PoseResult result = EstimateRelativePose(scene.camera0, scene.camera1, scene.matches, options);
     std::optional<RelativePose> gt;
     if (in.contains("gt_cam1_from_cam0")) gt = scene.gt_cam1_from_cam0;
     // A pure-rotation ground truth has no translation direction: report only the rotation.
@@ -29,7 +31,7 @@ std::function<int()> SetupSolve(CLI::App& app) {
   };
 }
 
-CommandRegistrar reg{"solve", "estimate the relative pose from the matches of a scene.json", SetupSolve};
+TWOVIEW_REGISTER(Commands(), (CommandEntry{"solve", "estimate the relative pose from the matches of a scene.json", SetupSolve}))
 
 }  // namespace
 }  // namespace twoview::cli

@@ -49,9 +49,7 @@ int Run(const Args& a) {
   return 0;
 }
 
-CommandRegistrar reg{
-    "study", "Run a study config: datasets x methods grid, resumable, shardable, JSONL results",
-    [](CLI::App& app) -> std::function<int()> {
+std::function<int()> SetupStudy(CLI::App& app) {
       auto a = std::make_shared<Args>();
       app.add_option("--config", a->config, "study config (YAML or JSON)")->required();
       app.add_option("--jobs,-j", a->jobs, "worker threads")->capture_default_str();
@@ -66,7 +64,9 @@ CommandRegistrar reg{
       for (const std::string& t : DatasetTypes()) types += "\n  " + t;
       app.footer(types + "\nConfig format: docs/experiments.md");
       return [a] { return Run(*a); };
-    }};
+}
+
+TWOVIEW_REGISTER(Commands(), (CommandEntry{"study", "Run a study config: datasets x methods grid, resumable, shardable, JSONL results", SetupStudy}))
 
 }  // namespace
 }  // namespace twoview::cli

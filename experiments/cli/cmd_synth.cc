@@ -28,7 +28,7 @@ std::function<int()> SetupSynth(CLI::App& app) {
   };
 }
 
-CommandRegistrar reg{"synth", "write a synthetic two-view problem (scene.json)", SetupSynth};
+TWOVIEW_REGISTER(Commands(), (CommandEntry{"synth", "write a synthetic two-view problem (scene.json)", SetupSynth}))
 
 }  // namespace
 }  // namespace twoview::cli

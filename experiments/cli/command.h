@@ -1,29 +1,25 @@
-// Each `twoview` subcommand lives in its own cli/cmd_*.cc and registers itself here.
+// Each `twoview` subcommand lives in its own cli/cmd_*.cc and registers itself:
+//   TWOVIEW_REGISTER(Commands(), (CommandEntry{"pose", "what it does", SetupPose}))
 #pragma once
 
 #include <functional>
 #include <string>
-#include <vector>
 
 #include <CLI/CLI.hpp>
+
+#include "geometry/util/registry.h"
 
 namespace twoview::cli {
 
 // Adds the subcommand's options to `app` and returns the function that runs it (exit code).
 using CommandSetup = std::function<std::function<int()>(CLI::App& app)>;
 
-struct CommandInfo {
+struct CommandEntry {
   std::string name;
-  std::string description;
+  std::string help;
   CommandSetup setup;
 };
 
-std::vector<CommandInfo>& Registry();
-
-struct CommandRegistrar {
-  CommandRegistrar(std::string name, std::string description, CommandSetup setup) {
-    Registry().push_back({std::move(name), std::move(description), std::move(setup)});
-  }
-};
+Registry<CommandEntry>& Commands();
 
 }  // namespace twoview::cli

@@ -5,8 +5,8 @@
 #include "experiments/cli/command.h"
 
 namespace twoview::cli {
-std::vector<CommandInfo>& Registry() {
-  static std::vector<CommandInfo> registry;
+Registry<CommandEntry>& Commands() {
+  static Registry<CommandEntry> registry("command");
   return registry;
 }
 }  // namespace twoview::cli
@@ -16,8 +16,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "twoview 0.1.0");
   std::function<int()> run;
-  for (auto& info : twoview::cli::Registry()) {
-    CLI::App* sub = app.add_subcommand(info.name, info.description);
+  for (const auto& info : twoview::cli::Commands().entries()) {
+    CLI::App* sub = app.add_subcommand(info.name, info.help);
     auto runner = info.setup(*sub);
     sub->callback([&run, runner] { run = runner; });
   }

@@ -21,114 +21,18 @@ const char* ToString(GroundTruthMap::Kind kind) {
   return "depth";
 }
 
-std::vector<std::string> DatasetTypes() {
-  return {"pairs (SuperGlue/ScanNet list; path, images)",
-          "list (img0 img1 fx fy cx cy [T 16]; path, images)",
-          "tum (path, rgb, depth, groundtruth, intrinsics, gap, max_dt, max_gap, depth_max_dt)",
-          "strecha (path, cameras, images, pairs: adjacent|all)",
-          "middlebury-stereo (path, disparity_divisor, intrinsics, focal_factor)",
-          "middlebury-flow (path)",
-          "kitti (path, poses, calib, camera, gap)",
-          "kitti_eigen (path, split, ground_truth: velodyne|annotated, depth_root, subset: all|sfm, "
-          "sfm_mask, min_translation, velodyne_depth: x|z, image_ext, crop, offset)",
-          "demon (path, extract_dir, width, height)",
-          "synthetic (count, seed, scene, num_points, width, height, focal, noise_px, "
-          "outlier_ratio, min_depth, max_depth, baseline, max_rotation_deg)"};
+Registry<DatasetEntry>& Datasets() {
+  static Registry<DatasetEntry> registry("dataset type");
+  return registry;
 }
 
-namespace {
+std::vector<std::string> DatasetTypes() {
+  std::vector<std::string> lines;
+  for (const DatasetEntry& e : Datasets().entries()) lines.push_back(e.name + ": " + e.help);
+  return lines;
+}
 
 using datasets::OptionsReader;
-
-std::vector<DatasetPair> ReadByType(const std::string& type, OptionsReader& o,
-                                    const std::string& base_dir) {
-  auto path = [&](bool required) {
-    const std::string p = o.String("path", "");
-    if (p.empty() && required) throw std::invalid_argument(o.what() + ": option 'path' is required");
-    return p.empty() ? p : datasets::ResolvePath(base_dir, p);
-  };
-  if (type == "pairs" || type == "scannet" || type == "superglue") {
-    datasets::PairsListOptions opt;
-    opt.path = path(true);
-    opt.images_dir = o.String("images", "");
-    return datasets::ReadPairsList(opt);
-  }
-  if (type == "list") {
-    datasets::GenericListOptions opt;
-    opt.path = path(true);
-    opt.images_dir = o.String("images", "");
-    return datasets::ReadGenericList(opt);
-  }
-  if (type == "tum") {
-    datasets::TumOptions opt;
-    opt.path = path(true);
-    opt.rgb = o.String("rgb", "");
-    opt.depth = o.String("depth", "");
-    opt.groundtruth = o.String("groundtruth", "");
-    opt.intrinsics = o.String("intrinsics", "");
-    opt.gap = o.Int("gap", opt.gap);
-    opt.max_dt = o.Number("max_dt", opt.max_dt);
-    opt.max_gap = o.Number("max_gap", opt.max_gap);
-    opt.depth_max_dt = o.Number("depth_max_dt", opt.depth_max_dt);
-    return datasets::ReadTumRgbd(opt);
-  }
-  if (type == "strecha") {
-    datasets::StrechaOptions opt;
-    opt.path = path(true);
-    opt.cameras = o.String("cameras", "");
-    opt.images = o.String("images", "");
-    opt.pairs = o.String("pairs", opt.pairs);
-    return datasets::ReadStrecha(opt);
-  }
-  if (type == "middlebury-stereo") {
-    datasets::MiddleburyStereoOptions opt;
-    opt.path = path(true);
-    opt.disparity_divisor = o.Number("disparity_divisor", 0);
-    opt.intrinsics = o.String("intrinsics", "");
-    opt.focal_factor = o.Number("focal_factor", 0);
-    if (opt.focal_factor < 0) throw std::invalid_argument(o.what() + ": focal_factor must be positive");
-    return datasets::ReadMiddleburyStereo(opt);
-  }
-  if (type == "middlebury-flow") {
-    datasets::MiddleburyFlowOptions opt;
-    opt.path = path(true);
-    return datasets::ReadMiddleburyFlow(opt);
-  }
-  if (type == "kitti") {
-    datasets::KittiOdometryOptions opt;
-    opt.path = path(true);
-    opt.poses = o.String("poses", "");
-    opt.calib = o.String("calib", "");
-    opt.camera = o.Int("camera", opt.camera);
-    opt.gap = o.Int("gap", opt.gap);
-    return datasets::ReadKittiOdometry(opt);
-  }
-  if (type == "kitti_eigen") return datasets::ReadKittiEigen(datasets::KittiEigenOptionsFrom(o, base_dir));
-  if (type == "demon") return datasets::ReadDemon(datasets::DemonOptionsFrom(o, base_dir));
-  if (type == "synthetic") {
-    datasets::SyntheticDatasetOptions opt;
-    SyntheticSceneOptions& s = opt.scene;
-    opt.count = o.Int("count", opt.count);
-    s.seed = static_cast<uint64_t>(o.Int("seed", 0));
-    s.type = SceneTypeFromString(o.String("scene", ToString(s.type)));
-    s.num_points = o.Int("num_points", s.num_points);
-    s.width = o.Int("width", s.width);
-    s.height = o.Int("height", s.height);
-    s.focal = o.Number("focal", s.focal);
-    s.noise_px = o.Number("noise_px", s.noise_px);
-    s.outlier_ratio = o.Number("outlier_ratio", s.outlier_ratio);
-    s.min_depth = o.Number("min_depth", s.min_depth);
-    s.max_depth = o.Number("max_depth", s.max_depth);
-    s.baseline = o.Number("baseline", s.baseline);
-    s.max_rotation_deg = o.Number("max_rotation_deg", s.max_rotation_deg);
-    return datasets::MakeSyntheticDataset(opt);
-  }
-  throw std::invalid_argument(o.what() + ": unknown dataset type '" + type +
-                              "' (pairs|scannet|list|tum|strecha|middlebury-stereo|"
-                              "middlebury-flow|kitti|kitti_eigen|demon|synthetic)");
-}
-
-}  // namespace
 
 std::vector<DatasetPair> LoadDataset(const nlohmann::json& raw_config, const std::string& base_dir) {
   const nlohmann::json config = datasets::ExpandVariablesIn(raw_config, "dataset entry " + raw_config.dump());
@@ -144,7 +48,7 @@ std::vector<DatasetPair> LoadDataset(const nlohmann::json& raw_config, const std
   const int every = o.Int("every", 1);
   if (max_pairs < 0 || every < 1)
     throw std::invalid_argument(o.what() + ": max_pairs must be >= 0 and every >= 1");
-  std::vector<DatasetPair> all = ReadByType(type, o, base_dir);
+  std::vector<DatasetPair> all = Datasets().Get(type, o.what()).read(o, base_dir);
   o.RejectUnknown();
 
   std::vector<DatasetPair> pairs;

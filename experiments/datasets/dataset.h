@@ -4,6 +4,7 @@
 // (X1 = R X0 + t), with a unit translation and the metric length kept in gt_baseline.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "geometry/core/camera.h"
 #include "geometry/synthetic/synthetic_scene.h"
 #include "geometry/core/types.h"
+#include "geometry/util/registry.h"
 
 namespace twoview {
 
@@ -58,6 +60,21 @@ struct DatasetPair {
 // (experiments/datasets/path_variables.h). Paths are relative to `base_dir` unless absolute.
 // Throws std::invalid_argument naming the dataset and the option on an unknown type or key.
 std::vector<DatasetPair> LoadDataset(const nlohmann::json& config, const std::string& base_dir);
+
+namespace datasets {
+class OptionsReader;
+}
+
+// A dataset type of study configs: one reader file that registers itself,
+//   TWOVIEW_REGISTER(Datasets(), (DatasetEntry{"my-set", "what it is (its options)", ReadMine}))
+// where ReadMine reads its options from the entry (datasets/options_reader.h) and returns the
+// pairs; paths are relative to `base_dir` unless absolute.
+struct DatasetEntry {
+  std::string name;
+  std::string help;
+  std::function<std::vector<DatasetPair>(datasets::OptionsReader& options, const std::string& base_dir)> read;
+};
+Registry<DatasetEntry>& Datasets();
 
 // Types LoadDataset accepts, with their options, for `--help` and docs.
 std::vector<std::string> DatasetTypes();

@@ -180,4 +180,9 @@ std::vector<DatasetPair> ReadDemon(const DemonOptions& o) {
   return pairs;
 }
 
+TWOVIEW_REGISTER(Datasets(), (DatasetEntry{"demon", "DeMoN's HDF5 test sets (path, extract_dir, width, height)",
+                                           [](OptionsReader& o, const std::string& base_dir) {
+                                             return ReadDemon(DemonOptionsFrom(o, base_dir));
+                                           }}))
+
 }  // namespace twoview::datasets

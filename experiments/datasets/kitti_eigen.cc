@@ -278,4 +278,12 @@ std::vector<bool> ReadNpyMask(const std::string& path) {
   return mask;
 }
 
+TWOVIEW_REGISTER(Datasets(),
+                 (DatasetEntry{"kitti_eigen", "KITTI Eigen depth splits (path, split, ground_truth: velodyne|annotated, "
+                               "depth_root, subset: all|sfm, sfm_mask, min_translation, velodyne_depth: x|z, "
+                               "image_ext, crop, offset)",
+                               [](OptionsReader& o, const std::string& base_dir) {
+                                 return ReadKittiEigen(KittiEigenOptionsFrom(o, base_dir));
+                               }}))
+
 }  // namespace twoview::datasets

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "experiments/datasets/options_reader.h"
 #include "experiments/datasets/readers.h"
 #include "experiments/datasets/text_lines.h"
 #include "geometry/trajectory/trajectory_chain.h"
@@ -76,5 +77,17 @@ std::vector<DatasetPair> ReadKittiOdometry(const KittiOdometryOptions& options) 
   }
   return pairs;
 }
+
+TWOVIEW_REGISTER(Datasets(),
+                 (DatasetEntry{"kitti", "KITTI odometry sequence (path, poses, calib, camera, gap)",
+                               [](OptionsReader& o, const std::string& base_dir) {
+                                 KittiOdometryOptions opt;
+                                 opt.path = DatasetPath(o, base_dir);
+                                 opt.poses = o.String("poses", "");
+                                 opt.calib = o.String("calib", "");
+                                 opt.camera = o.Int("camera", opt.camera);
+                                 opt.gap = o.Int("gap", opt.gap);
+                                 return ReadKittiOdometry(opt);
+                               }}))
 
 }  // namespace twoview::datasets

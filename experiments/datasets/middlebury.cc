@@ -9,6 +9,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "experiments/datasets/options_reader.h"
 #include "experiments/datasets/readers.h"
 #include "experiments/datasets/text_lines.h"
 
@@ -201,5 +202,24 @@ std::vector<DatasetPair> ReadMiddleburyFlow(const MiddleburyFlowOptions& options
                                 ": no frame<k>.png + frame<k+1>.png + flow<k>.flo");
   return pairs;
 }
+
+TWOVIEW_REGISTER(Datasets(),
+                 (DatasetEntry{"middlebury-stereo", "Middlebury stereo scenes (path, disparity_divisor, intrinsics, focal_factor)",
+                               [](OptionsReader& o, const std::string& base_dir) {
+                                 MiddleburyStereoOptions opt;
+                                 opt.path = DatasetPath(o, base_dir);
+                                 opt.disparity_divisor = o.Number("disparity_divisor", 0);
+                                 opt.intrinsics = o.String("intrinsics", "");
+                                 opt.focal_factor = o.Number("focal_factor", 0);
+                                 if (opt.focal_factor < 0)
+                                   throw std::invalid_argument(o.what() + ": focal_factor must be positive");
+                                 return ReadMiddleburyStereo(opt);
+                               }}))
+TWOVIEW_REGISTER(Datasets(), (DatasetEntry{"middlebury-flow", "Middlebury flow sequences (path)",
+                                           [](OptionsReader& o, const std::string& base_dir) {
+                                             MiddleburyFlowOptions opt;
+                                             opt.path = DatasetPath(o, base_dir);
+                                             return ReadMiddleburyFlow(opt);
+                                           }}))
 
 }  // namespace twoview::datasets

@@ -1,5 +1,7 @@
 #include "experiments/datasets/options_reader.h"
 
+#include "experiments/datasets/text_lines.h"
+
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
@@ -76,6 +78,12 @@ bool OptionsReader::Bool(const std::string& key, bool fallback) {
 void OptionsReader::RejectUnknown() const {
   for (const auto& [key, value] : object_.items())
     if (!used_.count(key)) Bad(key, "is unknown");
+}
+
+std::string DatasetPath(OptionsReader& o, const std::string& base_dir, bool required) {
+  const std::string p = o.String("path", "");
+  if (p.empty() && required) throw std::invalid_argument(o.what() + ": option 'path' is required");
+  return p.empty() ? p : ResolvePath(base_dir, p);
 }
 
 }  // namespace twoview::datasets

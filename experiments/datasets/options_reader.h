@@ -36,6 +36,10 @@ class OptionsReader {
   std::set<std::string> used_;
 };
 
+// The entry's "path" resolved against the config's folder (empty when absent and not required;
+// throws naming the entry when required and absent).
+std::string DatasetPath(OptionsReader& o, const std::string& base_dir, bool required = true);
+
 // Number / bool parsing of a JSON value that may be a string; throws naming `what`.
 double JsonNumber(const nlohmann::json& v, const std::string& what);
 bool JsonBool(const nlohmann::json& v, const std::string& what);

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "experiments/datasets/options_reader.h"
 #include "experiments/datasets/readers.h"
 #include "experiments/datasets/text_lines.h"
 
@@ -102,5 +103,28 @@ std::vector<DatasetPair> ReadGenericList(const GenericListOptions& options) {
   }
   return pairs;
 }
+
+namespace {
+
+std::vector<DatasetPair> ReadPairsEntry(OptionsReader& o, const std::string& base_dir) {
+  PairsListOptions opt;
+  opt.path = DatasetPath(o, base_dir);
+  opt.images_dir = o.String("images", "");
+  return ReadPairsList(opt);
+}
+
+std::vector<DatasetPair> ReadListEntry(OptionsReader& o, const std::string& base_dir) {
+  GenericListOptions opt;
+  opt.path = DatasetPath(o, base_dir);
+  opt.images_dir = o.String("images", "");
+  return ReadGenericList(opt);
+}
+
+}  // namespace
+
+TWOVIEW_REGISTER(Datasets(), (DatasetEntry{"pairs", "SuperGlue/ScanNet pairs list (path, images)", ReadPairsEntry}))
+TWOVIEW_REGISTER(Datasets(), (DatasetEntry{"scannet", "= pairs", ReadPairsEntry}))
+TWOVIEW_REGISTER(Datasets(), (DatasetEntry{"superglue", "= pairs", ReadPairsEntry}))
+TWOVIEW_REGISTER(Datasets(), (DatasetEntry{"list", "img0 img1 fx fy cx cy [T 16] per line (path, images)", ReadListEntry}))
 
 }  // namespace twoview::datasets

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "experiments/datasets/options_reader.h"
 #include "experiments/datasets/readers.h"
 #include "experiments/datasets/text_lines.h"
 
@@ -88,5 +89,16 @@ std::vector<DatasetPair> ReadStrecha(const StrechaOptions& options) {
   }
   return pairs;
 }
+
+TWOVIEW_REGISTER(Datasets(),
+                 (DatasetEntry{"strecha", "Strecha-style .camera files (path, cameras, images, pairs: adjacent|all)",
+                               [](OptionsReader& o, const std::string& base_dir) {
+                                 StrechaOptions opt;
+                                 opt.path = DatasetPath(o, base_dir);
+                                 opt.cameras = o.String("cameras", "");
+                                 opt.images = o.String("images", "");
+                                 opt.pairs = o.String("pairs", opt.pairs);
+                                 return ReadStrecha(opt);
+                               }}))
 
 }  // namespace twoview::datasets

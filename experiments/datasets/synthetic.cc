@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "experiments/datasets/options_reader.h"
 #include "experiments/datasets/readers.h"
 
 namespace twoview::datasets {
@@ -23,5 +24,27 @@ std::vector<DatasetPair> MakeSyntheticDataset(const SyntheticDatasetOptions& opt
   }
   return pairs;
 }
+
+TWOVIEW_REGISTER(Datasets(),
+                 (DatasetEntry{"synthetic", "synthetic scenes, no images (count, seed, scene, num_points, width, height, "
+                               "focal, noise_px, outlier_ratio, min_depth, max_depth, baseline, max_rotation_deg)",
+                               [](OptionsReader& o, const std::string&) {
+                                 SyntheticDatasetOptions opt;
+                                 SyntheticSceneOptions& s = opt.scene;
+                                 opt.count = o.Int("count", opt.count);
+                                 s.seed = static_cast<uint64_t>(o.Int("seed", 0));
+                                 s.type = SceneTypeFromString(o.String("scene", ToString(s.type)));
+                                 s.num_points = o.Int("num_points", s.num_points);
+                                 s.width = o.Int("width", s.width);
+                                 s.height = o.Int("height", s.height);
+                                 s.focal = o.Number("focal", s.focal);
+                                 s.noise_px = o.Number("noise_px", s.noise_px);
+                                 s.outlier_ratio = o.Number("outlier_ratio", s.outlier_ratio);
+                                 s.min_depth = o.Number("min_depth", s.min_depth);
+                                 s.max_depth = o.Number("max_depth", s.max_depth);
+                                 s.baseline = o.Number("baseline", s.baseline);
+                                 s.max_rotation_deg = o.Number("max_rotation_deg", s.max_rotation_deg);
+                                 return MakeSyntheticDataset(opt);
+                               }}))
 
 }  // namespace twoview::datasets

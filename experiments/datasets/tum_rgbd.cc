@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "experiments/datasets/options_reader.h"
 #include "experiments/datasets/readers.h"
 #include "experiments/datasets/text_lines.h"
 #include "geometry/trajectory/trajectory_chain.h"
@@ -143,5 +144,22 @@ std::vector<DatasetPair> ReadTumRgbd(const TumOptions& options) {
   }
   return pairs;
 }
+
+TWOVIEW_REGISTER(Datasets(),
+                 (DatasetEntry{"tum", "TUM RGB-D sequence (path, rgb, depth, groundtruth, intrinsics, gap, max_dt, max_gap, "
+                               "depth_max_dt)",
+                               [](OptionsReader& o, const std::string& base_dir) {
+                                 TumOptions opt;
+                                 opt.path = DatasetPath(o, base_dir);
+                                 opt.rgb = o.String("rgb", "");
+                                 opt.depth = o.String("depth", "");
+                                 opt.groundtruth = o.String("groundtruth", "");
+                                 opt.intrinsics = o.String("intrinsics", "");
+                                 opt.gap = o.Int("gap", opt.gap);
+                                 opt.max_dt = o.Number("max_dt", opt.max_dt);
+                                 opt.max_gap = o.Number("max_gap", opt.max_gap);
+                                 opt.depth_max_dt = o.Number("depth_max_dt", opt.depth_max_dt);
+                                 return ReadTumRgbd(opt);
+                               }}))
 
 }  // namespace twoview::datasets

@@ -71,15 +71,37 @@ nlohmann::json DepthMetricsToJson(const DepthMetrics& m) {
   return j;
 }
 
+const OptionTable<DepthPipelineOptions>& DepthPipelineOptions::Table() {
+  using O = DepthPipelineOptions;
+  static const OptionTable<O> table =
+      OptionTable<O>()
+          .Add("method", &O::method,
+               "depth method: " + DepthEstimators().Known("|") + " (plane-sweep[:key=value,...], "
+               "triangulate[:flow=SPEC], torchscript:PATH, file:PATH[,scale=S])",
+               [](const std::string& spec) {
+                 const std::string name = spec.substr(0, spec.find(':'));
+                 return DepthEstimators().Find(name) ? std::string()
+                                                      : "unknown depth method '" + spec + "' (known: " +
+                                                            DepthEstimators().Known() + ")";
+               })
+          .Add("num_hypotheses", &O::num_hypotheses, "L, planes d_l = L * d_min / l", AtLeast(2))
+          .Add("min_depth", &O::min_depth, "d_min at unit baseline; 0 = from triangulated SIFT matches",
+               NonNegative())
+          .Add("refine_pose", &O::refine_pose,
+               "polish the given pose on dense flow matches first: none | rotation (the directions the "
+               "images observe; t kept) | full (R and t direction)",
+               [](const std::string& v) {
+                 return v == "none" || v == "rotation" || v == "full"
+                            ? std::string()
+                            : "must be none, rotation or full, got '" + v + "'";
+               });
+  return table;
+}
+
 void DepthPipelineOptions::Validate() const {
-  if (num_hypotheses < 2)
-    throw std::invalid_argument("--num-hypotheses: must be at least 2, got " + std::to_string(num_hypotheses));
-  if (min_depth < 0 || !std::isfinite(min_depth))
-    throw std::invalid_argument("--min-depth: must be positive, got " + std::to_string(min_depth));
-  if (refine_pose != "none" && refine_pose != "rotation" && refine_pose != "full")
-    throw std::invalid_argument("--refine-pose: must be none, rotation or full, got '" + refine_pose + "'");
+  Table().Validate(*this);
   if (!IsFlowMatcherSpec(matcher))
-    throw std::invalid_argument("--matcher '" + matcher + "': the depth path needs a dense flow matcher");
+    throw std::invalid_argument("matcher '" + matcher + "': the depth path needs a dense flow matcher");
 }
 
 DepthPipelineOutput RunDepthPipeline(const cv::Mat& image0, const cv::Mat& image1, const Camera& camera0,

@@ -12,6 +12,7 @@
 #include "geometry/core/camera.h"
 #include "geometry/metrics/depth_metrics.h"
 #include "geometry/core/types.h"
+#include "geometry/util/options.h"
 #include "learned/depth/depth_estimator.h"
 
 namespace twoview {
@@ -24,6 +25,9 @@ struct DepthPipelineOptions {
   std::string matcher = "dis";         // flow for refine_pose and the d_min fallback
   // Throws std::invalid_argument naming the option.
   void Validate() const;
+
+  // method, num_hypotheses, min_depth, refine_pose (matcher is the pose pipeline's).
+  static const OptionTable<DepthPipelineOptions>& Table();
 };
 
 struct DepthPipelineOutput {

@@ -10,8 +10,13 @@
 #include <opencv2/imgproc.hpp>
 
 #include "baselines/baseline.h"
+#include "experiments/io/options_json.h"
 #include "experiments/io/pose_json.h"
+#include "learned/flow/flow_matcher.h"
+#include "learned/masks/match_mask.h"
 #include "learned/matching/compute_matches.h"
+#include "learned/sparse/sparse_matcher.h"
+#include "geometry/pose/estimate_relative_pose.h"
 
 namespace twoview {
 namespace {
@@ -25,7 +30,46 @@ std::string SizeText(const cv::Mat& m) { return std::to_string(m.cols) + "x" + s
 
 nlohmann::json CameraJson(const Camera& c) { return {c.fx, c.fy, c.cx, c.cy}; }
 
+std::string CheckMatcher(const std::string& spec) {
+  if (IsFlowMatcherSpec(spec) || IsSparseMatcherSpec(spec)) return "";
+  return "unknown matcher '" + spec + "' (dense: " + FlowMatchers().Known() + "; sparse: " + SparseMatchers().Known() + ")";
+}
+
+std::string CheckMask(const std::string& spec) {
+  try {
+    MaskSpec::Parse(spec);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string CheckBaseline(const std::string& name) {
+  if (name.empty() || Baselines().Find(name)) return "";
+  return "unknown baseline '" + name + "' (known: " + Baselines().Known() + ")";
+}
+
 }  // namespace
+
+const OptionTable<PosePipelineOptions>& PosePipelineOptions::Table() {
+  using O = PosePipelineOptions;
+  static const OptionTable<O> table =
+      OptionTable<O>()
+          .Add("matcher", &O::matcher,
+               "dense flow (" + FlowMatchers().Known("|") + ") or sparse matcher (" + SparseMatchers().Known("|") +
+                   "), with :key=value parameters",
+               CheckMatcher)
+          .Add("mask", &O::mask,
+               "mask of reliable flow matches, components joined by +: " + MaskComponents().Known("|") +
+                   " (dense matchers only)")
+          .Add("baseline", &O::baseline, "run a baseline instead of our estimator: " + Baselines().Known("|"),
+               CheckBaseline)
+          .Add("max_size", &O::max_size, "downsample so the longer side is at most PX (intrinsics follow); 0 = keep",
+               AtLeast(0))
+          .Include(&O::estimator, RelativePoseOptions::Table())
+          .Require({"mask"}, [](const O& o) { return IsFlowMatcherSpec(o.matcher) ? CheckMask(o.mask) : ""; });
+  return table;
+}
 
 cv::Mat ReadImageOrThrow(const std::string& path, const std::string& what) {
   if (path.empty()) throw std::invalid_argument(what + ": no image path given");
@@ -49,7 +93,7 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePip
                                 " differs from --image0 " + input.image0_path + " (" + SizeText(original0) + ")");
   input.camera0.Validate("--intrinsics");
   input.camera1.Validate("--intrinsics1");
-  if (options.max_size < 0) throw std::invalid_argument("--max-size: must be positive, got " + std::to_string(options.max_size));
+  PosePipelineOptions::Table().Validate(options);
 
   // Downsample so that the longer side is at most max_size; intrinsics follow, the pose is
   // unaffected.
@@ -90,33 +134,11 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePip
   std::optional<RelativePose> gt = input.gt_cam1_from_cam0;
   out.json = PoseResultToJson(result, gt);
   out.json["method"] = method;
-  out.json["estimator"] = {{"threshold_px", options.estimator.ransac.threshold_px},
-                           {"seed", options.estimator.ransac.seed},
-                           {"refine", options.estimator.refine.enabled}};
+  out.json["estimator"] = OptionsToJson(RelativePoseOptions::Table(), options.estimator);
   out.json["images"] = {{"image0", input.image0_path}, {"image1", input.image1_path},
                         {"width", image0.cols}, {"height", image0.rows}, {"scale", scale}};
   out.json["intrinsics"] = {{"camera0", CameraJson(cam0)}, {"camera1", CameraJson(cam1)}};
   return out;
-}
-
-double DownsampleToMaxSize(int max_size, cv::Mat* image0, cv::Mat* image1, Camera* camera0, Camera* camera1) {
-  double scale = 1.0;
-  const int longer = std::max(image0->cols, image0->rows);
-  if (max_size > 0 && longer > max_size) {
-    const double s = static_cast<double>(max_size) / longer;
-    const cv::Size size(static_cast<int>(std::lround(image0->cols * s)), static_cast<int>(std::lround(image0->rows * s)));
-    scale = static_cast<double>(size.width) / image0->cols;
-    cv::Mat small0, small1;
-    cv::resize(*image0, small0, size, 0, 0, cv::INTER_AREA);
-    cv::resize(*image1, small1, size, 0, 0, cv::INTER_AREA);
-    *image0 = small0;
-    *image1 = small1;
-    *camera0 = camera0->Scaled(scale);
-    *camera1 = camera1->Scaled(scale);
-  }
-  camera0->width = camera1->width = image0->cols;
-  camera0->height = camera1->height = image0->rows;
-  return scale;
 }
 
 }  // namespace twoview

@@ -10,7 +10,9 @@
 
 #include "geometry/core/camera.h"
 #include "geometry/pose/estimate_relative_pose.h"
+#include "geometry/util/options.h"
 #include "geometry/core/types.h"
+#include "learned/image/resize.h"
 
 namespace twoview {
 
@@ -22,6 +24,9 @@ struct PosePipelineOptions {
   std::string baseline;          // empty = our pipeline
   int max_size = 0;              // longer image side after downsampling, 0 = keep
   RelativePoseOptions estimator;
+
+  // matcher, mask, baseline, max_size and every estimator option (RelativePoseOptions).
+  static const OptionTable<PosePipelineOptions>& Table();
 };
 
 struct PosePipelineInput {
@@ -42,10 +47,5 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input,
 
 // Reads an image (8-bit, colour kept); throws naming the path when missing or unreadable.
 cv::Mat ReadImageOrThrow(const std::string& path, const std::string& what);
-
-// Downsamples both images (INTER_AREA) so the longer side of image 0 is at most max_size
-// (0 = keep) and scales the intrinsics with them; sets the cameras' width and height to the
-// result. Returns the scale (new width / old width). Images of equal size expected.
-double DownsampleToMaxSize(int max_size, cv::Mat* image0, cv::Mat* image1, Camera* camera0, Camera* camera1);
 
 }  // namespace twoview

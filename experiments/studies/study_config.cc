@@ -10,6 +10,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "experiments/datasets/options_reader.h"
+#include "experiments/io/options_json.h"
 #include "experiments/datasets/text_lines.h"
 #include "learned/depth/depth_estimator.h"
 #include "learned/flow/flow_matcher.h"
@@ -40,17 +41,6 @@ nlohmann::ordered_json NodeToJson(const YAML::Node& node) {
 }
 
 nlohmann::json ToJson(const nlohmann::ordered_json& j) { return nlohmann::json::parse(j.dump()); }
-
-RobustLoss LossFromString(const std::string& s, const std::string& what) {
-  if (s == "none") return RobustLoss::kNone;
-  if (s == "huber") return RobustLoss::kHuber;
-  if (s == "cauchy") return RobustLoss::kCauchy;
-  throw std::invalid_argument(what + ": loss must be none, huber or cauchy, got '" + s + "'");
-}
-
-const char* LossName(RobustLoss l) {
-  return l == RobustLoss::kNone ? "none" : l == RobustLoss::kHuber ? "huber" : "cauchy";
-}
 
 std::string ScalarText(const nlohmann::ordered_json& v) {
   return v.is_string() ? v.get<std::string>() : v.dump();
@@ -93,6 +83,21 @@ std::string Substitute(std::string name, const nlohmann::ordered_json& combo) {
 
 }  // namespace
 
+const OptionTable<DepthEvaluation>& DepthEvaluation::Table() {
+  using O = DepthEvaluation;
+  static const OptionTable<O> table =
+      OptionTable<O>()
+          .Add("depth_pose", &O::pose, "pose of a depth method: gt | estimated (matcher, mask, ... apply)",
+               [](const std::string& v) {
+                 return v == "gt" || v == "estimated" ? std::string() : "must be gt or estimated, got '" + v + "'";
+               })
+          .Add("depth_scale", &O::scale, "scale of the unit-baseline depth: median (per image) | gt (|t_gt|)",
+               [](const std::string& v) {
+                 return v == "median" || v == "gt" ? std::string() : "must be median or gt, got '" + v + "'";
+               });
+  return table;
+}
+
 nlohmann::ordered_json YamlToJson(const std::string& text, const std::string& what) {
   try {
     return NodeToJson(YAML::Load(text));
@@ -126,52 +131,33 @@ std::vector<nlohmann::ordered_json> ExpandGrid(const nlohmann::ordered_json& ent
 
 StudyMethod ResolveMethod(const nlohmann::ordered_json& entry, const std::string& what) {
   const nlohmann::json j = ToJson(entry);
-  datasets::OptionsReader o(j, what);
+  if (!j.is_object()) throw std::invalid_argument(what + ": a method must be a mapping");
   StudyMethod m;
   PosePipelineOptions& p = m.options;
-  RelativePoseOptions& e = p.estimator;
-  m.name = o.String("name", "");
-  p.matcher = o.String("matcher", p.matcher);
-  p.mask = o.String("mask", p.mask);
-  p.baseline = o.String("baseline", p.baseline);
-  m.max_size_set = o.Has("max_size");
-  p.max_size = o.Int("max_size", p.max_size);
-  e.ransac.threshold_px = o.Number("threshold_px", e.ransac.threshold_px);
-  e.ransac.seed = static_cast<uint64_t>(o.Number("seed", static_cast<double>(e.ransac.seed)));
-  e.ransac.confidence = o.Number("confidence", e.ransac.confidence);
-  e.ransac.min_iterations = o.Int("min_iterations", e.ransac.min_iterations);
-  e.ransac.max_iterations = o.Int("max_iterations", e.ransac.max_iterations);
-  e.ransac.local_optimization = o.Bool("local_optimization", e.ransac.local_optimization);
-  e.ransac.use_prosac = o.Bool("prosac", e.ransac.use_prosac);
-  e.refine.enabled = o.Bool("refine", e.refine.enabled);
-  e.refine.loss = LossFromString(o.String("loss", LossName(e.refine.loss)), what);
-  e.refine.loss_scale_px = o.Number("loss_scale_px", e.refine.loss_scale_px);
-  e.refine.threshold_factor = o.Number("refine_threshold_factor", e.refine.threshold_factor);
-  e.refine.max_iterations = o.Int("refine_max_iterations", e.refine.max_iterations);
-  e.degeneracy.min_matches = o.Int("min_matches", e.degeneracy.min_matches);
-  e.degeneracy.min_inliers = o.Int("min_inliers", e.degeneracy.min_inliers);
-  e.degeneracy.rotation_inlier_ratio = o.Number("rotation_inlier_ratio", e.degeneracy.rotation_inlier_ratio);
-  e.degeneracy.min_median_triangulation_angle_deg =
-      o.Number("min_triangulation_angle_deg", e.degeneracy.min_median_triangulation_angle_deg);
-  e.degeneracy.planar_inlier_ratio = o.Number("planar_inlier_ratio", e.degeneracy.planar_inlier_ratio);
-  m.is_depth = o.Has("depth");
-  m.depth.method = o.String("depth", m.depth.method);
-  const std::string depth_pose = o.String("depth_pose", "gt");
-  const std::string depth_scale = o.String("depth_scale", "median");
-  m.depth.refine_pose = o.String("refine_pose", m.depth.refine_pose);
-  m.depth.num_hypotheses = o.Int("num_hypotheses", m.depth.num_hypotheses);
-  m.depth.min_depth = o.Number("min_depth", m.depth.min_depth);
-  o.RejectUnknown();
-  if (!m.is_depth && (o.Has("depth_pose") || o.Has("depth_scale") || o.Has("refine_pose") ||
-                      o.Has("num_hypotheses") || o.Has("min_depth")))
-    throw std::invalid_argument(what + ": depth_pose, depth_scale, refine_pose, num_hypotheses and min_depth "
-                                "need a 'depth' method");
-  if (depth_scale != "median" && depth_scale != "gt")
-    throw std::invalid_argument(what + ": depth_scale must be median or gt, got '" + depth_scale + "'");
-  m.depth_gt_scale = depth_scale == "gt";
-  if (depth_pose != "gt" && depth_pose != "estimated")
-    throw std::invalid_argument(what + ": depth_pose must be gt or estimated, got '" + depth_pose + "'");
-  m.depth_gt_pose = depth_pose == "gt";
+  std::set<std::string> used = {"name"};
+  OptionsFromJson(PosePipelineOptions::Table(), j, &p, what, &used);
+  m.max_size_set = j.contains("max_size");
+  m.is_depth = j.contains("depth");
+  if (m.is_depth) {
+    nlohmann::json depth = j;
+    depth["method"] = j["depth"];  // a depth method is named by its `depth` key
+    depth.erase("depth");
+    OptionsFromJson(DepthPipelineOptions::Table(), depth, &m.depth, what, &used);
+    used.insert("depth");
+    used.erase("method");
+  }
+  DepthEvaluation eval;
+  OptionsFromJson(DepthEvaluation::Table(), j, &eval, what, &used);
+  for (const auto& [key, value] : j.items()) {
+    if (used.count(key)) continue;
+    if (!m.is_depth && (DepthPipelineOptions::Table().Has(key) || DepthEvaluation::Table().Has(key)))
+      throw std::invalid_argument(what + ": " + key + ": needs a 'depth' method");
+    throw std::invalid_argument(what + ": unknown key '" + key + "'");
+  }
+  if (!m.is_depth && (j.contains("depth_pose") || j.contains("depth_scale")))
+    throw std::invalid_argument(what + ": depth_pose and depth_scale need a 'depth' method");
+  m.depth_gt_scale = eval.scale == "gt";
+  m.depth_gt_pose = eval.pose == "gt";
   if (m.is_depth) {
     if (!p.baseline.empty()) throw std::invalid_argument(what + ": a depth method cannot have a baseline");
     if (IsFlowMatcherSpec(p.matcher)) m.depth.matcher = p.matcher;
@@ -183,49 +169,17 @@ StudyMethod ResolveMethod(const nlohmann::ordered_json& entry, const std::string
     }
   }
 
-  if (!(e.ransac.threshold_px > 0)) throw std::invalid_argument(what + ": threshold_px must be positive");
-  if (p.max_size < 0) throw std::invalid_argument(what + ": max_size must be >= 0");
-  if (!p.baseline.empty()) {
-    const auto names = BaselineNames();
-    if (std::find(names.begin(), names.end(), p.baseline) == names.end()) {
-      std::string known;
-      for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
-      throw std::invalid_argument(what + ": unknown baseline '" + p.baseline + "' (known: " + known + ")");
-    }
-  }
-  if (!IsFlowMatcherSpec(p.matcher) && !IsSparseMatcherSpec(p.matcher))
-    throw std::invalid_argument(what + ": unknown matcher '" + p.matcher + "'");
-  if (IsFlowMatcherSpec(p.matcher)) MaskSpec::Parse(p.mask);  // throws on a bad mask
-
-  m.params = {{"matcher", p.matcher},
-              {"mask", IsSparseMatcherSpec(p.matcher) && p.baseline.empty() ? "-" : p.mask},
-              {"baseline", p.baseline},
-              {"max_size", p.max_size},
-              {"threshold_px", e.ransac.threshold_px},
-              {"seed", e.ransac.seed},
-              {"confidence", e.ransac.confidence},
-              {"min_iterations", e.ransac.min_iterations},
-              {"max_iterations", e.ransac.max_iterations},
-              {"local_optimization", e.ransac.local_optimization},
-              {"prosac", e.ransac.use_prosac},
-              {"refine", e.refine.enabled},
-              {"loss", LossName(e.refine.loss)},
-              {"loss_scale_px", e.refine.loss_scale_px},
-              {"refine_threshold_factor", e.refine.threshold_factor},
-              {"refine_max_iterations", e.refine.max_iterations},
-              {"min_matches", e.degeneracy.min_matches},
-              {"min_inliers", e.degeneracy.min_inliers},
-              {"rotation_inlier_ratio", e.degeneracy.rotation_inlier_ratio},
-              {"min_triangulation_angle_deg", e.degeneracy.min_median_triangulation_angle_deg},
-              {"planar_inlier_ratio", e.degeneracy.planar_inlier_ratio}};
+  nlohmann::ordered_json params = OptionsToJson(PosePipelineOptions::Table(), p);
+  if (IsSparseMatcherSpec(p.matcher) && p.baseline.empty()) params["mask"] = "-";
   if (m.is_depth) {
-    m.params["depth"] = m.depth.method;
-    m.params["depth_pose"] = depth_pose;
-    m.params["depth_scale"] = depth_scale;
-    m.params["refine_pose"] = m.depth.refine_pose;
-    m.params["num_hypotheses"] = m.depth.num_hypotheses;
-    m.params["min_depth"] = m.depth.min_depth;
+    const nlohmann::json d = OptionsToJson(DepthPipelineOptions::Table(), m.depth);
+    params["depth"] = d["method"];
+    for (const auto& [key, value] : d.items())
+      if (key != "method") params[key] = value;
+    const nlohmann::json e = OptionsToJson(DepthEvaluation::Table(), eval);
+    for (const auto& [key, value] : e.items()) params[key] = value;
   }
+  m.params = ToJson(params);
   return m;
 }
 

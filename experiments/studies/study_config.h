@@ -15,11 +15,10 @@
 //       depth_pose: gt                      # gt (default) | estimated (matcher, mask, ... apply)
 //       refine_pose: rotation               # none | rotation | full (experiments/pipelines/depth_pipeline.h)
 //
-// Method keys: matcher, mask, baseline, max_size, threshold_px, seed, confidence,
-// min_iterations, max_iterations, local_optimization, prosac, refine, loss (none|huber|
-// cauchy), loss_scale_px, refine_threshold_factor, refine_max_iterations, min_matches,
-// min_inliers, rotation_inlier_ratio, min_triangulation_angle_deg, planar_inlier_ratio;
-// depth methods also: depth, depth_pose, depth_scale, refine_pose, num_hypotheses, min_depth.
+// Method keys: every key of PosePipelineOptions::Table() (matcher, mask, baseline, max_size and
+// the estimator's: threshold_px, seed, solver, refine, refine_loss, ...; `twoview pose --help`
+// lists them as flags); depth methods also: depth (the method), num_hypotheses, min_depth,
+// refine_pose (DepthPipelineOptions::Table()), depth_pose, depth_scale (DepthEvaluation).
 // A dataset's max_size applies to methods that do not set max_size themselves.
 #pragma once
 
@@ -32,6 +31,13 @@
 #include "experiments/pipelines/pose_pipeline.h"
 
 namespace twoview {
+
+// How a depth method of a study is evaluated (keys depth_pose, depth_scale).
+struct DepthEvaluation {
+  std::string pose = "gt";       // gt | estimated
+  std::string scale = "median";  // median | gt
+  static const OptionTable<DepthEvaluation>& Table();
+};
 
 struct StudyMethod {
   std::string name;

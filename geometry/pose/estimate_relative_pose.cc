@@ -16,23 +16,6 @@
 
 namespace twoview {
 
-const OptionTable<RelativePoseOptions>& RelativePoseOptions::Table() {
-  using O = RelativePoseOptions;
-  static const OptionTable<O> table =
-      OptionTable<O>()
-          .Include(&O::ransac, RansacOptions::Table())
-          .Add("solver", &O::solver,
-               "minimal solver inside RANSAC: " + EssentialSolvers().Known("|"),
-               [](const std::string& name) {
-                 return EssentialSolvers().Find(name)
-                            ? std::string()
-                            : "unknown solver '" + name + "' (known: " + EssentialSolvers().Known() + ")";
-               })
-          .Include(&O::refine, RefineOptions::Table())
-          .Include(&O::degeneracy, DegeneracyOptions::Table());
-  return table;
-}
-
 namespace {
 
 void ValidateInput(const Camera& cam0, const Camera& cam1, const Correspondences& matches,

@@ -7,22 +7,10 @@
 
 #include "geometry/core/camera.h"
 #include "geometry/core/types.h"
-#include "geometry/pose/degeneracy.h"
-#include "geometry/refine/refine_relative_pose.h"
-#include "geometry/robust/ransac_options.h"
-#include "geometry/util/options.h"
+#include "geometry/pose/relative_pose_options.h"
 
 namespace twoview {
 
-struct RelativePoseOptions {
-  RansacOptions ransac;
-  std::string solver = "stewenius";  // a name of EssentialSolvers()
-  RefineOptions refine;
-  DegeneracyOptions degeneracy;
-
-  // Every field above, with flat keys (threshold_px, solver, refine_loss, min_inliers, ...).
-  static const OptionTable<RelativePoseOptions>& Table();
-};
 
 // Estimates cam1_from_cam0 from pixel correspondences. Never throws on degenerate geometry
 // (that is a status); throws std::invalid_argument on invalid input (sizes differ, NaN, bad

@@ -15,7 +15,7 @@
 #pragma once
 
 #include "geometry/core/camera.h"
-#include "geometry/pose/estimate_relative_pose.h"
+#include "geometry/refine/refine_relative_pose.h"
 #include "geometry/core/types.h"
 
 namespace twoview {

@@ -14,6 +14,7 @@ struct SpecParams {
   std::string name;                           // part before ':'
   std::map<std::string, std::string> values;  // key -> value as written
   std::string text;                           // the whole spec, for error messages
+  std::string argument;                       // for "name:PATH" entries: everything after ':'
 
   // Throws std::invalid_argument naming the spec when a key is not in `allowed`.
   void CheckKeys(const std::set<std::string>& allowed) const;
@@ -28,11 +29,10 @@ struct SpecParams {
 SpecParams ParseSpecParams(const std::string& text, const std::string& what);
 
 // The options of a spec component from its key=value pairs, read through the component's
-// options table (defaults from T{}). Unknown keys and bad values throw std::invalid_argument
+// options table, starting from `options` (SpecOptions: from T{}). Unknown keys and bad values throw std::invalid_argument
 // "<what> '<spec>': ..." naming the key and the allowed ones.
 template <class T>
-T SpecOptions(const OptionTable<T>& table, const SpecParams& spec, const std::string& what) {
-  T options;
+T SpecOptionsFrom(const OptionTable<T>& table, const SpecParams& spec, const std::string& what, T options) {
   for (const auto& [key, value] : spec.values) {
     if (!table.Has(key)) {
       std::string allowed;
@@ -48,6 +48,11 @@ T SpecOptions(const OptionTable<T>& table, const SpecParams& spec, const std::st
   }
   table.Validate(options, [&](const std::string& key) { return what + " '" + spec.text + "': " + key; });
   return options;
+}
+
+template <class T>
+T SpecOptions(const OptionTable<T>& table, const SpecParams& spec, const std::string& what) {
+  return SpecOptionsFrom(table, spec, what, T{});
 }
 
 // "name:key=value,..." with every field of the table (as result files record a component).

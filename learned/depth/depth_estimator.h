@@ -3,6 +3,7 @@
 // Depth is at unit baseline: the pose's translation is normalized to |t| = 1.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -12,6 +13,9 @@
 
 #include "geometry/core/camera.h"
 #include "geometry/core/types.h"
+#include "geometry/util/registry.h"
+#include "geometry/util/spec_params.h"
+#include "learned/image/image_convert.h"
 
 namespace twoview {
 
@@ -46,20 +50,25 @@ class DepthEstimator {
   virtual bool UsesHypotheses() const { return true; }
 };
 
+// A registered depth estimator: "name[:key=value,...]", or "name:ARGUMENT" for entries that
+// take a path (spec.argument). One file that registers itself:
+//   TWOVIEW_REGISTER(DepthEstimators(), (DepthEstimatorEntry{"my-depth", "what it is", false, Make}))
+struct DepthEstimatorEntry {
+  std::string name;
+  std::string help;
+  bool takes_path = false;
+  std::function<std::unique_ptr<DepthEstimator>(const SpecParams&)> make;
+};
+Registry<DepthEstimatorEntry>& DepthEstimators();
+
 // "plane-sweep[:key=value,...]", "triangulate[:flow=dis]", "torchscript:PATH",
 // "file:PATH[,scale=S]" (PFM, NPY or 16-bit PNG divided by S). Throws std::invalid_argument
 // for an unknown spec; "torchscript:" throws when the build has no libtorch.
 std::unique_ptr<DepthEstimator> MakeDepthEstimator(const std::string& spec);
 
-// Implemented in depth_torchscript_torch.cc (built only with libtorch).
-std::unique_ptr<DepthEstimator> MakeTorchScriptDepthEstimator(const std::string& path);
-
 // 255 where the depth is finite and > 0, else 0. (cv::compare(m, m, CMP_NE) does not flag
 // NaN reliably on the vectorized path, so masks of unknown depth go through this.)
 cv::Mat ValidDepthMask(const cv::Mat& depth);
 int CountValidDepth(const cv::Mat& depth);
-
-// Converts an 8-bit BGR/gray image to CV_32FC1 gray in [0, 255].
-cv::Mat ToGrayFloat(const cv::Mat& image);
 
 }  // namespace twoview

@@ -139,10 +139,14 @@ class TorchScriptDepth : public DepthEstimator {
   torch::jit::script::Module module_;
 };
 
-}  // namespace
-
 std::unique_ptr<DepthEstimator> MakeTorchScriptDepthEstimator(const std::string& path) {
   return std::make_unique<TorchScriptDepth>(path);
 }
+
+}  // namespace
+
+TWOVIEW_REGISTER(DepthEstimators(),
+                 (DepthEstimatorEntry{"torchscript", "a TorchScript depth model: torchscript:MODEL.pt", true,
+                                      [](const SpecParams& spec) { return MakeTorchScriptDepthEstimator(spec.argument); }}))
 
 }  // namespace twoview

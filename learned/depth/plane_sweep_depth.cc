@@ -596,4 +596,10 @@ DepthMap PlaneSweepDepth::Estimate(const DepthInput& input) {
   return out;
 }
 
+TWOVIEW_REGISTER(DepthEstimators(),
+                 (DepthEstimatorEntry{"plane-sweep", "scale-invariant plane sweep along epipolar lines (docs/depth.md)",
+                                      false, [](const SpecParams& spec) {
+                                        return std::make_unique<PlaneSweepDepth>(PlaneSweepOptions::FromSpec(spec.text));
+                                      }}))
+
 }  // namespace twoview

@@ -90,4 +90,16 @@ DepthMap TriangulatedFlowDepth::Estimate(const DepthInput& input) {
   return out;
 }
 
+TWOVIEW_REGISTER(DepthEstimators(),
+                 (DepthEstimatorEntry{"triangulate", "triangulated dense flow, the paper's baseline (flow, "
+                                      "max_epipolar_px, min_angle_deg)",
+                                      false, [](const SpecParams& p) {
+                                        p.CheckKeys({"flow", "max_epipolar_px", "min_angle_deg"});
+                                        TriangulatedFlowOptions o;
+                                        if (p.Has("flow")) o.flow = p.values.at("flow");
+                                        o.max_epipolar_px = p.GetDouble("max_epipolar_px", o.max_epipolar_px);
+                                        o.min_angle_deg = p.GetDouble("min_angle_deg", o.min_angle_deg);
+                                        return std::make_unique<TriangulatedFlowDepth>(o);
+                                      }}))
+
 }  // namespace twoview

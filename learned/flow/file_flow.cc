@@ -50,6 +50,10 @@ class FileFlow : public FlowMatcher {
 
 }  // namespace
 
+TWOVIEW_REGISTER(FlowMatchers(),
+                 (FlowMatcherEntry{"file", "precomputed flow file: file:PATH (.flo, .pfm, KITTI .png, .npy)", true,
+                                   [](const SpecParams& s) { return MakeFileFlowMatcher(s.argument); }}))
+
 std::unique_ptr<FlowMatcher> MakeFileFlowMatcher(const std::string& path) {
   return std::make_unique<FileFlow>(path);
 }

@@ -2,10 +2,14 @@
 // moves to (x + u, y + v) in image 1), optionally with a per-pixel confidence.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 
 #include <opencv2/core.hpp>
+
+#include "geometry/util/registry.h"
+#include "geometry/util/spec_params.h"
 
 namespace twoview {
 
@@ -29,11 +33,29 @@ class FlowMatcher {
   }
 };
 
-// Creates a matcher from its command-line spec, e.g. "dis", "dis-fast", "deepflow",
-// "file:flow.flo", "torchscript:model.pt" (full list and parameters: docs/matchers.md).
-// Throws std::invalid_argument for an unknown spec.
+// A registered flow matcher. Specs read "name[:key=value,...]", or "name:PATH" for entries
+// that take a path (precomputed files, TorchScript models): the path is spec.argument and may
+// hold ',' and '='. A matcher is one file that registers itself:
+//   TWOVIEW_REGISTER(FlowMatchers(), (FlowMatcherEntry{"my-flow", "what it is", false, Make}))
+struct FlowMatcherEntry {
+  std::string name;
+  std::string help;
+  bool takes_path = false;
+  std::function<std::unique_ptr<FlowMatcher>(const SpecParams&)> make;
+};
+Registry<FlowMatcherEntry>& FlowMatchers();
+
+// Creates a matcher from its spec, e.g. "dis", "dis-fast", "deepflow", "file:flow.flo",
+// "torchscript:model.pt" (full list: FlowMatchers(), docs/matchers.md). Throws
+// std::invalid_argument for an unknown spec or a bad parameter.
 std::unique_ptr<FlowMatcher> MakeFlowMatcher(const std::string& spec);
 // True when `spec` names a dense flow matcher (as opposed to a sparse one like "sift").
 bool IsFlowMatcherSpec(const std::string& spec);
+
+// Options of a matcher from its spec, errors prefixed "matcher '<spec>'".
+template <class T>
+T MatcherOptions(const SpecParams& spec) {
+  return SpecOptions(T::Table(), spec, "matcher");
+}
 
 }  // namespace twoview

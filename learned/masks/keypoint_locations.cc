@@ -5,7 +5,7 @@
 
 #include <opencv2/features2d.hpp>
 
-#include "learned/flow/opencv_flow.h"
+#include "learned/image/image_convert.h"
 
 namespace twoview {
 

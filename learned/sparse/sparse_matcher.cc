@@ -5,11 +5,23 @@
 
 #include <opencv2/features2d.hpp>
 
-#include "learned/flow/opencv_flow.h"
+#include "learned/image/image_convert.h"
 #include "geometry/util/spec_params.h"
 
 namespace twoview {
 namespace {
+
+struct FeatureOptions {
+  double ratio = 0.8;  // Lowe's ratio test
+  int max = 8000;      // features per image
+  static const OptionTable<FeatureOptions>& Table() {
+    static const auto t = OptionTable<FeatureOptions>()
+                              .Add("ratio", &FeatureOptions::ratio, "Lowe's ratio",
+                                   [](const double& r) { return r > 0 && r <= 1 ? "" : "must be in (0, 1]"; })
+                              .Add("max", &FeatureOptions::max, "features per image", AtLeast(1));
+    return t;
+  }
+};
 
 // Detect + describe + brute-force k=2 matching with Lowe's ratio test, optionally mutual
 // (the best match 1 -> 0 must point back). confidence = 1 - ratio.
@@ -17,13 +29,11 @@ class FeatureMatcher : public SparseMatcher {
  public:
   FeatureMatcher(std::string name, bool orb, bool mutual, const SpecParams& spec)
       : name_(std::move(name)), orb_(orb), mutual_(mutual) {
-    spec.CheckKeys({"ratio", "max"});
-    ratio_ = spec.GetDouble("ratio", 0.8);
-    max_ = spec.GetInt("max", orb ? 5000 : 8000);
-    if (!(ratio_ > 0 && ratio_ <= 1)) {
-      throw std::invalid_argument("matcher '" + spec.text + "': ratio must be in (0, 1]");
-    }
-    if (max_ < 1) throw std::invalid_argument("matcher '" + spec.text + "': max must be >= 1");
+    FeatureOptions o;
+    o.max = orb ? 5000 : 8000;
+    o = SpecOptionsFrom(FeatureOptions::Table(), spec, "matcher", o);
+    ratio_ = o.ratio;
+    max_ = o.max;
   }
 
   Correspondences Match(const cv::Mat& image0, const cv::Mat& image1,
@@ -87,20 +97,32 @@ class FeatureMatcher : public SparseMatcher {
   int max_ = 8000;
 };
 
+SparseMatcherEntry Feature(const char* name, const char* help, bool orb, bool mutual) {
+  return {name, help, [name, orb, mutual](const SpecParams& s) {
+            return std::make_unique<FeatureMatcher>(name, orb, mutual, s);
+          }};
+}
+
 }  // namespace
+
+Registry<SparseMatcherEntry>& SparseMatchers() {
+  static Registry<SparseMatcherEntry> registry("sparse matcher");
+  return registry;
+}
+
+TWOVIEW_REGISTER(SparseMatchers(), Feature("sift", "SIFT + ratio test (ratio, max)", false, false))
+TWOVIEW_REGISTER(SparseMatchers(), Feature("sift-mutual", "SIFT + ratio test + mutual check (ratio, max)", false, true))
+TWOVIEW_REGISTER(SparseMatchers(), Feature("orb", "ORB + ratio test (ratio, max)", true, false))
 
 std::unique_ptr<SparseMatcher> MakeSparseMatcher(const std::string& spec) {
   const SpecParams p = ParseSpecParams(spec, "matcher");
-  if (p.name == "sift") return std::make_unique<FeatureMatcher>("sift", false, false, p);
-  if (p.name == "sift-mutual") return std::make_unique<FeatureMatcher>("sift-mutual", false, true, p);
-  if (p.name == "orb") return std::make_unique<FeatureMatcher>("orb", true, false, p);
-  throw std::invalid_argument("unknown sparse matcher '" + spec +
-                              "' (known: sift, sift-mutual, orb)");
+  const SparseMatcherEntry* e = SparseMatchers().Find(p.name);
+  if (!e) throw std::invalid_argument("unknown sparse matcher '" + spec + "' (known: " + SparseMatchers().Known() + ")");
+  return e->make(p);
 }
 
 bool IsSparseMatcherSpec(const std::string& spec) {
-  const std::string name = spec.substr(0, spec.find(':'));
-  return name == "sift" || name == "sift-mutual" || name == "orb";
+  return SparseMatchers().Find(spec.substr(0, spec.find(':'))) != nullptr;
 }
 
 }  // namespace twoview

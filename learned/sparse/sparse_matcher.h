@@ -1,12 +1,16 @@
 // Sparse feature matching (for comparison with dense flow): SIFT with the ratio test, ORB.
 #pragma once
 
+#include <functional>
+#include <map>
 #include <memory>
 #include <string>
 
 #include <opencv2/core.hpp>
 
 #include "geometry/core/types.h"
+#include "geometry/util/registry.h"
+#include "geometry/util/spec_params.h"
 
 namespace twoview {
 
@@ -21,7 +25,15 @@ class SparseMatcher {
   virtual std::string Parameters() const { return ""; }
 };
 
-// "sift", "sift-mutual", "orb"; throws std::invalid_argument for an unknown spec.
+// A registered sparse matcher ("name[:key=value,...]"), one file that registers itself.
+struct SparseMatcherEntry {
+  std::string name;
+  std::string help;
+  std::function<std::unique_ptr<SparseMatcher>(const SpecParams&)> make;
+};
+Registry<SparseMatcherEntry>& SparseMatchers();
+
+// "sift", "sift-mutual", "orb", ...; throws std::invalid_argument for an unknown spec.
 std::unique_ptr<SparseMatcher> MakeSparseMatcher(const std::string& spec);
 bool IsSparseMatcherSpec(const std::string& spec);
 

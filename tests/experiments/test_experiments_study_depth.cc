@@ -196,12 +196,15 @@ TEST(StudyDepth, ConfigErrorsNameTheEntry) {
     }
     return std::string();
   };
-  EXPECT_NE(error("  - {depth: plane-sweep, depth_pose: sideways}\n").find("depth_pose must be gt or estimated"),
+  EXPECT_NE(error("  - {depth: plane-sweep, depth_pose: sideways}\n").find("depth_pose: must be gt or estimated"),
             std::string::npos);
-  EXPECT_NE(error("  - {refine_pose: rotation}\n").find("need a 'depth' method"), std::string::npos);
-  EXPECT_NE(error("  - {depth: triangulate, depth_scale: mean}\n").find("depth_scale must be median or gt"),
+  EXPECT_NE(error("  - {refine_pose: rotation}\n").find("refine_pose: needs a 'depth' method"), std::string::npos);
+  EXPECT_NE(error("  - {depth: triangulate, depth_scale: mean}\n").find("depth_scale: must be median or gt"),
             std::string::npos);
-  EXPECT_NE(error("  - {depth: plane-sweep, refine_pose: twice}\n").find("--refine-pose"), std::string::npos);
+  // A study's error names the YAML key, not the command-line flag.
+  const std::string twice = error("  - {depth: plane-sweep, refine_pose: twice}\n");
+  EXPECT_NE(twice.find("c.yaml: method 1: refine_pose: must be none, rotation or full"), std::string::npos) << twice;
+  EXPECT_EQ(twice.find("--refine-pose"), std::string::npos) << twice;
   EXPECT_NE(error("  - {depth: bogus}\n").find("c.yaml: method 1"), std::string::npos);
   EXPECT_NE(error("  - {depth: plane-sweep, baseline: opencv-magsac}\n").find("cannot have a baseline"),
             std::string::npos);

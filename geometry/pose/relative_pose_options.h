@@ -1,0 +1,24 @@
+// Every option of the relative-pose path (geometry/pose/estimate_relative_pose.h) in one
+// struct and one flat table: RANSAC, the minimal solver, refinement, degeneracy checks.
+#pragma once
+
+#include <string>
+
+#include "geometry/pose/degeneracy.h"
+#include "geometry/refine/refine_relative_pose.h"
+#include "geometry/robust/ransac_options.h"
+#include "geometry/util/options.h"
+
+namespace twoview {
+
+struct RelativePoseOptions {
+  RansacOptions ransac;
+  std::string solver = "stewenius";  // a name of EssentialSolvers()
+  RefineOptions refine;
+  DegeneracyOptions degeneracy;
+
+  // Every field above, with flat keys (threshold_px, solver, refine_loss, min_inliers, ...).
+  static const OptionTable<RelativePoseOptions>& Table();
+};
+
+}  // namespace twoview
