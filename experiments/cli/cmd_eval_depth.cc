@@ -1,5 +1,7 @@
 // twoview eval-depth: KITTI / DeMoN depth metrics of a predicted depth map against ground
 // truth (definitions in DESIGN.md and geometry/metrics/depth_metrics.h), printed as JSON.
+// By default every valid ground-truth pixel is scored (holes as the median prediction) and
+// the valid-pixels-only metrics follow under "valid_only".
 #include <cmath>
 #include <iostream>
 #include <limits>
@@ -10,6 +12,7 @@
 #include "experiments/cli/command.h"
 #include "experiments/pipelines/depth_pipeline.h"
 #include "experiments/io/pose_json.h"
+#include "experiments/studies/study_depth.h"
 #include "geometry/metrics/depth_metrics.h"
 #include "learned/depth/depth_estimator.h"
 #include "learned/depth/depth_file_io.h"
@@ -18,7 +21,7 @@ namespace twoview::cli {
 namespace {
 
 struct EvalDepthArgs {
-  std::string pred, gt, gt_format, scale = "median", crop = "none", output, same_pixels_as;
+  std::string pred, gt, gt_format, scale = "median", crop = "none", output, same_pixels_as, holes = "median";
   double min_depth = 1e-3, max_depth = 80, focal_baseline = 0, gt_scale = 1, pred_png_scale = 1000;
 };
 
@@ -38,31 +41,33 @@ int RunEvalDepth(const EvalDepthArgs& a) {
   o.min_depth = a.min_depth;
   o.max_depth = a.max_depth;
   o.focal_baseline = a.focal_baseline;
+  o.holes = DepthHolesFromString(a.holes);
   if (!(a.min_depth >= 0) || !(a.max_depth > a.min_depth))
     throw std::invalid_argument("--min-depth/--max-depth: need 0 <= min < max");
   if (a.focal_baseline < 0) throw std::invalid_argument("--focal-baseline: must be positive");
   const DepthGtFormat format = DepthGtFormatFromString(a.gt_format.empty() ? GuessFormat(a.gt) : a.gt_format);
-  cv::Mat pred = ReadDepthFile(a.pred, a.pred_png_scale);
-  if (!a.same_pixels_as.empty()) {
-    // Compare methods at equal coverage: drop pixels the other prediction does not have.
-    const cv::Mat other = ReadDepthFile(a.same_pixels_as, a.pred_png_scale);
-    if (other.size() != pred.size())
-      throw std::invalid_argument("--same-pixels-as " + a.same_pixels_as + ": size differs from --pred");
-    pred.setTo(std::numeric_limits<float>::quiet_NaN(), ValidDepthMask(other) == 0);
-  }
+  const cv::Mat pred = ReadDepthFile(a.pred, a.pred_png_scale);
   // Middlebury disparity becomes depth = fb / d (fb = 1 when not given: depth up to scale).
-  const cv::Mat gt = ReadGroundTruthDepth(a.gt, format, a.gt_scale, a.focal_baseline > 0 ? a.focal_baseline : 1.0);
+  cv::Mat gt = ReadGroundTruthDepth(a.gt, format, a.gt_scale, a.focal_baseline > 0 ? a.focal_baseline : 1.0);
   if (pred.size() != gt.size())
     throw std::invalid_argument("--pred " + a.pred + ": size " + std::to_string(pred.cols) + "x" +
                                 std::to_string(pred.rows) + " differs from --gt (" + std::to_string(gt.cols) +
                                 "x" + std::to_string(gt.rows) + ")");
-  const DepthMetrics m = ComputeDepthMetrics(pred.ptr<float>(), gt.ptr<float>(), gt.cols, gt.rows, o);
+  if (!a.same_pixels_as.empty()) {
+    // Compare methods at equal coverage: score only the pixels the other prediction has.
+    const cv::Mat other = ReadDepthFile(a.same_pixels_as, a.pred_png_scale);
+    if (other.size() != pred.size())
+      throw std::invalid_argument("--same-pixels-as " + a.same_pixels_as + ": size differs from --pred");
+    gt.setTo(std::numeric_limits<float>::quiet_NaN(), ValidDepthMask(other) == 0);
+  }
+  DepthMetrics m;
+  const nlohmann::json metrics = DepthEvaluationJson(pred.ptr<float>(), gt.ptr<float>(), gt.cols, gt.rows, o, &m);
   nlohmann::json j;
   j["pred"] = a.pred;
   j["gt"] = a.gt;
   j["options"] = {{"scale", a.scale}, {"crop", a.crop}, {"min_depth", a.min_depth},
-                  {"max_depth", a.max_depth}, {"focal_baseline", a.focal_baseline}};
-  j.update(DepthMetricsToJson(m));
+                  {"max_depth", a.max_depth}, {"focal_baseline", a.focal_baseline}, {"holes", a.holes}};
+  j.update(metrics);
   WriteFileAtomic(a.output, j.dump(2) + "\n");
   return m.num_valid > 0 ? 0 : 3;
 }
@@ -81,7 +86,11 @@ std::function<int()> SetupEvalDepth(CLI::App& app) {
   app.add_option("--crop", a->crop, "none|garg|eigen (KITTI crops)")->capture_default_str();
   app.add_option("--focal-baseline", a->focal_baseline, "focal * baseline: enables D1-all and bad-N rates (disparity = FB / depth)");
   app.add_option("--same-pixels-as", a->same_pixels_as,
-                 "evaluate only pixels where this other prediction is known (equal coverage)");
+                 "score only pixels where this other prediction is known (equal coverage)");
+  app.add_option("--holes", a->holes,
+                 "ground truth without a prediction: median (scored as the median prediction, every "
+                 "pixel counts; valid-only metrics under valid_only) | skip (not scored)")
+      ->capture_default_str();
   app.add_option("--output", a->output, "JSON file (stdout when absent)");
   return [a]() { return RunEvalDepth(*a); };
 }

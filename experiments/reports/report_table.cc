@@ -54,16 +54,19 @@ const std::vector<Column>& AllColumns() {
       {"a1", "δ<1.25", "$\\delta<1.25$", true}, {"a2", "δ<1.25²", "$\\delta<1.25^2$", true},
       {"a3", "δ<1.25³", "$\\delta<1.25^3$", true}, {"cover", "coverage", "Coverage", true},
       {"bad1", "bad-1px", "Bad-1", false},      {"bad2", "bad-2px", "Bad-2", false},
-      {"bad3", "bad-3px", "Bad-3", false},      {"d1", "D1-all", "D1-all", false}};
+      {"bad3", "bad-3px", "Bad-3", false},      {"d1", "D1-all", "D1-all", false},
+      {"absrel_v", "Abs Rel (valid px)", "Abs Rel (valid)", false}};
   return cols;
 }
 
-// Column id -> depth_metrics key.
+// Column id -> depth_metrics key (a "valid_only." key is read from depth_metrics.valid_only:
+// the valid-pixels-only metrics beside the dense headline).
 const std::map<std::string, std::string>& DepthKeys() {
   static const std::map<std::string, std::string> keys = {
       {"absrel", "abs_rel"}, {"sqrel", "sq_rel"}, {"rmse", "rmse"}, {"rmselog", "rmse_log"},
       {"a1", "a1"},          {"a2", "a2"},        {"a3", "a3"},     {"cover", "coverage"},
-      {"bad1", "bad_1"},     {"bad2", "bad_2"},   {"bad3", "bad_3"}, {"d1", "d1_all"}};
+      {"bad1", "bad_1"},     {"bad2", "bad_2"},   {"bad3", "bad_3"}, {"d1", "d1_all"},
+      {"absrel_v", "valid_only.abs_rel"}};
   return keys;
 }
 
@@ -73,7 +76,7 @@ const Column& FindColumn(const std::string& id) {
     if (c.id == id) return c;
   throw std::invalid_argument("unknown report column '" + id +
                               "' (rot, trans, auc5, auc10, auc20, fail, time, n, absrel, sqrel, rmse, "
-                              "rmselog, a1, a2, a3, cover, bad1, bad2, bad3, d1)");
+                              "rmselog, a1, a2, a3, cover, bad1, bad2, bad3, d1, absrel_v)");
 }
 
 double Value(const GroupSummary& g, const std::string& id) {
@@ -217,7 +220,7 @@ std::string LongTable(const std::vector<GroupSummary>& groups, const ReportOptio
         {"time", "median_time_ms"}, {"n", "pairs"}, {"absrel", "mean_abs_rel"}, {"sqrel", "mean_sq_rel"},
         {"rmse", "mean_rmse"}, {"rmselog", "mean_rmse_log"}, {"a1", "mean_a1"}, {"a2", "mean_a2"},
         {"a3", "mean_a3"}, {"cover", "mean_coverage"}, {"bad1", "mean_bad_1"}, {"bad2", "mean_bad_2"},
-        {"bad3", "mean_bad_3"}, {"d1", "mean_d1_all"}};
+        {"bad3", "mean_bad_3"}, {"d1", "mean_d1_all"}, {"absrel_v", "mean_abs_rel_valid_only"}};
     for (const std::string& c : o.columns) out << "," << csv_names.at(c);
     out << "\n";
     for (const GroupSummary& g : groups) {
@@ -433,8 +436,11 @@ std::vector<GroupSummary> SummarizeResults(const std::vector<nlohmann::json>& li
       const auto dm = line.find("depth_metrics");
       if (GroupField(line, "status") == "ok" && dm != line.end() && dm->is_object()) {
         for (const auto& [id, key] : DepthKeys()) {
-          const auto v = dm->find(key);
-          if (v != dm->end() && v->is_number()) a.depth[key].push_back(v->get<double>());
+          const bool nested = key.rfind("valid_only.", 0) == 0;
+          const auto sub = nested ? dm->find("valid_only") : dm;
+          if (sub == dm->end() || !sub->is_object()) continue;
+          const auto v = sub->find(nested ? key.substr(11) : key);
+          if (v != sub->end() && v->is_number()) a.depth[key].push_back(v->get<double>());
         }
       } else {
         ++a.failures;
@@ -489,7 +495,7 @@ std::vector<std::string> DefaultReportColumns() {
 }
 
 std::vector<std::string> DefaultDepthReportColumns() {
-  return {"absrel", "sqrel", "rmse", "rmselog", "a1", "cover", "fail", "time"};
+  return {"absrel", "sqrel", "rmse", "rmselog", "a1", "cover", "absrel_v", "fail", "time"};
 }
 
 bool AllDepthResults(const std::vector<nlohmann::json>& lines) {

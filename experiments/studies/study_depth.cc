@@ -16,6 +16,24 @@
 
 namespace twoview {
 
+nlohmann::json DepthEvaluationJson(const float* pred, const float* gt, int width, int height,
+                                   const DepthEvalOptions& options, DepthMetrics* metrics) {
+  const DepthMetrics m = ComputeDepthMetrics(pred, gt, width, height, options);
+  nlohmann::json j = DepthMetricsToJson(m);
+  j["holes"] = ToString(options.holes);
+  j["num_scored"] = m.num_scored;
+  if (options.holes == DepthHoles::kMedian) {
+    j["hole_depth"] = std::isfinite(m.hole_depth) ? nlohmann::json(m.hole_depth) : nlohmann::json(nullptr);
+    DepthEvalOptions valid_only = options;
+    valid_only.holes = DepthHoles::kSkip;
+    nlohmann::json v = DepthMetricsToJson(ComputeDepthMetrics(pred, gt, width, height, valid_only));
+    v["num_scored"] = v["num_valid"];
+    j["valid_only"] = v;
+  }
+  if (metrics) *metrics = m;
+  return j;
+}
+
 bool HasDepthGroundTruth(const DatasetPair& pair) {
   return !pair.synthetic && pair.gt_map0 &&
          (pair.gt_map0->kind == GroundTruthMap::Kind::kDepth ||
@@ -117,8 +135,8 @@ void RunDepthStudyJob(const StudyMethod& method, const DatasetPair& pair, int ma
     eval.scale.mode = DepthScaleMode::kGroundTruth;  // depth at unit baseline times |t_gt|
     eval.scale.alpha = pair.gt_baseline;
   }
-  const DepthMetrics m = ComputeDepthMetrics(pred.ptr<float>(), gt.ptr<float>(), gt.cols, gt.rows, eval);
-  (*line)["depth_metrics"] = DepthMetricsToJson(m);
+  DepthMetrics m;
+  (*line)["depth_metrics"] = DepthEvaluationJson(pred.ptr<float>(), gt.ptr<float>(), gt.cols, gt.rows, eval, &m);
   (*line)["status"] = m.num_valid > 0 ? "ok" : "failed";
   if (m.num_valid == 0) (*line)["detail"] = "no pixel with both a prediction and ground truth";
 }

@@ -8,8 +8,16 @@
 
 #include "experiments/datasets/dataset.h"
 #include "experiments/studies/study_config.h"
+#include "geometry/metrics/depth_metrics.h"
 
 namespace twoview {
+
+// The metrics of `pred` against `gt` as eval-depth prints them (DepthMetricsToJson) plus
+// "holes" and "num_scored"; with options.holes = kMedian (dense protocol, the headline) also
+// "valid_only": the same metrics over the predicted pixels alone. `*metrics` (when given)
+// gets the headline metrics.
+nlohmann::json DepthEvaluationJson(const float* pred, const float* gt, int width, int height,
+                                   const DepthEvalOptions& options, DepthMetrics* metrics = nullptr);
 
 // True when the pair has a depth or disparity map for image 0 and image files.
 bool HasDepthGroundTruth(const DatasetPair& pair);
@@ -22,7 +30,7 @@ bool HasDepthGroundTruth(const DatasetPair& pair);
 cv::Mat ReadGroundTruthDepthMap(const DatasetPair& pair, double* focal_baseline);
 
 // Fills the result line of one depth job: status, pose_source, hypotheses, pose_refinement,
-// depth_metrics (eval-depth's keys), timings_ms. With depth_scale gt the prediction is
+// depth_metrics (eval-depth's keys, dense protocol, with "valid_only"), timings_ms. With depth_scale gt the prediction is
 // multiplied by the pair's |t_gt| (a pair without a metric baseline fails with a detail). Throws on unreadable input (the runner turns
 // that into status "error").
 void RunDepthStudyJob(const StudyMethod& method, const DatasetPair& pair, int max_size, nlohmann::json* line);

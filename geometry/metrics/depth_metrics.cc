@@ -61,6 +61,14 @@ DepthCrop DepthCropFromString(const std::string& text) {
   throw std::invalid_argument("--crop: expected none, garg or eigen, got '" + text + "'");
 }
 
+DepthHoles DepthHolesFromString(const std::string& text) {
+  if (text == "median") return DepthHoles::kMedian;
+  if (text == "skip") return DepthHoles::kSkip;
+  throw std::invalid_argument("--holes: expected median or skip, got '" + text + "'");
+}
+
+const char* ToString(DepthHoles holes) { return holes == DepthHoles::kMedian ? "median" : "skip"; }
+
 DepthMetrics ComputeDepthMetrics(const float* pred, const float* gt, int width, int height,
                                  const DepthEvalOptions& o) {
   if (width <= 0 || height <= 0) throw std::invalid_argument("depth metrics: empty image");
@@ -70,6 +78,7 @@ DepthMetrics ComputeDepthMetrics(const float* pred, const float* gt, int width, 
   CropBounds(o.crop, width, height, &r0, &r1, &c0, &c1);
 
   std::vector<double> p, g;  // valid pairs, prediction unscaled
+  std::vector<double> hole_gt;  // valid ground truth without a prediction
   DepthMetrics m;
   for (int r = r0; r < r1; ++r) {
     for (int c = c0; c < c1; ++c) {
@@ -78,12 +87,22 @@ DepthMetrics ComputeDepthMetrics(const float* pred, const float* gt, int width, 
       if (!std::isfinite(gv) || !(gv > o.min_depth) || !(gv < o.max_depth)) continue;
       ++m.num_gt_valid;
       const double pv = pred[i];
-      if (!std::isfinite(pv) || !(pv > 0)) continue;
+      if (!std::isfinite(pv) || !(pv > 0)) {
+        hole_gt.push_back(gv);
+        continue;
+      }
       p.push_back(pv);
       g.push_back(gv);
     }
   }
   m.num_valid = static_cast<int>(p.size());
+  m.hole_depth = std::numeric_limits<double>::quiet_NaN();
+  if (o.holes == DepthHoles::kMedian && !p.empty() && !hole_gt.empty()) {
+    m.hole_depth = Median(p);
+    p.insert(p.end(), hole_gt.size(), m.hole_depth);
+    g.insert(g.end(), hole_gt.begin(), hole_gt.end());
+  }
+  m.num_scored = m.num_valid > 0 ? static_cast<int>(p.size()) : 0;
   m.coverage = m.num_gt_valid > 0 ? static_cast<double>(m.num_valid) / m.num_gt_valid : 0;
   m.has_disparity = o.focal_baseline > 0;
   const double nan = std::numeric_limits<double>::quiet_NaN();

@@ -75,7 +75,9 @@ TEST(DepthMetrics, CapsInvalidPixelsAndClamping) {
   // lowers the coverage. pred 200 is clamped to 80 before the errors.
   const float gt[] = {0, 100, nan, 10, 10, 40};
   const float pred[] = {1, 1, 1, nan, 10, 200};
-  const DepthMetrics m = ComputeDepthMetrics(pred, gt, 6, 1, NoScale());
+  DepthEvalOptions skip = NoScale();
+  skip.holes = DepthHoles::kSkip;
+  const DepthMetrics m = ComputeDepthMetrics(pred, gt, 6, 1, skip);
   EXPECT_EQ(m.num_gt_valid, 3);
   EXPECT_EQ(m.num_valid, 2);
   EXPECT_NEAR(m.coverage, 2.0 / 3, 1e-12);
@@ -87,6 +89,42 @@ TEST(DepthMetrics, CapsInvalidPixelsAndClamping) {
   EXPECT_EQ(e.num_valid, 0);
   EXPECT_TRUE(std::isnan(e.abs_rel));
   EXPECT_THROW(ComputeDepthMetrics(none, none, 0, 1, NoScale()), std::invalid_argument);
+}
+
+TEST(DepthMetrics, DenseProtocolScoresHolesAsTheMedianPrediction) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  // Valid gt 2, 4, 4, 8, 8; predictions 2, 4, 8 (median 4) and two holes (NaN, 0).
+  const float gt[] = {2, 4, 4, 8, 8, 0};
+  const float pred[] = {2, 4, nan, 8, 0, 5};
+  const DepthMetrics d = ComputeDepthMetrics(pred, gt, 6, 1, NoScale());
+  EXPECT_EQ(d.num_gt_valid, 5);
+  EXPECT_EQ(d.num_valid, 3);
+  EXPECT_EQ(d.num_scored, 5);
+  EXPECT_NEAR(d.coverage, 0.6, 1e-12);
+  EXPECT_DOUBLE_EQ(d.hole_depth, 4.0);
+  // Errors 0, 0, 0 on the predicted pixels; holes: |4 - 4| / 4 = 0 and |8 - 4| / 8 = 0.5.
+  EXPECT_NEAR(d.abs_rel, 0.5 / 5, 1e-12);
+  EXPECT_NEAR(d.a1, 4.0 / 5, 1e-12);
+  DepthEvalOptions skip = NoScale();
+  skip.holes = DepthHoles::kSkip;
+  const DepthMetrics v = ComputeDepthMetrics(pred, gt, 6, 1, skip);
+  EXPECT_EQ(v.num_scored, 3);
+  EXPECT_NEAR(v.abs_rel, 0.0, 1e-12);
+  EXPECT_TRUE(std::isnan(v.hole_depth));
+  // Median scaling is the same in both protocols: filling with the median keeps the median.
+  DepthEvalOptions med;  // np.median of gt {2, 4, 4, 8, 8} = 4, of pred {2, 4, 4, 4, 8} = 4
+  const float half[] = {1, 2, nan, 4, nan, 5};
+  EXPECT_NEAR(ComputeDepthMetrics(half, gt, 6, 1, med).scale, 2.0, 1e-12);
+  med.holes = DepthHoles::kSkip;
+  EXPECT_NEAR(ComputeDepthMetrics(half, gt, 6, 1, med).scale, 4.0 / 2.0, 1e-12);
+  // No prediction at all: nothing to fill from, NaN metrics.
+  const float none[] = {nan, nan, nan, nan, nan, nan};
+  const DepthMetrics e = ComputeDepthMetrics(none, gt, 6, 1, NoScale());
+  EXPECT_EQ(e.num_valid, 0);
+  EXPECT_EQ(e.num_scored, 0);
+  EXPECT_TRUE(std::isnan(e.abs_rel));
+  EXPECT_EQ(DepthHolesFromString("skip"), DepthHoles::kSkip);
+  EXPECT_THROW(DepthHolesFromString("zero"), std::invalid_argument);
 }
 
 TEST(DepthMetrics, GargAndEigenCrops) {
