@@ -1,46 +1,57 @@
 // Scale-invariant plane sweep (the paper's depth step): image 1 is warped into image 0 through
 // the homographies of fronto-parallel planes d_l = L * d_min / l (geometry/structure/plane_sweep_geometry.h),
-// ZNCC (or census) matching costs from box filters, semi-global aggregation, winner-take-all
-// with a parabola fit in inverse depth, a peak-ratio confidence (0 where the winning point
-// leaves image 1: its depth is the aggregation's fill-in), a median filter and an optional
-// left-right check (inconsistent pixels become NaN). The cost volume is 16-bit, sized against a memory budget.
+// matching costs (learned/depth/sweep_cost.h), semi-global aggregation (sweep_aggregation.h),
+// winner-take-all with a parabola in inverse depth and a left-right check against image 1's
+// winners (sweep_select.h), completion of what the checks reject (sweep_fill.h) and a
+// calibrated confidence (sweep_confidence.h).
 #pragma once
 
 #include <string>
 
 #include "learned/depth/depth_estimator.h"
+#include "learned/depth/sweep_aggregation.h"
+#include "learned/depth/sweep_cost.h"
 
 namespace twoview {
 
-enum class SweepCost { kZncc, kCensus };
-enum class SweepAggregation { kSgm8, kSgm4, kBox, kNone };
+enum class SweepFill { kNone, kNearest, kPaths };
 
 struct PlaneSweepOptions {
-  SweepCost cost = SweepCost::kZncc;
-  int window_radius = 3;                      // matching window (2r+1)^2; census uses 7x7 bits
-  SweepAggregation aggregation = SweepAggregation::kSgm8;
-  int box_radius = 4;                         // kBox: extra (2r+1)^2 mean of the costs
-  // SGM penalties in cost units: costs span 0..1000 (ZNCC: 500 * (1 - rho); census: the
-  // mean Hamming distance / 48 * 1000); P1 for a one-hypothesis step, P2 for larger jumps.
-  int p1 = 40, p2 = 320;
-  bool subpixel = true;                       // parabola in inverse depth
-  // Sweep image 1 too and reject pixels whose depths disagree (occlusions, out-of-view
-  // borders, mismatches). Rejected pixels (also ties and winners on the bounds of the range)
-  // get confidence 0 and depth NaN, or, with fill_rejected, the depth of the nearest
-  // accepted pixel.
+  SweepCost cost = SweepCost::kCensus;        // cost=census|zncc|mix
+  int window_radius = 3;                      // window=R: ZNCC window (2R+1)^2
+  double zncc_eps = 16;                       // eps=: ZNCC regularizer, gray levels^2
+  SweepAggregation aggregation = SweepAggregation::kSgm8;  // agg=sgm8|sgm4|box|none
+  int box_radius = 4;                         // box=R (agg=box)
+  // SGM penalties in cost units (costs span 0..255): p1= for changes of up to `p1_px`
+  // pixels of motion in image 1 between neighbours (p1_px=; about one pixel, as SGM on
+  // integer disparities), p2= for larger jumps; p2_tau= adapts P2 to image 0's edges
+  // (P2' = P1 + (P2 - P1) tau / (tau + |dI|), 0 = constant).
+  int p1 = 24, p2 = 96;
+  double p1_px = 1.0;
+  double p2_tau = 0;
+  bool subpixel = true;                       // subpixel=0|1: parabola in inverse depth
+  // lr=0|1: check every winner against image 1's winner at its match (read from the same
+  // volume); pixels that disagree by more than lr_tol= pixels of motion are occluded (image 1
+  // sees a nearer surface there) or mismatched. Also rejected: winners on a bound of the
+  // swept range, ties (peak ratio <= 0.005), points outside image 1, and speckles (regions
+  // of at most speckle= pixels that differ from their surroundings; 0 = off).
   bool left_right_check = true;
-  bool fill_rejected = false;  // measured: nearest-pixel filling raises Abs Rel (docs/depth.md)
-  double lr_tolerance = 2.0;                  // allowed difference in hypothesis steps
-  double memory_budget_mb = 1024;             // cost + aggregation volumes must fit
-  int threads = 0;                            // 0 = OpenCV's thread count
-  // ZNCC regularizer (gray levels^2, about the noise variance of 8-bit images): textureless
-  // windows give no evidence instead of a random correlation.
-  double zncc_eps = 16;
-  int median_size = 5;                        // median filter of the depth (0 = off, 3, 5)
+  double lr_tolerance = 1.0;
+  int speckle = 100;
+  // fill=paths|nearest|none (1 = paths, 0 = none): rejected pixels take the background
+  // (occluded, out of view) or the median (mismatches) of the first accepted pixels along
+  // 8 directions, then a weighted median guided by image 0 (wmf=R window radius, 0 = off;
+  // wmf_sigma= gray levels). nearest: the nearest accepted pixel. none: NaN.
+  SweepFill fill = SweepFill::kPaths;
+  int wmf_radius = 7;
+  double wmf_sigma = 8;
+  int median_size = 3;                        // median=0|3|5: median filter of the winners
+  double memory_budget_mb = 1024;             // budget_mb=: the volumes must fit
+  int threads = 0;                            // threads=: 0 = OpenCV's thread count
 
-  // Keys: cost=zncc|census, window=R, agg=sgm8|sgm4|box|none, box=R, p1=, p2=,
-  // subpixel=0|1, lr=0|1, fill=0|1, lr_tol=, budget_mb=, threads=, eps=, median=. Throws
-  // std::invalid_argument.
+  // Keys as listed above (cost, window, eps, agg, box, p1, p2, p1_px, p2_tau, subpixel, lr,
+  // lr_tol, speckle, fill, wmf, wmf_sigma, median, budget_mb, threads). Throws
+  // std::invalid_argument naming the spec.
   static PlaneSweepOptions FromSpec(const std::string& spec);
   std::string ToString() const;
 };
@@ -56,9 +67,8 @@ class PlaneSweepDepth : public DepthEstimator {
   PlaneSweepOptions options_;
 };
 
-// Bytes of the 16-bit volumes the sweep allocates for an image size (for the budget check
-// and the benchmarks).
-size_t PlaneSweepVolumeBytes(int width, int height, int num_hypotheses,
-                             const PlaneSweepOptions& options);
+// Bytes of the volumes the sweep holds at its peak for an image size: the 8-bit costs and two
+// 16-bit aggregation passes (for the budget check and the benchmarks).
+size_t PlaneSweepVolumeBytes(int width, int height, int num_hypotheses, const PlaneSweepOptions& options);
 
 }  // namespace twoview

@@ -1,0 +1,120 @@
+#include "learned/depth/sweep_select.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/LU>
+
+namespace twoview {
+
+SweepWinners SelectWinners(const AggregatedVolume& s, int exclusion, bool subpixel) {
+  const int W = s.width, H = s.height, L = s.num;
+  SweepWinners w;
+  w.index.create(H, W, CV_32F);
+  w.best.create(H, W, CV_16U);
+  w.peak_ratio.create(H, W, CV_32F);
+  cv::parallel_for_(cv::Range(0, H), [&](const cv::Range& range) {
+    for (int y = range.start; y < range.end; ++y) {
+      float* index = w.index.ptr<float>(y);
+      uint16_t* best_out = w.best.ptr<uint16_t>(y);
+      float* ratio = w.peak_ratio.ptr<float>(y);
+      for (int x = 0; x < W; ++x) {
+        const uint16_t* c = s.Pixel(x, y);
+        int best = 0;
+        for (int d = 1; d < L; ++d)
+          if (c[d] < c[best]) best = d;
+        int second = std::numeric_limits<int>::max();
+        for (int d = 0; d < L; ++d)
+          if (std::abs(d - best) > exclusion) second = std::min(second, static_cast<int>(c[d]));
+        double offset = 0;
+        if (subpixel && best > 0 && best < L - 1) {
+          const double cm = c[best - 1], c0 = c[best], cp = c[best + 1];
+          const double den = cm - 2 * c0 + cp;
+          if (den > 0) offset = std::clamp(0.5 * (cm - cp) / den, -0.5, 0.5);
+        }
+        index[x] = static_cast<float>(best + offset);
+        best_out[x] = static_cast<uint16_t>(best);
+        ratio[x] = second == std::numeric_limits<int>::max() || second == 0
+                       ? 0.f
+                       : static_cast<float>(std::clamp(1.0 - static_cast<double>(c[best]) / second, 0.0, 1.0));
+      }
+    }
+  });
+  return w;
+}
+
+cv::Mat RightWinners(const AggregatedVolume& s, const std::vector<Eigen::Matrix3d>& homographies, int W1, int H1) {
+  const int W = s.width, H = s.height, L = s.num;
+  std::vector<Eigen::Matrix3f> inv(L);
+  for (int l = 0; l < L; ++l) inv[l] = homographies[l].inverse().cast<float>();
+  cv::Mat winners(H1, W1, CV_16S);
+  cv::parallel_for_(cv::Range(0, H1), [&](const cv::Range& range) {
+    std::vector<uint16_t> best_cost(W1);
+    std::vector<int> src(W1);
+    for (int v = range.start; v < range.end; ++v) {
+      int16_t* out = winners.ptr<int16_t>(v);
+      std::fill(out, out + W1, static_cast<int16_t>(-1));
+      std::fill(best_cost.begin(), best_cost.end(), std::numeric_limits<uint16_t>::max());
+      for (int l = 0; l < L; ++l) {
+        const Eigen::Matrix3f& M = inv[l];
+        // p = M (u, v, 1): each coordinate is linear in u for the row.
+        const float ax = M(0, 0), bx = M(0, 1) * v + M(0, 2), ay = M(1, 0), by = M(1, 1) * v + M(1, 2);
+        const float aw = M(2, 0), bw = M(2, 1) * v + M(2, 2);
+        for (int u = 0; u < W1; ++u) {
+          const float w = aw * u + bw;
+          const float px = (ax * u + bx) / w, py = (ay * u + by) / w;
+          const bool inside = w > 0 && px > -0.5f && py > -0.5f && px < W - 0.5f && py < H - 0.5f;
+          src[u] = inside ? static_cast<int>(py + 0.5f) * W + static_cast<int>(px + 0.5f) : -1;
+        }
+        for (int u = 0; u < W1; ++u) {
+          if (src[u] < 0) continue;
+          const uint16_t c = s.data[static_cast<size_t>(src[u]) * s.stride + l];
+          if (c < best_cost[u]) {
+            best_cost[u] = c;
+            out[u] = static_cast<int16_t>(l);
+          }
+        }
+      }
+    }
+  });
+  return winners;
+}
+
+cv::Mat ClassifyLeftRight(const SweepWinners& w, const cv::Mat& right, const std::vector<Eigen::Matrix3d>& homographies,
+                          double tolerance, double min_peak_ratio) {
+  const int W = w.index.cols, H = w.index.rows, L = static_cast<int>(homographies.size());
+  const int W1 = right.empty() ? W : right.cols, H1 = right.empty() ? H : right.rows;
+  cv::Mat status(H, W, CV_8U);
+  cv::parallel_for_(cv::Range(0, H), [&](const cv::Range& range) {
+    for (int y = range.start; y < range.end; ++y) {
+      const uint16_t* best = w.best.ptr<uint16_t>(y);
+      const float* ratio = w.peak_ratio.ptr<float>(y);
+      uint8_t* out = status.ptr<uint8_t>(y);
+      for (int x = 0; x < W; ++x) {
+        const int b = best[x];
+        if (b == 0 || b == L - 1 || !(ratio[x] > min_peak_ratio)) {
+          out[x] = kSweepNoMinimum;
+          continue;
+        }
+        const Eigen::Vector3d q = homographies[b] * Eigen::Vector3d(x, y, 1);
+        const double u = q.x() / q.z(), v = q.y() / q.z();
+        if (!(q.z() > 0) || u <= -0.5 || v <= -0.5 || u >= W1 - 0.5 || v >= H1 - 0.5) {
+          out[x] = kSweepOutOfView;
+          continue;
+        }
+        if (right.empty()) {
+          out[x] = kSweepValid;
+          continue;
+        }
+        const int r = right.at<int16_t>(static_cast<int>(v + 0.5), static_cast<int>(u + 0.5));
+        if (r >= 0 && std::abs(r - b) <= tolerance) out[x] = kSweepValid;
+        else if (r > b) out[x] = kSweepOccluded;
+        else out[x] = kSweepMismatch;
+      }
+    }
+  });
+  return status;
+}
+
+}  // namespace twoview
