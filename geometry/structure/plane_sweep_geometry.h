@@ -42,7 +42,10 @@ struct MinDepthOptions {
   double max_reprojection_px = 2.0;  // matches with a larger error (either view) are outliers
   double min_angle_deg = 0.5;        // ill-conditioned points are not used
   double percentile = 0.02;          // robust "minimum" of the inlier depths
-  double margin = 0.8;               // d_min = margin * percentile depth
+  // d_min = margin * percentile depth. The nearest objects are often the least textured (a
+  // lamp in front of a bookshelf): with 0.8 the Middlebury tsukuba lamp (14 px of disparity)
+  // fell on the nearest plane; 0.6 leaves a third more room in front of the sparse points.
+  double margin = 0.6;
   int min_points = 8;
   // Depths below median / max_depth_ratio are mismatches, not scene: with few points the
   // percentile is the minimum, and one gross outlier would move every hypothesis plane in

@@ -6,6 +6,8 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <mutex>
+#include <thread>
 
 #include <Eigen/Geometry>
 #include <opencv2/imgproc.hpp>
@@ -36,8 +38,8 @@ cv::Mat ToGray8(const cv::Mat& image) {
 }
 
 // Median motion in image 1, in pixels, of one hypothesis step: at five points of image 0
-// (centre and quarter points), averaged over the steps. The P1 window and the left-right
-// tolerance are set in pixels and converted to hypotheses with it.
+// (centre and quarter points), averaged over the steps. The left-right tolerance is set in
+// pixels and converted to hypotheses with it.
 double StepPixels(const std::vector<Eigen::Matrix3d>& H, int W, int Ht) {
   std::vector<double> per_point;
   for (const auto& [fx, fy] : std::vector<std::pair<double, double>>{{0.5, 0.5}, {0.25, 0.25}, {0.75, 0.25},
@@ -75,12 +77,66 @@ void FillWithNearest(cv::Mat& index, const cv::Mat& status) {
       if (invalid.at<uchar>(y, x)) index.at<float>(y, x) = value[labels.at<int>(y, x)];
 }
 
+std::vector<Eigen::Matrix3d> Homographies(const Camera& ca, const Camera& cb, const RelativePose& b_from_a,
+                                          const std::vector<double>& depths) {
+  std::vector<Eigen::Matrix3d> h;
+  for (double d : depths) h.push_back(PlaneSweepHomography(ca, cb, b_from_a, d));
+  return h;
+}
+
+struct ViewSweep {
+  SweepWinners win;
+  cv::Mat status;  // before any second-view check: valid, no minimum, out of view (and the
+                   // volume's own left-right check when asked)
+};
+
+// Costs, aggregation and winners of image a against image b (homographies a -> b).
+struct ViewStorage {
+  ReusableBuffer cost, sums, backward;
+};
+
+ViewSweep SweepView(const cv::Mat& ga, const cv::Mat& gb, const std::vector<Eigen::Matrix3d>& homographies,
+                    const PlaneSweepOptions& o, int window, bool volume_lr_check, double lr_steps, bool parallel_cost,
+                    int sgm_threads, ViewStorage* storage, DepthMap* out, const std::string& prefix) {
+  auto t0 = Clock::now();
+  SweepCostOptions co;
+  co.cost = o.cost, co.census_tau = o.census_tau, co.zncc_radius = o.window_radius, co.zncc_eps = o.zncc_eps;
+  const CostVolume costs = ComputeCostVolume(ga, gb, homographies, co, &storage->cost, parallel_cost);
+  out->timings_ms[prefix + "cost"] = MsSince(t0);
+
+  t0 = Clock::now();
+  SgmOptions so;
+  so.aggregation = o.aggregation, so.box_radius = o.box_radius, so.p1 = o.p1, so.p2 = o.p2;
+  so.window = window, so.p2_tau = o.p2_tau;
+  const AggregatedVolume agg = AggregateCosts(costs, ga, so, sgm_threads, &storage->sums, &storage->backward);
+  out->timings_ms[prefix + "aggregation"] = MsSince(t0);
+
+  t0 = Clock::now();
+  ViewSweep v;
+  v.win = SelectWinners(agg, window, o.subpixel);
+  const cv::Mat right = volume_lr_check ? RightWinners(agg, homographies, gb.cols, gb.rows) : cv::Mat();
+  v.status = ClassifyLeftRight(v.win, right, homographies, lr_steps, kMinPeakRatio);
+  out->timings_ms[prefix + "select"] = MsSince(t0);
+  return v;
+}
+
 }  // namespace
+
+struct SweepWorkspace {
+  std::mutex mutex;
+  ViewStorage view[2];
+};
+
+PlaneSweepDepth::PlaneSweepDepth(PlaneSweepOptions options)
+    : options_(options), workspace_(std::make_shared<SweepWorkspace>()) {}
 
 size_t PlaneSweepVolumeBytes(int width, int height, int num_hypotheses, const PlaneSweepOptions& options) {
   const bool sgm = options.aggregation == SweepAggregation::kSgm8 || options.aggregation == SweepAggregation::kSgm4;
   const size_t stride = (num_hypotheses + kSweepLaneMultiple - 1) / kSweepLaneMultiple * kSweepLaneMultiple;
   const size_t cells = static_cast<size_t>(width) * height * stride;
+  // Per view the 8-bit costs and 16-bit sums; the second sweep's view runs at the same time,
+  // a single view's two SGM passes run concurrently into a second 16-bit volume.
+  if (options.left_right_check && options.lr_second_sweep) return 2 * cells * (sizeof(uint8_t) + sizeof(uint16_t));
   return cells * (sizeof(uint8_t) + sizeof(uint16_t) * (sgm ? 2 : 1));
 }
 
@@ -105,48 +161,70 @@ DepthMap PlaneSweepDepth::Estimate(const DepthInput& input) {
     ~Restore() { if (active) cv::setNumThreads(n); }
   } restore{old_threads, o.threads > 0};
 
+  std::unique_lock<std::mutex> lock(workspace_->mutex, std::try_to_lock);
+  std::unique_ptr<SweepWorkspace> own;  // when another call holds the shared workspace
+  SweepWorkspace* ws = lock.owns_lock() ? workspace_.get() : (own = std::make_unique<SweepWorkspace>()).get();
+
   DepthMap out;
   out.hypotheses = PlaneSweepDepths(input.min_depth, L);
   const RelativePose pose = NormalizedPose(input.cam1_from_cam0);
-  std::vector<Eigen::Matrix3d> homographies;
-  for (double d : out.hypotheses) homographies.push_back(PlaneSweepHomography(input.camera0, input.camera1, pose, d));
   const cv::Mat g0 = ToGray8(input.image0), g1 = ToGray8(input.image1);
+  const std::vector<Eigen::Matrix3d> homographies = Homographies(input.camera0, input.camera1, pose, out.hypotheses);
   const double step_px = StepPixels(homographies, W, H);
-  const int window = std::clamp(static_cast<int>(std::lround(o.p1_px / step_px)), 1, kSgmMaxWindow);
+  const int window = std::clamp(o.p1_window, 1, kSgmMaxWindow);
   const double lr_steps = std::max(1.0, o.lr_tolerance / step_px);
+  const bool second_sweep = o.left_right_check && o.lr_second_sweep;
 
+  // With the second sweep the two views run concurrently (each aggregating in place);
+  // alone, the view's two SGM passes do.
+  const int threads = std::max(1, cv::getNumThreads());
+  ViewSweep v0;
   auto t0 = Clock::now();
-  SweepCostOptions co;
-  co.cost = o.cost, co.zncc_radius = o.window_radius, co.zncc_eps = o.zncc_eps;
-  CostVolume costs = ComputeCostVolume(g0, g1, homographies, co);
-  out.timings_ms["cost"] = MsSince(t0);
-
-  t0 = Clock::now();
-  SgmOptions so;
-  so.aggregation = o.aggregation, so.box_radius = o.box_radius, so.p1 = o.p1, so.p2 = o.p2;
-  so.window = window, so.p2_tau = o.p2_tau;
-  AggregatedVolume agg = AggregateCosts(costs, g0, so, cv::getNumThreads());
-  costs.data.reset();
-  out.timings_ms["aggregation"] = MsSince(t0);
-
-  t0 = Clock::now();
-  SweepWinners win = SelectWinners(agg, window, o.subpixel);
-  const cv::Mat right = o.left_right_check ? RightWinners(agg, homographies, W, H) : cv::Mat();
-  agg.data.reset();
-  cv::Mat status = ClassifyLeftRight(win, right, homographies, lr_steps, kMinPeakRatio);
-  cv::Mat index = win.index;
+  if (second_sweep) {
+    RelativePose inv;
+    inv.R = pose.R.transpose();
+    inv.t = -pose.R.transpose() * pose.t;
+    const std::vector<Eigen::Matrix3d> h1 = Homographies(input.camera1, input.camera0, inv, out.hypotheses);
+    ViewSweep v1;
+    DepthMap side;  // timings of the second view, written by its thread
+    // Each view aggregates in place; its cost bands use the pool only with threads to spare.
+    const bool parallel_cost = threads > 2;
+    auto sweep1 = [&] {
+      v1 = SweepView(g1, g0, h1, o, window, false, lr_steps, parallel_cost, 1, &ws->view[1], &side, "image1_");
+    };
+    if (threads > 1) {
+      std::thread worker(sweep1);
+      v0 = SweepView(g0, g1, homographies, o, window, false, lr_steps, parallel_cost, 1, &ws->view[0], &out, "");
+      worker.join();
+    } else {
+      v0 = SweepView(g0, g1, homographies, o, window, false, lr_steps, false, 1, &ws->view[0], &out, "");
+      sweep1();
+    }
+    for (const auto& [k, v] : side.timings_ms) out.timings_ms[k] = v;
+    out.timings_ms["sweeps"] = MsSince(t0);
+    t0 = Clock::now();
+    ClassifyAgainstSecondSweep(v0.win.index, v1.win.index, v1.status, input.camera0, input.camera1, pose,
+                               input.min_depth, L, lr_steps, v0.status);
+  } else {
+    v0 = SweepView(g0, g1, homographies, o, window, o.left_right_check, lr_steps, threads > 1, threads, &ws->view[0],
+                   &out, "");
+    out.timings_ms["sweeps"] = MsSince(t0);
+    t0 = Clock::now();
+  }
+  cv::Mat& status = v0.status;
+  cv::Mat index = v0.win.index;
   if (o.median_size > 1) cv::medianBlur(index, index, o.median_size);  // speckles of single pixels
   out.counts["speckles"] = o.left_right_check ? RemoveSpeckles(index, status, o.speckle, lr_steps) : 0;
-  out.timings_ms["select"] = MsSince(t0);
+  out.timings_ms["check"] = MsSince(t0);
 
   t0 = Clock::now();
   for (const auto& [name, code] : std::vector<std::pair<std::string, int>>{
            {"occluded", kSweepOccluded}, {"mismatch", kSweepMismatch}, {"out_of_view", kSweepOutOfView},
-           {"no_minimum", kSweepNoMinimum}})
+           {"tie", kSweepTie}, {"near_bound", kSweepNearBound}, {"far_bound", kSweepFarBound}})
     out.counts[name] = cv::countNonZero(status == code);
   const cv::Mat rejected = status != kSweepValid;
   out.counts["rejected"] = cv::countNonZero(rejected);
-  const cv::Mat peak_ratio = win.peak_ratio;
+  const cv::Mat peak_ratio = v0.win.peak_ratio;
   if (o.fill == SweepFill::kPaths) {
     FillAlongPaths(index, status);
     WeightedMedianFill(index, rejected, g0, L, o.wmf_radius, o.wmf_sigma, 0.1);

@@ -6,6 +6,7 @@
 // calibrated confidence (sweep_confidence.h).
 #pragma once
 
+#include <memory>
 #include <string>
 
 #include "learned/depth/depth_estimator.h"
@@ -18,24 +19,25 @@ enum class SweepFill { kNone, kNearest, kPaths };
 
 struct PlaneSweepOptions {
   SweepCost cost = SweepCost::kCensus;        // cost=census|zncc|mix
+  int census_tau = 0;                         // tau=: census similarity band, gray levels
   int window_radius = 3;                      // window=R: ZNCC window (2R+1)^2
   double zncc_eps = 16;                       // eps=: ZNCC regularizer, gray levels^2
   SweepAggregation aggregation = SweepAggregation::kSgm8;  // agg=sgm8|sgm4|box|none
   int box_radius = 4;                         // box=R (agg=box)
-  // SGM penalties in cost units (costs span 0..255): p1= for changes of up to `p1_px`
-  // pixels of motion in image 1 between neighbours (p1_px=; about one pixel, as SGM on
-  // integer disparities), p2= for larger jumps; p2_tau= adapts P2 to image 0's edges
-  // (P2' = P1 + (P2 - P1) tau / (tau + |dI|), 0 = constant).
+  // SGM penalties in cost units (costs span 0..255): p1= for changes of 1..p1_window=
+  // hypotheses between neighbours along a path, p2= for larger jumps; p2_tau= adapts P2 to
+  // image 0's edges (P2' = P1 + (P2 - P1) tau / (tau + |dI|), 0 = constant).
   int p1 = 24, p2 = 96;
-  double p1_px = 1.0;
+  int p1_window = 1;
   double p2_tau = 0;
   bool subpixel = true;                       // subpixel=0|1: parabola in inverse depth
-  // lr=0|1: check every winner against image 1's winner at its match (read from the same
-  // volume); pixels that disagree by more than lr_tol= pixels of motion are occluded (image 1
+  // lr=0|1|2: check every winner against image 1's winner at its match, read from the same
+  // volume (1) or from a second sweep with image 1 as the reference (2); pixels that disagree by more than lr_tol= pixels of motion are occluded (image 1
   // sees a nearer surface there) or mismatched. Also rejected: winners on a bound of the
   // swept range, ties (peak ratio <= 0.005), points outside image 1, and speckles (regions
   // of at most speckle= pixels that differ from their surroundings; 0 = off).
   bool left_right_check = true;
+  bool lr_second_sweep = true;
   double lr_tolerance = 1.0;
   int speckle = 100;
   // fill=paths|nearest|none (1 = paths, 0 = none): rejected pixels take the background
@@ -49,22 +51,27 @@ struct PlaneSweepOptions {
   double memory_budget_mb = 1024;             // budget_mb=: the volumes must fit
   int threads = 0;                            // threads=: 0 = OpenCV's thread count
 
-  // Keys as listed above (cost, window, eps, agg, box, p1, p2, p1_px, p2_tau, subpixel, lr,
+  // Keys as listed above (cost, tau, window, eps, agg, box, p1, p2, p1_window, p2_tau, subpixel, lr,
   // lr_tol, speckle, fill, wmf, wmf_sigma, median, budget_mb, threads). Throws
   // std::invalid_argument naming the spec.
   static PlaneSweepOptions FromSpec(const std::string& spec);
   std::string ToString() const;
 };
 
+struct SweepWorkspace;  // the volumes, kept between calls (plane_sweep_depth.cc)
+
+// Estimate() reuses the volumes of the previous call (already paged in: about 10 % of the
+// time at 640x480); a concurrent call on the same object allocates its own.
 class PlaneSweepDepth : public DepthEstimator {
  public:
-  explicit PlaneSweepDepth(PlaneSweepOptions options = {}) : options_(options) {}
+  explicit PlaneSweepDepth(PlaneSweepOptions options = {});
   DepthMap Estimate(const DepthInput& input) override;
   std::string Name() const override { return "plane-sweep"; }
   std::string Parameters() const override { return options_.ToString(); }
 
  private:
   PlaneSweepOptions options_;
+  std::shared_ptr<SweepWorkspace> workspace_;
 };
 
 // Bytes of the volumes the sweep holds at its peak for an image size: the 8-bit costs and two

@@ -36,7 +36,7 @@ void RowP2(const cv::Mat& gray, int y, int dx, int dy, const SgmOptions& o, uint
 // One pass (forward: rows top to bottom, x left to right; backward: the reverse) of the four
 // paths that arrive from the already visited side, summed into `sum`.
 void SgmPass(const CostVolume& c, const cv::Mat& gray0, const SgmOptions& o, bool reverse, bool diagonals,
-             uint16_t* sum) {
+             bool accumulate, uint16_t* sum) {
   const int W = c.width, H = c.height, Lp = c.stride, slot = Lp + 2 * kSgmMaxWindow;
   const size_t row_slots = 3 * static_cast<size_t>(W + 2);
   std::vector<uint16_t> prev(row_slots * slot, 0), cur(row_slots * slot, 0), h(2 * slot, 0);
@@ -59,6 +59,7 @@ void SgmPass(const CostVolume& c, const cv::Mat& gray0, const SgmOptions& o, boo
   a.horizontal = h.data();
   a.reverse = reverse;
   a.diagonals = diagonals;
+  a.accumulate = accumulate;
   for (int i = 0; i < H; ++i) {
     const int y = reverse ? H - 1 - i : i;
     // Path order of SgmRowArgs::p2: horizontal, diagonal against x, vertical, diagonal along x.
@@ -66,7 +67,7 @@ void SgmPass(const CostVolume& c, const cv::Mat& gray0, const SgmOptions& o, boo
     RowP2(gray0, y, s, s, o, p2.data() + W);
     RowP2(gray0, y, 0, s, o, p2.data() + 2 * W);
     RowP2(gray0, y, -s, s, o, p2.data() + 3 * W);
-    a.cost = c.data.get() + static_cast<size_t>(y) * W * Lp;
+    a.cost = c.data + static_cast<size_t>(y) * W * Lp;
     a.sum = sum + static_cast<size_t>(y) * W * Lp;
     a.prev = prev.data(), a.cur = cur.data(), a.prev_min = prev_min.data(), a.cur_min = cur_min.data();
     SgmRow(a);
@@ -92,20 +93,21 @@ void BoxAggregate(const CostVolume& c, int r, uint16_t* out) {
 
 }  // namespace
 
-AggregatedVolume AggregateCosts(const CostVolume& c, const cv::Mat& gray0, const SgmOptions& o, int threads) {
+AggregatedVolume AggregateCosts(const CostVolume& c, const cv::Mat& gray0, const SgmOptions& o, int threads,
+                                ReusableBuffer* storage, ReusableBuffer* backward_storage) {
   CV_Assert(gray0.type() == CV_8UC1 && gray0.cols == c.width && gray0.rows == c.height);
   AggregatedVolume v;
   v.width = c.width, v.height = c.height, v.num = c.num, v.stride = c.stride;
   const size_t n = c.Cells();
-  v.data.reset(new uint16_t[n]);
-  uint16_t* out = v.data.get();
+  v.data = storage->Get<uint16_t>(n);
+  uint16_t* out = v.data;
   if (o.aggregation == SweepAggregation::kNone) {
-    std::copy(c.data.get(), c.data.get() + n, out);
+    std::copy(c.data, c.data + n, out);
     return v;
   }
   if (o.aggregation == SweepAggregation::kBox) {
     if (o.box_radius > 0) BoxAggregate(c, o.box_radius, out);
-    else std::copy(c.data.get(), c.data.get() + n, out);
+    else std::copy(c.data, c.data + n, out);
     for (int y = 0; y < c.height; ++y)  // padded hypotheses never win
       for (int x = 0; x < c.width; ++x)
         std::fill(out + (static_cast<size_t>(y) * c.width + x) * c.stride + c.num,
@@ -113,22 +115,22 @@ AggregatedVolume AggregateCosts(const CostVolume& c, const cv::Mat& gray0, const
     return v;
   }
   const bool diagonals = o.aggregation == SweepAggregation::kSgm8;
-  std::unique_ptr<uint16_t[]> backward(new uint16_t[n]);
-  auto run_backward = [&] { SgmPass(c, gray0, o, true, diagonals, backward.get()); };
-  if (threads > 1) {
-    std::thread worker(run_backward);
-    SgmPass(c, gray0, o, false, diagonals, out);
-    worker.join();
-  } else {
-    SgmPass(c, gray0, o, false, diagonals, out);
-    run_backward();
+  if (threads < 2) {  // the backward pass adds to the forward pass's sums in place
+    SgmPass(c, gray0, o, false, diagonals, false, out);
+    SgmPass(c, gray0, o, true, diagonals, true, out);
+    return v;
   }
+  // Two threads: the passes run concurrently into two volumes, summed afterwards.
+  uint16_t* backward = backward_storage->Get<uint16_t>(n);
+  std::thread worker([&] { SgmPass(c, gray0, o, true, diagonals, false, backward); });
+  SgmPass(c, gray0, o, false, diagonals, false, out);
+  worker.join();
   const int W = c.width, Lp = c.stride;
   cv::parallel_for_(cv::Range(0, c.height), [&](const cv::Range& range) {
     for (int y = range.start; y < range.end; ++y)
       for (int x = 0; x < W; ++x) {
         const size_t i = (static_cast<size_t>(y) * W + x) * Lp;
-        AddSaturated(out + i, backward.get() + i, Lp, out + i);
+        AddSaturated(out + i, backward + i, Lp, out + i);
       }
   });
   return v;

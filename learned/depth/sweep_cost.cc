@@ -4,7 +4,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include <opencv2/core/eigen.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "learned/depth/sweep_kernels.h"
@@ -16,7 +15,7 @@ namespace {
 // covers the SIMD kernel reading a whole vector (64 bytes with AVX-512) past the last pixel.
 constexpr int kCensusRx = 4, kCensusRy = 3;
 constexpr int kPadLeft = kCensusRx, kPadRight = kCensusRx + 64;
-constexpr int kBandRows = 24;
+constexpr int kBandRows = 32;
 
 cv::Mat Box(const cv::Mat& src, int r) {
   cv::Mat dst;
@@ -54,6 +53,7 @@ struct BandContext {
   const cv::Mat& padded0;  // gray0 with kCensusRy / margin rows and kPad columns, CV_8U
   const ZnccTerms* zncc;   // null for census
   const cv::Mat& gray1;
+  const cv::Mat& padded1;  // gray1 with one row and 4 columns more (the warp kernel reads them)
   const std::vector<Eigen::Matrix3d>& homographies;
   const SweepCostOptions& options;
   int margin;  // rows above / below the band that the window needs
@@ -65,17 +65,18 @@ void BandSlices(const BandContext& ctx, int y0, int y1, std::vector<uint8_t>* sl
   const int rows = y1 - y0, m = ctx.margin, r = ctx.options.zncc_radius;
   const bool census = ctx.options.cost != SweepCost::kZncc, zncc = ctx.options.cost != SweepCost::kCensus;
   slices->resize(static_cast<size_t>(L) * rows * W);
-  cv::Mat warped(rows + 2 * m, kPadLeft + W + kPadRight, CV_8U), wf, mu_b, m11, m01;
-  std::vector<uint8_t> ham(W), zc(W);
-  // dst pixel (i, j) of the band buffer is image-0 pixel (j - kPadLeft, y0 - m + i).
-  Eigen::Matrix3d shift = Eigen::Matrix3d::Identity();
-  shift(0, 2) = -kPadLeft;
-  shift(1, 2) = y0 - m;
+  // Columns past W + kCensusRx are read by the census kernel's last vector only (its
+  // results there are dropped): they are not warped.
+  cv::Mat warped(rows + 2 * m, kPadLeft + W + kPadRight, CV_8U, cv::Scalar(0)), wf, mu_b, m11, m01;
+  const int warp_cols = zncc ? warped.cols : kPadLeft + W + kCensusRx;
+  std::vector<uint8_t> zc(W);
+  // Pixel (i, j) of the band buffer is image-0 pixel (j - kPadLeft, y0 - m + i).
   for (int l = 0; l < L; ++l) {
-    cv::Mat M;
-    cv::eigen2cv(Eigen::Matrix3d(ctx.homographies[l] * shift), M);
-    cv::warpPerspective(ctx.gray1, warped, M, warped.size(), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
-                        cv::BORDER_REPLICATE);
+    float Hf[9];
+    for (int k = 0; k < 9; ++k) Hf[k] = static_cast<float>(ctx.homographies[l](k / 3, k % 3));
+    for (int i = 0; i < warped.rows; ++i)
+      WarpRowBilinear(ctx.padded1.ptr<uint8_t>(), static_cast<ptrdiff_t>(ctx.padded1.step), W, H, Hf,
+                      static_cast<float>(-kPadLeft), static_cast<float>(y0 - m + i), warp_cols, warped.ptr<uint8_t>(i));
     if (zncc) {
       warped.convertTo(wf, CV_32F);
       mu_b = Box(wf, r);
@@ -87,19 +88,20 @@ void BandSlices(const BandContext& ctx, int y0, int y1, std::vector<uint8_t>* sl
       const int i = y - y0 + m;  // row in the band buffers
       if (census)
         CensusHammingRow(ctx.padded0.ptr<uint8_t>(y + m) + kPadLeft, warped.ptr<uint8_t>(i) + kPadLeft,
-                         static_cast<ptrdiff_t>(warped.step), W, ham.data());
-      if (zncc)
+                         static_cast<ptrdiff_t>(warped.step), W, ctx.options.census_tau, out);
+      if (zncc) {
         ZnccRow(ctx.zncc->mu.ptr<float>(y + m) + kPadLeft, ctx.zncc->inv_sigma.ptr<float>(y + m) + kPadLeft,
                 mu_b.ptr<float>(i) + kPadLeft, m11.ptr<float>(i) + kPadLeft, m01.ptr<float>(i) + kPadLeft,
                 static_cast<float>(ctx.options.zncc_eps), W, zc.data());
+        if (census)
+          for (int x = 0; x < W; ++x) out[x] = static_cast<uint8_t>((out[x] + zc[x] + 1) / 2);
+        else
+          std::copy(zc.begin(), zc.end(), out);
+      }
       int x0, x1;
       VisibleColumns(ctx.homographies[l], y, W, W, H, &x0, &x1);
       std::fill(out, out + x0, kOutsideCost);
       std::fill(out + x1, out + W, kOutsideCost);
-      for (int x = x0; x < x1; ++x) {
-        const int c = census ? ham[x] * 8 : 0;
-        out[x] = static_cast<uint8_t>(!zncc ? c : !census ? zc[x] : (c + zc[x] + 1) / 2);
-      }
     }
   }
 }
@@ -134,38 +136,45 @@ void VisibleColumns(const Eigen::Matrix3d& H, int y, int W, int W1, int H1, int*
 }
 
 CostVolume ComputeCostVolume(const cv::Mat& gray0, const cv::Mat& gray1,
-                             const std::vector<Eigen::Matrix3d>& homographies, const SweepCostOptions& o) {
+                             const std::vector<Eigen::Matrix3d>& homographies, const SweepCostOptions& o,
+                             ReusableBuffer* storage, bool parallel) {
   CV_Assert(gray0.type() == CV_8UC1 && gray1.type() == CV_8UC1 && gray0.size() == gray1.size());
   if (o.zncc_radius < 1 || o.zncc_radius > 15) throw std::invalid_argument("plane sweep: ZNCC window radius must be 1..15");
   const int W = gray0.cols, H = gray0.rows, L = static_cast<int>(homographies.size());
   CostVolume v;
   v.width = W, v.height = H, v.num = L;
   v.stride = (L + kSweepLaneMultiple - 1) / kSweepLaneMultiple * kSweepLaneMultiple;
-  v.data.reset(new uint8_t[v.Cells()]);  // every element is written below
+  v.data = storage->Get<uint8_t>(v.Cells());  // every element is written below
   const int margin = std::max(kCensusRy, o.cost == SweepCost::kCensus ? 0 : o.zncc_radius);
   cv::Mat padded0;
   cv::copyMakeBorder(gray0, padded0, margin, margin, kPadLeft, kPadRight, cv::BORDER_REPLICATE);
+  cv::Mat padded1;
+  cv::copyMakeBorder(gray1, padded1, 0, 1, 0, 4, cv::BORDER_REPLICATE);
   ZnccTerms zncc;
   if (o.cost != SweepCost::kCensus) zncc = MakeZnccTerms(padded0, o.zncc_radius, o.zncc_eps);
-  const BandContext ctx{padded0, o.cost != SweepCost::kCensus ? &zncc : nullptr, gray1, homographies, o, margin};
+  const BandContext ctx{padded0, o.cost != SweepCost::kCensus ? &zncc : nullptr, gray1, padded1, homographies, o, margin};
   const int num_bands = (H + kBandRows - 1) / kBandRows;
-  cv::parallel_for_(cv::Range(0, num_bands), [&](const cv::Range& range) {
+  auto bands = [&](const cv::Range& range) {
     std::vector<uint8_t> slices;
     for (int b = range.start; b < range.end; ++b) {
       const int y0 = b * kBandRows, y1 = std::min(H, y0 + kBandRows), rows = y1 - y0;
       BandSlices(ctx, y0, y1, &slices);
       // Interleave into the pixel-major volume.
+      const size_t slice = static_cast<size_t>(rows) * W;
+      std::vector<const uint8_t*> src(L);
       for (int y = y0; y < y1; ++y) {
-        for (int x = 0; x < W; ++x) {
-          uint8_t* dst = v.data.get() + (static_cast<size_t>(y) * W + x) * v.stride;
-          const uint8_t* src = slices.data() + static_cast<size_t>(y - y0) * W + x;
-          const size_t slice = static_cast<size_t>(rows) * W;
-          for (int l = 0; l < L; ++l) dst[l] = src[l * slice];
-          std::fill(dst + L, dst + v.stride, kPaddingCost);
-        }
+        uint8_t* row = v.data + static_cast<size_t>(y) * W * v.stride;
+        for (int l = 0; l < L; ++l) src[l] = slices.data() + l * slice + static_cast<size_t>(y - y0) * W;
+        InterleaveHypotheses(src.data(), W, L, v.stride, row);
+        if (L < v.stride)
+          for (int x = 0; x < W; ++x)
+            std::fill(row + static_cast<size_t>(x) * v.stride + L, row + static_cast<size_t>(x + 1) * v.stride,
+                      kPaddingCost);
       }
     }
-  });
+  };
+  if (parallel) cv::parallel_for_(cv::Range(0, num_bands), bands);
+  else bands(cv::Range(0, num_bands));
   return v;
 }
 

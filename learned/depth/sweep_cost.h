@@ -11,6 +11,8 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
+#include "learned/depth/sweep_buffer.h"
+
 namespace twoview {
 
 enum class SweepCost { kZncc, kCensus, kMix };
@@ -22,6 +24,9 @@ struct SweepCostOptions {
   // (var1 + eps)), so a textureless window gives no evidence (rho near 0) rather than a
   // random correlation. kMix: the mean of the two.
   SweepCost cost = SweepCost::kCensus;
+  // Census pairs within +-census_tau gray levels count as similar (a third state), so image
+  // noise in flat regions does not flip their bits.
+  int census_tau = 0;
   int zncc_radius = 3;
   double zncc_eps = 16;  // gray levels^2, about the noise variance of 8-bit images
 };
@@ -35,8 +40,8 @@ struct CostVolume {
   int width = 0, height = 0;
   int num = 0;     // L, hypotheses
   int stride = 0;  // L rounded up to kSweepLaneMultiple
-  std::unique_ptr<uint8_t[]> data;
-  const uint8_t* Pixel(int x, int y) const { return data.get() + (static_cast<size_t>(y) * width + x) * stride; }
+  uint8_t* data = nullptr;  // Cells() values, owned by the caller's storage
+  const uint8_t* Pixel(int x, int y) const { return data + (static_cast<size_t>(y) * width + x) * stride; }
   size_t Cells() const { return static_cast<size_t>(width) * height * stride; }
 };
 
@@ -44,9 +49,11 @@ struct CostVolume {
 // inside image 1 (width W1, height H1).
 void VisibleColumns(const Eigen::Matrix3d& H, int y, int width, int W1, int H1, int* x0, int* x1);
 
-// Costs of every hypothesis (homographies image 0 -> image 1) for every pixel of image 0.
-// Images are 8-bit gray of the same size.
+// Costs of every hypothesis (homographies image 0 -> image 1) for every pixel of image 0,
+// written into `storage`. Images are 8-bit gray of the same size. Row bands run in parallel
+// (cv::parallel_for_) when `parallel`, else on the calling thread.
 CostVolume ComputeCostVolume(const cv::Mat& gray0, const cv::Mat& gray1,
-                             const std::vector<Eigen::Matrix3d>& homographies, const SweepCostOptions& options);
+                             const std::vector<Eigen::Matrix3d>& homographies, const SweepCostOptions& options,
+                             ReusableBuffer* storage, bool parallel = true);
 
 }  // namespace twoview

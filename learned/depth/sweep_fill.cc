@@ -93,40 +93,48 @@ int FillAlongPaths(cv::Mat& index, const cv::Mat& status) {
 void WeightedMedianFill(cv::Mat& index, const cv::Mat& filled, const cv::Mat& gray0, int L, int radius,
                         double sigma_color, double filled_weight) {
   if (radius <= 0) return;
-  const int W = index.cols, H = index.rows, bins = 4 * L;
+  // Every other pixel of the window (the median needs a sample of it, not all of it) and a
+  // histogram at half a hypothesis: a quarter of the work of the full window, same result
+  // to a fraction of a hypothesis.
+  constexpr int kStep = 2, kBinsPerHypothesis = 2;
+  const int W = index.cols, H = index.rows, bins = kBinsPerHypothesis * L;
   const cv::Mat src = index.clone();
   float color_weight[256];
   for (int g = 0; g < 256; ++g) color_weight[g] = static_cast<float>(std::exp(-g / sigma_color));
+  const float fw = static_cast<float>(filled_weight);
   cv::parallel_for_(cv::Range(0, H), [&](const cv::Range& range) {
-    std::vector<float> hist(bins);
+    std::vector<float> hist(bins, 0.f);
+    std::vector<int> used;
     for (int y = range.start; y < range.end; ++y) {
       const uint8_t* f = filled.ptr<uint8_t>(y);
       float* out = index.ptr<float>(y);
       for (int x = 0; x < W; ++x) {
         if (!f[x]) continue;
-        std::fill(hist.begin(), hist.end(), 0.f);
         const int g0 = gray0.at<uint8_t>(y, x);
         float total = 0;
-        for (int v = std::max(0, y - radius); v <= std::min(H - 1, y + radius); ++v) {
+        int lo = bins, hi = -1;
+        for (int v = std::max(0, y - radius); v <= std::min(H - 1, y + radius); v += kStep) {
           const float* s = src.ptr<float>(v);
           const uint8_t* g = gray0.ptr<uint8_t>(v);
           const uint8_t* fv = filled.ptr<uint8_t>(v);
-          for (int u = std::max(0, x - radius); u <= std::min(W - 1, x + radius); ++u) {
-            if (!std::isfinite(s[u])) continue;
-            const float w = color_weight[std::abs(g[u] - g0)] * (fv[u] ? static_cast<float>(filled_weight) : 1.f);
-            const int b = std::clamp(static_cast<int>(std::lround(s[u] * 4)), 0, bins - 1);
+          for (int u = std::max(0, x - radius); u <= std::min(W - 1, x + radius); u += kStep) {
+            if (!(s[u] >= 0)) continue;  // NaN: nothing to fill from
+            const float w = color_weight[std::abs(g[u] - g0)] * (fv[u] ? fw : 1.f);
+            const int b = std::min(bins - 1, static_cast<int>(s[u] * kBinsPerHypothesis + 0.5f));
             hist[b] += w;
             total += w;
+            lo = std::min(lo, b), hi = std::max(hi, b);
           }
         }
         if (!(total > 0)) continue;
         float acc = 0;
-        int b = 0;
-        for (; b < bins - 1; ++b) {
+        int b = lo;
+        for (; b < hi; ++b) {
           acc += hist[b];
           if (acc >= 0.5f * total) break;
         }
-        out[x] = 0.25f * b;
+        out[x] = static_cast<float>(b) / kBinsPerHypothesis;
+        std::fill(hist.begin() + lo, hist.begin() + hi + 1, 0.f);
       }
     }
   });

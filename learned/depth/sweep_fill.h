@@ -15,8 +15,10 @@ namespace twoview {
 // index: CV_32F; status: CV_8U (SweepStatus). Returns the number of pixels marked.
 int RemoveSpeckles(const cv::Mat& index, cv::Mat& status, int max_size, double max_diff);
 
-// Replaces index at every pixel whose status is not kSweepValid as described above. Pixels
-// with no accepted pixel in any direction keep NaN. Returns the number filled.
+// Replaces index at every pixel whose status is not kSweepValid as described above (pixels
+// with no accepted pixel in any direction become NaN). Winners on either bound of the swept
+// range are filled too: measured, they are more often spurious (textureless or unseen
+// regions with flat costs) than real. Returns the number filled.
 int FillAlongPaths(cv::Mat& index, const cv::Mat& status);
 
 // Weighted median over a (2 radius + 1)^2 window of the pixels where `filled` is set:

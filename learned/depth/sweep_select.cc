@@ -4,7 +4,11 @@
 #include <cmath>
 #include <limits>
 
+#include "learned/depth/sweep_kernels.h"
+
 #include <Eigen/LU>
+
+#include "geometry/structure/plane_sweep_geometry.h"
 
 namespace twoview {
 
@@ -15,29 +19,25 @@ SweepWinners SelectWinners(const AggregatedVolume& s, int exclusion, bool subpix
   w.best.create(H, W, CV_16U);
   w.peak_ratio.create(H, W, CV_32F);
   cv::parallel_for_(cv::Range(0, H), [&](const cv::Range& range) {
+    std::vector<uint16_t> second(W);
     for (int y = range.start; y < range.end; ++y) {
+      uint16_t* best = w.best.ptr<uint16_t>(y);
+      WinnerRow(s.Pixel(0, y), W, s.stride, L, exclusion, best, second.data());
       float* index = w.index.ptr<float>(y);
-      uint16_t* best_out = w.best.ptr<uint16_t>(y);
       float* ratio = w.peak_ratio.ptr<float>(y);
       for (int x = 0; x < W; ++x) {
         const uint16_t* c = s.Pixel(x, y);
-        int best = 0;
-        for (int d = 1; d < L; ++d)
-          if (c[d] < c[best]) best = d;
-        int second = std::numeric_limits<int>::max();
-        for (int d = 0; d < L; ++d)
-          if (std::abs(d - best) > exclusion) second = std::min(second, static_cast<int>(c[d]));
-        double offset = 0;
-        if (subpixel && best > 0 && best < L - 1) {
-          const double cm = c[best - 1], c0 = c[best], cp = c[best + 1];
+        const int b = best[x];
+        double offset = 0;  // parabola through the winner and its neighbours
+        if (subpixel && b > 0 && b < L - 1) {
+          const double cm = c[b - 1], c0 = c[b], cp = c[b + 1];
           const double den = cm - 2 * c0 + cp;
           if (den > 0) offset = std::clamp(0.5 * (cm - cp) / den, -0.5, 0.5);
         }
-        index[x] = static_cast<float>(best + offset);
-        best_out[x] = static_cast<uint16_t>(best);
-        ratio[x] = second == std::numeric_limits<int>::max() || second == 0
+        index[x] = static_cast<float>(b + offset);
+        ratio[x] = second[x] == 0xFFFF || second[x] == 0
                        ? 0.f
-                       : static_cast<float>(std::clamp(1.0 - static_cast<double>(c[best]) / second, 0.0, 1.0));
+                       : static_cast<float>(std::clamp(1.0 - static_cast<double>(c[b]) / second[x], 0.0, 1.0));
       }
     }
   });
@@ -94,7 +94,7 @@ cv::Mat ClassifyLeftRight(const SweepWinners& w, const cv::Mat& right, const std
       for (int x = 0; x < W; ++x) {
         const int b = best[x];
         if (b == 0 || b == L - 1 || !(ratio[x] > min_peak_ratio)) {
-          out[x] = kSweepNoMinimum;
+          out[x] = b == 0 ? kSweepFarBound : b == L - 1 ? kSweepNearBound : kSweepTie;
           continue;
         }
         const Eigen::Vector3d q = homographies[b] * Eigen::Vector3d(x, y, 1);
@@ -115,6 +115,38 @@ cv::Mat ClassifyLeftRight(const SweepWinners& w, const cv::Mat& right, const std
     }
   });
   return status;
+}
+
+void ClassifyAgainstSecondSweep(const cv::Mat& index0, const cv::Mat& index1, const cv::Mat& status1,
+                                const Camera& cam0, const Camera& cam1, const RelativePose& cam1_from_cam0,
+                                double d_min, int L, double tolerance, cv::Mat& status0) {
+  const RelativePose pose = NormalizedPose(cam1_from_cam0);
+  const Eigen::Matrix3d K0_inv = cam0.K().inverse();
+  const double step = 1.0 / (L * d_min);  // inverse depth per hypothesis
+  cv::parallel_for_(cv::Range(0, index0.rows), [&](const cv::Range& range) {
+    for (int y = range.start; y < range.end; ++y) {
+      const float* i0 = index0.ptr<float>(y);
+      uint8_t* s0 = status0.ptr<uint8_t>(y);
+      for (int x = 0; x < index0.cols; ++x) {
+        if (s0[x] != kSweepValid) continue;
+        const double z = 1.0 / HypothesisInverseDepth(i0[x], d_min, L);
+        const Eigen::Vector3d X1 = pose.R * (z * (K0_inv * Eigen::Vector3d(x, y, 1))) + pose.t;
+        const Eigen::Vector2d q = cam1.Project(X1);
+        const int u = static_cast<int>(std::lround(q.x())), v = static_cast<int>(std::lround(q.y()));
+        if (!(X1.z() > 0) || u < 0 || v < 0 || u >= index1.cols || v >= index1.rows) {
+          s0[x] = kSweepOutOfView;
+          continue;
+        }
+        if (status1.at<uint8_t>(v, u) != kSweepValid) {
+          s0[x] = kSweepMismatch;
+          continue;
+        }
+        const double diff = HypothesisInverseDepth(index1.at<float>(v, u), d_min, L) - 1.0 / X1.z();
+        if (std::abs(diff) <= tolerance * step) continue;
+        s0[x] = diff > 0 ? kSweepOccluded : kSweepMismatch;
+      }
+    }
+  });
 }
 
 }  // namespace twoview
