@@ -180,10 +180,12 @@ def tum(a, rows):
                     rows.append((pair, label, {"error": str(e)}))
 
 
-def render_scene(seed, w=480, h=360, f=420.0):
+def render_scene(seed, w=480, h=360, f=420.0, min_contrast=1.0, noise=2.0):
     """Two views of a textured box room: a slanted back wall, a floor and two boxes in front
     (occlusions on both sides), camera 1 moved sideways and a little forward with a small
-    rotation. Returns images, intrinsics, pose (X1 = R X0 + t) and the depth of image 0."""
+    rotation. Each plane's texture contrast is drawn from [min_contrast, 1]; Gaussian noise
+    of `noise` gray levels. Returns images, intrinsics, pose (X1 = R X0 + t) and the depth
+    of image 0."""
     rng = np.random.default_rng(seed)
     # Planes n^T X = d in camera-0 coordinates with a texture frame (origin, e1, e2).
     planes = [(np.array([0.15, 0.0, -1.0]), -9.0), (np.array([0.0, -1.0, -0.05]), -1.6)]
@@ -198,7 +200,8 @@ def render_scene(seed, w=480, h=360, f=420.0):
         for cells in (8, 32, 128):
             c = rng.uniform(0, 1, (cells + 2, cells + 2)).astype(np.float32)
             acc += cv2.resize(c, (512, 512), interpolation=cv2.INTER_CUBIC)
-        tex.append(cv2.normalize(acc, None, 20, 235, cv2.NORM_MINMAX))
+        c = rng.uniform(min_contrast, 1.0)
+        tex.append(cv2.normalize(acc, None, 128 - 108 * c, 128 + 107 * c, cv2.NORM_MINMAX))
     ang = np.deg2rad(1.5)
     axis = np.array([0.1, 1.0, 0.05]) / np.linalg.norm([0.1, 1.0, 0.05])
     R, _ = cv2.Rodrigues(axis * ang)
@@ -234,8 +237,8 @@ def render_scene(seed, w=480, h=360, f=420.0):
 
     i0, depth = render(np.eye(3), np.zeros(3))
     i1, _ = render(R, t)
-    noise = lambda im: np.clip(im + rng.normal(0, 2.0, im.shape), 0, 255).astype(np.uint8)
-    return noise(i0), noise(i1), (f, f, (w - 1) / 2.0, (h - 1) / 2.0), R, t, depth.astype(np.float32)
+    noisy = lambda im: np.clip(im + rng.normal(0, noise, im.shape), 0, 255).astype(np.uint8)
+    return noisy(i0), noisy(i1), (f, f, (w - 1) / 2.0, (h - 1) / 2.0), R, t, depth.astype(np.float32)
 
 
 def rendered(a, rows):

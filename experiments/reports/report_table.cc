@@ -437,8 +437,12 @@ std::vector<GroupSummary> SummarizeResults(const std::vector<nlohmann::json>& li
       if (GroupField(line, "status") == "ok" && dm != line.end() && dm->is_object()) {
         for (const auto& [id, key] : DepthKeys()) {
           const bool nested = key.rfind("valid_only.", 0) == 0;
-          const auto sub = nested ? dm->find("valid_only") : dm;
-          if (sub == dm->end() || !sub->is_object()) continue;
+          const nlohmann::json* sub = &*dm;
+          if (nested) {
+            const auto vo = dm->find("valid_only");
+            if (vo == dm->end() || !vo->is_object()) continue;
+            sub = &*vo;
+          }
           const auto v = sub->find(nested ? key.substr(11) : key);
           if (v != sub->end() && v->is_number()) a.depth[key].push_back(v->get<double>());
         }

@@ -97,7 +97,7 @@ struct ViewStorage {
 
 ViewSweep SweepView(const cv::Mat& ga, const cv::Mat& gb, const std::vector<Eigen::Matrix3d>& homographies,
                     const PlaneSweepOptions& o, int window, bool volume_lr_check, double lr_steps, bool parallel_cost,
-                    int sgm_threads, ViewStorage* storage, DepthMap* out, const std::string& prefix) {
+                    int sgm_threads, bool check_view, ViewStorage* storage, DepthMap* out, const std::string& prefix) {
   auto t0 = Clock::now();
   SweepCostOptions co;
   co.cost = o.cost, co.census_tau = o.census_tau, co.zncc_radius = o.window_radius, co.zncc_eps = o.zncc_eps;
@@ -107,6 +107,10 @@ ViewSweep SweepView(const cv::Mat& ga, const cv::Mat& gb, const std::vector<Eige
   t0 = Clock::now();
   SgmOptions so;
   so.aggregation = o.aggregation, so.box_radius = o.box_radius, so.p1 = o.p1, so.p2 = o.p2;
+  // The check view (image 1, second sweep) aggregates along the 4 axis paths only: its
+  // winners just have to expose disagreement; measured, this changed Abs Rel by under 0.001
+  // on Middlebury and lowered it on TUM, at half the aggregation time of that view.
+  if (check_view && o.aggregation == SweepAggregation::kSgm8) so.aggregation = SweepAggregation::kSgm4;
   so.window = window, so.p2_tau = o.p2_tau;
   const AggregatedVolume agg = AggregateCosts(costs, ga, so, sgm_threads, &storage->sums, &storage->backward);
   out->timings_ms[prefix + "aggregation"] = MsSince(t0);
@@ -190,14 +194,14 @@ DepthMap PlaneSweepDepth::Estimate(const DepthInput& input) {
     // Each view aggregates in place; its cost bands use the pool only with threads to spare.
     const bool parallel_cost = threads > 2;
     auto sweep1 = [&] {
-      v1 = SweepView(g1, g0, h1, o, window, false, lr_steps, parallel_cost, 1, &ws->view[1], &side, "image1_");
+      v1 = SweepView(g1, g0, h1, o, window, false, lr_steps, parallel_cost, 1, true, &ws->view[1], &side, "image1_");
     };
     if (threads > 1) {
       std::thread worker(sweep1);
-      v0 = SweepView(g0, g1, homographies, o, window, false, lr_steps, parallel_cost, 1, &ws->view[0], &out, "");
+      v0 = SweepView(g0, g1, homographies, o, window, false, lr_steps, parallel_cost, 1, false, &ws->view[0], &out, "");
       worker.join();
     } else {
-      v0 = SweepView(g0, g1, homographies, o, window, false, lr_steps, false, 1, &ws->view[0], &out, "");
+      v0 = SweepView(g0, g1, homographies, o, window, false, lr_steps, false, 1, false, &ws->view[0], &out, "");
       sweep1();
     }
     for (const auto& [k, v] : side.timings_ms) out.timings_ms[k] = v;
@@ -206,8 +210,8 @@ DepthMap PlaneSweepDepth::Estimate(const DepthInput& input) {
     ClassifyAgainstSecondSweep(v0.win.index, v1.win.index, v1.status, input.camera0, input.camera1, pose,
                                input.min_depth, L, lr_steps, v0.status);
   } else {
-    v0 = SweepView(g0, g1, homographies, o, window, o.left_right_check, lr_steps, threads > 1, threads, &ws->view[0],
-                   &out, "");
+    v0 = SweepView(g0, g1, homographies, o, window, o.left_right_check, lr_steps, threads > 1, threads, false,
+                   &ws->view[0], &out, "");
     out.timings_ms["sweeps"] = MsSince(t0);
     t0 = Clock::now();
   }
@@ -243,7 +247,8 @@ DepthMap PlaneSweepDepth::Estimate(const DepthInput& input) {
       d[x] = std::isfinite(i[x]) ? static_cast<float>(1.0 / HypothesisInverseDepth(i[x], input.min_depth, L))
                                  : std::numeric_limits<float>::quiet_NaN();
   }
-  out.confidence = SweepConfidence(status, peak_ratio, out.depth);
+  out.confidence = o.calibrated_confidence ? SweepConfidence(status, peak_ratio, out.depth)
+                                           : RawPeakRatio(status, peak_ratio);
   out.counts["filled"] = o.fill == SweepFill::kNone ? 0 : out.counts["rejected"];
   out.counts["valid_pixels"] = CountValidDepth(out.depth);
   out.counts["volume_mib"] = bytes / (1024.0 * 1024.0);

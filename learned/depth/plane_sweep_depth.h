@@ -48,10 +48,14 @@ struct PlaneSweepOptions {
   int wmf_radius = 7;
   double wmf_sigma = 8;
   int median_size = 3;                        // median=0|3|5: median filter of the winners
+  // conf=calibrated|peak: the confidence written is the calibrated probability that the
+  // pixel's match in image 1 is within 1 px of the true one (sweep_confidence.h), or the raw
+  // peak ratio 1 - S_best / S_second of accepted pixels (0 elsewhere), for calibrating.
+  bool calibrated_confidence = true;
   double memory_budget_mb = 1024;             // budget_mb=: the volumes must fit
   int threads = 0;                            // threads=: 0 = OpenCV's thread count
 
-  // Keys as listed above (cost, tau, window, eps, agg, box, p1, p2, p1_window, p2_tau, subpixel, lr,
+  // Keys as listed above (cost, tau, window, eps, agg, box, p1, p2, p1_window, p2_tau, conf, subpixel, lr,
   // lr_tol, speckle, fill, wmf, wmf_sigma, median, budget_mb, threads). Throws
   // std::invalid_argument naming the spec.
   static PlaneSweepOptions FromSpec(const std::string& spec);

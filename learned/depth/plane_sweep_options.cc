@@ -27,7 +27,7 @@ PlaneSweepOptions PlaneSweepOptions::FromSpec(const std::string& spec) {
   const SpecParams p = ParseSpecParams(spec, "--method");
   if (p.name != "plane-sweep") throw std::invalid_argument("--method '" + spec + "': not a plane sweep");
   p.CheckKeys({"cost", "window", "eps", "agg", "box", "p1", "p2", "p1_window", "p2_tau", "subpixel", "lr", "lr_tol",
-               "speckle", "fill", "wmf", "tau", "wmf_sigma", "median", "budget_mb", "threads"});
+               "speckle", "fill", "wmf", "tau", "conf", "wmf_sigma", "median", "budget_mb", "threads"});
   PlaneSweepOptions o;
   o.cost = Choose(p, "cost", o.cost, {{"census", SweepCost::kCensus}, {"zncc", SweepCost::kZncc}, {"mix", SweepCost::kMix}});
   o.aggregation = Choose(p, "agg", o.aggregation,
@@ -36,6 +36,7 @@ PlaneSweepOptions PlaneSweepOptions::FromSpec(const std::string& spec) {
   o.fill = Choose(p, "fill", o.fill,
                   {{"paths", SweepFill::kPaths}, {"1", SweepFill::kPaths}, {"nearest", SweepFill::kNearest},
                    {"none", SweepFill::kNone}, {"0", SweepFill::kNone}});
+  o.calibrated_confidence = Choose(p, "conf", o.calibrated_confidence, {{"calibrated", true}, {"peak", false}});
   o.census_tau = p.GetInt("tau", o.census_tau);
   o.window_radius = p.GetInt("window", o.window_radius);
   o.zncc_eps = p.GetDouble("eps", o.zncc_eps);
@@ -76,7 +77,7 @@ std::string PlaneSweepOptions::ToString() const {
     << ",p1_window=" << p1_window << ",p2_tau=" << p2_tau << ",subpixel=" << subpixel << ",lr=" << (left_right_check ? (lr_second_sweep ? 2 : 1) : 0)
     << ",lr_tol=" << lr_tolerance << ",speckle=" << speckle << ",fill=" << kFill[static_cast<int>(fill)]
     << ",wmf=" << wmf_radius << ",wmf_sigma=" << wmf_sigma << ",median=" << median_size
-    << ",budget_mb=" << memory_budget_mb;
+    << ",conf=" << (calibrated_confidence ? "calibrated" : "peak") << ",budget_mb=" << memory_budget_mb;
   return s.str();
 }
 

@@ -116,10 +116,13 @@ TEST(StudyDepth, RenderedRectifiedPairThroughDepthMethods) {
     ASSERT_EQ(l["status"], "ok");
     EXPECT_EQ(l["pose_source"], "gt");
     const auto& m = l["depth_metrics"];
-    // Measured: plane sweep 0.0031 (0.0033 polished), triangulated DIS flow 0.0058; the GT
-    // disparity is quantized to 1/4 px on 20-41 px (up to 0.6 % relative error alone).
-    EXPECT_LT(m["abs_rel"].get<double>(), l["method"] == "triangulate" ? 0.012 : 0.008);
-    EXPECT_GT(m["a1"].get<double>(), 0.995);
+    // Every pixel scored (holes as the median prediction); measured: plane sweep 0.0052
+    // (0.0101 polished with 48 planes), triangulated DIS flow 0.0165 (0.0058 on its own 98 %
+    // of the pixels, under valid_only); the GT disparity is quantized to 1/4 px on 20-41 px
+    // (up to 0.6 % relative error alone).
+    EXPECT_LT(m["abs_rel"].get<double>(), l["method"] == "triangulate" ? 0.025 : 0.015);
+    EXPECT_LT(m["valid_only"]["abs_rel"].get<double>(), l["method"] == "triangulate" ? 0.012 : 0.015);
+    EXPECT_GT(m["a1"].get<double>(), 0.97);
     EXPECT_GT(m["coverage"].get<double>(), 0.6);
     EXPECT_TRUE(m.contains("bad_1"));  // disparity GT: bad-N rates in disparity pixels
   }

@@ -1,5 +1,6 @@
 // Plane sweep and triangulated flow on rendered textured planes with a known pose.
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include <Eigen/Geometry>
@@ -113,8 +114,9 @@ TEST(PlaneSweep, RecoversFrontoParallelPlane) {
 
 TEST(PlaneSweep, RecoversSlantedPlaneWithEachCostAndAggregation) {
   const PlaneScene s = RenderPlane(Eigen::Vector3d(0.3, -0.2, 1), 4.0, 240, 180, 2);
-  for (const char* spec : {"plane-sweep", "plane-sweep:agg=sgm4", "plane-sweep:agg=box",
-                           "plane-sweep:cost=census", "plane-sweep:lr=1"}) {
+  for (const char* spec : {"plane-sweep", "plane-sweep:agg=sgm4", "plane-sweep:agg=box", "plane-sweep:cost=zncc",
+                           "plane-sweep:cost=mix", "plane-sweep:cost=census,tau=4", "plane-sweep:lr=1",
+                           "plane-sweep:lr=0", "plane-sweep:fill=nearest", "plane-sweep:p2_tau=8"}) {
     SCOPED_TRACE(spec);
     auto est = MakeDepthEstimator(spec);
     const DepthMap m = est->Estimate(MakeInput(s, 2.0, 64));
@@ -146,23 +148,129 @@ TEST(PlaneSweep, SubHypothesisRefinementBeatsTheHypothesisGrid) {
 }
 
 TEST(PlaneSweep, RejectedPixelsAreNaNOrFilled) {
-  // Image 1 sees only part of image 0: the out-of-view pixels fail the left-right check.
+  // Image 1 sees only part of image 0: the out-of-view pixels fail the checks.
   const PlaneScene s = RenderPlane(Eigen::Vector3d::UnitZ(), 5.0, 200, 150, 7);
-  const DepthMap holes = MakeDepthEstimator("plane-sweep")->Estimate(MakeInput(s, 3.0, 64));
+  const DepthMap holes = MakeDepthEstimator("plane-sweep:fill=none")->Estimate(MakeInput(s, 3.0, 64));
   const int unknown = static_cast<int>(holes.depth.total()) - CountValidDepth(holes.depth);
   EXPECT_GT(unknown, 0.1 * holes.depth.total());
   EXPECT_EQ(holes.counts.at("rejected"), unknown);
-  const DepthMap filled = MakeDepthEstimator("plane-sweep:fill=1")->Estimate(MakeInput(s, 3.0, 64));
+  EXPECT_EQ(holes.counts.at("filled"), 0);
+  EXPECT_EQ(cv::countNonZero(holes.confidence > 0), CountValidDepth(holes.depth));
+  const DepthMap filled = MakeDepthEstimator("plane-sweep")->Estimate(MakeInput(s, 3.0, 64));
   EXPECT_EQ(CountValidDepth(filled.depth), static_cast<int>(filled.depth.total()));
-  // Filled pixels keep confidence 0 and take plausible (plane) depths here.
+  EXPECT_EQ(filled.counts.at("filled"), filled.counts.at("rejected"));
+  // Filled pixels take plausible (plane) depths here, and less confidence than accepted ones.
   const cv::Mat plausible = (filled.depth > 4.0) & (filled.depth < 6.5);
   EXPECT_GT(cv::countNonZero(plausible), 0.93 * filled.depth.total());
-  EXPECT_EQ(cv::countNonZero(filled.confidence > 0), cv::countNonZero(holes.confidence > 0));
+  const cv::Mat accepted = ValidDepthMask(holes.depth);
+  EXPECT_GT(cv::mean(filled.confidence, accepted)[0], cv::mean(filled.confidence, accepted == 0)[0] + 0.2);
+}
+
+// A textured square at depth 4 in front of a textured wall at depth 8, camera 1 half a unit
+// to the right: a strip of the wall left of the square is hidden from camera 1.
+struct OcclusionScene {
+  cv::Mat image0, image1, gt_depth, occluded;  // occluded: wall pixels camera 1 does not see
+  Camera camera;
+  RelativePose pose;
+};
+
+OcclusionScene RenderOcclusion(int w, int h) {
+  OcclusionScene s;
+  s.camera = Camera(250, 250, (w - 1) / 2.0, (h - 1) / 2.0, w, h);
+  s.pose.R.setIdentity();
+  s.pose.t = Eigen::Vector3d(-0.5, 0, 0);
+  cv::Mat noise(256, 256, CV_32F), wall_tex, box_tex;
+  cv::RNG rng(11);
+  rng.fill(noise, cv::RNG::UNIFORM, 0, 255);
+  cv::GaussianBlur(noise, wall_tex, cv::Size(0, 0), 1.0);
+  rng.fill(noise, cv::RNG::UNIFORM, 0, 255);
+  cv::GaussianBlur(noise, box_tex, cv::Size(0, 0), 1.0);
+  const double kBox = 4, kWall = 8, kHalf = 0.9;
+  auto hits_box = [&](const Eigen::Vector3d& c, const Eigen::Vector3d& X) {  // segment c -> X crosses the square
+    const double a = (kBox - c.z()) / (X.z() - c.z());
+    const Eigen::Vector3d P = c + a * (X - c);
+    return a > 0 && a < 1 && std::abs(P.x()) < kHalf && std::abs(P.y()) < kHalf;
+  };
+  auto render = [&](const Eigen::Vector3d& c, bool reference) {
+    cv::Mat img(h, w, CV_8U);
+    if (reference) {
+      s.gt_depth.create(h, w, CV_32F);
+      s.occluded = cv::Mat::zeros(h, w, CV_8U);
+    }
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const Eigen::Vector3d ray = s.camera.K().inverse() * Eigen::Vector3d(x, y, 1);
+        Eigen::Vector3d X = c + ray * (kBox / ray.z());
+        const bool box = std::abs(X.x()) < kHalf && std::abs(X.y()) < kHalf;
+        if (!box) X = c + ray * (kWall / ray.z());
+        const cv::Mat& tex = box ? box_tex : wall_tex;
+        const int u = static_cast<int>(std::floor(X.x() * 40 + 128)) & 255, v = static_cast<int>(std::floor(X.y() * 40 + 128)) & 255;
+        img.at<uint8_t>(y, x) = static_cast<uint8_t>(tex.at<float>(v, u));
+        if (reference) {
+          s.gt_depth.at<float>(y, x) = static_cast<float>(X.z());
+          if (!box && hits_box(Eigen::Vector3d(0.5, 0, 0), X)) s.occluded.at<uint8_t>(y, x) = 255;
+        }
+      }
+    return img;
+  };
+  s.image0 = render(Eigen::Vector3d::Zero(), true);
+  s.image1 = render(Eigen::Vector3d(0.5, 0, 0), false);
+  return s;
+}
+
+TEST(PlaneSweep, OccludedPixelsAreDetectedAndTakeTheBackground) {
+  const OcclusionScene s = RenderOcclusion(200, 150);
+  ASSERT_GT(cv::countNonZero(s.occluded), 1000);
+  DepthInput in;
+  in.image0 = s.image0, in.image1 = s.image1;
+  in.camera0 = in.camera1 = s.camera;
+  in.cam1_from_cam0 = s.pose;
+  in.min_depth = 6.0;  // unit baseline (depths / |t|): square 8, wall 16
+  in.num_hypotheses = 64;
+  // Fraction of the hidden strip within 5 % of the wall depth (8 / 0.5 = 16 at unit baseline).
+  auto near_wall = [&](const DepthMap& m) {
+    int hits = 0, n = 0;
+    for (int y = 10; y < s.image0.rows - 10; ++y)
+      for (int x = 10; x < s.image0.cols - 10; ++x) {
+        if (!s.occluded.at<uint8_t>(y, x)) continue;
+        ++n;
+        hits += std::abs(m.depth.at<float>(y, x) * 0.5 - s.gt_depth.at<float>(y, x)) < 0.05 * s.gt_depth.at<float>(y, x);
+      }
+    EXPECT_GT(n, 500);
+    return static_cast<double>(hits) / n;
+  };
+  const DepthMap m = MakeDepthEstimator("plane-sweep")->Estimate(in);
+  EXPECT_GT(m.counts.at("occluded"), 0.5 * cv::countNonZero(s.occluded));
+  const double paths = near_wall(m);
+  const double nearest = near_wall(MakeDepthEstimator("plane-sweep:fill=nearest")->Estimate(in));
+  const double unchecked = near_wall(MakeDepthEstimator("plane-sweep:lr=0")->Estimate(in));
+  std::printf("hidden strip at the wall depth: paths %.3f, nearest %.3f, no check %.3f\n", paths, nearest, unchecked);
+  EXPECT_GT(paths, 0.6);
+  EXPECT_GT(paths, nearest + 0.1);
+  EXPECT_GT(paths, unchecked + 0.1);
+}
+
+TEST(PlaneSweep, SpecRoundTripAndBadKeys) {
+  const PlaneSweepOptions o = PlaneSweepOptions::FromSpec("plane-sweep:cost=mix,p1=10,p2=50,lr=1,fill=nearest,wmf=3");
+  EXPECT_EQ(o.cost, SweepCost::kMix);
+  EXPECT_EQ(o.p1, 10);
+  EXPECT_TRUE(o.left_right_check);
+  EXPECT_FALSE(o.lr_second_sweep);
+  EXPECT_EQ(o.fill, SweepFill::kNearest);
+  const PlaneSweepOptions back = PlaneSweepOptions::FromSpec("plane-sweep:" + o.ToString());
+  EXPECT_EQ(back.ToString(), o.ToString());
+  EXPECT_EQ(PlaneSweepOptions::FromSpec("plane-sweep:lr=0").left_right_check, false);
+  EXPECT_THROW(PlaneSweepOptions::FromSpec("plane-sweep:lr=3"), std::invalid_argument);
+  EXPECT_THROW(PlaneSweepOptions::FromSpec("plane-sweep:fill=zero"), std::invalid_argument);
+  EXPECT_THROW(PlaneSweepOptions::FromSpec("plane-sweep:p1=50,p2=10"), std::invalid_argument);
+  EXPECT_THROW(PlaneSweepOptions::FromSpec("plane-sweep:conf=maybe"), std::invalid_argument);
 }
 
 TEST(PlaneSweep, MemoryBudgetAndBadInput) {
   const PlaneScene s = RenderPlane(Eigen::Vector3d::UnitZ(), 5.0, 120, 90, 4);
-  EXPECT_EQ(PlaneSweepVolumeBytes(120, 90, 64, PlaneSweepOptions{}), 120u * 90 * 64 * 2 * 3);
+  // Two views (second sweep) of 8-bit costs and 16-bit sums, 64 hypotheses per pixel.
+  EXPECT_EQ(PlaneSweepVolumeBytes(120, 90, 64, PlaneSweepOptions{}), 2u * 120 * 90 * 64 * 3);
+  EXPECT_EQ(PlaneSweepVolumeBytes(120, 90, 40, PlaneSweepOptions::FromSpec("plane-sweep:lr=0")), 120u * 90 * 64 * 5);
   PlaneSweepOptions tiny;
   tiny.memory_budget_mb = 0.5;
   EXPECT_THROW(PlaneSweepDepth(tiny).Estimate(MakeInput(s, 3.0, 64)), std::invalid_argument);
@@ -178,6 +286,18 @@ TEST(PlaneSweep, MemoryBudgetAndBadInput) {
   EXPECT_THROW(MakeDepthEstimator("plane-sweep:cost=sad"), std::invalid_argument);
   EXPECT_THROW(MakeDepthEstimator("plane-sweep:bogus=1"), std::invalid_argument);
   EXPECT_THROW(MakeDepthEstimator("nonsense"), std::invalid_argument);
+}
+
+TEST(PlaneSweep, RepeatedCallsReuseTheWorkspaceAndAgree) {
+  const PlaneScene s = RenderPlane(Eigen::Vector3d(0.1, 0.2, 1), 5.0, 160, 120, 8);
+  PlaneSweepDepth sweep;
+  const DepthMap a = sweep.Estimate(MakeInput(s, 3.0, 64));
+  const DepthMap b = sweep.Estimate(MakeInput(s, 3.0, 48));  // smaller volumes in the same buffers
+  const DepthMap c = sweep.Estimate(MakeInput(s, 3.0, 64));
+  EXPECT_EQ(cv::norm(a.depth, c.depth, cv::NORM_INF), 0.0);
+  double frac, med;
+  DepthAccuracy(s, b.depth, 0.05, &frac, &med);
+  EXPECT_GT(frac, 0.9);
 }
 
 TEST(TriangulatedFlow, ExactFlowGivesExactDepth) {
