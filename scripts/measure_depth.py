@@ -70,7 +70,9 @@ def tum_relative_pose(gt, ta, tb):
 def run(cmd):
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode != 0:
-        raise RuntimeError("%s failed (%d): %s" % (" ".join(cmd[:2]), r.returncode, r.stderr.strip()[-300:]))
+        last = (r.stderr.strip().splitlines() or [""])[-1]
+        what = "degenerate geometry" if r.returncode == 3 else "failed"
+        raise RuntimeError("%s %s (exit %d): %s" % (os.path.basename(cmd[0]) + " " + cmd[1], what, r.returncode, last[-160:]))
     return r.stdout
 
 

@@ -1,6 +1,8 @@
 // Plane sweep speed at 640x480 with L = 64 next to OpenCV's StereoSGBM on the same rectified
 // Middlebury pair (teddy, resized), printed as a ratio; and the 1242x375, L = 128 case whose
 // peak memory is measured with `/usr/bin/time -v bench_depth --benchmark_filter=Kitti`.
+// The plane sweep's arguments: 2 = the default (second sweep of image 1 for the left-right
+// check), 1 = the check read from image 0's volume, 0 = no check (one sweep).
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -12,6 +14,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "learned/depth/plane_sweep_depth.h"
+#include "learned/depth/sweep_kernels.h"
 
 namespace {
 
@@ -60,12 +63,12 @@ twoview::DepthInput RectifiedInput(const Pair& p, double max_disparity, int L) {
 
 constexpr double kMaxDisparity640 = 80;  // teddy's 52.75 px at 450 wide, scaled to 640
 
-// Arg 1: the default (with the left-right check, two sweeps); arg 0: one sweep (lr=0).
 void BM_PlaneSweep_640x480_L64(benchmark::State& state) {
   const Pair p = LoadTeddy(cv::Size(640, 480));
   const twoview::DepthInput in = RectifiedInput(p, kMaxDisparity640, 64);
   twoview::PlaneSweepOptions options;
   options.left_right_check = state.range(0) != 0;
+  options.lr_second_sweep = state.range(0) == 2;
   twoview::PlaneSweepDepth sweep(options);
   for (auto _ : state) {
     const twoview::DepthMap m = sweep.Estimate(in);
@@ -98,7 +101,7 @@ void BM_PlaneSweep_Kitti_1242x375_L128(benchmark::State& state) {
   }
 }
 
-BENCHMARK(BM_PlaneSweep_640x480_L64)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_PlaneSweep_640x480_L64)->Arg(2)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_StereoSGBM_640x480_D80)->Arg(cv::StereoSGBM::MODE_SGBM)->Arg(cv::StereoSGBM::MODE_HH)
     ->Arg(cv::StereoSGBM::MODE_SGBM_3WAY)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_PlaneSweep_Kitti_1242x375_L128)->Unit(benchmark::kMillisecond)->Iterations(2);
@@ -118,6 +121,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
+  std::printf("plane sweep kernels: %s; OpenCV threads: %d\n", twoview::SweepKernelTarget(), cv::getNumThreads());
   RatioReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   for (const auto& [sweep_name, sweep_ms] : reporter.ms_) {

@@ -162,7 +162,7 @@ TEST(PlaneSweepGeometry, HomographyMapsPlanePointsWithUnitTranslation) {
   const Eigen::Vector3d t_unit = pose.t.normalized();
   const double depth = 6.5;
   const Eigen::Matrix3d H = PlaneSweepHomography(c0, c1, pose, depth);
-  for (const Eigen::Vector2d p0 : {Eigen::Vector2d(10, 20), Eigen::Vector2d(600, 400), Eigen::Vector2d(320, 240)}) {
+  for (const Eigen::Vector2d& p0 : {Eigen::Vector2d(10, 20), Eigen::Vector2d(600, 400), Eigen::Vector2d(320, 240)}) {
     const Eigen::Vector3d X0 = depth * c0.PixelToNormalized(p0).homogeneous();
     const Eigen::Vector2d p1 = c1.Project(pose.R * X0 + t_unit);
     EXPECT_LT(((H * p0.homogeneous()).hnormalized() - p1).norm(), 1e-9);
