@@ -43,7 +43,7 @@ CommandRegistrar reg{
           ->capture_default_str();
       app.add_option("--columns", a->options.columns,
                      "rot, trans, auc5, auc10, auc20, fail, time, n; depth: absrel, sqrel, rmse, rmselog, a1, a2, "
-                     "a3, cover, bad1, bad2, bad3, d1 (comma-separated; default for depth-only results: absrel,sqrel,rmse,rmselog,a1,cover,fail,time)")
+                     "a3, cover, bad1, bad2, bad3, d1, absrel_v (comma-separated; default for depth-only results: absrel,sqrel,rmse,rmselog,a1,cover,absrel_v,fail,time)")
           ->delimiter(',')
           ->capture_default_str();
       app.add_option("--layout", a->options.layout,

@@ -131,6 +131,103 @@ struct SweepWorkspace {
   ViewStorage view[2];
 };
 
+namespace {
+
+void CheckBudget(int W, int H, int L, const PlaneSweepOptions& o, double bytes) {
+  if (bytes <= o.memory_budget_mb * 1024.0 * 1024.0) return;
+  std::ostringstream m;
+  m << "plane sweep: cost volumes of " << W << "x" << H << "x" << L << " need " << bytes / (1024.0 * 1024.0)
+    << " MiB, over the budget of " << o.memory_budget_mb << " MiB (reduce the image with --max-size or the number "
+    << "of hypotheses)";
+  throw std::invalid_argument(m.str());
+}
+
+// What both views share: gray images, image 0's homographies, the P1 window and the
+// left-right tolerance in hypotheses.
+struct SweepSetup {
+  const PlaneSweepOptions& o;
+  cv::Mat g0, g1;
+  std::vector<Eigen::Matrix3d> homographies;
+  int window = 1;
+  double lr_steps = 1;
+};
+
+// Image 0's sweep with its status after the left-right check. With the second sweep the two
+// views run concurrently, each aggregating in place and using the pool for its cost bands
+// only with threads to spare; a single view runs its two SGM passes concurrently.
+ViewSweep SweepWithCheck(const SweepSetup& s, const DepthInput& input, const RelativePose& pose,
+                         const std::vector<double>& depths, SweepWorkspace* ws, DepthMap* out) {
+  const PlaneSweepOptions& o = s.o;
+  const int threads = std::max(1, cv::getNumThreads());
+  const auto t0 = Clock::now();
+  ViewSweep v0;
+  if (!(o.left_right_check && o.lr_second_sweep)) {
+    v0 = SweepView(s.g0, s.g1, s.homographies, o, s.window, o.left_right_check, s.lr_steps, threads > 1, threads,
+                   false, &ws->view[0], out, "");
+    out->timings_ms["sweeps"] = MsSince(t0);
+    return v0;
+  }
+  RelativePose inv;
+  inv.R = pose.R.transpose();
+  inv.t = -pose.R.transpose() * pose.t;
+  const std::vector<Eigen::Matrix3d> h1 = Homographies(input.camera1, input.camera0, inv, depths);
+  ViewSweep v1;
+  DepthMap side;  // timings of the second view, written by its thread
+  const bool parallel_cost = threads > 2;
+  auto sweep1 = [&] {
+    v1 = SweepView(s.g1, s.g0, h1, o, s.window, false, s.lr_steps, parallel_cost, 1, true, &ws->view[1], &side,
+                   "image1_");
+  };
+  if (threads > 1) {
+    std::thread worker(sweep1);
+    v0 = SweepView(s.g0, s.g1, s.homographies, o, s.window, false, s.lr_steps, parallel_cost, 1, false, &ws->view[0],
+                   out, "");
+    worker.join();
+  } else {
+    v0 = SweepView(s.g0, s.g1, s.homographies, o, s.window, false, s.lr_steps, false, 1, false, &ws->view[0], out, "");
+    sweep1();
+  }
+  for (const auto& [k, v] : side.timings_ms) out->timings_ms[k] = v;
+  out->timings_ms["sweeps"] = MsSince(t0);
+  ClassifyAgainstSecondSweep(v0.win.index, v1.win.index, v1.status, input.camera0, input.camera1, pose,
+                             input.min_depth, static_cast<int>(depths.size()), s.lr_steps, v0.status);
+  return v0;
+}
+
+// Counts of every status, then the chosen completion of the rejected pixels.
+void CompleteIndex(const PlaneSweepOptions& o, const cv::Mat& status, const cv::Mat& g0, int L, cv::Mat& index,
+                   DepthMap* out) {
+  for (const auto& [name, code] : std::vector<std::pair<std::string, int>>{
+           {"occluded", kSweepOccluded}, {"mismatch", kSweepMismatch}, {"out_of_view", kSweepOutOfView},
+           {"tie", kSweepTie}, {"near_bound", kSweepNearBound}, {"far_bound", kSweepFarBound}})
+    out->counts[name] = cv::countNonZero(status == code);
+  const cv::Mat rejected = status != kSweepValid;
+  out->counts["rejected"] = cv::countNonZero(rejected);
+  out->counts["filled"] = o.fill == SweepFill::kNone ? 0 : out->counts["rejected"];
+  if (o.fill == SweepFill::kPaths) {
+    FillAlongPaths(index, status);
+    WeightedMedianFill(index, rejected, g0, L, o.wmf_radius, o.wmf_sigma, 0.1);
+  } else if (o.fill == SweepFill::kNearest) {
+    FillWithNearest(index, status);
+  } else {
+    index.setTo(std::numeric_limits<float>::quiet_NaN(), rejected);
+  }
+}
+
+cv::Mat IndexToDepth(const cv::Mat& index, double d_min, int L) {
+  cv::Mat depth(index.size(), CV_32F);
+  for (int y = 0; y < index.rows; ++y) {
+    const float* i = index.ptr<float>(y);
+    float* d = depth.ptr<float>(y);
+    for (int x = 0; x < index.cols; ++x)
+      d[x] = std::isfinite(i[x]) ? static_cast<float>(1.0 / HypothesisInverseDepth(i[x], d_min, L))
+                                 : std::numeric_limits<float>::quiet_NaN();
+  }
+  return depth;
+}
+
+}  // namespace
+
 PlaneSweepDepth::PlaneSweepDepth(PlaneSweepOptions options)
     : options_(options), workspace_(std::make_shared<SweepWorkspace>()) {}
 
@@ -150,13 +247,7 @@ DepthMap PlaneSweepDepth::Estimate(const DepthInput& input) {
   const PlaneSweepOptions& o = options_;
   const int W = input.image0.cols, H = input.image0.rows, L = input.num_hypotheses;
   const double bytes = static_cast<double>(PlaneSweepVolumeBytes(W, H, L, o));
-  if (bytes > o.memory_budget_mb * 1024.0 * 1024.0) {
-    std::ostringstream m;
-    m << "plane sweep: cost volumes of " << W << "x" << H << "x" << L << " need " << bytes / (1024.0 * 1024.0)
-      << " MiB, over the budget of " << o.memory_budget_mb
-      << " MiB (reduce the image with --max-size or the number of hypotheses)";
-    throw std::invalid_argument(m.str());
-  }
+  CheckBudget(W, H, L, o, bytes);
   const int old_threads = cv::getNumThreads();
   if (o.threads > 0) cv::setNumThreads(o.threads);
   struct Restore {
@@ -164,7 +255,6 @@ DepthMap PlaneSweepDepth::Estimate(const DepthInput& input) {
     bool active;
     ~Restore() { if (active) cv::setNumThreads(n); }
   } restore{old_threads, o.threads > 0};
-
   std::unique_lock<std::mutex> lock(workspace_->mutex, std::try_to_lock);
   std::unique_ptr<SweepWorkspace> own;  // when another call holds the shared workspace
   SweepWorkspace* ws = lock.owns_lock() ? workspace_.get() : (own = std::make_unique<SweepWorkspace>()).get();
@@ -172,88 +262,28 @@ DepthMap PlaneSweepDepth::Estimate(const DepthInput& input) {
   DepthMap out;
   out.hypotheses = PlaneSweepDepths(input.min_depth, L);
   const RelativePose pose = NormalizedPose(input.cam1_from_cam0);
-  const cv::Mat g0 = ToGray8(input.image0), g1 = ToGray8(input.image1);
-  const std::vector<Eigen::Matrix3d> homographies = Homographies(input.camera0, input.camera1, pose, out.hypotheses);
-  const double step_px = StepPixels(homographies, W, H);
-  const int window = std::clamp(o.p1_window, 1, kSgmMaxWindow);
-  const double lr_steps = std::max(1.0, o.lr_tolerance / step_px);
-  const bool second_sweep = o.left_right_check && o.lr_second_sweep;
+  SweepSetup setup{o, ToGray8(input.image0), ToGray8(input.image1), {}, std::clamp(o.p1_window, 1, kSgmMaxWindow), 1};
+  setup.homographies = Homographies(input.camera0, input.camera1, pose, out.hypotheses);
+  const double step_px = StepPixels(setup.homographies, W, H);
+  setup.lr_steps = std::max(1.0, o.lr_tolerance / step_px);
+  ViewSweep v0 = SweepWithCheck(setup, input, pose, out.hypotheses, ws, &out);
 
-  // With the second sweep the two views run concurrently (each aggregating in place);
-  // alone, the view's two SGM passes do.
-  const int threads = std::max(1, cv::getNumThreads());
-  ViewSweep v0;
   auto t0 = Clock::now();
-  if (second_sweep) {
-    RelativePose inv;
-    inv.R = pose.R.transpose();
-    inv.t = -pose.R.transpose() * pose.t;
-    const std::vector<Eigen::Matrix3d> h1 = Homographies(input.camera1, input.camera0, inv, out.hypotheses);
-    ViewSweep v1;
-    DepthMap side;  // timings of the second view, written by its thread
-    // Each view aggregates in place; its cost bands use the pool only with threads to spare.
-    const bool parallel_cost = threads > 2;
-    auto sweep1 = [&] {
-      v1 = SweepView(g1, g0, h1, o, window, false, lr_steps, parallel_cost, 1, true, &ws->view[1], &side, "image1_");
-    };
-    if (threads > 1) {
-      std::thread worker(sweep1);
-      v0 = SweepView(g0, g1, homographies, o, window, false, lr_steps, parallel_cost, 1, false, &ws->view[0], &out, "");
-      worker.join();
-    } else {
-      v0 = SweepView(g0, g1, homographies, o, window, false, lr_steps, false, 1, false, &ws->view[0], &out, "");
-      sweep1();
-    }
-    for (const auto& [k, v] : side.timings_ms) out.timings_ms[k] = v;
-    out.timings_ms["sweeps"] = MsSince(t0);
-    t0 = Clock::now();
-    ClassifyAgainstSecondSweep(v0.win.index, v1.win.index, v1.status, input.camera0, input.camera1, pose,
-                               input.min_depth, L, lr_steps, v0.status);
-  } else {
-    v0 = SweepView(g0, g1, homographies, o, window, o.left_right_check, lr_steps, threads > 1, threads, false,
-                   &ws->view[0], &out, "");
-    out.timings_ms["sweeps"] = MsSince(t0);
-    t0 = Clock::now();
-  }
-  cv::Mat& status = v0.status;
   cv::Mat index = v0.win.index;
   if (o.median_size > 1) cv::medianBlur(index, index, o.median_size);  // speckles of single pixels
-  out.counts["speckles"] = o.left_right_check ? RemoveSpeckles(index, status, o.speckle, lr_steps) : 0;
+  out.counts["speckles"] = o.left_right_check ? RemoveSpeckles(index, v0.status, o.speckle, setup.lr_steps) : 0;
   out.timings_ms["check"] = MsSince(t0);
-
   t0 = Clock::now();
-  for (const auto& [name, code] : std::vector<std::pair<std::string, int>>{
-           {"occluded", kSweepOccluded}, {"mismatch", kSweepMismatch}, {"out_of_view", kSweepOutOfView},
-           {"tie", kSweepTie}, {"near_bound", kSweepNearBound}, {"far_bound", kSweepFarBound}})
-    out.counts[name] = cv::countNonZero(status == code);
-  const cv::Mat rejected = status != kSweepValid;
-  out.counts["rejected"] = cv::countNonZero(rejected);
-  const cv::Mat peak_ratio = v0.win.peak_ratio;
-  if (o.fill == SweepFill::kPaths) {
-    FillAlongPaths(index, status);
-    WeightedMedianFill(index, rejected, g0, L, o.wmf_radius, o.wmf_sigma, 0.1);
-  } else if (o.fill == SweepFill::kNearest) {
-    FillWithNearest(index, status);
-  } else {
-    index.setTo(std::numeric_limits<float>::quiet_NaN(), rejected);
-  }
+  CompleteIndex(o, v0.status, setup.g0, L, index, &out);
   out.timings_ms["fill"] = MsSince(t0);
 
-  out.depth.create(H, W, CV_32F);
-  for (int y = 0; y < H; ++y) {
-    const float* i = index.ptr<float>(y);
-    float* d = out.depth.ptr<float>(y);
-    for (int x = 0; x < W; ++x)
-      d[x] = std::isfinite(i[x]) ? static_cast<float>(1.0 / HypothesisInverseDepth(i[x], input.min_depth, L))
-                                 : std::numeric_limits<float>::quiet_NaN();
-  }
-  out.confidence = o.calibrated_confidence ? SweepConfidence(status, peak_ratio, out.depth)
-                                           : RawPeakRatio(status, peak_ratio);
-  out.counts["filled"] = o.fill == SweepFill::kNone ? 0 : out.counts["rejected"];
+  out.depth = IndexToDepth(index, input.min_depth, L);
+  out.confidence = o.calibrated_confidence ? SweepConfidence(v0.status, v0.win.peak_ratio, out.depth)
+                                           : RawPeakRatio(v0.status, v0.win.peak_ratio);
   out.counts["valid_pixels"] = CountValidDepth(out.depth);
   out.counts["volume_mib"] = bytes / (1024.0 * 1024.0);
   out.counts["step_px"] = step_px;
-  out.counts["p1_window"] = window;
+  out.counts["p1_window"] = setup.window;
   out.timings_ms["total"] = MsSince(t_start);
   return out;
 }
