@@ -15,7 +15,7 @@ namespace {
 // covers the SIMD kernel reading a whole vector (64 bytes with AVX-512) past the last pixel.
 constexpr int kCensusRx = 4, kCensusRy = 3;
 constexpr int kPadLeft = kCensusRx, kPadRight = kCensusRx + 64;
-constexpr int kBandRows = 32;
+constexpr int kBandRows = 48;  // the census needs 3 more rows on each side: 12 % more warping
 
 cv::Mat Box(const cv::Mat& src, int r) {
   cv::Mat dst;

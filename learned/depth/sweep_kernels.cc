@@ -117,7 +117,9 @@ void WarpRowBilinearImpl(const uint8_t* image, ptrdiff_t stride, int width, int 
     auto w = hn::MulAdd(h20, xs, cw);
     const auto ok = hn::Gt(w, tiny);  // behind the camera: sample (0, 0), the cost is "outside" anyway
     w = hn::IfThenElse(ok, w, hn::Set(df, 1.f));
-    const auto inv = hn::Div(hn::Set(df, 1.f), w);
+    // 1 / w: the approximate reciprocal and one Newton step (about 23 bits), cheaper than a division.
+    const auto r0 = hn::ApproximateReciprocal(w);
+    const auto inv = hn::Mul(r0, hn::NegMulAdd(w, r0, hn::Set(df, 2.f)));
     auto u = hn::IfThenElseZero(ok, hn::Mul(hn::MulAdd(h00, xs, cx), inv));
     auto v = hn::IfThenElseZero(ok, hn::Mul(hn::MulAdd(h10, xs, cy), inv));
     u = hn::Min(hn::Max(u, zero), umax);  // also maps NaN-free out-of-range values to the border
