@@ -2,12 +2,13 @@
 # ones that include Torch headers (about 20 s and 1.2 GiB each to compile); they are compiled
 # into the library only when libtorch is found, and register their matchers and depth models
 # themselves, so nothing else refers to Torch.
+find_package(hwy REQUIRED)
 set(TWOVIEW_LEARNED_DIRS image flow masks sparse depth matching)
 twoview_library(twoview_learned
   DIRS ${TWOVIEW_LEARNED_DIRS}
   EXCLUDE "_torch\\.cc$"
   LINK twoview_geometry ${OpenCV_LIBS}
-  PRIVATE Threads::Threads)
+  PRIVATE Threads::Threads hwy::hwy)  # Highway: SIMD kernels of the plane sweep, dispatched at run time
 target_include_directories(twoview_learned SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 if(TWOVIEW_HAVE_TORCH)
   set(torch_sources)

@@ -68,9 +68,9 @@ std::function<int()> SetupReport(CLI::App& app) {
           ->capture_default_str();
       app.add_option("--columns", a->options.columns,
                      "rot, trans, rotmean, transmean, auc5, auc10, auc20, fail, time, n; depth: absrel, sqrel, rmse, "
-                     "rmselog, a1, a2, a3, cover, bad1, bad2, bad3, d1, l1inv, scinv, l1rel; VO: terr, rerr "
+                     "rmselog, a1, a2, a3, cover, bad1, bad2, bad3, d1, absrel_v, l1inv, scinv, l1rel; VO: terr, rerr "
                      "(comma-separated; default: the --reported table's columns, for depth-only results "
-                     "absrel,sqrel,rmse,rmselog,a1,cover,fail,time)")
+                     "absrel,sqrel,rmse,rmselog,a1,cover,absrel_v,fail,time)")
           ->delimiter(',')
           ->capture_default_str();
       app.add_option("--layout", a->options.layout,

@@ -31,6 +31,7 @@ const std::vector<Column>& AllColumns() {
       {"bad2", "bad-2px", "Bad-2", "mean_bad_2", false},
       {"bad3", "bad-3px", "Bad-3", "mean_bad_3", false},
       {"d1", "D1-all", "D1-all", "mean_d1_all", false},
+      {"absrel_v", "Abs Rel (valid px)", "Abs Rel (valid)", "mean_abs_rel_valid_only", false},
       {"l1inv", "L1-inv", "L1-inv", "mean_demon_l1_inv", false},
       {"scinv", "Sc-inv", "Sc-inv", "mean_demon_sc_inv", false},
       {"l1rel", "L1-rel", "L1-rel", "mean_demon_l1_rel", false},
@@ -58,7 +59,9 @@ const std::map<std::string, std::string>& DepthKeys() {
       {"absrel", "abs_rel"}, {"sqrel", "sq_rel"},   {"rmse", "rmse"},     {"rmselog", "rmse_log"},
       {"a1", "a1"},          {"a2", "a2"},          {"a3", "a3"},         {"cover", "coverage"},
       {"bad1", "bad_1"},     {"bad2", "bad_2"},     {"bad3", "bad_3"},    {"d1", "d1_all"},
-      {"l1inv", "demon_l1_inv"}, {"scinv", "demon_sc_inv"}, {"l1rel", "demon_l1_rel"}};
+      {"l1inv", "demon_l1_inv"}, {"scinv", "demon_sc_inv"}, {"l1rel", "demon_l1_rel"},
+      // read from depth_metrics.valid_only: the valid-pixels-only metrics beside the dense headline
+      {"absrel_v", "valid_only.abs_rel"}};
   return keys;
 }
 

@@ -322,8 +322,15 @@ std::vector<GroupSummary> SummarizeResults(const std::vector<nlohmann::json>& li
       const auto dm = line.find("depth_metrics");
       if (GroupField(line, "status") == "ok" && dm != line.end() && dm->is_object()) {
         for (const auto& [id, key] : DepthKeys()) {
-          const auto v = dm->find(key);
-          if (v != dm->end() && v->is_number()) a.depth[key].push_back(v->get<double>());
+          const bool nested = key.rfind("valid_only.", 0) == 0;
+          const nlohmann::json* sub = &*dm;
+          if (nested) {
+            const auto vo = dm->find("valid_only");
+            if (vo == dm->end() || !vo->is_object()) continue;
+            sub = &*vo;
+          }
+          const auto v = sub->find(nested ? key.substr(11) : key);
+          if (v != sub->end() && v->is_number()) a.depth[key].push_back(v->get<double>());
         }
       } else {
         ++a.failures;
@@ -380,7 +387,7 @@ std::vector<std::string> DefaultReportColumns() {
 }
 
 std::vector<std::string> DefaultDepthReportColumns() {
-  return {"absrel", "sqrel", "rmse", "rmselog", "a1", "cover", "fail", "time"};
+  return {"absrel", "sqrel", "rmse", "rmselog", "a1", "cover", "absrel_v", "fail", "time"};
 }
 
 bool AllDepthResults(const std::vector<nlohmann::json>& lines) {
