@@ -64,6 +64,18 @@ void ValidateOptions(const SyntheticSceneOptions& o) {
   if (!(o.baseline >= 0) || !std::isfinite(o.baseline)) {
     throw std::invalid_argument("baseline: must be a non-negative number");
   }
+  Camera(o.camera_model0, o.focal, o.focal, 0, 0, o.width, o.height, o.distortion0)
+      .Validate("synthetic camera 0");
+  Camera(o.camera_model1, o.focal, o.focal, 0, 0, o.width, o.height, o.distortion1)
+      .Validate("synthetic camera 1");
+}
+
+// The pixel of a distorted camera is kept only when it undistorts back to its ray: past a
+// polynomial lens model's fold, far-off points land inside the image too.
+bool ProjectsInvertibly(const Camera& cam, const Eigen::Vector2d& px, const Eigen::Vector3d& X) {
+  if (!cam.HasDistortion()) return true;
+  const Eigen::Vector3d f = cam.PixelToBearing(px);
+  return f.allFinite() && f.dot(X.normalized()) > 1.0 - 1e-12;
 }
 
 }  // namespace
@@ -76,8 +88,10 @@ SyntheticScene MakeSyntheticScene(const SyntheticSceneOptions& o) {
 
   SyntheticScene scene;
   const double cx = 0.5 * (o.width - 1), cy = 0.5 * (o.height - 1);
-  scene.camera0 = Camera(o.focal, o.focal, cx, cy, o.width, o.height);
-  scene.camera1 = scene.camera0;
+  scene.camera0 = Camera(o.camera_model0, o.focal, o.focal, cx, cy, o.width, o.height,
+                         o.distortion0);
+  scene.camera1 = Camera(o.camera_model1, o.focal, o.focal, cx, cy, o.width, o.height,
+                         o.distortion1);
 
   // Motion: camera 1's centre c1 in camera-0 coordinates, t = -R c1.
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
@@ -135,6 +149,7 @@ SyntheticScene MakeSyntheticScene(const SyntheticSceneOptions& o) {
        ++attempt) {
     const Eigen::Vector2d p0(u01(rng) * (o.width - 1), u01(rng) * (o.height - 1));
     const Eigen::Vector2d xn = cam0.PixelToNormalized(p0);
+    if (!xn.allFinite()) continue;  // a distorted pixel without a ray in front (never pinhole)
     const Eigen::Vector3d ray(xn.x(), xn.y(), 1.0);
     double depth;
     if (o.type == SceneType::kPlanar) {
@@ -149,7 +164,7 @@ SyntheticScene MakeSyntheticScene(const SyntheticSceneOptions& o) {
     const Eigen::Vector3d X1 = R * X0 + t;
     if (X1.z() <= 1e-3 * o.min_depth) continue;
     const Eigen::Vector2d p1 = cam1.Project(X1);
-    if (!inside(p1)) continue;
+    if (!inside(p1) || !ProjectsInvertibly(cam1, p1, X1)) continue;
     inl.x0.push_back(p0 + o.noise_px * Eigen::Vector2d(noise(rng), noise(rng)));
     inl.x1.push_back(p1 + o.noise_px * Eigen::Vector2d(noise(rng), noise(rng)));
     pts.push_back(X0);

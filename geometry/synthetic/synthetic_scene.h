@@ -1,9 +1,11 @@
 // Synthetic two-view problems shared by tests and benchmarks (in the spirit of PoseLib's and
-// COLMAP's generators): random 3D points seen by two pinhole cameras, pixel noise, outliers.
+// COLMAP's generators): random 3D points seen by two cameras (pinhole unless a lens model is
+// given), pixel noise, outliers.
 #pragma once
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "geometry/core/camera.h"
 #include "geometry/core/types.h"
@@ -25,6 +27,14 @@ struct SyntheticSceneOptions {
   double baseline = 1.0;                      // |t|; 0 for rotation scenes
   double max_rotation_deg = 15.0;
   uint64_t seed = 0;
+  // Lens models of camera 0 and 1 (COLMAP's names and parameter order, camera_models.h), with
+  // fx = fy = focal and the principal point at the image centre. Points are projected through
+  // the distorted cameras (pixel noise added after), and only where the lens model is
+  // invertible. The defaults (PINHOLE) give the pinhole scenes.
+  CameraModel camera_model0 = CameraModel::kPinhole;
+  std::vector<double> distortion0;
+  CameraModel camera_model1 = CameraModel::kPinhole;
+  std::vector<double> distortion1;
 };
 
 struct SyntheticScene {

@@ -12,3 +12,5 @@ twoview_add_test(NAME test_trajectory_metrics SOURCES test_trajectory_metrics.cc
 twoview_add_test(NAME test_robust_loop SOURCES test_robust_loop.cc LINK twoview_geometry)
 twoview_add_test(NAME test_options_table SOURCES test_options_table.cc LINK twoview_geometry)
 twoview_add_test(NAME test_geometry_demon_metrics SOURCES test_geometry_demon_metrics.cc LINK twoview_geometry)
+twoview_add_test(NAME test_camera_models SOURCES test_camera_models.cc LINK twoview_geometry)
+twoview_add_test(NAME test_camera_io SOURCES test_camera_io.cc LINK twoview_geometry)
