@@ -5,3 +5,4 @@ twoview_add_test(NAME test_learned_flow SOURCES test_learned_flow.cc LINK twovie
 twoview_add_test(NAME test_learned_masks SOURCES test_learned_masks.cc LINK twoview_learned)
 twoview_add_test(NAME test_learned_torch SOURCES test_learned_torch.cc LINK twoview_learned)
 twoview_add_test(NAME test_dog_locations SOURCES test_dog_locations.cc LINK twoview_learned)
+twoview_add_test(NAME test_undistort SOURCES test_undistort.cc LINK twoview_learned)
