@@ -233,10 +233,12 @@ TEST(CameraModels, ValidateNamesTheInputAndTheProblem) {
   EXPECT_EQ(message(MakeCamera(Cases()[7])), "no throw");
 }
 
-// Relative pose through each lens (2000 matches, 30 % outliers, 0.5 px noise): with the model,
+// Relative pose through each lens (4000 matches, 30 % outliers, 0.5 px noise): with the model,
 // the pose is found; taking the same K as a pinhole (ignoring the distortion) is not good
-// enough. 0.05 degrees is near the estimator's noise floor at this noise: over seeds 0-9 the
-// pinhole scene itself exceeds it once (0.056 degrees, seed 6); seed 3 was fixed beforehand.
+// enough. 0.05 degrees is near the estimator's noise floor at this noise: with 2000 matches
+// the pinhole scene itself exceeds it for one of seeds 0-9 (0.056 degrees, seed 6), and seed 3
+// (fixed beforehand) left SIMPLE_RADIAL_FISHEYE at 0.049; 4000 matches leave a margin (at most
+// 0.027 degrees for seed 3).
 class PoseThroughModel : public ::testing::TestWithParam<int> {};
 
 TEST_P(PoseThroughModel, RecoversThePoseAndIgnoringTheLensDoesNot) {
@@ -244,6 +246,7 @@ TEST_P(PoseThroughModel, RecoversThePoseAndIgnoringTheLensDoesNot) {
   SyntheticSceneOptions o;  // fx = fy = focal
   o.focal = c.fx;
   o.noise_px = 0.5;
+  o.num_points = 4000;
   o.camera_model0 = o.camera_model1 = c.model;
   o.distortion0 = o.distortion1 = c.k;
   o.seed = 3;
