@@ -26,14 +26,20 @@ bool IsKnownModel(CameraModel m) {
   return false;
 }
 
-const Eigen::Vector2d kNaN2 = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
-const Eigen::Vector3d kNaN3 = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+// Functions rather than globals: safe from static initializers elsewhere.
+Eigen::Vector2d NaN2() {
+  return Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
+}
+Eigen::Vector3d NaN3() {
+  return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+}
 
 // Point of the equidistant plane (fisheye models) -> point of the plane z = 1 and bearing.
 Eigen::Vector2d NormalFromFisheye(const Eigen::Vector2d& xf) {
   const double theta = xf.norm();
-  return theta > std::numeric_limits<double>::epsilon() ? Eigen::Vector2d(xf * (std::tan(theta) / theta))
-                                                        : xf;
+  return theta > std::numeric_limits<double>::epsilon()
+             ? Eigen::Vector2d(xf * (std::tan(theta) / theta))
+             : xf;
 }
 
 Eigen::Vector2d FisheyeFromNormal(const Eigen::Vector2d& xn) {
@@ -77,13 +83,14 @@ void Camera::Validate(const std::string& what) const {
   }
   for (int i = 0; i < info.num_distortion; ++i) {
     if (!std::isfinite(distortion[i])) {
-      throw std::invalid_argument(what + ": distortion parameter " + ParamName(info, info.num_focal + 2 + i) +
-                                  " of " + info.name + " must be a finite number");
+      throw std::invalid_argument(what + ": distortion parameter " +
+                                  ParamName(info, info.num_focal + 2 + i) + " of " + info.name +
+                                  " must be a finite number");
     }
   }
   if (info.num_focal == 1 && fx != fy) {
-    msg << what << ": " << info.name << " has one focal length f, but fx (" << fx
-        << ") != fy (" << fy << ")";
+    msg << what << ": " << info.name << " has one focal length f, but fx (" << fx << ") != fy ("
+        << fy << ")";
     throw std::invalid_argument(msg.str());
   }
 }
@@ -102,8 +109,7 @@ Eigen::Matrix3d Camera::K() const {
   return K;
 }
 
-UndistortStatus Camera::TryPixelToNormalized(const Eigen::Vector2d& px,
-                                             Eigen::Vector2d* xn) const {
+UndistortStatus Camera::TryPixelToNormalized(const Eigen::Vector2d& px, Eigen::Vector2d* xn) const {
   const Eigen::Vector2d xd((px.x() - cx) / fx, (px.y() - cy) / fy);
   if (IsPinholeModel(model)) {
     *xn = xd;
@@ -112,16 +118,16 @@ UndistortStatus Camera::TryPixelToNormalized(const Eigen::Vector2d& px,
   Eigen::Vector2d x;
   const UndistortStatus status = Undistort(model, distortion.data(), xd, &x);
   if (status != UndistortStatus::kConverged) {
-    *xn = kNaN2;
+    *xn = NaN2();
     return status;
   }
   if (IsFisheyeModel(model)) {
     if (x.norm() >= M_PI) {
-      *xn = kNaN2;
+      *xn = NaN2();
       return UndistortStatus::kBeyondFold;  // past straight back: no ray at all
     }
     if (x.norm() >= 0.5 * M_PI) {
-      *xn = kNaN2;
+      *xn = NaN2();
       return UndistortStatus::kBeyondHemisphere;
     }
     *xn = NormalFromFisheye(x);
@@ -152,9 +158,9 @@ Eigen::Vector3d Camera::PixelToBearing(const Eigen::Vector2d& px) const {
   }
   Eigen::Vector2d x;
   const Eigen::Vector2d xd((px.x() - cx) / fx, (px.y() - cy) / fy);
-  if (Undistort(model, distortion.data(), xd, &x) != UndistortStatus::kConverged) return kNaN3;
+  if (Undistort(model, distortion.data(), xd, &x) != UndistortStatus::kConverged) return NaN3();
   const double theta = x.norm();
-  if (theta >= M_PI) return kNaN3;
+  if (theta >= M_PI) return NaN3();
   if (theta <= std::numeric_limits<double>::epsilon()) {
     return Eigen::Vector3d(x.x(), x.y(), 1.0).normalized();
   }
@@ -170,7 +176,7 @@ Eigen::Vector2d Camera::Project(const Eigen::Vector3d& X) const {
   if (r > 0) {
     x = X.head<2>() * (std::atan2(r, X.z()) / r);
   } else if (!(X.z() > 0)) {
-    return kNaN2;  // straight back (or the origin): no direction in the image
+    return NaN2();  // straight back (or the origin): no direction in the image
   }
   const Eigen::Vector2d xd = Distort(model, distortion.data(), x);
   return {fx * xd.x() + cx, fy * xd.y() + cy};

@@ -112,11 +112,17 @@ std::vector<double> Camera::ColmapParams() const {
 
 Camera Camera::FromColmap(CameraModel model, int width, int height,
                           const std::vector<double>& params, const std::string& what) {
+  bool known = false;
+  for (const CameraModelInfo& i : SupportedCameraModels()) known = known || i.model == model;
+  if (!known) {
+    throw std::invalid_argument(what + ": unknown camera model id " +
+                                std::to_string(static_cast<int>(model)));
+  }
   const CameraModelInfo& info = ModelInfo(model);
   if (static_cast<int>(params.size()) != info.num_params()) {
     throw std::invalid_argument(what + ": " + info.name + " takes " +
-                                std::to_string(info.num_params()) + " parameters (" +
-                                info.params + "), got " + std::to_string(params.size()));
+                                std::to_string(info.num_params()) + " parameters (" + info.params +
+                                "), got " + std::to_string(params.size()));
   }
   const int nf = info.num_focal;
   Camera cam(model, params[0], params[nf - 1], params[nf] - 0.5, params[nf + 1] - 0.5, width,
@@ -140,16 +146,16 @@ Camera ParseColmapCameraLine(const std::string& line, const std::string& what, i
                                 line + "'");
   }
   if (tokens.size() < i + 3) {
-    throw std::invalid_argument(what + ": expected [CAMERA_ID] MODEL WIDTH HEIGHT PARAMS..., got '" +
-                                line + "'");
+    throw std::invalid_argument(
+        what + ": expected [CAMERA_ID] MODEL WIDTH HEIGHT PARAMS..., got '" + line + "'");
   }
   const CameraModel model = CameraModelFromName(tokens[i], what);
   const CameraModelInfo& info = ModelInfo(model);
   int size[2];
   for (int k = 0; k < 2; ++k) {
     if (!ParseInt(tokens[i + 1 + k], &size[k]) || size[k] < 0) {
-      throw std::invalid_argument(what + ": cannot parse " + (k == 0 ? "width" : "height") +
-                                  " '" + tokens[i + 1 + k] + "' (expected an integer >= 0)");
+      throw std::invalid_argument(what + ": cannot parse " + (k == 0 ? "width" : "height") + " '" +
+                                  tokens[i + 1 + k] + "' (expected an integer >= 0)");
     }
   }
   std::vector<double> params;
@@ -158,7 +164,8 @@ Camera ParseColmapCameraLine(const std::string& line, const std::string& what, i
     const size_t p = k - i - 3;
     if (!ParseDouble(tokens[k], &v)) {
       const std::string name = p < static_cast<size_t>(info.num_params())
-                                   ? ParamName(info, static_cast<int>(p)) : "beyond the last";
+                                   ? ParamName(info, static_cast<int>(p))
+                                   : "beyond the last";
       throw std::invalid_argument(what + ": cannot parse '" + tokens[k] + "' as a number (" +
                                   info.name + " parameter " + name + ")");
     }
@@ -174,8 +181,8 @@ Camera Camera::FromString(const std::string& text, const std::string& what) {
 }
 
 std::string Camera::ToColmapLine() const {
-  std::string line = std::string(Info().name) + " " + std::to_string(width) + " " +
-                     std::to_string(height);
+  std::string line =
+      std::string(Info().name) + " " + std::to_string(width) + " " + std::to_string(height);
   for (double p : ColmapParams()) line += " " + ShortestNumber(p);
   return line;
 }
@@ -190,8 +197,7 @@ std::map<int, Camera> ParseColmapCameras(std::istream& in, const std::string& wh
     int id = 0;
     Camera cam = ParseColmapCameraLine(content, where, &id);
     if (!cameras.emplace(id, std::move(cam)).second) {
-      throw std::invalid_argument(where + ": camera id " + std::to_string(id) +
-                                  " appears twice");
+      throw std::invalid_argument(where + ": camera id " + std::to_string(id) + " appears twice");
     }
   }
   return cameras;
@@ -207,7 +213,8 @@ std::string ColmapCamerasText(const std::map<int, Camera>& cameras) {
   std::string text =
       "# Camera list with one line of data per camera:\n"
       "#   CAMERA_ID, MODEL, WIDTH, HEIGHT, PARAMS[]\n"
-      "# Number of cameras: " + std::to_string(cameras.size()) + "\n";
+      "# Number of cameras: " +
+      std::to_string(cameras.size()) + "\n";
   for (const auto& [id, cam] : cameras) {
     text += std::to_string(id) + " " + cam.ToColmapLine() + "\n";
   }
@@ -230,8 +237,8 @@ void WriteColmapCameras(const std::string& path, const std::map<int, Camera>& ca
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
     std::remove(tmp.c_str());
-    throw std::invalid_argument(path + ": cannot write the COLMAP cameras file (" +
-                                ec.message() + ")");
+    throw std::invalid_argument(path + ": cannot write the COLMAP cameras file (" + ec.message() +
+                                ")");
   }
 }
 
@@ -272,8 +279,10 @@ Camera ReadCameraFile(const std::string& path) {
     return cam;
   }
   if (v.size() != 9) {
-    throw std::invalid_argument(path + ": expected 9 numbers of a 3x3 K matrix (or 4: fx,fy,cx,cy), "
-                                "got " + std::to_string(v.size()));
+    throw std::invalid_argument(path +
+                                ": expected 9 numbers of a 3x3 K matrix (or 4: fx,fy,cx,cy), "
+                                "got " +
+                                std::to_string(v.size()));
   }
   // Row-major fx 0 cx / 0 fy cy / 0 0 1.
   if (std::abs(v[1]) > 1e-9 || std::abs(v[3]) > 1e-9 || std::abs(v[6]) > 1e-9 ||

@@ -60,8 +60,8 @@ CameraModel CameraModelFromName(const std::string& name, const std::string& what
   for (const CameraModelInfo& info : SupportedCameraModels()) {
     if (name == info.name) return info.model;
   }
-  throw std::invalid_argument(what + ": unknown camera model '" + name + "' (known: " +
-                              KnownCameraModels() + ")");
+  throw std::invalid_argument(what + ": unknown camera model '" + name +
+                              "' (known: " + KnownCameraModels() + ")");
 }
 
 namespace {
@@ -107,8 +107,8 @@ void Displacement(CameraModel model, const double* k, const T& u, const T& v, T*
     }
     case CameraModel::kFullOpenCV: {  // k1, k2, p1, p2, k3, k4, k5, k6 (rational radial)
       const T r4 = r2 * r2, r6 = r4 * r2;
-      const T radial = (1.0 + k[0] * r2 + k[1] * r4 + k[4] * r6) /
-                       (1.0 + k[5] * r2 + k[6] * r4 + k[7] * r6);
+      const T radial =
+          (1.0 + k[0] * r2 + k[1] * r4 + k[4] * r6) / (1.0 + k[5] * r2 + k[6] * r4 + k[7] * r6);
       *du = u * radial + 2.0 * k[2] * uv + k[3] * (r2 + 2.0 * u2) - u;
       *dv = v * radial + 2.0 * k[3] * uv + k[2] * (r2 + 2.0 * v2) - v;
       return;

@@ -81,8 +81,8 @@ std::shared_ptr<const UndistortMaps> CachedUndistortMaps(const Camera& camera, c
   static std::list<std::pair<std::string, std::shared_ptr<const UndistortMaps>>> cache;
   camera.Validate(kWhat);
   // ToColmapLine writes every parameter exactly (shortest round-trip digits): a faithful key.
-  const std::string key = camera.ToColmapLine() + " @" + std::to_string(size.width) + "x" +
-                          std::to_string(size.height);
+  const std::string key =
+      camera.ToColmapLine() + " @" + std::to_string(size.width) + "x" + std::to_string(size.height);
   {
     std::lock_guard<std::mutex> lock(mutex);
     for (auto it = cache.begin(); it != cache.end(); ++it) {

@@ -77,7 +77,8 @@ TEST(CameraText, ColmapLinesRoundTripByteIdentical) {
            "FULL_OPENCV 640 480 517.3 516.5 318.6 255.3 0.2624 -0.9531 -0.0054 0.0026 1.1633 0 0 0",
            "SIMPLE_RADIAL_FISHEYE 800 600 250 400 300 0.05",
            "RADIAL_FISHEYE 800 600 250 400 300 0.05 -0.01",
-           "THIN_PRISM_FISHEYE 800 600 250 251 400 300 0.02 -0.005 0.001 -0.001 0.001 0 0.001 -0.001",
+           "THIN_PRISM_FISHEYE 800 600 250 251 400 300 0.02 -0.005 0.001 -0.001 0.001 0 0.001 "
+           "-0.001",
        }) {
     const Camera c = Camera::FromString(line);
     EXPECT_EQ(c.ToColmapLine(), line);
@@ -138,6 +139,11 @@ TEST(CameraText, ParsingErrorsNameTheInput) {
             "--camera1: focal lengths must be positive (fx=0, fy=500)");
   EXPECT_EQ(parse("RADIAL 640 480 500 320 240 0.1 nan"),
             "--camera1: distortion parameter k2 of RADIAL must be a finite number");
+  EXPECT_EQ(
+      ErrorOf([] {
+        Camera::FromColmap(static_cast<CameraModel>(7), 10, 10, {1, 2, 3, 4, 5}, "db camera 3");
+      }),
+      "db camera 3: unknown camera model id 7");
   EXPECT_TRUE(StartsWith(parse("opencv 640 480 500 500 320 240 0 0 0 0"),
                          "--camera1: unknown camera model 'opencv' (known:"));
 }
@@ -192,17 +198,20 @@ TEST(CameraFiles, ColmapCamerasTxtErrorsNameFileAndLine) {
 }
 
 TEST(CameraFiles, ReadCameraFileKMatrixShorthandOrLine) {
-  const std::string k = TempFile("K.txt", "# K of the left camera\n525 0 319.5\n0 526 239.5\n0 0 1\n");
+  const std::string k =
+      TempFile("K.txt", "# K of the left camera\n525 0 319.5\n0 526 239.5\n0 0 1\n");
   const Camera a = ReadCameraFile(k);
   EXPECT_EQ(a.model, M::kPinhole);
   EXPECT_EQ(a.fx, 525);
   EXPECT_EQ(a.fy, 526);
   EXPECT_EQ(a.cx, 319.5);  // a K matrix is in OpenCV's convention
   EXPECT_EQ(a.cy, 239.5);
-  const Camera b = ReadCameraFile(std::string(TWOVIEW_SOURCE_DIR) + "/data/sample/tum_fr3/intrinsics.txt");
+  const Camera b =
+      ReadCameraFile(std::string(TWOVIEW_SOURCE_DIR) + "/data/sample/tum_fr3/intrinsics.txt");
   EXPECT_EQ(b.fx, 535.4);
   EXPECT_EQ(b.cy, 247.6);
-  const std::string line = TempFile("line.txt", "OPENCV 640 480 517.3 516.5 318.6 255.3 0.2624 -0.9531 -0.0054 0.0026\n");
+  const std::string line = TempFile(
+      "line.txt", "OPENCV 640 480 517.3 516.5 318.6 255.3 0.2624 -0.9531 -0.0054 0.0026\n");
   EXPECT_EQ(ReadCameraFile(line).model, M::kOpenCV);
   EXPECT_EQ(ReadCameraFile(line).cx, 318.1);
 
@@ -213,8 +222,8 @@ TEST(CameraFiles, ReadCameraFileKMatrixShorthandOrLine) {
   EXPECT_EQ(ErrorOf([&] { ReadCameraFile(eight); }),
             eight + ": expected 9 numbers of a 3x3 K matrix (or 4: fx,fy,cx,cy), got 8");
   const std::string word = TempFile("word.txt", "525 0 319.5 0 fy 239.5 0 0 1");
-  EXPECT_TRUE(StartsWith(ErrorOf([&] { ReadCameraFile(word); }),
-                         word + ": cannot parse 'fy' as a number"));
+  EXPECT_TRUE(
+      StartsWith(ErrorOf([&] { ReadCameraFile(word); }), word + ": cannot parse 'fy' as a number"));
   const std::string two = TempFile("two.txt", "PINHOLE 10 10 5 5 5 5\nPINHOLE 10 10 5 5 5 5\n");
   EXPECT_EQ(ErrorOf([&] { ReadCameraFile(two); }),
             two + ": a camera file holds one COLMAP camera line, found 2 lines");

@@ -81,7 +81,8 @@ TEST(CameraModels, PinholeIsUnchanged) {
   EXPECT_FALSE(Camera(M::kOpenCV, 500, 500, 320, 240, 640, 480, {0, 0, 0, 0}).HasDistortion());
   EXPECT_TRUE(Camera(M::kOpenCV, 500, 500, 320, 240, 640, 480, {0, 0, 1e-9, 0}).HasDistortion());
   // An equidistant lens with zero coefficients is still not a pinhole.
-  EXPECT_TRUE(Camera(M::kOpenCVFisheye, 500, 500, 320, 240, 640, 480, {0, 0, 0, 0}).HasDistortion());
+  EXPECT_TRUE(
+      Camera(M::kOpenCVFisheye, 500, 500, 320, 240, 640, 480, {0, 0, 0, 0}).HasDistortion());
 }
 
 // f = 100 (fy = 200 for PINHOLE), principal point (50, 40), X = (0.2, 0.1, 1): r^2 = 0.05.
@@ -99,9 +100,9 @@ TEST(CameraModels, PerspectiveValuesByHand) {
   EXPECT_LT((project(M::kRadial, 100, {0.1, 0.2}) - Eigen::Vector2d(70.11, 50.055)).norm(), 1e-12);
   // + p1 = 0.01, p2 = 0.02: du = 0.0011 + 2 p1 u v (0.0004) + p2 (r^2 + 2 u^2) (0.0026) = 0.0041,
   // dv = 0.00055 + 2 p2 u v (0.0008) + p1 (r^2 + 2 v^2) (0.0007) = 0.00205.
-  EXPECT_LT((project(M::kOpenCV, 100, {0.1, 0.2, 0.01, 0.02}) - Eigen::Vector2d(70.41, 50.205))
-                .norm(),
-            1e-12);
+  EXPECT_LT(
+      (project(M::kOpenCV, 100, {0.1, 0.2, 0.01, 0.02}) - Eigen::Vector2d(70.41, 50.205)).norm(),
+      1e-12);
   // FULL_OPENCV, k1 k2 p1 p2 k3 k4 k5 k6 = 0.1 0.2 0.01 0.02 0.3 0.4 0 0: radial =
   // (1 + 0.005 + 0.0005 + 0.3 * 0.000125) / (1 + 0.4 * 0.05) = 1.0055375 / 1.02, the tangential
   // terms as for OPENCV: x = 0.2 * radial + 0.003, y = 0.1 * radial + 0.0015.
@@ -118,32 +119,43 @@ TEST(CameraModels, PerspectiveValuesByHand) {
 TEST(CameraModels, FisheyeValuesByHand) {
   const Eigen::Vector3d X(0.6, 0.8, 1.0);
   const double t = M_PI / 4, t2 = t * t;
-  auto px = [](double theta_d) { return Eigen::Vector2d(50 + 100 * 0.6 * theta_d, 40 + 100 * 0.8 * theta_d); };
+  auto px = [](double theta_d) {
+    return Eigen::Vector2d(50 + 100 * 0.6 * theta_d, 40 + 100 * 0.8 * theta_d);
+  };
   auto cam = [](CameraModel m, std::vector<double> k) {
     return Camera(m, 100, 100, 50, 40, 0, 0, std::move(k));
   };
   // theta_d = theta (1 + k1 theta^2 + k2 theta^4 + k3 theta^6 + k4 theta^8).
   const Camera of = cam(M::kOpenCVFisheye, {0.1, 0.02, 0.003, 0.0004});
-  const double td = t * (1 + 0.1 * t2 + 0.02 * t2 * t2 + 0.003 * t2 * t2 * t2 + 0.0004 * t2 * t2 * t2 * t2);
+  const double td =
+      t * (1 + 0.1 * t2 + 0.02 * t2 * t2 + 0.003 * t2 * t2 * t2 + 0.0004 * t2 * t2 * t2 * t2);
   EXPECT_LT((of.Project(X) - px(td)).norm(), 1e-12);
   EXPECT_LT((of.Project(X) - Eigen::Vector2d(100.425256097720, 107.233674796960)).norm(), 1e-9);
-  EXPECT_LT((cam(M::kSimpleRadialFisheye, {0.1}).Project(X) - px(t * (1 + 0.1 * t2))).norm(), 1e-12);
-  EXPECT_LT((cam(M::kRadialFisheye, {0.1, 0.02}).Project(X) -
-             px(t * (1 + 0.1 * t2 + 0.02 * t2 * t2))).norm(), 1e-12);
+  EXPECT_LT((cam(M::kSimpleRadialFisheye, {0.1}).Project(X) - px(t * (1 + 0.1 * t2))).norm(),
+            1e-12);
+  EXPECT_LT(
+      (cam(M::kRadialFisheye, {0.1, 0.02}).Project(X) - px(t * (1 + 0.1 * t2 + 0.02 * t2 * t2)))
+          .norm(),
+      1e-12);
   // THIN_PRISM_FISHEYE k1 k2 p1 p2 k3 k4 sx1 sy1 = 0.1 0.02 0.01 0.02 0.003 0.0004 0.001 0.002:
   // the OPENCV-like terms on (u, v) = theta (0.6, 0.8), plus (sx1, sy1) * theta^2.
   const double u = 0.6 * t, v = 0.8 * t;
   const double rad = 0.1 * t2 + 0.02 * t2 * t2 + 0.003 * t2 * t2 * t2 + 0.0004 * t2 * t2 * t2 * t2;
-  const Eigen::Vector2d tp(50 + 100 * (u + u * rad + 2 * 0.01 * u * v + 0.02 * (t2 + 2 * u * u) + 0.001 * t2),
-                           40 + 100 * (v + v * rad + 2 * 0.02 * u * v + 0.01 * (t2 + 2 * v * v) + 0.002 * t2));
-  EXPECT_LT((cam(M::kThinPrismFisheye, {0.1, 0.02, 0.01, 0.02, 0.003, 0.0004, 0.001, 0.002}).Project(X) - tp).norm(),
-            1e-12);
+  const Eigen::Vector2d tp(
+      50 + 100 * (u + u * rad + 2 * 0.01 * u * v + 0.02 * (t2 + 2 * u * u) + 0.001 * t2),
+      40 + 100 * (v + v * rad + 2 * 0.02 * u * v + 0.01 * (t2 + 2 * v * v) + 0.002 * t2));
+  EXPECT_LT(
+      (cam(M::kThinPrismFisheye, {0.1, 0.02, 0.01, 0.02, 0.003, 0.0004, 0.001, 0.002}).Project(X) -
+       tp)
+          .norm(),
+      1e-12);
   EXPECT_LT((tp - Eigen::Vector2d(103.201082335526, 109.947816007260)).norm(), 1e-9);
   // 135 degrees off axis (behind the camera): theta = 3 pi / 4 along +x.
   const double tb = 3 * M_PI / 4, tb2 = tb * tb;
   const double tbd = tb * (1 + 0.1 * tb2 + 0.02 * tb2 * tb2 + 0.003 * tb2 * tb2 * tb2 +
                            0.0004 * tb2 * tb2 * tb2 * tb2);
-  EXPECT_LT((of.Project(Eigen::Vector3d(1, 0, -1)) - Eigen::Vector2d(50 + 100 * tbd, 40)).norm(), 1e-9);
+  EXPECT_LT((of.Project(Eigen::Vector3d(1, 0, -1)) - Eigen::Vector2d(50 + 100 * tbd, 40)).norm(),
+            1e-9);
   EXPECT_NEAR(50 + 100 * tbd, 772.143408688887, 1e-9);
 }
 
@@ -179,7 +191,8 @@ TEST(CameraModels, UndistortionReportsPixelsWithoutARay) {
   const double c = 1.2;  // r_d = 1.2 * (1 - 0.72) = 0.336
   const Eigen::Vector2d xd = Distort(M::kSimpleRadial, cam.distortion.data(), {c, 0});
   EXPECT_NEAR(xd.x(), 0.336, 1e-15);
-  EXPECT_EQ(Undistort(M::kSimpleRadial, cam.distortion.data(), xd, &x), UndistortStatus::kConverged);
+  EXPECT_EQ(Undistort(M::kSimpleRadial, cam.distortion.data(), xd, &x),
+            UndistortStatus::kConverged);
   EXPECT_LT(x.x(), 0.5);  // the preimage on the imaged branch
 }
 

@@ -18,9 +18,9 @@ using M = CameraModel;
 // A smooth texture on the plane z = 1 (periods of 0.15 and 0.11 normalized units: 75 and 55 px
 // at f = 500), so bilinear resampling is accurate to ~1e-3.
 float Texture(const Eigen::Vector2d& xn) {
-  return static_cast<float>(0.5 + 0.25 * std::sin(2 * M_PI * xn.x() / 0.15) *
-                                      std::cos(2 * M_PI * xn.y() / 0.11) +
-                            0.1 * xn.x());
+  return static_cast<float>(
+      0.5 + 0.25 * std::sin(2 * M_PI * xn.x() / 0.15) * std::cos(2 * M_PI * xn.y() / 0.11) +
+      0.1 * xn.x());
 }
 
 // What `camera` sees of the texture (0 where a pixel has no ray in front).
@@ -79,7 +79,8 @@ TEST(Undistort, MapsFollowTheCameraFunctions) {
   const Camera cam = Lenses()[0];
   const UndistortMaps maps = MakeUndistortMaps(cam, {640, 480});
   const Camera pinhole = cam.Undistorted();
-  for (const Eigen::Vector2d& px : {Eigen::Vector2d(0, 0), Eigen::Vector2d(320, 100), Eigen::Vector2d(639, 479)}) {
+  for (const Eigen::Vector2d& px :
+       {Eigen::Vector2d(0, 0), Eigen::Vector2d(320, 100), Eigen::Vector2d(639, 479)}) {
     const Eigen::Vector2d src = cam.NormalizedToPixel(pinhole.PixelToNormalized(px));
     const int x = static_cast<int>(px.x()), y = static_cast<int>(px.y());
     EXPECT_NEAR(maps.map_x.at<float>(y, x), src.x(), 1e-4);
@@ -100,7 +101,8 @@ TEST(Undistort, MapsMatchOpenCv) {
       cv::fisheye::initUndistortRectifyMap(K, cam.distortion, cv::Matx33d::eye(), K, size, CV_32FC1,
                                            map_x, map_y);
     } else {
-      cv::initUndistortRectifyMap(K, cam.distortion, cv::noArray(), K, size, CV_32FC1, map_x, map_y);
+      cv::initUndistortRectifyMap(K, cam.distortion, cv::noArray(), K, size, CV_32FC1, map_x,
+                                  map_y);
     }
     const UndistortMaps ours = MakeUndistortMaps(cam, size);
     double worst = 0;
@@ -121,7 +123,8 @@ TEST(Undistort, ProjectionMatchesOpenCv) {
     const cv::Matx33d K(cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1);
     std::vector<cv::Point2d> theirs;
     if (cam.model == M::kOpenCVFisheye) {
-      cv::fisheye::projectPoints(points, theirs, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, cam.distortion);
+      cv::fisheye::projectPoints(points, theirs, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K,
+                                 cam.distortion);
     } else {
       cv::projectPoints(points, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, cam.distortion, theirs);
     }
@@ -163,11 +166,13 @@ TEST(Undistort, BadInputNamesTheProblem) {
     UndistortImage(cv::Mat(24, 32, CV_8UC1), lens);
     FAIL() << "expected a throw";
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "undistortion camera: the image is 32x24 but the camera's size is 64x48 "
-                           "(resize the camera with Camera::Scaled)");
+    EXPECT_STREQ(e.what(),
+                 "undistortion camera: the image is 32x24 but the camera's size is 64x48 "
+                 "(resize the camera with Camera::Scaled)");
   }
   EXPECT_THROW(UndistortImage(cv::Mat(), lens), std::invalid_argument);
-  EXPECT_THROW(UndistortImage(cv::Mat(48, 64, CV_8UC1), Camera(M::kRadial, 50, 50, 31.5, 23.5, 64, 48, {0.1})),
+  EXPECT_THROW(UndistortImage(cv::Mat(48, 64, CV_8UC1),
+                              Camera(M::kRadial, 50, 50, 31.5, 23.5, 64, 48, {0.1})),
                std::invalid_argument);
 }
 
