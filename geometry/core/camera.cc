@@ -19,6 +19,33 @@ bool IsFisheyeModel(CameraModel m) {
          m == CameraModel::kRadialFisheye || m == CameraModel::kThinPrismFisheye;
 }
 
+int NumCoefficients(CameraModel m) {
+  switch (m) {
+    case CameraModel::kSimplePinhole:
+    case CameraModel::kPinhole:
+      return 0;
+    case CameraModel::kSimpleRadial:
+    case CameraModel::kSimpleRadialFisheye:
+      return 1;
+    case CameraModel::kRadial:
+    case CameraModel::kRadialFisheye:
+      return 2;
+    case CameraModel::kOpenCV:
+    case CameraModel::kOpenCVFisheye:
+      return 4;
+    case CameraModel::kFullOpenCV:
+    case CameraModel::kThinPrismFisheye:
+      return 8;
+  }
+  return -1;
+}
+
+// The coefficients, checked: an unvalidated camera with too few would be read past the end.
+const double* Coefficients(const Camera& cam) {
+  if (static_cast<int>(cam.distortion.size()) != NumCoefficients(cam.model)) cam.Validate("camera");
+  return cam.distortion.data();
+}
+
 bool IsKnownModel(CameraModel m) {
   for (const CameraModelInfo& info : SupportedCameraModels()) {
     if (info.model == m) return true;
@@ -116,7 +143,7 @@ UndistortStatus Camera::TryPixelToNormalized(const Eigen::Vector2d& px, Eigen::V
     return UndistortStatus::kConverged;
   }
   Eigen::Vector2d x;
-  const UndistortStatus status = Undistort(model, distortion.data(), xd, &x);
+  const UndistortStatus status = Undistort(model, Coefficients(*this), xd, &x);
   if (status != UndistortStatus::kConverged) {
     *xn = NaN2();
     return status;
@@ -147,7 +174,7 @@ Eigen::Vector2d Camera::PixelToNormalized(const Eigen::Vector2d& px) const {
 Eigen::Vector2d Camera::NormalizedToPixel(const Eigen::Vector2d& xn) const {
   if (IsPinholeModel(model)) return {fx * xn.x() + cx, fy * xn.y() + cy};
   const Eigen::Vector2d x = IsFisheyeModel(model) ? FisheyeFromNormal(xn) : xn;
-  const Eigen::Vector2d xd = Distort(model, distortion.data(), x);
+  const Eigen::Vector2d xd = Distort(model, Coefficients(*this), x);
   return {fx * xd.x() + cx, fy * xd.y() + cy};
 }
 
@@ -158,7 +185,7 @@ Eigen::Vector3d Camera::PixelToBearing(const Eigen::Vector2d& px) const {
   }
   Eigen::Vector2d x;
   const Eigen::Vector2d xd((px.x() - cx) / fx, (px.y() - cy) / fy);
-  if (Undistort(model, distortion.data(), xd, &x) != UndistortStatus::kConverged) return NaN3();
+  if (Undistort(model, Coefficients(*this), xd, &x) != UndistortStatus::kConverged) return NaN3();
   const double theta = x.norm();
   if (theta >= M_PI) return NaN3();
   if (theta <= std::numeric_limits<double>::epsilon()) {
@@ -178,7 +205,7 @@ Eigen::Vector2d Camera::Project(const Eigen::Vector3d& X) const {
   } else if (!(X.z() > 0)) {
     return NaN2();  // straight back (or the origin): no direction in the image
   }
-  const Eigen::Vector2d xd = Distort(model, distortion.data(), x);
+  const Eigen::Vector2d xd = Distort(model, Coefficients(*this), x);
   return {fx * xd.x() + cx, fy * xd.y() + cy};
 }
 

@@ -244,6 +244,10 @@ TEST(CameraModels, ValidateNamesTheInputAndTheProblem) {
   EXPECT_EQ(message(Camera(static_cast<CameraModel>(7), 500, 500, 320, 240, 640, 480)),
             "--camera1: unknown camera model id 7");
   EXPECT_EQ(message(MakeCamera(Cases()[7])), "no throw");
+  // An unvalidated camera with too few coefficients throws instead of reading past them.
+  const Camera short_k(M::kOpenCV, 500, 500, 320, 240, 640, 480, {0.1});
+  EXPECT_THROW(short_k.PixelToNormalized({1, 2}), std::invalid_argument);
+  EXPECT_THROW(short_k.Project({1, 2, 3}), std::invalid_argument);
 }
 
 // Relative pose through each lens (4000 matches, 30 % outliers, 0.5 px noise): with the model,
