@@ -7,6 +7,8 @@
 #include <opengv/relative_pose/CentralRelativeAdapter.hpp>
 #include <opengv/relative_pose/methods.hpp>
 
+#include "geometry/solvers/five_point_nister.h"
+
 namespace twoview {
 
 Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
@@ -52,8 +54,16 @@ int FivePointStewenius(const opengv::bearingVectors_t& f0, const opengv::bearing
 int FivePoint(MinimalSolver solver, const opengv::bearingVectors_t& f0,
               const opengv::bearingVectors_t& f1, const std::vector<int>& idx,
               std::vector<Eigen::Matrix3d>* Es) {
-  return solver == MinimalSolver::kNister ? FivePointNister(f0, f1, idx, Es)
-                                          : FivePointStewenius(f0, f1, idx, Es);
+  switch (solver) {
+    case MinimalSolver::kNister: return FivePointNister(f0, f1, idx, Es);
+    case MinimalSolver::kNisterSturm: {
+      const Eigen::Vector3d b0[5] = {f0[idx[0]], f0[idx[1]], f0[idx[2]], f0[idx[3]], f0[idx[4]]};
+      const Eigen::Vector3d b1[5] = {f1[idx[0]], f1[idx[1]], f1[idx[2]], f1[idx[3]], f1[idx[4]]};
+      return FivePointEssential(b0, b1, Es);
+    }
+    case MinimalSolver::kStewenius: break;
+  }
+  return FivePointStewenius(f0, f1, idx, Es);
 }
 
 Eigen::Matrix3d EightPointOpenGV(const opengv::bearingVectors_t& f0,

@@ -10,7 +10,8 @@
 
 namespace twoview {
 
-enum class MinimalSolver { kStewenius, kNister };
+// kNisterSturm is our own Nister solver (five_point_nister.h); the other two are OpenGV's.
+enum class MinimalSolver { kStewenius, kNister, kNisterSturm };
 
 // Five-point solvers (OpenGV) on the bearing vectors f0[idx[k]], f1[idx[k]], k < 5.
 // Appends the real candidate E's (unit Frobenius norm) to *Es and returns how many.

@@ -149,13 +149,16 @@ double RefineRoot(const double* p, int d, double a, double b) {
   if ((fa < 0) == (fb < 0)) {
     // No sign change (a double root or a near-touching pair): Newton from the midpoint,
     // kept inside the interval.
+    // Newton converges only linearly to a double root: allow enough steps.
     double x = 0.5 * (a + b);
-    for (int it = 0; it < 20; ++it) {
+    for (int it = 0; it < 100; ++it) {
       double f, df;
       HornerWithDerivative(p, d, x, &f, &df);
       const double xn = x - f / df;
-      if (!(xn >= a && xn <= b) || xn == x) break;
+      if (!(xn >= a && xn <= b)) break;
+      const bool converged = std::abs(xn - x) <= 4 * kEps * std::abs(x);
       x = xn;
+      if (converged) break;
     }
     return x;
   }
@@ -221,8 +224,11 @@ int SturmRealRoots(const double* c, int degree, double* roots) {
     throw std::invalid_argument("SturmRealRoots: degree " + std::to_string(degree) +
                                 " is outside [0, " + std::to_string(kMaxSturmDegree) + "]");
   }
+  for (int i = 0; i <= degree; ++i) {
+    if (!std::isfinite(c[i])) return 0;
+  }
   const double cmax = MaxAbs(c, degree);
-  if (!std::isfinite(cmax) || cmax == 0) return 0;
+  if (cmax == 0) return 0;
   int n = degree;
   while (n > 0 && std::abs(c[n]) <= 1e-14 * cmax) --n;
   if (n == 0) return 0;
