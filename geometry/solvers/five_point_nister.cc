@@ -6,7 +6,6 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/Cholesky>
-#include <Eigen/LU>
 #include <Eigen/QR>
 
 #include "geometry/solvers/sturm.h"
@@ -14,7 +13,8 @@
 namespace twoview {
 namespace {
 
-constexpr int kPolishIterations = 3;
+constexpr int kPolishIterations = 10;
+constexpr double kPolishedResidual = 1e-14;  // no polishing below (rounding level)
 // Essential-constraint residual (unit-norm E) above which a chart is retried with another
 // basis vector dehomogenised, and above which a polished candidate is not a solution.
 constexpr double kRetryResidual = 1e-9;
@@ -120,24 +120,24 @@ inline double PolyEval(const double* c, int d, double z) {
 }
 
 // B(z) [x, y, 1]^T = 0 from Nister's eliminations <e> - z<f>, <g> - z<h>, <i> - z<j> on the
-// reduced rows 4..9 (R holds the coefficients of the ten monomials left after Gauss-Jordan:
-// xz^2, xz, x, yz^2, yz, y, z^3, z^2, z, 1). Columns of B have degree 3, 3 and 4 in z.
+// reduced rows 4..9 (columns 10..19 of G hold the coefficients of the monomials left after
+// Gauss-Jordan: xz^2, xz, x, yz^2, yz, y, z^3, z^2, z, 1). B's columns have degree 3, 3, 4.
 struct PolyMatrix {
   double b[3][3][5] = {};
   static constexpr int kDegree[3] = {3, 3, 4};
 };
 
-PolyMatrix EliminateToB(const Eigen::Matrix<double, 10, 10>& R) {
+PolyMatrix EliminateToB(const Constraints& G) {
   PolyMatrix B;
   for (int r = 0; r < 3; ++r) {
-    const auto e = R.row(4 + 2 * r);
-    const auto f = R.row(5 + 2 * r);
+    const double* e = G.row(4 + 2 * r).data() + 10;
+    const double* f = G.row(5 + 2 * r).data() + 10;
     double* bx = B.b[r][0];
     double* by = B.b[r][1];
     double* b1 = B.b[r][2];
-    bx[0] = e(2), bx[1] = e(1) - f(2), bx[2] = e(0) - f(1), bx[3] = -f(0);
-    by[0] = e(5), by[1] = e(4) - f(5), by[2] = e(3) - f(4), by[3] = -f(3);
-    b1[0] = e(9), b1[1] = e(8) - f(9), b1[2] = e(7) - f(8), b1[3] = e(6) - f(7), b1[4] = -f(6);
+    bx[0] = e[2], bx[1] = e[1] - f[2], bx[2] = e[0] - f[1], bx[3] = -f[0];
+    by[0] = e[5], by[1] = e[4] - f[5], by[2] = e[3] - f[4], by[3] = -f[3];
+    b1[0] = e[9], b1[1] = e[8] - f[9], b1[2] = e[7] - f[8], b1[3] = e[6] - f[7], b1[4] = -f[6];
   }
   return B;
 }
@@ -176,33 +176,68 @@ bool SolveXY(const PolyMatrix& B, double z, double* x, double* y) {
 }
 
 
-// The twenty cubic monomials (kMono3 order) at (x, y, z) and their gradients.
-void Monomials(double x, double y, double z, double m[20], double dm[20][3]) {
-  const double px[4] = {1, x, x * x, x * x * x}, py[4] = {1, y, y * y, y * y * y},
-               pz[4] = {1, z, z * z, z * z * z};
+// In-place Gauss-Jordan with partial pivoting on the first ten columns (the monomials that
+// Nister's elimination removes); false when they are singular.
+bool GaussJordan(Constraints* M) {
+  for (int c = 0; c < 10; ++c) {
+    int pivot = c;
+    for (int r = c + 1; r < 10; ++r) {
+      if (std::abs((*M)(r, c)) > std::abs((*M)(pivot, c))) pivot = r;
+    }
+    if (!(std::abs((*M)(pivot, c)) > 0)) return false;
+    if (pivot != c) M->row(pivot).swap(M->row(c));
+    double* prow = M->row(c).data();
+    const double inv = 1.0 / prow[c];
+    for (int j = 0; j < 20; ++j) prow[j] *= inv;
+    for (int r = 0; r < 10; ++r) {
+      if (r == c) continue;
+      double* row = M->row(r).data();
+      const double f = row[c];
+      for (int j = 0; j < 20; ++j) row[j] -= f * prow[j];
+    }
+  }
+  return M->allFinite();
+}
+
+// The twenty cubic monomials (kMono3 order) at (x, y, z) and their partial derivatives.
+void Monomials(const Eigen::Vector3d& v, double m[20], double dm[3][20]) {
+  const double px[4] = {1, v(0), v(0) * v(0), v(0) * v(0) * v(0)};
+  const double py[4] = {1, v(1), v(1) * v(1), v(1) * v(1) * v(1)};
+  const double pz[4] = {1, v(2), v(2) * v(2), v(2) * v(2) * v(2)};
   for (int i = 0; i < 20; ++i) {
     const Exponent& e = kMono3[i];
     m[i] = px[e.x] * py[e.y] * pz[e.z];
-    dm[i][0] = e.x ? e.x * px[e.x - 1] * py[e.y] * pz[e.z] : 0;
-    dm[i][1] = e.y ? e.y * px[e.x] * py[e.y - 1] * pz[e.z] : 0;
-    dm[i][2] = e.z ? e.z * px[e.x] * py[e.y] * pz[e.z - 1] : 0;
+    dm[0][i] = e.x ? e.x * px[e.x - 1] * py[e.y] * pz[e.z] : 0;
+    dm[1][i] = e.y ? e.y * px[e.x] * py[e.y - 1] * pz[e.z] : 0;
+    dm[2][i] = e.z ? e.z * px[e.x] * py[e.y] * pz[e.z - 1] : 0;
   }
 }
 
-// Gauss-Newton on the ten cubic constraints: recovers the digits the elimination loses when
-// the problem is ill-conditioned (short baselines, near-planar scenes).
-void Polish(const Constraints& M, Eigen::Vector3d* xyz) {
-  for (int it = 0; it < kPolishIterations; ++it) {
-    double m[20], dm[20][3];
-    Monomials((*xyz)(0), (*xyz)(1), (*xyz)(2), m, dm);
-    const Eigen::Matrix<double, 10, 1> r = M * Eigen::Map<const Eigen::Matrix<double, 20, 1>>(m);
-    const Eigen::Matrix<double, 10, 3> J =
-        M * Eigen::Map<const Eigen::Matrix<double, 20, 3, Eigen::RowMajor>>(&dm[0][0]);
-    const Eigen::Vector3d step = (J.transpose() * J).ldlt().solve(-J.transpose() * r);
-    if (!step.allFinite()) return;
-    *xyz += step;
-    if (step.norm() <= 1e-15 * (1.0 + xyz->norm())) return;
+// One Gauss-Newton step on the ten original cubic constraints M m(x, y, z) = 0: recovers the
+// digits the elimination loses on ill-conditioned problems (short baselines, near-planar
+// scenes). False when the step is not finite.
+bool GaussNewtonStep(const Constraints& M, Eigen::Vector3d* xyz) {
+  double m[20], dm[3][20];
+  Monomials(*xyz, m, dm);
+  Eigen::Matrix3d JtJ = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d Jtr = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 10; ++i) {
+    const double* row = M.row(i).data();
+    double r = 0, j0 = 0, j1 = 0, j2 = 0;
+    for (int k = 0; k < 20; ++k) {
+      r += row[k] * m[k];
+      j0 += row[k] * dm[0][k];
+      j1 += row[k] * dm[1][k];
+      j2 += row[k] * dm[2][k];
+    }
+    const Eigen::Vector3d j(j0, j1, j2);
+    JtJ.noalias() += j * j.transpose();
+    Jtr += r * j;
   }
+  const Eigen::Vector3d step = JtJ.ldlt().solve(-Jtr);
+  if (!step.allFinite()) return false;
+  *xyz += step;
+  return true;
 }
 
 // ||E E^T E - tr(E E^T) E / 2||_F + |det E| for a unit-norm E: zero for an essential matrix.
@@ -239,13 +274,9 @@ double SolveInChart(const Eigen::Matrix<double, 9, 4>& basis, std::vector<Candid
   }
   Constraints M;
   CubicConstraints(P, &M);
-  // Gauss-Jordan on the first ten monomials (Stewenius' formulation of Nister's elimination).
-  const Eigen::Matrix<double, 10, 10> lhs = M.leftCols<10>();
-  const Eigen::PartialPivLU<Eigen::Matrix<double, 10, 10>> lu(lhs);
-  const Eigen::Matrix<double, 10, 10> R = lu.solve(M.rightCols<10>());
-  if (!R.allFinite()) return std::numeric_limits<double>::infinity();
-
-  const PolyMatrix B = EliminateToB(R);
+  Constraints G = M;
+  if (!GaussJordan(&G)) return std::numeric_limits<double>::infinity();
+  const PolyMatrix B = EliminateToB(G);
   double det[11];
   DeterminantPolynomial(B, det);
   double roots[10];
@@ -255,11 +286,18 @@ double SolveInChart(const Eigen::Matrix<double, 9, 4>& basis, std::vector<Candid
     Eigen::Vector3d xyz(0, 0, roots[k]);
     Eigen::Matrix3d E;
     if (!SolveXY(B, roots[k], &xyz(0), &xyz(1)) || !ToEssential(basis, xyz, &E)) continue;
-    worst = std::max(worst, EssentialResidual(E));
-    Polish(M, &xyz);
-    if (!ToEssential(basis, xyz, &E)) continue;
-    const double residual = EssentialResidual(E);
-    if (residual <= kMaxResidual) out->push_back({E, residual});
+    double residual = EssentialResidual(E);
+    worst = std::max(worst, residual);
+    // Polish until the residual is at rounding level, keeping the best iterate (on
+    // ill-conditioned problems Gauss-Newton may first climb before it converges).
+    Eigen::Matrix3d best_E = E;
+    double best_residual = residual;
+    for (int it = 0; it < kPolishIterations && best_residual > kPolishedResidual; ++it) {
+      if (!GaussNewtonStep(M, &xyz) || !ToEssential(basis, xyz, &E)) break;
+      residual = EssentialResidual(E);
+      if (residual < best_residual) best_E = E, best_residual = residual;
+    }
+    if (best_residual <= kMaxResidual) out->push_back({best_E, best_residual});
   }
   return worst;
 }
@@ -277,8 +315,9 @@ int FivePointEssential(const Eigen::Vector3d f0[5], const Eigen::Vector3d f1[5],
   // The last four columns of Q are orthogonal to the constraints' span, so every solution
   // satisfies the five constraints even when the points are degenerate.
   const Eigen::HouseholderQR<Eigen::Matrix<double, 9, 5>> qr(A);
-  const Eigen::Matrix<double, 9, 9> Q = qr.householderQ();
-  const Eigen::Matrix<double, 9, 4> null_basis = Q.rightCols<4>();
+  Eigen::Matrix<double, 9, 4> null_basis = Eigen::Matrix<double, 9, 4>::Zero();
+  null_basis.bottomRows<4>().setIdentity();
+  null_basis.applyOnTheLeft(qr.householderQ());  // Q's last four columns
 
   // When the elimination lost accuracy, roots may be lost with it: solve again with another
   // basis vector dehomogenised (and so another hidden variable) and merge the solutions.
