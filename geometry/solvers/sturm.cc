@@ -182,6 +182,8 @@ double RefineRoot(const double* p, int d, double a, double b) {
       const double xn = x - dx;
       if (xn == x) break;
       x = xn;
+      // Newton converges quadratically: after a step this small, the error is ~dx^2.
+      if (std::abs(dx) <= 1e-9 * std::abs(x)) break;
     }
     if (std::abs(dx) <= 2 * kEps * std::abs(x)) break;
     HornerWithDerivative(p, d, x, &f, &df);
