@@ -1,6 +1,7 @@
 // Minimal-solver benchmark: our five-point (Nister + Sturm) against OpenGV's Stewenius and
 // Nister per call on the same random problems in one run, printing the time ratios; and the
-// seven-point and eight-point F solvers. `--accuracy[=N]` instead runs N problems per
+// seven-point and eight-point F solvers, and the LO-RANSAC with either five-point solver.
+// `--accuracy[=N]` instead runs N problems per
 // problem type (default 100000) and prints success rates and error percentiles.
 #include <algorithm>
 #include <cstdio>
@@ -15,11 +16,14 @@
 #include <Eigen/Core>
 #include <benchmark/benchmark.h>
 
+#include "geometry/metrics/pose_metrics.h"
+#include "geometry/pose/estimate_relative_pose.h"
 #include "geometry/solvers/eight_point.h"
 #include "geometry/solvers/essential_solvers.h"
 #include "geometry/solvers/five_point_nister.h"
 #include "geometry/solvers/seven_point.h"
 #include "geometry/synthetic/minimal_problems.h"
+#include "geometry/synthetic/synthetic_scene.h"
 
 namespace twoview {
 namespace {
@@ -122,7 +126,38 @@ void BM_EightPoint(benchmark::State& state, EightPoint which, int n) {
   }
 }
 
-// Collects each run's CPU time per iteration (microseconds) for the ratio summary.
+// The whole robust estimator (LO-RANSAC, no Ceres refinement) with each five-point solver on
+// synthetic scenes of `type` (2000 matches, 30 % outliers, 0.5 px noise, f = 500).
+void BM_Ransac(benchmark::State& state, MinimalSolver solver, SceneType type) {
+  constexpr int kScenes = 10;
+  static std::map<int, std::vector<SyntheticScene>> scenes;
+  std::vector<SyntheticScene>& pool = scenes[static_cast<int>(type)];
+  for (int s = static_cast<int>(pool.size()); s < kScenes; ++s) {
+    SyntheticSceneOptions o;
+    o.type = type;
+    o.seed = 500 + s;
+    pool.push_back(MakeSyntheticScene(o));
+  }
+  RelativePoseOptions options;
+  options.ransac.solver = solver;
+  options.refine.enabled = false;
+  double rot = 0, trans = 0;
+  size_t k = 0;
+  for (auto _ : state) {
+    const SyntheticScene& scene = pool[k % kScenes];
+    options.ransac.seed = k % kScenes;
+    const PoseResult r = EstimateRelativePose(scene.camera0, scene.camera1, scene.matches, options);
+    if (k < kScenes) {
+      rot += RotationErrorDeg(scene.gt_cam1_from_cam0.R, r.cam1_from_cam0.R) / kScenes;
+      trans += TranslationErrorDeg(scene.gt_cam1_from_cam0.t, r.cam1_from_cam0.t) / kScenes;
+    }
+    ++k;
+  }
+  state.counters["mean_R_err_deg"] = rot;
+  state.counters["mean_t_err_deg"] = trans;
+}
+
+// Collects each run's CPU time per iteration (in the run's unit) for the ratio summary.
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
@@ -143,6 +178,14 @@ class RatioReporter : public benchmark::ConsoleReporter {
         }
       }
     }
+    for (SceneType type : {SceneType::kGeneral, SceneType::kForward}) {
+      const auto ours = times_.find(std::string("Ransac/ours/") + ToString(type));
+      const auto other = times_.find(std::string("Ransac/opengv_stewenius/") + ToString(type));
+      if (ours != times_.end() && other != times_.end()) {
+        std::printf("  LO-RANSAC  %-16s ours / opengv_stewenius  = %.3f  (%.2f ms vs %.2f ms)\n",
+                    ToString(type), ours->second / other->second, ours->second, other->second);
+      }
+    }
   }
 
  private:
@@ -160,6 +203,14 @@ void RegisterBenchmarks() {
       const std::string name = std::string("FivePoint/") + SolverName(s) + "/" + ToString(type);
       benchmark::RegisterBenchmark(name.c_str(), BM_FivePoint, s, type)
           ->Unit(benchmark::kMicrosecond);
+    }
+  }
+  for (SceneType type : {SceneType::kGeneral, SceneType::kForward}) {
+    for (MinimalSolver s : {MinimalSolver::kNisterSturm, MinimalSolver::kStewenius}) {
+      const std::string name = std::string("Ransac/") + SolverName(s) + "/" + ToString(type);
+      benchmark::RegisterBenchmark(name.c_str(), BM_Ransac, s, type)
+          ->Iterations(30)
+          ->Unit(benchmark::kMillisecond);
     }
   }
   benchmark::RegisterBenchmark("SevenPoint/ours/general", BM_SevenPoint)

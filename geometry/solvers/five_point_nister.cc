@@ -264,7 +264,8 @@ bool ToEssential(const Eigen::Matrix<double, 9, 4>& basis, const Eigen::Vector3d
 
 // Nister's method in one chart, E = x X + y Y + z Z + W with the basis' columns X, Y, Z, W.
 // Appends the polished candidates; returns the largest residual before polishing (how much
-// accuracy the elimination lost), or infinity when the elimination failed.
+// accuracy the elimination lost), or infinity when the elimination or a back-substitution
+// failed or there was no real root.
 double SolveInChart(const Eigen::Matrix<double, 9, 4>& basis, std::vector<Candidate>* out) {
   double P[3][3][4];
   for (int r = 0; r < 3; ++r) {
@@ -280,12 +281,17 @@ double SolveInChart(const Eigen::Matrix<double, 9, 4>& basis, std::vector<Candid
   double det[11];
   DeterminantPolynomial(B, det);
   double roots[10];
-  const int num_roots = SturmRealRoots(det, 10, roots);
-  double worst = 0;
+  bool well_conditioned = true;
+  const int num_roots = SturmRealRoots(det, 10, roots, &well_conditioned);
+  // Near-double roots (ill-conditioned in this chart's hidden variable) are a reason to retry.
+  double worst = well_conditioned ? 0.0 : std::numeric_limits<double>::infinity();
   for (int k = 0; k < num_roots; ++k) {
     Eigen::Vector3d xyz(0, 0, roots[k]);
     Eigen::Matrix3d E;
-    if (!SolveXY(B, roots[k], &xyz(0), &xyz(1)) || !ToEssential(basis, xyz, &E)) continue;
+    if (!SolveXY(B, roots[k], &xyz(0), &xyz(1)) || !ToEssential(basis, xyz, &E)) {
+      worst = std::numeric_limits<double>::infinity();
+      continue;
+    }
     double residual = EssentialResidual(E);
     worst = std::max(worst, residual);
     // Polish until the residual is at rounding level, keeping the best iterate (on
@@ -299,7 +305,8 @@ double SolveInChart(const Eigen::Matrix<double, 9, 4>& basis, std::vector<Candid
     }
     if (best_residual <= kMaxResidual) out->push_back({best_E, best_residual});
   }
-  return worst;
+  // No real root at all is suspect too: a real scene has at least one real solution.
+  return num_roots > 0 ? worst : std::numeric_limits<double>::infinity();
 }
 
 }  // namespace

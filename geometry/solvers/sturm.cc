@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -10,6 +11,7 @@ namespace {
 
 constexpr int kN = kMaxSturmDegree;
 constexpr double kEps = 2.220446049250313e-16;
+constexpr double kReliableMargin = 1e6;
 
 inline double Horner(const double* c, int d, double x) {
   double v = c[d];
@@ -47,6 +49,9 @@ struct SturmChain {
   int d_last = 0, d_second_last = 0;
   int len = 0;                         // polynomials in the chain
   int changes_neg_inf = 0, changes_pos_inf = 0;
+  // Smallest ratio of a remainder's leading coefficient to its rounding error: below
+  // kReliableMargin the chain's signs (and so its root counts) are not to be trusted.
+  double margin = std::numeric_limits<double>::infinity();
 
   void Build(const double* monic, int degree);
   int SignChanges(double x) const;
@@ -95,6 +100,7 @@ void SturmChain::Build(const double* monic, int degree) {
     // the chain at the gcd (multiple roots).
     const double tol = 16 * kEps * (MaxAbs(prev, dprev) + MaxAbs(q[k], qd[k]) * MaxAbs(cur, dcur));
     int drem = dcur - 1;
+    margin = std::min(margin, tol > 0 ? std::abs(rem[drem]) / tol : margin);
     while (drem >= 0 && std::abs(rem[drem]) <= tol) --drem;
     if (drem < 0) break;
     inv_s[k] = MaxAbs(rem, drem);
@@ -219,9 +225,41 @@ struct Isolator {
   }
 };
 
+// Fallback isolation when the Sturm chain is unreliable: p is monotone between consecutive
+// roots of p' (Rolle), which are found the same way, recursively. A critical point where p
+// vanishes to rounding is a (near-)double root and is returned once.
+int RolleRoots(const double* p, int n, double lo, double hi, double* roots) {
+  if (n == 1) {
+    const double r = -p[0] / p[1];
+    roots[0] = r;
+    return r >= lo && r <= hi ? 1 : 0;
+  }
+  double dp[kN], crit[kN];
+  for (int i = 1; i <= n; ++i) dp[i - 1] = i * p[i];
+  const int num_crit = RolleRoots(dp, n - 1, lo, hi, crit);
+  double abs_p[kN + 1];
+  for (int i = 0; i <= n; ++i) abs_p[i] = std::abs(p[i]);
+  int count = 0;
+  double a = lo, fa = Horner(p, n, lo);
+  for (int i = 0; i <= num_crit; ++i) {
+    const double b = i < num_crit ? crit[i] : hi;
+    const double fb = Horner(p, n, b);
+    if (fa != 0 && fb != 0 && (fa < 0) != (fb < 0)) {
+      roots[count++] = RefineRoot(p, n, a, b);
+    } else if (i < num_crit &&
+               std::abs(fb) <= 32 * kEps * Horner(abs_p, n, std::abs(b))) {
+      if (count == 0 || roots[count - 1] != b) roots[count++] = b;
+    }
+    a = b;
+    fa = fb;
+  }
+  return count;
+}
+
 }  // namespace
 
-int SturmRealRoots(const double* c, int degree, double* roots) {
+int SturmRealRoots(const double* c, int degree, double* roots, bool* well_conditioned) {
+  if (well_conditioned) *well_conditioned = true;
   if (degree < 0 || degree > kMaxSturmDegree) {
     throw std::invalid_argument("SturmRealRoots: degree " + std::to_string(degree) +
                                 " is outside [0, " + std::to_string(kMaxSturmDegree) + "]");
@@ -231,8 +269,10 @@ int SturmRealRoots(const double* c, int degree, double* roots) {
   }
   const double cmax = MaxAbs(c, degree);
   if (cmax == 0) return 0;
+  // Only exactly zero leading coefficients are dropped: a tiny one still has roots, large
+  // ones (the five-point's solutions in an ill-suited chart).
   int n = degree;
-  while (n > 0 && std::abs(c[n]) <= 1e-14 * cmax) --n;
+  while (n > 0 && c[n] == 0) --n;
   if (n == 0) return 0;
   double monic[kN + 1];
   for (int i = 0; i < n; ++i) monic[i] = c[i] / c[n];
@@ -245,6 +285,10 @@ int SturmRealRoots(const double* c, int degree, double* roots) {
   chain.Build(monic, n);
   // The counts at +-infinity come from the leading coefficients; the bound only brackets.
   const double bound = RootBound(monic, n);
+  if (chain.margin < kReliableMargin) {
+    if (well_conditioned) *well_conditioned = false;
+    return RolleRoots(monic, n, -bound, bound, roots);
+  }
   Isolator iso{chain, monic, n, roots, n};
   iso.Run(-bound, bound, chain.changes_neg_inf, chain.changes_pos_inf, 0);
   return iso.count;
