@@ -234,7 +234,7 @@ int RolleRoots(const double* p, int n, double lo, double hi, double* roots) {
     roots[0] = r;
     return r >= lo && r <= hi ? 1 : 0;
   }
-  double dp[kN], crit[kN];
+  double dp[kN] = {}, crit[kN];
   for (int i = 1; i <= n; ++i) dp[i - 1] = i * p[i];
   const int num_crit = RolleRoots(dp, n - 1, lo, hi, crit);
   double abs_p[kN + 1];

@@ -78,10 +78,10 @@ TEST(SturmRealRoots, MultipleRootsAndDegenerateCoefficients) {
   const double zero_lead[3] = {-3.0, 1.0, 0.0};
   ASSERT_EQ(SturmRealRoots(zero_lead, 2, roots), 1);
   EXPECT_DOUBLE_EQ(roots[0], 3.0);
-  const double tiny_lead[3] = {-3.0, 1.0, 1e-12};  // roots 3 and about -1e12
+  const double tiny_lead[3] = {-3.0, 1.0, 1e-12};  // roots -1e12 - 3 and 3 - 9e-12
   ASSERT_EQ(SturmRealRoots(tiny_lead, 2, roots), 2);
-  EXPECT_NEAR(roots[0], -1e12, 1e-2);
-  EXPECT_NEAR(roots[1], 3.0, 1e-12);
+  EXPECT_NEAR(roots[0], -1e12 - 3.0, 1e-3);
+  EXPECT_NEAR(roots[1], 3.0 - 9e-12, 1e-14);
   const double zero[4] = {0, 0, 0, 0};
   EXPECT_EQ(SturmRealRoots(zero, 3, roots), 0);
   const double with_nan[3] = {1.0, std::nan(""), 1.0};
