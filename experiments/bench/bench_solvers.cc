@@ -127,14 +127,25 @@ void BM_EightPoint(benchmark::State& state, EightPoint which, int n) {
 }
 
 // The whole robust estimator (LO-RANSAC, no Ceres refinement) with each five-point solver on
-// synthetic scenes of `type` (2000 matches, 30 % outliers, 0.5 px noise, f = 500).
-void BM_Ransac(benchmark::State& state, MinimalSolver solver, SceneType type) {
+// synthetic scenes (2000 matches, 30 % outliers, 0.5 px noise, f = 500, depths 2..10):
+// general motion with |t| = 1, forward motion, and general motion with |t| = 0.05.
+struct RansacScene {
+  const char* name;
+  SceneType type;
+  double baseline;
+};
+constexpr RansacScene kRansacScenes[] = {{"general", SceneType::kGeneral, 1.0},
+                                         {"forward", SceneType::kForward, 1.0},
+                                         {"small_baseline", SceneType::kGeneral, 0.05}};
+
+void BM_Ransac(benchmark::State& state, MinimalSolver solver, int scene_index) {
   constexpr int kScenes = 10;
   static std::map<int, std::vector<SyntheticScene>> scenes;
-  std::vector<SyntheticScene>& pool = scenes[static_cast<int>(type)];
+  std::vector<SyntheticScene>& pool = scenes[scene_index];
   for (int s = static_cast<int>(pool.size()); s < kScenes; ++s) {
     SyntheticSceneOptions o;
-    o.type = type;
+    o.type = kRansacScenes[scene_index].type;
+    o.baseline = kRansacScenes[scene_index].baseline;
     o.seed = 500 + s;
     pool.push_back(MakeSyntheticScene(o));
   }
@@ -178,12 +189,13 @@ class RatioReporter : public benchmark::ConsoleReporter {
         }
       }
     }
-    for (SceneType type : {SceneType::kGeneral, SceneType::kForward}) {
-      const auto ours = times_.find(std::string("Ransac/ours/") + ToString(type));
-      const auto other = times_.find(std::string("Ransac/opengv_stewenius/") + ToString(type));
+    for (const RansacScene& scene : kRansacScenes) {
+      const std::string suffix = std::string("/") + scene.name + "/iterations:30";
+      const auto ours = times_.find("Ransac/ours" + suffix);
+      const auto other = times_.find("Ransac/opengv_stewenius" + suffix);
       if (ours != times_.end() && other != times_.end()) {
         std::printf("  LO-RANSAC  %-16s ours / opengv_stewenius  = %.3f  (%.2f ms vs %.2f ms)\n",
-                    ToString(type), ours->second / other->second, ours->second, other->second);
+                    scene.name, ours->second / other->second, ours->second, other->second);
       }
     }
   }
@@ -205,10 +217,11 @@ void RegisterBenchmarks() {
           ->Unit(benchmark::kMicrosecond);
     }
   }
-  for (SceneType type : {SceneType::kGeneral, SceneType::kForward}) {
+  for (int scene = 0; scene < 3; ++scene) {
     for (MinimalSolver s : {MinimalSolver::kNisterSturm, MinimalSolver::kStewenius}) {
-      const std::string name = std::string("Ransac/") + SolverName(s) + "/" + ToString(type);
-      benchmark::RegisterBenchmark(name.c_str(), BM_Ransac, s, type)
+      const std::string name =
+          std::string("Ransac/") + SolverName(s) + "/" + kRansacScenes[scene].name;
+      benchmark::RegisterBenchmark(name.c_str(), BM_Ransac, s, scene)
           ->Iterations(30)
           ->Unit(benchmark::kMillisecond);
     }
@@ -316,7 +329,9 @@ int RunAccuracy(long n) {
       sols7 += Ms.size();
       none7 += Ms.empty();
     }
-    for (int s = 0; s < 3; ++s) report(ToString(type), SolverName(solvers[s]), errors[s], sols[s], none[s]);
+    for (int s = 0; s < 3; ++s) {
+      report(ToString(type), SolverName(solvers[s]), errors[s], sols[s], none[s]);
+    }
     report(ToString(type), "ours_seven_point", errors7, sols7, none7);
   }
   return 0;

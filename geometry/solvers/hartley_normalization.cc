@@ -16,9 +16,12 @@ Eigen::Matrix3d HartleyNormalization(const Eigen::Vector2d* x, int n, const doub
   if (!(wsum > 0)) return T;
   centroid /= wsum;
   double mean_distance = 0;
-  for (int i = 0; i < n; ++i) mean_distance += (weights ? weights[i] : 1.0) * (x[i] - centroid).norm();
+  for (int i = 0; i < n; ++i) {
+    mean_distance += (weights ? weights[i] : 1.0) * (x[i] - centroid).norm();
+  }
   mean_distance /= wsum;
-  const double s = mean_distance > 0 && std::isfinite(mean_distance) ? M_SQRT2 / mean_distance : 1.0;
+  const bool spread = mean_distance > 0 && std::isfinite(mean_distance);
+  const double s = spread ? M_SQRT2 / mean_distance : 1.0;
   T << s, 0, -s * centroid.x(), 0, s, -s * centroid.y(), 0, 0, 1;
   return T;
 }

@@ -82,8 +82,9 @@ MinimalProblem MakeMinimalProblem(MinimalProblemType type, int num_points, std::
   const Eigen::Matrix3d R =
       Eigen::AngleAxisd(s.max_rotation_deg * kDegToRad * u01(*rng), RandomUnitVector(rng))
           .toRotationMatrix();
-  const Eigen::Vector3d c1 =
-      s.baseline * (s.forward ? Perturb(Eigen::Vector3d::UnitZ(), 2.0, rng) : RandomUnitVector(rng));
+  const Eigen::Vector3d direction =
+      s.forward ? Perturb(Eigen::Vector3d::UnitZ(), 2.0, rng) : RandomUnitVector(rng);
+  const Eigen::Vector3d c1 = s.baseline * direction;
   const Eigen::Vector3d t = -R * c1;
   p.cam1_from_cam0.R = R;
   p.cam1_from_cam0.t = t.normalized();
