@@ -329,7 +329,8 @@ int FivePointEssential(const Eigen::Vector3d f0[5], const Eigen::Vector3d f1[5],
   // When the elimination lost accuracy, roots may be lost with it: solve again with another
   // basis vector dehomogenised (and so another hidden variable) and merge the solutions.
   // Charts 0-3 rotate the QR basis' columns, charts 4-7 those of an orthogonal mix of them.
-  // On well-conditioned problems the first chart suffices (97 % of noisy general samples).
+  // One chart suffices for 97 % of general (noise-free or 0.5 px) samples, 94 % of forward
+  // and 85 % of near-planar ones; short baselines retry more (minimal_problems.h's types).
   Eigen::Matrix4d mix;
   mix << 1, 1, 1, 1, 1, -1, 1, -1, 1, 1, -1, -1, 1, -1, -1, 1;
   const Eigen::Matrix<double, 9, 4> mixed_basis = null_basis * (0.5 * mix);
