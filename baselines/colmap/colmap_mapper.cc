@@ -1,6 +1,5 @@
 #include "baselines/colmap/colmap_mapper.h"
 
-#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -11,14 +10,11 @@
 #include "baselines/colmap/colmap_database.h"
 #include "baselines/colmap/colmap_runner.h"
 #include "baselines/colmap/colmap_two_view.h"
+#include "geometry/util/timer.h"
 
 namespace twoview {
 namespace fs = std::filesystem;
 namespace {
-
-double MsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 // Two views only: the multi-view defaults for choosing the initial pair (16 deg triangulation
 // angle, no forward motion) would reject most two-view problems, since there is no other pair.
@@ -93,14 +89,14 @@ PoseResult RunColmapMapper(const BaselineInput& input) {
   const fs::path sparse = ws.dir() / "sparse", text = ws.dir() / "model_txt";
   fs::create_directories(sparse);
   fs::create_directories(text);
-  auto t0 = std::chrono::steady_clock::now();
+  Stopwatch t0;
   std::vector<std::string> args = {"mapper", "--database_path", ws.database().string(),
                                    "--image_path", ws.images().string(), "--output_path",
                                    sparse.string(), "--random_seed",
                                    ColmapSeedArg(input.estimator.ransac.seed)};
   args.insert(args.end(), kTwoViewMapperOptions.begin(), kTwoViewMapperOptions.end());
   const int rc = ws.Run(args);
-  timings["colmap_mapper"] = MsSince(t0);
+  timings["colmap_mapper"] = t0.ElapsedMs();
   const fs::path model = sparse / "0";
   if (rc != 0 || !fs::exists(model / "images.bin")) {
     result.status = PoseStatus::kFailed;
@@ -108,11 +104,11 @@ PoseResult RunColmapMapper(const BaselineInput& input) {
     result.timings_ms = timings;
     return result;
   }
-  t0 = std::chrono::steady_clock::now();
+  t0.Restart();
   ws.RunOrThrow({"model_converter", "--input_path", model.string(), "--output_path",
                  text.string(), "--output_type", "TXT"});
   const auto images = ReadColmapImagesTxt((text / "images.txt").string());
-  timings["colmap_model_converter"] = MsSince(t0);
+  timings["colmap_model_converter"] = t0.ElapsedMs();
   result.timings_ms = timings;
   const auto it0 = images.find(kColmapImage0), it1 = images.find(kColmapImage1);
   if (it0 == images.end() || it1 == images.end()) {

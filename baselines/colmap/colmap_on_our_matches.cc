@@ -1,6 +1,5 @@
 #include "baselines/colmap/colmap_on_our_matches.h"
 
-#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
@@ -11,12 +10,10 @@
 #include "baselines/essential_to_pose.h"
 #include "baselines/estimator_input.h"
 #include "baselines/our_matches.h"
+#include "geometry/util/timer.h"
 
 namespace twoview {
 namespace {
-double MsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 }  // namespace
 
 PoseResult VerifyMatchesWithColmap(const Camera& camera0, const Camera& camera1,
@@ -27,7 +24,7 @@ PoseResult VerifyMatchesWithColmap(const Camera& camera0, const Camera& camera1,
   PoseResult result;
   result.num_matches = static_cast<int>(matches.size());
   ColmapWorkspace ws("colmap-on-our-matches");
-  auto t0 = std::chrono::steady_clock::now();
+  Stopwatch t0;
   {
     ColmapDatabase db(ws.database().string(), /*create=*/true);
     const int64_t cam0 = db.WriteCamera(camera0, width0, height0);
@@ -45,8 +42,8 @@ PoseResult VerifyMatchesWithColmap(const Camera& camera0, const Camera& camera1,
     for (size_t i = 0; i < matches.size(); ++i) out << i << ' ' << i << '\n';
     out << '\n';
   }
-  result.timings_ms["colmap_import"] = MsSince(t0);
-  t0 = std::chrono::steady_clock::now();
+  result.timings_ms["colmap_import"] = t0.ElapsedMs();
+  t0.Restart();
   // matches_importer caps a pair at SiftMatching.max_num_matches; lift it to keep all of ours.
   // The estimator comparison runs at our threshold (COLMAP's default max_error is 4 px).
   char threshold[32];
@@ -57,13 +54,13 @@ PoseResult VerifyMatchesWithColmap(const Camera& camera0, const Camera& camera1,
                  std::to_string(std::max<size_t>(32768, matches.size())),
                  "--SiftMatching.max_error", threshold, "--random_seed",
                  ColmapSeedArg(options.ransac.seed)});
-  result.timings_ms["colmap_matches_importer"] = MsSince(t0);
-  t0 = std::chrono::steady_clock::now();
+  result.timings_ms["colmap_matches_importer"] = t0.ElapsedMs();
+  t0.Restart();
   ColmapDatabase db(ws.database().string());
   PoseResult verified =
       PoseFromColmapTwoViewGeometry(db, camera0, camera1, options.degeneracy.min_inliers);
   verified.timings_ms = result.timings_ms;
-  verified.timings_ms["pose_from_database"] = MsSince(t0);
+  verified.timings_ms["pose_from_database"] = t0.ElapsedMs();
   // Keypoint i of image 0 is match i: the raw match order is ours only if COLMAP kept all.
   if (verified.inliers.size() != matches.size()) {
     verified.counts["colmap_kept_matches"] = static_cast<double>(verified.inliers.size());

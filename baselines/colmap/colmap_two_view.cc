@@ -1,6 +1,5 @@
 #include "baselines/colmap/colmap_two_view.h"
 
-#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <set>
@@ -9,13 +8,10 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "baselines/essential_to_pose.h"
+#include "geometry/util/timer.h"
 
 namespace twoview {
 namespace {
-
-double MsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 std::string Num(double v) {
   char buf[64];
@@ -54,7 +50,7 @@ void RunColmapSiftMatching(const ColmapWorkspace& ws, const BaselineInput& input
   const std::vector<std::string> common = {
       "--database_path", ws.database().string(), "--image_path", ws.images().string(),
       "--ImageReader.camera_model", "PINHOLE", "--SiftExtraction.use_gpu", "0"};
-  auto t0 = std::chrono::steady_clock::now();
+  Stopwatch t0;
   const bool same_size = input.image0.size() == input.image1.size();
   if (SameIntrinsics(input.camera0, input.camera1) && same_size) {
     std::vector<std::string> args = {"feature_extractor"};
@@ -74,12 +70,12 @@ void RunColmapSiftMatching(const ColmapWorkspace& ws, const BaselineInput& input
       ws.RunOrThrow(args);
     }
   }
-  (*timings_ms)["colmap_feature_extractor"] = MsSince(t0);
-  t0 = std::chrono::steady_clock::now();
+  (*timings_ms)["colmap_feature_extractor"] = t0.ElapsedMs();
+  t0.Restart();
   ws.RunOrThrow({"exhaustive_matcher", "--database_path", ws.database().string(),
                  "--SiftMatching.use_gpu", "0", "--random_seed",
                  ColmapSeedArg(input.estimator.ransac.seed)});
-  (*timings_ms)["colmap_exhaustive_matcher"] = MsSince(t0);
+  (*timings_ms)["colmap_exhaustive_matcher"] = t0.ElapsedMs();
 }
 
 PoseResult PoseFromColmapTwoViewGeometry(const ColmapDatabase& db, const Camera& camera0,
@@ -161,11 +157,11 @@ PoseResult RunColmapTwoView(const BaselineInput& input) {
   std::map<std::string, double> timings;
   WriteColmapImages(ws, input);
   RunColmapSiftMatching(ws, input, &timings);
-  const auto t0 = std::chrono::steady_clock::now();
+  Stopwatch t0;
   ColmapDatabase db(ws.database().string());
   PoseResult result = PoseFromColmapTwoViewGeometry(db, input.camera0, input.camera1,
                                                     input.estimator.degeneracy.min_inliers);
-  timings["pose_from_database"] = MsSince(t0);
+  timings["pose_from_database"] = t0.ElapsedMs();
   for (const auto& [k, v] : timings) result.timings_ms[k] = v;
   return result;
 }

@@ -1,6 +1,5 @@
 #include "baselines/opencv/opencv_essential.h"
 
-#include <chrono>
 #include <stdexcept>
 
 #include <opencv2/calib3d.hpp>
@@ -10,15 +9,12 @@
 #include "baselines/estimator_input.h"
 #include "baselines/our_matches.h"
 #include "geometry/pose/estimate_relative_pose.h"
+#include "geometry/util/timer.h"
 
 namespace twoview {
 namespace {
 
 constexpr double kConfidence = 0.999;
-
-double MsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 cv::Mat KMat(const Camera& c) {
   cv::Mat K;
@@ -79,7 +75,7 @@ PoseResult EstimateRelativePoseOpenCv(const Camera& camera0, const Camera& camer
   PoseResult result;
   result.num_matches = static_cast<int>(matches.size());
 
-  const auto t0 = std::chrono::steady_clock::now();
+  Stopwatch t0;
   cv::Mat E_cv, mask;
   if (method == OpenCvEssentialMethod::kMagsac || method == OpenCvEssentialMethod::kAccurate) {
     // USAC normalizes with both cameras itself and divides the threshold by their mean focal.
@@ -102,7 +98,7 @@ PoseResult EstimateRelativePoseOpenCv(const Camera& camera0, const Camera& camer
                                   options.ransac.max_iterations, mask);
     }
   }
-  result.timings_ms["estimate"] = MsSince(t0);
+  result.timings_ms["estimate"] = t0.ElapsedMs();
 
   if (E_cv.rows < 3 || E_cv.cols != 3) {
     result.status = PoseStatus::kFailed;
@@ -124,10 +120,10 @@ PoseResult EstimateRelativePoseOpenCv(const Camera& camera0, const Camera& camer
     return result;
   }
 
-  const auto t1 = std::chrono::steady_clock::now();
+  Stopwatch t1;
   const EssentialPose pose =
       PoseFromEssentialCheirality(E, camera0, camera1, matches, result.inliers);
-  result.timings_ms["recover_pose"] = MsSince(t1);
+  result.timings_ms["recover_pose"] = t1.ElapsedMs();
   result.cam1_from_cam0 = pose.cam1_from_cam0;
   result.counts["in_front"] = pose.num_in_front;
   if (pose.num_in_front == 0) {

@@ -1,9 +1,9 @@
 #include "baselines/sift/sift_five_point.h"
 
-#include <chrono>
 
 #include "learned/sparse/sparse_matcher.h"
 #include "geometry/pose/estimate_relative_pose.h"
+#include "geometry/util/timer.h"
 
 namespace twoview {
 
@@ -12,10 +12,10 @@ PoseResult RunSiftFivePoint(const BaselineInput& input, bool mutual) {
     throw std::invalid_argument("baseline input: image0/image1 are empty");
   auto matcher = MakeSparseMatcher(mutual ? "sift-mutual" : "sift");
   std::map<std::string, double> counts;
-  const auto t0 = std::chrono::steady_clock::now();
+  Stopwatch t0;
   const Correspondences matches = matcher->Match(input.image0, input.image1, &counts);
   const double match_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      t0.ElapsedMs();
   PoseResult result = EstimateRelativePose(input.camera0, input.camera1, matches, input.estimator);
   result.timings_ms["match"] = match_ms;
   for (const auto& [k, v] : counts) result.counts[k] = v;

@@ -69,8 +69,8 @@ void BM_Dataset(benchmark::State& state, const std::string& dataset, const std::
       PosePipelineInput in;
       in.image0_path = p.image0;
       in.image1_path = p.image1;
-      in.camera0 = p.K0;
-      in.camera1 = p.K1;
+      in.camera0 = p.camera0;
+      in.camera1 = p.camera1;
       PosePipelineOptions opt;
       opt.max_size = max_size;
       if (method != "ours") opt.baseline = method;
@@ -83,15 +83,15 @@ void BM_Dataset(benchmark::State& state, const std::string& dataset, const std::
         continue;
       }
       ms.push_back(r.timings_ms.at("total"));
-      if (r.status != PoseStatus::kOk || !p.T_0to1) {
+      if (r.status != PoseStatus::kOk || !p.cam1_from_cam0) {
         if (g_verbose)
           std::fprintf(stderr, "%s %s %s: %s %s\n", dataset.c_str(), method.c_str(),
                        p.id.c_str(), ToString(r.status), r.detail.c_str());
         ++row.failures;
         continue;
       }
-      r_err.push_back(RotationErrorDeg(p.T_0to1->R, r.cam1_from_cam0.R));
-      t_err.push_back(TranslationErrorDeg(p.T_0to1->t, r.cam1_from_cam0.t));
+      r_err.push_back(RotationErrorDeg(p.cam1_from_cam0->R, r.cam1_from_cam0.R));
+      t_err.push_back(TranslationErrorDeg(p.cam1_from_cam0->t, r.cam1_from_cam0.t));
       if (g_verbose)
         std::fprintf(stderr, "%s %s %s: R %.3f t %.3f deg, %d/%d inliers, %.0f ms %s\n",
                      dataset.c_str(), method.c_str(), p.id.c_str(), r_err.back(), t_err.back(),

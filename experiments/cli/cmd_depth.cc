@@ -1,7 +1,6 @@
 // twoview depth: dense depth of image 0 at unit baseline (scale-invariant plane sweep, the
 // triangulated-flow baseline, a TorchScript model or a file), from a pose file or a pose
 // estimated first as `twoview pose` does. Writes the folder described in depth_outputs.h.
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -18,14 +17,10 @@
 #include "geometry/structure/plane_sweep_geometry.h"
 #include "learned/depth/depth_estimator.h"
 #include "learned/flow/flow_matcher.h"
+#include "geometry/util/timer.h"
 
 namespace twoview::cli {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double MsSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 struct DepthArgs {
   std::string image0, image1, intrinsics, intrinsics1, pose, output_dir;
@@ -39,7 +34,7 @@ struct DepthArgs {
 nlohmann::json CameraJson(const Camera& c) { return {c.fx, c.fy, c.cx, c.cy}; }
 
 int RunDepth(DepthArgs& a) {
-  const auto t_start = Clock::now();
+  Stopwatch t_start;
   // Validate everything before any work, so bad input writes nothing.
   // The flow for --refine-pose and the d_min fallback: the pose matcher when it is dense.
   a.depth_flags->Apply(&a.depth);
@@ -79,7 +74,7 @@ int RunDepth(DepthArgs& a) {
 
   nlohmann::json result;
   std::map<std::string, double> timings;
-  auto t0 = Clock::now();
+  Stopwatch t0;
   if (pose_file) {
     result["pose_source"] = a.pose;
   } else {
@@ -90,7 +85,7 @@ int RunDepth(DepthArgs& a) {
     PosePipelineOptions pipeline = a.pipeline;
     pipeline.max_size = 0;  // the images are downsampled already
     const PosePipelineOutput p = RunPosePipeline(in, pipeline);
-    timings["pose"] = MsSince(t0);
+    timings["pose"] = t0.ElapsedMs();
     result["pose_estimate"] = p.json;
     if (p.result.status != PoseStatus::kOk) {
       std::cerr << "twoview: depth: pose estimation " << ToString(p.result.status)
@@ -115,7 +110,7 @@ int RunDepth(DepthArgs& a) {
                       {"height", image0.rows}, {"scale", scale}};
   result["intrinsics"] = {{"camera0", CameraJson(cam0)}, {"camera1", CameraJson(cam1)}};
   result["units"] = "depth at unit baseline (|t| = 1)";
-  timings["total"] = MsSince(t_start);
+  timings["total"] = t_start.ElapsedMs();
   result["timings_ms"] = timings;
 
   DepthOutputs o;

@@ -1,6 +1,5 @@
 // twoview flow: dense flow of two images with any flow matcher, written in any supported
 // format, with a Middlebury colour-wheel picture and, given a ground truth, its accuracy.
-#include <chrono>
 #include <iostream>
 #include <memory>
 
@@ -14,6 +13,7 @@
 #include "learned/flow/flow_matcher.h"
 #include "learned/flow/flow_metrics.h"
 #include "learned/flow/flow_sampling.h"
+#include "geometry/util/timer.h"
 
 namespace twoview::cli {
 namespace {
@@ -41,10 +41,6 @@ void CheckExtension(const std::string& path, const std::string& option,
     list += std::string(list.empty() ? "" : ", ") + e;
   }
   throw std::invalid_argument(option + " " + path + ": unsupported extension (use " + list + ")");
-}
-
-double MsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 nlohmann::json StatsJson(const FlowErrorStats& s) {
@@ -98,17 +94,17 @@ std::function<int()> SetupFlow(CLI::App& app) {
     out["matcher_parameters"] = matcher->Parameters();
     out["width"] = image0.cols;
     out["height"] = image0.rows;
-    auto t0 = std::chrono::steady_clock::now();
+    Stopwatch t0;
     const FlowField flow = matcher->Compute(image0, image1);
-    out["timings_ms"]["flow"] = MsSince(t0);
+    out["timings_ms"]["flow"] = t0.ElapsedMs();
     if (flow.flow.size() != image0.size() || flow.flow.type() != CV_32FC2) {
       throw std::runtime_error("matcher " + a->matcher + " returned a flow of the wrong size");
     }
     FlowField backward;
     if (!a->backward.empty()) {
-      t0 = std::chrono::steady_clock::now();
+      t0.Restart();
       backward = matcher->ComputeBackward(image0, image1);
-      out["timings_ms"]["backward_flow"] = MsSince(t0);
+      out["timings_ms"]["backward_flow"] = t0.ElapsedMs();
       const cv::Mat fb = ForwardBackwardError(flow.flow, backward.flow);
       cv::Mat known = fb == fb;  // not NaN
       cv::Mat under1 = (fb < 1.0f) & known;

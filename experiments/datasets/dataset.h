@@ -1,6 +1,6 @@
 // Datasets as lists of image pairs with ground truth, in one form for every source (pairs
 // lists, TUM RGB-D, Strecha, Middlebury, KITTI odometry, generic lists, synthetic scenes).
-// Conventions: cameras are OpenCV pinholes; T_0to1 maps camera-0 points to camera 1
+// Conventions: OpenCV pixel centres; cam1_from_cam0 (a file's T_0to1) maps camera-0 points to camera 1
 // (X1 = R X0 + t), with a unit translation and the metric length kept in gt_baseline.
 #pragma once
 
@@ -43,10 +43,10 @@ struct DatasetPair {
   std::string dataset;  // the dataset's name in the study
   std::string id;       // unique within the dataset
   std::string image0, image1;
-  Camera K0, K1;
+  Camera camera0, camera1;
   bool intrinsics_known = true;        // false for Middlebury sets without calibration
-  std::optional<RelativePose> T_0to1;  // unit translation (pure rotation: t = 0)
-  double gt_baseline = 0;              // |t| of T_0to1 in metres; 0 when only the direction is known
+  std::optional<RelativePose> cam1_from_cam0;  // ground truth, unit translation (pure rotation: t = 0)
+  double gt_baseline = 0;  // |t| of the ground truth in metres; 0 when only the direction is known
   std::optional<GroundTruthMap> gt_map0, gt_map1;  // for image0 / image1
   std::optional<SyntheticSceneOptions> synthetic;  // synthetic pairs have no image files
   // Frame indices in a sequence (TUM, KITTI: for chaining into a trajectory); -1 otherwise.

@@ -151,11 +151,11 @@ std::vector<DatasetPair> ReadDemon(const DemonOptions& o) {
     if (T.topRightCorner<3, 1>().norm() < 1e-6) continue;  // DeMoN's reader skips such pairs
     double baseline = 0;
     DatasetPair p;
-    p.T_0to1 = PoseFromMatrix(T, "DeMoN file " + o.path + ": /" + group, &baseline);
+    p.cam1_from_cam0 = PoseFromMatrix(T, "DeMoN file " + o.path + ": /" + group, &baseline);
     p.gt_baseline = baseline;
     p.id = group;
-    p.K0 = OpenCvCamera(v0.K);
-    p.K1 = OpenCvCamera(v1.K);
+    p.camera0 = OpenCvCamera(v0.K);
+    p.camera1 = OpenCvCamera(v1.K);
     const std::string out = ResolvePath(dir, group);
     std::filesystem::create_directories(out);
     p.image0 = ResolvePath(out, "image0.png");

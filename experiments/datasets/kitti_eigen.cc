@@ -172,10 +172,10 @@ std::vector<DatasetPair> ReadKittiEigen(const KittiEigenOptions& o) {
     p.image0 = image(e.frame);
     p.image1 = image(partner);
     const Eigen::Matrix<double, 3, 4>& P = calib.P_rect[e.camera];
-    p.K0 = p.K1 = Camera(P(0, 0), P(1, 1), P(0, 2), P(1, 2));
+    p.camera0 = p.camera1 = Camera(P(0, 0), P(1, 1), P(0, 2), P(1, 2));
     p.gt_baseline = baseline;
     if (baseline > 0) T.t /= baseline;
-    p.T_0to1 = T;
+    p.cam1_from_cam0 = T;
     GroundTruthMap gt;
     gt.kind = GroundTruthMap::Kind::kDepth;
     if (velodyne) {

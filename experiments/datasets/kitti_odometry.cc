@@ -64,13 +64,13 @@ std::vector<DatasetPair> ReadKittiOdometry(const KittiOdometryOptions& options) 
     pair.image0 = ResolvePath(image_dir, std::string(name0) + ".png");
     pair.image1 = ResolvePath(image_dir, std::string(name1) + ".png");
     pair.id = std::string(name0) + "__" + name1;
-    pair.K0 = pair.K1 = K;
+    pair.camera0 = pair.camera1 = K;
     const Eigen::Matrix4d w_from_c0 = traj.world_from_cam[a] * c_from_0.inverse();
     const Eigen::Matrix4d w_from_c1 = traj.world_from_cam[b] * c_from_0.inverse();
     RelativePose p = RelativePoseBetween(w_from_c0, w_from_c1);
     pair.gt_baseline = p.t.norm();
     if (pair.gt_baseline > 0) p.t /= pair.gt_baseline;
-    pair.T_0to1 = p;
+    pair.cam1_from_cam0 = p;
     pair.frame0 = f0;
     pair.frame1 = f1;
     pairs.push_back(std::move(pair));

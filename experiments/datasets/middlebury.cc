@@ -111,8 +111,8 @@ bool ReadScene(const std::string& dir, const MiddleburyStereoOptions& options, D
     const Calib2014 c = ReadCalib2014(ResolvePath(dir, "calib.txt"));
     pair->image0 = images.at(0);
     pair->image1 = images.at(1);
-    pair->K0 = c.cam0;
-    pair->K1 = c.cam1;
+    pair->camera0 = c.cam0;
+    pair->camera1 = c.cam1;
     pair->gt_baseline = c.baseline_m;
     if (disps.count(0)) {
       map.path = disps.at(0);
@@ -143,15 +143,15 @@ bool ReadScene(const std::string& dir, const MiddleburyStereoOptions& options, D
       const cv::Mat image = cv::imread(pair->image0, cv::IMREAD_UNCHANGED);
       if (image.empty()) throw std::invalid_argument("Middlebury image " + pair->image0 + ": cannot read");
       const double f = options.focal_factor * image.cols;
-      pair->K0 = pair->K1 = Camera(f, f, (image.cols - 1) / 2.0, (image.rows - 1) / 2.0, image.cols, image.rows);
+      pair->camera0 = pair->camera1 = Camera(f, f, (image.cols - 1) / 2.0, (image.rows - 1) / 2.0, image.cols, image.rows);
     } else if (options.intrinsics.empty()) {
       pair->intrinsics_known = false;
     } else {
-      pair->K0 = pair->K1 = Camera::FromString(options.intrinsics, "middlebury intrinsics");
+      pair->camera0 = pair->camera1 = Camera::FromString(options.intrinsics, "middlebury intrinsics");
     }
   }
   pair->id = scene;
-  pair->T_0to1 = pose;
+  pair->cam1_from_cam0 = pose;
   return true;
 }
 

@@ -36,7 +36,7 @@ std::string DefaultImagesDir(const std::string& list_path, const std::string& im
 
 void SetPose(DatasetPair* pair, const std::vector<double>& t16, const std::string& path, int line) {
   double baseline = 0;
-  pair->T_0to1 = PoseFromMatrix(Matrix4FromRow(t16), path + ":" + std::to_string(line), &baseline);
+  pair->cam1_from_cam0 = PoseFromMatrix(Matrix4FromRow(t16), path + ":" + std::to_string(line), &baseline);
   pair->gt_baseline = baseline;
 }
 
@@ -74,8 +74,8 @@ std::vector<DatasetPair> ReadPairsList(const PairsListOptions& options) {
     pair.image0 = ResolvePath(images, line.tokens[0]);
     pair.image1 = ResolvePath(images, line.tokens[1]);
     pair.id = Stem(line.tokens[0]) + "__" + Stem(line.tokens[1]);
-    pair.K0 = CameraFromK(ParseNumbers(line, 4, 9, path), path, line.number);
-    pair.K1 = CameraFromK(ParseNumbers(line, 13, 9, path), path, line.number);
+    pair.camera0 = CameraFromK(ParseNumbers(line, 4, 9, path), path, line.number);
+    pair.camera1 = CameraFromK(ParseNumbers(line, 13, 9, path), path, line.number);
     if (n == 38) SetPose(&pair, ParseNumbers(line, 22, 16, path), path, line.number);
     pairs.push_back(std::move(pair));
   }
@@ -97,7 +97,7 @@ std::vector<DatasetPair> ReadGenericList(const GenericListOptions& options) {
     pair.image0 = ResolvePath(images, line.tokens[0]);
     pair.image1 = ResolvePath(images, line.tokens[1]);
     pair.id = Stem(line.tokens[0]) + "__" + Stem(line.tokens[1]);
-    pair.K0 = pair.K1 = Camera(k[0], k[1], k[2], k[3]);
+    pair.camera0 = pair.camera1 = Camera(k[0], k[1], k[2], k[3]);
     if (n == 22) SetPose(&pair, ParseNumbers(line, 6, 16, path), path, line.number);
     pairs.push_back(std::move(pair));
   }

@@ -75,11 +75,11 @@ std::vector<DatasetPair> ReadStrecha(const StrechaOptions& options) {
       pair.image0 = cams[i].image;
       pair.image1 = cams[j].image;
       pair.id = cams[i].name + "__" + cams[j].name;
-      pair.K0 = cams[i].K;
-      pair.K1 = cams[j].K;
+      pair.camera0 = cams[i].K;
+      pair.camera1 = cams[j].K;
       // T_0to1 = T_cw1 * inv(T_cw0).
       double baseline = 0;
-      pair.T_0to1 = PoseFromMatrix(cams[j].cam_from_world * cams[i].cam_from_world.inverse(),
+      pair.cam1_from_cam0 = PoseFromMatrix(cams[j].cam_from_world * cams[i].cam_from_world.inverse(),
                                    files[i], &baseline);
       pair.gt_baseline = baseline;
       pair.frame0 = static_cast<int>(i);

@@ -17,7 +17,7 @@ std::vector<DatasetPair> MakeSyntheticDataset(const SyntheticDatasetOptions& opt
     char id[32];
     std::snprintf(id, sizeof(id), "seed%06llu", static_cast<unsigned long long>(scene.seed));
     pair.id = id;
-    pair.K0 = pair.K1 = Camera(scene.focal, scene.focal, 0.5 * (scene.width - 1),
+    pair.camera0 = pair.camera1 = Camera(scene.focal, scene.focal, 0.5 * (scene.width - 1),
                                0.5 * (scene.height - 1), scene.width, scene.height);
     pair.synthetic = scene;
     pairs.push_back(std::move(pair));

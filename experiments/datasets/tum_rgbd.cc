@@ -121,11 +121,11 @@ std::vector<DatasetPair> ReadTumRgbd(const TumOptions& options) {
     pair.image0 = rgb[f0.index].path;
     pair.image1 = rgb[f1.index].path;
     pair.id = Stem(pair.image0) + "__" + Stem(pair.image1);
-    pair.K0 = pair.K1 = camera;
+    pair.camera0 = pair.camera1 = camera;
     RelativePose p = RelativePoseBetween(f0.world_from_cam, f1.world_from_cam);
     pair.gt_baseline = p.t.norm();
     if (pair.gt_baseline > 0) p.t /= pair.gt_baseline;
-    pair.T_0to1 = p;
+    pair.cam1_from_cam0 = p;
     pair.frame0 = f0.index;
     pair.frame1 = f1.index;
     pair.stamp0 = rgb[f0.index].stamp;

@@ -1,6 +1,5 @@
 #include "experiments/pipelines/depth_pipeline.h"
 
-#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -11,14 +10,10 @@
 #include "learned/matching/compute_matches.h"
 #include "learned/flow/flow_matcher.h"
 #include "learned/sparse/sparse_matcher.h"
+#include "geometry/util/timer.h"
 
 namespace twoview {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double MsSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 // Matches for d_min: SIFT, and a grid of the flow when SIFT finds too few.
 MinDepthResult ChooseMinDepth(const cv::Mat& image0, const cv::Mat& image1, const Camera& cam0,
@@ -116,14 +111,14 @@ DepthPipelineOutput RunDepthPipeline(const cv::Mat& image0, const cv::Mat& image
   if (!(cam1_from_cam0.t.norm() > 0)) throw std::invalid_argument("pose: zero translation");
   DepthPipelineOutput out;
   RelativePose pose = cam1_from_cam0;
-  auto t0 = Clock::now();
+  Stopwatch t0;
   if (options.refine_pose != "none") {
     // A grid of the flow, forward-backward checked: evenly spread, few outliers.
     const MatchingOutput mo = ComputeMatches(image0, image1, options.matcher, "grid+fb", 0);
     PolishOptions po;
     po.refine_translation = options.refine_pose == "full";
     const PolishResult pr = PolishPose(camera0, camera1, mo.matches, pose, po);
-    out.timings_ms["refine_pose"] = MsSince(t0);
+    out.timings_ms["refine_pose"] = t0.ElapsedMs();
     out.json["pose_refinement"] = {{"mode", options.refine_pose}, {"ok", pr.ok}, {"matches", pr.num_matches},
                                    {"median_sampson_before_px", pr.median_sampson_before_px},
                                    {"median_sampson_after_px", pr.median_sampson_after_px},
@@ -151,10 +146,10 @@ DepthPipelineOutput RunDepthPipeline(const cv::Mat& image0, const cv::Mat& image
     in.min_depth = options.min_depth;
     hyp["d_min_source"] = "--min-depth";
   } else if (estimator->UsesHypotheses()) {
-    t0 = Clock::now();
+    t0.Restart();
     std::string source;
     const MinDepthResult r = ChooseMinDepth(image0, image1, camera0, camera1, pose, options.matcher, &source);
-    out.timings_ms["min_depth"] = MsSince(t0);
+    out.timings_ms["min_depth"] = t0.ElapsedMs();
     if (!(r.d_min > 0)) {
       out.detail = "too few triangulated matches to choose d_min (" + std::to_string(r.num_points) +
                    "); give --min-depth";
@@ -170,9 +165,9 @@ DepthPipelineOutput RunDepthPipeline(const cv::Mat& image0, const cv::Mat& image
     hyp["d_min"] = in.min_depth;
     hyp["d_max"] = in.min_depth * in.num_hypotheses;
   }
-  t0 = Clock::now();
+  t0.Restart();
   out.depth = estimator->Estimate(in);
-  out.timings_ms["depth"] = MsSince(t0);
+  out.timings_ms["depth"] = t0.ElapsedMs();
   for (const auto& [k, v] : out.depth.timings_ms) out.timings_ms["depth_" + k] = v;
   out.json["hypotheses"] = hyp;
   out.json["method"] = {{"spec", options.method}, {"name", estimator->Name()}, {"parameters", estimator->Parameters()}};

@@ -1,7 +1,6 @@
 #include "experiments/pipelines/pose_pipeline.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
@@ -17,14 +16,10 @@
 #include "learned/matching/compute_matches.h"
 #include "learned/sparse/sparse_matcher.h"
 #include "geometry/pose/estimate_relative_pose.h"
+#include "geometry/util/timer.h"
 
 namespace twoview {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double MsSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 std::string SizeText(const cv::Mat& m) { return std::to_string(m.cols) + "x" + std::to_string(m.rows); }
 
@@ -81,13 +76,13 @@ cv::Mat ReadImageOrThrow(const std::string& path, const std::string& what) {
 }
 
 PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePipelineOptions& options) {
-  const auto t_start = Clock::now();
+  Stopwatch t_start;
   std::map<std::string, double> timings;
 
-  auto t0 = Clock::now();
+  Stopwatch t0;
   const cv::Mat original0 = input.image0.empty() ? ReadImageOrThrow(input.image0_path, "--image0") : input.image0;
   const cv::Mat original1 = input.image1.empty() ? ReadImageOrThrow(input.image1_path, "--image1") : input.image1;
-  timings["load"] = MsSince(t0);
+  timings["load"] = t0.ElapsedMs();
   if (original0.size() != original1.size())
     throw std::invalid_argument("--image1 " + input.image1_path + ": size " + SizeText(original1) +
                                 " differs from --image0 " + input.image0_path + " (" + SizeText(original0) + ")");
@@ -99,9 +94,9 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePip
   // unaffected.
   cv::Mat image0 = original0, image1 = original1;
   Camera cam0 = input.camera0, cam1 = input.camera1;
-  t0 = Clock::now();
+  t0.Restart();
   const double scale = DownsampleToMaxSize(options.max_size, &image0, &image1, &cam0, &cam1);
-  if (scale != 1.0) timings["resize"] = MsSince(t0);
+  if (scale != 1.0) timings["resize"] = t0.ElapsedMs();
 
   PosePipelineOutput out;
   nlohmann::json method;
@@ -129,7 +124,7 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePip
     for (const auto& [k, v] : m.counts) result.counts[k] = v;
   }
   for (const auto& [k, v] : timings) result.timings_ms[k] = v;
-  result.timings_ms["total"] = MsSince(t_start);
+  result.timings_ms["total"] = t_start.ElapsedMs();
 
   std::optional<RelativePose> gt = input.gt_cam1_from_cam0;
   out.json = PoseResultToJson(result, gt);

@@ -62,7 +62,7 @@ cv::Mat ReadGroundTruthDepthMap(const DatasetPair& pair, double* focal_baseline)
   const bool disparity = map.kind == GroundTruthMap::Kind::kDisparity;
   // Depth benchmarks with a stereo rig (KITTI) give their own focal * baseline for D1-all.
   const double metric_fb = map.disparity_focal_baseline > 0 ? map.disparity_focal_baseline
-                           : pair.gt_baseline > 0      ? pair.K0.fx * pair.gt_baseline
+                           : pair.gt_baseline > 0      ? pair.camera0.fx * pair.gt_baseline
                                                        : 0.0;
   const double fb = disparity ? (metric_fb > 0 ? metric_fb : 1.0) : metric_fb;
   cv::Mat depth(raw.size(), CV_32F);
@@ -97,21 +97,21 @@ void RunDepthStudyJob(const StudyMethod& method, const DatasetPair& pair, int ma
   cv::Mat image1 = ReadImageOrThrow(pair.image1, "image1");
   if (image0.size() != gt.size())
     throw std::invalid_argument("ground truth " + pair.gt_map0->path + ": size differs from image " + pair.image0);
-  Camera cam0 = pair.K0, cam1 = pair.K1;
+  Camera cam0 = pair.camera0, cam1 = pair.camera1;
   DownsampleToMaxSize(max_size, &image0, &image1, &cam0, &cam1);
 
   RelativePose pose;
   if (method.depth_gt_pose) {
-    if (!pair.T_0to1 || !(pair.T_0to1->t.norm() > 0))
+    if (!pair.cam1_from_cam0 || !(pair.cam1_from_cam0->t.norm() > 0))
       throw std::invalid_argument("pair " + pair.id + ": no ground-truth pose with a translation (depth_pose: gt)");
-    pose = *pair.T_0to1;
+    pose = *pair.cam1_from_cam0;
     (*line)["pose_source"] = "gt";
   } else {
     PosePipelineInput in;
     in.image0_path = pair.image0, in.image1_path = pair.image1;
     in.image0 = image0, in.image1 = image1;
     in.camera0 = cam0, in.camera1 = cam1;
-    in.gt_cam1_from_cam0 = pair.T_0to1;
+    in.gt_cam1_from_cam0 = pair.cam1_from_cam0;
     PosePipelineOptions options = method.options;
     options.max_size = 0;  // resized above
     const PosePipelineOutput p = RunPosePipeline(in, options);

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -18,13 +17,10 @@
 #include "experiments/studies/study_progress.h"
 #include "geometry/pose/estimate_relative_pose.h"
 #include "geometry/synthetic/synthetic_scene.h"
+#include "geometry/util/timer.h"
 
 namespace twoview {
 namespace {
-
-double MsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 int DatasetMaxSize(const nlohmann::json& entry) {
   if (!entry.contains("max_size")) return 0;
@@ -128,11 +124,11 @@ nlohmann::json RunStudyJob(const StudyConfig& config, const StudyJob& job) {
     }
   }
   if (job.max_size != method.options.max_size) line["params"]["max_size"] = job.max_size;
-  const auto t0 = std::chrono::steady_clock::now();
+  Stopwatch t0;
   try {
     if (method.is_depth) {
       RunDepthStudyJob(method, pair, job.max_size, &line);
-      if (pair.T_0to1) line["gt_baseline"] = pair.gt_baseline;
+      if (pair.cam1_from_cam0) line["gt_baseline"] = pair.gt_baseline;
     } else if (pair.synthetic) {
       const SyntheticScene scene = MakeSyntheticScene(*pair.synthetic);
       const PoseResult r =
@@ -143,20 +139,20 @@ nlohmann::json RunStudyJob(const StudyConfig& config, const StudyJob& job) {
       PosePipelineInput input;
       input.image0_path = pair.image0;
       input.image1_path = pair.image1;
-      input.camera0 = pair.K0;
-      input.camera1 = pair.K1;
-      input.gt_cam1_from_cam0 = pair.T_0to1;
+      input.camera0 = pair.camera0;
+      input.camera1 = pair.camera1;
+      input.gt_cam1_from_cam0 = pair.cam1_from_cam0;
       PosePipelineOptions options = method.options;
       options.max_size = job.max_size;
       const PosePipelineOutput out = RunPosePipeline(input, options);
       CopyPipelineJson(out.json, &line);
-      if (pair.T_0to1) line["gt_baseline"] = pair.gt_baseline;
+      if (pair.cam1_from_cam0) line["gt_baseline"] = pair.gt_baseline;
     }
   } catch (const std::exception& e) {
     line["status"] = "error";
     line["detail"] = e.what();
   }
-  line["time_ms"] = MsSince(t0);
+  line["time_ms"] = t0.ElapsedMs();
   return line;
 }
 

@@ -3,7 +3,6 @@
 #include "learned/image/image_convert.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -19,14 +18,10 @@
 #include "learned/depth/sweep_fill.h"
 #include "learned/depth/sweep_kernels.h"
 #include "learned/depth/sweep_select.h"
+#include "geometry/util/timer.h"
 
 namespace twoview {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double MsSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 // Peak ratio 1 - best / second best at or below which a pixel counts as a tie (rejected).
 constexpr double kMinPeakRatio = 0.005;
@@ -92,13 +87,13 @@ struct ViewStorage {
 ViewSweep SweepView(const cv::Mat& ga, const cv::Mat& gb, const std::vector<Eigen::Matrix3d>& homographies,
                     const PlaneSweepOptions& o, int window, bool volume_lr_check, double lr_steps, bool parallel_cost,
                     int sgm_threads, bool check_view, ViewStorage* storage, DepthMap* out, const std::string& prefix) {
-  auto t0 = Clock::now();
+  Stopwatch t0;
   SweepCostOptions co;
   co.cost = o.cost, co.census_tau = o.census_tau, co.zncc_radius = o.window_radius, co.zncc_eps = o.zncc_eps;
   const CostVolume costs = ComputeCostVolume(ga, gb, homographies, co, &storage->cost, parallel_cost);
-  out->timings_ms[prefix + "cost"] = MsSince(t0);
+  out->timings_ms[prefix + "cost"] = t0.ElapsedMs();
 
-  t0 = Clock::now();
+  t0.Restart();
   SgmOptions so;
   so.aggregation = o.aggregation, so.box_radius = o.box_radius, so.p1 = o.p1, so.p2 = o.p2;
   // The check view (image 1, second sweep) aggregates along the 4 axis paths only: its
@@ -107,14 +102,14 @@ ViewSweep SweepView(const cv::Mat& ga, const cv::Mat& gb, const std::vector<Eige
   if (check_view && o.aggregation == SweepAggregation::kSgm8) so.aggregation = SweepAggregation::kSgm4;
   so.window = window, so.p2_tau = o.p2_tau;
   const AggregatedVolume agg = AggregateCosts(costs, ga, so, sgm_threads, &storage->sums, &storage->backward);
-  out->timings_ms[prefix + "aggregation"] = MsSince(t0);
+  out->timings_ms[prefix + "aggregation"] = t0.ElapsedMs();
 
-  t0 = Clock::now();
+  t0.Restart();
   ViewSweep v;
   v.win = SelectWinners(agg, window, o.subpixel);
   const cv::Mat right = volume_lr_check ? RightWinners(agg, homographies, gb.cols, gb.rows) : cv::Mat();
   v.status = ClassifyLeftRight(v.win, right, homographies, lr_steps, kMinPeakRatio);
-  out->timings_ms[prefix + "select"] = MsSince(t0);
+  out->timings_ms[prefix + "select"] = t0.ElapsedMs();
   return v;
 }
 
@@ -153,12 +148,12 @@ ViewSweep SweepWithCheck(const SweepSetup& s, const DepthInput& input, const Rel
                          const std::vector<double>& depths, SweepWorkspace* ws, DepthMap* out) {
   const PlaneSweepOptions& o = s.o;
   const int threads = std::max(1, cv::getNumThreads());
-  const auto t0 = Clock::now();
+  Stopwatch t0;
   ViewSweep v0;
   if (!(o.left_right_check && o.lr_second_sweep)) {
     v0 = SweepView(s.g0, s.g1, s.homographies, o, s.window, o.left_right_check, s.lr_steps, threads > 1, threads,
                    false, &ws->view[0], out, "");
-    out->timings_ms["sweeps"] = MsSince(t0);
+    out->timings_ms["sweeps"] = t0.ElapsedMs();
     return v0;
   }
   RelativePose inv;
@@ -182,7 +177,7 @@ ViewSweep SweepWithCheck(const SweepSetup& s, const DepthInput& input, const Rel
     sweep1();
   }
   for (const auto& [k, v] : side.timings_ms) out->timings_ms[k] = v;
-  out->timings_ms["sweeps"] = MsSince(t0);
+  out->timings_ms["sweeps"] = t0.ElapsedMs();
   ClassifyAgainstSecondSweep(v0.win.index, v1.win.index, v1.status, input.camera0, input.camera1, pose,
                              input.min_depth, static_cast<int>(depths.size()), s.lr_steps, v0.status);
   return v0;
@@ -237,7 +232,7 @@ size_t PlaneSweepVolumeBytes(int width, int height, int num_hypotheses, const Pl
 
 DepthMap PlaneSweepDepth::Estimate(const DepthInput& input) {
   input.Validate();
-  const auto t_start = Clock::now();
+  Stopwatch t_start;
   const PlaneSweepOptions& o = options_;
   const int W = input.image0.cols, H = input.image0.rows, L = input.num_hypotheses;
   const double bytes = static_cast<double>(PlaneSweepVolumeBytes(W, H, L, o));
@@ -262,14 +257,14 @@ DepthMap PlaneSweepDepth::Estimate(const DepthInput& input) {
   setup.lr_steps = std::max(1.0, o.lr_tolerance / step_px);
   ViewSweep v0 = SweepWithCheck(setup, input, pose, out.hypotheses, ws, &out);
 
-  auto t0 = Clock::now();
+  Stopwatch t0;
   cv::Mat index = v0.win.index;
   if (o.median_size > 1) cv::medianBlur(index, index, o.median_size);  // speckles of single pixels
   out.counts["speckles"] = o.left_right_check ? RemoveSpeckles(index, v0.status, o.speckle, setup.lr_steps) : 0;
-  out.timings_ms["check"] = MsSince(t0);
-  t0 = Clock::now();
+  out.timings_ms["check"] = t0.ElapsedMs();
+  t0.Restart();
   CompleteIndex(o, v0.status, setup.g0, L, index, &out);
-  out.timings_ms["fill"] = MsSince(t0);
+  out.timings_ms["fill"] = t0.ElapsedMs();
 
   out.depth = IndexToDepth(index, input.min_depth, L);
   out.confidence = o.calibrated_confidence ? SweepConfidence(v0.status, v0.win.peak_ratio, out.depth)
@@ -278,7 +273,7 @@ DepthMap PlaneSweepDepth::Estimate(const DepthInput& input) {
   out.counts["volume_mib"] = bytes / (1024.0 * 1024.0);
   out.counts["step_px"] = step_px;
   out.counts["p1_window"] = setup.window;
-  out.timings_ms["total"] = MsSince(t_start);
+  out.timings_ms["total"] = t_start.ElapsedMs();
   return out;
 }
 

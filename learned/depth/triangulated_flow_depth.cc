@@ -1,6 +1,5 @@
 #include "learned/depth/triangulated_flow_depth.h"
 
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -12,6 +11,7 @@
 
 #include "geometry/structure/plane_sweep_geometry.h"
 #include "learned/flow/flow_matcher.h"
+#include "geometry/util/timer.h"
 
 namespace twoview {
 namespace {
@@ -77,16 +77,17 @@ std::string TriangulatedFlowDepth::Parameters() const {
 
 DepthMap TriangulatedFlowDepth::Estimate(const DepthInput& input) {
   input.Validate(false);
-  const auto t0 = std::chrono::steady_clock::now();
+  const Stopwatch total;
+  Stopwatch stage;
   auto matcher = MakeFlowMatcher(options_.flow);
   const FlowField field = matcher->Compute(input.image0, input.image1);
-  const auto t1 = std::chrono::steady_clock::now();
+  const double flow_ms = stage.ElapsedMs();
+  stage.Restart();
   DepthMap out = TriangulateFlow(field.flow, input.camera0, input.camera1, input.cam1_from_cam0,
                                  options_);
-  const auto t2 = std::chrono::steady_clock::now();
-  out.timings_ms["flow"] = std::chrono::duration<double, std::milli>(t1 - t0).count();
-  out.timings_ms["triangulation"] = std::chrono::duration<double, std::milli>(t2 - t1).count();
-  out.timings_ms["total"] = std::chrono::duration<double, std::milli>(t2 - t0).count();
+  out.timings_ms["flow"] = flow_ms;
+  out.timings_ms["triangulation"] = stage.ElapsedMs();
+  out.timings_ms["total"] = total.ElapsedMs();
   return out;
 }
 

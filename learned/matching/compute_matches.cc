@@ -1,17 +1,15 @@
 #include "learned/matching/compute_matches.h"
 
-#include <chrono>
 #include <future>
 
 #include "learned/flow/flow_matcher.h"
 #include "learned/masks/match_mask.h"
 #include "learned/sparse/sparse_matcher.h"
+#include "geometry/util/timer.h"
 
 namespace twoview {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double MsSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
 }  // namespace
 
@@ -20,9 +18,9 @@ MatchingOutput ComputeMatches(const cv::Mat& image0, const cv::Mat& image1, cons
   MatchingOutput out;
   if (IsSparseMatcherSpec(matcher_spec)) {
     auto matcher = MakeSparseMatcher(matcher_spec);
-    const auto t0 = Clock::now();
+    Stopwatch t0;
     out.matches = matcher->Match(image0, image1, &out.counts);
-    out.timings_ms["matcher"] = MsSince(t0);
+    out.timings_ms["matcher"] = t0.ElapsedMs();
     out.matcher_name = matcher->Name();
     out.matcher_parameters = matcher->Parameters();
     out.mask = out.mask_parameters = "-";
@@ -31,7 +29,7 @@ MatchingOutput ComputeMatches(const cv::Mat& image0, const cv::Mat& image1, cons
     const MaskSpec spec = MaskSpec::Parse(mask_spec);
     // The SIFT detection of a `sift` mask needs only image 0: run it beside the flow.
     auto prepared = std::async(std::launch::async, [&] { return PrepareMask(spec, image0); });
-    auto t0 = Clock::now();
+    Stopwatch t0;
     FlowField flow;
     try {
       flow = matcher->Compute(image0, image1);
@@ -39,8 +37,8 @@ MatchingOutput ComputeMatches(const cv::Mat& image0, const cv::Mat& image1, cons
       prepared.wait();
       throw;
     }
-    out.timings_ms["matcher"] = MsSince(t0);
-    t0 = Clock::now();
+    out.timings_ms["matcher"] = t0.ElapsedMs();
+    t0.Restart();
     const PreparedMask prep = prepared.get();
     MaskContext context;
     context.image0 = &image0;
@@ -50,7 +48,7 @@ MatchingOutput ComputeMatches(const cv::Mat& image0, const cv::Mat& image1, cons
     context.prepared = &prep;
     const MaskResult kept = ApplyMask(spec, flow, context);
     out.matches = SampleFlow(flow, kept);
-    out.timings_ms["mask"] = MsSince(t0);
+    out.timings_ms["mask"] = t0.ElapsedMs();
     out.counts["mask_candidates"] = kept.num_candidates;
     out.counts["mask_kept"] = kept.num_kept();
     for (const auto& [name, n] : kept.kept_after) out.counts["kept_after_" + name] = n;

@@ -53,10 +53,10 @@ std::string ErrorOf(const std::function<void()>& f) {
 // tells whether the points are in front of camera 1 (cheirality of +t).
 double EpipolarResidual(const DatasetPair& p, const Eigen::Matrix4d& cam0_from_world,
                         const Eigen::Matrix4d& cam1_from_world) {
-  const Eigen::Vector3d t = p.T_0to1->t;
+  const Eigen::Vector3d t = p.cam1_from_cam0->t;
   Eigen::Matrix3d tx;
   tx << 0, -t.z(), t.y(), t.z(), 0, -t.x(), -t.y(), t.x(), 0;
-  const Eigen::Matrix3d E = tx * p.T_0to1->R;
+  const Eigen::Matrix3d E = tx * p.cam1_from_cam0->R;
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-1, 1);
   double worst = 0;
@@ -66,7 +66,7 @@ double EpipolarResidual(const DatasetPair& p, const Eigen::Matrix4d& cam0_from_w
     const Eigen::Vector3d X1 = (cam1_from_world * Xw).head<3>();
     worst = std::max(worst, std::abs((X1 / X1.z()).dot(E * (X0 / X0.z()))));
     // Metric check of the convention: X1 = R X0 + baseline * t.
-    worst = std::max(worst, (X1 - (p.T_0to1->R * X0 + p.gt_baseline * t)).norm());
+    worst = std::max(worst, (X1 - (p.cam1_from_cam0->R * X0 + p.gt_baseline * t)).norm());
   }
   return worst;
 }
@@ -79,12 +79,12 @@ TEST(ScanNetPairs, SharedListMatchesAssemblerCheck) {
   EXPECT_EQ(p.dataset, "scannet");
   EXPECT_EQ(p.id, "scene0711_00_frame-001680__scene0711_00_frame-001995");
   EXPECT_TRUE(fs::exists(p.image0)) << p.image0;
-  EXPECT_NEAR(p.K0.fx, 1163.45, 1e-9);
-  EXPECT_NEAR(p.K0.cy, 481.6, 1e-9);
-  ASSERT_TRUE(p.T_0to1.has_value());
+  EXPECT_NEAR(p.camera0.fx, 1163.45, 1e-9);
+  EXPECT_NEAR(p.camera0.cy, 481.6, 1e-9);
+  ASSERT_TRUE(p.cam1_from_cam0.has_value());
   EXPECT_NEAR(p.gt_baseline, 1.5126, 1e-4);
-  EXPECT_NEAR(AngleDeg(p.T_0to1->R), 38.476, 1e-3);
-  EXPECT_NEAR(p.T_0to1->t.norm(), 1.0, 1e-12);
+  EXPECT_NEAR(AngleDeg(p.cam1_from_cam0->R), 38.476, 1e-3);
+  EXPECT_NEAR(p.cam1_from_cam0->t.norm(), 1.0, 1e-12);
 }
 
 TEST(TumRgbd, OneHertzSequenceHasNinePosePairs) {
@@ -97,10 +97,10 @@ TEST(TumRgbd, OneHertzSequenceHasNinePosePairs) {
   EXPECT_EQ(p.id, "1341847981.726650__1341847982.730674");
   EXPECT_EQ(p.frame0, 1);
   EXPECT_EQ(p.frame1, 2);
-  EXPECT_NEAR(p.K0.fx, 535.4, 1e-12);  // fr3 from the path
-  EXPECT_NEAR(p.K0.cy, 247.6, 1e-12);
+  EXPECT_NEAR(p.camera0.fx, 535.4, 1e-12);  // fr3 from the path
+  EXPECT_NEAR(p.camera0.cy, 247.6, 1e-12);
   EXPECT_NEAR(p.gt_baseline, 0.1376, 1e-4);
-  EXPECT_NEAR(AngleDeg(p.T_0to1->R), 3.563, 1e-3);
+  EXPECT_NEAR(AngleDeg(p.cam1_from_cam0->R), 3.563, 1e-3);
   EXPECT_FALSE(p.gt_map0.has_value());  // no depth.txt in seq_1hz
   // gap 2: pairs (1,3), ..., (8,10).
   const auto gap2 = LoadDataset({{"type", "tum"}, {"path", "tum_fr3_long_office_household/seq_1hz"},
@@ -134,10 +134,10 @@ TEST(Strecha, FountainAdjacentAndAllPairs) {
   EXPECT_EQ(p.id, "0000__0001");
   EXPECT_EQ(fs::path(p.image0).filename().string(), "0000.jpg");
   EXPECT_TRUE(fs::exists(p.image1));
-  EXPECT_EQ(p.K0.width, 3072);
-  EXPECT_NEAR(p.K0.fx, 2759.48, 1e-9);
+  EXPECT_EQ(p.camera0.width, 3072);
+  EXPECT_NEAR(p.camera0.fx, 2759.48, 1e-9);
   EXPECT_NEAR(p.gt_baseline, 1.6281, 1e-4);
-  EXPECT_NEAR(AngleDeg(p.T_0to1->R), 8.881, 1e-3);
+  EXPECT_NEAR(AngleDeg(p.cam1_from_cam0->R), 8.881, 1e-3);
   const auto all = LoadDataset({{"type", "strecha"}, {"path", "strecha_fountain-P11"}, {"pairs", "all"}}, kShared);
   EXPECT_EQ(all.size(), 55u);
 }
@@ -190,7 +190,7 @@ TEST(Middlebury, StereoScenesWithDisparityScales) {
   EXPECT_EQ(fs::path(pairs[2].image1).filename().string(), "im6.png");
   EXPECT_NEAR(pairs[2].gt_map0->scale, 1.0 / 8, 1e-15);
   EXPECT_FALSE(pairs[2].intrinsics_known);
-  EXPECT_NEAR(pairs[2].T_0to1->t.x(), -1.0, 1e-15);
+  EXPECT_NEAR(pairs[2].cam1_from_cam0->t.x(), -1.0, 1e-15);
   const auto flow = LoadDataset({{"type", "middlebury-flow"}, {"path", "middlebury_flow"}}, kShared);
   ASSERT_EQ(flow.size(), 4u);
   EXPECT_EQ(flow[0].id, "Dimetrodon_10");
@@ -212,7 +212,7 @@ TEST(Middlebury, Layout2014ReadsCalibration) {
   const auto pairs = datasets::ReadMiddleburyStereo(opt);
   ASSERT_EQ(pairs.size(), 1u);
   EXPECT_TRUE(pairs[0].intrinsics_known);
-  EXPECT_NEAR(pairs[0].K1.cx, 1369.115, 1e-9);
+  EXPECT_NEAR(pairs[0].camera1.cx, 1369.115, 1e-9);
   EXPECT_NEAR(pairs[0].gt_baseline, 0.193001, 1e-12);
   EXPECT_NEAR(pairs[0].gt_map0->offset, 124.343, 1e-12);
   EXPECT_EQ(pairs[0].gt_map0->format, "pfm");
@@ -250,7 +250,7 @@ TEST(KittiOdometry, PosesAndCalibrationOfCameraTwo) {
   ASSERT_EQ(pairs.size(), 2u);
   EXPECT_EQ(pairs[1].id, "000001__000002");
   EXPECT_EQ(pairs[1].image0, seq + "/image_2/000001.png");
-  EXPECT_NEAR(pairs[0].K0.cx, cx, 1e-9);
+  EXPECT_NEAR(pairs[0].camera0.cx, cx, 1e-9);
   Eigen::Matrix4d c2_from_c0 = Eigen::Matrix4d::Identity();
   c2_from_c0(0, 3) = 0.06;
   const Eigen::Matrix4d c2_from_w0 = c2_from_c0 * w_from_c0[0].inverse();
@@ -273,10 +273,10 @@ TEST(PairLists, GenericListAndMalformedLinesNameFileAndLine) {
   const auto pairs = LoadDataset({{"type", "list"}, {"path", dir + "/list.txt"}, {"name", "mine"}}, "");
   ASSERT_EQ(pairs.size(), 2u);
   EXPECT_EQ(pairs[0].image0, dir + "/a.png");
-  EXPECT_NEAR(pairs[0].K0.fy, 510, 1e-12);
-  EXPECT_FALSE(pairs[0].T_0to1.has_value());
+  EXPECT_NEAR(pairs[0].camera0.fy, 510, 1e-12);
+  EXPECT_FALSE(pairs[0].cam1_from_cam0.has_value());
   EXPECT_NEAR(pairs[1].gt_baseline, 2.0, 1e-12);
-  EXPECT_NEAR(pairs[1].T_0to1->t.x(), 1.0, 1e-12);
+  EXPECT_NEAR(pairs[1].cam1_from_cam0->t.x(), 1.0, 1e-12);
   EXPECT_EQ(pairs[1].dataset, "mine");
 
   Write(dir + "/bad.txt", "a.png b.png 500 500 320 240\na.png b.png 500 x 320 240\n");

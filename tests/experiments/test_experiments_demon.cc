@@ -59,19 +59,19 @@ TEST(Demon, PairsPosesIntrinsicsImagesAndDepth) {
   EXPECT_EQ(pairs[1].id, "0001");
   const DatasetPair& p = pairs[0];
   // DeMoN's principal point (16, 12) has pixel centres at +0.5: OpenCV's is (15.5, 11.5).
-  EXPECT_DOUBLE_EQ(p.K0.fx, 28);
-  EXPECT_DOUBLE_EQ(p.K0.fy, 30);
-  EXPECT_DOUBLE_EQ(p.K0.cx, 15.5);
-  EXPECT_DOUBLE_EQ(p.K0.cy, 11.5);
+  EXPECT_DOUBLE_EQ(p.camera0.fx, 28);
+  EXPECT_DOUBLE_EQ(p.camera0.fy, 30);
+  EXPECT_DOUBLE_EQ(p.camera0.cx, 15.5);
+  EXPECT_DOUBLE_EQ(p.camera0.cy, 11.5);
   // X1 = R1 R0^T X0 + (t1 - R1 R0^T t0) from the world-to-camera poses.
   const Eigen::Matrix3d R01 = R(1) * R(0).transpose();
   const Eigen::Vector3d t01 = T(1) - R01 * T(0);
-  EXPECT_LT((p.T_0to1->R - R01).norm(), 1e-12);
+  EXPECT_LT((p.cam1_from_cam0->R - R01).norm(), 1e-12);
   EXPECT_NEAR(p.gt_baseline, t01.norm(), 1e-12);
-  EXPECT_LT((p.T_0to1->t - t01.normalized()).norm(), 1e-12);
+  EXPECT_LT((p.cam1_from_cam0->t - t01.normalized()).norm(), 1e-12);
   // The first listed viewpoint pair of group 0001 is v2 -> v1.
   const Eigen::Matrix3d R21 = R(1) * R(2).transpose();
-  EXPECT_LT((pairs[1].T_0to1->R - R21).norm(), 1e-12);
+  EXPECT_LT((pairs[1].cam1_from_cam0->R - R21).norm(), 1e-12);
   EXPECT_NEAR(pairs[1].gt_baseline, (T(1) - R21 * T(2)).norm(), 1e-12);
   // Images decoded losslessly from WebP (the generator's pattern, RGB stored, BGR here).
   const cv::Mat image = cv::imread(p.image0, cv::IMREAD_COLOR);
@@ -99,10 +99,10 @@ TEST(Demon, ResamplingKeepsNormalizedIntrinsics) {
   const auto pairs = Load(dir, 16, 12);
   const DatasetPair& p = pairs[0];
   // K / size is kept: fx 28 * 16/32, cx 16 * 16/32 - 0.5.
-  EXPECT_DOUBLE_EQ(p.K0.fx, 14);
-  EXPECT_DOUBLE_EQ(p.K0.fy, 15);
-  EXPECT_DOUBLE_EQ(p.K0.cx, 7.5);
-  EXPECT_DOUBLE_EQ(p.K0.cy, 5.5);
+  EXPECT_DOUBLE_EQ(p.camera0.fx, 14);
+  EXPECT_DOUBLE_EQ(p.camera0.fy, 15);
+  EXPECT_DOUBLE_EQ(p.camera0.cx, 7.5);
+  EXPECT_DOUBLE_EQ(p.camera0.cy, 5.5);
   EXPECT_EQ(cv::imread(p.image0).size(), cv::Size(16, 12));
   double fb = 0;
   const cv::Mat d = ReadGroundTruthDepthMap(p, &fb);

@@ -161,16 +161,16 @@ TEST(KittiEigen, PairsPosesAndVelodyneGroundTruth) {
   const DatasetPair& p = pairs[0];
   EXPECT_EQ(p.id, std::string(kDrive) + "_0000000000");
   EXPECT_EQ(fs::path(p.image1).filename(), "0000000001.png");
-  EXPECT_DOUBLE_EQ(p.K0.fx, 8);
-  EXPECT_DOUBLE_EQ(p.K0.cx, 4);
+  EXPECT_DOUBLE_EQ(p.camera0.fx, 8);
+  EXPECT_DOUBLE_EQ(p.camera0.cx, 4);
   // Driving 1 m forward: the scene moves 1 m towards the camera (X1 = X0 - (0, 0, 1)).
   EXPECT_NEAR(p.gt_baseline, 1.0, 1e-6);
-  EXPECT_LT((p.T_0to1->t - Eigen::Vector3d(0, 0, -1)).norm(), 1e-6);
-  EXPECT_LT((p.T_0to1->R - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+  EXPECT_LT((p.cam1_from_cam0->t - Eigen::Vector3d(0, 0, -1)).norm(), 1e-6);
+  EXPECT_LT((p.cam1_from_cam0->R - Eigen::Matrix3d::Identity()).norm(), 1e-12);
   EXPECT_NEAR(pairs[1].gt_baseline, 0.3, 1e-6);
   // The last frame pairs with the previous one; turning left by 0.2 rad about the camera's -y.
   EXPECT_EQ(fs::path(pairs[2].image1).filename(), "0000000002.png");
-  const Eigen::AngleAxisd turn(pairs[2].T_0to1->R);
+  const Eigen::AngleAxisd turn(pairs[2].cam1_from_cam0->R);
   EXPECT_NEAR(turn.angle(), 0.2, 1e-9);
   EXPECT_NEAR(std::abs(turn.axis().y()), 1.0, 1e-9);
   // Ground truth: the scan projected on the fly, Garg crop, D1 from the stereo rig.

@@ -212,7 +212,7 @@ TEST(StudyRunner, ResultLinesCarryPoseErrorsAndParams) {
   missing.id = "x";
   missing.image0 = dir + "/nope0.png";
   missing.image1 = dir + "/nope1.png";
-  missing.K0 = missing.K1 = Camera(500, 500, 320, 240);
+  missing.camera0 = missing.camera1 = Camera(500, 500, 320, 240);
   StudyJob job = jobs[0];
   job.pair = &missing;
   const nlohmann::json err = RunStudyJob(c, job);

@@ -148,8 +148,8 @@ TEST(StudyDepth, GroundTruthMapsBecomeDepth) {
   const auto pairs = datasets::ReadMiddleburyStereo(mo);
   ASSERT_EQ(pairs.size(), 1u);
   EXPECT_TRUE(pairs[0].intrinsics_known);
-  EXPECT_DOUBLE_EQ(pairs[0].K0.fx, 1.2 * 320);
-  EXPECT_DOUBLE_EQ(pairs[0].K0.cx, 159.5);
+  EXPECT_DOUBLE_EQ(pairs[0].camera0.fx, 1.2 * 320);
+  EXPECT_DOUBLE_EQ(pairs[0].camera0.cx, 159.5);
   ASSERT_TRUE(HasDepthGroundTruth(pairs[0]));
   double fb = 0;
   const cv::Mat depth = ReadGroundTruthDepthMap(pairs[0], &fb);
