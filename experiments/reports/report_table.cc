@@ -1,3 +1,4 @@
+// Report tables of grouped summaries: Markdown, LaTeX booktabs (long or wide) and CSV.
 #include "experiments/reports/report_table.h"
 
 #include <algorithm>
@@ -17,22 +18,6 @@
 namespace twoview {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  if (n % 2) return v[n / 2];
-  // Mean of the middle two; inf when either is inf (more than half the pairs failed).
-  if (std::isinf(v[n / 2 - 1]) || std::isinf(v[n / 2])) return kInf;
-  return 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-double NumberOr(const nlohmann::json& j, const char* key, double fallback) {
-  const auto it = j.find(key);
-  return it != j.end() && it->is_number() ? it->get<double>() : fallback;
-}
 
 using report::Column;
 using report::DepthKeys;
@@ -40,15 +25,6 @@ using report::FindColumn;
 using report::Text;
 using report::Value;
 
-bool IsDepthLine(const nlohmann::json& line) { return GroupField(line, "params.depth") != "-"; }
-
-// Mean of pose errors where a failure (+inf) counts as 180 deg, the largest possible error.
-double MeanCappedAt180(const std::vector<double>& v) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  double sum = 0;
-  for (double x : v) sum += std::min(x, 180.0);
-  return sum / v.size();
-}
 
 // "reported" / "measured" for the source column, shown when any row is a published one.
 bool AnyReported(const std::vector<GroupSummary>& groups) {
@@ -280,121 +256,12 @@ std::string WideLatex(const std::vector<GroupSummary>& groups, const ReportOptio
 
 }  // namespace
 
-std::vector<GroupSummary> SummarizeResults(const std::vector<nlohmann::json>& lines,
-                                           const std::vector<std::string>& group_by) {
-  if (group_by.empty()) throw std::invalid_argument("--group-by needs at least one field");
-  struct Acc {
-    std::vector<std::string> key;
-    std::vector<std::pair<double, std::string>> order;  // per field: (study index, text)
-    std::vector<double> rot, trans, pose, time;
-    int failures = 0, lines = 0;
-    std::map<std::string, std::vector<double>> depth;  // depth_metrics key -> values
-  };
-  std::map<std::string, Acc> acc;
-  for (const nlohmann::json& line : lines) {
-    std::vector<std::string> key;
-    std::string joined;
-    for (const std::string& f : group_by) {
-      key.push_back(GroupField(line, f));
-      joined += key.back() + "\x1f";
-    }
-    Acc& a = acc[joined];
-    if (a.key.empty()) {
-      a.key = key;
-      for (size_t i = 0; i < group_by.size(); ++i) {
-        double index = kInf;
-        if (group_by[i] == "dataset") index = NumberOr(line, "dataset_index", kInf);
-        if (group_by[i] == "method") index = NumberOr(line, "method_index", kInf);
-        a.order.emplace_back(index, key[i]);
-      }
-    } else {
-      for (size_t i = 0; i < group_by.size(); ++i) {
-        if (group_by[i] == "dataset")
-          a.order[i].first = std::min(a.order[i].first, NumberOr(line, "dataset_index", kInf));
-        if (group_by[i] == "method")
-          a.order[i].first = std::min(a.order[i].first, NumberOr(line, "method_index", kInf));
-      }
-    }
-    ++a.lines;
-    const auto errors = line.find("errors");
-    const bool ok = GroupField(line, "status") == "ok" && errors != line.end() && errors->is_object();
-    if (IsDepthLine(line)) {
-      const auto dm = line.find("depth_metrics");
-      if (GroupField(line, "status") == "ok" && dm != line.end() && dm->is_object()) {
-        for (const auto& [id, key] : DepthKeys()) {
-          const bool nested = key.rfind("valid_only.", 0) == 0;
-          const nlohmann::json* sub = &*dm;
-          if (nested) {
-            const auto vo = dm->find("valid_only");
-            if (vo == dm->end() || !vo->is_object()) continue;
-            sub = &*vo;
-          }
-          const auto v = sub->find(nested ? key.substr(11) : key);
-          if (v != sub->end() && v->is_number()) a.depth[key].push_back(v->get<double>());
-        }
-      } else {
-        ++a.failures;
-      }
-    } else if (ok) {
-      const double r = NumberOr(*errors, "rotation_deg", kInf);
-      const double t = NumberOr(*errors, "translation_deg", kInf);
-      a.rot.push_back(r);
-      a.trans.push_back(t);
-      a.pose.push_back(NumberOr(*errors, "pose_deg", PoseErrorDeg(r, t)));
-    } else {
-      ++a.failures;
-      a.rot.push_back(kInf);
-      a.trans.push_back(kInf);
-      a.pose.push_back(kInf);
-    }
-    const double t = NumberOr(line, "time_ms", std::numeric_limits<double>::quiet_NaN());
-    if (!std::isnan(t)) a.time.push_back(t);
-  }
-  std::vector<const Acc*> sorted;
-  for (const auto& [k, a] : acc) sorted.push_back(&a);
-  std::sort(sorted.begin(), sorted.end(), [](const Acc* x, const Acc* y) { return x->order < y->order; });
-  std::vector<GroupSummary> out;
-  for (const Acc* a : sorted) {
-    GroupSummary g;
-    g.key = a->key;
-    g.num_pairs = a->lines;
-    g.num_failures = a->failures;
-    g.median_rotation_deg = Median(a->rot);
-    g.median_translation_deg = Median(a->trans);
-    g.mean_rotation_deg = MeanCappedAt180(a->rot);
-    g.mean_translation_deg = MeanCappedAt180(a->trans);
-    const double nan = std::numeric_limits<double>::quiet_NaN();
-    g.auc5 = g.auc10 = g.auc20 = nan;  // no pose lines (depth only): empty cells
-    if (!a->pose.empty()) {
-      const std::vector<double> auc = PoseAuc(a->pose, {5.0, 10.0, 20.0});
-      g.auc5 = auc[0];
-      g.auc10 = auc[1];
-      g.auc20 = auc[2];
-    }
-    for (const auto& [key, v] : a->depth) {
-      double sum = 0;
-      for (double x : v) sum += x;
-      g.depth_mean[key] = sum / v.size();
-    }
-    g.median_time_ms = Median(a->time);
-    out.push_back(std::move(g));
-  }
-  return out;
-}
-
 std::vector<std::string> DefaultReportColumns() {
   return {"rot", "trans", "auc5", "auc10", "auc20", "fail", "time"};
 }
 
 std::vector<std::string> DefaultDepthReportColumns() {
   return {"absrel", "sqrel", "rmse", "rmselog", "a1", "cover", "absrel_v", "fail", "time"};
-}
-
-bool AllDepthResults(const std::vector<nlohmann::json>& lines) {
-  if (lines.empty()) return false;
-  for (const auto& line : lines)
-    if (!IsDepthLine(line)) return false;
-  return true;
 }
 
 std::string FormatReport(const std::vector<GroupSummary>& groups, const ReportOptions& options) {
