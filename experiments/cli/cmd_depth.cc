@@ -12,11 +12,13 @@
 #include "experiments/cli/common.h"
 #include "experiments/pipelines/depth_outputs.h"
 #include "experiments/pipelines/depth_pipeline.h"
+#include "experiments/io/output_dir.h"
 #include "experiments/io/pose_json.h"
 #include "experiments/pipelines/pose_pipeline.h"
 #include "geometry/structure/plane_sweep_geometry.h"
 #include "learned/depth/depth_estimator.h"
 #include "learned/flow/flow_matcher.h"
+#include "learned/matching/min_image_size.h"
 
 namespace twoview::cli {
 namespace {
@@ -69,12 +71,11 @@ int RunDepth(DepthArgs& a) {
                                 std::to_string(image1.rows) + " differs from --image0 (" +
                                 std::to_string(image0.cols) + "x" + std::to_string(image0.rows) + ")");
   if (a.max_size < 0) throw std::invalid_argument("--max-size: must be positive");
-  const std::filesystem::path out_parent =
-      std::filesystem::absolute(std::filesystem::path(a.output_dir)).lexically_normal().parent_path();
-  if (!std::filesystem::is_directory(out_parent))
-    throw std::invalid_argument("--output-dir " + a.output_dir + ": parent folder does not exist");
+  CheckOutputDir(a.output_dir, "--output-dir");  // experiments/io/output_dir.h, before any work
 
   const double scale = DownsampleToMaxSize(a.max_size, &image0, &image1, &cam0, &cam1);
+  CheckImageSizeForMatcher(image0.size(), "--image0 " + a.image0, a.depth.matcher,
+                           scale != 1.0 ? "after --max-size " + std::to_string(a.max_size) : "");
 
   nlohmann::json result;
   std::map<std::string, double> timings;

@@ -10,6 +10,7 @@
 #include "experiments/io/pose_json.h"
 #include "experiments/reports/report_table.h"
 #include "experiments/studies/study_trajectory.h"
+#include "geometry/util/file_write.h"
 #include "geometry/trajectory/trajectory_metrics.h"
 
 namespace twoview::cli {
@@ -34,6 +35,8 @@ int Run(const Args& a) {
   if (!(a.max_dt > 0)) throw std::invalid_argument("--max-dt must be positive");
   for (double l : a.lengths)
     if (!(l > 0)) throw std::invalid_argument("--segment-lengths must be positive");
+  if (!a.write_est.empty()) CheckOutputFile(a.write_est, "--write-est " + a.write_est);
+  if (!a.output.empty() && a.output != "-") CheckOutputFile(a.output, "--output " + a.output);
   const Trajectory gt = ReadTrajectory(a.gt, a.format);
   if (a.est.empty() == a.results.empty())
     throw std::invalid_argument("give either --est or --results (with --dataset and --method)");
@@ -45,8 +48,6 @@ int Run(const Args& a) {
       throw std::invalid_argument("--results needs --dataset and --method");
     est = ChainStudyResults(ReadResultLines(a.results), a.dataset, a.method, a.format == "tum");
   }
-  if (!a.write_est.empty())
-    WriteFileAtomic(a.write_est, a.format == "kitti" ? KittiTrajectoryText(est) : TumTrajectoryText(est));
   const TrajectoryErrors e = a.format == "kitti" ? EvaluateKittiTrajectory(gt, est, options)
                                                  : EvaluateTumTrajectory(gt, est, options);
   nlohmann::json j;
@@ -63,6 +64,9 @@ int Run(const Args& a) {
   j["num_est"] = est.size();
   j["alignment_scale"] = e.alignment_scale;
   if (a.format == "tum") j["max_dt"] = a.max_dt;
+  // Written only once the evaluation succeeded, so a failing run leaves no estimate behind.
+  if (!a.write_est.empty())
+    WriteFileAtomic(a.write_est, a.format == "kitti" ? KittiTrajectoryText(est) : TumTrajectoryText(est));
   WriteFileAtomic(a.output, j.dump(2) + "\n");
   return 0;
 }

@@ -1,6 +1,7 @@
 // twoview flow: dense flow of two images with any flow matcher, written in any supported
 // format, with a Middlebury colour-wheel picture and, given a ground truth, its accuracy.
 #include <chrono>
+#include <cmath>
 #include <iostream>
 #include <memory>
 
@@ -10,7 +11,10 @@
 #include "experiments/cli/command.h"
 #include "experiments/io/pose_json.h"
 #include "experiments/pipelines/pose_pipeline.h"
+#include "geometry/util/file_write.h"
+#include "geometry/util/input_error.h"
 #include "learned/flow/flow_io.h"
+#include "learned/matching/min_image_size.h"
 #include "learned/flow/flow_matcher.h"
 #include "learned/flow/flow_metrics.h"
 #include "learned/flow/flow_sampling.h"
@@ -41,6 +45,24 @@ void CheckExtension(const std::string& path, const std::string& option,
     list += std::string(list.empty() ? "" : ", ") + e;
   }
   throw std::invalid_argument(option + " " + path + ": unsupported extension (use " + list + ")");
+}
+
+// Output names are checked before any work, so a bad one (a missing folder) writes nothing.
+void CheckFlowOutputs(const FlowArgs& a) {
+  const std::pair<const std::string*, const char*> outputs[] = {
+      {&a.output, "--output"}, {&a.backward, "--backward"}, {&a.visualize, "--visualize"}, {&a.confidence, "--confidence"}};
+  for (const auto& [path, option] : outputs)
+    if (!path->empty()) CheckOutputFile(*path, std::string(option) + " " + *path);
+}
+
+int CountFinitePixels(const cv::Mat& flow) {
+  int n = 0;
+  for (int y = 0; y < flow.rows; ++y)
+    for (int x = 0; x < flow.cols; ++x) {
+      const cv::Vec2f f = flow.at<cv::Vec2f>(y, x);
+      n += std::isfinite(f[0]) && std::isfinite(f[1]);
+    }
+  return n;
 }
 
 double MsSince(std::chrono::steady_clock::time_point t0) {
@@ -79,6 +101,7 @@ std::function<int()> SetupFlow(CLI::App& app) {
     CheckExtension(a->backward, "--backward", {".flo", ".pfm", ".png", ".npy"});
     CheckExtension(a->visualize, "--visualize", {".png", ".jpg", ".jpeg", ".ppm", ".bmp"});
     CheckExtension(a->confidence, "--confidence", {".pfm", ".npy"});
+    CheckFlowOutputs(*a);
     const cv::Mat image0 = ReadImageOrThrow(a->image0, "--image0");
     const cv::Mat image1 = ReadImageOrThrow(a->image1, "--image1");
     if (image0.size() != image1.size()) {
@@ -92,6 +115,9 @@ std::function<int()> SetupFlow(CLI::App& app) {
                                   std::to_string(image0.cols) + "x" +
                                   std::to_string(image0.rows));
     }
+    if (!gt.empty() && CountFinitePixels(gt) == 0)
+      throw InputError("--gt " + a->gt, "the ground-truth flow has no valid pixel");
+    CheckImageSizeForMatcher(image0.size(), "--image0 " + a->image0, a->matcher);
     auto matcher = MakeFlowMatcher(a->matcher);
     nlohmann::json out;
     out["matcher"] = matcher->Name();
@@ -127,14 +153,16 @@ std::function<int()> SetupFlow(CLI::App& app) {
     }
     if (!gt.empty()) out["gt"] = StatsJson(CompareFlow(flow.flow, gt));
 
-    WriteFlowFile(a->output, flow.flow);
+    // Every output is staged first and all are renamed together: a failure writes none.
+    StagedFiles outputs;
+    outputs.Stage(a->output, EncodeFlowFile(a->output, flow.flow), "--output " + a->output);
     out["output"] = a->output;
     if (!a->backward.empty()) {
-      WriteFlowFile(a->backward, backward.flow);
+      outputs.Stage(a->backward, EncodeFlowFile(a->backward, backward.flow), "--backward " + a->backward);
       out["backward"] = a->backward;
     }
     if (!a->visualize.empty()) {
-      WriteFileAtomic(a->visualize, std::string(picture.begin(), picture.end()));
+      outputs.Stage(a->visualize, std::string(picture.begin(), picture.end()), "--visualize " + a->visualize);
       out["visualize"] = a->visualize;
     }
     if (!a->confidence.empty()) {
@@ -142,10 +170,12 @@ std::function<int()> SetupFlow(CLI::App& app) {
         std::cerr << "twoview flow: matcher " << a->matcher
                   << " gives no confidence; --confidence not written\n";
       } else {
-        WriteConfidenceFile(a->confidence, flow.confidence);
+        outputs.Stage(a->confidence, EncodeConfidenceFile(a->confidence, flow.confidence),
+                      "--confidence " + a->confidence);
         out["confidence"] = a->confidence;
       }
     }
+    outputs.Commit();
     std::cout << out.dump(2) << "\n";
     return 0;
   };

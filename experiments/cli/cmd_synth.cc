@@ -18,7 +18,7 @@ std::function<int()> SetupSynth(CLI::App& app) {
   app.add_option("--focal", o->focal, "focal length in pixels")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--width", o->width, "image width")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--height", o->height, "image height")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--seed", o->seed, "random seed")->capture_default_str();
+  app.add_option("--seed", o->seed, "random seed")->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_option("--output", *output, "scene.json (stdout when absent)");
   return [o, type, output]() {
     o->type = SceneTypeFromString(*type);

@@ -8,7 +8,8 @@ namespace twoview::cli {
 void AddEstimatorFlags(CLI::App& app, EstimatorFlags* f) {
   app.add_option("--threshold-px", f->options.ransac.threshold_px, "RANSAC Sampson threshold in pixels")
       ->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--seed", f->options.ransac.seed, "random seed (same seed, same result)")->capture_default_str();
+  app.add_option("--seed", f->options.ransac.seed, "random seed (same seed, same result)")->capture_default_str()
+      ->check(CLI::NonNegativeNumber);  // CLI11 would wrap -1 to 2^64 - 1
   app.add_option("--confidence", f->options.ransac.confidence, "RANSAC confidence for the adaptive iteration count")
       ->capture_default_str()->check(CLI::Range(0.5, 0.999999999));
   app.add_option("--max-iterations", f->options.ransac.max_iterations, "RANSAC iteration cap")

@@ -1,6 +1,7 @@
 // `twoview`: one program, one subcommand per job (pose, synth, solve, flow, depth, ...).
 #include <exception>
 #include <iostream>
+#include <new>
 
 #include "experiments/cli/command.h"
 
@@ -29,11 +30,17 @@ int main(int argc, char** argv) {
     std::cerr << "twoview: " << e.what() << " (see --help)\n";
     return 2;
   }
+  // The error contract, in one place: bad input (InputError, geometry/util/input_error.h, and
+  // every other std::invalid_argument of input validation) is one line and exit 2; anything
+  // else escaping a command is a bug and exits 1.
   try {
     return run ? run() : 2;
   } catch (const std::invalid_argument& e) {
     std::cerr << "twoview: error: " << e.what() << "\n";
     return 2;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "twoview: internal error: out of memory\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "twoview: internal error: " << e.what() << "\n";
     return 1;

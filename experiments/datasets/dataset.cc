@@ -103,7 +103,7 @@ std::vector<DatasetPair> ReadByType(const std::string& type, OptionsReader& o,
     datasets::SyntheticDatasetOptions opt;
     SyntheticSceneOptions& s = opt.scene;
     opt.count = o.Int("count", opt.count);
-    s.seed = static_cast<uint64_t>(o.Int("seed", 0));
+    s.seed = o.Seed("seed", 0);
     s.type = SceneTypeFromString(o.String("scene", ToString(s.type)));
     s.num_points = o.Int("num_points", s.num_points);
     s.width = o.Int("width", s.width);

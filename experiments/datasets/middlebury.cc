@@ -1,7 +1,6 @@
 // Middlebury stereo (rectified pairs with GT disparity) and Middlebury flow (.flo GT).
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <regex>
 #include <sstream>
@@ -11,6 +10,8 @@
 
 #include "experiments/datasets/readers.h"
 #include "experiments/datasets/text_lines.h"
+#include "geometry/util/file_read.h"
+#include "learned/io/image_file.h"
 
 namespace twoview::datasets {
 namespace {
@@ -35,6 +36,7 @@ std::map<int, std::string> NumberedFiles(const std::string& dir, const std::stri
     const std::string name = fs::path(f).filename().string();
     if (!std::regex_match(name, m, re)) continue;
     if (std::find(extensions.begin(), extensions.end(), m[2].str()) == extensions.end()) continue;
+    if (m[1].length() > 9) continue;  // not a view number (and beyond int)
     out.emplace(std::stoi(m[1].str()), f);  // first extension in name order wins
   }
   return out;
@@ -74,8 +76,7 @@ Camera ParseCalibMatrix(const std::string& value, const std::string& path, int l
 }
 
 Calib2014 ReadCalib2014(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("cannot open " + path);
+  std::istringstream in(ReadFileBytes(path));
   Calib2014 c;
   bool have0 = false, have1 = false, have_b = false;
   int width = 0, height = 0;
@@ -139,10 +140,10 @@ bool ReadScene(const std::string& dir, const MiddleburyStereoOptions& options, D
                                                                            : DefaultDivisor(scene));
     pair->gt_map0 = map;
     if (options.intrinsics.empty() && options.focal_factor > 0) {
-      const cv::Mat image = cv::imread(pair->image0, cv::IMREAD_UNCHANGED);
-      if (image.empty()) throw std::invalid_argument("Middlebury image " + pair->image0 + ": cannot read");
-      const double f = options.focal_factor * image.cols;
-      pair->K0 = pair->K1 = Camera(f, f, (image.cols - 1) / 2.0, (image.rows - 1) / 2.0, image.cols, image.rows);
+      // Only the size is needed: read the header, not the pixels.
+      const ImageHeader image = ReadImageHeader(ReadFileBytes(pair->image0), "Middlebury image " + pair->image0);
+      const double f = options.focal_factor * image.width;
+      pair->K0 = pair->K1 = Camera(f, f, (image.width - 1) / 2.0, (image.height - 1) / 2.0, static_cast<int>(image.width), static_cast<int>(image.height));
     } else if (options.intrinsics.empty()) {
       pair->intrinsics_known = false;
     } else {

@@ -5,6 +5,17 @@
 #include <stdexcept>
 
 namespace twoview::datasets {
+namespace {
+
+// A value for an error message: a long string or list is cut, so one bad entry of a large
+// config does not print the whole of it.
+std::string Brief(const nlohmann::json& v) {
+  std::string text = v.dump();
+  if (text.size() > 80) text = text.substr(0, 77) + "...";
+  return text;
+}
+
+}  // namespace
 
 double JsonNumber(const nlohmann::json& v, const std::string& what) {
   if (v.is_number()) return v.get<double>();
@@ -14,7 +25,7 @@ double JsonNumber(const nlohmann::json& v, const std::string& what) {
     const double d = std::strtod(s.c_str(), &end);
     if (!s.empty() && end == s.c_str() + s.size() && std::isfinite(d)) return d;
   }
-  throw std::invalid_argument(what + ": expected a number, got " + v.dump());
+  throw std::invalid_argument(what + ": expected a number, got " + Brief(v));
 }
 
 bool JsonBool(const nlohmann::json& v, const std::string& what) {
@@ -25,7 +36,7 @@ bool JsonBool(const nlohmann::json& v, const std::string& what) {
     if (s == "false" || s == "no" || s == "off" || s == "0") return false;
   }
   if (v.is_number_integer()) return v.get<long>() != 0;
-  throw std::invalid_argument(what + ": expected true or false, got " + v.dump());
+  throw std::invalid_argument(what + ": expected true or false, got " + Brief(v));
 }
 
 std::string JsonString(const nlohmann::json& v) {
@@ -64,8 +75,18 @@ double OptionsReader::Number(const std::string& key, double fallback) {
 
 int OptionsReader::Int(const std::string& key, int fallback) {
   const double d = Number(key, fallback);
-  if (d != std::floor(d) || std::abs(d) > 2e9) Bad(key, "must be an integer");
+  if (d != std::floor(d) || std::abs(d) > 2e9) Bad(key, "must be an integer, got " + std::to_string(d));
   return static_cast<int>(d);
+}
+
+uint64_t OptionsReader::Seed(const std::string& key, uint64_t fallback) {
+  const nlohmann::json* v = Find(key);
+  if (!v) return fallback;
+  if (v->is_number_unsigned()) return v->get<uint64_t>();
+  const double d = JsonNumber(*v, what_ + ": option '" + key + "'");
+  if (!(d >= 0) || d != std::floor(d) || d >= 9007199254740992.0)
+    Bad(key, "must be an integer seed in [0, 2^53), got " + Brief(*v));
+  return static_cast<uint64_t>(d);
 }
 
 bool OptionsReader::Bool(const std::string& key, bool fallback) {

@@ -3,6 +3,7 @@
 // error so that a typo in a config does not silently fall back to a default.
 #pragma once
 
+#include <cstdint>
 #include <set>
 #include <string>
 
@@ -19,6 +20,9 @@ class OptionsReader {
   std::string String(const std::string& key, const std::string& fallback);
   double Number(const std::string& key, double fallback);
   int Int(const std::string& key, int fallback);
+  // A random seed: an integer in [0, 2^53) (exact in the double a YAML or JSON number is
+  // read as); a negative seed would wrap to 2^64 - 1.
+  uint64_t Seed(const std::string& key, uint64_t fallback);
   bool Bool(const std::string& key, bool fallback);
   // Marks a key as known without reading it.
   void Ignore(const std::string& key) { used_.insert(key); }

@@ -3,11 +3,18 @@
 #include <stdexcept>
 
 #include "experiments/datasets/readers.h"
+#include "geometry/util/input_error.h"
 
 namespace twoview::datasets {
 
 std::vector<DatasetPair> MakeSyntheticDataset(const SyntheticDatasetOptions& options) {
   if (options.count < 1) throw std::invalid_argument("synthetic dataset: count must be at least 1");
+  if (options.count > 1000000) throw std::invalid_argument("synthetic dataset: count must be at most 1000000");
+  try {
+    ValidateSyntheticSceneOptions(options.scene);  // fail at load, not once per job
+  } catch (const std::invalid_argument& e) {
+    throw InputError("synthetic dataset", e.what());
+  }
   std::vector<DatasetPair> pairs;
   for (int i = 0; i < options.count; ++i) {
     DatasetPair pair;

@@ -3,15 +3,15 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "geometry/util/file_read.h"
 
 namespace twoview::datasets {
 
 std::vector<TextLine> ReadTokenLines(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("cannot open " + path);
+  std::istringstream in(ReadFileBytes(path));
   std::vector<TextLine> lines;
   std::string text;
   int number = 0;

@@ -1,25 +1,22 @@
 #include "experiments/io/pose_json.h"
 
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
 
-#include <unistd.h>
-
 #include <Eigen/Geometry>
 
+#include "experiments/io/json_input.h"
 #include "geometry/metrics/pose_metrics.h"
+#include "geometry/util/file_read.h"
+#include "geometry/util/file_write.h"
+#include "geometry/util/input_error.h"
 
 namespace twoview {
 namespace {
 
-std::invalid_argument Bad(const std::string& what, const std::string& why) {
-  return std::invalid_argument(what + ": " + why);
-}
+InputError Bad(const std::string& what, const std::string& why) { return InputError(what, why); }
 
 bool IsRotation(const Eigen::Matrix3d& R) {
   return (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-4 &&
@@ -80,8 +77,8 @@ nlohmann::json PoseResultToJson(const PoseResult& result, const std::optional<Re
 }
 
 RelativePose ReadPoseFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Bad(path, "cannot open pose file");
+  // A pose file is 16 numbers: 64 kB is far more than any such file.
+  std::istringstream in(ReadFileBytes(path, path, 1 << 16));
   std::vector<double> v;
   std::string token;
   while (in >> token) {
@@ -89,11 +86,14 @@ RelativePose ReadPoseFile(const std::string& path) {
       size_t used = 0;
       v.push_back(std::stod(token, &used));
       if (used != token.size()) throw std::invalid_argument(token);
+      if (v.size() > 16) break;  // reported below
     } catch (const std::exception&) {
       throw Bad(path, "pose file has a non-number \"" + token + "\"");
     }
   }
-  if (v.size() != 16) throw Bad(path, "pose file must hold 16 numbers (row-major 4x4 T_0to1), found " + std::to_string(v.size()));
+  if (v.size() != 16)
+    throw Bad(path, "pose file must hold 16 numbers (row-major 4x4 T_0to1), found " +
+                        (v.size() > 16 ? std::string("more") : std::to_string(v.size())));
   RelativePose pose;
   for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 3; ++c) pose.R(r, c) = v[4 * r + c];
@@ -107,13 +107,7 @@ RelativePose ReadPoseFile(const std::string& path) {
 }
 
 nlohmann::json ReadJsonFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Bad(path, "cannot open JSON file");
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw Bad(path, std::string("malformed JSON (") + e.what() + ")");
-  }
+  return ParseJsonBounded(ReadFileBytes(path), path);
 }
 
 void WriteFileAtomic(const std::string& path, const std::string& text) {
@@ -122,27 +116,7 @@ void WriteFileAtomic(const std::string& path, const std::string& text) {
     std::cout.flush();
     return;
   }
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  if (target.has_parent_path() && !fs::is_directory(target.parent_path()))
-    throw Bad(path, "output folder does not exist");
-  const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw Bad(path, "cannot write output file");
-    out << text;
-    out.close();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw Bad(path, "writing the output file failed");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw Bad(path, "cannot rename the temporary output (" + ec.message() + ")");
-  }
+  AtomicWriteFile(path, text);
 }
 
 }  // namespace twoview

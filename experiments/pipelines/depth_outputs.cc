@@ -1,13 +1,9 @@
 #include "experiments/pipelines/depth_outputs.h"
 
-#include <stdlib.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
@@ -17,6 +13,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "geometry/structure/plane_sweep_geometry.h"
+#include "experiments/io/output_dir.h"
+#include "geometry/util/file_write.h"
 #include "learned/depth/depth_file_io.h"
 
 namespace twoview {
@@ -48,11 +46,7 @@ cv::Vec3b Colour(const cv::Mat& image, int x, int y) {
   return image.at<cv::Vec3b>(y, x);  // BGR
 }
 
-void WriteText(const std::string& path, const std::string& text) {
-  std::ofstream f(path, std::ios::binary);
-  f << text;
-  if (!f) throw std::runtime_error(path + ": write failed");
-}
+void WriteText(const std::string& path, const std::string& text) { AtomicWriteFile(path, text); }
 
 }  // namespace
 
@@ -121,7 +115,7 @@ void WritePointCloudPly(const std::string& path, const cv::Mat& depth, const cv:
       const cv::Vec3b c = Colour(image, x, y);
       verts.push_back({static_cast<float>(n.x() * d), static_cast<float>(n.y() * d), d, c[2], c[1], c[0]});
     }
-  std::ofstream f(path, std::ios::binary);
+  std::ostringstream f;
   f << "ply\nformat binary_little_endian 1.0\ncomment twoview depth of image 0, camera-0 "
        "coordinates, unit baseline\nelement vertex "
     << verts.size()
@@ -131,7 +125,7 @@ void WritePointCloudPly(const std::string& path, const cv::Mat& depth, const cv:
     f.write(reinterpret_cast<const char*>(&v.x), 12);
     f.write(reinterpret_cast<const char*>(&v.r), 3);
   }
-  if (!f) throw std::runtime_error(path + ": write failed");
+  WriteText(path, f.str());
 }
 
 void WriteColmapTextModel(const std::string& dir, const DepthOutputs& o) {
@@ -198,40 +192,20 @@ void WriteColmapTextModel(const std::string& dir, const DepthOutputs& o) {
 }
 
 void WriteDepthOutputs(const std::string& dir, const DepthOutputs& o) {
-  const fs::path target = fs::absolute(fs::path(dir)).lexically_normal();
-  fs::path parent = target.parent_path();
-  if (!fs::is_directory(parent))
-    throw std::invalid_argument("--output-dir " + dir + ": parent folder does not exist");
-  std::string tmpl = target.string() + ".tmp-XXXXXX";
-  if (!::mkdtemp(tmpl.data())) throw std::runtime_error("--output-dir " + dir + ": cannot create a temporary folder");
-  const fs::path tmp(tmpl);
-  try {
-    WritePfm((tmp / "depth.pfm").string(), o.depth.depth);
-    WritePfm((tmp / "confidence.pfm").string(), o.depth.confidence);
-    if (!cv::imwrite((tmp / "depth.png").string(), RenderDepthPreview(o.depth.depth)))
-      throw std::runtime_error("depth.png: write failed");
-    WritePointCloudPly((tmp / "cloud.ply").string(), o.depth.depth, o.depth.confidence, o.image0,
-                       o.camera0, o.min_confidence);
-    WriteColmapTextModel((tmp / "colmap").string(), o);
-    WriteText((tmp / "result.json").string(), o.result.dump(2) + "\n");
-    fs::permissions(tmp, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
-                             fs::perms::others_read | fs::perms::others_exec);
-    // Replace an existing folder: move it aside, move the new one in, then delete the old.
-    fs::path old;
-    if (fs::exists(target)) {
-      std::string old_tmpl = target.string() + ".old-XXXXXX";
-      if (!::mkdtemp(old_tmpl.data())) throw std::runtime_error("cannot move the old output aside");
-      old = old_tmpl;
-      fs::remove(old);
-      fs::rename(target, old);
-    }
-    fs::rename(tmp, target);
-    if (!old.empty()) fs::remove_all(old);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
-    throw;
-  }
+  // Built in a staging folder that replaces `dir` in one step (experiments/io/output_dir.h).
+  StagedDir staged(dir, "--output-dir");
+  const fs::path tmp(staged.path());
+  WritePfm((tmp / "depth.pfm").string(), o.depth.depth);
+  WritePfm((tmp / "confidence.pfm").string(), o.depth.confidence);
+  std::vector<uchar> png;
+  if (!cv::imencode(".png", RenderDepthPreview(o.depth.depth), png))
+    throw std::runtime_error("depth.png: encoding failed");
+  WriteText((tmp / "depth.png").string(), std::string(png.begin(), png.end()));
+  WritePointCloudPly((tmp / "cloud.ply").string(), o.depth.depth, o.depth.confidence, o.image0, o.camera0,
+                     o.min_confidence);
+  WriteColmapTextModel((tmp / "colmap").string(), o);
+  WriteText((tmp / "result.json").string(), o.result.dump(2) + "\n");
+  staged.Commit();
 }
 
 }  // namespace twoview

@@ -1,7 +1,8 @@
 // What `twoview depth` writes into its output folder: depth.pfm, confidence.pfm, depth.png
 // (colour-mapped inverse depth with a scale bar), cloud.ply (coloured points of image 0),
 // a COLMAP text model colmap/{cameras,images,points3D}.txt and result.json. The folder is
-// built as DIR.tmp-XXXXXX and renamed onto DIR, so a failure leaves no half-written folder.
+// built beside DIR and replaces it in one step (experiments/io/output_dir.h), so a failure or
+// a crash at any point leaves the old or the new folder, never a half-written one.
 #pragma once
 
 #include <string>

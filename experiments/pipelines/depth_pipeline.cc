@@ -8,6 +8,7 @@
 #include "experiments/io/pose_json.h"
 #include "geometry/structure/plane_sweep_geometry.h"
 #include "geometry/refine/polish_pose.h"
+#include "learned/matching/min_image_size.h"
 #include "learned/matching/compute_matches.h"
 #include "learned/flow/flow_matcher.h"
 #include "learned/sparse/sparse_matcher.h"
@@ -86,6 +87,7 @@ DepthPipelineOutput RunDepthPipeline(const cv::Mat& image0, const cv::Mat& image
                                      const Camera& camera1, const RelativePose& cam1_from_cam0,
                                      const DepthPipelineOptions& options, DepthEstimator* estimator) {
   options.Validate();
+  CheckImageSizeForMatcher(image0.size(), "image 0", options.matcher);  // its flow may run below
   std::unique_ptr<DepthEstimator> owned;
   if (estimator == nullptr) {
     owned = MakeDepthEstimator(options.method);

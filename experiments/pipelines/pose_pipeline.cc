@@ -11,6 +11,9 @@
 
 #include "baselines/baseline.h"
 #include "experiments/io/pose_json.h"
+#include "geometry/util/input_error.h"
+#include "learned/io/image_file.h"
+#include "learned/matching/min_image_size.h"
 #include "learned/matching/compute_matches.h"
 
 namespace twoview {
@@ -28,12 +31,8 @@ nlohmann::json CameraJson(const Camera& c) { return {c.fx, c.fy, c.cx, c.cy}; }
 }  // namespace
 
 cv::Mat ReadImageOrThrow(const std::string& path, const std::string& what) {
-  if (path.empty()) throw std::invalid_argument(what + ": no image path given");
-  if (!std::filesystem::is_regular_file(path))
-    throw std::invalid_argument(what + " " + path + ": file does not exist");
-  cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
-  if (image.empty()) throw std::invalid_argument(what + " " + path + ": cannot decode the image");
-  return image;
+  if (path.empty()) throw InputError(what, "no image path given");
+  return ReadImageFile(path, cv::IMREAD_COLOR, what + " " + path);
 }
 
 PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePipelineOptions& options) {
@@ -58,6 +57,8 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePip
   t0 = Clock::now();
   const double scale = DownsampleToMaxSize(options.max_size, &image0, &image1, &cam0, &cam1);
   if (scale != 1.0) timings["resize"] = MsSince(t0);
+  CheckImageSizeForMatcher(image0.size(), "--image0 " + input.image0_path, options.matcher,
+                           scale != 1.0 ? "after --max-size " + std::to_string(options.max_size) : "");
 
   PosePipelineOutput out;
   nlohmann::json method;

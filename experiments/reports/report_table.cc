@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <limits>
 #include <map>
@@ -11,12 +10,26 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "experiments/io/result_line.h"
 #include "geometry/metrics/pose_metrics.h"
+#include "geometry/util/file_read.h"
+#include "geometry/util/input_error.h"
 
 namespace twoview {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Standard input, up to the size limit of any input file.
+std::string ReadStdin() {
+  std::string text;
+  char buf[1 << 16];
+  while (std::cin.read(buf, sizeof buf) || std::cin.gcount() > 0) {
+    text.append(buf, static_cast<size_t>(std::cin.gcount()));
+    if (text.size() > kMaxInputFileBytes) throw InputError("results from stdin", "more than the input size limit");
+  }
+  return text;
+}
 
 double Median(std::vector<double> v) {
   if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
@@ -328,24 +341,11 @@ std::vector<nlohmann::json> ReadResultLines(const std::vector<std::string>& path
   std::set<std::string> seen;
   int dup = 0;
   for (const std::string& path : paths) {
-    std::ifstream file;
-    if (path != "-") {
-      file.open(path);
-      if (!file) throw std::invalid_argument("cannot open results file " + path);
-    }
-    std::istream& in = path == "-" ? std::cin : file;
+    std::istringstream in(path == "-" ? ReadStdin() : ReadFileBytes(path, "results file " + path));
     std::string text;
     for (int n = 1; std::getline(in, text); ++n) {
       if (text.find_first_not_of(" \t\r") == std::string::npos) continue;
-      nlohmann::json j;
-      try {
-        j = nlohmann::json::parse(text);
-      } catch (const std::exception& e) {
-        throw std::invalid_argument(path + ":" + std::to_string(n) + ": not a JSON result line (" + e.what() + ")");
-      }
-      if (!j.is_object() || !j.contains("method") || !j.contains("pair") || !j.contains("dataset"))
-        throw std::invalid_argument(path + ":" + std::to_string(n) +
-                                    ": a result line needs \"dataset\", \"pair\" and \"method\"");
+      nlohmann::json j = ParseResultLine(text, path + ":" + std::to_string(n));  // typed, ranges checked
       if (!seen.insert(ResultKey(j)).second) {
         ++dup;
         continue;

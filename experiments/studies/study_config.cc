@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -11,6 +10,8 @@
 
 #include "experiments/datasets/options_reader.h"
 #include "experiments/datasets/text_lines.h"
+#include "experiments/studies/config_limits.h"
+#include "geometry/util/file_read.h"
 #include "learned/depth/depth_estimator.h"
 #include "learned/flow/flow_matcher.h"
 #include "learned/masks/match_mask.h"
@@ -82,20 +83,17 @@ std::string DefaultName(const nlohmann::ordered_json& combo, const std::vector<s
   return name;
 }
 
-std::string Substitute(std::string name, const nlohmann::ordered_json& combo) {
-  for (const auto& [key, value] : combo.items()) {
-    const std::string placeholder = "{" + key + "}";
-    for (size_t p; (p = name.find(placeholder)) != std::string::npos;)
-      name.replace(p, placeholder.size(), ScalarText(value));
-  }
-  return name;
+std::string Substitute(const std::string& name, const nlohmann::ordered_json& combo) {
+  return SubstitutePlaceholders(name, combo);  // config_limits.h: one pass, cannot loop
 }
 
 }  // namespace
 
 nlohmann::ordered_json YamlToJson(const std::string& text, const std::string& what) {
   try {
-    return NodeToJson(YAML::Load(text));
+    const YAML::Node root = YAML::Load(text);
+    CheckYamlExpansion(root, what);  // config_limits.h: alias bombs, deep nesting
+    return NodeToJson(root);
   } catch (const YAML::Exception& e) {
     throw std::invalid_argument(what + ": YAML error at line " + std::to_string(e.mark.line + 1) +
                                 ": " + e.msg);
@@ -137,7 +135,7 @@ StudyMethod ResolveMethod(const nlohmann::ordered_json& entry, const std::string
   m.max_size_set = o.Has("max_size");
   p.max_size = o.Int("max_size", p.max_size);
   e.ransac.threshold_px = o.Number("threshold_px", e.ransac.threshold_px);
-  e.ransac.seed = static_cast<uint64_t>(o.Number("seed", static_cast<double>(e.ransac.seed)));
+  e.ransac.seed = o.Seed("seed", e.ransac.seed);
   e.ransac.confidence = o.Number("confidence", e.ransac.confidence);
   e.ransac.min_iterations = o.Int("min_iterations", e.ransac.min_iterations);
   e.ransac.max_iterations = o.Int("max_iterations", e.ransac.max_iterations);
@@ -275,6 +273,7 @@ StudyConfig ParseStudyConfig(const std::string& text, const std::string& what,
       if (v.is_array()) axes.push_back(k);
     if (entry.contains("name") && entry["name"].is_array())
       throw std::invalid_argument(what + ": method " + std::to_string(entry_no) + ": name cannot be a list");
+    CheckGridSize(entry, config.methods.size(), what + ": method " + std::to_string(entry_no));
     for (const auto& combo : ExpandGrid(entry)) {
       const std::string where = what + ": method " + std::to_string(entry_no);
       nlohmann::ordered_json resolved = combo;
@@ -292,12 +291,9 @@ StudyConfig ParseStudyConfig(const std::string& text, const std::string& what,
 }
 
 StudyConfig LoadStudyConfig(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("--config " + path + ": cannot open the study config");
-  std::stringstream text;
-  text << in.rdbuf();
+  const std::string text = ReadFileBytes(path, "--config " + path, kMaxStudyConfigBytes);
   const std::string dir = std::filesystem::path(path).parent_path().string();
-  return ParseStudyConfig(text.str(), path, dir.empty() ? "." : dir);
+  return ParseStudyConfig(text, path, dir.empty() ? "." : dir);
 }
 
 }  // namespace twoview

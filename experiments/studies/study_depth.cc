@@ -13,6 +13,7 @@
 #include "experiments/pipelines/pose_pipeline.h"
 #include "geometry/metrics/depth_metrics.h"
 #include "learned/depth/depth_file_io.h"
+#include "learned/io/image_file.h"
 
 namespace twoview {
 
@@ -30,8 +31,8 @@ cv::Mat ReadGroundTruthDepthMap(const DatasetPair& pair, double* focal_baseline)
   if (map.format == "pfm") {
     raw = ReadPfm(map.path);
   } else {
-    const cv::Mat img = cv::imread(map.path, cv::IMREAD_UNCHANGED);
-    if (img.empty() || img.channels() != 1)
+    const cv::Mat img = ReadImageFile(map.path, cv::IMREAD_UNCHANGED, "ground truth " + map.path);
+    if (img.channels() != 1)
       throw std::invalid_argument("ground truth " + map.path + ": cannot read a one-channel image");
     img.convertTo(raw, CV_32F);
   }

@@ -7,8 +7,10 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <stdexcept>
+
+#include "experiments/io/result_line.h"
+#include "geometry/util/file_read.h"
 
 namespace twoview {
 
@@ -20,12 +22,7 @@ std::string StudyResultKey(const std::string& dataset, const std::string& pair,
 std::map<std::string, nlohmann::json> ReadFinishedResults(const std::string& path) {
   std::map<std::string, nlohmann::json> done;
   if (!std::filesystem::exists(path)) return done;
-  std::string text;
-  {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw std::invalid_argument("cannot read results file " + path);
-    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
+  std::string text = ReadFileBytes(path, "results file " + path);
   // A line without its newline was cut short by a kill during the write: drop it.
   const size_t last_newline = text.rfind('\n');
   const size_t end = last_newline == std::string::npos ? 0 : last_newline + 1;
@@ -39,16 +36,7 @@ std::map<std::string, nlohmann::json> ReadFinishedResults(const std::string& pat
     const std::string line = text.substr(start, nl - start);
     start = nl + 1;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(line);
-    } catch (const std::exception& e) {
-      throw std::invalid_argument(path + ":" + std::to_string(n) + ": not a JSON result line (" +
-                                  e.what() + "); fix or move the file");
-    }
-    if (!j.is_object() || !j.contains("dataset") || !j.contains("pair") || !j.contains("method"))
-      throw std::invalid_argument(path + ":" + std::to_string(n) +
-                                  ": a result line needs \"dataset\", \"pair\" and \"method\"");
+    const nlohmann::json j = ParseResultLine(line, path + ":" + std::to_string(n));
     const std::string key = StudyResultKey(j["dataset"].get<std::string>(), j["pair"].get<std::string>(),
                                            j["method"].get<std::string>());
     done[key] = j.contains("params") ? j["params"] : nlohmann::json();

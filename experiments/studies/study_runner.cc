@@ -16,6 +16,7 @@
 #include "experiments/studies/study_depth.h"
 #include "experiments/studies/study_output.h"
 #include "experiments/studies/study_progress.h"
+#include "experiments/studies/results_lock.h"
 #include "geometry/pose/estimate_relative_pose.h"
 #include "geometry/synthetic/synthetic_scene.h"
 
@@ -173,6 +174,9 @@ StudyRunSummary RunStudy(const StudyConfig& config, const StudyRunOptions& optio
   }
   StudyRunSummary summary;
   summary.total = static_cast<int>(jobs.size());
+  // One writer per results file, held from reading the finished lines to the last append.
+  std::unique_ptr<ResultsLock> lock;
+  if (!options.dry_run) lock = std::make_unique<ResultsLock>(options.output);
   const auto done = ReadFinishedResults(options.output);
   std::vector<StudyJob> pending;
   for (const StudyJob& job : jobs) {

@@ -48,9 +48,15 @@ Eigen::Matrix3d RandomRotation(std::mt19937_64& rng, double max_angle_deg) {
   return Eigen::AngleAxisd(angle, RandomUnitVector(rng)).toRotationMatrix();
 }
 
-void ValidateOptions(const SyntheticSceneOptions& o) {
+}  // namespace
+
+void ValidateSyntheticSceneOptions(const SyntheticSceneOptions& o) {
   if (o.num_points < 0) throw std::invalid_argument("--num-points: must not be negative");
-  if (o.width <= 0 || o.height <= 0) throw std::invalid_argument("image size: must be positive");
+  if (o.num_points > kMaxSyntheticPoints)
+    throw std::invalid_argument("--num-points: at most " + std::to_string(kMaxSyntheticPoints) + ", got " +
+                                std::to_string(o.num_points));
+  if (o.width <= 0 || o.height <= 0 || o.width > kMaxSyntheticImageSide || o.height > kMaxSyntheticImageSide)
+    throw std::invalid_argument("image size: must be 1.." + std::to_string(kMaxSyntheticImageSide) + " pixels");
   if (!(o.focal > 0) || !std::isfinite(o.focal)) throw std::invalid_argument("focal: must be positive");
   if (!(o.noise_px >= 0) || !std::isfinite(o.noise_px)) {
     throw std::invalid_argument("--noise-px: must be a non-negative number");
@@ -64,12 +70,13 @@ void ValidateOptions(const SyntheticSceneOptions& o) {
   if (!(o.baseline >= 0) || !std::isfinite(o.baseline)) {
     throw std::invalid_argument("baseline: must be a non-negative number");
   }
+  if (!std::isfinite(o.max_depth)) throw std::invalid_argument("depth range: max_depth must be finite");
+  if (!(o.max_rotation_deg >= 0 && o.max_rotation_deg <= 180))
+    throw std::invalid_argument("max_rotation_deg: must be in [0, 180]");
 }
 
-}  // namespace
-
 SyntheticScene MakeSyntheticScene(const SyntheticSceneOptions& o) {
-  ValidateOptions(o);
+  ValidateSyntheticSceneOptions(o);
   std::mt19937_64 rng(o.seed);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   std::normal_distribution<double> noise(0.0, 1.0);

@@ -36,6 +36,14 @@ struct SyntheticScene {
   Vec3List points0;                // 3D points in camera 0 for inliers (NaN for outliers)
 };
 
+// Caps: a scene is held in memory and written as JSON (about 60 bytes a point).
+constexpr int kMaxSyntheticPoints = 1000000;
+constexpr int kMaxSyntheticImageSide = 65536;
+
+// Throws std::invalid_argument naming the option when a value is out of range; called by
+// MakeSyntheticScene, and by readers that take options from a config before any scene is made.
+void ValidateSyntheticSceneOptions(const SyntheticSceneOptions& options);
+
 SyntheticScene MakeSyntheticScene(const SyntheticSceneOptions& options);
 
 }  // namespace twoview

@@ -2,10 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
+
+#include "geometry/util/file_read.h"
 
 namespace twoview {
 namespace {
@@ -33,10 +34,9 @@ bool SkipLine(const std::string& line) {
   return first == std::string::npos || line[first] == '#';
 }
 
-std::ifstream OpenOrThrow(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("cannot open trajectory file " + path);
-  return in;
+// The whole file as a stream; a missing file or a folder names the file (ReadFileBytes).
+std::istringstream OpenOrThrow(const std::string& path) {
+  return std::istringstream(ReadFileBytes(path, "trajectory file " + path));
 }
 
 void CheckRotation(const Eigen::Matrix4d& T, const std::string& where) {
@@ -50,7 +50,7 @@ void CheckRotation(const Eigen::Matrix4d& T, const std::string& where) {
 }  // namespace
 
 Trajectory ReadKittiTrajectory(const std::string& path) {
-  std::ifstream in = OpenOrThrow(path);
+  std::istringstream in = OpenOrThrow(path);
   Trajectory traj;
   std::string line;
   std::vector<double> v;
@@ -81,7 +81,7 @@ Trajectory ReadKittiTrajectory(const std::string& path) {
 }
 
 Trajectory ReadTumTrajectory(const std::string& path) {
-  std::ifstream in = OpenOrThrow(path);
+  std::istringstream in = OpenOrThrow(path);
   Trajectory traj;
   std::string line;
   std::vector<double> v;

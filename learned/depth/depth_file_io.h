@@ -1,10 +1,10 @@
 // Depth / disparity file formats: PFM (float32), NPY (2-D numeric arrays), 16-bit PNG with a
 // scale, and the ground-truth encodings of TUM, Middlebury and KITTI. Readers return CV_32FC1
-// with NaN for unknown pixels and throw std::invalid_argument naming the file on failure.
-// Writers go through a temporary file and a rename.
+// with NaN for unknown pixels and throw InputError naming the file on failure (sizes are
+// checked against geometry/util/input_limits.h before anything is allocated). Writers go
+// through a temporary file and a rename (geometry/util/file_write.h).
 #pragma once
 
-#include <functional>
 #include <string>
 
 #include <opencv2/core.hpp>
@@ -13,7 +13,7 @@ namespace twoview {
 
 cv::Mat ReadPfm(const std::string& path);  // "Pf" (1 channel) or "PF" (3 channels, first kept)
 void WritePfm(const std::string& path, const cv::Mat& image);  // CV_32FC1, little endian
-cv::Mat ReadNpy(const std::string& path);  // float32/64, (u)int8/16/32, H x W or H x W x 1
+cv::Mat ReadNpy(const std::string& path);  // b1, (u)int8..64, float32/64; H x W, H x W x 1, 1 x H x W
 void WriteNpy(const std::string& path, const cv::Mat& image);  // CV_32FC1 -> '<f4'
 // value / scale; 0 -> NaN.
 cv::Mat ReadScaledPng(const std::string& path, double scale);
@@ -29,10 +29,5 @@ DepthGtFormat DepthGtFormatFromString(const std::string& text);
 // (value / disparity_scale, 0 unknown) turned into depth = focal_baseline / disparity.
 cv::Mat ReadGroundTruthDepth(const std::string& path, DepthGtFormat format,
                              double disparity_scale = 1.0, double focal_baseline = 1.0);
-
-// Calls write(tmp) with a temporary path next to `path` (same extension), then renames it
-// onto `path`; removes the temporary file when write throws.
-void WriteThroughTemporary(const std::string& path,
-                           const std::function<void(const std::string&)>& write);
 
 }  // namespace twoview

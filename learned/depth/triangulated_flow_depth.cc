@@ -12,6 +12,7 @@
 
 #include "geometry/structure/plane_sweep_geometry.h"
 #include "learned/flow/flow_matcher.h"
+#include "learned/matching/min_image_size.h"
 
 namespace twoview {
 namespace {
@@ -78,6 +79,7 @@ std::string TriangulatedFlowDepth::Parameters() const {
 DepthMap TriangulatedFlowDepth::Estimate(const DepthInput& input) {
   input.Validate(false);
   const auto t0 = std::chrono::steady_clock::now();
+  CheckImageSizeForMatcher(input.image0.size(), "image 0", options_.flow);  // before OpenCV crashes on it
   auto matcher = MakeFlowMatcher(options_.flow);
   const FlowField field = matcher->Compute(input.image0, input.image1);
   const auto t1 = std::chrono::steady_clock::now();

@@ -7,8 +7,9 @@
 //   .png  KITTI 16-bit flow: channels (u, v, valid), value = flow * 64 + 2^15, valid 0 / 1.
 //   .npy  NumPy float32 (or float64), H x W x 2 for flow, H x W for confidence.
 // In memory a flow is CV_32FC2 with NaN for unknown, a confidence CV_32FC1.
-// Every reader throws std::invalid_argument naming the file when it is missing, truncated,
-// corrupt or of an unexpected shape. Writers write a temporary file and rename it.
+// Every reader throws InputError (geometry/util/input_error.h) naming the file when it is
+// missing, not a regular file, truncated, corrupt, of an unexpected shape or larger than the
+// limits of geometry/util/input_limits.h. Writers write a temporary file and rename it.
 #pragma once
 
 #include <string>
@@ -23,9 +24,14 @@ namespace twoview {
 cv::Mat ReadFlowFile(const std::string& path);
 void WriteFlowFile(const std::string& path, const cv::Mat& flow);
 
+// The bytes WriteFlowFile would write, for commands that stage several outputs and commit
+// them together (geometry/util/file_write.h StagedFiles).
+std::string EncodeFlowFile(const std::string& path, const cv::Mat& flow);
+
 // One-channel maps (.pfm or .npy).
 cv::Mat ReadConfidenceFile(const std::string& path);
 void WriteConfidenceFile(const std::string& path, const cv::Mat& confidence);
+std::string EncodeConfidenceFile(const std::string& path, const cv::Mat& confidence);
 
 // Companion files of a flow file PATH = STEM.EXT:
 //   confidence: STEM.conf.pfm or STEM.conf.npy (first one that exists);

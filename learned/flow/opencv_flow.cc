@@ -1,5 +1,6 @@
 #include "learned/flow/opencv_flow.h"
 
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -77,12 +78,21 @@ class DisFlow : public FlowMatcher {
 // Any cv::DenseOpticalFlow that takes two grayscale images (DeepFlow, PCAFlow).
 class GrayDenseFlow : public FlowMatcher {
  public:
-  GrayDenseFlow(cv::Ptr<cv::DenseOpticalFlow> impl, std::string name, std::string params)
-      : impl_(std::move(impl)), name_(std::move(name)), params_(std::move(params)) {}
+  GrayDenseFlow(cv::Ptr<cv::DenseOpticalFlow> impl, std::string name, std::string params,
+                bool unknown_without_corners = false)
+      : impl_(std::move(impl)), name_(std::move(name)), params_(std::move(params)),
+        unknown_without_corners_(unknown_without_corners) {}
   FlowField Compute(const cv::Mat& image0, const cv::Mat& image1) override {
     CheckPair(image0, image1, name_);
     FlowField out;
-    impl_->calc(ToGray8(image0), ToGray8(image1), out.flow);
+    try {
+      impl_->calc(ToGray8(image0), ToGray8(image1), out.flow);
+    } catch (const cv::Exception&) {
+      // PCAFlow tracks corners and asserts when a textureless image has none: that is no
+      // flow (every pixel unknown, a degenerate result downstream), not an error.
+      if (!unknown_without_corners_) throw;
+      out.flow = cv::Mat(image0.size(), CV_32FC2, cv::Scalar::all(std::numeric_limits<float>::quiet_NaN()));
+    }
     return out;
   }
   std::string Name() const override { return name_; }
@@ -91,6 +101,7 @@ class GrayDenseFlow : public FlowMatcher {
  private:
   cv::Ptr<cv::DenseOpticalFlow> impl_;
   std::string name_, params_;
+  bool unknown_without_corners_ = false;
 };
 
 std::unique_ptr<FlowMatcher> MakeDeepFlow(const SpecParams& spec) {
@@ -108,7 +119,8 @@ std::unique_ptr<FlowMatcher> MakePcaFlow(const SpecParams& spec) {
   return std::make_unique<GrayDenseFlow>(
       cv::optflow::createOptFlow_PCAFlow(), "pcaflow",
       "basis=18x14,sparse_rate=0.024,retained_corners=0.2,occlusions_threshold=0.0003,"
-      "damping=2e-5,clahe_clip=14");
+      "damping=2e-5,clahe_clip=14",
+      /*unknown_without_corners=*/true);
 }
 
 // Dense RLOF (Senst et al.): sparse RLOF on a grid + EPIC interpolation + FGS filtering.
