@@ -1,12 +1,19 @@
 #include "experiments/io/result_line.h"
 
 #include <cmath>
+#include <sstream>
 
 #include "experiments/io/json_input.h"
 #include "geometry/util/input_error.h"
 
 namespace twoview {
 namespace {
+
+std::string Short(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
 
 [[noreturn]] void Bad(const std::string& where, const std::string& why) { throw InputError(where, why); }
 
@@ -18,8 +25,7 @@ void CheckNumber(const nlohmann::json& j, const char* key, double lo, double hi,
   if (!it->is_number()) Bad(where, name + " must be a number");
   const double v = it->get<double>();
   if (!(v >= lo && v <= hi))
-    Bad(where, name + " must be in [" + nlohmann::json(lo).dump() + ", " + nlohmann::json(hi).dump() + "], got " +
-                   it->dump());
+    Bad(where, name + " must be in [" + Short(lo) + ", " + Short(hi) + "], got " + it->dump());
 }
 
 void CheckIndex(const nlohmann::json& j, const char* key, const std::string& where) {

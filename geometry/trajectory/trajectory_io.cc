@@ -64,6 +64,9 @@ Trajectory ReadKittiTrajectory(const std::string& path) {
                                   "leading frame index");
     }
     const int offset = v.size() == 13 ? 1 : 0;
+    // A frame index names an image file (%06d) and a frame number: an integer that fits an int.
+    if (offset && !(v[0] >= 0 && v[0] < 2147483648.0 && v[0] == std::floor(v[0])))
+      throw std::invalid_argument(Where(path, line_no) + ": the frame index must be a non-negative integer");
     Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 4; ++c) T(r, c) = v[offset + 4 * r + c];

@@ -24,7 +24,8 @@ struct Trajectory {
   bool empty() const { return stamps.empty(); }
 };
 
-// Both readers skip blank lines and lines starting with '#'; a malformed line throws
+// Both readers skip blank lines and lines starting with '#'; a malformed line (a KITTI frame
+// index that is not a non-negative integer below 2^31 included) throws
 // std::invalid_argument naming the file and line, and so does a rotation block that is not
 // a rotation up to text rounding (|R^T R - I| > 1e-3). TUM quaternions are normalized.
 Trajectory ReadKittiTrajectory(const std::string& path);

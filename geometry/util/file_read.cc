@@ -34,7 +34,7 @@ std::string ReadFileBytes(const std::string& path, const std::string& what_in, s
   f.fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
   if (f.fd < 0) {
     const int e = errno;
-    if (e == ENOENT) throw InputError(what, "file does not exist");
+    if (e == ENOENT) throw InputError(what, "cannot be opened (no such file)");
     throw InputError(what, std::string("cannot open (") + std::strerror(e) + ")");
   }
   struct stat st;

@@ -166,6 +166,7 @@ void WriteKittiFlowPng(const std::string& path, const cv::Mat& flow) {
 cv::Mat ReadNpy(const std::string& path) {
   const std::string b = ReadBytes(path);
   const NpyHeader h = ParseNpyHeader(b, What(path));
+  if (h.kind != 'f') Fail(path, ".npy dtype '" + h.descr + "' not supported (need float32 or float64)");
   if (h.shape.size() != 2 && h.shape.size() != 3)
     Fail(path, ".npy must be H x W or H x W x C, got " + std::to_string(h.shape.size()) + " dims");
   const int64_t c = h.shape.size() == 3 ? h.shape[2] : 1;
