@@ -41,7 +41,7 @@ class Statement {
  public:
   Statement(sqlite3* db, const std::string& sql) : db_(db) {
     if (sqlite3_prepare_v2(db, sql.c_str(), -1, &stmt_, nullptr) != SQLITE_OK)
-      throw std::runtime_error("COLMAP database: cannot prepare '" + sql +
+      throw std::invalid_argument("COLMAP database: cannot prepare '" + sql +
                                "': " + sqlite3_errmsg(db));
   }
   ~Statement() { sqlite3_finalize(stmt_); }
@@ -51,7 +51,7 @@ class Statement {
     const int rc = sqlite3_step(stmt_);
     if (rc == SQLITE_ROW) return true;
     if (rc == SQLITE_DONE) return false;
-    throw std::runtime_error(std::string("COLMAP database: ") + sqlite3_errmsg(db_));
+    throw std::invalid_argument(std::string("COLMAP database: ") + sqlite3_errmsg(db_));
   }
   void Bind(int i, int64_t v) { sqlite3_bind_int64(stmt_, i, v); }
   void Bind(int i, const std::string& v) {
@@ -70,8 +70,9 @@ class Statement {
   std::vector<T> Blob(int col, size_t expected_count, const char* what) const {
     const void* data = sqlite3_column_blob(stmt_, col);
     const size_t bytes = static_cast<size_t>(sqlite3_column_bytes(stmt_, col));
-    if (bytes != expected_count * sizeof(T))
-      throw std::runtime_error(std::string("COLMAP database: ") + what + " blob has " +
+    // Counts come from the database: compare without multiplying (a product could wrap).
+    if (expected_count > bytes / sizeof(T) || bytes != expected_count * sizeof(T))
+      throw std::invalid_argument(std::string("COLMAP database: ") + what + " blob has " +
                                std::to_string(bytes) + " bytes, expected " +
                                std::to_string(expected_count * sizeof(T)));
     std::vector<T> out(expected_count);
@@ -102,8 +103,10 @@ ColmapMatchList MatchBlob(const Statement& st, int rows_col, int cols_col, int d
                           const char* what) {
   const int64_t rows = st.Int(rows_col), cols = st.Int(cols_col);
   if (rows == 0) return {};
+  if (rows < 0 || rows > (int64_t{1} << 40))
+    throw std::invalid_argument(std::string("COLMAP database: ") + what + " has " + std::to_string(rows) + " rows");
   if (cols != 2)
-    throw std::runtime_error(std::string("COLMAP database: ") + what + " has " +
+    throw std::invalid_argument(std::string("COLMAP database: ") + what + " has " +
                              std::to_string(cols) + " columns, expected 2");
   const std::vector<uint32_t> v = st.Blob<uint32_t>(data_col, static_cast<size_t>(rows) * 2, what);
   ColmapMatchList out(static_cast<size_t>(rows));
@@ -137,11 +140,16 @@ Camera ColmapCamera::ToCamera() const {
     return Camera(params[0], params[1], params[2] - 0.5, params[3] - 0.5, width, height);
   if (model == kColmapSimplePinhole && params.size() == 3)
     return Camera(params[0], params[0], params[1] - 0.5, params[2] - 0.5, width, height);
-  throw std::runtime_error("COLMAP camera " + std::to_string(camera_id) + " has model " +
+  throw std::invalid_argument("COLMAP camera " + std::to_string(camera_id) + " has model " +
                            std::to_string(model) + ", only (SIMPLE_)PINHOLE are supported");
 }
 
 int64_t ColmapPairId(int64_t image_id1, int64_t image_id2) {
+  // COLMAP's schema bounds image ids; a database that breaks the bound is malformed (and the
+  // product below would overflow).
+  if (image_id1 < 0 || image_id2 < 0 || image_id1 >= kMaxNumImages || image_id2 >= kMaxNumImages)
+    throw std::invalid_argument("COLMAP database: image id out of range (" + std::to_string(image_id1) + ", " +
+                                std::to_string(image_id2) + ")");
   if (image_id1 > image_id2) std::swap(image_id1, image_id2);
   return image_id1 * kMaxNumImages + image_id2;
 }
@@ -217,8 +225,11 @@ Vec2List ColmapDatabase::ReadKeypoints(int64_t image_id) const {
   if (!st.Step()) return {};
   const int64_t rows = st.Int(0), cols = st.Int(1);
   if (rows == 0) return {};
+  if (rows < 0 || rows > (int64_t{1} << 40))
+    throw std::invalid_argument("COLMAP database: keypoints of image " + std::to_string(image_id) + " have " +
+                                std::to_string(rows) + " rows");
   if (cols != 2 && cols != 4 && cols != 6)
-    throw std::runtime_error("COLMAP database: keypoints of image " + std::to_string(image_id) +
+    throw std::invalid_argument("COLMAP database: keypoints of image " + std::to_string(image_id) +
                              " have " + std::to_string(cols) + " columns (2, 4 or 6 expected)");
   const std::vector<float> v =
       st.Blob<float>(2, static_cast<size_t>(rows * cols), "keypoints.data");

@@ -1,7 +1,8 @@
 // Reader/writer for COLMAP 3.8 SQLite databases (the tables the two-view baselines need).
 // COLMAP's pixel centres are at +0.5 of ours (OpenCV); the pixel-valued functions here take
 // and return OUR convention and convert at this boundary. Image ids are not in name order:
-// look images up by name.
+// look images up by name. A malformed database (a missing table, a blob whose size does not
+// match its rows and columns, an image id out of COLMAP's range) throws std::invalid_argument.
 #pragma once
 
 #include <cstdint>

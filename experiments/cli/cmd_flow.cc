@@ -1,7 +1,6 @@
 // twoview flow: dense flow of two images with any flow matcher, written in any supported
 // format, with a Middlebury colour-wheel picture and, given a ground truth, its accuracy.
 #include <chrono>
-#include <cmath>
 #include <iostream>
 #include <memory>
 
@@ -47,24 +46,6 @@ void CheckExtension(const std::string& path, const std::string& option,
   throw std::invalid_argument(option + " " + path + ": unsupported extension (use " + list + ")");
 }
 
-// Output names are checked before any work, so a bad one (a missing folder) writes nothing.
-void CheckFlowOutputs(const FlowArgs& a) {
-  const std::pair<const std::string*, const char*> outputs[] = {
-      {&a.output, "--output"}, {&a.backward, "--backward"}, {&a.visualize, "--visualize"}, {&a.confidence, "--confidence"}};
-  for (const auto& [path, option] : outputs)
-    if (!path->empty()) CheckOutputFile(*path, std::string(option) + " " + *path);
-}
-
-int CountFinitePixels(const cv::Mat& flow) {
-  int n = 0;
-  for (int y = 0; y < flow.rows; ++y)
-    for (int x = 0; x < flow.cols; ++x) {
-      const cv::Vec2f f = flow.at<cv::Vec2f>(y, x);
-      n += std::isfinite(f[0]) && std::isfinite(f[1]);
-    }
-  return n;
-}
-
 double MsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -101,7 +82,11 @@ std::function<int()> SetupFlow(CLI::App& app) {
     CheckExtension(a->backward, "--backward", {".flo", ".pfm", ".png", ".npy"});
     CheckExtension(a->visualize, "--visualize", {".png", ".jpg", ".jpeg", ".ppm", ".bmp"});
     CheckExtension(a->confidence, "--confidence", {".pfm", ".npy"});
-    CheckFlowOutputs(*a);
+    // Output names are checked before any work, so a bad one (a missing folder) writes nothing.
+    const std::pair<const std::string*, const char*> named_outputs[] = {
+        {&a->output, "--output"}, {&a->backward, "--backward"}, {&a->visualize, "--visualize"}, {&a->confidence, "--confidence"}};
+    for (const auto& [path, option] : named_outputs)
+      if (!path->empty()) CheckOutputFile(*path, std::string(option) + " " + *path);
     const cv::Mat image0 = ReadImageOrThrow(a->image0, "--image0");
     const cv::Mat image1 = ReadImageOrThrow(a->image1, "--image1");
     if (image0.size() != image1.size()) {
@@ -115,7 +100,7 @@ std::function<int()> SetupFlow(CLI::App& app) {
                                   std::to_string(image0.cols) + "x" +
                                   std::to_string(image0.rows));
     }
-    if (!gt.empty() && CountFinitePixels(gt) == 0)
+    if (!gt.empty() && CountKnownFlowPixels(gt) == 0)
       throw InputError("--gt " + a->gt, "the ground-truth flow has no valid pixel");
     CheckImageSizeForMatcher(image0.size(), "--image0 " + a->image0, a->matcher);
     auto matcher = MakeFlowMatcher(a->matcher);

@@ -1,6 +1,7 @@
 // Strecha et al. (EPFL) multi-view sets: one `.camera` file per image, camera-to-world R and
 // centre C in metres.
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <stdexcept>
 
@@ -34,6 +35,9 @@ StrechaCamera ReadCameraFile(const std::string& path, const std::string& images_
   if ((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-4 || R.determinant() < 0)
     ThrowAt(path, 5, "R is not a rotation matrix");
   const Eigen::Vector3d C(v[21], v[22], v[23]);
+  for (int i : {24, 25})  // converted to int below: a size, not any finite number
+    if (!(v[i] >= 0 && v[i] <= 65536 && v[i] == std::floor(v[i])))
+      ThrowAt(path, last_line, "width and height must be integers in 0..65536");
   StrechaCamera cam;
   cam.K = Camera(v[0], v[4], v[2], v[5], static_cast<int>(v[24]), static_cast<int>(v[25]));
   // World-to-camera: R_cw = R^T, t_cw = -R^T C.

@@ -12,9 +12,18 @@ nlohmann::json CameraToJson(const Camera& c) {
   return {{"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy}, {"width", c.width}, {"height", c.height}};
 }
 
-Camera CameraFromJson(const nlohmann::json& j) {
+// An image size: converting any other number to int would be undefined.
+int SizeFromJson(const nlohmann::json& j, const char* key, const std::string& what) {
+  if (!j.contains(key)) return 0;
+  const nlohmann::json& v = j.at(key);
+  if (!v.is_number_integer() || v.get<int64_t>() < 0 || v.get<int64_t>() > 65536)
+    throw std::invalid_argument(what + ": \"" + key + "\" must be an integer in 0..65536");
+  return static_cast<int>(v.get<int64_t>());
+}
+
+Camera CameraFromJson(const nlohmann::json& j, const std::string& what) {
   Camera c(j.at("fx").get<double>(), j.at("fy").get<double>(), j.at("cx").get<double>(), j.at("cy").get<double>(),
-           j.value("width", 0), j.value("height", 0));
+           SizeFromJson(j, "width", what), SizeFromJson(j, "height", what));
   return c;
 }
 
@@ -56,8 +65,8 @@ nlohmann::json SceneToJson(const SyntheticScene& s, const SyntheticSceneOptions&
 SyntheticScene SceneFromJson(const nlohmann::json& j, const std::string& what) {
   SyntheticScene s;
   try {
-    s.camera0 = CameraFromJson(j.at("camera0"));
-    s.camera1 = j.contains("camera1") ? CameraFromJson(j.at("camera1")) : s.camera0;
+    s.camera0 = CameraFromJson(j.at("camera0"), what + " \"camera0\"");
+    s.camera1 = j.contains("camera1") ? CameraFromJson(j.at("camera1"), what + " \"camera1\"") : s.camera0;
     s.matches.x0 = PointsFromJson(j.at("x0"), what + " \"x0\"");
     s.matches.x1 = PointsFromJson(j.at("x1"), what + " \"x1\"");
     if (j.contains("confidence")) s.matches.confidence = j.at("confidence").get<std::vector<double>>();

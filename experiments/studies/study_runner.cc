@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -29,7 +30,11 @@ double MsSince(std::chrono::steady_clock::time_point t0) {
 
 int DatasetMaxSize(const nlohmann::json& entry) {
   if (!entry.contains("max_size")) return 0;
-  return static_cast<int>(datasets::JsonNumber(entry["max_size"], "dataset option 'max_size'"));
+  const double v = datasets::JsonNumber(entry["max_size"], "dataset option 'max_size'");
+  if (!(v >= 0 && v <= 1e6 && v == std::floor(v)))  // converted to int: range first
+    throw std::invalid_argument("dataset option 'max_size': must be an integer in 0..1000000, got " +
+                                std::to_string(v));
+  return static_cast<int>(v);
 }
 
 // Pipeline output fields copied into the result line (its "method" object becomes

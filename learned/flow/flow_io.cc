@@ -254,6 +254,16 @@ void WriteConfidenceFile(const std::string& path, const cv::Mat& confidence) {
   AtomicWriteFile(path, EncodeConfidenceFile(path, confidence), What(path));
 }
 
+int CountKnownFlowPixels(const cv::Mat& flow) {
+  int n = 0;
+  for (int y = 0; y < flow.rows; ++y)
+    for (int x = 0; x < flow.cols; ++x) {
+      const cv::Vec2f f = flow.at<cv::Vec2f>(y, x);
+      n += std::isfinite(f[0]) && std::isfinite(f[1]);
+    }
+  return n;
+}
+
 std::string CompanionPath(const std::string& flow_path, const std::string& suffix_with_ext) {
   const std::string ext = Extension(flow_path);
   return flow_path.substr(0, flow_path.size() - ext.size()) + suffix_with_ext;

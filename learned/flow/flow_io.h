@@ -28,6 +28,9 @@ void WriteFlowFile(const std::string& path, const cv::Mat& flow);
 // them together (geometry/util/file_write.h StagedFiles).
 std::string EncodeFlowFile(const std::string& path, const cv::Mat& flow);
 
+// Pixels whose flow is known (both components finite).
+int CountKnownFlowPixels(const cv::Mat& flow);
+
 // One-channel maps (.pfm or .npy).
 cv::Mat ReadConfidenceFile(const std::string& path);
 void WriteConfidenceFile(const std::string& path, const cv::Mat& confidence);

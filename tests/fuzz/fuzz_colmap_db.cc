@@ -11,7 +11,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const std::vector<ColmapImage> images = db.ReadImages();
     for (size_t i = 0; i < images.size() && i < 8; ++i) {
       fuzz::ExpectOnlyInputErrors([&] { db.ReadKeypoints(images[i].image_id); });
-      fuzz::ExpectOnlyInputErrors([&] { db.ReadImageByName(images[i].name); });
+      try {  // documented: std::runtime_error when absent (a name with a NUL byte reads back cut)
+        fuzz::ExpectOnlyInputErrors([&] { db.ReadImageByName(images[i].name); });
+      } catch (const std::runtime_error&) {
+      }
       for (size_t j = 0; j < images.size() && j < 8; ++j) {
         if (i == j) continue;
         fuzz::ExpectOnlyInputErrors([&] { db.ReadMatches(images[i].image_id, images[j].image_id); });
