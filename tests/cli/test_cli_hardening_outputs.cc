@@ -83,11 +83,13 @@ TEST_F(HostileOutput, DepthFolderSurvivesAKillAtEveryStep) {
   };
   // Count the calls that change the folder tree on one clean run.
   const std::string set = "rename,renameat,renameat2,unlink,unlinkat,rmdir,mkdir,mkdirat";
+  // LeakSanitizer cannot run under ptrace: off for the traced runs of a sanitizer build.
+  const std::string strace = "env ASAN_OPTIONS=${ASAN_OPTIONS:-}:detect_leaks=0 strace -f -qq ";
   make_old();
   const LimitedRun traced = Run(DepthArgs("out"), 300);
   ASSERT_EQ(traced.exit_code, 0) << traced.err;
   const LimitedRun counted =
-      RunTwoviewIn(dir_.path.string(), DepthArgs("out"), 300, "strace -f -qq -o " + P("trace.log") + " -e trace=" + set);
+      RunTwoviewIn(dir_.path.string(), DepthArgs("out"), 300, strace + "-o " + P("trace.log") + " -e trace=" + set);
   ASSERT_EQ(counted.exit_code, 0) << counted.err;
   std::map<std::string, int> calls;
   const std::regex call("^(?:\\[pid +\\d+\\] |\\d+ +)?(\\w+)\\(");
@@ -102,7 +104,7 @@ TEST_F(HostileOutput, DepthFolderSurvivesAKillAtEveryStep) {
   for (const auto& [name, count] : calls) {
     for (int k = 1; k <= count; ++k) {
       make_old();
-      const std::string inject = "strace -f -qq -o /dev/null -e trace=" + name + " -e inject=" + name +
+      const std::string inject = strace + "-o /dev/null -e trace=" + name + " -e inject=" + name +
                                  ":signal=SIGKILL:when=" + std::to_string(k);
       const LimitedRun killed = RunTwoviewIn(dir_.path.string(), DepthArgs("out"), 300, inject);
       kills += killed.exit_code != 0;
@@ -141,10 +143,11 @@ TEST_F(HostileOutput, TwoStudiesCannotWriteOneResultsFile) {
 
 TEST_F(HostileOutput, StudyConfigsThatExpandWithoutBoundEnd) {
   // The name and the matcher refer to the same placeholder: looped forever, even --dry-run.
-  WriteBytes(P("loop.yaml"), "datasets: [{type: synthetic, count: 1}]\nmethods: [{matcher: \"{matcher}\", name: \"{matcher}\"}]\n");
+  WriteBytes(P("loop.yaml"),
+             "datasets: [{type: synthetic, count: 1}]\nmethods: [{matcher: \"file:{matcher}.flo\", name: \"{matcher}\"}]\n");
   const LimitedRun loop = Run("study --config loop.yaml --dry-run", 60);
-  EXPECT_NE(loop.exit_code, 124) << "timed out";
-  EXPECT_TRUE(loop.exit_code == 0 || loop.exit_code == 2) << loop.err;
+  EXPECT_EQ(loop.exit_code, 0) << loop.err;  // 124: timed out
+  EXPECT_NE(loop.err.find("1 jobs"), std::string::npos) << loop.err;
   std::string bomb = "a0: &a0 [x, x, x, x, x, x, x, x, x]\n";
   for (int i = 1; i <= 9; ++i) {
     bomb += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [";

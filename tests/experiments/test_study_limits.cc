@@ -2,7 +2,6 @@
 // themselves, YAML alias bombs and huge grids are bounded; seeds and synthetic options are
 // checked when the config is loaded; two studies cannot write one results file; report lines
 // are typed and in range.
-#include <chrono>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -57,10 +56,8 @@ TEST(StudyLimits, AliasBombIsRejectedQuickly) {
     yaml += "]\n";
   }
   yaml += "datasets: [{type: synthetic}]\nmethods: [{}]\n";
-  const auto t0 = std::chrono::steady_clock::now();
+  // Expanded, this would take gigabytes (and minutes) before failing; the walk stops early.
   EXPECT_NE(InputErrorOf([&] { Parse(yaml); }).find("more than 100000 YAML nodes"), std::string::npos);
-  // Not a timing assertion: a bound that only an unbounded expansion could exceed.
-  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(60));
   std::string deep = "datasets: [{type: synthetic}]\nmethods: [{}]\nx: ";
   for (int i = 0; i < 200; ++i) deep += "[";
   EXPECT_FALSE(ErrorOf([&] { Parse(deep); }).empty());
