@@ -4,6 +4,7 @@
 #include <new>
 
 #include "experiments/cli/command.h"
+#include "geometry/util/utf8.h"
 
 namespace twoview::cli {
 std::vector<CommandInfo>& Registry() {
@@ -21,6 +22,13 @@ int main(int argc, char** argv) {
     CLI::App* sub = app.add_subcommand(info.name, info.description);
     auto runner = info.setup(*sub);
     sub->callback([&run, runner] { run = runner; });
+  }
+  // Arguments end up in JSON outputs, which must be UTF-8: reject others up front.
+  for (int i = 1; i < argc; ++i) {
+    if (!twoview::IsValidUtf8(argv[i])) {
+      std::cerr << "twoview: error: argument " << i << " is not valid UTF-8\n";
+      return 2;
+    }
   }
   try {
     app.parse(argc, argv);

@@ -7,11 +7,14 @@
 #include <stdexcept>
 
 #include "geometry/util/file_read.h"
+#include "geometry/util/utf8.h"
 
 namespace twoview::datasets {
 
 std::vector<TextLine> ReadTokenLines(const std::string& path) {
-  std::istringstream in(ReadFileBytes(path));
+  const std::string text_bytes = ReadFileBytes(path);
+  CheckUtf8(text_bytes, path);  // names and paths of a list go into the results JSON
+  std::istringstream in(text_bytes);
   std::vector<TextLine> lines;
   std::string text;
   int number = 0;

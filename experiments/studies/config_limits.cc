@@ -6,6 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "geometry/util/input_error.h"
+#include "geometry/util/utf8.h"
 
 namespace twoview {
 
@@ -22,6 +23,10 @@ void CheckYamlExpansion(const YAML::Node& root, const std::string& what) {
                                  " YAML nodes (aliases included)");
     if (depth > kMaxStudyConfigDepth)
       throw InputError(what, "the config nests deeper than " + std::to_string(kMaxStudyConfigDepth) + " levels");
+    // yaml-cpp can return scalars that are not UTF-8 even for UTF-8 text (a NUL byte inside a
+    // plain scalar gave a lone 0xA0), and nlohmann::json cannot dump those.
+    if (node.IsScalar() && !IsValidUtf8(node.Scalar()))
+      throw InputError(what, "a value near line " + std::to_string(node.Mark().line + 1) + " is not valid UTF-8");
     if (node.IsMap()) {
       for (const auto& kv : node) {
         stack.emplace_back(kv.first, depth + 1);

@@ -20,7 +20,8 @@ constexpr int kMaxStudyConfigDepth = 64;
 constexpr size_t kMaxStudyMethods = 10000;                 // methods after grid expansion
 
 // Walks the document as NodeToJson will (aliases expanded) and throws InputError(what, ...)
-// once it holds more than kMaxStudyConfigNodes nodes or nests deeper than kMaxStudyConfigDepth.
+// once it holds more than kMaxStudyConfigNodes nodes, nests deeper than kMaxStudyConfigDepth
+// or has a scalar that is not valid UTF-8.
 void CheckYamlExpansion(const YAML::Node& root, const std::string& what);
 
 // Number of combinations of a method entry (the product of its list lengths). Throws

@@ -12,6 +12,7 @@
 #include "experiments/datasets/text_lines.h"
 #include "experiments/studies/config_limits.h"
 #include "geometry/util/file_read.h"
+#include "geometry/util/utf8.h"
 #include "learned/depth/depth_estimator.h"
 #include "learned/flow/flow_matcher.h"
 #include "learned/masks/match_mask.h"
@@ -91,6 +92,7 @@ std::string Substitute(const std::string& name, const nlohmann::ordered_json& co
 
 nlohmann::ordered_json YamlToJson(const std::string& text, const std::string& what) {
   try {
+    CheckUtf8(text, what);  // its strings go into JSON
     const YAML::Node root = YAML::Load(text);
     CheckYamlExpansion(root, what);  // config_limits.h: alias bombs, deep nesting
     return NodeToJson(root);

@@ -57,7 +57,8 @@ ResultsAppender::~ResultsAppender() {
 }
 
 void ResultsAppender::Append(const nlohmann::json& line) {
-  const std::string text = line.dump() + "\n";
+  // Invalid UTF-8 (a file name from a folder listing) is replaced, not a failed study.
+  const std::string text = line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
   std::lock_guard<std::mutex> lock(mutex_);
   // One write() for the whole line; loop only if the kernel wrote part of it (disk full).
   size_t written = 0;

@@ -105,6 +105,16 @@ TEST_F(HostileInput, OptionValuesOutOfRange) {
   ExpectInputError("pose " + Images() + " --intrinsics " + SampleK() + " --seed -1", "--seed");
 }
 
+TEST_F(HostileInput, TextThatIsNotUtf8) {
+  // Paths and names go into JSON outputs; nlohmann::json threw type_error 316 when dumping.
+  ExpectInputError("pose --image0 $'\\xff.png' --image1 x.png" + std::string(" --intrinsics ") + SampleK(), "not valid UTF-8");
+  WriteBytes(P("c.yaml"), "name: caf\xe9\ndatasets: [{type: synthetic}]\nmethods: [{}]\n");
+  ExpectInputError("study --config c.yaml --dry-run", "c.yaml: not valid UTF-8");
+  WriteBytes(P("list.txt"), "\xff.png b.png 500 500 320 240\n");
+  WriteBytes(P("l.yaml"), "datasets: [{type: list, path: list.txt}]\nmethods: [{}]\n");
+  ExpectInputError("study --config l.yaml --dry-run", "list.txt: not valid UTF-8");
+}
+
 TEST_F(HostileInput, AllUnknownGroundTruthFlowIsAnError) {
   std::string flo;
   const float magic = 202021.25f, unknown = 1e10f;

@@ -63,6 +63,15 @@ TEST(StudyLimits, AliasBombIsRejectedQuickly) {
   EXPECT_FALSE(ErrorOf([&] { Parse(deep); }).empty());
 }
 
+TEST(StudyLimits, ScalarsThatAreNotUtf8AreInputErrors) {
+  // Found by fuzz_study_config: a NUL and a control byte inside a plain scalar made yaml-cpp
+  // return a string with a lone 0xA0, and dumping it threw nlohmann type_error 316.
+  const std::string yaml("datasets: [{type: tum, path: a/fr3\x0e\x00_long/clip, gap: 12}]\nmethods: [{}]\n", 72);
+  EXPECT_FALSE(InputErrorOf([&] { Parse(yaml); }).empty());
+  EXPECT_NE(InputErrorOf([] { Parse("name: caf\xe9\ndatasets: [{type: synthetic}]\nmethods: [{}]\n"); }).find("UTF-8"),
+            std::string::npos);
+}
+
 TEST(StudyLimits, HugeMethodGridsAreRejectedBeforeExpansion) {
   std::string axis = "[1, 2, 3, 4, 5, 6, 7, 8, 9, 10]";
   std::string yaml = "datasets: [{type: synthetic}]\nmethods:\n  - {threshold_px: " + axis + ", seed: " + axis +
