@@ -3,7 +3,7 @@
 # into the library only when libtorch is found, and register their matchers and depth models
 # themselves, so nothing else refers to Torch.
 find_package(hwy REQUIRED)
-set(TWOVIEW_LEARNED_DIRS image flow masks sparse depth matching)
+set(TWOVIEW_LEARNED_DIRS image io flow masks sparse depth matching)
 twoview_library(twoview_learned
   DIRS ${TWOVIEW_LEARNED_DIRS}
   EXCLUDE "_torch\\.cc$"

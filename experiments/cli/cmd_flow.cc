@@ -9,7 +9,10 @@
 #include "experiments/cli/command.h"
 #include "experiments/io/pose_json.h"
 #include "experiments/pipelines/pose_pipeline.h"
+#include "geometry/util/file_write.h"
+#include "geometry/util/input_error.h"
 #include "learned/flow/flow_io.h"
+#include "learned/matching/min_image_size.h"
 #include "learned/flow/flow_matcher.h"
 #include "learned/flow/flow_metrics.h"
 #include "learned/flow/flow_sampling.h"
@@ -75,6 +78,11 @@ std::function<int()> SetupFlow(CLI::App& app) {
     CheckExtension(a->backward, "--backward", {".flo", ".pfm", ".png", ".npy"});
     CheckExtension(a->visualize, "--visualize", {".png", ".jpg", ".jpeg", ".ppm", ".bmp"});
     CheckExtension(a->confidence, "--confidence", {".pfm", ".npy"});
+    // Output names are checked before any work, so a bad one (a missing folder) writes nothing.
+    const std::pair<const std::string*, const char*> named_outputs[] = {
+        {&a->output, "--output"}, {&a->backward, "--backward"}, {&a->visualize, "--visualize"}, {&a->confidence, "--confidence"}};
+    for (const auto& [path, option] : named_outputs)
+      if (!path->empty()) CheckOutputFile(*path, std::string(option) + " " + *path);
     const cv::Mat image0 = ReadImageOrThrow(a->image0, "--image0");
     const cv::Mat image1 = ReadImageOrThrow(a->image1, "--image1");
     if (image0.size() != image1.size()) {
@@ -88,6 +96,9 @@ std::function<int()> SetupFlow(CLI::App& app) {
                                   std::to_string(image0.cols) + "x" +
                                   std::to_string(image0.rows));
     }
+    if (!gt.empty() && CountKnownFlowPixels(gt) == 0)
+      throw InputError("--gt " + a->gt, "the ground-truth flow has no valid pixel");
+    CheckImageSizeForMatcher(image0.size(), "--image0 " + a->image0, a->matcher);
     auto matcher = MakeFlowMatcher(a->matcher);
     nlohmann::json out;
     out["matcher"] = matcher->Name();
@@ -123,14 +134,16 @@ std::function<int()> SetupFlow(CLI::App& app) {
     }
     if (!gt.empty()) out["gt"] = StatsJson(CompareFlow(flow.flow, gt));
 
-    WriteFlowFile(a->output, flow.flow);
+    // Every output is staged first and all are renamed together: a failure writes none.
+    StagedFiles outputs;
+    outputs.Stage(a->output, EncodeFlowFile(a->output, flow.flow), "--output " + a->output);
     out["output"] = a->output;
     if (!a->backward.empty()) {
-      WriteFlowFile(a->backward, backward.flow);
+      outputs.Stage(a->backward, EncodeFlowFile(a->backward, backward.flow), "--backward " + a->backward);
       out["backward"] = a->backward;
     }
     if (!a->visualize.empty()) {
-      WriteFileAtomic(a->visualize, std::string(picture.begin(), picture.end()));
+      outputs.Stage(a->visualize, std::string(picture.begin(), picture.end()), "--visualize " + a->visualize);
       out["visualize"] = a->visualize;
     }
     if (!a->confidence.empty()) {
@@ -138,10 +151,12 @@ std::function<int()> SetupFlow(CLI::App& app) {
         std::cerr << "twoview flow: matcher " << a->matcher
                   << " gives no confidence; --confidence not written\n";
       } else {
-        WriteConfidenceFile(a->confidence, flow.confidence);
+        outputs.Stage(a->confidence, EncodeConfidenceFile(a->confidence, flow.confidence),
+                      "--confidence " + a->confidence);
         out["confidence"] = a->confidence;
       }
     }
+    outputs.Commit();
     std::cout << out.dump(2) << "\n";
     return 0;
   };

@@ -1,8 +1,10 @@
 // `twoview`: one program, one subcommand per job (pose, synth, solve, flow, depth, ...).
 #include <exception>
 #include <iostream>
+#include <new>
 
 #include "experiments/cli/command.h"
+#include "geometry/util/utf8.h"
 
 namespace twoview::cli {
 Registry<CommandEntry>& Commands() {
@@ -21,6 +23,13 @@ int main(int argc, char** argv) {
     auto runner = info.setup(*sub);
     sub->callback([&run, runner] { run = runner; });
   }
+  // Arguments end up in JSON outputs, which must be UTF-8: reject others up front.
+  for (int i = 1; i < argc; ++i) {
+    if (!twoview::IsValidUtf8(argv[i])) {
+      std::cerr << "twoview: error: argument " << i << " is not valid UTF-8\n";
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -29,11 +38,17 @@ int main(int argc, char** argv) {
     std::cerr << "twoview: " << e.what() << " (see --help)\n";
     return 2;
   }
+  // The error contract, in one place: bad input (InputError, geometry/util/input_error.h, and
+  // every other std::invalid_argument of input validation) is one line and exit 2; anything
+  // else escaping a command is a bug and exits 1.
   try {
     return run ? run() : 2;
   } catch (const std::invalid_argument& e) {
     std::cerr << "twoview: error: " << e.what() << "\n";
     return 2;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "twoview: internal error: out of memory\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "twoview: internal error: " << e.what() << "\n";
     return 1;

@@ -18,6 +18,7 @@
 #include "experiments/datasets/options_reader.h"
 #include "experiments/datasets/readers.h"
 #include "experiments/datasets/text_lines.h"
+#include "geometry/util/file_write.h"
 #include "learned/depth/depth_file_io.h"
 
 namespace twoview::datasets {
@@ -93,10 +94,9 @@ View ReadView(const H5File& f, const std::string& group, bool with_depth, int wi
   return v;
 }
 
-// Writes `write(path)` through a temporary name unless the file is already there.
-void WriteOnce(const std::string& path, const std::function<void(const std::string&)>& write) {
-  if (IsFile(path)) return;
-  WriteThroughTemporary(path, write);
+// Writes the file unless it is already there; each writer is atomic (geometry/util/file_write.h).
+void WriteOnce(const std::string& path, const std::function<void()>& write) {
+  if (!IsFile(path)) write();
 }
 
 Camera OpenCvCamera(const Eigen::Matrix3d& K) {
@@ -161,14 +161,16 @@ std::vector<DatasetPair> ReadDemon(const DemonOptions& o) {
     p.image0 = ResolvePath(out, "image0.png");
     p.image1 = ResolvePath(out, "image1.png");
     const std::string depth = ResolvePath(out, "depth0.pfm");
-    auto png = [](const cv::Mat& image) {
-      return [&image](const std::string& tmp) {
-        if (!cv::imwrite(tmp, image)) throw std::invalid_argument("cannot write " + tmp);
+    auto png = [](const std::string& path, const cv::Mat& image) {
+      return [&path, &image] {
+        std::vector<uchar> bytes;
+        if (!cv::imencode(".png", image, bytes)) throw std::invalid_argument("cannot encode " + path);
+        AtomicWriteFile(path, std::string(bytes.begin(), bytes.end()), path);
       };
     };
-    WriteOnce(p.image0, png(v0.image));
-    WriteOnce(p.image1, png(v1.image));
-    WriteOnce(depth, [&](const std::string& tmp) { WritePfm(tmp, v0.depth); });
+    WriteOnce(p.image0, png(p.image0, v0.image));
+    WriteOnce(p.image1, png(p.image1, v1.image));
+    WriteOnce(depth, [&] { WritePfm(depth, v0.depth); });
     GroundTruthMap gt;
     gt.kind = GroundTruthMap::Kind::kDepth;
     gt.path = depth;

@@ -4,11 +4,18 @@
 
 #include "experiments/datasets/options_reader.h"
 #include "experiments/datasets/readers.h"
+#include "geometry/util/input_error.h"
 
 namespace twoview::datasets {
 
 std::vector<DatasetPair> MakeSyntheticDataset(const SyntheticDatasetOptions& options) {
   if (options.count < 1) throw std::invalid_argument("synthetic dataset: count must be at least 1");
+  if (options.count > 1000000) throw std::invalid_argument("synthetic dataset: count must be at most 1000000");
+  try {
+    ValidateSyntheticSceneOptions(options.scene);  // fail at load, not once per job
+  } catch (const std::invalid_argument& e) {
+    throw InputError("synthetic dataset", e.what());
+  }
   std::vector<DatasetPair> pairs;
   for (int i = 0; i < options.count; ++i) {
     DatasetPair pair;
@@ -32,7 +39,7 @@ TWOVIEW_REGISTER(Datasets(),
                                  SyntheticDatasetOptions opt;
                                  SyntheticSceneOptions& s = opt.scene;
                                  opt.count = o.Int("count", opt.count);
-                                 s.seed = static_cast<uint64_t>(o.Int("seed", 0));
+                                 s.seed = o.Seed("seed", 0);
                                  s.type = SceneTypeFromString(o.String("scene", ToString(s.type)));
                                  s.num_points = o.Int("num_points", s.num_points);
                                  s.width = o.Int("width", s.width);

@@ -7,6 +7,7 @@
 #include "experiments/io/pose_json.h"
 #include "geometry/structure/plane_sweep_geometry.h"
 #include "geometry/refine/polish_pose.h"
+#include "learned/matching/min_image_size.h"
 #include "learned/matching/compute_matches.h"
 #include "learned/flow/flow_matcher.h"
 #include "learned/sparse/sparse_matcher.h"
@@ -23,6 +24,7 @@ MinDepthResult ChooseMinDepth(const cv::Mat& image0, const cv::Mat& image1, cons
   MinDepthResult r = MinDepthFromMatches(cam0, cam1, pose, sift);
   *source = "sift";
   if (r.d_min > 0) return r;
+  CheckImageSizeForMatcher(image0.size(), "image 0", matcher);  // before OpenCV asserts
   const FlowField flow = MakeFlowMatcher(matcher)->Compute(image0, image1);
   Correspondences grid;
   for (int y = 4; y < flow.flow.rows; y += 8)
@@ -114,6 +116,7 @@ DepthPipelineOutput RunDepthPipeline(const cv::Mat& image0, const cv::Mat& image
   Stopwatch t0;
   if (options.refine_pose != "none") {
     // A grid of the flow, forward-backward checked: evenly spread, few outliers.
+    CheckImageSizeForMatcher(image0.size(), "image 0", options.matcher);  // before OpenCV asserts
     const MatchingOutput mo = ComputeMatches(image0, image1, options.matcher, "grid+fb", 0);
     PolishOptions po;
     po.refine_translation = options.refine_pose == "full";

@@ -13,6 +13,9 @@
 #include "experiments/io/pose_json.h"
 #include "learned/flow/flow_matcher.h"
 #include "learned/masks/match_mask.h"
+#include "geometry/util/input_error.h"
+#include "learned/io/image_file.h"
+#include "learned/matching/min_image_size.h"
 #include "learned/matching/compute_matches.h"
 #include "learned/sparse/sparse_matcher.h"
 #include "geometry/pose/estimate_relative_pose.h"
@@ -67,12 +70,8 @@ const OptionTable<PosePipelineOptions>& PosePipelineOptions::Table() {
 }
 
 cv::Mat ReadImageOrThrow(const std::string& path, const std::string& what) {
-  if (path.empty()) throw std::invalid_argument(what + ": no image path given");
-  if (!std::filesystem::is_regular_file(path))
-    throw std::invalid_argument(what + " " + path + ": file does not exist");
-  cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
-  if (image.empty()) throw std::invalid_argument(what + " " + path + ": cannot decode the image");
-  return image;
+  if (path.empty()) throw InputError(what, "no image path given");
+  return ReadImageFile(path, cv::IMREAD_COLOR, what + " " + path);
 }
 
 PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePipelineOptions& options) {
@@ -97,6 +96,8 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePip
   t0.Restart();
   const double scale = DownsampleToMaxSize(options.max_size, &image0, &image1, &cam0, &cam1);
   if (scale != 1.0) timings["resize"] = t0.ElapsedMs();
+  CheckImageSizeForMatcher(image0.size(), "--image0 " + input.image0_path, options.matcher,
+                           scale != 1.0 ? "after --max-size " + std::to_string(options.max_size) : "");
 
   PosePipelineOutput out;
   nlohmann::json method;

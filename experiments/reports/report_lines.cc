@@ -1,12 +1,15 @@
 // Result lines of studies: reading results files, selecting methods, group-by fields
 // (declared in report_table.h).
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
+#include "experiments/io/result_line.h"
 #include "experiments/reports/report_table.h"
+#include "geometry/util/file_read.h"
+#include "geometry/util/input_error.h"
 
 namespace twoview {
 namespace {
@@ -16,6 +19,17 @@ std::string ResultKey(const nlohmann::json& line) {
          GroupField(line, "method");
 }
 
+// Standard input, up to the size limit of any input file.
+std::string ReadStdin() {
+  std::string text;
+  char buf[1 << 16];
+  while (std::cin.read(buf, sizeof buf) || std::cin.gcount() > 0) {
+    text.append(buf, static_cast<size_t>(std::cin.gcount()));
+    if (text.size() > kMaxInputFileBytes) throw InputError("results from stdin", "more than the input size limit");
+  }
+  return text;
+}
+
 }  // namespace
 
 std::vector<nlohmann::json> ReadResultLines(const std::vector<std::string>& paths, int* duplicates) {
@@ -23,24 +37,11 @@ std::vector<nlohmann::json> ReadResultLines(const std::vector<std::string>& path
   std::set<std::string> seen;
   int dup = 0;
   for (const std::string& path : paths) {
-    std::ifstream file;
-    if (path != "-") {
-      file.open(path);
-      if (!file) throw std::invalid_argument("cannot open results file " + path);
-    }
-    std::istream& in = path == "-" ? std::cin : file;
+    std::istringstream in(path == "-" ? ReadStdin() : ReadFileBytes(path, "results file " + path));
     std::string text;
     for (int n = 1; std::getline(in, text); ++n) {
       if (text.find_first_not_of(" \t\r") == std::string::npos) continue;
-      nlohmann::json j;
-      try {
-        j = nlohmann::json::parse(text);
-      } catch (const std::exception& e) {
-        throw std::invalid_argument(path + ":" + std::to_string(n) + ": not a JSON result line (" + e.what() + ")");
-      }
-      if (!j.is_object() || !j.contains("method") || !j.contains("pair") || !j.contains("dataset"))
-        throw std::invalid_argument(path + ":" + std::to_string(n) +
-                                    ": a result line needs \"dataset\", \"pair\" and \"method\"");
+      nlohmann::json j = ParseResultLine(text, path + ":" + std::to_string(n));  // typed, ranges checked
       if (!seen.insert(ResultKey(j)).second) {
         ++dup;
         continue;

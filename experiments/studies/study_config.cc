@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -12,6 +11,9 @@
 #include "experiments/datasets/options_reader.h"
 #include "experiments/io/options_json.h"
 #include "experiments/datasets/text_lines.h"
+#include "experiments/studies/config_limits.h"
+#include "geometry/util/file_read.h"
+#include "geometry/util/utf8.h"
 #include "learned/depth/depth_estimator.h"
 #include "learned/flow/flow_matcher.h"
 #include "learned/masks/match_mask.h"
@@ -72,13 +74,8 @@ std::string DefaultName(const nlohmann::ordered_json& combo, const std::vector<s
   return name;
 }
 
-std::string Substitute(std::string name, const nlohmann::ordered_json& combo) {
-  for (const auto& [key, value] : combo.items()) {
-    const std::string placeholder = "{" + key + "}";
-    for (size_t p; (p = name.find(placeholder)) != std::string::npos;)
-      name.replace(p, placeholder.size(), ScalarText(value));
-  }
-  return name;
+std::string Substitute(const std::string& name, const nlohmann::ordered_json& combo) {
+  return SubstitutePlaceholders(name, combo);  // config_limits.h: one pass, cannot loop
 }
 
 }  // namespace
@@ -100,7 +97,10 @@ const OptionTable<DepthEvaluation>& DepthEvaluation::Table() {
 
 nlohmann::ordered_json YamlToJson(const std::string& text, const std::string& what) {
   try {
-    return NodeToJson(YAML::Load(text));
+    CheckUtf8(text, what);  // its strings go into JSON
+    const YAML::Node root = YAML::Load(text);
+    CheckYamlExpansion(root, what);  // config_limits.h: alias bombs, deep nesting
+    return NodeToJson(root);
   } catch (const YAML::Exception& e) {
     throw std::invalid_argument(what + ": YAML error at line " + std::to_string(e.mark.line + 1) +
                                 ": " + e.msg);
@@ -229,6 +229,7 @@ StudyConfig ParseStudyConfig(const std::string& text, const std::string& what,
       if (v.is_array()) axes.push_back(k);
     if (entry.contains("name") && entry["name"].is_array())
       throw std::invalid_argument(what + ": method " + std::to_string(entry_no) + ": name cannot be a list");
+    CheckGridSize(entry, config.methods.size(), what + ": method " + std::to_string(entry_no));
     for (const auto& combo : ExpandGrid(entry)) {
       const std::string where = what + ": method " + std::to_string(entry_no);
       nlohmann::ordered_json resolved = combo;
@@ -246,12 +247,9 @@ StudyConfig ParseStudyConfig(const std::string& text, const std::string& what,
 }
 
 StudyConfig LoadStudyConfig(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("--config " + path + ": cannot open the study config");
-  std::stringstream text;
-  text << in.rdbuf();
+  const std::string text = ReadFileBytes(path, "--config " + path, kMaxStudyConfigBytes);
   const std::string dir = std::filesystem::path(path).parent_path().string();
-  return ParseStudyConfig(text.str(), path, dir.empty() ? "." : dir);
+  return ParseStudyConfig(text, path, dir.empty() ? "." : dir);
 }
 
 }  // namespace twoview

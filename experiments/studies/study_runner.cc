@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -15,6 +17,7 @@
 #include "experiments/studies/study_depth.h"
 #include "experiments/studies/study_output.h"
 #include "experiments/studies/study_progress.h"
+#include "experiments/studies/results_lock.h"
 #include "geometry/pose/estimate_relative_pose.h"
 #include "geometry/synthetic/synthetic_scene.h"
 #include "geometry/util/timer.h"
@@ -24,7 +27,11 @@ namespace {
 
 int DatasetMaxSize(const nlohmann::json& entry) {
   if (!entry.contains("max_size")) return 0;
-  return static_cast<int>(datasets::JsonNumber(entry["max_size"], "dataset option 'max_size'"));
+  const double v = datasets::JsonNumber(entry["max_size"], "dataset option 'max_size'");
+  if (!(v >= 0 && v <= 1e6 && v == std::floor(v)))  // converted to int: range first
+    throw std::invalid_argument("dataset option 'max_size': must be an integer in 0..1000000, got " +
+                                std::to_string(v));
+  return static_cast<int>(v);
 }
 
 // Pipeline output fields copied into the result line (its "method" object becomes
@@ -169,6 +176,9 @@ StudyRunSummary RunStudy(const StudyConfig& config, const StudyRunOptions& optio
   }
   StudyRunSummary summary;
   summary.total = static_cast<int>(jobs.size());
+  // One writer per results file, held from reading the finished lines to the last append.
+  std::unique_ptr<ResultsLock> lock;
+  if (!options.dry_run) lock = std::make_unique<ResultsLock>(options.output);
   const auto done = ReadFinishedResults(options.output);
   std::vector<StudyJob> pending;
   for (const StudyJob& job : jobs) {

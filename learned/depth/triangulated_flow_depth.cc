@@ -12,6 +12,7 @@
 #include "geometry/structure/plane_sweep_geometry.h"
 #include "learned/flow/flow_matcher.h"
 #include "geometry/util/timer.h"
+#include "learned/matching/min_image_size.h"
 
 namespace twoview {
 namespace {
@@ -79,6 +80,7 @@ DepthMap TriangulatedFlowDepth::Estimate(const DepthInput& input) {
   input.Validate(false);
   const Stopwatch total;
   Stopwatch stage;
+  CheckImageSizeForMatcher(input.image0.size(), "image 0", options_.flow);  // before OpenCV crashes on it
   auto matcher = MakeFlowMatcher(options_.flow);
   const FlowField field = matcher->Compute(input.image0, input.image1);
   const double flow_ms = stage.ElapsedMs();

@@ -8,3 +8,5 @@ twoview_add_test(NAME test_dog_locations SOURCES test_dog_locations.cc LINK twov
 twoview_add_test(NAME test_depth_kernels SOURCES test_depth_kernels.cc LINK twoview_learned)
 twoview_add_test(NAME test_undistort SOURCES test_undistort.cc LINK twoview_learned)
 twoview_add_test(NAME test_extension_points_learned SOURCES test_extension_points.cc LINK twoview_learned)
+twoview_add_test(NAME test_input_limits SOURCES test_input_limits.cc LINK twoview_learned)
+twoview_add_test(NAME test_npy_format SOURCES test_npy_format.cc LINK twoview_learned)
