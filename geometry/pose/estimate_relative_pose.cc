@@ -87,6 +87,100 @@ void ResolvePlanarAmbiguity(const NormalizedMatches& m, const Eigen::Matrix3d& H
   if (ambiguous) result->detail += "; two-fold planar ambiguity (both poses in front)";
 }
 
+// What the stages below hand on: the normalized matches and the current estimate.
+struct Estimate {
+  NormalizedMatches m;
+  Eigen::Matrix3d E;
+  std::vector<int> inliers;
+  RelativePose pose;
+};
+
+// A degenerate or failed result with no translation direction.
+PoseResult& Stop(PoseResult& result, PoseStatus status, const std::string& detail) {
+  result.status = status;
+  result.detail = detail;
+  result.cam1_from_cam0.t.setZero();
+  return result;
+}
+
+// RANSAC on the minimal solver, then the pose from E with cheirality. False: no E found.
+bool RansacStage(const Camera& cam0, const Camera& cam1, const Correspondences& matches,
+                 const RelativePoseOptions& options, Estimate* est, PoseResult* result) {
+  const Stopwatch watch;
+  const int n = static_cast<int>(matches.size());
+  est->m = NormalizeMatches(cam0, cam1, matches.x0, matches.x1);
+  const NormalizedMatches& m = est->m;
+  opengv::bearingVectors_t f0(n), f1(n);
+  for (int i = 0; i < n; ++i) {
+    f0[i] = Eigen::Vector3d(m.x0[i].x(), m.x0[i].y(), 1.0).normalized();
+    f1[i] = Eigen::Vector3d(m.x1[i].x(), m.x1[i].y(), 1.0).normalized();
+  }
+  const RansacOptions& ro = options.ransac;
+  EssentialEstimator estimator(m, f0, f1, EssentialSolvers().Get(options.solver, "solver"));
+  const auto ransac = RunLoRansac(estimator, ro, matches.confidence, MsacScorer(ro.threshold_px));
+  result->ransac_iterations = ransac.iterations;
+  result->counts["local_optimizations"] = ransac.num_local_optimizations;
+  if (!ransac.success) {
+    result->timings_ms["ransac"] = watch.ElapsedMs();
+    return false;
+  }
+  est->E = ransac.model / ransac.model.norm();
+  est->inliers = IndicesBelow(est->E, m, ro.threshold_px);
+  est->pose = PoseFromEssential(est->E, m.x0, m.x1, est->inliers);
+  result->timings_ms["ransac"] = watch.ElapsedMs();
+  return true;
+}
+
+// Ceres refinement on a looser set than RANSAC's inliers, kept when it keeps the support.
+void RefineStage(const RelativePoseOptions& options, Estimate* est, PoseResult* result) {
+  const Stopwatch watch;
+  const double thr = options.ransac.threshold_px;
+  if (options.refine.enabled && static_cast<int>(est->inliers.size()) >= options.degeneracy.min_inliers) {
+    const std::vector<int> loose =
+        EvenSubset(IndicesBelow(est->E, est->m, options.refine.threshold_factor * thr), options.refine.max_matches);
+    RelativePose refined = est->pose;
+    RefineSummary summary;
+    const bool ok = RefineRelativePose(est->m, loose, options.refine, &refined, &summary);
+    result->counts["refine_iterations"] = summary.iterations;
+    result->counts["refine_matches"] = static_cast<double>(loose.size());
+    if (ok) {
+      const Eigen::Matrix3d E_ref = Skew(refined.t) * refined.R;
+      std::vector<int> inliers_ref = IndicesBelow(E_ref, est->m, thr);
+      // Guard against a refinement that drifted off (it should keep the support).
+      if (2 * inliers_ref.size() >= est->inliers.size()) {
+        est->pose = refined;
+        est->E = E_ref / E_ref.norm();
+        est->inliers.swap(inliers_ref);
+      }
+    }
+  }
+  result->timings_ms["refine"] = watch.ElapsedMs();
+}
+
+// Pure rotation, low parallax, collinear matches (degenerate: false) or a planar scene
+// (resolved by cheirality among the homography's poses).
+bool DegeneracyStage(const RelativePoseOptions& options, Estimate* est, PoseResult* result) {
+  const Stopwatch watch;
+  const DegeneracyReport report =
+      AnalyzeDegeneracy(est->m, est->inliers, est->pose, options.ransac.threshold_px, options.degeneracy);
+  result->timings_ms["degeneracy"] = watch.ElapsedMs();
+  result->counts["rotation_only_fraction"] = report.rotation_fraction;
+  result->counts["homography_fraction"] = report.homography_fraction;
+  result->counts["median_triangulation_angle_deg"] = report.median_triangulation_angle_deg;
+  result->counts["min_spread_px"] = report.min_spread_px;
+  result->detail = report.detail;
+  if (report.degenerate()) {
+    // The translation is not observable: report the rotation we trust and no direction.
+    if (report.pure_rotation) result->cam1_from_cam0.R = report.rotation_only_R;
+    Stop(*result, PoseStatus::kDegenerate, report.detail);
+    return false;
+  }
+  if (report.planar) {
+    ResolvePlanarAmbiguity(est->m, report.homography, options, &est->pose, &est->E, &est->inliers, result);
+  }
+  return true;
+}
+
 }  // namespace
 
 PoseResult EstimateRelativePose(const Camera& cam0, const Camera& cam1,
@@ -96,111 +190,41 @@ PoseResult EstimateRelativePose(const Camera& cam0, const Camera& cam1,
   PoseResult result;
   const int n = static_cast<int>(matches.size());
   result.num_matches = n;
+  result.inliers.assign(n, 0);
   const int min_matches = std::max(options.degeneracy.min_matches, 5);
   if (n < min_matches) {
-    result.status = PoseStatus::kDegenerate;
-    result.detail = "too few matches: " + std::to_string(n) + " < " + std::to_string(min_matches);
-    result.inliers.assign(n, 0);
-    result.cam1_from_cam0.t.setZero();
-    return result;
+    return Stop(result, PoseStatus::kDegenerate,
+                "too few matches: " + std::to_string(n) + " < " + std::to_string(min_matches));
   }
-
-  // RANSAC on the minimal solver.
-  Stopwatch watch;
-  const NormalizedMatches m = NormalizeMatches(cam0, cam1, matches.x0, matches.x1);
-  opengv::bearingVectors_t f0(n), f1(n);
-  for (int i = 0; i < n; ++i) {
-    f0[i] = Eigen::Vector3d(m.x0[i].x(), m.x0[i].y(), 1.0).normalized();
-    f1[i] = Eigen::Vector3d(m.x1[i].x(), m.x1[i].y(), 1.0).normalized();
-  }
-  const RansacOptions& ro = options.ransac;
-  EssentialEstimator estimator(m, f0, f1, EssentialSolvers().Get(options.solver, "solver"));
-  const auto ransac = RunLoRansac(estimator, ro, matches.confidence, MsacScorer(ro.threshold_px));
-  result.ransac_iterations = ransac.iterations;
-  result.counts["local_optimizations"] = ransac.num_local_optimizations;
-  if (!ransac.success) {
-    result.timings_ms["ransac"] = watch.ElapsedMs();
+  Estimate est;
+  if (!RansacStage(cam0, cam1, matches, options, &est, &result)) {
     result.status = PoseStatus::kFailed;
     result.detail = "no essential matrix found";
-    result.inliers.assign(n, 0);
     return result;
   }
-  Eigen::Matrix3d E = ransac.model / ransac.model.norm();
-  std::vector<int> inliers = IndicesBelow(E, m, ro.threshold_px);
-  RelativePose pose = PoseFromEssential(E, m.x0, m.x1, inliers);
-  result.timings_ms["ransac"] = watch.ElapsedMs();
+  RefineStage(options, &est, &result);
 
-  // Refinement on a looser set than RANSAC's inliers.
-  watch.Restart();
-  if (options.refine.enabled && static_cast<int>(inliers.size()) >= options.degeneracy.min_inliers) {
-    const std::vector<int> loose = EvenSubset(
-        IndicesBelow(E, m, options.refine.threshold_factor * ro.threshold_px),
-        options.refine.max_matches);
-    RelativePose refined = pose;
-    RefineSummary summary;
-    const bool ok = RefineRelativePose(m, loose, options.refine, &refined, &summary);
-    result.counts["refine_iterations"] = summary.iterations;
-    result.counts["refine_matches"] = static_cast<double>(loose.size());
-    if (ok) {
-      const Eigen::Matrix3d E_ref = Skew(refined.t) * refined.R;
-      std::vector<int> inliers_ref = IndicesBelow(E_ref, m, ro.threshold_px);
-      // Guard against a refinement that drifted off (it should keep the support).
-      if (2 * inliers_ref.size() >= inliers.size()) {
-        pose = refined;
-        E = E_ref / E_ref.norm();
-        inliers.swap(inliers_ref);
-      }
-    }
-  }
-  result.timings_ms["refine"] = watch.ElapsedMs();
-
-  result.E = E;
-  result.inliers.assign(n, 0);
-  for (int i : inliers) result.inliers[i] = 1;
-  result.num_inliers = static_cast<int>(inliers.size());
-  result.cam1_from_cam0 = pose;
-  result.counts["in_front"] = CountInFront(pose, m.x0, m.x1, inliers);
-
+  result.E = est.E;
+  for (int i : est.inliers) result.inliers[i] = 1;
+  result.num_inliers = static_cast<int>(est.inliers.size());
+  result.cam1_from_cam0 = est.pose;
+  result.counts["in_front"] = CountInFront(est.pose, est.m.x0, est.m.x1, est.inliers);
   if (result.num_inliers < options.degeneracy.min_inliers) {
-    result.status = PoseStatus::kDegenerate;
-    result.detail = "too few inliers: " + std::to_string(result.num_inliers) + " < " +
-                    std::to_string(options.degeneracy.min_inliers);
-    result.cam1_from_cam0.t.setZero();
-    return result;
+    return Stop(result, PoseStatus::kDegenerate,
+                "too few inliers: " + std::to_string(result.num_inliers) + " < " +
+                    std::to_string(options.degeneracy.min_inliers));
   }
-
-  watch.Restart();
-  const DegeneracyReport report =
-      AnalyzeDegeneracy(m, inliers, pose, ro.threshold_px, options.degeneracy);
-  result.timings_ms["degeneracy"] = watch.ElapsedMs();
-  result.counts["rotation_only_fraction"] = report.rotation_fraction;
-  result.counts["homography_fraction"] = report.homography_fraction;
-  result.counts["median_triangulation_angle_deg"] = report.median_triangulation_angle_deg;
-  result.counts["min_spread_px"] = report.min_spread_px;
-  result.detail = report.detail;
-  if (report.degenerate()) {
-    // The translation is not observable: report the rotation we trust and no direction.
-    result.status = PoseStatus::kDegenerate;
-    if (report.pure_rotation) result.cam1_from_cam0.R = report.rotation_only_R;
-    result.cam1_from_cam0.t.setZero();
-    return result;
-  }
-  if (report.planar) {
-    ResolvePlanarAmbiguity(m, report.homography, options, &pose, &E, &inliers, &result);
-  }
+  if (!DegeneracyStage(options, &est, &result)) return result;
 
   // A correct E puts nearly all inliers in front of both cameras; when most are behind, the
   // model is an artefact (e.g. of random matches) and no pose can be trusted. Checked after
   // the degeneracy analysis: rays without parallax (pure rotation) cannot be triangulated.
   const double in_front = result.counts["in_front"];
   if (in_front < 0.5 * result.num_inliers) {
-    result.status = PoseStatus::kFailed;
-    result.detail = "cheirality: only " + std::to_string(static_cast<int>(in_front)) + " of " +
-                    std::to_string(result.num_inliers) + " inliers in front of both cameras";
-    result.cam1_from_cam0.t.setZero();
-    return result;
+    return Stop(result, PoseStatus::kFailed,
+                "cheirality: only " + std::to_string(static_cast<int>(in_front)) + " of " +
+                    std::to_string(result.num_inliers) + " inliers in front of both cameras");
   }
-
   result.status = PoseStatus::kOk;
   return result;
 }

@@ -117,6 +117,49 @@ class OrderedScorer {
   std::vector<int> order_;
 };
 
+// Local optimisation: refit on the inliers of the best model while the cost drops.
+template <class Estimator, class Scoring, class IsInlier>
+void LocalOptimize(const Estimator& est, const Scoring& scoring, const IsInlier& is_inlier,
+                   const RansacOptions& o, typename Estimator::Model* best, double* best_cost) {
+  if constexpr (HasRefit<Estimator>::value) {
+    constexpr size_t kMaxLocalData = 20000;  // data entering one local-optimisation fit
+    int refit_size = est.SampleSize();
+    if constexpr (HasRefitSize<Estimator>::value) refit_size = est.RefitSize();
+    const int n = static_cast<int>(est.size());
+    std::vector<int> inliers;
+    for (int it = 0; it < o.lo_iterations; ++it) {
+      inliers.clear();
+      for (int i = 0; i < n; ++i)
+        if (is_inlier(*best, i)) inliers.push_back(i);
+      if (static_cast<int>(inliers.size()) < refit_size) return;
+      typename Estimator::Model refit;
+      if (!est.Refit(*best, EvenSubset(inliers, kMaxLocalData), &refit)) return;
+      const double c = scoring.Cost(refit, std::numeric_limits<double>::infinity());
+      if (!(c < *best_cost)) return;
+      const bool converged = c > *best_cost * (1.0 - 1e-6);
+      *best = refit;
+      *best_cost = c;
+      if (converged) return;
+    }
+  }
+}
+
+// Inlier ratio for the adaptive stopping. PROSAC draws from the n most confident data, so
+// there the ratio within those n is what counts (an uninformative confidence makes it the
+// global ratio again).
+template <class Model, class IsInlier>
+double InlierRatio(const Model& best, const IsInlier& is_inlier, int n, const std::vector<int>& sorted,
+                   int prosac_n) {
+  int top = n, inl = 0;
+  if (!sorted.empty()) {
+    top = std::min(n, std::max(prosac_n, 50));
+    for (int k = 0; k < top; ++k) inl += is_inlier(best, sorted[k]);
+  } else {
+    for (int i = 0; i < n; ++i) inl += is_inlier(best, i);
+  }
+  return static_cast<double>(inl) / top;
+}
+
 }  // namespace ransac_detail
 
 // `confidence`: empty or one value per datum (higher first in PROSAC).
@@ -125,7 +168,6 @@ RansacResult<typename Estimator::Model> RunLoRansac(Estimator& est, const Ransac
                                                     const std::vector<double>& confidence = {},
                                                     const Scorer& scorer = Scorer(1.0)) {
   using Model = typename Estimator::Model;
-  constexpr size_t kMaxLocalData = 20000;  // data entering one local-optimisation fit
   RansacResult<Model> result;
   const int n = static_cast<int>(est.size());
   const int m = est.SampleSize();
@@ -149,29 +191,6 @@ RansacResult<typename Estimator::Model> RunLoRansac(Estimator& est, const Ransac
   }
   ProsacSampler prosac_sampler(n, m, o.max_iterations);
   UniformSampler uniform_sampler(n, m);
-
-  // Local optimisation: refit on the inliers of the best model while the cost drops.
-  std::vector<int> lo_inliers;
-  const auto local_optimize = [&](Model* best, double* best_cost) {
-    if constexpr (ransac_detail::HasRefit<Estimator>::value) {
-      int refit_size = m;
-      if constexpr (ransac_detail::HasRefitSize<Estimator>::value) refit_size = est.RefitSize();
-      for (int it = 0; it < o.lo_iterations; ++it) {
-        lo_inliers.clear();
-        for (int i = 0; i < n; ++i)
-          if (is_inlier(*best, i)) lo_inliers.push_back(i);
-        if (static_cast<int>(lo_inliers.size()) < refit_size) return;
-        Model refit;
-        if (!est.Refit(*best, EvenSubset(lo_inliers, kMaxLocalData), &refit)) return;
-        const double c = scoring.Cost(refit, std::numeric_limits<double>::infinity());
-        if (!(c < *best_cost)) return;
-        const bool converged = c > *best_cost * (1.0 - 1e-6);
-        *best = refit;
-        *best_cost = c;
-        if (converged) return;
-      }
-    }
-  };
 
   std::vector<int> sample(m), pos(m);
   std::vector<Model> candidates;
@@ -201,21 +220,12 @@ RansacResult<typename Estimator::Model> RunLoRansac(Estimator& est, const Ransac
     }
     if (!improved) continue;
     if (o.local_optimization && ransac_detail::HasRefit<Estimator>::value) {
-      local_optimize(&best, &best_cost);
+      ransac_detail::LocalOptimize(est, scoring, is_inlier, o, &best, &best_cost);
       ++result.num_local_optimizations;
     }
-    // Adaptive stopping from the best model's inlier ratio. PROSAC draws from the n most
-    // confident data, so there the ratio within those n is what counts (an uninformative
-    // confidence makes it the global ratio again).
-    int top = n, inl = 0;
-    if (prosac) {
-      top = std::min(n, std::max(prosac_sampler.n(), 50));
-      for (int k = 0; k < top; ++k) inl += is_inlier(best, sorted[k]);
-    } else {
-      for (int i = 0; i < n; ++i) inl += is_inlier(best, i);
-    }
-    required = RequiredIterations(static_cast<double>(inl) / top, o.confidence, m,
-                                  o.min_iterations, o.max_iterations);
+    // Adaptive stopping from the best model's inlier ratio.
+    const double ratio = ransac_detail::InlierRatio(best, is_inlier, n, sorted, prosac_sampler.n());
+    required = RequiredIterations(ratio, o.confidence, m, o.min_iterations, o.max_iterations);
   }
   result.iterations = it;
   if (!found) return result;
