@@ -9,6 +9,8 @@ add_library(twoview_learned STATIC ${TWOVIEW_LEARNED_SOURCES})
 target_include_directories(twoview_learned PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(twoview_learned PUBLIC twoview_geometry ${OpenCV_LIBS})
 target_include_directories(twoview_learned PUBLIC ${OpenCV_INCLUDE_DIRS})
+set_source_files_properties(masks/learned_confidence.cc PROPERTIES COMPILE_DEFINITIONS
+  TWOVIEW_CONFIDENCE_MODEL="${PROJECT_SOURCE_DIR}/data/models/confidence_dis.pt")
 if(TWOVIEW_HAVE_TORCH AND TWOVIEW_LEARNED_TORCH_SOURCES)
   add_library(twoview_learned_torch STATIC ${TWOVIEW_LEARNED_TORCH_SOURCES})
   target_include_directories(twoview_learned_torch PRIVATE ${PROJECT_SOURCE_DIR})

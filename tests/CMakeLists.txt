@@ -18,3 +18,18 @@ foreach(src ${TWOVIEW_TEST_SOURCES})
   add_dependencies(${name} twoview)
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# Python tests (pytest under /usr/bin/python3 with Debian's numpy, OpenCV, SciPy and torch),
+# one ctest per file; skipped when those modules are missing.
+execute_process(COMMAND /usr/bin/python3 -c "import pytest, numpy, cv2, scipy, torch"
+                RESULT_VARIABLE TWOVIEW_PYTHON_TEST_DEPS OUTPUT_QUIET ERROR_QUIET)
+file(GLOB TWOVIEW_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+foreach(py ${TWOVIEW_PYTHON_TESTS})
+  if(NOT TWOVIEW_PYTHON_TEST_DEPS EQUAL 0)
+    message(STATUS "twoview: ${py} skipped (/usr/bin/python3 lacks pytest/numpy/cv2/scipy/torch)")
+    continue()
+  endif()
+  get_filename_component(name ${py} NAME_WE)
+  add_test(NAME python_${name} COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${py}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endforeach()

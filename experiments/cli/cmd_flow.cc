@@ -14,12 +14,14 @@
 #include "learned/flow/flow_matcher.h"
 #include "learned/flow/flow_metrics.h"
 #include "learned/flow/flow_sampling.h"
+#include "learned/masks/learned_confidence.h"
 
 namespace twoview::cli {
 namespace {
 
 struct FlowArgs {
   std::string image0, image1, matcher = "dis", output, visualize, gt, confidence, backward;
+  std::string confidence_model;
   double max_flow = 0;
 };
 
@@ -70,6 +72,10 @@ std::function<int()> SetupFlow(CLI::App& app) {
   app.add_option("--gt", a->gt, "ground-truth flow (.flo/.pfm/.png/.npy): report EPE");
   app.add_option("--confidence", a->confidence,
                  "write the matcher's confidence map (.pfm/.npy), when it has one");
+  app.add_option("--confidence-model", a->confidence_model,
+                 "predict the confidence with this learned model (TorchScript; 'default' = "
+                 "the shipped " + DefaultConfidenceModelPath() + "; docs/learned.md): it "
+                 "replaces the matcher's and is what --confidence writes");
   app.add_option("--backward", a->backward,
                  "also compute the backward flow (image 1 -> 0) into this file; the JSON "
                  "then reports the forward-backward consistency");
@@ -99,13 +105,13 @@ std::function<int()> SetupFlow(CLI::App& app) {
     out["width"] = image0.cols;
     out["height"] = image0.rows;
     auto t0 = std::chrono::steady_clock::now();
-    const FlowField flow = matcher->Compute(image0, image1);
+    FlowField flow = matcher->Compute(image0, image1);
     out["timings_ms"]["flow"] = MsSince(t0);
     if (flow.flow.size() != image0.size() || flow.flow.type() != CV_32FC2) {
       throw std::runtime_error("matcher " + a->matcher + " returned a flow of the wrong size");
     }
     FlowField backward;
-    if (!a->backward.empty()) {
+    if (!a->backward.empty() || !a->confidence_model.empty()) {
       t0 = std::chrono::steady_clock::now();
       backward = matcher->ComputeBackward(image0, image1);
       out["timings_ms"]["backward_flow"] = MsSince(t0);
@@ -117,6 +123,14 @@ std::function<int()> SetupFlow(CLI::App& app) {
           {"mean_error_px", n ? cv::mean(fb, known)[0] : 0.0},
           {"consistent_1px_pct", n ? 100.0 * cv::countNonZero(under1) / n : 0.0},
           {"known_pct", 100.0 * n / double(fb.total())}};
+    }
+    if (!a->confidence_model.empty()) {
+      const std::string model =
+          a->confidence_model == "default" ? DefaultConfidenceModelPath() : a->confidence_model;
+      t0 = std::chrono::steady_clock::now();
+      flow.confidence = PredictFlowConfidence(model, image0, image1, flow.flow, backward.flow);
+      out["timings_ms"]["confidence"] = MsSince(t0);
+      out["confidence_model"] = model;
     }
     std::vector<uchar> picture;
     if (!a->visualize.empty()) {

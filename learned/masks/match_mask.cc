@@ -9,6 +9,7 @@
 
 #include "learned/flow/flow_sampling.h"
 #include "learned/masks/keypoint_locations.h"
+#include "learned/masks/learned_confidence_mask.h"
 
 namespace twoview {
 namespace {
@@ -61,8 +62,11 @@ void Validate(const SpecParams& c) {
   } else if (n == "border") {
     c.CheckKeys({"px"});
     if (c.GetInt("px", kBorderPx) < 0) Bad(c, "px must be >= 0");
+  } else if (n == "learned") {
+    ValidateLearnedMask(c);
   } else {
-    Bad(c, "unknown mask '" + n + "' (known: sift, grid, none, fb, confidence, random, border)");
+    Bad(c, "unknown mask '" + n +
+               "' (known: sift, grid, none, fb, confidence, learned, random, border)");
   }
 }
 
@@ -79,6 +83,7 @@ std::string Resolved(const SpecParams& c) {
     return c.Has("top") ? "confidence:top=" + std::to_string(c.GetInt("top", 1))
                         : "confidence:tau=" + Fmt(c.GetDouble("tau", kConfidenceTau));
   }
+  if (n == "learned") return ResolvedLearnedMask(c);
   if (n == "random") {
     return "random:k=" + std::to_string(c.GetInt("k", kRandomK)) +
            ",seed=" + std::to_string(c.GetInt("seed", 0));
@@ -191,6 +196,8 @@ void Filter(const SpecParams& c, const FlowField& flow, const MaskContext& ctx,
       const float tau = static_cast<float>(c.GetDouble("tau", kConfidenceTau));
       for (size_t i = 0; i < n; ++i) keep[i] = conf[i] > tau;
     }
+  } else if (c.name == "learned") {
+    keep = LearnedMaskKeep(c, flow, ctx, cands->p);
   } else if (c.name == "random") {
     const size_t k = c.GetInt("k", kRandomK);
     if (n <= k) return;

@@ -1,0 +1,107 @@
+#include "learned/masks/learned_confidence_mask.h"
+
+#include <algorithm>
+#include <fstream>
+#include <limits>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
+
+#include "learned/flow/flow_sampling.h"
+#include "learned/masks/learned_confidence.h"
+
+namespace twoview {
+namespace {
+
+constexpr double kTau = 0.5;
+
+[[noreturn]] void Bad(const SpecParams& c, const std::string& why) {
+  throw std::invalid_argument("--mask component '" + c.text + "': " + why);
+}
+
+std::string ModelPath(const SpecParams& c) {
+  const auto it = c.values.find("model");
+  return it == c.values.end() ? DefaultConfidenceModelPath() : it->second;
+}
+
+// The flow 1 -> 0: given, or computed by the matcher with the images swapped.
+FlowField BackwardFlow(const MaskContext& ctx, const FlowField& flow) {
+  FlowField b;
+  if (ctx.backward) {
+    b = *ctx.backward;
+  } else if (ctx.matcher && ctx.image0 && ctx.image1) {
+    b = ctx.matcher->ComputeBackward(*ctx.image0, *ctx.image1);
+  } else {
+    throw std::invalid_argument(
+        "mask 'learned' needs a backward flow: a matcher and both images in MaskContext");
+  }
+  if (b.flow.size() != flow.flow.size() || b.flow.type() != CV_32FC2) {
+    throw std::invalid_argument("mask 'learned': the backward flow differs in size or type");
+  }
+  return b;
+}
+
+}  // namespace
+
+void ValidateLearnedMask(const SpecParams& c) {
+  c.CheckKeys({"tau", "top", "model"});
+  if (!HaveLearnedConfidence()) {
+    Bad(c, "needs libtorch: twoview was built without it (install libtorch-dev and configure "
+           "with -DTWOVIEW_WITH_TORCH=ON)");
+  }
+  if (c.Has("tau") && c.Has("top")) Bad(c, "give either tau or top, not both");
+  if (c.GetInt("top", 1) < 1) Bad(c, "top must be >= 1");
+  const double tau = c.GetDouble("tau", kTau);
+  if (!(tau >= 0 && tau < 1)) Bad(c, "tau must be in [0, 1) (a probability)");
+  const std::string model = ModelPath(c);
+  if (!std::ifstream(model).good()) Bad(c, "model file '" + model + "' cannot be read");
+}
+
+std::string ResolvedLearnedMask(const SpecParams& c) {
+  std::ostringstream s;
+  s << "learned:";
+  if (c.Has("top")) {
+    s << "top=" << c.GetInt("top", 1);
+  } else {
+    s << "tau=" << c.GetDouble("tau", kTau);
+  }
+  s << ",model=" << ModelPath(c);
+  return s.str();
+}
+
+std::vector<char> LearnedMaskKeep(const SpecParams& c, const FlowField& flow,
+                                  const MaskContext& ctx, const Vec2List& points,
+                                  std::vector<float>* probability) {
+  if (!ctx.image0 || !ctx.image1 || ctx.image0->empty() || ctx.image1->empty()) {
+    throw std::invalid_argument("mask 'learned' needs both images (MaskContext::image0/1)");
+  }
+  if (ctx.image0->size() != flow.flow.size() || ctx.image1->size() != flow.flow.size()) {
+    throw std::invalid_argument("mask 'learned': the images and the flow differ in size");
+  }
+  const FlowField backward = BackwardFlow(ctx, flow);
+  const cv::Mat prob =
+      PredictFlowConfidence(ModelPath(c), *ctx.image0, *ctx.image1, flow.flow, backward.flow);
+  const size_t n = points.size();
+  constexpr float kNone = -std::numeric_limits<float>::infinity();
+  std::vector<float> p(n);
+  for (size_t i = 0; i < n; ++i) {
+    float v;
+    p[i] = BilinearAt(prob, points[i].x(), points[i].y(), &v) ? v : kNone;
+  }
+  std::vector<char> keep(n, 0);
+  if (c.Has("top")) {
+    const size_t k = std::min<size_t>(c.GetInt("top", 1), n);
+    std::vector<size_t> idx(n);
+    std::iota(idx.begin(), idx.end(), 0);
+    // Ties keep the source's order, so the result does not depend on the sort.
+    std::stable_sort(idx.begin(), idx.end(), [&](size_t a, size_t b) { return p[a] > p[b]; });
+    for (size_t r = 0; r < k; ++r) keep[idx[r]] = p[idx[r]] > kNone;
+  } else {
+    const float tau = static_cast<float>(c.GetDouble("tau", kTau));
+    for (size_t i = 0; i < n; ++i) keep[i] = p[i] > tau;
+  }
+  if (probability) *probability = std::move(p);
+  return keep;
+}
+
+}  // namespace twoview
