@@ -1,7 +1,8 @@
 # The two set-up commands of the README:
 #   make demo   install what is missing, build, run `twoview pose` then `twoview depth` on the shipped pair
 #   make test   install what is missing, build, run every test (ctest)
-# Other targets: deps, build, bench, clean. TORCH=0 skips the optional libtorch packages.
+# Other targets: deps, build, bench, clean, train-confidence (docs/learned.md). TORCH=0 skips
+# the optional libtorch packages.
 
 BUILD_DIR ?= build
 JOBS ?= 2
@@ -21,7 +22,7 @@ export CCACHE_BASEDIR := $(CURDIR)
 SAMPLE := data/sample/tum_fr3
 TWOVIEW := $(BUILD_DIR)/bin/twoview
 
-.PHONY: all deps configure build demo test bench clean
+.PHONY: all deps configure build demo test bench clean train-confidence
 
 all: build
 
@@ -52,6 +53,12 @@ test: build
 
 bench: build
 	@for b in $(BUILD_DIR)/bin/bench_*; do echo "== $$b"; $$b; done
+
+# Renders the training pairs, trains the learned match confidence on 2 cores and exports it
+# with its log and the C++/Python agreement fixture (docs/learned.md).
+train-confidence:
+	/usr/bin/python3 learned/confidence/train.py --work $(BUILD_DIR)/confidence \
+	  --output data/models/confidence_dis.pt --log data/models/confidence_dis.log
 
 clean:
 	rm -rf $(BUILD_DIR)

@@ -74,8 +74,8 @@ std::function<int()> SetupFlow(CLI::App& app) {
                  "write the matcher's confidence map (.pfm/.npy), when it has one");
   app.add_option("--confidence-model", a->confidence_model,
                  "predict the confidence with this learned model (TorchScript; 'default' = "
-                 "the shipped " + DefaultConfidenceModelPath() + "; docs/learned.md): it "
-                 "replaces the matcher's and is what --confidence writes");
+                 "the shipped data/models/confidence_dis.pt; docs/learned.md): it replaces "
+                 "the matcher's and is what --confidence writes");
   app.add_option("--backward", a->backward,
                  "also compute the backward flow (image 1 -> 0) into this file; the JSON "
                  "then reports the forward-backward consistency");

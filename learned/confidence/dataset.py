@@ -12,6 +12,7 @@ point is visible in image 1), with a JSON file describing it:
         --first-seed 0 --count 400 --jobs 2
 """
 import argparse
+import hashlib
 import json
 import multiprocessing
 import os
@@ -27,6 +28,16 @@ from render import render_pair
 
 CORRECT, VISIBLE = 1, 2
 THRESHOLD_PX = 1.0
+
+
+def code_version():
+    """Hash of the files that determine a generated set (renderer, features, labels)."""
+    h = hashlib.sha256()
+    here = os.path.dirname(os.path.abspath(__file__))
+    for name in ("render.py", "scene.py", "textures.py", "model.py", "dataset.py"):
+        with open(os.path.join(here, name), "rb") as f:
+            h.update(f.read())
+    return h.hexdigest()[:16]
 
 
 def dis_flows(image0, image1):
@@ -89,7 +100,8 @@ def generate(out, first_seed, count, width, height, jobs, log=print):
     full.flush(), half.flush(), flags.flush()
     info = {"first_seed": first_seed, "count": count, "width": width, "height": height,
             "full_features": FULL_FEATURES, "half_features": HALF_FEATURES,
-            "threshold_px": THRESHOLD_PX, "seconds": time.time() - t0, "pairs": meta}
+            "threshold_px": THRESHOLD_PX, "code": code_version(),
+            "seconds": time.time() - t0, "pairs": meta}
     with open(os.path.join(out, "info.json"), "w") as fh:
         json.dump(info, fh, indent=1)
     return info

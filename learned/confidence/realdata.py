@@ -117,3 +117,26 @@ def tum_clip(clip_dir, groundtruth=None, gaps=TUM_CLIP_GAPS, max_dt=0.02):
             gt, known = flow_from_depth(z, TUM_FR3_K, np.linalg.inv(T1) @ T0)
             yield {"name": f"{s0:.6f}__{s1:.6f}", "gap": gap, "image0": gray(im0),
                    "image1": gray(im1), "gt": gt, "known": known}
+
+
+# Middlebury stereo scenes used only to check design choices (never for training, and not an
+# evaluation set of the confidence): Venus is left out because the Middlebury flow set has a
+# Venus pair too. (folder, left, right, disparity, divisor)
+STEREO_SCENES = (("tsukuba", "im3.png", "im4.png", "disp3.pgm", 16.0),
+                 ("teddy", "im2.png", "im6.png", "disp2.png", 4.0))
+
+
+def middlebury_stereo(root):
+    """Rectified pairs as flow: left -> right is (-d, 0); known where the disparity is."""
+    for name, left, right, disp, div in STEREO_SCENES:
+        d = os.path.join(root, name)
+        if not os.path.isdir(d):
+            continue
+        disp_img = cv2.imread(os.path.join(d, disp), cv2.IMREAD_UNCHANGED).astype(np.float32)
+        if disp_img.ndim == 3:
+            disp_img = disp_img[..., 0]
+        known = disp_img > 0
+        gt = np.stack([-disp_img / div, np.zeros_like(disp_img)], -1)
+        yield {"name": name, "image0": gray(os.path.join(d, left)),
+               "image1": gray(os.path.join(d, right)), "gt": gt.astype(np.float32),
+               "known": known}

@@ -3,7 +3,8 @@
 A scene is a textured room (or, for the planar kind, one large tilted plane) with random
 rectangles, boxes and a height-field terrain floor, lit by one directional light. Camera 1
 moves by one of the five motion kinds of twoview's synthetic scenes
-(geometry/synthetic/synthetic_scene.h): general, forward, sideways, planar, rotation.
+(geometry/synthetic/synthetic_scene.h): general, forward, sideways, planar, rotation; in some
+scenes a few objects also move on their own (as in Middlebury's flow pairs).
 Both images are ray-cast at the pixel centres with textures band-limited to the pixel
 footprint; then each image gets its own exposure (gain, gamma, bias, vignetting, a smooth
 illumination change), blur, noise, 8-bit quantization and sometimes JPEG compression.
@@ -98,10 +99,10 @@ def _in_view(rng, depth):
 
 def make_motion(rng, kind, depth):
     """cam1_from_cam0 (R, t) for a motion kind, as MakeSyntheticScene draws them, with a
-    baseline of 0.2..15 % of the scene depth and rotations up to 10 degrees (log-uniform, so
+    baseline of 0.2..10 % of the scene depth and rotations up to 8 degrees (log-uniform, so
     that small motions, as in video, are as common as large ones)."""
-    max_rot = np.radians(np.exp(rng.uniform(np.log(0.05), np.log(10.0))))
-    baseline = depth * np.exp(rng.uniform(np.log(0.002), np.log(0.15)))
+    max_rot = np.radians(np.exp(rng.uniform(np.log(0.05), np.log(8.0))))
+    baseline = depth * np.exp(rng.uniform(np.log(0.002), np.log(0.1)))
     if kind in ("general", "planar"):
         R, c1 = random_rotation(rng, max_rot), baseline * unit(rng)
     elif kind == "forward":
@@ -115,6 +116,23 @@ def make_motion(rng, kind, depth):
     else:  # rotation
         R, c1 = random_rotation(rng, max(max_rot, np.radians(1))), np.zeros(3)
     return R, -R @ c1
+
+
+def object_motions(rng, scene, depth):
+    """Independent rigid motions of some rectangles and boxes (not the room or the terrain),
+    as Middlebury's moving objects: in 40 % of the scenes each such object moves with
+    probability 1/2, rotating up to 3 degrees about its centre and translating 0.2..3 % of
+    the scene depth. Returns {surface index: (R, t)} for X -> R X + t in camera 0."""
+    motions = {}
+    if rng.random() >= 0.4:
+        return motions
+    for k, s in enumerate(scene.surfaces):
+        if not np.isfinite(s.bound()[1]) or rng.random() >= 0.5:
+            continue
+        Rm = random_rotation(rng, np.radians(3.0))
+        shift = depth * np.exp(rng.uniform(np.log(0.002), np.log(0.03))) * unit(rng)
+        motions[k] = (Rm, s.c - Rm @ s.c + shift)
+    return motions
 
 
 def cast_pixels(scene, cam, px, py, filtered=True):
@@ -131,13 +149,13 @@ def cast_pixels(scene, cam, px, py, filtered=True):
     return L, X, t, which
 
 
-def visible_from(scene, cam, X):
+def visible_from(scene, cam, X, static=True):
     """Whether points X (camera 0 coordinates) are seen by `cam`: inside its image and the
-    first hit of the ray from its centre."""
+    first hit of the ray from its centre (`scene` as at the time of `cam`'s image)."""
     x1, z1 = cam.project(X)
     inside = (z1 > 0) & (x1[:, 0] >= -0.5) & (x1[:, 0] < cam.width - 0.5)
     inside &= (x1[:, 1] >= -0.5) & (x1[:, 1] < cam.height - 0.5)
-    if not np.any(cam.center):  # pure rotation: the same rays as camera 0, nothing hides
+    if static and not np.any(cam.center):  # pure rotation, static scene: nothing hides
         return inside, x1
     v = X - cam.center
     dist = np.linalg.norm(v, axis=1)
@@ -153,10 +171,10 @@ def photometric(rng, L, shape, gain, gamma, bias):
     r2 = ((xx - w / 2) ** 2 + (yy - h / 2) ** 2) / (w * w / 4 + h * h / 4)
     img = img * (1 - rng.uniform(0, 0.35) * r2)
     field = cv2.resize(rng.normal(size=(3, 4)), (w, h), interpolation=cv2.INTER_CUBIC)
-    img = img * np.exp(rng.uniform(0, 0.12) * field)
+    img = img * np.exp(rng.uniform(0, 0.06) * field)
     img = 255.0 * np.clip(gain * img, 0, 1.2) ** gamma + bias
-    if rng.random() < 0.6:
-        img = cv2.GaussianBlur(img, (0, 0), rng.uniform(0.3, 1.5))
+    if rng.random() < 0.5:
+        img = cv2.GaussianBlur(img, (0, 0), rng.uniform(0.3, 1.2))
     if rng.random() < 0.2:  # short motion blur
         n = int(rng.integers(2, 6))
         k = np.zeros((n, n))
@@ -164,10 +182,10 @@ def photometric(rng, L, shape, gain, gamma, bias):
         k = cv2.warpAffine(k, cv2.getRotationMatrix2D((n / 2 - 0.5, n / 2 - 0.5),
                                                       rng.uniform(0, 180), 1.0), (n, n))
         img = cv2.filter2D(img, -1, k / max(k.sum(), 1e-9))
-    sigma = rng.uniform(0.3, 4.0)
+    sigma = np.exp(rng.uniform(np.log(0.2), np.log(3.0)))
     img = img + rng.normal(scale=sigma, size=img.shape) * np.sqrt(np.clip(img, 1, 255) / 128)
     img = np.clip(np.round(img), 0, 255).astype(np.uint8)
-    if rng.random() < 0.3:
+    if rng.random() < 0.2:
         ok, buf = cv2.imencode(".jpg", img, [cv2.IMWRITE_JPEG_QUALITY, int(rng.integers(60, 96))])
         img = cv2.imdecode(buf, cv2.IMREAD_GRAYSCALE)
     return img
@@ -176,7 +194,8 @@ def photometric(rng, L, shape, gain, gamma, bias):
 def render_pair(seed, width=640, height=480, kind=None, effects=True):
     """Renders one pair. Returns a dict: image0, image1 (uint8 H x W gray), flow (float32
     H x W x 2, exact 0 -> 1), visible (bool H x W), depth0 (float32, z in camera 0), K, R, t
-    (cam1_from_cam0), kind, seed, and the scene and cameras (for tests). effects=False gives
+    (cam1_from_cam0), kind, seed, moving (bool H x W, on an independently moving object),
+    motions, and the scenes at both times and the cameras (for tests). effects=False gives
     the radiance images without exposure changes, blur, noise or compression (x 255, float)."""
     rng = np.random.default_rng(seed)
     for _attempt in range(20):
@@ -190,15 +209,22 @@ def render_pair(seed, width=640, height=480, kind=None, effects=True):
         cam1 = Camera(K, R, t, width, height)
         yy, xx = np.mgrid[0:height, 0:width].astype(float)
         px, py = xx.ravel(), yy.ravel()
-        L0, X0, t0, _ = cast_pixels(scene, cam0, px, py)
+        L0, X0, t0, which0 = cast_pixels(scene, cam0, px, py)
         if not np.all(np.isfinite(t0)):
             continue
-        vis, x1 = visible_from(scene, cam1, X0)
+        motions = object_motions(rng, scene, depth) if kind_i != "planar" else {}
+        scene1 = scene.moved(motions)
+        X1 = X0.copy()  # the points at the time of image 1, in camera-0 coordinates
+        moving = np.isin(which0, list(motions))
+        for k, (Rm, tm) in motions.items():
+            sel = which0 == k
+            X1[sel] = X0[sel] @ Rm.T + tm
+        vis, x1 = visible_from(scene1, cam1, X1, static=not motions)
         flow = (x1 - np.stack([px, py], 1)).reshape(height, width, 2)
         mag = np.linalg.norm(flow, axis=2)
         if vis.mean() < 0.3 or np.median(mag) > 150:  # too little overlap / too large
             continue
-        L1, _, t1, _ = cast_pixels(scene, cam1, px, py)
+        L1, _, t1, _ = cast_pixels(scene1, cam1, px, py)
         if not np.all(np.isfinite(t1)):
             continue
         break
@@ -209,12 +235,18 @@ def render_pair(seed, width=640, height=480, kind=None, effects=True):
         gamma = rng.uniform(0.8, 1.25)
         bias = rng.uniform(-10, 10)
         image0 = photometric(rng, L0, (height, width), gain, gamma, bias)
-        image1 = photometric(rng, L1, (height, width), gain * np.exp(rng.normal(0, 0.15)),
-                             gamma * np.exp(rng.normal(0, 0.05)), bias + rng.normal(0, 5))
+        # Exposure changes between the frames: mostly small (video), sometimes large.
+        big = rng.random() < 0.2
+        image1 = photometric(rng, L1, (height, width),
+                             gain * np.exp(rng.normal(0, 0.15 if big else 0.04)),
+                             gamma * np.exp(rng.normal(0, 0.05 if big else 0.02)),
+                             bias + rng.normal(0, 5 if big else 2))
     else:
         image0 = (255 * L0).reshape(height, width)
         image1 = (255 * L1).reshape(height, width)
     return {"image0": image0, "image1": image1, "flow": flow.astype(np.float32),
-            "visible": vis.reshape(height, width), "depth0": X0[:, 2].reshape(height, width).astype(np.float32),
-            "K": K, "R": R, "t": t, "kind": kind_i, "seed": seed,
-            "scene": scene, "cam0": cam0, "cam1": cam1}
+            "visible": vis.reshape(height, width),
+            "moving": moving.reshape(height, width),
+            "depth0": X0[:, 2].reshape(height, width).astype(np.float32),
+            "K": K, "R": R, "t": t, "kind": kind_i, "seed": seed, "motions": motions,
+            "scene": scene, "scene1": scene1, "cam0": cam0, "cam1": cam1}

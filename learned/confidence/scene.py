@@ -7,6 +7,8 @@ normal at hit points X. Radiance is view-independent (Lambertian with one direct
 and an ambient term), so two cameras see the same value at the same surface point: the
 renderer's flow is exact wherever the point is visible.
 """
+import copy
+
 import numpy as np
 
 EPS = 1e-9
@@ -42,6 +44,12 @@ class Rectangle:
         ok &= np.abs(o @ self.a2 + t * proj[:, 2]) <= self.half[1]
         return np.where(ok, t, np.inf)
 
+    def moved(self, R, t):
+        """This rectangle after the rigid motion X -> R X + t (texture and lit side go along)."""
+        out = copy.copy(self)
+        out.c, out.a1, out.a2, out.n = R @ self.c + t, R @ self.a1, R @ self.a2, R @ self.n
+        return out
+
     def bound(self):
         """Bounding sphere (centre, radius); radius inf for an infinite plane."""
         return self.c, float(np.hypot(*self.half))
@@ -62,6 +70,11 @@ class Box:
         self.textures = textures  # six, one per face (-x, +x, -y, +y, -z, +z)
         self.inside = inside
         self.texture = None
+
+    def moved(self, R, t):
+        out = copy.copy(self)
+        out.c, out.R = R @ self.c + t, R @ self.R
+        return out
 
     def bound(self):
         return self.c, (np.inf if self.inside else float(np.linalg.norm(self.e)))
@@ -214,6 +227,12 @@ class Scene:
         self.surfaces = surfaces
         self.light = light_dir / np.linalg.norm(light_dir)
         self.ambient = ambient
+
+    def moved(self, motions):
+        """The scene after surfaces k move rigidly: motions = {k: (R, t)}, X -> R X + t."""
+        surfaces = [s.moved(*motions[k]) if k in motions else s
+                    for k, s in enumerate(self.surfaces)]
+        return Scene(surfaces, self.light, self.ambient)
 
     def cast(self, O, D):
         """Nearest hit distance and surface index for rays from one origin O (3,) along unit

@@ -23,6 +23,7 @@ import torch
 import torch.nn.functional as F
 
 import dataset
+import make_fixture
 from metrics import auroc
 from model import ConfidenceModel, ConfidenceNet, count_parameters
 
@@ -111,12 +112,13 @@ def load_uptime():
 
 
 def ensure_dataset(path, first_seed, count, width, height, jobs, log):
+    """Generates the set unless `path` holds one made with the same arguments and code."""
     info_path = os.path.join(path, "info.json")
     if os.path.isfile(info_path):
         with open(info_path) as f:
             info = json.load(f)
-        if (info["first_seed"], info["count"], info["width"], info["height"]) == \
-                (first_seed, count, width, height):
+        if (info["first_seed"], info["count"], info["width"], info["height"],
+                info.get("code")) == (first_seed, count, width, height, dataset.code_version()):
             log(f"dataset {path}: reusing {count} pairs")
             return dataset.load(path)[0]
     dataset.generate(path, first_seed, count, width, height, jobs, log)
@@ -137,6 +139,8 @@ def main(argv=None):
     ap.add_argument("--crop", type=int, default=256)
     ap.add_argument("--lr", type=float, default=2e-3)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--fixture", default="tests/data/confidence",
+                    help="folder of the C++/Python agreement fixture ('' = none)")
     ap.add_argument("--jobs", type=int, default=2, help="processes that render the data")
     # One torch thread: on the shared 2-core machine two OpenMP threads made a training step
     # 2.5x slower in wall time and 9x in CPU time (spinning at barriers) than one.
@@ -173,6 +177,9 @@ def main(argv=None):
     log(f"validation: {json.dumps(evaluate(net, val))}")
     export(net, a.output)
     log(f"exported {a.output} ({os.path.getsize(a.output)} bytes); total {time.time() - t0:.0f} s")
+    if a.fixture:
+        make_fixture.write(a.output, a.fixture)
+        log(f"C++/Python agreement fixture written to {a.fixture}")
     logf.close()
     os.replace(a.log + ".tmp", a.log)
 

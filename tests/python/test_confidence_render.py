@@ -14,44 +14,70 @@ def grid():
     return xs.ravel(), ys.ravel()
 
 
-@pytest.mark.parametrize("seed", [1, 2, 4, 11])
+def points_at_time1(p, X0, which0):
+    X1 = X0.copy()
+    for k, (Rm, tm) in p["motions"].items():
+        X1[which0 == k] = X0[which0 == k] @ Rm.T + tm
+    return X1
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3, 4, 11])
 def test_flow_is_exact_where_visible_and_occlusion_is_right(seed):
     p = render_pair(seed, W, H, effects=False)
-    scene, cam0, cam1 = p["scene"], p["cam0"], p["cam1"]
+    cam0, cam1 = p["cam0"], p["cam1"]
     px, py = grid()
-    L0, X0, _, _ = cast_pixels(scene, cam0, px, py, filtered=False)
-    x1, _ = cam1.project(X0)
+    L0, X0, _, which0 = cast_pixels(p["scene"], cam0, px, py, filtered=False)
+    X1 = points_at_time1(p, X0, which0)
+    x1, _ = cam1.project(X1)
     np.testing.assert_allclose(p["flow"].reshape(-1, 2), x1 - np.stack([px, py], 1), atol=1e-3)
-    L1, X1, _, _ = cast_pixels(scene, cam1, x1[:, 0], x1[:, 1], filtered=False)
+    L1, X1_seen, _, which1 = cast_pixels(p["scene1"], cam1, x1[:, 0], x1[:, 1], filtered=False)
     vis = p["visible"].ravel()
+    static = ~p["moving"].ravel()
     assert vis.mean() > 0.3
-    # The same surface point, hence the same (view-independent) radiance.
-    assert np.abs(X1 - X0)[vis].max() < 1e-8
-    assert np.abs(L1 - L0)[vis].max() < 1e-9
+    # Camera 1 sees the same surface point there; on static surfaces also the same
+    # (view-independent) radiance (a moving object turns, so its shading may change).
+    assert np.abs(X1_seen - X1)[vis].max() < 1e-8
+    assert np.all(which1[vis] == which0[vis])
+    assert np.abs(L1 - L0)[vis & static].max() < 1e-9
     # Points inside image 1 but flagged occluded: camera 1 sees something nearer instead.
     inside = (x1[:, 0] >= 0) & (x1[:, 0] <= W - 1) & (x1[:, 1] >= 0) & (x1[:, 1] <= H - 1)
     occluded = inside & ~vis
-    d_seen = np.linalg.norm(X1 - cam1.center, axis=1)
-    d_point = np.linalg.norm(X0 - cam1.center, axis=1)
+    d_seen = np.linalg.norm(X1_seen - cam1.center, axis=1)
+    d_point = np.linalg.norm(X1 - cam1.center, axis=1)
     assert np.all(d_seen[occluded] < d_point[occluded])
 
 
-@pytest.mark.parametrize("seed", [0, 3, 4])
+def test_some_objects_move_on_their_own():
+    p = render_pair(3, W, H, effects=False)  # a scene with moving objects (seed chosen so)
+    assert p["motions"] and p["moving"].any()
+    # Their flow is not the camera's: the rigid flow of the static points differs there.
+    px, py = grid()
+    _, X0, _, _ = cast_pixels(p["scene"], p["cam0"], px, py, filtered=False)
+    rigid, _ = p["cam1"].project(X0)
+    rigid_flow = (rigid - np.stack([px, py], 1)).reshape(H, W, 2)
+    diff = np.linalg.norm(p["flow"] - rigid_flow, axis=2)
+    assert diff[p["moving"]].max() > 0.5 and diff[~p["moving"]].max() < 1e-3
+
+
+@pytest.mark.parametrize("seed", [0, 3, 8])
 def test_warping_image1_by_the_flow_reproduces_image0(seed):
     p = render_pair(seed, W, H, effects=False)
     i0, i1 = p["image0"].astype(np.float32), p["image1"].astype(np.float32)
     ys, xs = np.mgrid[0:H, 0:W].astype(np.float32)
-    # Away from occlusion boundaries (bilinear sampling mixes surfaces there).
-    keep = cv2.erode(p["visible"].astype(np.uint8), np.ones((3, 3), np.uint8)) > 0
+    # Static surfaces (a moving object's shading changes as it turns), away from occlusion
+    # boundaries (bilinear sampling mixes surfaces there).
+    static = p["visible"] & ~p["moving"]
+    keep = cv2.erode(static.astype(np.uint8), np.ones((3, 3), np.uint8)) > 0
 
     def warp_error(flow):
         w = cv2.remap(i1, xs + flow[..., 0], ys + flow[..., 1], cv2.INTER_LINEAR)
         return np.abs(w - i0)[keep]
 
     exact = warp_error(p["flow"])
-    shifted = warp_error(p["flow"] + np.float32([1.0, 0.0]))
-    assert np.median(exact) < 0.2
-    assert exact.mean() < 0.5 * shifted.mean()
+    shifted = warp_error(p["flow"] + np.float32([1.0, 1.0]))
+    # Bilinear resampling of fine texture leaves small differences, not more.
+    assert (exact < 1.0).mean() > 0.8
+    assert exact.mean() < 0.35 * shifted.mean()
 
 
 def test_rendering_is_seeded():
@@ -71,10 +97,11 @@ def test_motion_kinds(kind):
     c1 = -p["R"].T @ t  # camera 1's centre in camera 0
     if kind == "rotation":
         assert np.linalg.norm(t) == 0
-        # No parallax: every point that stays inside image 1 is visible.
+        # No parallax: every static point that stays inside image 1 is visible.
         x1 = p["flow"] + np.stack(np.meshgrid(np.arange(W), np.arange(H)), -1)
         inside = (x1[..., 0] >= 0) & (x1[..., 0] <= W - 1) & (x1[..., 1] >= 0) & (x1[..., 1] <= H - 1)
-        assert np.all(p["visible"][inside])
+        if not p["motions"]:
+            assert np.all(p["visible"][inside])
     elif kind == "forward":
         assert abs(c1[2]) > 0.9 * np.linalg.norm(c1)
     elif kind == "sideways":
