@@ -102,7 +102,7 @@ void BM_PredictFlowConfidence(benchmark::State& state) {
 
 void BM_LearnedMaskAndSample(benchmark::State& state, const std::string& spec_text) {
   Data& d = Get();
-  SetLearnedConfidenceThreads(0);
+  SetLearnedConfidenceThreads(1);  // Debian's default, which the mask keeps
   const MaskSpec spec = MaskSpec::Parse(spec_text);
   MaskContext ctx;
   ctx.image0 = &d.image0;
@@ -124,7 +124,8 @@ void BM_LearnedMaskAndSample(benchmark::State& state, const std::string& spec_te
 }
 
 void Register() {
-  benchmark::RegisterBenchmark("Flow/dis", BM_DisMedium)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+  benchmark::RegisterBenchmark("Flow/dis", BM_DisMedium)
+      ->Unit(benchmark::kMillisecond)->MinTime(1.0);
   if (!HaveLearnedConfidence()) {
     std::cerr << "bench_confidence: built without libtorch; only the DIS anchor runs\n";
     return;

@@ -1,7 +1,8 @@
 """The learned confidence as a predictor of flow error on real ground truth.
 
-For each set (Middlebury flow pairs, TUM RGB-D clip pairs; rendered validation pairs as a
-reference) it computes the DIS-medium forward and backward flows, the exported model's
+For each set (Middlebury flow pairs, TUM RGB-D clip pairs; rendered validation pairs and two
+Middlebury stereo pairs, tsukuba and teddy, that were used to check design choices, as
+references) it computes the DIS-medium forward and backward flows, the exported model's
 probability and three classical predictors, and reports AUROC for the label
 |flow - ground truth| < 1 px (pooled over all pixels with ground truth) and reliability
 (expected calibration error, 10 bins). The classical predictors, as errors (lower = better):
@@ -101,8 +102,12 @@ def plot(results, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, axes = plt.subplots(1, len(results), figsize=(4.2 * len(results), 4.0))
-    for ax, res in zip(np.atleast_1d(axes), results):
+    cols = 2
+    rows = (len(results) + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(5.2 * cols, 4.6 * rows), squeeze=False)
+    for ax in axes.ravel()[len(results):]:
+        ax.axis("off")
+    for ax, res in zip(axes.ravel(), results):
         ax.plot([0, 1], [0, 1], color="0.7", lw=1)
         for k in PREDICTORS:
             rows = [r for r in res["reliability"][k] if r["count"] > 0]
@@ -130,13 +135,15 @@ def main(argv=None):
     syn = collect(model, synthetic_pairs(a.synthetic, 640, 480), stride=5)
     calib = {k: LogisticCalibration().fit(np.log1p(syn[1][k]), syn[2]) for k in PREDICTORS[1:]}
     results = [summarize("rendered (validation seeds)", *syn, calib)]
+    st = collect(model, realdata.middlebury_stereo(os.path.join(a.data, "middlebury_stereo")))
+    results.append(summarize("Middlebury stereo (design check)", *st, calib))
     mb = collect(model, realdata.middlebury_flow(os.path.join(a.data, "middlebury_flow")))
     results.append(summarize("Middlebury flow", *mb, calib))
     tum_dir = os.path.join(a.data, "tum_fr3_long_office_household", "clip_30hz_rgbd")
     tum = collect(model, realdata.tum_clip(tum_dir))
     results.append(summarize("TUM fr3 clip", *tum, calib))
     for r in results:
-        print(f"{r['set']:28s} pairs {r['pairs']:3d} correct {r['correct_rate']:.3f}  " +
+        print(f"{r['set']:34s} pairs {r['pairs']:3d} correct {r['correct_rate']:.3f}  " +
               "  ".join(f"{k} {r['auroc'][k]:.4f}/{r['ece'][k]:.3f}" for k in PREDICTORS))
     if a.json:
         with open(a.json, "w") as f:

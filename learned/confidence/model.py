@@ -22,8 +22,28 @@ FULL_FEATURES = ["photo", "fb", "outside"]  # per pixel, at full resolution
 HALF_FEATURES = ["photo", "fb", "outside", "flow_variation", "flow_residual"]  # 2x2 means
 
 
+def _pad8(x: torch.Tensor) -> torch.Tensor:
+    """Replicate the last rows / columns up to a multiple of 8 (no copy when already one)."""
+    h, w = x.shape[2], x.shape[3]
+    hp, wp = (h + 7) // 8 * 8, (w + 7) // 8 * 8
+    if hp == h and wp == w:
+        return x
+    return F.pad(x, [0, wp - w, 0, hp - h], mode="replicate")
+
+
 def _box3(x: torch.Tensor) -> torch.Tensor:
-    return F.avg_pool2d(F.pad(x, [1, 1, 1, 1], mode="replicate"), 3, 1)
+    """3 x 3 mean with replicated borders, as two 3-tap sums (cheaper than avg_pool2d)."""
+    p = F.pad(x, [1, 1, 1, 1], mode="replicate")
+    r = p[:, :, :, :-2] + p[:, :, :, 1:-1] + p[:, :, :, 2:]
+    return (r[:, :, :-2] + r[:, :, 1:-1] + r[:, :, 2:]) * (1.0 / 9.0)
+
+
+def _half(x: torch.Tensor) -> torch.Tensor:
+    """Means of 2 x 2 blocks (x padded to a multiple of 8 first); strided sums are about 2.5x
+    faster than avg_pool2d here."""
+    x = _pad8(x)
+    return (x[:, :, 0::2, 0::2] + x[:, :, 1::2, 0::2] + x[:, :, 0::2, 1::2] +
+            x[:, :, 1::2, 1::2]) * 0.25
 
 
 def _mag(v: torch.Tensor) -> torch.Tensor:
@@ -63,52 +83,39 @@ class ConfidenceFeatures(nn.Module):
                           padding_mode="border", align_corners=True)
         photo = torch.abs(gray0 - s[:, 0:1])
         fb = _mag(fwd + s[:, 1:3])
-        lim_x, lim_y = 1.0 + 1.0 / (w - 1), 1.0 + 1.0 / (h - 1)  # half a pixel outside
-        outside = ((grid[..., 0].abs() > lim_x) | (grid[..., 1].abs() > lim_y)).unsqueeze(1)
+        # Half a pixel beyond the first / last pixel centre, in grid units.
+        lim = torch.tensor([1.0 + 1.0 / (w - 1), 1.0 + 1.0 / (h - 1)], dtype=gray0.dtype,
+                           device=gray0.device)
+        outside = (grid.abs() > lim).any(dim=3).unsqueeze(1)
         full = torch.cat([torch.log1p(photo), torch.log1p(fb), outside.to(gray0.dtype)], 1)
 
-        hp, wp = (h + 7) // 8 * 8, (w + 7) // 8 * 8
-        stack = torch.cat([full, fwd], 1)
-        if hp != h or wp != w:
-            stack = F.pad(stack, [0, wp - w, 0, hp - h], mode="replicate")
-        half = F.avg_pool2d(stack, 2)
-        f = half[:, 3:5]
+        half_full = _half(full)
+        f = _half(fwd)
         variation = _grad_mag(f[:, 0:1]) + _grad_mag(f[:, 1:2])
         residual = _mag(f - _box3(f))
-        return full, torch.cat([half[:, 0:3], torch.log1p(variation), torch.log1p(residual)], 1)
-
-
-def _conv(cin: int, cout: int, stride: int = 1, dilation: int = 1) -> nn.Sequential:
-    return nn.Sequential(nn.Conv2d(cin, cout, 3, stride, dilation, dilation), nn.ReLU(inplace=True))
+        return full, torch.cat([half_full, torch.log1p(variation), torch.log1p(residual)], 1)
 
 
 class ConfidenceNet(nn.Module):
-    """Features -> logits at full resolution. A CNN from the half-resolution features to a
-    logit at 1/4 resolution (context at 1/8 with dilated convolutions: a receptive field of
-    about 250 px of the image), upsampled bilinearly, plus per-pixel linear terms of the
-    half- and full-resolution features that add the detail at each pixel. Full-resolution
-    work is kept to a few passes: at 640 x 480 it is memory-bound, not compute-bound."""
+    """Features -> logits at full resolution: a small CNN on the half-resolution features (two
+    3 x 3 convolutions of `hidden` channels, a receptive field of about 12 image pixels; 8
+    channels cost 4 ms less than 16 at 640 x 480) gives a logit that is
+    upsampled bilinearly, and a per-pixel linear term of the full-resolution features adds the
+    detail at each pixel. The context is kept small on purpose: a variant with 1/8-resolution
+    dilated context (250 px) fitted the rendered scenes better but ranked real Middlebury
+    pixels worse than the forward-backward error alone (docs/learned.md)."""
 
-    def __init__(self, width: int = 32):
+    def __init__(self, hidden: int = 8):
         super().__init__()
         c = len(HALF_FEATURES)
-        self.stem = _conv(c, 24, 2)                                        # 1/4
-        self.context = nn.Sequential(_conv(24, width, 2), _conv(width, width, 1, 1),
-                                     _conv(width, width, 1, 2), _conv(width, width, 1, 4))  # 1/8
-        self.fuse = nn.Sequential(nn.Conv2d(24 + width, 24, 1), nn.ReLU(inplace=True),
-                                  _conv(24, 16), nn.Conv2d(16, 1, 1))      # 1/4
-        self.half_pixel = nn.Conv2d(c, 1, 1)
+        self.body = nn.Sequential(nn.Conv2d(c, hidden, 3, 1, 1), nn.ReLU(inplace=True),
+                                  nn.Conv2d(hidden, hidden, 3, 1, 1), nn.ReLU(inplace=True),
+                                  nn.Conv2d(hidden, 1, 1))
         self.full_pixel = nn.Conv2d(len(FULL_FEATURES), 1, 1)
 
     def forward(self, full: torch.Tensor, half: torch.Tensor) -> torch.Tensor:
         h, w = full.shape[2], full.shape[3]
-        s = self.stem(half)
-        c = self.context(s)
-        c = F.interpolate(c, size=(s.shape[2], s.shape[3]), mode="bilinear", align_corners=False)
-        q = self.fuse(torch.cat([s, c], 1))
-        logit_half = F.interpolate(q, size=(half.shape[2], half.shape[3]), mode="bilinear",
-                                   align_corners=False) + self.half_pixel(half)
-        up = F.interpolate(logit_half, scale_factor=2.0, mode="bilinear", align_corners=False)
+        up = F.interpolate(self.body(half), scale_factor=2.0, mode="bilinear", align_corners=False)
         return up[:, :, :h, :w] + self.full_pixel(full)
 
 
@@ -122,7 +129,10 @@ class ConfidenceModel(nn.Module):
 
     def forward(self, gray0: torch.Tensor, gray1: torch.Tensor, forward: torch.Tensor,
                 backward: torch.Tensor) -> torch.Tensor:
-        known = torch.isfinite(forward).all(dim=1, keepdim=True)
+        # Known where u and v are finite: (u + v) - (u + v) is 0 there and NaN otherwise (one
+        # pass cheaper than isfinite().all()).
+        s = forward[:, 0:1] + forward[:, 1:2]
+        known = (s - s) == 0
         full, half = self.features(gray0, gray1, forward, backward)
         p = torch.sigmoid(self.net(full, half))
         return torch.where(known, p, torch.zeros_like(p))

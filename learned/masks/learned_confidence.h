@@ -25,14 +25,17 @@ bool HaveLearnedConfidence();
 // image0, image1: 8-bit gray, BGR or BGRA images of the same size; forward: CV_32FC2 flow of
 // image 0 -> 1, backward: CV_32FC2 flow 1 -> 0, both of the images' size (NaN = unknown).
 // Returns a CV_32FC1 map of probabilities in [0, 1] (0 where the forward flow is unknown).
-// The model is loaded once per path and kept (thread-safe); torch runs on all hardware
-// threads. Throws std::invalid_argument naming the model or the input that is wrong.
+// The model is loaded once per path and kept (thread-safe). Torch's thread count is left as
+// it is (Debian's default: 1; see SetLearnedConfidenceThreads). Throws std::invalid_argument
+// naming the model or the input that is wrong.
 cv::Mat PredictFlowConfidence(const std::string& model_path, const cv::Mat& image0,
                               const cv::Mat& image1, const cv::Mat& forward,
                               const cv::Mat& backward);
 
-// Torch's intra-op threads for the model (torch::set_num_threads, process-wide; 0 = every
-// hardware thread, the default). A no-op without libtorch.
+// Torch's intra-op threads (torch::set_num_threads, process-wide; 0 = every hardware thread).
+// Not set by default: the model is small and memory-bound, so a second thread gains little,
+// while on a busy machine OpenMP's spinning made 2 threads 11x slower than 1 (docs/learned.md).
+// A no-op without libtorch.
 void SetLearnedConfidenceThreads(int threads);
 
 }  // namespace twoview

@@ -93,8 +93,10 @@ std::vector<char> LearnedMaskKeep(const SpecParams& c, const FlowField& flow,
     const size_t k = std::min<size_t>(c.GetInt("top", 1), n);
     std::vector<size_t> idx(n);
     std::iota(idx.begin(), idx.end(), 0);
-    // Ties keep the source's order, so the result does not depend on the sort.
-    std::stable_sort(idx.begin(), idx.end(), [&](size_t a, size_t b) { return p[a] > p[b]; });
+    // A strict order (ties by position in the source), so the selection does not depend on
+    // the algorithm; nth_element is linear, a full sort of 300 k pixels cost 20 ms.
+    const auto before = [&](size_t a, size_t b) { return p[a] > p[b] || (p[a] == p[b] && a < b); };
+    if (k < n) std::nth_element(idx.begin(), idx.begin() + k, idx.end(), before);
     for (size_t r = 0; r < k; ++r) keep[idx[r]] = p[idx[r]] > kNone;
   } else {
     const float tau = static_cast<float>(c.GetDouble("tau", kTau));

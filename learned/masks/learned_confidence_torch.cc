@@ -23,8 +23,6 @@ int HardwareThreads() {
   return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
-std::once_flag threads_once;
-
 // One module per path, loaded on first use. TorchScript modules may run forward from several
 // threads at once (the study runner's workers share one).
 torch::jit::script::Module& CachedModule(const std::string& path) {
@@ -33,8 +31,6 @@ torch::jit::script::Module& CachedModule(const std::string& path) {
   std::lock_guard<std::mutex> lock(mutex);
   auto it = cache.find(path);
   if (it != cache.end()) return *it->second;
-  // Debian's libtorch defaults to one thread; unless the caller chose, use them all.
-  std::call_once(threads_once, [] { torch::set_num_threads(HardwareThreads()); });
   auto module = std::make_unique<torch::jit::script::Module>();
   try {
     *module = torch::jit::load(path, torch::kCPU);
@@ -85,7 +81,6 @@ void CheckInputs(const cv::Mat& image0, const cv::Mat& image1, const cv::Mat& fo
 }  // namespace
 
 void SetLearnedConfidenceThreads(int threads) {
-  std::call_once(threads_once, [] {});
   torch::set_num_threads(threads > 0 ? threads : HardwareThreads());
 }
 

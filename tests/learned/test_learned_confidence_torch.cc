@@ -51,7 +51,8 @@ TEST(LearnedConfidence, CppInferenceEqualsPythonOnTheFixture) {
   double max_diff = 0;
   for (int y = 0; y < p.rows; ++y) {
     for (int x = 0; x < p.cols; ++x) {
-      max_diff = std::max(max_diff, double(std::abs(p.at<float>(y, x) - f.expected.at<float>(y, x))));
+      const double d = std::abs(p.at<float>(y, x) - f.expected.at<float>(y, x));
+      max_diff = std::max(max_diff, d);
     }
   }
   EXPECT_LT(max_diff, 1e-5);
@@ -65,7 +66,8 @@ TEST(LearnedConfidence, CppInferenceEqualsPythonOnTheFixture) {
   cv::Mat c0, c1;
   cv::merge(std::vector<cv::Mat>{f.image0, f.image0, f.image0}, c0);
   cv::merge(std::vector<cv::Mat>{f.image1, f.image1, f.image1}, c1);
-  const cv::Mat pc = PredictFlowConfidence(DefaultConfidenceModelPath(), c0, c1, f.forward, f.backward);
+  const cv::Mat pc =
+      PredictFlowConfidence(DefaultConfidenceModelPath(), c0, c1, f.forward, f.backward);
   EXPECT_LT(cv::norm(pc, p, cv::NORM_INF), 1e-6);
 }
 

@@ -87,7 +87,7 @@ def test_training_on_a_tiny_set_lowers_the_loss(tmp_path):
 
 def test_gradients_match_finite_differences():
     torch.manual_seed(1)
-    net = ConfidenceNet(width=4).double()
+    net = ConfidenceNet(hidden=4).double()
     full = torch.rand(1, 3, 16, 16, dtype=torch.float64)
     half = torch.rand(1, 5, 8, 8, dtype=torch.float64, requires_grad=True)
     assert torch.autograd.gradcheck(lambda h: net(full, h).sum(), (half,), eps=1e-6, atol=1e-5)
