@@ -91,12 +91,18 @@ def generate(out, first_seed, count, width, height, jobs, log=print):
     meta = []
     t0 = time.time()
     args = [(first_seed + i, width, height) for i in range(count)]
-    with multiprocessing.get_context("fork").Pool(jobs, _worker_init) as pool:
-        for i, (f, h, fl, m) in enumerate(pool.imap(_job, args)):
+    def store(results):
+        for i, (f, h, fl, m) in enumerate(results):
             full[i], half[i], flags[i] = f, h, fl
             meta.append(m)
             if (i + 1) % max(1, count // 10) == 0 or i + 1 == count:
                 log(f"dataset {out}: {i + 1}/{count} pairs, {time.time() - t0:.0f} s")
+
+    if jobs <= 1:  # in this process (no fork after torch has started its threads)
+        store(map(_job, args))
+    else:
+        with multiprocessing.get_context("fork").Pool(jobs, _worker_init) as pool:
+            store(pool.imap(_job, args))
     full.flush(), half.flush(), flags.flush()
     info = {"first_seed": first_seed, "count": count, "width": width, "height": height,
             "full_features": FULL_FEATURES, "half_features": HALF_FEATURES,
