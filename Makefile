@@ -4,7 +4,7 @@
 #   make test-sanitize   the whole test suite built with AddressSanitizer + UBSan (build-sanitize/)
 #   make fuzz            build the libFuzzer harnesses (clang, build-fuzz/) and run each for
 #                        FUZZ_SECONDS (default 60); findings go to build-fuzz/artifacts/
-# Other targets: deps, build, bench, clean. TORCH=0 skips the optional libtorch packages.
+# Other targets: deps, build, bench, clean, train-confidence (docs/learned.md). TORCH=0 skips the optional libtorch packages.
 
 BUILD_DIR ?= build
 JOBS ?= 2
@@ -14,7 +14,8 @@ CMAKE_ARGS ?=
 PACKAGES := cmake ninja-build g++ pkg-config ccache libeigen3-dev libopengv-dev libceres-dev \
   libopencv-dev libopencv-contrib-dev colmap sqlite3 libsqlite3-dev libgtest-dev libgmock-dev \
   libbenchmark-dev nlohmann-json3-dev libcli11-dev libyaml-cpp-dev python3-matplotlib \
-  libhdf5-dev liblz4-dev libwebp-dev libhwy-dev python3-h5py python3-lz4 python3-numpy python3-opencv
+  libhdf5-dev liblz4-dev libwebp-dev libhwy-dev python3-h5py python3-lz4 python3-numpy python3-opencv \
+  python3-pytest python3-scipy pybind11-dev python3-pybind11
 ifeq ($(TORCH),1)
 PACKAGES += libtorch-dev python3-torch
 endif
@@ -30,7 +31,7 @@ FUZZ_DIR ?= build-fuzz
 FUZZ_SECONDS ?= 60
 CCACHE_LAUNCHER := $$(command -v ccache >/dev/null && echo -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 
-.PHONY: all deps configure build demo test bench clean test-sanitize fuzz
+.PHONY: all deps configure build demo test bench clean test-sanitize fuzz train-confidence
 
 all: build
 
@@ -76,6 +77,12 @@ fuzz: deps
 
 bench: build
 	@for b in $(BUILD_DIR)/bin/bench_*; do echo "== $$b"; $$b; done
+
+# Renders the training pairs, trains the learned match confidence on 2 cores and exports it
+# with its log and the C++/Python agreement fixture (docs/learned.md).
+train-confidence:
+	/usr/bin/python3 learned/confidence/train.py --work $(BUILD_DIR)/confidence \
+	  --output data/models/confidence_dis.pt --log data/models/confidence_dis.log
 
 clean:
 	rm -rf $(BUILD_DIR)

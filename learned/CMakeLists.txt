@@ -10,6 +10,9 @@ twoview_library(twoview_learned
   LINK twoview_geometry ${OpenCV_LIBS}
   PRIVATE Threads::Threads hwy::hwy)  # Highway: SIMD kernels of the plane sweep, dispatched at run time
 target_include_directories(twoview_learned SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+# The shipped learned-confidence model (docs/learned.md), found in the source tree.
+set_source_files_properties(masks/learned_confidence.cc PROPERTIES COMPILE_DEFINITIONS
+  TWOVIEW_CONFIDENCE_MODEL="${PROJECT_SOURCE_DIR}/data/models/confidence_dis.pt")
 if(TWOVIEW_HAVE_TORCH)
   set(torch_sources)
   foreach(dir ${TWOVIEW_LEARNED_DIRS})

@@ -5,3 +5,4 @@ twoview_add_test(NAME test_flow_cli SOURCES test_flow_cli.cc LINK twoview_experi
 twoview_add_test(NAME test_cli_hardening_inputs SOURCES test_cli_hardening_inputs.cc LINK twoview_experiments)
 twoview_add_test(NAME test_cli_hardening_outputs SOURCES test_cli_hardening_outputs.cc LINK twoview_experiments)
 twoview_add_test(NAME test_malformed_corpus SOURCES test_malformed_corpus.cc LINK twoview_experiments)
+twoview_add_test(NAME test_learned_confidence_cli SOURCES test_learned_confidence_cli.cc LINK twoview_experiments)

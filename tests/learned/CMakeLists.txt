@@ -10,3 +10,4 @@ twoview_add_test(NAME test_undistort SOURCES test_undistort.cc LINK twoview_lear
 twoview_add_test(NAME test_extension_points_learned SOURCES test_extension_points.cc LINK twoview_learned)
 twoview_add_test(NAME test_input_limits SOURCES test_input_limits.cc LINK twoview_learned)
 twoview_add_test(NAME test_npy_format SOURCES test_npy_format.cc LINK twoview_learned)
+twoview_add_test(NAME test_learned_confidence_torch SOURCES test_learned_confidence_torch.cc LINK twoview_learned)
