@@ -1,4 +1,4 @@
-# Plane sweep vs triangulated flow (issue 4's acceptance, the paper's depth claim) on the
+# Plane sweep vs triangulated flow (the paper's depth claim) on the
 # shared real pairs with ground-truth depth: Middlebury stereo (rectified, uncalibrated:
 # f = 1.2 x width) and pairs of the TUM fr3 30 Hz RGB-D clip 10 and 12 frames apart
 # (1.3-1.8 cm baselines). Median scaling; docs/depth.md discusses the numbers.

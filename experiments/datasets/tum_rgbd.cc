@@ -54,6 +54,33 @@ Camera TumIntrinsics(const std::string& name_or_values) {
   return Camera::FromString(name_or_values, "tum intrinsics");
 }
 
+namespace {
+
+// The ground truth: the option, else groundtruth.txt here or in the parent folder.
+std::string GroundTruthPath(const TumOptions& options) {
+  const std::string& dir = options.path;
+  if (!options.groundtruth.empty()) return ResolvePath(dir, options.groundtruth);
+  for (const char* candidate : {"groundtruth.txt", "../groundtruth.txt"})
+    if (IsFile(ResolvePath(dir, candidate))) return ResolvePath(dir, candidate);
+  throw std::invalid_argument("TUM " + dir + ": no groundtruth.txt here or in the parent folder "
+                              "(set the groundtruth option)");
+}
+
+// The intrinsics: the option, else fr1/fr2/fr3 from the sequence's path.
+std::string IntrinsicsName(const TumOptions& options) {
+  if (!options.intrinsics.empty()) return options.intrinsics;
+  const std::string full = std::filesystem::absolute(options.path).string();
+  for (const char* n : {"1", "2", "3"}) {
+    if (full.find(std::string("freiburg") + n) != std::string::npos ||
+        full.find(std::string("fr") + n) != std::string::npos)
+      return std::string("fr") + n;
+  }
+  throw std::invalid_argument("TUM " + options.path + ": cannot tell fr1/fr2/fr3 from the path; set the "
+                              "intrinsics option (fr1|fr2|fr3|fx,fy,cx,cy)");
+}
+
+}  // namespace
+
 std::vector<DatasetPair> ReadTumRgbd(const TumOptions& options) {
   const std::string& dir = options.path;
   if (!IsDirectory(dir)) throw std::invalid_argument("TUM sequence folder " + dir + " does not exist");
@@ -65,35 +92,8 @@ std::vector<DatasetPair> ReadTumRgbd(const TumOptions& options) {
   } else if (options.depth != "none") {
     depth_list = ResolvePath(dir, options.depth);
   }
-  std::string gt_path;
-  if (!options.groundtruth.empty()) {
-    gt_path = ResolvePath(dir, options.groundtruth);
-  } else {
-    for (const char* candidate : {"groundtruth.txt", "../groundtruth.txt"}) {
-      if (IsFile(ResolvePath(dir, candidate))) {
-        gt_path = ResolvePath(dir, candidate);
-        break;
-      }
-    }
-    if (gt_path.empty())
-      throw std::invalid_argument("TUM " + dir + ": no groundtruth.txt here or in the parent folder "
-                                  "(set the groundtruth option)");
-  }
-  std::string intrinsics = options.intrinsics;
-  if (intrinsics.empty()) {
-    const std::string full = std::filesystem::absolute(dir).string();
-    for (const char* n : {"1", "2", "3"}) {
-      if (full.find(std::string("freiburg") + n) != std::string::npos ||
-          full.find(std::string("fr") + n) != std::string::npos) {
-        intrinsics = std::string("fr") + n;
-        break;
-      }
-    }
-    if (intrinsics.empty())
-      throw std::invalid_argument("TUM " + dir + ": cannot tell fr1/fr2/fr3 from the path; set the "
-                                  "intrinsics option (fr1|fr2|fr3|fx,fy,cx,cy)");
-  }
-  const Camera camera = TumIntrinsics(intrinsics);
+  const std::string gt_path = GroundTruthPath(options);
+  const Camera camera = TumIntrinsics(IntrinsicsName(options));
 
   const std::vector<StampedFile> rgb = ReadStampedList(rgb_list, dir);
   const std::vector<StampedFile> depth =

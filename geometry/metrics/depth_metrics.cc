@@ -69,17 +69,19 @@ DepthHoles DepthHolesFromString(const std::string& text) {
 
 const char* ToString(DepthHoles holes) { return holes == DepthHoles::kMedian ? "median" : "skip"; }
 
-DepthMetrics ComputeDepthMetrics(const float* pred, const float* gt, int width, int height,
-                                 const DepthEvalOptions& o) {
-  if (width <= 0 || height <= 0) throw std::invalid_argument("depth metrics: empty image");
-  if (!(o.min_depth < o.max_depth) || !(o.min_depth >= 0))
-    throw std::invalid_argument("depth metrics: need 0 <= min depth < max depth");
+namespace {
+
+// The scored pixels: ground truth in (min, max) inside the crop, paired with the unscaled
+// prediction; a hole (no positive prediction) counts with the median prediction under
+// DepthHoles::kMedian. Fills the pixel counts of `m`.
+void CollectPixels(const float* pred, const float* gt, int width, int height, const DepthEvalOptions& o,
+                   std::vector<double>* p_out, std::vector<double>* g_out, DepthMetrics* m_out) {
   int r0, r1, c0, c1;
   CropBounds(o.crop, width, height, &r0, &r1, &c0, &c1);
-
-  std::vector<double> p, g;  // valid pairs, prediction unscaled
+  std::vector<double>& p = *p_out;
+  std::vector<double>& g = *g_out;
+  DepthMetrics& m = *m_out;
   std::vector<double> hole_gt;  // valid ground truth without a prediction
-  DepthMetrics m;
   for (int r = r0; r < r1; ++r) {
     for (int c = c0; c < c1; ++c) {
       const size_t i = static_cast<size_t>(r) * width + c;
@@ -102,6 +104,18 @@ DepthMetrics ComputeDepthMetrics(const float* pred, const float* gt, int width, 
     p.insert(p.end(), hole_gt.size(), m.hole_depth);
     g.insert(g.end(), hole_gt.begin(), hole_gt.end());
   }
+}
+
+}  // namespace
+
+DepthMetrics ComputeDepthMetrics(const float* pred, const float* gt, int width, int height,
+                                 const DepthEvalOptions& o) {
+  if (width <= 0 || height <= 0) throw std::invalid_argument("depth metrics: empty image");
+  if (!(o.min_depth < o.max_depth) || !(o.min_depth >= 0))
+    throw std::invalid_argument("depth metrics: need 0 <= min depth < max depth");
+  std::vector<double> p, g;  // scored pairs, prediction unscaled
+  DepthMetrics m;
+  CollectPixels(pred, gt, width, height, o, &p, &g, &m);
   m.num_scored = m.num_valid > 0 ? static_cast<int>(p.size()) : 0;
   m.coverage = m.num_gt_valid > 0 ? static_cast<double>(m.num_valid) / m.num_gt_valid : 0;
   m.has_disparity = o.focal_baseline > 0;
