@@ -1,0 +1,117 @@
+// Shared pieces of the Python bindings: one Register* function per area (each in its own
+// file), the argument converters (numpy arrays, cameras, poses) and the generic result record.
+//
+// Conventions of every binding:
+//  - arrays are checked and converted with the GIL held, the C++ call runs without it
+//    (py::gil_scoped_release), results are converted back with it;
+//  - images and maps are read in place (zero copy) when their pixels are contiguous; point
+//    lists are copied into the library's std::vector types (a memcpy for float64 arrays);
+//  - bad input raises TypeError (wrong type or dtype) or ValueError (shape, size, NaN, an
+//    option), naming the argument; degenerate geometry is a status on the result.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <opencv2/core.hpp>
+
+#include "geometry/core/camera.h"
+#include "geometry/core/types.h"
+
+namespace twoview::python {
+
+namespace py = pybind11;
+
+void RegisterRecord(py::module_& m);
+void RegisterOptions(py::module_& m);
+void RegisterCameras(py::module_& m);
+void RegisterResults(py::module_& m);
+void RegisterEstimators(py::module_& m);
+void RegisterSolvers(py::module_& m);
+void RegisterFlows(py::module_& m);
+void RegisterMasks(py::module_& m);
+void RegisterDepth(py::module_& m);
+void RegisterPipeline(py::module_& m);
+void RegisterMetrics(py::module_& m);
+void RegisterExperiments(py::module_& m);
+void RegisterBench(py::module_& m);
+
+// ---- exceptions -------------------------------------------------------------------------
+[[noreturn]] void ThrowType(const std::string& message);   // TypeError
+[[noreturn]] void ThrowValue(const std::string& message);  // ValueError
+
+// ---- points and small matrices (copied) ---------------------------------------------------
+// An N x 2 (N x 3) array of any real dtype and layout; TypeError for other dtypes, ValueError
+// for another shape or a non-finite value, naming `name`.
+Vec2List Points2(const py::handle& obj, const std::string& name);
+Vec3List Points3(const py::handle& obj, const std::string& name);
+// A 1-D array of `n` finite numbers (n < 0: any length).
+std::vector<double> Vector(const py::handle& obj, const std::string& name, long n = -1);
+// A rows x cols array of finite numbers.
+Eigen::MatrixXd Matrix(const py::handle& obj, const std::string& name, int rows, int cols);
+Eigen::Matrix3d Matrix3(const py::handle& obj, const std::string& name);
+// Inlier flags (bool array of n) or indices (integer array) -> sorted indices.
+std::vector<int> Indices(const py::handle& obj, const std::string& name, size_t n);
+
+py::array_t<double> ToArray(const Vec2List& v);
+py::array_t<double> ToArray(const Vec3List& v);
+py::array_t<double> ToArray(const std::vector<double>& v);
+py::array_t<double> ToArray(const Eigen::MatrixXd& m);  // row-major copy, shape (rows, cols)
+py::array_t<double> ToVector(const Eigen::VectorXd& v);  // shape (n,)
+py::array_t<bool> ToBoolArray(const std::vector<char>& flags);
+
+// ---- images and maps (in place) -------------------------------------------------------------
+// An 8-bit image as OpenCV sees it: H x W gray, H x W x 1, H x W x 3 (BGR) or H x W x 4
+// (BGRA) uint8 with contiguous pixels (any row stride): a header over the array's memory.
+// float32 / float64 images with values in [0, 1] are converted to 8 bits (a copy). The array
+// memory stays alive as long as the returned HeldMat.
+struct HeldMat {
+  cv::Mat mat;
+  py::object owner;  // keeps the memory `mat` points into alive
+};
+HeldMat Image8(const py::handle& obj, const std::string& name);
+// A float map read in place when float32 with contiguous pixels (float64 is converted):
+// H x W x channels (channels == 1 also accepts H x W). ValueError names the argument.
+HeldMat FloatMap(const py::handle& obj, const std::string& name, int channels);
+// A cv::Mat as a numpy array sharing its memory (the array keeps the Mat alive). An empty Mat
+// gives None.
+py::object ToNumpy(const cv::Mat& mat);
+
+// A str or os.PathLike as a path string.
+std::string PathArg(const py::handle& obj, const std::string& name);
+
+// ---- cameras and poses ------------------------------------------------------------------------
+// A twoview.Camera, or a 3 x 3 K matrix (a PINHOLE camera of unknown size).
+Camera CameraArg(const py::handle& obj, const std::string& name);
+// A twoview.Pose, or a 4 x 4 / 3 x 4 [R | t] matrix (cam1_from_cam0).
+RelativePose PoseArg(const py::handle& obj, const std::string& name);
+py::object PoseObject(const RelativePose& pose);
+
+// ---- results ----------------------------------------------------------------------------------
+// A small read-only result object: attributes from `fields`, a repr listing them (arrays by
+// shape), pickling, `as_dict()`. `kind` is the name shown in its repr.
+py::object MakeRecord(const std::string& kind, py::dict fields);
+
+// PoseResult plus the cameras it was estimated with (for F) and the pipeline's JSON.
+struct PyPoseResult {
+  PoseResult result;
+  Camera camera0, camera1;
+  py::object json = py::none();
+};
+py::object PoseResultObject(PoseResult result, const Camera& camera0, const Camera& camera1,
+                            py::object json = py::none());
+
+// x0, x1 (N x 2 each, same N) and an optional confidence (N) as the library's matches.
+Correspondences MatchesArg(const py::handle& x0, const py::handle& x1, const py::handle& confidence);
+
+py::dict ToDict(const std::map<std::string, double>& values);
+// nlohmann-free JSON exchange: text through Python's json module.
+py::object JsonLoads(const std::string& text);
+std::string JsonDumps(const py::handle& obj);
+
+}  // namespace twoview::python

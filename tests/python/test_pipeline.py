@@ -1,0 +1,92 @@
+"""twoview.pose and twoview.depth against the built `twoview` program on the shipped pair."""
+import json
+import subprocess
+
+import cv2
+import numpy as np
+import pytest
+
+import twoview
+from conftest import SAMPLE, angle_deg
+
+INTRINSICS = (SAMPLE / "intrinsics.txt").read_text().strip()
+K = np.array([[535.4, 0, 320.1], [0, 539.2, 247.6], [0, 0, 1]])
+
+
+def cli_pose(binary, tmp_path, *flags):
+    out = tmp_path / "pose.json"
+    subprocess.run([binary, "pose", "--image0", str(SAMPLE / "rgb0.png"), "--image1", str(SAMPLE / "rgb1.png"),
+                    "--intrinsics", INTRINSICS, "--output", str(out), *flags], check=True)
+    return json.loads(out.read_text())
+
+
+@pytest.mark.parametrize("flags, kwargs", [
+    ((), {}),
+    (("--seed", "5", "--mask", "dog+fb", "--threshold-px", "0.8", "--no-refine"),
+     {"seed": 5, "mask": "dog+fb", "threshold_px": 0.8, "refine": False}),
+])
+def test_pose_is_bit_identical_to_the_cli(binary, tmp_path, flags, kwargs):
+    cli = cli_pose(binary, tmp_path, *flags)
+    image0 = cv2.imread(str(SAMPLE / "rgb0.png"))
+    image1 = cv2.imread(str(SAMPLE / "rgb1.png"))
+    camera = twoview.Camera.from_string(INTRINSICS)
+    r = twoview.pose(image0, image1, camera, camera, **kwargs)
+    assert r.status == cli["status"] == "ok"
+    # The CLI's JSON holds the doubles exactly (shortest round-trip form).
+    R = np.array(cli["cam1_from_cam0"]["R"], float)
+    t = np.array(cli["cam1_from_cam0"]["t"], float)
+    assert np.array_equal(r.R, R) and np.array_equal(r.t, t)
+    assert r.num_inliers == cli["num_inliers"] and r.num_matches == cli["num_matches"]
+    assert r.iterations == cli["ransac_iterations"]
+    assert r.json["cam1_from_cam0"] == cli["cam1_from_cam0"] and r.json["counts"] == cli["counts"]
+    assert r.json["estimator"] == cli["estimator"]
+
+
+def test_pose_with_k_paths_gray_and_ground_truth():
+    gt = twoview.Pose.read(SAMPLE / "T_0to1.txt")
+    gray0 = cv2.imread(str(SAMPLE / "rgb0.png"), cv2.IMREAD_GRAYSCALE)
+    gray1 = cv2.imread(str(SAMPLE / "rgb1.png"), cv2.IMREAD_GRAYSCALE)
+    r = twoview.pose(gray0, gray1, K, gt_pose=gt)
+    assert r.status == "ok"
+    assert angle_deg(gt.R.T @ r.R) < 1.0
+    assert r.inliers.shape == (r.num_matches,) and r.num_inliers > 500
+    from_paths = twoview.pose(SAMPLE / "rgb0.png", str(SAMPLE / "rgb1.png"), K)
+    assert from_paths.status == "ok"
+
+
+def test_pose_errors():
+    image = np.zeros((48, 64, 3), np.uint8)
+    with pytest.raises(ValueError, match="pose: unknown option 'matchr'"):
+        twoview.pose(image, image, K, matchr="dis")
+    with pytest.raises(ValueError, match="mask"):
+        twoview.pose(image, image, K, mask="nonsense")
+    with pytest.raises(ValueError, match="image1"):
+        twoview.pose(image, np.zeros((40, 64, 3), np.uint8), K)
+    with pytest.raises(TypeError, match="image0: expected uint8 or float pixels"):
+        twoview.pose(image.astype(np.int32), image, K)
+    with pytest.raises(ValueError, match="image0: pixels are not contiguous"):
+        twoview.pose(image[:, ::2], image[:, ::2], K)
+    with pytest.raises(ValueError, match="image0: float images must hold values in"):
+        twoview.pose(image.astype(np.float32) + 2, image, K)
+    with pytest.raises(ValueError, match="does not exist"):
+        twoview.pose("/nonexistent.png", image, K)
+    # a blank pair: no matches, a status and no exception
+    r = twoview.pose(image, image, K)
+    assert r.status in ("degenerate", "failed")
+
+
+def test_depth_for_the_ground_truth_pose():
+    image0 = cv2.imread(str(SAMPLE / "rgb0.png"))
+    image1 = cv2.imread(str(SAMPLE / "rgb1.png"))
+    small0, small1 = cv2.resize(image0, (160, 120)), cv2.resize(image1, (160, 120))
+    Ks = K.copy()
+    Ks[:2] *= 0.25
+    gt = twoview.Pose.read(SAMPLE / "T_0to1.txt")
+    d = twoview.depth(small0, small1, Ks, pose=gt, num_hypotheses=16)
+    assert d.depth.shape == (120, 160) and d.depth.dtype == np.float32
+    valid = np.isfinite(d.depth)
+    assert valid.mean() > 0.5
+    # an office at ~1-4 m seen over a 0.14 m baseline: depth at unit baseline about 7-30
+    assert 3 < np.median(d.depth[valid]) < 60
+    with pytest.raises(ValueError, match="method"):
+        twoview.depth(small0, small1, Ks, pose=gt, method="nope")
