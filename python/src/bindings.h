@@ -22,6 +22,7 @@
 
 #include "geometry/core/camera.h"
 #include "geometry/core/types.h"
+#include "learned/flow/flow_matcher.h"
 
 namespace twoview::python {
 
@@ -108,6 +109,11 @@ py::object PoseResultObject(PoseResult result, const Camera& camera0, const Came
 
 // x0, x1 (N x 2 each, same N) and an optional confidence (N) as the library's matches.
 Correspondences MatchesArg(const py::handle& x0, const py::handle& x1, const py::handle& confidence);
+
+// A user's flow (H x W x 2, image 0 -> 1) and optional confidence (H x W) read in place when
+// float32 and contiguous; `keep` holds the arrays they point into.
+FlowField FlowArg(const py::handle& flow, const py::handle& confidence, const std::string& name,
+                  std::vector<py::object>* keep);
 
 py::dict ToDict(const std::map<std::string, double>& values);
 // nlohmann-free JSON exchange: text through Python's json module.

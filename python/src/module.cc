@@ -12,5 +12,8 @@ PYBIND11_MODULE(_twoview, m) {
   tp::RegisterResults(m);
   tp::RegisterEstimators(m);
   tp::RegisterSolvers(m);
+  tp::RegisterFlows(m);
+  tp::RegisterMasks(m);
+  tp::RegisterDepth(m);
   tp::RegisterPipeline(m);
 }
