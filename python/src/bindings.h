@@ -40,7 +40,6 @@ void RegisterDepth(py::module_& m);
 void RegisterPipeline(py::module_& m);
 void RegisterMetrics(py::module_& m);
 void RegisterExperiments(py::module_& m);
-void RegisterBench(py::module_& m);
 
 // ---- exceptions -------------------------------------------------------------------------
 [[noreturn]] void ThrowType(const std::string& message);   // TypeError

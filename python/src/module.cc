@@ -16,4 +16,6 @@ PYBIND11_MODULE(_twoview, m) {
   tp::RegisterMasks(m);
   tp::RegisterDepth(m);
   tp::RegisterPipeline(m);
+  tp::RegisterMetrics(m);
+  tp::RegisterExperiments(m);
 }

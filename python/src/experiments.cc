@@ -1,0 +1,209 @@
+// Synthetic scenes, dataset readers (Datasets()), the study runner and report tables, and the
+// C++-side timer of the overhead benchmark (scripts/bench_python_overhead.py).
+#include <chrono>
+
+#include "bindings.h"
+#include "experiments/datasets/dataset.h"
+#include "experiments/reports/report_table.h"
+#include "experiments/studies/study_config.h"
+#include "experiments/studies/study_runner.h"
+#include "extra_tables.h"
+#include "geometry/pose/estimate_relative_pose.h"
+#include "options.h"
+
+namespace twoview::python {
+namespace {
+
+py::object SceneRecord(const SyntheticScene& s) {
+  py::dict d;
+  d["camera0"] = s.camera0;
+  d["camera1"] = s.camera1;
+  d["pose"] = PoseObject(s.gt_cam1_from_cam0);
+  d["gt_baseline"] = s.gt_baseline;
+  d["x0"] = ToArray(s.matches.x0);
+  d["x1"] = ToArray(s.matches.x1);
+  d["is_inlier"] = ToBoolArray(s.is_inlier);
+  d["points0"] = ToArray(s.points0);
+  return MakeRecord("SyntheticScene", d);
+}
+
+py::object SyntheticSceneFn(const py::object& distortion0, const py::object& distortion1, const py::kwargs& kwargs) {
+  SyntheticSceneOptions o = OptionsFrom(SyntheticSceneTable(), kwargs, "synthetic_scene");
+  if (!distortion0.is_none()) o.distortion0 = Vector(distortion0, "distortion0");
+  if (!distortion1.is_none()) o.distortion1 = Vector(distortion1, "distortion1");
+  SyntheticScene s;
+  {
+    py::gil_scoped_release release;
+    s = MakeSyntheticScene(o);
+  }
+  return SceneRecord(s);
+}
+
+const char* MapKind(GroundTruthMap::Kind k) { return ToString(k); }
+
+py::object MapRecord(const std::optional<GroundTruthMap>& m) {
+  if (!m) return py::none();
+  py::dict d;
+  d["kind"] = MapKind(m->kind);
+  d["path"] = m->path;
+  d["format"] = m->format;
+  d["scale"] = m->scale;
+  d["offset"] = m->offset;
+  d["crop"] = m->crop;
+  d["disparity_focal_baseline"] = m->disparity_focal_baseline;
+  return MakeRecord("GroundTruthMap", d);
+}
+
+py::object PairRecord(const DatasetPair& p) {
+  py::dict d;
+  d["dataset"] = p.dataset;
+  d["id"] = p.id;
+  d["image0"] = p.image0;
+  d["image1"] = p.image1;
+  d["camera0"] = p.camera0;
+  d["camera1"] = p.camera1;
+  d["intrinsics_known"] = p.intrinsics_known;
+  d["pose"] = p.cam1_from_cam0 ? PoseObject(*p.cam1_from_cam0) : py::none();
+  d["gt_baseline"] = p.gt_baseline;
+  d["gt_map0"] = MapRecord(p.gt_map0);
+  d["gt_map1"] = MapRecord(p.gt_map1);
+  d["synthetic"] = p.synthetic ? py::object(OptionsDict(SyntheticSceneTable(), *p.synthetic)) : py::none();
+  d["frame0"] = p.frame0;
+  d["frame1"] = p.frame1;
+  d["stamp0"] = p.stamp0;
+  d["stamp1"] = p.stamp1;
+  return MakeRecord("DatasetPair", d);
+}
+
+py::list LoadDatasetFn(const py::object& config, const py::object& base_dir) {
+  if (!py::isinstance<py::dict>(config))
+    ThrowType("config: expected a dict such as {'type': 'tum', 'path': ...}, got " +
+              std::string(py::str(py::type::of(config))));
+  const nlohmann::json j = nlohmann::json::parse(JsonDumps(config));
+  const std::string base = base_dir.is_none() ? "." : PathArg(base_dir, "base_dir");
+  std::vector<DatasetPair> pairs;
+  {
+    py::gil_scoped_release release;
+    pairs = LoadDataset(j, base);
+  }
+  py::list out;
+  for (const DatasetPair& p : pairs) out.append(PairRecord(p));
+  return out;
+}
+
+py::object RunStudyFn(const py::object& config_path, const py::object& output, int jobs, const std::string& shard,
+                      bool progress, bool dry_run) {
+  const StudyConfig config = LoadStudyConfig(PathArg(config_path, "config_path"));
+  StudyRunOptions o;
+  o.jobs = jobs;
+  o.shard = shard;
+  o.output = output.is_none() ? config.output : PathArg(output, "output");
+  o.progress = progress;
+  o.dry_run = dry_run;
+  if (jobs < 1) ThrowValue("jobs: must be at least 1, got " + std::to_string(jobs));
+  if (o.output.empty() && !dry_run) ThrowValue("output: the config names none; pass output=PATH");
+  StudyRunSummary s;
+  {
+    py::gil_scoped_release release;
+    s = RunStudy(config, o);
+  }
+  py::dict d;
+  d["output"] = o.output;
+  d["total"] = s.total;
+  d["skipped"] = s.skipped;
+  d["ran"] = s.ran;
+  d["not_ok"] = s.not_ok;
+  d["errors"] = s.errors;
+  return MakeRecord("StudySummary", d);
+}
+
+std::vector<std::string> Paths(const py::object& obj, const std::string& name) {
+  if (py::isinstance<py::str>(obj) || py::hasattr(obj, "__fspath__")) return {PathArg(obj, name)};
+  std::vector<std::string> out;
+  for (const auto& p : obj) out.push_back(PathArg(p, name));
+  return out;
+}
+
+py::object ReadResultsFn(const py::object& paths) {
+  py::list out;
+  for (const nlohmann::json& line : ReadResultLines(Paths(paths, "paths"))) out.append(JsonLoads(line.dump()));
+  return out;
+}
+
+std::string ReportFn(const py::object& paths, const std::string& format, const py::object& group_by,
+                     const py::object& columns, const std::string& layout) {
+  const std::vector<nlohmann::json> lines = ReadResultLines(Paths(paths, "results"));
+  ReportOptions o;
+  o.format = format;
+  o.layout = layout;
+  if (!group_by.is_none()) o.group_by = group_by.cast<std::vector<std::string>>();
+  if (!columns.is_none()) o.columns = columns.cast<std::vector<std::string>>();
+  else if (AllDepthResults(lines)) o.columns = DefaultDepthReportColumns();
+  return FormatReport(SummarizeResults(lines, o.group_by), o);
+}
+
+// Seconds per call of EstimateRelativePose timed in C++ on the same data, the other side of
+// the Python-overhead benchmark.
+std::vector<double> TimeEstimateFn(const py::object& x0, const py::object& x1, const py::object& camera0,
+                                   const py::object& camera1, int repeats, const py::kwargs& kwargs) {
+  const Correspondences m = MatchesArg(x0, x1, py::none());
+  const Camera c0 = CameraArg(camera0, "camera0"), c1 = CameraArg(camera1, "camera1");
+  const RelativePoseOptions o = OptionsFrom(RelativePoseOptions::Table(), kwargs, "_time_estimate_relative_pose");
+  std::vector<double> seconds;
+  py::gil_scoped_release release;
+  for (int i = 0; i < repeats; ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    const PoseResult r = EstimateRelativePose(c0, c1, m, o);
+    const auto stop = std::chrono::steady_clock::now();
+    if (r.num_matches < 0) throw std::logic_error("unreachable");  // keeps the call
+    seconds.push_back(std::chrono::duration<double>(stop - start).count());
+  }
+  return seconds;
+}
+
+}  // namespace
+
+void RegisterExperiments(py::module_& m) {
+  m.def("synthetic_scene", &SyntheticSceneFn, py::kw_only(), py::arg("distortion0") = py::none(),
+        py::arg("distortion1") = py::none(),
+        DocWithOptions("synthetic_scene",
+                       "synthetic_scene(*, distortion0=None, distortion1=None, **options) -> Record\n\n"
+                       "A synthetic two-view problem: camera0, camera1, pose (cam1_from_cam0, unit t), gt_baseline,\n"
+                       "x0, x1 (pixels, outliers included), is_inlier, points0 (camera 0, NaN for outliers).\n"
+                       "distortion0/1: the lens parameters of camera_model0/1 after the pinhole part.",
+                       {"synthetic_scene"}));
+  m.def(
+      "datasets",
+      [] {
+        py::list out;
+        for (const DatasetEntry& e : Datasets().entries()) {
+          py::dict d;
+          d["name"] = e.name;
+          d["help"] = e.help;
+          out.append(MakeRecord("DatasetType", d));
+        }
+        return out;
+      },
+      "The registered dataset types of load_dataset and study configs: name, help (with options).");
+  m.def("load_dataset", &LoadDatasetFn, py::arg("config"), py::arg("base_dir") = py::none(),
+        "load_dataset(config, base_dir=None) -> list of Record\n\n"
+        "The pairs of a study config's dataset entry, e.g. {'type': 'tum', 'path': ..., 'max_pairs': 5}\n"
+        "(types: datasets()): image paths, camera0/1, pose (ground truth, unit t) or None, gt_baseline,\n"
+        "gt_map0/1, frame and stamp indices. Relative paths resolve against base_dir (default '.').");
+  m.def("run_study", &RunStudyFn, py::arg("config_path"), py::arg("output") = py::none(), py::arg("jobs") = 1,
+        py::kw_only(), py::arg("shard") = "", py::arg("progress") = false, py::arg("dry_run") = false,
+        "run_study(config_path, output=None, jobs=1, *, shard='', progress=False, dry_run=False) -> Record\n\n"
+        "Runs a study config (YAML or JSON) as `twoview study` does: one JSON line per (pair, method)\n"
+        "appended to `output` (default: the config's), finished keys skipped. Returns the counts.");
+  m.def("read_results", &ReadResultsFn, py::arg("paths"),
+        "The result lines (dicts) of one or more study results files (.jsonl).");
+  m.def("report", &ReportFn, py::arg("results"), py::arg("format") = "md", py::kw_only(),
+        py::arg("group_by") = py::none(), py::arg("columns") = py::none(), py::arg("layout") = "wide",
+        "report(results, format='md', *, group_by=None, columns=None, layout='wide') -> str\n\n"
+        "The table `twoview report` prints for results files: md | latex | csv.");
+  m.def("_time_estimate_relative_pose", &TimeEstimateFn, py::arg("x0"), py::arg("x1"), py::arg("camera0"),
+        py::arg("camera1"), py::arg("repeats") = 10,
+        "Seconds per EstimateRelativePose call timed in C++ (for the overhead benchmark).");
+}
+
+}  // namespace twoview::python
