@@ -25,13 +25,12 @@ def test_registries_list_names_and_help():
     assert {"plane-sweep", "triangulate", "file"} <= {d.name for d in twoview.depth_methods()}
 
 
-# Every classical flow matcher runs on a tiny pair (model-based ones need a path).
-@pytest.mark.parametrize("name", [m.name for m in twoview.matchers() if m.type == "flow" and not m.takes_path
-                                  and m.name not in ("torchscript-cuda",)])
+# Every classical flow matcher runs on a small pair (model-based ones need a path). 160 x 120:
+# OpenCV's PCAFlow corrupts the heap on 64 x 48 images (the `twoview flow` program aborts too).
+@pytest.mark.parametrize("name", [m.name for m in twoview.matchers() if m.type == "flow" and not m.takes_path])
 def test_every_flow_matcher_gives_hxwx2_float32(name):
-    a, b = cv2.resize(SMALL0, (64, 48)), cv2.resize(SMALL1, (64, 48))
-    f = twoview.compute_flow(a, b, name)
-    assert f.flow.shape == (48, 64, 2) and f.flow.dtype == np.float32
+    f = twoview.compute_flow(SMALL0, SMALL1, name)
+    assert f.flow.shape == (120, 160, 2) and f.flow.dtype == np.float32
     assert np.isfinite(f.flow).mean() > 0.5
 
 
