@@ -2,6 +2,7 @@
 // C++-side timer of the overhead benchmark (scripts/bench_python_overhead.py).
 #include <chrono>
 
+#include "baselines/baseline.h"
 #include "bindings.h"
 #include "experiments/datasets/dataset.h"
 #include "experiments/reports/report_table.h"
@@ -185,6 +186,19 @@ void RegisterExperiments(py::module_& m) {
         return out;
       },
       "The registered dataset types of load_dataset and study configs: name, help (with options).");
+  m.def(
+      "baselines",
+      [] {
+        py::list out;
+        for (const BaselineEntry& e : Baselines().entries()) {
+          py::dict d;
+          d["name"] = e.name;
+          d["help"] = e.help;
+          out.append(MakeRecord("Baseline", d));
+        }
+        return out;
+      },
+      "The registered baselines (pose(..., baseline=NAME), `baseline:` in studies): name, help.");
   m.def("load_dataset", &LoadDatasetFn, py::arg("config"), py::arg("base_dir") = py::none(),
         "load_dataset(config, base_dir=None) -> list of Record\n\n"
         "The pairs of a study config's dataset entry, e.g. {'type': 'tum', 'path': ..., 'max_pairs': 5}\n"
