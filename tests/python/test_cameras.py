@@ -90,3 +90,18 @@ def test_pose_errors(tmp_path):
         twoview.Pose(np.eye(3), [0, 0, 0]).normalized()
     with pytest.raises(ValueError, match="missing.txt"):
         twoview.Pose.read(tmp_path / "missing.txt")
+
+
+def test_camera_files_attributes_and_quaternion(tmp_path):
+    cam = twoview.Camera("OPENCV", 640, 480, [500, 510, 320, 240, -0.1, 0.01, 0.001, 0.002])
+    assert (cam.fx, cam.fy, cam.cx, cam.cy, cam.width, cam.height) == (500, 510, 320, 240, 640, 480)
+    assert np.array_equal(cam.distortion, [-0.1, 0.01, 0.001, 0.002]) and cam.mean_focal == 505
+    cam.validate()
+    path = tmp_path / "cameras.txt"
+    twoview.Camera.write_colmap_cameras(path, {1: cam, 7: twoview.Camera.from_K(np.eye(3) * 400 + np.diag([0, 0, -399]), 8, 6)})
+    read = twoview.Camera.read_colmap_cameras(path)
+    assert set(read) == {1, 7} and read[1] == cam and read[7].fx == 400
+    (tmp_path / "K.txt").write_text("500 0 320\n0 510 240\n0 0 1\n")
+    assert twoview.Camera.read(tmp_path / "K.txt").fy == 510
+    q = twoview.Pose(rotation([0, 0, 1], 90), [0, 0, 1]).quaternion
+    assert np.allclose(q, [np.sqrt(0.5), 0, 0, np.sqrt(0.5)])

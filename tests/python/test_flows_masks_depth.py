@@ -137,3 +137,16 @@ def test_plane_sweep_and_triangulated_flow_depth(tmp_path):
         twoview.triangulate_flow(flow, KS, pose=GT, max_epipolar_px=0)
     with pytest.raises(ValueError, match="unknown depth format"):
         twoview.write_depth(tmp_path / "d.tif", tri.depth)
+
+
+def test_confidence_and_ground_truth_depth_files(tmp_path):
+    conf = np.linspace(0, 1, 12, dtype=np.float32).reshape(3, 4)
+    twoview.write_confidence(tmp_path / "c.pfm", conf)
+    assert np.array_equal(twoview.read_confidence(tmp_path / "c.pfm"), conf)
+    raw = np.array([[0, 5000], [10000, 2500]], np.uint16)  # TUM depth PNG: metres * 5000, 0 unknown
+    cv2.imwrite(str(tmp_path / "d.png"), raw)
+    depth = twoview.read_ground_truth_depth(tmp_path / "d.png", "tum-png")
+    assert np.isnan(depth[0, 0]) and np.allclose(depth[[0, 1, 1], [1, 0, 1]], [1.0, 2.0, 0.5])
+    with pytest.raises(ValueError, match="format"):
+        twoview.read_ground_truth_depth(tmp_path / "d.png", "jpeg")
+    assert twoview.FlowMatcher("dis-fast").spec == "dis-fast"
