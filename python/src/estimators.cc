@@ -93,7 +93,11 @@ py::object PolishFn(const py::object& x0, const py::object& x1, const py::object
   // The polish table plus the refinement's loss keys (refine_loss, ...), flat as elsewhere.
   PolishOptions o;
   py::kwargs own, refine;
-  for (const auto& [k, v] : kwargs) (RefineOptions::Table().Has(py::cast<std::string>(k)) && !PolishTable().Has(py::cast<std::string>(k)) ? refine : own)[k] = v;
+  for (const auto& [k, v] : kwargs) {
+    const std::string key = py::cast<std::string>(k);
+    const bool is_refine = RefineOptions::Table().Has(key) && !PolishTable().Has(key);
+    (is_refine ? refine : own)[k] = v;
+  }
   SetOptions(PolishTable(), own, &o, "polish_pose");
   SetOptions(RefineOptions::Table(), refine, &o.refine, "polish_pose");
   PolishResult r;

@@ -1,9 +1,20 @@
 // The extension module twoview._twoview; the package twoview/__init__.py re-exports it.
+#include <opencv2/core.hpp>
+
 #include "bindings.h"
 
 PYBIND11_MODULE(_twoview, m) {
   namespace tp = twoview::python;
   m.doc() = "twoview: two-view structure from motion (C++ library bindings).";
+  // std::invalid_argument (the library's bad input) becomes ValueError by pybind11's default;
+  // OpenCV's own checks (an image too small for DIS, ...) are input errors too.
+  pybind11::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const cv::Exception& e) {
+      PyErr_SetString(PyExc_ValueError, ("OpenCV rejected the input: " + e.err + " (" + e.func + ")").c_str());
+    }
+  });
   // Order matters: tables before the functions whose docstrings list them, the record and
   // the camera/pose classes before functions that return them.
   tp::RegisterRecord(m);

@@ -150,3 +150,9 @@ def test_confidence_and_ground_truth_depth_files(tmp_path):
     with pytest.raises(ValueError, match="format"):
         twoview.read_ground_truth_depth(tmp_path / "d.png", "jpeg")
     assert twoview.FlowMatcher("dis-fast").spec == "dis-fast"
+
+
+def test_opencv_input_errors_are_value_errors():
+    tiny = np.zeros((6, 6), np.uint8)
+    with pytest.raises(ValueError, match="OpenCV rejected the input"):
+        twoview.compute_flow(tiny, tiny, "dis")
