@@ -90,3 +90,17 @@ def test_depth_for_the_ground_truth_pose():
     assert 3 < np.median(d.depth[valid]) < 60
     with pytest.raises(ValueError, match="method"):
         twoview.depth(small0, small1, Ks, pose=gt, method="nope")
+
+
+def test_synth_and_solve_are_identical_to_the_cli(binary, tmp_path):
+    scene_path, out = tmp_path / "scene.json", tmp_path / "solve.json"
+    subprocess.run([binary, "synth", "--scene", "forward", "--num-points", "300", "--outlier-ratio", "0.3",
+                    "--seed", "4", "--output", str(scene_path)], check=True)
+    subprocess.run([binary, "solve", "--matches", str(scene_path), "--seed", "2", "--solver", "nister-sturm",
+                    "--output", str(out)], check=True)
+    cli_scene, cli = json.loads(scene_path.read_text()), json.loads(out.read_text())
+    s = twoview.synthetic_scene(scene="forward", num_points=300, outlier_ratio=0.3, seed=4)
+    assert np.array_equal(s.x0, np.array(cli_scene["x0"])) and np.array_equal(s.x1, np.array(cli_scene["x1"]))
+    r = twoview.estimate_relative_pose(s.x0, s.x1, s.camera0, s.camera1, seed=2, solver="nister-sturm")
+    assert np.array_equal(r.R, np.array(cli["cam1_from_cam0"]["R"])) and np.array_equal(r.t, np.array(cli["cam1_from_cam0"]["t"]))
+    assert r.num_inliers == cli["num_inliers"] and r.iterations == cli["ransac_iterations"]
