@@ -116,6 +116,7 @@ std::string PoseRepr(const RelativePose& p) {
   return s.str();
 }
 
+// One chained definition per bound member (long, but splitting it would scatter the class).
 void RegisterCamera(py::module_& m) {
   py::class_<Camera>(m, "Camera",
                      "A camera: pinhole intrinsics plus one of COLMAP's lens models (camera_models()).\n\n"
@@ -208,10 +209,10 @@ void RegisterCamera(py::module_& m) {
       .def("undistorted", &Camera::Undistorted, "The PINHOLE camera of the undistorted image (same K and size).")
       .def("to_colmap_line", &Camera::ToColmapLine, "COLMAP's line form (COLMAP's pixel convention), exact.")
       .def("validate", [](const Camera& c) { c.Validate("camera"); }, "Raises ValueError when the camera is invalid.")
-      .def("__array__", [](const Camera& c, const py::object& dtype) {
+      .def("__array__", [](const Camera& c, const py::object& dtype, const py::object&) {
         py::object K = ToArray(Eigen::MatrixXd(c.K()));
         return dtype.is_none() ? K : K.attr("astype")(dtype);
-      }, py::arg("dtype") = py::none(), "numpy.asarray(camera) is its K.")
+      }, py::arg("dtype") = py::none(), py::arg("copy") = py::none(), "numpy.asarray(camera) is its K (a new array).")
       .def("__repr__", &CameraRepr)
       .def("__eq__", [](const Camera& a, const py::object& b) {
         return py::isinstance<Camera>(b) && Equal(a, b.cast<Camera>());
@@ -243,6 +244,7 @@ void RegisterCamera(py::module_& m) {
       "The camera models (COLMAP's names, ids and parameter lists).");
 }
 
+// As RegisterCamera: one chained definition per member.
 void RegisterPose(py::module_& m) {
   py::class_<RelativePose>(m, "Pose",
                            "A rigid motion named by its direction: cam1_from_cam0 maps a point of camera 0 to\n"
@@ -299,10 +301,10 @@ void RegisterPose(py::module_& m) {
         for (Eigen::Vector3d& x : pts) x = p.R * x + p.t;
         return ToArray(pts);
       }, py::arg("X"), "R X + t for points X (N x 3).")
-      .def("__array__", [](const RelativePose& p, const py::object& dtype) {
+      .def("__array__", [](const RelativePose& p, const py::object& dtype, const py::object&) {
         py::object T = ToArray(Eigen::MatrixXd(PoseMatrix(p)));
         return dtype.is_none() ? T : T.attr("astype")(dtype);
-      }, py::arg("dtype") = py::none(), "numpy.asarray(pose) is its 4 x 4 matrix.")
+      }, py::arg("dtype") = py::none(), py::arg("copy") = py::none(), "numpy.asarray(pose) is its 4 x 4 matrix (a new array).")
       .def("__repr__", &PoseRepr)
       .def("__eq__", [](const RelativePose& a, const py::object& b) {
         if (!py::isinstance<RelativePose>(b)) return false;
