@@ -104,3 +104,15 @@ def test_synth_and_solve_are_identical_to_the_cli(binary, tmp_path):
     r = twoview.estimate_relative_pose(s.x0, s.x1, s.camera0, s.camera1, seed=2, solver="nister-sturm")
     assert np.array_equal(r.R, np.array(cli["cam1_from_cam0"]["R"])) and np.array_equal(r.t, np.array(cli["cam1_from_cam0"]["t"]))
     assert r.num_inliers == cli["num_inliers"] and r.iterations == cli["ransac_iterations"]
+
+
+def test_depth_is_identical_to_the_cli(binary, tmp_path):
+    cli = cli_pose(binary, tmp_path)
+    subprocess.run([binary, "depth", "--image0", str(SAMPLE / "rgb0.png"), "--image1", str(SAMPLE / "rgb1.png"),
+                    "--intrinsics", INTRINSICS, "--pose", str(tmp_path / "pose.json"), "--num-hypotheses", "32",
+                    "--output-dir", str(tmp_path / "depth")], check=True, stdout=subprocess.DEVNULL)
+    pose = twoview.Pose(np.array(cli["cam1_from_cam0"]["R"]), np.array(cli["cam1_from_cam0"]["t"]))
+    d = twoview.depth(cv2.imread(str(SAMPLE / "rgb0.png")), cv2.imread(str(SAMPLE / "rgb1.png")), K, pose=pose,
+                      num_hypotheses=32)
+    expected = twoview.read_depth(tmp_path / "depth" / "depth.pfm")
+    assert np.array_equal(d.depth, expected, equal_nan=True)
