@@ -88,7 +88,8 @@ std::string PathArg(const py::handle& obj, const std::string& name);
 // ---- cameras and poses ------------------------------------------------------------------------
 // A twoview.Camera, or a 3 x 3 K matrix (a PINHOLE camera of unknown size).
 Camera CameraArg(const py::handle& obj, const std::string& name);
-// A twoview.Pose, or a 4 x 4 / 3 x 4 [R | t] matrix (cam1_from_cam0).
+// A twoview.Pose, a 4 x 4 / 3 x 4 [R | t] matrix (cam1_from_cam0), or an object whose
+// `pose` attribute is a Pose (a PoseResult, a synthetic scene, a dataset pair).
 RelativePose PoseArg(const py::handle& obj, const std::string& name);
 py::object PoseObject(const RelativePose& pose);
 

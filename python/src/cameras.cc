@@ -331,6 +331,9 @@ Camera CameraArg(const py::handle& obj, const std::string& name) {
 RelativePose PoseArg(const py::handle& obj, const std::string& name) {
   if (py::isinstance<RelativePose>(obj)) return obj.cast<RelativePose>();
   if (obj.is_none()) ThrowType(name + ": expected a twoview.Pose or a 4 x 4 [R | t] matrix, got None");
+  // A result that carries a pose (PoseResult, a synthetic scene, a dataset pair) stands for it.
+  if (py::hasattr(obj, "pose") && py::isinstance<RelativePose>(obj.attr("pose")))
+    return obj.attr("pose").cast<RelativePose>();
   return FromMatrix(obj, name);
 }
 

@@ -28,7 +28,10 @@ py::object ApplyMaskFn(const py::object& image0, const py::object& image1, const
     if (bwd.flow.size() != fwd.flow.size()) ThrowValue("backward: size differs from flow");
   }
   std::unique_ptr<FlowMatcher> m;
-  if (!matcher.is_none()) m = MakeFlowMatcher(matcher.cast<std::string>());
+  if (!matcher.is_none()) {
+    if (!py::isinstance<py::str>(matcher)) ThrowType("matcher: expected a flow matcher spec (str) or None");
+    m = MakeFlowMatcher(matcher.cast<std::string>());
+  }
   MaskResult r;
   Correspondences c;
   {

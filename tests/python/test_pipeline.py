@@ -116,3 +116,16 @@ def test_depth_is_identical_to_the_cli(binary, tmp_path):
                       num_hypotheses=32)
     expected = twoview.read_depth(tmp_path / "depth" / "depth.pfm")
     assert np.array_equal(d.depth, expected, equal_nan=True)
+
+
+def test_a_result_stands_for_its_pose():
+    small0 = cv2.resize(cv2.imread(str(SAMPLE / "rgb0.png")), (160, 120))
+    small1 = cv2.resize(cv2.imread(str(SAMPLE / "rgb1.png")), (160, 120))
+    Ks = np.diag([0.25, 0.25, 1.0]) @ K
+    r = twoview.pose(SAMPLE / "rgb0.png", SAMPLE / "rgb1.png", K)  # the pose does not depend on the size
+    assert r.status == "ok"
+    a = twoview.depth(small0, small1, Ks, pose=r, num_hypotheses=8)
+    b = twoview.depth(small0, small1, Ks, pose=r.pose, num_hypotheses=8)
+    assert np.array_equal(a.depth, b.depth, equal_nan=True)
+    with pytest.raises(TypeError, match="matcher: expected a flow matcher spec"):
+        twoview.apply_mask(small0, small1, np.zeros((120, 160, 2), np.float32), "sift+fb", matcher=3)
