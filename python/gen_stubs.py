@@ -15,6 +15,7 @@ sys.path = [p for p in sys.path if os.path.abspath(p or ".") != _here]
 from twoview import _twoview as ext  # noqa: E402
 
 TYPES = {"bool": "bool", "int": "int", "float": "float", "str": "str"}
+CLASSES = {name for name, value in vars(ext).items() if inspect.isclass(value)}
 # Argument names whose type a stub can say better than pybind11's `object`.
 ARGS = {
     "x0": "ArrayLike", "x1": "ArrayLike", "x0n": "ArrayLike", "x1n": "ArrayLike", "f0": "ArrayLike",
@@ -84,6 +85,10 @@ def signature(name, doc, functions):
         out.append(f"{arg}: {typ}" + (f" = {default}" if default else ""))
     ret = {"object": "Any"}.get(ret.strip(), ret.strip())
     ret = re.sub(r"\btwoview\._twoview\.", "", ret)
+    if ret == "Any":  # functions returning py::object name their result class in the summary
+        said = [c for c in re.findall(rf"^{name}\(.*\) -> (\w+)", doc, re.M) if c in CLASSES]
+        if said:
+            ret = said[0]
     return f"def {name}({', '.join(out)}) -> {ret}: ..."
 
 
@@ -114,6 +119,13 @@ def function_stub(name, fn, functions, indent=0):
     return pad + sig + "\n"
 
 
+def property_type(prop):
+    """The return type pybind11 writes into a property getter's docstring ('(self: X) -> int')."""
+    m = re.search(r"\) -> (.+)$", (prop.fget.__doc__ or "").strip().splitlines()[0] if prop.fget.__doc__ else "")
+    typ = clean_types(m.group(1).strip()) if m else "Any"
+    return "Any" if typ == "object" else typ
+
+
 def class_stub(name, cls, functions):
     lines = [f"class {name}:"]
     if cls.__doc__:
@@ -122,7 +134,7 @@ def class_stub(name, cls, functions):
         if attr.startswith("_") and attr not in ("__init__", "__matmul__", "__getitem__", "__array__"):
             continue
         if isinstance(value, property):
-            lines.append(f"    @property\n    def {attr}(self) -> Any: ...")
+            lines.append(f"    @property\n    def {attr}(self) -> {property_type(value)}: ...")
         elif isinstance(value, staticmethod) or (callable(value) and "self" not in (value.__doc__ or "").split("\n")[0]):
             fn = getattr(cls, attr)
             lines.append("    @staticmethod")
