@@ -3,6 +3,8 @@ them, registries, records, and the package layout of the build tree."""
 import ast
 import pathlib
 import pickle
+import shutil
+import subprocess
 
 import pytest
 
@@ -73,3 +75,18 @@ def test_record_kind_and_the_cpp_timer():
         twoview._twoview._time_estimate_relative_pose(s.x0, s.x1, s.camera0, s.camera1, threshold_px=-1)
     functions = twoview._twoview._option_functions()
     assert functions["estimate_relative_pose"] == ["relative_pose"] and "pose" in functions
+
+
+@pytest.mark.skipif(shutil.which("mypy") is None, reason="mypy is not installed (Debian package mypy)")
+def test_a_type_checker_reads_the_options_from_the_stubs(tmp_path):
+    # An editor or mypy sees every option keyword: a typo is reported before the code runs.
+    script = tmp_path / "use.py"
+    script.write_text(
+        "import numpy as np\nimport twoview\n"
+        "r = twoview.estimate_relative_pose(np.zeros((9, 2)), np.zeros((9, 2)), np.eye(3), np.eye(3), seed=1)\n"
+        "status: str = r.status\n"
+        "twoview.estimate_relative_pose(np.zeros((9, 2)), np.zeros((9, 2)), np.eye(3), np.eye(3), threshold_pix=2.0)\n")
+    done = subprocess.run(["mypy", "--no-incremental", "--cache-dir", str(tmp_path / "cache"), str(script)],
+                          capture_output=True, text=True, timeout=300)
+    assert 'Unexpected keyword argument "threshold_pix"' in done.stdout and 'did you mean "threshold_px"' in done.stdout
+    assert done.stdout.count("error:") == 1, done.stdout
