@@ -11,6 +11,7 @@
 #include "geometry/solvers/homography_dlt.h"
 #include "geometry/solvers/rotation_only.h"
 #include "geometry/solvers/seven_point.h"
+#include "geometry/synthetic/minimal_problems.h"
 
 namespace twoview::python {
 namespace {
@@ -125,6 +126,33 @@ py::object PoseFromEssentialFn(const py::object& E, const py::object& x0n, const
   return py::make_tuple(PoseObject(p), in_front);
 }
 
+MinimalProblemType ProblemType(const std::string& name) {
+  std::string known;
+  for (const MinimalProblemType t : kAllMinimalProblemTypes) {
+    if (name == ToString(t)) return t;
+    known += (known.empty() ? "" : ", ") + std::string(ToString(t));
+  }
+  ThrowValue("problem: must be one of " + known + ", got '" + name + "'");
+}
+
+py::object MinimalProblemFn(const std::string& type, int num_points, uint64_t seed) {
+  const MinimalProblemType t = ProblemType(type);
+  if (num_points < 1) ThrowValue("num_points: must be at least 1, got " + std::to_string(num_points));
+  std::mt19937_64 rng(seed);
+  const MinimalProblem p = MakeMinimalProblem(t, num_points, &rng);
+  py::dict d;
+  d["pose"] = PoseObject(p.cam1_from_cam0);
+  d["camera0"] = p.camera0;
+  d["camera1"] = p.camera1;
+  d["E"] = ToArray(Eigen::MatrixXd(p.E));
+  d["F"] = ToArray(Eigen::MatrixXd(p.F));
+  d["f0"] = ToArray(p.f0);
+  d["f1"] = ToArray(p.f1);
+  d["x0"] = ToArray(p.x0);
+  d["x1"] = ToArray(p.x1);
+  return MakeRecord("MinimalProblem", d);
+}
+
 }  // namespace
 
 void RegisterSolvers(py::module_& parent) {
@@ -164,6 +192,24 @@ void RegisterSolvers(py::module_& parent) {
         "Least-squares DLT homography x1n ~ H x0n of N >= 4 normalized points; None when degenerate.");
   m.def("rotation", &RotationFn, py::arg("x0n"), py::arg("x1n"),
         "Least-squares rotation x1n ~ R x0n (pure rotation) of N >= 2 normalized points.");
+  m.def(
+      "problem_types",
+      [] {
+        std::vector<std::string> names;
+        for (const MinimalProblemType t : kAllMinimalProblemTypes) names.push_back(ToString(t));
+        return names;
+      },
+      "Names of the minimal problem types of minimal_problem().");
+  m.def("minimal_problem", &MinimalProblemFn, py::arg("problem") = "general", py::arg("num_points") = 5,
+        py::arg("seed") = 0,
+        "minimal_problem(problem='general', num_points=5, seed=0) -> Record\n\n"
+        "A random problem for the solvers (the generator of the C++ solver tests and benchmarks):\n"
+        "pose, camera0/1, the true E and F (unit Frobenius norm), bearings f0, f1 and pixels x0, x1.\n"
+        "problem: one of problem_types() (general, near_planar, small_baseline, forward, ...).");
+  m.def(
+      "distance_up_to_scale",
+      [](const py::object& A, const py::object& B) { return DistanceUpToScale(Matrix3(A, "A"), Matrix3(B, "B")); },
+      py::arg("A"), py::arg("B"), "min over the sign of ||A/|A| -/+ B/|B|||_F: how far two E's or F's differ.");
   m.def("pose_from_essential", &PoseFromEssentialFn, py::arg("E"), py::arg("x0n"), py::arg("x1n"),
         "pose_from_essential(E, x0n, x1n) -> (Pose, num_in_front): the decomposition of E with the most\n"
         "normalized points in front of both cameras.");

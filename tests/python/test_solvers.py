@@ -83,3 +83,20 @@ def test_normalized_point_solvers_and_pose_from_essential():
     h = np.column_stack([x0n, np.ones(30)]) @ H.T
     Hest = twoview.solvers.homography(x0n, h[:, :2] / h[:, 2:])
     assert np.allclose(Hest / Hest[2, 2], H, atol=1e-9)
+
+
+def test_minimal_problems_of_the_cpp_generator():
+    assert {"general", "near_planar", "forward", "noisy"} <= set(twoview.solvers.problem_types())
+    for seed in range(3):
+        p = twoview.solvers.minimal_problem("general", 5, seed=seed)
+        assert p.f0.shape == (5, 3) and p.x0.shape == (5, 2)
+        assert np.allclose(np.einsum("ij,jk,ik->i", p.f1, p.E, p.f0), 0, atol=1e-12)
+        Es = twoview.solvers.five_point(p.f0, p.f1, solver="nister-sturm")
+        assert min(twoview.solvers.distance_up_to_scale(E, p.E) for E in Es) < 1e-8
+    again = twoview.solvers.minimal_problem("general", 5, seed=2)
+    assert np.array_equal(again.f0, p.f0)
+    assert twoview.solvers.distance_up_to_scale(p.E, -3 * p.E) < 1e-12
+    with pytest.raises(ValueError, match="problem: must be one of"):
+        twoview.solvers.minimal_problem("spherical")
+    with pytest.raises(ValueError, match="num_points: must be at least 1"):
+        twoview.solvers.minimal_problem("general", 0)
