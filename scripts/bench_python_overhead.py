@@ -5,7 +5,8 @@ copies, option parsing, result conversion) against the same C++ call timed insid
 
     PYTHONPATH=build/python /usr/bin/python3 scripts/bench_python_overhead.py [--rounds 30]
 
-Prints per-call medians (ms) and the ratio Python / C++ (1.00 = no overhead), the speed-up of
+Prints per-call medians (ms) and the ratio Python / C++ (1.00 = no overhead) for the calling
+thread's CPU time (robust to other processes on the machine) and for wall time, the speed-up of
 four Python threads over one (the GIL is released around the C++ call; needs idle cores), and
 how often a Python loop ran while another thread was inside one long call.
 """
@@ -18,11 +19,12 @@ import twoview
 
 
 def python_call(scene, options):
-    start = time.perf_counter()
+    """(wall, thread CPU) seconds of one Python call, conversions included."""
+    cpu, start = time.thread_time(), time.perf_counter()
     r = twoview.estimate_relative_pose(scene.x0, scene.x1, scene.camera0, scene.camera1, **options)
-    elapsed = time.perf_counter() - start
+    wall, cpu = time.perf_counter() - start, time.thread_time() - cpu
     assert r.status == "ok"
-    return elapsed
+    return wall, cpu
 
 
 def threads_speedup(scene, options, calls=16, threads=4):
@@ -70,16 +72,21 @@ def main():
     scene = twoview.synthetic_scene(num_points=args.matches, noise_px=0.5, outlier_ratio=0.3, seed=1)
     options = {"seed": 0}
     python_call(scene, options)  # warm up (first-call allocations, page faults)
-    py, cxx = [], []
+    py = {"wall": [], "cpu": []}
+    cxx = {"wall": [], "cpu": []}
     for _ in range(args.rounds):
-        py.append(python_call(scene, options))
-        cxx.extend(twoview._twoview._time_estimate_relative_pose(scene.x0, scene.x1, scene.camera0, scene.camera1,
-                                                                 repeats=1, **options))
-    mp, mc = statistics.median(py) * 1e3, statistics.median(cxx) * 1e3
+        wall, cpu = python_call(scene, options)
+        py["wall"].append(wall)
+        py["cpu"].append(cpu)
+        c = twoview._twoview._time_estimate_relative_pose(scene.x0, scene.x1, scene.camera0, scene.camera1,
+                                                          repeats=1, **options)
+        cxx["wall"] += c["wall"]
+        cxx["cpu"] += c["cpu"]
     print(f"matches {args.matches}, rounds {args.rounds}")
-    print(f"python call  median {mp:.3f} ms")
-    print(f"C++ call     median {mc:.3f} ms")
-    print(f"ratio python / C++: {mp / mc:.4f}")
+    for clock in ("cpu", "wall"):
+        mp, mc = statistics.median(py[clock]) * 1e3, statistics.median(cxx[clock]) * 1e3
+        print(f"{clock:>4}: python call median {mp:.3f} ms, C++ call median {mc:.3f} ms, "
+              f"ratio python / C++ {mp / mc:.4f}")
     print(f"4 threads vs 1 (16 calls): speed-up {threads_speedup(scene, options):.2f}x")
     count, seconds = gil_probe()
     print(f"GIL probe: the main thread looped {count} times during a {seconds * 1e3:.0f} ms call")

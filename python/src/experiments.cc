@@ -1,5 +1,7 @@
 // Synthetic scenes, dataset readers (Datasets()), the study runner and report tables, and the
 // C++-side timer of the overhead benchmark (scripts/bench_python_overhead.py).
+#include <time.h>
+
 #include <chrono>
 
 #include "baselines/baseline.h"
@@ -143,23 +145,37 @@ std::string ReportFn(const py::object& paths, const std::string& format, const p
   return FormatReport(SummarizeResults(lines, o.group_by), o);
 }
 
-// Seconds per call of EstimateRelativePose timed in C++ on the same data, the other side of
-// the Python-overhead benchmark.
-std::vector<double> TimeEstimateFn(const py::object& x0, const py::object& x1, const py::object& camera0,
-                                   const py::object& camera1, int repeats, const py::kwargs& kwargs) {
+// Seconds per EstimateRelativePose call timed in C++ on the same data, the other side of the
+// Python-overhead benchmark: wall time and the calling thread's CPU time (robust to a loaded
+// machine; the estimator runs on the calling thread).
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+py::dict TimeEstimateFn(const py::object& x0, const py::object& x1, const py::object& camera0,
+                        const py::object& camera1, int repeats, const py::kwargs& kwargs) {
   const Correspondences m = MatchesArg(x0, x1, py::none());
   const Camera c0 = CameraArg(camera0, "camera0"), c1 = CameraArg(camera1, "camera1");
   const RelativePoseOptions o = OptionsFrom(RelativePoseOptions::Table(), kwargs, "_time_estimate_relative_pose");
-  std::vector<double> seconds;
-  py::gil_scoped_release release;
-  for (int i = 0; i < repeats; ++i) {
-    const auto start = std::chrono::steady_clock::now();
-    const PoseResult r = EstimateRelativePose(c0, c1, m, o);
-    const auto stop = std::chrono::steady_clock::now();
-    if (r.num_matches < 0) throw std::logic_error("unreachable");  // keeps the call
-    seconds.push_back(std::chrono::duration<double>(stop - start).count());
+  std::vector<double> wall, cpu;
+  {
+    py::gil_scoped_release release;
+    for (int i = 0; i < repeats; ++i) {
+      const double cpu_start = ThreadCpuSeconds();
+      const auto start = std::chrono::steady_clock::now();
+      const PoseResult r = EstimateRelativePose(c0, c1, m, o);
+      const auto stop = std::chrono::steady_clock::now();
+      cpu.push_back(ThreadCpuSeconds() - cpu_start);
+      if (r.num_matches < 0) throw std::logic_error("unreachable");  // keeps the call
+      wall.push_back(std::chrono::duration<double>(stop - start).count());
+    }
   }
-  return seconds;
+  py::dict d;
+  d["wall"] = wall;
+  d["cpu"] = cpu;
+  return d;
 }
 
 }  // namespace
@@ -217,7 +233,8 @@ void RegisterExperiments(py::module_& m) {
         "The table `twoview report` prints for results files: md | latex | csv.");
   m.def("_time_estimate_relative_pose", &TimeEstimateFn, py::arg("x0"), py::arg("x1"), py::arg("camera0"),
         py::arg("camera1"), py::arg("repeats") = 10,
-        "Seconds per EstimateRelativePose call timed in C++ (for the overhead benchmark).");
+        "{'wall': [...], 'cpu': [...]}: seconds per EstimateRelativePose call timed in C++ (wall\n"
+        "and calling-thread CPU time), for the overhead benchmark.");
 }
 
 }  // namespace twoview::python

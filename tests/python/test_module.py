@@ -70,7 +70,7 @@ def test_record_kind_and_the_cpp_timer():
     assert twoview.solvers.info()[0].kind == "Solver"
     s = twoview.synthetic_scene(num_points=200, seed=1)
     seconds = twoview._twoview._time_estimate_relative_pose(s.x0, s.x1, s.camera0, s.camera1, repeats=3, seed=0)
-    assert len(seconds) == 3 and all(t > 0 for t in seconds)
+    assert len(seconds["wall"]) == len(seconds["cpu"]) == 3 and all(t > 0 for t in seconds["wall"])
     with pytest.raises(ValueError, match="threshold_px"):
         twoview._twoview._time_estimate_relative_pose(s.x0, s.x1, s.camera0, s.camera1, threshold_px=-1)
     functions = twoview._twoview._option_functions()
