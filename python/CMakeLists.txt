@@ -55,10 +55,15 @@ install(TARGETS _twoview LIBRARY DESTINATION ${TWOVIEW_PYTHON_INSTALL_DIR}/twovi
 install(DIRECTORY ${TWOVIEW_PYTHON_DIR}/ DESTINATION ${TWOVIEW_PYTHON_INSTALL_DIR}/twoview
         FILES_MATCHING PATTERN "*.py" PATTERN "*.pyi" PATTERN "py.typed" PATTERN "__pycache__" EXCLUDE)
 
-# The pytest suites, one ctest per file, against the build tree.
+# The pytest suites of the module (the files of tests/python that import twoview), one ctest
+# per file, against the build tree.
 if(TWOVIEW_BUILD_TESTS)
   file(GLOB TWOVIEW_PYTHON_TESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/python/test_*.py)
   foreach(test ${TWOVIEW_PYTHON_TESTS})
+    file(STRINGS ${test} imports_module REGEX "^import twoview$")
+    if(NOT imports_module)
+      continue()
+    endif()
     get_filename_component(name ${test} NAME_WE)
     add_test(NAME python_${name}
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test}

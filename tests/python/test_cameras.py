@@ -4,8 +4,9 @@ import pickle
 import numpy as np
 import pytest
 
+import support  # noqa: F401  (finds the build tree's module when PYTHONPATH does not)
 import twoview
-from conftest import rotation
+from support import rotation
 
 # Parameters per model: focal(s), principal point, then small distortion terms.
 def params_of(model):

@@ -6,8 +6,9 @@ import threading
 import numpy as np
 import pytest
 
+import support  # noqa: F401  (finds the build tree's module when PYTHONPATH does not)
 import twoview
-from conftest import Problem, angle_deg, direction_error_deg
+from support import Problem, angle_deg, direction_error_deg, problem  # noqa: F401 (fixture)
 
 
 def test_recovers_the_pose_and_flags_outliers(problem):
@@ -149,7 +150,7 @@ def test_refine_relative_pose_improves_a_perturbed_pose():
 
 
 def twoview_rotation(deg):
-    from conftest import rotation
+    from support import rotation
 
     return rotation([1, 0.3, 0], deg)
 

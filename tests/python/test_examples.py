@@ -7,7 +7,12 @@ import sys
 
 import pytest
 
+import support  # noqa: F401  (finds the build tree's module when PYTHONPATH does not)
+import twoview
+
 ROOT = pathlib.Path(__file__).resolve().parents[2]
+# The folder holding the package twoview, for the scripts run in a subprocess.
+MODULE_PATH = str(pathlib.Path(twoview.__file__).resolve().parents[1])
 
 
 @pytest.mark.parametrize("script, expect", [
@@ -16,7 +21,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
     ("baseline_study.py", "opencv-ransac"),
 ])
 def test_example_runs(script, expect, tmp_path):
-    env = dict(os.environ, MPLBACKEND="Agg")
+    env = dict(os.environ, MPLBACKEND="Agg", PYTHONPATH=MODULE_PATH)
     args = [sys.executable, str(ROOT / "examples" / script)]
     if script == "baseline_study.py":
         args.append(str(tmp_path))

@@ -4,8 +4,9 @@ import cv2
 import numpy as np
 import pytest
 
+import support  # noqa: F401  (finds the build tree's module when PYTHONPATH does not)
 import twoview
-from conftest import SAMPLE
+from support import SAMPLE
 
 K = np.array([[535.4, 0, 320.1], [0, 539.2, 247.6], [0, 0, 1]])
 IMAGE0 = cv2.imread(str(SAMPLE / "rgb0.png"))

@@ -5,8 +5,9 @@ import json
 import numpy as np
 import pytest
 
+import support  # noqa: F401  (finds the build tree's module when PYTHONPATH does not)
 import twoview
-from conftest import SAMPLE, rotation
+from support import SAMPLE, rotation
 
 
 def test_pose_errors_and_auc():

@@ -1,6 +1,7 @@
 """The module itself: options tables as keyword arguments, docstrings and stubs generated from
 them, registries, records, and the package layout of the build tree."""
 import ast
+import os
 import pathlib
 import pickle
 import shutil
@@ -8,6 +9,7 @@ import subprocess
 
 import pytest
 
+import support  # noqa: F401  (finds the build tree's module when PYTHONPATH does not)
 import twoview
 
 
@@ -86,7 +88,8 @@ def test_a_type_checker_reads_the_options_from_the_stubs(tmp_path):
         "r = twoview.estimate_relative_pose(np.zeros((9, 2)), np.zeros((9, 2)), np.eye(3), np.eye(3), seed=1)\n"
         "status: str = r.status\n"
         "twoview.estimate_relative_pose(np.zeros((9, 2)), np.zeros((9, 2)), np.eye(3), np.eye(3), threshold_pix=2.0)\n")
+    env = dict(os.environ, PYTHONPATH=str(pathlib.Path(twoview.__file__).resolve().parents[1]))
     done = subprocess.run(["mypy", "--no-incremental", "--cache-dir", str(tmp_path / "cache"), str(script)],
-                          capture_output=True, text=True, timeout=300)
+                          capture_output=True, text=True, timeout=300, env=env)
     assert 'Unexpected keyword argument "threshold_pix"' in done.stdout and 'did you mean "threshold_px"' in done.stdout
     assert done.stdout.count("error:") == 1, done.stdout

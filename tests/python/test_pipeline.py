@@ -6,8 +6,9 @@ import cv2
 import numpy as np
 import pytest
 
+import support  # noqa: F401  (finds the build tree's module when PYTHONPATH does not)
 import twoview
-from conftest import SAMPLE, angle_deg
+from support import SAMPLE, angle_deg, binary  # noqa: F401 (fixture)
 
 INTRINSICS = (SAMPLE / "intrinsics.txt").read_text().strip()
 K = np.array([[535.4, 0, 320.1], [0, 539.2, 247.6], [0, 0, 1]])

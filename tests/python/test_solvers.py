@@ -3,8 +3,9 @@ minimal problems."""
 import numpy as np
 import pytest
 
+import support  # noqa: F401  (finds the build tree's module when PYTHONPATH does not)
 import twoview
-from conftest import Problem
+from support import Problem
 
 
 def essential(R, t):
