@@ -11,8 +11,7 @@ CMAKE_ARGS ?=
 PACKAGES := cmake ninja-build g++ pkg-config ccache libeigen3-dev libopengv-dev libceres-dev \
   libopencv-dev libopencv-contrib-dev colmap sqlite3 libsqlite3-dev libgtest-dev libgmock-dev \
   libbenchmark-dev nlohmann-json3-dev libcli11-dev libyaml-cpp-dev python3-matplotlib \
-  libhdf5-dev liblz4-dev libwebp-dev libhwy-dev python3-h5py python3-lz4 python3-numpy python3-opencv \
-  pybind11-dev python3-pytest
+  libhdf5-dev liblz4-dev libwebp-dev libhwy-dev python3-h5py python3-lz4 python3-numpy python3-opencv
 ifeq ($(TORCH),1)
 PACKAGES += libtorch-dev python3-torch
 endif
