@@ -155,5 +155,6 @@ def test_confidence_and_ground_truth_depth_files(tmp_path):
 
 def test_opencv_input_errors_are_value_errors():
     tiny = np.zeros((6, 6), np.uint8)
-    with pytest.raises(ValueError, match="OpenCV rejected the input"):
+    # OpenCV's own check, or the library's size check for the matcher where it runs first
+    with pytest.raises(ValueError, match="OpenCV rejected the input|needs at least"):
         twoview.compute_flow(tiny, tiny, "dis")

@@ -69,7 +69,7 @@ def test_pose_errors():
         twoview.pose(image[:, ::2], image[:, ::2], K)
     with pytest.raises(ValueError, match="image0: float images must hold values in"):
         twoview.pose(image.astype(np.float32) + 2, image, K)
-    with pytest.raises(ValueError, match="does not exist"):
+    with pytest.raises(ValueError, match="nonexistent.png"):
         twoview.pose("/nonexistent.png", image, K)
     # a blank pair: no matches, a status and no exception
     r = twoview.pose(image, image, K)
