@@ -15,7 +15,7 @@ PACKAGES := cmake ninja-build g++ pkg-config ccache libeigen3-dev libopengv-dev 
   libopencv-dev libopencv-contrib-dev colmap sqlite3 libsqlite3-dev libgtest-dev libgmock-dev \
   libbenchmark-dev nlohmann-json3-dev libcli11-dev libyaml-cpp-dev python3-matplotlib \
   libhdf5-dev liblz4-dev libwebp-dev libhwy-dev python3-h5py python3-lz4 python3-numpy python3-opencv \
-  python3-pytest python3-scipy pybind11-dev python3-pybind11
+  python3-pytest python3-scipy pybind11-dev python3-pybind11 mypy
 ifeq ($(TORCH),1)
 PACKAGES += libtorch-dev python3-torch
 endif

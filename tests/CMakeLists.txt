@@ -8,12 +8,17 @@ add_subdirectory(experiments)
 add_subdirectory(geometry)
 add_subdirectory(learned)
 
-# Python tests (pytest under /usr/bin/python3 with Debian's numpy, OpenCV, SciPy and torch),
-# one ctest per file; skipped when those modules are missing.
+# Python tests of the confidence model's training code (pytest under /usr/bin/python3 with
+# Debian's numpy, OpenCV, SciPy and torch), one ctest per file; skipped when those modules are
+# missing. The suites that `import twoview` are registered by python/CMakeLists.txt.
 execute_process(COMMAND /usr/bin/python3 -c "import pytest, numpy, cv2, scipy, torch"
                 RESULT_VARIABLE TWOVIEW_PYTHON_TEST_DEPS OUTPUT_QUIET ERROR_QUIET)
 file(GLOB TWOVIEW_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
 foreach(py ${TWOVIEW_PYTHON_TESTS})
+  file(STRINGS ${py} imports_module REGEX "^import twoview$")
+  if(imports_module)
+    continue()
+  endif()
   if(NOT TWOVIEW_PYTHON_TEST_DEPS EQUAL 0)
     message(STATUS "twoview: ${py} skipped (/usr/bin/python3 lacks pytest/numpy/cv2/scipy/torch)")
     continue()

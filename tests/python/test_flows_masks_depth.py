@@ -158,3 +158,15 @@ def test_opencv_input_errors_are_value_errors():
     # OpenCV's own check, or the library's size check for the matcher where it runs first
     with pytest.raises(ValueError, match="OpenCV rejected the input|needs at least"):
         twoview.compute_flow(tiny, tiny, "dis")
+
+
+# Images below a matcher's minimum are refused before OpenCV runs (PCAFlow corrupts the heap on
+# small images, dense RLOF allocates without bound): one ValueError naming the image.
+@pytest.mark.parametrize("name,side", [("pcaflow", 48), ("rlof", 24), ("dis", 16)])
+def test_images_below_a_matchers_minimum_are_refused(name, side):
+    small = cv2.resize(IMAGE0, (side, side))
+    with pytest.raises(ValueError, match=f"image0: .*matcher '{name}' needs at least"):
+        twoview.compute_flow(small, small, name)
+    flow = np.zeros((side, side, 2), np.float32)
+    with pytest.raises(ValueError, match="needs at least"):
+        twoview.apply_mask(small, small, flow, "grid+fb", matcher=name)
