@@ -4,10 +4,14 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <tuple>
 
 #include <opencv2/imgproc.hpp>
 
+#include "experiments/cli/camera_args.h"
 #include "experiments/cli/command.h"
+#include "experiments/io/command_json.h"
+#include "learned/image/undistort.h"
 #include "experiments/cli/common.h"
 #include "experiments/cli/option_flags.h"
 #include "experiments/pipelines/depth_outputs.h"
@@ -23,7 +27,8 @@ namespace twoview::cli {
 namespace {
 
 struct DepthArgs {
-  std::string image0, image1, intrinsics, intrinsics1, pose, output_dir;
+  std::string image0, image1, pose, output_dir, output;
+  CameraArgs cameras;
   float min_confidence = 0;
   std::unique_ptr<OptionFlags<DepthPipelineOptions>> depth_flags;
   std::unique_ptr<OptionFlags<PosePipelineOptions>> pose_flags;
@@ -32,6 +37,12 @@ struct DepthArgs {
 };
 
 nlohmann::json CameraJson(const Camera& c) { return {c.fx, c.fy, c.cx, c.cy}; }
+
+// A camera given without a size (fx,fy,cx,cy) takes its image's; undistortion needs it.
+Camera SizedLike(Camera c, const cv::Mat& image) {
+  if (c.width == 0 || c.height == 0) c.width = image.cols, c.height = image.rows;
+  return c;
+}
 
 int RunDepth(DepthArgs& a) {
   Stopwatch t_start;
@@ -44,10 +55,8 @@ int RunDepth(DepthArgs& a) {
     throw std::invalid_argument("--min-depth: must be positive, got " + std::to_string(a.depth.min_depth));
   a.depth.Validate();
   auto estimator = MakeDepthEstimator(a.depth.method);
-  Camera cam0 = Camera::FromString(a.intrinsics, "--intrinsics");
-  Camera cam1 = a.intrinsics1.empty() ? cam0 : Camera::FromString(a.intrinsics1, "--intrinsics1");
-  cam0.Validate("--intrinsics");
-  cam1.Validate("--intrinsics1");
+  Camera input_cam0, input_cam1;
+  std::tie(input_cam0, input_cam1) = ResolveCameras(a.cameras);
   std::optional<nlohmann::json> pose_file;
   RelativePose pose;
   if (!a.pose.empty()) {
@@ -59,8 +68,15 @@ int RunDepth(DepthArgs& a) {
     pose = PoseFromJson((*pose_file)["cam1_from_cam0"], "--pose " + a.pose);
     if (!(pose.t.norm() > 0)) throw std::invalid_argument("--pose " + a.pose + ": zero translation");
   }
-  cv::Mat image0 = ReadImageOrThrow(a.image0, "--image0");
-  cv::Mat image1 = ReadImageOrThrow(a.image1, "--image1");
+  // The depth path works on undistorted images (PINHOLE cameras of the same K and size); the
+  // outputs are those of the undistorted image 0.
+  const cv::Mat raw0 = ReadImageOrThrow(a.image0, "--image0"), raw1 = ReadImageOrThrow(a.image1, "--image1");
+  input_cam0 = SizedLike(input_cam0, raw0);
+  input_cam1 = SizedLike(input_cam1, raw1);
+  cv::Mat image0 = UndistortImage(raw0, input_cam0);
+  cv::Mat image1 = UndistortImage(raw1, input_cam1);
+  Camera cam0 = input_cam0.Undistorted(), cam1 = input_cam1.Undistorted();
+  const bool undistorted = input_cam0.HasDistortion() || input_cam1.HasDistortion();
   if (image0.size() != image1.size())
     throw std::invalid_argument("--image1 " + a.image1 + ": size " + std::to_string(image1.cols) + "x" +
                                 std::to_string(image1.rows) + " differs from --image0 (" +
@@ -109,6 +125,12 @@ int RunDepth(DepthArgs& a) {
   result["images"] = {{"image0", a.image0}, {"image1", a.image1}, {"width", image0.cols},
                       {"height", image0.rows}, {"scale", scale}};
   result["intrinsics"] = {{"camera0", CameraJson(cam0)}, {"camera1", CameraJson(cam1)}};
+  result["cameras"] = {{"camera0", CameraToJson(cam0)}, {"camera1", CameraToJson(cam1)}};
+  result["input_cameras"] = {{"camera0", CameraToJson(input_cam0)}, {"camera1", CameraToJson(input_cam1)}};
+  result["undistorted"] = undistorted;
+  result["outputs_for"] = undistorted ? "undistorted image 0 (camera PINHOLE, cameras.camera0)" : "image 0";
+  result["output_dir"] = a.output_dir;
+  StampCommandJson("depth", &result);
   result["units"] = "depth at unit baseline (|t| = 1)";
   timings["total"] = t_start.ElapsedMs();
   result["timings_ms"] = timings;
@@ -124,6 +146,7 @@ int RunDepth(DepthArgs& a) {
   o.min_confidence = a.min_confidence;
   o.result = result;
   WriteDepthOutputs(a.output_dir, o);
+  WriteCommandJson("depth", a.output, result);
   return 0;
 }
 
@@ -131,12 +154,12 @@ std::function<int()> SetupDepth(CLI::App& app) {
   auto a = std::make_shared<DepthArgs>();
   app.add_option("--image0", a->image0, "reference image (its depth is computed)")->required();
   app.add_option("--image1", a->image1, "second image (same size)")->required();
-  app.add_option("--intrinsics", a->intrinsics, "fx,fy,cx,cy of image 0 (and of image 1 unless --intrinsics1)")->required();
-  app.add_option("--intrinsics1", a->intrinsics1, "fx,fy,cx,cy of image 1");
+  AddCameraOptions(app, &a->cameras);
   app.add_option("--pose", a->pose, "result JSON of `twoview pose` (cam1_from_cam0); estimated when absent");
   app.add_option("--min-confidence", a->min_confidence, "leave less confident pixels out of cloud.ply and the COLMAP model")
       ->capture_default_str();
   app.add_option("--output-dir", a->output_dir, "output folder (replaced atomically)")->required();
+  app.add_option("--output", a->output, "result JSON (stdout when absent; result.json in --output-dir too)");
   a->depth_flags = std::make_unique<OptionFlags<DepthPipelineOptions>>(app, DepthPipelineOptions::Table(), "Depth");
   a->pose_flags = std::make_unique<OptionFlags<PosePipelineOptions>>(
       app, PosePipelineOptions::Table(), "Pose estimation (without --pose; --matcher also serves --refine-pose)",

@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "experiments/cli/command.h"
+#include "experiments/io/command_json.h"
 #include "experiments/pipelines/depth_pipeline.h"
 #include "experiments/io/pose_json.h"
 #include "experiments/studies/study_depth.h"
@@ -68,7 +69,7 @@ int RunEvalDepth(const EvalDepthArgs& a) {
   j["options"] = {{"scale", a.scale}, {"crop", a.crop}, {"min_depth", a.min_depth},
                   {"max_depth", a.max_depth}, {"focal_baseline", a.focal_baseline}, {"holes", a.holes}};
   j.update(metrics);
-  WriteFileAtomic(a.output, j.dump(2) + "\n");
+  WriteCommandJson("eval-depth", a.output, j);
   return m.num_valid > 0 ? 0 : 3;
 }
 

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "experiments/cli/command.h"
+#include "experiments/io/command_json.h"
 #include "experiments/io/pose_json.h"
 #include "experiments/reports/report_table.h"
 #include "experiments/studies/study_trajectory.h"
@@ -63,7 +64,7 @@ int Run(const Args& a) {
   j["num_est"] = est.size();
   j["alignment_scale"] = e.alignment_scale;
   if (a.format == "tum") j["max_dt"] = a.max_dt;
-  WriteFileAtomic(a.output, j.dump(2) + "\n");
+  WriteCommandJson("eval-trajectory", a.output, j);
   return 0;
 }
 

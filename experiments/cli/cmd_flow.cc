@@ -5,8 +5,11 @@
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "experiments/cli/command.h"
+#include "experiments/cli/flow_picture.h"
+#include "experiments/io/command_json.h"
 #include "experiments/io/pose_json.h"
 #include "experiments/pipelines/pose_pipeline.h"
 #include "learned/flow/flow_io.h"
@@ -19,7 +22,7 @@ namespace twoview::cli {
 namespace {
 
 struct FlowArgs {
-  std::string image0, image1, matcher = "dis", output, visualize, gt, confidence, backward;
+  std::string image0, image1, matcher = "dis", output, visualize, gt, confidence, backward, json;
   double max_flow = 0;
 };
 
@@ -43,6 +46,16 @@ void CheckExtension(const std::string& path, const std::string& option,
   throw std::invalid_argument(option + " " + path + ": unsupported extension (use " + list + ")");
 }
 
+// Flow to image 1 resized by 1/(sx, sy) -> flow to image 1 itself: x1 = sx (x0 + u + 0.5) - 0.5.
+void ToImage1Pixels(double sx, double sy, cv::Mat* flow) {
+  for (int y = 0; y < flow->rows; ++y)
+    for (int x = 0; x < flow->cols; ++x) {
+      cv::Vec2f& f = flow->at<cv::Vec2f>(y, x);
+      f[0] = float(sx * (x + f[0] + 0.5) - 0.5 - x);
+      f[1] = float(sy * (y + f[1] + 0.5) - 0.5 - y);
+    }
+}
+
 nlohmann::json StatsJson(const FlowErrorStats& s) {
   return {{"epe", s.epe}, {"over1_pct", s.over1_pct}, {"over3_pct", s.over3_pct},
           {"num_evaluated", s.num_evaluated}, {"num_gt_valid", s.num_gt_valid},
@@ -59,7 +72,9 @@ std::function<int()> SetupFlow(CLI::App& app) {
       ->capture_default_str();
   app.add_option("--output", a->output, "flow file: .flo, .pfm, .png (KITTI 16-bit) or .npy")
       ->required();
-  app.add_option("--visualize", a->visualize, "Middlebury colour-wheel picture (.png/.jpg)");
+  app.add_option("--visualize", a->visualize,
+                 "Middlebury colour-coded picture (.png/.jpg) with a colour-wheel legend and its saturation");
+  app.add_option("--json", a->json, "result JSON file (stdout when absent)");
   app.add_option("--max-flow", a->max_flow,
                  "flow magnitude of full saturation in the picture (default: largest)")
       ->check(CLI::NonNegativeNumber);
@@ -76,11 +91,14 @@ std::function<int()> SetupFlow(CLI::App& app) {
     CheckExtension(a->visualize, "--visualize", {".png", ".jpg", ".jpeg", ".ppm", ".bmp"});
     CheckExtension(a->confidence, "--confidence", {".pfm", ".npy"});
     const cv::Mat image0 = ReadImageOrThrow(a->image0, "--image0");
-    const cv::Mat image1 = ReadImageOrThrow(a->image1, "--image1");
-    if (image0.size() != image1.size()) {
-      throw std::invalid_argument("--image1 " + a->image1 + ": size differs from --image0 " +
-                                  a->image0);
-    }
+    const cv::Mat input1 = ReadImageOrThrow(a->image1, "--image1");
+    // Images of different sizes: the flow runs on image 1 resized to image 0's size and is
+    // mapped back to image 1's own pixels (per axis, pixel centres kept).
+    const bool resized = input1.size() != image0.size();
+    if (resized && !a->backward.empty())
+      throw std::invalid_argument("--backward " + a->backward + ": needs images of one size");
+    cv::Mat image1 = input1;
+    if (resized) cv::resize(input1, image1, image0.size(), 0, 0, cv::INTER_AREA);
     const cv::Mat gt = a->gt.empty() ? cv::Mat() : ReadFlowFile(a->gt);
     if (!gt.empty() && gt.size() != image0.size()) {
       throw std::invalid_argument("--gt " + a->gt + ": flow is " + std::to_string(gt.cols) +
@@ -90,16 +108,19 @@ std::function<int()> SetupFlow(CLI::App& app) {
     }
     auto matcher = MakeFlowMatcher(a->matcher);
     nlohmann::json out;
+    out["method"] = {{"name", matcher->Name()}, {"parameters", matcher->Parameters()}};
     out["matcher"] = matcher->Name();
     out["matcher_parameters"] = matcher->Parameters();
     out["width"] = image0.cols;
     out["height"] = image0.rows;
     Stopwatch t0;
-    const FlowField flow = matcher->Compute(image0, image1);
+    FlowField flow = matcher->Compute(image0, image1);
     out["timings_ms"]["flow"] = t0.ElapsedMs();
     if (flow.flow.size() != image0.size() || flow.flow.type() != CV_32FC2) {
       throw std::runtime_error("matcher " + a->matcher + " returned a flow of the wrong size");
     }
+    if (resized) ToImage1Pixels(double(input1.cols) / image0.cols, double(input1.rows) / image0.rows, &flow.flow);
+    out["image1_size"] = {input1.cols, input1.rows};
     FlowField backward;
     if (!a->backward.empty()) {
       t0.Restart();
@@ -117,7 +138,9 @@ std::function<int()> SetupFlow(CLI::App& app) {
     std::vector<uchar> picture;
     if (!a->visualize.empty()) {
       const std::string ext = a->visualize.substr(a->visualize.find_last_of('.'));
-      if (!cv::imencode(ext, FlowToColor(flow.flow, a->max_flow), picture)) {
+      const double saturation = FlowSaturation(flow.flow, a->max_flow);
+      out["visualize_saturation_px"] = saturation;
+      if (!cv::imencode(ext, FlowPictureWithLegend(flow.flow, saturation), picture)) {
         throw std::runtime_error("--visualize " + a->visualize + ": encoding failed");
       }
     }
@@ -142,7 +165,7 @@ std::function<int()> SetupFlow(CLI::App& app) {
         out["confidence"] = a->confidence;
       }
     }
-    std::cout << out.dump(2) << "\n";
+    WriteCommandJson("flow", a->json, out);
     return 0;
   };
 }

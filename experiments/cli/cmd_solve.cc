@@ -1,5 +1,6 @@
 // twoview solve: runs the robust estimator on the correspondences of a scene.json.
 #include "experiments/cli/command.h"
+#include "experiments/io/command_json.h"
 #include "experiments/cli/common.h"
 #include "experiments/cli/option_flags.h"
 #include "experiments/io/pose_json.h"
@@ -26,7 +27,7 @@ std::function<int()> SetupSolve(CLI::App& app) {
     // A pure-rotation ground truth has no translation direction: report only the rotation.
     nlohmann::json j = PoseResultToJson(result, gt);
     if (gt && scene.gt_cam1_from_cam0.t.norm() == 0 && j.contains("errors")) j["errors"].erase("translation_deg");
-    WriteFileAtomic(*output, j.dump(2) + "\n");
+    WriteCommandJson("solve", *output, j);
     return ReportPoseStatus(result, *matches);
   };
 }

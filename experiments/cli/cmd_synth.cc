@@ -1,5 +1,6 @@
 // twoview synth: writes a synthetic two-view problem (scene.json) for `twoview solve`.
 #include "experiments/cli/command.h"
+#include "experiments/io/command_json.h"
 #include "experiments/io/pose_json.h"
 #include "experiments/io/scene_json.h"
 
@@ -23,7 +24,9 @@ std::function<int()> SetupSynth(CLI::App& app) {
   return [o, type, output]() {
     o->type = SceneTypeFromString(*type);
     const SyntheticScene scene = MakeSyntheticScene(*o);
-    WriteFileAtomic(*output, SceneToJson(scene, *o).dump() + "\n");
+    nlohmann::json j = SceneToJson(scene, *o);
+    StampCommandJson("synth", &j);
+    WriteFileAtomic(*output, j.dump() + "\n");
     return 0;
   };
 }

@@ -3,13 +3,19 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
 
+#include <Eigen/LU>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "baselines/baseline.h"
+#include "experiments/io/command_json.h"
 #include "experiments/io/options_json.h"
+#include "experiments/pipelines/pair_geometry.h"
+#include "geometry/estimators/sampson_error.h"
+#include "geometry/solvers/essential_matrix.h"
 #include "experiments/io/pose_json.h"
 #include "learned/flow/flow_matcher.h"
 #include "learned/masks/match_mask.h"
@@ -24,6 +30,61 @@ namespace {
 std::string SizeText(const cv::Mat& m) { return std::to_string(m.cols) + "x" + std::to_string(m.rows); }
 
 nlohmann::json CameraJson(const Camera& c) { return {c.fx, c.fy, c.cx, c.cy}; }
+
+Camera WithSize(Camera c, const cv::Mat& image) {
+  c.width = image.cols;
+  c.height = image.rows;
+  return c;
+}
+
+nlohmann::json MatrixJson(const Eigen::Matrix3d& M) {
+  nlohmann::json j = nlohmann::json::array();
+  for (int r = 0; r < 3; ++r) j.push_back({M(r, 0), M(r, 1), M(r, 2)});
+  return j;
+}
+
+// E = [t]x R of the returned pose (x1^T E x0 = 0, normalized coordinates, |E| = 1) and
+// F = K1^-T E K0^-1 of the input images' pixels (OpenCV convention; of the undistorted
+// images when the cameras distort). Null without a translation direction.
+void AddEpipolarMatrices(const PoseResult& r, const Camera& cam0, const Camera& cam1, nlohmann::json* j) {
+  const bool has = r.status == PoseStatus::kOk && r.cam1_from_cam0.t.norm() > 0;
+  if (!has) {
+    (*j)["E"] = nullptr;
+    (*j)["F"] = nullptr;
+    return;
+  }
+  const Eigen::Matrix3d E = (Skew(r.cam1_from_cam0.t) * r.cam1_from_cam0.R).normalized();
+  const Eigen::Matrix3d F = (cam1.K().inverse().transpose() * E * cam0.K().inverse()).normalized();
+  (*j)["E"] = MatrixJson(E);
+  (*j)["F"] = MatrixJson(F);
+}
+
+// The sampled matches in the input pixels with the estimate's inlier flags and Sampson
+// residuals (working pixels divided by image 0's scale).
+SavedMatches SaveMatches(const WorkingPair& w, const Correspondences& matches, const std::vector<int>& kept,
+                         const PoseResult& result) {
+  SavedMatches s;
+  const size_t n = matches.size();
+  s.matches.confidence = matches.confidence;
+  s.matches.x0.resize(n);
+  s.matches.x1.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    s.matches.x0[i] = w.scale0.ToInput(matches.x0[i]);
+    s.matches.x1[i] = w.scale1.ToInput(matches.x1[i]);
+  }
+  s.inliers.assign(n, 0);
+  s.sampson_px.assign(n, std::numeric_limits<double>::quiet_NaN());
+  const bool has_pose = result.status != PoseStatus::kFailed && result.cam1_from_cam0.t.norm() > 0;
+  std::vector<Eigen::Vector2d> x0, x1;
+  for (int i : kept) x0.push_back(matches.x0[i]), x1.push_back(matches.x1[i]);
+  const NormalizedMatches nm = NormalizeMatches(w.camera0, w.camera1, x0, x1);
+  const Eigen::Matrix3d E = Skew(result.cam1_from_cam0.t) * result.cam1_from_cam0.R;
+  for (size_t k = 0; k < kept.size(); ++k) {
+    if (k < result.inliers.size()) s.inliers[kept[k]] = result.inliers[k];
+    if (has_pose) s.sampson_px[kept[k]] = std::sqrt(SampsonErrorSqPx(E, nm, k)) / w.scale0.sx;
+  }
+  return s;
+}
 
 std::string CheckMatcher(const std::string& spec) {
   if (IsFlowMatcherSpec(spec) || IsSparseMatcherSpec(spec)) return "";
@@ -83,20 +144,22 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePip
   const cv::Mat original0 = input.image0.empty() ? ReadImageOrThrow(input.image0_path, "--image0") : input.image0;
   const cv::Mat original1 = input.image1.empty() ? ReadImageOrThrow(input.image1_path, "--image1") : input.image1;
   timings["load"] = t0.ElapsedMs();
-  if (original0.size() != original1.size())
-    throw std::invalid_argument("--image1 " + input.image1_path + ": size " + SizeText(original1) +
-                                " differs from --image0 " + input.image0_path + " (" + SizeText(original0) + ")");
   input.camera0.Validate("--intrinsics");
   input.camera1.Validate("--intrinsics1");
   PosePipelineOptions::Table().Validate(options);
+  const bool sizes_differ = original0.size() != original1.size();
+  if (sizes_differ && !options.baseline.empty())
+    throw std::invalid_argument("--image1 " + input.image1_path + ": size " + SizeText(original1) +
+                                " differs from --image0 (" + SizeText(original0) + "); --baseline " +
+                                options.baseline + " needs images of one size");
 
-  // Downsample so that the longer side is at most max_size; intrinsics follow, the pose is
-  // unaffected.
-  cv::Mat image0 = original0, image1 = original1;
-  Camera cam0 = input.camera0, cam1 = input.camera1;
+  // Dense flows on a common size (image 1 resized, camera 1 following), sparse matchers on the
+  // originals; then downsampled to max_size. The pose is unaffected.
   t0.Restart();
-  const double scale = DownsampleToMaxSize(options.max_size, &image0, &image1, &cam0, &cam1);
-  if (scale != 1.0) timings["resize"] = t0.ElapsedMs();
+  const WorkingPair w = MakeWorkingPair(original0, original1, WithSize(input.camera0, original0),
+                                        WithSize(input.camera1, original1), options.max_size,
+                                        !IsSparseMatcherSpec(options.matcher));
+  if (w.scale != 1.0 || sizes_differ) timings["resize"] = t0.ElapsedMs();
 
   PosePipelineOutput out;
   nlohmann::json method;
@@ -105,23 +168,31 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePip
     BaselineInput b;
     b.image0_path = input.image0_path;
     b.image1_path = input.image1_path;
-    b.image0 = image0;
-    b.image1 = image1;
-    b.camera0 = cam0;
-    b.camera1 = cam1;
-    b.scale = scale;
+    b.image0 = w.image0;
+    b.image1 = w.image1;
+    b.camera0 = w.camera0;
+    b.camera1 = w.camera1;
+    b.scale = w.scale;
     b.matcher = options.matcher;
     b.mask = options.mask;
     b.estimator = options.estimator;
     result = RunBaseline(options.baseline, b);
-    method = {{"baseline", options.baseline}, {"matcher", options.matcher}, {"mask", options.mask}};
+    method = {{"name", options.baseline}, {"baseline", options.baseline}, {"matcher", options.matcher},
+              {"mask", options.mask},
+              {"parameters", {{"matcher", options.matcher}, {"mask", options.mask}}}};
   } else {
-    MatchingOutput m = ComputeMatches(image0, image1, options.matcher, options.mask, options.estimator.ransac.seed);
+    MatchingOutput m = ComputeMatches(w.image0, w.image1, options.matcher, options.mask, options.estimator.ransac.seed);
     for (const auto& [k, v] : m.timings_ms) timings[k] = v;
-    method = {{"matcher", m.matcher_name}, {"matcher_parameters", m.matcher_parameters},
-              {"mask", m.mask}, {"mask_parameters", m.mask_parameters}};
-    result = EstimateRelativePose(cam0, cam1, m.matches, options.estimator);
+    method = {{"name", "twoview"}, {"matcher", m.matcher_name}, {"matcher_parameters", m.matcher_parameters},
+              {"mask", m.mask}, {"mask_parameters", m.mask_parameters},
+              {"parameters", {{"matcher", m.matcher_name}, {"matcher_parameters", m.matcher_parameters},
+                              {"mask", m.mask}, {"mask_parameters", m.mask_parameters}}}};
+    std::vector<int> kept;
+    const Correspondences with_rays = MatchesWithRays(w.camera0, w.camera1, m.matches, &kept);
+    result = EstimateRelativePose(w.camera0, w.camera1, with_rays, options.estimator);
     for (const auto& [k, v] : m.counts) result.counts[k] = v;
+    if (kept.size() != m.matches.size()) result.counts["matches_without_ray"] = double(m.matches.size() - kept.size());
+    out.matches = SaveMatches(w, m.matches, kept, result);
   }
   for (const auto& [k, v] : timings) result.timings_ms[k] = v;
   result.timings_ms["total"] = t_start.ElapsedMs();
@@ -131,8 +202,14 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePip
   out.json["method"] = method;
   out.json["estimator"] = OptionsToJson(RelativePoseOptions::Table(), options.estimator);
   out.json["images"] = {{"image0", input.image0_path}, {"image1", input.image1_path},
-                        {"width", image0.cols}, {"height", image0.rows}, {"scale", scale}};
-  out.json["intrinsics"] = {{"camera0", CameraJson(cam0)}, {"camera1", CameraJson(cam1)}};
+                        {"width", w.image0.cols}, {"height", w.image0.rows}, {"scale", w.scale},
+                        {"input_size0", {original0.cols, original0.rows}},
+                        {"input_size1", {original1.cols, original1.rows}},
+                        {"working_size1", {w.image1.cols, w.image1.rows}}};
+  out.json["intrinsics"] = {{"camera0", CameraJson(w.camera0)}, {"camera1", CameraJson(w.camera1)}};
+  out.json["cameras"] = {{"camera0", CameraToJson(WithSize(input.camera0, original0))},
+                         {"camera1", CameraToJson(WithSize(input.camera1, original1))}};
+  AddEpipolarMatrices(result, WithSize(input.camera0, original0), WithSize(input.camera1, original1), &out.json);
   return out;
 }
 

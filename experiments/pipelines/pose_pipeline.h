@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
+#include "experiments/io/matches_file.h"
 #include "geometry/core/camera.h"
 #include "geometry/pose/estimate_relative_pose.h"
 #include "geometry/util/options.h"
@@ -31,14 +32,17 @@ struct PosePipelineOptions {
 
 struct PosePipelineInput {
   std::string image0_path, image1_path;
-  cv::Mat image0, image1;        // loaded if empty
-  Camera camera0, camera1;
+  cv::Mat image0, image1;        // loaded if empty; sizes may differ
+  Camera camera0, camera1;       // of the input images (width and height are taken from them)
   std::optional<RelativePose> gt_cam1_from_cam0;  // any translation scale
 };
 
 struct PosePipelineOutput {
   PoseResult result;
   nlohmann::json json;  // the object `twoview pose` writes
+  // Our pipeline only (empty for baselines): every sampled match in the input images'
+  // pixels, with its inlier flag and Sampson residual (`--save-matches`).
+  SavedMatches matches;
 };
 
 // Throws std::invalid_argument (message names the input) on bad input.

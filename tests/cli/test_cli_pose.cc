@@ -48,15 +48,31 @@ TEST(CliPose, UnreadableImageIsNamed) {
   ExpectBadInput(RunTwoview(PoseArgs(SamplePath("rgb0.png"), bad, SampleIntrinsics()) + " --output " + out), bad, out);
 }
 
-TEST(CliPose, DifferentImageSizesAreRejected) {
+// Image 1 at 3/4 of the resolution, with its camera scaled accordingly (pixel centres kept:
+// c' = s (c + 0.5) - 0.5): dense flows resize it back to image 0's size, sparse matchers use it
+// as it is; both find the pose they find at one size.
+TEST(CliPose, DifferentImageSizesGiveTheSamePose) {
   TempDir dir;
-  const std::string small = dir / "small.png", out = dir / "result.json";
+  const std::string small = dir / "small.png";
   cv::Mat img = cv::imread(SamplePath("rgb1.png"));
-  cv::resize(img, img, cv::Size(320, 240));
+  cv::resize(img, img, cv::Size(480, 360), 0, 0, cv::INTER_AREA);
   cv::imwrite(small, img);
-  const CommandResult r = RunTwoview(PoseArgs(SamplePath("rgb0.png"), small, SampleIntrinsics()) + " --output " + out);
-  ExpectBadInput(r, small, out);
-  EXPECT_NE(r.err.find("320x240"), std::string::npos) << r.err;
+  const double s = 0.75;
+  const std::string k1 = std::to_string(535.4 * s) + "," + std::to_string(539.2 * s) + "," +
+                         std::to_string(s * 320.6 - 0.5) + "," + std::to_string(s * 248.1 - 0.5);
+  for (const std::string matcher : {"dis", "sift"}) {
+    const std::string gt = " --gt-pose " + SamplePath("T_0to1.txt") + " --matcher " + matcher;
+    const CommandResult same = RunTwoview(PoseArgs(SamplePath("rgb0.png"), SamplePath("rgb1.png"), SampleIntrinsics()) + gt);
+    const CommandResult mixed = RunTwoview(PoseArgs(SamplePath("rgb0.png"), small, SampleIntrinsics()) + " --intrinsics1 " + k1 + gt);
+    ASSERT_EQ(same.exit_code, 0) << same.err;
+    ASSERT_EQ(mixed.exit_code, 0) << mixed.err;
+    const auto a = nlohmann::json::parse(same.out)["errors"], b = nlohmann::json::parse(mixed.out)["errors"];
+    EXPECT_LT(b["rotation_deg"].get<double>(), 0.3) << matcher;
+    EXPECT_LT(b["translation_deg"].get<double>(), a["translation_deg"].get<double>() + 3.0) << matcher;
+    const auto images = nlohmann::json::parse(mixed.out)["images"];
+    EXPECT_EQ(images["input_size1"][0], 480);
+    EXPECT_EQ(images["working_size1"][0], matcher == "dis" ? 640 : 480) << matcher;
+  }
 }
 
 TEST(CliPose, NonPositiveFocalIsRejected) {

@@ -93,9 +93,10 @@ TEST_F(FlowCli, BadInputsExitWithCode2AndLeaveNoOutput) {
   EXPECT_EQ(Twoview("flow " + Images() + out + " --gt " + Path("small.flo")).code, 2);
   // A precomputed flow of the wrong size.
   EXPECT_EQ(Twoview("flow " + Images() + out + " --matcher file:" + Path("small.flo")).code, 2);
-  // Images of different sizes.
+  // Images of different sizes work, but not with a backward flow.
   cv::imwrite(Path("tiny.png"), cv::Mat::zeros(20, 20, CV_8UC3));
-  EXPECT_EQ(Twoview("flow --image0 " + kPair + "frame10.png --image1 " + Path("tiny.png") + out).code, 2);
+  EXPECT_EQ(Twoview("flow --image0 " + kPair + "frame10.png --image1 " + Path("tiny.png") + out + " --backward " +
+                    Path("b.flo")).code, 2);
   EXPECT_FALSE(fs::exists(Path("o.flo")));
   EXPECT_FALSE(fs::exists(Path("o.txt")));
 }
