@@ -67,11 +67,13 @@ TEST(Pipeline, SameSeedSameResult) {
   EXPECT_EQ(a.result.num_inliers, b.result.num_inliers);
 }
 
-TEST(Pipeline, RejectsImagesOfDifferentSizeAndBadIntrinsics) {
+TEST(Pipeline, RejectsBaselinesOnImagesOfDifferentSizeAndBadIntrinsics) {
   PosePipelineInput in = SampleInput();
   in.image0 = cv::imread(in.image0_path);
   cv::resize(cv::imread(in.image1_path), in.image1, cv::Size(320, 240));
-  EXPECT_THROW(RunPosePipeline(in, {}), std::invalid_argument);
+  PosePipelineOptions baseline;
+  baseline.baseline = "opencv-ransac";
+  EXPECT_THROW(RunPosePipeline(in, baseline), std::invalid_argument);
   in = SampleInput();
   in.camera1.fy = -1;
   EXPECT_THROW(RunPosePipeline(in, {}), std::invalid_argument);
