@@ -1,10 +1,13 @@
 # The two set-up commands of the README:
 #   make demo   install what is missing, build, run `twoview pose` then `twoview depth` on the shipped pair
 #   make test   install what is missing, build, run every test (ctest)
+#   make install  build, then install into PREFIX (default /usr/local): libraries, headers,
+#                 the twoview program, CMake package (find_package(twoview)), twoview.pc
 # Other targets: deps, build, bench, clean. TORCH=0 skips the optional libtorch packages.
 
 BUILD_DIR ?= build
 JOBS ?= 2
+PREFIX ?= /usr/local
 TORCH ?= 1
 CMAKE_ARGS ?=
 
@@ -22,7 +25,7 @@ export CCACHE_BASEDIR := $(CURDIR)
 SAMPLE := data/sample/tum_fr3
 TWOVIEW := $(BUILD_DIR)/bin/twoview
 
-.PHONY: all deps configure build demo test bench clean
+.PHONY: all deps configure build demo test bench clean install
 
 all: build
 
@@ -53,6 +56,9 @@ test: build
 
 bench: build
 	@for b in $(BUILD_DIR)/bin/bench_*; do echo "== $$b"; $$b; done
+
+install: build
+	cmake --install $(BUILD_DIR) --prefix $(PREFIX)
 
 clean:
 	rm -rf $(BUILD_DIR)

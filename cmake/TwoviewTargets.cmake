@@ -1,10 +1,13 @@
 # Helpers that keep every target's dependencies explicit.
+include(GNUInstallDirs)
 #
 # twoview_library(NAME DIRS dir... [EXCLUDE regex] LINK lib... [PRIVATE lib...])
 #   One shared library per layer from the .cc files of the listed folders (relative to the
 #   calling CMakeLists). Shared, so that the static registrations of matchers, masks, solvers,
 #   ... (geometry/util/registry.h) run whenever the library is loaded: a static library would
 #   drop the object files nothing refers to, and their registrations with them.
+#
+#   Installed with the exported targets (cmake/TwoviewInstall.cmake).
 #
 # twoview_add_test(NAME name SOURCES file... LINK lib...)
 #   One GoogleTest executable; every test case is registered with ctest on its own.
@@ -21,11 +24,18 @@ function(twoview_library name)
   endif()
   add_library(${name} SHARED ${sources})
   target_include_directories(${name} PUBLIC
-    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/twoview>)
   target_link_libraries(${name} PUBLIC ${A_LINK} PRIVATE ${A_PRIVATE})
+  # Installed as twoview::<layer> (twoview_geometry -> twoview::geometry), next to each other,
+  # so that each finds the others through $ORIGIN.
+  string(REGEX REPLACE "^twoview_" "" export_name ${name})
   set_target_properties(${name} PROPERTIES
     LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib
-    VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+    VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+    EXPORT_NAME ${export_name} INSTALL_RPATH "$ORIGIN")
+  add_library(twoview::${export_name} ALIAS ${name})
+  install(TARGETS ${name} EXPORT twoviewTargets
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endfunction()
 
 function(twoview_add_test)

@@ -1,5 +1,7 @@
 // `twoview`: one program, one subcommand per job (pose, synth, solve, flow, depth, ...).
+#include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 
 #include "experiments/cli/command.h"
@@ -11,7 +13,21 @@ Registry<CommandEntry>& Commands() {
 }
 }  // namespace twoview::cli
 
+namespace {
+// An installed program reads its data (docs/paper/*.csv for `report --reported`) from
+// PREFIX/share/twoview beside its bin/; a build tree's program keeps the compiled-in source
+// path. An explicit TWOVIEW_PAPER_DIR wins.
+void FindInstalledData() {
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec || std::getenv("TWOVIEW_PAPER_DIR")) return;
+  const auto paper = exe.parent_path().parent_path() / "share" / "twoview" / "paper";
+  if (std::filesystem::is_directory(paper, ec)) ::setenv("TWOVIEW_PAPER_DIR", paper.c_str(), 0);
+}
+}  // namespace
+
 int main(int argc, char** argv) {
+  FindInstalledData();
   CLI::App app{"twoview: two-view structure from motion (pose, depth, studies)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "twoview 0.1.0");
