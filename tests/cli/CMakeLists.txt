@@ -3,3 +3,4 @@ twoview_add_test(NAME test_cli_pose SOURCES test_cli_pose.cc LINK twoview_experi
 twoview_add_test(NAME test_depth_cli SOURCES test_depth_cli.cc LINK twoview_experiments)
 twoview_add_test(NAME test_flow_cli SOURCES test_flow_cli.cc LINK twoview_experiments)
 twoview_add_test(NAME test_cli_outputs SOURCES test_cli_outputs.cc LINK twoview_experiments)
+twoview_add_test(NAME test_cli_cameras SOURCES test_cli_cameras.cc LINK twoview_experiments)
