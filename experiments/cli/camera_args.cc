@@ -1,11 +1,9 @@
 #include "experiments/cli/camera_args.h"
 
-#include <filesystem>
-#include <map>
 #include <stdexcept>
 #include <vector>
 
-#include "geometry/core/camera_io.h"
+#include "experiments/io/camera_spec.h"
 
 namespace twoview::cli {
 namespace {
@@ -16,14 +14,7 @@ std::invalid_argument Bad(const std::string& flag, const std::string& why) {
 
 Camera FromCamerasFile(const std::string& path, int id, const std::string& id_flag) {
   if (path.empty()) throw Bad(id_flag, "needs --cameras cameras.txt");
-  const std::map<int, Camera> cameras = ReadColmapCameras(path);
-  const auto it = cameras.find(id);
-  if (it == cameras.end()) {
-    std::string known;
-    for (const auto& [k, c] : cameras) known += (known.empty() ? "" : ", ") + std::to_string(k);
-    throw Bad(id_flag, "no camera " + std::to_string(id) + " in --cameras " + path + " (ids: " + known + ")");
-  }
-  return it->second;
+  return CameraFromColmapFile(path, id, id_flag);
 }
 
 // The one camera given for an image among its ways; `fallback` when none is (image 1).
@@ -61,19 +52,7 @@ void AddCameraOptions(CLI::App& app, CameraArgs* a) {
   app.add_option("--camera-id1", a->camera_id1, "camera id of image 1 in --cameras")->group(group);
 }
 
-Camera ParseCameraArgument(const std::string& text, const std::string& flag) {
-  std::error_code ec;
-  if (std::filesystem::is_regular_file(text, ec)) {
-    try {
-      return ReadCameraFile(text);
-    } catch (const std::invalid_argument& e) {
-      throw Bad(flag, e.what());
-    }
-  }
-  Camera c = Camera::FromString(text, flag);
-  c.Validate(flag);
-  return c;
-}
+Camera ParseCameraArgument(const std::string& text, const std::string& flag) { return ParseCameraSpec(text, flag); }
 
 std::pair<Camera, Camera> ResolveCameras(const CameraArgs& a) {
   if (!a.cameras.empty() && a.camera_id < 0 && a.camera_id1 < 0)

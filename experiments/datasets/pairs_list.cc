@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "experiments/datasets/options_reader.h"
+#include "experiments/io/camera_spec.h"
 #include "experiments/datasets/readers.h"
 #include "experiments/datasets/text_lines.h"
 
@@ -88,17 +89,25 @@ std::vector<DatasetPair> ReadGenericList(const GenericListOptions& options) {
   std::vector<DatasetPair> pairs;
   for (const TextLine& line : ReadTokenLines(path)) {
     const size_t n = line.tokens.size();
-    if (n != 6 && n != 22)
-      ThrowAt(path, line.number, "expected 6 fields (img0 img1 fx fy cx cy) or 22 (with T_0to1 "
-                                 "as 16 row-major numbers), found " + std::to_string(n));
-    const std::vector<double> k = ParseNumbers(line, 2, 4, path);
-    if (!(k[0] > 0) || !(k[1] > 0)) ThrowAt(path, line.number, "focal lengths must be positive");
+    const size_t k_fields = options.camera0 ? 0 : 4;  // no intrinsics on the line with a camera key
+    if (n != 2 + k_fields && n != 18 + k_fields)
+      ThrowAt(path, line.number, options.camera0 ? "expected 2 fields (img0 img1; the camera is the entry's) or 18 "
+                                                   "(with T_0to1 as 16 row-major numbers), found " + std::to_string(n)
+                                                 : "expected 6 fields (img0 img1 fx fy cx cy) or 22 (with T_0to1 "
+                                                   "as 16 row-major numbers), found " + std::to_string(n));
     DatasetPair pair;
     pair.image0 = ResolvePath(images, line.tokens[0]);
     pair.image1 = ResolvePath(images, line.tokens[1]);
     pair.id = Stem(line.tokens[0]) + "__" + Stem(line.tokens[1]);
-    pair.camera0 = pair.camera1 = Camera(k[0], k[1], k[2], k[3]);
-    if (n == 22) SetPose(&pair, ParseNumbers(line, 6, 16, path), path, line.number);
+    if (options.camera0) {
+      pair.camera0 = *options.camera0;
+      pair.camera1 = options.camera1 ? *options.camera1 : *options.camera0;
+    } else {
+      const std::vector<double> k = ParseNumbers(line, 2, 4, path);
+      if (!(k[0] > 0) || !(k[1] > 0)) ThrowAt(path, line.number, "focal lengths must be positive");
+      pair.camera0 = pair.camera1 = Camera(k[0], k[1], k[2], k[3]);
+    }
+    if (n == 18 + k_fields) SetPose(&pair, ParseNumbers(line, 2 + k_fields, 16, path), path, line.number);
     pairs.push_back(std::move(pair));
   }
   return pairs;
@@ -117,6 +126,16 @@ std::vector<DatasetPair> ReadListEntry(OptionsReader& o, const std::string& base
   GenericListOptions opt;
   opt.path = DatasetPath(o, base_dir);
   opt.images_dir = o.String("images", "");
+  // A camera for every pair, given as on the command line: `camera` / `camera1` (a COLMAP line,
+  // fx,fy,cx,cy or a camera file), or `cameras` (a cameras.txt) with `camera_id` / `camera_id1`.
+  const std::string cameras = o.Has("cameras") ? ResolvePath(base_dir, o.String("cameras", "")) : "";
+  if (!cameras.empty()) {
+    opt.camera0 = CameraFromColmapFile(cameras, o.Int("camera_id", 1), o.what() + ": camera_id");
+    if (o.Has("camera_id1")) opt.camera1 = CameraFromColmapFile(cameras, o.Int("camera_id1", 1), o.what() + ": camera_id1");
+  } else if (o.Has("camera")) {
+    opt.camera0 = ParseCameraSpec(o.String("camera", ""), o.what() + ": camera", base_dir);
+    if (o.Has("camera1")) opt.camera1 = ParseCameraSpec(o.String("camera1", ""), o.what() + ": camera1", base_dir);
+  }
   return ReadGenericList(opt);
 }
 
@@ -125,6 +144,6 @@ std::vector<DatasetPair> ReadListEntry(OptionsReader& o, const std::string& base
 TWOVIEW_REGISTER(Datasets(), (DatasetEntry{"pairs", "SuperGlue/ScanNet pairs list (path, images)", ReadPairsEntry}))
 TWOVIEW_REGISTER(Datasets(), (DatasetEntry{"scannet", "= pairs", ReadPairsEntry}))
 TWOVIEW_REGISTER(Datasets(), (DatasetEntry{"superglue", "= pairs", ReadPairsEntry}))
-TWOVIEW_REGISTER(Datasets(), (DatasetEntry{"list", "img0 img1 fx fy cx cy [T 16] per line (path, images)", ReadListEntry}))
+TWOVIEW_REGISTER(Datasets(), (DatasetEntry{"list", "img0 img1 fx fy cx cy [T 16] per line, or img0 img1 [T 16] with camera/camera1 or cameras+camera_id/camera_id1 (path, images)", ReadListEntry}))
 
 }  // namespace twoview::datasets

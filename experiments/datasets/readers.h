@@ -3,6 +3,7 @@
 // image paths in list files are relative to `images_dir` (default: the list's folder).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,8 @@ std::vector<DatasetPair> ReadPairsList(const PairsListOptions& options);
 struct GenericListOptions {
   std::string path;
   std::string images_dir;  // default: the list's folder
+  // Given (a `camera` / `cameras` key): the lines hold no intrinsics, "img0 img1 [T 16]".
+  std::optional<Camera> camera0, camera1;
 };
 std::vector<DatasetPair> ReadGenericList(const GenericListOptions& options);
 

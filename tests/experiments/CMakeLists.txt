@@ -11,3 +11,4 @@ twoview_add_test(NAME test_experiments_report_trajectory SOURCES test_experiment
 twoview_add_test(NAME test_experiments_reported SOURCES test_experiments_reported.cc LINK twoview_experiments)
 twoview_add_test(NAME test_extension_points_experiments SOURCES test_extension_points.cc LINK twoview_experiments)
 twoview_add_test(NAME test_pair_geometry SOURCES test_pair_geometry.cc LINK twoview_experiments)
+twoview_add_test(NAME test_list_cameras SOURCES test_list_cameras.cc LINK twoview_experiments)
