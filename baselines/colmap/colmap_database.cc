@@ -133,12 +133,9 @@ const char* ToString(ColmapTwoViewConfig c) {
 }
 
 Camera ColmapCamera::ToCamera() const {
-  if (model == kColmapPinhole && params.size() == 4)
-    return Camera(params[0], params[1], params[2] - 0.5, params[3] - 0.5, width, height);
-  if (model == kColmapSimplePinhole && params.size() == 3)
-    return Camera(params[0], params[0], params[1] - 0.5, params[2] - 0.5, width, height);
-  throw std::runtime_error("COLMAP camera " + std::to_string(camera_id) + " has model " +
-                           std::to_string(model) + ", only (SIMPLE_)PINHOLE are supported");
+  // Every model of camera_models.h (COLMAP's ids; FOV is not supported and throws).
+  return Camera::FromColmap(static_cast<CameraModel>(model), width, height, params,
+                            "COLMAP camera " + std::to_string(camera_id));
 }
 
 int64_t ColmapPairId(int64_t image_id1, int64_t image_id2) {
@@ -259,13 +256,14 @@ std::optional<ColmapTwoViewGeometry> ColmapDatabase::ReadTwoViewGeometry(int64_t
 }
 
 int64_t ColmapDatabase::WriteCamera(const Camera& camera, int width, int height) {
-  const double params[4] = {camera.fx, camera.fy, camera.cx + 0.5, camera.cy + 0.5};
+  // Any model: COLMAP's id and parameter list (principal point +0.5).
+  const std::vector<double> params = camera.ColmapParams();
   Statement st(db_, "INSERT INTO cameras(model, width, height, params, prior_focal_length) "
                     "VALUES(?, ?, ?, ?, 1)");
-  st.Bind(1, int64_t{kColmapPinhole});
+  st.Bind(1, static_cast<int64_t>(camera.model));
   st.Bind(2, int64_t{width});
   st.Bind(3, int64_t{height});
-  st.BindBlob(4, params, sizeof(params));
+  st.BindBlob(4, params.data(), params.size() * sizeof(double));
   st.Step();
   return sqlite3_last_insert_rowid(db_);
 }

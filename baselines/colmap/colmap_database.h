@@ -38,7 +38,8 @@ struct ColmapCamera {
   int width = 0, height = 0;
   std::vector<double> params;  // COLMAP's convention (principal point +0.5 of ours)
   bool prior_focal_length = false;
-  // PINHOLE / SIMPLE_PINHOLE as our Camera (principal point moved to our convention).
+  // As our Camera, any supported model (principal point moved to our convention); throws
+  // std::invalid_argument for FOV or a wrong parameter count.
   Camera ToCamera() const;
 };
 

@@ -134,69 +134,6 @@ void WritePointCloudPly(const std::string& path, const cv::Mat& depth, const cv:
   if (!f) throw std::runtime_error(path + ": write failed");
 }
 
-void WriteColmapTextModel(const std::string& dir, const DepthOutputs& o) {
-  const RelativePose pose = NormalizedPose(o.cam1_from_cam0);
-  const cv::Mat& depth = o.depth.depth;
-  const int W = depth.cols, H = depth.rows;
-  const int stride = std::max(1, static_cast<int>(std::ceil(
-                                     std::sqrt(static_cast<double>(W) * H / std::max(1, o.colmap_max_points)))));
-  struct Point {
-    Eigen::Vector3d X;
-    Eigen::Vector2d p0, p1;
-    cv::Vec3b bgr;
-  };
-  std::vector<Point> points;
-  for (int y = stride / 2; y < H; y += stride)
-    for (int x = stride / 2; x < W; x += stride) {
-      const float d = depth.at<float>(y, x);
-      if (!std::isfinite(d) || d <= 0) continue;
-      if (!o.depth.confidence.empty() && o.depth.confidence.at<float>(y, x) < o.min_confidence) continue;
-      const Eigen::Vector3d X = d * o.camera0.PixelToNormalized({x, y}).homogeneous();
-      const Eigen::Vector3d X1 = pose.R * X + pose.t;
-      if (X1.z() <= 0) continue;
-      const Eigen::Vector2d p1 = o.camera1.Project(X1);
-      if (p1.x() < -0.5 || p1.y() < -0.5 || p1.x() > W - 0.5 || p1.y() > H - 0.5) continue;
-      points.push_back({X, Eigen::Vector2d(x, y), p1, Colour(o.image0, x, y)});
-    }
-  std::ostringstream cams, imgs, pts;
-  cams << std::setprecision(17);
-  cams << "# Camera list with one line of data per camera:\n"
-          "#   CAMERA_ID, MODEL, WIDTH, HEIGHT, PARAMS[]\n# Number of cameras: 2\n";
-  const Camera* c[2] = {&o.camera0, &o.camera1};
-  for (int i = 0; i < 2; ++i)  // COLMAP pixel centres are at +0.5
-    cams << i + 1 << " PINHOLE " << W << " " << H << " " << c[i]->fx << " " << c[i]->fy << " "
-         << c[i]->cx + 0.5 << " " << c[i]->cy + 0.5 << "\n";
-  Eigen::Quaterniond q(pose.R);
-  if (q.w() < 0) q.coeffs() *= -1;
-  imgs << std::setprecision(17);
-  imgs << "# Image list with two lines of data per image:\n"
-          "#   IMAGE_ID, QW, QX, QY, QZ, TX, TY, TZ, CAMERA_ID, NAME\n"
-          "#   POINTS2D[] as (X, Y, POINT3D_ID)\n# Number of images: 2, mean observations per image: "
-       << points.size() << "\n";
-  imgs << "1 1 0 0 0 0 0 0 1 " << o.image0_name << "\n";
-  for (size_t i = 0; i < points.size(); ++i)
-    imgs << (i ? " " : "") << points[i].p0.x() + 0.5 << " " << points[i].p0.y() + 0.5 << " " << i + 1;
-  imgs << "\n2 " << q.w() << " " << q.x() << " " << q.y() << " " << q.z() << " " << pose.t.x() << " "
-       << pose.t.y() << " " << pose.t.z() << " 2 " << o.image1_name << "\n";
-  for (size_t i = 0; i < points.size(); ++i)
-    imgs << (i ? " " : "") << points[i].p1.x() + 0.5 << " " << points[i].p1.y() + 0.5 << " " << i + 1;
-  imgs << "\n";
-  pts << std::setprecision(9);
-  pts << "# 3D point list with one line of data per point:\n"
-         "#   POINT3D_ID, X, Y, Z, R, G, B, ERROR, TRACK[] as (IMAGE_ID, POINT2D_IDX)\n"
-         "# Number of points: "
-      << points.size() << ", mean track length: 2\n";
-  for (size_t i = 0; i < points.size(); ++i) {
-    const Point& p = points[i];
-    pts << i + 1 << " " << p.X.x() << " " << p.X.y() << " " << p.X.z() << " " << int(p.bgr[2]) << " "
-        << int(p.bgr[1]) << " " << int(p.bgr[0]) << " 0 1 " << i << " 2 " << i << "\n";
-  }
-  fs::create_directories(dir);
-  WriteText(dir + "/cameras.txt", cams.str());
-  WriteText(dir + "/images.txt", imgs.str());
-  WriteText(dir + "/points3D.txt", pts.str());
-}
-
 void WriteDepthOutputs(const std::string& dir, const DepthOutputs& o) {
   const fs::path target = fs::absolute(fs::path(dir)).lexically_normal();
   fs::path parent = target.parent_path();
@@ -213,6 +150,7 @@ void WriteDepthOutputs(const std::string& dir, const DepthOutputs& o) {
     WritePointCloudPly((tmp / "cloud.ply").string(), o.depth.depth, o.depth.confidence, o.image0,
                        o.camera0, o.min_confidence);
     WriteColmapTextModel((tmp / "colmap").string(), o);
+    WriteColmapBinaryModel((tmp / "colmap").string(), o);
     WriteText((tmp / "result.json").string(), o.result.dump(2) + "\n");
     fs::permissions(tmp, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
                              fs::perms::others_read | fs::perms::others_exec);

@@ -1,10 +1,13 @@
 // What `twoview depth` writes into its output folder: depth.pfm, confidence.pfm, depth.png
 // (colour-mapped inverse depth with a scale bar), cloud.ply (coloured points of image 0),
-// a COLMAP text model colmap/{cameras,images,points3D}.txt and result.json. The folder is
+// a COLMAP model colmap/{cameras,images,points3D}.{txt,bin} and result.json. The folder is
 // built as DIR.tmp-XXXXXX and renamed onto DIR, so a failure leaves no half-written folder.
 #pragma once
 
 #include <string>
+#include <vector>
+
+#include <Eigen/Core>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
@@ -34,10 +37,28 @@ cv::Mat RenderDepthPreview(const cv::Mat& depth);
 void WritePointCloudPly(const std::string& path, const cv::Mat& depth, const cv::Mat& confidence,
                         const cv::Mat& image, const Camera& camera, float min_confidence);
 
-// COLMAP text model: two PINHOLE cameras (principal point + 0.5, COLMAP's pixel centres),
-// image 1 = camera 0 at the identity, image 2 = cam1_from_cam0 (qw qx qy qz, world-to-camera),
-// points seen by both images with tracks (1, i) (2, i).
+// COLMAP model of the two views: the two cameras (any model, COLMAP's parameter order and
+// pixel convention), image 1 = camera 0 at the identity, image 2 = cam1_from_cam0 (qw qx qy qz,
+// world-to-camera), and the depth map's points (a grid of at most colmap_max_points) that
+// image 1 sees, each with the track (1, i) (2, i) and its mean reprojection error in pixels over
+// both observations (image 0: the depth pixel; image 1: where the point projects, so the
+// error measures the model's consistency, not a match).
+struct ColmapTwoViewModel {
+  struct Point {
+    Eigen::Vector3d X;
+    Eigen::Vector2d p0, p1;  // OpenCV pixels
+    cv::Vec3b bgr;
+    double error_px = 0;
+  };
+  Camera camera0, camera1;
+  RelativePose cam1_from_cam0;  // |t| = 1
+  std::vector<Point> points;
+};
+ColmapTwoViewModel MakeColmapTwoViewModel(const DepthOutputs& outputs);
+// cameras.txt, images.txt, points3D.txt / cameras.bin, images.bin, points3D.bin (COLMAP's
+// formats) into `dir` (created).
 void WriteColmapTextModel(const std::string& dir, const DepthOutputs& outputs);
+void WriteColmapBinaryModel(const std::string& dir, const DepthOutputs& outputs);
 
 // Writes every file into `dir` atomically (see above); the parent folder must exist.
 void WriteDepthOutputs(const std::string& dir, const DepthOutputs& outputs);

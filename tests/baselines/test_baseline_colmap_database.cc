@@ -201,3 +201,34 @@ TEST(ColmapDatabaseWriter, MissingFileIsNamed) {
 
 }  // namespace
 }  // namespace twoview
+
+namespace twoview {
+namespace {
+
+// Every lens model goes into the database with COLMAP's id and parameter order and comes
+// back as the same camera.
+TEST(ColmapDatabaseWriter, EveryCameraModelRoundTrips) {
+  ColmapWorkspace ws("test_models");
+  const std::string path = (ws.dir() / "models.db").string();
+  std::vector<Camera> cameras;
+  for (const CameraModelInfo& info : SupportedCameraModels()) {
+    std::vector<double> d(info.num_distortion);
+    for (int k = 0; k < info.num_distortion; ++k) d[k] = 0.01 * (k + 1);
+    cameras.emplace_back(info.model, 500, info.num_focal == 1 ? 500 : 510, 319.5, 239.5, 640, 480, d);
+  }
+  std::vector<int64_t> ids;
+  {
+    ColmapDatabase db(path, /*create=*/true);
+    for (const Camera& c : cameras) ids.push_back(db.WriteCamera(c, 640, 480));
+  }
+  ColmapDatabase db(path);
+  for (size_t i = 0; i < cameras.size(); ++i) {
+    const ColmapCamera stored = db.ReadCamera(ids[i]);
+    EXPECT_EQ(stored.model, static_cast<int>(cameras[i].model));
+    EXPECT_EQ(stored.params, cameras[i].ColmapParams());
+    EXPECT_EQ(stored.ToCamera().ToColmapLine(), cameras[i].ToColmapLine());
+  }
+}
+
+}  // namespace
+}  // namespace twoview

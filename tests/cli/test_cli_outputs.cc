@@ -1,6 +1,7 @@
 // What `twoview` commands write: every command's JSON conforms to its docs/schema/<command>.json,
 // goes to stdout unless --output names a file, and the pose JSON's E, F and --save-matches
 // agree with each other and with the cameras.
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -145,6 +146,35 @@ TEST(CliOutputs, EveryCommandConformsToItsSchema) {
                                         dir / "traj.txt");
   ASSERT_EQ(traj.exit_code, 0) << traj.err;
   ExpectConforms("eval-trajectory", nlohmann::json::parse(traj.out));
+}
+
+// The depth folder's COLMAP model in text and binary holds the same cameras and points.
+TEST(CliOutputs, DepthColmapModelTextAndBinaryAgree) {
+  TempDir dir;
+  ASSERT_EQ(RunTwoview(SamplePose() + " --output " + dir / "pose.json").exit_code, 0);
+  const CommandResult depth = RunTwoview("depth --image0 " + SamplePath("rgb0.png") + " --image1 " + SamplePath("rgb1.png") +
+                                         " --camera \"PINHOLE 640 480 535.4 539.2 320.6 248.1\" --pose " +
+                                         dir / "pose.json" + " --max-size 160 --output-dir " + dir / "d" + " --output " +
+                                         dir / "depth.json");
+  ASSERT_EQ(depth.exit_code, 0) << depth.err;
+  EXPECT_TRUE(depth.out.empty());
+  std::ifstream text(dir / "d/colmap/points3D.txt");
+  std::string line;
+  size_t points = 0;
+  while (std::getline(text, line)) points += !line.empty() && line[0] != '#';
+  EXPECT_GT(points, 1000u);
+  const std::string bin = ReadAll(dir / "d/colmap/points3D.bin");
+  uint64_t count = 0;
+  ASSERT_GE(bin.size(), sizeof(count));
+  std::memcpy(&count, bin.data(), sizeof(count));
+  EXPECT_EQ(count, points);
+  // Per point: id, xyz, rgb, error, track length, 2 x (image id, point2D index).
+  EXPECT_EQ(bin.size(), 8 + points * (8 + 24 + 3 + 8 + 8 + 2 * 8));
+  const std::string cams = ReadAll(dir / "d/colmap/cameras.bin");
+  int32_t model = -1;
+  std::memcpy(&model, cams.data() + 12, sizeof(model));
+  EXPECT_EQ(model, 1);  // PINHOLE
+  EXPECT_EQ(cams.size(), 8 + 2 * (4 + 4 + 8 + 8 + 4 * 8));
 }
 
 TEST(CliOutputs, TheCheckerRejectsAnOutputMissingAKey) {
