@@ -1,4 +1,4 @@
-# Our pipeline against the classical baselines on every pose pair of ../shared/data.
+# Our pipeline against the classical baselines on every pose pair of the data root (--data-root DIR or TWOVIEW_DATA; scripts/fetch_data.py lays it out).
 #   twoview study --config docs/studies/baseline_table.yaml --jobs 2
 #   twoview report docs/studies/baseline_table.results.jsonl --format latex
 name: baseline_table
@@ -6,9 +6,9 @@ output: baseline_table.results.jsonl
 # matcher and mask also apply to the baselines that run on our matches (opencv-*).
 defaults: {threshold_px: 1.0, seed: 0, matcher: dis, mask: sift}
 datasets:
-  - {name: tum_fr3_1hz, type: tum, path: ../../../shared/data/tum_fr3_long_office_household/seq_1hz}
-  - {name: strecha_fountain, type: strecha, path: ../../../shared/data/strecha_fountain-P11, max_size: 1600}
-  - {name: scannet, type: scannet, path: ../../../shared/data/scannet_superglue/pairs_with_gt.txt, max_size: 640}
+  - {name: tum_fr3_1hz, type: tum, path: "${TWOVIEW_DATA}/tum_fr3_long_office_household/seq_1hz"}
+  - {name: strecha_fountain, type: strecha, path: "${TWOVIEW_DATA}/strecha_fountain-P11", max_size: 1600}
+  - {name: scannet, type: scannet, path: "${TWOVIEW_DATA}/scannet_superglue/pairs_with_gt.txt", max_size: 640}
 methods:
   # Ours: five-point LO-RANSAC + refinement on flow matches at SIFT locations.
   - {matcher: [dis, deepflow], mask: sift}

@@ -5,8 +5,8 @@ name: depth_gt_scale
 output: depth_gt_scale.results.jsonl
 defaults: {matcher: dis, mask: sift+fb, depth_scale: gt}
 datasets:
-  - {name: tum_clip_gap10, type: tum, path: ../../../shared/data/tum_fr3_long_office_household/clip_30hz_rgbd, gap: 10}
-  - {name: tum_clip_gap12, type: tum, path: ../../../shared/data/tum_fr3_long_office_household/clip_30hz_rgbd, gap: 12}
+  - {name: tum_clip_gap10, type: tum, path: "${TWOVIEW_DATA}/tum_fr3_long_office_household/clip_30hz_rgbd", gap: 10}
+  - {name: tum_clip_gap12, type: tum, path: "${TWOVIEW_DATA}/tum_fr3_long_office_household/clip_30hz_rgbd", gap: 12}
 methods:
   - {depth: [plane-sweep, triangulate], depth_pose: gt, name: "{depth} (gt pose)"}
   - {depth: [plane-sweep, triangulate], depth_pose: gt, refine_pose: rotation, name: "{depth} (gt pose, rotation polished)"}

@@ -6,9 +6,9 @@ name: depth_table
 output: depth_table.results.jsonl
 defaults: {matcher: dis, mask: sift+fb, num_hypotheses: 64}
 datasets:
-  - {name: middlebury, type: middlebury-stereo, path: ../../../shared/data/middlebury_stereo, focal_factor: 1.2}
-  - {name: tum_clip_gap10, type: tum, path: ../../../shared/data/tum_fr3_long_office_household/clip_30hz_rgbd, gap: 10}
-  - {name: tum_clip_gap12, type: tum, path: ../../../shared/data/tum_fr3_long_office_household/clip_30hz_rgbd, gap: 12}
+  - {name: middlebury, type: middlebury-stereo, path: "${TWOVIEW_DATA}/middlebury_stereo", focal_factor: 1.2}
+  - {name: tum_clip_gap10, type: tum, path: "${TWOVIEW_DATA}/tum_fr3_long_office_household/clip_30hz_rgbd", gap: 10}
+  - {name: tum_clip_gap12, type: tum, path: "${TWOVIEW_DATA}/tum_fr3_long_office_household/clip_30hz_rgbd", gap: 12}
 methods:
   # The pose the depth starts from: estimated from the images (the paper's pipeline), the
   # ground truth as given, or the ground truth with its rotation polished on the images.

@@ -7,8 +7,8 @@ name: dog_mask
 output: dog_mask.results.jsonl
 defaults: {threshold_px: 1.0, seed: 0, matcher: dis, mask: sift}
 datasets:
-  - {name: tum_fr3_1hz, type: tum, path: ../../../shared/data/tum_fr3_long_office_household/seq_1hz}
-  - {name: strecha_fountain, type: strecha, path: ../../../shared/data/strecha_fountain-P11, max_size: 1600}
+  - {name: tum_fr3_1hz, type: tum, path: "${TWOVIEW_DATA}/tum_fr3_long_office_household/seq_1hz"}
+  - {name: strecha_fountain, type: strecha, path: "${TWOVIEW_DATA}/strecha_fountain-P11", max_size: 1600}
 methods:
   - matcher: dis
     mask: [sift, sift+fb, dog, dog+fb]

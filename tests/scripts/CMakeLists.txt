@@ -1,0 +1,1 @@
+twoview_add_test(NAME test_fetch_data SOURCES test_fetch_data.cc LINK twoview_experiments)
