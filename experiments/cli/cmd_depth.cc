@@ -14,6 +14,7 @@
 #include "learned/image/undistort.h"
 #include "experiments/cli/common.h"
 #include "experiments/cli/option_flags.h"
+#include "experiments/cli/progress.h"
 #include "experiments/pipelines/depth_outputs.h"
 #include "experiments/pipelines/depth_pipeline.h"
 #include "experiments/io/pose_json.h"
@@ -29,6 +30,7 @@ namespace {
 struct DepthArgs {
   std::string image0, image1, pose, output_dir, output;
   CameraArgs cameras;
+  Progress progress;
   float min_confidence = 0;
   std::unique_ptr<OptionFlags<DepthPipelineOptions>> depth_flags;
   std::unique_ptr<OptionFlags<PosePipelineOptions>> pose_flags;
@@ -73,6 +75,7 @@ int RunDepth(DepthArgs& a) {
   const cv::Mat raw0 = ReadImageOrThrow(a.image0, "--image0"), raw1 = ReadImageOrThrow(a.image1, "--image1");
   input_cam0 = SizedLike(input_cam0, raw0);
   input_cam1 = SizedLike(input_cam1, raw1);
+  if (input_cam0.HasDistortion() || input_cam1.HasDistortion()) a.progress("undistorting both images");
   cv::Mat image0 = UndistortImage(raw0, input_cam0);
   cv::Mat image1 = UndistortImage(raw1, input_cam1);
   Camera cam0 = input_cam0.Undistorted(), cam1 = input_cam1.Undistorted();
@@ -98,6 +101,8 @@ int RunDepth(DepthArgs& a) {
     in.image0_path = a.image0, in.image1_path = a.image1;
     in.image0 = image0, in.image1 = image1;
     in.camera0 = cam0, in.camera1 = cam1;
+    a.progress("estimating the pose");
+    in.progress = a.progress.Callback();
     PosePipelineOptions pipeline = a.pipeline;
     pipeline.max_size = 0;  // the images are downsampled already
     const PosePipelineOutput p = RunPosePipeline(in, pipeline);
@@ -111,6 +116,8 @@ int RunDepth(DepthArgs& a) {
     pose = p.result.cam1_from_cam0;
     result["pose_source"] = "estimated";
   }
+  a.progress("depth of image 0 (" + std::to_string(image0.cols) + "x" + std::to_string(image0.rows) + ") by " +
+             a.depth.method);
   const DepthPipelineOutput d = RunDepthPipeline(image0, image1, cam0, cam1, pose, a.depth, estimator.get());
   for (const auto& [k, v] : d.timings_ms) timings[k] = v;
   if (!d.ok) {
@@ -130,6 +137,9 @@ int RunDepth(DepthArgs& a) {
   result["undistorted"] = undistorted;
   result["outputs_for"] = undistorted ? "undistorted image 0 (camera PINHOLE, cameras.camera0)" : "image 0";
   result["output_dir"] = a.output_dir;
+  const auto [near, far] = DepthPreviewRange(d.depth.depth);
+  result["depth_preview"] = {{"file", "depth.png"}, {"unit", "baselines (|t| = 1)"}, {"near", near}, {"far", far},
+                             {"range", "2nd..98th percentile, colours linear in inverse depth"}};
   StampCommandJson("depth", &result);
   result["units"] = "depth at unit baseline (|t| = 1)";
   timings["total"] = t_start.ElapsedMs();
@@ -145,7 +155,9 @@ int RunDepth(DepthArgs& a) {
   if (o.image1_name == o.image0_name) o.image1_name = "1_" + o.image1_name;
   o.min_confidence = a.min_confidence;
   o.result = result;
+  a.progress("writing " + a.output_dir);
   WriteDepthOutputs(a.output_dir, o);
+  a.progress("done");
   WriteCommandJson("depth", a.output, result);
   return 0;
 }
@@ -155,6 +167,7 @@ std::function<int()> SetupDepth(CLI::App& app) {
   app.add_option("--image0", a->image0, "reference image (its depth is computed)")->required();
   app.add_option("--image1", a->image1, "second image (same size)")->required();
   AddCameraOptions(app, &a->cameras);
+  a->progress.AddFlag(app);
   app.add_option("--pose", a->pose, "result JSON of `twoview pose` (cam1_from_cam0); estimated when absent");
   app.add_option("--min-confidence", a->min_confidence, "leave less confident pixels out of cloud.ply and the COLMAP model")
       ->capture_default_str();

@@ -9,6 +9,7 @@
 
 #include "experiments/cli/command.h"
 #include "experiments/cli/flow_picture.h"
+#include "experiments/cli/progress.h"
 #include "experiments/io/command_json.h"
 #include "experiments/io/pose_json.h"
 #include "experiments/pipelines/pose_pipeline.h"
@@ -24,6 +25,7 @@ namespace {
 struct FlowArgs {
   std::string image0, image1, matcher = "dis", output, visualize, gt, confidence, backward, json;
   double max_flow = 0;
+  Progress progress;
 };
 
 std::string Lower(std::string s) {
@@ -75,6 +77,7 @@ std::function<int()> SetupFlow(CLI::App& app) {
   app.add_option("--visualize", a->visualize,
                  "Middlebury colour-coded picture (.png/.jpg) with a colour-wheel legend and its saturation");
   app.add_option("--json", a->json, "result JSON file (stdout when absent)");
+  a->progress.AddFlag(app);
   app.add_option("--max-flow", a->max_flow,
                  "flow magnitude of full saturation in the picture (default: largest)")
       ->check(CLI::NonNegativeNumber);
@@ -113,6 +116,8 @@ std::function<int()> SetupFlow(CLI::App& app) {
     out["matcher_parameters"] = matcher->Parameters();
     out["width"] = image0.cols;
     out["height"] = image0.rows;
+    a->progress("flow " + matcher->Name() + " on " + std::to_string(image0.cols) + "x" + std::to_string(image0.rows) +
+                (resized ? " (image 1 resized from " + std::to_string(input1.cols) + "x" + std::to_string(input1.rows) + ")" : ""));
     Stopwatch t0;
     FlowField flow = matcher->Compute(image0, image1);
     out["timings_ms"]["flow"] = t0.ElapsedMs();
@@ -146,6 +151,7 @@ std::function<int()> SetupFlow(CLI::App& app) {
     }
     if (!gt.empty()) out["gt"] = StatsJson(CompareFlow(flow.flow, gt));
 
+    a->progress("writing " + a->output);
     WriteFlowFile(a->output, flow.flow);
     out["output"] = a->output;
     if (!a->backward.empty()) {

@@ -9,6 +9,7 @@
 #include "experiments/io/command_json.h"
 #include "experiments/cli/common.h"
 #include "experiments/cli/option_flags.h"
+#include "experiments/cli/progress.h"
 #include "experiments/io/pose_json.h"
 #include "experiments/pipelines/pose_pipeline.h"
 
@@ -18,6 +19,7 @@ namespace {
 struct PoseArgs {
   std::string image0, image1, gt_pose, output, save_matches;
   CameraArgs cameras;
+  Progress progress;
   std::unique_ptr<OptionFlags<PosePipelineOptions>> options;
 };
 
@@ -26,6 +28,7 @@ std::function<int()> SetupPose(CLI::App& app) {
   app.add_option("--image0", a->image0, "first image")->required();
   app.add_option("--image1", a->image1, "second image (any size; dense flows resize it to image 0's)")->required();
   AddCameraOptions(app, &a->cameras);
+  a->progress.AddFlag(app);
   app.add_option("--gt-pose", a->gt_pose, "ground truth: 16 numbers, row-major 4x4 T_0to1 (X1 = R X0 + t)");
   app.add_option("--output", a->output, "result JSON (stdout when absent)");
   app.add_option("--save-matches", a->save_matches,
@@ -44,6 +47,7 @@ std::function<int()> SetupPose(CLI::App& app) {
       if (!pipeline.baseline.empty())
         throw std::invalid_argument("--save-matches: not available with --baseline (its matches are its own)");
     }
+    in.progress = a->progress.Callback();
     PosePipelineOutput out = RunPosePipeline(in, pipeline);
     if (!a->save_matches.empty()) {
       WriteSavedMatches(a->save_matches, out.matches);

@@ -56,7 +56,7 @@ void WriteText(const std::string& path, const std::string& text) {
 
 }  // namespace
 
-cv::Mat RenderDepthPreview(const cv::Mat& depth) {
+std::pair<float, float> DepthPreviewRange(const cv::Mat& depth) {
   std::vector<float> v = FiniteValues(depth);
   float near = 1, far = 2;
   if (!v.empty()) {
@@ -64,6 +64,11 @@ cv::Mat RenderDepthPreview(const cv::Mat& depth) {
     far = Percentile(v, 0.98);
     if (!(far > near)) far = near * 1.01f + 1e-6f;
   }
+  return {near, far};
+}
+
+cv::Mat RenderDepthPreview(const cv::Mat& depth, const std::string& unit) {
+  const auto [near, far] = DepthPreviewRange(depth);
   // Inverse depth is what the sweep samples uniformly: map it linearly to the colours.
   const float inv_lo = 1.0f / far, inv_hi = 1.0f / near;
   cv::Mat u8(depth.size(), CV_8U), valid(depth.size(), CV_8U);
@@ -81,7 +86,8 @@ cv::Mat RenderDepthPreview(const cv::Mat& depth) {
 
   // Scale bar: a colour strip (near at the top) with five depth labels.
   const int bar_w = 24, label_w = 72, pad = 8;
-  cv::Mat canvas(depth.rows, depth.cols + pad + bar_w + label_w, CV_8UC3, cv::Scalar::all(255));
+  const int caption_h = unit.empty() ? 0 : 24;
+  cv::Mat canvas(depth.rows + caption_h, depth.cols + pad + bar_w + label_w, CV_8UC3, cv::Scalar::all(255));
   colour.copyTo(canvas(cv::Rect(0, 0, depth.cols, depth.rows)));
   const int top = 10, bottom = std::max(top + 2, depth.rows - 10);
   cv::Mat strip(bottom - top, 1, CV_8U);
@@ -101,6 +107,12 @@ cv::Mat RenderDepthPreview(const cv::Mat& depth) {
     cv::line(canvas, {depth.cols + pad + bar_w, y}, {depth.cols + pad + bar_w + 4, y}, cv::Scalar::all(0));
     cv::putText(canvas, s.str(), {depth.cols + pad + bar_w + 6, y + 4}, cv::FONT_HERSHEY_SIMPLEX,
                 font, cv::Scalar::all(0), 1, cv::LINE_AA);
+  }
+  if (caption_h) {
+    std::ostringstream c;
+    c << std::setprecision(3) << "depth [" << unit << "] " << near << ".." << far << " (2-98th pct, 1/depth)";
+    cv::putText(canvas, c.str(), {4, depth.rows + 17}, cv::FONT_HERSHEY_SIMPLEX, std::clamp(canvas.cols / 1400.0, 0.3, 0.5),
+                cv::Scalar::all(0), 1, cv::LINE_AA);
   }
   return canvas;
 }
@@ -145,7 +157,7 @@ void WriteDepthOutputs(const std::string& dir, const DepthOutputs& o) {
   try {
     WritePfm((tmp / "depth.pfm").string(), o.depth.depth);
     WritePfm((tmp / "confidence.pfm").string(), o.depth.confidence);
-    if (!cv::imwrite((tmp / "depth.png").string(), RenderDepthPreview(o.depth.depth)))
+    if (!cv::imwrite((tmp / "depth.png").string(), RenderDepthPreview(o.depth.depth, o.depth_unit)))
       throw std::runtime_error("depth.png: write failed");
     WritePointCloudPly((tmp / "cloud.ply").string(), o.depth.depth, o.depth.confidence, o.image0,
                        o.camera0, o.min_confidence);

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -27,11 +28,15 @@ struct DepthOutputs {
   nlohmann::json result;        // written as result.json
   int colmap_max_points = 50000;  // the dense map is subsampled on a grid to at most this
   float min_confidence = 0.0f;    // pixels below are left out of cloud.ply and the model
+  std::string depth_unit = "baselines (|t| = 1)";  // the caption of depth.png
 };
 
 // Colour-mapped inverse depth (turbo, 2nd..98th percentile) with a labelled depth scale bar
-// on the right; unknown pixels are black.
-cv::Mat RenderDepthPreview(const cv::Mat& depth);
+// on the right; unknown pixels are black. With a `unit`, a caption below says the unit and
+// the range.
+cv::Mat RenderDepthPreview(const cv::Mat& depth, const std::string& unit = "");
+// The depths at the 2nd and 98th percentiles of the finite pixels: the preview's range.
+std::pair<float, float> DepthPreviewRange(const cv::Mat& depth);
 
 // Binary little-endian PLY of the finite depth pixels (camera-0 coordinates).
 void WritePointCloudPly(const std::string& path, const cv::Mat& depth, const cv::Mat& confidence,

@@ -139,6 +139,9 @@ cv::Mat ReadImageOrThrow(const std::string& path, const std::string& what) {
 PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePipelineOptions& options) {
   Stopwatch t_start;
   std::map<std::string, double> timings;
+  const auto say = [&input](const std::string& m) {
+    if (input.progress) input.progress(m);
+  };
 
   Stopwatch t0;
   const cv::Mat original0 = input.image0.empty() ? ReadImageOrThrow(input.image0_path, "--image0") : input.image0;
@@ -160,6 +163,8 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePip
                                         WithSize(input.camera1, original1), options.max_size,
                                         !IsSparseMatcherSpec(options.matcher));
   if (w.scale != 1.0 || sizes_differ) timings["resize"] = t0.ElapsedMs();
+  say("images " + SizeText(original0) + " and " + SizeText(original1) + ", working at " + SizeText(w.image0) +
+      " and " + SizeText(w.image1));
 
   PosePipelineOutput out;
   nlohmann::json method;
@@ -176,13 +181,16 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePip
     b.matcher = options.matcher;
     b.mask = options.mask;
     b.estimator = options.estimator;
+    say("running baseline " + options.baseline);
     result = RunBaseline(options.baseline, b);
     method = {{"name", options.baseline}, {"baseline", options.baseline}, {"matcher", options.matcher},
               {"mask", options.mask},
               {"parameters", {{"matcher", options.matcher}, {"mask", options.mask}}}};
   } else {
+    say("matching: " + options.matcher + (IsSparseMatcherSpec(options.matcher) ? "" : ", mask " + options.mask));
     MatchingOutput m = ComputeMatches(w.image0, w.image1, options.matcher, options.mask, options.estimator.ransac.seed);
     for (const auto& [k, v] : m.timings_ms) timings[k] = v;
+    say(std::to_string(m.matches.size()) + " matches; estimating the pose (solver " + options.estimator.solver + ")");
     method = {{"name", "twoview"}, {"matcher", m.matcher_name}, {"matcher_parameters", m.matcher_parameters},
               {"mask", m.mask}, {"mask_parameters", m.mask_parameters},
               {"parameters", {{"matcher", m.matcher_name}, {"matcher_parameters", m.matcher_parameters},
@@ -194,6 +202,8 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePip
     if (kept.size() != m.matches.size()) result.counts["matches_without_ray"] = double(m.matches.size() - kept.size());
     out.matches = SaveMatches(w, m.matches, kept, result);
   }
+  say(std::string("pose ") + ToString(result.status) + ": " + std::to_string(result.num_inliers) + " of " +
+      std::to_string(result.num_matches) + " matches are inliers");
   for (const auto& [k, v] : timings) result.timings_ms[k] = v;
   result.timings_ms["total"] = t_start.ElapsedMs();
 

@@ -2,6 +2,7 @@
 // Used by `twoview pose`, the study runner and the tests, so they all run the same code.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -35,6 +36,8 @@ struct PosePipelineInput {
   cv::Mat image0, image1;        // loaded if empty; sizes may differ
   Camera camera0, camera1;       // of the input images (width and height are taken from them)
   std::optional<RelativePose> gt_cam1_from_cam0;  // any translation scale
+  // Called with one line per stage when set (`--verbose`).
+  std::function<void(const std::string&)> progress;
 };
 
 struct PosePipelineOutput {

@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "tests/support/cli_test_util.h"
 #include "tests/support/json_schema_check.h"
@@ -175,6 +176,33 @@ TEST(CliOutputs, DepthColmapModelTextAndBinaryAgree) {
   std::memcpy(&model, cams.data() + 12, sizeof(model));
   EXPECT_EQ(model, 1);  // PINHOLE
   EXPECT_EQ(cams.size(), 8 + 2 * (4 + 4 + 8 + 8 + 4 * 8));
+}
+
+// --verbose prints one line per stage on stderr and leaves stdout to the JSON.
+TEST(CliOutputs, VerboseReportsStagesOnStderr) {
+  const CommandResult r = RunTwoview(SamplePose() + " --verbose");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_GE(CountLines(r.err), 4) << r.err;
+  EXPECT_NE(r.err.find("matches; estimating the pose"), std::string::npos) << r.err;
+  EXPECT_NO_THROW(nlohmann::json::parse(r.out));
+  EXPECT_TRUE(RunTwoview(SamplePose()).err.empty());
+}
+
+// The flow picture's saturation is in the JSON; the legend is drawn in the corner.
+TEST(CliOutputs, FlowPictureHasItsSaturationAndLegend) {
+  TempDir dir;
+  const std::string args = "flow --image0 " + SamplePath("rgb0.png") + " --image1 " + SamplePath("rgb1.png") +
+                           " --output " + dir / "f.flo" + " --visualize " + dir / "f.png";
+  const nlohmann::json j = nlohmann::json::parse(RunTwoview(args + " --max-flow 12.5").out);
+  EXPECT_DOUBLE_EQ(j["visualize_saturation_px"].get<double>(), 12.5);
+  const nlohmann::json largest = nlohmann::json::parse(RunTwoview(args).out);
+  EXPECT_GT(largest["visualize_saturation_px"].get<double>(), 12.5);  // the largest flow: 39 px measured
+  const cv::Mat picture = cv::imread(dir / "f.png");
+  ASSERT_FALSE(picture.empty());
+  // The wheel's rim is white (drawn) and its centre (zero flow) white too; colours around it.
+  const int r = std::min(picture.cols, picture.rows) / 10;
+  const cv::Vec3b right = picture.at<cv::Vec3b>(4 + r, 4 + 2 * r - 3), left = picture.at<cv::Vec3b>(4 + r, 4 + 3);
+  EXPECT_GT(cv::norm(cv::Vec3d(right) - cv::Vec3d(left)), 100.0) << "opposite directions have different colours";
 }
 
 TEST(CliOutputs, TheCheckerRejectsAnOutputMissingAKey) {
