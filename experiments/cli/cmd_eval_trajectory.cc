@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "experiments/cli/command.h"
+#include "experiments/cli/trajectory_stats.h"
 #include "experiments/io/command_json.h"
 #include "experiments/io/pose_json.h"
 #include "experiments/reports/report_table.h"
@@ -23,6 +24,7 @@ struct Args {
   double max_dt = 0.02;
   std::vector<double> lengths = {100, 200, 300, 400, 500, 600, 700, 800};
   int step = 10;
+  int rpe_delta = 1;
 };
 
 int Run(const Args& a) {
@@ -64,6 +66,10 @@ int Run(const Args& a) {
   j["num_est"] = est.size();
   j["alignment_scale"] = e.alignment_scale;
   if (a.format == "tum") j["max_dt"] = a.max_dt;
+  if (a.rpe_delta < 1) throw std::invalid_argument("--rpe-delta must be at least 1");
+  // evo-style ATE and RPE statistics (trajectory_stats.h) next to the devkit's numbers.
+  j.update(EvoStyleErrors(gt, est, AssociatedPoses(gt, est, a.format == "tum", a.max_dt), options.alignment,
+                          a.rpe_delta));
   WriteCommandJson("eval-trajectory", a.output, j);
   return 0;
 }
@@ -89,6 +95,8 @@ std::function<int()> SetupEvalTrajectory(CLI::App& app) {
       app.add_option("--segment-lengths", a->lengths, "segment lengths in metres")
           ->delimiter(',');
       app.add_option("--step", a->step, "segment start every N GT frames")->capture_default_str();
+      app.add_option("--rpe-delta", a->rpe_delta, "RPE between associated poses this many frames apart (evo's --delta)")
+          ->capture_default_str();
       app.add_option("--output", a->output, "JSON output file (default stdout)");
       return [a] { return Run(*a); };
 }

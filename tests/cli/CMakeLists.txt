@@ -4,3 +4,4 @@ twoview_add_test(NAME test_depth_cli SOURCES test_depth_cli.cc LINK twoview_expe
 twoview_add_test(NAME test_flow_cli SOURCES test_flow_cli.cc LINK twoview_experiments)
 twoview_add_test(NAME test_cli_outputs SOURCES test_cli_outputs.cc LINK twoview_experiments)
 twoview_add_test(NAME test_cli_cameras SOURCES test_cli_cameras.cc LINK twoview_experiments)
+twoview_add_test(NAME test_cli_trajectory SOURCES test_cli_trajectory.cc LINK twoview_experiments)
