@@ -5,7 +5,8 @@
         [--metric pose|rotation|translation] [--max-error 20] [--dataset NAME] [--per-dataset]
 
 The y axis is the fraction of pairs whose error is below x; failed pairs (status other than
-"ok") never count as below, as in the AUC of `twoview report`. Needs python3-matplotlib.
+"ok") never count as below, as in the AUC of `twoview report`. The legend gives each method's
+AUC@5/10/20 in percent (--auc), computed as `twoview report` does. Needs python3-matplotlib.
 """
 import argparse
 import json
@@ -46,6 +47,26 @@ def error_of(line, field):
     return float(errors[field])
 
 
+def pose_auc(errors, thresholds):
+    """SuperGlue's pose AUC (as `twoview report`): trapezoidal area under the recall curve up to
+    each threshold, divided by it; failures (inf) count as misses. In percent."""
+    errors = sorted(errors)
+    n = len(errors)
+    out = []
+    for t in thresholds:
+        xs, ys = [0.0], [0.0]
+        for i, e in enumerate(errors):
+            if e > t:
+                break
+            xs.append(e)
+            ys.append((i + 1) / n)
+        xs.append(t)
+        ys.append(ys[-1])
+        area = sum((xs[k + 1] - xs[k]) * (ys[k + 1] + ys[k]) / 2 for k in range(len(xs) - 1))
+        out.append(100.0 * area / t)
+    return out
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("results", nargs="+")
@@ -54,6 +75,8 @@ def main():
     p.add_argument("--max-error", type=float, default=20.0, help="x-axis limit in degrees")
     p.add_argument("--dataset", help="only this dataset")
     p.add_argument("--per-dataset", action="store_true", help="one panel per dataset")
+    p.add_argument("--auc", type=float, nargs="+", default=[5.0, 10.0, 20.0],
+                   help="AUC thresholds in degrees shown in the legend (percent, as twoview report)")
     args = p.parse_args()
 
     groups = OrderedDict()  # (dataset or None) -> method -> errors
@@ -82,7 +105,9 @@ def main():
                 ys += [i / n, (i + 1) / n]
             xs.append(args.max_error)
             ys.append(ys[-1])
-            ax.plot(xs, ys, label=f"{method} (n={n})")
+            auc = pose_auc(errors, args.auc)
+            label = "/".join("%.1f" % a for a in auc)
+            ax.plot(xs, ys, label=f"{method} (n={n}, AUC@{'/'.join('%g' % t for t in args.auc)} = {label})")
         ax.set_xlim(0, args.max_error)
         ax.set_ylim(0, 1)
         ax.set_xlabel(f"{args.metric} error (deg)")
