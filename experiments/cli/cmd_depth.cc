@@ -16,6 +16,7 @@
 #include "experiments/cli/option_flags.h"
 #include "experiments/cli/progress.h"
 #include "experiments/pipelines/depth_outputs.h"
+#include "experiments/pipelines/pair_geometry.h"
 #include "experiments/pipelines/depth_pipeline.h"
 #include "experiments/io/pose_json.h"
 #include "experiments/pipelines/pose_pipeline.h"
@@ -80,10 +81,16 @@ int RunDepth(DepthArgs& a) {
   cv::Mat image1 = UndistortImage(raw1, input_cam1);
   Camera cam0 = input_cam0.Undistorted(), cam1 = input_cam1.Undistorted();
   const bool undistorted = input_cam0.HasDistortion() || input_cam1.HasDistortion();
-  if (image0.size() != image1.size())
-    throw std::invalid_argument("--image1 " + a.image1 + ": size " + std::to_string(image1.cols) + "x" +
-                                std::to_string(image1.rows) + " differs from --image0 (" +
-                                std::to_string(image0.cols) + "x" + std::to_string(image0.rows) + ")");
+  // Image 1 of another size: resized to image 0's, its camera scaled per axis (exact).
+  if (image0.size() != image1.size()) {
+    const double sx = double(image0.cols) / image1.cols, sy = double(image0.rows) / image1.rows;
+    a.progress("resizing image 1 to " + std::to_string(image0.cols) + "x" + std::to_string(image0.rows));
+    cv::Mat resized;
+    cv::resize(image1, resized, image0.size(), 0, 0, sx < 1 && sy < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
+    image1 = resized;
+    cam1 = ScaledPerAxis(cam1, sx, sy);
+    cam1.width = image0.cols, cam1.height = image0.rows;
+  }
   const std::filesystem::path out_parent =
       std::filesystem::absolute(std::filesystem::path(a.output_dir)).lexically_normal().parent_path();
   if (!std::filesystem::is_directory(out_parent))
@@ -165,7 +172,7 @@ int RunDepth(DepthArgs& a) {
 std::function<int()> SetupDepth(CLI::App& app) {
   auto a = std::make_shared<DepthArgs>();
   app.add_option("--image0", a->image0, "reference image (its depth is computed)")->required();
-  app.add_option("--image1", a->image1, "second image (same size)")->required();
+  app.add_option("--image1", a->image1, "second image (any size: resized to image 0's, its camera following)")->required();
   AddCameraOptions(app, &a->cameras);
   a->progress.AddFlag(app);
   app.add_option("--pose", a->pose, "result JSON of `twoview pose` (cam1_from_cam0); estimated when absent");

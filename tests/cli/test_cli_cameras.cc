@@ -138,5 +138,37 @@ TEST(CliCameras, DepthUndistortsAndSaysSo) {
   EXPECT_EQ(j["pose_estimate"]["status"], "ok");
 }
 
+// Image 1 at 3/4 of the resolution with its camera scaled: the depth of image 0 is the one
+// computed at one size (median relative difference, measured 0.74 %).
+TEST(CliCameras, DepthOnImagesOfDifferentSizes) {
+  TempDir dir;
+  cv::Mat img = cv::imread(SamplePath("rgb1.png"));
+  cv::resize(img, img, cv::Size(480, 360), 0, 0, cv::INTER_AREA);
+  cv::imwrite(dir / "small.png", img);
+  const std::string pose = " --pose " + dir / "pose.json";
+  ASSERT_EQ(RunTwoview("pose --image0 " + SamplePath("rgb0.png") + " --image1 " + SamplePath("rgb1.png") +
+                       " --intrinsics " + SampleIntrinsics() + " --output " + dir / "pose.json").exit_code, 0);
+  const std::string common = "depth --image0 " + SamplePath("rgb0.png") + " --intrinsics " + SampleIntrinsics() + pose +
+                             " --max-size 320";
+  const CommandResult same = RunTwoview(common + " --image1 " + SamplePath("rgb1.png") + " --output-dir " + dir / "a");
+  const CommandResult mixed = RunTwoview(common + " --image1 " + dir / "small.png" +
+                                         " --camera1 \"PINHOLE 480 360 401.55 404.4 240.45 186.075\" --output-dir " +
+                                         dir / "b");
+  ASSERT_EQ(same.exit_code, 0) << same.err;
+  ASSERT_EQ(mixed.exit_code, 0) << mixed.err;
+  const cv::Mat a = cv::imread(dir / "a/depth.pfm", cv::IMREAD_UNCHANGED), b = cv::imread(dir / "b/depth.pfm", cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(a.size(), b.size());
+  std::vector<double> rel;
+  for (int y = 0; y < a.rows; ++y)
+    for (int x = 0; x < a.cols; ++x) {
+      const float da = a.at<float>(y, x), db = b.at<float>(y, x);
+      if (std::isfinite(da) && std::isfinite(db) && da > 0) rel.push_back(std::abs(db - da) / da);
+    }
+  ASSERT_GT(rel.size(), a.total() / 2);
+  std::nth_element(rel.begin(), rel.begin() + rel.size() / 2, rel.end());
+  EXPECT_LT(rel[rel.size() / 2], 0.03) << "median relative difference";
+  std::printf("median relative depth difference %.4f\n", rel[rel.size() / 2]);
+}
+
 }  // namespace
 }  // namespace twoview::testing
