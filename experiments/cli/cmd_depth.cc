@@ -74,6 +74,8 @@ int RunDepth(DepthArgs& a) {
   // The depth path works on undistorted images (PINHOLE cameras of the same K and size); the
   // outputs are those of the undistorted image 0.
   const cv::Mat raw0 = ReadImageOrThrow(a.image0, "--image0"), raw1 = ReadImageOrThrow(a.image1, "--image1");
+  CheckCameraFitsImage(input_cam0, raw0, "--camera (image 0)");
+  CheckCameraFitsImage(input_cam1, raw1, "--camera1 (image 1)");
   input_cam0 = SizedLike(input_cam0, raw0);
   input_cam1 = SizedLike(input_cam1, raw1);
   if (input_cam0.HasDistortion() || input_cam1.HasDistortion()) a.progress("undistorting both images");

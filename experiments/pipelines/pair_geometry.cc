@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include <opencv2/imgproc.hpp>
 
@@ -26,6 +27,13 @@ double MaxSizeFactor(int max_size, const cv::Mat& image) {
 }
 
 }  // namespace
+
+void CheckCameraFitsImage(const Camera& camera, const cv::Mat& image, const std::string& what) {
+  if ((camera.width == 0 && camera.height == 0) || (camera.width == image.cols && camera.height == image.rows)) return;
+  throw std::invalid_argument(what + ": camera is " + std::to_string(camera.width) + "x" + std::to_string(camera.height) +
+                              " but its image is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
+                              " (scale the intrinsics to the image)");
+}
 
 Camera ScaledPerAxis(const Camera& c, double sx, double sy) {
   Camera s = c;

@@ -6,6 +6,7 @@
 // estimation.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -22,6 +23,10 @@ struct AxisScale {
     return {(w.x() + 0.5) / sx - 0.5, (w.y() + 0.5) / sy - 0.5};
   }
 };
+
+// Throws std::invalid_argument naming `what` when the camera has a size (a COLMAP line or
+// cameras.txt gives one) other than the image's: its intrinsics are for another resolution.
+void CheckCameraFitsImage(const Camera& camera, const cv::Mat& image, const std::string& what);
 
 // `camera` after resizing its image by (sx, sy) per axis; the distortion stays.
 Camera ScaledPerAxis(const Camera& camera, double sx, double sy);

@@ -149,6 +149,8 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePip
   timings["load"] = t0.ElapsedMs();
   input.camera0.Validate("--intrinsics");
   input.camera1.Validate("--intrinsics1");
+  CheckCameraFitsImage(input.camera0, original0, "--camera (image 0)");
+  CheckCameraFitsImage(input.camera1, original1, "--camera1 (image 1)");
   PosePipelineOptions::Table().Validate(options);
   const bool sizes_differ = original0.size() != original1.size();
   if (sizes_differ && !options.baseline.empty())

@@ -109,6 +109,7 @@ TEST(CliCameras, BadCameraOptionsNameTheFlag) {
       {"--intrinsics " + SampleIntrinsics() + " --camera \"PINHOLE 640 480 1 1 1 1\"", "--camera"},
       {"--camera \"OPENCV 640 480 500 500 320 240\"", "--camera"},
       {"--camera \"NOPE 640 480 500 500 320 240\"", "--camera"},
+      {"--camera \"PINHOLE 320 240 267 269 160 124\"", "camera is 320x240 but its image is 640x480"},
       {"--cameras " + dir / "cameras.txt" + " --camera-id 7", "--camera-id"},
       {"--camera-id 1", "--camera-id"},
       {"--cameras " + dir / "cameras.txt", "--cameras"},

@@ -151,8 +151,9 @@ TEST(DepthCli, BadInputExitsTwoAndWritesNothing) {
   cv::Mat small;
   cv::resize(cv::imread(SamplePath("rgb1.png")), small, cv::Size(320, 240));
   cv::imwrite(dir / "small.png", small);
+  // Image 1 is 320x240 but its camera says 640x480.
   const std::string sizes_differ = "depth --image0 " + SamplePath("rgb0.png") + " --image1 " +
-                                   (dir / "small.png") + " --intrinsics " + SampleIntrinsics() +
+                                   (dir / "small.png") + " --camera \"PINHOLE 640 480 535.4 539.2 320.6 248.1\"" +
                                    " --pose " + pose + " --output-dir " + out;
   for (const std::string& args :
        {DepthArgs(dir / "broken.json", out), DepthArgs(dir / "nopose.json", out),
