@@ -1,5 +1,5 @@
 # Our pipeline against the classical baselines on every pose pair of the data root (--data-root DIR or TWOVIEW_DATA; scripts/fetch_data.py lays it out).
-#   twoview study --config docs/studies/baseline_table.yaml --jobs 2
+#   twoview study --config docs/studies/baseline_table.yaml --data-root DATA --jobs 2
 #   twoview report docs/studies/baseline_table.results.jsonl --format latex
 name: baseline_table
 output: baseline_table.results.jsonl

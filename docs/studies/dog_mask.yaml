@@ -1,7 +1,7 @@
 # Keypoint locations for the keypoint mask: cv::SIFT detection (`sift`, the paper's) against
 # DetectDogLocations (`dog`, docs/matchers.md "DoG keypoint locations"), each alone and with
 # the forward-backward check, on the DIS-medium flow. Paths are relative to this file.
-#   twoview study --config docs/studies/dog_mask.yaml --jobs 2
+#   twoview study --config docs/studies/dog_mask.yaml --data-root DATA --jobs 2
 #   twoview report docs/studies/dog_mask.results.jsonl --columns rot,trans,auc5,auc10,auc20,fail
 name: dog_mask
 output: dog_mask.results.jsonl

@@ -1,7 +1,7 @@
 # The paper's mask study ("Estimating Camera Pose from Optical Flow"): five-point LO-RANSAC on
 # SIFT matches vs on dense-flow matches kept by each mask, over every pose pair of
 # the data root (twoview study --data-root DIR, or TWOVIEW_DATA).
-#   twoview study --config docs/studies/mask_table.yaml --jobs 2
+#   twoview study --config docs/studies/mask_table.yaml --data-root DATA --jobs 2
 #   twoview report docs/studies/mask_table.results.jsonl --format latex
 name: mask_table
 output: mask_table.results.jsonl
