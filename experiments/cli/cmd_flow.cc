@@ -126,6 +126,9 @@ std::function<int()> SetupFlow(CLI::App& app) {
     }
     if (resized) ToImage1Pixels(double(input1.cols) / image0.cols, double(input1.rows) / image0.rows, &flow.flow);
     out["image1_size"] = {input1.cols, input1.rows};
+    // The same `images` object as pose and depth.
+    out["images"] = {{"image0", a->image0}, {"image1", a->image1}, {"width", image0.cols}, {"height", image0.rows},
+                     {"input_size1", {input1.cols, input1.rows}}};
     FlowField backward;
     if (!a->backward.empty()) {
       t0.Restart();

@@ -1,1 +1,2 @@
 twoview_add_test(NAME test_fetch_data SOURCES test_fetch_data.cc LINK twoview_experiments)
+twoview_add_test(NAME test_plot_errors SOURCES test_plot_errors.cc LINK twoview_experiments)
