@@ -198,12 +198,13 @@ TEST(DepthOutputs, FolderHasEveryFileAndColmapConventions) {
   DepthOutputs o = SmallOutputs();
   WriteDepthOutputs(out, o);
   for (const char* f : {"depth.pfm", "confidence.pfm", "depth.png", "cloud.ply", "result.json",
-                        "colmap/cameras.txt", "colmap/images.txt", "colmap/points3D.txt"})
+                        "colmap/cameras.txt", "colmap/images.txt", "colmap/points3D.txt", "colmap/cameras.bin",
+                        "colmap/images.bin", "colmap/points3D.bin"})
     EXPECT_TRUE(fs::is_regular_file(out + "/" + f)) << f;
   ExpectSame(ReadPfm(out + "/depth.pfm"), o.depth.depth, 0);
-  // Preview: the map plus a scale bar on the right.
+  // Preview: the map plus a scale bar on the right and a 24-row caption with the unit below.
   const cv::Mat png = cv::imread(out + "/depth.png");
-  EXPECT_EQ(png.rows, 30);
+  EXPECT_EQ(png.rows, 30 + 24);
   EXPECT_GT(png.cols, 40 + 50);
   // PLY: one vertex per finite pixel.
   std::ifstream ply(out + "/cloud.ply");
