@@ -48,6 +48,7 @@ add_subdirectory(geometry)
 add_subdirectory(learned)
 add_subdirectory(baselines)
 add_subdirectory(experiments)
+include(TwoviewInstall)
 if(TWOVIEW_BUILD_TESTS)
   enable_testing()  # before python/, which registers the module's pytest suites
   find_package(GTest REQUIRED)

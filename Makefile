@@ -4,10 +4,13 @@
 #   make test-sanitize   the whole test suite built with AddressSanitizer + UBSan (build-sanitize/)
 #   make fuzz            build the libFuzzer harnesses (clang, build-fuzz/) and run each for
 #                        FUZZ_SECONDS (default 60); findings go to build-fuzz/artifacts/
+#   make install  build, then install into PREFIX (default /usr/local): libraries, headers,
+#                 the twoview program, CMake package (find_package(twoview)), twoview.pc
 # Other targets: deps, build, bench, clean, train-confidence (docs/learned.md). TORCH=0 skips the optional libtorch packages.
 
 BUILD_DIR ?= build
 JOBS ?= 2
+PREFIX ?= /usr/local
 TORCH ?= 1
 CMAKE_ARGS ?=
 
@@ -31,7 +34,7 @@ FUZZ_DIR ?= build-fuzz
 FUZZ_SECONDS ?= 60
 CCACHE_LAUNCHER := $$(command -v ccache >/dev/null && echo -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 
-.PHONY: all deps configure build demo test bench clean test-sanitize fuzz train-confidence
+.PHONY: all deps configure build demo test bench clean test-sanitize fuzz train-confidence install
 
 all: build
 
@@ -83,6 +86,9 @@ bench: build
 train-confidence:
 	/usr/bin/python3 learned/confidence/train.py --work $(BUILD_DIR)/confidence \
 	  --output data/models/confidence_dis.pt --log data/models/confidence_dis.log
+
+install: build
+	cmake --install $(BUILD_DIR) --prefix $(PREFIX)
 
 clean:
 	rm -rf $(BUILD_DIR)

@@ -6,7 +6,9 @@ add_subdirectory(baselines)
 add_subdirectory(cli)
 add_subdirectory(experiments)
 add_subdirectory(geometry)
+add_subdirectory(install)
 add_subdirectory(learned)
+add_subdirectory(scripts)
 
 # Python tests of the confidence model's training code (pytest under /usr/bin/python3 with
 # Debian's numpy, OpenCV, SciPy and torch), one ctest per file; skipped when those modules are

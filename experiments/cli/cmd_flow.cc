@@ -5,8 +5,12 @@
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "experiments/cli/command.h"
+#include "experiments/cli/flow_picture.h"
+#include "experiments/cli/progress.h"
+#include "experiments/io/command_json.h"
 #include "experiments/io/pose_json.h"
 #include "experiments/pipelines/pose_pipeline.h"
 #include "geometry/util/file_write.h"
@@ -23,9 +27,10 @@ namespace twoview::cli {
 namespace {
 
 struct FlowArgs {
-  std::string image0, image1, matcher = "dis", output, visualize, gt, confidence, backward;
+  std::string image0, image1, matcher = "dis", output, visualize, gt, confidence, backward, json;
   std::string confidence_model;
   double max_flow = 0;
+  Progress progress;
 };
 
 std::string Lower(std::string s) {
@@ -48,6 +53,16 @@ void CheckExtension(const std::string& path, const std::string& option,
   throw std::invalid_argument(option + " " + path + ": unsupported extension (use " + list + ")");
 }
 
+// Flow to image 1 resized by 1/(sx, sy) -> flow to image 1 itself: x1 = sx (x0 + u + 0.5) - 0.5.
+void ToImage1Pixels(double sx, double sy, cv::Mat* flow) {
+  for (int y = 0; y < flow->rows; ++y)
+    for (int x = 0; x < flow->cols; ++x) {
+      cv::Vec2f& f = flow->at<cv::Vec2f>(y, x);
+      f[0] = float(sx * (x + f[0] + 0.5) - 0.5 - x);
+      f[1] = float(sy * (y + f[1] + 0.5) - 0.5 - y);
+    }
+}
+
 nlohmann::json StatsJson(const FlowErrorStats& s) {
   return {{"epe", s.epe}, {"over1_pct", s.over1_pct}, {"over3_pct", s.over3_pct},
           {"num_evaluated", s.num_evaluated}, {"num_gt_valid", s.num_gt_valid},
@@ -64,7 +79,10 @@ std::function<int()> SetupFlow(CLI::App& app) {
       ->capture_default_str();
   app.add_option("--output", a->output, "flow file: .flo, .pfm, .png (KITTI 16-bit) or .npy")
       ->required();
-  app.add_option("--visualize", a->visualize, "Middlebury colour-wheel picture (.png/.jpg)");
+  app.add_option("--visualize", a->visualize,
+                 "Middlebury colour-coded picture (.png/.jpg) with a colour-wheel legend and its saturation");
+  app.add_option("--json", a->json, "result JSON file (stdout when absent)");
+  a->progress.AddFlag(app);
   app.add_option("--max-flow", a->max_flow,
                  "flow magnitude of full saturation in the picture (default: largest)")
       ->check(CLI::NonNegativeNumber);
@@ -86,15 +104,21 @@ std::function<int()> SetupFlow(CLI::App& app) {
     CheckExtension(a->confidence, "--confidence", {".pfm", ".npy"});
     // Output names are checked before any work, so a bad one (a missing folder) writes nothing.
     const std::pair<const std::string*, const char*> named_outputs[] = {
-        {&a->output, "--output"}, {&a->backward, "--backward"}, {&a->visualize, "--visualize"}, {&a->confidence, "--confidence"}};
+        {&a->output, "--output"},       {&a->backward, "--backward"}, {&a->visualize, "--visualize"},
+        {&a->confidence, "--confidence"}, {&a->json, "--json"}};
     for (const auto& [path, option] : named_outputs)
       if (!path->empty()) CheckOutputFile(*path, std::string(option) + " " + *path);
     const cv::Mat image0 = ReadImageOrThrow(a->image0, "--image0");
-    const cv::Mat image1 = ReadImageOrThrow(a->image1, "--image1");
-    if (image0.size() != image1.size()) {
-      throw std::invalid_argument("--image1 " + a->image1 + ": size differs from --image0 " +
-                                  a->image0);
-    }
+    const cv::Mat input1 = ReadImageOrThrow(a->image1, "--image1");
+    // Images of different sizes: the flow runs on image 1 resized to image 0's size and is
+    // mapped back to image 1's own pixels (per axis, pixel centres kept).
+    const bool resized = input1.size() != image0.size();
+    if (resized && !a->backward.empty())
+      throw std::invalid_argument("--backward " + a->backward + ": needs images of one size");
+    if (resized && !a->confidence_model.empty())
+      throw std::invalid_argument("--confidence-model " + a->confidence_model + ": needs images of one size");
+    cv::Mat image1 = input1;
+    if (resized) cv::resize(input1, image1, image0.size(), 0, 0, cv::INTER_AREA);
     const cv::Mat gt = a->gt.empty() ? cv::Mat() : ReadFlowFile(a->gt);
     if (!gt.empty() && gt.size() != image0.size()) {
       throw std::invalid_argument("--gt " + a->gt + ": flow is " + std::to_string(gt.cols) +
@@ -107,16 +131,24 @@ std::function<int()> SetupFlow(CLI::App& app) {
     CheckImageSizeForMatcher(image0.size(), "--image0 " + a->image0, a->matcher);
     auto matcher = MakeFlowMatcher(a->matcher);
     nlohmann::json out;
+    out["method"] = {{"name", matcher->Name()}, {"parameters", matcher->Parameters()}};
     out["matcher"] = matcher->Name();
     out["matcher_parameters"] = matcher->Parameters();
     out["width"] = image0.cols;
     out["height"] = image0.rows;
+    a->progress("flow " + matcher->Name() + " on " + std::to_string(image0.cols) + "x" + std::to_string(image0.rows) +
+                (resized ? " (image 1 resized from " + std::to_string(input1.cols) + "x" + std::to_string(input1.rows) + ")" : ""));
     Stopwatch t0;
     FlowField flow = matcher->Compute(image0, image1);
     out["timings_ms"]["flow"] = t0.ElapsedMs();
     if (flow.flow.size() != image0.size() || flow.flow.type() != CV_32FC2) {
       throw std::runtime_error("matcher " + a->matcher + " returned a flow of the wrong size");
     }
+    if (resized) ToImage1Pixels(double(input1.cols) / image0.cols, double(input1.rows) / image0.rows, &flow.flow);
+    out["image1_size"] = {input1.cols, input1.rows};
+    // The same `images` object as pose and depth.
+    out["images"] = {{"image0", a->image0}, {"image1", a->image1}, {"width", image0.cols}, {"height", image0.rows},
+                     {"input_size1", {input1.cols, input1.rows}}};
     FlowField backward;
     if (!a->backward.empty() || !a->confidence_model.empty()) {
       t0.Restart();
@@ -142,13 +174,16 @@ std::function<int()> SetupFlow(CLI::App& app) {
     std::vector<uchar> picture;
     if (!a->visualize.empty()) {
       const std::string ext = a->visualize.substr(a->visualize.find_last_of('.'));
-      if (!cv::imencode(ext, FlowToColor(flow.flow, a->max_flow), picture)) {
+      const double saturation = FlowSaturation(flow.flow, a->max_flow);
+      out["visualize_saturation_px"] = saturation;
+      if (!cv::imencode(ext, FlowPictureWithLegend(flow.flow, saturation), picture)) {
         throw std::runtime_error("--visualize " + a->visualize + ": encoding failed");
       }
     }
     if (!gt.empty()) out["gt"] = StatsJson(CompareFlow(flow.flow, gt));
 
     // Every output is staged first and all are renamed together: a failure writes none.
+    a->progress("writing " + a->output);
     StagedFiles outputs;
     outputs.Stage(a->output, EncodeFlowFile(a->output, flow.flow), "--output " + a->output);
     out["output"] = a->output;
@@ -170,8 +205,10 @@ std::function<int()> SetupFlow(CLI::App& app) {
         out["confidence"] = a->confidence;
       }
     }
+    StampCommandJson("flow", &out);
+    if (!a->json.empty()) outputs.Stage(a->json, out.dump(2) + "\n", "--json " + a->json);
     outputs.Commit();
-    std::cout << out.dump(2) << "\n";
+    if (a->json.empty()) std::cout << out.dump(2) << "\n";
     return 0;
   };
 }

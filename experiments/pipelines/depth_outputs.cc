@@ -50,7 +50,7 @@ void WriteText(const std::string& path, const std::string& text) { AtomicWriteFi
 
 }  // namespace
 
-cv::Mat RenderDepthPreview(const cv::Mat& depth) {
+std::pair<float, float> DepthPreviewRange(const cv::Mat& depth) {
   std::vector<float> v = FiniteValues(depth);
   float near = 1, far = 2;
   if (!v.empty()) {
@@ -58,6 +58,11 @@ cv::Mat RenderDepthPreview(const cv::Mat& depth) {
     far = Percentile(v, 0.98);
     if (!(far > near)) far = near * 1.01f + 1e-6f;
   }
+  return {near, far};
+}
+
+cv::Mat RenderDepthPreview(const cv::Mat& depth, const std::string& unit) {
+  const auto [near, far] = DepthPreviewRange(depth);
   // Inverse depth is what the sweep samples uniformly: map it linearly to the colours.
   const float inv_lo = 1.0f / far, inv_hi = 1.0f / near;
   cv::Mat u8(depth.size(), CV_8U), valid(depth.size(), CV_8U);
@@ -75,7 +80,8 @@ cv::Mat RenderDepthPreview(const cv::Mat& depth) {
 
   // Scale bar: a colour strip (near at the top) with five depth labels.
   const int bar_w = 24, label_w = 72, pad = 8;
-  cv::Mat canvas(depth.rows, depth.cols + pad + bar_w + label_w, CV_8UC3, cv::Scalar::all(255));
+  const int caption_h = unit.empty() ? 0 : 24;
+  cv::Mat canvas(depth.rows + caption_h, depth.cols + pad + bar_w + label_w, CV_8UC3, cv::Scalar::all(255));
   colour.copyTo(canvas(cv::Rect(0, 0, depth.cols, depth.rows)));
   const int top = 10, bottom = std::max(top + 2, depth.rows - 10);
   cv::Mat strip(bottom - top, 1, CV_8U);
@@ -95,6 +101,12 @@ cv::Mat RenderDepthPreview(const cv::Mat& depth) {
     cv::line(canvas, {depth.cols + pad + bar_w, y}, {depth.cols + pad + bar_w + 4, y}, cv::Scalar::all(0));
     cv::putText(canvas, s.str(), {depth.cols + pad + bar_w + 6, y + 4}, cv::FONT_HERSHEY_SIMPLEX,
                 font, cv::Scalar::all(0), 1, cv::LINE_AA);
+  }
+  if (caption_h) {
+    std::ostringstream c;
+    c << std::setprecision(3) << "depth [" << unit << "] " << near << ".." << far << " (2-98th pct, 1/depth)";
+    cv::putText(canvas, c.str(), {4, depth.rows + 17}, cv::FONT_HERSHEY_SIMPLEX, std::clamp(canvas.cols / 1400.0, 0.3, 0.5),
+                cv::Scalar::all(0), 1, cv::LINE_AA);
   }
   return canvas;
 }
@@ -128,69 +140,6 @@ void WritePointCloudPly(const std::string& path, const cv::Mat& depth, const cv:
   WriteText(path, f.str());
 }
 
-void WriteColmapTextModel(const std::string& dir, const DepthOutputs& o) {
-  const RelativePose pose = NormalizedPose(o.cam1_from_cam0);
-  const cv::Mat& depth = o.depth.depth;
-  const int W = depth.cols, H = depth.rows;
-  const int stride = std::max(1, static_cast<int>(std::ceil(
-                                     std::sqrt(static_cast<double>(W) * H / std::max(1, o.colmap_max_points)))));
-  struct Point {
-    Eigen::Vector3d X;
-    Eigen::Vector2d p0, p1;
-    cv::Vec3b bgr;
-  };
-  std::vector<Point> points;
-  for (int y = stride / 2; y < H; y += stride)
-    for (int x = stride / 2; x < W; x += stride) {
-      const float d = depth.at<float>(y, x);
-      if (!std::isfinite(d) || d <= 0) continue;
-      if (!o.depth.confidence.empty() && o.depth.confidence.at<float>(y, x) < o.min_confidence) continue;
-      const Eigen::Vector3d X = d * o.camera0.PixelToNormalized({x, y}).homogeneous();
-      const Eigen::Vector3d X1 = pose.R * X + pose.t;
-      if (X1.z() <= 0) continue;
-      const Eigen::Vector2d p1 = o.camera1.Project(X1);
-      if (p1.x() < -0.5 || p1.y() < -0.5 || p1.x() > W - 0.5 || p1.y() > H - 0.5) continue;
-      points.push_back({X, Eigen::Vector2d(x, y), p1, Colour(o.image0, x, y)});
-    }
-  std::ostringstream cams, imgs, pts;
-  cams << std::setprecision(17);
-  cams << "# Camera list with one line of data per camera:\n"
-          "#   CAMERA_ID, MODEL, WIDTH, HEIGHT, PARAMS[]\n# Number of cameras: 2\n";
-  const Camera* c[2] = {&o.camera0, &o.camera1};
-  for (int i = 0; i < 2; ++i)  // COLMAP pixel centres are at +0.5
-    cams << i + 1 << " PINHOLE " << W << " " << H << " " << c[i]->fx << " " << c[i]->fy << " "
-         << c[i]->cx + 0.5 << " " << c[i]->cy + 0.5 << "\n";
-  Eigen::Quaterniond q(pose.R);
-  if (q.w() < 0) q.coeffs() *= -1;
-  imgs << std::setprecision(17);
-  imgs << "# Image list with two lines of data per image:\n"
-          "#   IMAGE_ID, QW, QX, QY, QZ, TX, TY, TZ, CAMERA_ID, NAME\n"
-          "#   POINTS2D[] as (X, Y, POINT3D_ID)\n# Number of images: 2, mean observations per image: "
-       << points.size() << "\n";
-  imgs << "1 1 0 0 0 0 0 0 1 " << o.image0_name << "\n";
-  for (size_t i = 0; i < points.size(); ++i)
-    imgs << (i ? " " : "") << points[i].p0.x() + 0.5 << " " << points[i].p0.y() + 0.5 << " " << i + 1;
-  imgs << "\n2 " << q.w() << " " << q.x() << " " << q.y() << " " << q.z() << " " << pose.t.x() << " "
-       << pose.t.y() << " " << pose.t.z() << " 2 " << o.image1_name << "\n";
-  for (size_t i = 0; i < points.size(); ++i)
-    imgs << (i ? " " : "") << points[i].p1.x() + 0.5 << " " << points[i].p1.y() + 0.5 << " " << i + 1;
-  imgs << "\n";
-  pts << std::setprecision(9);
-  pts << "# 3D point list with one line of data per point:\n"
-         "#   POINT3D_ID, X, Y, Z, R, G, B, ERROR, TRACK[] as (IMAGE_ID, POINT2D_IDX)\n"
-         "# Number of points: "
-      << points.size() << ", mean track length: 2\n";
-  for (size_t i = 0; i < points.size(); ++i) {
-    const Point& p = points[i];
-    pts << i + 1 << " " << p.X.x() << " " << p.X.y() << " " << p.X.z() << " " << int(p.bgr[2]) << " "
-        << int(p.bgr[1]) << " " << int(p.bgr[0]) << " 0 1 " << i << " 2 " << i << "\n";
-  }
-  fs::create_directories(dir);
-  WriteText(dir + "/cameras.txt", cams.str());
-  WriteText(dir + "/images.txt", imgs.str());
-  WriteText(dir + "/points3D.txt", pts.str());
-}
-
 void WriteDepthOutputs(const std::string& dir, const DepthOutputs& o) {
   // Built in a staging folder that replaces `dir` in one step (experiments/io/output_dir.h).
   StagedDir staged(dir, "--output-dir");
@@ -198,12 +147,13 @@ void WriteDepthOutputs(const std::string& dir, const DepthOutputs& o) {
   WritePfm((tmp / "depth.pfm").string(), o.depth.depth);
   WritePfm((tmp / "confidence.pfm").string(), o.depth.confidence);
   std::vector<uchar> png;
-  if (!cv::imencode(".png", RenderDepthPreview(o.depth.depth), png))
+  if (!cv::imencode(".png", RenderDepthPreview(o.depth.depth, o.depth_unit), png))
     throw std::runtime_error("depth.png: encoding failed");
   WriteText((tmp / "depth.png").string(), std::string(png.begin(), png.end()));
   WritePointCloudPly((tmp / "cloud.ply").string(), o.depth.depth, o.depth.confidence, o.image0, o.camera0,
                      o.min_confidence);
   WriteColmapTextModel((tmp / "colmap").string(), o);
+  WriteColmapBinaryModel((tmp / "colmap").string(), o);
   WriteText((tmp / "result.json").string(), o.result.dump(2) + "\n");
   staged.Commit();
 }

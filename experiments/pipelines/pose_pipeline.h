@@ -2,12 +2,14 @@
 // Used by `twoview pose`, the study runner and the tests, so they all run the same code.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
+#include "experiments/io/matches_file.h"
 #include "geometry/core/camera.h"
 #include "geometry/pose/estimate_relative_pose.h"
 #include "geometry/util/options.h"
@@ -31,14 +33,19 @@ struct PosePipelineOptions {
 
 struct PosePipelineInput {
   std::string image0_path, image1_path;
-  cv::Mat image0, image1;        // loaded if empty
-  Camera camera0, camera1;
+  cv::Mat image0, image1;        // loaded if empty; sizes may differ
+  Camera camera0, camera1;       // of the input images (width and height are taken from them)
   std::optional<RelativePose> gt_cam1_from_cam0;  // any translation scale
+  // Called with one line per stage when set (`--verbose`).
+  std::function<void(const std::string&)> progress;
 };
 
 struct PosePipelineOutput {
   PoseResult result;
   nlohmann::json json;  // the object `twoview pose` writes
+  // Our pipeline only (empty for baselines): every sampled match in the input images'
+  // pixels, with its inlier flag and Sampson residual (`--save-matches`).
+  SavedMatches matches;
 };
 
 // Throws std::invalid_argument (message names the input) on bad input.

@@ -6,3 +6,6 @@ twoview_add_test(NAME test_cli_hardening_inputs SOURCES test_cli_hardening_input
 twoview_add_test(NAME test_cli_hardening_outputs SOURCES test_cli_hardening_outputs.cc LINK twoview_experiments)
 twoview_add_test(NAME test_malformed_corpus SOURCES test_malformed_corpus.cc LINK twoview_experiments)
 twoview_add_test(NAME test_learned_confidence_cli SOURCES test_learned_confidence_cli.cc LINK twoview_experiments)
+twoview_add_test(NAME test_cli_outputs SOURCES test_cli_outputs.cc LINK twoview_experiments)
+twoview_add_test(NAME test_cli_cameras SOURCES test_cli_cameras.cc LINK twoview_experiments)
+twoview_add_test(NAME test_cli_trajectory SOURCES test_cli_trajectory.cc LINK twoview_experiments)

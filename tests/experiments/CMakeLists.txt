@@ -12,3 +12,5 @@ twoview_add_test(NAME test_experiments_reported SOURCES test_experiments_reporte
 twoview_add_test(NAME test_extension_points_experiments SOURCES test_extension_points.cc LINK twoview_experiments)
 twoview_add_test(NAME test_output_files SOURCES test_output_files.cc LINK twoview_experiments)
 twoview_add_test(NAME test_study_limits SOURCES test_study_limits.cc LINK twoview_experiments)
+twoview_add_test(NAME test_pair_geometry SOURCES test_pair_geometry.cc LINK twoview_experiments)
+twoview_add_test(NAME test_list_cameras SOURCES test_list_cameras.cc LINK twoview_experiments)

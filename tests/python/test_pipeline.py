@@ -61,8 +61,10 @@ def test_pose_errors():
         twoview.pose(image, image, K, matchr="dis")
     with pytest.raises(ValueError, match="mask"):
         twoview.pose(image, image, K, mask="nonsense")
-    with pytest.raises(ValueError, match="image1"):
-        twoview.pose(image, np.zeros((40, 64, 3), np.uint8), K)
+    # images of different sizes work (camera 1 follows), except for the baselines
+    with pytest.raises(ValueError, match="image1.*needs images of one size"):
+        twoview.pose(image, np.zeros((40, 64, 3), np.uint8), K, baseline="opencv-ransac")
+    assert twoview.pose(image, np.zeros((40, 64, 3), np.uint8), K).status in ("degenerate", "failed")
     with pytest.raises(TypeError, match="image0: expected uint8 or float pixels"):
         twoview.pose(image.astype(np.int32), image, K)
     with pytest.raises(ValueError, match="image0: pixels are not contiguous"):
