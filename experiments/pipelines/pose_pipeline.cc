@@ -14,6 +14,7 @@
 #include "learned/flow/flow_matcher.h"
 #include "learned/masks/match_mask.h"
 #include "learned/matching/compute_matches.h"
+#include "learned/matching/thread_budget.h"
 #include "learned/sparse/sparse_matcher.h"
 #include "geometry/pose/estimate_relative_pose.h"
 #include "geometry/util/timer.h"
@@ -61,6 +62,7 @@ const OptionTable<PosePipelineOptions>& PosePipelineOptions::Table() {
                CheckBaseline)
           .Add("max_size", &O::max_size, "downsample so the longer side is at most PX (intrinsics follow); 0 = keep",
                AtLeast(0))
+          .Add("threads", &O::threads, "thread budget for OpenCV's pool and the matching stage; 0 = the process's (the cores)", AtLeast(0))
           .Include(&O::estimator, RelativePoseOptions::Table())
           .Require({"mask"}, [](const O& o) { return IsFlowMatcherSpec(o.matcher) ? CheckMask(o.mask) : ""; });
   return table;
@@ -89,6 +91,7 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePip
   input.camera0.Validate("--intrinsics");
   input.camera1.Validate("--intrinsics1");
   PosePipelineOptions::Table().Validate(options);
+  const ScopedThreadBudget budget(options.threads);
 
   // Downsample so that the longer side is at most max_size; intrinsics follow, the pose is
   // unaffected.
@@ -116,7 +119,8 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePip
     result = RunBaseline(options.baseline, b);
     method = {{"baseline", options.baseline}, {"matcher", options.matcher}, {"mask", options.mask}};
   } else {
-    MatchingOutput m = ComputeMatches(image0, image1, options.matcher, options.mask, options.estimator.ransac.seed);
+    MatchingOutput m = ComputeMatches(image0, image1, options.matcher, options.mask, options.estimator.ransac.seed,
+                                     MatchingThreads{budget.threads()});
     for (const auto& [k, v] : m.timings_ms) timings[k] = v;
     method = {{"matcher", m.matcher_name}, {"matcher_parameters", m.matcher_parameters},
               {"mask", m.mask}, {"mask_parameters", m.mask_parameters}};

@@ -23,6 +23,7 @@ struct PosePipelineOptions {
   std::string mask = "sift+fb";  // ignored for sparse matchers
   std::string baseline;          // empty = our pipeline
   int max_size = 0;              // longer image side after downsampling, 0 = keep
+  int threads = 0;               // thread budget (OpenCV's pool + the matching stage); 0 = as set (the cores)
   RelativePoseOptions estimator;
 
   // matcher, mask, baseline, max_size and every estimator option (RelativePoseOptions).

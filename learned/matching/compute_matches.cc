@@ -1,20 +1,92 @@
 #include "learned/matching/compute_matches.h"
 
+#include <exception>
 #include <future>
+#include <memory>
 
 #include "learned/flow/flow_matcher.h"
 #include "learned/masks/match_mask.h"
+#include "learned/matching/thread_budget.h"
 #include "learned/sparse/sparse_matcher.h"
 #include "geometry/util/timer.h"
 
 namespace twoview {
 namespace {
 
+bool HasComponent(const MaskSpec& spec, const std::string& name) {
+  for (const SpecParams& c : spec.components)
+    if (c.name == name) return true;
+  return false;
+}
+
+// A second instance of the matcher for the backward flow: DIS and friends keep buffers in
+// the instance, so one instance cannot run two flows at once. Matchers that take a path
+// (files, TorchScript models) are not duplicated: a model loaded twice costs its memory twice.
+bool CanDuplicate(const std::string& matcher_spec) {
+  const FlowMatcherEntry* e = FlowMatchers().Find(matcher_spec.substr(0, matcher_spec.find(':')));
+  return e && !e->takes_path;
+}
+
+MatchSchedule Resolve(const MatchingThreads& t, bool has_fb, bool can_duplicate) {
+  MatchSchedule s = t.schedule;
+  const int budget = t.threads > 0 ? t.threads : CurrentThreadBudget();
+  if (s == MatchSchedule::kAuto) s = budget >= 2 ? MatchSchedule::kConcurrent : MatchSchedule::kSerial;
+  if (s == MatchSchedule::kConcurrent && !(has_fb && can_duplicate)) s = MatchSchedule::kDetectBeside;
+  return s;
+}
+
+struct DenseStage {
+  FlowField forward, backward;
+  bool has_backward = false;
+  PreparedMask prepared;
+};
+
+// Runs the flows and the location detection as `schedule` says. The side task's exceptions
+// reach the caller after the forward flow finished (no thread is left running).
+DenseStage RunDense(FlowMatcher* matcher, const std::string& matcher_spec, const MaskSpec& spec,
+                    const cv::Mat& image0, const cv::Mat& image1, MatchSchedule schedule,
+                    std::map<std::string, double>* timings) {
+  DenseStage d;
+  Stopwatch t0;
+  if (schedule == MatchSchedule::kSerial) {
+    d.prepared = PrepareMask(spec, image0);
+    if (d.prepared.has_locations) (*timings)["locations"] = t0.ElapsedMs();
+    t0.Restart();
+    d.forward = matcher->Compute(image0, image1);
+    (*timings)["matcher"] = t0.ElapsedMs();
+    return d;  // the fb filter computes the backward flow itself
+  }
+  const bool backward_beside = schedule == MatchSchedule::kConcurrent;
+  std::unique_ptr<FlowMatcher> second = backward_beside ? MakeFlowMatcher(matcher_spec) : nullptr;
+  double side_backward_ms = 0, side_locations_ms = 0;
+  auto side = std::async(std::launch::async, [&] {
+    Stopwatch w;
+    if (second) {
+      d.backward = second->ComputeBackward(image0, image1);
+      side_backward_ms = w.ElapsedMs();
+      w.Restart();
+    }
+    d.prepared = PrepareMask(spec, image0);
+    side_locations_ms = w.ElapsedMs();
+  });
+  try {
+    d.forward = matcher->Compute(image0, image1);
+  } catch (...) {
+    side.wait();
+    throw;
+  }
+  (*timings)["matcher"] = t0.ElapsedMs();
+  side.get();
+  d.has_backward = backward_beside;
+  if (backward_beside) (*timings)["flow_backward"] = side_backward_ms;
+  if (d.prepared.has_locations) (*timings)["locations"] = side_locations_ms;
+  return d;
+}
 
 }  // namespace
 
 MatchingOutput ComputeMatches(const cv::Mat& image0, const cv::Mat& image1, const std::string& matcher_spec,
-                              const std::string& mask_spec, uint64_t seed) {
+                              const std::string& mask_spec, uint64_t seed, const MatchingThreads& threads) {
   MatchingOutput out;
   if (IsSparseMatcherSpec(matcher_spec)) {
     auto matcher = MakeSparseMatcher(matcher_spec);
@@ -27,27 +99,18 @@ MatchingOutput ComputeMatches(const cv::Mat& image0, const cv::Mat& image1, cons
   } else {
     auto matcher = MakeFlowMatcher(matcher_spec);
     const MaskSpec spec = MaskSpec::Parse(mask_spec);
-    // The SIFT detection of a `sift` mask needs only image 0: run it beside the flow.
-    auto prepared = std::async(std::launch::async, [&] { return PrepareMask(spec, image0); });
+    const MatchSchedule schedule = Resolve(threads, HasComponent(spec, "fb"), CanDuplicate(matcher_spec));
+    const DenseStage d = RunDense(matcher.get(), matcher_spec, spec, image0, image1, schedule, &out.timings_ms);
     Stopwatch t0;
-    FlowField flow;
-    try {
-      flow = matcher->Compute(image0, image1);
-    } catch (...) {
-      prepared.wait();
-      throw;
-    }
-    out.timings_ms["matcher"] = t0.ElapsedMs();
-    t0.Restart();
-    const PreparedMask prep = prepared.get();
     MaskContext context;
     context.image0 = &image0;
     context.image1 = &image1;
     context.matcher = matcher.get();
     context.seed = seed;
-    context.prepared = &prep;
-    const MaskResult kept = ApplyMask(spec, flow, context);
-    out.matches = SampleFlow(flow, kept);
+    context.prepared = &d.prepared;
+    if (d.has_backward) context.backward = &d.backward;
+    const MaskResult kept = ApplyMask(spec, d.forward, context);
+    out.matches = SampleFlow(d.forward, kept);
     out.timings_ms["mask"] = t0.ElapsedMs();
     out.counts["mask_candidates"] = kept.num_candidates;
     out.counts["mask_kept"] = kept.num_kept();

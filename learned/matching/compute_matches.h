@@ -15,14 +15,28 @@ namespace twoview {
 
 struct MatchingOutput {
   Correspondences matches;
-  std::map<std::string, double> timings_ms;  // "matcher", "mask"
+  std::map<std::string, double> timings_ms;  // "matcher", "mask" (and "flow_backward", "locations" when concurrent)
   std::map<std::string, double> counts;      // mask_candidates, mask_kept, matches, keypoints...
   std::string matcher_name, matcher_parameters;
   std::string mask, mask_parameters;          // "-" for sparse matchers
 };
 
+// How the forward flow, the backward flow of an `fb` filter and an image-0 location source
+// (sift, dog) are laid out on the thread budget (bench_pipeline measures each):
+//   kSerial:     one after the other on the calling thread (OpenCV's pool inside each);
+//   kConcurrent: backward flow (then the locations) on a second thread beside the forward
+//                flow; used when the budget has two threads or more;
+//   kDetectBeside: only the location detection beside the flow, the backward flow after it.
+//   kAuto:       kConcurrent when the budget allows it, else kSerial.
+enum class MatchSchedule { kAuto, kSerial, kConcurrent, kDetectBeside };
+
+struct MatchingThreads {
+  int threads = 0;  // the process's budget; 0 = cv::getNumThreads() (the cores unless set)
+  MatchSchedule schedule = MatchSchedule::kAuto;
+};
+
 // Throws std::invalid_argument for an unknown matcher or mask spec.
 MatchingOutput ComputeMatches(const cv::Mat& image0, const cv::Mat& image1, const std::string& matcher_spec,
-                              const std::string& mask_spec, uint64_t seed);
+                              const std::string& mask_spec, uint64_t seed, const MatchingThreads& threads = {});
 
 }  // namespace twoview

@@ -8,3 +8,4 @@ twoview_add_test(NAME test_dog_locations SOURCES test_dog_locations.cc LINK twov
 twoview_add_test(NAME test_depth_kernels SOURCES test_depth_kernels.cc LINK twoview_learned)
 twoview_add_test(NAME test_undistort SOURCES test_undistort.cc LINK twoview_learned)
 twoview_add_test(NAME test_extension_points_learned SOURCES test_extension_points.cc LINK twoview_learned)
+twoview_add_test(NAME test_compute_matches SOURCES test_compute_matches.cc LINK twoview_learned)
