@@ -160,7 +160,7 @@ Run RunSchedule(const Pair& p, MatchSchedule schedule) {
   const double c0 = CpuMs();
   Stopwatch total;
   const MatchingOutput m = ComputeMatches(p.image0, p.image1, o.matcher, o.mask, o.estimator.ransac.seed,
-                                          MatchingThreads{0, schedule});
+                                          MatchingOptions{0, schedule, o.refine_matches});
   const PoseResult res = EstimateRelativePose(p.camera0, p.camera1, m.matches, o.estimator);
   Run r;
   r.wall_ms = total.ElapsedMs();

@@ -14,6 +14,7 @@
 #include "learned/flow/flow_matcher.h"
 #include "learned/masks/match_mask.h"
 #include "learned/matching/compute_matches.h"
+#include "learned/matching/lk_refine.h"
 #include "learned/matching/thread_budget.h"
 #include "learned/sparse/sparse_matcher.h"
 #include "geometry/pose/estimate_relative_pose.h"
@@ -34,6 +35,16 @@ std::string CheckMatcher(const std::string& spec) {
 std::string CheckMask(const std::string& spec) {
   try {
     MaskSpec::Parse(spec);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string CheckRefineMatches(const std::string& spec) {
+  try {
+    LkRefineOptions o;
+    ParseLkRefineSpec(spec, "refine", &o);
   } catch (const std::invalid_argument& e) {
     return e.what();
   }
@@ -62,6 +73,9 @@ const OptionTable<PosePipelineOptions>& PosePipelineOptions::Table() {
                CheckBaseline)
           .Add("max_size", &O::max_size, "downsample so the longer side is at most PX (intrinsics follow); 0 = keep",
                AtLeast(0))
+          .Add("refine_matches", &O::refine_matches,
+               "refine dense matches by Lucas-Kanade from the flow: none | lk[:window=W,levels=L,round_trip=T]",
+               CheckRefineMatches)
           .Add("threads", &O::threads, "thread budget for OpenCV's pool and the matching stage; 0 = the process's (the cores)", AtLeast(0))
           .Include(&O::estimator, RelativePoseOptions::Table())
           .Require({"mask"}, [](const O& o) { return IsFlowMatcherSpec(o.matcher) ? CheckMask(o.mask) : ""; });
@@ -120,7 +134,7 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePip
     method = {{"baseline", options.baseline}, {"matcher", options.matcher}, {"mask", options.mask}};
   } else {
     MatchingOutput m = ComputeMatches(image0, image1, options.matcher, options.mask, options.estimator.ransac.seed,
-                                     MatchingThreads{budget.threads()});
+                                     MatchingOptions{budget.threads(), MatchSchedule::kAuto, options.refine_matches});
     for (const auto& [k, v] : m.timings_ms) timings[k] = v;
     method = {{"matcher", m.matcher_name}, {"matcher_parameters", m.matcher_parameters},
               {"mask", m.mask}, {"mask_parameters", m.mask_parameters}};

@@ -18,11 +18,13 @@ namespace twoview {
 
 struct PosePipelineOptions {
   std::string matcher = "dis";   // dense flow spec or sparse matcher spec
-  // SIFT keypoint locations (the paper) + forward-backward check: measured better on TUM
-  // (AUC@5 70.8 vs 61.2) and equal on Strecha; see docs/results.md.
-  std::string mask = "sift+fb";  // ignored for sparse matchers
+  // DoG keypoint locations + forward-backward check: as accurate as the paper's cv::SIFT
+  // locations on every real set (TUM AUC@5 73.2 vs 70.8) at a sixth of their cost; `sift+fb`
+  // replicates the paper (docs/results.md, docs/studies/pipeline_default.yaml).
+  std::string mask = "dog+fb";   // ignored for sparse matchers
   std::string baseline;          // empty = our pipeline
   int max_size = 0;              // longer image side after downsampling, 0 = keep
+  std::string refine_matches = "none";  // "none" | "lk[:window,levels,round_trip]" (dense matchers)
   int threads = 0;               // thread budget (OpenCV's pool + the matching stage); 0 = as set (the cores)
   RelativePoseOptions estimator;
 

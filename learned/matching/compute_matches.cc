@@ -6,6 +6,7 @@
 
 #include "learned/flow/flow_matcher.h"
 #include "learned/masks/match_mask.h"
+#include "learned/matching/lk_refine.h"
 #include "learned/matching/thread_budget.h"
 #include "learned/sparse/sparse_matcher.h"
 #include "geometry/util/timer.h"
@@ -27,7 +28,7 @@ bool CanDuplicate(const std::string& matcher_spec) {
   return e && !e->takes_path;
 }
 
-MatchSchedule Resolve(const MatchingThreads& t, bool has_fb, bool can_duplicate) {
+MatchSchedule Resolve(const MatchingOptions& t, bool has_fb, bool can_duplicate) {
   MatchSchedule s = t.schedule;
   const int budget = t.threads > 0 ? t.threads : CurrentThreadBudget();
   if (s == MatchSchedule::kAuto) s = budget >= 2 ? MatchSchedule::kConcurrent : MatchSchedule::kSerial;
@@ -86,7 +87,7 @@ DenseStage RunDense(FlowMatcher* matcher, const std::string& matcher_spec, const
 }  // namespace
 
 MatchingOutput ComputeMatches(const cv::Mat& image0, const cv::Mat& image1, const std::string& matcher_spec,
-                              const std::string& mask_spec, uint64_t seed, const MatchingThreads& threads) {
+                              const std::string& mask_spec, uint64_t seed, const MatchingOptions& options) {
   MatchingOutput out;
   if (IsSparseMatcherSpec(matcher_spec)) {
     auto matcher = MakeSparseMatcher(matcher_spec);
@@ -99,7 +100,7 @@ MatchingOutput ComputeMatches(const cv::Mat& image0, const cv::Mat& image1, cons
   } else {
     auto matcher = MakeFlowMatcher(matcher_spec);
     const MaskSpec spec = MaskSpec::Parse(mask_spec);
-    const MatchSchedule schedule = Resolve(threads, HasComponent(spec, "fb"), CanDuplicate(matcher_spec));
+    const MatchSchedule schedule = Resolve(options, HasComponent(spec, "fb"), CanDuplicate(matcher_spec));
     const DenseStage d = RunDense(matcher.get(), matcher_spec, spec, image0, image1, schedule, &out.timings_ms);
     Stopwatch t0;
     MaskContext context;
@@ -112,6 +113,13 @@ MatchingOutput ComputeMatches(const cv::Mat& image0, const cv::Mat& image1, cons
     const MaskResult kept = ApplyMask(spec, d.forward, context);
     out.matches = SampleFlow(d.forward, kept);
     out.timings_ms["mask"] = t0.ElapsedMs();
+    LkRefineOptions lk;
+    if (ParseLkRefineSpec(options.refine, "refine_matches", &lk)) {
+      t0.Restart();
+      RefineMatchesLk(image0, image1, lk, &out.matches);
+      out.timings_ms["refine_matches"] = t0.ElapsedMs();
+      out.counts["refined_matches"] = static_cast<double>(out.matches.size());
+    }
     out.counts["mask_candidates"] = kept.num_candidates;
     out.counts["mask_kept"] = kept.num_kept();
     for (const auto& [name, n] : kept.kept_after) out.counts["kept_after_" + name] = n;

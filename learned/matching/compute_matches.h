@@ -30,13 +30,16 @@ struct MatchingOutput {
 //   kAuto:       kConcurrent when the budget allows it, else kSerial.
 enum class MatchSchedule { kAuto, kSerial, kConcurrent, kDetectBeside };
 
-struct MatchingThreads {
+struct MatchingOptions {
   int threads = 0;  // the process's budget; 0 = cv::getNumThreads() (the cores unless set)
   MatchSchedule schedule = MatchSchedule::kAuto;
+  // Dense matchers: "none", or "lk[:...]" to refine the sampled matches by Lucas-Kanade
+  // started at the flow (learned/matching/lk_refine.h).
+  std::string refine = "none";
 };
 
-// Throws std::invalid_argument for an unknown matcher or mask spec.
+// Throws std::invalid_argument for an unknown matcher, mask or refine spec.
 MatchingOutput ComputeMatches(const cv::Mat& image0, const cv::Mat& image1, const std::string& matcher_spec,
-                              const std::string& mask_spec, uint64_t seed, const MatchingThreads& threads = {});
+                              const std::string& mask_spec, uint64_t seed, const MatchingOptions& options = {});
 
 }  // namespace twoview

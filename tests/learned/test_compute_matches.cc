@@ -22,10 +22,10 @@ class Schedules : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(Schedules, EveryScheduleGivesTheSerialMatches) {
   const cv::Mat a = Sample("rgb0.png"), b = Sample("rgb1.png");
-  const MatchingOutput serial = ComputeMatches(a, b, "dis", GetParam(), 0, {2, MatchSchedule::kSerial});
+  const MatchingOutput serial = ComputeMatches(a, b, "dis", GetParam(), 0, {2, MatchSchedule::kSerial, "none"});
   ASSERT_GT(serial.matches.size(), 300u);
   for (MatchSchedule s : {MatchSchedule::kConcurrent, MatchSchedule::kDetectBeside, MatchSchedule::kAuto}) {
-    const MatchingOutput other = ComputeMatches(a, b, "dis", GetParam(), 0, {2, s});
+    const MatchingOutput other = ComputeMatches(a, b, "dis", GetParam(), 0, {2, s, "none"});
     ASSERT_EQ(other.matches.size(), serial.matches.size()) << static_cast<int>(s);
     for (size_t i = 0; i < serial.matches.size(); i += 37) {
       EXPECT_EQ(other.matches.x0[i], serial.matches.x0[i]);
@@ -43,10 +43,10 @@ INSTANTIATE_TEST_SUITE_P(Masks, Schedules, ::testing::Values("dog+fb", "sift+fb"
 
 TEST(ComputeMatches, ConcurrentScheduleReportsTheBackwardFlowBeside) {
   const cv::Mat a = Sample("rgb0.png"), b = Sample("rgb1.png");
-  const MatchingOutput m = ComputeMatches(a, b, "dis", "dog+fb", 0, {2, MatchSchedule::kConcurrent});
+  const MatchingOutput m = ComputeMatches(a, b, "dis", "dog+fb", 0, {2, MatchSchedule::kConcurrent, "none"});
   EXPECT_EQ(m.timings_ms.count("flow_backward"), 1u);
   EXPECT_EQ(m.timings_ms.count("locations"), 1u);
-  const MatchingOutput s = ComputeMatches(a, b, "dis", "dog+fb", 0, {1, MatchSchedule::kAuto});
+  const MatchingOutput s = ComputeMatches(a, b, "dis", "dog+fb", 0, {1, MatchSchedule::kAuto, "none"});
   EXPECT_EQ(s.timings_ms.count("flow_backward"), 0u);  // budget 1: serial, fb computes it
 }
 
