@@ -133,7 +133,8 @@ Run RunOpenCv(const Pair& p) {
 }
 
 // ---- ours, through RunPosePipeline as `twoview pose` runs it ----
-Run RunOurs(const Pair& p, const std::string& mask, int threads) {
+Run RunOurs(const Pair& p, const std::string& mask, int threads, const char* backward = nullptr,
+            const char* refine = nullptr) {
   PosePipelineInput in;
   in.image0 = p.image0;
   in.image1 = p.image1;
@@ -142,6 +143,8 @@ Run RunOurs(const Pair& p, const std::string& mask, int threads) {
   PosePipelineOptions o;
   if (!mask.empty()) o.mask = mask;
   o.threads = threads;
+  if (backward) o.backward_matcher = backward;
+  if (refine) o.refine_matches = refine;
   const double c0 = CpuMs();
   const PoseResult res = RunPosePipeline(in, o).result;
   Run r;
@@ -159,8 +162,11 @@ Run RunSchedule(const Pair& p, MatchSchedule schedule) {
   const PosePipelineOptions o;
   const double c0 = CpuMs();
   Stopwatch total;
-  const MatchingOutput m = ComputeMatches(p.image0, p.image1, o.matcher, o.mask, o.estimator.ransac.seed,
-                                          MatchingOptions{0, schedule, o.refine_matches});
+  MatchingOptions mo;
+  mo.schedule = schedule;
+  mo.refine = o.refine_matches;
+  mo.backward_matcher = o.backward_matcher;
+  const MatchingOutput m = ComputeMatches(p.image0, p.image1, o.matcher, o.mask, o.estimator.ransac.seed, mo);
   const PoseResult res = EstimateRelativePose(p.camera0, p.camera1, m.matches, o.estimator);
   Run r;
   r.wall_ms = total.ElapsedMs();
@@ -176,6 +182,10 @@ std::function<Run(const Pair&)> Method(const std::string& name) {
   if (name == "ours") return [](const Pair& p) { return RunOurs(p, "", 0); };
   if (name == "ours-sift") return [](const Pair& p) { return RunOurs(p, "sift+fb", 0); };
   if (name == "ours-dog") return [](const Pair& p) { return RunOurs(p, "dog+fb", 0); };
+  if (name == "ours-bwd-medium") return [](const Pair& p) { return RunOurs(p, "", 0, "dis"); };
+  if (name == "ours-bwd-fast") return [](const Pair& p) { return RunOurs(p, "", 0, "dis-fast"); };
+  if (name == "ours-bwd-ultrafast") return [](const Pair& p) { return RunOurs(p, "", 0, "dis-ultrafast"); };
+  if (name == "ours-no-lk") return [](const Pair& p) { return RunOurs(p, "", 0, nullptr, "none"); };
   if (name == "ours-threads1") return [](const Pair& p) { return RunOurs(p, "", 1); };
   if (name == "ours-serial") return [](const Pair& p) { return RunSchedule(p, MatchSchedule::kSerial); };
   if (name == "ours-concurrent") return [](const Pair& p) { return RunSchedule(p, MatchSchedule::kConcurrent); };

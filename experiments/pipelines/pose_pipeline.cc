@@ -76,6 +76,10 @@ const OptionTable<PosePipelineOptions>& PosePipelineOptions::Table() {
           .Add("refine_matches", &O::refine_matches,
                "refine dense matches by Lucas-Kanade from the flow: none | lk[:window=W,levels=L,round_trip=T]",
                CheckRefineMatches)
+          .Add("backward_matcher", &O::backward_matcher,
+               "dense matcher of the fb check's backward flow (" + FlowMatchers().Known("|") +
+                   ") or auto (dis-fast behind dis, else --matcher); empty = --matcher",
+               [](const std::string& m) { return m.empty() || m == "auto" || IsFlowMatcherSpec(m) ? "" : CheckMatcher(m); })
           .Add("threads", &O::threads, "thread budget for OpenCV's pool and the matching stage; 0 = the process's (the cores)", AtLeast(0))
           .Include(&O::estimator, RelativePoseOptions::Table())
           .Require({"mask"}, [](const O& o) { return IsFlowMatcherSpec(o.matcher) ? CheckMask(o.mask) : ""; });
@@ -133,8 +137,11 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePip
     result = RunBaseline(options.baseline, b);
     method = {{"baseline", options.baseline}, {"matcher", options.matcher}, {"mask", options.mask}};
   } else {
-    MatchingOutput m = ComputeMatches(image0, image1, options.matcher, options.mask, options.estimator.ransac.seed,
-                                     MatchingOptions{budget.threads(), MatchSchedule::kAuto, options.refine_matches});
+    MatchingOptions mo;
+    mo.threads = budget.threads();
+    mo.refine = options.refine_matches;
+    mo.backward_matcher = options.backward_matcher;
+    MatchingOutput m = ComputeMatches(image0, image1, options.matcher, options.mask, options.estimator.ransac.seed, mo);
     for (const auto& [k, v] : m.timings_ms) timings[k] = v;
     method = {{"matcher", m.matcher_name}, {"matcher_parameters", m.matcher_parameters},
               {"mask", m.mask}, {"mask_parameters", m.mask_parameters}};

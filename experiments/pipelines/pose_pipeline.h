@@ -24,7 +24,13 @@ struct PosePipelineOptions {
   std::string mask = "dog+fb";   // ignored for sparse matchers
   std::string baseline;          // empty = our pipeline
   int max_size = 0;              // longer image side after downsampling, 0 = keep
-  std::string refine_matches = "none";  // "none" | "lk[:window,levels,round_trip]" (dense matchers)
+  // Lucas-Kanade from the flow at each kept location: better on every real set (TUM AUC@5
+  // 73.2 -> 76.2, Strecha 98.2 -> 98.3; docs/studies/refine_matches.yaml). "none" = the flow as is.
+  std::string refine_matches = "lk";  // "none" | "lk[:window=W,levels=L,round_trip=T]" (dense matchers)
+  // Flow of the fb check's backward flow: "auto" = dis-fast behind DIS medium (as accurate on
+  // every real set at a quarter of the cost, docs/studies/backward_flow.yaml), else `matcher`;
+  // "" = `matcher`.
+  std::string backward_matcher = "auto";
   int threads = 0;               // thread budget (OpenCV's pool + the matching stage); 0 = as set (the cores)
   RelativePoseOptions estimator;
 

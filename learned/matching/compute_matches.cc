@@ -28,10 +28,17 @@ bool CanDuplicate(const std::string& matcher_spec) {
   return e && !e->takes_path;
 }
 
+// "auto": DIS medium's fb check runs on DIS fast's backward flow (a quarter of the cost, as
+// accurate on every real set, docs/results.md); other matchers check against themselves.
+std::string ResolveBackward(const std::string& backward, const std::string& matcher_spec) {
+  if (backward != "auto") return backward;
+  return matcher_spec == "dis" || matcher_spec == "dis-medium" ? "dis-fast" : "";
+}
+
 MatchSchedule Resolve(const MatchingOptions& t, bool has_fb, bool can_duplicate) {
   MatchSchedule s = t.schedule;
   const int budget = t.threads > 0 ? t.threads : CurrentThreadBudget();
-  if (s == MatchSchedule::kAuto) s = budget >= 2 ? MatchSchedule::kConcurrent : MatchSchedule::kSerial;
+  if (s == MatchSchedule::kAuto) s = budget >= 2 ? MatchSchedule::kDetectBeside : MatchSchedule::kSerial;
   if (s == MatchSchedule::kConcurrent && !(has_fb && can_duplicate)) s = MatchSchedule::kDetectBeside;
   return s;
 }
@@ -42,45 +49,56 @@ struct DenseStage {
   PreparedMask prepared;
 };
 
+struct DenseJob {
+  FlowMatcher* matcher;
+  std::string backward_spec;  // empty: `matcher` computes the backward flow too
+  const MaskSpec* spec;
+  bool has_fb;
+};
+
 // Runs the flows and the location detection as `schedule` says. The side task's exceptions
 // reach the caller after the forward flow finished (no thread is left running).
-DenseStage RunDense(FlowMatcher* matcher, const std::string& matcher_spec, const MaskSpec& spec,
-                    const cv::Mat& image0, const cv::Mat& image1, MatchSchedule schedule,
+DenseStage RunDense(const DenseJob& job, const cv::Mat& image0, const cv::Mat& image1, MatchSchedule schedule,
                     std::map<std::string, double>* timings) {
   DenseStage d;
-  Stopwatch t0;
-  if (schedule == MatchSchedule::kSerial) {
-    d.prepared = PrepareMask(spec, image0);
-    if (d.prepared.has_locations) (*timings)["locations"] = t0.ElapsedMs();
-    t0.Restart();
-    d.forward = matcher->Compute(image0, image1);
-    (*timings)["matcher"] = t0.ElapsedMs();
-    return d;  // the fb filter computes the backward flow itself
-  }
-  const bool backward_beside = schedule == MatchSchedule::kConcurrent;
-  std::unique_ptr<FlowMatcher> second = backward_beside ? MakeFlowMatcher(matcher_spec) : nullptr;
-  double side_backward_ms = 0, side_locations_ms = 0;
-  auto side = std::async(std::launch::async, [&] {
+  std::unique_ptr<FlowMatcher> second;
+  if (job.has_fb && !job.backward_spec.empty()) second = MakeFlowMatcher(job.backward_spec);
+  const bool backward_beside = job.has_fb && schedule == MatchSchedule::kConcurrent;
+  FlowMatcher* backward = second ? second.get() : job.matcher;
+  double backward_ms = 0, locations_ms = 0;
+  auto side_work = [&](bool with_backward, bool with_locations) {
     Stopwatch w;
-    if (second) {
-      d.backward = second->ComputeBackward(image0, image1);
-      side_backward_ms = w.ElapsedMs();
+    if (with_backward) {
+      d.backward = backward->ComputeBackward(image0, image1);
+      backward_ms = w.ElapsedMs();
       w.Restart();
     }
-    d.prepared = PrepareMask(spec, image0);
-    side_locations_ms = w.ElapsedMs();
-  });
-  try {
-    d.forward = matcher->Compute(image0, image1);
-  } catch (...) {
-    side.wait();
-    throw;
+    if (with_locations) {
+      d.prepared = PrepareMask(*job.spec, image0);
+      locations_ms = w.ElapsedMs();
+    }
+  };
+  Stopwatch t0;
+  if (schedule == MatchSchedule::kSerial) {
+    side_work(false, true);
+    t0.Restart();
+    d.forward = job.matcher->Compute(image0, image1);
+    (*timings)["matcher"] = t0.ElapsedMs();
+  } else {
+    auto side = std::async(std::launch::async, side_work, backward_beside, true);
+    try {
+      d.forward = job.matcher->Compute(image0, image1);
+    } catch (...) {
+      side.wait();
+      throw;
+    }
+    (*timings)["matcher"] = t0.ElapsedMs();
+    side.get();
   }
-  (*timings)["matcher"] = t0.ElapsedMs();
-  side.get();
-  d.has_backward = backward_beside;
-  if (backward_beside) (*timings)["flow_backward"] = side_backward_ms;
-  if (d.prepared.has_locations) (*timings)["locations"] = side_locations_ms;
+  if (job.has_fb && !backward_beside) side_work(true, false);
+  d.has_backward = job.has_fb;
+  if (job.has_fb) (*timings)["flow_backward"] = backward_ms;
+  if (d.prepared.has_locations) (*timings)["locations"] = locations_ms;
   return d;
 }
 
@@ -100,8 +118,16 @@ MatchingOutput ComputeMatches(const cv::Mat& image0, const cv::Mat& image1, cons
   } else {
     auto matcher = MakeFlowMatcher(matcher_spec);
     const MaskSpec spec = MaskSpec::Parse(mask_spec);
-    const MatchSchedule schedule = Resolve(options, HasComponent(spec, "fb"), CanDuplicate(matcher_spec));
-    const DenseStage d = RunDense(matcher.get(), matcher_spec, spec, image0, image1, schedule, &out.timings_ms);
+    const bool has_fb = HasComponent(spec, "fb");
+    std::string backward_spec = ResolveBackward(options.backward_matcher, matcher_spec);
+    // A concurrent backward flow needs an instance of its own.
+    const MatchSchedule schedule = Resolve(options, has_fb, CanDuplicate(backward_spec.empty() ? matcher_spec : backward_spec));
+    if (schedule == MatchSchedule::kConcurrent && backward_spec.empty()) backward_spec = matcher_spec;
+    if (!backward_spec.empty() && !IsFlowMatcherSpec(backward_spec))
+      throw std::invalid_argument("backward_matcher: unknown flow matcher '" + backward_spec + "' (known: " +
+                                  FlowMatchers().Known() + ")");
+    const DenseStage d = RunDense({matcher.get(), backward_spec, &spec, has_fb}, image0, image1, schedule,
+                                  &out.timings_ms);
     Stopwatch t0;
     MaskContext context;
     context.image0 = &image0;

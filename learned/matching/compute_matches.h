@@ -24,10 +24,11 @@ struct MatchingOutput {
 // How the forward flow, the backward flow of an `fb` filter and an image-0 location source
 // (sift, dog) are laid out on the thread budget (bench_pipeline measures each):
 //   kSerial:     one after the other on the calling thread (OpenCV's pool inside each);
-//   kConcurrent: backward flow (then the locations) on a second thread beside the forward
-//                flow; used when the budget has two threads or more;
-//   kDetectBeside: only the location detection beside the flow, the backward flow after it.
-//   kAuto:       kConcurrent when the budget allows it, else kSerial.
+//   kConcurrent: backward flow (then the locations) on a second thread beside the forward flow;
+//   kDetectBeside: only the location detection beside the forward flow, the backward after it;
+//   kAuto:       kDetectBeside when the budget has two threads or more, else kSerial. DIS
+//                already spreads one flow over OpenCV's pool, so two flows at once gained
+//                nothing (docs/results.md, "Thread budget").
 enum class MatchSchedule { kAuto, kSerial, kConcurrent, kDetectBeside };
 
 struct MatchingOptions {
@@ -36,6 +37,9 @@ struct MatchingOptions {
   // Dense matchers: "none", or "lk[:...]" to refine the sampled matches by Lucas-Kanade
   // started at the flow (learned/matching/lk_refine.h).
   std::string refine = "none";
+  // The flow matcher of the `fb` check's backward flow; empty = the forward matcher; "auto" =
+  // dis-fast when the forward matcher is DIS medium (`dis`, `dis-medium`), else the forward one.
+  std::string backward_matcher = "auto";
 };
 
 // Throws std::invalid_argument for an unknown matcher, mask or refine spec.

@@ -1,5 +1,6 @@
 #include "learned/matching/lk_refine.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <vector>
 
@@ -47,9 +48,14 @@ void RefineMatchesLk(const cv::Mat& image0, const cv::Mat& image1, const LkRefin
   std::vector<float> err;
   const cv::TermCriteria stop(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.01);
   const cv::Size win(o.window, o.window);
-  cv::calcOpticalFlowPyrLK(g0, g1, p0, p1, ok1, err, win, o.levels, stop, cv::OPTFLOW_USE_INITIAL_FLOW);
+  // Pyramids built once for both directions (each call would build both again).
+  std::vector<cv::Mat> pyr0, pyr1;
+  const int levels0 = cv::buildOpticalFlowPyramid(g0, pyr0, win, o.levels);
+  const int levels1 = cv::buildOpticalFlowPyramid(g1, pyr1, win, o.levels);
+  const int levels = std::min(levels0, levels1);
+  cv::calcOpticalFlowPyrLK(pyr0, pyr1, p0, p1, ok1, err, win, levels, stop, cv::OPTFLOW_USE_INITIAL_FLOW);
   if (o.round_trip > 0)
-    cv::calcOpticalFlowPyrLK(g1, g0, p1, back, ok2, err, win, o.levels, stop, cv::OPTFLOW_USE_INITIAL_FLOW);
+    cv::calcOpticalFlowPyrLK(pyr1, pyr0, p1, back, ok2, err, win, levels, stop, cv::OPTFLOW_USE_INITIAL_FLOW);
   Correspondences out;
   const bool conf = m->confidence.size() == m->size();
   for (size_t i = 0; i < p0.size(); ++i) {

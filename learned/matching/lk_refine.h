@@ -14,7 +14,10 @@ namespace twoview {
 struct LkRefineOptions {
   int window = 21;        // LK window side (pixels)
   int levels = 2;         // pyramid levels above the image (the start is already close)
-  double round_trip = 1;  // drop a match whose backward LK returns farther than this (pixels); 0 = no check
+  // Drop a match whose backward LK returns farther than this (pixels); 0 = no check. Off by
+  // default: after the fb check it changed no result (docs/studies/refine_matches.yaml) and
+  // doubles the cost.
+  double round_trip = 0;
 };
 
 // Parses "none" (returns false) or "lk[:window=W,levels=L,round_trip=T]"; throws

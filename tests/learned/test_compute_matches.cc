@@ -18,14 +18,21 @@ cv::Mat Sample(const char* name) {
   return m;
 }
 
+MatchingOptions With(int threads, MatchSchedule s) {
+  MatchingOptions o;
+  o.threads = threads;
+  o.schedule = s;
+  return o;
+}
+
 class Schedules : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(Schedules, EveryScheduleGivesTheSerialMatches) {
   const cv::Mat a = Sample("rgb0.png"), b = Sample("rgb1.png");
-  const MatchingOutput serial = ComputeMatches(a, b, "dis", GetParam(), 0, {2, MatchSchedule::kSerial, "none"});
+  const MatchingOutput serial = ComputeMatches(a, b, "dis", GetParam(), 0, With(2, MatchSchedule::kSerial));
   ASSERT_GT(serial.matches.size(), 300u);
   for (MatchSchedule s : {MatchSchedule::kConcurrent, MatchSchedule::kDetectBeside, MatchSchedule::kAuto}) {
-    const MatchingOutput other = ComputeMatches(a, b, "dis", GetParam(), 0, {2, s, "none"});
+    const MatchingOutput other = ComputeMatches(a, b, "dis", GetParam(), 0, With(2, s));
     ASSERT_EQ(other.matches.size(), serial.matches.size()) << static_cast<int>(s);
     for (size_t i = 0; i < serial.matches.size(); i += 37) {
       EXPECT_EQ(other.matches.x0[i], serial.matches.x0[i]);
@@ -43,11 +50,35 @@ INSTANTIATE_TEST_SUITE_P(Masks, Schedules, ::testing::Values("dog+fb", "sift+fb"
 
 TEST(ComputeMatches, ConcurrentScheduleReportsTheBackwardFlowBeside) {
   const cv::Mat a = Sample("rgb0.png"), b = Sample("rgb1.png");
-  const MatchingOutput m = ComputeMatches(a, b, "dis", "dog+fb", 0, {2, MatchSchedule::kConcurrent, "none"});
+  const MatchingOutput m = ComputeMatches(a, b, "dis", "dog+fb", 0, With(2, MatchSchedule::kConcurrent));
   EXPECT_EQ(m.timings_ms.count("flow_backward"), 1u);
   EXPECT_EQ(m.timings_ms.count("locations"), 1u);
-  const MatchingOutput s = ComputeMatches(a, b, "dis", "dog+fb", 0, {1, MatchSchedule::kAuto, "none"});
-  EXPECT_EQ(s.timings_ms.count("flow_backward"), 0u);  // budget 1: serial, fb computes it
+  const MatchingOutput s = ComputeMatches(a, b, "dis", "dog", 0, With(1, MatchSchedule::kAuto));
+  EXPECT_EQ(s.timings_ms.count("flow_backward"), 0u);  // no fb, no backward flow
+}
+
+TEST(ComputeMatches, BackwardMatcherIsUsedForTheCheckAndChecked) {
+  const cv::Mat a = Sample("rgb0.png"), b = Sample("rgb1.png");
+  MatchingOptions o = With(1, MatchSchedule::kSerial);
+  const MatchingOutput automatic = ComputeMatches(a, b, "dis", "dog+fb", 0, o);
+  o.backward_matcher = "dis-fast";
+  const MatchingOutput fast_preset = ComputeMatches(a, b, "dis", "dog+fb", 0, o);
+  EXPECT_EQ(automatic.counts.at("mask_kept"), fast_preset.counts.at("mask_kept"));  // auto = dis-fast behind dis
+  o.backward_matcher = "";
+  const MatchingOutput same = ComputeMatches(a, b, "dis", "dog+fb", 0, o);
+  o.backward_matcher = "dis-ultrafast";
+  const MatchingOutput fast = ComputeMatches(a, b, "dis", "dog+fb", 0, o);
+  // The same locations and forward flow, a coarser backward flow: fewer pass the 1 px check.
+  EXPECT_EQ(fast.counts.at("kept_after_dog"), same.counts.at("kept_after_dog"));
+  EXPECT_LT(fast.counts.at("mask_kept"), same.counts.at("mask_kept"));
+  EXPECT_GT(fast.counts.at("mask_kept"), 0.3 * same.counts.at("mask_kept"));
+  o.backward_matcher = "nope";
+  try {
+    ComputeMatches(a, b, "dis", "dog+fb", 0, o);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("backward_matcher: unknown flow matcher 'nope'"), std::string::npos) << e.what();
+  }
 }
 
 TEST(ThreadBudget, SetsAndRestoresOpenCvsPool) {

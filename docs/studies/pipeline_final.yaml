@@ -1,0 +1,21 @@
+# The default pose pipeline (`twoview pose` with no method option: DIS medium, `dog+fb` with
+# DIS fast's backward flow, Lucas-Kanade refinement, five-point LO-RANSAC) against the previous
+# default (`dis` + `sift+fb`) and SIFT matching + five-point, on every real pose set of
+# ../shared/data. Paths are relative to this file.
+#   twoview study --config docs/studies/pipeline_final.yaml --jobs 2
+#   twoview report docs/studies/pipeline_final.results.jsonl --columns rot,trans,auc5,auc10,auc20,fail
+name: pipeline_final
+output: pipeline_final.results.jsonl
+defaults: {threshold_px: 1.0, seed: 0}
+datasets:
+  - {name: tum_fr3_1hz, type: tum, path: ../../../shared/data/tum_fr3_long_office_household/seq_1hz}
+  - {name: strecha_fountain, type: strecha, path: ../../../shared/data/strecha_fountain-P11, max_size: 1600}
+  - {name: scannet, type: scannet, path: ../../../shared/data/scannet_superglue/pairs_with_gt.txt, max_size: 640}
+  - {name: tum_clip_gap10, type: tum, path: ../../../shared/data/tum_fr3_long_office_household/clip_30hz_rgbd, gap: 10}
+methods:
+  - {name: "default"}
+  - {name: "previous default (dis+sift+fb)", matcher: dis, mask: sift+fb, refine_matches: none, backward_matcher: ""}
+  - {name: "default, sift locations", mask: sift+fb}
+  - {name: "default, DIS medium backward", backward_matcher: ""}
+  - {name: "default, LK round trip 1 px", refine_matches: "lk:round_trip=1"}
+  - {name: "sift matching + 5pt", matcher: sift}

@@ -1,0 +1,17 @@
+# Lucas-Kanade refinement of the flow matches at their keypoint locations (`refine_matches`),
+# with the DIS forward-backward check (`dog+fb`) or with LK's own round trip in its place
+# (`dog`: no backward flow), on every real pose set of ../shared/data.
+#   twoview study --config docs/studies/refine_matches.yaml --jobs 2
+#   twoview report docs/studies/refine_matches.results.jsonl --columns rot,trans,auc5,auc10,auc20,fail
+name: refine_matches
+output: refine_matches.results.jsonl
+defaults: {threshold_px: 1.0, seed: 0, matcher: dis}
+datasets:
+  - {name: tum_fr3_1hz, type: tum, path: ../../../shared/data/tum_fr3_long_office_household/seq_1hz}
+  - {name: strecha_fountain, type: strecha, path: ../../../shared/data/strecha_fountain-P11, max_size: 1600}
+  - {name: scannet, type: scannet, path: ../../../shared/data/scannet_superglue/pairs_with_gt.txt, max_size: 640}
+  - {name: tum_clip_gap10, type: tum, path: ../../../shared/data/tum_fr3_long_office_household/clip_30hz_rgbd, gap: 10}
+methods:
+  - {mask: dog+fb, refine_matches: [none, lk, "lk:round_trip=0"]}
+  - {mask: dog, refine_matches: [none, lk]}
+  - {mask: sift+fb, refine_matches: lk}
