@@ -37,8 +37,9 @@ std::string ResolveBackward(const std::string& backward, const std::string& matc
 
 MatchSchedule Resolve(const MatchingOptions& t, bool has_fb, bool can_duplicate) {
   MatchSchedule s = t.schedule;
-  const int budget = t.threads > 0 ? t.threads : CurrentThreadBudget();
-  if (s == MatchSchedule::kAuto) s = budget >= 2 ? MatchSchedule::kDetectBeside : MatchSchedule::kSerial;
+  // DIS already spreads each flow over OpenCV's pool (the whole budget): a task beside it
+  // oversubscribes the cores, and measured slower on every set (docs/results.md).
+  if (s == MatchSchedule::kAuto) s = MatchSchedule::kSerial;
   if (s == MatchSchedule::kConcurrent && !(has_fb && can_duplicate)) s = MatchSchedule::kDetectBeside;
   return s;
 }
@@ -106,6 +107,7 @@ DenseStage RunDense(const DenseJob& job, const cv::Mat& image0, const cv::Mat& i
 
 MatchingOutput ComputeMatches(const cv::Mat& image0, const cv::Mat& image1, const std::string& matcher_spec,
                               const std::string& mask_spec, uint64_t seed, const MatchingOptions& options) {
+  const ScopedThreadBudget budget(options.threads);  // OpenCV's pool: the flows, LK, SIFT
   MatchingOutput out;
   if (IsSparseMatcherSpec(matcher_spec)) {
     auto matcher = MakeSparseMatcher(matcher_spec);

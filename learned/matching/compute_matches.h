@@ -26,13 +26,13 @@ struct MatchingOutput {
 //   kSerial:     one after the other on the calling thread (OpenCV's pool inside each);
 //   kConcurrent: backward flow (then the locations) on a second thread beside the forward flow;
 //   kDetectBeside: only the location detection beside the forward flow, the backward after it;
-//   kAuto:       kDetectBeside when the budget has two threads or more, else kSerial. DIS
-//                already spreads one flow over OpenCV's pool, so two flows at once gained
-//                nothing (docs/results.md, "Thread budget").
+//   kAuto:       kSerial. DIS already spreads one flow over OpenCV's pool (the budget), so
+//                work beside it only oversubscribed the cores: serial measured fastest on
+//                every set, by 1-5 % (docs/results.md, "Thread budget").
 enum class MatchSchedule { kAuto, kSerial, kConcurrent, kDetectBeside };
 
 struct MatchingOptions {
-  int threads = 0;  // the process's budget; 0 = cv::getNumThreads() (the cores unless set)
+  int threads = 0;  // OpenCV's pool during the call (ScopedThreadBudget); 0 = as set (the cores)
   MatchSchedule schedule = MatchSchedule::kAuto;
   // Dense matchers: "none", or "lk[:...]" to refine the sampled matches by Lucas-Kanade
   // started at the flow (learned/matching/lk_refine.h).
