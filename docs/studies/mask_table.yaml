@@ -5,8 +5,9 @@
 #   twoview report docs/studies/mask_table.results.jsonl --format latex
 name: mask_table
 output: mask_table.results.jsonl
-# matcher and mask also apply to the baselines that run on our matches (opencv-*).
-defaults: {threshold_px: 1.0, seed: 0, matcher: dis, mask: sift}
+# matcher and mask also apply to the baselines that run on our matches (opencv-*); the flow
+# matches as the paper takes them (no Lucas-Kanade refinement, DIS medium backward flow).
+defaults: {threshold_px: 1.0, seed: 0, matcher: dis, mask: sift, refine_matches: none, backward_matcher: ""}
 datasets:
   - {name: tum_fr3_1hz, type: tum, path: ../../../shared/data/tum_fr3_long_office_household/seq_1hz}
   - {name: strecha_fountain, type: strecha, path: ../../../shared/data/strecha_fountain-P11, max_size: 1600}

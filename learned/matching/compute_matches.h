@@ -39,7 +39,9 @@ struct MatchingOptions {
   std::string refine = "none";
   // The flow matcher of the `fb` check's backward flow; empty = the forward matcher; "auto" =
   // dis-fast when the forward matcher is DIS medium (`dis`, `dis-medium`), else the forward one.
-  std::string backward_matcher = "auto";
+  // The plain defaults here (no LK, same backward matcher) keep the baselines that run on
+  // "our matches" as they were; the pose pipeline's defaults are "auto" and "lk".
+  std::string backward_matcher;
 };
 
 // Throws std::invalid_argument for an unknown matcher, mask or refine spec.

@@ -60,6 +60,7 @@ TEST(ComputeMatches, ConcurrentScheduleReportsTheBackwardFlowBeside) {
 TEST(ComputeMatches, BackwardMatcherIsUsedForTheCheckAndChecked) {
   const cv::Mat a = Sample("rgb0.png"), b = Sample("rgb1.png");
   MatchingOptions o = With(1, MatchSchedule::kSerial);
+  o.backward_matcher = "auto";
   const MatchingOutput automatic = ComputeMatches(a, b, "dis", "dog+fb", 0, o);
   o.backward_matcher = "dis-fast";
   const MatchingOutput fast_preset = ComputeMatches(a, b, "dis", "dog+fb", 0, o);

@@ -1,0 +1,15 @@
+# The minimal solver of the default pipeline and of SIFT matching: OpenGV's Stewenius (the
+# default) against our Nister + Sturm (docs/solvers.md), on every real pose set of ../shared/data.
+#   twoview study --config docs/studies/solver_default.yaml --jobs 2
+#   twoview report docs/studies/solver_default.results.jsonl --columns rot,trans,auc5,auc10,auc20,fail
+name: solver_default
+output: solver_default.results.jsonl
+defaults: {threshold_px: 1.0, seed: 0}
+datasets:
+  - {name: tum_fr3_1hz, type: tum, path: ../../../shared/data/tum_fr3_long_office_household/seq_1hz}
+  - {name: strecha_fountain, type: strecha, path: ../../../shared/data/strecha_fountain-P11, max_size: 1600}
+  - {name: scannet, type: scannet, path: ../../../shared/data/scannet_superglue/pairs_with_gt.txt, max_size: 640}
+  - {name: tum_clip_gap10, type: tum, path: ../../../shared/data/tum_fr3_long_office_household/clip_30hz_rgbd, gap: 10}
+methods:
+  - {solver: [stewenius, nister-sturm]}
+  - {matcher: sift, solver: [stewenius, nister-sturm]}
