@@ -28,7 +28,7 @@ struct MatchingOutput {
 //   kDetectBeside: only the location detection beside the forward flow, the backward after it;
 //   kAuto:       kSerial. DIS already spreads one flow over OpenCV's pool (the budget), so
 //                work beside it only oversubscribed the cores: serial measured fastest on
-//                every set, by 1-5 % (docs/results.md, "Thread budget").
+//                every set, by 1-5 % (docs/results.md, "Pose: the thread budget").
 enum class MatchSchedule { kAuto, kSerial, kConcurrent, kDetectBeside };
 
 struct MatchingOptions {

@@ -49,7 +49,7 @@ TEST_P(PipelineRoute, RecoversGroundTruthOnSamplePair) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Sample, PipelineRoute,
-                         ::testing::Values(Route{"dis", "sift", 0, 0.5, 5.0}, Route{"dis", "grid", 0, 0.5, 5.0},
+                         ::testing::Values(Route{"dis", "dog+fb", 0, 0.5, 5.0}, Route{"dis", "sift", 0, 0.5, 5.0}, Route{"dis", "grid", 0, 0.5, 5.0},
                                            Route{"sift", "", 0, 0.5, 5.0}, Route{"dis", "sift", 480, 0.7, 7.0}),
                          [](const ::testing::TestParamInfo<Route>& info) {
                            std::string name = info.param.matcher + "_" + info.param.mask + "_" +

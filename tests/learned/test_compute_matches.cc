@@ -1,12 +1,16 @@
 // The matching stage's thread schedules give the same matches as running every stage one
-// after the other, and the thread budget sets and restores OpenCV's pool.
+// after the other, the thread budget sets and restores OpenCV's pool, and the Lucas-Kanade
+// refinement of flow matches converges back onto perturbed matches.
+#include <algorithm>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "learned/matching/compute_matches.h"
+#include "learned/matching/lk_refine.h"
 #include "learned/matching/thread_budget.h"
 
 namespace twoview {
@@ -95,6 +99,49 @@ TEST(ThreadBudget, SetsAndRestoresOpenCvsPool) {
     EXPECT_EQ(keep.threads(), std::max(1, before));
   }
   EXPECT_THROW(ScopedThreadBudget(-1), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace twoview
+
+namespace twoview {
+namespace {
+
+TEST(LkRefine, ParsesItsSpecAndNamesTheInput) {
+  LkRefineOptions o;
+  EXPECT_FALSE(ParseLkRefineSpec("none", "refine", &o));
+  EXPECT_TRUE(ParseLkRefineSpec("lk:window=15,levels=1", "refine", &o));
+  EXPECT_EQ(o.window, 15);
+  EXPECT_EQ(o.levels, 1);
+  for (const char* bad : {"lk:window=2", "lk:size=3", "klt"}) {
+    try {
+      ParseLkRefineSpec(bad, "refine", &o);
+      FAIL() << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("refine"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(LkRefine, PullsPerturbedMatchesBackToTheImage) {
+  const cv::Mat a = Sample("rgb0.png"), b = Sample("rgb1.png");
+  MatchingOptions o;
+  o.refine = "lk";
+  const MatchingOutput refined = ComputeMatches(a, b, "dis", "dog+fb", 0, o);
+  ASSERT_GT(refined.matches.size(), 300u);
+  // Moving every refined match by (0.6, -0.5) px and refining again lands back on it.
+  Correspondences moved = refined.matches;
+  for (auto& x : moved.x1) x += Eigen::Vector2d(0.6, -0.5);
+  LkRefineOptions lk;
+  RefineMatchesLk(a, b, lk, &moved);
+  ASSERT_GT(moved.size(), 0.95 * refined.matches.size());
+  std::vector<double> d;
+  for (size_t i = 0, j = 0; i < moved.size(); ++i) {
+    while (refined.matches.x0[j] != moved.x0[i]) ++j;
+    d.push_back((moved.x1[i] - refined.matches.x1[j]).norm());
+  }
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  EXPECT_LT(d[d.size() / 2], 0.05);  // from 0.78 px
 }
 
 }  // namespace
