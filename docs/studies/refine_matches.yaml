@@ -5,13 +5,13 @@
 #   twoview report docs/studies/refine_matches.results.jsonl --columns rot,trans,auc5,auc10,auc20,fail
 name: refine_matches
 output: refine_matches.results.jsonl
-defaults: {threshold_px: 1.0, seed: 0, matcher: dis}
+defaults: {threshold_px: 1.0, seed: 0, matcher: dis, backward_matcher: ""}
 datasets:
   - {name: tum_fr3_1hz, type: tum, path: ../../../shared/data/tum_fr3_long_office_household/seq_1hz}
   - {name: strecha_fountain, type: strecha, path: ../../../shared/data/strecha_fountain-P11, max_size: 1600}
   - {name: scannet, type: scannet, path: ../../../shared/data/scannet_superglue/pairs_with_gt.txt, max_size: 640}
   - {name: tum_clip_gap10, type: tum, path: ../../../shared/data/tum_fr3_long_office_household/clip_30hz_rgbd, gap: 10}
 methods:
-  - {mask: dog+fb, refine_matches: [none, lk, "lk:round_trip=0"]}
-  - {mask: dog, refine_matches: [none, lk]}
-  - {mask: sift+fb, refine_matches: lk}
+  - {mask: dog+fb, refine_matches: [none, "lk:round_trip=1", "lk:round_trip=0"]}
+  - {mask: dog, refine_matches: [none, "lk:round_trip=1"]}
+  - {mask: sift+fb, refine_matches: "lk:round_trip=1"}
