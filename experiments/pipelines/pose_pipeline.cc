@@ -144,7 +144,11 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePip
     MatchingOutput m = ComputeMatches(image0, image1, options.matcher, options.mask, options.estimator.ransac.seed, mo);
     for (const auto& [k, v] : m.timings_ms) timings[k] = v;
     method = {{"matcher", m.matcher_name}, {"matcher_parameters", m.matcher_parameters},
-              {"mask", m.mask}, {"mask_parameters", m.mask_parameters}};
+              {"mask", m.mask}, {"mask_parameters", m.mask_parameters}, {"threads", budget.threads()}};
+    if (IsFlowMatcherSpec(options.matcher)) {
+      method["refine_matches"] = options.refine_matches;
+      method["backward_matcher"] = options.backward_matcher;
+    }
     result = EstimateRelativePose(cam0, cam1, m.matches, options.estimator);
     for (const auto& [k, v] : m.counts) result.counts[k] = v;
   }
