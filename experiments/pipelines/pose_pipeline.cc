@@ -10,6 +10,7 @@
 
 #include "baselines/baseline.h"
 #include "experiments/io/options_json.h"
+#include "experiments/pipelines/dense_pose_refinement.h"
 #include "experiments/io/pose_json.h"
 #include "learned/flow/flow_matcher.h"
 #include "learned/masks/match_mask.h"
@@ -80,6 +81,9 @@ const OptionTable<PosePipelineOptions>& PosePipelineOptions::Table() {
                "dense matcher of the fb check's backward flow (" + FlowMatchers().Known("|") +
                    ") or auto (dis-fast behind dis, else --matcher); empty = --matcher",
                [](const std::string& m) { return m.empty() || m == "auto" || IsFlowMatcherSpec(m) ? "" : CheckMatcher(m); })
+          .Add("dense_refine", &O::dense_refine,
+               "second stage: polish the pose on the flow matches of this mask (e.g. grid+fb); none = off",
+               CheckDenseRefineSpec)
           .Add("threads", &O::threads, "thread budget for OpenCV's pool and the matching stage; 0 = the process's (the cores)", AtLeast(0))
           .Include(&O::estimator, RelativePoseOptions::Table())
           .Require({"mask"}, [](const O& o) { return IsFlowMatcherSpec(o.matcher) ? CheckMask(o.mask) : ""; });
@@ -141,6 +145,7 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePip
     mo.threads = budget.threads();
     mo.refine = options.refine_matches;
     mo.backward_matcher = options.backward_matcher;
+    if (options.dense_refine != "none") mo.dense_mask = options.dense_refine;
     MatchingOutput m = ComputeMatches(image0, image1, options.matcher, options.mask, options.estimator.ransac.seed, mo);
     for (const auto& [k, v] : m.timings_ms) timings[k] = v;
     method = {{"matcher", m.matcher_name}, {"matcher_parameters", m.matcher_parameters},
@@ -150,6 +155,7 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePip
       method["backward_matcher"] = options.backward_matcher;
     }
     result = EstimateRelativePose(cam0, cam1, m.matches, options.estimator);
+    RefinePoseOnDenseMatches(cam0, cam1, m.dense_matches, &result);
     for (const auto& [k, v] : m.counts) result.counts[k] = v;
   }
   for (const auto& [k, v] : timings) result.timings_ms[k] = v;

@@ -31,6 +31,7 @@ struct PosePipelineOptions {
   // every real set at a quarter of the cost, docs/studies/backward_flow.yaml), else `matcher`;
   // "" = `matcher`.
   std::string backward_matcher = "auto";
+  std::string dense_refine = "none";  // "none" | a mask (e.g. grid+fb): polish the pose on its matches
   int threads = 0;               // thread budget (OpenCV's pool + the matching stage); 0 = as set (the cores)
   RelativePoseOptions estimator;
 

@@ -151,6 +151,12 @@ MatchingOutput ComputeMatches(const cv::Mat& image0, const cv::Mat& image1, cons
     out.counts["mask_candidates"] = kept.num_candidates;
     out.counts["mask_kept"] = kept.num_kept();
     for (const auto& [name, n] : kept.kept_after) out.counts["kept_after_" + name] = n;
+    if (!options.dense_mask.empty()) {
+      t0.Restart();
+      out.dense_matches = SampleFlow(d.forward, ApplyMask(MaskSpec::Parse(options.dense_mask), d.forward, context));
+      out.timings_ms["dense_mask"] = t0.ElapsedMs();
+      out.counts["dense_matches"] = static_cast<double>(out.dense_matches.size());
+    }
     out.matcher_name = matcher->Name();
     out.matcher_parameters = matcher->Parameters();
     out.mask = spec.text;

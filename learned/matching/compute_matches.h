@@ -15,6 +15,7 @@ namespace twoview {
 
 struct MatchingOutput {
   Correspondences matches;
+  Correspondences dense_matches;             // MatchingOptions::dense_mask's, else empty
   std::map<std::string, double> timings_ms;  // "matcher", "mask" (and "flow_backward", "locations" when concurrent)
   std::map<std::string, double> counts;      // mask_candidates, mask_kept, matches, keypoints...
   std::string matcher_name, matcher_parameters;
@@ -42,6 +43,9 @@ struct MatchingOptions {
   // The plain defaults here (no LK, same backward matcher) keep the baselines that run on
   // "our matches" as they were; the pose pipeline's defaults are "auto" and "lk".
   std::string backward_matcher;
+  // Dense matchers: a second mask (e.g. "grid+fb") sampled from the same flows into
+  // MatchingOutput::dense_matches, for a dense pose refinement; empty = none.
+  std::string dense_mask;
 };
 
 // Throws std::invalid_argument for an unknown matcher, mask or refine spec.
