@@ -1,0 +1,14 @@
+# How many DoG keypoint locations the default pipeline keeps (`dog:max=N`), each checked
+# forward-backward and refined by LK, on every real pose set of ../shared/data.
+#   twoview study --config docs/studies/dog_count.yaml --jobs 2
+#   twoview report docs/studies/dog_count.results.jsonl --columns rot,trans,auc5,auc10,auc20,fail
+name: dog_count
+output: dog_count.results.jsonl
+defaults: {threshold_px: 1.0, seed: 0}
+datasets:
+  - {name: tum_fr3_1hz, type: tum, path: ../../../shared/data/tum_fr3_long_office_household/seq_1hz}
+  - {name: strecha_fountain, type: strecha, path: ../../../shared/data/strecha_fountain-P11, max_size: 1600}
+  - {name: scannet, type: scannet, path: ../../../shared/data/scannet_superglue/pairs_with_gt.txt, max_size: 640}
+  - {name: tum_clip_gap10, type: tum, path: ../../../shared/data/tum_fr3_long_office_household/clip_30hz_rgbd, gap: 10}
+methods:
+  - {mask: ["dog:max=1000+fb", dog+fb, "dog:max=4000+fb", "dog:max=8000+fb"]}
