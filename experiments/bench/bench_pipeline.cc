@@ -4,7 +4,8 @@
 // (data/sample/tum_fr3) and, when present, TUM fr3 1 Hz and Strecha fountain (max size 1600).
 // Wall and process CPU time (all threads) per pair, decode excluded, the methods interleaved
 // per repetition; medians per set and the ratio ours / OpenCV are printed as a Markdown table.
-// Variants of ours: each location source and thread schedule (learned/matching/compute_matches.h).
+// Variants of ours: cv::SIFT locations, DIS medium backward flow, no LK refinement, one thread,
+// and each thread schedule (learned/matching/compute_matches.h).
 //
 //   bench_pipeline [--data=../shared/data] [--sample=data/sample/tum_fr3] [--reps=3]
 //                  [--sets=sample,tum,strecha] [--methods=opencv,ours,...] [--verbose]
@@ -44,7 +45,8 @@ using namespace twoview;
 
 std::string g_data = "../shared/data", g_sample = "data/sample/tum_fr3";
 std::string g_sets = "sample,tum,strecha";
-std::string g_methods = "opencv,ours,ours-sift,ours-threads1,ours-serial,ours-detect-beside";
+std::string g_methods =
+    "opencv,ours,ours-bwd-medium,ours-sift,ours-no-lk,ours-threads1,ours-detect-beside,ours-concurrent";
 int g_reps = 3;
 bool g_verbose = false;
 
