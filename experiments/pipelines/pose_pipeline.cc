@@ -47,7 +47,8 @@ std::string CheckRefineMatches(const std::string& spec) {
     LkRefineOptions o;
     ParseLkRefineSpec(spec, "refine", &o);
   } catch (const std::invalid_argument& e) {
-    return e.what();
+    const std::string m = e.what();  // the caller prefixes the key as its user wrote it
+    return m.rfind("refine: ", 0) == 0 ? m.substr(8) : m;
   }
   return "";
 }
@@ -80,7 +81,11 @@ const OptionTable<PosePipelineOptions>& PosePipelineOptions::Table() {
           .Add("backward_matcher", &O::backward_matcher,
                "dense matcher of the fb check's backward flow (" + FlowMatchers().Known("|") +
                    ") or auto (dis-fast behind dis, else --matcher); empty = --matcher",
-               [](const std::string& m) { return m.empty() || m == "auto" || IsFlowMatcherSpec(m) ? "" : CheckMatcher(m); })
+               [](const std::string& m) {
+                 return m.empty() || m == "auto" || IsFlowMatcherSpec(m)
+                            ? std::string()
+                            : "unknown flow matcher '" + m + "' (known: " + FlowMatchers().Known() + ", auto)";
+               })
           .Add("dense_refine", &O::dense_refine,
                "second stage: polish the pose on the flow matches of this mask (e.g. grid+fb); none = off",
                CheckDenseRefineSpec)
