@@ -11,4 +11,4 @@ datasets:
   - {name: scannet, type: scannet, path: ../../../shared/data/scannet_superglue/pairs_with_gt.txt, max_size: 640}
   - {name: tum_clip_gap10, type: tum, path: ../../../shared/data/tum_fr3_long_office_household/clip_30hz_rgbd, gap: 10}
 methods:
-  - {refine_matches: [lk, "lk:window=11", "lk:window=15", "lk:levels=1", "lk:window=15,levels=1", "lk:window=31", "lk:window=15,round_trip=1"]}
+  - {refine_matches: ["lk:max_shift=0", "lk:window=11,max_shift=0", "lk:window=15,max_shift=0", "lk:levels=1,max_shift=0", "lk:window=15,levels=1,max_shift=0", "lk:window=31,max_shift=0", "lk:window=15,round_trip=1,max_shift=0"]}

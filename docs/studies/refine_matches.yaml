@@ -12,6 +12,6 @@ datasets:
   - {name: scannet, type: scannet, path: ../../../shared/data/scannet_superglue/pairs_with_gt.txt, max_size: 640}
   - {name: tum_clip_gap10, type: tum, path: ../../../shared/data/tum_fr3_long_office_household/clip_30hz_rgbd, gap: 10}
 methods:
-  - {mask: dog+fb, refine_matches: [none, "lk:round_trip=1", "lk:round_trip=0"]}
-  - {mask: dog, refine_matches: [none, "lk:round_trip=1"]}
-  - {mask: sift+fb, refine_matches: "lk:round_trip=1"}
+  - {mask: dog+fb, refine_matches: [none, "lk:round_trip=1,max_shift=0", "lk:round_trip=0,max_shift=0"]}
+  - {mask: dog, refine_matches: [none, "lk:round_trip=1,max_shift=0"]}
+  - {mask: sift+fb, refine_matches: "lk:round_trip=1,max_shift=0"}

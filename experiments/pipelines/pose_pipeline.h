@@ -25,7 +25,7 @@ struct PosePipelineOptions {
   std::string baseline;          // empty = our pipeline
   int max_size = 0;              // longer image side after downsampling, 0 = keep
   // Lucas-Kanade from the flow at each kept location: better on every real set (TUM AUC@5
-  // 73.2 -> 76.2, Strecha 98.2 -> 98.3; docs/studies/refine_matches.yaml). "none" = the flow as is.
+  // 73.2 -> 75.9, Strecha 98.2 -> 98.4; docs/results.md). "none" = the flow as is.
   std::string refine_matches = "lk";  // "none" | "lk[:window=W,levels=L,round_trip=T]" (dense matchers)
   // Flow of the fb check's backward flow: "auto" = dis-fast behind DIS medium (as accurate on
   // every real set at a quarter of the cost, docs/studies/backward_flow.yaml), else `matcher`;

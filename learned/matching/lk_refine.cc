@@ -19,6 +19,8 @@ const OptionTable<LkRefineOptions>& Table() {
                             .Add("window", &O::window, "LK window side (pixels)", AtLeast(3))
                             .Add("levels", &O::levels, "pyramid levels", AtLeast(0))
                             .Add("round_trip", &O::round_trip, "largest LK round-trip error kept (pixels), 0 = no check",
+                                 NonNegative())
+                            .Add("max_shift", &O::max_shift, "largest move from the flow kept (pixels), 0 = any",
                                  NonNegative());
   return t;
 }
@@ -61,6 +63,7 @@ void RefineMatchesLk(const cv::Mat& image0, const cv::Mat& image1, const LkRefin
   for (size_t i = 0; i < p0.size(); ++i) {
     if (!ok1[i]) continue;
     if (o.round_trip > 0 && (!ok2[i] || cv::norm(back[i] - p0[i]) > o.round_trip)) continue;
+    if (o.max_shift > 0 && (Eigen::Vector2d(p1[i].x, p1[i].y) - m->x1[i]).norm() > o.max_shift) continue;
     if (p1[i].x < 0 || p1[i].y < 0 || p1[i].x > g1.cols - 1 || p1[i].y > g1.rows - 1) continue;
     out.x0.push_back(m->x0[i]);
     out.x1.emplace_back(p1[i].x, p1[i].y);

@@ -18,6 +18,10 @@ struct LkRefineOptions {
   // default: after the fb check it changed no result (docs/studies/refine_matches.yaml) and
   // doubles the cost.
   double round_trip = 0;
+  // Drop a match that LK moved farther than this from the flow (pixels): the two estimates
+  // disagree by more than the 1 px the fb check and RANSAC allow, so neither is trusted;
+  // 0 = no check (docs/studies/lk_agreement.yaml).
+  double max_shift = 1;
 };
 
 // Parses "none" (returns false) or "lk[:window=W,levels=L,round_trip=T]"; throws

@@ -133,7 +133,13 @@ TEST(LkRefine, PullsPerturbedMatchesBackToTheImage) {
   Correspondences moved = refined.matches;
   for (auto& x : moved.x1) x += Eigen::Vector2d(0.6, -0.5);
   LkRefineOptions lk;
+  lk.max_shift = 0;
+  Correspondences strict = moved;
   RefineMatchesLk(a, b, lk, &moved);
+  // The same moves, 0.78 px each, are over a 0.5 px agreement limit: LK's result is dropped.
+  lk.max_shift = 0.5;
+  RefineMatchesLk(a, b, lk, &strict);
+  EXPECT_LT(strict.size(), 0.1 * refined.matches.size());
   ASSERT_GT(moved.size(), 0.95 * refined.matches.size());
   std::vector<double> d;
   for (size_t i = 0, j = 0; i < moved.size(); ++i) {

@@ -1,0 +1,15 @@
+# Lucas-Kanade and the flow as two estimates of each match: a match whose LK result moved
+# farther than `max_shift` pixels from the flow is dropped (`refine_matches: lk:max_shift=S`),
+# on every real pose set of ../shared/data.
+#   twoview study --config docs/studies/lk_agreement.yaml --jobs 2
+#   twoview report docs/studies/lk_agreement.results.jsonl --columns rot,trans,auc5,auc10,auc20,fail
+name: lk_agreement
+output: lk_agreement.results.jsonl
+defaults: {threshold_px: 1.0, seed: 0}
+datasets:
+  - {name: tum_fr3_1hz, type: tum, path: ../../../shared/data/tum_fr3_long_office_household/seq_1hz}
+  - {name: strecha_fountain, type: strecha, path: ../../../shared/data/strecha_fountain-P11, max_size: 1600}
+  - {name: scannet, type: scannet, path: ../../../shared/data/scannet_superglue/pairs_with_gt.txt, max_size: 640}
+  - {name: tum_clip_gap10, type: tum, path: ../../../shared/data/tum_fr3_long_office_household/clip_30hz_rgbd, gap: 10}
+methods:
+  - {refine_matches: ["lk:max_shift=0", "lk:max_shift=0.5", "lk:max_shift=1", "lk:max_shift=2"]}
