@@ -38,7 +38,7 @@ std::string ResolveBackward(const std::string& backward, const std::string& matc
 MatchSchedule Resolve(const MatchingOptions& t, bool has_fb, bool can_duplicate) {
   MatchSchedule s = t.schedule;
   // DIS already spreads each flow over OpenCV's pool (the whole budget): a task beside it
-  // oversubscribes the cores, and measured slower on every set (docs/results.md).
+  // oversubscribes the cores; it gained nothing at 640x480 (docs/results.md).
   if (s == MatchSchedule::kAuto) s = MatchSchedule::kSerial;
   if (s == MatchSchedule::kConcurrent && !(has_fb && can_duplicate)) s = MatchSchedule::kDetectBeside;
   return s;

@@ -28,8 +28,8 @@ struct MatchingOutput {
 //   kConcurrent: backward flow (then the locations) on a second thread beside the forward flow;
 //   kDetectBeside: only the location detection beside the forward flow, the backward after it;
 //   kAuto:       kSerial. DIS already spreads one flow over OpenCV's pool (the budget), so
-//                work beside it only oversubscribed the cores: serial measured fastest on
-//                every set, by 1-5 % (docs/results.md, "Pose: the thread budget").
+//                work beside it oversubscribes the cores: no faster at 640x480, 6-7 % faster
+//                at 1600 px (docs/results.md, "Pose: the thread budget").
 enum class MatchSchedule { kAuto, kSerial, kConcurrent, kDetectBeside };
 
 struct MatchingOptions {
