@@ -16,6 +16,7 @@
 #include "experiments/pipelines/pair_geometry.h"
 #include "geometry/estimators/sampson_error.h"
 #include "geometry/solvers/essential_matrix.h"
+#include "experiments/pipelines/dense_pose_refinement.h"
 #include "experiments/io/pose_json.h"
 #include "learned/flow/flow_matcher.h"
 #include "learned/masks/match_mask.h"
@@ -23,6 +24,8 @@
 #include "learned/io/image_file.h"
 #include "learned/matching/min_image_size.h"
 #include "learned/matching/compute_matches.h"
+#include "learned/matching/lk_refine.h"
+#include "learned/matching/thread_budget.h"
 #include "learned/sparse/sparse_matcher.h"
 #include "geometry/pose/estimate_relative_pose.h"
 #include "geometry/util/timer.h"
@@ -103,6 +106,17 @@ std::string CheckMask(const std::string& spec) {
   return "";
 }
 
+std::string CheckRefineMatches(const std::string& spec) {
+  try {
+    LkRefineOptions o;
+    ParseLkRefineSpec(spec, "refine", &o);
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();  // the caller prefixes the key as its user wrote it
+    return m.rfind("refine: ", 0) == 0 ? m.substr(8) : m;
+  }
+  return "";
+}
+
 std::string CheckBaseline(const std::string& name) {
   if (name.empty() || Baselines().Find(name)) return "";
   return "unknown baseline '" + name + "' (known: " + Baselines().Known() + ")";
@@ -125,6 +139,21 @@ const OptionTable<PosePipelineOptions>& PosePipelineOptions::Table() {
                CheckBaseline)
           .Add("max_size", &O::max_size, "downsample so the longer side is at most PX (intrinsics follow); 0 = keep",
                AtLeast(0))
+          .Add("refine_matches", &O::refine_matches,
+               "refine dense matches by Lucas-Kanade from the flow: none | lk[:window=W,levels=L,round_trip=T]",
+               CheckRefineMatches)
+          .Add("backward_matcher", &O::backward_matcher,
+               "dense matcher of the fb check's backward flow (" + FlowMatchers().Known("|") +
+                   ") or auto (dis-fast behind dis, else --matcher); empty = --matcher",
+               [](const std::string& m) {
+                 return m.empty() || m == "auto" || IsFlowMatcherSpec(m)
+                            ? std::string()
+                            : "unknown flow matcher '" + m + "' (known: " + FlowMatchers().Known() + ", auto)";
+               })
+          .Add("dense_refine", &O::dense_refine,
+               "second stage: polish the pose on the flow matches of this mask (e.g. grid+fb); none = off",
+               CheckDenseRefineSpec)
+          .Add("threads", &O::threads, "thread budget for OpenCV's pool and the matching stage; 0 = the process's (the cores)", AtLeast(0))
           .Include(&O::estimator, RelativePoseOptions::Table())
           .Require({"mask"}, [](const O& o) { return IsFlowMatcherSpec(o.matcher) ? CheckMask(o.mask) : ""; });
   return table;
@@ -156,6 +185,7 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePip
     throw std::invalid_argument("--image1 " + input.image1_path + ": size " + SizeText(original1) +
                                 " differs from --image0 (" + SizeText(original0) + "); --baseline " +
                                 options.baseline + " needs images of one size");
+  const ScopedThreadBudget budget(options.threads);
 
   // Dense flows on a common size (image 1 resized, camera 1 following), sparse matchers on the
   // originals; then downsampled to max_size. The pose is unaffected.
@@ -191,16 +221,29 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePip
               {"parameters", {{"matcher", options.matcher}, {"mask", options.mask}}}};
   } else {
     say("matching: " + options.matcher + (IsSparseMatcherSpec(options.matcher) ? "" : ", mask " + options.mask));
-    MatchingOutput m = ComputeMatches(w.image0, w.image1, options.matcher, options.mask, options.estimator.ransac.seed);
+    MatchingOptions mo;
+    mo.threads = budget.threads();
+    mo.refine = options.refine_matches;
+    mo.backward_matcher = options.backward_matcher;
+    if (options.dense_refine != "none") mo.dense_mask = options.dense_refine;
+    MatchingOutput m =
+        ComputeMatches(w.image0, w.image1, options.matcher, options.mask, options.estimator.ransac.seed, mo);
     for (const auto& [k, v] : m.timings_ms) timings[k] = v;
     say(std::to_string(m.matches.size()) + " matches; estimating the pose (solver " + options.estimator.solver + ")");
-    method = {{"name", "twoview"}, {"matcher", m.matcher_name}, {"matcher_parameters", m.matcher_parameters},
-              {"mask", m.mask}, {"mask_parameters", m.mask_parameters},
-              {"parameters", {{"matcher", m.matcher_name}, {"matcher_parameters", m.matcher_parameters},
-                              {"mask", m.mask}, {"mask_parameters", m.mask_parameters}}}};
+    nlohmann::json parameters = {{"matcher", m.matcher_name}, {"matcher_parameters", m.matcher_parameters},
+                                 {"mask", m.mask}, {"mask_parameters", m.mask_parameters},
+                                 {"threads", budget.threads()}};
+    if (IsFlowMatcherSpec(options.matcher)) {
+      parameters["refine_matches"] = options.refine_matches;
+      parameters["backward_matcher"] = options.backward_matcher;
+    }
+    method = parameters;
+    method["name"] = "twoview";
+    method["parameters"] = parameters;
     std::vector<int> kept;
     const Correspondences with_rays = MatchesWithRays(w.camera0, w.camera1, m.matches, &kept);
     result = EstimateRelativePose(w.camera0, w.camera1, with_rays, options.estimator);
+    RefinePoseOnDenseMatches(w.camera0, w.camera1, m.dense_matches, &result);
     for (const auto& [k, v] : m.counts) result.counts[k] = v;
     if (kept.size() != m.matches.size()) result.counts["matches_without_ray"] = double(m.matches.size() - kept.size());
     out.matches = SaveMatches(w, m.matches, kept, result);

@@ -20,11 +20,21 @@ namespace twoview {
 
 struct PosePipelineOptions {
   std::string matcher = "dis";   // dense flow spec or sparse matcher spec
-  // SIFT keypoint locations (the paper) + forward-backward check: measured better on TUM
-  // (AUC@5 70.8 vs 61.2) and equal on Strecha; see docs/results.md.
-  std::string mask = "sift+fb";  // ignored for sparse matchers
+  // DoG keypoint locations + forward-backward check: as accurate as the paper's cv::SIFT
+  // locations on every real set (TUM AUC@5 73.2 vs 70.8) at a sixth of their cost; `sift+fb`
+  // replicates the paper (docs/results.md, docs/studies/pipeline_default.yaml).
+  std::string mask = "dog+fb";   // ignored for sparse matchers
   std::string baseline;          // empty = our pipeline
   int max_size = 0;              // longer image side after downsampling, 0 = keep
+  // Lucas-Kanade from the flow at each kept location: better on every real set (TUM AUC@5
+  // 73.2 -> 75.9, Strecha 98.2 -> 98.4; docs/results.md). "none" = the flow as is.
+  std::string refine_matches = "lk";  // "none" | "lk[:window=W,levels=L,round_trip=T]" (dense matchers)
+  // Flow of the fb check's backward flow: "auto" = dis-fast behind DIS medium (as accurate on
+  // every real set at a quarter of the cost, docs/studies/backward_flow.yaml), else `matcher`;
+  // "" = `matcher`.
+  std::string backward_matcher = "auto";
+  std::string dense_refine = "none";  // "none" | a mask (e.g. grid+fb): polish the pose on its matches
+  int threads = 0;               // thread budget (OpenCV's pool + the matching stage); 0 = as set (the cores)
   RelativePoseOptions estimator;
 
   // matcher, mask, baseline, max_size and every estimator option (RelativePoseOptions).

@@ -1,20 +1,113 @@
 #include "learned/matching/compute_matches.h"
 
+#include <exception>
 #include <future>
+#include <memory>
 
 #include "learned/flow/flow_matcher.h"
 #include "learned/masks/match_mask.h"
+#include "learned/matching/lk_refine.h"
+#include "learned/matching/thread_budget.h"
 #include "learned/sparse/sparse_matcher.h"
 #include "geometry/util/timer.h"
 
 namespace twoview {
 namespace {
 
+bool HasComponent(const MaskSpec& spec, const std::string& name) {
+  for (const SpecParams& c : spec.components)
+    if (c.name == name) return true;
+  return false;
+}
+
+// A second instance of the matcher for the backward flow: DIS and friends keep buffers in
+// the instance, so one instance cannot run two flows at once. Matchers that take a path
+// (files, TorchScript models) are not duplicated: a model loaded twice costs its memory twice.
+bool CanDuplicate(const std::string& matcher_spec) {
+  const FlowMatcherEntry* e = FlowMatchers().Find(matcher_spec.substr(0, matcher_spec.find(':')));
+  return e && !e->takes_path;
+}
+
+// "auto": DIS medium's fb check runs on DIS fast's backward flow (a quarter of the cost, as
+// accurate on every real set, docs/results.md); other matchers check against themselves.
+std::string ResolveBackward(const std::string& backward, const std::string& matcher_spec) {
+  if (backward != "auto") return backward;
+  return matcher_spec == "dis" || matcher_spec == "dis-medium" ? "dis-fast" : "";
+}
+
+MatchSchedule Resolve(const MatchingOptions& t, bool has_fb, bool can_duplicate) {
+  MatchSchedule s = t.schedule;
+  // DIS already spreads each flow over OpenCV's pool (the whole budget): a task beside it
+  // oversubscribes the cores; it gained nothing at 640x480 (docs/results.md).
+  if (s == MatchSchedule::kAuto) s = MatchSchedule::kSerial;
+  if (s == MatchSchedule::kConcurrent && !(has_fb && can_duplicate)) s = MatchSchedule::kDetectBeside;
+  return s;
+}
+
+struct DenseStage {
+  FlowField forward, backward;
+  bool has_backward = false;
+  PreparedMask prepared;
+};
+
+struct DenseJob {
+  FlowMatcher* matcher;
+  std::string backward_spec;  // empty: `matcher` computes the backward flow too
+  const MaskSpec* spec;
+  bool has_fb;
+};
+
+// Runs the flows and the location detection as `schedule` says. The side task's exceptions
+// reach the caller after the forward flow finished (no thread is left running).
+DenseStage RunDense(const DenseJob& job, const cv::Mat& image0, const cv::Mat& image1, MatchSchedule schedule,
+                    std::map<std::string, double>* timings) {
+  DenseStage d;
+  std::unique_ptr<FlowMatcher> second;
+  if (job.has_fb && !job.backward_spec.empty()) second = MakeFlowMatcher(job.backward_spec);
+  const bool backward_beside = job.has_fb && schedule == MatchSchedule::kConcurrent;
+  FlowMatcher* backward = second ? second.get() : job.matcher;
+  double backward_ms = 0, locations_ms = 0;
+  auto side_work = [&](bool with_backward, bool with_locations) {
+    Stopwatch w;
+    if (with_backward) {
+      d.backward = backward->ComputeBackward(image0, image1);
+      backward_ms = w.ElapsedMs();
+      w.Restart();
+    }
+    if (with_locations) {
+      d.prepared = PrepareMask(*job.spec, image0);
+      locations_ms = w.ElapsedMs();
+    }
+  };
+  Stopwatch t0;
+  if (schedule == MatchSchedule::kSerial) {
+    side_work(false, true);
+    t0.Restart();
+    d.forward = job.matcher->Compute(image0, image1);
+    (*timings)["matcher"] = t0.ElapsedMs();
+  } else {
+    auto side = std::async(std::launch::async, side_work, backward_beside, true);
+    try {
+      d.forward = job.matcher->Compute(image0, image1);
+    } catch (...) {
+      side.wait();
+      throw;
+    }
+    (*timings)["matcher"] = t0.ElapsedMs();
+    side.get();
+  }
+  if (job.has_fb && !backward_beside) side_work(true, false);
+  d.has_backward = job.has_fb;
+  if (job.has_fb) (*timings)["flow_backward"] = backward_ms;
+  if (d.prepared.has_locations) (*timings)["locations"] = locations_ms;
+  return d;
+}
 
 }  // namespace
 
 MatchingOutput ComputeMatches(const cv::Mat& image0, const cv::Mat& image1, const std::string& matcher_spec,
-                              const std::string& mask_spec, uint64_t seed) {
+                              const std::string& mask_spec, uint64_t seed, const MatchingOptions& options) {
+  const ScopedThreadBudget budget(options.threads);  // OpenCV's pool: the flows, LK, SIFT
   MatchingOutput out;
   if (IsSparseMatcherSpec(matcher_spec)) {
     auto matcher = MakeSparseMatcher(matcher_spec);
@@ -27,31 +120,43 @@ MatchingOutput ComputeMatches(const cv::Mat& image0, const cv::Mat& image1, cons
   } else {
     auto matcher = MakeFlowMatcher(matcher_spec);
     const MaskSpec spec = MaskSpec::Parse(mask_spec);
-    // The SIFT detection of a `sift` mask needs only image 0: run it beside the flow.
-    auto prepared = std::async(std::launch::async, [&] { return PrepareMask(spec, image0); });
+    const bool has_fb = HasComponent(spec, "fb");
+    std::string backward_spec = ResolveBackward(options.backward_matcher, matcher_spec);
+    // A concurrent backward flow needs an instance of its own.
+    const MatchSchedule schedule = Resolve(options, has_fb, CanDuplicate(backward_spec.empty() ? matcher_spec : backward_spec));
+    if (schedule == MatchSchedule::kConcurrent && backward_spec.empty()) backward_spec = matcher_spec;
+    if (!backward_spec.empty() && !IsFlowMatcherSpec(backward_spec))
+      throw std::invalid_argument("backward_matcher: unknown flow matcher '" + backward_spec + "' (known: " +
+                                  FlowMatchers().Known() + ")");
+    const DenseStage d = RunDense({matcher.get(), backward_spec, &spec, has_fb}, image0, image1, schedule,
+                                  &out.timings_ms);
     Stopwatch t0;
-    FlowField flow;
-    try {
-      flow = matcher->Compute(image0, image1);
-    } catch (...) {
-      prepared.wait();
-      throw;
-    }
-    out.timings_ms["matcher"] = t0.ElapsedMs();
-    t0.Restart();
-    const PreparedMask prep = prepared.get();
     MaskContext context;
     context.image0 = &image0;
     context.image1 = &image1;
     context.matcher = matcher.get();
     context.seed = seed;
-    context.prepared = &prep;
-    const MaskResult kept = ApplyMask(spec, flow, context);
-    out.matches = SampleFlow(flow, kept);
+    context.prepared = &d.prepared;
+    if (d.has_backward) context.backward = &d.backward;
+    const MaskResult kept = ApplyMask(spec, d.forward, context);
+    out.matches = SampleFlow(d.forward, kept);
     out.timings_ms["mask"] = t0.ElapsedMs();
+    LkRefineOptions lk;
+    if (ParseLkRefineSpec(options.refine, "refine_matches", &lk)) {
+      t0.Restart();
+      RefineMatchesLk(image0, image1, lk, &out.matches);
+      out.timings_ms["refine_matches"] = t0.ElapsedMs();
+      out.counts["refined_matches"] = static_cast<double>(out.matches.size());
+    }
     out.counts["mask_candidates"] = kept.num_candidates;
     out.counts["mask_kept"] = kept.num_kept();
     for (const auto& [name, n] : kept.kept_after) out.counts["kept_after_" + name] = n;
+    if (!options.dense_mask.empty()) {
+      t0.Restart();
+      out.dense_matches = SampleFlow(d.forward, ApplyMask(MaskSpec::Parse(options.dense_mask), d.forward, context));
+      out.timings_ms["dense_mask"] = t0.ElapsedMs();
+      out.counts["dense_matches"] = static_cast<double>(out.dense_matches.size());
+    }
     out.matcher_name = matcher->Name();
     out.matcher_parameters = matcher->Parameters();
     out.mask = spec.text;

@@ -15,14 +15,41 @@ namespace twoview {
 
 struct MatchingOutput {
   Correspondences matches;
-  std::map<std::string, double> timings_ms;  // "matcher", "mask"
+  Correspondences dense_matches;             // MatchingOptions::dense_mask's, else empty
+  std::map<std::string, double> timings_ms;  // "matcher", "mask" (and "flow_backward", "locations" when concurrent)
   std::map<std::string, double> counts;      // mask_candidates, mask_kept, matches, keypoints...
   std::string matcher_name, matcher_parameters;
   std::string mask, mask_parameters;          // "-" for sparse matchers
 };
 
-// Throws std::invalid_argument for an unknown matcher or mask spec.
+// How the forward flow, the backward flow of an `fb` filter and an image-0 location source
+// (sift, dog) are laid out on the thread budget (bench_pipeline measures each):
+//   kSerial:     one after the other on the calling thread (OpenCV's pool inside each);
+//   kConcurrent: backward flow (then the locations) on a second thread beside the forward flow;
+//   kDetectBeside: only the location detection beside the forward flow, the backward after it;
+//   kAuto:       kSerial. DIS already spreads one flow over OpenCV's pool (the budget), so
+//                work beside it oversubscribes the cores: no faster at 640x480, 6-7 % faster
+//                at 1600 px (docs/results.md, "Pose: the thread budget").
+enum class MatchSchedule { kAuto, kSerial, kConcurrent, kDetectBeside };
+
+struct MatchingOptions {
+  int threads = 0;  // OpenCV's pool during the call (ScopedThreadBudget); 0 = as set (the cores)
+  MatchSchedule schedule = MatchSchedule::kAuto;
+  // Dense matchers: "none", or "lk[:...]" to refine the sampled matches by Lucas-Kanade
+  // started at the flow (learned/matching/lk_refine.h).
+  std::string refine = "none";
+  // The flow matcher of the `fb` check's backward flow; empty = the forward matcher; "auto" =
+  // dis-fast when the forward matcher is DIS medium (`dis`, `dis-medium`), else the forward one.
+  // The plain defaults here (no LK, same backward matcher) keep the baselines that run on
+  // "our matches" as they were; the pose pipeline's defaults are "auto" and "lk".
+  std::string backward_matcher;
+  // Dense matchers: a second mask (e.g. "grid+fb") sampled from the same flows into
+  // MatchingOutput::dense_matches, for a dense pose refinement; empty = none.
+  std::string dense_mask;
+};
+
+// Throws std::invalid_argument for an unknown matcher, mask or refine spec.
 MatchingOutput ComputeMatches(const cv::Mat& image0, const cv::Mat& image1, const std::string& matcher_spec,
-                              const std::string& mask_spec, uint64_t seed);
+                              const std::string& mask_spec, uint64_t seed, const MatchingOptions& options = {});
 
 }  // namespace twoview

@@ -14,3 +14,4 @@ twoview_add_test(NAME test_output_files SOURCES test_output_files.cc LINK twovie
 twoview_add_test(NAME test_study_limits SOURCES test_study_limits.cc LINK twoview_experiments)
 twoview_add_test(NAME test_pair_geometry SOURCES test_pair_geometry.cc LINK twoview_experiments)
 twoview_add_test(NAME test_list_cameras SOURCES test_list_cameras.cc LINK twoview_experiments)
+twoview_add_test(NAME test_dense_pose_refinement SOURCES test_dense_pose_refinement.cc LINK twoview_experiments)

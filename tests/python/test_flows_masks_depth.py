@@ -83,7 +83,8 @@ def test_mask_on_a_numpy_flow_gives_the_pipelines_matches_and_pose():
     fwd = twoview.compute_flow(IMAGE0, IMAGE1, "dis").flow
     bwd = twoview.compute_flow(IMAGE0, IMAGE1, "dis", backward=True).flow
     m = twoview.apply_mask(IMAGE0, IMAGE1, fwd, "sift+fb", backward=bwd)
-    full = twoview.pose(IMAGE0, IMAGE1, K, K, matcher="dis", mask="sift+fb")
+    # (the plain matches: no Lucas-Kanade step, the matcher's own backward flow)
+    full = twoview.pose(IMAGE0, IMAGE1, K, K, matcher="dis", mask="sift+fb", refine_matches="none", backward_matcher="")
     assert dict(m.kept_after) == {"sift": full.counts["kept_after_sift"], "fb": full.counts["kept_after_fb"]}
     assert m.num_candidates == 640 * 480 and m.x0.shape == (full.num_matches, 2)
     r = twoview.estimate_relative_pose(m.x0, m.x1, K, K, match_confidence=m.score)
