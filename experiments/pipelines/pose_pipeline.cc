@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 
@@ -164,6 +165,65 @@ cv::Mat ReadImageOrThrow(const std::string& path, const std::string& what) {
   return ReadImageFile(path, cv::IMREAD_COLOR, what + " " + path);
 }
 
+namespace {
+
+using Say = std::function<void(const std::string&)>;
+
+// A baseline on the working pair (same images, cameras and matches as ours).
+PoseResult RunBaselineOnPair(const PosePipelineInput& input, const PosePipelineOptions& options,
+                             const WorkingPair& w, const Say& say, nlohmann::json* method) {
+  BaselineInput b;
+  b.image0_path = input.image0_path;
+  b.image1_path = input.image1_path;
+  b.image0 = w.image0;
+  b.image1 = w.image1;
+  b.camera0 = w.camera0;
+  b.camera1 = w.camera1;
+  b.scale = w.scale;
+  b.matcher = options.matcher;
+  b.mask = options.mask;
+  b.estimator = options.estimator;
+  say("running baseline " + options.baseline);
+  *method = {{"name", options.baseline}, {"baseline", options.baseline}, {"matcher", options.matcher},
+             {"mask", options.mask}, {"parameters", {{"matcher", options.matcher}, {"mask", options.mask}}}};
+  return RunBaseline(options.baseline, b);
+}
+
+// Our matching (flow + mask, or a sparse matcher) and estimator on the working pair.
+PoseResult RunOursOnPair(const PosePipelineOptions& options, const WorkingPair& w, int threads, const Say& say,
+                         std::map<std::string, double>* timings, nlohmann::json* method,
+                         PosePipelineOutput* out) {
+  say("matching: " + options.matcher + (IsSparseMatcherSpec(options.matcher) ? "" : ", mask " + options.mask));
+  MatchingOptions mo;
+  mo.threads = threads;
+  mo.refine = options.refine_matches;
+  mo.backward_matcher = options.backward_matcher;
+  if (options.dense_refine != "none") mo.dense_mask = options.dense_refine;
+  MatchingOutput m =
+      ComputeMatches(w.image0, w.image1, options.matcher, options.mask, options.estimator.ransac.seed, mo);
+  for (const auto& [k, v] : m.timings_ms) (*timings)[k] = v;
+  say(std::to_string(m.matches.size()) + " matches; estimating the pose (solver " + options.estimator.solver + ")");
+  nlohmann::json parameters = {{"matcher", m.matcher_name}, {"matcher_parameters", m.matcher_parameters},
+                               {"mask", m.mask}, {"mask_parameters", m.mask_parameters}, {"threads", threads}};
+  if (IsFlowMatcherSpec(options.matcher)) {
+    parameters["refine_matches"] = options.refine_matches;
+    parameters["backward_matcher"] = options.backward_matcher;
+  }
+  *method = parameters;
+  (*method)["name"] = "twoview";
+  (*method)["parameters"] = parameters;
+  std::vector<int> kept;
+  const Correspondences with_rays = MatchesWithRays(w.camera0, w.camera1, m.matches, &kept);
+  PoseResult result = EstimateRelativePose(w.camera0, w.camera1, with_rays, options.estimator);
+  RefinePoseOnDenseMatches(w.camera0, w.camera1, m.dense_matches, &result);
+  for (const auto& [k, v] : m.counts) result.counts[k] = v;
+  if (kept.size() != m.matches.size()) result.counts["matches_without_ray"] = double(m.matches.size() - kept.size());
+  out->matches = SaveMatches(w, m.matches, kept, result);
+  return result;
+}
+
+}  // namespace
+
 PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePipelineOptions& options) {
   Stopwatch t_start;
   std::map<std::string, double> timings;
@@ -202,52 +262,8 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePip
   PosePipelineOutput out;
   nlohmann::json method;
   PoseResult& result = out.result;
-  if (!options.baseline.empty()) {
-    BaselineInput b;
-    b.image0_path = input.image0_path;
-    b.image1_path = input.image1_path;
-    b.image0 = w.image0;
-    b.image1 = w.image1;
-    b.camera0 = w.camera0;
-    b.camera1 = w.camera1;
-    b.scale = w.scale;
-    b.matcher = options.matcher;
-    b.mask = options.mask;
-    b.estimator = options.estimator;
-    say("running baseline " + options.baseline);
-    result = RunBaseline(options.baseline, b);
-    method = {{"name", options.baseline}, {"baseline", options.baseline}, {"matcher", options.matcher},
-              {"mask", options.mask},
-              {"parameters", {{"matcher", options.matcher}, {"mask", options.mask}}}};
-  } else {
-    say("matching: " + options.matcher + (IsSparseMatcherSpec(options.matcher) ? "" : ", mask " + options.mask));
-    MatchingOptions mo;
-    mo.threads = budget.threads();
-    mo.refine = options.refine_matches;
-    mo.backward_matcher = options.backward_matcher;
-    if (options.dense_refine != "none") mo.dense_mask = options.dense_refine;
-    MatchingOutput m =
-        ComputeMatches(w.image0, w.image1, options.matcher, options.mask, options.estimator.ransac.seed, mo);
-    for (const auto& [k, v] : m.timings_ms) timings[k] = v;
-    say(std::to_string(m.matches.size()) + " matches; estimating the pose (solver " + options.estimator.solver + ")");
-    nlohmann::json parameters = {{"matcher", m.matcher_name}, {"matcher_parameters", m.matcher_parameters},
-                                 {"mask", m.mask}, {"mask_parameters", m.mask_parameters},
-                                 {"threads", budget.threads()}};
-    if (IsFlowMatcherSpec(options.matcher)) {
-      parameters["refine_matches"] = options.refine_matches;
-      parameters["backward_matcher"] = options.backward_matcher;
-    }
-    method = parameters;
-    method["name"] = "twoview";
-    method["parameters"] = parameters;
-    std::vector<int> kept;
-    const Correspondences with_rays = MatchesWithRays(w.camera0, w.camera1, m.matches, &kept);
-    result = EstimateRelativePose(w.camera0, w.camera1, with_rays, options.estimator);
-    RefinePoseOnDenseMatches(w.camera0, w.camera1, m.dense_matches, &result);
-    for (const auto& [k, v] : m.counts) result.counts[k] = v;
-    if (kept.size() != m.matches.size()) result.counts["matches_without_ray"] = double(m.matches.size() - kept.size());
-    out.matches = SaveMatches(w, m.matches, kept, result);
-  }
+  result = options.baseline.empty() ? RunOursOnPair(options, w, budget.threads(), say, &timings, &method, &out)
+                                    : RunBaselineOnPair(input, options, w, say, &method);
   say(std::string("pose ") + ToString(result.status) + ": " + std::to_string(result.num_inliers) + " of " +
       std::to_string(result.num_matches) + " matches are inliers");
   for (const auto& [k, v] : timings) result.timings_ms[k] = v;

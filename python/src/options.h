@@ -65,7 +65,7 @@ py::dict OptionsDict(const OptionTable<T>& table, const T& options) {
 // and help.
 std::string OptionsDoc(const std::vector<OptionInfo>& infos, const std::string& title = "Options");
 // Docstring = summary + the options of `table_names` (registered with RegisterTable), and
-// records `function -> table_names` for the stub generator (`_twoview._option_functions`).
+// records `function -> table_names` for the .pyi generator (`_twoview._option_functions`).
 // The text lives as long as the module (pybind11 keeps the pointer).
 const char* DocWithOptions(const std::string& function, const std::string& summary,
                            const std::vector<std::string>& table_names, const std::string& extra_keywords = "");
