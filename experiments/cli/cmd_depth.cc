@@ -49,6 +49,100 @@ Camera SizedLike(Camera c, const cv::Mat& image) {
   return c;
 }
 
+// The pose of --pose (a pose JSON), or nothing when the pose is to be estimated.
+std::optional<nlohmann::json> ReadGivenPose(const DepthArgs& a, RelativePose* pose) {
+  if (a.pose.empty()) return std::nullopt;
+  nlohmann::json pose_file = ReadJsonFile(a.pose);
+  if (!pose_file.is_object() || !pose_file.contains("cam1_from_cam0"))
+    throw std::invalid_argument("--pose " + a.pose + ": no \"cam1_from_cam0\" object");
+  if (pose_file.contains("status") && pose_file["status"] == "failed")
+    throw std::invalid_argument("--pose " + a.pose + ": the pose estimate failed (status \"failed\")");
+  *pose = PoseFromJson(pose_file["cam1_from_cam0"], "--pose " + a.pose);
+  if (!(pose->t.norm() > 0)) throw std::invalid_argument("--pose " + a.pose + ": zero translation");
+  return pose_file;
+}
+
+// The images the depth path works on and their cameras.
+struct DepthPair {
+  cv::Mat image0, image1;
+  Camera cam0, cam1;               // of image0, image1 (undistorted, image 1 at image 0's size)
+  Camera input_cam0, input_cam1;   // as given
+  bool undistorted = false;
+};
+
+DepthPair PrepareDepthPair(const DepthArgs& a, Camera input_cam0, Camera input_cam1) {
+  // The depth path works on undistorted images (PINHOLE cameras of the same K and size); the
+  // outputs are those of the undistorted image 0.
+  const cv::Mat raw0 = ReadImageOrThrow(a.image0, "--image0"), raw1 = ReadImageOrThrow(a.image1, "--image1");
+  CheckCameraFitsImage(input_cam0, raw0, "--camera (image 0)");
+  CheckCameraFitsImage(input_cam1, raw1, "--camera1 (image 1)");
+  input_cam0 = SizedLike(input_cam0, raw0);
+  input_cam1 = SizedLike(input_cam1, raw1);
+  if (input_cam0.HasDistortion() || input_cam1.HasDistortion()) a.progress("undistorting both images");
+  cv::Mat image0 = UndistortImage(raw0, input_cam0);
+  cv::Mat image1 = UndistortImage(raw1, input_cam1);
+  Camera cam0 = input_cam0.Undistorted(), cam1 = input_cam1.Undistorted();
+  // Image 1 of another size: resized to image 0's, its camera scaled per axis (exact).
+  if (image0.size() != image1.size()) {
+    const double sx = double(image0.cols) / image1.cols, sy = double(image0.rows) / image1.rows;
+    a.progress("resizing image 1 to " + std::to_string(image0.cols) + "x" + std::to_string(image0.rows));
+    cv::Mat resized;
+    cv::resize(image1, resized, image0.size(), 0, 0, sx < 1 && sy < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
+    image1 = resized;
+    cam1 = ScaledPerAxis(cam1, sx, sy);
+    cam1.width = image0.cols, cam1.height = image0.rows;
+  }
+  DepthPair p;
+  p.undistorted = input_cam0.HasDistortion() || input_cam1.HasDistortion();
+  p.image0 = image0, p.image1 = image1;
+  p.cam0 = cam0, p.cam1 = cam1;
+  p.input_cam0 = input_cam0, p.input_cam1 = input_cam1;
+  return p;
+}
+
+void WriteDepthFolder(const DepthArgs& a, const DepthPair& pair, const RelativePose& pose,
+                      const DepthPipelineOutput& d, const nlohmann::json& result) {
+  DepthOutputs o;
+  o.image0 = pair.image0;
+  o.camera0 = pair.cam0, o.camera1 = pair.cam1;
+  o.cam1_from_cam0 = pose;
+  o.depth = d.depth;
+  o.image0_name = std::filesystem::path(a.image0).filename().string();
+  o.image1_name = std::filesystem::path(a.image1).filename().string();
+  if (o.image1_name == o.image0_name) o.image1_name = "1_" + o.image1_name;
+  o.min_confidence = a.min_confidence;
+  o.result = result;
+  a.progress("writing " + a.output_dir);
+  WriteDepthOutputs(a.output_dir, o);
+}
+
+// The pose estimated on the depth path's images (no --pose); false when the estimate is not
+// usable (the reason printed, exit 3).
+bool EstimatePoseForDepth(const DepthArgs& a, const cv::Mat& image0, const cv::Mat& image1, const Camera& cam0,
+                          const Camera& cam1, RelativePose* pose, nlohmann::json* result,
+                          std::map<std::string, double>* timings) {
+  Stopwatch t0;
+  PosePipelineInput in;
+  in.image0_path = a.image0, in.image1_path = a.image1;
+  in.image0 = image0, in.image1 = image1;
+  in.camera0 = cam0, in.camera1 = cam1;
+  a.progress("estimating the pose");
+  in.progress = a.progress.Callback();
+  PosePipelineOptions pipeline = a.pipeline;
+  pipeline.max_size = 0;  // the images are downsampled already
+  const PosePipelineOutput p = RunPosePipeline(in, pipeline);
+  (*timings)["pose"] = t0.ElapsedMs();
+  (*result)["pose_estimate"] = p.json;
+  if (p.result.status != PoseStatus::kOk) {
+    std::cerr << "twoview: depth: pose estimation " << ToString(p.result.status)
+              << (p.result.detail.empty() ? "" : ": " + p.result.detail) << "; no depth written\n";
+    return false;
+  }
+  *pose = p.result.cam1_from_cam0;
+  (*result)["pose_source"] = "estimated";
+  return true;
+}
+
 int RunDepth(DepthArgs& a) {
   Stopwatch t_start;
   // Validate everything before any work, so bad input writes nothing.
@@ -62,39 +156,12 @@ int RunDepth(DepthArgs& a) {
   auto estimator = MakeDepthEstimator(a.depth.method);
   Camera input_cam0, input_cam1;
   std::tie(input_cam0, input_cam1) = ResolveCameras(a.cameras);
-  std::optional<nlohmann::json> pose_file;
   RelativePose pose;
-  if (!a.pose.empty()) {
-    pose_file = ReadJsonFile(a.pose);
-    if (!pose_file->is_object() || !pose_file->contains("cam1_from_cam0"))
-      throw std::invalid_argument("--pose " + a.pose + ": no \"cam1_from_cam0\" object");
-    if (pose_file->contains("status") && (*pose_file)["status"] == "failed")
-      throw std::invalid_argument("--pose " + a.pose + ": the pose estimate failed (status \"failed\")");
-    pose = PoseFromJson((*pose_file)["cam1_from_cam0"], "--pose " + a.pose);
-    if (!(pose.t.norm() > 0)) throw std::invalid_argument("--pose " + a.pose + ": zero translation");
-  }
-  // The depth path works on undistorted images (PINHOLE cameras of the same K and size); the
-  // outputs are those of the undistorted image 0.
-  const cv::Mat raw0 = ReadImageOrThrow(a.image0, "--image0"), raw1 = ReadImageOrThrow(a.image1, "--image1");
-  CheckCameraFitsImage(input_cam0, raw0, "--camera (image 0)");
-  CheckCameraFitsImage(input_cam1, raw1, "--camera1 (image 1)");
-  input_cam0 = SizedLike(input_cam0, raw0);
-  input_cam1 = SizedLike(input_cam1, raw1);
-  if (input_cam0.HasDistortion() || input_cam1.HasDistortion()) a.progress("undistorting both images");
-  cv::Mat image0 = UndistortImage(raw0, input_cam0);
-  cv::Mat image1 = UndistortImage(raw1, input_cam1);
-  Camera cam0 = input_cam0.Undistorted(), cam1 = input_cam1.Undistorted();
-  const bool undistorted = input_cam0.HasDistortion() || input_cam1.HasDistortion();
-  // Image 1 of another size: resized to image 0's, its camera scaled per axis (exact).
-  if (image0.size() != image1.size()) {
-    const double sx = double(image0.cols) / image1.cols, sy = double(image0.rows) / image1.rows;
-    a.progress("resizing image 1 to " + std::to_string(image0.cols) + "x" + std::to_string(image0.rows));
-    cv::Mat resized;
-    cv::resize(image1, resized, image0.size(), 0, 0, sx < 1 && sy < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
-    image1 = resized;
-    cam1 = ScaledPerAxis(cam1, sx, sy);
-    cam1.width = image0.cols, cam1.height = image0.rows;
-  }
+  const std::optional<nlohmann::json> pose_file = ReadGivenPose(a, &pose);
+  DepthPair pair = PrepareDepthPair(a, input_cam0, input_cam1);
+  cv::Mat& image0 = pair.image0;
+  cv::Mat& image1 = pair.image1;
+  Camera &cam0 = pair.cam0, &cam1 = pair.cam1;
   CheckOutputDir(a.output_dir, "--output-dir");  // experiments/io/output_dir.h, before any work
 
   const double scale = DownsampleToMaxSize(a.pipeline.max_size, &image0, &image1, &cam0, &cam1);
@@ -103,28 +170,10 @@ int RunDepth(DepthArgs& a) {
 
   nlohmann::json result;
   std::map<std::string, double> timings;
-  Stopwatch t0;
   if (pose_file) {
     result["pose_source"] = a.pose;
-  } else {
-    PosePipelineInput in;
-    in.image0_path = a.image0, in.image1_path = a.image1;
-    in.image0 = image0, in.image1 = image1;
-    in.camera0 = cam0, in.camera1 = cam1;
-    a.progress("estimating the pose");
-    in.progress = a.progress.Callback();
-    PosePipelineOptions pipeline = a.pipeline;
-    pipeline.max_size = 0;  // the images are downsampled already
-    const PosePipelineOutput p = RunPosePipeline(in, pipeline);
-    timings["pose"] = t0.ElapsedMs();
-    result["pose_estimate"] = p.json;
-    if (p.result.status != PoseStatus::kOk) {
-      std::cerr << "twoview: depth: pose estimation " << ToString(p.result.status)
-                << (p.result.detail.empty() ? "" : ": " + p.result.detail) << "; no depth written\n";
-      return 3;
-    }
-    pose = p.result.cam1_from_cam0;
-    result["pose_source"] = "estimated";
+  } else if (!EstimatePoseForDepth(a, image0, image1, cam0, cam1, &pose, &result, &timings)) {
+    return 3;
   }
   a.progress("depth of image 0 (" + std::to_string(image0.cols) + "x" + std::to_string(image0.rows) + ") by " +
              a.depth.method);
@@ -143,9 +192,9 @@ int RunDepth(DepthArgs& a) {
                       {"height", image0.rows}, {"scale", scale}};
   result["intrinsics"] = {{"camera0", CameraJson(cam0)}, {"camera1", CameraJson(cam1)}};
   result["cameras"] = {{"camera0", CameraToJson(cam0)}, {"camera1", CameraToJson(cam1)}};
-  result["input_cameras"] = {{"camera0", CameraToJson(input_cam0)}, {"camera1", CameraToJson(input_cam1)}};
-  result["undistorted"] = undistorted;
-  result["outputs_for"] = undistorted ? "undistorted image 0 (camera PINHOLE, cameras.camera0)" : "image 0";
+  result["input_cameras"] = {{"camera0", CameraToJson(pair.input_cam0)}, {"camera1", CameraToJson(pair.input_cam1)}};
+  result["undistorted"] = pair.undistorted;
+  result["outputs_for"] = pair.undistorted ? "undistorted image 0 (camera PINHOLE, cameras.camera0)" : "image 0";
   result["output_dir"] = a.output_dir;
   const auto [near, far] = DepthPreviewRange(d.depth.depth);
   result["depth_preview"] = {{"file", "depth.png"}, {"unit", "baselines (|t| = 1)"}, {"near", near}, {"far", far},
@@ -155,18 +204,7 @@ int RunDepth(DepthArgs& a) {
   timings["total"] = t_start.ElapsedMs();
   result["timings_ms"] = timings;
 
-  DepthOutputs o;
-  o.image0 = image0;
-  o.camera0 = cam0, o.camera1 = cam1;
-  o.cam1_from_cam0 = pose;
-  o.depth = d.depth;
-  o.image0_name = std::filesystem::path(a.image0).filename().string();
-  o.image1_name = std::filesystem::path(a.image1).filename().string();
-  if (o.image1_name == o.image0_name) o.image1_name = "1_" + o.image1_name;
-  o.min_confidence = a.min_confidence;
-  o.result = result;
-  a.progress("writing " + a.output_dir);
-  WriteDepthOutputs(a.output_dir, o);
+  WriteDepthFolder(a, pair, pose, d, result);
   a.progress("done");
   WriteCommandJson("depth", a.output, result);
   return 0;

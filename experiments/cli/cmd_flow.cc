@@ -69,10 +69,145 @@ nlohmann::json StatsJson(const FlowErrorStats& s) {
           {"coverage", s.coverage()}};
 }
 
+// Every output name is checked before any work, so a bad one leaves no file behind.
+void CheckFlowOutputs(const FlowArgs& a) {
+  CheckExtension(a.output, "--output", {".flo", ".pfm", ".png", ".npy"});
+  CheckExtension(a.backward, "--backward", {".flo", ".pfm", ".png", ".npy"});
+  CheckExtension(a.visualize, "--visualize", {".png", ".jpg", ".jpeg", ".ppm", ".bmp"});
+  CheckExtension(a.confidence, "--confidence", {".pfm", ".npy"});
+  const std::pair<const std::string*, const char*> named_outputs[] = {
+      {&a.output, "--output"},       {&a.backward, "--backward"}, {&a.visualize, "--visualize"},
+      {&a.confidence, "--confidence"}, {&a.json, "--json"}};
+  for (const auto& [path, option] : named_outputs)
+    if (!path->empty()) CheckOutputFile(*path, std::string(option) + " " + *path);
+}
+
+// The --gt flow, of image 0's size and with at least one known pixel (empty when not given).
+cv::Mat ReadGroundTruthFlow(const FlowArgs& a, const cv::Size& size) {
+  if (a.gt.empty()) return cv::Mat();
+  const cv::Mat gt = ReadFlowFile(a.gt);
+  if (gt.size() != size) {
+    throw std::invalid_argument("--gt " + a.gt + ": flow is " + std::to_string(gt.cols) +
+                                "x" + std::to_string(gt.rows) + " but the images are " +
+                                std::to_string(size.width) + "x" +
+                                std::to_string(size.height));
+  }
+  if (CountKnownFlowPixels(gt) == 0)
+    throw InputError("--gt " + a.gt, "the ground-truth flow has no valid pixel");
+  return gt;
+}
+
+nlohmann::json ForwardBackwardJson(const cv::Mat& forward, const cv::Mat& backward) {
+  const cv::Mat fb = ForwardBackwardError(forward, backward);
+  cv::Mat known = fb == fb;  // not NaN
+  cv::Mat under1 = (fb < 1.0f) & known;
+  const int n = cv::countNonZero(known);
+  return {
+      {"mean_error_px", n ? cv::mean(fb, known)[0] : 0.0},
+      {"consistent_1px_pct", n ? 100.0 * cv::countNonZero(under1) / n : 0.0},
+      {"known_pct", 100.0 * n / double(fb.total())}};
+}
+
+// Every output is staged first and all are renamed together: a failure writes none.
+void WriteFlowOutputs(const FlowArgs& a, const FlowField& flow, const FlowField& backward,
+                      const std::vector<uchar>& picture, nlohmann::json* out) {
+  a.progress("writing " + a.output);
+  StagedFiles outputs;
+  outputs.Stage(a.output, EncodeFlowFile(a.output, flow.flow), "--output " + a.output);
+  (*out)["output"] = a.output;
+  if (!a.backward.empty()) {
+    outputs.Stage(a.backward, EncodeFlowFile(a.backward, backward.flow), "--backward " + a.backward);
+    (*out)["backward"] = a.backward;
+  }
+  if (!a.visualize.empty()) {
+    outputs.Stage(a.visualize, std::string(picture.begin(), picture.end()), "--visualize " + a.visualize);
+    (*out)["visualize"] = a.visualize;
+  }
+  if (!a.confidence.empty()) {
+    if (flow.confidence.empty()) {
+      std::cerr << "twoview flow: matcher " << a.matcher
+                << " gives no confidence; --confidence not written\n";
+    } else {
+      outputs.Stage(a.confidence, EncodeConfidenceFile(a.confidence, flow.confidence),
+                    "--confidence " + a.confidence);
+      (*out)["confidence"] = a.confidence;
+    }
+  }
+  StampCommandJson("flow", out);
+  if (!a.json.empty()) outputs.Stage(a.json, out->dump(2) + "\n", "--json " + a.json);
+  outputs.Commit();
+  if (a.json.empty()) std::cout << out->dump(2) << "\n";
+}
+
+int RunFlow(const FlowArgs& a) {
+  CheckFlowOutputs(a);
+  const cv::Mat image0 = ReadImageOrThrow(a.image0, "--image0");
+  const cv::Mat input1 = ReadImageOrThrow(a.image1, "--image1");
+  // Images of different sizes: the flow runs on image 1 resized to image 0's size and is
+  // mapped back to image 1's own pixels (per axis, pixel centres kept).
+  const bool resized = input1.size() != image0.size();
+  if (resized && !a.backward.empty())
+    throw std::invalid_argument("--backward " + a.backward + ": needs images of one size");
+  if (resized && !a.confidence_model.empty())
+    throw std::invalid_argument("--confidence-model " + a.confidence_model + ": needs images of one size");
+  cv::Mat image1 = input1;
+  if (resized) cv::resize(input1, image1, image0.size(), 0, 0, cv::INTER_AREA);
+  const cv::Mat gt = ReadGroundTruthFlow(a, image0.size());
+  CheckImageSizeForMatcher(image0.size(), "--image0 " + a.image0, a.matcher);
+  auto matcher = MakeFlowMatcher(a.matcher);
+  nlohmann::json out;
+  out["method"] = {{"name", matcher->Name()}, {"parameters", matcher->Parameters()}};
+  out["matcher"] = matcher->Name();
+  out["matcher_parameters"] = matcher->Parameters();
+  out["width"] = image0.cols;
+  out["height"] = image0.rows;
+  a.progress("flow " + matcher->Name() + " on " + std::to_string(image0.cols) + "x" + std::to_string(image0.rows) +
+              (resized ? " (image 1 resized from " + std::to_string(input1.cols) + "x" + std::to_string(input1.rows) + ")" : ""));
+  Stopwatch t0;
+  FlowField flow = matcher->Compute(image0, image1);
+  out["timings_ms"]["flow"] = t0.ElapsedMs();
+  if (flow.flow.size() != image0.size() || flow.flow.type() != CV_32FC2) {
+    throw std::runtime_error("matcher " + a.matcher + " returned a flow of the wrong size");
+  }
+  if (resized) ToImage1Pixels(double(input1.cols) / image0.cols, double(input1.rows) / image0.rows, &flow.flow);
+  out["image1_size"] = {input1.cols, input1.rows};
+  // The same `images` object as pose and depth.
+  out["images"] = {{"image0", a.image0}, {"image1", a.image1}, {"width", image0.cols}, {"height", image0.rows},
+                   {"input_size1", {input1.cols, input1.rows}}};
+  FlowField backward;
+  if (!a.backward.empty() || !a.confidence_model.empty()) {
+    t0.Restart();
+    backward = matcher->ComputeBackward(image0, image1);
+    out["timings_ms"]["backward_flow"] = t0.ElapsedMs();
+    out["forward_backward"] = ForwardBackwardJson(flow.flow, backward.flow);
+  }
+  if (!a.confidence_model.empty()) {
+    const std::string model =
+        a.confidence_model == "default" ? DefaultConfidenceModelPath() : a.confidence_model;
+    t0.Restart();
+    flow.confidence = PredictFlowConfidence(model, image0, image1, flow.flow, backward.flow);
+    out["timings_ms"]["confidence"] = t0.ElapsedMs();
+    out["confidence_model"] = model;
+  }
+  std::vector<uchar> picture;
+  if (!a.visualize.empty()) {
+    const std::string ext = a.visualize.substr(a.visualize.find_last_of('.'));
+    const double saturation = FlowSaturation(flow.flow, a.max_flow);
+    out["visualize_saturation_px"] = saturation;
+    if (!cv::imencode(ext, FlowPictureWithLegend(flow.flow, saturation), picture)) {
+      throw std::runtime_error("--visualize " + a.visualize + ": encoding failed");
+    }
+  }
+  if (!gt.empty()) out["gt"] = StatsJson(CompareFlow(flow.flow, gt));
+
+  WriteFlowOutputs(a, flow, backward, picture, &out);
+  return 0;
+}
+
 std::function<int()> SetupFlow(CLI::App& app) {
   auto a = std::make_shared<FlowArgs>();
   app.add_option("--image0", a->image0, "first image")->required();
-  app.add_option("--image1", a->image1, "second image (same size)")->required();
+  app.add_option("--image1", a->image1, "second image (another size: resized to image 0's for the flow)")->required();
   app.add_option("--matcher", a->matcher,
                  "dis|dis-fast|dis-ultrafast|deepflow|rlof|pcaflow|farneback|file:PATH|"
                  "torchscript:MODEL.pt (docs/matchers.md)")
@@ -96,121 +231,7 @@ std::function<int()> SetupFlow(CLI::App& app) {
   app.add_option("--backward", a->backward,
                  "also compute the backward flow (image 1 -> 0) into this file; the JSON "
                  "then reports the forward-backward consistency");
-  return [a]() {
-    // Validate every output name first so a bad one leaves no file behind.
-    CheckExtension(a->output, "--output", {".flo", ".pfm", ".png", ".npy"});
-    CheckExtension(a->backward, "--backward", {".flo", ".pfm", ".png", ".npy"});
-    CheckExtension(a->visualize, "--visualize", {".png", ".jpg", ".jpeg", ".ppm", ".bmp"});
-    CheckExtension(a->confidence, "--confidence", {".pfm", ".npy"});
-    // Output names are checked before any work, so a bad one (a missing folder) writes nothing.
-    const std::pair<const std::string*, const char*> named_outputs[] = {
-        {&a->output, "--output"},       {&a->backward, "--backward"}, {&a->visualize, "--visualize"},
-        {&a->confidence, "--confidence"}, {&a->json, "--json"}};
-    for (const auto& [path, option] : named_outputs)
-      if (!path->empty()) CheckOutputFile(*path, std::string(option) + " " + *path);
-    const cv::Mat image0 = ReadImageOrThrow(a->image0, "--image0");
-    const cv::Mat input1 = ReadImageOrThrow(a->image1, "--image1");
-    // Images of different sizes: the flow runs on image 1 resized to image 0's size and is
-    // mapped back to image 1's own pixels (per axis, pixel centres kept).
-    const bool resized = input1.size() != image0.size();
-    if (resized && !a->backward.empty())
-      throw std::invalid_argument("--backward " + a->backward + ": needs images of one size");
-    if (resized && !a->confidence_model.empty())
-      throw std::invalid_argument("--confidence-model " + a->confidence_model + ": needs images of one size");
-    cv::Mat image1 = input1;
-    if (resized) cv::resize(input1, image1, image0.size(), 0, 0, cv::INTER_AREA);
-    const cv::Mat gt = a->gt.empty() ? cv::Mat() : ReadFlowFile(a->gt);
-    if (!gt.empty() && gt.size() != image0.size()) {
-      throw std::invalid_argument("--gt " + a->gt + ": flow is " + std::to_string(gt.cols) +
-                                  "x" + std::to_string(gt.rows) + " but the images are " +
-                                  std::to_string(image0.cols) + "x" +
-                                  std::to_string(image0.rows));
-    }
-    if (!gt.empty() && CountKnownFlowPixels(gt) == 0)
-      throw InputError("--gt " + a->gt, "the ground-truth flow has no valid pixel");
-    CheckImageSizeForMatcher(image0.size(), "--image0 " + a->image0, a->matcher);
-    auto matcher = MakeFlowMatcher(a->matcher);
-    nlohmann::json out;
-    out["method"] = {{"name", matcher->Name()}, {"parameters", matcher->Parameters()}};
-    out["matcher"] = matcher->Name();
-    out["matcher_parameters"] = matcher->Parameters();
-    out["width"] = image0.cols;
-    out["height"] = image0.rows;
-    a->progress("flow " + matcher->Name() + " on " + std::to_string(image0.cols) + "x" + std::to_string(image0.rows) +
-                (resized ? " (image 1 resized from " + std::to_string(input1.cols) + "x" + std::to_string(input1.rows) + ")" : ""));
-    Stopwatch t0;
-    FlowField flow = matcher->Compute(image0, image1);
-    out["timings_ms"]["flow"] = t0.ElapsedMs();
-    if (flow.flow.size() != image0.size() || flow.flow.type() != CV_32FC2) {
-      throw std::runtime_error("matcher " + a->matcher + " returned a flow of the wrong size");
-    }
-    if (resized) ToImage1Pixels(double(input1.cols) / image0.cols, double(input1.rows) / image0.rows, &flow.flow);
-    out["image1_size"] = {input1.cols, input1.rows};
-    // The same `images` object as pose and depth.
-    out["images"] = {{"image0", a->image0}, {"image1", a->image1}, {"width", image0.cols}, {"height", image0.rows},
-                     {"input_size1", {input1.cols, input1.rows}}};
-    FlowField backward;
-    if (!a->backward.empty() || !a->confidence_model.empty()) {
-      t0.Restart();
-      backward = matcher->ComputeBackward(image0, image1);
-      out["timings_ms"]["backward_flow"] = t0.ElapsedMs();
-      const cv::Mat fb = ForwardBackwardError(flow.flow, backward.flow);
-      cv::Mat known = fb == fb;  // not NaN
-      cv::Mat under1 = (fb < 1.0f) & known;
-      const int n = cv::countNonZero(known);
-      out["forward_backward"] = {
-          {"mean_error_px", n ? cv::mean(fb, known)[0] : 0.0},
-          {"consistent_1px_pct", n ? 100.0 * cv::countNonZero(under1) / n : 0.0},
-          {"known_pct", 100.0 * n / double(fb.total())}};
-    }
-    if (!a->confidence_model.empty()) {
-      const std::string model =
-          a->confidence_model == "default" ? DefaultConfidenceModelPath() : a->confidence_model;
-      t0.Restart();
-      flow.confidence = PredictFlowConfidence(model, image0, image1, flow.flow, backward.flow);
-      out["timings_ms"]["confidence"] = t0.ElapsedMs();
-      out["confidence_model"] = model;
-    }
-    std::vector<uchar> picture;
-    if (!a->visualize.empty()) {
-      const std::string ext = a->visualize.substr(a->visualize.find_last_of('.'));
-      const double saturation = FlowSaturation(flow.flow, a->max_flow);
-      out["visualize_saturation_px"] = saturation;
-      if (!cv::imencode(ext, FlowPictureWithLegend(flow.flow, saturation), picture)) {
-        throw std::runtime_error("--visualize " + a->visualize + ": encoding failed");
-      }
-    }
-    if (!gt.empty()) out["gt"] = StatsJson(CompareFlow(flow.flow, gt));
-
-    // Every output is staged first and all are renamed together: a failure writes none.
-    a->progress("writing " + a->output);
-    StagedFiles outputs;
-    outputs.Stage(a->output, EncodeFlowFile(a->output, flow.flow), "--output " + a->output);
-    out["output"] = a->output;
-    if (!a->backward.empty()) {
-      outputs.Stage(a->backward, EncodeFlowFile(a->backward, backward.flow), "--backward " + a->backward);
-      out["backward"] = a->backward;
-    }
-    if (!a->visualize.empty()) {
-      outputs.Stage(a->visualize, std::string(picture.begin(), picture.end()), "--visualize " + a->visualize);
-      out["visualize"] = a->visualize;
-    }
-    if (!a->confidence.empty()) {
-      if (flow.confidence.empty()) {
-        std::cerr << "twoview flow: matcher " << a->matcher
-                  << " gives no confidence; --confidence not written\n";
-      } else {
-        outputs.Stage(a->confidence, EncodeConfidenceFile(a->confidence, flow.confidence),
-                      "--confidence " + a->confidence);
-        out["confidence"] = a->confidence;
-      }
-    }
-    StampCommandJson("flow", &out);
-    if (!a->json.empty()) outputs.Stage(a->json, out.dump(2) + "\n", "--json " + a->json);
-    outputs.Commit();
-    if (a->json.empty()) std::cout << out.dump(2) << "\n";
-    return 0;
-  };
+  return [a]() { return RunFlow(*a); };
 }
 
 TWOVIEW_REGISTER(Commands(), (CommandEntry{"flow", "dense optical flow of two images (write, visualize, evaluate)", SetupFlow}))

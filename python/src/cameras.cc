@@ -117,6 +117,7 @@ std::string PoseRepr(const RelativePose& p) {
 }
 
 // One chained definition per bound member (long, but splitting it would scatter the class).
+// One pybind11 chain of `.def`s per class: a list of bindings, long but flat.
 void RegisterCamera(py::module_& m) {
   py::class_<Camera>(m, "Camera",
                      "A camera: pinhole intrinsics plus one of COLMAP's lens models (camera_models()).\n\n"
