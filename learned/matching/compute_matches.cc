@@ -37,9 +37,10 @@ std::string ResolveBackward(const std::string& backward, const std::string& matc
 
 MatchSchedule Resolve(const MatchingOptions& t, bool has_fb, bool can_duplicate) {
   MatchSchedule s = t.schedule;
-  // DIS already spreads each flow over OpenCV's pool (the whole budget): a task beside it
-  // oversubscribes the cores; it gained nothing at 640x480 (docs/results.md).
-  if (s == MatchSchedule::kAuto) s = MatchSchedule::kSerial;
+  // The backward flow beside the forward one: fastest on an idle machine, within 2 % of
+  // serial on a busy one (docs/results.md, "Pose: the thread budget").
+  // With a budget of one thread (e.g. inside `study --jobs N`) nothing runs beside.
+  if (s == MatchSchedule::kAuto) s = CurrentThreadBudget() > 1 ? MatchSchedule::kConcurrent : MatchSchedule::kSerial;
   if (s == MatchSchedule::kConcurrent && !(has_fb && can_duplicate)) s = MatchSchedule::kDetectBeside;
   return s;
 }

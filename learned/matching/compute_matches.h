@@ -27,9 +27,10 @@ struct MatchingOutput {
 //   kSerial:     one after the other on the calling thread (OpenCV's pool inside each);
 //   kConcurrent: backward flow (then the locations) on a second thread beside the forward flow;
 //   kDetectBeside: only the location detection beside the forward flow, the backward after it;
-//   kAuto:       kSerial. DIS already spreads one flow over OpenCV's pool (the budget), so
-//                work beside it oversubscribes the cores: no faster at 640x480, 6-7 % faster
-//                at 1600 px (docs/results.md, "Pose: the thread budget").
+//   kAuto:       kConcurrent (kSerial with a budget of one thread). On an otherwise idle 2-core machine it was the fastest at
+//                640x480 (13-14 % less wall time than kSerial) and at 1600 px (2 %); on a
+//                machine busy with other work it was within 2 % of kSerial
+//                (docs/results.md, "Pose: the thread budget").
 enum class MatchSchedule { kAuto, kSerial, kConcurrent, kDetectBeside };
 
 struct MatchingOptions {
