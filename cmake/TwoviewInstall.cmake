@@ -4,7 +4,8 @@
 #   include/twoview/  the headers, in the source layout (#include "geometry/pose/estimate_relative_pose.h")
 #   lib/cmake/twoview/  twoviewConfig.cmake, twoviewConfigVersion.cmake, twoviewTargets.cmake
 #   lib/pkgconfig/twoview.pc
-#   share/twoview/paper/*.csv (read by `twoview report --reported paper:NAME`), share/twoview/schema/
+#   share/twoview/paper/*.csv (read by `twoview report --reported paper:NAME`), share/twoview/schema/,
+#   share/twoview/models/confidence_dis.pt (the learned mask's default model)
 include(CMakePackageConfigHelpers)
 
 set_target_properties(twoview PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
@@ -18,6 +19,8 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/paper/ DESTINATION ${CMAKE_INSTALL_
         FILES_MATCHING PATTERN "*.csv")
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/schema/ DESTINATION ${CMAKE_INSTALL_DATADIR}/twoview/schema
         FILES_MATCHING PATTERN "*.json")
+# The shipped learned-confidence model (found by learned/masks/learned_confidence.cc).
+install(FILES ${PROJECT_SOURCE_DIR}/data/models/confidence_dis.pt DESTINATION ${CMAKE_INSTALL_DATADIR}/twoview/models)
 
 set(TWOVIEW_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/twoview)
 install(EXPORT twoviewTargets NAMESPACE twoview:: DESTINATION ${TWOVIEW_CMAKE_DIR})

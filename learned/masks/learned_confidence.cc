@@ -2,6 +2,10 @@
 // checks, and (without libtorch) the error that says so.
 #include "learned/masks/learned_confidence.h"
 
+#include <dlfcn.h>
+
+#include <cstdlib>
+#include <filesystem>
 #include <stdexcept>
 
 #ifndef TWOVIEW_CONFIDENCE_MODEL
@@ -10,7 +14,24 @@
 
 namespace twoview {
 
-std::string DefaultConfidenceModelPath() { return TWOVIEW_CONFIDENCE_MODEL; }
+// An installed library finds the model in PREFIX/share/twoview/models beside its lib folder
+// (lib/ or lib/<multiarch>/); a build tree's library keeps the compiled-in source path.
+// The environment variable TWOVIEW_CONFIDENCE_MODEL wins.
+std::string DefaultConfidenceModelPath() {
+  const char* env = std::getenv("TWOVIEW_CONFIDENCE_MODEL");
+  if (env && *env) return env;
+  Dl_info info;
+  if (dladdr(reinterpret_cast<void*>(&DefaultConfidenceModelPath), &info) && info.dli_fname) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::path lib = fs::canonical(info.dli_fname, ec).parent_path();
+    for (const fs::path& prefix : {lib.parent_path(), lib.parent_path().parent_path()}) {
+      const fs::path model = prefix / "share" / "twoview" / "models" / "confidence_dis.pt";
+      if (!ec && fs::is_regular_file(model, ec)) return model.string();
+    }
+  }
+  return TWOVIEW_CONFIDENCE_MODEL;
+}
 
 #ifdef TWOVIEW_HAVE_TORCH
 bool HaveLearnedConfidence() { return true; }

@@ -16,7 +16,7 @@ set(prefix ${WORK_DIR}/prefix)
 run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
 foreach(f lib/cmake/twoview/twoviewConfig.cmake lib/cmake/twoview/twoviewConfigVersion.cmake
           lib/pkgconfig/twoview.pc include/twoview/geometry/pose/estimate_relative_pose.h
-          share/twoview/paper/kitti_depth.csv bin/twoview)
+          share/twoview/paper/kitti_depth.csv share/twoview/models/confidence_dis.pt bin/twoview)
   if(NOT EXISTS ${prefix}/${f})
     message(FATAL_ERROR "not installed: ${f}")
   endif()
