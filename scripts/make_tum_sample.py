@@ -9,39 +9,18 @@ from pathlib import Path
 
 import numpy as np
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from pose_pairs import tum_pose  # noqa: E402
+
 SRC = Path(sys.argv[1] if len(sys.argv) > 1 else "../shared/data/tum_fr3_long_office_household")
 DST = Path("data/sample/tum_fr3")
 FRAMES = ["1341847981.726650", "1341847982.730674"]
 
 
-def quat_to_R(q):  # q = (qx, qy, qz, qw)
-    x, y, z, w = q / np.linalg.norm(q)
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
-
-
-def slerp(q0, q1, a):
-    d = np.dot(q0, q1)
-    if d < 0:
-        q1, d = -q1, -d
-    if d > 0.9995:
-        q = q0 + a * (q1 - q0)
-        return q / np.linalg.norm(q)
-    th = np.arccos(d)
-    return (np.sin((1 - a) * th) * q0 + np.sin(a * th) * q1) / np.sin(th)
-
-
 def pose_at(gt, t):
-    i = np.searchsorted(gt[:, 0], t)
-    assert 0 < i < len(gt), f"no ground truth around {t}"
-    a = (t - gt[i - 1, 0]) / (gt[i, 0] - gt[i - 1, 0])
-    p = (1 - a) * gt[i - 1, 1:4] + a * gt[i, 1:4]
-    q = slerp(gt[i - 1, 4:8], gt[i, 4:8], a)
-    T = np.eye(4)
-    T[:3, :3] = quat_to_R(q)
-    T[:3, 3] = p
-    return T  # camera-to-world
+    T = tum_pose(gt, t)  # camera-to-world, interpolated as the dataset reader does
+    assert T is not None, f"no ground truth around {t}"
+    return T
 
 
 gt = np.loadtxt(SRC / "groundtruth.txt", comments="#")

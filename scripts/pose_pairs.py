@@ -11,7 +11,9 @@ import os
 import cv2
 import numpy as np
 
-DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "shared", "data")
+# The data root: $TWOVIEW_DATA, else ../shared/data beside the repository.
+DATA = os.environ.get("TWOVIEW_DATA") or os.path.join(
+    os.path.dirname(os.path.abspath(__file__)), "..", "..", "shared", "data")
 TUM_K = np.array([[535.4, 0, 320.1], [0, 539.2, 247.6], [0, 0, 1]])
 
 

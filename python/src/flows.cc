@@ -6,7 +6,6 @@
 #include "bindings.h"
 #include "learned/flow/flow_io.h"
 #include "learned/flow/flow_matcher.h"
-#include "learned/matching/min_image_size.h"
 #include "learned/sparse/sparse_matcher.h"
 #include "options.h"
 
@@ -61,7 +60,6 @@ void CheckPair(const cv::Mat& a, const cv::Mat& b) {
 py::object Compute(PyFlowMatcher& m, const py::object& image0, const py::object& image1, bool backward) {
   const HeldMat a = Image8(image0, "image0"), b = Image8(image1, "image1");
   CheckPair(a.mat, b.mat);
-  CheckImageSizeForMatcher(a.mat.size(), "image0", m.spec);  // OpenCV's flows crash below it
   FlowField f;
   {
     py::gil_scoped_release release;

@@ -5,7 +5,6 @@
 
 #include "bindings.h"
 #include "learned/flow/flow_matcher.h"
-#include "learned/matching/min_image_size.h"
 #include "learned/masks/match_mask.h"
 
 namespace twoview::python {
@@ -32,7 +31,6 @@ py::object ApplyMaskFn(const py::object& image0, const py::object& image1, const
   if (!matcher.is_none()) {
     if (!py::isinstance<py::str>(matcher)) ThrowType("matcher: expected a flow matcher spec (str) or None");
     m = MakeFlowMatcher(matcher.cast<std::string>());
-    CheckImageSizeForMatcher(a.mat.size(), "image0", matcher.cast<std::string>());  // before OpenCV crashes
   }
   MaskResult r;
   Correspondences c;

@@ -162,11 +162,11 @@ def test_opencv_input_errors_are_value_errors():
 
 
 # Images below a matcher's minimum are refused before OpenCV runs (PCAFlow corrupts the heap on
-# small images, dense RLOF allocates without bound): one ValueError naming the image.
+# small images, dense RLOF allocates without bound): one ValueError naming the matcher's minimum.
 @pytest.mark.parametrize("name,side", [("pcaflow", 48), ("rlof", 24), ("dis", 16)])
 def test_images_below_a_matchers_minimum_are_refused(name, side):
     small = cv2.resize(IMAGE0, (side, side))
-    with pytest.raises(ValueError, match=f"image0: .*matcher '{name}' needs at least"):
+    with pytest.raises(ValueError, match=f"matcher '{name}[a-z-]*' needs at least"):
         twoview.compute_flow(small, small, name)
     flow = np.zeros((side, side, 2), np.float32)
     with pytest.raises(ValueError, match="needs at least"):
