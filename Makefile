@@ -1,9 +1,10 @@
 # The two set-up commands of the README:
 #   make demo   install what is missing, build, run `twoview pose` then `twoview depth` on the shipped pair
 #   make test   install what is missing, build, run every test (ctest)
-#   make test-sanitize   the whole test suite built with AddressSanitizer + UBSan (build-sanitize/)
-#   make fuzz            build the libFuzzer harnesses (clang, build-fuzz/) and run each for
-#                        FUZZ_SECONDS (default 60); findings go to build-fuzz/artifacts/
+#   make test-sanitize   the whole test suite built with AddressSanitizer + UBSan (clang,
+#                        build-sanitize/)
+#   make fuzz            build the libFuzzer harnesses in the same folder and run each for
+#                        FUZZ_SECONDS (default 60); findings go to build-sanitize/artifacts/
 #   make install  build, then install into PREFIX (default /usr/local): libraries, headers,
 #                 the twoview program, CMake package (find_package(twoview)), twoview.pc
 # Other targets: deps, build, bench, clean, train-confidence (docs/learned.md). TORCH=0 skips the optional libtorch packages.
@@ -30,11 +31,11 @@ SAMPLE := data/sample/tum_fr3
 TWOVIEW := $(BUILD_DIR)/bin/twoview
 
 SANITIZE_DIR ?= build-sanitize
-FUZZ_DIR ?= build-fuzz
+SANITIZE_PACKAGES := clang libclang-rt-14-dev
 FUZZ_SECONDS ?= 60
 CCACHE_LAUNCHER := $$(command -v ccache >/dev/null && echo -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 
-.PHONY: all deps configure build demo test bench clean test-sanitize fuzz train-confidence install
+.PHONY: all deps configure build demo test bench clean sanitize-deps test-sanitize fuzz train-confidence install
 
 all: build
 
@@ -63,20 +64,26 @@ demo: build
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 600
 
-# Torch off: libtorch is not instrumented and its headers cost 20 s a file.
-test-sanitize: deps
-	cmake -S . -B $(SANITIZE_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTWOVIEW_SANITIZE=ON \
-	  -DTWOVIEW_WITH_TORCH=OFF -DTWOVIEW_BUILD_BENCH=OFF $(CCACHE_LAUNCHER) $(CMAKE_ARGS)
+# One instrumented build serves both (clang, build-sanitize/): AddressSanitizer + UBSan with
+# libFuzzer's coverage hooks. Torch off: libtorch is not instrumented and its headers cost
+# 20 s a file.
+$(SANITIZE_DIR)/build.ninja:
+	CXX=clang++ cmake -S . -B $(SANITIZE_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DTWOVIEW_SANITIZE=ON -DTWOVIEW_FUZZ=ON -DTWOVIEW_WITH_TORCH=OFF -DTWOVIEW_BUILD_BENCH=OFF \
+	  $(CCACHE_LAUNCHER) $(CMAKE_ARGS)
+
+sanitize-deps:
+	@bash scripts/install_deps.sh $(PACKAGES) $(SANITIZE_PACKAGES)
+
+test-sanitize: sanitize-deps $(SANITIZE_DIR)/build.ninja
 	cmake --build $(SANITIZE_DIR) -j $(JOBS)
 	cd $(SANITIZE_DIR) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1 \
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitize/lsan.supp:print_suppressions=0 \
 	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS) --timeout 1800
 
-fuzz: deps
-	CXX=clang++ cmake -S . -B $(FUZZ_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTWOVIEW_FUZZ=ON \
-	  -DTWOVIEW_WITH_TORCH=OFF -DTWOVIEW_BUILD_TESTS=OFF -DTWOVIEW_BUILD_BENCH=OFF $(CCACHE_LAUNCHER) $(CMAKE_ARGS)
-	cmake --build $(FUZZ_DIR) -j $(JOBS) --target fuzz_all
-	@bash tests/fuzz/run_fuzzers.sh $(FUZZ_DIR) $(FUZZ_SECONDS)
+fuzz: sanitize-deps $(SANITIZE_DIR)/build.ninja
+	cmake --build $(SANITIZE_DIR) -j $(JOBS) --target fuzz_all
+	@bash tests/fuzz/run_fuzzers.sh $(SANITIZE_DIR) $(FUZZ_SECONDS)
 
 bench: build
 	@for b in $(BUILD_DIR)/bin/bench_*; do echo "== $$b"; $$b; done

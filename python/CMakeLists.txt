@@ -46,7 +46,7 @@ endforeach()
 # the same tables as the keyword arguments, so the stubs cannot go out of date.
 add_custom_command(OUTPUT ${TWOVIEW_PYTHON_DIR}/__init__.pyi ${TWOVIEW_PYTHON_DIR}/solvers.pyi ${TWOVIEW_PYTHON_DIR}/py.typed
                    COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${PROJECT_BINARY_DIR}/python
-                           ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gen_stubs.py ${TWOVIEW_PYTHON_DIR}
+                           ${TWOVIEW_PYTHON_SANITIZE_ENV} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gen_stubs.py ${TWOVIEW_PYTHON_DIR}
                    DEPENDS _twoview ${copied} ${CMAKE_CURRENT_SOURCE_DIR}/gen_stubs.py
                    COMMENT "twoview: type stubs")
 add_custom_target(twoview_python ALL DEPENDS ${copied} ${TWOVIEW_PYTHON_DIR}/__init__.pyi)
@@ -69,6 +69,6 @@ if(TWOVIEW_BUILD_TESTS)
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test}
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     set_tests_properties(python_${name} PROPERTIES
-      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;TWOVIEW_BINARY=$<TARGET_FILE:twoview>;MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
+      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;TWOVIEW_BINARY=$<TARGET_FILE:twoview>;MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1;${TWOVIEW_PYTHON_SANITIZE_ENV}")
   endforeach()
 endif()

@@ -72,7 +72,10 @@ TEST_P(OpenCvMethods, DifferentIntrinsicsAreNormalized) {
   const PoseResult r =
       EstimateRelativePoseOpenCv(s.camera0, cam1, s.matches, GetParam(), Options(5));
   ASSERT_EQ(r.status, PoseStatus::kOk) << r.detail;
-  EXPECT_LT(RotationErrorDeg(s.gt_cam1_from_cam0.R, r.cam1_from_cam0.R), 0.5);
+  // Over seeds 5-14 the rotation is 0.03-0.54 deg off with K1 and 1.8-13.7 deg with K0 in its
+  // place; which RANSAC sample wins moves with the compiler (0.61 deg for seed 5 in the clang
+  // sanitizer build, 0.22 with g++), so the bound sits between the two groups.
+  EXPECT_LT(RotationErrorDeg(s.gt_cam1_from_cam0.R, r.cam1_from_cam0.R), 1.0);
   EXPECT_LT(TranslationErrorDeg(s.gt_cam1_from_cam0.t, r.cam1_from_cam0.t), 3.0);
 }
 

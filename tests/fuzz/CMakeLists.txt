@@ -7,6 +7,7 @@ foreach(src ${TWOVIEW_FUZZ_SOURCES})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE twoview_experiments)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
-  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz
+                        TWOVIEW_STATIC_LIBSAN ON)
   add_dependencies(fuzz_all ${name})
 endforeach()

@@ -1,7 +1,8 @@
 # ctest install_consumer: installs the build into a temporary prefix, then builds a tiny
 # consumer project against it twice, with find_package(twoview) and with pkg-config, and runs
 # both and the installed `twoview` (which must find its libraries and share/twoview/ data).
-# -DBUILD_DIR, -DSOURCE_DIR, -DWORK_DIR.
+# -DBUILD_DIR, -DSOURCE_DIR, -DWORK_DIR, -DCONSUMER_CXX (the compiler), -DCONSUMER_FLAGS (a
+# ;-list of extra compile and link flags: the sanitizers of a sanitizer build).
 function(run)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc EQUAL 0)
@@ -11,6 +12,7 @@ function(run)
   set(last_output "${out}" PARENT_SCOPE)
 endfunction()
 
+string(REPLACE ";" " " consumer_flags "${CONSUMER_FLAGS}")
 file(REMOVE_RECURSE ${WORK_DIR})
 set(prefix ${WORK_DIR}/prefix)
 run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
@@ -24,7 +26,7 @@ endforeach()
 
 # find_package(twoview)
 run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/install/consumer -B ${WORK_DIR}/consumer -G Ninja
-    -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix})
+    -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_CXX_COMPILER=${CONSUMER_CXX} "-DCMAKE_CXX_FLAGS=${consumer_flags}")
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/consumer)
 run(${WORK_DIR}/consumer/consumer)
 message(STATUS "find_package consumer: ${last_output}")
@@ -34,7 +36,7 @@ set(ENV{PKG_CONFIG_PATH} ${prefix}/lib/pkgconfig)
 run(pkg-config --cflags --libs twoview)
 string(STRIP "${last_output}" flags)
 separate_arguments(flags UNIX_COMMAND "${flags}")
-run(c++ -std=c++17 -O1 ${SOURCE_DIR}/tests/install/consumer/main.cc -o ${WORK_DIR}/consumer_pc ${flags})
+run(${CONSUMER_CXX} -std=c++17 -O1 ${CONSUMER_FLAGS} ${SOURCE_DIR}/tests/install/consumer/main.cc -o ${WORK_DIR}/consumer_pc ${flags})
 run(${WORK_DIR}/consumer_pc)
 message(STATUS "pkg-config consumer: ${last_output}")
 
