@@ -83,6 +83,11 @@ put("fuzz_image", "jpeg", b"\x01" + cv2.imencode(".jpg", color)[1].tobytes())
 put("fuzz_image", "pgm", b"\x00" + b"P5\n4 3\n255\n" + bytes(range(12)))
 put("fuzz_image", "ppm16", b"\x01" + b"P6\n2 2\n65535\n" + bytes(range(24)))
 put("fuzz_image", "pbm", b"\x00" + b"P4\n9 2\n" + bytes([0xAA, 0x80, 0x55, 0x00]))
+# A finding of the fuzzer, kept as a seed: no whitespace after the PNM magic and a DICOM
+# signature at offset 128 (cv::imdecode then chose its DICOM reader).
+dicom = bytearray(b"P48\n102 " + b"\xff" * 200)
+dicom[128:132] = b"DICM"
+put("fuzz_image", "pbm_dicom", b"\x01" + bytes(dicom))
 
 scene = {"camera0": {"fx": 500, "fy": 500, "cx": 320, "cy": 240, "width": 640, "height": 480},
          "x0": [[10.5, 20.0], [30.0, 40.0], [50.0, 60.0]], "x1": [[11.0, 20.5], [31.0, 40.0], [52.0, 61.0]],
@@ -111,6 +116,8 @@ put("fuzz_dataset_lists", "tum", b"\x03" + b"# rgb\n1.00 rgb/1.png\n1.10 rgb/2.p
 cam = "500 0 320\n0 500 240\n0 0 1\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n%s 0 0\n640 480\n"
 put("fuzz_dataset_lists", "strecha", b"\x04" + (cam % "0" + "|" + cam % "0.5").encode())
 put("fuzz_dataset_lists", "entry", b"\x05" + json.dumps({"type": "synthetic", "count": 2, "num_points": 30, "every": 1}).encode())
+# A finding of the fuzzer, kept as a seed: a "type" that is not a string.
+put("fuzz_dataset_lists", "entry_type_number", b"\x05" + b'{"type": 230, "every": 1}')
 
 put("fuzz_trajectory", "kitti", b"\x00" + b"1 0 0 0 0 1 0 0 0 0 1 0\n1 0 0 1 0 1 0 0 0 0 1 0\n1 0 0 2 0 1 0 0 0 0 1 0.1\n")
 put("fuzz_trajectory", "kitti13", b"\x00" + b"0 1 0 0 0 0 1 0 0 0 0 1 0\n2 1 0 0 1 0 1 0 0 0 0 1 0\n")

@@ -114,7 +114,12 @@ ImageHeader PnmHeader(const std::string& b, const std::string& what) {
     throw InputError(what, "ASCII PNM (P1-P3) is not supported; use binary PBM/PGM/PPM (P4-P6) or PNG");
   if (type != '4' && type != '5' && type != '6') throw InputError(what, "not a PNM image");
   // Header: magic, then width, height (and maxval except for P4), whitespace and '#' comments
-  // between, one whitespace byte before the data. Numbers of at most 9 digits.
+  // between, one whitespace byte before the data. Numbers of at most 9 digits. The magic must
+  // be followed by whitespace, as the format says and as OpenCV's PNM decoder checks: without
+  // it cv::imdecode hands the bytes to the next decoder whose signature matches (a DICOM
+  // reader once allocated 4 GiB for such a file).
+  if (b.size() < 3 || !std::isspace(static_cast<unsigned char>(b[2])))
+    throw InputError(what, "PNM header: no whitespace after the magic number");
   size_t p = 2;
   auto number = [&](const char* name) -> int64_t {
     while (p < b.size()) {
@@ -168,6 +173,10 @@ ImageHeader ReadImageHeader(const std::string& b, const std::string& what) {
   return h;
 }
 
+// cv::imdecode picks the first of its decoders whose signature matches (BMP, HDR, JPEG, WebP,
+// Sun raster, PNM, PFM, TIFF, PNG, then DICOM, JPEG 2000, ...). ReadImageHeader accepts only
+// bytes that carry the full PNG, JPEG (FF D8 FF) or PNM signature, none of which an earlier
+// decoder claims, so the decoder that runs is the one whose header was checked.
 cv::Mat DecodeImage(const std::string& bytes, int imread_flags, const std::string& what) {
   ReadImageHeader(bytes, what);
   cv::Mat image;

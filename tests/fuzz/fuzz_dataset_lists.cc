@@ -52,9 +52,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       fuzz::ExpectOnlyInputErrors([&] {
         const nlohmann::json entry = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
         if (entry.is_discarded() || !entry.is_object()) return;
-        // Only types that read no more than the files above (no folder scans of the host).
-        const std::string type = entry.value("type", std::string());
-        if (type == "synthetic" || type == "list" || type == "pairs") LoadDataset(entry, dir);
+        // Only types that read no more than the files above (no folder scans of the host); a
+        // "type" that is not a string goes to the reader too, which must reject it.
+        const auto it = entry.find("type");
+        const bool named = it != entry.end() && it->is_string();
+        const std::string type = named ? it->get<std::string>() : "";
+        if (!named || type == "synthetic" || type == "list" || type == "pairs") LoadDataset(entry, dir);
       });
   }
   return 0;

@@ -101,6 +101,13 @@ TEST(ImageFile, HeadersOfEachFormat) {
   EXPECT_NE(InputErrorOf([] { ReadImageHeader("BM....", "a.bmp"); }).find("not a PNG, JPEG or binary PNM"), std::string::npos);
   EXPECT_NE(InputErrorOf([] { ReadImageHeader("", "e.png"); }).find("empty file"), std::string::npos);
   EXPECT_NE(InputErrorOf([] { ReadImageHeader("P6\n70000 70000\n255\n", "h.ppm"); }).find("implausible size"), std::string::npos);
+  // A fuzzer's finding: "P48 102 ..." passed as an 8 x 102 P4 image, but OpenCV's PNM decoder
+  // wants whitespace after the magic, so cv::imdecode gave the bytes to its DICOM reader (a
+  // "DICM" signature at offset 128), which asked for 4 GiB.
+  std::string dicom = "P48\n102 " + std::string(200, '\xff');
+  dicom.replace(128, 4, "DICM");
+  EXPECT_NE(InputErrorOf([&] { DecodeImage(dicom, cv::IMREAD_COLOR, "d.pbm"); }).find("d.pbm: PNM header: no whitespace"),
+            std::string::npos);
 }
 
 TEST(ImageFile, DecodesLikeImreadAndQuietlyRejectsCorruptFiles) {
