@@ -30,7 +30,9 @@ struct PlaneSweepOptions {
   int p1 = 24, p2 = 96;
   int p1_window = 1;
   double p2_tau = 0;
-  bool subpixel = true;                       // subpixel=0|1: parabola in inverse depth
+  // subpixel=0|1|2: the winner's sub-hypothesis offset, none, a parabola (1) or the
+  // equiangular "V" fit (2: two lines of opposite slope, for L1-like costs such as census).
+  int subpixel = 1;
   // lr=0|1|2: check every winner against image 1's winner at its match, read from the same
   // volume (1) or from a second sweep with image 1 as the reference (2); pixels that disagree by more than lr_tol= pixels of motion are occluded (image 1
   // sees a nearer surface there) or mismatched. Also rejected: winners on a bound of the

@@ -45,7 +45,7 @@ PlaneSweepOptions PlaneSweepOptions::FromSpec(const std::string& spec) {
   o.p2 = p.GetInt("p2", o.p2);
   o.p1_window = p.GetInt("p1_window", o.p1_window);
   o.p2_tau = p.GetDouble("p2_tau", o.p2_tau);
-  o.subpixel = p.GetInt("subpixel", o.subpixel ? 1 : 0) != 0;
+  o.subpixel = p.GetInt("subpixel", o.subpixel);
   const int lr = p.GetInt("lr", o.left_right_check ? (o.lr_second_sweep ? 2 : 1) : 0);
   if (lr < 0 || lr > 2) throw std::invalid_argument("'" + spec + "': lr must be 0, 1 or 2");
   o.left_right_check = lr != 0;
@@ -60,10 +60,10 @@ PlaneSweepOptions PlaneSweepOptions::FromSpec(const std::string& spec) {
   if (o.census_tau < 0 || o.census_tau > 64 || o.window_radius < 1 || o.window_radius > 15 || o.box_radius < 0 || o.p1 < 0 || o.p2 < o.p1 || o.p2 > 2000 ||
       o.p1_window < 1 || o.p1_window > 8 || o.p2_tau < 0 || !(o.lr_tolerance > 0) || o.speckle < 0 || o.wmf_radius < 0 ||
       o.wmf_radius > 30 || !(o.wmf_sigma > 0) || !(o.memory_budget_mb > 0) || o.threads < 0 || !(o.zncc_eps > 0) ||
-      (o.median_size != 0 && o.median_size != 1 && o.median_size != 3 && o.median_size != 5))
+      (o.median_size != 0 && o.median_size != 1 && o.median_size != 3 && o.median_size != 5) || o.subpixel < 0 || o.subpixel > 2)
     throw std::invalid_argument("'" + spec + "': parameter out of range (tau 0..64, window 1..15, box >= 0, "
                                 "0 <= p1 <= p2 <= 2000, p1_window 1..8, p2_tau >= 0, lr_tol > 0, speckle >= 0, "
-                                "wmf 0..30, wmf_sigma > 0, budget_mb > 0, threads >= 0, eps > 0, median 0|3|5)");
+                                "wmf 0..30, wmf_sigma > 0, budget_mb > 0, threads >= 0, eps > 0, median 0|3|5, subpixel 0|1|2)");
   return o;
 }
 

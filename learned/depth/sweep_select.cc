@@ -12,7 +12,21 @@
 
 namespace twoview {
 
-SweepWinners SelectWinners(const AggregatedVolume& s, int exclusion, bool subpixel) {
+namespace {
+
+// Offset of the minimum from the middle of three costs, within +-0.5 (0 when flat).
+double SubHypothesisOffset(double cm, double c0, double cp, int subpixel) {
+  if (subpixel == 1) {
+    const double den = cm - 2 * c0 + cp;
+    return den > 0 ? std::clamp(0.5 * (cm - cp) / den, -0.5, 0.5) : 0.0;
+  }
+  const double rise = std::max(cm, cp) - c0;  // the steeper side sets the slope
+  return rise > 0 ? std::clamp(0.5 * (cm - cp) / rise, -0.5, 0.5) : 0.0;
+}
+
+}  // namespace
+
+SweepWinners SelectWinners(const AggregatedVolume& s, int exclusion, int subpixel) {
   const int W = s.width, H = s.height, L = s.num;
   SweepWinners w;
   w.index.create(H, W, CV_32F);
@@ -28,12 +42,8 @@ SweepWinners SelectWinners(const AggregatedVolume& s, int exclusion, bool subpix
       for (int x = 0; x < W; ++x) {
         const uint16_t* c = s.Pixel(x, y);
         const int b = best[x];
-        double offset = 0;  // parabola through the winner and its neighbours
-        if (subpixel && b > 0 && b < L - 1) {
-          const double cm = c[b - 1], c0 = c[b], cp = c[b + 1];
-          const double den = cm - 2 * c0 + cp;
-          if (den > 0) offset = std::clamp(0.5 * (cm - cp) / den, -0.5, 0.5);
-        }
+        const double offset =
+            subpixel != 0 && b > 0 && b < L - 1 ? SubHypothesisOffset(c[b - 1], c[b], c[b + 1], subpixel) : 0.0;
         index[x] = static_cast<float>(b + offset);
         ratio[x] = second[x] == 0xFFFF || second[x] == 0
                        ? 0.f

@@ -32,7 +32,9 @@ struct SweepWinners {
 };
 
 // `exclusion`: hypotheses within +-exclusion of the winner do not count as the second best.
-SweepWinners SelectWinners(const AggregatedVolume& s, int exclusion, bool subpixel);
+// `subpixel`: 0 the integer winner, 1 a parabola through it and its neighbours, 2 the
+// equiangular fit (lines of equal and opposite slope through the three costs).
+SweepWinners SelectWinners(const AggregatedVolume& s, int exclusion, int subpixel);
 
 // For every pixel q of image 1 (W1 x H1) the hypothesis whose image-0 pixel
 // p = round(H_l^-1 q) has the smallest aggregated cost S(p, l), as StereoSGBM derives its

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <vector>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -9,6 +10,7 @@
 
 #include "geometry/structure/plane_sweep_geometry.h"
 #include "learned/depth/plane_sweep_depth.h"
+#include "learned/depth/sweep_select.h"
 #include "learned/depth/triangulated_flow_depth.h"
 
 namespace twoview {
@@ -334,6 +336,31 @@ TEST(TriangulatedFlow, DisFlowOnTexturedPlane) {
   DepthAccuracy(s, m.depth, 0.05, &frac, &med);
   EXPECT_GT(frac, 0.6);
   EXPECT_LT(med, 0.05);
+}
+
+// The sub-hypothesis fits on a volume whose costs are exactly V-shaped around 5.3: the
+// equiangular fit recovers the minimum, the parabola is pulled towards the integer winner.
+TEST(PlaneSweep, EquiangularFitRecoversAVShapedMinimum) {
+  const int W = 4, H = 2, L = 16, stride = 32;
+  std::vector<uint16_t> data(static_cast<size_t>(W) * H * stride, 0xFFFF);
+  for (int p = 0; p < W * H; ++p)
+    for (int l = 0; l < L; ++l) data[static_cast<size_t>(p) * stride + l] = static_cast<uint16_t>(100 + std::lround(40 * std::abs(l - 5.3)));
+  AggregatedVolume volume;
+  volume.width = W;
+  volume.height = H;
+  volume.num = L;
+  volume.stride = stride;
+  volume.data = data.data();
+  const SweepWinners none = SelectWinners(volume, 1, 0), parabola = SelectWinners(volume, 1, 1),
+                     vfit = SelectWinners(volume, 1, 2);
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      EXPECT_EQ(none.index.at<float>(y, x), 5.0f);
+      EXPECT_NEAR(vfit.index.at<float>(y, x), 5.3, 0.01);  // costs rounded to integers
+      EXPECT_LT(parabola.index.at<float>(y, x), 5.25);  // 5.21
+    }
+  EXPECT_THROW(PlaneSweepOptions::FromSpec("plane-sweep:subpixel=3"), std::invalid_argument);
+  EXPECT_EQ(PlaneSweepOptions::FromSpec("plane-sweep:subpixel=2").subpixel, 2);
 }
 
 }  // namespace
