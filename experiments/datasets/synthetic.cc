@@ -1,6 +1,7 @@
 // Synthetic pairs (no images): the study runner estimates them from the scene's matches.
 #include <cstdio>
 #include <stdexcept>
+#include <string>
 
 #include "experiments/datasets/options_reader.h"
 #include "experiments/datasets/readers.h"
@@ -8,9 +9,18 @@
 
 namespace twoview::datasets {
 
+namespace {
+
+// Pairs are listed up front (about 2 KiB each): a million took 2 GB and 10 s before the first
+// job, so the cap is a tenth of that (also a day of jobs at a few ms each).
+constexpr int kMaxSyntheticPairs = 100000;
+
+}  // namespace
+
 std::vector<DatasetPair> MakeSyntheticDataset(const SyntheticDatasetOptions& options) {
   if (options.count < 1) throw std::invalid_argument("synthetic dataset: count must be at least 1");
-  if (options.count > 1000000) throw std::invalid_argument("synthetic dataset: count must be at most 1000000");
+  if (options.count > kMaxSyntheticPairs)
+    throw std::invalid_argument("synthetic dataset: count must be at most " + std::to_string(kMaxSyntheticPairs));
   try {
     ValidateSyntheticSceneOptions(options.scene);  // fail at load, not once per job
   } catch (const std::invalid_argument& e) {

@@ -306,6 +306,9 @@ TEST(LoadDataset, CommonOptionsAndUnknownKeys) {
             std::string::npos);
   EXPECT_NE(ErrorOf([] { LoadDataset({{"type", "synthetic"}, {"count", "many"}}, ""); }).find("count"),
             std::string::npos);
+  // Listed up front: capped (a fuzzer's 900 000 pairs took 18 s and 2.5 GB under ASan).
+  EXPECT_NE(ErrorOf([] { LoadDataset({{"type", "synthetic"}, {"count", 100001}}, ""); }).find("count must be at most 100000"),
+            std::string::npos);
 }
 
 }  // namespace
