@@ -2,9 +2,8 @@
 #
 # TWOVIEW_SANITIZE builds everything with AddressSanitizer + UndefinedBehaviorSanitizer.
 # TWOVIEW_FUZZ (clang only) adds libFuzzer's coverage instrumentation to the same objects, so
-# one build gives both the instrumented test suite and the fuzz harnesses (compiling
-# everything twice, once per tool, took twice as long for no gain; the coverage hooks cost the
-# tests little).
+# one build gives both the instrumented test suite and the fuzz harnesses (before, each
+# check compiled everything once more in its own folder).
 #
 # Eigen stops assuming that malloc returns aligned memory when it sees AddressSanitizer and
 # then frees memory that the uninstrumented OpenGV and Ceres allocated with plain malloc
