@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <cstring>
 #include <stdexcept>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <unordered_set>
 
@@ -24,6 +26,8 @@ constexpr int kMinStripedRows = 128;
 // Pyramids of larger first levels (pixels; 1920 x 1080) are freed after the call rather than
 // kept for the next one: about 44 bytes per pixel of the first level stay allocated.
 constexpr size_t kKeptPixels = 1920 * 1080;
+// At most this many pyramids are kept (one per detection running at the same time).
+constexpr size_t kKeptPyramids = 4;
 
 void Check(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("DoG locations: " + what);
@@ -168,6 +172,40 @@ void BuildPyramid(const cv::Mat& gray8, const DogOptions& o, int stripes,
   grids->resize(used);
 }
 
+// Pyramids kept between calls, for the whole process rather than per thread: the first call
+// on a new thread (the pose pipeline runs the detection on a side thread per pair) otherwise
+// maps and page-faults all its planes afresh, which took 18 ms against 3.5 ms at 640 x 480.
+class PyramidPool {
+ public:
+  using Pyramid = std::vector<Grid>;
+  // A kept pyramid, the one of the same first-level size if there is one.
+  std::unique_ptr<Pyramid> Take(const cv::Size& size) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (kept_.empty()) return std::make_unique<Pyramid>();
+    auto it = std::find_if(kept_.begin(), kept_.end(), [&](const std::unique_ptr<Pyramid>& p) {
+      return !p->empty() && (*p)[0].gauss[0].size() == size;
+    });
+    if (it == kept_.end()) it = kept_.begin();
+    std::unique_ptr<Pyramid> p = std::move(*it);
+    kept_.erase(it);
+    return p;
+  }
+  void Give(std::unique_ptr<Pyramid> p) {
+    if (p->empty() || (*p)[0].gauss[0].total() > kKeptPixels) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (kept_.size() < kKeptPyramids) kept_.push_back(std::move(p));
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<std::unique_ptr<Pyramid>> kept_;
+};
+
+PyramidPool& Pool() {
+  static PyramidPool* pool = new PyramidPool;  // never destroyed: callable at exit
+  return *pool;
+}
+
 uint64_t LocationKey(const Candidate& c) {
   uint32_t x, y;
   std::memcpy(&x, &c.x, 4);
@@ -185,8 +223,12 @@ Vec2List DetectDogLocations(const cv::Mat& image, const DogOptions& options,
     cv::cvtColor(image, gray, image.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
   }
   const int stripes = options.threads > 0 ? options.threads : std::max(1, cv::getNumThreads());
-  // The pyramid's planes are kept per calling thread for the next call (see BuildPyramid).
-  thread_local std::vector<Grid> pyr;
+  // The pyramid's planes are kept for the next call (see BuildPyramid and PyramidPool); the
+  // first level has the image's size, or half of it (octave -1 at native resolution has the
+  // image's size too; only `upsample` doubles it).
+  const cv::Size first = options.first_octave < 0 && options.upsample ? gray.size() * 2 : gray.size();
+  std::unique_ptr<std::vector<Grid>> kept = Pool().Take(first);
+  std::vector<Grid>& pyr = *kept;
   BuildPyramid(gray, options, stripes, &pyr);
 
   ScanParams p;
@@ -197,7 +239,7 @@ Vec2List DetectDogLocations(const cv::Mat& image, const DogOptions& options,
   p.contrast_threshold = static_cast<float>(options.contrast_threshold);
   p.edge_threshold = static_cast<float>(options.edge_threshold);
   std::vector<Candidate> cands = ScanPyramid(pyr, p, stripes);
-  if (pyr[0].gauss[0].total() > kKeptPixels) pyr.clear();
+  Pool().Give(std::move(kept));
 
   // Strongest first; ties by position so the order does not depend on the threads.
   std::sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) {

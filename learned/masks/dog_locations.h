@@ -37,8 +37,9 @@ struct DogOptions {
 // Strongest first by response (|contrast|, as cv::KeyPoint::response), ties by (y, x); a
 // location found twice counts once. `responses` (optional) receives the response of each.
 // Throws std::invalid_argument naming the image or the option when either is invalid.
-// The pyramid's planes (about 44 bytes per pixel) are kept per calling thread and reused by
-// the next call on an image of the same size, up to 1920 x 1080 pixels (first octave).
+// Thread-safe. The pyramid's planes (about 44 bytes per pixel) are kept for the process, up
+// to four pyramids of at most 1920 x 1080 pixels, and reused by the next call on an image of
+// the same size from any thread.
 Vec2List DetectDogLocations(const cv::Mat& image, const DogOptions& options,
                             std::vector<float>* responses = nullptr);
 

@@ -1,5 +1,5 @@
-// The scan of DetectDogLocations: cv::SIFT's pixel test on every DoG layer, vectorised
-// with OpenCV's universal intrinsics, and its sub-pixel refinement.
+// The scan of DetectDogLocations: cv::SIFT's pixel test on every DoG layer (the SIMD row
+// kernels of learned/masks/dog_kernels.h), and its sub-pixel refinement.
 #include "learned/masks/dog_locations_scan.h"
 
 #include <algorithm>
@@ -7,7 +7,7 @@
 #include <cmath>
 #include <memory>
 
-#include <opencv2/core/hal/intrin.hpp>
+#include "learned/masks/dog_kernels.h"
 
 namespace twoview {
 namespace dog_internal {
@@ -85,68 +85,6 @@ bool Refine(const Grid& g, int base, int border, int layer, int r, int c, const 
   return true;
 }
 
-// Rows y-1, y, y+1 of DoG levels j-1, j, j+1: d[level][row].
-using Block = const float* [3][3];
-
-// cv::SIFT's pixel test at column c: |v| > threshold and v >= all 26 neighbours in the
-// 3x3x3 block (v > 0) or v <= all of them (v < 0).
-bool IsExtremum(const Block& d, int c, float threshold) {
-  const float v = d[1][1][c];
-  const bool hi = v > threshold, lo = v < -threshold;
-  if (!hi && !lo) return false;
-  for (int l = 0; l < 3; ++l) {
-    for (int y = 0; y < 3; ++y) {
-      for (int dc = -1; dc <= 1; ++dc) {
-        if (hi ? d[l][y][c + dc] > v : d[l][y][c + dc] < v) return false;
-      }
-    }
-  }
-  return true;
-}
-
-// Columns [c0, c1) of one DoG row that pass IsExtremum, appended to *cols. The vector loop
-// compares with the 4 nearest neighbours in the layer first (3-9 % of the vectors have a
-// survivor on the TUM sample), then the 4 diagonal ones, then the 18 of the adjacent layers;
-// the result equals IsExtremum's.
-void FindExtrema(const Block& d, int c0, int c1, float threshold, std::vector<int>* cols) {
-  int c = c0;
-#if CV_SIMD
-  const int n = cv::v_float32::nlanes;
-  const cv::v_float32 hi_thr = cv::vx_setall_f32(threshold), lo_thr = cv::vx_setall_f32(-threshold);
-  const float *up = d[1][0], *mid = d[1][1], *down = d[1][2];
-  for (; c + n <= c1; c += n) {
-    const cv::v_float32 v = cv::vx_load(mid + c);
-    cv::v_float32 mx = cv::vx_load(mid + c - 1), mn = mx;
-    auto fold = [&](const float* q) {
-      const cv::v_float32 x = cv::vx_load(q);
-      mx = cv::v_max(mx, x);
-      mn = cv::v_min(mn, x);
-    };
-    auto survivors = [&] { return ((v > hi_thr) & (v >= mx)) | ((v < lo_thr) & (v <= mn)); };
-    fold(mid + c + 1);
-    fold(up + c);
-    fold(down + c);
-    if (!cv::v_check_any(survivors())) continue;
-    fold(up + c - 1);
-    fold(up + c + 1);
-    fold(down + c - 1);
-    fold(down + c + 1);
-    if (!cv::v_check_any(survivors())) continue;
-    for (int l = 0; l < 3; l += 2) {
-      for (int y = 0; y < 3; ++y) {
-        for (int dc = -1; dc <= 1; ++dc) fold(d[l][y] + c + dc);
-      }
-    }
-    for (int bits = cv::v_signmask(survivors()); bits; bits &= bits - 1) {
-      cols->push_back(c + __builtin_ctz(bits));
-    }
-  }
-#endif
-  for (; c < c1; ++c) {
-    if (IsExtremum(d, c, threshold)) cols->push_back(c);
-  }
-}
-
 // Rows [r0, r1) of every octave on grid g: the DoG rows are computed once into a ring of
 // three rows per level, tested at each octave's layers, and the extrema refined.
 void ScanRows(const Grid& g, int r0, int r1, const ScanParams& p, std::vector<Candidate>* out) {
@@ -158,13 +96,12 @@ void ScanRows(const Grid& g, int r0, int r1, const ScanParams& p, std::vector<Ca
     for (int j = 0; j < levels; ++j) {
       const float* a = g.gauss[j + 1].ptr<float>(y);
       const float* b = g.gauss[j].ptr<float>(y);
-      float* d = row(j, y);
-      for (int x = 0; x < cols; ++x) d[x] = a[x] - b[x];
+      DogDifferenceRow(a, b, cols, row(j, y));
     }
   };
   fill(r0 - 1);
   fill(r0);
-  std::vector<int> found;
+  std::vector<int> found(cols);
   Candidate cand;
   for (int r = r0; r < r1; ++r) {
     fill(r + 1);
@@ -173,13 +110,12 @@ void ScanRows(const Grid& g, int r0, int r1, const ScanParams& p, std::vector<Ca
       if (r < b || r >= rows - b) continue;
       for (int layer = 1; layer <= p.layers; ++layer) {
         const int j = g.base[k] + layer;
-        const Block d = {{row(j - 1, r - 1), row(j - 1, r), row(j - 1, r + 1)},
-                         {row(j, r - 1), row(j, r), row(j, r + 1)},
-                         {row(j + 1, r - 1), row(j + 1, r), row(j + 1, r + 1)}};
-        found.clear();
-        FindExtrema(d, b, cols - b, p.threshold, &found);
-        for (int c : found) {
-          if (Refine(g, g.base[k], b, layer, r, c, p, &cand)) out->push_back(cand);
+        const float* const d[9] = {row(j - 1, r - 1), row(j - 1, r), row(j - 1, r + 1),
+                                   row(j, r - 1),     row(j, r),     row(j, r + 1),
+                                   row(j + 1, r - 1), row(j + 1, r), row(j + 1, r + 1)};
+        const int n = DogExtremaRow(d, b, cols - b, p.threshold, found.data());
+        for (int i = 0; i < n; ++i) {
+          if (Refine(g, g.base[k], b, layer, r, found[i], p, &cand)) out->push_back(cand);
         }
       }
     }
@@ -204,7 +140,11 @@ std::vector<Candidate> ScanPyramid(const std::vector<Grid>& grids, const ScanPar
     }
   }
   std::vector<std::vector<Candidate>> found(tasks.size());
-  ForStripes(static_cast<int>(tasks.size()), stripes, [&](const cv::Range& range) {
+  // One stripe per task, so that the pool hands them out as threads come free: the tasks of
+  // the first grid cost several times those of the coarser ones (equal halves of the task
+  // list left one thread with most of the work).
+  const int n = static_cast<int>(tasks.size());
+  ForStripes(n, stripes > 1 ? n : 1, [&](const cv::Range& range) {
     for (int t = range.start; t < range.end; ++t) {
       ScanRows(grids[tasks[t].grid], tasks[t].row0, tasks[t].row1, p, &found[t]);
     }

@@ -2,6 +2,7 @@
 // and the `dog` mask source.
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <set>
 #include <string>
 
@@ -9,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "learned/masks/dog_kernels.h"
 #include "learned/masks/dog_locations.h"
 #include "learned/masks/keypoint_locations.h"
 #include "learned/masks/match_mask.h"
@@ -62,6 +64,39 @@ const std::vector<Blob> kBlobs = {
     {40.3, 40.7, 1.5, 150},  {110.55, 42.2, 2.0, -40}, {190.8, 45.45, 3.0, 150},
     {290.25, 60.6, 4.0, -45}, {70.65, 150.35, 5.0, 150}, {200.4, 160.9, 6.0, 150},
     {330.7, 170.15, 8.0, -50}, {40.5, 210.5, 2.5, 120}};
+
+// The dispatched vector extremum test against the pixel-at-a-time one, on rows of few
+// distinct values (ties with neighbours everywhere: >= and <= must match exactly), with
+// both signs above the threshold, on every start and end column mod the lane count and on
+// rows narrower than a few vectors.
+TEST(DogKernels, VectorExtremumTestEqualsScalarOne) {
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> level(-3, 3);
+  constexpr int kCols = 157;
+  int passing = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    std::vector<std::vector<float>> data(9, std::vector<float>(kCols));
+    // Sparse peaks above a noise floor, so that some pixels pass all 26 comparisons.
+    for (auto& row : data) for (float& v : row) v = 0.5f * level(rng);
+    for (int c = 2; c < kCols - 2; c += 3 + trial % 5) data[4][c] = (c % 2 ? 4.f : -4.f) * (1 + trial % 3);
+    const float* rows[9];
+    for (int k = 0; k < 9; ++k) rows[k] = data[k].data();
+    const int c0 = 1 + trial % 17, c1 = kCols - 1 - trial % 13;
+    const float threshold = 0.25f * (trial % 4);
+    std::vector<int> a(kCols), b(kCols);
+    const int na = dog_internal::DogExtremaRow(rows, c0, c1, threshold, a.data());
+    const int nb = dog_internal::DogExtremaRowScalar(rows, c0, c1, threshold, b.data());
+    ASSERT_EQ(na, nb) << "trial " << trial << " on " << dog_internal::DogKernelTarget();
+    EXPECT_TRUE(std::equal(a.begin(), a.begin() + na, b.begin())) << "trial " << trial;
+    passing += nb;
+    for (int w = 0; w <= 40; ++w) {  // narrow rows: below, at and just past a vector's width
+      const int m = dog_internal::DogExtremaRow(rows, c0, c0 + w, threshold, a.data());
+      ASSERT_EQ(m, dog_internal::DogExtremaRowScalar(rows, c0, c0 + w, threshold, b.data())) << "width " << w;
+      EXPECT_TRUE(std::equal(a.begin(), a.begin() + m, b.begin())) << "width " << w;
+    }
+  }
+  EXPECT_GT(passing, 2000);  // the test exercises passing pixels, not only rejections
+}
 
 TEST(DogLocations, FindsGaussianBlobsWithinAThirdOfAPixel) {
   const cv::Mat img = BlobImage(kBlobs, 400, 260);
