@@ -1,0 +1,146 @@
+#!/usr/bin/python3
+"""How well does each pose explain the images? A check that needs no ground truth.
+
+Runs `twoview pose` per pair for every method, keeps each method's inlier matches, and prints
+the median Sampson error (px) of every method's inliers under every pose: the ground truth's,
+and each method's estimate. A pose that fits the images explains the *other* methods' inliers
+(matches it was not fitted to) about as well as their own pose does; where the ground-truth
+pose leaves much larger errors on every method's matches than the estimates do, the ground
+truth is the less accurate of them, and pose errors against it rank methods by its error.
+
+  /usr/bin/python3 scripts/cross_residuals.py [--sets tum,strecha,sample] \\
+      [--methods "default=;sift matching=--matcher sift"] [--twoview build/bin/twoview]
+
+Methods: NAME=ARGS pairs separated by ';', ARGS the `twoview pose` options of the method.
+Sets: those of scripts/pose_pairs.py (data root $TWOVIEW_DATA or ../shared/data), and
+`sample`, the pair shipped in data/sample/tum_fr3. Prints one table per set; --json FILE
+writes the numbers.
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+import cv2
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+
+
+def skew(v):
+    return np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
+
+
+def fundamental(K0, K1, R, t):
+    """F of the pose cam1_from_cam0 (X1 = R X0 + t) for pixel coordinates."""
+    t = np.asarray(t, float)
+    return np.linalg.inv(K1).T @ skew(t / np.linalg.norm(t)) @ R @ np.linalg.inv(K0)
+
+
+def sampson(F, m):
+    """Sampson distance (px) of matches m (N x 4: x0, y0, x1, y1) under F."""
+    x0 = np.c_[m[:, 0:2], np.ones(len(m))]
+    x1 = np.c_[m[:, 2:4], np.ones(len(m))]
+    Fx0, Ftx1 = x0 @ F.T, x1 @ F
+    num = np.sum(x1 * Fx0, axis=1)
+    return np.abs(num) / np.sqrt(Fx0[:, 0] ** 2 + Fx0[:, 1] ** 2 + Ftx1[:, 0] ** 2 + Ftx1[:, 1] ** 2)
+
+
+def sample_pair():
+    d = os.path.join(ROOT, "data", "sample", "tum_fr3")
+    fx, fy, cx, cy = (float(v) for v in open(os.path.join(d, "intrinsics.txt")).read().split(","))
+    K = np.array([[fx, 0, cx], [0, fy, cy], [0, 0, 1]])
+    T = np.loadtxt(os.path.join(d, "T_0to1.txt")).reshape(4, 4)
+    t = T[:3, 3]
+    yield dict(id="sample", image0=cv2.imread(os.path.join(d, "rgb0.png")),
+               image1=cv2.imread(os.path.join(d, "rgb1.png")), K=K, K1=K.copy(), R=T[:3, :3],
+               t=t / np.linalg.norm(t))
+
+
+def pairs_of(name):
+    if name == "sample":
+        return sample_pair()
+    import pose_pairs  # noqa: E402  (reads the data root only when asked)
+    return pose_pairs.pairs(name)
+
+
+def run_method(binary, pair, args, folder):
+    """The method's pose (R, t) and inlier matches, or None when it reports no pose."""
+    for k in ("image0", "image1"):
+        cv2.imwrite(os.path.join(folder, k + ".png"), pair[k])
+    K0, K1 = pair["K"], pair.get("K1", pair["K"])
+    intr = lambda K: "%.10g,%.10g,%.10g,%.10g" % (K[0, 0], K[1, 1], K[0, 2], K[1, 2])  # noqa: E731
+    out, matches = os.path.join(folder, "pose.json"), os.path.join(folder, "matches.npy")
+    cmd = [binary, "pose", "--image0", os.path.join(folder, "image0.png"), "--image1",
+           os.path.join(folder, "image1.png"), "--intrinsics", intr(K0), "--intrinsics1", intr(K1),
+           "--save-matches", matches, "--output", out] + args
+    done = subprocess.run(cmd, capture_output=True, text=True)
+    if done.returncode != 0:
+        sys.exit("cross_residuals: %s failed on %s: %s" % (" ".join(cmd), pair["id"], done.stderr.strip()))
+    r = json.load(open(out))
+    if r.get("status") != "ok":
+        return None
+    m = np.load(matches)
+    return dict(R=np.array(r["cam1_from_cam0"]["R"]), t=np.array(r["cam1_from_cam0"]["t"]),
+                inliers=m[m[:, 4] > 0, :4])
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--sets", default="tum,strecha")
+    ap.add_argument("--methods", default="default=;sift matching=--matcher sift")
+    ap.add_argument("--twoview", default=os.environ.get("TWOVIEW_BINARY") or os.path.join(ROOT, "build", "bin", "twoview"))
+    ap.add_argument("--json", help="write the numbers here")
+    a = ap.parse_args()
+    if not os.access(a.twoview, os.X_OK):
+        sys.exit("cross_residuals: no twoview program at %s (build it, or pass --twoview)" % a.twoview)
+    methods = []
+    for item in a.methods.split(";"):
+        if "=" not in item:
+            sys.exit("cross_residuals: --methods wants NAME=ARGS items separated by ';' (got '%s')" % item)
+        name, args = item.split("=", 1)
+        methods.append((name.strip(), args.split()))
+    report = {}
+    with tempfile.TemporaryDirectory() as folder:
+        for set_name in a.sets.split(","):
+            rows = []
+            for pair in pairs_of(set_name):
+                K0, K1 = pair["K"], pair.get("K1", pair["K"])
+                poses = {"ground truth": fundamental(K0, K1, pair["R"], pair["t"])}
+                inliers = {}
+                for name, args in methods:
+                    r = run_method(a.twoview, pair, args, folder)
+                    if r is not None:
+                        poses[name] = fundamental(K0, K1, r["R"], r["t"])
+                        inliers[name] = r["inliers"]
+                for source, m in inliers.items():
+                    rows.append(dict(pair=pair["id"], matches=source, n=len(m),
+                                     median_px={p: float(np.median(sampson(F, m))) for p, F in poses.items()}))
+                print("%s %s: %s" % (set_name, pair["id"], ", ".join(
+                    "%s %d inliers" % (s, len(m)) for s, m in inliers.items()) or "no pose"), file=sys.stderr)
+            report[set_name] = rows
+            pose_names = ["ground truth"] + [n for n, _ in methods]
+            print("\n%s: median Sampson error (px) of each method's inliers under each pose\n" % set_name)
+            print("| pair | inliers of | n | " + " | ".join("pose: " + p for p in pose_names) + " |")
+            print("|---|---|---:|" + "---:|" * len(pose_names))
+            for r in rows:
+                cells = ["%.2f" % r["median_px"][p] if p in r["median_px"] else "-" for p in pose_names]
+                print("| %s | %s | %d | %s |" % (r["pair"], r["matches"], r["n"], " | ".join(cells)))
+            # Medians over pairs: each pose on its own inliers and on the other methods' inliers.
+            print("\n| pose | median over pairs, own inliers | other methods' inliers (every method's for the ground truth) |")
+            print("|---|---:|---:|")
+            for p in pose_names:
+                own = [r["median_px"][p] for r in rows if r["matches"] == p and p in r["median_px"]]
+                other = [r["median_px"][p] for r in rows if r["matches"] != p and p in r["median_px"]]
+                print("| %s | %s | %s |" % (p, "%.2f" % np.median(own) if own else "-",
+                                            "%.2f" % np.median(other) if other else "-"))
+    if a.json:
+        with open(a.json, "w") as f:
+            json.dump(report, f, indent=1)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,75 @@
+"""scripts/cross_residuals.py: its Sampson error and pose convention on a synthetic scene, and a
+run on the shipped pair (the estimates fit their matches to a fraction of a pixel, the ground
+truth within the known error of the TUM motion capture)."""
+import importlib.util
+import json
+import os
+import pathlib
+import subprocess
+import sys
+
+import numpy as np
+
+import support  # noqa: F401  (finds the build tree's module when PYTHONPATH does not)
+import twoview  # noqa: F401  (registers this suite with the module's; TWOVIEW_BINARY is the CLI)
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+SCRIPT = ROOT / "scripts" / "cross_residuals.py"
+
+
+def load_script():
+    spec = importlib.util.spec_from_file_location("cross_residuals", SCRIPT)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_sampson_is_zero_under_the_true_pose_and_grows_with_a_wrong_one():
+    cr = load_script()
+    rng = np.random.default_rng(3)
+    K = np.array([[500.0, 0, 320], [0, 500, 240], [0, 0, 1]])
+    X0 = np.c_[rng.uniform(-2, 2, 200), rng.uniform(-1.5, 1.5, 200), rng.uniform(4, 8, 200)]
+    w = np.array([0.02, -0.05, 0.01])  # a small rotation (Rodrigues)
+    k = cr.skew(w / np.linalg.norm(w))
+    R = np.eye(3) + np.sin(np.linalg.norm(w)) * k + (1 - np.cos(np.linalg.norm(w))) * k @ k
+    t = np.array([0.3, 0.02, 0.05])
+    X1 = X0 @ R.T + t  # X1 = R X0 + t: cam1_from_cam0, as `twoview pose` reports it
+    x0 = X0 @ K.T
+    x1 = X1 @ K.T
+    m = np.c_[x0[:, :2] / x0[:, 2:], x1[:, :2] / x1[:, 2:]]
+    assert np.max(cr.sampson(cr.fundamental(K, K, R, t), m)) < 1e-9
+    assert np.max(cr.sampson(cr.fundamental(K, K, R, 7 * t), m)) < 1e-9  # scale-free
+    # The inverse pose (cam0_from_cam1) is a different epipolar geometry: pixels off.
+    assert np.median(cr.sampson(cr.fundamental(K, K, R.T, -R.T @ t), m)) > 1.0
+    # 0.1 degree about the horizontal axis moves points across the (near horizontal) epipolar
+    # lines by about f * 0.0017 = 0.9 px; about the vertical axis, along them (0.04 px here).
+    a = np.deg2rad(0.1)
+    Rx = np.array([[1, 0, 0], [0, np.cos(a), -np.sin(a)], [0, np.sin(a), np.cos(a)]])
+    assert 0.5 < np.median(cr.sampson(cr.fundamental(K, K, Rx @ R, t), m)) < 1.2
+    Ry = np.array([[np.cos(a), 0, np.sin(a)], [0, 1, 0], [-np.sin(a), 0, np.cos(a)]])
+    assert np.median(cr.sampson(cr.fundamental(K, K, Ry @ R, t), m)) < 0.1
+
+
+def test_runs_on_the_shipped_pair(tmp_path):
+    out = tmp_path / "cross.json"
+    env = dict(os.environ, TWOVIEW_BINARY=os.environ.get("TWOVIEW_BINARY", str(ROOT / "build" / "bin" / "twoview")))
+    done = subprocess.run([sys.executable, str(SCRIPT), "--sets", "sample", "--json", str(out),
+                           "--methods", "default=;sift=--matcher sift"],
+                          env=env, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert "| sample | default |" in done.stdout and "| sample | sift |" in done.stdout
+    rows = {r["matches"]: r for r in json.loads(out.read_text())["sample"]}
+    assert set(rows) == {"default", "sift"}
+    for source, r in rows.items():
+        assert r["n"] > 200
+        px = r["median_px"]
+        assert px[source] < 0.3  # each pose fits its own inliers (measured 0.07 and 0.14)
+        other = "sift" if source == "default" else "default"
+        assert px[other] < 0.3  # and the other method's (measured 0.13 and 0.07)
+        assert 0.1 < px["ground truth"] < 1.0  # the motion capture's own error (measured 0.35, 0.34)
+
+
+def test_bad_method_list_is_named():
+    done = subprocess.run([sys.executable, str(SCRIPT), "--sets", "sample", "--methods", "default"],
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode != 0 and "NAME=ARGS" in done.stderr
