@@ -43,7 +43,7 @@ namespace {
 
 using namespace twoview;
 
-std::string g_data = "../shared/data", g_sample = "data/sample/tum_fr3";
+std::string g_data = "../shared/data", g_sample;  // empty: DefaultSampleDir()
 std::string g_sets = "sample,tum,strecha";
 std::string g_methods =
     "opencv,ours,ours-bwd-medium,ours-sift,ours-no-lk,ours-threads1,ours-detect-beside,ours-concurrent";
@@ -212,9 +212,25 @@ Pair Decode(const std::string& id, const std::string& path0, const std::string& 
   return p;
 }
 
+// --sample's default: the shipped pair, found from the working folder (the repository root
+// or build/), from the program's own place (build/bin/) or from this file's path (which
+// CCACHE_BASEDIR makes relative to build/).
+std::string DefaultSampleDir() {
+  std::string f = __FILE__;
+  for (int i = 0; i < 3; ++i) f = f.substr(0, f.find_last_of('/'));
+  std::error_code ec;
+  const std::string exe = std::filesystem::read_symlink("/proc/self/exe", ec).parent_path().string();
+  for (const std::string& root : {std::string("."), std::string(".."), exe + "/../..", f}) {
+    const std::string dir = root + "/data/sample/tum_fr3";
+    if (std::filesystem::exists(dir + "/T_0to1.txt")) return dir;
+  }
+  return "data/sample/tum_fr3";
+}
+
 std::vector<Pair> LoadSet(const std::string& set) {
   std::vector<Pair> pairs;
   if (set == "sample") {
+    if (g_sample.empty()) g_sample = DefaultSampleDir();
     std::ifstream fi(g_sample + "/intrinsics.txt"), ft(g_sample + "/T_0to1.txt");
     double fx, fy, cx, cy;
     char comma;
@@ -264,6 +280,12 @@ std::vector<Summary> g_summaries;
 
 void BM_Set(benchmark::State& state, const std::string& set) {
   const std::vector<Pair> pairs = LoadSet(set);
+  if (pairs.empty()) {  // TUM or Strecha absent from --data: said, and left out of the table
+    state.SkipWithError(("no pairs: " + set + " not found under --data=" + g_data).c_str());
+    for (auto _ : state) {
+    }
+    return;
+  }
   const std::vector<std::string> methods = Split(g_methods);
   for (auto _ : state) {
     // runs[method][pair][rep]; methods interleaved within each repetition of each pair.
@@ -345,15 +367,20 @@ int main(int argc, char** argv) {
     if (std::strcmp(argv[i], "--verbose") == 0) g_verbose = used = true;
     if (!used) rest.push_back(argv[i]);
   }
-  for (const auto& m : Split(g_methods)) Method(m);  // unknown names fail before any work
-  int rest_argc = static_cast<int>(rest.size());
-  for (const std::string& set : Split(g_sets))
-    benchmark::RegisterBenchmark(("pipeline/" + set).c_str(), [set](benchmark::State& s) { BM_Set(s, set); })
-        ->Iterations(1)
-        ->Unit(benchmark::kSecond);
-  benchmark::Initialize(&rest_argc, rest.data());
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  PrintTable();
+  try {
+    for (const auto& m : Split(g_methods)) Method(m);  // unknown names fail before any work
+    int rest_argc = static_cast<int>(rest.size());
+    for (const std::string& set : Split(g_sets))
+      benchmark::RegisterBenchmark(("pipeline/" + set).c_str(), [set](benchmark::State& s) { BM_Set(s, set); })
+          ->Iterations(1)
+          ->Unit(benchmark::kSecond);
+    benchmark::Initialize(&rest_argc, rest.data());
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    PrintTable();
+  } catch (const std::exception& e) {  // a missing or unreadable input: named, no table
+    std::fprintf(stderr, "bench_pipeline: %s\n", e.what());
+    return 2;
+  }
   return 0;
 }
