@@ -12,8 +12,8 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-#include <thread>
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 #include <torch/script.h>
 #include <torch/torch.h>
@@ -53,7 +53,6 @@ cv::Mat ToMat(const torch::Tensor& t2d) {
 class TorchScriptDepth : public DepthEstimator {
  public:
   explicit TorchScriptDepth(std::string path) : path_(std::move(path)) {
-    torch::set_num_threads(std::max(1u, std::thread::hardware_concurrency()));
     try {
       module_ = torch::jit::load(path_);
     } catch (const std::exception& e) {
@@ -65,6 +64,8 @@ class TorchScriptDepth : public DepthEstimator {
 
   DepthMap Estimate(const DepthInput& input) override {
     input.Validate();
+    // Debian's libtorch defaults to one thread: the process's budget (OpenCV's pool size).
+    torch::set_num_threads(std::max(1, cv::getNumThreads()));
     const int H = input.image0.rows, W = input.image0.cols, L = input.num_hypotheses;
     const RelativePose pose = NormalizedPose(input.cam1_from_cam0);
     DepthMap out;

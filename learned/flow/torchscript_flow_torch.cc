@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 #include <torch/script.h>
 #include <torch/torch.h>
@@ -30,10 +30,7 @@ class TorchScriptFlow : public FlowMatcher {
       }
       device_ = torch::Device(torch::kCUDA);
     }
-    // Debian's libtorch defaults to one thread.
-    threads_ = options.threads > 0 ? options.threads
-                                   : std::max(1u, std::thread::hardware_concurrency());
-    torch::set_num_threads(threads_);
+    threads_ = options.threads;  // 0: the process's thread budget at each call (Compute)
     try {
       module_ = torch::jit::load(path_, device_);
     } catch (const std::exception& e) {
@@ -47,6 +44,9 @@ class TorchScriptFlow : public FlowMatcher {
     if (image0.empty() || image0.size() != image1.size()) {
       throw std::invalid_argument("torchscript: images must be non-empty and of the same size");
     }
+    // Debian's libtorch defaults to one thread; the default follows the process's budget
+    // (OpenCV's pool size: `--threads`, or 1 per job inside `twoview study --jobs N`).
+    torch::set_num_threads(Threads());
     const int h = image0.rows, w = image0.cols;
     const int hp = (h + kPadMultiple - 1) / kPadMultiple * kPadMultiple;
     const int wp = (w + kPadMultiple - 1) / kPadMultiple * kPadMultiple;
@@ -83,11 +83,13 @@ class TorchScriptFlow : public FlowMatcher {
   std::string Parameters() const override {
     std::ostringstream s;
     s << "model=" << path_ << ",device=" << (device_.is_cuda() ? "cuda" : "cpu")
-      << ",threads=" << threads_ << ",input=rgb_0_255,pad_multiple=" << kPadMultiple;
+      << ",threads=" << Threads() << ",input=rgb_0_255,pad_multiple=" << kPadMultiple;
     return s.str();
   }
 
  private:
+  int Threads() const { return threads_ > 0 ? threads_ : std::max(1, cv::getNumThreads()); }
+
   // 8-bit BGR/gray H x W -> float RGB 1 x 3 x hp x wp in [0, 255], replicate-padded at the
   // bottom and right.
   torch::Tensor ToTensor(const cv::Mat& image, int hp, int wp) const {
@@ -118,7 +120,7 @@ class TorchScriptFlow : public FlowMatcher {
 
   std::string path_;
   torch::Device device_;
-  int threads_ = 1;
+  int threads_ = 0;
   torch::jit::script::Module module_;
 };
 

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "learned/flow/flow_matcher.h"
+#include "learned/matching/thread_budget.h"
 
 namespace twoview {
 namespace {
@@ -44,6 +45,19 @@ TEST(TorchScriptFlow, KnownModelGivesTheDocumentedLayoutScalingAndConfidence) {
   // Grayscale input is accepted (replicated to three channels).
   cv::Mat gray(13, 21, CV_8UC1, cv::Scalar(51));
   EXPECT_NEAR(m->Compute(gray, gray).flow.at<cv::Vec2f>(0, 0)[0], 2.0, 1e-5);
+}
+
+// The model runs on the process's thread budget (OpenCV's pool size), read at each call:
+// one thread per job inside `study --jobs N`, not all cores for every job.
+TEST(TorchScriptFlow, ThreadsFollowTheBudget) {
+  auto m = MakeFlowMatcher("torchscript:" + kDir + "known_flow.pt");
+  const cv::Mat a = TestImage(1), b = TestImage(2);
+  for (int threads : {1, 2}) {
+    const ScopedThreadBudget budget(threads);
+    m->Compute(a, b);
+    EXPECT_NE(m->Parameters().find(",threads=" + std::to_string(threads) + ","), std::string::npos)
+        << m->Parameters();
+  }
 }
 
 TEST(TorchScriptFlow, ListOutputUsesTheLastElementAndPaddingReplicatesBottomRight) {
