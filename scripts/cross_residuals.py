@@ -12,8 +12,9 @@ truth is the less accurate of them, and pose errors against it rank methods by i
       [--methods "default=;sift matching=--matcher sift"] [--twoview build/bin/twoview]
 
 Methods: NAME=ARGS pairs separated by ';', ARGS the `twoview pose` options of the method.
-Sets: those of scripts/pose_pairs.py (data root $TWOVIEW_DATA or ../shared/data), and
-`sample`, the pair shipped in data/sample/tum_fr3. Prints one table per set; --json FILE
+Sets: those of scripts/pose_pairs.py (data root $TWOVIEW_DATA or ../shared/data),
+`middlebury` (the stereo pairs of scripts/measure_depth.py: f = width, the exact pose R = I,
+t along x as the ground truth) and `sample`, the pair shipped in data/sample/tum_fr3. Prints one table per set; --json FILE
 writes the numbers.
 """
 import argparse
@@ -60,9 +61,26 @@ def sample_pair():
                t=t / np.linalg.norm(t))
 
 
+def middlebury_pairs():
+    """The Middlebury stereo pairs as `scripts/measure_depth.py` uses them: intrinsics guessed
+    (f = width, principal point at the centre), the exact pose R = I, t = (-1, 0, 0)."""
+    import measure_depth  # noqa: E402  (its pair list)
+    import pose_pairs  # noqa: E402  (the data root)
+    for name, left, right, *_ in measure_depth.MIDDLEBURY:
+        d = os.path.join(pose_pairs.DATA, "middlebury_stereo", name)
+        im0, im1 = cv2.imread(os.path.join(d, left)), cv2.imread(os.path.join(d, right))
+        if im0 is None or im1 is None:
+            sys.exit("cross_residuals: cannot read the Middlebury pair in " + d)
+        h, w = im0.shape[:2]
+        K = np.array([[w, 0, (w - 1) / 2.0], [0, w, (h - 1) / 2.0], [0, 0, 1]])
+        yield dict(id=name, image0=im0, image1=im1, K=K, K1=K.copy(), R=np.eye(3), t=np.array([-1.0, 0, 0]))
+
+
 def pairs_of(name):
     if name == "sample":
         return sample_pair()
+    if name == "middlebury":
+        return middlebury_pairs()
     import pose_pairs  # noqa: E402  (reads the data root only when asked)
     return pose_pairs.pairs(name)
 
