@@ -25,6 +25,9 @@ file(GLOB TWOVIEW_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/
 add_executable(twoview ${TWOVIEW_CLI_SOURCES})
 target_link_libraries(twoview PRIVATE twoview_experiments CLI11::CLI11 Threads::Threads)
 set_target_properties(twoview PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+if(TARGET twoview_torch)  # loaded at run time, not linked: built with the program (and its tests)
+  add_dependencies(twoview twoview_torch)
+endif()
 
 if(TWOVIEW_BUILD_BENCH)
   find_package(benchmark QUIET)

@@ -16,6 +16,9 @@ file(GLOB TWOVIEW_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/s
 pybind11_add_module(_twoview MODULE ${TWOVIEW_PYTHON_SOURCES})
 target_include_directories(_twoview PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(_twoview PRIVATE twoview_experiments)
+if(TARGET twoview_torch)  # the libtorch plugin, loaded on first use of a TorchScript model
+  add_dependencies(_twoview twoview_torch)
+endif()
 
 # Installed next to Debian's Python: PREFIX/lib/python3.X/dist-packages/twoview (on the
 # sys.path of /usr/bin/python3 for the prefixes /usr/local and /usr).

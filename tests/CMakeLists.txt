@@ -1,6 +1,7 @@
 # One GoogleTest executable per test file, in the folder mirroring what it tests; each links
-# only the layer it tests (every test case runs in its own process, and loading OpenCV and
-# libtorch costs ~0.8 s CPU per process, so pure-geometry suites link twoview_geometry alone).
+# only the layer it tests (every test case runs in its own process, and loading OpenCV's
+# libraries costs ~0.1 s per process, so pure-geometry suites link twoview_geometry alone;
+# libtorch is loaded only by the cases that run a TorchScript model).
 include(GoogleTest)
 add_subdirectory(baselines)
 add_subdirectory(cli)

@@ -140,14 +140,11 @@ class TorchScriptDepth : public DepthEstimator {
   torch::jit::script::Module module_;
 };
 
-std::unique_ptr<DepthEstimator> MakeTorchScriptDepthEstimator(const std::string& path) {
-  return std::make_unique<TorchScriptDepth>(path);
-}
-
 }  // namespace
 
-TWOVIEW_REGISTER(DepthEstimators(),
-                 (DepthEstimatorEntry{"torchscript", "a TorchScript depth model: torchscript:MODEL.pt", true,
-                                      [](const SpecParams& spec) { return MakeTorchScriptDepthEstimator(spec.argument); }}))
+// The plugin's factory (learned/plugin/torch_plugin.h; registered in depth_torchscript_entry.cc).
+std::unique_ptr<DepthEstimator> TorchPluginMakeDepthEstimator(const std::string& path) {
+  return std::make_unique<TorchScriptDepth>(path);
+}
 
 }  // namespace twoview

@@ -126,18 +126,8 @@ class TorchScriptFlow : public FlowMatcher {
 
 }  // namespace
 
-TWOVIEW_REGISTER(FlowMatchers(),
-                 (FlowMatcherEntry{"torchscript", "TorchScript flow model on the CPU: torchscript:MODEL.pt", true,
-                                   [](const SpecParams& s) { return MakeTorchScriptFlowMatcher(s.argument, {}); }}))
-TWOVIEW_REGISTER(FlowMatchers(),
-                 (FlowMatcherEntry{"torchscript-cuda", "TorchScript flow model on the GPU: torchscript-cuda:MODEL.pt",
-                                   true, [](const SpecParams& s) {
-                                     TorchScriptOptions o;
-                                     o.cuda = true;
-                                     return MakeTorchScriptFlowMatcher(s.argument, o);
-                                   }}))
-
-std::unique_ptr<FlowMatcher> MakeTorchScriptFlowMatcher(const std::string& model_path,
+// The plugin's factory (learned/plugin/torch_plugin.h; registered in torchscript_flow_entry.cc).
+std::unique_ptr<FlowMatcher> TorchPluginMakeFlowMatcher(const std::string& model_path,
                                                         const TorchScriptOptions& options) {
   return std::make_unique<TorchScriptFlow>(model_path, options);
 }

@@ -1,5 +1,5 @@
-// The parts of the learned confidence that need no libtorch: the shipped model's path, input
-// checks, and (without libtorch) the error that says so.
+// The parts of the learned confidence that need no libtorch: the shipped model's path, and
+// the calls into the libtorch plugin (which say so when the build has no libtorch).
 #include "learned/masks/learned_confidence.h"
 
 #include <dlfcn.h>
@@ -7,6 +7,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
+
+#include "learned/plugin/torch_plugin.h"
 
 #ifndef TWOVIEW_CONFIDENCE_MODEL
 #define TWOVIEW_CONFIDENCE_MODEL "data/models/confidence_dis.pt"
@@ -37,14 +39,21 @@ std::string DefaultConfidenceModelPath() {
 bool HaveLearnedConfidence() { return true; }
 #else
 bool HaveLearnedConfidence() { return false; }
-void SetLearnedConfidenceThreads(int) {}
-
-cv::Mat PredictFlowConfidence(const std::string& model_path, const cv::Mat&, const cv::Mat&,
-                              const cv::Mat&, const cv::Mat&) {
-  throw std::invalid_argument("learned confidence model '" + model_path +
-                              "': twoview was built without libtorch (install libtorch-dev and "
-                              "configure with -DTWOVIEW_WITH_TORCH=ON)");
-}
 #endif
+
+// Both run in the libtorch plugin (learned/plugin/torch_plugin.h), loaded on first use.
+void SetLearnedConfidenceThreads(int threads) {
+#ifdef TWOVIEW_HAVE_TORCH
+  GetTorchPlugin("learned confidence").set_confidence_threads(threads);
+#else
+  (void)threads;
+#endif
+}
+
+cv::Mat PredictFlowConfidence(const std::string& model_path, const cv::Mat& image0, const cv::Mat& image1,
+                              const cv::Mat& forward, const cv::Mat& backward) {
+  return GetTorchPlugin("learned confidence model '" + model_path + "'")
+      .predict_flow_confidence(model_path, image0, image1, forward, backward);
+}
 
 }  // namespace twoview

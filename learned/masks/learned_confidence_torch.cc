@@ -80,13 +80,15 @@ void CheckInputs(const cv::Mat& image0, const cv::Mat& image1, const cv::Mat& fo
 
 }  // namespace
 
-void SetLearnedConfidenceThreads(int threads) {
+// The plugin's functions (learned/plugin/torch_plugin.h), behind PredictFlowConfidence and
+// SetLearnedConfidenceThreads of learned_confidence.h.
+void TorchPluginSetConfidenceThreads(int threads) {
   torch::set_num_threads(threads > 0 ? threads : HardwareThreads());
 }
 
-cv::Mat PredictFlowConfidence(const std::string& model_path, const cv::Mat& image0,
-                              const cv::Mat& image1, const cv::Mat& forward,
-                              const cv::Mat& backward) {
+cv::Mat TorchPluginPredictFlowConfidence(const std::string& model_path, const cv::Mat& image0,
+                                         const cv::Mat& image1, const cv::Mat& forward,
+                                         const cv::Mat& backward) {
   CheckInputs(image0, image1, forward, backward);
   torch::jit::script::Module& module = CachedModule(model_path);
   const int h = image0.rows, w = image0.cols;

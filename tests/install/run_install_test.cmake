@@ -56,3 +56,12 @@ if(at EQUAL -1)
   message(FATAL_ERROR "installed twoview does not read share/twoview/paper: ${err}")
 endif()
 run(${prefix}/bin/twoview report --reported paper:kitti_depth)
+
+# The installed libtorch plugin: loaded from beside the installed libraries on first use (a
+# missing plugin is an error naming it).
+if(HAVE_TORCH)
+  run(${prefix}/bin/twoview flow --image0 ${SOURCE_DIR}/data/sample/tum_fr3/rgb0.png
+      --image1 ${SOURCE_DIR}/data/sample/tum_fr3/rgb1.png
+      --matcher torchscript:${SOURCE_DIR}/tests/data/torchscript/known_flow.pt
+      --output ${WORK_DIR}/torchscript_flow.npy --json ${WORK_DIR}/torchscript_flow.json)
+endif()

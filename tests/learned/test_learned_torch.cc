@@ -1,12 +1,16 @@
 // TorchScript flow models, checked with the tiny fixtures of tests/data/torchscript/ (made by
 // scripts/make_torchscript_fixture.py) whose outputs are closed-form: channel order, value
 // scaling, padding to a multiple of 8 and unpadding, list outputs, confidence channel.
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include "learned/flow/flow_matcher.h"
 #include "learned/matching/thread_budget.h"
+#include "learned/plugin/torch_plugin.h"
 
 namespace twoview {
 namespace {
@@ -86,6 +90,36 @@ TEST(TorchScriptFlow, BadModelsAreClearErrors) {
                                "/tests/data/middlebury/README.md"),
                std::invalid_argument);
   EXPECT_THROW(MakeFlowMatcher("torchscript:"), std::invalid_argument);
+}
+
+// Whether libtorch is mapped into this process.
+bool LibtorchMapped() {
+  std::ifstream maps("/proc/self/maps");
+  std::stringstream s;
+  s << maps.rdbuf();
+  return s.str().find("libtorch_cpu") != std::string::npos;
+}
+
+// Exit codes of the two children below: 0 when libtorch is (not) mapped as it should be.
+int ClassicalOnly() {
+  cv::Mat a(48, 64, CV_8UC3), b(48, 64, CV_8UC3);  // DIS wants 32 px a side
+  cv::randu(a, 0, 256);
+  cv::randu(b, 0, 256);
+  MakeFlowMatcher("dis")->Compute(a, b);
+  return LibtorchMapped() || TorchPluginLoaded() ? 1 : 0;
+}
+int WithTorchScript() {
+  MakeFlowMatcher("torchscript:" + kDir + "known_flow.pt")->Compute(TestImage(1), TestImage(2));
+  return LibtorchMapped() && TorchPluginLoaded() ? 0 : 1;
+}
+
+// libtorch is loaded (with the plugin) by the first TorchScript model, not before: a process
+// that only uses classical matchers never pays its start-up. Each case runs in a fresh
+// process (the death-test child re-executes the test binary), whatever ran before.
+TEST(TorchPlugin, LoadedOnFirstUseOnly) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_EXIT(std::exit(ClassicalOnly()), testing::ExitedWithCode(0), "");
+  EXPECT_EXIT(std::exit(WithTorchScript()), testing::ExitedWithCode(0), "");
 }
 
 #else
