@@ -1,6 +1,7 @@
-"""scripts/cross_residuals.py: its Sampson error and pose convention on a synthetic scene, and a
-run on the shipped pair (the estimates fit their matches to a fraction of a pixel, the ground
-truth within the known error of the TUM motion capture)."""
+"""The analysis scripts. scripts/cross_residuals.py: its Sampson error and pose convention on
+a synthetic scene, and a run on the shipped pair (the estimates fit their matches to a
+fraction of a pixel, the ground truth within the known error of the TUM motion capture).
+scripts/disparity_layers.py: per-layer errors on a synthetic disparity map."""
 import importlib.util
 import json
 import os
@@ -17,8 +18,8 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 SCRIPT = ROOT / "scripts" / "cross_residuals.py"
 
 
-def load_script():
-    spec = importlib.util.spec_from_file_location("cross_residuals", SCRIPT)
+def load_script(name="cross_residuals"):
+    spec = importlib.util.spec_from_file_location(name, ROOT / "scripts" / (name + ".py"))
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
@@ -73,3 +74,20 @@ def test_bad_method_list_is_named():
     done = subprocess.run([sys.executable, str(SCRIPT), "--sets", "sample", "--methods", "default"],
                           capture_output=True, text=True, timeout=60)
     assert done.returncode != 0 and "NAME=ARGS" in done.stderr
+
+
+def test_disparity_layers_reports_each_layers_median_error_and_share():
+    dl = load_script("disparity_layers")
+    gt = np.zeros((100, 100))
+    gt[:, :60] = 5.0  # two integer layers and an unknown strip
+    gt[:, 60:95] = 9.0
+    rng = np.random.default_rng(1)
+    noise = rng.uniform(-0.1, 0.1, gt.shape)
+    method = {"a": gt + 0.5 + noise, "b": gt + noise}
+    method["b"][:, 60:95][:, :7] = np.nan  # holes are left out of that method's numbers
+    rows = dl.layers(gt, method, min_pixels=1000)
+    assert [(v, n) for v, n, _ in rows] == [(5.0, 6000), (9.0, 3500)]
+    for _, _, cells in rows:
+        assert abs(cells["a"][0] - 0.5) < 0.02 and cells["a"][1] == 0.0  # all 0.4-0.6 px off
+        assert abs(cells["b"][0]) < 0.02 and cells["b"][1] == 1.0
+    assert dl.layers(gt, method, min_pixels=4000)[0][0] == 5.0 and len(dl.layers(gt, method, min_pixels=4000)) == 1
