@@ -103,9 +103,10 @@ struct PyPoseResult {
   PoseResult result;
   Camera camera0, camera1;
   py::object json = py::none();
+  py::object matches = py::none();  // pose(): the pipeline's matches (a Record), else None
 };
 py::object PoseResultObject(PoseResult result, const Camera& camera0, const Camera& camera1,
-                            py::object json = py::none());
+                            py::object json = py::none(), py::object matches = py::none());
 
 // x0, x1 (N x 2 each, same N) and an optional confidence (N) as the library's matches.
 Correspondences MatchesArg(const py::handle& x0, const py::handle& x1, const py::handle& confidence);

@@ -39,7 +39,19 @@ py::object PoseFn(const py::object& image0, const py::object& image1, const py::
     py::gil_scoped_release release;
     out = RunPosePipeline(in, o);
   }
-  return PoseResultObject(std::move(out.result), in.camera0, in.camera1, JsonLoads(out.json.dump()));
+  py::object matches = py::none();
+  if (out.matches.matches.size() > 0 || o.baseline.empty()) {  // ours: even none is an answer
+    py::dict f;
+    f["x0"] = ToArray(out.matches.matches.x0);
+    f["x1"] = ToArray(out.matches.matches.x1);
+    f["inliers"] = ToBoolArray(out.matches.inliers);
+    f["sampson_px"] = py::array_t<double>(static_cast<py::ssize_t>(out.matches.sampson_px.size()),
+                                          out.matches.sampson_px.data());
+    f["confidence"] = py::array_t<double>(static_cast<py::ssize_t>(out.matches.matches.confidence.size()),
+                                          out.matches.matches.confidence.data());
+    matches = MakeRecord("PoseMatches", f);
+  }
+  return PoseResultObject(std::move(out.result), in.camera0, in.camera1, JsonLoads(out.json.dump()), matches);
 }
 
 py::object DepthFn(const py::object& image0, const py::object& image1, const py::object& camera0,

@@ -47,8 +47,9 @@ std::string Repr(const PyPoseResult& r) {
 
 }  // namespace
 
-py::object PoseResultObject(PoseResult result, const Camera& camera0, const Camera& camera1, py::object json) {
-  return py::cast(PyPoseResult{std::move(result), camera0, camera1, std::move(json)});
+py::object PoseResultObject(PoseResult result, const Camera& camera0, const Camera& camera1, py::object json,
+                            py::object matches) {
+  return py::cast(PyPoseResult{std::move(result), camera0, camera1, std::move(json), std::move(matches)});
 }
 
 void RegisterResults(py::module_& m) {
@@ -79,15 +80,21 @@ void RegisterResults(py::module_& m) {
       .def_property_readonly("camera1", [](const R& r) { return r.camera1; })
       .def_property_readonly("json", [](const R& r) { return r.json; },
                              "pose(): the object `twoview pose` writes (a dict); None otherwise.")
+      .def_property_readonly("matches", [](const R& r) { return r.matches; },
+                             "pose(): the matches the estimator saw, in the input images' pixels (what\n"
+                             "`twoview pose --save-matches` writes): a Record with x0, x1 (N x 2), inliers\n"
+                             "(bool N), sampson_px (N, under the estimate) and confidence (N, or empty);\n"
+                             "None for a baseline's result and for estimate_relative_pose.")
       .def("as_dict", &AsDict, "The fields as a dict of numpy arrays and numbers.")
       .def("__repr__", &Repr)
       .def(py::pickle(
           [](const R& r) {
             const PoseResult& p = r.result;
-            return py::make_tuple(AsDict(r), std::vector<int>(p.inliers.begin(), p.inliers.end()), r.camera0, r.camera1, r.json);
+            return py::make_tuple(AsDict(r), std::vector<int>(p.inliers.begin(), p.inliers.end()), r.camera0, r.camera1, r.json,
+                                  r.matches);
           },
           [](const py::tuple& t) {
-            if (t.size() != 5) throw std::runtime_error("PoseResult: bad pickle state");
+            if (t.size() != 6) throw std::runtime_error("PoseResult: bad pickle state");
             const py::dict d = t[0].cast<py::dict>();
             R r;
             r.result.status = StatusFromName(d["status"].cast<std::string>());
@@ -104,6 +111,7 @@ void RegisterResults(py::module_& m) {
             r.camera0 = t[2].cast<Camera>();
             r.camera1 = t[3].cast<Camera>();
             r.json = t[4];
+            r.matches = t[5];
             return r;
           }));
 }

@@ -43,6 +43,25 @@ def test_pose_is_bit_identical_to_the_cli(binary, tmp_path, flags, kwargs):
     assert r.json["estimator"] == cli["estimator"]
 
 
+def test_pose_matches_are_the_clis_saved_matches(binary, tmp_path):
+    saved = tmp_path / "matches.npy"
+    cli = cli_pose(binary, tmp_path, "--save-matches", str(saved))
+    m_cli = np.load(saved)  # x0, y0, x1, y1, inlier, sampson_px, confidence
+    r = twoview.pose(SAMPLE / "rgb0.png", SAMPLE / "rgb1.png", twoview.Camera.from_string(INTRINSICS))
+    m = r.matches
+    assert m.x0.shape == m.x1.shape == (r.num_matches, 2) == (cli["num_matches"], 2)
+    assert np.array_equal(m.x0, m_cli[:, 0:2]) and np.array_equal(m.x1, m_cli[:, 2:4])
+    assert np.array_equal(m.inliers, m_cli[:, 4] > 0) and m.inliers.sum() == r.num_inliers
+    assert np.allclose(m.sampson_px, m_cli[:, 5])
+    # The inliers fit F to a fraction of a pixel, measured here from the coordinates alone.
+    x0 = np.c_[m.x0, np.ones(len(m.x0))][m.inliers]
+    x1 = np.c_[m.x1, np.ones(len(m.x1))][m.inliers]
+    Fx0, Ftx1 = x0 @ r.F.T, x1 @ r.F
+    sampson = np.abs(np.sum(x1 * Fx0, 1)) / np.hypot(np.hypot(Fx0[:, 0], Fx0[:, 1]), np.hypot(Ftx1[:, 0], Ftx1[:, 1]))
+    assert np.median(sampson) < 0.3 and np.allclose(sampson, m.sampson_px[m.inliers], atol=1e-6)
+    assert twoview.pose(SAMPLE / "rgb0.png", SAMPLE / "rgb1.png", K, baseline="opencv-ransac").matches is None
+
+
 def test_pose_with_k_paths_gray_and_ground_truth():
     gt = twoview.Pose.read(SAMPLE / "T_0to1.txt")
     gray0 = cv2.imread(str(SAMPLE / "rgb0.png"), cv2.IMREAD_GRAYSCALE)
