@@ -9,7 +9,6 @@ calibration on the Middlebury pairs (exact pose) and the TUM clip pairs (ground-
 usage: scripts/calibrate_confidence.py [--twoview build/bin/twoview] [--check]
 """
 import argparse
-import json
 import os
 import subprocess
 import sys
@@ -27,22 +26,14 @@ EDGES = [0.0, 0.01, 0.02, 0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.8, 1.01]
 SEEDS = range(100, 112)
 
 
-def read_pfm(path):
-    with open(path, "rb") as f:
-        f.readline()
-        w, h = map(int, f.readline().split())
-        scale = float(f.readline())
-        d = np.frombuffer(f.read(), "<f4" if scale < 0 else ">f4").reshape(h, w)
-    return np.flipud(d).copy()
-
-
 def sweep(tv, work, key, img0, img1, intr, pose, method):
     out = {}
     for name, spec in (("filled", method), ("holes", method + ",fill=none")):
         d = os.path.join(work, "%s_%s" % (key, name))
         subprocess.run([tv, "depth", "--image0", img0, "--image1", img1, "--intrinsics", intr, "--pose", pose,
                         "--method", spec, "--output-dir", d], check=True, capture_output=True)
-        out[name] = (read_pfm(os.path.join(d, "depth.pfm")), read_pfm(os.path.join(d, "confidence.pfm")))
+        out[name] = (sgbm_baseline.read_pfm(os.path.join(d, "depth.pfm")),
+                     sgbm_baseline.read_pfm(os.path.join(d, "confidence.pfm")))
     return out
 
 

@@ -25,15 +25,7 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import measure_depth  # noqa: E402  (the pair list)
-
-
-def read_pfm(path):
-    with open(path, "rb") as f:
-        f.readline()
-        w, h = map(int, f.readline().split())
-        scale = float(f.readline())
-        d = np.frombuffer(f.read(), "<f4" if scale < 0 else ">f4").reshape(h, w)
-    return np.flipud(d).astype(np.float64)
+import sgbm_baseline  # noqa: E402  (read_pfm)
 
 
 def layers(gt, disparities, min_pixels=2000):
@@ -73,7 +65,7 @@ def main():
             result = json.load(open(os.path.join(folder, "result.json")))
             f = result["intrinsics"]["camera0"][0]
             baseline = float(np.linalg.norm(result["cam1_from_cam0"]["t"]))
-            depth = read_pfm(os.path.join(folder, "depth.pfm"))
+            depth = sgbm_baseline.read_pfm(os.path.join(folder, "depth.pfm")).astype(np.float64)
             with np.errstate(divide="ignore", invalid="ignore"):
                 disparities[result["method"]["spec"]] = f * baseline / depth
                 # Abs Rel's median scaling (ground-truth depth = 1 / disparity) against the
@@ -83,7 +75,7 @@ def main():
         sgbm = os.path.join(a.work, name + "_sgbm.pfm")
         if os.path.exists(sgbm):
             with np.errstate(divide="ignore", invalid="ignore"):
-                disparities["sgbm"] = 1.0 / read_pfm(sgbm)  # measure_depth writes 1 / disparity
+                disparities["sgbm"] = 1.0 / sgbm_baseline.read_pfm(sgbm).astype(np.float64)  # 1 / disparity
         if not disparities:
             continue
         found = True

@@ -26,6 +26,16 @@ def write_pfm(path, image):
         f.write(np.flipud(image.astype("<f4")).tobytes())
 
 
+def read_pfm(path):
+    """A PFM (one channel, either byte order) as float32, first row at the top."""
+    with open(path, "rb") as f:
+        f.readline()
+        w, h = map(int, f.readline().split())
+        scale = float(f.readline())
+        d = np.frombuffer(f.read(), "<f4" if scale < 0 else ">f4").reshape(h, w)
+    return np.flipud(d).copy()
+
+
 def sgbm_disparity(left, right, min_disp, max_disp, block=5, mode=cv2.STEREO_SGBM_MODE_SGBM):
     lo = int(math.floor(min_disp))
     num = int(math.ceil((math.ceil(max_disp) + 1 - lo) / 16.0)) * 16
