@@ -4,9 +4,9 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <stdexcept>
 #include <memory>
 #include <mutex>
+#include <stdexcept>
 #include <string>
 #include <unordered_set>
 
@@ -224,8 +224,7 @@ Vec2List DetectDogLocations(const cv::Mat& image, const DogOptions& options,
   }
   const int stripes = options.threads > 0 ? options.threads : std::max(1, cv::getNumThreads());
   // The pyramid's planes are kept for the next call (see BuildPyramid and PyramidPool); the
-  // first level has the image's size, or half of it (octave -1 at native resolution has the
-  // image's size too; only `upsample` doubles it).
+  // first level has the image's size (twice it with `upsample`).
   const cv::Size first = options.first_octave < 0 && options.upsample ? gray.size() * 2 : gray.size();
   std::unique_ptr<std::vector<Grid>> kept = Pool().Take(first);
   std::vector<Grid>& pyr = *kept;

@@ -4,8 +4,8 @@
 
 #include <atomic>
 #include <filesystem>
-#include <mutex>
 #include <stdexcept>
+#include <string>
 
 namespace twoview {
 namespace {
