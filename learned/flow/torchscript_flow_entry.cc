@@ -1,8 +1,6 @@
 // The TorchScript flow matchers' names and factory, without libtorch: the model runs in the
 // libtorch plugin (learned/plugin/torch_plugin.h), loaded on first use. Without libtorch in
 // the build the names stay known, so that a spec naming one gets an error saying why.
-#include <stdexcept>
-
 #include "learned/flow/flow_matcher.h"
 #include "learned/flow/torchscript_flow.h"
 #include "learned/plugin/torch_plugin.h"

@@ -45,10 +45,8 @@ py::object PoseFn(const py::object& image0, const py::object& image1, const py::
     f["x0"] = ToArray(out.matches.matches.x0);
     f["x1"] = ToArray(out.matches.matches.x1);
     f["inliers"] = ToBoolArray(out.matches.inliers);
-    f["sampson_px"] = py::array_t<double>(static_cast<py::ssize_t>(out.matches.sampson_px.size()),
-                                          out.matches.sampson_px.data());
-    f["confidence"] = py::array_t<double>(static_cast<py::ssize_t>(out.matches.matches.confidence.size()),
-                                          out.matches.matches.confidence.data());
+    f["sampson_px"] = ToArray(out.matches.sampson_px);
+    f["confidence"] = ToArray(out.matches.matches.confidence);
     matches = MakeRecord("PoseMatches", f);
   }
   return PoseResultObject(std::move(out.result), in.camera0, in.camera1, JsonLoads(out.json.dump()), matches);
