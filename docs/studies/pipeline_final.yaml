@@ -1,5 +1,6 @@
 # The default pose pipeline (`twoview pose` with no method option: DIS medium, `dog+fb` with
-# DIS fast's backward flow, Lucas-Kanade refinement, five-point LO-RANSAC) against the previous
+# DIS fast's backward flow, Lucas-Kanade refinement, mutual SIFT matches in place of the
+# flow's where it lost the motion, five-point LO-RANSAC) against the previous
 # default (`dis` + `sift+fb`) and SIFT matching + five-point, on every real pose set of
 # the data root (`--data-root DATA`).
 #   twoview study --config docs/studies/pipeline_final.yaml --data-root DATA --jobs 2
@@ -14,8 +15,13 @@ datasets:
   - {name: tum_clip_gap10, type: tum, path: "${TWOVIEW_DATA}/tum_fr3_long_office_household/clip_30hz_rgbd", gap: 10}
 methods:
   - {name: "default"}
-  - {name: "previous default (dis+sift+fb)", matcher: dis, mask: sift+fb, refine_matches: none, backward_matcher: ""}
+  - {name: "default without the sparse fallback", sparse_fallback: none}
+  - {name: "default, sift fallback without the mutual check", sparse_fallback: sift}
+  - {name: "default, fallback below 10 %", fallback_below: 0.1}
+  - {name: "default, fallback below 50 %", fallback_below: 0.5}
+  - {name: "previous default (dis+sift+fb)", matcher: dis, mask: sift+fb, refine_matches: none, backward_matcher: "", sparse_fallback: none}
   - {name: "default, sift locations", mask: sift+fb}
   - {name: "default, DIS medium backward", backward_matcher: ""}
   - {name: "default, LK round trip 1 px", refine_matches: "lk:round_trip=1"}
   - {name: "sift matching + 5pt", matcher: sift}
+  - {name: "sift-mutual matching + 5pt", matcher: sift-mutual}

@@ -1,14 +1,16 @@
 // The default pose pipeline against the same stages composed directly in OpenCV, in one run:
 // DIS medium forward and backward, cv::SIFT detection on image 0, forward-backward < 1 px,
 // findEssentialMat(USAC_MAGSAC, 1 px) + recoverPose. Per pair of the shipped sample
-// (data/sample/tum_fr3) and, when present, TUM fr3 1 Hz and Strecha fountain (max size 1600).
+// (data/sample/tum_fr3) and, when present, TUM fr3 1 Hz (adjacent frames, `tum`, or 2 s apart,
+// `tum-gap2`) and Strecha fountain (max size 1600).
 // Wall and process CPU time (all threads) per pair, decode excluded, the methods interleaved
 // per repetition; medians per set and the ratio ours / OpenCV are printed as a Markdown table.
-// Variants of ours: cv::SIFT locations, DIS medium backward flow, no LK refinement, one thread,
+// Variants of ours: cv::SIFT locations, DIS medium backward flow, no LK refinement, no sparse
+// fallback (`ours-no-fallback`), one thread,
 // and each thread schedule (learned/matching/compute_matches.h).
 //
 //   bench_pipeline [--data=../shared/data] [--sample=data/sample/tum_fr3] [--reps=3]
-//                  [--sets=sample,tum,strecha] [--methods=opencv,ours,...] [--verbose]
+//                  [--sets=sample,tum,tum-gap2,strecha] [--methods=opencv,ours,...] [--verbose]
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -136,7 +138,7 @@ Run RunOpenCv(const Pair& p) {
 
 // ---- ours, through RunPosePipeline as `twoview pose` runs it ----
 Run RunOurs(const Pair& p, const std::string& mask, int threads, const char* backward = nullptr,
-            const char* refine = nullptr) {
+            const char* refine = nullptr, const char* fallback = nullptr) {
   PosePipelineInput in;
   in.image0 = p.image0;
   in.image1 = p.image1;
@@ -147,6 +149,7 @@ Run RunOurs(const Pair& p, const std::string& mask, int threads, const char* bac
   o.threads = threads;
   if (backward) o.backward_matcher = backward;
   if (refine) o.refine_matches = refine;
+  if (fallback) o.sparse_fallback = fallback;
   const double c0 = CpuMs();
   const PoseResult res = RunPosePipeline(in, o).result;
   Run r;
@@ -168,6 +171,8 @@ Run RunSchedule(const Pair& p, MatchSchedule schedule) {
   mo.schedule = schedule;
   mo.refine = o.refine_matches;
   mo.backward_matcher = o.backward_matcher;
+  mo.sparse_fallback = o.sparse_fallback;
+  mo.fallback_below = o.fallback_below;
   const MatchingOutput m = ComputeMatches(p.image0, p.image1, o.matcher, o.mask, o.estimator.ransac.seed, mo);
   const PoseResult res = EstimateRelativePose(p.camera0, p.camera1, m.matches, o.estimator);
   Run r;
@@ -187,6 +192,7 @@ std::function<Run(const Pair&)> Method(const std::string& name) {
   if (name == "ours-bwd-medium") return [](const Pair& p) { return RunOurs(p, "", 0, "dis"); };
   if (name == "ours-bwd-fast") return [](const Pair& p) { return RunOurs(p, "", 0, "dis-fast"); };
   if (name == "ours-bwd-ultrafast") return [](const Pair& p) { return RunOurs(p, "", 0, "dis-ultrafast"); };
+  if (name == "ours-no-fallback") return [](const Pair& p) { return RunOurs(p, "", 0, nullptr, nullptr, "none"); };
   if (name == "ours-no-lk") return [](const Pair& p) { return RunOurs(p, "", 0, nullptr, "none"); };
   if (name == "ours-threads1") return [](const Pair& p) { return RunOurs(p, "", 1); };
   if (name == "ours-serial") return [](const Pair& p) { return RunSchedule(p, MatchSchedule::kSerial); };
@@ -250,12 +256,13 @@ std::vector<Pair> LoadSet(const std::string& set) {
   }
   std::vector<DatasetPair> ds;
   int max_size = 0;
-  if (set == "tum") {
+  if (set == "tum" || set == "tum-gap2") {
     if (!std::filesystem::exists(g_data + "/tum_fr3_long_office_household/seq_1hz")) return pairs;
     datasets::TumOptions o;
     o.path = g_data + "/tum_fr3_long_office_household/seq_1hz";
     o.intrinsics = "fr3";
     o.depth = "none";
+    o.gap = set == "tum" ? 1 : 2;  // frames 2 s apart: where the sparse fallback takes over
     ds = datasets::ReadTumRgbd(o);
   } else if (set == "strecha") {
     if (!std::filesystem::exists(g_data + "/strecha_fountain-P11")) return pairs;
@@ -264,7 +271,7 @@ std::vector<Pair> LoadSet(const std::string& set) {
     ds = datasets::ReadStrecha(o);
     max_size = 1600;
   } else {
-    throw std::invalid_argument("--sets: unknown set '" + set + "' (known: sample, tum, strecha)");
+    throw std::invalid_argument("--sets: unknown set '" + set + "' (known: sample, tum, tum-gap2, strecha)");
   }
   for (const DatasetPair& d : ds)
     pairs.push_back(Decode(d.id, d.image0, d.image1, d.camera0, d.camera1, d.cam1_from_cam0, max_size));

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <limits>
@@ -151,6 +152,18 @@ const OptionTable<PosePipelineOptions>& PosePipelineOptions::Table() {
                             ? std::string()
                             : "unknown flow matcher '" + m + "' (known: " + FlowMatchers().Known() + ", auto)";
                })
+          .Add("sparse_fallback", &O::sparse_fallback,
+               "sparse matcher (" + SparseMatchers().Known("|") +
+                   ") whose matches replace the flow's when fewer than fallback_below of the locations pass the fb "
+                   "check; none = off (dense matchers with fb in the mask)",
+               [](const std::string& m) {
+                 return m == "none" || IsSparseMatcherSpec(m)
+                            ? std::string()
+                            : "unknown sparse matcher '" + m + "' (known: " + SparseMatchers().Known() + ", none)";
+               })
+          .Add("fallback_below", &O::fallback_below,
+               "fb pass rate (0-1) of the mask's locations below which sparse_fallback's matches are used",
+               InRange(0.0, 1.0))
           .Add("dense_refine", &O::dense_refine,
                "second stage: polish the pose on the flow matches of this mask (e.g. grid+fb); none = off",
                CheckDenseRefineSpec)
@@ -199,15 +212,26 @@ PoseResult RunOursOnPair(const PosePipelineOptions& options, const WorkingPair& 
   mo.refine = options.refine_matches;
   mo.backward_matcher = options.backward_matcher;
   if (options.dense_refine != "none") mo.dense_mask = options.dense_refine;
+  if (options.sparse_fallback != "none") mo.sparse_fallback = options.sparse_fallback;
+  mo.fallback_below = options.fallback_below;
   MatchingOutput m =
       ComputeMatches(w.image0, w.image1, options.matcher, options.mask, options.estimator.ransac.seed, mo);
   for (const auto& [k, v] : m.timings_ms) (*timings)[k] = v;
+  if (m.counts.count("fallback") && m.counts.at("fallback") > 0) {
+    char rate[32];
+    std::snprintf(rate, sizeof rate, "%.1f%%", 100 * m.counts.at("fb_pass_fraction"));
+    say(std::string("the flow lost the motion (") + rate + " of the locations pass the fb check): " +
+        std::to_string(int(m.counts.at("fallback_matches"))) + " " + options.sparse_fallback +
+        " matches replace its " + std::to_string(int(m.counts.at("flow_matches"))));
+  }
   say(std::to_string(m.matches.size()) + " matches; estimating the pose (solver " + options.estimator.solver + ")");
   nlohmann::json parameters = {{"matcher", m.matcher_name}, {"matcher_parameters", m.matcher_parameters},
                                {"mask", m.mask}, {"mask_parameters", m.mask_parameters}, {"threads", threads}};
   if (IsFlowMatcherSpec(options.matcher)) {
     parameters["refine_matches"] = options.refine_matches;
     parameters["backward_matcher"] = options.backward_matcher;
+    parameters["sparse_fallback"] = options.sparse_fallback;
+    parameters["fallback_below"] = options.fallback_below;
   }
   *method = parameters;
   (*method)["name"] = "twoview";

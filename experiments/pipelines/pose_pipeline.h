@@ -33,6 +33,11 @@ struct PosePipelineOptions {
   // every real set at a quarter of the cost, docs/studies/backward_flow.yaml), else `matcher`;
   // "" = `matcher`.
   std::string backward_matcher = "auto";
+  // Descriptor matches in place of the flow's where the flow has lost the motion (fewer than
+  // fallback_below of the mask's locations pass its fb check): pairs further apart than the
+  // flow follows (docs/results.md, "Pairs further apart"). "none" = the flow's matches always.
+  std::string sparse_fallback = "sift-mutual";  // "none" | a sparse matcher spec
+  double fallback_below = 0.25;
   std::string dense_refine = "none";  // "none" | a mask (e.g. grid+fb): polish the pose on its matches
   int threads = 0;               // thread budget (OpenCV's pool + the matching stage); 0 = as set (the cores)
   RelativePoseOptions estimator;

@@ -104,6 +104,28 @@ DenseStage RunDense(const DenseJob& job, const cv::Mat& image0, const cv::Mat& i
   return d;
 }
 
+// Of the locations reaching the `fb` component, the fraction it keeps; -1 without one.
+double FbPassFraction(const MaskResult& kept) {
+  for (size_t i = 1; i < kept.kept_after.size(); ++i)
+    if (kept.kept_after[i].first == "fb")
+      return kept.kept_after[i - 1].second > 0 ? double(kept.kept_after[i].second) / kept.kept_after[i - 1].second : 0.0;
+  return -1;
+}
+
+// Where the flow lost the motion, the few matches that pass its fb check are no more
+// trustworthy than the rest: they agree by chance, often as one coherent wrong field (two TUM
+// pairs 3 s apart gave 30 degree errors when they were kept beside the sparse matches,
+// docs/results.md), so the sparse matcher's matches replace them.
+void UseSparseMatches(const cv::Mat& image0, const cv::Mat& image1, const std::string& spec, MatchingOutput* out) {
+  Stopwatch t0;
+  std::map<std::string, double> counts;
+  out->counts["flow_matches"] = static_cast<double>(out->matches.size());
+  out->matches = MakeSparseMatcher(spec)->Match(image0, image1, &counts);
+  out->timings_ms["fallback_matcher"] = t0.ElapsedMs();
+  for (const auto& [k, v] : counts) out->counts["fallback_" + k] = v;
+  out->counts["fallback_matches"] = static_cast<double>(out->matches.size());
+}
+
 }  // namespace
 
 MatchingOutput ComputeMatches(const cv::Mat& image0, const cv::Mat& image1, const std::string& matcher_spec,
@@ -142,21 +164,30 @@ MatchingOutput ComputeMatches(const cv::Mat& image0, const cv::Mat& image1, cons
     const MaskResult kept = ApplyMask(spec, d.forward, context);
     out.matches = SampleFlow(d.forward, kept);
     out.timings_ms["mask"] = t0.ElapsedMs();
-    LkRefineOptions lk;
-    if (ParseLkRefineSpec(options.refine, "refine_matches", &lk)) {
-      t0.Restart();
-      RefineMatchesLk(image0, image1, lk, &out.matches);
-      out.timings_ms["refine_matches"] = t0.ElapsedMs();
-      out.counts["refined_matches"] = static_cast<double>(out.matches.size());
-    }
     out.counts["mask_candidates"] = kept.num_candidates;
     out.counts["mask_kept"] = kept.num_kept();
     for (const auto& [name, n] : kept.kept_after) out.counts["kept_after_" + name] = n;
-    if (!options.dense_mask.empty()) {
-      t0.Restart();
-      out.dense_matches = SampleFlow(d.forward, ApplyMask(MaskSpec::Parse(options.dense_mask), d.forward, context));
-      out.timings_ms["dense_mask"] = t0.ElapsedMs();
-      out.counts["dense_matches"] = static_cast<double>(out.dense_matches.size());
+    const double fb_fraction = FbPassFraction(kept);
+    if (fb_fraction >= 0) out.counts["fb_pass_fraction"] = fb_fraction;
+    const bool can_fall_back = !options.sparse_fallback.empty() && fb_fraction >= 0;
+    const bool lost = can_fall_back && fb_fraction < options.fallback_below;
+    if (can_fall_back) out.counts["fallback"] = lost ? 1 : 0;
+    if (lost) {
+      UseSparseMatches(image0, image1, options.sparse_fallback, &out);
+    } else {
+      LkRefineOptions lk;
+      if (ParseLkRefineSpec(options.refine, "refine_matches", &lk)) {
+        t0.Restart();
+        RefineMatchesLk(image0, image1, lk, &out.matches);
+        out.timings_ms["refine_matches"] = t0.ElapsedMs();
+        out.counts["refined_matches"] = static_cast<double>(out.matches.size());
+      }
+      if (!options.dense_mask.empty()) {
+        t0.Restart();
+        out.dense_matches = SampleFlow(d.forward, ApplyMask(MaskSpec::Parse(options.dense_mask), d.forward, context));
+        out.timings_ms["dense_mask"] = t0.ElapsedMs();
+        out.counts["dense_matches"] = static_cast<double>(out.dense_matches.size());
+      }
     }
     out.matcher_name = matcher->Name();
     out.matcher_parameters = matcher->Parameters();

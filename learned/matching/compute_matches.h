@@ -17,7 +17,7 @@ struct MatchingOutput {
   Correspondences matches;
   Correspondences dense_matches;             // MatchingOptions::dense_mask's, else empty
   std::map<std::string, double> timings_ms;  // "matcher", "mask" (and "flow_backward", "locations" when concurrent)
-  std::map<std::string, double> counts;      // mask_candidates, mask_kept, matches, keypoints...
+  std::map<std::string, double> counts;      // mask_candidates, mask_kept, matches, fb_pass_fraction, fallback, fallback_matches...
   std::string matcher_name, matcher_parameters;
   std::string mask, mask_parameters;          // "-" for sparse matchers
 };
@@ -47,6 +47,14 @@ struct MatchingOptions {
   // Dense matchers: a second mask (e.g. "grid+fb") sampled from the same flows into
   // MatchingOutput::dense_matches, for a dense pose refinement; empty = none.
   std::string dense_mask;
+  // Dense matchers: a sparse matcher spec (e.g. "sift-mutual") whose matches replace the
+  // flow's when the flow has lost the motion, i.e. fewer than `fallback_below` of the mask's
+  // locations pass its `fb` check (motion beyond what the flow follows: the pass rate is
+  // 0.15-0.77 on adjacent real frames and mostly under 0.1 where DIS loses track,
+  // docs/results.md). The Lucas-Kanade step and `dense_mask` are then skipped. Needs `fb` in
+  // the mask; empty = never.
+  std::string sparse_fallback;
+  double fallback_below = 0.25;
 };
 
 // Throws std::invalid_argument for an unknown matcher, mask or refine spec.

@@ -6,6 +6,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <Eigen/Geometry>
+
 #include "tests/support/cli_test_util.h"
 #include "experiments/io/pose_json.h"
 #include "experiments/pipelines/pose_pipeline.h"
@@ -86,6 +88,45 @@ TEST(Pipeline, UniformImagesAreDegenerateNotGarbage) {
   const PosePipelineOutput out = RunPosePipeline(in, {});
   EXPECT_NE(out.result.status, PoseStatus::kOk);
   EXPECT_FALSE(out.result.detail.empty());
+}
+
+// Image 1 turned by half a turn: no flow follows it (DIS finds a smooth field, which the fb
+// check rejects nearly everywhere), so only the sparse fallback's SIFT matches can recover the
+// pose, which is the ground truth's turned about camera 1's optical axis.
+TEST(Pipeline, SparseFallbackRecoversAPairTheFlowCannotFollow) {
+  PosePipelineInput in = SampleInput();
+  in.image0 = cv::imread(in.image0_path);
+  cv::rotate(cv::imread(in.image1_path), in.image1, cv::ROTATE_180);
+  in.camera1.cx = in.image1.cols - 1 - in.camera1.cx;
+  in.camera1.cy = in.image1.rows - 1 - in.camera1.cy;
+  const Eigen::Matrix3d half_turn = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  RelativePose gt = *in.gt_cam1_from_cam0;
+  gt.R = half_turn * gt.R;
+  gt.t = half_turn * gt.t;
+  in.gt_cam1_from_cam0 = gt;
+
+  const PosePipelineOutput out = RunPosePipeline(in, {});
+  ASSERT_EQ(out.result.status, PoseStatus::kOk) << out.result.detail;
+  EXPECT_EQ(out.result.counts.at("fallback"), 1);
+  EXPECT_LT(out.result.counts.at("fb_pass_fraction"), 0.1);
+  EXPECT_GT(out.result.counts.at("fallback_matches"), 100);
+  EXPECT_GT(out.result.timings_ms.count("fallback_matcher"), 0u);
+  EXPECT_LT(out.json["errors"]["rotation_deg"].get<double>(), 0.5);
+  EXPECT_LT(out.json["errors"]["translation_deg"].get<double>(), 5.0);
+
+  PosePipelineOptions flow_only;
+  flow_only.sparse_fallback = "none";
+  const PosePipelineOutput lost = RunPosePipeline(in, flow_only);
+  EXPECT_EQ(lost.result.counts.count("fallback"), 0u);
+  EXPECT_TRUE(lost.result.status != PoseStatus::kOk || lost.json["errors"]["rotation_deg"].get<double>() > 10)
+      << lost.json["errors"];
+}
+
+TEST(Pipeline, SparseFallbackStaysOffWhereTheFlowFollows) {
+  const PosePipelineOutput out = RunPosePipeline(SampleInput(), {});
+  EXPECT_EQ(out.result.counts.at("fallback"), 0);
+  EXPECT_GT(out.result.counts.at("fb_pass_fraction"), 0.25);
+  EXPECT_EQ(out.result.counts.count("fallback_matches"), 0u);
 }
 
 }  // namespace

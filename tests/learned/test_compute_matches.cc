@@ -12,6 +12,7 @@
 #include "learned/matching/compute_matches.h"
 #include "learned/matching/lk_refine.h"
 #include "learned/matching/thread_budget.h"
+#include "learned/sparse/sparse_matcher.h"
 
 namespace twoview {
 namespace {
@@ -51,6 +52,48 @@ INSTANTIATE_TEST_SUITE_P(Masks, Schedules, ::testing::Values("dog+fb", "sift+fb"
                            for (char& c : n) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
                            return n;
                          });
+
+// The fallback's trigger is the fb check's pass rate: forced on (threshold above it), the
+// sparse matcher's matches replace the flow's; a mask without fb never triggers it.
+TEST(ComputeMatches, SparseFallbackReplacesTheFlowBelowTheFbPassRate) {
+  const cv::Mat a = Sample("rgb0.png"), b = Sample("rgb1.png");
+  MatchingOptions o = With(2, MatchSchedule::kSerial);
+  o.refine = "lk";
+  const MatchingOutput flow = ComputeMatches(a, b, "dis", "dog+fb", 0, o);
+  const double rate = flow.counts.at("kept_after_fb") / flow.counts.at("kept_after_dog");
+  EXPECT_DOUBLE_EQ(flow.counts.at("fb_pass_fraction"), rate);
+  EXPECT_EQ(flow.counts.count("fallback"), 0u);
+
+  o.sparse_fallback = "sift-mutual";
+  o.fallback_below = rate - 0.01;
+  const MatchingOutput kept = ComputeMatches(a, b, "dis", "dog+fb", 0, o);
+  EXPECT_EQ(kept.counts.at("fallback"), 0);
+  ASSERT_EQ(kept.matches.size(), flow.matches.size());
+  EXPECT_EQ(kept.matches.x1.back(), flow.matches.x1.back());
+  EXPECT_EQ(kept.timings_ms.count("refine_matches"), 1u);
+
+  o.fallback_below = rate + 0.01;
+  const MatchingOutput replaced = ComputeMatches(a, b, "dis", "dog+fb", 0, o);
+  EXPECT_EQ(replaced.counts.at("fallback"), 1);
+  // the flow's sampled matches (before LK drops those it moved more than a pixel)
+  EXPECT_GE(replaced.counts.at("flow_matches"), static_cast<double>(flow.matches.size()));
+  EXPECT_LE(replaced.counts.at("flow_matches"), flow.counts.at("mask_kept"));
+  EXPECT_EQ(replaced.timings_ms.count("refine_matches"), 0u);  // LK is not run for matches it drops
+  std::map<std::string, double> counts;
+  const Correspondences sparse = MakeSparseMatcher("sift-mutual")->Match(a, b, &counts);
+  ASSERT_GT(sparse.size(), 100u);
+  ASSERT_EQ(replaced.matches.size(), sparse.size());
+  EXPECT_EQ(replaced.matches.x0.front(), sparse.x0.front());
+  EXPECT_EQ(replaced.matches.x1.back(), sparse.x1.back());
+  EXPECT_EQ(replaced.matches.confidence, sparse.confidence);
+  EXPECT_EQ(replaced.counts.at("fallback_matches"), static_cast<double>(sparse.size()));
+  EXPECT_EQ(replaced.counts.at("fallback_keypoints0"), counts.at("keypoints0"));
+  EXPECT_EQ(replaced.counts.at("matches"), static_cast<double>(sparse.size()));
+
+  const MatchingOutput no_fb = ComputeMatches(a, b, "dis", "dog", 0, o);
+  EXPECT_EQ(no_fb.counts.count("fb_pass_fraction"), 0u);
+  EXPECT_EQ(no_fb.counts.count("fallback"), 0u);
+}
 
 TEST(ComputeMatches, ConcurrentScheduleReportsTheBackwardFlowBeside) {
   const cv::Mat a = Sample("rgb0.png"), b = Sample("rgb1.png");

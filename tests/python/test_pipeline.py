@@ -74,6 +74,23 @@ def test_pose_with_k_paths_gray_and_ground_truth():
     assert from_paths.status == "ok"
 
 
+def test_pose_half_turned_image_through_the_sparse_fallback():
+    # No flow follows image 1 turned by half a turn; the SIFT matches the pipeline adds do.
+    gt = twoview.Pose.read(SAMPLE / "T_0to1.txt")
+    image0 = cv2.imread(str(SAMPLE / "rgb0.png"))
+    image1 = np.ascontiguousarray(cv2.imread(str(SAMPLE / "rgb1.png"))[::-1, ::-1])
+    h, w = image1.shape[:2]
+    K1 = K.copy()
+    K1[0, 2], K1[1, 2] = w - 1 - K[0, 2], h - 1 - K[1, 2]
+    half_turn = np.diag([-1.0, -1.0, 1.0])
+    r = twoview.pose(image0, image1, K, K1)
+    assert r.status == "ok" and r.json["counts"]["fallback"] == 1
+    assert angle_deg((half_turn @ gt.R).T @ r.R) < 0.5
+    flow_only = twoview.pose(image0, image1, K, K1, sparse_fallback="none")
+    assert "fallback" not in flow_only.json["counts"]
+    assert flow_only.status != "ok" or angle_deg((half_turn @ gt.R).T @ flow_only.R) > 10
+
+
 def test_pose_errors():
     image = np.zeros((48, 64, 3), np.uint8)
     with pytest.raises(ValueError, match="pose: unknown option 'matchr'"):
