@@ -90,9 +90,9 @@ TEST(Pipeline, UniformImagesAreDegenerateNotGarbage) {
   EXPECT_FALSE(out.result.detail.empty());
 }
 
-// Image 1 turned by half a turn: no flow follows it (DIS finds a smooth field, which the fb
-// check rejects nearly everywhere), so only the sparse fallback's SIFT matches can recover the
-// pose, which is the ground truth's turned about camera 1's optical axis.
+// Image 1 turned by half a turn: DIS does not follow it (the fb check keeps none of the
+// locations), so only the sparse fallback's SIFT matches can recover the pose, which is the
+// ground truth's turned about camera 1's optical axis.
 TEST(Pipeline, SparseFallbackRecoversAPairTheFlowCannotFollow) {
   PosePipelineInput in = SampleInput();
   in.image0 = cv::imread(in.image0_path);
