@@ -5,7 +5,7 @@
 #   twoview report docs/studies/dense_refine.results.jsonl --columns rot,trans,auc5,auc10,auc20,fail
 name: dense_refine
 output: dense_refine.results.jsonl
-defaults: {threshold_px: 1.0, seed: 0, refine_matches: "lk:max_shift=0", sparse_fallback: none}
+defaults: {threshold_px: 1.0, seed: 0, refine_matches: "lk:max_shift=0", sparse_fallback: none, stability_resamples: 0}
 datasets:
   - {name: tum_fr3_1hz, type: tum, path: "${TWOVIEW_DATA}/tum_fr3_long_office_household/seq_1hz"}
   - {name: strecha_fountain, type: strecha, path: "${TWOVIEW_DATA}/strecha_fountain-P11", max_size: 1600}

@@ -3,7 +3,7 @@
 # direction and in the scale-free depth both count. Pairs 10 and 12 frames apart.
 name: depth_gt_scale
 output: depth_gt_scale.results.jsonl
-defaults: {matcher: dis, mask: sift+fb, depth_scale: gt, refine_matches: none, backward_matcher: "", sparse_fallback: none}
+defaults: {matcher: dis, mask: sift+fb, depth_scale: gt, refine_matches: none, backward_matcher: "", sparse_fallback: none, stability_resamples: 0}
 datasets:
   - {name: tum_clip_gap10, type: tum, path: "${TWOVIEW_DATA}/tum_fr3_long_office_household/clip_30hz_rgbd", gap: 10}
   - {name: tum_clip_gap12, type: tum, path: "${TWOVIEW_DATA}/tum_fr3_long_office_household/clip_30hz_rgbd", gap: 12}

@@ -4,7 +4,7 @@
 # (1.3-1.8 cm baselines). Median scaling; docs/depth.md discusses the numbers.
 name: depth_table
 output: depth_table.results.jsonl
-defaults: {matcher: dis, mask: sift+fb, num_hypotheses: 64, refine_matches: none, backward_matcher: "", sparse_fallback: none}
+defaults: {matcher: dis, mask: sift+fb, num_hypotheses: 64, refine_matches: none, backward_matcher: "", sparse_fallback: none, stability_resamples: 0}
 datasets:
   - {name: middlebury, type: middlebury-stereo, path: "${TWOVIEW_DATA}/middlebury_stereo", focal_factor: 1.2}
   - {name: tum_clip_gap10, type: tum, path: "${TWOVIEW_DATA}/tum_fr3_long_office_household/clip_30hz_rgbd", gap: 10}

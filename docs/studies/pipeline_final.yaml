@@ -1,6 +1,6 @@
 # The default pose pipeline (`twoview pose` with no method option: DIS medium, `dog+fb` with
 # DIS fast's backward flow, Lucas-Kanade refinement, mutual SIFT matches in place of the
-# flow's where it lost the motion, five-point LO-RANSAC) against the previous
+# flow's where it lost the motion, five-point LO-RANSAC, the stability check) against the previous
 # default (`dis` + `sift+fb`) and SIFT matching + five-point, on every real pose set of
 # the data root (`--data-root DATA`).
 #   twoview study --config docs/studies/pipeline_final.yaml --data-root DATA --jobs 2
@@ -15,6 +15,7 @@ datasets:
   - {name: tum_clip_gap10, type: tum, path: "${TWOVIEW_DATA}/tum_fr3_long_office_household/clip_30hz_rgbd", gap: 10}
 methods:
   - {name: "default"}
+  - {name: "default without the stability check", stability_resamples: 0}
   - {name: "default without the sparse fallback", sparse_fallback: none}
   - {name: "default, sift fallback without the mutual check", sparse_fallback: sift}
   - {name: "default, fallback below 10 %", fallback_below: 0.1}
@@ -24,4 +25,5 @@ methods:
   - {name: "default, DIS medium backward", backward_matcher: ""}
   - {name: "default, LK round trip 1 px", refine_matches: "lk:round_trip=1"}
   - {name: "sift matching + 5pt", matcher: sift}
+  - {name: "sift matching + 5pt without the stability check", matcher: sift, stability_resamples: 0}
   - {name: "sift-mutual matching + 5pt", matcher: sift-mutual}

@@ -14,9 +14,11 @@ datasets:
   - {name: strecha_all_pairs, type: strecha, path: "${TWOVIEW_DATA}/strecha_fountain-P11", max_size: 1600, pairs: all}
 methods:
   - {name: "default"}
+  - {name: "default without the stability check", stability_resamples: 0}
   - {name: "default without the sparse fallback", sparse_fallback: none}
   - {name: "default, sift fallback without the mutual check", sparse_fallback: sift}
   - {name: "default, fallback below 10 %", fallback_below: 0.1}
   - {name: "default, fallback below 50 %", fallback_below: 0.5}
   - {name: "sift matching + 5pt", matcher: sift}
+  - {name: "sift matching + 5pt without the stability check", matcher: sift, stability_resamples: 0}
   - {name: "sift-mutual matching + 5pt", matcher: sift-mutual}

@@ -6,7 +6,7 @@
 // Wall and process CPU time (all threads) per pair, decode excluded, the methods interleaved
 // per repetition; medians per set and the ratio ours / OpenCV are printed as a Markdown table.
 // Variants of ours: cv::SIFT locations, DIS medium backward flow, no LK refinement, no sparse
-// fallback (`ours-no-fallback`), one thread,
+// fallback (`ours-no-fallback`), no stability check (`ours-no-stability`), one thread,
 // and each thread schedule (learned/matching/compute_matches.h).
 //
 //   bench_pipeline [--data=../shared/data] [--sample=data/sample/tum_fr3] [--reps=3]
@@ -138,7 +138,7 @@ Run RunOpenCv(const Pair& p) {
 
 // ---- ours, through RunPosePipeline as `twoview pose` runs it ----
 Run RunOurs(const Pair& p, const std::string& mask, int threads, const char* backward = nullptr,
-            const char* refine = nullptr, const char* fallback = nullptr) {
+            const char* refine = nullptr, const char* fallback = nullptr, int stability_resamples = -1) {
   PosePipelineInput in;
   in.image0 = p.image0;
   in.image1 = p.image1;
@@ -150,6 +150,7 @@ Run RunOurs(const Pair& p, const std::string& mask, int threads, const char* bac
   if (backward) o.backward_matcher = backward;
   if (refine) o.refine_matches = refine;
   if (fallback) o.sparse_fallback = fallback;
+  if (stability_resamples >= 0) o.estimator.stability.resamples = stability_resamples;
   const double c0 = CpuMs();
   const PoseResult res = RunPosePipeline(in, o).result;
   Run r;
@@ -193,6 +194,8 @@ std::function<Run(const Pair&)> Method(const std::string& name) {
   if (name == "ours-bwd-fast") return [](const Pair& p) { return RunOurs(p, "", 0, "dis-fast"); };
   if (name == "ours-bwd-ultrafast") return [](const Pair& p) { return RunOurs(p, "", 0, "dis-ultrafast"); };
   if (name == "ours-no-fallback") return [](const Pair& p) { return RunOurs(p, "", 0, nullptr, nullptr, "none"); };
+  if (name == "ours-no-stability")
+    return [](const Pair& p) { return RunOurs(p, "", 0, nullptr, nullptr, nullptr, 0); };
   if (name == "ours-no-lk") return [](const Pair& p) { return RunOurs(p, "", 0, nullptr, "none"); };
   if (name == "ours-threads1") return [](const Pair& p) { return RunOurs(p, "", 1); };
   if (name == "ours-serial") return [](const Pair& p) { return RunSchedule(p, MatchSchedule::kSerial); };

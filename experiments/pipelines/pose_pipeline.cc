@@ -238,7 +238,9 @@ PoseResult RunOursOnPair(const PosePipelineOptions& options, const WorkingPair& 
   (*method)["parameters"] = parameters;
   std::vector<int> kept;
   const Correspondences with_rays = MatchesWithRays(w.camera0, w.camera1, m.matches, &kept);
-  PoseResult result = EstimateRelativePose(w.camera0, w.camera1, with_rays, options.estimator);
+  RelativePoseOptions estimator = options.estimator;
+  estimator.stability.threads = threads;  // the matching stage is done: its budget is free
+  PoseResult result = EstimateRelativePose(w.camera0, w.camera1, with_rays, estimator);
   RefinePoseOnDenseMatches(w.camera0, w.camera1, m.dense_matches, &result);
   for (const auto& [k, v] : m.counts) result.counts[k] = v;
   if (kept.size() != m.matches.size()) result.counts["matches_without_ray"] = double(m.matches.size() - kept.size());

@@ -40,7 +40,14 @@ struct PosePipelineOptions {
   double fallback_below = 0.25;
   std::string dense_refine = "none";  // "none" | a mask (e.g. grid+fb): polish the pose on its matches
   int threads = 0;               // thread budget (OpenCV's pool + the matching stage); 0 = as set (the cores)
-  RelativePoseOptions estimator;
+  // The estimator with the stability check on (10 subsamples of 80 %): a pose the matches do
+  // not determine is reported degenerate (ScanNet, pairs far apart; docs/results.md). It costs
+  // 10 more estimates, small beside the flow.
+  RelativePoseOptions estimator = [] {
+    RelativePoseOptions o;
+    o.stability.resamples = 10;
+    return o;
+  }();
 
   // matcher, mask, baseline, max_size and every estimator option (RelativePoseOptions).
   static const OptionTable<PosePipelineOptions>& Table();

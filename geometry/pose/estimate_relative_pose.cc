@@ -9,6 +9,7 @@
 #include "geometry/metrics/pose_metrics.h"
 #include "geometry/pose/homography_decomposition.h"
 #include "geometry/pose/pose_from_essential.h"
+#include "geometry/pose/pose_stability.h"
 #include "geometry/robust/lo_ransac.h"
 #include "geometry/solvers/essential_matrix.h"
 #include "geometry/solvers/essential_solver.h"
@@ -93,6 +94,9 @@ struct Estimate {
   Eigen::Matrix3d E;
   std::vector<int> inliers;
   RelativePose pose;
+  // Poses the matches cannot tell from `pose` by construction: a planar scene's homography
+  // decompositions (the five-point solver returns either of its two-fold solutions).
+  std::vector<RelativePose> twins;
 };
 
 // A degenerate or failed result with no translation direction.
@@ -177,8 +181,40 @@ bool DegeneracyStage(const RelativePoseOptions& options, Estimate* est, PoseResu
   }
   if (report.planar) {
     ResolvePlanarAmbiguity(est->m, report.homography, options, &est->pose, &est->E, &est->inliers, result);
+    est->twins = DecomposeHomography(report.homography, est->m, est->inliers);
   }
   return true;
+}
+
+// The pose estimated again on random subsamples of the matches: a pose whose spread exceeds
+// max_spread_deg is not determined by the matches, however many inliers it has.
+bool StabilityStage(const RelativePoseOptions& options, const Estimate& est, const std::vector<double>& confidence,
+                    PoseResult* result) {
+  const StabilityOptions& so = options.stability;
+  if (so.resamples <= 0) return true;
+  const Stopwatch watch;
+  std::vector<RelativePose> equivalent = est.twins;
+  equivalent.push_back(result->cam1_from_cam0);
+  // Each subsample has the full set's inlier ratio in expectation: the iterations uniform
+  // sampling needs at that ratio (or twice the estimate's, if more) bound a subsample that
+  // finds no consensus, which would otherwise run to max_iterations.
+  RansacOptions ransac = options.ransac;
+  const double ratio = static_cast<double>(result->num_inliers) / std::max(result->num_matches, 1);
+  ransac.max_iterations = std::max(
+      RequiredIterations(ratio, ransac.confidence, 5, ransac.min_iterations, ransac.max_iterations),
+      std::min(ransac.max_iterations, 2 * result->ransac_iterations));
+  const double spread = PoseSpreadDeg(est.m, confidence, equivalent, ransac, options.refine,
+                                      EssentialSolvers().Get(options.solver, "solver"), so.resamples, so.threads);
+  result->timings_ms["stability"] = watch.ElapsedMs();
+  result->counts["pose_spread_deg"] = spread;
+  if (spread <= so.max_spread_deg) return true;
+  std::ostringstream msg;
+  msg.precision(3);
+  msg << "unstable pose: its spread over subsamples of the matches is " << spread
+      << " deg (> max_pose_spread_deg " << so.max_spread_deg << ")";
+  const std::string before = result->detail;
+  Stop(*result, PoseStatus::kDegenerate, msg.str() + (before.empty() ? "" : "; " + before));
+  return false;
 }
 
 }  // namespace
@@ -225,6 +261,7 @@ PoseResult EstimateRelativePose(const Camera& cam0, const Camera& cam1,
                 "cheirality: only " + std::to_string(static_cast<int>(in_front)) + " of " +
                     std::to_string(result.num_inliers) + " inliers in front of both cameras");
   }
+  if (!StabilityStage(options, est, matches.confidence, &result)) return result;
   result.status = PoseStatus::kOk;
   return result;
 }

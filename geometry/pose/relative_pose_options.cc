@@ -17,7 +17,8 @@ const OptionTable<RelativePoseOptions>& RelativePoseOptions::Table() {
                             : "unknown solver '" + name + "' (known: " + EssentialSolvers().Known() + ")";
                })
           .Include(&O::refine, RefineOptions::Table())
-          .Include(&O::degeneracy, DegeneracyOptions::Table());
+          .Include(&O::degeneracy, DegeneracyOptions::Table())
+          .Include(&O::stability, StabilityOptions::Table());
   return table;
 }
 

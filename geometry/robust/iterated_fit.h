@@ -17,14 +17,16 @@ struct FitSupport {
 
 // `threshold_px`: inlier threshold on the estimator's residual. The first fit sees Model{}
 // as its current model (estimators whose Refit weights by the model should not be used).
+// `start`: the data of the first fit (default: all of idx).
 template <class Estimator>
 FitSupport<typename Estimator::Model> IteratedFitSupport(const Estimator& est, const std::vector<int>& idx,
-                                                         double threshold_px, int rounds = 5) {
+                                                         double threshold_px, int rounds = 5,
+                                                         const std::vector<int>* start = nullptr) {
   using Model = typename Estimator::Model;
   FitSupport<Model> best;
   if (idx.empty()) return best;
   const double thr_sq = threshold_px * threshold_px;
-  std::vector<int> subset = idx;
+  std::vector<int> subset = start ? *start : idx;
   Model current{};
   for (int round = 0; round < rounds; ++round) {
     Model model;

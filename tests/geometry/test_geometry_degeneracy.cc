@@ -120,6 +120,22 @@ TEST(Degeneracy, PlanarSceneIsFlaggedButKept) {
   }
 }
 
+// 200 points on a plane, 30 % outliers: the few outliers among E's inliers used to pull the
+// least-squares homography off the plane (3 of these 40 scenes under 3 % support, their
+// pose then a coin flip between the plane's two solutions, which the stability check
+// reported as unstable). Every one is found planar, and passes the check: its subsamples are
+// compared with the nearest of the plane's two poses.
+TEST(Degeneracy, PlanarSceneFoundDespiteWrongInliers) {
+  RelativePoseOptions checked;
+  checked.stability.resamples = 10;
+  for (uint64_t seed = 490; seed < 530; ++seed) {
+    const SyntheticScene s = Scene(SceneType::kPlanar, seed, 200);
+    const PoseResult r = EstimateRelativePose(s.camera0, s.camera1, s.matches, checked);
+    EXPECT_EQ(r.status, PoseStatus::kOk) << "seed " << seed << ": " << r.detail;
+    EXPECT_GT(r.counts.at("homography_fraction"), 0.9) << "seed " << seed;
+  }
+}
+
 TEST(HomographyModels, DecompositionContainsTheTruePose) {
   for (uint64_t seed = 0; seed < 6; ++seed) {
     SyntheticSceneOptions o;
