@@ -4,13 +4,12 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "geometry/estimators/essential_estimator.h"
 #include "geometry/estimators/sampson_error.h"
 #include "geometry/metrics/pose_metrics.h"
+#include "geometry/pose/essential_fit.h"
 #include "geometry/pose/homography_decomposition.h"
 #include "geometry/pose/pose_from_essential.h"
 #include "geometry/pose/pose_stability.h"
-#include "geometry/robust/lo_ransac.h"
 #include "geometry/solvers/essential_matrix.h"
 #include "geometry/solvers/essential_solver.h"
 #include "geometry/util/timer.h"
@@ -107,56 +106,40 @@ PoseResult& Stop(PoseResult& result, PoseStatus status, const std::string& detai
   return result;
 }
 
+// Hands a fit on to the estimate.
+void Take(EssentialFit&& fit, Estimate* est) {
+  est->E = fit.E;
+  est->pose = fit.pose;
+  est->inliers = std::move(fit.inliers);
+}
+
 // RANSAC on the minimal solver, then the pose from E with cheirality. False: no E found.
 bool RansacStage(const Camera& cam0, const Camera& cam1, const Correspondences& matches,
                  const RelativePoseOptions& options, Estimate* est, PoseResult* result) {
   const Stopwatch watch;
-  const int n = static_cast<int>(matches.size());
   est->m = NormalizeMatches(cam0, cam1, matches.x0, matches.x1);
-  const NormalizedMatches& m = est->m;
-  opengv::bearingVectors_t f0(n), f1(n);
-  for (int i = 0; i < n; ++i) {
-    f0[i] = Eigen::Vector3d(m.x0[i].x(), m.x0[i].y(), 1.0).normalized();
-    f1[i] = Eigen::Vector3d(m.x1[i].x(), m.x1[i].y(), 1.0).normalized();
-  }
-  const RansacOptions& ro = options.ransac;
-  EssentialEstimator estimator(m, f0, f1, EssentialSolvers().Get(options.solver, "solver"));
-  const auto ransac = RunLoRansac(estimator, ro, matches.confidence, MsacScorer(ro.threshold_px));
-  result->ransac_iterations = ransac.iterations;
-  result->counts["local_optimizations"] = ransac.num_local_optimizations;
-  if (!ransac.success) {
-    result->timings_ms["ransac"] = watch.ElapsedMs();
-    return false;
-  }
-  est->E = ransac.model / ransac.model.norm();
-  est->inliers = IndicesBelow(est->E, m, ro.threshold_px);
-  est->pose = PoseFromEssential(est->E, m.x0, m.x1, est->inliers);
+  EssentialFit fit;
+  const bool found = RansacEssential(est->m, matches.confidence, options.ransac,
+                                     EssentialSolvers().Get(options.solver, "solver"), &fit);
+  result->ransac_iterations = fit.ransac_iterations;
+  result->counts["local_optimizations"] = fit.local_optimizations;
+  if (found) Take(std::move(fit), est);
   result->timings_ms["ransac"] = watch.ElapsedMs();
-  return true;
+  return found;
 }
 
 // Ceres refinement on a looser set than RANSAC's inliers, kept when it keeps the support.
 void RefineStage(const RelativePoseOptions& options, Estimate* est, PoseResult* result) {
   const Stopwatch watch;
-  const double thr = options.ransac.threshold_px;
   if (options.refine.enabled && static_cast<int>(est->inliers.size()) >= options.degeneracy.min_inliers) {
-    const std::vector<int> loose =
-        EvenSubset(IndicesBelow(est->E, est->m, options.refine.threshold_factor * thr), options.refine.max_matches);
-    RelativePose refined = est->pose;
-    RefineSummary summary;
-    const bool ok = RefineRelativePose(est->m, loose, options.refine, &refined, &summary);
-    result->counts["refine_iterations"] = summary.iterations;
-    result->counts["refine_matches"] = static_cast<double>(loose.size());
-    if (ok) {
-      const Eigen::Matrix3d E_ref = Skew(refined.t) * refined.R;
-      std::vector<int> inliers_ref = IndicesBelow(E_ref, est->m, thr);
-      // Guard against a refinement that drifted off (it should keep the support).
-      if (2 * inliers_ref.size() >= est->inliers.size()) {
-        est->pose = refined;
-        est->E = E_ref / E_ref.norm();
-        est->inliers.swap(inliers_ref);
-      }
-    }
+    EssentialFit fit;
+    fit.E = est->E;
+    fit.pose = est->pose;
+    fit.inliers = est->inliers;
+    RefineEssential(est->m, options.ransac.threshold_px, options.refine, &fit);
+    result->counts["refine_iterations"] = fit.refine.iterations;
+    result->counts["refine_matches"] = fit.refine_matches;
+    Take(std::move(fit), est);
   }
   result->timings_ms["refine"] = watch.ElapsedMs();
 }
@@ -203,8 +186,22 @@ bool StabilityStage(const RelativePoseOptions& options, const Estimate& est, con
   ransac.max_iterations = std::max(
       RequiredIterations(ratio, ransac.confidence, 5, ransac.min_iterations, ransac.max_iterations),
       std::min(ransac.max_iterations, 2 * result->ransac_iterations));
-  const double spread = PoseSpreadDeg(est.m, confidence, equivalent, ransac, options.refine,
-                                      EssentialSolvers().Get(options.solver, "solver"), so.resamples, so.threads);
+  const EssentialSolverEntry& solver = EssentialSolvers().Get(options.solver, "solver");
+  // Each subsample is estimated as the full set was: RANSAC, cheirality, refinement.
+  const auto estimate = [&](const NormalizedMatches& sub, const std::vector<double>& sub_confidence,
+                            uint64_t seed, RelativePose* pose) {
+    RansacOptions o = ransac;
+    o.seed = seed;
+    EssentialFit fit;
+    if (!RansacEssential(sub, sub_confidence, o, solver, &fit)) return false;
+    if (options.refine.enabled && static_cast<int>(fit.inliers.size()) >= options.degeneracy.min_inliers) {
+      RefineEssential(sub, o.threshold_px, options.refine, &fit);
+    }
+    *pose = fit.pose;
+    return true;
+  };
+  const double spread =
+      PoseSpreadDeg(est.m, confidence, equivalent, ransac.seed, so.resamples, so.threads, estimate);
   result->timings_ms["stability"] = watch.ElapsedMs();
   result->counts["pose_spread_deg"] = spread;
   if (spread <= so.max_spread_deg) return true;

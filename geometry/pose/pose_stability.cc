@@ -6,12 +6,7 @@
 #include <random>
 #include <thread>
 
-#include "geometry/estimators/essential_estimator.h"
-#include "geometry/estimators/sampson_error.h"
 #include "geometry/metrics/pose_metrics.h"
-#include "geometry/pose/pose_from_essential.h"
-#include "geometry/robust/lo_ransac.h"
-#include "geometry/util/even_subset.h"
 
 namespace twoview {
 
@@ -28,43 +23,12 @@ const OptionTable<StabilityOptions>& StabilityOptions::Table() {
   return table;
 }
 
-namespace {
-
-// The estimate of EstimateRelativePose on the matches `m` (RANSAC, cheirality, refinement),
-// without its degeneracy checks. False: RANSAC found no model.
-bool EstimateOnSubsample(const NormalizedMatches& m, const std::vector<double>& confidence,
-                         const RansacOptions& ransac, const RefineOptions& refine,
-                         const EssentialSolverEntry& solver, RelativePose* pose) {
-  const int n = static_cast<int>(m.size());
-  opengv::bearingVectors_t f0(n), f1(n);
-  for (int i = 0; i < n; ++i) {
-    f0[i] = Eigen::Vector3d(m.x0[i].x(), m.x0[i].y(), 1.0).normalized();
-    f1[i] = Eigen::Vector3d(m.x1[i].x(), m.x1[i].y(), 1.0).normalized();
-  }
-  EssentialEstimator estimator(m, f0, f1, solver);
-  const auto fit = RunLoRansac(estimator, ransac, confidence, MsacScorer(ransac.threshold_px));
-  if (!fit.success) return false;
-  const Eigen::Matrix3d E = fit.model / fit.model.norm();
-  *pose = PoseFromEssential(E, m.x0, m.x1, IndicesBelow(E, m, ransac.threshold_px));
-  if (refine.enabled) {
-    const std::vector<int> loose =
-        EvenSubset(IndicesBelow(E, m, refine.threshold_factor * ransac.threshold_px), refine.max_matches);
-    RelativePose refined = *pose;
-    if (RefineRelativePose(m, loose, refine, &refined)) *pose = refined;
-  }
-  return true;
-}
-
-}  // namespace
-
 double PoseSpreadDeg(const NormalizedMatches& m, const std::vector<double>& confidence,
-                     const std::vector<RelativePose>& poses,
-                     const RansacOptions& ransac, const RefineOptions& refine,
-                     const EssentialSolverEntry& solver, int resamples, int threads) {
+                     const std::vector<RelativePose>& poses, uint64_t seed, int resamples, int threads,
+                     const SubsampleEstimator& estimate) {
   const int n = static_cast<int>(m.size());
   if (resamples <= 0 || n == 0 || poses.empty()) return 0.0;
-  // The subsamples and their seeds follow from the estimate's seed: same seed, same spread.
-  std::mt19937_64 rng(ransac.seed ^ 0x9e3779b97f4a7c15ULL);
+  std::mt19937_64 rng(seed ^ 0x9e3779b97f4a7c15ULL);
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
   // Subsamples of 80 %: halves of a pose carried by 20 inliers hold 10, too few for RANSAC to
@@ -94,10 +58,8 @@ double PoseSpreadDeg(const NormalizedMatches& m, const std::vector<double>& conf
       sub.x1[i] = m.x1[picks[b][i]];
       if (with_confidence) sub_confidence[i] = confidence[picks[b][i]];
     }
-    RansacOptions o = ransac;
-    o.seed = seeds[b];
     RelativePose p;
-    if (!EstimateOnSubsample(sub, sub_confidence, o, refine, solver, &p)) return;
+    if (!estimate(sub, sub_confidence, seeds[b], &p)) return;
     double nearest = 180.0;
     for (const RelativePose& q : poses) {
       nearest = std::min(nearest, std::max(RotationErrorDeg(q.R, p.R), TranslationErrorDeg(q.t, p.t)));

@@ -8,13 +8,12 @@
 // estimate, from the same inliers, and is as tight for a confident wrong pose.
 #pragma once
 
+#include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "geometry/core/normalized_matches.h"
 #include "geometry/core/types.h"
-#include "geometry/refine/refine_relative_pose.h"
-#include "geometry/robust/ransac_options.h"
-#include "geometry/solvers/essential_solver.h"
 #include "geometry/util/options.h"
 
 namespace twoview {
@@ -31,16 +30,19 @@ struct StabilityOptions {
   static const OptionTable<StabilityOptions>& Table();
 };
 
+// Estimates the pose on a subsample of the matches (their confidences, empty or one per
+// match) with RANSAC seed `seed`; false when it finds none.
+using SubsampleEstimator =
+    std::function<bool(const NormalizedMatches&, const std::vector<double>&, uint64_t, RelativePose*)>;
+
 // The spread in degrees: twice the median over `resamples` random 80 % subsamples of the
-// matches of max(rotation angle, translation-direction angle) between the pose estimated on
-// the subsample (RANSAC with the same options and seeds derived from ransac.seed, pose by
-// cheirality, the same refinement) and the nearest of `poses` (the estimate, plus for a planar scene the
-// homography's decompositions, which the five-point solver cannot tell apart); a subsample
-// where RANSAC finds no model counts 180, and the spread is at most 180.
-// `confidence`: empty or the matches' confidences (PROSAC on the subsamples as on the full set).
+// matches of max(rotation angle, translation-direction angle) between the pose `estimate`
+// finds on the subsample and the nearest of `poses` (the estimate, plus for a planar scene
+// the homography's decompositions, which the five-point solver cannot tell apart); a
+// subsample where it finds none counts 180, and the spread is at most 180. The subsamples
+// and their seeds follow from `seed` alone, whatever the number of threads.
 double PoseSpreadDeg(const NormalizedMatches& m, const std::vector<double>& confidence,
-                     const std::vector<RelativePose>& poses,
-                     const RansacOptions& ransac, const RefineOptions& refine,
-                     const EssentialSolverEntry& solver, int resamples, int threads = 1);
+                     const std::vector<RelativePose>& poses, uint64_t seed, int resamples, int threads,
+                     const SubsampleEstimator& estimate);
 
 }  // namespace twoview

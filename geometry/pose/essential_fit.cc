@@ -1,0 +1,49 @@
+#include "geometry/pose/essential_fit.h"
+
+#include "geometry/estimators/essential_estimator.h"
+#include "geometry/estimators/sampson_error.h"
+#include "geometry/pose/pose_from_essential.h"
+#include "geometry/robust/lo_ransac.h"
+#include "geometry/solvers/essential_matrix.h"
+#include "geometry/util/even_subset.h"
+
+namespace twoview {
+
+bool RansacEssential(const NormalizedMatches& m, const std::vector<double>& confidence,
+                     const RansacOptions& ransac, const EssentialSolverEntry& solver, EssentialFit* fit) {
+  const int n = static_cast<int>(m.size());
+  opengv::bearingVectors_t f0(n), f1(n);
+  for (int i = 0; i < n; ++i) {
+    f0[i] = Eigen::Vector3d(m.x0[i].x(), m.x0[i].y(), 1.0).normalized();
+    f1[i] = Eigen::Vector3d(m.x1[i].x(), m.x1[i].y(), 1.0).normalized();
+  }
+  EssentialEstimator estimator(m, f0, f1, solver);
+  const auto result = RunLoRansac(estimator, ransac, confidence, MsacScorer(ransac.threshold_px));
+  fit->ransac_iterations = result.iterations;
+  fit->local_optimizations = result.num_local_optimizations;
+  if (!result.success) return false;
+  fit->E = result.model / result.model.norm();
+  fit->inliers = IndicesBelow(fit->E, m, ransac.threshold_px);
+  fit->pose = PoseFromEssential(fit->E, m.x0, m.x1, fit->inliers);
+  return true;
+}
+
+void RefineEssential(const NormalizedMatches& m, double threshold_px, const RefineOptions& refine,
+                     EssentialFit* fit) {
+  const std::vector<int> loose =
+      EvenSubset(IndicesBelow(fit->E, m, refine.threshold_factor * threshold_px), refine.max_matches);
+  RelativePose refined = fit->pose;
+  fit->refine = RefineSummary();
+  fit->refine_matches = static_cast<int>(loose.size());
+  if (!RefineRelativePose(m, loose, refine, &refined, &fit->refine)) return;
+  const Eigen::Matrix3d E_ref = Skew(refined.t) * refined.R;
+  std::vector<int> inliers_ref = IndicesBelow(E_ref, m, threshold_px);
+  // Guard against a refinement that drifted off (it should keep the support).
+  if (2 * inliers_ref.size() >= fit->inliers.size()) {
+    fit->pose = refined;
+    fit->E = E_ref / E_ref.norm();
+    fit->inliers.swap(inliers_ref);
+  }
+}
+
+}  // namespace twoview

@@ -1,0 +1,38 @@
+// The core of a relative-pose estimate on normalized matches: RANSAC over a minimal
+// essential-matrix solver, the pose from E by cheirality, and Ceres refinement on a looser set
+// of matches. EstimateRelativePose runs it on all matches, the stability check on subsamples.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "geometry/core/normalized_matches.h"
+#include "geometry/core/types.h"
+#include "geometry/refine/refine_relative_pose.h"
+#include "geometry/robust/ransac_options.h"
+#include "geometry/solvers/essential_solver.h"
+
+namespace twoview {
+
+struct EssentialFit {
+  Eigen::Matrix3d E = Eigen::Matrix3d::Zero();  // unit Frobenius norm
+  RelativePose pose;
+  std::vector<int> inliers;  // below the RANSAC threshold
+  int ransac_iterations = 0;
+  int local_optimizations = 0;
+  RefineSummary refine;      // of the last RefineEssential
+  int refine_matches = 0;
+};
+
+// RANSAC on the minimal solver, then the pose from E with cheirality. `confidence`: empty or
+// one value per match (PROSAC). False: no E found.
+bool RansacEssential(const NormalizedMatches& m, const std::vector<double>& confidence,
+                     const RansacOptions& ransac, const EssentialSolverEntry& solver, EssentialFit* fit);
+
+// Ceres refinement on the matches within refine.threshold_factor * threshold_px of E (a
+// looser set than RANSAC's inliers), kept when it keeps at least half the support.
+void RefineEssential(const NormalizedMatches& m, double threshold_px, const RefineOptions& refine,
+                     EssentialFit* fit);
+
+}  // namespace twoview
