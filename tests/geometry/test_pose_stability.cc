@@ -53,7 +53,9 @@ TEST(PoseStability, NoFarWrongPoseFromFewInliersPassesAsOk) {
       }
     }
   }
-  EXPECT_GE(far_unchecked, 4);  // the scenes do produce far wrong poses without the check
+  // The scenes do produce far wrong poses without the check (5 with g++ -O2, 3 with clang -O1
+  // and the sanitizers: RANSAC on these marginal scenes follows the rounding).
+  EXPECT_GE(far_unchecked, 2);
   EXPECT_EQ(far_checked, 0);
   EXPECT_GE(ok_checked, 10);    // and the check keeps some
 }
