@@ -21,7 +21,7 @@ class RotationEstimator {
   size_t size() const { return m_.size(); }
   int SampleSize() const { return 2; }
   void MinimalSolve(const std::vector<int>& sample, std::vector<Model>* models) const {
-    const Model R = FitRotationOnly(m_, sample);
+    const Model R = FitRotationTwoPoint(m_, sample);
     if (R.allFinite()) models->push_back(R);
   }
   double ErrorSq(const Model& R, size_t i) const { return TransferErrorSqPx(R, m_, i); }
@@ -35,10 +35,10 @@ class RotationEstimator {
   const NormalizedMatches& m_;
 };
 
-// The rotation that explains most of the indexed matches (IteratedFitSupport).
+// The rotation that explains most of the indexed matches (SampledFitSupport).
 inline FitSupport<Eigen::Matrix3d> RotationOnlySupport(const NormalizedMatches& m, const std::vector<int>& idx,
                                                        double threshold_px) {
-  return IteratedFitSupport(RotationEstimator(m), idx, threshold_px);
+  return SampledFitSupport(RotationEstimator(m), idx, threshold_px);
 }
 
 }  // namespace twoview

@@ -11,7 +11,13 @@
 namespace twoview {
 
 // Rotation with f1 ~ R f0 over the indexed matches (OpenGV's rotationOnly, Arun's method on
-// bearing vectors); >= 2 matches.
+// bearing vectors); >= 3 matches, two go to FitRotationTwoPoint. OpenGV's Arun centres the
+// bearings first, which leaves two matches a rank-1 problem: its answer was up to 177 deg off
+// on noisy two-point samples.
 Eigen::Matrix3d FitRotationOnly(const NormalizedMatches& m, const std::vector<int>& idx);
+
+// The minimal solver: the rotation of the first two indexed matches (OpenGV's
+// twopt_rotationOnly); NaN with fewer than two.
+Eigen::Matrix3d FitRotationTwoPoint(const NormalizedMatches& m, const std::vector<int>& idx);
 
 }  // namespace twoview

@@ -11,6 +11,7 @@
 #include "geometry/pose/pose_from_essential.h"
 #include "geometry/metrics/pose_metrics.h"
 #include "geometry/synthetic/synthetic_scene.h"
+#include "geometry/solvers/rotation_only.h"
 
 namespace twoview {
 namespace {
@@ -181,6 +182,34 @@ TEST(Degeneracy, GeneralScenesAreNotFlagged) {
   }
 }
 
+// Matches of two rotations (a camera turning while 40 % of the view moves with another
+// object): the least-squares start fits neither, the sampled starts find the dominant one.
+TEST(HomographyModels, RotationFoundBesideASecondMotion) {
+  int least_squares_missed = 0;
+  for (uint64_t seed = 0; seed < 20; ++seed) {
+    SyntheticSceneOptions o;
+    o.type = SceneType::kRotation;
+    o.outlier_ratio = 0;
+    o.num_points = 120;
+    o.seed = 2 * seed;
+    const SyntheticScene a = MakeSyntheticScene(o);
+    o.num_points = 80;
+    o.seed = 2 * seed + 1;
+    const SyntheticScene b = MakeSyntheticScene(o);
+    Correspondences c = a.matches;
+    c.x0.insert(c.x0.end(), b.matches.x0.begin(), b.matches.x0.end());
+    c.x1.insert(c.x1.end(), b.matches.x1.begin(), b.matches.x1.end());
+    const NormalizedMatches m = NormalizeMatches(a.camera0, a.camera1, c.x0, c.x1);
+    std::vector<int> idx(200);
+    for (int i = 0; i < 200; ++i) idx[i] = i;
+    least_squares_missed += IteratedFitSupport(RotationEstimator(m), idx, 2.0).num_inliers < 100;
+    const auto sup = RotationOnlySupport(m, idx, 2.0);
+    EXPECT_GE(sup.num_inliers, 115) << "seed " << seed;
+    EXPECT_LT(RotationErrorDeg(a.gt_cam1_from_cam0.R, sup.model), 0.2) << "seed " << seed;
+  }
+  EXPECT_GE(least_squares_missed, 5);  // the case the sampled starts are for
+}
+
 TEST(HomographyModels, FitExactModels) {
   // Rotation scene, noise free: the rotation-only model and the homography K R K^-1 fit.
   SyntheticSceneOptions o;
@@ -194,6 +223,8 @@ TEST(HomographyModels, FitExactModels) {
   for (int i = 0; i < 100; ++i) idx[i] = i;
   const Eigen::Matrix3d R = FitRotationOnly(m, idx);
   EXPECT_LT(RotationErrorDeg(s.gt_cam1_from_cam0.R, R), 1e-6);
+  EXPECT_LT(RotationErrorDeg(s.gt_cam1_from_cam0.R, FitRotationTwoPoint(m, {3, 7})), 1e-6);
+  EXPECT_LT(RotationErrorDeg(s.gt_cam1_from_cam0.R, FitRotationOnly(m, {3, 7})), 1e-6);
   Eigen::Matrix3d H;
   ASSERT_TRUE(FitHomography(m, idx, &H));
   for (int i = 0; i < 100; ++i) EXPECT_LT(TransferErrorSqPx(H, m, i), 1e-12);
