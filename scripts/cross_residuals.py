@@ -16,6 +16,12 @@ Sets: those of scripts/pose_pairs.py (data root $TWOVIEW_DATA or ../shared/data)
 `middlebury` (the stereo pairs of scripts/measure_depth.py: f = width, the exact pose R = I,
 t along x as the ground truth) and `sample`, the pair shipped in data/sample/tum_fr3. Prints one table per set; --json FILE
 writes the numbers.
+
+--components: which part of the estimate's difference from the ground truth the images ask
+for. Per pair and inlier set, the pose R = R_gt Exp(w), t free, is fitted to the inliers
+(robust Sampson, scipy) with w free, with each of its components (camera-0 axes x, y, z) held
+at 0, and with w = 0; printed are the median Sampson errors and the free fit's w. A component
+whose removal leaves the error unchanged is one the images do not constrain.
 """
 import argparse
 import json
@@ -106,12 +112,54 @@ def run_method(binary, pair, args, folder):
                 inliers=m[m[:, 4] > 0, :4])
 
 
+def components(K0, K1, R_gt, t_start, m):
+    """Median Sampson error (px) of m under the best pose R_gt Exp(w), t, for w free, each of
+    its components held at 0, and w = 0; and the free fit's w in degrees."""
+    from scipy.optimize import least_squares
+    from scipy.spatial.transform import Rotation
+    t0 = np.asarray(t_start, float) / np.linalg.norm(t_start)
+    e1 = np.cross(t0, [1.0, 0, 0] if abs(t0[0]) < 0.9 else [0, 1.0, 0])
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(t0, e1)
+
+    def pose(p, free):
+        w = np.zeros(3)
+        w[free] = p[:len(free)]
+        a, b = p[len(free):]
+        return R_gt @ Rotation.from_rotvec(w).as_matrix(), t0 + a * e1 + b * e2
+
+    out = {}
+    for name, free in (("free", [0, 1, 2]), ("x held", [1, 2]), ("y held", [0, 2]), ("z held", [0, 1]),
+                       ("gt rotation", [])):
+        def residuals(p, free=free):
+            return sampson(fundamental(K0, K1, *pose(p, free)), m)
+        fit = least_squares(residuals, np.zeros(len(free) + 2), loss="cauchy", f_scale=0.5)
+        out[name] = float(np.median(residuals(fit.x)))
+        if name == "free":
+            out["w_deg"] = [float(v) for v in np.degrees(fit.x[:3])]
+    return out
+
+
+def print_components(set_name, rows):
+    names = ["free", "x held", "y held", "z held", "gt rotation"]
+    print("\n%s: median Sampson error (px) of the best pose R_gt Exp(w), t with w free or a "
+          "component of w held at 0\n" % set_name)
+    print("| pair | inliers of | " + " | ".join(names) + " | free w (deg, x y z) |")
+    print("|---|---|" + "---:|" * len(names) + "---|")
+    for r in rows:
+        c = r["components"]
+        print("| %s | %s | %s | %s |" % (r["pair"], r["matches"], " | ".join("%.3f" % c[n] for n in names),
+                                         " ".join("%+.3f" % v for v in c["w_deg"])))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--sets", default="tum,strecha")
     ap.add_argument("--methods", default="default=;sift matching=--matcher sift")
     ap.add_argument("--twoview", default=os.environ.get("TWOVIEW_BINARY") or os.path.join(ROOT, "build", "bin", "twoview"))
     ap.add_argument("--json", help="write the numbers here")
+    ap.add_argument("--components", action="store_true",
+                    help="also fit the pose with each rotation component held at the ground truth's")
     a = ap.parse_args()
     if not os.access(a.twoview, os.X_OK):
         sys.exit("cross_residuals: no twoview program at %s (build it, or pass --twoview)" % a.twoview)
@@ -137,6 +185,8 @@ def main():
                 for source, m in inliers.items():
                     rows.append(dict(pair=pair["id"], matches=source, n=len(m),
                                      median_px={p: float(np.median(sampson(F, m))) for p, F in poses.items()}))
+                    if a.components:
+                        rows[-1]["components"] = components(K0, K1, pair["R"], pair["t"], m)
                 print("%s %s: %s" % (set_name, pair["id"], ", ".join(
                     "%s %d inliers" % (s, len(m)) for s, m in inliers.items()) or "no pose"), file=sys.stderr)
             report[set_name] = rows
@@ -155,6 +205,8 @@ def main():
                 other = [r["median_px"][p] for r in rows if r["matches"] != p and p in r["median_px"]]
                 print("| %s | %s | %s |" % (p, "%.2f" % np.median(own) if own else "-",
                                             "%.2f" % np.median(other) if other else "-"))
+            if a.components:
+                print_components(set_name, rows)
     if a.json:
         with open(a.json, "w") as f:
             json.dump(report, f, indent=1)
