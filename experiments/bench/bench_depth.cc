@@ -1,4 +1,4 @@
-// Plane sweep speed at 640x480 with L = 64 next to OpenCV's StereoSGBM on the same rectified
+// Plane sweep speed at 640x480 with L = 64 (and 128) next to OpenCV's StereoSGBM on the same rectified
 // Middlebury pair (teddy, resized), printed as a ratio; and the 1242x375, L = 128 case whose
 // peak memory is measured with `/usr/bin/time -v bench_depth --benchmark_filter=Kitti`.
 // The plane sweep's arguments: 2 = the default (second sweep of image 1 for the left-right
@@ -63,9 +63,9 @@ twoview::DepthInput RectifiedInput(const Pair& p, double max_disparity, int L) {
 
 constexpr double kMaxDisparity640 = 80;  // teddy's 52.75 px at 450 wide, scaled to 640
 
-void BM_PlaneSweep_640x480_L64(benchmark::State& state) {
+void SweepAt640x480(benchmark::State& state, int L) {
   const Pair p = LoadTeddy(cv::Size(640, 480));
-  const twoview::DepthInput in = RectifiedInput(p, kMaxDisparity640, 64);
+  const twoview::DepthInput in = RectifiedInput(p, kMaxDisparity640, L);
   twoview::PlaneSweepOptions options;
   options.left_right_check = state.range(0) != 0;
   options.lr_second_sweep = state.range(0) == 2;
@@ -75,6 +75,11 @@ void BM_PlaneSweep_640x480_L64(benchmark::State& state) {
     for (const auto& [stage, ms] : m.timings_ms) state.counters[stage + "_ms"] = ms;
   }
 }
+
+void BM_PlaneSweep_640x480_L64(benchmark::State& state) { SweepAt640x480(state, 64); }
+
+// `--num-hypotheses 128`, the finer sampling measured in docs/depth.md.
+void BM_PlaneSweep_640x480_L128(benchmark::State& state) { SweepAt640x480(state, 128); }
 
 void BM_StereoSGBM_640x480_D80(benchmark::State& state) {
   const Pair p = LoadTeddy(cv::Size(640, 480));
@@ -102,6 +107,7 @@ void BM_PlaneSweep_Kitti_1242x375_L128(benchmark::State& state) {
 }
 
 BENCHMARK(BM_PlaneSweep_640x480_L64)->Arg(2)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_PlaneSweep_640x480_L128)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_StereoSGBM_640x480_D80)->Arg(cv::StereoSGBM::MODE_SGBM)->Arg(cv::StereoSGBM::MODE_HH)
     ->Arg(cv::StereoSGBM::MODE_SGBM_3WAY)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_PlaneSweep_Kitti_1242x375_L128)->Unit(benchmark::kMillisecond)->Iterations(2);
