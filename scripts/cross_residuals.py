@@ -137,6 +137,9 @@ def components(K0, K1, R_gt, t_start, m):
         out[name] = float(np.median(residuals(fit.x)))
         if name == "free":
             out["w_deg"] = [float(v) for v in np.degrees(fit.x[:3])]
+        if name in ("free", "gt rotation"):  # angle of the fitted t to the ground truth's
+            t = pose(fit.x, free)[1]
+            out[name + " t_deg"] = float(np.degrees(np.arccos(np.clip(abs(t @ t0) / np.linalg.norm(t), -1, 1))))
     return out
 
 
@@ -144,12 +147,13 @@ def print_components(set_name, rows):
     names = ["free", "x held", "y held", "z held", "gt rotation"]
     print("\n%s: median Sampson error (px) of the best pose R_gt Exp(w), t with w free or a "
           "component of w held at 0\n" % set_name)
-    print("| pair | inliers of | " + " | ".join(names) + " | free w (deg, x y z) |")
-    print("|---|---|" + "---:|" * len(names) + "---|")
+    print("| pair | inliers of | " + " | ".join(names) + " | free w (deg, x y z) | t to gt (deg): free, gt rotation |")
+    print("|---|---|" + "---:|" * len(names) + "---|---:|")
     for r in rows:
         c = r["components"]
-        print("| %s | %s | %s | %s |" % (r["pair"], r["matches"], " | ".join("%.3f" % c[n] for n in names),
-                                         " ".join("%+.3f" % v for v in c["w_deg"])))
+        print("| %s | %s | %s | %s | %.2f, %.2f |" % (
+            r["pair"], r["matches"], " | ".join("%.3f" % c[n] for n in names),
+            " ".join("%+.3f" % v for v in c["w_deg"]), c["free t_deg"], c["gt rotation t_deg"]))
 
 
 def main():
