@@ -51,6 +51,29 @@ def test_sampson_is_zero_under_the_true_pose_and_grows_with_a_wrong_one():
     assert np.median(cr.sampson(cr.fundamental(K, K, Ry @ R, t), m)) < 0.1
 
 
+def test_components_find_the_turn_the_matches_ask_for():
+    # A sideways pair whose camera also turns 0.3 deg about the vertical axis, scored against a
+    # "ground truth" of R = I: the free fit recovers the turn, holding that component costs
+    # error, holding the others does not, and t under the true rotation is the true t.
+    cr = load_script()
+    rng = np.random.default_rng(5)
+    K = np.array([[500.0, 0, 320], [0, 500, 240], [0, 0, 1]])
+    X0 = np.c_[rng.uniform(-3, 3, 400), rng.uniform(-2, 2, 400), rng.uniform(4, 12, 400)]
+    a = np.deg2rad(-0.3)
+    Ry = np.array([[np.cos(a), 0, np.sin(a)], [0, 1, 0], [-np.sin(a), 0, np.cos(a)]])
+    t = np.array([-1.0, 0.0, 0.0])
+    X1 = X0 @ Ry.T + t
+    x0, x1 = X0 @ K.T, X1 @ K.T
+    m = np.c_[x0[:, :2] / x0[:, 2:], x1[:, :2] / x1[:, 2:]] + rng.normal(0, 0.05, (400, 4))
+    c = cr.components(K, K, np.eye(3), t, m)
+    assert abs(c["w_deg"][1] + 0.3) < 0.05 and abs(c["w_deg"][0]) < 0.05 and abs(c["w_deg"][2]) < 0.05
+    assert c["y held"] > 1.5 * c["free"]
+    assert c["x held"] < 1.2 * c["free"] and c["z held"] < 1.2 * c["free"]
+    assert c["free t_deg"] < 0.5
+    # Under the true rotation the fitted t is the true one.
+    assert cr.components(K, K, Ry, t, m)["gt rotation t_deg"] < 0.2
+
+
 def test_runs_on_the_shipped_pair(tmp_path):
     out = tmp_path / "cross.json"
     env = dict(os.environ, TWOVIEW_BINARY=os.environ.get("TWOVIEW_BINARY", str(ROOT / "build" / "bin" / "twoview")))
