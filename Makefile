@@ -7,6 +7,8 @@
 #                        FUZZ_SECONDS (default 60); findings go to build-sanitize/artifacts/
 #   make install  build, then install into PREFIX (default /usr/local): libraries, headers,
 #                 the twoview program, CMake package (find_package(twoview)), twoview.pc
+#   make format          clang-format every C++ file in place (.clang-format); make format-check
+#                        fails on a file that it would change (.ci/run runs it)
 # Other targets: deps, build, bench, clean, train-confidence (docs/learned.md). TORCH=0 skips the optional libtorch packages.
 
 BUILD_DIR ?= build
@@ -35,7 +37,8 @@ SANITIZE_PACKAGES := clang libclang-rt-14-dev
 FUZZ_SECONDS ?= 60
 CCACHE_LAUNCHER := $$(command -v ccache >/dev/null && echo -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 
-.PHONY: all deps configure build demo test bench clean sanitize-deps test-sanitize fuzz train-confidence install
+.PHONY: all deps configure build demo test bench clean sanitize-deps test-sanitize fuzz train-confidence install \
+  format format-check
 
 all: build
 
@@ -93,6 +96,17 @@ bench: build
 train-confidence:
 	/usr/bin/python3 learned/confidence/train.py --work $(BUILD_DIR)/confidence \
 	  --output data/models/confidence_dis.pt --log data/models/confidence_dis.log
+
+# Every tracked C++ file, formatted by clang-format (Debian's clang-format 14).
+FORMAT_FILES = $$(git ls-files '*.cc' '*.h')
+
+format:
+	@bash scripts/install_deps.sh clang-format
+	clang-format -i $(FORMAT_FILES)
+
+format-check:
+	@bash scripts/install_deps.sh clang-format
+	clang-format --dry-run --Werror $(FORMAT_FILES)
 
 install: build
 	cmake --install $(BUILD_DIR) --prefix $(PREFIX)

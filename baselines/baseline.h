@@ -8,8 +8,8 @@
 #include <opencv2/core.hpp>
 
 #include "geometry/core/camera.h"
-#include "geometry/pose/relative_pose_options.h"
 #include "geometry/core/types.h"
+#include "geometry/pose/relative_pose_options.h"
 #include "geometry/util/registry.h"
 
 namespace twoview {
@@ -18,10 +18,10 @@ struct BaselineInput {
   std::string image0_path, image1_path;  // original files (COLMAP reads them itself)
   cv::Mat image0, image1;                // 8-bit, possibly downsampled (cameras match these)
   Camera camera0, camera1;               // intrinsics of image0 / image1 as given here
-  double scale = 1.0;                    // image0/1 = original * scale (for COLMAP on the originals)
-  std::string matcher = "dis";           // for baselines that run on our matches
+  double scale = 1.0;           // image0/1 = original * scale (for COLMAP on the originals)
+  std::string matcher = "dis";  // for baselines that run on our matches
   std::string mask = "sift";
-  RelativePoseOptions estimator;         // threshold_px, seed, ...
+  RelativePoseOptions estimator;  // threshold_px, seed, ...
 };
 
 // A registered baseline, one file that registers itself:

@@ -4,8 +4,8 @@
 #include <optional>
 
 #include "geometry/core/camera.h"
-#include "geometry/pose/estimate_relative_pose.h"
 #include "geometry/core/types.h"
+#include "geometry/pose/estimate_relative_pose.h"
 
 namespace twoview {
 
@@ -13,6 +13,7 @@ namespace twoview {
 // threshold. Returns the degenerate result to give back when there are too few matches to
 // estimate from, otherwise nullopt.
 std::optional<PoseResult> CheckEstimatorInput(const Camera& camera0, const Camera& camera1,
-                                              const Correspondences& matches, const RelativePoseOptions& options);
+                                              const Correspondences& matches,
+                                              const RelativePoseOptions& options);
 
 }  // namespace twoview

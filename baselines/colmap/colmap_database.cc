@@ -42,7 +42,7 @@ class Statement {
   Statement(sqlite3* db, const std::string& sql) : db_(db) {
     if (sqlite3_prepare_v2(db, sql.c_str(), -1, &stmt_, nullptr) != SQLITE_OK)
       throw std::invalid_argument("COLMAP database: cannot prepare '" + sql +
-                               "': " + sqlite3_errmsg(db));
+                                  "': " + sqlite3_errmsg(db));
   }
   ~Statement() { sqlite3_finalize(stmt_); }
   sqlite3_stmt* get() const { return stmt_; }
@@ -73,8 +73,8 @@ class Statement {
     // Counts come from the database: compare without multiplying (a product could wrap).
     if (expected_count > bytes / sizeof(T) || bytes != expected_count * sizeof(T))
       throw std::invalid_argument(std::string("COLMAP database: ") + what + " blob has " +
-                               std::to_string(bytes) + " bytes, expected " +
-                               std::to_string(expected_count * sizeof(T)));
+                                  std::to_string(bytes) + " bytes, expected " +
+                                  std::to_string(expected_count * sizeof(T)));
     std::vector<T> out(expected_count);
     if (bytes > 0) std::memcpy(out.data(), data, bytes);
     return out;
@@ -104,10 +104,11 @@ ColmapMatchList MatchBlob(const Statement& st, int rows_col, int cols_col, int d
   const int64_t rows = st.Int(rows_col), cols = st.Int(cols_col);
   if (rows == 0) return {};
   if (rows < 0 || rows > (int64_t{1} << 40))
-    throw std::invalid_argument(std::string("COLMAP database: ") + what + " has " + std::to_string(rows) + " rows");
+    throw std::invalid_argument(std::string("COLMAP database: ") + what + " has " +
+                                std::to_string(rows) + " rows");
   if (cols != 2)
     throw std::invalid_argument(std::string("COLMAP database: ") + what + " has " +
-                             std::to_string(cols) + " columns, expected 2");
+                                std::to_string(cols) + " columns, expected 2");
   const std::vector<uint32_t> v = st.Blob<uint32_t>(data_col, static_cast<size_t>(rows) * 2, what);
   ColmapMatchList out(static_cast<size_t>(rows));
   for (size_t i = 0; i < out.size(); ++i) out[i] = {v[2 * i], v[2 * i + 1]};
@@ -122,15 +123,24 @@ void SwapPairs(ColmapMatchList* m) {
 
 const char* ToString(ColmapTwoViewConfig c) {
   switch (c) {
-    case ColmapTwoViewConfig::kUndefined: return "undefined";
-    case ColmapTwoViewConfig::kDegenerate: return "degenerate";
-    case ColmapTwoViewConfig::kCalibrated: return "calibrated";
-    case ColmapTwoViewConfig::kUncalibrated: return "uncalibrated";
-    case ColmapTwoViewConfig::kPlanar: return "planar";
-    case ColmapTwoViewConfig::kPanoramic: return "panoramic";
-    case ColmapTwoViewConfig::kPlanarOrPanoramic: return "planar_or_panoramic";
-    case ColmapTwoViewConfig::kWatermark: return "watermark";
-    case ColmapTwoViewConfig::kMultiple: return "multiple";
+    case ColmapTwoViewConfig::kUndefined:
+      return "undefined";
+    case ColmapTwoViewConfig::kDegenerate:
+      return "degenerate";
+    case ColmapTwoViewConfig::kCalibrated:
+      return "calibrated";
+    case ColmapTwoViewConfig::kUncalibrated:
+      return "uncalibrated";
+    case ColmapTwoViewConfig::kPlanar:
+      return "planar";
+    case ColmapTwoViewConfig::kPanoramic:
+      return "panoramic";
+    case ColmapTwoViewConfig::kPlanarOrPanoramic:
+      return "planar_or_panoramic";
+    case ColmapTwoViewConfig::kWatermark:
+      return "watermark";
+    case ColmapTwoViewConfig::kMultiple:
+      return "multiple";
   }
   return "unknown";
 }
@@ -145,8 +155,8 @@ int64_t ColmapPairId(int64_t image_id1, int64_t image_id2) {
   // COLMAP's schema bounds image ids; a database that breaks the bound is malformed (and the
   // product below would overflow).
   if (image_id1 < 0 || image_id2 < 0 || image_id1 >= kMaxNumImages || image_id2 >= kMaxNumImages)
-    throw std::invalid_argument("COLMAP database: image id out of range (" + std::to_string(image_id1) + ", " +
-                                std::to_string(image_id2) + ")");
+    throw std::invalid_argument("COLMAP database: image id out of range (" +
+                                std::to_string(image_id1) + ", " + std::to_string(image_id2) + ")");
   if (image_id1 > image_id2) std::swap(image_id1, image_id2);
   return image_id1 * kMaxNumImages + image_id2;
 }
@@ -179,7 +189,8 @@ ColmapDatabase::ColmapDatabase(const std::string& path, bool create) : path_(pat
 ColmapDatabase::~ColmapDatabase() { sqlite3_close(db_); }
 
 std::vector<ColmapCamera> ColmapDatabase::ReadCameras() const {
-  Statement st(db_, "SELECT camera_id, model, width, height, params, prior_focal_length FROM cameras");
+  Statement st(db_,
+               "SELECT camera_id, model, width, height, params, prior_focal_length FROM cameras");
   std::vector<ColmapCamera> out;
   while (st.Step()) {
     ColmapCamera c;
@@ -223,11 +234,11 @@ Vec2List ColmapDatabase::ReadKeypoints(int64_t image_id) const {
   const int64_t rows = st.Int(0), cols = st.Int(1);
   if (rows == 0) return {};
   if (rows < 0 || rows > (int64_t{1} << 40))
-    throw std::invalid_argument("COLMAP database: keypoints of image " + std::to_string(image_id) + " have " +
-                                std::to_string(rows) + " rows");
+    throw std::invalid_argument("COLMAP database: keypoints of image " + std::to_string(image_id) +
+                                " have " + std::to_string(rows) + " rows");
   if (cols != 2 && cols != 4 && cols != 6)
     throw std::invalid_argument("COLMAP database: keypoints of image " + std::to_string(image_id) +
-                             " have " + std::to_string(cols) + " columns (2, 4 or 6 expected)");
+                                " have " + std::to_string(cols) + " columns (2, 4 or 6 expected)");
   const std::vector<float> v =
       st.Blob<float>(2, static_cast<size_t>(rows * cols), "keypoints.data");
   Vec2List out(static_cast<size_t>(rows));
@@ -246,9 +257,10 @@ ColmapMatchList ColmapDatabase::ReadMatches(int64_t image_a, int64_t image_b) co
 }
 
 std::optional<ColmapTwoViewGeometry> ColmapDatabase::ReadTwoViewGeometry(int64_t image_a,
-                                                                          int64_t image_b) const {
-  Statement st(db_, "SELECT rows, cols, data, config, F, E, H FROM two_view_geometries "
-                    "WHERE pair_id = ?");
+                                                                         int64_t image_b) const {
+  Statement st(db_,
+               "SELECT rows, cols, data, config, F, E, H FROM two_view_geometries "
+               "WHERE pair_id = ?");
   st.Bind(1, ColmapPairId(image_a, image_b));
   if (!st.Step()) return std::nullopt;
   ColmapTwoViewGeometry g;
@@ -269,8 +281,9 @@ std::optional<ColmapTwoViewGeometry> ColmapDatabase::ReadTwoViewGeometry(int64_t
 int64_t ColmapDatabase::WriteCamera(const Camera& camera, int width, int height) {
   // Any model: COLMAP's id and parameter list (principal point +0.5).
   const std::vector<double> params = camera.ColmapParams();
-  Statement st(db_, "INSERT INTO cameras(model, width, height, params, prior_focal_length) "
-                    "VALUES(?, ?, ?, ?, 1)");
+  Statement st(db_,
+               "INSERT INTO cameras(model, width, height, params, prior_focal_length) "
+               "VALUES(?, ?, ?, ?, 1)");
   st.Bind(1, static_cast<int64_t>(camera.model));
   st.Bind(2, int64_t{width});
   st.Bind(3, int64_t{height});
@@ -296,7 +309,8 @@ void ColmapDatabase::WriteKeypoints(int64_t image_id, const Vec2List& pixels) {
     row[2] = 1.0f;  // affine shape a11 a12 a21 a22 = identity
     row[5] = 1.0f;
   }
-  Statement st(db_, "INSERT OR REPLACE INTO keypoints(image_id, rows, cols, data) VALUES(?, ?, 6, ?)");
+  Statement st(db_,
+               "INSERT OR REPLACE INTO keypoints(image_id, rows, cols, data) VALUES(?, ?, 6, ?)");
   st.Bind(1, image_id);
   st.Bind(2, static_cast<int64_t>(pixels.size()));
   st.BindBlob(3, data.data(), data.size() * sizeof(float));

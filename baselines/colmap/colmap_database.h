@@ -26,8 +26,15 @@ constexpr int kColmapPinhole = 1;
 
 // TwoViewGeometry::ConfigurationType of COLMAP 3.8.
 enum class ColmapTwoViewConfig {
-  kUndefined = 0, kDegenerate = 1, kCalibrated = 2, kUncalibrated = 3, kPlanar = 4,
-  kPanoramic = 5, kPlanarOrPanoramic = 6, kWatermark = 7, kMultiple = 8
+  kUndefined = 0,
+  kDegenerate = 1,
+  kCalibrated = 2,
+  kUncalibrated = 3,
+  kPlanar = 4,
+  kPanoramic = 5,
+  kPlanarOrPanoramic = 6,
+  kWatermark = 7,
+  kMultiple = 8
 };
 const char* ToString(ColmapTwoViewConfig c);
 

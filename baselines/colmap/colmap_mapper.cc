@@ -20,9 +20,9 @@ namespace {
 // angle, no forward motion) would reject most two-view problems, since there is no other pair.
 // 0.5 deg matches the order of the translation-observability limit of our own estimator.
 const std::vector<std::string> kTwoViewMapperOptions = {
-    "--Mapper.ba_refine_focal_length", "0", "--Mapper.ba_refine_principal_point", "0",
-    "--Mapper.ba_refine_extra_params", "0", "--Mapper.multiple_models", "0",
-    "--Mapper.init_min_tri_angle", "0.5", "--Mapper.init_max_forward_motion", "1"};
+    "--Mapper.ba_refine_focal_length", "0",   "--Mapper.ba_refine_principal_point", "0",
+    "--Mapper.ba_refine_extra_params", "0",   "--Mapper.multiple_models",           "0",
+    "--Mapper.init_min_tri_angle",     "0.5", "--Mapper.init_max_forward_motion",   "1"};
 
 }  // namespace
 
@@ -59,8 +59,7 @@ std::map<std::string, ColmapModelImage> ReadColmapImagesTxt(const std::string& p
   return out;
 }
 
-RelativePose RelativePoseFromModel(const ColmapModelImage& image0,
-                                   const ColmapModelImage& image1) {
+RelativePose RelativePoseFromModel(const ColmapModelImage& image0, const ColmapModelImage& image1) {
   // X1 = R1 (R0^T (X0 - t0)) + t1.
   RelativePose pose;
   pose.R = image1.R_cam_from_world * image0.R_cam_from_world.transpose();
@@ -90,10 +89,10 @@ PoseResult RunColmapMapper(const BaselineInput& input) {
   fs::create_directories(sparse);
   fs::create_directories(text);
   Stopwatch t0;
-  std::vector<std::string> args = {"mapper", "--database_path", ws.database().string(),
-                                   "--image_path", ws.images().string(), "--output_path",
-                                   sparse.string(), "--random_seed",
-                                   ColmapSeedArg(input.estimator.ransac.seed)};
+  std::vector<std::string> args = {
+      "mapper",        "--database_path",    ws.database().string(),
+      "--image_path",  ws.images().string(), "--output_path",
+      sparse.string(), "--random_seed",      ColmapSeedArg(input.estimator.ransac.seed)};
   args.insert(args.end(), kTwoViewMapperOptions.begin(), kTwoViewMapperOptions.end());
   const int rc = ws.Run(args);
   timings["colmap_mapper"] = t0.ElapsedMs();
@@ -105,8 +104,8 @@ PoseResult RunColmapMapper(const BaselineInput& input) {
     return result;
   }
   t0.Restart();
-  ws.RunOrThrow({"model_converter", "--input_path", model.string(), "--output_path",
-                 text.string(), "--output_type", "TXT"});
+  ws.RunOrThrow({"model_converter", "--input_path", model.string(), "--output_path", text.string(),
+                 "--output_type", "TXT"});
   const auto images = ReadColmapImagesTxt((text / "images.txt").string());
   timings["colmap_model_converter"] = t0.ElapsedMs();
   result.timings_ms = timings;
@@ -123,7 +122,8 @@ PoseResult RunColmapMapper(const BaselineInput& input) {
   return result;
 }
 
-TWOVIEW_REGISTER(Baselines(), (BaselineEntry{"colmap-mapper", "COLMAP's incremental mapper on the two images",
-                                             RunColmapMapper}))
+TWOVIEW_REGISTER(Baselines(),
+                 (BaselineEntry{"colmap-mapper", "COLMAP's incremental mapper on the two images",
+                                RunColmapMapper}))
 
 }  // namespace twoview

@@ -13,11 +13,10 @@
 #include "geometry/util/timer.h"
 
 namespace twoview {
-namespace {
-}  // namespace
+namespace {}  // namespace
 
-PoseResult VerifyMatchesWithColmap(const Camera& camera0, const Camera& camera1,
-                                   int width0, int height0, int width1, int height1,
+PoseResult VerifyMatchesWithColmap(const Camera& camera0, const Camera& camera1, int width0,
+                                   int height0, int width1, int height1,
                                    const Correspondences& matches,
                                    const RelativePoseOptions& options) {
   if (auto too_few = CheckEstimatorInput(camera0, camera1, matches, options)) return *too_few;
@@ -48,12 +47,11 @@ PoseResult VerifyMatchesWithColmap(const Camera& camera0, const Camera& camera1,
   // The estimator comparison runs at our threshold (COLMAP's default max_error is 4 px).
   char threshold[32];
   std::snprintf(threshold, sizeof(threshold), "%.9g", options.ransac.threshold_px);
-  ws.RunOrThrow({"matches_importer", "--database_path", ws.database().string(),
-                 "--match_list_path", match_file.string(), "--match_type", "raw",
-                 "--SiftMatching.use_gpu", "0", "--SiftMatching.max_num_matches",
-                 std::to_string(std::max<size_t>(32768, matches.size())),
-                 "--SiftMatching.max_error", threshold, "--random_seed",
-                 ColmapSeedArg(options.ransac.seed)});
+  ws.RunOrThrow(
+      {"matches_importer", "--database_path", ws.database().string(), "--match_list_path",
+       match_file.string(), "--match_type", "raw", "--SiftMatching.use_gpu", "0",
+       "--SiftMatching.max_num_matches", std::to_string(std::max<size_t>(32768, matches.size())),
+       "--SiftMatching.max_error", threshold, "--random_seed", ColmapSeedArg(options.ransac.seed)});
   result.timings_ms["colmap_matches_importer"] = t0.ElapsedMs();
   t0.Restart();
   ColmapDatabase db(ws.database().string());
@@ -76,9 +74,9 @@ PoseResult RunColmapOnOurMatches(const BaselineInput& input) {
   FindColmapOrThrow("colmap-on-our-matches");  // fail before spending time on matching
   std::map<std::string, double> timings, counts;
   const Correspondences matches = ComputeOurMatches(input, &timings, &counts);
-  PoseResult result = VerifyMatchesWithColmap(
-      input.camera0, input.camera1, input.image0.cols, input.image0.rows, input.image1.cols,
-      input.image1.rows, matches, input.estimator);
+  PoseResult result =
+      VerifyMatchesWithColmap(input.camera0, input.camera1, input.image0.cols, input.image0.rows,
+                              input.image1.cols, input.image1.rows, matches, input.estimator);
   for (const auto& [k, v] : timings) result.timings_ms[k] = v;
   for (const auto& [k, v] : counts) result.counts[k] = v;
   return result;

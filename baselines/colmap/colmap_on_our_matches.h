@@ -13,8 +13,8 @@ namespace twoview {
 
 // Verifies given pixel matches with COLMAP; no images are needed, only the image sizes for
 // COLMAP's camera table. Degenerate when fewer than options.degeneracy.min_matches.
-PoseResult VerifyMatchesWithColmap(const Camera& camera0, const Camera& camera1,
-                                   int width0, int height0, int width1, int height1,
+PoseResult VerifyMatchesWithColmap(const Camera& camera0, const Camera& camera1, int width0,
+                                   int height0, int width1, int height1,
                                    const Correspondences& matches,
                                    const RelativePoseOptions& options);
 

@@ -81,8 +81,7 @@ int ColmapWorkspace::Run(const std::vector<std::string>& args) const {
   pid_t pid = 0;
   const int err = posix_spawn(&pid, colmap_.c_str(), &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
-  if (err != 0)
-    throw std::runtime_error("cannot start " + colmap_ + ": " + std::strerror(err));
+  if (err != 0) throw std::runtime_error("cannot start " + colmap_ + ": " + std::strerror(err));
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0) {
     if (errno != EINTR) throw std::runtime_error("waitpid failed for colmap");
@@ -94,8 +93,7 @@ void ColmapWorkspace::RunOrThrow(const std::vector<std::string>& args) const {
   const int rc = Run(args);
   if (rc != 0) {
     throw std::runtime_error("colmap " + (args.empty() ? std::string() : args[0]) +
-                             " failed (exit " + std::to_string(rc) + "); log tail:\n" +
-                             LogTail());
+                             " failed (exit " + std::to_string(rc) + "); log tail:\n" + LogTail());
   }
 }
 

@@ -47,9 +47,14 @@ void RunColmapSiftMatching(const ColmapWorkspace& ws, const BaselineInput& input
                            std::map<std::string, double>* timings_ms) {
   input.camera0.Validate("camera0 intrinsics");
   input.camera1.Validate("camera1 intrinsics");
-  const std::vector<std::string> common = {
-      "--database_path", ws.database().string(), "--image_path", ws.images().string(),
-      "--ImageReader.camera_model", "PINHOLE", "--SiftExtraction.use_gpu", "0"};
+  const std::vector<std::string> common = {"--database_path",
+                                           ws.database().string(),
+                                           "--image_path",
+                                           ws.images().string(),
+                                           "--ImageReader.camera_model",
+                                           "PINHOLE",
+                                           "--SiftExtraction.use_gpu",
+                                           "0"};
   Stopwatch t0;
   const bool same_size = input.image0.size() == input.image1.size();
   if (SameIntrinsics(input.camera0, input.camera1) && same_size) {
@@ -94,8 +99,8 @@ PoseResult PoseFromColmapTwoViewGeometry(const ColmapDatabase& db, const Camera&
   result.counts["inliers"] = geometry ? static_cast<double>(geometry->inlier_matches.size()) : 0;
   if (!geometry || geometry->inlier_matches.empty()) {
     result.status = PoseStatus::kDegenerate;
-    result.detail = "COLMAP verified no two-view geometry (" + std::to_string(raw.size()) +
-                    " raw matches)";
+    result.detail =
+        "COLMAP verified no two-view geometry (" + std::to_string(raw.size()) + " raw matches)";
     return result;
   }
   const ColmapTwoViewConfig config = geometry->config;
@@ -166,8 +171,10 @@ PoseResult RunColmapTwoView(const BaselineInput& input) {
   return result;
 }
 
-TWOVIEW_REGISTER(Baselines(), (BaselineEntry{"colmap-two-view",
-                                             "COLMAP: SIFT extraction, matching and two-view geometry (CLI + database)",
-                                             RunColmapTwoView}))
+TWOVIEW_REGISTER(Baselines(),
+                 (BaselineEntry{
+                     "colmap-two-view",
+                     "COLMAP: SIFT extraction, matching and two-view geometry (CLI + database)",
+                     RunColmapTwoView}))
 
 }  // namespace twoview

@@ -59,17 +59,20 @@ cv::UsacParams UsacParamsFor(OpenCvEssentialMethod method, const RansacOptions& 
 
 const char* ToString(OpenCvEssentialMethod m) {
   switch (m) {
-    case OpenCvEssentialMethod::kRansac: return "ransac";
-    case OpenCvEssentialMethod::kLmeds: return "lmeds";
-    case OpenCvEssentialMethod::kMagsac: return "magsac";
-    case OpenCvEssentialMethod::kAccurate: return "accurate";
+    case OpenCvEssentialMethod::kRansac:
+      return "ransac";
+    case OpenCvEssentialMethod::kLmeds:
+      return "lmeds";
+    case OpenCvEssentialMethod::kMagsac:
+      return "magsac";
+    case OpenCvEssentialMethod::kAccurate:
+      return "accurate";
   }
   return "unknown";
 }
 
 PoseResult EstimateRelativePoseOpenCv(const Camera& camera0, const Camera& camera1,
-                                      const Correspondences& matches,
-                                      OpenCvEssentialMethod method,
+                                      const Correspondences& matches, OpenCvEssentialMethod method,
                                       const RelativePoseOptions& options) {
   if (auto too_few = CheckEstimatorInput(camera0, camera1, matches, options)) return *too_few;
   PoseResult result;
@@ -85,16 +88,15 @@ PoseResult EstimateRelativePoseOpenCv(const Camera& camera0, const Camera& camer
   } else {
     const int flag = method == OpenCvEssentialMethod::kRansac ? cv::RANSAC : cv::LMEDS;
     if (SameIntrinsics(camera0, camera1)) {
-      E_cv = cv::findEssentialMat(PixelPoints(matches.x0), PixelPoints(matches.x1),
-                                  KMat(camera0), flag, kConfidence, options.ransac.threshold_px,
+      E_cv = cv::findEssentialMat(PixelPoints(matches.x0), PixelPoints(matches.x1), KMat(camera0),
+                                  flag, kConfidence, options.ransac.threshold_px,
                                   options.ransac.max_iterations, mask);
     } else {
       // One camera matrix only: normalize both views, threshold in normalized units.
       const double focal = 0.5 * (camera0.MeanFocal() + camera1.MeanFocal());
       E_cv = cv::findEssentialMat(NormalizedPoints(camera0, matches.x0),
-                                  NormalizedPoints(camera1, matches.x1),
-                                  cv::Mat::eye(3, 3, CV_64F), flag, kConfidence,
-                                  options.ransac.threshold_px / focal,
+                                  NormalizedPoints(camera1, matches.x1), cv::Mat::eye(3, 3, CV_64F),
+                                  flag, kConfidence, options.ransac.threshold_px / focal,
                                   options.ransac.max_iterations, mask);
     }
   }
@@ -102,8 +104,8 @@ PoseResult EstimateRelativePoseOpenCv(const Camera& camera0, const Camera& camer
 
   if (E_cv.rows < 3 || E_cv.cols != 3) {
     result.status = PoseStatus::kFailed;
-    result.detail = std::string("cv::findEssentialMat (") + ToString(method) +
-                    ") returned no essential matrix";
+    result.detail =
+        std::string("cv::findEssentialMat (") + ToString(method) + ") returned no essential matrix";
     return result;
   }
   // RANSAC/LMEDS may stack several solutions (3k x 3); the first is the best scoring one.
@@ -148,21 +150,26 @@ PoseResult RunOpenCvBaseline(const BaselineInput& input, OpenCvEssentialMethod m
   return result;
 }
 
-TWOVIEW_REGISTER(Baselines(), (BaselineEntry{"opencv-ransac", "cv::findEssentialMat RANSAC on our matches",
+TWOVIEW_REGISTER(Baselines(),
+                 (BaselineEntry{"opencv-ransac", "cv::findEssentialMat RANSAC on our matches",
+                                [](const BaselineInput& in) {
+                                  return RunOpenCvBaseline(in, OpenCvEssentialMethod::kRansac);
+                                }}))
+TWOVIEW_REGISTER(Baselines(),
+                 (BaselineEntry{"opencv-lmeds", "cv::findEssentialMat LMedS on our matches",
+                                [](const BaselineInput& in) {
+                                  return RunOpenCvBaseline(in, OpenCvEssentialMethod::kLmeds);
+                                }}))
+TWOVIEW_REGISTER(Baselines(),
+                 (BaselineEntry{"opencv-magsac", "cv::findEssentialMat USAC_MAGSAC on our matches",
+                                [](const BaselineInput& in) {
+                                  return RunOpenCvBaseline(in, OpenCvEssentialMethod::kMagsac);
+                                }}))
+TWOVIEW_REGISTER(Baselines(), (BaselineEntry{"opencv-accurate",
+                                             "cv::findEssentialMat USAC_ACCURATE on our matches",
                                              [](const BaselineInput& in) {
-                                               return RunOpenCvBaseline(in, OpenCvEssentialMethod::kRansac);
-                                             }}))
-TWOVIEW_REGISTER(Baselines(), (BaselineEntry{"opencv-lmeds", "cv::findEssentialMat LMedS on our matches",
-                                             [](const BaselineInput& in) {
-                                               return RunOpenCvBaseline(in, OpenCvEssentialMethod::kLmeds);
-                                             }}))
-TWOVIEW_REGISTER(Baselines(), (BaselineEntry{"opencv-magsac", "cv::findEssentialMat USAC_MAGSAC on our matches",
-                                             [](const BaselineInput& in) {
-                                               return RunOpenCvBaseline(in, OpenCvEssentialMethod::kMagsac);
-                                             }}))
-TWOVIEW_REGISTER(Baselines(), (BaselineEntry{"opencv-accurate", "cv::findEssentialMat USAC_ACCURATE on our matches",
-                                             [](const BaselineInput& in) {
-                                               return RunOpenCvBaseline(in, OpenCvEssentialMethod::kAccurate);
+                                               return RunOpenCvBaseline(
+                                                   in, OpenCvEssentialMethod::kAccurate);
                                              }}))
 
 }  // namespace twoview

@@ -17,8 +17,7 @@ const char* ToString(OpenCvEssentialMethod m);  // "ransac" | "lmeds" | "magsac"
 // ACCURATE; RANSAC and LMEDS use OpenCV's fixed internal seed); confidence is 0.999. Too few
 // matches or inliers (options.degeneracy) is a degenerate status.
 PoseResult EstimateRelativePoseOpenCv(const Camera& camera0, const Camera& camera1,
-                                      const Correspondences& matches,
-                                      OpenCvEssentialMethod method,
+                                      const Correspondences& matches, OpenCvEssentialMethod method,
                                       const RelativePoseOptions& options);
 
 // Our matches (input.matcher / input.mask) + EstimateRelativePoseOpenCv.

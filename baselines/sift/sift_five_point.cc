@@ -1,9 +1,8 @@
 #include "baselines/sift/sift_five_point.h"
 
-
-#include "learned/sparse/sparse_matcher.h"
 #include "geometry/pose/estimate_relative_pose.h"
 #include "geometry/util/timer.h"
+#include "learned/sparse/sparse_matcher.h"
 
 namespace twoview {
 
@@ -14,8 +13,7 @@ PoseResult RunSiftFivePoint(const BaselineInput& input, bool mutual) {
   std::map<std::string, double> counts;
   Stopwatch t0;
   const Correspondences matches = matcher->Match(input.image0, input.image1, &counts);
-  const double match_ms =
-      t0.ElapsedMs();
+  const double match_ms = t0.ElapsedMs();
   PoseResult result = EstimateRelativePose(input.camera0, input.camera1, matches, input.estimator);
   result.timings_ms["match"] = match_ms;
   for (const auto& [k, v] : counts) result.counts[k] = v;
@@ -26,8 +24,12 @@ PoseResult RunSiftFivePoint(const BaselineInput& input, bool mutual) {
 }
 
 TWOVIEW_REGISTER(Baselines(), (BaselineEntry{"sift-5pt", "SIFT matching + our five-point LO-RANSAC",
-                                             [](const BaselineInput& in) { return RunSiftFivePoint(in, false); }}))
-TWOVIEW_REGISTER(Baselines(), (BaselineEntry{"sift-mutual-5pt", "mutual SIFT matching + our five-point LO-RANSAC",
-                                             [](const BaselineInput& in) { return RunSiftFivePoint(in, true); }}))
+                                             [](const BaselineInput& in) {
+                                               return RunSiftFivePoint(in, false);
+                                             }}))
+TWOVIEW_REGISTER(Baselines(),
+                 (BaselineEntry{
+                     "sift-mutual-5pt", "mutual SIFT matching + our five-point LO-RANSAC",
+                     [](const BaselineInput& in) { return RunSiftFivePoint(in, true); }}))
 
 }  // namespace twoview

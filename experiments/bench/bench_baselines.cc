@@ -85,8 +85,8 @@ void BM_Dataset(benchmark::State& state, const std::string& dataset, const std::
       ms.push_back(r.timings_ms.at("total"));
       if (r.status != PoseStatus::kOk || !p.cam1_from_cam0) {
         if (g_verbose)
-          std::fprintf(stderr, "%s %s %s: %s %s\n", dataset.c_str(), method.c_str(),
-                       p.id.c_str(), ToString(r.status), r.detail.c_str());
+          std::fprintf(stderr, "%s %s %s: %s %s\n", dataset.c_str(), method.c_str(), p.id.c_str(),
+                       ToString(r.status), r.detail.c_str());
         ++row.failures;
         continue;
       }
@@ -141,7 +141,9 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&rest_argc, rest.data());
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
-  std::printf("\n| dataset | method | pairs | failures | median R err (deg) | median t err (deg) | median time / pair (s) |\n");
+  std::printf(
+      "\n| dataset | method | pairs | failures | median R err (deg) | median t err (deg) | median "
+      "time / pair (s) |\n");
   std::printf("|---|---|---|---|---|---|---|\n");
   for (const Row& r : g_rows)
     std::printf("| %s | %s | %d | %d | %.2f | %.2f | %.2f |\n", r.dataset.c_str(), r.method.c_str(),

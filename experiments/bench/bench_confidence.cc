@@ -50,8 +50,7 @@ Data& Get() {
     x.forward = x.dis->Compute(x.image0, x.image1);
     x.backward = x.dis->ComputeBackward(x.image0, x.image1);
     std::cerr << "image " << x.image0.cols << "x" << x.image0.rows << ", model "
-              << DefaultConfidenceModelPath() << ", OpenCV threads " << cv::getNumThreads()
-              << "\n";
+              << DefaultConfidenceModelPath() << ", OpenCV threads " << cv::getNumThreads() << "\n";
     return x;
   }();
   return d;
@@ -125,17 +124,23 @@ void BM_LearnedMaskAndSample(benchmark::State& state, const std::string& spec_te
 
 void Register() {
   benchmark::RegisterBenchmark("Flow/dis", BM_DisMedium)
-      ->Unit(benchmark::kMillisecond)->MinTime(1.0);
+      ->Unit(benchmark::kMillisecond)
+      ->MinTime(1.0);
   if (!HaveLearnedConfidence()) {
     std::cerr << "bench_confidence: built without libtorch; only the DIS anchor runs\n";
     return;
   }
   benchmark::RegisterBenchmark("PredictFlowConfidence", BM_PredictFlowConfidence)
-      ->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+      ->ArgName("threads")
+      ->Arg(1)
+      ->Arg(2)
+      ->Unit(benchmark::kMillisecond)
+      ->MinTime(1.0);
   for (const char* spec : {"learned:top=2000", "learned:tau=0.5", "grid+learned"}) {
     benchmark::RegisterBenchmark(("LearnedMaskAndSample/" + std::string(spec)).c_str(),
                                  BM_LearnedMaskAndSample, spec)
-        ->Unit(benchmark::kMillisecond)->MinTime(1.0);
+        ->Unit(benchmark::kMillisecond)
+        ->MinTime(1.0);
   }
 }
 

@@ -1,8 +1,8 @@
-// Plane sweep speed at 640x480 with L = 64 (and 128) next to OpenCV's StereoSGBM on the same rectified
-// Middlebury pair (teddy, resized), printed as a ratio; and the 1242x375, L = 128 case whose
-// peak memory is measured with `/usr/bin/time -v bench_depth --benchmark_filter=Kitti`.
-// The plane sweep's arguments: 2 = the default (second sweep of image 1 for the left-right
-// check), 1 = the check read from image 0's volume, 0 = no check (one sweep).
+// Plane sweep speed at 640x480 with L = 64 (and 128) next to OpenCV's StereoSGBM on the same
+// rectified Middlebury pair (teddy, resized), printed as a ratio; and the 1242x375, L = 128 case
+// whose peak memory is measured with `/usr/bin/time -v bench_depth --benchmark_filter=Kitti`. The
+// plane sweep's arguments: 2 = the default (second sweep of image 1 for the left-right check), 1 =
+// the check read from image 0's volume, 0 = no check (one sweep).
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -53,8 +53,8 @@ twoview::DepthInput RectifiedInput(const Pair& p, double max_disparity, int L) {
   twoview::DepthInput in;
   in.image0 = p.left, in.image1 = p.right;
   const double f = 1.2 * p.left.cols;
-  in.camera0 = in.camera1 =
-      twoview::Camera(f, f, (p.left.cols - 1) / 2.0, (p.left.rows - 1) / 2.0, p.left.cols, p.left.rows);
+  in.camera0 = in.camera1 = twoview::Camera(f, f, (p.left.cols - 1) / 2.0, (p.left.rows - 1) / 2.0,
+                                            p.left.cols, p.left.rows);
   in.cam1_from_cam0.t = Eigen::Vector3d(-1, 0, 0);
   in.min_depth = f / max_disparity;
   in.num_hypotheses = L;
@@ -87,8 +87,8 @@ void BM_StereoSGBM_640x480_D80(benchmark::State& state) {
   cv::cvtColor(p.left, l, cv::COLOR_BGR2GRAY);
   cv::cvtColor(p.right, r, cv::COLOR_BGR2GRAY);
   const int block = 5;
-  auto sgbm = cv::StereoSGBM::create(0, static_cast<int>(kMaxDisparity640), block, 8 * block * block,
-                                     32 * block * block, 1, 0, 10, 100, 1,
+  auto sgbm = cv::StereoSGBM::create(0, static_cast<int>(kMaxDisparity640), block,
+                                     8 * block * block, 32 * block * block, 1, 0, 10, 100, 1,
                                      static_cast<int>(state.range(0)));
   for (auto _ : state) {
     sgbm->compute(l, r, disp);
@@ -106,10 +106,19 @@ void BM_PlaneSweep_Kitti_1242x375_L128(benchmark::State& state) {
   }
 }
 
-BENCHMARK(BM_PlaneSweep_640x480_L64)->Arg(2)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_PlaneSweep_640x480_L64)
+    ->Arg(2)
+    ->Arg(1)
+    ->Arg(0)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
 BENCHMARK(BM_PlaneSweep_640x480_L128)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_StereoSGBM_640x480_D80)->Arg(cv::StereoSGBM::MODE_SGBM)->Arg(cv::StereoSGBM::MODE_HH)
-    ->Arg(cv::StereoSGBM::MODE_SGBM_3WAY)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_StereoSGBM_640x480_D80)
+    ->Arg(cv::StereoSGBM::MODE_SGBM)
+    ->Arg(cv::StereoSGBM::MODE_HH)
+    ->Arg(cv::StereoSGBM::MODE_SGBM_3WAY)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
 BENCHMARK(BM_PlaneSweep_Kitti_1242x375_L128)->Unit(benchmark::kMillisecond)->Iterations(2);
 
 // Collects the mean real time per benchmark so the ratio can be printed at the end.
@@ -127,7 +136,8 @@ class RatioReporter : public benchmark::ConsoleReporter {
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
-  std::printf("plane sweep kernels: %s; OpenCV threads: %d\n", twoview::SweepKernelTarget(), cv::getNumThreads());
+  std::printf("plane sweep kernels: %s; OpenCV threads: %d\n", twoview::SweepKernelTarget(),
+              cv::getNumThreads());
   RatioReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   for (const auto& [sweep_name, sweep_ms] : reporter.ms_) {

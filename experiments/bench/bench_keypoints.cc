@@ -51,7 +51,8 @@ std::string SampleDir() {
 
 double WallMs() {
   return std::chrono::duration<double, std::milli>(
-             std::chrono::steady_clock::now().time_since_epoch()).count();
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
 // CPU time of the whole process (the detectors and DIS run worker threads).
@@ -97,7 +98,8 @@ std::vector<std::pair<std::string, std::function<size_t()>>> Methods() {
       {"locations/sift", [&d] { return DetectSiftLocations(d.image0, kMax, 0).size(); }},
       {"locations/dog", [&d] { return DetectDogLocations(d.image0, Dog()).size(); }},
       {"locations/dog:threads=1", [&d] { return DetectDogLocations(d.image0, Dog(1)).size(); }},
-      {"locations/dog:upsample", [&d] { return DetectDogLocations(d.image0, Dog(0, true)).size(); }},
+      {"locations/dog:upsample",
+       [&d] { return DetectDogLocations(d.image0, Dog(0, true)).size(); }},
   };
 }
 
@@ -131,9 +133,9 @@ void BM_Interleaved(benchmark::State& state) {
     }
   }
   const double w_flow = Median(wall[0]), c_flow = Median(cpu[0]);
-  std::printf("\n%-26s %10s %10s %12s %12s   (%d interleaved runs, OpenCV threads %d)\n",
-              "method", "wall ms", "CPU ms", "wall / flow", "CPU / flow",
-              static_cast<int>(wall[0].size()), cv::getNumThreads());
+  std::printf("\n%-26s %10s %10s %12s %12s   (%d interleaved runs, OpenCV threads %d)\n", "method",
+              "wall ms", "CPU ms", "wall / flow", "CPU / flow", static_cast<int>(wall[0].size()),
+              cv::getNumThreads());
   for (size_t i = 0; i < methods.size(); ++i) {
     const double w = Median(wall[i]), c = Median(cpu[i]);
     std::printf("%-26s %10.2f %10.2f %12.3f %12.3f\n", methods[i].first.c_str(), w, c, w / w_flow,
@@ -181,8 +183,8 @@ int RecallMode(int argc, char** argv) {
     std::cerr << "usage: bench_keypoints --recall [--max_size N] IMAGE...\n";
     return 2;
   }
-  std::printf("%-40s %9s %6s %6s %8s %8s %8s %9s %9s\n", "image", "size", "sift", "dog",
-              "rec@1px", "rec@2px", "prec@1px", "sift ms", "dog ms");
+  std::printf("%-40s %9s %6s %6s %8s %8s %8s %9s %9s\n", "image", "size", "sift", "dog", "rec@1px",
+              "rec@2px", "prec@1px", "sift ms", "dog ms");
   double sums[5] = {0, 0, 0, 0, 0};
   for (const std::string& path : images) {
     cv::Mat img = cv::imread(path, cv::IMREAD_COLOR);
@@ -219,10 +221,16 @@ void Register() {
   const auto methods = Methods();
   for (size_t i = 0; i < methods.size(); ++i) {
     benchmark::RegisterBenchmark(methods[i].first.c_str(), BM_Method, i)
-        ->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime()->MinTime(1.0);
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime()
+        ->MeasureProcessCPUTime()
+        ->MinTime(1.0);
   }
   benchmark::RegisterBenchmark("Interleaved", BM_Interleaved)
-      ->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime()->Iterations(15);
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime()
+      ->MeasureProcessCPUTime()
+      ->Iterations(15);
 }
 
 }  // namespace

@@ -47,7 +47,8 @@ Data& Get() {
     for (int i = 0; i < 15; ++i) {
       const auto t0 = std::chrono::steady_clock::now();
       x.forward = dis->Compute(x.image0, x.image1);
-      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      ms.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     }
     std::nth_element(ms.begin(), ms.begin() + ms.size() / 2, ms.end());
     x.dis_ms = ms[ms.size() / 2];
@@ -73,7 +74,8 @@ void BM_Flow(benchmark::State& state, const std::string& spec) {
     const auto t0 = std::chrono::steady_clock::now();
     FlowField f = m->Compute(d.image0, d.image1);
     benchmark::DoNotOptimize(f.flow.data);
-    total += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    total +=
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   }
   SetRatio(state, total);
 }
@@ -94,7 +96,8 @@ void BM_MaskAndSample(benchmark::State& state, const std::string& spec_text) {
     const MaskResult r = ApplyMask(spec, d.forward, ctx);
     const Correspondences c = SampleFlow(d.forward, r);
     benchmark::DoNotOptimize(c.x1.data());
-    total += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    total +=
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     kept = c.size();
   }
   state.counters["matches"] = static_cast<double>(kept);
@@ -109,7 +112,8 @@ void BM_SiftDetection(benchmark::State& state) {
     const auto t0 = std::chrono::steady_clock::now();
     const Vec2List p = DetectSiftLocations(d.image0, 2000, 0);
     benchmark::DoNotOptimize(p.data());
-    total += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    total +=
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   }
   SetRatio(state, total);
 }
@@ -117,20 +121,24 @@ void BM_SiftDetection(benchmark::State& state) {
 void Register() {
   for (const char* spec : {"dis-ultrafast", "dis-fast", "dis", "farneback", "pcaflow"}) {
     benchmark::RegisterBenchmark(("Flow/" + std::string(spec)).c_str(), BM_Flow, spec)
-        ->Unit(benchmark::kMillisecond)->MinTime(0.5);
+        ->Unit(benchmark::kMillisecond)
+        ->MinTime(0.5);
   }
   for (const char* spec : {"deepflow", "rlof"}) {  // about a second each: few runs
     benchmark::RegisterBenchmark(("Flow/" + std::string(spec)).c_str(), BM_Flow, spec)
-        ->Unit(benchmark::kMillisecond)->Iterations(3);
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(3);
   }
   for (const char* spec : {"grid", "grid:stride=4", "none", "random:k=2000", "none+fb:tau=1",
                            "grid+fb:tau=1+border:px=8", "sift", "sift+fb:tau=1"}) {
     benchmark::RegisterBenchmark(("MaskAndSample/" + std::string(spec)).c_str(), BM_MaskAndSample,
                                  spec)
-        ->Unit(benchmark::kMillisecond)->MinTime(0.5);
+        ->Unit(benchmark::kMillisecond)
+        ->MinTime(0.5);
   }
   benchmark::RegisterBenchmark("SiftDetection/max2000", BM_SiftDetection)
-      ->Unit(benchmark::kMillisecond)->MinTime(0.5);
+      ->Unit(benchmark::kMillisecond)
+      ->MinTime(0.5);
 }
 
 }  // namespace

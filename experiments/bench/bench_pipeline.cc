@@ -36,10 +36,10 @@
 #include "experiments/datasets/readers.h"
 #include "experiments/pipelines/pose_pipeline.h"
 #include "geometry/metrics/pose_metrics.h"
+#include "geometry/util/timer.h"
 #include "learned/flow/flow_sampling.h"
 #include "learned/matching/compute_matches.h"
 #include "learned/matching/thread_budget.h"
-#include "geometry/util/timer.h"
 
 namespace {
 
@@ -48,7 +48,8 @@ using namespace twoview;
 std::string g_data = "../shared/data", g_sample;  // empty: DefaultSampleDir()
 std::string g_sets = "sample,tum,strecha";
 std::string g_methods =
-    "opencv,ours,ours-bwd-medium,ours-sift,ours-no-lk,ours-threads1,ours-detect-beside,ours-concurrent";
+    "opencv,ours,ours-bwd-medium,ours-sift,ours-no-lk,ours-threads1,ours-detect-beside,ours-"
+    "concurrent";
 int g_reps = 3;
 bool g_verbose = false;
 
@@ -138,7 +139,8 @@ Run RunOpenCv(const Pair& p) {
 
 // ---- ours, through RunPosePipeline as `twoview pose` runs it ----
 Run RunOurs(const Pair& p, const std::string& mask, int threads, const char* backward = nullptr,
-            const char* refine = nullptr, const char* fallback = nullptr, int stability_resamples = -1) {
+            const char* refine = nullptr, const char* fallback = nullptr,
+            int stability_resamples = -1) {
   PosePipelineInput in;
   in.image0 = p.image0;
   in.image1 = p.image1;
@@ -174,7 +176,8 @@ Run RunSchedule(const Pair& p, MatchSchedule schedule) {
   mo.backward_matcher = o.backward_matcher;
   mo.sparse_fallback = o.sparse_fallback;
   mo.fallback_below = o.fallback_below;
-  const MatchingOutput m = ComputeMatches(p.image0, p.image1, o.matcher, o.mask, o.estimator.ransac.seed, mo);
+  const MatchingOutput m =
+      ComputeMatches(p.image0, p.image1, o.matcher, o.mask, o.estimator.ransac.seed, mo);
   const PoseResult res = EstimateRelativePose(p.camera0, p.camera1, m.matches, o.estimator);
   Run r;
   r.wall_ms = total.ElapsedMs();
@@ -192,14 +195,18 @@ std::function<Run(const Pair&)> Method(const std::string& name) {
   if (name == "ours-dog") return [](const Pair& p) { return RunOurs(p, "dog+fb", 0); };
   if (name == "ours-bwd-medium") return [](const Pair& p) { return RunOurs(p, "", 0, "dis"); };
   if (name == "ours-bwd-fast") return [](const Pair& p) { return RunOurs(p, "", 0, "dis-fast"); };
-  if (name == "ours-bwd-ultrafast") return [](const Pair& p) { return RunOurs(p, "", 0, "dis-ultrafast"); };
-  if (name == "ours-no-fallback") return [](const Pair& p) { return RunOurs(p, "", 0, nullptr, nullptr, "none"); };
+  if (name == "ours-bwd-ultrafast")
+    return [](const Pair& p) { return RunOurs(p, "", 0, "dis-ultrafast"); };
+  if (name == "ours-no-fallback")
+    return [](const Pair& p) { return RunOurs(p, "", 0, nullptr, nullptr, "none"); };
   if (name == "ours-no-stability")
     return [](const Pair& p) { return RunOurs(p, "", 0, nullptr, nullptr, nullptr, 0); };
   if (name == "ours-no-lk") return [](const Pair& p) { return RunOurs(p, "", 0, nullptr, "none"); };
   if (name == "ours-threads1") return [](const Pair& p) { return RunOurs(p, "", 1); };
-  if (name == "ours-serial") return [](const Pair& p) { return RunSchedule(p, MatchSchedule::kSerial); };
-  if (name == "ours-concurrent") return [](const Pair& p) { return RunSchedule(p, MatchSchedule::kConcurrent); };
+  if (name == "ours-serial")
+    return [](const Pair& p) { return RunSchedule(p, MatchSchedule::kSerial); };
+  if (name == "ours-concurrent")
+    return [](const Pair& p) { return RunSchedule(p, MatchSchedule::kConcurrent); };
   if (name == "ours-detect-beside")
     return [](const Pair& p) { return RunSchedule(p, MatchSchedule::kDetectBeside); };
   throw std::invalid_argument("--methods: unknown method '" + name + "'");
@@ -213,8 +220,8 @@ std::vector<std::string> Split(const std::string& s) {
   return out;
 }
 
-Pair Decode(const std::string& id, const std::string& path0, const std::string& path1, Camera c0, Camera c1,
-            std::optional<RelativePose> gt, int max_size) {
+Pair Decode(const std::string& id, const std::string& path0, const std::string& path1, Camera c0,
+            Camera c1, std::optional<RelativePose> gt, int max_size) {
   Pair p{id, cv::imread(path0, cv::IMREAD_COLOR), cv::imread(path1, cv::IMREAD_COLOR), c0, c1, gt};
   if (p.image0.empty() || p.image1.empty()) throw std::invalid_argument("cannot decode " + path0);
   DownsampleToMaxSize(max_size, &p.image0, &p.image1, &p.camera0, &p.camera1);
@@ -228,7 +235,8 @@ std::string DefaultSampleDir() {
   std::string f = __FILE__;
   for (int i = 0; i < 3; ++i) f = f.substr(0, f.find_last_of('/'));
   std::error_code ec;
-  const std::string exe = std::filesystem::read_symlink("/proc/self/exe", ec).parent_path().string();
+  const std::string exe =
+      std::filesystem::read_symlink("/proc/self/exe", ec).parent_path().string();
   for (const std::string& root : {std::string("."), std::string(".."), exe + "/../..", f}) {
     const std::string dir = root + "/data/sample/tum_fr3";
     if (std::filesystem::exists(dir + "/T_0to1.txt")) return dir;
@@ -251,10 +259,13 @@ std::vector<Pair> LoadSet(const std::string& set) {
       gt.R.row(i) << row[0], row[1], row[2];
       gt.t(i) = row[3];
     }
-    if (!fi || !ft) throw std::invalid_argument("--sample " + g_sample + ": cannot read intrinsics.txt / T_0to1.txt");
+    if (!fi || !ft)
+      throw std::invalid_argument("--sample " + g_sample +
+                                  ": cannot read intrinsics.txt / T_0to1.txt");
     gt.t.normalize();
     const Camera cam(fx, fy, cx, cy);
-    pairs.push_back(Decode("sample", g_sample + "/rgb0.png", g_sample + "/rgb1.png", cam, cam, gt, 0));
+    pairs.push_back(
+        Decode("sample", g_sample + "/rgb0.png", g_sample + "/rgb1.png", cam, cam, gt, 0));
     return pairs;
   }
   std::vector<DatasetPair> ds;
@@ -274,10 +285,12 @@ std::vector<Pair> LoadSet(const std::string& set) {
     ds = datasets::ReadStrecha(o);
     max_size = 1600;
   } else {
-    throw std::invalid_argument("--sets: unknown set '" + set + "' (known: sample, tum, tum-gap2, strecha)");
+    throw std::invalid_argument("--sets: unknown set '" + set +
+                                "' (known: sample, tum, tum-gap2, strecha)");
   }
   for (const DatasetPair& d : ds)
-    pairs.push_back(Decode(d.id, d.image0, d.image1, d.camera0, d.camera1, d.cam1_from_cam0, max_size));
+    pairs.push_back(
+        Decode(d.id, d.image0, d.image1, d.camera0, d.camera1, d.cam1_from_cam0, max_size));
   return pairs;
 }
 
@@ -328,8 +341,9 @@ void BM_Set(benchmark::State& state, const std::string& set) {
         te.push_back(runs[m][i][0].t_err);
         for (const auto& [k, v] : st) stages[k].push_back(Median(v));
         if (g_verbose)
-          std::fprintf(stderr, "%s %s %s: wall %.1f cpu %.1f ms, R %.3f t %.3f deg\n", set.c_str(), m.c_str(),
-                       pairs[i].id.c_str(), wall.back(), cpu.back(), re.back(), te.back());
+          std::fprintf(stderr, "%s %s %s: wall %.1f cpu %.1f ms, R %.3f t %.3f deg\n", set.c_str(),
+                       m.c_str(), pairs[i].id.c_str(), wall.back(), cpu.back(), re.back(),
+                       te.back());
       }
       s.wall = Median(wall);
       s.cpu = Median(cpu);
@@ -347,9 +361,13 @@ void BM_Set(benchmark::State& state, const std::string& set) {
 }
 
 void PrintTable() {
-  std::printf("\nthread budget %d (cv::getNumThreads), %d repetitions per pair; ratios against '%s' per pair, median\n",
-              CurrentThreadBudget(), g_reps, Split(g_methods)[0].c_str());
-  std::printf("\n| set | method | wall ms | CPU ms | wall ratio | CPU ratio | med R° | med t° | stages (ms, medians) |\n");
+  std::printf(
+      "\nthread budget %d (cv::getNumThreads), %d repetitions per pair; ratios against '%s' per "
+      "pair, median\n",
+      CurrentThreadBudget(), g_reps, Split(g_methods)[0].c_str());
+  std::printf(
+      "\n| set | method | wall ms | CPU ms | wall ratio | CPU ratio | med R° | med t° | stages "
+      "(ms, medians) |\n");
   std::printf("|---|---|---:|---:|---:|---:|---:|---:|---|\n");
   for (const Summary& s : g_summaries) {
     std::string st;
@@ -358,8 +376,9 @@ void PrintTable() {
       std::snprintf(buf, sizeof buf, "%s%s %.1f", st.empty() ? "" : ", ", k.c_str(), v);
       st += buf;
     }
-    std::printf("| %s | %s | %.1f | %.1f | %.3f | %.3f | %.3f | %.3f | %s |\n", s.set.c_str(), s.method.c_str(),
-                s.wall, s.cpu, s.wall_ratio, s.cpu_ratio, s.r_err, s.t_err, st.c_str());
+    std::printf("| %s | %s | %.1f | %.1f | %.3f | %.3f | %.3f | %.3f | %s |\n", s.set.c_str(),
+                s.method.c_str(), s.wall, s.cpu, s.wall_ratio, s.cpu_ratio, s.r_err, s.t_err,
+                st.c_str());
   }
 }
 
@@ -367,13 +386,17 @@ void PrintTable() {
 
 int main(int argc, char** argv) {
   std::vector<char*> rest;
-  const std::map<std::string, std::string*> flags = {
-      {"--data=", &g_data}, {"--sample=", &g_sample}, {"--sets=", &g_sets}, {"--methods=", &g_methods}};
+  const std::map<std::string, std::string*> flags = {{"--data=", &g_data},
+                                                     {"--sample=", &g_sample},
+                                                     {"--sets=", &g_sets},
+                                                     {"--methods=", &g_methods}};
   for (int i = 0; i < argc; ++i) {
     bool used = false;
     for (const auto& [prefix, target] : flags)
-      if (std::strncmp(argv[i], prefix.c_str(), prefix.size()) == 0) *target = argv[i] + prefix.size(), used = true;
-    if (std::strncmp(argv[i], "--reps=", 7) == 0) g_reps = std::max(1, std::atoi(argv[i] + 7)), used = true;
+      if (std::strncmp(argv[i], prefix.c_str(), prefix.size()) == 0)
+        *target = argv[i] + prefix.size(), used = true;
+    if (std::strncmp(argv[i], "--reps=", 7) == 0)
+      g_reps = std::max(1, std::atoi(argv[i] + 7)), used = true;
     if (std::strcmp(argv[i], "--verbose") == 0) g_verbose = used = true;
     if (!used) rest.push_back(argv[i]);
   }
@@ -381,7 +404,8 @@ int main(int argc, char** argv) {
     for (const auto& m : Split(g_methods)) Method(m);  // unknown names fail before any work
     int rest_argc = static_cast<int>(rest.size());
     for (const std::string& set : Split(g_sets))
-      benchmark::RegisterBenchmark(("pipeline/" + set).c_str(), [set](benchmark::State& s) { BM_Set(s, set); })
+      benchmark::RegisterBenchmark(("pipeline/" + set).c_str(),
+                                   [set](benchmark::State& s) { BM_Set(s, set); })
           ->Iterations(1)
           ->Unit(benchmark::kSecond);
     benchmark::Initialize(&rest_argc, rest.data());

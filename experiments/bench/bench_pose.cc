@@ -10,14 +10,14 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
 #include <benchmark/benchmark.h>
+#include <Eigen/Core>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>  // after Eigen
 
-#include "geometry/solvers/essential_solver.h"
-#include "geometry/pose/estimate_relative_pose.h"
 #include "geometry/metrics/pose_metrics.h"
+#include "geometry/pose/estimate_relative_pose.h"
+#include "geometry/solvers/essential_solver.h"
 #include "geometry/synthetic/synthetic_scene.h"
 
 namespace twoview {
@@ -128,8 +128,8 @@ RelativePose OpenCvMagsac(const Problem& p) {
   params.loSampleSize = 50;
   params.loIterations = 10;
   cv::Mat mask;
-  const cv::Mat E = cv::findEssentialMat(p.p0, p.p1, p.K, p.K, cv::noArray(), cv::noArray(), mask,
-                                         params);
+  const cv::Mat E =
+      cv::findEssentialMat(p.p0, p.p1, p.K, p.K, cv::noArray(), cv::noArray(), mask, params);
   RelativePose pose;
   pose.t.setZero();
   if (E.rows < 3) return pose;
@@ -194,13 +194,15 @@ BENCHMARK_CAPTURE(BM_FivePoint, nister, "nister")->Unit(benchmark::kMicrosecond)
 void PrintSummary() {
   const auto& rec = Records();
   if (rec.empty()) return;
-  std::printf("\nSummary over %d synthetic problems (2000 matches, 30%% outliers, 0.5 px, f=500, "
-              "640x480), %d timed runs each:\n", kNumProblems, kPasses);
+  std::printf(
+      "\nSummary over %d synthetic problems (2000 matches, 30%% outliers, 0.5 px, f=500, "
+      "640x480), %d timed runs each:\n",
+      kNumProblems, kPasses);
   std::printf("%-36s %10s %10s %16s %16s\n", "method", "median ms", "median cpu",
               "median R err deg", "median t err deg");
   for (const auto& [name, r] : rec) {
-    std::printf("%-36s %10.3f %10.3f %16.4f %16.4f\n", name.c_str(), Median(r.ms),
-                Median(r.cpu_ms), Median(r.rot), Median(r.trans));
+    std::printf("%-36s %10.3f %10.3f %16.4f %16.4f\n", name.c_str(), Median(r.ms), Median(r.cpu_ms),
+                Median(r.rot), Median(r.trans));
   }
   const auto cv = rec.find("opencv USAC_MAGSAC + recoverPose");
   if (cv == rec.end()) return;
@@ -209,8 +211,7 @@ void PrintSummary() {
     std::printf("ratio %-30s / opencv: time %.3fx (cpu %.3fx), R err %.3fx, t err %.3fx\n",
                 name.c_str(), Median(r.ms) / Median(cv->second.ms),
                 Median(r.cpu_ms) / Median(cv->second.cpu_ms),
-                Median(r.rot) / Median(cv->second.rot),
-                Median(r.trans) / Median(cv->second.trans));
+                Median(r.rot) / Median(cv->second.rot), Median(r.trans) / Median(cv->second.trans));
   }
 }
 

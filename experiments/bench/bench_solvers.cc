@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
 #include <benchmark/benchmark.h>
+#include <Eigen/Core>
 
 #include "geometry/metrics/pose_metrics.h"
 #include "geometry/pose/estimate_relative_pose.h"
@@ -32,13 +32,15 @@ namespace {
 // Solvers by registry name (geometry/solvers/essential_solver.h).
 enum class MinimalSolver { kNisterSturm, kStewenius, kNister };
 const char* RegistryName(MinimalSolver s) {
-  return s == MinimalSolver::kNisterSturm ? "nister-sturm" : s == MinimalSolver::kStewenius ? "stewenius" : "nister";
+  return s == MinimalSolver::kNisterSturm ? "nister-sturm"
+         : s == MinimalSolver::kStewenius ? "stewenius"
+                                          : "nister";
 }
-int FivePoint(MinimalSolver s, const opengv::bearingVectors_t& f0, const opengv::bearingVectors_t& f1,
-              const std::vector<int>& idx, std::vector<Eigen::Matrix3d>* Es) {
+int FivePoint(MinimalSolver s, const opengv::bearingVectors_t& f0,
+              const opengv::bearingVectors_t& f1, const std::vector<int>& idx,
+              std::vector<Eigen::Matrix3d>* Es) {
   return EssentialSolvers().Get(RegistryName(s), "solver").solve(f0, f1, idx, Es);
 }
-
 
 constexpr int kPoolSize = 1000;
 
@@ -64,9 +66,12 @@ const Pool& GetPool(MinimalProblemType type, int num_points) {
 
 const char* SolverName(MinimalSolver s) {
   switch (s) {
-    case MinimalSolver::kNisterSturm: return "ours";
-    case MinimalSolver::kStewenius: return "opengv_stewenius";
-    case MinimalSolver::kNister: return "opengv_nister";
+    case MinimalSolver::kNisterSturm:
+      return "ours";
+    case MinimalSolver::kStewenius:
+      return "opengv_stewenius";
+    case MinimalSolver::kNister:
+      return "opengv_nister";
   }
   return "?";
 }
@@ -243,12 +248,15 @@ void RegisterBenchmarks() {
   for (int n : {8, 100, 2000}) {
     const std::string suffix = "/" + std::to_string(n);
     benchmark::RegisterBenchmark(("EightPoint/ours_F" + suffix).c_str(), BM_EightPoint,
-                                 EightPoint::kOursF, n)->Unit(benchmark::kMicrosecond);
+                                 EightPoint::kOursF, n)
+        ->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("EightPoint/weighted_E" + suffix).c_str(), BM_EightPoint,
-                                 EightPoint::kWeightedE, n)->Unit(benchmark::kMicrosecond);
+                                 EightPoint::kWeightedE, n)
+        ->Unit(benchmark::kMicrosecond);
     if (n <= 100) {  // OpenGV's SVD of the n x 9 system: 34 ms at 2000 points
       benchmark::RegisterBenchmark(("EightPoint/opengv_E" + suffix).c_str(), BM_EightPoint,
-                                   EightPoint::kOpenGV, n)->Unit(benchmark::kMicrosecond);
+                                   EightPoint::kOpenGV, n)
+          ->Unit(benchmark::kMicrosecond);
     }
   }
 }
@@ -292,11 +300,12 @@ namespace twoview {
 // and error percentiles, ours vs OpenGV Stewenius vs OpenGV Nister; then the seven-point.
 int RunAccuracy(long n) {
   const double thresholds[] = {1e-8, 1e-6, 1e-4, 1e-2};
-  std::printf("%ld problems per type; error = min over solutions of ||E - (+/-)E_true||_F "
-              "(unit norm); 'none' = no solution returned\n", n);
-  std::printf("%-16s %-17s %6s %8s %8s %8s %8s %7s %9s %9s %9s %9s %9s\n", "type", "solver",
-              "sols", "<1e-8", "<1e-6", "<1e-4", "<1e-2", "none", "p50", "p90", "p99",
-              "p99.9", "max");
+  std::printf(
+      "%ld problems per type; error = min over solutions of ||E - (+/-)E_true||_F "
+      "(unit norm); 'none' = no solution returned\n",
+      n);
+  std::printf("%-16s %-17s %6s %8s %8s %8s %8s %7s %9s %9s %9s %9s %9s\n", "type", "solver", "sols",
+              "<1e-8", "<1e-6", "<1e-4", "<1e-2", "none", "p50", "p90", "p99", "p99.9", "max");
   auto report = [&](const char* type, const char* solver, std::vector<double>& e, double sols,
                     long none) {
     std::sort(e.begin(), e.end());
@@ -325,8 +334,10 @@ int RunAccuracy(long n) {
       const opengv::bearingVectors_t f0(p.f0.begin(), p.f0.end()), f1(p.f1.begin(), p.f1.end());
       for (int s = 0; s < 3; ++s) {
         Ms.clear();
-        if (s == 0) FivePointEssential(p.f0.data(), p.f1.data(), &Ms);
-        else FivePoint(solvers[s], f0, f1, idx, &Ms);
+        if (s == 0)
+          FivePointEssential(p.f0.data(), p.f1.data(), &Ms);
+        else
+          FivePoint(solvers[s], f0, f1, idx, &Ms);
         double best = 1e9;
         for (const auto& E : Ms) best = std::min(best, DistanceUpToScale(E, p.E));
         errors[s].push_back(best);

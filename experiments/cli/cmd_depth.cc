@@ -10,21 +10,21 @@
 
 #include "experiments/cli/camera_args.h"
 #include "experiments/cli/command.h"
-#include "experiments/io/command_json.h"
-#include "learned/image/undistort.h"
 #include "experiments/cli/common.h"
 #include "experiments/cli/option_flags.h"
 #include "experiments/cli/progress.h"
-#include "experiments/pipelines/depth_outputs.h"
-#include "experiments/pipelines/pair_geometry.h"
-#include "experiments/pipelines/depth_pipeline.h"
+#include "experiments/io/command_json.h"
 #include "experiments/io/output_dir.h"
 #include "experiments/io/pose_json.h"
+#include "experiments/pipelines/depth_outputs.h"
+#include "experiments/pipelines/depth_pipeline.h"
+#include "experiments/pipelines/pair_geometry.h"
 #include "experiments/pipelines/pose_pipeline.h"
 #include "geometry/structure/plane_sweep_geometry.h"
+#include "geometry/util/timer.h"
 #include "learned/depth/depth_estimator.h"
 #include "learned/flow/flow_matcher.h"
-#include "geometry/util/timer.h"
+#include "learned/image/undistort.h"
 #include "learned/matching/min_image_size.h"
 
 namespace twoview::cli {
@@ -56,7 +56,8 @@ std::optional<nlohmann::json> ReadGivenPose(const DepthArgs& a, RelativePose* po
   if (!pose_file.is_object() || !pose_file.contains("cam1_from_cam0"))
     throw std::invalid_argument("--pose " + a.pose + ": no \"cam1_from_cam0\" object");
   if (pose_file.contains("status") && pose_file["status"] == "failed")
-    throw std::invalid_argument("--pose " + a.pose + ": the pose estimate failed (status \"failed\")");
+    throw std::invalid_argument("--pose " + a.pose +
+                                ": the pose estimate failed (status \"failed\")");
   *pose = PoseFromJson(pose_file["cam1_from_cam0"], "--pose " + a.pose);
   if (!(pose->t.norm() > 0)) throw std::invalid_argument("--pose " + a.pose + ": zero translation");
   return pose_file;
@@ -65,29 +66,33 @@ std::optional<nlohmann::json> ReadGivenPose(const DepthArgs& a, RelativePose* po
 // The images the depth path works on and their cameras.
 struct DepthPair {
   cv::Mat image0, image1;
-  Camera cam0, cam1;               // of image0, image1 (undistorted, image 1 at image 0's size)
-  Camera input_cam0, input_cam1;   // as given
+  Camera cam0, cam1;              // of image0, image1 (undistorted, image 1 at image 0's size)
+  Camera input_cam0, input_cam1;  // as given
   bool undistorted = false;
 };
 
 DepthPair PrepareDepthPair(const DepthArgs& a, Camera input_cam0, Camera input_cam1) {
   // The depth path works on undistorted images (PINHOLE cameras of the same K and size); the
   // outputs are those of the undistorted image 0.
-  const cv::Mat raw0 = ReadImageOrThrow(a.image0, "--image0"), raw1 = ReadImageOrThrow(a.image1, "--image1");
+  const cv::Mat raw0 = ReadImageOrThrow(a.image0, "--image0"),
+                raw1 = ReadImageOrThrow(a.image1, "--image1");
   CheckCameraFitsImage(input_cam0, raw0, "--camera (image 0)");
   CheckCameraFitsImage(input_cam1, raw1, "--camera1 (image 1)");
   input_cam0 = SizedLike(input_cam0, raw0);
   input_cam1 = SizedLike(input_cam1, raw1);
-  if (input_cam0.HasDistortion() || input_cam1.HasDistortion()) a.progress("undistorting both images");
+  if (input_cam0.HasDistortion() || input_cam1.HasDistortion())
+    a.progress("undistorting both images");
   cv::Mat image0 = UndistortImage(raw0, input_cam0);
   cv::Mat image1 = UndistortImage(raw1, input_cam1);
   Camera cam0 = input_cam0.Undistorted(), cam1 = input_cam1.Undistorted();
   // Image 1 of another size: resized to image 0's, its camera scaled per axis (exact).
   if (image0.size() != image1.size()) {
     const double sx = double(image0.cols) / image1.cols, sy = double(image0.rows) / image1.rows;
-    a.progress("resizing image 1 to " + std::to_string(image0.cols) + "x" + std::to_string(image0.rows));
+    a.progress("resizing image 1 to " + std::to_string(image0.cols) + "x" +
+               std::to_string(image0.rows));
     cv::Mat resized;
-    cv::resize(image1, resized, image0.size(), 0, 0, sx < 1 && sy < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
+    cv::resize(image1, resized, image0.size(), 0, 0,
+               sx < 1 && sy < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
     image1 = resized;
     cam1 = ScaledPerAxis(cam1, sx, sy);
     cam1.width = image0.cols, cam1.height = image0.rows;
@@ -118,9 +123,9 @@ void WriteDepthFolder(const DepthArgs& a, const DepthPair& pair, const RelativeP
 
 // The pose estimated on the depth path's images (no --pose); false when the estimate is not
 // usable (the reason printed, exit 3).
-bool EstimatePoseForDepth(const DepthArgs& a, const cv::Mat& image0, const cv::Mat& image1, const Camera& cam0,
-                          const Camera& cam1, RelativePose* pose, nlohmann::json* result,
-                          std::map<std::string, double>* timings) {
+bool EstimatePoseForDepth(const DepthArgs& a, const cv::Mat& image0, const cv::Mat& image1,
+                          const Camera& cam0, const Camera& cam1, RelativePose* pose,
+                          nlohmann::json* result, std::map<std::string, double>* timings) {
   Stopwatch t0;
   PosePipelineInput in;
   in.image0_path = a.image0, in.image1_path = a.image1;
@@ -151,7 +156,8 @@ int RunDepth(DepthArgs& a) {
   a.pose_flags->Apply(&a.pipeline);
   if (IsFlowMatcherSpec(a.pipeline.matcher)) a.depth.matcher = a.pipeline.matcher;
   if (a.depth_flags->Given("min_depth") && !(a.depth.min_depth > 0))
-    throw std::invalid_argument("--min-depth: must be positive, got " + std::to_string(a.depth.min_depth));
+    throw std::invalid_argument("--min-depth: must be positive, got " +
+                                std::to_string(a.depth.min_depth));
   a.depth.Validate();
   auto estimator = MakeDepthEstimator(a.depth.method);
   Camera input_cam0, input_cam1;
@@ -165,8 +171,9 @@ int RunDepth(DepthArgs& a) {
   CheckOutputDir(a.output_dir, "--output-dir");  // experiments/io/output_dir.h, before any work
 
   const double scale = DownsampleToMaxSize(a.pipeline.max_size, &image0, &image1, &cam0, &cam1);
-  CheckImageSizeForMatcher(image0.size(), "--image0 " + a.image0, a.depth.matcher,
-                           scale != 1.0 ? "after --max-size " + std::to_string(a.pipeline.max_size) : "");
+  CheckImageSizeForMatcher(
+      image0.size(), "--image0 " + a.image0, a.depth.matcher,
+      scale != 1.0 ? "after --max-size " + std::to_string(a.pipeline.max_size) : "");
 
   nlohmann::json result;
   std::map<std::string, double> timings;
@@ -175,9 +182,10 @@ int RunDepth(DepthArgs& a) {
   } else if (!EstimatePoseForDepth(a, image0, image1, cam0, cam1, &pose, &result, &timings)) {
     return 3;
   }
-  a.progress("depth of image 0 (" + std::to_string(image0.cols) + "x" + std::to_string(image0.rows) + ") by " +
-             a.depth.method);
-  const DepthPipelineOutput d = RunDepthPipeline(image0, image1, cam0, cam1, pose, a.depth, estimator.get());
+  a.progress("depth of image 0 (" + std::to_string(image0.cols) + "x" +
+             std::to_string(image0.rows) + ") by " + a.depth.method);
+  const DepthPipelineOutput d =
+      RunDepthPipeline(image0, image1, cam0, cam1, pose, a.depth, estimator.get());
   for (const auto& [k, v] : d.timings_ms) timings[k] = v;
   if (!d.ok) {
     std::cerr << "twoview: depth: " << d.detail << "; no depth written\n";
@@ -188,16 +196,24 @@ int RunDepth(DepthArgs& a) {
   result["status"] = "ok";
   result.update(d.json);  // hypotheses, method, counts, pose_refinement
   result["cam1_from_cam0"] = PoseToJson(pose);
-  result["images"] = {{"image0", a.image0}, {"image1", a.image1}, {"width", image0.cols},
-                      {"height", image0.rows}, {"scale", scale}};
+  result["images"] = {{"image0", a.image0},
+                      {"image1", a.image1},
+                      {"width", image0.cols},
+                      {"height", image0.rows},
+                      {"scale", scale}};
   result["intrinsics"] = {{"camera0", CameraJson(cam0)}, {"camera1", CameraJson(cam1)}};
   result["cameras"] = {{"camera0", CameraToJson(cam0)}, {"camera1", CameraToJson(cam1)}};
-  result["input_cameras"] = {{"camera0", CameraToJson(pair.input_cam0)}, {"camera1", CameraToJson(pair.input_cam1)}};
+  result["input_cameras"] = {{"camera0", CameraToJson(pair.input_cam0)},
+                             {"camera1", CameraToJson(pair.input_cam1)}};
   result["undistorted"] = pair.undistorted;
-  result["outputs_for"] = pair.undistorted ? "undistorted image 0 (camera PINHOLE, cameras.camera0)" : "image 0";
+  result["outputs_for"] =
+      pair.undistorted ? "undistorted image 0 (camera PINHOLE, cameras.camera0)" : "image 0";
   result["output_dir"] = a.output_dir;
   const auto [near, far] = DepthPreviewRange(d.depth.depth);
-  result["depth_preview"] = {{"file", "depth.png"}, {"unit", "baselines (|t| = 1)"}, {"near", near}, {"far", far},
+  result["depth_preview"] = {{"file", "depth.png"},
+                             {"unit", "baselines (|t| = 1)"},
+                             {"near", near},
+                             {"far", far},
                              {"range", "2nd..98th percentile, colours linear in inverse depth"}};
   StampCommandJson("depth", &result);
   result["units"] = "depth at unit baseline (|t| = 1)";
@@ -213,22 +229,33 @@ int RunDepth(DepthArgs& a) {
 std::function<int()> SetupDepth(CLI::App& app) {
   auto a = std::make_shared<DepthArgs>();
   app.add_option("--image0", a->image0, "reference image (its depth is computed)")->required();
-  app.add_option("--image1", a->image1, "second image (any size: resized to image 0's, its camera following)")->required();
+  app.add_option("--image1", a->image1,
+                 "second image (any size: resized to image 0's, its camera following)")
+      ->required();
   AddCameraOptions(app, &a->cameras);
   a->progress.AddFlag(app);
-  app.add_option("--pose", a->pose, "result JSON of `twoview pose` (cam1_from_cam0); estimated when absent");
-  app.add_option("--min-confidence", a->min_confidence, "leave less confident pixels out of cloud.ply and the COLMAP model")
+  app.add_option("--pose", a->pose,
+                 "result JSON of `twoview pose` (cam1_from_cam0); estimated when absent");
+  app.add_option("--min-confidence", a->min_confidence,
+                 "leave less confident pixels out of cloud.ply and the COLMAP model")
       ->capture_default_str();
   app.add_option("--output-dir", a->output_dir, "output folder (replaced atomically)")->required();
-  app.add_option("--output", a->output, "result JSON (stdout when absent; result.json in --output-dir too)");
-  a->depth_flags = std::make_unique<OptionFlags<DepthPipelineOptions>>(app, DepthPipelineOptions::Table(), "Depth");
+  app.add_option("--output", a->output,
+                 "result JSON (stdout when absent; result.json in --output-dir too)");
+  a->depth_flags = std::make_unique<OptionFlags<DepthPipelineOptions>>(
+      app, DepthPipelineOptions::Table(), "Depth");
   a->pose_flags = std::make_unique<OptionFlags<PosePipelineOptions>>(
-      app, PosePipelineOptions::Table(), "Pose estimation (without --pose; --matcher also serves --refine-pose)",
+      app, PosePipelineOptions::Table(),
+      "Pose estimation (without --pose; --matcher also serves --refine-pose)",
       std::set<std::string>{"baseline"});
   return [a]() { return RunDepth(*a); };
 }
 
-TWOVIEW_REGISTER(Commands(), (CommandEntry{"depth", "dense depth of image 0 at unit baseline (plane sweep, triangulated flow, ...)", SetupDepth}))
+TWOVIEW_REGISTER(
+    Commands(),
+    (CommandEntry{"depth",
+                  "dense depth of image 0 at unit baseline (plane sweep, triangulated flow, ...)",
+                  SetupDepth}))
 
 }  // namespace
 }  // namespace twoview::cli

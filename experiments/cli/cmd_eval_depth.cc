@@ -11,8 +11,8 @@
 
 #include "experiments/cli/command.h"
 #include "experiments/io/command_json.h"
-#include "experiments/pipelines/depth_pipeline.h"
 #include "experiments/io/pose_json.h"
+#include "experiments/pipelines/depth_pipeline.h"
 #include "experiments/studies/study_depth.h"
 #include "geometry/metrics/depth_metrics.h"
 #include "learned/depth/depth_estimator.h"
@@ -22,7 +22,8 @@ namespace twoview::cli {
 namespace {
 
 struct EvalDepthArgs {
-  std::string pred, gt, gt_format, scale = "median", crop = "none", output, same_pixels_as, holes = "median";
+  std::string pred, gt, gt_format, scale = "median", crop = "none", output, same_pixels_as,
+                                   holes = "median";
   double min_depth = 1e-3, max_depth = 80, focal_baseline = 0, gt_scale = 1, pred_png_scale = 1000;
 };
 
@@ -31,7 +32,8 @@ std::string GuessFormat(const std::string& path) {
   const std::string ext = dot == std::string::npos ? "" : path.substr(dot + 1);
   if (ext == "pfm") return "pfm";
   if (ext == "npy") return "npy";
-  throw std::invalid_argument("--gt " + path + ": give --gt-format (pfm, npy, tum-png, "
+  throw std::invalid_argument("--gt " + path +
+                              ": give --gt-format (pfm, npy, tum-png, "
                               "middlebury-disparity, kitti-png)");
 }
 
@@ -46,28 +48,36 @@ int RunEvalDepth(const EvalDepthArgs& a) {
   if (!(a.min_depth >= 0) || !(a.max_depth > a.min_depth))
     throw std::invalid_argument("--min-depth/--max-depth: need 0 <= min < max");
   if (a.focal_baseline < 0) throw std::invalid_argument("--focal-baseline: must be positive");
-  const DepthGtFormat format = DepthGtFormatFromString(a.gt_format.empty() ? GuessFormat(a.gt) : a.gt_format);
+  const DepthGtFormat format =
+      DepthGtFormatFromString(a.gt_format.empty() ? GuessFormat(a.gt) : a.gt_format);
   const cv::Mat pred = ReadDepthFile(a.pred, a.pred_png_scale);
   // Middlebury disparity becomes depth = fb / d (fb = 1 when not given: depth up to scale).
-  cv::Mat gt = ReadGroundTruthDepth(a.gt, format, a.gt_scale, a.focal_baseline > 0 ? a.focal_baseline : 1.0);
+  cv::Mat gt =
+      ReadGroundTruthDepth(a.gt, format, a.gt_scale, a.focal_baseline > 0 ? a.focal_baseline : 1.0);
   if (pred.size() != gt.size())
     throw std::invalid_argument("--pred " + a.pred + ": size " + std::to_string(pred.cols) + "x" +
-                                std::to_string(pred.rows) + " differs from --gt (" + std::to_string(gt.cols) +
-                                "x" + std::to_string(gt.rows) + ")");
+                                std::to_string(pred.rows) + " differs from --gt (" +
+                                std::to_string(gt.cols) + "x" + std::to_string(gt.rows) + ")");
   if (!a.same_pixels_as.empty()) {
     // Compare methods at equal coverage: score only the pixels the other prediction has.
     const cv::Mat other = ReadDepthFile(a.same_pixels_as, a.pred_png_scale);
     if (other.size() != pred.size())
-      throw std::invalid_argument("--same-pixels-as " + a.same_pixels_as + ": size differs from --pred");
+      throw std::invalid_argument("--same-pixels-as " + a.same_pixels_as +
+                                  ": size differs from --pred");
     gt.setTo(std::numeric_limits<float>::quiet_NaN(), ValidDepthMask(other) == 0);
   }
   DepthMetrics m;
-  const nlohmann::json metrics = DepthEvaluationJson(pred.ptr<float>(), gt.ptr<float>(), gt.cols, gt.rows, o, &m);
+  const nlohmann::json metrics =
+      DepthEvaluationJson(pred.ptr<float>(), gt.ptr<float>(), gt.cols, gt.rows, o, &m);
   nlohmann::json j;
   j["pred"] = a.pred;
   j["gt"] = a.gt;
-  j["options"] = {{"scale", a.scale}, {"crop", a.crop}, {"min_depth", a.min_depth},
-                  {"max_depth", a.max_depth}, {"focal_baseline", a.focal_baseline}, {"holes", a.holes}};
+  j["options"] = {{"scale", a.scale},
+                  {"crop", a.crop},
+                  {"min_depth", a.min_depth},
+                  {"max_depth", a.max_depth},
+                  {"focal_baseline", a.focal_baseline},
+                  {"holes", a.holes}};
   j.update(metrics);
   WriteCommandJson("eval-depth", a.output, j);
   return m.num_valid > 0 ? 0 : 3;
@@ -75,28 +85,41 @@ int RunEvalDepth(const EvalDepthArgs& a) {
 
 std::function<int()> SetupEvalDepth(CLI::App& app) {
   auto a = std::make_shared<EvalDepthArgs>();
-  app.add_option("--pred", a->pred, "predicted depth (.pfm, .npy or 16-bit .png / --pred-png-scale)")->required();
-  app.add_option("--pred-png-scale", a->pred_png_scale, "PNG prediction: depth = value / scale")->capture_default_str();
-  app.add_option("--gt", a->gt, "ground truth file")->required();
-  app.add_option("--gt-format", a->gt_format, "pfm|npy|tum-png (/5000)|middlebury-disparity (/--gt-scale)|kitti-png (/256)");
-  app.add_option("--gt-scale", a->gt_scale, "middlebury-disparity: disparity = value / scale (tsukuba 16, venus 8, teddy 4)")
+  app.add_option("--pred", a->pred,
+                 "predicted depth (.pfm, .npy or 16-bit .png / --pred-png-scale)")
+      ->required();
+  app.add_option("--pred-png-scale", a->pred_png_scale, "PNG prediction: depth = value / scale")
       ->capture_default_str();
-  app.add_option("--scale", a->scale, "prediction scale: gt:ALPHA | median | none")->capture_default_str();
-  app.add_option("--min-depth", a->min_depth, "ground truth kept above, prediction clamped")->capture_default_str();
-  app.add_option("--max-depth", a->max_depth, "ground truth kept below, prediction clamped")->capture_default_str();
+  app.add_option("--gt", a->gt, "ground truth file")->required();
+  app.add_option("--gt-format", a->gt_format,
+                 "pfm|npy|tum-png (/5000)|middlebury-disparity (/--gt-scale)|kitti-png (/256)");
+  app.add_option("--gt-scale", a->gt_scale,
+                 "middlebury-disparity: disparity = value / scale (tsukuba 16, venus 8, teddy 4)")
+      ->capture_default_str();
+  app.add_option("--scale", a->scale, "prediction scale: gt:ALPHA | median | none")
+      ->capture_default_str();
+  app.add_option("--min-depth", a->min_depth, "ground truth kept above, prediction clamped")
+      ->capture_default_str();
+  app.add_option("--max-depth", a->max_depth, "ground truth kept below, prediction clamped")
+      ->capture_default_str();
   app.add_option("--crop", a->crop, "none|garg|eigen (KITTI crops)")->capture_default_str();
-  app.add_option("--focal-baseline", a->focal_baseline, "focal * baseline: enables D1-all and bad-N rates (disparity = FB / depth)");
+  app.add_option("--focal-baseline", a->focal_baseline,
+                 "focal * baseline: enables D1-all and bad-N rates (disparity = FB / depth)");
   app.add_option("--same-pixels-as", a->same_pixels_as,
                  "score only pixels where this other prediction is known (equal coverage)");
-  app.add_option("--holes", a->holes,
-                 "ground truth without a prediction: median (scored as the median prediction, every "
-                 "pixel counts; valid-only metrics under valid_only) | skip (not scored)")
+  app.add_option(
+         "--holes", a->holes,
+         "ground truth without a prediction: median (scored as the median prediction, every "
+         "pixel counts; valid-only metrics under valid_only) | skip (not scored)")
       ->capture_default_str();
   app.add_option("--output", a->output, "JSON file (stdout when absent)");
   return [a]() { return RunEvalDepth(*a); };
 }
 
-TWOVIEW_REGISTER(Commands(), (CommandEntry{"eval-depth", "depth metrics (KITTI, DeMoN) of a depth map against ground truth", SetupEvalDepth}))
+TWOVIEW_REGISTER(Commands(),
+                 (CommandEntry{"eval-depth",
+                               "depth metrics (KITTI, DeMoN) of a depth map against ground truth",
+                               SetupEvalDepth}))
 
 }  // namespace
 }  // namespace twoview::cli

@@ -12,8 +12,8 @@
 #include "experiments/io/pose_json.h"
 #include "experiments/reports/report_table.h"
 #include "experiments/studies/study_trajectory.h"
-#include "geometry/util/file_write.h"
 #include "geometry/trajectory/trajectory_metrics.h"
+#include "geometry/util/file_write.h"
 
 namespace twoview::cli {
 namespace {
@@ -69,43 +69,49 @@ int Run(const Args& a) {
   if (a.format == "tum") j["max_dt"] = a.max_dt;
   if (a.rpe_delta < 1) throw std::invalid_argument("--rpe-delta must be at least 1");
   // evo-style ATE and RPE statistics (trajectory_stats.h) next to the devkit's numbers.
-  j.update(EvoStyleErrors(gt, est, AssociatedPoses(gt, est, a.format == "tum", a.max_dt), options.alignment,
-                          a.rpe_delta));
+  j.update(EvoStyleErrors(gt, est, AssociatedPoses(gt, est, a.format == "tum", a.max_dt),
+                          options.alignment, a.rpe_delta));
   // Written only once the evaluation succeeded, so a failing run leaves no estimate behind.
   if (!a.write_est.empty())
-    WriteFileAtomic(a.write_est, a.format == "kitti" ? KittiTrajectoryText(est) : TumTrajectoryText(est));
+    WriteFileAtomic(a.write_est,
+                    a.format == "kitti" ? KittiTrajectoryText(est) : TumTrajectoryText(est));
   WriteCommandJson("eval-trajectory", a.output, j);
   return 0;
 }
 
 std::function<int()> SetupEvalTrajectory(CLI::App& app) {
-      auto a = std::make_shared<Args>();
-      app.add_option("--gt", a->gt, "ground-truth trajectory file")->required();
-      app.add_option("--est", a->est, "estimated trajectory file");
-      app.add_option("--results", a->results,
-                     "study results (JSONL) whose consecutive pairs are chained, scaled by the GT "
-                     "baseline of each pair");
-      app.add_option("--dataset", a->dataset, "with --results: the sequence dataset's name");
-      app.add_option("--method", a->method, "with --results: the method's name");
-      app.add_option("--write-est", a->write_est, "write the (chained) estimate in --format");
-      app.add_option("--format", a->format, "kitti (3x4 rows, optional frame index) | tum")
-          ->check(CLI::IsMember({"kitti", "tum"}))
-          ->capture_default_str();
-      app.add_option("--align", a->align, "none | scale | 6dof | 7dof (Umeyama)")
-          ->check(CLI::IsMember({"none", "scale", "6dof", "7dof"}))
-          ->capture_default_str();
-      app.add_option("--max-dt", a->max_dt, "TUM association: max |dt| in seconds")
-          ->capture_default_str();
-      app.add_option("--segment-lengths", a->lengths, "segment lengths in metres")
-          ->delimiter(',');
-      app.add_option("--step", a->step, "segment start every N GT frames")->capture_default_str();
-      app.add_option("--rpe-delta", a->rpe_delta, "RPE between associated poses this many frames apart (evo's --delta)")
-          ->capture_default_str();
-      app.add_option("--output", a->output, "JSON output file (default stdout)");
-      return [a] { return Run(*a); };
+  auto a = std::make_shared<Args>();
+  app.add_option("--gt", a->gt, "ground-truth trajectory file")->required();
+  app.add_option("--est", a->est, "estimated trajectory file");
+  app.add_option("--results", a->results,
+                 "study results (JSONL) whose consecutive pairs are chained, scaled by the GT "
+                 "baseline of each pair");
+  app.add_option("--dataset", a->dataset, "with --results: the sequence dataset's name");
+  app.add_option("--method", a->method, "with --results: the method's name");
+  app.add_option("--write-est", a->write_est, "write the (chained) estimate in --format");
+  app.add_option("--format", a->format, "kitti (3x4 rows, optional frame index) | tum")
+      ->check(CLI::IsMember({"kitti", "tum"}))
+      ->capture_default_str();
+  app.add_option("--align", a->align, "none | scale | 6dof | 7dof (Umeyama)")
+      ->check(CLI::IsMember({"none", "scale", "6dof", "7dof"}))
+      ->capture_default_str();
+  app.add_option("--max-dt", a->max_dt, "TUM association: max |dt| in seconds")
+      ->capture_default_str();
+  app.add_option("--segment-lengths", a->lengths, "segment lengths in metres")->delimiter(',');
+  app.add_option("--step", a->step, "segment start every N GT frames")->capture_default_str();
+  app.add_option("--rpe-delta", a->rpe_delta,
+                 "RPE between associated poses this many frames apart (evo's --delta)")
+      ->capture_default_str();
+  app.add_option("--output", a->output, "JSON output file (default stdout)");
+  return [a] { return Run(*a); };
 }
 
-TWOVIEW_REGISTER(Commands(), (CommandEntry{"eval-trajectory", "KITTI odometry t_err/r_err and ATE RMSE of an estimated trajectory vs ground truth", SetupEvalTrajectory}))
+TWOVIEW_REGISTER(
+    Commands(),
+    (CommandEntry{
+        "eval-trajectory",
+        "KITTI odometry t_err/r_err and ATE RMSE of an estimated trajectory vs ground truth",
+        SetupEvalTrajectory}))
 
 }  // namespace
 }  // namespace twoview::cli

@@ -15,13 +15,13 @@
 #include "experiments/pipelines/pose_pipeline.h"
 #include "geometry/util/file_write.h"
 #include "geometry/util/input_error.h"
+#include "geometry/util/timer.h"
 #include "learned/flow/flow_io.h"
-#include "learned/matching/min_image_size.h"
 #include "learned/flow/flow_matcher.h"
 #include "learned/flow/flow_metrics.h"
 #include "learned/flow/flow_sampling.h"
-#include "geometry/util/timer.h"
 #include "learned/masks/learned_confidence.h"
+#include "learned/matching/min_image_size.h"
 
 namespace twoview::cli {
 namespace {
@@ -64,8 +64,11 @@ void ToImage1Pixels(double sx, double sy, cv::Mat* flow) {
 }
 
 nlohmann::json StatsJson(const FlowErrorStats& s) {
-  return {{"epe", s.epe}, {"over1_pct", s.over1_pct}, {"over3_pct", s.over3_pct},
-          {"num_evaluated", s.num_evaluated}, {"num_gt_valid", s.num_gt_valid},
+  return {{"epe", s.epe},
+          {"over1_pct", s.over1_pct},
+          {"over3_pct", s.over3_pct},
+          {"num_evaluated", s.num_evaluated},
+          {"num_gt_valid", s.num_gt_valid},
           {"coverage", s.coverage()}};
 }
 
@@ -76,8 +79,11 @@ void CheckFlowOutputs(const FlowArgs& a) {
   CheckExtension(a.visualize, "--visualize", {".png", ".jpg", ".jpeg", ".ppm", ".bmp"});
   CheckExtension(a.confidence, "--confidence", {".pfm", ".npy"});
   const std::pair<const std::string*, const char*> named_outputs[] = {
-      {&a.output, "--output"},       {&a.backward, "--backward"}, {&a.visualize, "--visualize"},
-      {&a.confidence, "--confidence"}, {&a.json, "--json"}};
+      {&a.output, "--output"},
+      {&a.backward, "--backward"},
+      {&a.visualize, "--visualize"},
+      {&a.confidence, "--confidence"},
+      {&a.json, "--json"}};
   for (const auto& [path, option] : named_outputs)
     if (!path->empty()) CheckOutputFile(*path, std::string(option) + " " + *path);
 }
@@ -87,10 +93,9 @@ cv::Mat ReadGroundTruthFlow(const FlowArgs& a, const cv::Size& size) {
   if (a.gt.empty()) return cv::Mat();
   const cv::Mat gt = ReadFlowFile(a.gt);
   if (gt.size() != size) {
-    throw std::invalid_argument("--gt " + a.gt + ": flow is " + std::to_string(gt.cols) +
-                                "x" + std::to_string(gt.rows) + " but the images are " +
-                                std::to_string(size.width) + "x" +
-                                std::to_string(size.height));
+    throw std::invalid_argument("--gt " + a.gt + ": flow is " + std::to_string(gt.cols) + "x" +
+                                std::to_string(gt.rows) + " but the images are " +
+                                std::to_string(size.width) + "x" + std::to_string(size.height));
   }
   if (CountKnownFlowPixels(gt) == 0)
     throw InputError("--gt " + a.gt, "the ground-truth flow has no valid pixel");
@@ -102,10 +107,9 @@ nlohmann::json ForwardBackwardJson(const cv::Mat& forward, const cv::Mat& backwa
   cv::Mat known = fb == fb;  // not NaN
   cv::Mat under1 = (fb < 1.0f) & known;
   const int n = cv::countNonZero(known);
-  return {
-      {"mean_error_px", n ? cv::mean(fb, known)[0] : 0.0},
-      {"consistent_1px_pct", n ? 100.0 * cv::countNonZero(under1) / n : 0.0},
-      {"known_pct", 100.0 * n / double(fb.total())}};
+  return {{"mean_error_px", n ? cv::mean(fb, known)[0] : 0.0},
+          {"consistent_1px_pct", n ? 100.0 * cv::countNonZero(under1) / n : 0.0},
+          {"known_pct", 100.0 * n / double(fb.total())}};
 }
 
 // Every output is staged first and all are renamed together: a failure writes none.
@@ -116,11 +120,13 @@ void WriteFlowOutputs(const FlowArgs& a, const FlowField& flow, const FlowField&
   outputs.Stage(a.output, EncodeFlowFile(a.output, flow.flow), "--output " + a.output);
   (*out)["output"] = a.output;
   if (!a.backward.empty()) {
-    outputs.Stage(a.backward, EncodeFlowFile(a.backward, backward.flow), "--backward " + a.backward);
+    outputs.Stage(a.backward, EncodeFlowFile(a.backward, backward.flow),
+                  "--backward " + a.backward);
     (*out)["backward"] = a.backward;
   }
   if (!a.visualize.empty()) {
-    outputs.Stage(a.visualize, std::string(picture.begin(), picture.end()), "--visualize " + a.visualize);
+    outputs.Stage(a.visualize, std::string(picture.begin(), picture.end()),
+                  "--visualize " + a.visualize);
     (*out)["visualize"] = a.visualize;
   }
   if (!a.confidence.empty()) {
@@ -149,7 +155,8 @@ int RunFlow(const FlowArgs& a) {
   if (resized && !a.backward.empty())
     throw std::invalid_argument("--backward " + a.backward + ": needs images of one size");
   if (resized && !a.confidence_model.empty())
-    throw std::invalid_argument("--confidence-model " + a.confidence_model + ": needs images of one size");
+    throw std::invalid_argument("--confidence-model " + a.confidence_model +
+                                ": needs images of one size");
   cv::Mat image1 = input1;
   if (resized) cv::resize(input1, image1, image0.size(), 0, 0, cv::INTER_AREA);
   const cv::Mat gt = ReadGroundTruthFlow(a, image0.size());
@@ -161,18 +168,26 @@ int RunFlow(const FlowArgs& a) {
   out["matcher_parameters"] = matcher->Parameters();
   out["width"] = image0.cols;
   out["height"] = image0.rows;
-  a.progress("flow " + matcher->Name() + " on " + std::to_string(image0.cols) + "x" + std::to_string(image0.rows) +
-              (resized ? " (image 1 resized from " + std::to_string(input1.cols) + "x" + std::to_string(input1.rows) + ")" : ""));
+  a.progress("flow " + matcher->Name() + " on " + std::to_string(image0.cols) + "x" +
+             std::to_string(image0.rows) +
+             (resized ? " (image 1 resized from " + std::to_string(input1.cols) + "x" +
+                            std::to_string(input1.rows) + ")"
+                      : ""));
   Stopwatch t0;
   FlowField flow = matcher->Compute(image0, image1);
   out["timings_ms"]["flow"] = t0.ElapsedMs();
   if (flow.flow.size() != image0.size() || flow.flow.type() != CV_32FC2) {
     throw std::runtime_error("matcher " + a.matcher + " returned a flow of the wrong size");
   }
-  if (resized) ToImage1Pixels(double(input1.cols) / image0.cols, double(input1.rows) / image0.rows, &flow.flow);
+  if (resized)
+    ToImage1Pixels(double(input1.cols) / image0.cols, double(input1.rows) / image0.rows,
+                   &flow.flow);
   out["image1_size"] = {input1.cols, input1.rows};
   // The same `images` object as pose and depth.
-  out["images"] = {{"image0", a.image0}, {"image1", a.image1}, {"width", image0.cols}, {"height", image0.rows},
+  out["images"] = {{"image0", a.image0},
+                   {"image1", a.image1},
+                   {"width", image0.cols},
+                   {"height", image0.rows},
                    {"input_size1", {input1.cols, input1.rows}}};
   FlowField backward;
   if (!a.backward.empty() || !a.confidence_model.empty()) {
@@ -207,15 +222,18 @@ int RunFlow(const FlowArgs& a) {
 std::function<int()> SetupFlow(CLI::App& app) {
   auto a = std::make_shared<FlowArgs>();
   app.add_option("--image0", a->image0, "first image")->required();
-  app.add_option("--image1", a->image1, "second image (another size: resized to image 0's for the flow)")->required();
+  app.add_option("--image1", a->image1,
+                 "second image (another size: resized to image 0's for the flow)")
+      ->required();
   app.add_option("--matcher", a->matcher,
                  "dis|dis-fast|dis-ultrafast|deepflow|rlof|pcaflow|farneback|file:PATH|"
                  "torchscript:MODEL.pt (docs/matchers.md)")
       ->capture_default_str();
   app.add_option("--output", a->output, "flow file: .flo, .pfm, .png (KITTI 16-bit) or .npy")
       ->required();
-  app.add_option("--visualize", a->visualize,
-                 "Middlebury colour-coded picture (.png/.jpg) with a colour-wheel legend and its saturation");
+  app.add_option(
+      "--visualize", a->visualize,
+      "Middlebury colour-coded picture (.png/.jpg) with a colour-wheel legend and its saturation");
   app.add_option("--json", a->json, "result JSON file (stdout when absent)");
   a->progress.AddFlag(app);
   app.add_option("--max-flow", a->max_flow,
@@ -234,7 +252,10 @@ std::function<int()> SetupFlow(CLI::App& app) {
   return [a]() { return RunFlow(*a); };
 }
 
-TWOVIEW_REGISTER(Commands(), (CommandEntry{"flow", "dense optical flow of two images (write, visualize, evaluate)", SetupFlow}))
+TWOVIEW_REGISTER(Commands(),
+                 (CommandEntry{"flow",
+                               "dense optical flow of two images (write, visualize, evaluate)",
+                               SetupFlow}))
 
 }  // namespace
 }  // namespace twoview::cli

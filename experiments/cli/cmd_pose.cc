@@ -6,10 +6,10 @@
 #include "baselines/baseline.h"
 #include "experiments/cli/camera_args.h"
 #include "experiments/cli/command.h"
-#include "experiments/io/command_json.h"
 #include "experiments/cli/common.h"
 #include "experiments/cli/option_flags.h"
 #include "experiments/cli/progress.h"
+#include "experiments/io/command_json.h"
 #include "experiments/io/pose_json.h"
 #include "experiments/pipelines/pose_pipeline.h"
 
@@ -26,14 +26,19 @@ struct PoseArgs {
 std::function<int()> SetupPose(CLI::App& app) {
   auto a = std::make_shared<PoseArgs>();
   app.add_option("--image0", a->image0, "first image")->required();
-  app.add_option("--image1", a->image1, "second image (any size; dense flows resize it to image 0's)")->required();
+  app.add_option("--image1", a->image1,
+                 "second image (any size; dense flows resize it to image 0's)")
+      ->required();
   AddCameraOptions(app, &a->cameras);
   a->progress.AddFlag(app);
-  app.add_option("--gt-pose", a->gt_pose, "ground truth: 16 numbers, row-major 4x4 T_0to1 (X1 = R X0 + t)");
+  app.add_option("--gt-pose", a->gt_pose,
+                 "ground truth: 16 numbers, row-major 4x4 T_0to1 (X1 = R X0 + t)");
   app.add_option("--output", a->output, "result JSON (stdout when absent)");
   app.add_option("--save-matches", a->save_matches,
-                 "the sampled matches (.npy: float64 N x 7, or .csv): x0,y0,x1,y1,inlier,sampson_px,confidence");
-  a->options = std::make_unique<OptionFlags<PosePipelineOptions>>(app, PosePipelineOptions::Table(), "Pipeline and estimator");
+                 "the sampled matches (.npy: float64 N x 7, or .csv): "
+                 "x0,y0,x1,y1,inlier,sampson_px,confidence");
+  a->options = std::make_unique<OptionFlags<PosePipelineOptions>>(app, PosePipelineOptions::Table(),
+                                                                  "Pipeline and estimator");
   return [a]() {
     PosePipelineOptions pipeline;
     a->options->Apply(&pipeline);
@@ -45,7 +50,8 @@ std::function<int()> SetupPose(CLI::App& app) {
     if (!a->save_matches.empty()) {
       CheckMatchesPath(a->save_matches, "--save-matches");
       if (!pipeline.baseline.empty())
-        throw std::invalid_argument("--save-matches: not available with --baseline (its matches are its own)");
+        throw std::invalid_argument(
+            "--save-matches: not available with --baseline (its matches are its own)");
     }
     in.progress = a->progress.Callback();
     PosePipelineOutput out = RunPosePipeline(in, pipeline);
@@ -58,7 +64,9 @@ std::function<int()> SetupPose(CLI::App& app) {
   };
 }
 
-TWOVIEW_REGISTER(Commands(), (CommandEntry{"pose", "estimate the relative pose cam1_from_cam0 of two images", SetupPose}))
+TWOVIEW_REGISTER(Commands(),
+                 (CommandEntry{"pose", "estimate the relative pose cam1_from_cam0 of two images",
+                               SetupPose}))
 
 }  // namespace
 }  // namespace twoview::cli

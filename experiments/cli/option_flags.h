@@ -29,9 +29,10 @@ class OptionFlags {
       auto values = values_;
       const std::string key = info.key;
       if (info.type == OptionType::kBool) {
-        app.add_flag_function(flag + ",!--no-" + flag.substr(2),
-                              [values, key](int64_t n) { (*values)[key] = n > 0 ? "true" : "false"; },
-                              info.help + " (default " + info.default_text + ")")
+        app.add_flag_function(
+               flag + ",!--no-" + flag.substr(2),
+               [values, key](int64_t n) { (*values)[key] = n > 0 ? "true" : "false"; },
+               info.help + " (default " + info.default_text + ")")
             ->group(group);
       } else {
         std::string help = info.help;
@@ -40,8 +41,8 @@ class OptionFlags {
           for (const std::string& c : info.choices) choices += (choices.empty() ? "" : "|") + c;
           help += ": " + choices;
         }
-        app.add_option_function<std::string>(flag, [values, key](const std::string& v) { (*values)[key] = v; },
-                                             help)
+        app.add_option_function<std::string>(
+               flag, [values, key](const std::string& v) { (*values)[key] = v; }, help)
             ->default_str(info.default_text)
             ->type_name(TypeName(info.type))
             ->group(group);
@@ -68,10 +69,14 @@ class OptionFlags {
   static const char* TypeName(OptionType t) {
     switch (t) {
       case OptionType::kInt:
-      case OptionType::kUInt64: return "INT";
-      case OptionType::kDouble: return "FLOAT";
-      case OptionType::kChoice: return "NAME";
-      default: return "TEXT";
+      case OptionType::kUInt64:
+        return "INT";
+      case OptionType::kDouble:
+        return "FLOAT";
+      case OptionType::kChoice:
+        return "NAME";
+      default:
+        return "TEXT";
     }
   }
 

@@ -14,7 +14,9 @@ namespace twoview::cli {
 
 class Progress {
  public:
-  void AddFlag(CLI::App& app) { app.add_flag("--verbose,-v", on_, "print stage-by-stage progress to stderr"); }
+  void AddFlag(CLI::App& app) {
+    app.add_flag("--verbose,-v", on_, "print stage-by-stage progress to stderr");
+  }
   void operator()(const std::string& message) const {
     if (on_) std::fprintf(stderr, "[%7.2f s] %s\n", watch_.ElapsedMs() / 1000.0, message.c_str());
   }

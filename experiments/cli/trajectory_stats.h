@@ -18,12 +18,12 @@ namespace twoview::cli {
 nlohmann::json ErrorStatsJson(std::vector<double> errors);
 
 // Associated (gt, est) index pairs: TUM by timestamps (max_dt), KITTI by equal frame index.
-std::vector<std::pair<size_t, size_t>> AssociatedPoses(const Trajectory& gt, const Trajectory& est, bool tum,
-                                                       double max_dt);
+std::vector<std::pair<size_t, size_t>> AssociatedPoses(const Trajectory& gt, const Trajectory& est,
+                                                       bool tum, double max_dt);
 
 // {"ate": stats (metres), "rpe": {"delta_frames", "translation_m": stats, "rotation_deg": stats}}.
 nlohmann::json EvoStyleErrors(const Trajectory& gt, const Trajectory& est,
-                              const std::vector<std::pair<size_t, size_t>>& pairs, TrajectoryAlignment alignment,
-                              int delta_frames);
+                              const std::vector<std::pair<size_t, size_t>>& pairs,
+                              TrajectoryAlignment alignment, int delta_frames);
 
 }  // namespace twoview::cli

@@ -14,9 +14,12 @@ namespace twoview {
 
 const char* ToString(GroundTruthMap::Kind kind) {
   switch (kind) {
-    case GroundTruthMap::Kind::kDepth: return "depth";
-    case GroundTruthMap::Kind::kDisparity: return "disparity";
-    case GroundTruthMap::Kind::kFlow: return "flow";
+    case GroundTruthMap::Kind::kDepth:
+      return "depth";
+    case GroundTruthMap::Kind::kDisparity:
+      return "disparity";
+    case GroundTruthMap::Kind::kFlow:
+      return "flow";
   }
   return "depth";
 }
@@ -34,11 +37,15 @@ std::vector<std::string> DatasetTypes() {
 
 using datasets::OptionsReader;
 
-std::vector<DatasetPair> LoadDataset(const nlohmann::json& raw_config, const std::string& base_dir) {
-  const nlohmann::json config = datasets::ExpandVariablesIn(raw_config, "dataset entry " + raw_config.dump());
-  if (!config.is_object()) throw std::invalid_argument("dataset entry must be a mapping, got " + config.dump());
+std::vector<DatasetPair> LoadDataset(const nlohmann::json& raw_config,
+                                     const std::string& base_dir) {
+  const nlohmann::json config =
+      datasets::ExpandVariablesIn(raw_config, "dataset entry " + raw_config.dump());
+  if (!config.is_object())
+    throw std::invalid_argument("dataset entry must be a mapping, got " + config.dump());
   const std::string type = config.contains("type") ? datasets::JsonString(config["type"]) : "";
-  if (type.empty()) throw std::invalid_argument("dataset entry " + config.dump() + ": 'type' is required");
+  if (type.empty())
+    throw std::invalid_argument("dataset entry " + config.dump() + ": 'type' is required");
   const std::string name = config.contains("name") ? datasets::JsonString(config["name"]) : type;
   OptionsReader o(config, "dataset '" + name + "'");
   o.Ignore("type");

@@ -1,7 +1,7 @@
 // Datasets as lists of image pairs with ground truth, in one form for every source (pairs
 // lists, TUM RGB-D, Strecha, Middlebury, KITTI odometry, generic lists, synthetic scenes).
-// Conventions: OpenCV pixel centres; cam1_from_cam0 (a file's T_0to1) maps camera-0 points to camera 1
-// (X1 = R X0 + t), with a unit translation and the metric length kept in gt_baseline.
+// Conventions: OpenCV pixel centres; cam1_from_cam0 (a file's T_0to1) maps camera-0 points to
+// camera 1 (X1 = R X0 + t), with a unit translation and the metric length kept in gt_baseline.
 #pragma once
 
 #include <functional>
@@ -12,8 +12,8 @@
 #include <nlohmann/json.hpp>
 
 #include "geometry/core/camera.h"
-#include "geometry/synthetic/synthetic_scene.h"
 #include "geometry/core/types.h"
+#include "geometry/synthetic/synthetic_scene.h"
 #include "geometry/util/registry.h"
 
 namespace twoview {
@@ -25,9 +25,10 @@ struct GroundTruthMap {
   enum class Kind { kDepth, kDisparity, kFlow };
   Kind kind = Kind::kDepth;
   std::string path;
-  std::string format;  // "png16" | "pgm" | "png8" | "pfm" | "flo" | "kitti-png" | "kitti-velodyne[-z]"
+  std::string
+      format;  // "png16" | "pgm" | "png8" | "pfm" | "flo" | "kitti-png" | "kitti-velodyne[-z]"
   double scale = 1.0;
-  double offset = 0;   // disparity offset to add before depth = f * baseline / (d + offset)
+  double offset = 0;  // disparity offset to add before depth = f * baseline / (d + offset)
   // "kitti-velodyne" (depth = velodyne x) / "kitti-velodyne-z": `path` is the scan, projected
   // through the calibration in `calib` to rectified `camera` (experiments/datasets/kitti_raw.h).
   std::string calib;
@@ -44,14 +45,15 @@ struct DatasetPair {
   std::string id;       // unique within the dataset
   std::string image0, image1;
   Camera camera0, camera1;
-  bool intrinsics_known = true;        // false for Middlebury sets without calibration
-  std::optional<RelativePose> cam1_from_cam0;  // ground truth, unit translation (pure rotation: t = 0)
+  bool intrinsics_known = true;  // false for Middlebury sets without calibration
+  std::optional<RelativePose>
+      cam1_from_cam0;      // ground truth, unit translation (pure rotation: t = 0)
   double gt_baseline = 0;  // |t| of the ground truth in metres; 0 when only the direction is known
   std::optional<GroundTruthMap> gt_map0, gt_map1;  // for image0 / image1
   std::optional<SyntheticSceneOptions> synthetic;  // synthetic pairs have no image files
   // Frame indices in a sequence (TUM, KITTI: for chaining into a trajectory); -1 otherwise.
   int frame0 = -1, frame1 = -1;
-  double stamp0 = 0, stamp1 = 0;       // seconds (TUM) when known
+  double stamp0 = 0, stamp1 = 0;  // seconds (TUM) when known
 };
 
 // A dataset entry of a study config: {"type": ..., "path": ..., "name": ..., options...}.
@@ -72,7 +74,9 @@ class OptionsReader;
 struct DatasetEntry {
   std::string name;
   std::string help;
-  std::function<std::vector<DatasetPair>(datasets::OptionsReader& options, const std::string& base_dir)> read;
+  std::function<std::vector<DatasetPair>(datasets::OptionsReader& options,
+                                         const std::string& base_dir)>
+      read;
 };
 Registry<DatasetEntry>& Datasets();
 

@@ -1,10 +1,10 @@
 // DeMoN's test sets (readers.h, DemonOptions). Field by field, the layout follows DeMoN's
 // multivih5datareaderop/README.md and its reader (multivih5datareader.cpp): pairs from the
 // first entry of t0's viewpoint_pairs (test files: v0 -> v1), groups in name order (DeMoN's
-// test reader sorts them and visits them from the last), pixel centres at +0.5 in K (computeFlow uses x + 0.5), a zero
-// depth is invalid, ray_length depth divided by |K^-1 (x + 0.5, y + 0.5, 1)|, pairs with
-// |t| < 1e-6 skipped, images resampled with INTER_AREA and depth with INTER_NEAREST to the
-// evaluation size keeping the normalized intrinsics (K / size).
+// test reader sorts them and visits them from the last), pixel centres at +0.5 in K (computeFlow
+// uses x + 0.5), a zero depth is invalid, ray_length depth divided by |K^-1 (x + 0.5, y + 0.5, 1)|,
+// pairs with |t| < 1e-6 skipped, images resampled with INTER_AREA and depth with INTER_NEAREST to
+// the evaluation size keeping the normalized intrinsics (K / size).
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -25,7 +25,7 @@ namespace twoview::datasets {
 namespace {
 
 struct View {
-  cv::Mat image, depth;  // depth only when asked for
+  cv::Mat image, depth;                             // depth only when asked for
   Eigen::Matrix3d K = Eigen::Matrix3d::Identity();  // DeMoN's pixel convention, at the output size
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   Eigen::Vector3d t = Eigen::Vector3d::Zero();
@@ -43,12 +43,16 @@ void ReadCamera(const H5File& f, const std::string& group, View* v) {
   ExpectFormat(f, ds, "pinhole");
   const std::vector<double> c = f.ReadDoubles(ds);
   if (c.size() != 17)
-    throw std::invalid_argument("DeMoN file " + f.path() + ": " + ds + ": expected 17 numbers "
-                                "(fx fy skew cx cy R t), found " + std::to_string(c.size()));
+    throw std::invalid_argument("DeMoN file " + f.path() + ": " + ds +
+                                ": expected 17 numbers "
+                                "(fx fy skew cx cy R t), found " +
+                                std::to_string(c.size()));
   if (!(c[0] > 0) || !(c[1] > 0))
-    throw std::invalid_argument("DeMoN file " + f.path() + ": " + ds + ": focal lengths must be positive");
+    throw std::invalid_argument("DeMoN file " + f.path() + ": " + ds +
+                                ": focal lengths must be positive");
   if (std::abs(c[2]) > 1e-6 * c[0])
-    throw std::invalid_argument("DeMoN file " + f.path() + ": " + ds + ": non-zero skew is not supported");
+    throw std::invalid_argument("DeMoN file " + f.path() + ": " + ds +
+                                ": non-zero skew is not supported");
   v->K << c[0], 0, c[3], 0, c[1], c[4], 0, 0, 1;
   for (int col = 0, i = 5; col < 3; ++col)
     for (int row = 0; row < 3; ++row, ++i) v->R(row, col) = c[i];  // column-major
@@ -58,7 +62,8 @@ void ReadCamera(const H5File& f, const std::string& group, View* v) {
 View ReadView(const H5File& f, const std::string& group, bool with_depth, int width, int height) {
   View v;
   ExpectFormat(f, group + "/image", "webp");
-  v.image = DecodeWebp(f.ReadBytes(group + "/image"), "DeMoN file " + f.path() + ": " + group + "/image");
+  v.image =
+      DecodeWebp(f.ReadBytes(group + "/image"), "DeMoN file " + f.path() + ": " + group + "/image");
   ReadCamera(f, group, &v);
   const int w0 = v.image.cols, h0 = v.image.rows;
   const int w = width > 0 ? width : w0, h = height > 0 ? height : h0;
@@ -76,7 +81,8 @@ View ReadView(const H5File& f, const std::string& group, bool with_depth, int wi
                                 std::to_string(h0) + ", " + std::to_string(w0) + ")");
   const std::string metric = f.StringAttribute(ds, "depth_metric");
   if (metric != "camera_z" && metric != "ray_length")
-    throw std::invalid_argument(what + ": depth_metric '" + metric + "', expected camera_z or ray_length");
+    throw std::invalid_argument(what + ": depth_metric '" + metric +
+                                "', expected camera_z or ray_length");
   v.depth = DecodeLz4HalfDepth(f.ReadBytes(ds), w0, h0, what);
   if (w != w0 || h != h0) cv::resize(v.depth, v.depth, cv::Size(w, h), 0, 0, cv::INTER_NEAREST);
   const float nan = std::numeric_limits<float>::quiet_NaN();
@@ -88,7 +94,8 @@ View ReadView(const H5File& f, const std::string& group, bool with_depth, int wi
         d[x] = nan;  // zero depth is always invalid
         continue;
       }
-      if (metric == "ray_length") d[x] /= static_cast<float>((K_inv * Eigen::Vector3d(x + 0.5, y + 0.5, 1)).norm());
+      if (metric == "ray_length")
+        d[x] /= static_cast<float>((K_inv * Eigen::Vector3d(x + 0.5, y + 0.5, 1)).norm());
     }
   }
   return v;
@@ -120,7 +127,8 @@ DemonOptions DemonOptionsFrom(OptionsReader& o, const std::string& base_dir) {
 
 std::vector<DatasetPair> ReadDemon(const DemonOptions& o) {
   if ((o.width > 0) != (o.height > 0) || o.width < 0 || o.height < 0)
-    throw std::invalid_argument("demon " + o.path + ": width and height must both be positive, or both 0");
+    throw std::invalid_argument("demon " + o.path +
+                                ": width and height must both be positive, or both 0");
   const H5File f(o.path);
   std::string dir = o.extract_dir;
   if (dir.empty()) {
@@ -131,17 +139,20 @@ std::vector<DatasetPair> ReadDemon(const DemonOptions& o) {
   for (const std::string& group : f.Groups("/")) {
     if (group.empty() || group[0] == '.') continue;  // reserved groups
     const std::string t0 = "/" + group + "/frames/t0";
-    if (!f.Exists(t0)) throw std::invalid_argument("DeMoN file " + o.path + ": " + t0 + ": missing");
+    if (!f.Exists(t0))
+      throw std::invalid_argument("DeMoN file " + o.path + ": " + t0 + ": missing");
     int a = 0, b = 1;
     if (f.HasAttribute(t0, "viewpoint_pairs")) {
       const std::vector<long long> vp = f.IntAttribute(t0, "viewpoint_pairs");
       if (vp.size() < 2 || vp.size() % 2 != 0 || vp[0] < 0 || vp[1] < 0)
-        throw std::invalid_argument("DeMoN file " + o.path + ": " + t0 + ": viewpoint_pairs must hold index pairs");
+        throw std::invalid_argument("DeMoN file " + o.path + ": " + t0 +
+                                    ": viewpoint_pairs must hold index pairs");
       a = static_cast<int>(vp[0]), b = static_cast<int>(vp[1]);
     }
     const std::string g0 = t0 + "/v" + std::to_string(a), g1 = t0 + "/v" + std::to_string(b);
     for (const std::string& g : {g0, g1})
-      if (!f.Exists(g)) throw std::invalid_argument("DeMoN file " + o.path + ": " + g + ": missing view");
+      if (!f.Exists(g))
+        throw std::invalid_argument("DeMoN file " + o.path + ": " + g + ": missing view");
     const View v0 = ReadView(f, g0, true, o.width, o.height);
     const View v1 = ReadView(f, g1, false, o.width, o.height);
     // X1 = R1 X + t1 and X0 = R0 X + t0 give X1 = R1 R0^T X0 + (t1 - R1 R0^T t0).
@@ -164,7 +175,8 @@ std::vector<DatasetPair> ReadDemon(const DemonOptions& o) {
     auto png = [](const std::string& path, const cv::Mat& image) {
       return [&path, &image] {
         std::vector<uchar> bytes;
-        if (!cv::imencode(".png", image, bytes)) throw std::invalid_argument("cannot encode " + path);
+        if (!cv::imencode(".png", image, bytes))
+          throw std::invalid_argument("cannot encode " + path);
         AtomicWriteFile(path, std::string(bytes.begin(), bytes.end()), path);
       };
     };
@@ -182,9 +194,10 @@ std::vector<DatasetPair> ReadDemon(const DemonOptions& o) {
   return pairs;
 }
 
-TWOVIEW_REGISTER(Datasets(), (DatasetEntry{"demon", "DeMoN's HDF5 test sets (path, extract_dir, width, height)",
-                                           [](OptionsReader& o, const std::string& base_dir) {
-                                             return ReadDemon(DemonOptionsFrom(o, base_dir));
-                                           }}))
+TWOVIEW_REGISTER(Datasets(),
+                 (DatasetEntry{"demon", "DeMoN's HDF5 test sets (path, extract_dir, width, height)",
+                               [](OptionsReader& o, const std::string& base_dir) {
+                                 return ReadDemon(DemonOptionsFrom(o, base_dir));
+                               }}))
 
 }  // namespace twoview::datasets

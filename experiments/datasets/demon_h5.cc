@@ -47,8 +47,10 @@ size_t ElementCount(hid_t space) {
 
 H5File::H5File(const std::string& path) : path_(path) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become exceptions, not stderr dumps
-  if (!std::filesystem::is_regular_file(path)) throw std::invalid_argument("DeMoN file " + path + ": does not exist");
-  if (H5Fis_hdf5(path.c_str()) <= 0) throw std::invalid_argument("DeMoN file " + path + ": not an HDF5 file (or unreadable)");
+  if (!std::filesystem::is_regular_file(path))
+    throw std::invalid_argument("DeMoN file " + path + ": does not exist");
+  if (H5Fis_hdf5(path.c_str()) <= 0)
+    throw std::invalid_argument("DeMoN file " + path + ": not an HDF5 file (or unreadable)");
   file_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (file_ < 0) throw std::invalid_argument("DeMoN file " + path + ": cannot open");
 }
@@ -74,7 +76,8 @@ std::vector<std::string> H5File::Groups(const std::string& group) const {
   if (!g.ok()) Fail(group, "no such group");
   std::vector<std::string> names, groups;
   hsize_t index = 0;
-  if (H5Literate(g.get(), H5_INDEX_NAME, H5_ITER_INC, &index, CollectName, &names) < 0) Fail(group, "cannot list");
+  if (H5Literate(g.get(), H5_INDEX_NAME, H5_ITER_INC, &index, CollectName, &names) < 0)
+    Fail(group, "cannot list");
   for (const std::string& n : names) {
     const Id o(H5Oopen(g.get(), n.c_str(), H5P_DEFAULT), H5Oclose);
     if (o.ok() && H5Iget_type(o.get()) == H5I_GROUP) groups.push_back(n);
@@ -89,33 +92,41 @@ bool H5File::HasAttribute(const std::string& object, const std::string& name) co
 
 std::string H5File::StringAttribute(const std::string& object, const std::string& name) const {
   if (!HasAttribute(object, name)) Fail(object, "no attribute '" + name + "'");
-  const Id a(H5Aopen_by_name(file_, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  const Id a(H5Aopen_by_name(file_, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
+             H5Aclose);
   const Id type(H5Aget_type(a.get()), H5Tclose);
-  if (H5Tget_class(type.get()) != H5T_STRING) Fail(object, "attribute '" + name + "' is not a string");
+  if (H5Tget_class(type.get()) != H5T_STRING)
+    Fail(object, "attribute '" + name + "' is not a string");
   std::string value;
   if (H5Tis_variable_str(type.get()) > 0) {
     const Id mem(H5Tcopy(H5T_C_S1), H5Tclose);
     H5Tset_size(mem.get(), H5T_VARIABLE);
     char* text = nullptr;
-    if (H5Aread(a.get(), mem.get(), &text) < 0 || !text) Fail(object, "cannot read attribute '" + name + "'");
+    if (H5Aread(a.get(), mem.get(), &text) < 0 || !text)
+      Fail(object, "cannot read attribute '" + name + "'");
     value = text;
     H5free_memory(text);
   } else {
     std::string buf(H5Tget_size(type.get()), '\0');
-    if (H5Aread(a.get(), type.get(), buf.data()) < 0) Fail(object, "cannot read attribute '" + name + "'");
+    if (H5Aread(a.get(), type.get(), buf.data()) < 0)
+      Fail(object, "cannot read attribute '" + name + "'");
     value = buf.substr(0, buf.find('\0'));
   }
   return value;
 }
 
-std::vector<long long> H5File::IntAttribute(const std::string& object, const std::string& name) const {
+std::vector<long long> H5File::IntAttribute(const std::string& object,
+                                            const std::string& name) const {
   if (!HasAttribute(object, name)) Fail(object, "no attribute '" + name + "'");
-  const Id a(H5Aopen_by_name(file_, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  const Id a(H5Aopen_by_name(file_, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
+             H5Aclose);
   const Id type(H5Aget_type(a.get()), H5Tclose);
-  if (H5Tget_class(type.get()) != H5T_INTEGER) Fail(object, "attribute '" + name + "' is not an integer array");
+  if (H5Tget_class(type.get()) != H5T_INTEGER)
+    Fail(object, "attribute '" + name + "' is not an integer array");
   const Id space(H5Aget_space(a.get()), H5Sclose);
   std::vector<long long> v(std::max<size_t>(1, ElementCount(space.get())));
-  if (H5Aread(a.get(), H5T_NATIVE_LLONG, v.data()) < 0) Fail(object, "cannot read attribute '" + name + "'");
+  if (H5Aread(a.get(), H5T_NATIVE_LLONG, v.data()) < 0)
+    Fail(object, "cannot read attribute '" + name + "'");
   return v;
 }
 
@@ -143,7 +154,8 @@ std::vector<double> H5File::ReadDoubles(const std::string& dataset) const {
   if (H5Tget_class(type.get()) != H5T_FLOAT) Fail(dataset, "expected floating-point numbers");
   const Id space(H5Dget_space(d.get()), H5Sclose);
   std::vector<double> v(ElementCount(space.get()));
-  if (!v.empty() && H5Dread(d.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+  if (!v.empty() &&
+      H5Dread(d.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
     Fail(dataset, "read failed");
   return v;
 }
@@ -172,7 +184,8 @@ cv::Mat DecodeWebp(const std::vector<unsigned char>& bytes, const std::string& w
 
 cv::Mat DecodeLz4HalfDepth(const std::vector<unsigned char>& bytes, int width, int height,
                            const std::string& what) {
-  if (width <= 0 || height <= 0) throw std::invalid_argument(what + ": depth extents must be positive");
+  if (width <= 0 || height <= 0)
+    throw std::invalid_argument(what + ": depth extents must be positive");
   cv::Mat half(height, width, CV_16F);
   const int capacity = width * height * 2;
   const int n = bytes.empty() ? -1
@@ -180,8 +193,9 @@ cv::Mat DecodeLz4HalfDepth(const std::vector<unsigned char>& bytes, int width, i
                                                     reinterpret_cast<char*>(half.data),
                                                     static_cast<int>(bytes.size()), capacity);
   if (n != capacity)
-    throw std::invalid_argument(what + ": the LZ4 block does not decompress to " + std::to_string(height) + " x " +
-                                std::to_string(width) + " float16 values" +
+    throw std::invalid_argument(what + ": the LZ4 block does not decompress to " +
+                                std::to_string(height) + " x " + std::to_string(width) +
+                                " float16 values" +
                                 (n < 0 ? " (corrupt)" : " (" + std::to_string(n) + " bytes)"));
   cv::Mat depth;
   half.convertTo(depth, CV_32F);

@@ -31,7 +31,8 @@ std::string FrameName(int frame) {
 }
 
 int ParseFrame(const std::string& token, const std::string& path, int line) {
-  if (token.empty() || token.size() > 10 || token.find_first_not_of("0123456789") != std::string::npos)
+  if (token.empty() || token.size() > 10 ||
+      token.find_first_not_of("0123456789") != std::string::npos)
     ThrowAt(path, line, "frame index must be a number of up to 10 digits, got '" + token + "'");
   return std::stoi(token);
 }
@@ -46,17 +47,20 @@ SplitEntry ParseSplitLine(const TextLine& l, const std::string& path) {
   if (image_dir != std::string::npos) {
     e.folder = first.substr(0, image_dir);
     const char c = first.size() > image_dir + 8 ? first[image_dir + 8] : '?';
-    if (c != '2' && c != '3') ThrowAt(path, l.number, "image path must be under image_02 or image_03");
+    if (c != '2' && c != '3')
+      ThrowAt(path, l.number, "image path must be under image_02 or image_03");
     e.camera = c - '0';
     e.frame = ParseFrame(Stem(first), path, l.number);
   } else {
     if (l.tokens.size() < 2 || l.tokens.size() > 3)
-      ThrowAt(path, l.number, "expected '<date>/<drive> <frame> [l|r]' (2 or 3 fields), found " +
-                                  std::to_string(l.tokens.size()));
+      ThrowAt(path, l.number,
+              "expected '<date>/<drive> <frame> [l|r]' (2 or 3 fields), found " +
+                  std::to_string(l.tokens.size()));
     e.folder = first;
     e.frame = ParseFrame(l.tokens[1], path, l.number);
     const std::string side = l.tokens.size() == 3 ? l.tokens[2] : "l";
-    if (side != "l" && side != "r") ThrowAt(path, l.number, "side must be l or r, got '" + side + "'");
+    if (side != "l" && side != "r")
+      ThrowAt(path, l.number, "side must be l or r, got '" + side + "'");
     e.camera = side == "l" ? 2 : 3;
   }
   while (!e.folder.empty() && e.folder.back() == '/') e.folder.pop_back();
@@ -92,7 +96,8 @@ class DrivePoses {
 std::string AnnotatedPath(const KittiEigenOptions& o, const SplitEntry& e) {
   const std::string root = o.depth_root.empty() ? o.path : o.depth_root;
   const std::string drive = e.folder.substr(e.date.size() + 1);
-  const std::string tail = "proj_depth/groundtruth/image_0" + std::to_string(e.camera) + "/" + FrameName(e.frame) + ".png";
+  const std::string tail = "proj_depth/groundtruth/image_0" + std::to_string(e.camera) + "/" +
+                           FrameName(e.frame) + ".png";
   // monodepth2's layout (maps inside the raw folders), then KITTI's data_depth_annotated.
   const std::vector<std::string> candidates = {ResolvePath(root, e.folder + "/" + tail),
                                                ResolvePath(root, drive + "/" + tail),
@@ -100,25 +105,30 @@ std::string AnnotatedPath(const KittiEigenOptions& o, const SplitEntry& e) {
                                                ResolvePath(root, "train/" + drive + "/" + tail)};
   for (const std::string& c : candidates)
     if (IsFile(c)) return c;
-  throw std::invalid_argument(o.split + ":" + std::to_string(e.line) + ": no annotated depth map " + tail +
-                              " under " + root + " (tried <date>/<drive>/, <drive>/, val/<drive>/, train/<drive>/)");
+  throw std::invalid_argument(o.split + ":" + std::to_string(e.line) + ": no annotated depth map " +
+                              tail + " under " + root +
+                              " (tried <date>/<drive>/, <drive>/, val/<drive>/, train/<drive>/)");
 }
 
 void CheckOptions(const KittiEigenOptions& o) {
   const std::string what = "kitti_eigen " + o.split;
-  if (!IsDirectory(o.path)) throw std::invalid_argument("kitti_eigen: KITTI raw folder " + o.path + " does not exist");
+  if (!IsDirectory(o.path))
+    throw std::invalid_argument("kitti_eigen: KITTI raw folder " + o.path + " does not exist");
   if (o.ground_truth != "velodyne" && o.ground_truth != "annotated")
-    throw std::invalid_argument(what + ": ground_truth must be velodyne or annotated, got '" + o.ground_truth + "'");
+    throw std::invalid_argument(what + ": ground_truth must be velodyne or annotated, got '" +
+                                o.ground_truth + "'");
   if (o.subset != "all" && o.subset != "sfm")
     throw std::invalid_argument(what + ": subset must be all or sfm, got '" + o.subset + "'");
   if (!o.sfm_mask.empty() && o.subset != "sfm")
     throw std::invalid_argument(what + ": sfm_mask needs subset: sfm");
   if (o.velodyne_depth != "x" && o.velodyne_depth != "z")
-    throw std::invalid_argument(what + ": velodyne_depth must be x or z, got '" + o.velodyne_depth + "'");
+    throw std::invalid_argument(what + ": velodyne_depth must be x or z, got '" + o.velodyne_depth +
+                                "'");
   if (o.crop != "none" && o.crop != "garg" && o.crop != "eigen")
     throw std::invalid_argument(what + ": crop must be none, garg or eigen, got '" + o.crop + "'");
   if (o.offset == 0) throw std::invalid_argument(what + ": offset must not be 0");
-  if (!(o.min_translation >= 0)) throw std::invalid_argument(what + ": min_translation must be >= 0");
+  if (!(o.min_translation >= 0))
+    throw std::invalid_argument(what + ": min_translation must be >= 0");
 }
 
 }  // namespace
@@ -137,7 +147,7 @@ std::vector<DatasetPair> ReadKittiEigen(const KittiEigenOptions& o) {
                                   std::to_string(entries.size()) + " frames");
   }
   const bool velodyne = o.ground_truth == "velodyne";
-  std::map<std::string, KittiRawCalibration> calibs;       // per date and camera
+  std::map<std::string, KittiRawCalibration> calibs;         // per date and camera
   std::map<std::string, std::unique_ptr<DrivePoses>> poses;  // per drive and camera
   std::vector<DatasetPair> pairs;
   for (size_t k = 0; k < entries.size(); ++k) {
@@ -146,29 +156,35 @@ std::vector<DatasetPair> ReadKittiEigen(const KittiEigenOptions& o) {
     const std::string where = o.split + ":" + std::to_string(e.line);
     const std::string calib_dir = ResolvePath(o.path, e.date);
     const std::string cam_key = e.date + "#" + std::to_string(e.camera);
-    if (!calibs.count(cam_key)) calibs[cam_key] = ReadKittiRawCalibration(calib_dir, e.camera, true);
+    if (!calibs.count(cam_key))
+      calibs[cam_key] = ReadKittiRawCalibration(calib_dir, e.camera, true);
     const KittiRawCalibration& calib = calibs[cam_key];
     const std::string drive_dir = ResolvePath(o.path, e.folder);
-    const std::string image_dir = ResolvePath(drive_dir, "image_0" + std::to_string(e.camera) + "/data");
+    const std::string image_dir =
+        ResolvePath(drive_dir, "image_0" + std::to_string(e.camera) + "/data");
     auto image = [&](int f) { return ResolvePath(image_dir, FrameName(f) + o.image_ext); };
-    if (!IsFile(image(e.frame))) throw std::invalid_argument(where + ": image " + image(e.frame) + " does not exist");
+    if (!IsFile(image(e.frame)))
+      throw std::invalid_argument(where + ": image " + image(e.frame) + " does not exist");
     // The next frame; at the end of a drive the previous one (as the paper's loader does).
     int partner = e.frame + o.offset;
     if (!IsFile(image(partner))) partner = e.frame - o.offset;
     if (partner < 0 || !IsFile(image(partner)))
-      throw std::invalid_argument(where + ": neither frame " + std::to_string(e.frame + o.offset) + " nor " +
-                                  std::to_string(e.frame - o.offset) + " exists in " + image_dir);
+      throw std::invalid_argument(where + ": neither frame " + std::to_string(e.frame + o.offset) +
+                                  " nor " + std::to_string(e.frame - o.offset) + " exists in " +
+                                  image_dir);
     const std::string drive_key = e.folder + "#" + std::to_string(e.camera);
     if (!poses.count(drive_key))
       poses[drive_key] = std::make_unique<DrivePoses>(ResolvePath(drive_dir, "oxts/data"),
                                                       calib.RectifiedCameraFromImu(e.camera));
     DrivePoses& drive = *poses[drive_key];
-    RelativePose T = RelativePoseBetween(drive.WorldFromCamera(e.frame), drive.WorldFromCamera(partner));
+    RelativePose T =
+        RelativePoseBetween(drive.WorldFromCamera(e.frame), drive.WorldFromCamera(partner));
     const double baseline = T.t.norm();
     if (o.subset == "sfm" && o.sfm_mask.empty() && baseline < o.min_translation) continue;
 
     DatasetPair p;
-    p.id = e.folder.substr(e.date.size() + 1) + "_" + FrameName(e.frame) + (e.camera == 3 ? "_r" : "");
+    p.id =
+        e.folder.substr(e.date.size() + 1) + "_" + FrameName(e.frame) + (e.camera == 3 ? "_r" : "");
     p.image0 = image(e.frame);
     p.image1 = image(partner);
     const Eigen::Matrix<double, 3, 4>& P = calib.P_rect[e.camera];
@@ -180,7 +196,8 @@ std::vector<DatasetPair> ReadKittiEigen(const KittiEigenOptions& o) {
     gt.kind = GroundTruthMap::Kind::kDepth;
     if (velodyne) {
       gt.path = ResolvePath(drive_dir, "velodyne_points/data/" + FrameName(e.frame) + ".bin");
-      if (!IsFile(gt.path)) throw std::invalid_argument(where + ": velodyne scan " + gt.path + " does not exist");
+      if (!IsFile(gt.path))
+        throw std::invalid_argument(where + ": velodyne scan " + gt.path + " does not exist");
       gt.format = o.velodyne_depth == "x" ? "kitti-velodyne" : "kitti-velodyne-z";
       gt.calib = calib_dir;
       gt.camera = e.camera;
@@ -199,7 +216,8 @@ std::vector<DatasetPair> ReadKittiEigen(const KittiEigenOptions& o) {
 KittiEigenOptions KittiEigenOptionsFrom(OptionsReader& o, const std::string& base_dir) {
   auto resolved = [&](const std::string& key, bool required) {
     const std::string v = o.String(key, "");
-    if (v.empty() && required) throw std::invalid_argument(o.what() + ": option '" + key + "' is required");
+    if (v.empty() && required)
+      throw std::invalid_argument(o.what() + ": option '" + key + "' is required");
     return v.empty() ? v : ResolvePath(base_dir, v);
   };
   KittiEigenOptions opt;
@@ -226,15 +244,19 @@ std::vector<bool> ReadNpyMask(const std::string& path) {
   uint32_t header_len = 0;
   unsigned char len[4] = {0, 0, 0, 0};
   const int len_bytes = magic[6] == 1 ? 2 : 4;
-  if (!in.read(reinterpret_cast<char*>(len), len_bytes)) throw std::invalid_argument("mask " + path + ": truncated header");
+  if (!in.read(reinterpret_cast<char*>(len), len_bytes))
+    throw std::invalid_argument("mask " + path + ": truncated header");
   for (int i = len_bytes - 1; i >= 0; --i) header_len = header_len * 256 + len[i];
-  if (header_len > 65536) throw std::invalid_argument("mask " + path + ": header longer than 64 KiB");
+  if (header_len > 65536)
+    throw std::invalid_argument("mask " + path + ": header longer than 64 KiB");
   std::string header(header_len, '\0');
-  if (!in.read(header.data(), header_len)) throw std::invalid_argument("mask " + path + ": truncated header");
+  if (!in.read(header.data(), header_len))
+    throw std::invalid_argument("mask " + path + ": truncated header");
   // Plain string search (no std::regex: it recurses per character, DESIGN.md).
   auto field = [&](const std::string& key) {
     const size_t k = header.find("'" + key + "'");
-    if (k == std::string::npos) throw std::invalid_argument("mask " + path + ": header has no '" + key + "'");
+    if (k == std::string::npos)
+      throw std::invalid_argument("mask " + path + ": header has no '" + key + "'");
     return header.substr(header.find(':', k) + 1);
   };
   const std::string descr_text = field("descr");
@@ -243,7 +265,8 @@ std::vector<bool> ReadNpyMask(const std::string& path) {
   const std::map<std::string, int> sizes = {{"|b1", 1}, {"|u1", 1}, {"|i1", 1}, {"<i4", 4},
                                             {"<u4", 4}, {"<i8", 8}, {"<u8", 8}};
   if (!sizes.count(descr))
-    throw std::invalid_argument("mask " + path + ": dtype '" + descr + "' is not boolean or integer (|b1, |u1, <i4, <i8, ...)");
+    throw std::invalid_argument("mask " + path + ": dtype '" + descr +
+                                "' is not boolean or integer (|b1, |u1, <i4, <i8, ...)");
   const std::string shape_text = field("shape");
   const size_t open = shape_text.find('('), close = shape_text.find(')');
   if (open == std::string::npos || close == std::string::npos || close < open)
@@ -253,22 +276,26 @@ std::vector<bool> ReadNpyMask(const std::string& path) {
   std::string dims = shape_text.substr(open + 1, close - open - 1);
   for (size_t s = 0; s < dims.size();) {
     const size_t comma = dims.find(',', s);
-    const std::string d = dims.substr(s, comma == std::string::npos ? std::string::npos : comma - s);
+    const std::string d =
+        dims.substr(s, comma == std::string::npos ? std::string::npos : comma - s);
     s = comma == std::string::npos ? dims.size() : comma + 1;
     const size_t a = d.find_first_not_of(' ');
     if (a == std::string::npos) continue;
     const std::string digits = d.substr(a, d.find_last_not_of(' ') - a + 1);
-    if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos)
+    if (digits.empty() || digits.size() > 9 ||
+        digits.find_first_not_of("0123456789") != std::string::npos)
       throw std::invalid_argument("mask " + path + ": bad shape (" + dims + ")");
     const size_t n = std::stoul(digits);
     count *= n;
     dims_above_one += n > 1;
   }
-  if (dims_above_one > 1) throw std::invalid_argument("mask " + path + ": expected a 1-D array, shape " + dims);
+  if (dims_above_one > 1)
+    throw std::invalid_argument("mask " + path + ": expected a 1-D array, shape " + dims);
   const int bytes = sizes.at(descr);
   std::vector<unsigned char> data(count * bytes);
   if (!data.empty() && !in.read(reinterpret_cast<char*>(data.data()), data.size()))
-    throw std::invalid_argument("mask " + path + ": " + std::to_string(count) + " entries announced, file shorter");
+    throw std::invalid_argument("mask " + path + ": " + std::to_string(count) +
+                                " entries announced, file shorter");
   std::vector<bool> mask(count);
   for (size_t i = 0; i < count; ++i) {
     bool nonzero = false;
@@ -279,11 +306,13 @@ std::vector<bool> ReadNpyMask(const std::string& path) {
 }
 
 TWOVIEW_REGISTER(Datasets(),
-                 (DatasetEntry{"kitti_eigen", "KITTI Eigen depth splits (path, split, ground_truth: velodyne|annotated, "
-                               "depth_root, subset: all|sfm, sfm_mask, min_translation, velodyne_depth: x|z, "
-                               "image_ext, crop, offset)",
-                               [](OptionsReader& o, const std::string& base_dir) {
-                                 return ReadKittiEigen(KittiEigenOptionsFrom(o, base_dir));
-                               }}))
+                 (DatasetEntry{
+                     "kitti_eigen",
+                     "KITTI Eigen depth splits (path, split, ground_truth: velodyne|annotated, "
+                     "depth_root, subset: all|sfm, sfm_mask, min_translation, velodyne_depth: x|z, "
+                     "image_ext, crop, offset)",
+                     [](OptionsReader& o, const std::string& base_dir) {
+                       return ReadKittiEigen(KittiEigenOptionsFrom(o, base_dir));
+                     }}))
 
 }  // namespace twoview::datasets

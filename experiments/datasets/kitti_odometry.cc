@@ -22,7 +22,8 @@ Eigen::Matrix<double, 3, 4> ReadKittiProjection(const std::string& path, int ind
     Eigen::Matrix<double, 3, 4> P;
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 4; ++c) P(r, c) = v[4 * r + c];
-    if (!(P(0, 0) > 0) || !(P(1, 1) > 0)) ThrowAt(path, line.number, "focal lengths must be positive");
+    if (!(P(0, 0) > 0) || !(P(1, 1) > 0))
+      ThrowAt(path, line.number, "focal lengths must be positive");
     return P;
   }
   throw std::invalid_argument(path + ": no " + odom_key + " or " + raw_key + " line");
@@ -31,7 +32,8 @@ Eigen::Matrix<double, 3, 4> ReadKittiProjection(const std::string& path, int ind
 std::vector<DatasetPair> ReadKittiOdometry(const KittiOdometryOptions& options) {
   namespace fs = std::filesystem;
   const std::string& dir = options.path;
-  if (!IsDirectory(dir)) throw std::invalid_argument("KITTI sequence folder " + dir + " does not exist");
+  if (!IsDirectory(dir))
+    throw std::invalid_argument("KITTI sequence folder " + dir + " does not exist");
   if (options.gap < 1) throw std::invalid_argument("KITTI " + dir + ": gap must be at least 1");
   const std::string seq = fs::path(dir).lexically_normal().filename().string();
   std::string poses = options.poses.empty() ? "" : ResolvePath(dir, options.poses);
@@ -42,7 +44,8 @@ std::vector<DatasetPair> ReadKittiOdometry(const KittiOdometryOptions& options) 
         break;
       }
     }
-    if (poses.empty()) throw std::invalid_argument("KITTI " + dir + ": no poses file (set the poses option)");
+    if (poses.empty())
+      throw std::invalid_argument("KITTI " + dir + ": no poses file (set the poses option)");
   }
   const std::string calib = ResolvePath(dir, options.calib.empty() ? "calib.txt" : options.calib);
   const Eigen::Matrix<double, 3, 4> P = ReadKittiProjection(calib, options.camera);

@@ -32,8 +32,9 @@ class KeyedFile {
     const auto it = lines_.find(key);
     if (it == lines_.end()) throw std::invalid_argument(path_ + ": no '" + key + ":' line");
     if (it->second.tokens.size() != count + 1)
-      ThrowAt(path_, it->second.number, key + " needs " + std::to_string(count) + " numbers, found " +
-                                            std::to_string(it->second.tokens.size() - 1));
+      ThrowAt(path_, it->second.number,
+              key + " needs " + std::to_string(count) + " numbers, found " +
+                  std::to_string(it->second.tokens.size() - 1));
     return ParseNumbers(it->second, 1, count, path_);
   }
 
@@ -72,7 +73,8 @@ Eigen::Matrix4d KittiRawCalibration::RectifiedCameraFromVelodyne(int camera) con
 }
 
 Eigen::Matrix4d KittiRawCalibration::RectifiedCameraFromImu(int camera) const {
-  if (!has_imu) throw std::invalid_argument("KITTI calibration: calib_imu_to_velo.txt was not read");
+  if (!has_imu)
+    throw std::invalid_argument("KITTI calibration: calib_imu_to_velo.txt was not read");
   return RectifiedCameraFromVelodyne(camera) * velo_from_imu;
 }
 
@@ -102,9 +104,11 @@ KittiRawCalibration ReadKittiRawCalibration(const std::string& dir, int camera, 
     const std::string size_key = "S_rect_0" + std::to_string(c);
     if (c != camera && !cam.Has(size_key)) continue;
     const std::vector<double> s = cam.Numbers(size_key, 2);
-    calib.image_size[c] = Eigen::Vector2i(static_cast<int>(std::lround(s[0])), static_cast<int>(std::lround(s[1])));
+    calib.image_size[c] =
+        Eigen::Vector2i(static_cast<int>(std::lround(s[0])), static_cast<int>(std::lround(s[1])));
     if (calib.image_size[c].minCoeff() <= 0)
-      throw std::invalid_argument(ResolvePath(dir, "calib_cam_to_cam.txt") + ": " + size_key + " must be positive");
+      throw std::invalid_argument(ResolvePath(dir, "calib_cam_to_cam.txt") + ": " + size_key +
+                                  " must be positive");
   }
   const KeyedFile velo(ResolvePath(dir, "calib_velo_to_cam.txt"));
   calib.cam0_from_velo = RigidFrom(velo.Numbers("R", 9), velo.Numbers("T", 3));
@@ -121,8 +125,9 @@ std::vector<Eigen::Vector4f> ReadVelodyneScan(const std::string& path) {
   if (!in) throw std::invalid_argument("velodyne scan " + path + ": cannot open");
   const std::streamoff bytes = in.tellg();
   if (bytes % 16 != 0)
-    throw std::invalid_argument("velodyne scan " + path + ": " + std::to_string(bytes) +
-                                " bytes is not a whole number of 16-byte points (x, y, z, reflectance)");
+    throw std::invalid_argument(
+        "velodyne scan " + path + ": " + std::to_string(bytes) +
+        " bytes is not a whole number of 16-byte points (x, y, z, reflectance)");
   std::vector<Eigen::Vector4f> points(static_cast<size_t>(bytes / 16));
   in.seekg(0);
   if (!points.empty() && !in.read(reinterpret_cast<char*>(points.data()), bytes))
@@ -135,7 +140,8 @@ cv::Mat ProjectVelodyneToDepth(const std::vector<Eigen::Vector4f>& points,
   CheckCamera(camera);
   const Eigen::Vector2i size = calib.image_size[camera];
   if (size.minCoeff() <= 0 || calib.P_rect[camera].isZero())
-    throw std::invalid_argument("KITTI calibration has no S_rect / P_rect of camera " + std::to_string(camera));
+    throw std::invalid_argument("KITTI calibration has no S_rect / P_rect of camera " +
+                                std::to_string(camera));
   Eigen::Matrix4d rect = Eigen::Matrix4d::Identity();
   rect.topLeftCorner<3, 3>() = calib.R_rect_00;
   // The reference's product, in double precision as numpy computes it.
@@ -164,9 +170,11 @@ cv::Mat KittiVelodyneDepth(const std::string& scan, const std::string& calib_dir
 
 cv::Mat ReadKittiDepthPng(const std::string& path) {
   const cv::Mat raw = cv::imread(path, cv::IMREAD_UNCHANGED);
-  if (raw.empty()) throw std::invalid_argument("KITTI depth map " + path + ": cannot read the image");
+  if (raw.empty())
+    throw std::invalid_argument("KITTI depth map " + path + ": cannot read the image");
   if (raw.channels() != 1 || raw.depth() != CV_16U)
-    throw std::invalid_argument("KITTI depth map " + path + ": expected a one-channel 16-bit PNG (depth * 256)");
+    throw std::invalid_argument("KITTI depth map " + path +
+                                ": expected a one-channel 16-bit PNG (depth * 256)");
   cv::Mat depth;
   raw.convertTo(depth, CV_32F, 1.0 / 256.0);
   return depth;
@@ -176,9 +184,11 @@ std::array<double, 6> ReadOxtsPacket(const std::string& path) {
   const std::vector<TextLine> lines = ReadTokenLines(path);
   if (lines.empty()) throw std::invalid_argument("OXTS packet " + path + ": empty file");
   if (lines[0].tokens.size() < 6)
-    ThrowAt(path, lines[0].number, "an OXTS packet needs lat lon alt roll pitch yaw first (30 numbers)");
+    ThrowAt(path, lines[0].number,
+            "an OXTS packet needs lat lon alt roll pitch yaw first (30 numbers)");
   const std::vector<double> v = ParseNumbers(lines[0], 0, 6, path);
-  if (std::abs(v[0]) >= 90) ThrowAt(path, lines[0].number, "latitude must be within (-90, 90) degrees");
+  if (std::abs(v[0]) >= 90)
+    ThrowAt(path, lines[0].number, "latitude must be within (-90, 90) degrees");
   return {v[0], v[1], v[2], v[3], v[4], v[5]};
 }
 

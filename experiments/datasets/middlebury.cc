@@ -37,7 +37,7 @@ std::map<int, std::string> NumberedFiles(const std::string& dir, const std::stri
     const std::string name = fs::path(f).filename().string();
     if (!std::regex_match(name, m, re)) continue;
     if (std::find(extensions.begin(), extensions.end(), m[2].str()) == extensions.end()) continue;
-    if (m[1].length() > 9) continue;  // not a view number (and beyond int)
+    if (m[1].length() > 9) continue;        // not a view number (and beyond int)
     out.emplace(std::stoi(m[1].str()), f);  // first extension in name order wins
   }
   return out;
@@ -86,14 +86,21 @@ Calib2014 ReadCalib2014(const std::string& path) {
     const auto eq = line.find('=');
     if (eq == std::string::npos) continue;
     const std::string key = line.substr(0, eq), value = line.substr(eq + 1);
-    if (key == "cam0") c.cam0 = ParseCalibMatrix(value, path, n), have0 = true;
-    else if (key == "cam1") c.cam1 = ParseCalibMatrix(value, path, n), have1 = true;
-    else if (key == "baseline") c.baseline_m = ParseNumber(value, path, n) / 1000.0, have_b = true;
-    else if (key == "doffs") c.doffs = ParseNumber(value, path, n);
-    else if (key == "width") width = static_cast<int>(ParseNumber(value, path, n));
-    else if (key == "height") height = static_cast<int>(ParseNumber(value, path, n));
+    if (key == "cam0")
+      c.cam0 = ParseCalibMatrix(value, path, n), have0 = true;
+    else if (key == "cam1")
+      c.cam1 = ParseCalibMatrix(value, path, n), have1 = true;
+    else if (key == "baseline")
+      c.baseline_m = ParseNumber(value, path, n) / 1000.0, have_b = true;
+    else if (key == "doffs")
+      c.doffs = ParseNumber(value, path, n);
+    else if (key == "width")
+      width = static_cast<int>(ParseNumber(value, path, n));
+    else if (key == "height")
+      height = static_cast<int>(ParseNumber(value, path, n));
   }
-  if (!have0 || !have1 || !have_b) throw std::invalid_argument(path + ": needs cam0=, cam1= and baseline=");
+  if (!have0 || !have1 || !have_b)
+    throw std::invalid_argument(path + ": needs cam0=, cam1= and baseline=");
   c.cam0.width = c.cam1.width = width;
   c.cam0.height = c.cam1.height = height;
   return c;
@@ -118,7 +125,9 @@ bool ReadScene(const std::string& dir, const MiddleburyStereoOptions& options, D
     if (disps.count(0)) {
       map.path = disps.at(0);
       map.format = MapFormat(map.path);
-      map.scale = map.format == "pfm" ? 1.0 : 1.0 / (options.disparity_divisor > 0 ? options.disparity_divisor : 1.0);
+      map.scale = map.format == "pfm"
+                      ? 1.0
+                      : 1.0 / (options.disparity_divisor > 0 ? options.disparity_divisor : 1.0);
       map.offset = c.doffs;
       pair->gt_map0 = map;
     }
@@ -136,21 +145,24 @@ bool ReadScene(const std::string& dir, const MiddleburyStereoOptions& options, D
     pair->image1 = right->second;
     map.path = disps.at(left);
     map.format = MapFormat(map.path);
-    map.scale = map.format == "pfm" ? 1.0
-                                    : 1.0 / (options.disparity_divisor > 0 ? options.disparity_divisor
-                                                                           : DefaultDivisor(scene));
+    map.scale = map.format == "pfm"
+                    ? 1.0
+                    : 1.0 / (options.disparity_divisor > 0 ? options.disparity_divisor
+                                                           : DefaultDivisor(scene));
     pair->gt_map0 = map;
     if (options.intrinsics.empty() && options.focal_factor > 0) {
       // Only the size is needed: read the header, not the pixels.
-      const ImageHeader image = ReadImageHeader(ReadFileBytes(pair->image0), "Middlebury image " + pair->image0);
+      const ImageHeader image =
+          ReadImageHeader(ReadFileBytes(pair->image0), "Middlebury image " + pair->image0);
       const double f = options.focal_factor * image.width;
       pair->camera0 = pair->camera1 =
-          Camera(f, f, (image.width - 1) / 2.0, (image.height - 1) / 2.0, static_cast<int>(image.width),
-                 static_cast<int>(image.height));
+          Camera(f, f, (image.width - 1) / 2.0, (image.height - 1) / 2.0,
+                 static_cast<int>(image.width), static_cast<int>(image.height));
     } else if (options.intrinsics.empty()) {
       pair->intrinsics_known = false;
     } else {
-      pair->camera0 = pair->camera1 = Camera::FromString(options.intrinsics, "middlebury intrinsics");
+      pair->camera0 = pair->camera1 =
+          Camera::FromString(options.intrinsics, "middlebury intrinsics");
     }
   }
   pair->id = scene;
@@ -207,17 +219,19 @@ std::vector<DatasetPair> ReadMiddleburyFlow(const MiddleburyFlowOptions& options
 }
 
 TWOVIEW_REGISTER(Datasets(),
-                 (DatasetEntry{"middlebury-stereo", "Middlebury stereo scenes (path, disparity_divisor, intrinsics, focal_factor)",
-                               [](OptionsReader& o, const std::string& base_dir) {
-                                 MiddleburyStereoOptions opt;
-                                 opt.path = DatasetPath(o, base_dir);
-                                 opt.disparity_divisor = o.Number("disparity_divisor", 0);
-                                 opt.intrinsics = o.String("intrinsics", "");
-                                 opt.focal_factor = o.Number("focal_factor", 0);
-                                 if (opt.focal_factor < 0)
-                                   throw std::invalid_argument(o.what() + ": focal_factor must be positive");
-                                 return ReadMiddleburyStereo(opt);
-                               }}))
+                 (DatasetEntry{
+                     "middlebury-stereo",
+                     "Middlebury stereo scenes (path, disparity_divisor, intrinsics, focal_factor)",
+                     [](OptionsReader& o, const std::string& base_dir) {
+                       MiddleburyStereoOptions opt;
+                       opt.path = DatasetPath(o, base_dir);
+                       opt.disparity_divisor = o.Number("disparity_divisor", 0);
+                       opt.intrinsics = o.String("intrinsics", "");
+                       opt.focal_factor = o.Number("focal_factor", 0);
+                       if (opt.focal_factor < 0)
+                         throw std::invalid_argument(o.what() + ": focal_factor must be positive");
+                       return ReadMiddleburyStereo(opt);
+                     }}))
 TWOVIEW_REGISTER(Datasets(), (DatasetEntry{"middlebury-flow", "Middlebury flow sequences (path)",
                                            [](OptionsReader& o, const std::string& base_dir) {
                                              MiddleburyFlowOptions opt;

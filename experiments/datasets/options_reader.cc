@@ -77,7 +77,8 @@ double OptionsReader::Number(const std::string& key, double fallback) {
 
 int OptionsReader::Int(const std::string& key, int fallback) {
   const double d = Number(key, fallback);
-  if (d != std::floor(d) || std::abs(d) > 2e9) Bad(key, "must be an integer, got " + std::to_string(d));
+  if (d != std::floor(d) || std::abs(d) > 2e9)
+    Bad(key, "must be an integer, got " + std::to_string(d));
   return static_cast<int>(d);
 }
 

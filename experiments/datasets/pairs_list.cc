@@ -4,9 +4,9 @@
 #include <stdexcept>
 
 #include "experiments/datasets/options_reader.h"
-#include "experiments/io/camera_spec.h"
 #include "experiments/datasets/readers.h"
 #include "experiments/datasets/text_lines.h"
+#include "experiments/io/camera_spec.h"
 
 namespace twoview::datasets {
 namespace {
@@ -31,13 +31,15 @@ std::string DefaultImagesDir(const std::string& list_path, const std::string& im
                              bool try_images_subdir) {
   const std::string dir = std::filesystem::path(list_path).parent_path().string();
   if (!images_dir.empty()) return ResolvePath(dir, images_dir);
-  if (try_images_subdir && IsDirectory(ResolvePath(dir, "images"))) return ResolvePath(dir, "images");
+  if (try_images_subdir && IsDirectory(ResolvePath(dir, "images")))
+    return ResolvePath(dir, "images");
   return dir;
 }
 
 void SetPose(DatasetPair* pair, const std::vector<double>& t16, const std::string& path, int line) {
   double baseline = 0;
-  pair->cam1_from_cam0 = PoseFromMatrix(Matrix4FromRow(t16), path + ":" + std::to_string(line), &baseline);
+  pair->cam1_from_cam0 =
+      PoseFromMatrix(Matrix4FromRow(t16), path + ":" + std::to_string(line), &baseline);
   pair->gt_baseline = baseline;
 }
 
@@ -66,8 +68,10 @@ std::vector<DatasetPair> ReadPairsList(const PairsListOptions& options) {
   for (const TextLine& line : ReadTokenLines(path)) {
     const size_t n = line.tokens.size();
     if (n != 38 && n != 22)
-      ThrowAt(path, line.number, "expected 38 fields (img0 img1 rot0 rot1 K0[9] K1[9] T_0to1[16])"
-                                 " or 22 (without T_0to1), found " + std::to_string(n));
+      ThrowAt(path, line.number,
+              "expected 38 fields (img0 img1 rot0 rot1 K0[9] K1[9] T_0to1[16])"
+              " or 22 (without T_0to1), found " +
+                  std::to_string(n));
     const std::vector<double> rot = ParseNumbers(line, 2, 2, path);
     if (rot[0] != 0 || rot[1] != 0)
       ThrowAt(path, line.number, "EXIF rotation codes other than 0 are not supported");
@@ -91,10 +95,13 @@ std::vector<DatasetPair> ReadGenericList(const GenericListOptions& options) {
     const size_t n = line.tokens.size();
     const size_t k_fields = options.camera0 ? 0 : 4;  // no intrinsics on the line with a camera key
     if (n != 2 + k_fields && n != 18 + k_fields)
-      ThrowAt(path, line.number, options.camera0 ? "expected 2 fields (img0 img1; the camera is the entry's) or 18 "
-                                                   "(with T_0to1 as 16 row-major numbers), found " + std::to_string(n)
-                                                 : "expected 6 fields (img0 img1 fx fy cx cy) or 22 (with T_0to1 "
-                                                   "as 16 row-major numbers), found " + std::to_string(n));
+      ThrowAt(path, line.number,
+              options.camera0 ? "expected 2 fields (img0 img1; the camera is the entry's) or 18 "
+                                "(with T_0to1 as 16 row-major numbers), found " +
+                                    std::to_string(n)
+                              : "expected 6 fields (img0 img1 fx fy cx cy) or 22 (with T_0to1 "
+                                "as 16 row-major numbers), found " +
+                                    std::to_string(n));
     DatasetPair pair;
     pair.image0 = ResolvePath(images, line.tokens[0]);
     pair.image1 = ResolvePath(images, line.tokens[1]);
@@ -107,7 +114,8 @@ std::vector<DatasetPair> ReadGenericList(const GenericListOptions& options) {
       if (!(k[0] > 0) || !(k[1] > 0)) ThrowAt(path, line.number, "focal lengths must be positive");
       pair.camera0 = pair.camera1 = Camera(k[0], k[1], k[2], k[3]);
     }
-    if (n == 18 + k_fields) SetPose(&pair, ParseNumbers(line, 2 + k_fields, 16, path), path, line.number);
+    if (n == 18 + k_fields)
+      SetPose(&pair, ParseNumbers(line, 2 + k_fields, 16, path), path, line.number);
     pairs.push_back(std::move(pair));
   }
   return pairs;
@@ -128,22 +136,31 @@ std::vector<DatasetPair> ReadListEntry(OptionsReader& o, const std::string& base
   opt.images_dir = o.String("images", "");
   // A camera for every pair, given as on the command line: `camera` / `camera1` (a COLMAP line,
   // fx,fy,cx,cy or a camera file), or `cameras` (a cameras.txt) with `camera_id` / `camera_id1`.
-  const std::string cameras = o.Has("cameras") ? ResolvePath(base_dir, o.String("cameras", "")) : "";
+  const std::string cameras =
+      o.Has("cameras") ? ResolvePath(base_dir, o.String("cameras", "")) : "";
   if (!cameras.empty()) {
     opt.camera0 = CameraFromColmapFile(cameras, o.Int("camera_id", 1), o.what() + ": camera_id");
-    if (o.Has("camera_id1")) opt.camera1 = CameraFromColmapFile(cameras, o.Int("camera_id1", 1), o.what() + ": camera_id1");
+    if (o.Has("camera_id1"))
+      opt.camera1 =
+          CameraFromColmapFile(cameras, o.Int("camera_id1", 1), o.what() + ": camera_id1");
   } else if (o.Has("camera")) {
     opt.camera0 = ParseCameraSpec(o.String("camera", ""), o.what() + ": camera", base_dir);
-    if (o.Has("camera1")) opt.camera1 = ParseCameraSpec(o.String("camera1", ""), o.what() + ": camera1", base_dir);
+    if (o.Has("camera1"))
+      opt.camera1 = ParseCameraSpec(o.String("camera1", ""), o.what() + ": camera1", base_dir);
   }
   return ReadGenericList(opt);
 }
 
 }  // namespace
 
-TWOVIEW_REGISTER(Datasets(), (DatasetEntry{"pairs", "SuperGlue/ScanNet pairs list (path, images)", ReadPairsEntry}))
+TWOVIEW_REGISTER(Datasets(), (DatasetEntry{"pairs", "SuperGlue/ScanNet pairs list (path, images)",
+                                           ReadPairsEntry}))
 TWOVIEW_REGISTER(Datasets(), (DatasetEntry{"scannet", "= pairs", ReadPairsEntry}))
 TWOVIEW_REGISTER(Datasets(), (DatasetEntry{"superglue", "= pairs", ReadPairsEntry}))
-TWOVIEW_REGISTER(Datasets(), (DatasetEntry{"list", "img0 img1 fx fy cx cy [T 16] per line, or img0 img1 [T 16] with camera/camera1 or cameras+camera_id/camera_id1 (path, images)", ReadListEntry}))
+TWOVIEW_REGISTER(Datasets(),
+                 (DatasetEntry{"list",
+                               "img0 img1 fx fy cx cy [T 16] per line, or img0 img1 [T 16] with "
+                               "camera/camera1 or cameras+camera_id/camera_id1 (path, images)",
+                               ReadListEntry}))
 
 }  // namespace twoview::datasets

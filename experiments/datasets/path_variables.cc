@@ -14,16 +14,20 @@ std::string ExpandVariables(const std::string& text, const std::string& what) {
       continue;
     }
     const size_t close = text.find('}', i + 2);
-    if (close == std::string::npos) throw std::invalid_argument(what + ": unclosed '${' in '" + text + "'");
+    if (close == std::string::npos)
+      throw std::invalid_argument(what + ": unclosed '${' in '" + text + "'");
     const std::string name = text.substr(i + 2, close - i - 2);
     bool valid = !name.empty() && !std::isdigit(static_cast<unsigned char>(name[0]));
     for (char c : name) valid = valid && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
-    if (!valid) throw std::invalid_argument(what + ": bad variable name '${" + name + "}' in '" + text + "'");
+    if (!valid)
+      throw std::invalid_argument(what + ": bad variable name '${" + name + "}' in '" + text + "'");
     const char* value = std::getenv(name.c_str());
     if (!value || !*value)
-      throw std::invalid_argument(what + ": ${" + name + "} is not set" +
-                                  (name == "TWOVIEW_DATA" ? " (pass --data-root DIR to twoview study, or export TWOVIEW_DATA)"
-                                                          : " (export it)"));
+      throw std::invalid_argument(
+          what + ": ${" + name + "} is not set" +
+          (name == "TWOVIEW_DATA"
+               ? " (pass --data-root DIR to twoview study, or export TWOVIEW_DATA)"
+               : " (export it)"));
     out += value;
     i = close + 1;
   }

@@ -47,7 +47,8 @@ struct TumOptions {
   std::string rgb;          // default: path/rgb.txt
   std::string depth;        // default: path/depth.txt when it exists; "none" to skip
   std::string groundtruth;  // default: path/groundtruth.txt, else path/../groundtruth.txt
-  std::string intrinsics;   // "fx,fy,cx,cy" or fr1 | fr2 | fr3; default: from "freiburgN"/"frN" in the path
+  std::string
+      intrinsics;  // "fx,fy,cx,cy" or fr1 | fr2 | fr3; default: from "freiburgN"/"frN" in the path
   int gap = 1;
   double max_dt = 0.02, max_gap = 0.05, depth_max_dt = 0.02;
 };
@@ -94,10 +95,10 @@ Eigen::Matrix<double, 3, 4> ReadKittiProjection(const std::string& path, int ind
 // KITTI odometry sequence: image_<camera>/NNNNNN.png, calib.txt, poses (3x4 rows of camera 0,
 // 12 numbers or 13 with a leading frame index). Pairs (i, i + gap) of frames with poses.
 struct KittiOdometryOptions {
-  std::string path;    // sequences/NN
-  std::string poses;   // default: path/../../poses/NN.txt, else path/poses.txt
-  std::string calib;   // default: path/calib.txt
-  int camera = 0;      // 0..3
+  std::string path;   // sequences/NN
+  std::string poses;  // default: path/../../poses/NN.txt, else path/poses.txt
+  std::string calib;  // default: path/calib.txt
+  int camera = 0;     // 0..3
   int gap = 1;
 };
 std::vector<DatasetPair> ReadKittiOdometry(const KittiOdometryOptions& options);
@@ -109,17 +110,17 @@ std::vector<DatasetPair> ReadKittiOdometry(const KittiOdometryOptions& options);
 // Garg crop and the stereo focal * baseline for D1-all. Split lines:
 // `<date>/<drive> <frame> [l|r]` (monodepth2) or `<date>/<drive>/image_0c/data/<frame>.<ext> ...`.
 struct KittiEigenOptions {
-  std::string path;                        // KITTI raw root (<date>/calib_*.txt, <date>/<drive>/...)
-  std::string split;                       // the split file (test_files.txt)
-  std::string ground_truth = "velodyne";   // velodyne | annotated
-  std::string depth_root;                  // annotated maps; default: path
-  std::string subset = "all";              // all | sfm (the Eigen SfM subset)
-  std::string sfm_mask;                    // boolean .npy, one entry per split line (652)
-  double min_translation = 0.5;            // subset sfm without a mask: pairs with |t_gt| below are dropped
-  std::string velodyne_depth = "x";        // x (monodepth2's export_gt_depth) | z
+  std::string path;                       // KITTI raw root (<date>/calib_*.txt, <date>/<drive>/...)
+  std::string split;                      // the split file (test_files.txt)
+  std::string ground_truth = "velodyne";  // velodyne | annotated
+  std::string depth_root;                 // annotated maps; default: path
+  std::string subset = "all";             // all | sfm (the Eigen SfM subset)
+  std::string sfm_mask;                   // boolean .npy, one entry per split line (652)
+  double min_translation = 0.5;  // subset sfm without a mask: pairs with |t_gt| below are dropped
+  std::string velodyne_depth = "x";  // x (monodepth2's export_gt_depth) | z
   std::string image_ext = ".png";
-  std::string crop = "garg";               // none | garg | eigen
-  int offset = 1;                          // partner frame = frame + offset
+  std::string crop = "garg";  // none | garg | eigen
+  int offset = 1;             // partner frame = frame + offset
 };
 std::vector<DatasetPair> ReadKittiEigen(const KittiEigenOptions& options);
 // The options of a study config's dataset entry (paths resolved against base_dir).
@@ -133,8 +134,8 @@ std::vector<bool> ReadNpyMask(const std::string& path);
 // are decoded once into `extract_dir` as PNG and PFM files; intrinsics move to OpenCV's pixel
 // centres (DeMoN's are at +0.5); T_0to1 = R1 R0^T, t1 - R T_0to1 t0 of the world-to-camera poses.
 struct DemonOptions {
-  std::string path;          // the .h5 file
-  std::string extract_dir;   // default: <path without .h5>.twoview beside the file
+  std::string path;               // the .h5 file
+  std::string extract_dir;        // default: <path without .h5>.twoview beside the file
   int width = 640, height = 480;  // DeMoN's evaluation size (its reader resamples); 0 = as stored
 };
 std::vector<DatasetPair> ReadDemon(const DemonOptions& options);

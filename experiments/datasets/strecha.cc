@@ -26,14 +26,17 @@ StrechaCamera ReadCameraFile(const std::string& path, const std::string& images_
     last_line = line.number;
   }
   if (v.size() != 26)
-    ThrowAt(path, last_line, "expected 26 numbers (K[9], 3 zeros, R[9] camera-to-world, C[3], "
-                             "width height), found " + std::to_string(v.size()));
+    ThrowAt(path, last_line,
+            "expected 26 numbers (K[9], 3 zeros, R[9] camera-to-world, C[3], "
+            "width height), found " +
+                std::to_string(v.size()));
   if (v[1] != 0 || v[3] != 0 || v[6] != 0 || v[7] != 0 || v[8] != 1 || !(v[0] > 0) || !(v[4] > 0))
     ThrowAt(path, 1, "K must be [fx 0 cx; 0 fy cy; 0 0 1] with positive focal lengths");
   Eigen::Matrix3d R;
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) R(r, c) = v[12 + 3 * r + c];
-  if ((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-4 || R.determinant() < 0)
+  if ((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-4 ||
+      R.determinant() < 0)
     ThrowAt(path, 5, "R is not a rotation matrix");
   const Eigen::Vector3d C(v[21], v[22], v[23]);
   for (int i : {24, 25})  // converted to int below: a size, not any finite number
@@ -54,20 +57,22 @@ StrechaCamera ReadCameraFile(const std::string& path, const std::string& images_
 }  // namespace
 
 std::vector<DatasetPair> ReadStrecha(const StrechaOptions& options) {
-  const std::string cameras_dir = options.cameras.empty() ? ResolvePath(options.path, "gt_dense_cameras")
-                                                          : ResolvePath(options.path, options.cameras);
+  const std::string cameras_dir = options.cameras.empty()
+                                      ? ResolvePath(options.path, "gt_dense_cameras")
+                                      : ResolvePath(options.path, options.cameras);
   const std::string images_dir = options.images.empty() ? ResolvePath(options.path, "images")
                                                         : ResolvePath(options.path, options.images);
   if (!IsDirectory(cameras_dir))
     throw std::invalid_argument("Strecha camera folder " + cameras_dir + " does not exist");
   if (options.pairs != "adjacent" && options.pairs != "all")
-    throw std::invalid_argument("Strecha " + options.path + ": pairs must be adjacent or all, got '" +
-                                options.pairs + "'");
+    throw std::invalid_argument("Strecha " + options.path +
+                                ": pairs must be adjacent or all, got '" + options.pairs + "'");
   std::vector<std::string> files;
   for (const auto& entry : std::filesystem::directory_iterator(cameras_dir))
     if (entry.path().extension() == ".camera") files.push_back(entry.path().string());
   std::sort(files.begin(), files.end());
-  if (files.size() < 2) throw std::invalid_argument("Strecha " + cameras_dir + ": fewer than 2 .camera files");
+  if (files.size() < 2)
+    throw std::invalid_argument("Strecha " + cameras_dir + ": fewer than 2 .camera files");
   std::vector<StrechaCamera> cams;
   for (const std::string& f : files) cams.push_back(ReadCameraFile(f, images_dir));
 
@@ -83,8 +88,8 @@ std::vector<DatasetPair> ReadStrecha(const StrechaOptions& options) {
       pair.camera1 = cams[j].K;
       // T_0to1 = T_cw1 * inv(T_cw0).
       double baseline = 0;
-      pair.cam1_from_cam0 = PoseFromMatrix(cams[j].cam_from_world * cams[i].cam_from_world.inverse(),
-                                   files[i], &baseline);
+      pair.cam1_from_cam0 = PoseFromMatrix(
+          cams[j].cam_from_world * cams[i].cam_from_world.inverse(), files[i], &baseline);
       pair.gt_baseline = baseline;
       pair.frame0 = static_cast<int>(i);
       pair.frame1 = static_cast<int>(j);
@@ -95,14 +100,16 @@ std::vector<DatasetPair> ReadStrecha(const StrechaOptions& options) {
 }
 
 TWOVIEW_REGISTER(Datasets(),
-                 (DatasetEntry{"strecha", "Strecha-style .camera files (path, cameras, images, pairs: adjacent|all)",
-                               [](OptionsReader& o, const std::string& base_dir) {
-                                 StrechaOptions opt;
-                                 opt.path = DatasetPath(o, base_dir);
-                                 opt.cameras = o.String("cameras", "");
-                                 opt.images = o.String("images", "");
-                                 opt.pairs = o.String("pairs", opt.pairs);
-                                 return ReadStrecha(opt);
-                               }}))
+                 (DatasetEntry{
+                     "strecha",
+                     "Strecha-style .camera files (path, cameras, images, pairs: adjacent|all)",
+                     [](OptionsReader& o, const std::string& base_dir) {
+                       StrechaOptions opt;
+                       opt.path = DatasetPath(o, base_dir);
+                       opt.cameras = o.String("cameras", "");
+                       opt.images = o.String("images", "");
+                       opt.pairs = o.String("pairs", opt.pairs);
+                       return ReadStrecha(opt);
+                     }}))
 
 }  // namespace twoview::datasets

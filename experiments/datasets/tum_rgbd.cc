@@ -22,7 +22,8 @@ std::vector<StampedFile> ReadStampedList(const std::string& list, const std::str
   std::vector<StampedFile> out;
   for (const TextLine& line : ReadTokenLines(list)) {
     if (line.tokens.size() < 2) ThrowAt(list, line.number, "expected `timestamp filename`");
-    out.push_back({ParseNumber(line.tokens[0], list, line.number), ResolvePath(dir, line.tokens[1])});
+    out.push_back(
+        {ParseNumber(line.tokens[0], list, line.number), ResolvePath(dir, line.tokens[1])});
   }
   std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.stamp < b.stamp; });
   return out;
@@ -62,7 +63,8 @@ std::string GroundTruthPath(const TumOptions& options) {
   if (!options.groundtruth.empty()) return ResolvePath(dir, options.groundtruth);
   for (const char* candidate : {"groundtruth.txt", "../groundtruth.txt"})
     if (IsFile(ResolvePath(dir, candidate))) return ResolvePath(dir, candidate);
-  throw std::invalid_argument("TUM " + dir + ": no groundtruth.txt here or in the parent folder "
+  throw std::invalid_argument("TUM " + dir +
+                              ": no groundtruth.txt here or in the parent folder "
                               "(set the groundtruth option)");
 }
 
@@ -75,7 +77,8 @@ std::string IntrinsicsName(const TumOptions& options) {
         full.find(std::string("fr") + n) != std::string::npos)
       return std::string("fr") + n;
   }
-  throw std::invalid_argument("TUM " + options.path + ": cannot tell fr1/fr2/fr3 from the path; set the "
+  throw std::invalid_argument("TUM " + options.path +
+                              ": cannot tell fr1/fr2/fr3 from the path; set the "
                               "intrinsics option (fr1|fr2|fr3|fx,fy,cx,cy)");
 }
 
@@ -83,9 +86,11 @@ std::string IntrinsicsName(const TumOptions& options) {
 
 std::vector<DatasetPair> ReadTumRgbd(const TumOptions& options) {
   const std::string& dir = options.path;
-  if (!IsDirectory(dir)) throw std::invalid_argument("TUM sequence folder " + dir + " does not exist");
+  if (!IsDirectory(dir))
+    throw std::invalid_argument("TUM sequence folder " + dir + " does not exist");
   if (options.gap < 1) throw std::invalid_argument("TUM " + dir + ": gap must be at least 1");
-  const std::string rgb_list = options.rgb.empty() ? ResolvePath(dir, "rgb.txt") : ResolvePath(dir, options.rgb);
+  const std::string rgb_list =
+      options.rgb.empty() ? ResolvePath(dir, "rgb.txt") : ResolvePath(dir, options.rgb);
   std::string depth_list;
   if (options.depth.empty()) {
     if (IsFile(ResolvePath(dir, "depth.txt"))) depth_list = ResolvePath(dir, "depth.txt");
@@ -109,7 +114,8 @@ std::vector<DatasetPair> ReadTumRgbd(const TumOptions& options) {
   for (size_t i = 0; i < rgb.size(); ++i) {
     Frame f;
     f.index = static_cast<int>(i);
-    if (!InterpolatePose(gt, rgb[i].stamp, options.max_gap, options.max_dt, &f.world_from_cam)) continue;
+    if (!InterpolatePose(gt, rgb[i].stamp, options.max_gap, options.max_dt, &f.world_from_cam))
+      continue;
     f.depth = depth.empty() ? -1 : Nearest(depth, rgb[i].stamp, options.depth_max_dt);
     frames.push_back(f);
   }
@@ -145,21 +151,24 @@ std::vector<DatasetPair> ReadTumRgbd(const TumOptions& options) {
   return pairs;
 }
 
-TWOVIEW_REGISTER(Datasets(),
-                 (DatasetEntry{"tum", "TUM RGB-D sequence (path, rgb, depth, groundtruth, intrinsics, gap, max_dt, max_gap, "
-                               "depth_max_dt)",
-                               [](OptionsReader& o, const std::string& base_dir) {
-                                 TumOptions opt;
-                                 opt.path = DatasetPath(o, base_dir);
-                                 opt.rgb = o.String("rgb", "");
-                                 opt.depth = o.String("depth", "");
-                                 opt.groundtruth = o.String("groundtruth", "");
-                                 opt.intrinsics = o.String("intrinsics", "");
-                                 opt.gap = o.Int("gap", opt.gap);
-                                 opt.max_dt = o.Number("max_dt", opt.max_dt);
-                                 opt.max_gap = o.Number("max_gap", opt.max_gap);
-                                 opt.depth_max_dt = o.Number("depth_max_dt", opt.depth_max_dt);
-                                 return ReadTumRgbd(opt);
-                               }}))
+TWOVIEW_REGISTER(
+    Datasets(),
+    (DatasetEntry{
+        "tum",
+        "TUM RGB-D sequence (path, rgb, depth, groundtruth, intrinsics, gap, max_dt, max_gap, "
+        "depth_max_dt)",
+        [](OptionsReader& o, const std::string& base_dir) {
+          TumOptions opt;
+          opt.path = DatasetPath(o, base_dir);
+          opt.rgb = o.String("rgb", "");
+          opt.depth = o.String("depth", "");
+          opt.groundtruth = o.String("groundtruth", "");
+          opt.intrinsics = o.String("intrinsics", "");
+          opt.gap = o.Int("gap", opt.gap);
+          opt.max_dt = o.Number("max_dt", opt.max_dt);
+          opt.max_gap = o.Number("max_gap", opt.max_gap);
+          opt.depth_max_dt = o.Number("depth_max_dt", opt.depth_max_dt);
+          return ReadTumRgbd(opt);
+        }}))
 
 }  // namespace twoview::datasets

@@ -8,10 +8,12 @@
 
 namespace twoview {
 
-Camera ParseCameraSpec(const std::string& text, const std::string& what, const std::string& base_dir) {
+Camera ParseCameraSpec(const std::string& text, const std::string& what,
+                       const std::string& base_dir) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  const fs::path file = base_dir.empty() || fs::path(text).is_absolute() ? fs::path(text) : fs::path(base_dir) / text;
+  const fs::path file =
+      base_dir.empty() || fs::path(text).is_absolute() ? fs::path(text) : fs::path(base_dir) / text;
   if (!text.empty() && fs::is_regular_file(file, ec)) {
     try {
       return ReadCameraFile(file.string());
@@ -29,8 +31,10 @@ Camera CameraFromColmapFile(const std::string& path, int id, const std::string& 
   const auto it = cameras.find(id);
   if (it != cameras.end()) return it->second;
   std::string known;
-  for (const auto& entry : cameras) known += (known.empty() ? "" : ", ") + std::to_string(entry.first);
-  throw std::invalid_argument(what + ": no camera " + std::to_string(id) + " in " + path + " (ids: " + known + ")");
+  for (const auto& entry : cameras)
+    known += (known.empty() ? "" : ", ") + std::to_string(entry.first);
+  throw std::invalid_argument(what + ": no camera " + std::to_string(id) + " in " + path +
+                              " (ids: " + known + ")");
 }
 
 }  // namespace twoview

@@ -12,7 +12,8 @@ namespace twoview {
 
 // `base_dir` resolves a relative file path (empty: the working folder). Validated; throws
 // std::invalid_argument starting with `what`.
-Camera ParseCameraSpec(const std::string& text, const std::string& what, const std::string& base_dir = "");
+Camera ParseCameraSpec(const std::string& text, const std::string& what,
+                       const std::string& base_dir = "");
 
 // Camera `id` of a COLMAP cameras.txt; throws naming `what` and the known ids when absent.
 Camera CameraFromColmapFile(const std::string& path, int id, const std::string& what);

@@ -10,9 +10,15 @@ void StampCommandJson(const std::string& command, nlohmann::json* j) {
 }
 
 nlohmann::json CameraToJson(const Camera& c) {
-  return {{"model", ToString(c.model)}, {"width", c.width},  {"height", c.height},
-          {"fx", c.fx},                 {"fy", c.fy},        {"cx", c.cx},
-          {"cy", c.cy},                 {"distortion", c.distortion}, {"colmap", c.ToColmapLine()}};
+  return {{"model", ToString(c.model)},
+          {"width", c.width},
+          {"height", c.height},
+          {"fx", c.fx},
+          {"fy", c.fy},
+          {"cx", c.cx},
+          {"cy", c.cy},
+          {"distortion", c.distortion},
+          {"colmap", c.ToColmapLine()}};
 }
 
 void WriteCommandJson(const std::string& command, const std::string& path, nlohmann::json j) {

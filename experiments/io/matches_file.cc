@@ -12,7 +12,8 @@ namespace twoview {
 namespace {
 
 bool EndsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 constexpr int kColumns = 7;
@@ -20,7 +21,10 @@ constexpr int kColumns = 7;
 std::vector<double> Row(const SavedMatches& s, size_t i) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const auto& m = s.matches;
-  return {m.x0[i].x(), m.x0[i].y(), m.x1[i].x(), m.x1[i].y(),
+  return {m.x0[i].x(),
+          m.x0[i].y(),
+          m.x1[i].x(),
+          m.x1[i].y(),
           i < s.inliers.size() ? double(s.inliers[i] != 0) : 0.0,
           i < s.sampson_px.size() ? s.sampson_px[i] : nan,
           i < m.confidence.size() ? m.confidence[i] : nan};
@@ -30,8 +34,8 @@ std::vector<double> Row(const SavedMatches& s, size_t i) {
 // of 64 bytes and ending in '\n', then the raw little-endian data (x86 and ARM are).
 std::string NpyText(const SavedMatches& s) {
   const size_t n = s.matches.size();
-  std::string header = "{'descr': '<f8', 'fortran_order': False, 'shape': (" + std::to_string(n) + ", " +
-                       std::to_string(kColumns) + "), }";
+  std::string header = "{'descr': '<f8', 'fortran_order': False, 'shape': (" + std::to_string(n) +
+                       ", " + std::to_string(kColumns) + "), }";
   const size_t unpadded = 10 + header.size() + 1;
   header.append((64 - unpadded % 64) % 64, ' ');
   header += '\n';
@@ -57,8 +61,10 @@ std::string CsvText(const SavedMatches& s) {
     const std::vector<double> row = Row(s, i);
     for (int c = 0; c < kColumns; ++c) {
       if (c) out << ",";
-      if (std::isnan(row[c])) out << "nan";
-      else out << row[c];
+      if (std::isnan(row[c]))
+        out << "nan";
+      else
+        out << row[c];
     }
     out << "\n";
   }

@@ -20,11 +20,20 @@ nlohmann::json OptionsToJson(const OptionTable<T>& table, const T& options) {
   for (const OptionInfo& info : table.Infos()) {
     const std::string text = table.Get(options, info.key);
     switch (info.type) {
-      case OptionType::kBool: j[info.key] = option_text::ParseBool(text); break;
-      case OptionType::kInt: j[info.key] = option_text::ParseInt(text); break;
-      case OptionType::kUInt64: j[info.key] = option_text::ParseUInt64(text); break;
-      case OptionType::kDouble: j[info.key] = option_text::ParseDouble(text); break;
-      default: j[info.key] = text;
+      case OptionType::kBool:
+        j[info.key] = option_text::ParseBool(text);
+        break;
+      case OptionType::kInt:
+        j[info.key] = option_text::ParseInt(text);
+        break;
+      case OptionType::kUInt64:
+        j[info.key] = option_text::ParseUInt64(text);
+        break;
+      case OptionType::kDouble:
+        j[info.key] = option_text::ParseDouble(text);
+        break;
+      default:
+        j[info.key] = text;
     }
   }
   return j;

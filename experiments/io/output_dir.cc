@@ -60,7 +60,8 @@ void CheckOutputDir(const std::string& dir, const std::string& option) {
   if (dir.empty()) throw InputError(option, "no output folder given");
   const std::string target = Normalize(dir);
   const std::string parent = fs::path(target).parent_path().string();
-  if (target == fs::path(target).root_path().string()) throw InputError(what, "cannot replace the root folder");
+  if (target == fs::path(target).root_path().string())
+    throw InputError(what, "cannot replace the root folder");
   struct stat st;
   if (::stat(parent.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
     throw InputError(what, "parent folder " + parent + " does not exist");
@@ -70,7 +71,8 @@ void CheckOutputDir(const std::string& dir, const std::string& option) {
     throw InputError(what, "exists and is not a folder (it is left as it is)");
 }
 
-StagedDir::StagedDir(const std::string& dir, const std::string& option) : what_(option + " " + dir) {
+StagedDir::StagedDir(const std::string& dir, const std::string& option)
+    : what_(option + " " + dir) {
   CheckOutputDir(dir, option);
   target_ = Normalize(dir);
   RecoverMovedAside(target_);
@@ -97,7 +99,8 @@ void StagedDir::Commit() {
     committed_ = true;
     return;
   }
-  if (!S_ISDIR(st.st_mode)) throw InputError(what_, "exists and is not a folder (it is left as it is)");
+  if (!S_ISDIR(st.st_mode))
+    throw InputError(what_, "exists and is not a folder (it is left as it is)");
   if (Exchange(staging_, target_)) {
     committed_ = true;  // staging_ now holds the old folder
     std::error_code ec;
@@ -108,7 +111,8 @@ void StagedDir::Commit() {
     throw InputError(what_, "cannot replace the folder (" + Errno(errno) + ")");
   // No RENAME_EXCHANGE here: move the old folder aside, the new one in (see the header).
   std::string aside = TemporaryPrefix(target_, "old") + "XXXXXX";
-  if (!::mkdtemp(aside.data())) throw InputError(what_, "cannot move the old folder aside (" + Errno(errno) + ")");
+  if (!::mkdtemp(aside.data()))
+    throw InputError(what_, "cannot move the old folder aside (" + Errno(errno) + ")");
   ::rmdir(aside.c_str());
   if (::rename(target_.c_str(), aside.c_str()) != 0)
     throw InputError(what_, "cannot move the old folder aside (" + Errno(errno) + ")");

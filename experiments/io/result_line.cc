@@ -15,7 +15,9 @@ std::string Short(double v) {
   return s.str();
 }
 
-[[noreturn]] void Bad(const std::string& where, const std::string& why) { throw InputError(where, why); }
+[[noreturn]] void Bad(const std::string& where, const std::string& why) {
+  throw InputError(where, why);
+}
 
 void CheckNumber(const nlohmann::json& j, const char* key, double lo, double hi, bool null_ok,
                  const std::string& where, const std::string& parent = "") {
@@ -46,7 +48,8 @@ void ValidateResultLine(const nlohmann::json& j, const std::string& where) {
   }
   if (j.contains("status") && !j["status"].is_string()) Bad(where, "\"status\" must be a string");
   if (j.contains("params") && !j["params"].is_object()) Bad(where, "\"params\" must be an object");
-  for (const char* key : {"dataset_index", "method_index", "frame0", "frame1"}) CheckIndex(j, key, where);
+  for (const char* key : {"dataset_index", "method_index", "frame0", "frame1"})
+    CheckIndex(j, key, where);
   constexpr double kHuge = 1e300;
   CheckNumber(j, "time_ms", 0, kHuge, false, where);
   CheckNumber(j, "gt_baseline", 0, kHuge, false, where);
@@ -62,8 +65,10 @@ void ValidateResultLine(const nlohmann::json& j, const std::string& where) {
     for (const auto& [key, value] : d.items()) {
       const bool fraction = key == "a1" || key == "a2" || key == "a3" || key == "coverage" ||
                             key == "d1_all" || key.rfind("bad_", 0) == 0;
-      const bool used = fraction || key == "abs_rel" || key == "sq_rel" || key == "rmse" || key == "rmse_log";
-      if (used) CheckNumber(d, key.c_str(), 0, fraction ? 1.0 : kHuge, true, where, "depth_metrics.");
+      const bool used =
+          fraction || key == "abs_rel" || key == "sq_rel" || key == "rmse" || key == "rmse_log";
+      if (used)
+        CheckNumber(d, key.c_str(), 0, fraction ? 1.0 : kHuge, true, where, "depth_metrics.");
     }
   }
 }

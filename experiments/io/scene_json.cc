@@ -9,7 +9,8 @@ namespace twoview {
 namespace {
 
 nlohmann::json CameraToJson(const Camera& c) {
-  return {{"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy}, {"width", c.width}, {"height", c.height}};
+  return {{"fx", c.fx}, {"fy", c.fy},       {"cx", c.cx},
+          {"cy", c.cy}, {"width", c.width}, {"height", c.height}};
 }
 
 // An image size: converting any other number to int would be undefined.
@@ -22,8 +23,9 @@ int SizeFromJson(const nlohmann::json& j, const char* key, const std::string& wh
 }
 
 Camera CameraFromJson(const nlohmann::json& j, const std::string& what) {
-  Camera c(j.at("fx").get<double>(), j.at("fy").get<double>(), j.at("cx").get<double>(), j.at("cy").get<double>(),
-           SizeFromJson(j, "width", what), SizeFromJson(j, "height", what));
+  Camera c(j.at("fx").get<double>(), j.at("fy").get<double>(), j.at("cx").get<double>(),
+           j.at("cy").get<double>(), SizeFromJson(j, "width", what),
+           SizeFromJson(j, "height", what));
   return c;
 }
 
@@ -38,7 +40,8 @@ Vec2List PointsFromJson(const nlohmann::json& a, const std::string& what) {
   Vec2List pts;
   pts.reserve(a.size());
   for (const auto& p : a) {
-    if (!p.is_array() || p.size() != 2) throw std::invalid_argument(what + ": expected [x, y] pairs");
+    if (!p.is_array() || p.size() != 2)
+      throw std::invalid_argument(what + ": expected [x, y] pairs");
     pts.emplace_back(p[0].get<double>(), p[1].get<double>());
     if (!pts.back().allFinite()) throw std::invalid_argument(what + ": non-finite coordinate");
   }
@@ -49,8 +52,9 @@ Vec2List PointsFromJson(const nlohmann::json& a, const std::string& what) {
 
 nlohmann::json SceneToJson(const SyntheticScene& s, const SyntheticSceneOptions& o) {
   nlohmann::json j;
-  j["scene"] = {{"type", ToString(o.type)}, {"num_points", o.num_points}, {"noise_px", o.noise_px},
-                {"outlier_ratio", o.outlier_ratio}, {"seed", o.seed}, {"focal", o.focal}};
+  j["scene"] = {{"type", ToString(o.type)}, {"num_points", o.num_points},
+                {"noise_px", o.noise_px},   {"outlier_ratio", o.outlier_ratio},
+                {"seed", o.seed},           {"focal", o.focal}};
   j["camera0"] = CameraToJson(s.camera0);
   j["camera1"] = CameraToJson(s.camera1);
   j["x0"] = PointsToJson(s.matches.x0);
@@ -66,14 +70,17 @@ SyntheticScene SceneFromJson(const nlohmann::json& j, const std::string& what) {
   SyntheticScene s;
   try {
     s.camera0 = CameraFromJson(j.at("camera0"), what + " \"camera0\"");
-    s.camera1 = j.contains("camera1") ? CameraFromJson(j.at("camera1"), what + " \"camera1\"") : s.camera0;
+    s.camera1 =
+        j.contains("camera1") ? CameraFromJson(j.at("camera1"), what + " \"camera1\"") : s.camera0;
     s.matches.x0 = PointsFromJson(j.at("x0"), what + " \"x0\"");
     s.matches.x1 = PointsFromJson(j.at("x1"), what + " \"x1\"");
-    if (j.contains("confidence")) s.matches.confidence = j.at("confidence").get<std::vector<double>>();
+    if (j.contains("confidence"))
+      s.matches.confidence = j.at("confidence").get<std::vector<double>>();
     if (j.contains("is_inlier"))
       for (bool b : j.at("is_inlier").get<std::vector<bool>>()) s.is_inlier.push_back(b);
     if (j.contains("gt_cam1_from_cam0"))
-      s.gt_cam1_from_cam0 = PoseFromJson(j.at("gt_cam1_from_cam0"), what + " \"gt_cam1_from_cam0\"");
+      s.gt_cam1_from_cam0 =
+          PoseFromJson(j.at("gt_cam1_from_cam0"), what + " \"gt_cam1_from_cam0\"");
     s.gt_baseline = j.value("gt_baseline", 0.0);
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument(what + ": malformed scene (" + e.what() + ")");

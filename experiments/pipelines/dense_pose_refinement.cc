@@ -30,7 +30,9 @@ void RefinePoseOnDenseMatches(const Camera& cam0, const Camera& cam1, const Corr
   result->counts["dense_refine_rotation_change_deg"] = pr.rotation_change_deg;
   result->counts["dense_refine_translation_change_deg"] = pr.translation_change_deg;
   result->timings_ms["dense_refine"] = watch.ElapsedMs();
-  if (pr.ok) result->cam1_from_cam0.R = pr.cam1_from_cam0.R, result->cam1_from_cam0.t = pr.cam1_from_cam0.t.normalized();
+  if (pr.ok)
+    result->cam1_from_cam0.R = pr.cam1_from_cam0.R,
+    result->cam1_from_cam0.t = pr.cam1_from_cam0.t.normalized();
 }
 
 }  // namespace twoview

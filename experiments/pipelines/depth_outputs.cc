@@ -12,8 +12,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "geometry/structure/plane_sweep_geometry.h"
 #include "experiments/io/output_dir.h"
+#include "geometry/structure/plane_sweep_geometry.h"
 #include "geometry/util/file_write.h"
 #include "learned/depth/depth_file_io.h"
 
@@ -81,12 +81,14 @@ cv::Mat RenderDepthPreview(const cv::Mat& depth, const std::string& unit) {
   // Scale bar: a colour strip (near at the top) with five depth labels.
   const int bar_w = 24, label_w = 72, pad = 8;
   const int caption_h = unit.empty() ? 0 : 24;
-  cv::Mat canvas(depth.rows + caption_h, depth.cols + pad + bar_w + label_w, CV_8UC3, cv::Scalar::all(255));
+  cv::Mat canvas(depth.rows + caption_h, depth.cols + pad + bar_w + label_w, CV_8UC3,
+                 cv::Scalar::all(255));
   colour.copyTo(canvas(cv::Rect(0, 0, depth.cols, depth.rows)));
   const int top = 10, bottom = std::max(top + 2, depth.rows - 10);
   cv::Mat strip(bottom - top, 1, CV_8U);
   for (int i = 0; i < strip.rows; ++i)
-    strip.at<uchar>(i) = static_cast<uchar>(std::lround(255.0 * (strip.rows - 1 - i) / std::max(1, strip.rows - 1)));
+    strip.at<uchar>(i) =
+        static_cast<uchar>(std::lround(255.0 * (strip.rows - 1 - i) / std::max(1, strip.rows - 1)));
   cv::Mat strip_colour;
   cv::applyColorMap(strip, strip_colour, cv::COLORMAP_TURBO);
   cv::resize(strip_colour, strip_colour, cv::Size(bar_w, strip.rows), 0, 0, cv::INTER_NEAREST);
@@ -98,15 +100,17 @@ cv::Mat RenderDepthPreview(const cv::Mat& depth, const std::string& unit) {
     const int y = top + static_cast<int>(std::lround(k / 4.0 * (strip.rows - 1)));
     std::ostringstream s;
     s << std::setprecision(3) << 1.0 / inv;
-    cv::line(canvas, {depth.cols + pad + bar_w, y}, {depth.cols + pad + bar_w + 4, y}, cv::Scalar::all(0));
+    cv::line(canvas, {depth.cols + pad + bar_w, y}, {depth.cols + pad + bar_w + 4, y},
+             cv::Scalar::all(0));
     cv::putText(canvas, s.str(), {depth.cols + pad + bar_w + 6, y + 4}, cv::FONT_HERSHEY_SIMPLEX,
                 font, cv::Scalar::all(0), 1, cv::LINE_AA);
   }
   if (caption_h) {
     std::ostringstream c;
-    c << std::setprecision(3) << "depth [" << unit << "] " << near << ".." << far << " (2-98th pct, 1/depth)";
-    cv::putText(canvas, c.str(), {4, depth.rows + 17}, cv::FONT_HERSHEY_SIMPLEX, std::clamp(canvas.cols / 1400.0, 0.3, 0.5),
-                cv::Scalar::all(0), 1, cv::LINE_AA);
+    c << std::setprecision(3) << "depth [" << unit << "] " << near << ".." << far
+      << " (2-98th pct, 1/depth)";
+    cv::putText(canvas, c.str(), {4, depth.rows + 17}, cv::FONT_HERSHEY_SIMPLEX,
+                std::clamp(canvas.cols / 1400.0, 0.3, 0.5), cv::Scalar::all(0), 1, cv::LINE_AA);
   }
   return canvas;
 }
@@ -125,7 +129,8 @@ void WritePointCloudPly(const std::string& path, const cv::Mat& depth, const cv:
       if (!confidence.empty() && confidence.at<float>(y, x) < min_confidence) continue;
       const Eigen::Vector2d n = camera.PixelToNormalized({x, y});
       const cv::Vec3b c = Colour(image, x, y);
-      verts.push_back({static_cast<float>(n.x() * d), static_cast<float>(n.y() * d), d, c[2], c[1], c[0]});
+      verts.push_back(
+          {static_cast<float>(n.x() * d), static_cast<float>(n.y() * d), d, c[2], c[1], c[0]});
     }
   std::ostringstream f;
   f << "ply\nformat binary_little_endian 1.0\ncomment twoview depth of image 0, camera-0 "
@@ -150,8 +155,8 @@ void WriteDepthOutputs(const std::string& dir, const DepthOutputs& o) {
   if (!cv::imencode(".png", RenderDepthPreview(o.depth.depth, o.depth_unit), png))
     throw std::runtime_error("depth.png: encoding failed");
   WriteText((tmp / "depth.png").string(), std::string(png.begin(), png.end()));
-  WritePointCloudPly((tmp / "cloud.ply").string(), o.depth.depth, o.depth.confidence, o.image0, o.camera0,
-                     o.min_confidence);
+  WritePointCloudPly((tmp / "cloud.ply").string(), o.depth.depth, o.depth.confidence, o.image0,
+                     o.camera0, o.min_confidence);
   WriteColmapTextModel((tmp / "colmap").string(), o);
   WriteColmapBinaryModel((tmp / "colmap").string(), o);
   WriteText((tmp / "result.json").string(), o.result.dump(2) + "\n");

@@ -26,7 +26,7 @@ struct DepthOutputs {
   RelativePose cam1_from_cam0;  // normalized to |t| = 1 when written
   DepthMap depth;
   std::string image0_name = "image0.png", image1_name = "image1.png";
-  nlohmann::json result;        // written as result.json
+  nlohmann::json result;          // written as result.json
   int colmap_max_points = 50000;  // the dense map is subsampled on a grid to at most this
   float min_confidence = 0.0f;    // pixels below are left out of cloud.ply and the model
   std::string depth_unit = "baselines (|t| = 1)";  // the caption of depth.png

@@ -53,22 +53,26 @@ ColmapTwoViewModel MakeColmapTwoViewModel(const DepthOutputs& o) {
   const int W = depth.cols, H = depth.rows;
   m.camera0.width = m.camera1.width = W;
   m.camera0.height = m.camera1.height = H;
-  const int stride = std::max(1, static_cast<int>(std::ceil(
-                                     std::sqrt(static_cast<double>(W) * H / std::max(1, o.colmap_max_points)))));
+  const int stride = std::max(
+      1, static_cast<int>(
+             std::ceil(std::sqrt(static_cast<double>(W) * H / std::max(1, o.colmap_max_points)))));
   for (int y = stride / 2; y < H; y += stride)
     for (int x = stride / 2; x < W; x += stride) {
       const float d = depth.at<float>(y, x);
       if (!std::isfinite(d) || d <= 0) continue;
-      if (!o.depth.confidence.empty() && o.depth.confidence.at<float>(y, x) < o.min_confidence) continue;
+      if (!o.depth.confidence.empty() && o.depth.confidence.at<float>(y, x) < o.min_confidence)
+        continue;
       const Eigen::Vector2d xn = o.camera0.PixelToNormalized({x, y});
       if (!xn.allFinite()) continue;
       const Eigen::Vector3d X = d * xn.homogeneous();
       const Eigen::Vector3d X1 = m.cam1_from_cam0.R * X + m.cam1_from_cam0.t;
       if (X1.z() <= 0) continue;
       const Eigen::Vector2d p1 = o.camera1.Project(X1);
-      if (!p1.allFinite() || p1.x() < -0.5 || p1.y() < -0.5 || p1.x() > W - 0.5 || p1.y() > H - 0.5) continue;
+      if (!p1.allFinite() || p1.x() < -0.5 || p1.y() < -0.5 || p1.x() > W - 0.5 || p1.y() > H - 0.5)
+        continue;
       ColmapTwoViewModel::Point p{X, Eigen::Vector2d(x, y), p1, Colour(o.image0, x, y), 0};
-      p.error_px = 0.5 * ((o.camera0.Project(X) - p.p0).norm() + (o.camera1.Project(X1) - p.p1).norm());
+      p.error_px =
+          0.5 * ((o.camera0.Project(X) - p.p0).norm() + (o.camera1.Project(X1) - p.p1).norm());
       m.points.push_back(p);
     }
   return m;
@@ -86,13 +90,14 @@ void WriteColmapTextModel(const std::string& dir, const DepthOutputs& o) {
   imgs << std::setprecision(17);
   imgs << "# Image list with two lines of data per image:\n"
           "#   IMAGE_ID, QW, QX, QY, QZ, TX, TY, TZ, CAMERA_ID, NAME\n"
-          "#   POINTS2D[] as (X, Y, POINT3D_ID)\n# Number of images: 2, mean observations per image: "
+          "#   POINTS2D[] as (X, Y, POINT3D_ID)\n# Number of images: 2, mean observations per "
+          "image: "
        << pts.size() << "\n";
   imgs << "1 1 0 0 0 0 0 0 1 " << o.image0_name << "\n";
   for (size_t i = 0; i < pts.size(); ++i)  // COLMAP's pixel centres are at +0.5
     imgs << (i ? " " : "") << pts[i].p0.x() + 0.5 << " " << pts[i].p0.y() + 0.5 << " " << i + 1;
-  imgs << "\n2 " << q.w() << " " << q.x() << " " << q.y() << " " << q.z() << " " << t.x() << " " << t.y() << " "
-       << t.z() << " 2 " << o.image1_name << "\n";
+  imgs << "\n2 " << q.w() << " " << q.x() << " " << q.y() << " " << q.z() << " " << t.x() << " "
+       << t.y() << " " << t.z() << " 2 " << o.image1_name << "\n";
   for (size_t i = 0; i < pts.size(); ++i)
     imgs << (i ? " " : "") << pts[i].p1.x() + 0.5 << " " << pts[i].p1.y() + 0.5 << " " << i + 1;
   imgs << "\n";
@@ -103,8 +108,9 @@ void WriteColmapTextModel(const std::string& dir, const DepthOutputs& o) {
       << pts.size() << ", mean track length: 2\n";
   for (size_t i = 0; i < pts.size(); ++i) {
     const auto& p = pts[i];
-    p3d << i + 1 << " " << p.X.x() << " " << p.X.y() << " " << p.X.z() << " " << int(p.bgr[2]) << " "
-        << int(p.bgr[1]) << " " << int(p.bgr[0]) << " " << p.error_px << " 1 " << i << " 2 " << i << "\n";
+    p3d << i + 1 << " " << p.X.x() << " " << p.X.y() << " " << p.X.z() << " " << int(p.bgr[2])
+        << " " << int(p.bgr[1]) << " " << int(p.bgr[0]) << " " << p.error_px << " 1 " << i << " 2 "
+        << i << "\n";
   }
   std::filesystem::create_directories(dir);
   WriteFile(dir + "/cameras.txt", cams.str());
@@ -131,7 +137,8 @@ void WriteColmapBinaryModel(const std::string& dir, const DepthOutputs& o) {
   const std::string names[2] = {o.image0_name, o.image1_name};
   for (int i = 0; i < 2; ++i) {
     Put<uint32_t>(&imgs, i + 1);
-    for (double v : {qs[i].w(), qs[i].x(), qs[i].y(), qs[i].z(), ts[i].x(), ts[i].y(), ts[i].z()}) Put<double>(&imgs, v);
+    for (double v : {qs[i].w(), qs[i].x(), qs[i].y(), qs[i].z(), ts[i].x(), ts[i].y(), ts[i].z()})
+      Put<double>(&imgs, v);
     Put<uint32_t>(&imgs, i + 1);
     imgs += names[i];
     imgs += '\0';

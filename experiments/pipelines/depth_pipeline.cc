@@ -5,21 +5,21 @@
 #include <stdexcept>
 
 #include "experiments/io/pose_json.h"
-#include "geometry/structure/plane_sweep_geometry.h"
 #include "geometry/refine/polish_pose.h"
-#include "learned/matching/min_image_size.h"
-#include "learned/matching/compute_matches.h"
-#include "learned/flow/flow_matcher.h"
-#include "learned/sparse/sparse_matcher.h"
+#include "geometry/structure/plane_sweep_geometry.h"
 #include "geometry/util/timer.h"
+#include "learned/flow/flow_matcher.h"
+#include "learned/matching/compute_matches.h"
+#include "learned/matching/min_image_size.h"
+#include "learned/sparse/sparse_matcher.h"
 
 namespace twoview {
 namespace {
 
 // Matches for d_min: SIFT, and a grid of the flow when SIFT finds too few.
 MinDepthResult ChooseMinDepth(const cv::Mat& image0, const cv::Mat& image1, const Camera& cam0,
-                              const Camera& cam1, const RelativePose& pose, const std::string& matcher,
-                              std::string* source) {
+                              const Camera& cam1, const RelativePose& pose,
+                              const std::string& matcher, std::string* source) {
   const Correspondences sift = MakeSparseMatcher("sift")->Match(image0, image1);
   MinDepthResult r = MinDepthFromMatches(cam0, cam1, pose, sift);
   *source = "sift";
@@ -41,7 +41,9 @@ MinDepthResult ChooseMinDepth(const cv::Mat& image0, const cv::Mat& image1, cons
 }  // namespace
 
 nlohmann::json DepthMetricsToJson(const DepthMetrics& m) {
-  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  auto num = [](double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+  };
   nlohmann::json j;
   j["abs_rel"] = num(m.abs_rel);
   j["sq_rel"] = num(m.sq_rel);
@@ -73,19 +75,22 @@ const OptionTable<DepthPipelineOptions>& DepthPipelineOptions::Table() {
   static const OptionTable<O> table =
       OptionTable<O>()
           .Add("method", &O::method,
-               "depth method: " + DepthEstimators().Known("|") + " (plane-sweep[:key=value,...], "
-               "triangulate[:flow=SPEC], torchscript:PATH, file:PATH[,scale=S])",
+               "depth method: " + DepthEstimators().Known("|") +
+                   " (plane-sweep[:key=value,...], "
+                   "triangulate[:flow=SPEC], torchscript:PATH, file:PATH[,scale=S])",
                [](const std::string& spec) {
                  const std::string name = spec.substr(0, spec.find(':'));
-                 return DepthEstimators().Find(name) ? std::string()
-                                                      : "unknown depth method '" + spec + "' (known: " +
-                                                            DepthEstimators().Known() + ")";
+                 return DepthEstimators().Find(name)
+                            ? std::string()
+                            : "unknown depth method '" + spec +
+                                  "' (known: " + DepthEstimators().Known() + ")";
                })
           .Add("num_hypotheses", &O::num_hypotheses, "L, planes d_l = L * d_min / l", AtLeast(2))
-          .Add("min_depth", &O::min_depth, "d_min at unit baseline; 0 = from triangulated SIFT matches",
-               NonNegative())
+          .Add("min_depth", &O::min_depth,
+               "d_min at unit baseline; 0 = from triangulated SIFT matches", NonNegative())
           .Add("refine_pose", &O::refine_pose,
-               "polish the given pose on dense flow matches first: none | rotation (the directions the "
+               "polish the given pose on dense flow matches first: none | rotation (the directions "
+               "the "
                "images observe; t kept) | full (R and t direction)",
                [](const std::string& v) {
                  return v == "none" || v == "rotation" || v == "full"
@@ -98,12 +103,15 @@ const OptionTable<DepthPipelineOptions>& DepthPipelineOptions::Table() {
 void DepthPipelineOptions::Validate() const {
   Table().Validate(*this);
   if (!IsFlowMatcherSpec(matcher))
-    throw std::invalid_argument("matcher '" + matcher + "': the depth path needs a dense flow matcher");
+    throw std::invalid_argument("matcher '" + matcher +
+                                "': the depth path needs a dense flow matcher");
 }
 
-DepthPipelineOutput RunDepthPipeline(const cv::Mat& image0, const cv::Mat& image1, const Camera& camera0,
-                                     const Camera& camera1, const RelativePose& cam1_from_cam0,
-                                     const DepthPipelineOptions& options, DepthEstimator* estimator) {
+DepthPipelineOutput RunDepthPipeline(const cv::Mat& image0, const cv::Mat& image1,
+                                     const Camera& camera0, const Camera& camera1,
+                                     const RelativePose& cam1_from_cam0,
+                                     const DepthPipelineOptions& options,
+                                     DepthEstimator* estimator) {
   options.Validate();
   std::unique_ptr<DepthEstimator> owned;
   if (estimator == nullptr) {
@@ -122,14 +130,17 @@ DepthPipelineOutput RunDepthPipeline(const cv::Mat& image0, const cv::Mat& image
     po.refine_translation = options.refine_pose == "full";
     const PolishResult pr = PolishPose(camera0, camera1, mo.matches, pose, po);
     out.timings_ms["refine_pose"] = t0.ElapsedMs();
-    out.json["pose_refinement"] = {{"mode", options.refine_pose}, {"ok", pr.ok}, {"matches", pr.num_matches},
-                                   {"median_sampson_before_px", pr.median_sampson_before_px},
-                                   {"median_sampson_after_px", pr.median_sampson_after_px},
-                                   {"rotation_change_deg", pr.rotation_change_deg},
-                                   {"translation_change_deg", pr.translation_change_deg},
-                                   {"observability", {pr.observability(0), pr.observability(1), pr.observability(2)}},
-                                   {"refined_directions", pr.refined_directions},
-                                   {"cam1_from_cam0_given", PoseToJson(pose)}};
+    out.json["pose_refinement"] = {
+        {"mode", options.refine_pose},
+        {"ok", pr.ok},
+        {"matches", pr.num_matches},
+        {"median_sampson_before_px", pr.median_sampson_before_px},
+        {"median_sampson_after_px", pr.median_sampson_after_px},
+        {"rotation_change_deg", pr.rotation_change_deg},
+        {"translation_change_deg", pr.translation_change_deg},
+        {"observability", {pr.observability(0), pr.observability(1), pr.observability(2)}},
+        {"refined_directions", pr.refined_directions},
+        {"cam1_from_cam0_given", PoseToJson(pose)}};
     if (!pr.ok) {
       out.detail = pr.detail;
       return out;
@@ -151,7 +162,8 @@ DepthPipelineOutput RunDepthPipeline(const cv::Mat& image0, const cv::Mat& image
   } else if (estimator->UsesHypotheses()) {
     t0.Restart();
     std::string source;
-    const MinDepthResult r = ChooseMinDepth(image0, image1, camera0, camera1, pose, options.matcher, &source);
+    const MinDepthResult r =
+        ChooseMinDepth(image0, image1, camera0, camera1, pose, options.matcher, &source);
     out.timings_ms["min_depth"] = t0.ElapsedMs();
     if (!(r.d_min > 0)) {
       out.detail = "too few triangulated matches to choose d_min (" + std::to_string(r.num_points) +
@@ -173,7 +185,9 @@ DepthPipelineOutput RunDepthPipeline(const cv::Mat& image0, const cv::Mat& image
   out.timings_ms["depth"] = t0.ElapsedMs();
   for (const auto& [k, v] : out.depth.timings_ms) out.timings_ms["depth_" + k] = v;
   out.json["hypotheses"] = hyp;
-  out.json["method"] = {{"spec", options.method}, {"name", estimator->Name()}, {"parameters", estimator->Parameters()}};
+  out.json["method"] = {{"spec", options.method},
+                        {"name", estimator->Name()},
+                        {"parameters", estimator->Parameters()}};
   out.json["counts"] = out.depth.counts;
   out.ok = true;
   return out;

@@ -10,8 +10,8 @@
 #include <opencv2/core.hpp>
 
 #include "geometry/core/camera.h"
-#include "geometry/metrics/depth_metrics.h"
 #include "geometry/core/types.h"
+#include "geometry/metrics/depth_metrics.h"
 #include "geometry/util/options.h"
 #include "learned/depth/depth_estimator.h"
 
@@ -20,9 +20,9 @@ namespace twoview {
 struct DepthPipelineOptions {
   std::string method = "plane-sweep";  // MakeDepthEstimator spec
   int num_hypotheses = 64;
-  double min_depth = 0;                // d_min at unit baseline; 0 = from triangulated matches
-  std::string refine_pose = "none";    // none | rotation (t direction kept) | full
-  std::string matcher = "dis";         // flow for refine_pose and the d_min fallback
+  double min_depth = 0;              // d_min at unit baseline; 0 = from triangulated matches
+  std::string refine_pose = "none";  // none | rotation (t direction kept) | full
+  std::string matcher = "dis";       // flow for refine_pose and the d_min fallback
   // Throws std::invalid_argument naming the option.
   void Validate() const;
 
@@ -31,7 +31,7 @@ struct DepthPipelineOptions {
 };
 
 struct DepthPipelineOutput {
-  bool ok = false;          // false: polishing failed or too few points for d_min (detail)
+  bool ok = false;  // false: polishing failed or too few points for d_min (detail)
   std::string detail;
   RelativePose cam1_from_cam0;  // the pose used, |t| = 1
   DepthMap depth;
@@ -44,9 +44,11 @@ struct DepthPipelineOutput {
 // Images 8-bit of equal size, cameras valid, |t| > 0 (throws std::invalid_argument otherwise,
 // and for a bad method spec). `estimator` (when given) is used instead of one made from
 // options.method, e.g. one made early to check the spec before any work.
-DepthPipelineOutput RunDepthPipeline(const cv::Mat& image0, const cv::Mat& image1, const Camera& camera0,
-                                     const Camera& camera1, const RelativePose& cam1_from_cam0,
-                                     const DepthPipelineOptions& options, DepthEstimator* estimator = nullptr);
+DepthPipelineOutput RunDepthPipeline(const cv::Mat& image0, const cv::Mat& image1,
+                                     const Camera& camera0, const Camera& camera1,
+                                     const RelativePose& cam1_from_cam0,
+                                     const DepthPipelineOptions& options,
+                                     DepthEstimator* estimator = nullptr);
 
 // The metrics as `twoview eval-depth` prints them: abs_rel ... l1_rel, d1_all and bad_N (with
 // a focal-baseline), scale, num_valid, num_gt_valid, coverage; NaN becomes null.

@@ -29,9 +29,12 @@ double MaxSizeFactor(int max_size, const cv::Mat& image) {
 }  // namespace
 
 void CheckCameraFitsImage(const Camera& camera, const cv::Mat& image, const std::string& what) {
-  if ((camera.width == 0 && camera.height == 0) || (camera.width == image.cols && camera.height == image.rows)) return;
-  throw std::invalid_argument(what + ": camera is " + std::to_string(camera.width) + "x" + std::to_string(camera.height) +
-                              " but its image is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
+  if ((camera.width == 0 && camera.height == 0) ||
+      (camera.width == image.cols && camera.height == image.rows))
+    return;
+  throw std::invalid_argument(what + ": camera is " + std::to_string(camera.width) + "x" +
+                              std::to_string(camera.height) + " but its image is " +
+                              std::to_string(image.cols) + "x" + std::to_string(image.rows) +
                               " (scale the intrinsics to the image)");
 }
 
@@ -52,7 +55,8 @@ WorkingPair MakeWorkingPair(const cv::Mat& image0, const cv::Mat& image1, const 
   w.camera0 = camera0;
   w.camera1 = camera1;
   if (common_size && image1.size() != image0.size()) {
-    w.scale1 = {static_cast<double>(image0.cols) / image1.cols, static_cast<double>(image0.rows) / image1.rows};
+    w.scale1 = {static_cast<double>(image0.cols) / image1.cols,
+                static_cast<double>(image0.rows) / image1.rows};
     cv::resize(image1, w.image1, image0.size(), 0, 0,
                w.scale1.sx < 1 && w.scale1.sy < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
     w.camera1 = ScaledPerAxis(camera1, w.scale1.sx, w.scale1.sy);

@@ -33,7 +33,7 @@ Camera ScaledPerAxis(const Camera& camera, double sx, double sy);
 
 struct WorkingPair {
   cv::Mat image0, image1;
-  Camera camera0, camera1;  // width and height are the working images'
+  Camera camera0, camera1;   // width and height are the working images'
   AxisScale scale0, scale1;  // input -> working pixels
   double scale = 1;          // the --max-size factor of image 0 (1 = kept)
 };

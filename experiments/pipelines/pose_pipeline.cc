@@ -15,27 +15,29 @@
 #include "baselines/baseline.h"
 #include "experiments/io/command_json.h"
 #include "experiments/io/options_json.h"
+#include "experiments/io/pose_json.h"
+#include "experiments/pipelines/dense_pose_refinement.h"
 #include "experiments/pipelines/pair_geometry.h"
 #include "geometry/estimators/sampson_error.h"
+#include "geometry/pose/estimate_relative_pose.h"
 #include "geometry/solvers/essential_matrix.h"
-#include "experiments/pipelines/dense_pose_refinement.h"
-#include "experiments/io/pose_json.h"
-#include "learned/flow/flow_matcher.h"
-#include "learned/masks/match_mask.h"
 #include "geometry/util/input_error.h"
+#include "geometry/util/timer.h"
+#include "learned/flow/flow_matcher.h"
 #include "learned/io/image_file.h"
-#include "learned/matching/min_image_size.h"
+#include "learned/masks/match_mask.h"
 #include "learned/matching/compute_matches.h"
 #include "learned/matching/lk_refine.h"
+#include "learned/matching/min_image_size.h"
 #include "learned/matching/thread_budget.h"
 #include "learned/sparse/sparse_matcher.h"
-#include "geometry/pose/estimate_relative_pose.h"
-#include "geometry/util/timer.h"
 
 namespace twoview {
 namespace {
 
-std::string SizeText(const cv::Mat& m) { return std::to_string(m.cols) + "x" + std::to_string(m.rows); }
+std::string SizeText(const cv::Mat& m) {
+  return std::to_string(m.cols) + "x" + std::to_string(m.rows);
+}
 
 nlohmann::json CameraJson(const Camera& c) { return {c.fx, c.fy, c.cx, c.cy}; }
 
@@ -54,7 +56,8 @@ nlohmann::json MatrixJson(const Eigen::Matrix3d& M) {
 // E = [t]x R of the returned pose (x1^T E x0 = 0, normalized coordinates, |E| = 1) and
 // F = K1^-T E K0^-1 of the input images' pixels (OpenCV convention; of the undistorted
 // images when the cameras distort). Null without a translation direction.
-void AddEpipolarMatrices(const PoseResult& r, const Camera& cam0, const Camera& cam1, nlohmann::json* j) {
+void AddEpipolarMatrices(const PoseResult& r, const Camera& cam0, const Camera& cam1,
+                         nlohmann::json* j) {
   const bool has = r.status == PoseStatus::kOk && r.cam1_from_cam0.t.norm() > 0;
   if (!has) {
     (*j)["E"] = nullptr;
@@ -69,8 +72,8 @@ void AddEpipolarMatrices(const PoseResult& r, const Camera& cam0, const Camera& 
 
 // The sampled matches in the input pixels with the estimate's inlier flags and Sampson
 // residuals (working pixels divided by image 0's scale).
-SavedMatches SaveMatches(const WorkingPair& w, const Correspondences& matches, const std::vector<int>& kept,
-                         const PoseResult& result) {
+SavedMatches SaveMatches(const WorkingPair& w, const Correspondences& matches,
+                         const std::vector<int>& kept, const PoseResult& result) {
   SavedMatches s;
   const size_t n = matches.size();
   s.matches.confidence = matches.confidence;
@@ -96,7 +99,8 @@ SavedMatches SaveMatches(const WorkingPair& w, const Correspondences& matches, c
 
 std::string CheckMatcher(const std::string& spec) {
   if (IsFlowMatcherSpec(spec) || IsSparseMatcherSpec(spec)) return "";
-  return "unknown matcher '" + spec + "' (dense: " + FlowMatchers().Known() + "; sparse: " + SparseMatchers().Known() + ")";
+  return "unknown matcher '" + spec + "' (dense: " + FlowMatchers().Known() +
+         "; sparse: " + SparseMatchers().Known() + ")";
 }
 
 std::string CheckMask(const std::string& spec) {
@@ -131,18 +135,20 @@ const OptionTable<PosePipelineOptions>& PosePipelineOptions::Table() {
   static const OptionTable<O> table =
       OptionTable<O>()
           .Add("matcher", &O::matcher,
-               "dense flow (" + FlowMatchers().Known("|") + ") or sparse matcher (" + SparseMatchers().Known("|") +
-                   "), with :key=value parameters",
+               "dense flow (" + FlowMatchers().Known("|") + ") or sparse matcher (" +
+                   SparseMatchers().Known("|") + "), with :key=value parameters",
                CheckMatcher)
           .Add("mask", &O::mask,
-               "mask of reliable flow matches, components joined by +: " + MaskComponents().Known("|") +
-                   " (dense matchers only)")
-          .Add("baseline", &O::baseline, "run a baseline instead of our estimator: " + Baselines().Known("|"),
-               CheckBaseline)
-          .Add("max_size", &O::max_size, "downsample so the longer side is at most PX (intrinsics follow); 0 = keep",
+               "mask of reliable flow matches, components joined by +: " +
+                   MaskComponents().Known("|") + " (dense matchers only)")
+          .Add("baseline", &O::baseline,
+               "run a baseline instead of our estimator: " + Baselines().Known("|"), CheckBaseline)
+          .Add("max_size", &O::max_size,
+               "downsample so the longer side is at most PX (intrinsics follow); 0 = keep",
                AtLeast(0))
           .Add("refine_matches", &O::refine_matches,
-               "refine dense matches by Lucas-Kanade from the flow: none | lk[:window=W,levels=L,round_trip=T]",
+               "refine dense matches by Lucas-Kanade from the flow: none | "
+               "lk[:window=W,levels=L,round_trip=T]",
                CheckRefineMatches)
           .Add("backward_matcher", &O::backward_matcher,
                "dense matcher of the fb check's backward flow (" + FlowMatchers().Known("|") +
@@ -150,26 +156,36 @@ const OptionTable<PosePipelineOptions>& PosePipelineOptions::Table() {
                [](const std::string& m) {
                  return m.empty() || m == "auto" || IsFlowMatcherSpec(m)
                             ? std::string()
-                            : "unknown flow matcher '" + m + "' (known: " + FlowMatchers().Known() + ", auto)";
+                            : "unknown flow matcher '" + m + "' (known: " + FlowMatchers().Known() +
+                                  ", auto)";
                })
           .Add("sparse_fallback", &O::sparse_fallback,
                "sparse matcher (" + SparseMatchers().Known("|") +
-                   ") whose matches replace the flow's when fewer than fallback_below of the locations pass the fb "
+                   ") whose matches replace the flow's when fewer than fallback_below of the "
+                   "locations pass the fb "
                    "check; none = off (dense matchers with fb in the mask)",
                [](const std::string& m) {
                  return m == "none" || IsSparseMatcherSpec(m)
                             ? std::string()
-                            : "unknown sparse matcher '" + m + "' (known: " + SparseMatchers().Known() + ", none)";
+                            : "unknown sparse matcher '" + m +
+                                  "' (known: " + SparseMatchers().Known() + ", none)";
                })
           .Add("fallback_below", &O::fallback_below,
-               "fb pass rate (0-1) of the mask's locations below which sparse_fallback's matches are used",
+               "fb pass rate (0-1) of the mask's locations below which sparse_fallback's matches "
+               "are used",
                InRange(0.0, 1.0))
           .Add("dense_refine", &O::dense_refine,
-               "second stage: polish the pose on the flow matches of this mask (e.g. grid+fb); none = off",
+               "second stage: polish the pose on the flow matches of this mask (e.g. grid+fb); "
+               "none = off",
                CheckDenseRefineSpec)
-          .Add("threads", &O::threads, "thread budget for OpenCV's pool and the matching stage; 0 = the process's (the cores)", AtLeast(0))
+          .Add("threads", &O::threads,
+               "thread budget for OpenCV's pool and the matching stage; 0 = the process's (the "
+               "cores)",
+               AtLeast(0))
           .Include(&O::estimator, RelativePoseOptions::Table())
-          .Require({"mask"}, [](const O& o) { return IsFlowMatcherSpec(o.matcher) ? CheckMask(o.mask) : ""; });
+          .Require({"mask"}, [](const O& o) {
+            return IsFlowMatcherSpec(o.matcher) ? CheckMask(o.mask) : "";
+          });
   return table;
 }
 
@@ -197,16 +213,20 @@ PoseResult RunBaselineOnPair(const PosePipelineInput& input, const PosePipelineO
   b.mask = options.mask;
   b.estimator = options.estimator;
   say("running baseline " + options.baseline);
-  *method = {{"name", options.baseline}, {"baseline", options.baseline}, {"matcher", options.matcher},
-             {"mask", options.mask}, {"parameters", {{"matcher", options.matcher}, {"mask", options.mask}}}};
+  *method = {{"name", options.baseline},
+             {"baseline", options.baseline},
+             {"matcher", options.matcher},
+             {"mask", options.mask},
+             {"parameters", {{"matcher", options.matcher}, {"mask", options.mask}}}};
   return RunBaseline(options.baseline, b);
 }
 
 // Our matching (flow + mask, or a sparse matcher) and estimator on the working pair.
-PoseResult RunOursOnPair(const PosePipelineOptions& options, const WorkingPair& w, int threads, const Say& say,
-                         std::map<std::string, double>* timings, nlohmann::json* method,
-                         PosePipelineOutput* out) {
-  say("matching: " + options.matcher + (IsSparseMatcherSpec(options.matcher) ? "" : ", mask " + options.mask));
+PoseResult RunOursOnPair(const PosePipelineOptions& options, const WorkingPair& w, int threads,
+                         const Say& say, std::map<std::string, double>* timings,
+                         nlohmann::json* method, PosePipelineOutput* out) {
+  say("matching: " + options.matcher +
+      (IsSparseMatcherSpec(options.matcher) ? "" : ", mask " + options.mask));
   MatchingOptions mo;
   mo.threads = threads;
   mo.refine = options.refine_matches;
@@ -214,19 +234,24 @@ PoseResult RunOursOnPair(const PosePipelineOptions& options, const WorkingPair& 
   if (options.dense_refine != "none") mo.dense_mask = options.dense_refine;
   if (options.sparse_fallback != "none") mo.sparse_fallback = options.sparse_fallback;
   mo.fallback_below = options.fallback_below;
-  MatchingOutput m =
-      ComputeMatches(w.image0, w.image1, options.matcher, options.mask, options.estimator.ransac.seed, mo);
+  MatchingOutput m = ComputeMatches(w.image0, w.image1, options.matcher, options.mask,
+                                    options.estimator.ransac.seed, mo);
   for (const auto& [k, v] : m.timings_ms) (*timings)[k] = v;
   if (m.counts.count("fallback") && m.counts.at("fallback") > 0) {
     char rate[32];
     std::snprintf(rate, sizeof rate, "%.1f%%", 100 * m.counts.at("fb_pass_fraction"));
-    say(std::string("the flow lost the motion (") + rate + " of the locations pass the fb check): " +
+    say(std::string("the flow lost the motion (") + rate +
+        " of the locations pass the fb check): " +
         std::to_string(int(m.counts.at("fallback_matches"))) + " " + options.sparse_fallback +
         " matches replace its " + std::to_string(int(m.counts.at("flow_matches"))));
   }
-  say(std::to_string(m.matches.size()) + " matches; estimating the pose (solver " + options.estimator.solver + ")");
-  nlohmann::json parameters = {{"matcher", m.matcher_name}, {"matcher_parameters", m.matcher_parameters},
-                               {"mask", m.mask}, {"mask_parameters", m.mask_parameters}, {"threads", threads}};
+  say(std::to_string(m.matches.size()) + " matches; estimating the pose (solver " +
+      options.estimator.solver + ")");
+  nlohmann::json parameters = {{"matcher", m.matcher_name},
+                               {"matcher_parameters", m.matcher_parameters},
+                               {"mask", m.mask},
+                               {"mask_parameters", m.mask_parameters},
+                               {"threads", threads}};
   if (IsFlowMatcherSpec(options.matcher)) {
     parameters["refine_matches"] = options.refine_matches;
     parameters["backward_matcher"] = options.backward_matcher;
@@ -243,14 +268,16 @@ PoseResult RunOursOnPair(const PosePipelineOptions& options, const WorkingPair& 
   PoseResult result = EstimateRelativePose(w.camera0, w.camera1, with_rays, estimator);
   RefinePoseOnDenseMatches(w.camera0, w.camera1, m.dense_matches, &result);
   for (const auto& [k, v] : m.counts) result.counts[k] = v;
-  if (kept.size() != m.matches.size()) result.counts["matches_without_ray"] = double(m.matches.size() - kept.size());
+  if (kept.size() != m.matches.size())
+    result.counts["matches_without_ray"] = double(m.matches.size() - kept.size());
   out->matches = SaveMatches(w, m.matches, kept, result);
   return result;
 }
 
 }  // namespace
 
-PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePipelineOptions& options) {
+PosePipelineOutput RunPosePipeline(const PosePipelineInput& input,
+                                   const PosePipelineOptions& options) {
   Stopwatch t_start;
   std::map<std::string, double> timings;
   const auto say = [&input](const std::string& m) {
@@ -258,8 +285,10 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePip
   };
 
   Stopwatch t0;
-  const cv::Mat original0 = input.image0.empty() ? ReadImageOrThrow(input.image0_path, "--image0") : input.image0;
-  const cv::Mat original1 = input.image1.empty() ? ReadImageOrThrow(input.image1_path, "--image1") : input.image1;
+  const cv::Mat original0 =
+      input.image0.empty() ? ReadImageOrThrow(input.image0_path, "--image0") : input.image0;
+  const cv::Mat original1 =
+      input.image1.empty() ? ReadImageOrThrow(input.image1_path, "--image1") : input.image1;
   timings["load"] = t0.ElapsedMs();
   input.camera0.Validate("--intrinsics");
   input.camera1.Validate("--intrinsics1");
@@ -269,8 +298,8 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePip
   const bool sizes_differ = original0.size() != original1.size();
   if (sizes_differ && !options.baseline.empty())
     throw std::invalid_argument("--image1 " + input.image1_path + ": size " + SizeText(original1) +
-                                " differs from --image0 (" + SizeText(original0) + "); --baseline " +
-                                options.baseline + " needs images of one size");
+                                " differs from --image0 (" + SizeText(original0) +
+                                "); --baseline " + options.baseline + " needs images of one size");
   const ScopedThreadBudget budget(options.threads);
 
   // Dense flows on a common size (image 1 resized, camera 1 following), sparse matchers on the
@@ -280,18 +309,20 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePip
                                         WithSize(input.camera1, original1), options.max_size,
                                         !IsSparseMatcherSpec(options.matcher));
   if (w.scale != 1.0 || sizes_differ) timings["resize"] = t0.ElapsedMs();
-  say("images " + SizeText(original0) + " and " + SizeText(original1) + ", working at " + SizeText(w.image0) +
-      " and " + SizeText(w.image1));
-  CheckImageSizeForMatcher(w.image0.size(), "--image0 " + input.image0_path, options.matcher,
-                           w.scale != 1.0 ? "after --max-size " + std::to_string(options.max_size) : "");
+  say("images " + SizeText(original0) + " and " + SizeText(original1) + ", working at " +
+      SizeText(w.image0) + " and " + SizeText(w.image1));
+  CheckImageSizeForMatcher(
+      w.image0.size(), "--image0 " + input.image0_path, options.matcher,
+      w.scale != 1.0 ? "after --max-size " + std::to_string(options.max_size) : "");
 
   PosePipelineOutput out;
   nlohmann::json method;
   PoseResult& result = out.result;
-  result = options.baseline.empty() ? RunOursOnPair(options, w, budget.threads(), say, &timings, &method, &out)
-                                    : RunBaselineOnPair(input, options, w, say, &method);
-  say(std::string("pose ") + ToString(result.status) + ": " + std::to_string(result.num_inliers) + " of " +
-      std::to_string(result.num_matches) + " matches are inliers");
+  result = options.baseline.empty()
+               ? RunOursOnPair(options, w, budget.threads(), say, &timings, &method, &out)
+               : RunBaselineOnPair(input, options, w, say, &method);
+  say(std::string("pose ") + ToString(result.status) + ": " + std::to_string(result.num_inliers) +
+      " of " + std::to_string(result.num_matches) + " matches are inliers");
   for (const auto& [k, v] : timings) result.timings_ms[k] = v;
   result.timings_ms["total"] = t_start.ElapsedMs();
 
@@ -299,15 +330,19 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input, const PosePip
   out.json = PoseResultToJson(result, gt);
   out.json["method"] = method;
   out.json["estimator"] = OptionsToJson(RelativePoseOptions::Table(), options.estimator);
-  out.json["images"] = {{"image0", input.image0_path}, {"image1", input.image1_path},
-                        {"width", w.image0.cols}, {"height", w.image0.rows}, {"scale", w.scale},
+  out.json["images"] = {{"image0", input.image0_path},
+                        {"image1", input.image1_path},
+                        {"width", w.image0.cols},
+                        {"height", w.image0.rows},
+                        {"scale", w.scale},
                         {"input_size0", {original0.cols, original0.rows}},
                         {"input_size1", {original1.cols, original1.rows}},
                         {"working_size1", {w.image1.cols, w.image1.rows}}};
   out.json["intrinsics"] = {{"camera0", CameraJson(w.camera0)}, {"camera1", CameraJson(w.camera1)}};
   out.json["cameras"] = {{"camera0", CameraToJson(WithSize(input.camera0, original0))},
                          {"camera1", CameraToJson(WithSize(input.camera1, original1))}};
-  AddEpipolarMatrices(result, WithSize(input.camera0, original0), WithSize(input.camera1, original1), &out.json);
+  AddEpipolarMatrices(result, WithSize(input.camera0, original0),
+                      WithSize(input.camera1, original1), &out.json);
   return out;
 }
 

@@ -11,24 +11,25 @@
 
 #include "experiments/io/matches_file.h"
 #include "geometry/core/camera.h"
+#include "geometry/core/types.h"
 #include "geometry/pose/estimate_relative_pose.h"
 #include "geometry/util/options.h"
-#include "geometry/core/types.h"
 #include "learned/image/resize.h"
 
 namespace twoview {
 
 struct PosePipelineOptions {
-  std::string matcher = "dis";   // dense flow spec or sparse matcher spec
+  std::string matcher = "dis";  // dense flow spec or sparse matcher spec
   // DoG keypoint locations + forward-backward check: as accurate as the paper's cv::SIFT
   // locations on every real set (TUM AUC@5 73.2 vs 70.8) at a sixth of their cost; `sift+fb`
   // replicates the paper (docs/results.md, docs/studies/pipeline_default.yaml).
-  std::string mask = "dog+fb";   // ignored for sparse matchers
-  std::string baseline;          // empty = our pipeline
-  int max_size = 0;              // longer image side after downsampling, 0 = keep
+  std::string mask = "dog+fb";  // ignored for sparse matchers
+  std::string baseline;         // empty = our pipeline
+  int max_size = 0;             // longer image side after downsampling, 0 = keep
   // Lucas-Kanade from the flow at each kept location: better on every real set (TUM AUC@5
   // 73.2 -> 75.9, Strecha 98.2 -> 98.4; docs/results.md). "none" = the flow as is.
-  std::string refine_matches = "lk";  // "none" | "lk[:window=W,levels=L,round_trip=T]" (dense matchers)
+  std::string refine_matches =
+      "lk";  // "none" | "lk[:window=W,levels=L,round_trip=T]" (dense matchers)
   // Flow of the fb check's backward flow: "auto" = dis-fast behind DIS medium (as accurate on
   // every real set at a quarter of the cost, docs/studies/backward_flow.yaml), else `matcher`;
   // "" = `matcher`.
@@ -38,8 +39,9 @@ struct PosePipelineOptions {
   // flow follows (docs/results.md, "Pairs further apart"). "none" = the flow's matches always.
   std::string sparse_fallback = "sift-mutual";  // "none" | a sparse matcher spec
   double fallback_below = 0.25;
-  std::string dense_refine = "none";  // "none" | a mask (e.g. grid+fb): polish the pose on its matches
-  int threads = 0;               // thread budget (OpenCV's pool + the matching stage); 0 = as set (the cores)
+  std::string dense_refine =
+      "none";       // "none" | a mask (e.g. grid+fb): polish the pose on its matches
+  int threads = 0;  // thread budget (OpenCV's pool + the matching stage); 0 = as set (the cores)
   // The estimator with the stability check on (10 subsamples of 80 %): a pose the matches do
   // not determine is reported degenerate (ScanNet, pairs far apart; docs/results.md). It costs
   // 10 more estimates, small beside the flow.
@@ -55,8 +57,8 @@ struct PosePipelineOptions {
 
 struct PosePipelineInput {
   std::string image0_path, image1_path;
-  cv::Mat image0, image1;        // loaded if empty; sizes may differ
-  Camera camera0, camera1;       // of the input images (width and height are taken from them)
+  cv::Mat image0, image1;   // loaded if empty; sizes may differ
+  Camera camera0, camera1;  // of the input images (width and height are taken from them)
   std::optional<RelativePose> gt_cam1_from_cam0;  // any translation scale
   // Called with one line per stage when set (`--verbose`).
   std::function<void(const std::string&)> progress;

@@ -56,10 +56,21 @@ const Column& FindColumn(const std::string& id) {
 
 const std::map<std::string, std::string>& DepthKeys() {
   static const std::map<std::string, std::string> keys = {
-      {"absrel", "abs_rel"}, {"sqrel", "sq_rel"},   {"rmse", "rmse"},     {"rmselog", "rmse_log"},
-      {"a1", "a1"},          {"a2", "a2"},          {"a3", "a3"},         {"cover", "coverage"},
-      {"bad1", "bad_1"},     {"bad2", "bad_2"},     {"bad3", "bad_3"},    {"d1", "d1_all"},
-      {"l1inv", "demon_l1_inv"}, {"scinv", "demon_sc_inv"}, {"l1rel", "demon_l1_rel"},
+      {"absrel", "abs_rel"},
+      {"sqrel", "sq_rel"},
+      {"rmse", "rmse"},
+      {"rmselog", "rmse_log"},
+      {"a1", "a1"},
+      {"a2", "a2"},
+      {"a3", "a3"},
+      {"cover", "coverage"},
+      {"bad1", "bad_1"},
+      {"bad2", "bad_2"},
+      {"bad3", "bad_3"},
+      {"d1", "d1_all"},
+      {"l1inv", "demon_l1_inv"},
+      {"scinv", "demon_sc_inv"},
+      {"l1rel", "demon_l1_rel"},
       // read from depth_metrics.valid_only: the valid-pixels-only metrics beside the dense headline
       {"absrel_v", "valid_only.abs_rel"}};
   return keys;
@@ -92,14 +103,18 @@ std::string Text(double v, const std::string& id, const std::string& format) {
   if (std::isnan(v)) return "-";
   if (std::isinf(v)) return format == "latex" ? "$\\infty$" : "inf";
   char buf[64];
-  if (id == "fail" || id == "n") std::snprintf(buf, sizeof(buf), "%d", static_cast<int>(v));
-  else if (id == "time") std::snprintf(buf, sizeof(buf), "%.1f", v);
-  else if (id == "rot" || id == "trans" || id == "rotmean" || id == "transmean" || id == "a1" || id == "a2" ||
-           id == "a3" || id == "cover" || id == "bad1" || id == "bad2" || id == "bad3" || id == "d1" ||
-           id == "l1inv" || id == "scinv" || id == "l1rel")
+  if (id == "fail" || id == "n")
+    std::snprintf(buf, sizeof(buf), "%d", static_cast<int>(v));
+  else if (id == "time")
+    std::snprintf(buf, sizeof(buf), "%.1f", v);
+  else if (id == "rot" || id == "trans" || id == "rotmean" || id == "transmean" || id == "a1" ||
+           id == "a2" || id == "a3" || id == "cover" || id == "bad1" || id == "bad2" ||
+           id == "bad3" || id == "d1" || id == "l1inv" || id == "scinv" || id == "l1rel")
     std::snprintf(buf, sizeof(buf), "%.3f", v);
-  else if (DepthKeys().count(id)) std::snprintf(buf, sizeof(buf), "%.4f", v);
-  else std::snprintf(buf, sizeof(buf), "%.2f", v);
+  else if (DepthKeys().count(id))
+    std::snprintf(buf, sizeof(buf), "%.4f", v);
+  else
+    std::snprintf(buf, sizeof(buf), "%.2f", v);
   return buf;
 }
 

@@ -25,14 +25,16 @@ std::string ReadStdin() {
   char buf[1 << 16];
   while (std::cin.read(buf, sizeof buf) || std::cin.gcount() > 0) {
     text.append(buf, static_cast<size_t>(std::cin.gcount()));
-    if (text.size() > kMaxInputFileBytes) throw InputError("results from stdin", "more than the input size limit");
+    if (text.size() > kMaxInputFileBytes)
+      throw InputError("results from stdin", "more than the input size limit");
   }
   return text;
 }
 
 }  // namespace
 
-std::vector<nlohmann::json> ReadResultLines(const std::vector<std::string>& paths, int* duplicates) {
+std::vector<nlohmann::json> ReadResultLines(const std::vector<std::string>& paths,
+                                            int* duplicates) {
   std::vector<nlohmann::json> lines;
   std::set<std::string> seen;
   int dup = 0;
@@ -41,7 +43,8 @@ std::vector<nlohmann::json> ReadResultLines(const std::vector<std::string>& path
     std::string text;
     for (int n = 1; std::getline(in, text); ++n) {
       if (text.find_first_not_of(" \t\r") == std::string::npos) continue;
-      nlohmann::json j = ParseResultLine(text, path + ":" + std::to_string(n));  // typed, ranges checked
+      nlohmann::json j =
+          ParseResultLine(text, path + ":" + std::to_string(n));  // typed, ranges checked
       if (!seen.insert(ResultKey(j)).second) {
         ++dup;
         continue;
@@ -67,7 +70,8 @@ std::vector<nlohmann::json> SelectMethods(const std::vector<nlohmann::json>& lin
     out.back()["method_index"] = it->second;
   }
   for (const std::string& m : methods)
-    if (!found.count(m)) throw std::invalid_argument("--methods: no result line of method '" + m + "'");
+    if (!found.count(m))
+      throw std::invalid_argument("--methods: no result line of method '" + m + "'");
   return out;
 }
 

@@ -53,14 +53,17 @@ struct Accumulator {
 
 // A group sorts by the study's order of its datasets and methods (their smallest index), then
 // by text.
-void UpdateOrder(const nlohmann::json& line, const std::vector<std::string>& group_by, Accumulator* a) {
+void UpdateOrder(const nlohmann::json& line, const std::vector<std::string>& group_by,
+                 Accumulator* a) {
   const bool first = a->order.empty();
   for (size_t i = 0; i < group_by.size(); ++i) {
     double index = kInf;
     if (group_by[i] == "dataset") index = NumberOr(line, "dataset_index", kInf);
     if (group_by[i] == "method") index = NumberOr(line, "method_index", kInf);
-    if (first) a->order.emplace_back(index, a->key[i]);
-    else a->order[i].first = std::min(a->order[i].first, index);
+    if (first)
+      a->order.emplace_back(index, a->key[i]);
+    else
+      a->order[i].first = std::min(a->order[i].first, index);
   }
 }
 
@@ -144,8 +147,10 @@ std::vector<GroupSummary> SummarizeResults(const std::vector<nlohmann::json>& li
     if (a.key.empty()) a.key = key;
     UpdateOrder(line, group_by, &a);
     ++a.lines;
-    if (IsDepthLine(line)) AddDepthLine(line, &a);
-    else AddPoseLine(line, &a);
+    if (IsDepthLine(line))
+      AddDepthLine(line, &a);
+    else
+      AddPoseLine(line, &a);
     const double t = NumberOr(line, "time_ms", std::numeric_limits<double>::quiet_NaN());
     if (!std::isnan(t)) a.time.push_back(t);
   }

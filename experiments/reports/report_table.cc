@@ -18,13 +18,11 @@
 namespace twoview {
 namespace {
 
-
 using report::Column;
 using report::DepthKeys;
 using report::FindColumn;
 using report::Text;
 using report::Value;
-
 
 // "reported" / "measured" for the source column, shown when any row is a published one.
 bool AnyReported(const std::vector<GroupSummary>& groups) {
@@ -38,14 +36,27 @@ std::string LatexEscape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '_': case '&': case '%': case '#': case '$': case '{': case '}':
+      case '_':
+      case '&':
+      case '%':
+      case '#':
+      case '$':
+      case '{':
+      case '}':
         out += '\\';
         out += c;
         break;
-      case '~': out += "\\textasciitilde{}"; break;
-      case '^': out += "\\textasciicircum{}"; break;
-      case '\\': out += "\\textbackslash{}"; break;
-      default: out += c;
+      case '~':
+        out += "\\textasciitilde{}";
+        break;
+      case '^':
+        out += "\\textasciicircum{}";
+        break;
+      case '\\':
+        out += "\\textbackslash{}";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -76,7 +87,8 @@ std::map<std::string, double> BestValues(const std::vector<const GroupSummary*>&
 }
 
 bool IsBest(double v, double best) {
-  return !std::isnan(v) && !std::isnan(best) && std::abs(v - best) <= 1e-12 * std::max(1.0, std::abs(best));
+  return !std::isnan(v) && !std::isnan(best) &&
+         std::abs(v - best) <= 1e-12 * std::max(1.0, std::abs(best));
 }
 
 std::string Cell(const GroupSummary& g, const std::string& id, const std::string& format,
@@ -84,7 +96,8 @@ std::string Cell(const GroupSummary& g, const std::string& id, const std::string
   const double v = Value(g, id);
   std::string t = Text(v, id, format);
   // Bold compares the printed values, so ties after rounding are all bold.
-  const bool bold = IsBest(v, best.at(id)) || (!std::isnan(best.at(id)) && t == Text(best.at(id), id, format));
+  const bool bold =
+      IsBest(v, best.at(id)) || (!std::isnan(best.at(id)) && t == Text(best.at(id), id, format));
   if (!bold || t == "-") return t;
   if (format == "latex") return "\\textbf{" + t + "}";
   if (format == "md") return "**" + t + "**";
@@ -115,7 +128,8 @@ std::string JoinOthers(const GroupSummary& g, int skip, const std::string& sep) 
 }
 
 // Rows grouped into blocks of equal dataset (all rows in one block without a dataset field).
-std::vector<std::vector<const GroupSummary*>> Blocks(const std::vector<GroupSummary>& groups, int field) {
+std::vector<std::vector<const GroupSummary*>> Blocks(const std::vector<GroupSummary>& groups,
+                                                     int field) {
   std::vector<std::vector<const GroupSummary*>> blocks;
   std::map<std::string, size_t> index;
   for (const GroupSummary& g : groups) {
@@ -177,9 +191,10 @@ std::string LongTable(const std::vector<GroupSummary>& groups, const ReportOptio
   // LaTeX, one row per group.
   out << "\\begin{table}[t]\n\\centering\n";
   if (!o.caption.empty()) out << "\\caption{" << LatexEscape(o.caption) << "}\n";
-  out << "\\begin{tabular}{" << std::string(o.group_by.size() + source, 'l') << std::string(o.columns.size(), 'r')
-      << "}\n\\toprule\n";
-  for (size_t i = 0; i < o.group_by.size(); ++i) out << (i ? " & " : "") << LatexEscape(o.group_by[i]);
+  out << "\\begin{tabular}{" << std::string(o.group_by.size() + source, 'l')
+      << std::string(o.columns.size(), 'r') << "}\n\\toprule\n";
+  for (size_t i = 0; i < o.group_by.size(); ++i)
+    out << (i ? " & " : "") << LatexEscape(o.group_by[i]);
   if (source) out << " & Source";
   for (const std::string& c : o.columns) out << " & " << FindColumn(c).latex;
   out << " \\\\\n\\midrule\n";

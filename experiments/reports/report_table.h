@@ -32,11 +32,11 @@ std::string GroupField(const nlohmann::json& line, const std::string& field);
 struct GroupSummary {
   std::vector<std::string> key;  // one value per group-by field
   int num_pairs = 0;
-  int num_failures = 0;         // status other than "ok" (or no pose error)
-  double median_rotation_deg = 0;     // failures count as +inf
-  double median_translation_deg = 0;  // failures count as +inf
-  double mean_rotation_deg = 0;       // DeMoN's statistic; failures count as 180 deg
-  double mean_translation_deg = 0;    // failures count as 180 deg
+  int num_failures = 0;                   // status other than "ok" (or no pose error)
+  double median_rotation_deg = 0;         // failures count as +inf
+  double median_translation_deg = 0;      // failures count as +inf
+  double mean_rotation_deg = 0;           // DeMoN's statistic; failures count as 180 deg
+  double mean_translation_deg = 0;        // failures count as 180 deg
   double auc5 = 0, auc10 = 0, auc20 = 0;  // in [0, 1]
   double median_time_ms = 0;
   // Depth lines: mean over the evaluated pairs of abs_rel, sq_rel, rmse, rmse_log, a1, a2,
@@ -60,7 +60,8 @@ std::vector<GroupSummary> SummarizeResults(const std::vector<nlohmann::json>& li
 // l1rel (DeMoN's, at unit baseline); for sequences terr, rerr (KITTI devkit, chained pairs).
 // When a row is published (reported), a "source" column says reported / measured.
 std::vector<std::string> DefaultReportColumns();
-std::vector<std::string> DefaultDepthReportColumns();  // absrel, sqrel, rmse, rmselog, a1, cover, fail, time
+std::vector<std::string>
+DefaultDepthReportColumns();  // absrel, sqrel, rmse, rmselog, a1, cover, fail, time
 // True when every line is a depth job (its params carry a `depth` method).
 bool AllDepthResults(const std::vector<nlohmann::json>& lines);
 struct ReportOptions {

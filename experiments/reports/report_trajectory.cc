@@ -12,13 +12,14 @@
 
 namespace twoview {
 
-Trajectory ChainStudyGroundTruth(const std::vector<nlohmann::json>& lines, const std::string& dataset,
-                                 const std::string& method) {
+Trajectory ChainStudyGroundTruth(const std::vector<nlohmann::json>& lines,
+                                 const std::string& dataset, const std::string& method) {
   std::vector<const nlohmann::json*> chain;
   for (const auto& l : lines)
     if (l.value("dataset", "") == dataset && l.value("method", "") == method) chain.push_back(&l);
   for (const auto* l : chain)
-    if (!l->contains("frame0") || !l->contains("gt_cam1_from_cam0") || !l->contains("gt_baseline")) return {};
+    if (!l->contains("frame0") || !l->contains("gt_cam1_from_cam0") || !l->contains("gt_baseline"))
+      return {};
   std::sort(chain.begin(), chain.end(), [](const auto* a, const auto* b) {
     return (*a)["frame0"].template get<int>() < (*b)["frame0"].template get<int>();
   });
@@ -28,7 +29,8 @@ Trajectory ChainStudyGroundTruth(const std::vector<nlohmann::json>& lines, const
   std::vector<double> scales;
   gt.stamps.push_back((*chain.front())["frame0"].get<double>());
   for (const auto* l : chain) {
-    poses.push_back(PoseFromJson((*l)["gt_cam1_from_cam0"], "ground truth of " + l->value("pair", "?")));
+    poses.push_back(
+        PoseFromJson((*l)["gt_cam1_from_cam0"], "ground truth of " + l->value("pair", "?")));
     scales.push_back((*l)["gt_baseline"].get<double>());
     gt.stamps.push_back((*l)["frame1"].get<double>());
   }
@@ -36,7 +38,8 @@ Trajectory ChainStudyGroundTruth(const std::vector<nlohmann::json>& lines, const
   return gt;
 }
 
-void AddTrajectoryErrors(const std::vector<nlohmann::json>& lines, const std::vector<std::string>& group_by,
+void AddTrajectoryErrors(const std::vector<nlohmann::json>& lines,
+                         const std::vector<std::string>& group_by,
                          std::vector<GroupSummary>* groups) {
   std::map<std::vector<std::string>, std::vector<nlohmann::json>> by_key;
   for (const auto& l : lines) {
@@ -48,10 +51,12 @@ void AddTrajectoryErrors(const std::vector<nlohmann::json>& lines, const std::ve
     const auto it = by_key.find(g.key);
     if (g.reported || it == by_key.end()) continue;
     const std::vector<nlohmann::json>& group = it->second;
-    const std::string dataset = GroupField(group.front(), "dataset"), method = GroupField(group.front(), "method");
+    const std::string dataset = GroupField(group.front(), "dataset"),
+                      method = GroupField(group.front(), "method");
     bool one_chain = true;
     for (const auto& l : group)
-      one_chain = one_chain && GroupField(l, "dataset") == dataset && GroupField(l, "method") == method;
+      one_chain =
+          one_chain && GroupField(l, "dataset") == dataset && GroupField(l, "method") == method;
     if (!one_chain) continue;
     try {
       const Trajectory gt = ChainStudyGroundTruth(group, dataset, method);

@@ -18,12 +18,13 @@ namespace twoview {
 // Sets groups[i].values["terr"] and ["rerr"] for every group whose lines form one chain of
 // one dataset and method with ground truth; other groups get no value ("-" in the table).
 // `groups` must come from SummarizeResults(lines, group_by).
-void AddTrajectoryErrors(const std::vector<nlohmann::json>& lines, const std::vector<std::string>& group_by,
+void AddTrajectoryErrors(const std::vector<nlohmann::json>& lines,
+                         const std::vector<std::string>& group_by,
                          std::vector<GroupSummary>* groups);
 
 // The ground-truth trajectory of the lines of `dataset` and `method` (frame indices as stamps,
 // world = the first frame), or an empty one when a line lacks gt_cam1_from_cam0 or gt_baseline.
-Trajectory ChainStudyGroundTruth(const std::vector<nlohmann::json>& lines, const std::string& dataset,
-                                 const std::string& method);
+Trajectory ChainStudyGroundTruth(const std::vector<nlohmann::json>& lines,
+                                 const std::string& dataset, const std::string& method);
 
 }  // namespace twoview

@@ -16,7 +16,8 @@ namespace twoview {
 namespace {
 
 [[noreturn]] void Bad(const std::string& path, int line, const std::string& why) {
-  throw std::invalid_argument("reported table " + path + (line > 0 ? ":" + std::to_string(line) : "") + ": " + why);
+  throw std::invalid_argument("reported table " + path +
+                              (line > 0 ? ":" + std::to_string(line) : "") + ": " + why);
 }
 
 // One CSV record; quotes may hold commas and doubled quotes (no line breaks inside fields).
@@ -50,7 +51,8 @@ std::vector<std::string> SplitCsv(const std::string& text, const std::string& pa
   return fields;
 }
 
-double ParseValue(const std::string& text, const std::string& path, int line, const std::string& column) {
+double ParseValue(const std::string& text, const std::string& path, int line,
+                  const std::string& column) {
   if (text.empty() || text == "-") return std::nan("");
   try {
     size_t used = 0;
@@ -58,7 +60,8 @@ double ParseValue(const std::string& text, const std::string& path, int line, co
     if (used == text.size() && std::isfinite(v)) return v;
   } catch (const std::exception&) {
   }
-  Bad(path, line, "column '" + column + "': '" + text + "' is not a number (use - for a value not given)");
+  Bad(path, line,
+      "column '" + column + "': '" + text + "' is not a number (use - for a value not given)");
 }
 
 }  // namespace
@@ -67,7 +70,9 @@ std::string ReportedTablePath(const std::string& spec) {
   if (spec.rfind("paper:", 0) != 0) return spec;
   const std::string name = spec.substr(6);
   if (name.empty() || name.find_first_of("/\\") != std::string::npos)
-    throw std::invalid_argument("--reported " + spec + ": expected paper:NAME (kitti_depth, demon, kitti_vo, pose_from_flow, ...)");
+    throw std::invalid_argument(
+        "--reported " + spec +
+        ": expected paper:NAME (kitti_depth, demon, kitti_vo, pose_from_flow, ...)");
   const char* env = std::getenv("TWOVIEW_PAPER_DIR");
   return std::string(env && *env ? env : TWOVIEW_PAPER_DIR) + "/" + name + ".csv";
 }
@@ -80,7 +85,9 @@ ReportedTable ReadReportedTable(const std::string& spec) {
   std::vector<std::string> header;
   std::string text;
   for (int n = 1; std::getline(in, text); ++n) {
-    if (text.find_first_not_of(" \t\r") == std::string::npos || text[text.find_first_not_of(" \t")] == '#') continue;
+    if (text.find_first_not_of(" \t\r") == std::string::npos ||
+        text[text.find_first_not_of(" \t")] == '#')
+      continue;
     std::vector<std::string> fields = SplitCsv(text, table.path, n);
     if (header.empty()) {
       header = fields;
@@ -91,12 +98,16 @@ ReportedTable ReadReportedTable(const std::string& spec) {
         if (report::IsColumn(h)) table.metric_columns.push_back(h);
       }
       for (const char* required : {"dataset", "method", "source"})
-        if (!seen.count(required)) Bad(table.path, n, std::string("the header needs a '") + required + "' column");
-      if (table.metric_columns.empty()) Bad(table.path, n, "no column is a report column id (absrel, rot, l1inv, terr, ...)");
+        if (!seen.count(required))
+          Bad(table.path, n, std::string("the header needs a '") + required + "' column");
+      if (table.metric_columns.empty())
+        Bad(table.path, n, "no column is a report column id (absrel, rot, l1inv, terr, ...)");
       continue;
     }
     if (fields.size() != header.size())
-      Bad(table.path, n, std::to_string(fields.size()) + " fields, the header has " + std::to_string(header.size()));
+      Bad(table.path, n,
+          std::to_string(fields.size()) + " fields, the header has " +
+              std::to_string(header.size()));
     ReportedRow row;
     for (size_t i = 0; i < header.size(); ++i) {
       if (report::IsColumn(header[i])) {
@@ -115,7 +126,8 @@ ReportedTable ReadReportedTable(const std::string& spec) {
   return table;
 }
 
-std::vector<GroupSummary> ReportedGroups(const ReportedTable& table, const std::vector<std::string>& group_by) {
+std::vector<GroupSummary> ReportedGroups(const ReportedTable& table,
+                                         const std::vector<std::string>& group_by) {
   std::vector<GroupSummary> groups;
   for (const ReportedRow& row : table.rows) {
     GroupSummary g;
@@ -126,7 +138,8 @@ std::vector<GroupSummary> ReportedGroups(const ReportedTable& table, const std::
     }
     g.values = row.values;
     const double nan = std::nan("");
-    g.median_rotation_deg = g.median_translation_deg = g.mean_rotation_deg = g.mean_translation_deg = nan;
+    g.median_rotation_deg = g.median_translation_deg = g.mean_rotation_deg =
+        g.mean_translation_deg = nan;
     g.auc5 = g.auc10 = g.auc20 = g.median_time_ms = nan;
     groups.push_back(std::move(g));
   }

@@ -37,6 +37,7 @@ ReportedTable ReadReportedTable(const std::string& spec);
 
 // One GroupSummary per row (reported = true) with the key of `group_by`: dataset, method or a
 // descriptive column of the file, "-" when the file has no such column.
-std::vector<GroupSummary> ReportedGroups(const ReportedTable& table, const std::vector<std::string>& group_by);
+std::vector<GroupSummary> ReportedGroups(const ReportedTable& table,
+                                         const std::vector<std::string>& group_by);
 
 }  // namespace twoview

@@ -19,14 +19,17 @@ void CheckYamlExpansion(const YAML::Node& root, const std::string& what) {
     const auto [node, depth] = stack.back();
     stack.pop_back();
     if (++count > kMaxStudyConfigNodes)
-      throw InputError(what, "the config expands to more than " + std::to_string(kMaxStudyConfigNodes) +
+      throw InputError(what, "the config expands to more than " +
+                                 std::to_string(kMaxStudyConfigNodes) +
                                  " YAML nodes (aliases included)");
     if (depth > kMaxStudyConfigDepth)
-      throw InputError(what, "the config nests deeper than " + std::to_string(kMaxStudyConfigDepth) + " levels");
+      throw InputError(
+          what, "the config nests deeper than " + std::to_string(kMaxStudyConfigDepth) + " levels");
     // yaml-cpp can return scalars that are not UTF-8 even for UTF-8 text (a NUL byte inside a
     // plain scalar gave a lone 0xA0), and nlohmann::json cannot dump those.
     if (node.IsScalar() && !IsValidUtf8(node.Scalar()))
-      throw InputError(what, "a value near line " + std::to_string(node.Mark().line + 1) + " is not valid UTF-8");
+      throw InputError(what, "a value near line " + std::to_string(node.Mark().line + 1) +
+                                 " is not valid UTF-8");
     if (node.IsMap()) {
       for (const auto& kv : node) {
         stack.emplace_back(kv.first, depth + 1);
@@ -38,7 +41,8 @@ void CheckYamlExpansion(const YAML::Node& root, const std::string& what) {
   }
 }
 
-size_t CheckGridSize(const nlohmann::ordered_json& entry, size_t methods_so_far, const std::string& what) {
+size_t CheckGridSize(const nlohmann::ordered_json& entry, size_t methods_so_far,
+                     const std::string& what) {
   size_t combos = 1;
   const size_t room = kMaxStudyMethods >= methods_so_far ? kMaxStudyMethods - methods_so_far : 0;
   for (const auto& [key, value] : entry.items()) {
@@ -46,7 +50,8 @@ size_t CheckGridSize(const nlohmann::ordered_json& entry, size_t methods_so_far,
     if (value.empty()) return 0;
     // combos * size > room, without overflow.
     if (value.size() > room / combos)
-      throw InputError(what, "the method grid expands to more than " + std::to_string(kMaxStudyMethods) +
+      throw InputError(what, "the method grid expands to more than " +
+                                 std::to_string(kMaxStudyMethods) +
                                  " methods in all; split the study into several configs");
     combos *= value.size();
   }

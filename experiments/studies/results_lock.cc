@@ -40,9 +40,12 @@ long FlockHolder(int fd) {
 ResultsLock::ResultsLock(const std::string& path) {
   const std::string what = "--output " + path;
   struct stat st;
-  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) throw InputError(what, "is a folder, not a results file");
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+    throw InputError(what, "is a folder, not a results file");
   fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw InputError(what, std::string("cannot open the results file (") + std::strerror(errno) + ")");
+  if (fd_ < 0)
+    throw InputError(what,
+                     std::string("cannot open the results file (") + std::strerror(errno) + ")");
   if (::fstat(fd_, &st) == 0 && !S_ISREG(st.st_mode)) {
     ::close(fd_);
     fd_ = -1;
@@ -53,9 +56,12 @@ ResultsLock::ResultsLock(const std::string& path) {
   const long holder = e == EWOULDBLOCK ? FlockHolder(fd_) : -1;
   ::close(fd_);
   fd_ = -1;
-  if (e != EWOULDBLOCK) throw InputError(what, std::string("cannot lock the results file (") + std::strerror(e) + ")");
-  throw InputError(what, "in use by " + (holder > 0 ? "PID " + std::to_string(holder) : std::string("another process")) +
-                             " (another study is writing it; wait for it or use another --output)");
+  if (e != EWOULDBLOCK)
+    throw InputError(what, std::string("cannot lock the results file (") + std::strerror(e) + ")");
+  throw InputError(
+      what, "in use by " +
+                (holder > 0 ? "PID " + std::to_string(holder) : std::string("another process")) +
+                " (another study is writing it; wait for it or use another --output)");
 }
 
 ResultsLock::~ResultsLock() {

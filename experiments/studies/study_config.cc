@@ -8,9 +8,10 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "baselines/baseline.h"
 #include "experiments/datasets/options_reader.h"
-#include "experiments/io/options_json.h"
 #include "experiments/datasets/text_lines.h"
+#include "experiments/io/options_json.h"
 #include "experiments/studies/config_limits.h"
 #include "geometry/util/file_read.h"
 #include "geometry/util/utf8.h"
@@ -18,7 +19,6 @@
 #include "learned/flow/flow_matcher.h"
 #include "learned/masks/match_mask.h"
 #include "learned/sparse/sparse_matcher.h"
-#include "baselines/baseline.h"
 
 namespace twoview {
 namespace {
@@ -60,7 +60,9 @@ std::string DefaultName(const nlohmann::ordered_json& combo, const std::vector<s
   } else if (!m.options.baseline.empty()) {
     // A baseline's matcher and mask join its name only when they vary in this entry.
     name = m.options.baseline;
-    const auto varies = [&](const char* key) { return std::find(axes.begin(), axes.end(), key) != axes.end(); };
+    const auto varies = [&](const char* key) {
+      return std::find(axes.begin(), axes.end(), key) != axes.end();
+    };
     if (varies("matcher")) name += ":" + m.options.matcher;
     if (varies("mask")) name += "+" + m.options.mask;
   } else {
@@ -84,13 +86,17 @@ const OptionTable<DepthEvaluation>& DepthEvaluation::Table() {
   using O = DepthEvaluation;
   static const OptionTable<O> table =
       OptionTable<O>()
-          .Add("depth_pose", &O::pose, "pose of a depth method: gt | estimated (matcher, mask, ... apply)",
+          .Add("depth_pose", &O::pose,
+               "pose of a depth method: gt | estimated (matcher, mask, ... apply)",
                [](const std::string& v) {
-                 return v == "gt" || v == "estimated" ? std::string() : "must be gt or estimated, got '" + v + "'";
+                 return v == "gt" || v == "estimated" ? std::string()
+                                                      : "must be gt or estimated, got '" + v + "'";
                })
-          .Add("depth_scale", &O::scale, "scale of the unit-baseline depth: median (per image) | gt (|t_gt|)",
+          .Add("depth_scale", &O::scale,
+               "scale of the unit-baseline depth: median (per image) | gt (|t_gt|)",
                [](const std::string& v) {
-                 return v == "median" || v == "gt" ? std::string() : "must be median or gt, got '" + v + "'";
+                 return v == "median" || v == "gt" ? std::string()
+                                                   : "must be median or gt, got '" + v + "'";
                });
   return table;
 }
@@ -150,7 +156,8 @@ StudyMethod ResolveMethod(const nlohmann::ordered_json& entry, const std::string
   OptionsFromJson(DepthEvaluation::Table(), j, &eval, what, &used);
   for (const auto& [key, value] : j.items()) {
     if (used.count(key)) continue;
-    if (!m.is_depth && (DepthPipelineOptions::Table().Has(key) || DepthEvaluation::Table().Has(key)))
+    if (!m.is_depth &&
+        (DepthPipelineOptions::Table().Has(key) || DepthEvaluation::Table().Has(key)))
       throw std::invalid_argument(what + ": " + key + ": needs a 'depth' method");
     throw std::invalid_argument(what + ": unknown key '" + key + "'");
   }
@@ -159,7 +166,8 @@ StudyMethod ResolveMethod(const nlohmann::ordered_json& entry, const std::string
   m.depth_gt_scale = eval.scale == "gt";
   m.depth_gt_pose = eval.pose == "gt";
   if (m.is_depth) {
-    if (!p.baseline.empty()) throw std::invalid_argument(what + ": a depth method cannot have a baseline");
+    if (!p.baseline.empty())
+      throw std::invalid_argument(what + ": a depth method cannot have a baseline");
     if (IsFlowMatcherSpec(p.matcher)) m.depth.matcher = p.matcher;
     try {
       m.depth.Validate();
@@ -191,7 +199,8 @@ StudyConfig ParseStudyConfig(const std::string& text, const std::string& what,
   config.path = what;
   config.base_dir = base_dir;
   for (const auto& [key, value] : root.items()) {
-    if (key != "name" && key != "output" && key != "defaults" && key != "datasets" && key != "methods")
+    if (key != "name" && key != "output" && key != "defaults" && key != "datasets" &&
+        key != "methods")
       throw std::invalid_argument(what + ": unknown top-level key '" + key +
                                   "' (name, output, defaults, datasets, methods)");
   }
@@ -206,36 +215,42 @@ StudyConfig ParseStudyConfig(const std::string& text, const std::string& what,
   for (const auto& d : root["datasets"]) {
     nlohmann::json entry = ToJson(d);
     if (!entry.is_object()) throw std::invalid_argument(what + ": each dataset must be a mapping");
-    const std::string name = entry.contains("name") ? datasets::JsonString(entry["name"])
-                             : entry.contains("type") ? datasets::JsonString(entry["type"]) : "";
+    const std::string name = entry.contains("name")   ? datasets::JsonString(entry["name"])
+                             : entry.contains("type") ? datasets::JsonString(entry["type"])
+                                                      : "";
     if (!dataset_names.insert(name).second)
       throw std::invalid_argument(what + ": two datasets are named '" + name + "' (set 'name')");
     config.datasets.push_back(entry);
   }
   nlohmann::ordered_json defaults = nlohmann::ordered_json::object();
   if (root.contains("defaults")) {
-    if (!root["defaults"].is_object()) throw std::invalid_argument(what + ": 'defaults' must be a mapping");
+    if (!root["defaults"].is_object())
+      throw std::invalid_argument(what + ": 'defaults' must be a mapping");
     defaults = root["defaults"];
   }
   std::set<std::string> names;
   int entry_no = 0;
   for (const auto& raw : root["methods"]) {
     ++entry_no;
-    if (!raw.is_object()) throw std::invalid_argument(what + ": method " + std::to_string(entry_no) + " must be a mapping");
+    if (!raw.is_object())
+      throw std::invalid_argument(what + ": method " + std::to_string(entry_no) +
+                                  " must be a mapping");
     nlohmann::ordered_json entry = defaults;
     for (const auto& [k, v] : raw.items()) entry[k] = v;
     std::vector<std::string> axes;
     for (const auto& [k, v] : entry.items())
       if (v.is_array()) axes.push_back(k);
     if (entry.contains("name") && entry["name"].is_array())
-      throw std::invalid_argument(what + ": method " + std::to_string(entry_no) + ": name cannot be a list");
+      throw std::invalid_argument(what + ": method " + std::to_string(entry_no) +
+                                  ": name cannot be a list");
     CheckGridSize(entry, config.methods.size(), what + ": method " + std::to_string(entry_no));
     for (const auto& combo : ExpandGrid(entry)) {
       const std::string where = what + ": method " + std::to_string(entry_no);
       nlohmann::ordered_json resolved = combo;
       resolved.erase("name");
       StudyMethod m = ResolveMethod(resolved, where);
-      m.name = entry.contains("name") ? Substitute(ScalarText(entry["name"]), combo) : DefaultName(combo, axes, m);
+      m.name = entry.contains("name") ? Substitute(ScalarText(entry["name"]), combo)
+                                      : DefaultName(combo, axes, m);
       if (!names.insert(m.name).second)
         throw std::invalid_argument(where + ": method name '" + m.name +
                                     "' is used twice (add {key} placeholders to the name)");

@@ -13,7 +13,8 @@
 //     - {baseline: colmap, name: colmap}
 //     - depth: [plane-sweep, triangulate]   # a depth method: evaluated on ground-truth depth
 //       depth_pose: gt                      # gt (default) | estimated (matcher, mask, ... apply)
-//       refine_pose: rotation               # none | rotation | full (experiments/pipelines/depth_pipeline.h)
+//       refine_pose: rotation               # none | rotation | full
+//       (experiments/pipelines/depth_pipeline.h)
 //
 // Method keys: every key of PosePipelineOptions::Table() (matcher, mask, baseline, max_size and
 // the estimator's: threshold_px, seed, solver, refine, refine_loss, ...; `twoview pose --help`
@@ -41,15 +42,15 @@ struct DepthEvaluation {
 
 struct StudyMethod {
   std::string name;
-  int index = 0;                 // position in the expanded grid
+  int index = 0;  // position in the expanded grid
   PosePipelineOptions options;
-  bool max_size_set = false;     // false: the dataset's max_size applies
-  nlohmann::json params;         // resolved parameters as written to results
+  bool max_size_set = false;  // false: the dataset's max_size applies
+  nlohmann::json params;      // resolved parameters as written to results
   // Depth methods (a `depth` key): the depth path after the pose, evaluated on the pairs'
   // ground-truth depth or disparity of image 0.
   bool is_depth = false;
   DepthPipelineOptions depth;
-  bool depth_gt_pose = true;     // false: the pose is estimated with `options`
+  bool depth_gt_pose = true;  // false: the pose is estimated with `options`
   // Scale of the unit-baseline depth for the metrics: median (per image) or gt (|t_gt|, the
   // paper's protocol; needs a metric baseline).
   bool depth_gt_scale = false;
@@ -57,8 +58,8 @@ struct StudyMethod {
 
 struct StudyConfig {
   std::string name;
-  std::string path, base_dir;    // the config file and its folder (paths are relative to it)
-  std::string output;            // resolved against base_dir; empty when not given
+  std::string path, base_dir;  // the config file and its folder (paths are relative to it)
+  std::string output;          // resolved against base_dir; empty when not given
   std::vector<nlohmann::json> datasets;  // LoadDataset entries
   std::vector<StudyMethod> methods;
 };

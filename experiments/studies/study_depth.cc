@@ -8,10 +8,10 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "experiments/pipelines/depth_pipeline.h"
-#include "experiments/io/pose_json.h"
-#include "experiments/pipelines/pose_pipeline.h"
 #include "experiments/datasets/kitti_raw.h"
+#include "experiments/io/pose_json.h"
+#include "experiments/pipelines/depth_pipeline.h"
+#include "experiments/pipelines/pose_pipeline.h"
 #include "geometry/metrics/demon_metrics.h"
 #include "geometry/metrics/depth_metrics.h"
 #include "learned/depth/depth_file_io.h"
@@ -26,7 +26,8 @@ nlohmann::json DepthEvaluationJson(const float* pred, const float* gt, int width
   j["holes"] = ToString(options.holes);
   j["num_scored"] = m.num_scored;
   if (options.holes == DepthHoles::kMedian) {
-    j["hole_depth"] = std::isfinite(m.hole_depth) ? nlohmann::json(m.hole_depth) : nlohmann::json(nullptr);
+    j["hole_depth"] =
+        std::isfinite(m.hole_depth) ? nlohmann::json(m.hole_depth) : nlohmann::json(nullptr);
     DepthEvalOptions valid_only = options;
     valid_only.holes = DepthHoles::kSkip;
     nlohmann::json v = DepthMetricsToJson(ComputeDepthMetrics(pred, gt, width, height, valid_only));
@@ -45,13 +46,15 @@ bool HasDepthGroundTruth(const DatasetPair& pair) {
 
 cv::Mat ReadGroundTruthDepthMap(const DatasetPair& pair, double* focal_baseline) {
   if (!HasDepthGroundTruth(pair))
-    throw std::invalid_argument("pair " + pair.id + ": no ground-truth depth or disparity of image 0");
+    throw std::invalid_argument("pair " + pair.id +
+                                ": no ground-truth depth or disparity of image 0");
   const GroundTruthMap& map = *pair.gt_map0;
   cv::Mat raw;
   if (map.format == "pfm") {
     raw = ReadPfm(map.path);
   } else if (map.format == "kitti-velodyne" || map.format == "kitti-velodyne-z") {
-    raw = datasets::KittiVelodyneDepth(map.path, map.calib, map.camera, map.format == "kitti-velodyne");
+    raw = datasets::KittiVelodyneDepth(map.path, map.calib, map.camera,
+                                       map.format == "kitti-velodyne");
   } else if (map.format == "kitti-png") {
     raw = datasets::ReadKittiDepthPng(map.path);
   } else {
@@ -63,8 +66,8 @@ cv::Mat ReadGroundTruthDepthMap(const DatasetPair& pair, double* focal_baseline)
   const bool disparity = map.kind == GroundTruthMap::Kind::kDisparity;
   // Depth benchmarks with a stereo rig (KITTI) give their own focal * baseline for D1-all.
   const double metric_fb = map.disparity_focal_baseline > 0 ? map.disparity_focal_baseline
-                           : pair.gt_baseline > 0      ? pair.camera0.fx * pair.gt_baseline
-                                                       : 0.0;
+                           : pair.gt_baseline > 0           ? pair.camera0.fx * pair.gt_baseline
+                                                            : 0.0;
   const double fb = disparity ? (metric_fb > 0 ? metric_fb : 1.0) : metric_fb;
   cv::Mat depth(raw.size(), CV_32F);
   const float nan = std::numeric_limits<float>::quiet_NaN();
@@ -85,7 +88,8 @@ cv::Mat ReadGroundTruthDepthMap(const DatasetPair& pair, double* focal_baseline)
   return depth;
 }
 
-void RunDepthStudyJob(const StudyMethod& method, const DatasetPair& pair, int max_size, nlohmann::json* line) {
+void RunDepthStudyJob(const StudyMethod& method, const DatasetPair& pair, int max_size,
+                      nlohmann::json* line) {
   double focal_baseline = 0;
   const cv::Mat gt = ReadGroundTruthDepthMap(pair, &focal_baseline);
   (*line)["depth_scale"] = method.depth_gt_scale ? "gt" : "median";
@@ -97,14 +101,16 @@ void RunDepthStudyJob(const StudyMethod& method, const DatasetPair& pair, int ma
   cv::Mat image0 = ReadImageOrThrow(pair.image0, "image0");
   cv::Mat image1 = ReadImageOrThrow(pair.image1, "image1");
   if (image0.size() != gt.size())
-    throw std::invalid_argument("ground truth " + pair.gt_map0->path + ": size differs from image " + pair.image0);
+    throw std::invalid_argument("ground truth " + pair.gt_map0->path +
+                                ": size differs from image " + pair.image0);
   Camera cam0 = pair.camera0, cam1 = pair.camera1;
   DownsampleToMaxSize(max_size, &image0, &image1, &cam0, &cam1);
 
   RelativePose pose;
   if (method.depth_gt_pose) {
     if (!pair.cam1_from_cam0 || !(pair.cam1_from_cam0->t.norm() > 0))
-      throw std::invalid_argument("pair " + pair.id + ": no ground-truth pose with a translation (depth_pose: gt)");
+      throw std::invalid_argument("pair " + pair.id +
+                                  ": no ground-truth pose with a translation (depth_pose: gt)");
     pose = *pair.cam1_from_cam0;
     (*line)["pose_source"] = "gt";
   } else {
@@ -128,8 +134,10 @@ void RunDepthStudyJob(const StudyMethod& method, const DatasetPair& pair, int ma
   }
   const DepthPipelineOutput d = RunDepthPipeline(image0, image1, cam0, cam1, pose, method.depth);
   for (const auto& [k, v] : d.json.items()) {
-    if (k == "method") (*line)["resolved"] = v;  // "method" is the study's method name
-    else (*line)[k] = v;
+    if (k == "method")
+      (*line)["resolved"] = v;  // "method" is the study's method name
+    else
+      (*line)[k] = v;
   }
   (*line)["timings_ms"] = d.timings_ms;
   if (!d.ok) {
@@ -147,10 +155,12 @@ void RunDepthStudyJob(const StudyMethod& method, const DatasetPair& pair, int ma
     eval.scale.alpha = pair.gt_baseline;
   }
   DepthMetrics m;
-  (*line)["depth_metrics"] = DepthEvaluationJson(pred.ptr<float>(), gt.ptr<float>(), gt.cols, gt.rows, eval, &m);
+  (*line)["depth_metrics"] =
+      DepthEvaluationJson(pred.ptr<float>(), gt.ptr<float>(), gt.cols, gt.rows, eval, &m);
   // DeMoN's errors: the unit-baseline prediction against the ground truth / |t_gt|.
-  const DemonDepthErrors de = ComputeDemonDepthErrors(pred.ptr<float>(), gt.ptr<float>(), gt.cols, gt.rows,
-                                                      pair.gt_baseline > 0 ? pair.gt_baseline : 1.0);
+  const DemonDepthErrors de =
+      ComputeDemonDepthErrors(pred.ptr<float>(), gt.ptr<float>(), gt.cols, gt.rows,
+                              pair.gt_baseline > 0 ? pair.gt_baseline : 1.0);
   if (de.num_valid > 0) {
     (*line)["depth_metrics"]["demon_l1_inv"] = de.l1_inv;
     (*line)["depth_metrics"]["demon_sc_inv"] = de.sc_inv;

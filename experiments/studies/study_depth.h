@@ -1,6 +1,6 @@
 // Depth jobs of a study (methods with a `depth` key): the pose (ground truth or estimated),
-// the depth path of experiments/pipelines/depth_pipeline.h, and the KITTI / DeMoN metrics against the
-// pair's ground truth of image 0 with median scaling (depth is only known up to scale).
+// the depth path of experiments/pipelines/depth_pipeline.h, and the KITTI / DeMoN metrics against
+// the pair's ground truth of image 0 with median scaling (depth is only known up to scale).
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -17,7 +17,8 @@ namespace twoview {
 // "valid_only": the same metrics over the predicted pixels alone. `*metrics` (when given)
 // gets the headline metrics.
 nlohmann::json DepthEvaluationJson(const float* pred, const float* gt, int width, int height,
-                                   const DepthEvalOptions& options, DepthMetrics* metrics = nullptr);
+                                   const DepthEvalOptions& options,
+                                   DepthMetrics* metrics = nullptr);
 
 // True when the pair has a depth or disparity map for image 0 and image files.
 bool HasDepthGroundTruth(const DatasetPair& pair);
@@ -30,9 +31,11 @@ bool HasDepthGroundTruth(const DatasetPair& pair);
 cv::Mat ReadGroundTruthDepthMap(const DatasetPair& pair, double* focal_baseline);
 
 // Fills the result line of one depth job: status, pose_source, hypotheses, pose_refinement,
-// depth_metrics (eval-depth's keys, dense protocol, with "valid_only"), timings_ms. With depth_scale gt the prediction is
-// multiplied by the pair's |t_gt| (a pair without a metric baseline fails with a detail). Throws on unreadable input (the runner turns
-// that into status "error").
-void RunDepthStudyJob(const StudyMethod& method, const DatasetPair& pair, int max_size, nlohmann::json* line);
+// depth_metrics (eval-depth's keys, dense protocol, with "valid_only"), timings_ms. With
+// depth_scale gt the prediction is multiplied by the pair's |t_gt| (a pair without a metric
+// baseline fails with a detail). Throws on unreadable input (the runner turns that into status
+// "error").
+void RunDepthStudyJob(const StudyMethod& method, const DatasetPair& pair, int max_size,
+                      nlohmann::json* line);
 
 }  // namespace twoview

@@ -37,8 +37,9 @@ std::map<std::string, nlohmann::json> ReadFinishedResults(const std::string& pat
     start = nl + 1;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     const nlohmann::json j = ParseResultLine(line, path + ":" + std::to_string(n));
-    const std::string key = StudyResultKey(j["dataset"].get<std::string>(), j["pair"].get<std::string>(),
-                                           j["method"].get<std::string>());
+    const std::string key =
+        StudyResultKey(j["dataset"].get<std::string>(), j["pair"].get<std::string>(),
+                       j["method"].get<std::string>());
     done[key] = j.contains("params") ? j["params"] : nlohmann::json();
   }
   return done;
@@ -58,7 +59,8 @@ ResultsAppender::~ResultsAppender() {
 
 void ResultsAppender::Append(const nlohmann::json& line) {
   // Invalid UTF-8 (a file name from a folder listing) is replaced, not a failed study.
-  const std::string text = line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+  const std::string text =
+      line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
   std::lock_guard<std::mutex> lock(mutex_);
   // One write() for the whole line; loop only if the kernel wrote part of it (disk full).
   size_t written = 0;

@@ -7,8 +7,12 @@
 namespace twoview {
 
 StudyProgress::StudyProgress(int total, int skipped, FILE* stream)
-    : total_(total), skipped_(skipped), stream_(stream), tty_(isatty(fileno(stream)) != 0),
-      start_(std::chrono::steady_clock::now()), last_print_(start_) {
+    : total_(total),
+      skipped_(skipped),
+      stream_(stream),
+      tty_(isatty(fileno(stream)) != 0),
+      start_(std::chrono::steady_clock::now()),
+      last_print_(start_) {
   std::fprintf(stream_, "study: %d jobs to run, %d already done\n", total_, skipped_);
   std::fflush(stream_);
 }
@@ -17,9 +21,12 @@ std::string StudyProgress::FormatDuration(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0) return "?";
   const long s = std::lround(seconds);
   char buf[32];
-  if (s >= 3600) std::snprintf(buf, sizeof(buf), "%ldh%02ldm", s / 3600, (s % 3600) / 60);
-  else if (s >= 60) std::snprintf(buf, sizeof(buf), "%ldm%02lds", s / 60, s % 60);
-  else std::snprintf(buf, sizeof(buf), "%lds", s);
+  if (s >= 3600)
+    std::snprintf(buf, sizeof(buf), "%ldh%02ldm", s / 3600, (s % 3600) / 60);
+  else if (s >= 60)
+    std::snprintf(buf, sizeof(buf), "%ldm%02lds", s / 60, s % 60);
+  else
+    std::snprintf(buf, sizeof(buf), "%lds", s);
   return buf;
 }
 
@@ -45,8 +52,8 @@ void StudyProgress::Draw(bool final_line) {
     const int filled = total_ > 0 ? width * done_ / total_ : width;
     std::string bar(filled, '=');
     if (filled < width) bar += '>' + std::string(width - filled - 1, ' ');
-    std::fprintf(stream_, "\r[%s] %d/%d %3d%%  not ok %d  elapsed %s  ETA %s   ", bar.c_str(), done_,
-                 total_, percent, failed_, FormatDuration(elapsed).c_str(),
+    std::fprintf(stream_, "\r[%s] %d/%d %3d%%  not ok %d  elapsed %s  ETA %s   ", bar.c_str(),
+                 done_, total_, percent, failed_, FormatDuration(elapsed).c_str(),
                  FormatDuration(eta).c_str());
     if (final_line) std::fprintf(stream_, "\n");
     std::fflush(stream_);

@@ -14,10 +14,10 @@
 
 #include "experiments/datasets/options_reader.h"
 #include "experiments/io/pose_json.h"
+#include "experiments/studies/results_lock.h"
 #include "experiments/studies/study_depth.h"
 #include "experiments/studies/study_output.h"
 #include "experiments/studies/study_progress.h"
-#include "experiments/studies/results_lock.h"
 #include "geometry/pose/estimate_relative_pose.h"
 #include "geometry/synthetic/synthetic_scene.h"
 #include "geometry/util/timer.h"
@@ -29,8 +29,8 @@ int DatasetMaxSize(const nlohmann::json& entry) {
   if (!entry.contains("max_size")) return 0;
   const double v = datasets::JsonNumber(entry["max_size"], "dataset option 'max_size'");
   if (!(v >= 0 && v <= 1e6 && v == std::floor(v)))  // converted to int: range first
-    throw std::invalid_argument("dataset option 'max_size': must be an integer in 0..1000000, got " +
-                                std::to_string(v));
+    throw std::invalid_argument(
+        "dataset option 'max_size': must be an integer in 0..1000000, got " + std::to_string(v));
   return static_cast<int>(v);
 }
 
@@ -38,8 +38,10 @@ int DatasetMaxSize(const nlohmann::json& entry) {
 // "resolved", since "method" is the study's method name here).
 void CopyPipelineJson(const nlohmann::json& from, nlohmann::json* to) {
   for (const auto& [k, v] : from.items()) {
-    if (k == "method") (*to)["resolved"] = v;
-    else if (k != "estimator") (*to)[k] = v;
+    if (k == "method")
+      (*to)["resolved"] = v;
+    else if (k != "estimator")
+      (*to)[k] = v;
   }
 }
 
@@ -78,7 +80,8 @@ std::vector<StudyJob> BuildStudyJobs(const StudyConfig& config,
   if (skipped_note) {
     skipped_note->clear();
     if (no_intrinsics)
-      *skipped_note += std::to_string(no_intrinsics) + " jobs on pairs without intrinsics left out; ";
+      *skipped_note +=
+          std::to_string(no_intrinsics) + " jobs on pairs without intrinsics left out; ";
     if (synthetic_baseline)
       *skipped_note += std::to_string(synthetic_baseline) +
                        " jobs of baselines on synthetic pairs (no images) left out; ";
@@ -138,8 +141,8 @@ nlohmann::json RunStudyJob(const StudyConfig& config, const StudyJob& job) {
       if (pair.cam1_from_cam0) line["gt_baseline"] = pair.gt_baseline;
     } else if (pair.synthetic) {
       const SyntheticScene scene = MakeSyntheticScene(*pair.synthetic);
-      const PoseResult r =
-          EstimateRelativePose(scene.camera0, scene.camera1, scene.matches, method.options.estimator);
+      const PoseResult r = EstimateRelativePose(scene.camera0, scene.camera1, scene.matches,
+                                                method.options.estimator);
       line.update(PoseResultToJson(r, scene.gt_cam1_from_cam0));
       line["gt_baseline"] = scene.gt_baseline;
     } else {
@@ -165,9 +168,11 @@ nlohmann::json RunStudyJob(const StudyConfig& config, const StudyJob& job) {
 
 StudyRunSummary RunStudy(const StudyConfig& config, const StudyRunOptions& options) {
   if (options.jobs < 1) throw std::invalid_argument("--jobs must be at least 1");
-  if (options.output.empty()) throw std::invalid_argument("no --output given and the config has no 'output'");
+  if (options.output.empty())
+    throw std::invalid_argument("no --output given and the config has no 'output'");
   std::vector<std::vector<DatasetPair>> pairs;
-  for (const nlohmann::json& entry : config.datasets) pairs.push_back(LoadDataset(entry, config.base_dir));
+  for (const nlohmann::json& entry : config.datasets)
+    pairs.push_back(LoadDataset(entry, config.base_dir));
   std::string note;
   std::vector<StudyJob> jobs = BuildStudyJobs(config, pairs, &note);
   if (!options.shard.empty()) {
@@ -206,7 +211,8 @@ StudyRunSummary RunStudy(const StudyConfig& config, const StudyRunOptions& optio
   const int previous_threads = cv::getNumThreads();
   if (options.jobs > 1) cv::setNumThreads(1);
   std::unique_ptr<StudyProgress> progress;
-  if (options.progress) progress = std::make_unique<StudyProgress>(static_cast<int>(pending.size()), summary.skipped);
+  if (options.progress)
+    progress = std::make_unique<StudyProgress>(static_cast<int>(pending.size()), summary.skipped);
   std::atomic<size_t> next{0};
   std::atomic<int> not_ok{0}, errors{0};
   std::exception_ptr write_error;

@@ -37,11 +37,11 @@ std::vector<StudyJob> ShardJobs(const std::vector<StudyJob>& jobs, int index, in
 nlohmann::json RunStudyJob(const StudyConfig& config, const StudyJob& job);
 
 struct StudyRunOptions {
-  int jobs = 1;              // worker threads
-  std::string shard;         // "i/N" or empty
-  std::string output;        // results file (appended)
+  int jobs = 1;        // worker threads
+  std::string shard;   // "i/N" or empty
+  std::string output;  // results file (appended)
   bool fsync = false;
-  bool dry_run = false;      // print the job counts only
+  bool dry_run = false;  // print the job counts only
   bool progress = true;
 };
 

@@ -31,13 +31,15 @@ Trajectory ChainStudyResults(const std::vector<nlohmann::json>& lines, const std
   Trajectory traj;
   const bool times = use_times && chain.front()->contains("stamp0");
   auto stamp = [&](const nlohmann::json& l, int k) {
-    return times ? l[k ? "stamp1" : "stamp0"].get<double>() : l[k ? "frame1" : "frame0"].get<double>();
+    return times ? l[k ? "stamp1" : "stamp0"].get<double>()
+                 : l[k ? "frame1" : "frame0"].get<double>();
   };
   traj.stamps.push_back(stamp(*chain.front(), 0));
   for (size_t k = 0; k < chain.size(); ++k) {
     const nlohmann::json& l = *chain[k];
     if (k > 0 && l["frame0"].get<int>() != (*chain[k - 1])["frame1"].get<int>())
-      throw std::invalid_argument(what + ": the chain breaks at frame " + std::to_string(l["frame0"].get<int>()) +
+      throw std::invalid_argument(what + ": the chain breaks at frame " +
+                                  std::to_string(l["frame0"].get<int>()) +
                                   " (pairs must link frame1 of one to frame0 of the next)");
     const bool ok = l.value("status", "") == "ok" && l.contains("cam1_from_cam0");
     poses.push_back(ok ? std::optional<RelativePose>(PoseFromJson(l["cam1_from_cam0"], what))

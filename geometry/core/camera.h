@@ -28,7 +28,13 @@ struct Camera {
       : fx(fx_), fy(fy_), cx(cx_), cy(cy_), width(w), height(h) {}
   Camera(CameraModel model_, double fx_, double fy_, double cx_, double cy_, int w, int h,
          std::vector<double> distortion_ = {})
-      : fx(fx_), fy(fy_), cx(cx_), cy(cy_), width(w), height(h), model(model_),
+      : fx(fx_),
+        fy(fy_),
+        cx(cx_),
+        cy(cy_),
+        width(w),
+        height(h),
+        model(model_),
         distortion(std::move(distortion_)) {}
 
   // Throws std::invalid_argument naming `what` when a focal is not positive, a value is not

@@ -31,11 +31,11 @@ enum class CameraModel {
 
 struct CameraModelInfo {
   CameraModel model;
-  const char* name;       // COLMAP's name, e.g. "OPENCV"
-  int num_focal;          // 1 (f: fx = fy) or 2 (fx, fy)
-  int num_distortion;     // COLMAP's "extra params"
-  bool fisheye;           // distortion acts on the equidistant plane (angles), not on X/Z
-  const char* params;     // COLMAP's parameter list, e.g. "fx, fy, cx, cy, k1, k2, p1, p2"
+  const char* name;    // COLMAP's name, e.g. "OPENCV"
+  int num_focal;       // 1 (f: fx = fy) or 2 (fx, fy)
+  int num_distortion;  // COLMAP's "extra params"
+  bool fisheye;        // distortion acts on the equidistant plane (angles), not on X/Z
+  const char* params;  // COLMAP's parameter list, e.g. "fx, fy, cx, cy, k1, k2, p1, p2"
   int num_params() const { return num_focal + 2 + num_distortion; }
 };
 
@@ -64,9 +64,9 @@ constexpr double kUndistortTolerance = 1e-12;  // normalized units: ~1e-9 px at 
 
 enum class UndistortStatus {
   kConverged,
-  kNotConverged,  // no step count or a singular Jacobian: no preimage found
-  kBeyondFold,    // converged where the distortion folds back (det J <= 0 or the point is
-                  // mirrored through the centre): the lens model is not valid there
+  kNotConverged,      // no step count or a singular Jacobian: no preimage found
+  kBeyondFold,        // converged where the distortion folds back (det J <= 0 or the point is
+                      // mirrored through the centre): the lens model is not valid there
   kBeyondHemisphere,  // (Camera only) a fisheye ray 90 degrees or more off the axis: it has a
                       // bearing but no point on the plane z = 1
 };

@@ -12,7 +12,7 @@
 namespace twoview {
 
 struct NormalizedMatches {
-  std::vector<Eigen::Vector2d> x0, x1;   // normalized image coordinates (z = 1)
+  std::vector<Eigen::Vector2d> x0, x1;    // normalized image coordinates (z = 1)
   double inv_fx0_sq = 1, inv_fy0_sq = 1;  // 1 / f^2 of camera 0
   double inv_fx1_sq = 1, inv_fy1_sq = 1;  // 1 / f^2 of camera 1
   size_t size() const { return x0.size(); }

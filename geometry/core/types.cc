@@ -4,9 +4,12 @@ namespace twoview {
 
 const char* ToString(PoseStatus s) {
   switch (s) {
-    case PoseStatus::kOk: return "ok";
-    case PoseStatus::kDegenerate: return "degenerate";
-    case PoseStatus::kFailed: return "failed";
+    case PoseStatus::kOk:
+      return "ok";
+    case PoseStatus::kDegenerate:
+      return "degenerate";
+    case PoseStatus::kFailed:
+      return "failed";
   }
   return "failed";
 }

@@ -27,7 +27,11 @@ struct Correspondences {
 
   size_t size() const { return x0.size(); }
   bool empty() const { return x0.empty(); }
-  void clear() { x0.clear(); x1.clear(); confidence.clear(); }
+  void clear() {
+    x0.clear();
+    x1.clear();
+    confidence.clear();
+  }
 };
 
 enum class PoseStatus { kOk, kDegenerate, kFailed };
@@ -36,7 +40,8 @@ const char* ToString(PoseStatus s);  // "ok" | "degenerate" | "failed"
 // Result of a relative-pose estimation (our pipeline or a baseline).
 struct PoseResult {
   PoseStatus status = PoseStatus::kFailed;
-  std::string detail;  // why degenerate / failed, e.g. "pure rotation: homography explains 98% of inliers"
+  std::string
+      detail;  // why degenerate / failed, e.g. "pure rotation: homography explains 98% of inliers"
   RelativePose cam1_from_cam0;
   Eigen::Matrix3d E = Eigen::Matrix3d::Zero();
   std::vector<char> inliers;  // per input match (empty when unknown)

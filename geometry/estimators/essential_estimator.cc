@@ -21,7 +21,8 @@ void EssentialEstimator::PrepareScoring(const std::vector<int>& order) {
   }
 }
 
-bool EssentialEstimator::Refit(const Model& E, const std::vector<int>& inliers, Model* refit) const {
+bool EssentialEstimator::Refit(const Model& E, const std::vector<int>& inliers,
+                               Model* refit) const {
   std::vector<int> idx;
   std::vector<double> w;
   idx.reserve(inliers.size());

@@ -34,7 +34,8 @@ class HomographyEstimator {
 };
 
 // The homography that explains most of the indexed matches (SampledFitSupport).
-inline FitSupport<Eigen::Matrix3d> HomographySupport(const NormalizedMatches& m, const std::vector<int>& idx,
+inline FitSupport<Eigen::Matrix3d> HomographySupport(const NormalizedMatches& m,
+                                                     const std::vector<int>& idx,
                                                      double threshold_px) {
   return SampledFitSupport(HomographyEstimator(m), idx, threshold_px);
 }

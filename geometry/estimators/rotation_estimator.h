@@ -36,7 +36,8 @@ class RotationEstimator {
 };
 
 // The rotation that explains most of the indexed matches (SampledFitSupport).
-inline FitSupport<Eigen::Matrix3d> RotationOnlySupport(const NormalizedMatches& m, const std::vector<int>& idx,
+inline FitSupport<Eigen::Matrix3d> RotationOnlySupport(const NormalizedMatches& m,
+                                                       const std::vector<int>& idx,
                                                        double threshold_px) {
   return SampledFitSupport(RotationEstimator(m), idx, threshold_px);
 }

@@ -46,7 +46,8 @@ DemonDepthErrors ComputeDemonDepthErrors(const float* pred, const float* gt, int
 }
 
 DemonMotionErrors ComputeDemonMotionErrors(const Eigen::Matrix3d& R_gt, const Eigen::Vector3d& t_gt,
-                                           const Eigen::Matrix3d& R_est, const Eigen::Vector3d& t_est) {
+                                           const Eigen::Matrix3d& R_est,
+                                           const Eigen::Vector3d& t_est) {
   DemonMotionErrors e;
   // Quaternion angular distance, as minieigen's angularDistance: angle of R_gt^T R_est.
   const Eigen::Quaterniond q_gt(R_gt), q_est(R_est);

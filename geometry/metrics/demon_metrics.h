@@ -33,6 +33,7 @@ struct DemonMotionErrors {
 // compute_motion_errors with normalize_translations: an estimated translation shorter than
 // 1e-6 is not normalized (DeMoN's rule), so a zero estimate gives 90 deg and distance 1.
 DemonMotionErrors ComputeDemonMotionErrors(const Eigen::Matrix3d& R_gt, const Eigen::Vector3d& t_gt,
-                                           const Eigen::Matrix3d& R_est, const Eigen::Vector3d& t_est);
+                                           const Eigen::Matrix3d& R_est,
+                                           const Eigen::Vector3d& t_est);
 
 }  // namespace twoview

@@ -74,8 +74,9 @@ namespace {
 // The scored pixels: ground truth in (min, max) inside the crop, paired with the unscaled
 // prediction; a hole (no positive prediction) counts with the median prediction under
 // DepthHoles::kMedian. Fills the pixel counts of `m`.
-void CollectPixels(const float* pred, const float* gt, int width, int height, const DepthEvalOptions& o,
-                   std::vector<double>* p_out, std::vector<double>* g_out, DepthMetrics* m_out) {
+void CollectPixels(const float* pred, const float* gt, int width, int height,
+                   const DepthEvalOptions& o, std::vector<double>* p_out,
+                   std::vector<double>* g_out, DepthMetrics* m_out) {
   int r0, r1, c0, c1;
   CropBounds(o.crop, width, height, &r0, &r1, &c0, &c1);
   std::vector<double>& p = *p_out;
@@ -126,8 +127,10 @@ DepthMetrics ComputeDepthMetrics(const float* pred, const float* gt, int width, 
     for (double t : o.bad_thresholds_px) m.bad_rates.push_back({t, nan});
     return m;
   }
-  if (o.scale.mode == DepthScaleMode::kMedian) m.scale = Median(g) / Median(p);
-  else if (o.scale.mode == DepthScaleMode::kGroundTruth) m.scale = o.scale.alpha;
+  if (o.scale.mode == DepthScaleMode::kMedian)
+    m.scale = Median(g) / Median(p);
+  else if (o.scale.mode == DepthScaleMode::kGroundTruth)
+    m.scale = o.scale.alpha;
 
   const double n = static_cast<double>(p.size());
   double sum_log = 0, sum_log2 = 0;
@@ -166,7 +169,8 @@ DepthMetrics ComputeDepthMetrics(const float* pred, const float* gt, int width, 
   m.sc_inv = std::sqrt(std::max(0.0, sum_log2 / n - (sum_log / n) * (sum_log / n)));
   if (m.has_disparity) {
     m.d1_all = d1 / n;
-    for (size_t k = 0; k < bad.size(); ++k) m.bad_rates.push_back({o.bad_thresholds_px[k], bad[k] / n});
+    for (size_t k = 0; k < bad.size(); ++k)
+      m.bad_rates.push_back({o.bad_thresholds_px[k], bad[k] / n});
   }
   return m;
 }

@@ -51,12 +51,12 @@ struct DepthMetrics {
   bool has_disparity = false;
   double d1_all = 0;
   std::vector<std::pair<double, double>> bad_rates;  // (threshold px, fraction)
-  double scale = 1;      // factor applied to the prediction
-  int num_valid = 0;     // pixels with valid GT and a valid prediction in the crop
-  int num_gt_valid = 0;  // valid GT pixels in the crop
-  int num_scored = 0;    // pixels the metrics average over: num_gt_valid (dense) or num_valid
-  double coverage = 0;   // num_valid / num_gt_valid
-  double hole_depth = 0; // kMedian: the (unscaled) depth a hole scores as; NaN when no hole
+  double scale = 1;                                  // factor applied to the prediction
+  int num_valid = 0;      // pixels with valid GT and a valid prediction in the crop
+  int num_gt_valid = 0;   // valid GT pixels in the crop
+  int num_scored = 0;     // pixels the metrics average over: num_gt_valid (dense) or num_valid
+  double coverage = 0;    // num_valid / num_gt_valid
+  double hole_depth = 0;  // kMedian: the (unscaled) depth a hole scores as; NaN when no hole
 };
 
 // Throws std::invalid_argument when the size is not positive. With no valid prediction on

@@ -16,8 +16,10 @@ const OptionTable<DegeneracyOptions>& DegeneracyOptions::Table() {
   using O = DegeneracyOptions;
   static const OptionTable<O> table =
       OptionTable<O>()
-          .Add("min_matches", &O::min_matches, "fewer matches: degenerate (too few matches; at least 5 apply)", AtLeast(0))
-          .Add("min_inliers", &O::min_inliers, "fewer inliers: degenerate (too few inliers)", AtLeast(1))
+          .Add("min_matches", &O::min_matches,
+               "fewer matches: degenerate (too few matches; at least 5 apply)", AtLeast(0))
+          .Add("min_inliers", &O::min_inliers, "fewer inliers: degenerate (too few inliers)",
+               AtLeast(1))
           .Add("rotation_inlier_ratio", &O::rotation_inlier_ratio,
                "pure rotation when the rotation-only model explains this fraction of the inliers",
                InRange(0, 1))
@@ -71,21 +73,21 @@ DegeneracyReport AnalyzeDegeneracy(const NormalizedMatches& m, const std::vector
     inliers = all_inliers;
   } else {
     const double step = static_cast<double>(all_inliers.size()) / kMaxMatches;
-    for (size_t k = 0; k < kMaxMatches; ++k) inliers.push_back(all_inliers[static_cast<size_t>(k * step)]);
+    for (size_t k = 0; k < kMaxMatches; ++k)
+      inliers.push_back(all_inliers[static_cast<size_t>(k * step)]);
   }
   const double model_thr = options.model_threshold_factor * threshold_px;
 
   // Inliers on one image line (or at one point) lie on a plane through a camera centre: the
   // epipolar geometry is undetermined whatever RANSAC returned.
-  r.min_spread_px = std::min(MinSpreadPx(m.x0, inliers, 1.0 / std::sqrt(m.inv_fx0_sq),
-                                         1.0 / std::sqrt(m.inv_fy0_sq)),
-                             MinSpreadPx(m.x1, inliers, 1.0 / std::sqrt(m.inv_fx1_sq),
-                                         1.0 / std::sqrt(m.inv_fy1_sq)));
+  r.min_spread_px = std::min(
+      MinSpreadPx(m.x0, inliers, 1.0 / std::sqrt(m.inv_fx0_sq), 1.0 / std::sqrt(m.inv_fy0_sq)),
+      MinSpreadPx(m.x1, inliers, 1.0 / std::sqrt(m.inv_fx1_sq), 1.0 / std::sqrt(m.inv_fy1_sq)));
   if (r.min_spread_px < 2.0 * threshold_px) {
     r.collinear = true;
     char buf[128];
-    std::snprintf(buf, sizeof(buf),
-                  "collinear matches: inliers spread only %.2f px across a line", r.min_spread_px);
+    std::snprintf(buf, sizeof(buf), "collinear matches: inliers spread only %.2f px across a line",
+                  r.min_spread_px);
     r.detail = buf;
     return r;
   }

@@ -14,7 +14,7 @@
 namespace twoview {
 
 struct DegeneracyOptions {
-  int min_matches = 15;          // fewer -> degenerate ("too few matches")
+  int min_matches = 15;  // fewer -> degenerate ("too few matches")
   int min_inliers = 12;
   // Pure rotation: when the rotation-only model (x1 ~ K1 R K0^-1 x0) explains at least this
   // fraction of the E inliers, the translation is unobservable.
@@ -41,10 +41,10 @@ struct DegeneracyReport {
   double rotation_fraction = 0;  // of inliers explained by the rotation-only model
   double homography_fraction = 0;
   double median_triangulation_angle_deg = 0;
-  double min_spread_px = 0;      // smallest standard deviation of the inliers in either image
+  double min_spread_px = 0;  // smallest standard deviation of the inliers in either image
   Eigen::Matrix3d rotation_only_R = Eigen::Matrix3d::Identity();  // cam1_from_cam0
   Eigen::Matrix3d homography = Eigen::Matrix3d::Identity();       // normalized, x1 ~ H x0
-  std::string detail;            // human-readable summary of what was found
+  std::string detail;  // human-readable summary of what was found
   bool degenerate() const { return collinear || pure_rotation || low_parallax; }
 };
 

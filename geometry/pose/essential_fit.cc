@@ -10,7 +10,8 @@
 namespace twoview {
 
 bool RansacEssential(const NormalizedMatches& m, const std::vector<double>& confidence,
-                     const RansacOptions& ransac, const EssentialSolverEntry& solver, EssentialFit* fit) {
+                     const RansacOptions& ransac, const EssentialSolverEntry& solver,
+                     EssentialFit* fit) {
   const int n = static_cast<int>(m.size());
   opengv::bearingVectors_t f0(n), f1(n);
   for (int i = 0; i < n; ++i) {
@@ -30,8 +31,8 @@ bool RansacEssential(const NormalizedMatches& m, const std::vector<double>& conf
 
 void RefineEssential(const NormalizedMatches& m, double threshold_px, const RefineOptions& refine,
                      EssentialFit* fit) {
-  const std::vector<int> loose =
-      EvenSubset(IndicesBelow(fit->E, m, refine.threshold_factor * threshold_px), refine.max_matches);
+  const std::vector<int> loose = EvenSubset(
+      IndicesBelow(fit->E, m, refine.threshold_factor * threshold_px), refine.max_matches);
   RelativePose refined = fit->pose;
   fit->refine = RefineSummary();
   fit->refine_matches = static_cast<int>(loose.size());

@@ -21,14 +21,15 @@ struct EssentialFit {
   std::vector<int> inliers;  // below the RANSAC threshold
   int ransac_iterations = 0;
   int local_optimizations = 0;
-  RefineSummary refine;      // of the last RefineEssential
+  RefineSummary refine;  // of the last RefineEssential
   int refine_matches = 0;
 };
 
 // RANSAC on the minimal solver, then the pose from E with cheirality. `confidence`: empty or
 // one value per match (PROSAC). False: no E found.
 bool RansacEssential(const NormalizedMatches& m, const std::vector<double>& confidence,
-                     const RansacOptions& ransac, const EssentialSolverEntry& solver, EssentialFit* fit);
+                     const RansacOptions& ransac, const EssentialSolverEntry& solver,
+                     EssentialFit* fit);
 
 // Ceres refinement on the matches within refine.threshold_factor * threshold_px of E (a
 // looser set than RANSAC's inliers), kept when it keeps at least half the support.

@@ -62,9 +62,9 @@ void ResolvePlanarAmbiguity(const NormalizedMatches& m, const Eigen::Matrix3d& H
   if (best_front > current_front + 0.02 * n) {
     RelativePose refined = best;
     if (options.refine.enabled) {
-      const std::vector<int> loose = EvenSubset(
-          IndicesBelow(Skew(best.t) * best.R, m, options.refine.threshold_factor * thr),
-          options.refine.max_matches);
+      const std::vector<int> loose =
+          EvenSubset(IndicesBelow(Skew(best.t) * best.R, m, options.refine.threshold_factor * thr),
+                     options.refine.max_matches);
       if (!RefineRelativePose(m, loose, options.refine, &refined)) refined = best;
     }
     const Eigen::Matrix3d E_new = Skew(refined.t) * refined.R;
@@ -131,7 +131,8 @@ bool RansacStage(const Camera& cam0, const Camera& cam1, const Correspondences& 
 // Ceres refinement on a looser set than RANSAC's inliers, kept when it keeps the support.
 void RefineStage(const RelativePoseOptions& options, Estimate* est, PoseResult* result) {
   const Stopwatch watch;
-  if (options.refine.enabled && static_cast<int>(est->inliers.size()) >= options.degeneracy.min_inliers) {
+  if (options.refine.enabled &&
+      static_cast<int>(est->inliers.size()) >= options.degeneracy.min_inliers) {
     EssentialFit fit;
     fit.E = est->E;
     fit.pose = est->pose;
@@ -148,8 +149,8 @@ void RefineStage(const RelativePoseOptions& options, Estimate* est, PoseResult* 
 // (resolved by cheirality among the homography's poses).
 bool DegeneracyStage(const RelativePoseOptions& options, Estimate* est, PoseResult* result) {
   const Stopwatch watch;
-  const DegeneracyReport report =
-      AnalyzeDegeneracy(est->m, est->inliers, est->pose, options.ransac.threshold_px, options.degeneracy);
+  const DegeneracyReport report = AnalyzeDegeneracy(
+      est->m, est->inliers, est->pose, options.ransac.threshold_px, options.degeneracy);
   result->timings_ms["degeneracy"] = watch.ElapsedMs();
   result->counts["rotation_only_fraction"] = report.rotation_fraction;
   result->counts["homography_fraction"] = report.homography_fraction;
@@ -163,7 +164,8 @@ bool DegeneracyStage(const RelativePoseOptions& options, Estimate* est, PoseResu
     return false;
   }
   if (report.planar) {
-    ResolvePlanarAmbiguity(est->m, report.homography, options, &est->pose, &est->E, &est->inliers, result);
+    ResolvePlanarAmbiguity(est->m, report.homography, options, &est->pose, &est->E, &est->inliers,
+                           result);
     est->twins = DecomposeHomography(report.homography, est->m, est->inliers);
   }
   return true;
@@ -171,8 +173,8 @@ bool DegeneracyStage(const RelativePoseOptions& options, Estimate* est, PoseResu
 
 // The pose estimated again on random subsamples of the matches: a pose whose spread exceeds
 // max_spread_deg is not determined by the matches, however many inliers it has.
-bool StabilityStage(const RelativePoseOptions& options, const Estimate& est, const std::vector<double>& confidence,
-                    PoseResult* result) {
+bool StabilityStage(const RelativePoseOptions& options, const Estimate& est,
+                    const std::vector<double>& confidence, PoseResult* result) {
   const StabilityOptions& so = options.stability;
   if (so.resamples <= 0) return true;
   const Stopwatch watch;
@@ -194,7 +196,8 @@ bool StabilityStage(const RelativePoseOptions& options, const Estimate& est, con
     o.seed = seed;
     EssentialFit fit;
     if (!RansacEssential(sub, sub_confidence, o, solver, &fit)) return false;
-    if (options.refine.enabled && static_cast<int>(fit.inliers.size()) >= options.degeneracy.min_inliers) {
+    if (options.refine.enabled &&
+        static_cast<int>(fit.inliers.size()) >= options.degeneracy.min_inliers) {
       RefineEssential(sub, o.threshold_px, options.refine, &fit);
     }
     *pose = fit.pose;

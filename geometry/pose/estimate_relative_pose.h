@@ -11,7 +11,6 @@
 
 namespace twoview {
 
-
 // Estimates cam1_from_cam0 from pixel correspondences. Never throws on degenerate geometry
 // (that is a status); throws std::invalid_argument on invalid input (sizes differ, NaN, bad
 // intrinsics, an invalid option, naming its key). Fills timings_ms with "ransac", "refine",

@@ -8,7 +8,8 @@
 
 namespace twoview {
 
-std::vector<RelativePose> DecomposeHomography(const Eigen::Matrix3d& H_in, const NormalizedMatches& m,
+std::vector<RelativePose> DecomposeHomography(const Eigen::Matrix3d& H_in,
+                                              const NormalizedMatches& m,
                                               const std::vector<int>& idx) {
   std::vector<RelativePose> poses;
   Eigen::JacobiSVD<Eigen::Matrix3d> svd_h(H_in);
@@ -17,7 +18,8 @@ std::vector<RelativePose> DecomposeHomography(const Eigen::Matrix3d& H_in, const
   Eigen::Matrix3d H = H_in / s2;  // middle singular value 1: H = R + t n^T (|n| = 1)
   double sign = 0;
   for (int i : idx) {
-    sign += Eigen::Vector3d(m.x1[i].x(), m.x1[i].y(), 1).dot(H * Eigen::Vector3d(m.x0[i].x(), m.x0[i].y(), 1));
+    sign += Eigen::Vector3d(m.x1[i].x(), m.x1[i].y(), 1)
+                .dot(H * Eigen::Vector3d(m.x0[i].x(), m.x0[i].y(), 1));
   }
   if (sign < 0) H = -H;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(H.transpose() * H);

@@ -18,10 +18,14 @@ std::array<RelativePose, 4> DecomposeEssential(const Eigen::Matrix3d& E) {
   const Eigen::Matrix3d R2 = U * W.transpose() * V.transpose();
   const Eigen::Vector3d t = U.col(2).normalized();
   std::array<RelativePose, 4> poses;
-  poses[0].R = R1; poses[0].t = t;
-  poses[1].R = R1; poses[1].t = -t;
-  poses[2].R = R2; poses[2].t = t;
-  poses[3].R = R2; poses[3].t = -t;
+  poses[0].R = R1;
+  poses[0].t = t;
+  poses[1].R = R1;
+  poses[1].t = -t;
+  poses[2].R = R2;
+  poses[2].t = t;
+  poses[3].R = R2;
+  poses[3].t = -t;
   return poses;
 }
 
@@ -38,8 +42,8 @@ int CountInFront(const RelativePose& pose, const std::vector<Eigen::Vector2d>& x
 }
 
 RelativePose PoseFromEssential(const Eigen::Matrix3d& E, const std::vector<Eigen::Vector2d>& x0n,
-                               const std::vector<Eigen::Vector2d>& x1n,
-                               const std::vector<int>& idx, int* num_in_front) {
+                               const std::vector<Eigen::Vector2d>& x1n, const std::vector<int>& idx,
+                               int* num_in_front) {
   const std::array<RelativePose, 4> poses = DecomposeEssential(E);
   int best = -1, best_count = -1;
   for (int k = 0; k < 4; ++k) {

@@ -21,7 +21,7 @@ int CountInFront(const RelativePose& pose, const std::vector<Eigen::Vector2d>& x
 // Picks the decomposition with the most points in front of both cameras; returns that count
 // through *num_in_front (optional).
 RelativePose PoseFromEssential(const Eigen::Matrix3d& E, const std::vector<Eigen::Vector2d>& x0n,
-                               const std::vector<Eigen::Vector2d>& x1n,
-                               const std::vector<int>& idx, int* num_in_front = nullptr);
+                               const std::vector<Eigen::Vector2d>& x1n, const std::vector<int>& idx,
+                               int* num_in_front = nullptr);
 
 }  // namespace twoview

@@ -15,7 +15,8 @@ const OptionTable<StabilityOptions>& StabilityOptions::Table() {
   static const OptionTable<O> table =
       OptionTable<O>()
           .Add("stability_resamples", &O::resamples,
-               "random 80 % subsamples of the matches the pose is estimated again on to measure its spread; 0 = no check",
+               "random 80 % subsamples of the matches the pose is estimated again on to measure "
+               "its spread; 0 = no check",
                AtLeast(0))
           .Add("max_pose_spread_deg", &O::max_spread_deg,
                "degenerate (pose not determined by the matches) when its spread (deg) exceeds this",
@@ -24,8 +25,8 @@ const OptionTable<StabilityOptions>& StabilityOptions::Table() {
 }
 
 double PoseSpreadDeg(const NormalizedMatches& m, const std::vector<double>& confidence,
-                     const std::vector<RelativePose>& poses, uint64_t seed, int resamples, int threads,
-                     const SubsampleEstimator& estimate) {
+                     const std::vector<RelativePose>& poses, uint64_t seed, int resamples,
+                     int threads, const SubsampleEstimator& estimate) {
   const int n = static_cast<int>(m.size());
   if (resamples <= 0 || n == 0 || poses.empty()) return 0.0;
   std::mt19937_64 rng(seed ^ 0x9e3779b97f4a7c15ULL);
@@ -62,7 +63,8 @@ double PoseSpreadDeg(const NormalizedMatches& m, const std::vector<double>& conf
     if (!estimate(sub, sub_confidence, seeds[b], &p)) return;
     double nearest = 180.0;
     for (const RelativePose& q : poses) {
-      nearest = std::min(nearest, std::max(RotationErrorDeg(q.R, p.R), TranslationErrorDeg(q.t, p.t)));
+      nearest =
+          std::min(nearest, std::max(RotationErrorDeg(q.R, p.R), TranslationErrorDeg(q.t, p.t)));
     }
     deviation[b] = std::min(180.0, scale * nearest);
   };

@@ -32,8 +32,8 @@ struct StabilityOptions {
 
 // Estimates the pose on a subsample of the matches (their confidences, empty or one per
 // match) with RANSAC seed `seed`; false when it finds none.
-using SubsampleEstimator =
-    std::function<bool(const NormalizedMatches&, const std::vector<double>&, uint64_t, RelativePose*)>;
+using SubsampleEstimator = std::function<bool(const NormalizedMatches&, const std::vector<double>&,
+                                              uint64_t, RelativePose*)>;
 
 // The spread in degrees: twice the median over `resamples` random 80 % subsamples of the
 // matches of max(rotation angle, translation-direction angle) between the pose `estimate`
@@ -42,7 +42,7 @@ using SubsampleEstimator =
 // subsample where it finds none counts 180, and the spread is at most 180. The subsamples
 // and their seeds follow from `seed` alone, whatever the number of threads.
 double PoseSpreadDeg(const NormalizedMatches& m, const std::vector<double>& confidence,
-                     const std::vector<RelativePose>& poses, uint64_t seed, int resamples, int threads,
-                     const SubsampleEstimator& estimate);
+                     const std::vector<RelativePose>& poses, uint64_t seed, int resamples,
+                     int threads, const SubsampleEstimator& estimate);
 
 }  // namespace twoview

@@ -14,7 +14,8 @@ const OptionTable<RelativePoseOptions>& RelativePoseOptions::Table() {
                [](const std::string& name) {
                  return EssentialSolvers().Find(name)
                             ? std::string()
-                            : "unknown solver '" + name + "' (known: " + EssentialSolvers().Known() + ")";
+                            : "unknown solver '" + name +
+                                  "' (known: " + EssentialSolvers().Known() + ")";
                })
           .Include(&O::refine, RefineOptions::Table())
           .Include(&O::degeneracy, DegeneracyOptions::Table())

@@ -9,10 +9,10 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
-#include "geometry/solvers/essential_matrix.h"
+#include "geometry/estimators/sampson_error.h"
 #include "geometry/metrics/pose_metrics.h"
 #include "geometry/refine/refine_relative_pose.h"
-#include "geometry/estimators/sampson_error.h"
+#include "geometry/solvers/essential_matrix.h"
 
 namespace twoview {
 namespace {
@@ -48,8 +48,9 @@ double SignedSampsonPx(const Eigen::Matrix3d& E, const NormalizedMatches& m, siz
 
 // Rotation-only robust Gauss-Newton restricted to the well-observed directions (see the
 // header). Left perturbation R <- exp([d]x) R; forward-difference Jacobians.
-void PolishRotation(const NormalizedMatches& m, const std::vector<int>& idx, const Eigen::Vector3d& t,
-                    const PolishOptions& o, Eigen::Matrix3d* R, PolishResult* out) {
+void PolishRotation(const NormalizedMatches& m, const std::vector<int>& idx,
+                    const Eigen::Vector3d& t, const PolishOptions& o, Eigen::Matrix3d* R,
+                    PolishResult* out) {
   const double s2 = o.refine.loss_scale_px * o.refine.loss_scale_px;
   const bool robust = o.refine.loss != RobustLoss::kNone;
   const double h = 1e-7;
@@ -83,7 +84,8 @@ void PolishRotation(const NormalizedMatches& m, const std::vector<int>& idx, con
     }
     out->observability = Eigen::Vector3d(lambda(2), lambda(1), lambda(0)) / lambda(2);
     out->refined_directions = kept;
-    *R = Eigen::AngleAxisd(step.norm(), step.norm() > 0 ? step.normalized() : Eigen::Vector3d::UnitZ())
+    *R = Eigen::AngleAxisd(step.norm(),
+                           step.norm() > 0 ? step.normalized() : Eigen::Vector3d::UnitZ())
              .toRotationMatrix() *
          *R;
     if (step.norm() < 1e-10) break;
@@ -95,7 +97,8 @@ void PolishRotation(const NormalizedMatches& m, const std::vector<int>& idx, con
 PolishResult PolishPose(const Camera& cam0, const Camera& cam1, const Correspondences& matches,
                         const RelativePose& cam1_from_cam0, const PolishOptions& options) {
   const double scale = cam1_from_cam0.t.norm();
-  if (!(scale > 0) || !std::isfinite(scale)) throw std::invalid_argument("pose to polish: zero translation");
+  if (!(scale > 0) || !std::isfinite(scale))
+    throw std::invalid_argument("pose to polish: zero translation");
   if (matches.x0.size() != matches.x1.size())
     throw std::invalid_argument("pose polishing: x0 and x1 differ in length");
   for (size_t i = 0; i < matches.size(); ++i)
@@ -118,8 +121,8 @@ PolishResult PolishPose(const Camera& cam0, const Camera& cam1, const Correspond
     idx = Gate(Skew(pose.t) * pose.R, m, gate, refine.max_matches, &median);
     if (static_cast<int>(idx.size()) < options.min_matches) {
       std::ostringstream s;
-      s << "pose polishing: " << idx.size() << " matches within " << gate << " px of the pose (need "
-        << options.min_matches << ")";
+      s << "pose polishing: " << idx.size() << " matches within " << gate
+        << " px of the pose (need " << options.min_matches << ")";
       out.detail = s.str();
       return out;
     }

@@ -15,8 +15,8 @@
 #pragma once
 
 #include "geometry/core/camera.h"
-#include "geometry/refine/refine_relative_pose.h"
 #include "geometry/core/types.h"
+#include "geometry/refine/refine_relative_pose.h"
 
 namespace twoview {
 
@@ -26,16 +26,16 @@ struct PolishOptions {
   // second round re-gates at `final_gate_px` around the polished pose.
   double gate_px = 3.0;
   double final_gate_px = 1.5;
-  RefineOptions refine;            // loss, scale, max_matches (refine_translation is set here)
+  RefineOptions refine;  // loss, scale, max_matches (refine_translation is set here)
   int min_matches = 30;
   double min_observability = 0.05;  // rotation only: eigenvalue ratio of the kept directions
   int max_iterations = 20;          // rotation only: Gauss-Newton steps per round
 };
 
 struct PolishResult {
-  bool ok = false;                 // false: too few matches or Ceres failed (pose unchanged)
-  RelativePose cam1_from_cam0;     // |t| as given
-  int num_matches = 0;             // in the last round
+  bool ok = false;              // false: too few matches or Ceres failed (pose unchanged)
+  RelativePose cam1_from_cam0;  // |t| as given
+  int num_matches = 0;          // in the last round
   // Median Sampson error (px) of the matches within gate_px, before and after.
   double median_sampson_before_px = 0, median_sampson_after_px = 0;
   double rotation_change_deg = 0, translation_change_deg = 0;

@@ -3,11 +3,11 @@
 #include <cmath>
 #include <memory>
 
-#include <Eigen/Geometry>
 #include <ceres/ceres.h>
 #include <ceres/evaluation_callback.h>
 #include <ceres/manifold.h>
 #include <ceres/sphere_manifold.h>
+#include <Eigen/Geometry>
 
 namespace twoview {
 
@@ -31,9 +31,9 @@ struct EssentialJet {
     for (int k = 0; k < 3; ++k) t[k] = tv[k];
     const double x = q[0], y = q[1], z = q[2], w = q[3];
     RowMat3 R;
-    R << 1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w),
-         2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w),
-         2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y);
+    R << 1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w), 2 * (x * y + z * w),
+        1 - 2 * (x * x + z * z), 2 * (y * z - x * w), 2 * (x * z - y * w), 2 * (y * z + x * w),
+        1 - 2 * (x * x + y * y);
     RowMat3 dR[4];
     dR[0] << 0, y, z, y, -2 * x, -w, z, w, -2 * x;
     dR[1] << -2 * y, x, w, x, 0, z, -w, z, -2 * y;
@@ -80,8 +80,12 @@ class SampsonCost : public ceres::SizedCostFunction<1, 4, 3> {
  public:
   SampsonCost(const Eigen::Vector2d& x0, const Eigen::Vector2d& x1, const NormalizedMatches& m,
               const EssentialCallback* cache)
-      : x0_{x0.x(), x0.y(), 1.0}, x1_{x1.x(), x1.y(), 1.0},
-        w0x_(m.inv_fx0_sq), w0y_(m.inv_fy0_sq), w1x_(m.inv_fx1_sq), w1y_(m.inv_fy1_sq),
+      : x0_{x0.x(), x0.y(), 1.0},
+        x1_{x1.x(), x1.y(), 1.0},
+        w0x_(m.inv_fx0_sq),
+        w0y_(m.inv_fy0_sq),
+        w1x_(m.inv_fx1_sq),
+        w1y_(m.inv_fy1_sq),
         cache_(cache) {}
 
   bool Evaluate(double const* const* parameters, double* residuals,
@@ -103,8 +107,7 @@ class SampsonCost : public ceres::SizedCostFunction<1, 4, 3> {
     const double b0 = E(0, 0) * v[0] + E(1, 0) * v[1] + E(2, 0);
     const double b1 = E(0, 1) * v[0] + E(1, 1) * v[1] + E(2, 1);
     const double r = v[0] * a0 + v[1] * a1 + a2;
-    const double den =
-        a0 * a0 * w1x_ + a1 * a1 * w1y_ + b0 * b0 * w0x_ + b1 * b1 * w0y_ + 1e-30;
+    const double den = a0 * a0 * w1x_ + a1 * a1 * w1y_ + b0 * b0 * w0x_ + b1 * b1 * w0y_ + 1e-30;
     const double inv_sqrt = 1.0 / std::sqrt(den);
     residuals[0] = r * inv_sqrt;
     if (jacobians == nullptr || (jacobians[0] == nullptr && jacobians[1] == nullptr)) return true;
@@ -137,9 +140,12 @@ class SampsonCost : public ceres::SizedCostFunction<1, 4, 3> {
 
 std::unique_ptr<ceres::LossFunction> MakeLoss(RobustLoss loss, double scale_px) {
   switch (loss) {
-    case RobustLoss::kHuber: return std::make_unique<ceres::HuberLoss>(scale_px);
-    case RobustLoss::kCauchy: return std::make_unique<ceres::CauchyLoss>(scale_px);
-    case RobustLoss::kNone: break;
+    case RobustLoss::kHuber:
+      return std::make_unique<ceres::HuberLoss>(scale_px);
+    case RobustLoss::kCauchy:
+      return std::make_unique<ceres::CauchyLoss>(scale_px);
+    case RobustLoss::kNone:
+      break;
   }
   return nullptr;
 }
@@ -152,7 +158,9 @@ const OptionTable<RefineOptions>& RefineOptions::Table() {
       OptionTable<O>()
           .Add("refine", &O::enabled, "Ceres refinement of the pose on a looser set of matches")
           .AddChoice("refine_loss", &O::loss,
-                     {{"none", RobustLoss::kNone}, {"huber", RobustLoss::kHuber}, {"cauchy", RobustLoss::kCauchy}},
+                     {{"none", RobustLoss::kNone},
+                      {"huber", RobustLoss::kHuber},
+                      {"cauchy", RobustLoss::kCauchy}},
                      "robust loss of the refinement")
           .Alias("loss")
           .Add("loss_scale_px", &O::loss_scale_px, "scale of the robust loss in pixels", Positive())
@@ -160,15 +168,15 @@ const OptionTable<RefineOptions>& RefineOptions::Table() {
                "refine on the matches within this factor times the RANSAC threshold", Positive())
           .Add("refine_max_iterations", &O::max_iterations, "Ceres iteration cap", PositiveInt())
           .Add("refine_max_matches", &O::max_matches,
-               "at most this many matches (evenly spread) enter the refinement; 0 = all", AtLeast(0))
+               "at most this many matches (evenly spread) enter the refinement; 0 = all",
+               AtLeast(0))
           .Add("refine_translation", &O::refine_translation,
                "refine the translation direction too (false: rotation only)");
   return table;
 }
 
 bool RefineRelativePose(const NormalizedMatches& m, const std::vector<int>& idx,
-                        const RefineOptions& options, RelativePose* pose,
-                        RefineSummary* summary) {
+                        const RefineOptions& options, RelativePose* pose, RefineSummary* summary) {
   if (idx.size() < 6 || !(pose->t.norm() > 0)) return false;
   const Eigen::Quaterniond q0(pose->R);
   double q[4] = {q0.x(), q0.y(), q0.z(), q0.w()};

@@ -25,7 +25,8 @@ struct FitSupport {
 // as its current model (estimators whose Refit weights by the model should not be used).
 // `start`: the data of the first fit (default: all of idx).
 template <class Estimator>
-FitSupport<typename Estimator::Model> IteratedFitSupport(const Estimator& est, const std::vector<int>& idx,
+FitSupport<typename Estimator::Model> IteratedFitSupport(const Estimator& est,
+                                                         const std::vector<int>& idx,
                                                          double threshold_px, int rounds = 5,
                                                          const std::vector<int>* start = nullptr) {
   using Model = typename Estimator::Model;
@@ -58,7 +59,8 @@ FitSupport<typename Estimator::Model> IteratedFitSupport(const Estimator& est, c
 // support). With 90 % of the data on the model, 16 four-point samples all miss it with
 // probability 0.35^16 < 1e-7.
 template <class Estimator>
-FitSupport<typename Estimator::Model> SampledFitSupport(const Estimator& est, const std::vector<int>& idx,
+FitSupport<typename Estimator::Model> SampledFitSupport(const Estimator& est,
+                                                        const std::vector<int>& idx,
                                                         double threshold_px, int num_samples = 16,
                                                         uint64_t seed = 0x5eed) {
   using Model = typename Estimator::Model;

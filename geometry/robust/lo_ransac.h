@@ -42,7 +42,7 @@ struct RansacResult {
   int num_inliers = 0;
   int iterations = 0;
   int num_local_optimizations = 0;
-  double cost = 0;            // scorer's cost of the model (MSAC: px^2)
+  double cost = 0;  // scorer's cost of the model (MSAC: px^2)
 };
 
 namespace ransac_detail {
@@ -50,9 +50,11 @@ namespace ransac_detail {
 template <class E, class = void>
 struct HasRefit : std::false_type {};
 template <class E>
-struct HasRefit<E, std::void_t<decltype(std::declval<const E&>().Refit(
-                       std::declval<const typename E::Model&>(), std::declval<const std::vector<int>&>(),
-                       std::declval<typename E::Model*>()))>> : std::true_type {};
+struct HasRefit<E,
+                std::void_t<decltype(std::declval<const E&>().Refit(
+                    std::declval<const typename E::Model&>(),
+                    std::declval<const std::vector<int>&>(), std::declval<typename E::Model*>()))>>
+    : std::true_type {};
 
 template <class E, class = void>
 struct HasKernel : std::false_type {};
@@ -63,7 +65,8 @@ struct HasKernel<E, std::void_t<decltype(std::declval<const E&>().ScoringKernel(
 template <class E, class = void>
 struct HasRefitSize : std::false_type {};
 template <class E>
-struct HasRefitSize<E, std::void_t<decltype(std::declval<const E&>().RefitSize())>> : std::true_type {};
+struct HasRefitSize<E, std::void_t<decltype(std::declval<const E&>().RefitSize())>>
+    : std::true_type {};
 
 // Scores models on the data in a fixed random order: a bad model is abandoned as soon as its
 // partial cost exceeds the best cost, or, since the order is random, as soon as it exceeds
@@ -85,7 +88,8 @@ class OrderedScorer {
       return Accumulate([&](size_t k, double cap) { return kernel(k, cap); }, bail);
     } else {
       return Accumulate(
-          [&](size_t k, double cap) { return std::min(est_.ErrorSq(model, order_[k]), cap); }, bail);
+          [&](size_t k, double cap) { return std::min(est_.ErrorSq(model, order_[k]), cap); },
+          bail);
     }
   }
 
@@ -148,8 +152,8 @@ void LocalOptimize(const Estimator& est, const Scoring& scoring, const IsInlier&
 // there the ratio within those n is what counts (an uninformative confidence makes it the
 // global ratio again).
 template <class Model, class IsInlier>
-double InlierRatio(const Model& best, const IsInlier& is_inlier, int n, const std::vector<int>& sorted,
-                   int prosac_n) {
+double InlierRatio(const Model& best, const IsInlier& is_inlier, int n,
+                   const std::vector<int>& sorted, int prosac_n) {
   int top = n, inl = 0;
   if (!sorted.empty()) {
     top = std::min(n, std::max(prosac_n, 50));
@@ -178,7 +182,9 @@ RansacResult<typename Estimator::Model> RunLoRansac(Estimator& est, const Ransac
   std::iota(order.begin(), order.end(), 0);
   std::shuffle(order.begin(), order.end(), rng);
   const ransac_detail::OrderedScorer<Estimator, Scorer> scoring(est, scorer, std::move(order));
-  const auto is_inlier = [&](const Model& model, int i) { return scorer.IsInlier(est.ErrorSq(model, i)); };
+  const auto is_inlier = [&](const Model& model, int i) {
+    return scorer.IsInlier(est.ErrorSq(model, i));
+  };
 
   // PROSAC order: most confident first (stable for ties, so it is deterministic).
   const bool prosac = o.use_prosac && confidence.size() == est.size();

@@ -9,8 +9,8 @@ const OptionTable<RansacOptions>& RansacOptions::Table() {
   using O = RansacOptions;
   static const OptionTable<O> table =
       OptionTable<O>()
-          .Add("threshold_px", &O::threshold_px, "RANSAC inlier threshold in pixels (Sampson error for E)",
-               Positive())
+          .Add("threshold_px", &O::threshold_px,
+               "RANSAC inlier threshold in pixels (Sampson error for E)", Positive())
           .Add("confidence", &O::confidence, "RANSAC confidence for the adaptive iteration count",
                OpenRange(0, 1))
           .Add("min_iterations", &O::min_iterations, "fewest RANSAC iterations", AtLeast(0))
@@ -24,7 +24,8 @@ const OptionTable<RansacOptions>& RansacOptions::Table() {
           .Require({"min_iterations", "max_iterations"}, [](const O& o) {
             return o.min_iterations <= o.max_iterations
                        ? std::string()
-                       : "must not exceed max_iterations (" + std::to_string(o.max_iterations) + ")";
+                       : "must not exceed max_iterations (" + std::to_string(o.max_iterations) +
+                             ")";
           });
   return table;
 }

@@ -14,8 +14,8 @@ struct RansacOptions {
   int max_iterations = 10000;
   uint64_t seed = 0;
   bool local_optimization = true;
-  bool use_prosac = true;      // when the data carry a confidence
-  int lo_iterations = 4;       // non-minimal refits per local optimisation
+  bool use_prosac = true;  // when the data carry a confidence
+  int lo_iterations = 4;   // non-minimal refits per local optimisation
 
   static const OptionTable<RansacOptions>& Table();
 };

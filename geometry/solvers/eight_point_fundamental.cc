@@ -51,8 +51,8 @@ bool EightPointFundamental(const Vec2List& x0, const Vec2List& x1,
   Fn << f(0), f(1), f(2), f(3), f(4), f(5), f(6), f(7), f(8);
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(Fn, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const Eigen::Vector3d s(svd.singularValues()(0), svd.singularValues()(1), 0.0);
-  const Eigen::Matrix3d Fd = T1.transpose() * svd.matrixU() * s.asDiagonal() *
-                             svd.matrixV().transpose() * T0;
+  const Eigen::Matrix3d Fd =
+      T1.transpose() * svd.matrixU() * s.asDiagonal() * svd.matrixV().transpose() * T0;
   const double norm = Fd.norm();
   if (!(norm > 0) || !Fd.allFinite()) return false;
   *F = Fd / norm;

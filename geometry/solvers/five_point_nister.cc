@@ -6,8 +6,8 @@
 #include <cmath>
 #include <limits>
 
-#include <Eigen/Geometry>
 #include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 #include <Eigen/QR>
 
 #include "geometry/solvers/sturm.h"
@@ -32,10 +32,10 @@ struct Exponent {
 constexpr Exponent kMono1[4] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0, 0, 0}};
 constexpr Exponent kMono2[10] = {{2, 0, 0}, {1, 1, 0}, {1, 0, 1}, {1, 0, 0}, {0, 2, 0},
                                  {0, 1, 1}, {0, 1, 0}, {0, 0, 2}, {0, 0, 1}, {0, 0, 0}};
-constexpr Exponent kMono3[20] = {
-    {3, 0, 0}, {0, 3, 0}, {2, 1, 0}, {1, 2, 0}, {2, 0, 1}, {2, 0, 0}, {0, 2, 1},
-    {0, 2, 0}, {1, 1, 1}, {1, 1, 0}, {1, 0, 2}, {1, 0, 1}, {1, 0, 0}, {0, 1, 2},
-    {0, 1, 1}, {0, 1, 0}, {0, 0, 3}, {0, 0, 2}, {0, 0, 1}, {0, 0, 0}};
+constexpr Exponent kMono3[20] = {{3, 0, 0}, {0, 3, 0}, {2, 1, 0}, {1, 2, 0}, {2, 0, 1},
+                                 {2, 0, 0}, {0, 2, 1}, {0, 2, 0}, {1, 1, 1}, {1, 1, 0},
+                                 {1, 0, 2}, {1, 0, 1}, {1, 0, 0}, {0, 1, 2}, {0, 1, 1},
+                                 {0, 1, 0}, {0, 0, 3}, {0, 0, 2}, {0, 0, 1}, {0, 0, 0}};
 
 template <int N>
 constexpr int IndexOf(const Exponent (&table)[N], const Exponent& a, const Exponent& b) {
@@ -176,7 +176,6 @@ bool SolveXY(const PolyMatrix& B, double z, double* x, double* y) {
   *y = v(1) / v(2);
   return std::isfinite(*x) && std::isfinite(*y);
 }
-
 
 // In-place Gauss-Jordan with partial pivoting on the first ten columns (the monomials that
 // Nister's elimination removes); false when they are singular.
@@ -373,7 +372,9 @@ int FivePointNisterSturm(const opengv::bearingVectors_t& f0, const opengv::beari
 }  // namespace
 
 TWOVIEW_REGISTER(EssentialSolvers(),
-                 (EssentialSolverEntry{"nister-sturm", "five-point, Nister's method with a Sturm-sequence root finder (ours)",
-                                       5, FivePointNisterSturm}))
+                 (EssentialSolverEntry{
+                     "nister-sturm",
+                     "five-point, Nister's method with a Sturm-sequence root finder (ours)", 5,
+                     FivePointNisterSturm}))
 
 }  // namespace twoview

@@ -45,9 +45,11 @@ int FivePointStewenius(const opengv::bearingVectors_t& f0, const opengv::bearing
 }
 
 TWOVIEW_REGISTER(EssentialSolvers(),
-                 (EssentialSolverEntry{"stewenius", "five-point, Stewenius' Groebner basis (OpenGV)", 5,
+                 (EssentialSolverEntry{"stewenius",
+                                       "five-point, Stewenius' Groebner basis (OpenGV)", 5,
                                        FivePointStewenius}))
 TWOVIEW_REGISTER(EssentialSolvers(),
-                 (EssentialSolverEntry{"nister", "five-point, Nister's method (OpenGV)", 5, FivePointNister}))
+                 (EssentialSolverEntry{"nister", "five-point, Nister's method (OpenGV)", 5,
+                                       FivePointNister}))
 
 }  // namespace twoview

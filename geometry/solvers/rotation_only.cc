@@ -9,7 +9,8 @@ namespace twoview {
 
 namespace {
 
-opengv::bearingVectors_t Bearings(const std::vector<Eigen::Vector2d>& x, const std::vector<int>& idx) {
+opengv::bearingVectors_t Bearings(const std::vector<Eigen::Vector2d>& x,
+                                  const std::vector<int>& idx) {
   opengv::bearingVectors_t f(idx.size());
   for (size_t k = 0; k < idx.size(); ++k) {
     f[k] = Eigen::Vector3d(x[idx[k]].x(), x[idx[k]].y(), 1.0).normalized();

@@ -45,8 +45,8 @@ int SevenPointFundamental(const Eigen::Vector2d x0[7], const Eigen::Vector2d x1[
 
   // det(F1 + l F2) = c0 + c1 l + c2 l^2 + c3 l^3. Solve in l, or in m for det(m F1 + F2) when
   // det F2 is the smaller end, so no solution sits at infinity.
-  const double c[4] = {F1.determinant(), (Adjugate(F1) * F2).trace(),
-                       (F1 * Adjugate(F2)).trace(), F2.determinant()};
+  const double c[4] = {F1.determinant(), (Adjugate(F1) * F2).trace(), (F1 * Adjugate(F2)).trace(),
+                       F2.determinant()};
   const bool in_l = std::abs(c[3]) >= std::abs(c[0]);
   const double poly[4] = {in_l ? c[0] : c[3], in_l ? c[1] : c[2], in_l ? c[2] : c[1],
                           in_l ? c[3] : c[0]};
@@ -54,8 +54,8 @@ int SevenPointFundamental(const Eigen::Vector2d x0[7], const Eigen::Vector2d x1[
   const int num_roots = SturmRealRoots(poly, 3, roots);
   int count = 0;
   for (int k = 0; k < num_roots; ++k) {
-    const Eigen::Matrix3d Fn = in_l ? Eigen::Matrix3d(F1 + roots[k] * F2)
-                                    : Eigen::Matrix3d(roots[k] * F1 + F2);
+    const Eigen::Matrix3d Fn =
+        in_l ? Eigen::Matrix3d(F1 + roots[k] * F2) : Eigen::Matrix3d(roots[k] * F1 + F2);
     const Eigen::Matrix3d F = T1.transpose() * Fn * T0;
     const double norm = F.norm();
     if (!(norm > 0) || !std::isfinite(norm)) continue;

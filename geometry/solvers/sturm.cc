@@ -47,7 +47,7 @@ struct SturmChain {
   double inv_s[kN];
   double last[kN + 1], second_last[kN + 1];
   int d_last = 0, d_second_last = 0;
-  int len = 0;                         // polynomials in the chain
+  int len = 0;  // polynomials in the chain
   int changes_neg_inf = 0, changes_pos_inf = 0;
   // Smallest ratio of a remainder's leading coefficient to its rounding error: below
   // kReliableMargin the chain's signs (and so its root counts) are not to be trusted.
@@ -246,8 +246,7 @@ int RolleRoots(const double* p, int n, double lo, double hi, double* roots) {
     const double fb = Horner(p, n, b);
     if (fa != 0 && fb != 0 && (fa < 0) != (fb < 0)) {
       roots[count++] = RefineRoot(p, n, a, b);
-    } else if (i < num_crit &&
-               std::abs(fb) <= 32 * kEps * Horner(abs_p, n, std::abs(b))) {
+    } else if (i < num_crit && std::abs(fb) <= 32 * kEps * Horner(abs_p, n, std::abs(b))) {
       if (count == 0 || roots[count - 1] != b) roots[count++] = b;
     }
     a = b;

@@ -62,8 +62,7 @@ Eigen::Vector3d TriangulateMidpoint(const Eigen::Vector3d& bearing0,
 
 MinDepthResult MinDepthFromMatches(const Camera& cam0, const Camera& cam1,
                                    const RelativePose& cam1_from_cam0,
-                                   const Correspondences& matches,
-                                   const MinDepthOptions& options) {
+                                   const Correspondences& matches, const MinDepthOptions& options) {
   const RelativePose pose = NormalizedPose(cam1_from_cam0);
   const double cos_min = std::cos(options.min_angle_deg * M_PI / 180.0);
   std::vector<double> depths;
@@ -88,7 +87,8 @@ MinDepthResult MinDepthFromMatches(const Camera& cam0, const Camera& cam1,
   if (r.num_points < options.min_points) return r;
   std::sort(depths.begin(), depths.end());
   r.median_depth = depths[depths.size() / 2];
-  const auto first = std::lower_bound(depths.begin(), depths.end(), r.median_depth / options.max_depth_ratio);
+  const auto first =
+      std::lower_bound(depths.begin(), depths.end(), r.median_depth / options.max_depth_ratio);
   r.num_near_outliers = static_cast<int>(first - depths.begin());
   depths.erase(depths.begin(), first);
   const size_t k = std::min(depths.size() - 1,

@@ -51,12 +51,12 @@ struct MinDepthOptions {
   // percentile is the minimum, and one gross outlier would move every hypothesis plane in
   // front of the scene (measured on a TUM pair: d_min 1.4 against a median of 96).
   double max_depth_ratio = 20;
-  int min_rank = 2;                  // the percentile depth is at least the 3rd smallest
+  int min_rank = 2;  // the percentile depth is at least the 3rd smallest
 };
 
 struct MinDepthResult {
-  double d_min = 0;     // 0 when too few points triangulated well
-  int num_points = 0;   // points that passed the checks (before the depth-ratio gate)
+  double d_min = 0;           // 0 when too few points triangulated well
+  int num_points = 0;         // points that passed the checks (before the depth-ratio gate)
   int num_near_outliers = 0;  // points dropped by max_depth_ratio
   double median_depth = 0;
 };

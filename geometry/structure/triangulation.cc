@@ -79,9 +79,9 @@ Eigen::Vector2d ReprojectionErrors(const Eigen::Matrix3d& R, const Eigen::Vector
   return {(X0.hnormalized() - x0n).norm(), (X1.hnormalized() - x1n).norm()};
 }
 
-bool PassesChecks(const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
-                  const TriangulatedPoint& p, const Eigen::Vector2d& x0n,
-                  const Eigen::Vector2d& x1n, const TriangulationChecks& checks) {
+bool PassesChecks(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, const TriangulatedPoint& p,
+                  const Eigen::Vector2d& x0n, const Eigen::Vector2d& x1n,
+                  const TriangulationChecks& checks) {
   if (!p.valid || !(p.depth0 > 0) || !(p.depth1 > 0)) return false;
   if (checks.min_angle_deg > 0 && TriangulationAngleDeg(R, t, p.X0) < checks.min_angle_deg) {
     return false;

@@ -36,13 +36,13 @@ Eigen::Vector2d ReprojectionErrors(const Eigen::Matrix3d& R, const Eigen::Vector
                                    const Eigen::Vector2d& x1n);
 
 struct TriangulationChecks {
-  double min_angle_deg = 0.0;          // reject nearly parallel rays
-  double max_reprojection_error = 0;   // normalized units; 0 disables
+  double min_angle_deg = 0.0;         // reject nearly parallel rays
+  double max_reprojection_error = 0;  // normalized units; 0 disables
 };
 
 // True when the point is in front of both cameras and passes the checks.
-bool PassesChecks(const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
-                  const TriangulatedPoint& p, const Eigen::Vector2d& x0n,
-                  const Eigen::Vector2d& x1n, const TriangulationChecks& checks);
+bool PassesChecks(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, const TriangulatedPoint& p,
+                  const Eigen::Vector2d& x0n, const Eigen::Vector2d& x1n,
+                  const TriangulationChecks& checks);
 
 }  // namespace twoview

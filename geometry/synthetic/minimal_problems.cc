@@ -12,12 +12,18 @@ namespace twoview {
 
 const char* ToString(MinimalProblemType type) {
   switch (type) {
-    case MinimalProblemType::kGeneral: return "general";
-    case MinimalProblemType::kNearPlanar: return "near_planar";
-    case MinimalProblemType::kSmallBaseline: return "small_baseline";
-    case MinimalProblemType::kForward: return "forward";
-    case MinimalProblemType::kNearDegenerate: return "near_degenerate";
-    case MinimalProblemType::kNoisy: return "noisy";
+    case MinimalProblemType::kGeneral:
+      return "general";
+    case MinimalProblemType::kNearPlanar:
+      return "near_planar";
+    case MinimalProblemType::kSmallBaseline:
+      return "small_baseline";
+    case MinimalProblemType::kForward:
+      return "forward";
+    case MinimalProblemType::kNearDegenerate:
+      return "near_degenerate";
+    case MinimalProblemType::kNoisy:
+      return "noisy";
   }
   return "general";
 }
@@ -55,12 +61,23 @@ struct Setup {
 Setup SetupFor(MinimalProblemType type) {
   Setup s;
   switch (type) {
-    case MinimalProblemType::kGeneral: break;
-    case MinimalProblemType::kNearPlanar: s.planar = true; break;
-    case MinimalProblemType::kSmallBaseline: s.baseline = 0.01; break;
-    case MinimalProblemType::kForward: s.forward = true, s.max_rotation_deg = 5; break;
-    case MinimalProblemType::kNearDegenerate: s.baseline = 1e-5, s.window_half_deg = 5; break;
-    case MinimalProblemType::kNoisy: s.noise_px = 0.5; break;
+    case MinimalProblemType::kGeneral:
+      break;
+    case MinimalProblemType::kNearPlanar:
+      s.planar = true;
+      break;
+    case MinimalProblemType::kSmallBaseline:
+      s.baseline = 0.01;
+      break;
+    case MinimalProblemType::kForward:
+      s.forward = true, s.max_rotation_deg = 5;
+      break;
+    case MinimalProblemType::kNearDegenerate:
+      s.baseline = 1e-5, s.window_half_deg = 5;
+      break;
+    case MinimalProblemType::kNoisy:
+      s.noise_px = 0.5;
+      break;
   }
   return s;
 }
@@ -101,10 +118,9 @@ MinimalProblem MakeMinimalProblem(MinimalProblemType type, int num_points, std::
     if (attempt > 1000L * num_points) {
       throw std::invalid_argument("MakeMinimalProblem: could not place the points");
     }
-    const Eigen::Vector2d px =
-        half > 0 ? Eigen::Vector2d(319.5 + half * (2 * u01(*rng) - 1),
-                                   239.5 + half * (2 * u01(*rng) - 1))
-                 : Eigen::Vector2d(639 * u01(*rng), 479 * u01(*rng));
+    const Eigen::Vector2d px = half > 0 ? Eigen::Vector2d(319.5 + half * (2 * u01(*rng) - 1),
+                                                          239.5 + half * (2 * u01(*rng) - 1))
+                                        : Eigen::Vector2d(639 * u01(*rng), 479 * u01(*rng));
     const Eigen::Vector2d xn = p.camera0.PixelToNormalized(px);
     const Eigen::Vector3d ray(xn.x(), xn.y(), 1.0);
     double depth = 2.0 + 8.0 * u01(*rng);

@@ -20,8 +20,8 @@ enum class MinimalProblemType {
   kNoisy,           // general with 0.5 px Gaussian pixel noise at f = 500
 };
 constexpr MinimalProblemType kAllMinimalProblemTypes[] = {
-    MinimalProblemType::kGeneral,       MinimalProblemType::kNearPlanar,
-    MinimalProblemType::kSmallBaseline, MinimalProblemType::kForward,
+    MinimalProblemType::kGeneral,        MinimalProblemType::kNearPlanar,
+    MinimalProblemType::kSmallBaseline,  MinimalProblemType::kForward,
     MinimalProblemType::kNearDegenerate, MinimalProblemType::kNoisy};
 const char* ToString(MinimalProblemType type);
 

@@ -20,11 +20,16 @@ SceneType SceneTypeFromString(const std::string& s) {
 
 const char* ToString(SceneType t) {
   switch (t) {
-    case SceneType::kGeneral: return "general";
-    case SceneType::kForward: return "forward";
-    case SceneType::kSideways: return "sideways";
-    case SceneType::kPlanar: return "planar";
-    case SceneType::kRotation: return "rotation";
+    case SceneType::kGeneral:
+      return "general";
+    case SceneType::kForward:
+      return "forward";
+    case SceneType::kSideways:
+      return "sideways";
+    case SceneType::kPlanar:
+      return "planar";
+    case SceneType::kRotation:
+      return "rotation";
   }
   return "general";
 }
@@ -53,11 +58,14 @@ Eigen::Matrix3d RandomRotation(std::mt19937_64& rng, double max_angle_deg) {
 void ValidateSyntheticSceneOptions(const SyntheticSceneOptions& o) {
   if (o.num_points < 0) throw std::invalid_argument("--num-points: must not be negative");
   if (o.num_points > kMaxSyntheticPoints)
-    throw std::invalid_argument("--num-points: at most " + std::to_string(kMaxSyntheticPoints) + ", got " +
-                                std::to_string(o.num_points));
-  if (o.width <= 0 || o.height <= 0 || o.width > kMaxSyntheticImageSide || o.height > kMaxSyntheticImageSide)
-    throw std::invalid_argument("image size: must be 1.." + std::to_string(kMaxSyntheticImageSide) + " pixels");
-  if (!(o.focal > 0) || !std::isfinite(o.focal)) throw std::invalid_argument("focal: must be positive");
+    throw std::invalid_argument("--num-points: at most " + std::to_string(kMaxSyntheticPoints) +
+                                ", got " + std::to_string(o.num_points));
+  if (o.width <= 0 || o.height <= 0 || o.width > kMaxSyntheticImageSide ||
+      o.height > kMaxSyntheticImageSide)
+    throw std::invalid_argument("image size: must be 1.." + std::to_string(kMaxSyntheticImageSide) +
+                                " pixels");
+  if (!(o.focal > 0) || !std::isfinite(o.focal))
+    throw std::invalid_argument("focal: must be positive");
   if (!(o.noise_px >= 0) || !std::isfinite(o.noise_px)) {
     throw std::invalid_argument("--noise-px: must be a non-negative number");
   }
@@ -74,7 +82,8 @@ void ValidateSyntheticSceneOptions(const SyntheticSceneOptions& o) {
       .Validate("synthetic camera 0");
   Camera(o.camera_model1, o.focal, o.focal, 0, 0, o.width, o.height, o.distortion1)
       .Validate("synthetic camera 1");
-  if (!std::isfinite(o.max_depth)) throw std::invalid_argument("depth range: max_depth must be finite");
+  if (!std::isfinite(o.max_depth))
+    throw std::invalid_argument("depth range: max_depth must be finite");
   if (!(o.max_rotation_deg >= 0 && o.max_rotation_deg <= 180))
     throw std::invalid_argument("max_rotation_deg: must be in [0, 180]");
 }
@@ -105,7 +114,8 @@ struct SceneRandom {
 };
 
 // Motion of camera 1: its rotation and its centre c1 in camera-0 coordinates (t = -R c1).
-void RandomMotion(const SyntheticSceneOptions& o, SceneRandom& r, Eigen::Matrix3d* R, Eigen::Vector3d* c1) {
+void RandomMotion(const SyntheticSceneOptions& o, SceneRandom& r, Eigen::Matrix3d* R,
+                  Eigen::Vector3d* c1) {
   *R = Eigen::Matrix3d::Identity();
   *c1 = Eigen::Vector3d::Zero();
   switch (o.type) {
@@ -137,22 +147,24 @@ void RandomMotion(const SyntheticSceneOptions& o, SceneRandom& r, Eigen::Matrix3
 Eigen::Vector3d RandomPlaneNormal(const SyntheticSceneOptions& o, SceneRandom& r) {
   Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
   if (o.type != SceneType::kPlanar) return n;
-  n = (Eigen::AngleAxisd(30.0 * kDegToRad * r.U(), RandomUnitVector(r.rng)) * Eigen::Vector3d::UnitZ())
+  n = (Eigen::AngleAxisd(30.0 * kDegToRad * r.U(), RandomUnitVector(r.rng)) *
+       Eigen::Vector3d::UnitZ())
           .normalized();
   return n.z() < 0 ? Eigen::Vector3d(-n) : n;
 }
 
 // Points seen by both cameras (noisy pixels) and their 3D positions in camera 0.
-void PlaceInliers(const SyntheticSceneOptions& o, const SyntheticScene& scene, const Eigen::Vector3d& t,
-                  const Eigen::Vector3d& plane_n, int num_inliers, SceneRandom& r, Correspondences* inl,
-                  Vec3List* pts) {
+void PlaceInliers(const SyntheticSceneOptions& o, const SyntheticScene& scene,
+                  const Eigen::Vector3d& t, const Eigen::Vector3d& plane_n, int num_inliers,
+                  SceneRandom& r, Correspondences* inl, Vec3List* pts) {
   const Eigen::Matrix3d& R = scene.gt_cam1_from_cam0.R;
   const double plane_d = 0.5 * (o.min_depth + o.max_depth) * plane_n.z();
   auto inside = [&](const Eigen::Vector2d& p) {
     return p.x() >= 0 && p.y() >= 0 && p.x() <= o.width - 1 && p.y() <= o.height - 1;
   };
   const long max_attempts = 1000L * std::max(1, num_inliers) + 1000;
-  for (long attempt = 0; static_cast<int>(inl->size()) < num_inliers && attempt < max_attempts; ++attempt) {
+  for (long attempt = 0; static_cast<int>(inl->size()) < num_inliers && attempt < max_attempts;
+       ++attempt) {
     const Eigen::Vector2d p0(r.U() * (o.width - 1), r.U() * (o.height - 1));
     const Eigen::Vector2d xn = scene.camera0.PixelToNormalized(p0);
     if (!xn.allFinite()) continue;  // a distorted pixel without a ray in front (never pinhole)
@@ -176,8 +188,9 @@ void PlaceInliers(const SyntheticSceneOptions& o, const SyntheticScene& scene, c
     pts->push_back(X0);
   }
   if (static_cast<int>(inl->size()) < num_inliers) {
-    throw std::invalid_argument("synthetic scene: could not place the requested points in both "
-                                "images (check depth range, baseline and rotation)");
+    throw std::invalid_argument(
+        "synthetic scene: could not place the requested points in both "
+        "images (check depth range, baseline and rotation)");
   }
 }
 
@@ -212,8 +225,10 @@ SyntheticScene MakeSyntheticScene(const SyntheticSceneOptions& o) {
   SceneRandom r(o.seed);
   SyntheticScene scene;
   const double cx = 0.5 * (o.width - 1), cy = 0.5 * (o.height - 1);
-  scene.camera0 = Camera(o.camera_model0, o.focal, o.focal, cx, cy, o.width, o.height, o.distortion0);
-  scene.camera1 = Camera(o.camera_model1, o.focal, o.focal, cx, cy, o.width, o.height, o.distortion1);
+  scene.camera0 =
+      Camera(o.camera_model0, o.focal, o.focal, cx, cy, o.width, o.height, o.distortion0);
+  scene.camera1 =
+      Camera(o.camera_model1, o.focal, o.focal, cx, cy, o.width, o.height, o.distortion1);
 
   Eigen::Matrix3d R;
   Eigen::Vector3d c1;

@@ -24,7 +24,7 @@ struct SyntheticSceneOptions {
   double noise_px = 0.5;
   double outlier_ratio = 0.3;
   double min_depth = 2.0, max_depth = 10.0;  // of the points in camera 0
-  double baseline = 1.0;                      // |t|; 0 for rotation scenes
+  double baseline = 1.0;                     // |t|; 0 for rotation scenes
   double max_rotation_deg = 15.0;
   uint64_t seed = 0;
   // Lens models of camera 0 and 1 (COLMAP's names and parameter order, camera_models.h), with

@@ -6,8 +6,8 @@
 #include <optional>
 #include <vector>
 
-#include "geometry/trajectory/trajectory_io.h"
 #include "geometry/core/types.h"
+#include "geometry/trajectory/trajectory_io.h"
 
 namespace twoview {
 

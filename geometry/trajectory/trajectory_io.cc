@@ -11,9 +11,7 @@
 namespace twoview {
 namespace {
 
-std::string Where(const std::string& path, int line) {
-  return path + ":" + std::to_string(line);
-}
+std::string Where(const std::string& path, int line) { return path + ":" + std::to_string(line); }
 
 // Splits a line into numbers; false when a token is not a finite number.
 bool ParseNumbers(const std::string& line, std::vector<double>* values) {
@@ -66,7 +64,8 @@ Trajectory ReadKittiTrajectory(const std::string& path) {
     const int offset = v.size() == 13 ? 1 : 0;
     // A frame index names an image file (%06d) and a frame number: an integer that fits an int.
     if (offset && !(v[0] >= 0 && v[0] < 2147483648.0 && v[0] == std::floor(v[0])))
-      throw std::invalid_argument(Where(path, line_no) + ": the frame index must be a non-negative integer");
+      throw std::invalid_argument(Where(path, line_no) +
+                                  ": the frame index must be a non-negative integer");
     Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 4; ++c) T(r, c) = v[offset + 4 * r + c];
@@ -167,8 +166,7 @@ bool InterpolatePose(const Trajectory& trajectory, double t, double max_gap, dou
     const Eigen::Quaterniond q1(Eigen::Matrix3d(T1.topLeftCorner<3, 3>()));
     Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
     T.topLeftCorner<3, 3>() = q0.slerp(a, q1).toRotationMatrix();
-    T.topRightCorner<3, 1>() =
-        (1 - a) * T0.topRightCorner<3, 1>() + a * T1.topRightCorner<3, 1>();
+    T.topRightCorner<3, 1>() = (1 - a) * T0.topRightCorner<3, 1>() + a * T1.topRightCorner<3, 1>();
     *pose = T;
     return true;
   }

@@ -15,16 +15,19 @@ TrajectoryAlignment TrajectoryAlignmentFromString(const std::string& name) {
   if (name == "scale") return TrajectoryAlignment::kScale;
   if (name == "6dof" || name == "se3") return TrajectoryAlignment::kSe3;
   if (name == "7dof" || name == "sim3") return TrajectoryAlignment::kSim3;
-  throw std::invalid_argument("unknown trajectory alignment '" + name +
-                              "' (none|scale|6dof|7dof)");
+  throw std::invalid_argument("unknown trajectory alignment '" + name + "' (none|scale|6dof|7dof)");
 }
 
 const char* ToString(TrajectoryAlignment alignment) {
   switch (alignment) {
-    case TrajectoryAlignment::kNone: return "none";
-    case TrajectoryAlignment::kScale: return "scale";
-    case TrajectoryAlignment::kSe3: return "6dof";
-    case TrajectoryAlignment::kSim3: return "7dof";
+    case TrajectoryAlignment::kNone:
+      return "none";
+    case TrajectoryAlignment::kScale:
+      return "scale";
+    case TrajectoryAlignment::kSe3:
+      return "6dof";
+    case TrajectoryAlignment::kSim3:
+      return "7dof";
   }
   return "none";
 }

@@ -31,12 +31,12 @@ struct TrajectoryEvalOptions {
 };
 
 struct TrajectoryErrors {
-  double t_err_percent = 0;        // mean t/L * 100 (0 when there is no segment)
-  double r_err_deg_per_100m = 0;   // mean r/L * 180/pi * 100
+  double t_err_percent = 0;       // mean t/L * 100 (0 when there is no segment)
+  double r_err_deg_per_100m = 0;  // mean r/L * 180/pi * 100
   int num_segments = 0;
-  double ate_rmse_m = 0;           // RMSE of position differences after alignment
-  int num_matched = 0;             // poses in both trajectories
-  double alignment_scale = 1.0;    // scale applied to the estimate
+  double ate_rmse_m = 0;         // RMSE of position differences after alignment
+  int num_matched = 0;           // poses in both trajectories
+  double alignment_scale = 1.0;  // scale applied to the estimate
   Eigen::Matrix4d alignment = Eigen::Matrix4d::Identity();  // [R | t] applied after the scale
 };
 

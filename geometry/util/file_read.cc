@@ -38,7 +38,8 @@ std::string ReadFileBytes(const std::string& path, const std::string& what_in, s
     throw InputError(what, std::string("cannot open (") + std::strerror(e) + ")");
   }
   struct stat st;
-  if (::fstat(f.fd, &st) != 0) throw InputError(what, std::string("cannot stat (") + std::strerror(errno) + ")");
+  if (::fstat(f.fd, &st) != 0)
+    throw InputError(what, std::string("cannot stat (") + std::strerror(errno) + ")");
   if (S_ISDIR(st.st_mode)) throw InputError(what, "is a folder, not a file");
   if (!S_ISREG(st.st_mode)) throw InputError(what, "is not a regular file");
   const size_t size = static_cast<size_t>(st.st_size);

@@ -24,19 +24,23 @@ std::string FolderOf(const std::string& path) {
 }
 
 // Creates the temporary for `path` and writes `bytes` into it (flushed to disk).
-std::string WriteTemporary(const std::string& path, const std::string& bytes, const std::string& what) {
+std::string WriteTemporary(const std::string& path, const std::string& bytes,
+                           const std::string& what) {
   CheckOutputFile(path, what);
   RemoveStaleTemporaries(path, "tmp");
   std::string tmpl = TemporaryPrefix(path, "tmp") + "XXXXXX";
   const int fd = ::mkstemp(tmpl.data());
-  if (fd < 0) throw InputError(what, "cannot create a file in " + FolderOf(path) + " (" + Errno(errno) + ")");
+  if (fd < 0)
+    throw InputError(what, "cannot create a file in " + FolderOf(path) + " (" + Errno(errno) + ")");
   size_t done = 0;
   int error = 0;
   while (done < bytes.size() && !error) {
     const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
     if (n < 0 && errno == EINTR) continue;
-    if (n < 0) error = errno;
-    else done += static_cast<size_t>(n);
+    if (n < 0)
+      error = errno;
+    else
+      done += static_cast<size_t>(n);
   }
   if (!error && ::fchmod(fd, 0644) != 0) error = errno;
   if (!error && ::fsync(fd) != 0) error = errno;
@@ -65,7 +69,8 @@ bool ProcessAlive(long pid) {
 
 std::string TemporaryPrefix(const std::string& path, const std::string& kind) {
   const fs::path p(path);
-  return (p.parent_path() / ("." + p.filename().string() + "." + kind + "-" + std::to_string(::getpid()) + "-"))
+  return (p.parent_path() /
+          ("." + p.filename().string() + "." + kind + "-" + std::to_string(::getpid()) + "-"))
       .string();
 }
 
@@ -90,14 +95,17 @@ void CheckOutputFile(const std::string& path, const std::string& what_in) {
   if (path.empty()) throw InputError(what.empty() ? "output" : what, "no output file name given");
   struct stat st;
   const std::string folder = FolderOf(path);
-  if (::stat(folder.c_str(), &st) != 0) throw InputError(what, "output folder " + folder + " does not exist");
+  if (::stat(folder.c_str(), &st) != 0)
+    throw InputError(what, "output folder " + folder + " does not exist");
   if (!S_ISDIR(st.st_mode)) throw InputError(what, folder + " is not a folder");
   if (::access(folder.c_str(), W_OK | X_OK) != 0)
     throw InputError(what, "output folder " + folder + " is not writable (" + Errno(errno) + ")");
-  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) throw InputError(what, "is a folder, not a file");
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+    throw InputError(what, "is a folder, not a file");
 }
 
-void AtomicWriteFile(const std::string& path, const std::string& bytes, const std::string& what_in) {
+void AtomicWriteFile(const std::string& path, const std::string& bytes,
+                     const std::string& what_in) {
   const std::string what = what_in.empty() ? path : what_in;
   RenameInto(WriteTemporary(path, bytes, what), path, what);
 }
@@ -107,7 +115,8 @@ StagedFiles::~StagedFiles() {
     if (!e.tmp.empty()) ::unlink(e.tmp.c_str());
 }
 
-void StagedFiles::Stage(const std::string& path, const std::string& bytes, const std::string& what_in) {
+void StagedFiles::Stage(const std::string& path, const std::string& bytes,
+                        const std::string& what_in) {
   const std::string what = what_in.empty() ? path : what_in;
   for (const Entry& e : entries_)
     if (fs::path(e.path).lexically_normal() == fs::path(path).lexically_normal())

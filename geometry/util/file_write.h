@@ -14,7 +14,8 @@ namespace twoview {
 void CheckOutputFile(const std::string& path, const std::string& what = "");
 
 // Temporary + fsync + rename. Throws InputError(what, ...) on any failure, leaving no file.
-void AtomicWriteFile(const std::string& path, const std::string& bytes, const std::string& what = "");
+void AtomicWriteFile(const std::string& path, const std::string& bytes,
+                     const std::string& what = "");
 
 // Several output files of one command: Stage() writes each one's temporary at once, Commit()
 // renames them all; if Commit() is never reached (an error in between), the destructor

@@ -21,13 +21,13 @@ size_t CheckedRasterBytes(int64_t width, int64_t height, int64_t channels, int64
   const std::string size = std::to_string(width) + "x" + std::to_string(height);
   if (width <= 0 || height <= 0) throw InputError(what, "implausible size " + size);
   if (width > kMaxImageSide || height > kMaxImageSide)
-    throw InputError(what, "implausible size " + size + " (the limit is " + std::to_string(kMaxImageSide) +
-                               " pixels a side)");
+    throw InputError(what, "implausible size " + size + " (the limit is " +
+                               std::to_string(kMaxImageSide) + " pixels a side)");
   if (channels <= 0 || value_bytes <= 0) throw InputError(what, "implausible channel layout");
   const size_t pixels = CheckedMul(static_cast<size_t>(width), static_cast<size_t>(height), what);
   if (pixels > static_cast<size_t>(kMaxImagePixels))
-    throw InputError(what, "implausible size " + size + " (the limit is " + std::to_string(kMaxImagePixels) +
-                               " pixels)");
+    throw InputError(what, "implausible size " + size + " (the limit is " +
+                               std::to_string(kMaxImagePixels) + " pixels)");
   return CheckedMul(CheckedMul(pixels, static_cast<size_t>(channels), what),
                     static_cast<size_t>(value_bytes), what);
 }

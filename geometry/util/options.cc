@@ -94,7 +94,9 @@ OptionCheck<double> Positive() {
   };
 }
 OptionCheck<int> PositiveInt() {
-  return [](const int& v) { return v > 0 ? std::string() : "must be positive, got " + std::to_string(v); };
+  return [](const int& v) {
+    return v > 0 ? std::string() : "must be positive, got " + std::to_string(v);
+  };
 }
 OptionCheck<double> NonNegative() {
   return [](const double& v) {
@@ -103,7 +105,8 @@ OptionCheck<double> NonNegative() {
 }
 OptionCheck<int> AtLeast(int min) {
   return [min](const int& v) {
-    return v >= min ? std::string() : "must be >= " + std::to_string(min) + ", got " + std::to_string(v);
+    return v >= min ? std::string()
+                    : "must be >= " + std::to_string(min) + ", got " + std::to_string(v);
   };
 }
 OptionCheck<double> AtLeast(double min) {

@@ -6,8 +6,8 @@
 //
 //   const OptionTable<RansacOptions>& RansacOptions::Table() {
 //     static const auto table = OptionTable<RansacOptions>()
-//         .Add("threshold_px", &RansacOptions::threshold_px, "Sampson threshold (pixels)", Positive())
-//         .Add("seed", &RansacOptions::seed, "random seed (same seed, same result)");
+//         .Add("threshold_px", &RansacOptions::threshold_px, "Sampson threshold (pixels)",
+//         Positive()) .Add("seed", &RansacOptions::seed, "random seed (same seed, same result)");
 //     return table;
 //   }
 //
@@ -36,14 +36,14 @@ class OptionValueError : public std::invalid_argument {
 
 // Text <-> value conversions shared by every table (strict: the whole text must parse).
 namespace option_text {
-bool ParseBool(const std::string& text);          // true/false, 1/0, yes/no, on/off
+bool ParseBool(const std::string& text);  // true/false, 1/0, yes/no, on/off
 int ParseInt(const std::string& text);
-uint64_t ParseUInt64(const std::string& text);    // rejects negative numbers
-double ParseDouble(const std::string& text);      // finite numbers only
+uint64_t ParseUInt64(const std::string& text);  // rejects negative numbers
+double ParseDouble(const std::string& text);    // finite numbers only
 std::string Format(bool v);
 std::string Format(int v);
 std::string Format(uint64_t v);
-std::string Format(double v);                     // shortest text that reads back the same
+std::string Format(double v);  // shortest text that reads back the same
 }  // namespace option_text
 
 // A check returns "" when the value is fine, else what is wrong ("must be positive").
@@ -54,16 +54,16 @@ OptionCheck<int> PositiveInt();
 OptionCheck<double> NonNegative();
 OptionCheck<int> AtLeast(int min);
 OptionCheck<double> AtLeast(double min);
-OptionCheck<double> InRange(double lo, double hi);      // lo <= v <= hi
-OptionCheck<double> OpenRange(double lo, double hi);    // lo < v < hi
+OptionCheck<double> InRange(double lo, double hi);    // lo <= v <= hi
+OptionCheck<double> OpenRange(double lo, double hi);  // lo < v < hi
 
 struct OptionInfo {
-  std::string key;                    // snake_case; the CLI flag is --key-with-dashes
+  std::string key;  // snake_case; the CLI flag is --key-with-dashes
   std::string help;
   OptionType type = OptionType::kString;
-  std::vector<std::string> choices;   // kChoice
-  std::vector<std::string> aliases;   // other keys accepted when reading (older names)
-  std::string default_text;           // the value in T{}
+  std::vector<std::string> choices;  // kChoice
+  std::vector<std::string> aliases;  // other keys accepted when reading (older names)
+  std::string default_text;          // the value in T{}
 };
 
 // "threshold_px" -> "--threshold-px".
@@ -163,7 +163,9 @@ class OptionTable {
 
   // Sets a field from text (key or alias); throws OptionValueError (no key in the message)
   // on a malformed value, std::logic_error on an unknown key (check with Has first).
-  void Set(T* o, const std::string& key, const std::string& text) const { FieldOf(key).set(*o, text); }
+  void Set(T* o, const std::string& key, const std::string& text) const {
+    FieldOf(key).set(*o, text);
+  }
   std::string Get(const T& o, const std::string& key) const { return FieldOf(key).get(o); }
 
   // The first failed check as {key (or the first of a cross-field check's keys), message}.
@@ -218,7 +220,9 @@ class OptionTable {
   }
   static std::string FormatValue(const std::string& v) { return v; }
   template <class V>
-  static std::string FormatValue(const V& v) { return option_text::Format(v); }
+  static std::string FormatValue(const V& v) {
+    return option_text::Format(v);
+  }
 
   OptionTable& Push(Field f) {
     if (Has(f.info.key)) throw std::logic_error("option '" + f.info.key + "' declared twice");
@@ -237,7 +241,8 @@ class OptionTable {
 
   std::vector<Field> fields_;
   std::vector<OptionInfo> infos_;
-  std::vector<std::pair<std::vector<std::string>, std::function<std::string(const T&)>>> struct_checks_;
+  std::vector<std::pair<std::vector<std::string>, std::function<std::string(const T&)>>>
+      struct_checks_;
 };
 
 }  // namespace twoview

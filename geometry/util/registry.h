@@ -24,8 +24,9 @@ class Registry {
   // Adds an entry; a second entry of the same name is a programming error.
   bool Add(Entry entry) {
     if (Find(entry.name)) throw std::logic_error(kind_ + " '" + entry.name + "' registered twice");
-    const auto at = std::lower_bound(entries_.begin(), entries_.end(), entry.name,
-                                     [](const Entry& e, const std::string& n) { return e.name < n; });
+    const auto at =
+        std::lower_bound(entries_.begin(), entries_.end(), entry.name,
+                         [](const Entry& e, const std::string& n) { return e.name < n; });
     entries_.insert(at, std::move(entry));
     return true;
   }
@@ -40,7 +41,8 @@ class Registry {
   // (known: a, b, ...)" otherwise.
   const Entry& Get(const std::string& name, const std::string& what) const {
     if (const Entry* e = Find(name)) return *e;
-    throw std::invalid_argument(what + ": unknown " + kind_ + " '" + name + "' (known: " + Known() + ")");
+    throw std::invalid_argument(what + ": unknown " + kind_ + " '" + name + "' (known: " + Known() +
+                                ")");
   }
 
   // Sorted by name, so listings do not depend on link order.
@@ -76,8 +78,8 @@ class Registry {
 #define TWOVIEW_REGISTRY_CONCAT_(a, b) a##b
 #define TWOVIEW_REGISTRY_CONCAT(a, b) TWOVIEW_REGISTRY_CONCAT_(a, b)
 // TWOVIEW_REGISTER(MaskRegistry(), MakeEntry()) at namespace scope in the entry's own file.
-#define TWOVIEW_REGISTER(registry, entry)                                            \
-  namespace {                                                                        \
-  [[maybe_unused]] const bool TWOVIEW_REGISTRY_CONCAT(twoview_registered_, __LINE__) = \
-      (registry).Add(entry);                                                         \
+#define TWOVIEW_REGISTER(registry, entry)                                                \
+  namespace {                                                                            \
+  [[maybe_unused]] const bool TWOVIEW_REGISTRY_CONCAT(twoview_registered_,               \
+                                                      __LINE__) = (registry).Add(entry); \
   }

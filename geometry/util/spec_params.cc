@@ -31,8 +31,7 @@ SpecParams ParseSpecParams(const std::string& text, const std::string& what) {
     const auto eq = item.find('=');
     const std::string key = Trim(item.substr(0, eq));
     if (eq == std::string::npos || key.empty() || Trim(item.substr(eq + 1)).empty()) {
-      throw std::invalid_argument(what + " '" + text + "': expected key=value, got '" + item +
-                                  "'");
+      throw std::invalid_argument(what + " '" + text + "': expected key=value, got '" + item + "'");
     }
     if (!spec.values.emplace(key, Trim(item.substr(eq + 1))).second) {
       throw std::invalid_argument(what + " '" + text + "': key '" + key + "' given twice");
@@ -69,8 +68,8 @@ int SpecParams::GetInt(const std::string& key, int fallback) const {
   char* end = nullptr;
   const long v = std::strtol(it->second.c_str(), &end, 10);
   if (end == it->second.c_str() || *end != '\0' || v < -2147483647L || v > 2147483647L) {
-    throw std::invalid_argument("'" + text + "': parameter '" + key +
-                                "' is not an integer: '" + it->second + "'");
+    throw std::invalid_argument("'" + text + "': parameter '" + key + "' is not an integer: '" +
+                                it->second + "'");
   }
   return static_cast<int>(v);
 }

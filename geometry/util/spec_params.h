@@ -29,16 +29,20 @@ struct SpecParams {
 SpecParams ParseSpecParams(const std::string& text, const std::string& what);
 
 // The options of a spec component from its key=value pairs, read through the component's
-// options table, starting from `options` (SpecOptions: from T{}). Unknown keys and bad values throw std::invalid_argument
+// options table, starting from `options` (SpecOptions: from T{}). Unknown keys and bad values throw
+// std::invalid_argument
 // "<what> '<spec>': ..." naming the key and the allowed ones.
 template <class T>
-T SpecOptionsFrom(const OptionTable<T>& table, const SpecParams& spec, const std::string& what, T options) {
+T SpecOptionsFrom(const OptionTable<T>& table, const SpecParams& spec, const std::string& what,
+                  T options) {
   for (const auto& [key, value] : spec.values) {
     if (!table.Has(key)) {
       std::string allowed;
-      for (const OptionInfo& info : table.Infos()) allowed += (allowed.empty() ? "" : ", ") + info.key;
-      throw std::invalid_argument(what + " '" + spec.text + "': unknown parameter '" + key + "' for '" +
-                                  spec.name + "' (allowed: " + (allowed.empty() ? "none" : allowed) + ")");
+      for (const OptionInfo& info : table.Infos())
+        allowed += (allowed.empty() ? "" : ", ") + info.key;
+      throw std::invalid_argument(what + " '" + spec.text + "': unknown parameter '" + key +
+                                  "' for '" + spec.name +
+                                  "' (allowed: " + (allowed.empty() ? "none" : allowed) + ")");
     }
     try {
       table.Set(&options, key, value);
@@ -46,7 +50,8 @@ T SpecOptionsFrom(const OptionTable<T>& table, const SpecParams& spec, const std
       throw std::invalid_argument(what + " '" + spec.text + "': " + key + " " + e.what());
     }
   }
-  table.Validate(options, [&](const std::string& key) { return what + " '" + spec.text + "': " + key; });
+  table.Validate(options,
+                 [&](const std::string& key) { return what + " '" + spec.text + "': " + key; });
   return options;
 }
 

@@ -19,15 +19,24 @@ size_t FirstInvalid(const std::string& s) {
     }
     size_t n = 0;
     unsigned char lo = 0x80, hi = 0xBF;  // allowed range of the second byte
-    if (c >= 0xC2 && c <= 0xDF) n = 1;
-    else if (c == 0xE0) n = 2, lo = 0xA0;
-    else if (c >= 0xE1 && c <= 0xEC) n = 2;
-    else if (c == 0xED) n = 2, hi = 0x9F;  // no surrogates
-    else if (c >= 0xEE && c <= 0xEF) n = 2;
-    else if (c == 0xF0) n = 3, lo = 0x90;
-    else if (c >= 0xF1 && c <= 0xF3) n = 3;
-    else if (c == 0xF4) n = 3, hi = 0x8F;  // at most U+10FFFF
-    else return i;
+    if (c >= 0xC2 && c <= 0xDF)
+      n = 1;
+    else if (c == 0xE0)
+      n = 2, lo = 0xA0;
+    else if (c >= 0xE1 && c <= 0xEC)
+      n = 2;
+    else if (c == 0xED)
+      n = 2, hi = 0x9F;  // no surrogates
+    else if (c >= 0xEE && c <= 0xEF)
+      n = 2;
+    else if (c == 0xF0)
+      n = 3, lo = 0x90;
+    else if (c >= 0xF1 && c <= 0xF3)
+      n = 3;
+    else if (c == 0xF4)
+      n = 3, hi = 0x8F;  // at most U+10FFFF
+    else
+      return i;
     if (i + n >= s.size()) return i;  // the sequence is cut short
     if (byte(i + 1) < lo || byte(i + 1) > hi) return i;
     for (size_t k = 2; k <= n; ++k)

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <stdexcept>
 
-
 namespace twoview {
 
 Registry<DepthEstimatorEntry>& DepthEstimators() {
@@ -51,8 +50,8 @@ std::unique_ptr<DepthEstimator> MakeDepthEstimator(const std::string& spec) {
   const std::string name = spec.substr(0, spec.find(':'));
   const DepthEstimatorEntry* entry = DepthEstimators().Find(name);
   if (!entry) {
-    throw std::invalid_argument("--method '" + spec + "': unknown depth method (known: " +
-                                DepthEstimators().Known() + ")");
+    throw std::invalid_argument(
+        "--method '" + spec + "': unknown depth method (known: " + DepthEstimators().Known() + ")");
   }
   if (!entry->takes_path) return entry->make(ParseSpecParams(spec, "--method"));
   SpecParams p;

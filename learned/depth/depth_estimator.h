@@ -20,7 +20,7 @@
 namespace twoview {
 
 struct DepthInput {
-  cv::Mat image0, image1;       // 8-bit BGR or grayscale, same size (checked by Validate)
+  cv::Mat image0, image1;  // 8-bit BGR or grayscale, same size (checked by Validate)
   Camera camera0, camera1;
   RelativePose cam1_from_cam0;  // any |t| > 0; normalized inside
   double min_depth = 0;         // d_min of the sweep at unit baseline (> 0, see below)
@@ -32,9 +32,9 @@ struct DepthInput {
 };
 
 struct DepthMap {
-  cv::Mat depth;       // CV_32FC1, depth of image 0 at unit baseline; NaN = unknown
-  cv::Mat confidence;  // CV_32FC1 in [0, 1], higher = more reliable
-  std::vector<double> hypotheses;            // plane depths used (empty when none)
+  cv::Mat depth;                   // CV_32FC1, depth of image 0 at unit baseline; NaN = unknown
+  cv::Mat confidence;              // CV_32FC1 in [0, 1], higher = more reliable
+  std::vector<double> hypotheses;  // plane depths used (empty when none)
   std::map<std::string, double> timings_ms;  // stage -> milliseconds
   std::map<std::string, double> counts;      // extra numbers for result files
 };
@@ -52,7 +52,8 @@ class DepthEstimator {
 
 // A registered depth estimator: "name[:key=value,...]", or "name:ARGUMENT" for entries that
 // take a path (spec.argument). One file that registers itself:
-//   TWOVIEW_REGISTER(DepthEstimators(), (DepthEstimatorEntry{"my-depth", "what it is", false, Make}))
+//   TWOVIEW_REGISTER(DepthEstimators(), (DepthEstimatorEntry{"my-depth", "what it is", false,
+//   Make}))
 struct DepthEstimatorEntry {
   std::string name;
   std::string help;

@@ -39,7 +39,8 @@ cv::Mat ReadPfm(const std::string& path) {
 }
 
 void WritePfm(const std::string& path, const cv::Mat& image) {
-  if (image.type() != CV_32FC1 || image.empty()) throw Bad(path, "PFM writer needs a CV_32FC1 image");
+  if (image.type() != CV_32FC1 || image.empty())
+    throw Bad(path, "PFM writer needs a CV_32FC1 image");
   AtomicWriteFile(path, EncodePfm(image));
 }
 
@@ -54,7 +55,8 @@ cv::Mat ReadNpy(const std::string& path) {
 }
 
 void WriteNpy(const std::string& path, const cv::Mat& image) {
-  if (image.type() != CV_32FC1 || image.empty()) throw Bad(path, "NPY writer needs a CV_32FC1 image");
+  if (image.type() != CV_32FC1 || image.empty())
+    throw Bad(path, "NPY writer needs a CV_32FC1 image");
   AtomicWriteFile(path, EncodeNpyFloat(image));
 }
 
@@ -76,7 +78,9 @@ void WriteScaledPng(const std::string& path, const cv::Mat& depth, double scale)
     for (int c = 0; c < depth.cols; ++c) {
       const float d = depth.at<float>(r, c);
       out.at<uint16_t>(r, c) =
-          std::isfinite(d) && d > 0 ? static_cast<uint16_t>(std::clamp(std::lround(d * scale), 1L, 65535L)) : 0;
+          std::isfinite(d) && d > 0
+              ? static_cast<uint16_t>(std::clamp(std::lround(d * scale), 1L, 65535L))
+              : 0;
     }
   }
   std::vector<uchar> png;
@@ -98,17 +102,23 @@ DepthGtFormat DepthGtFormatFromString(const std::string& text) {
   if (text == "tum-png") return DepthGtFormat::kTumPng;
   if (text == "middlebury-disparity") return DepthGtFormat::kMiddleburyDisparity;
   if (text == "kitti-png") return DepthGtFormat::kKittiPng;
-  throw std::invalid_argument("--gt-format: expected pfm, npy, tum-png, middlebury-disparity or "
-                              "kitti-png, got '" + text + "'");
+  throw std::invalid_argument(
+      "--gt-format: expected pfm, npy, tum-png, middlebury-disparity or "
+      "kitti-png, got '" +
+      text + "'");
 }
 
-cv::Mat ReadGroundTruthDepth(const std::string& path, DepthGtFormat format,
-                             double disparity_scale, double focal_baseline) {
+cv::Mat ReadGroundTruthDepth(const std::string& path, DepthGtFormat format, double disparity_scale,
+                             double focal_baseline) {
   switch (format) {
-    case DepthGtFormat::kPfm: return ReadPfm(path);
-    case DepthGtFormat::kNpy: return ReadNpy(path);
-    case DepthGtFormat::kTumPng: return ReadScaledPng(path, 5000.0);
-    case DepthGtFormat::kKittiPng: return ReadScaledPng(path, 256.0);
+    case DepthGtFormat::kPfm:
+      return ReadPfm(path);
+    case DepthGtFormat::kNpy:
+      return ReadNpy(path);
+    case DepthGtFormat::kTumPng:
+      return ReadScaledPng(path, 5000.0);
+    case DepthGtFormat::kKittiPng:
+      return ReadScaledPng(path, 256.0);
     case DepthGtFormat::kMiddleburyDisparity: {
       if (!(focal_baseline > 0)) throw Bad(path, "focal * baseline must be positive");
       cv::Mat disp = ReadScaledPng(path, disparity_scale);  // 0 -> NaN

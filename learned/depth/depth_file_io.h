@@ -13,7 +13,8 @@ namespace twoview {
 
 cv::Mat ReadPfm(const std::string& path);  // "Pf" (1 channel) or "PF" (3 channels, first kept)
 void WritePfm(const std::string& path, const cv::Mat& image);  // CV_32FC1, little endian
-cv::Mat ReadNpy(const std::string& path);  // b1, (u)int8..64, float32/64; H x W, H x W x 1, 1 x H x W
+cv::Mat ReadNpy(
+    const std::string& path);  // b1, (u)int8..64, float32/64; H x W, H x W x 1, 1 x H x W
 void WriteNpy(const std::string& path, const cv::Mat& image);  // CV_32FC1 -> '<f4'
 // value / scale; 0 -> NaN.
 cv::Mat ReadScaledPng(const std::string& path, double scale);

@@ -6,11 +6,12 @@
 
 namespace twoview {
 
-TWOVIEW_REGISTER(DepthEstimators(),
-                 (DepthEstimatorEntry{"torchscript", "a TorchScript depth model: torchscript:MODEL.pt (needs libtorch)", true,
-                                      [](const SpecParams& spec) {
-                                        return GetTorchPlugin("--method '" + spec.text + "'")
-                                            .make_depth_estimator(spec.argument);
-                                      }}))
+TWOVIEW_REGISTER(
+    DepthEstimators(),
+    (DepthEstimatorEntry{
+        "torchscript", "a TorchScript depth model: torchscript:MODEL.pt (needs libtorch)", true,
+        [](const SpecParams& spec) {
+          return GetTorchPlugin("--method '" + spec.text + "'").make_depth_estimator(spec.argument);
+        }}))
 
 }  // namespace twoview

@@ -13,10 +13,10 @@
 #include <limits>
 #include <stdexcept>
 
-#include <opencv2/core/utility.hpp>
-#include <opencv2/imgproc.hpp>
 #include <torch/script.h>
 #include <torch/torch.h>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "geometry/structure/plane_sweep_geometry.h"
 #include "learned/depth/depth_estimator.h"
@@ -28,8 +28,10 @@ std::string FirstLine(const std::string& s) { return s.substr(0, s.find('\n')); 
 
 torch::Tensor ImageTensor(const cv::Mat& image) {
   cv::Mat rgb, f;
-  if (image.channels() == 1) cv::cvtColor(image, rgb, cv::COLOR_GRAY2RGB);
-  else cv::cvtColor(image, rgb, cv::COLOR_BGR2RGB);
+  if (image.channels() == 1)
+    cv::cvtColor(image, rgb, cv::COLOR_GRAY2RGB);
+  else
+    cv::cvtColor(image, rgb, cv::COLOR_BGR2RGB);
   rgb.convertTo(f, CV_32FC3);
   return torch::from_blob(f.data, {1, f.rows, f.cols, 3}, torch::kFloat32)
       .permute({0, 3, 1, 2})
@@ -47,7 +49,8 @@ torch::Tensor MatrixTensor(const Eigen::Matrix3d& m) {
 cv::Mat ToMat(const torch::Tensor& t2d) {
   const torch::Tensor c = t2d.to(torch::kFloat32).contiguous();
   return cv::Mat(static_cast<int>(c.size(0)), static_cast<int>(c.size(1)), CV_32F,
-                 const_cast<float*>(c.data_ptr<float>())).clone();
+                 const_cast<float*>(c.data_ptr<float>()))
+      .clone();
 }
 
 class TorchScriptDepth : public DepthEstimator {
@@ -75,18 +78,24 @@ class TorchScriptDepth : public DepthEstimator {
     torch::Tensor t = torch::empty({1, 3}, torch::kFloat32);
     for (int k = 0; k < 3; ++k) t[0][k] = static_cast<float>(pose.t[k]);
     torch::NoGradGuard no_grad;
-    std::vector<torch::jit::IValue> args = {ImageTensor(input.image0), ImageTensor(input.image1),
+    std::vector<torch::jit::IValue> args = {ImageTensor(input.image0),
+                                            ImageTensor(input.image1),
                                             MatrixTensor(input.camera0.K()),
-                                            MatrixTensor(input.camera1.K()), MatrixTensor(pose.R),
-                                            t, hyp};
+                                            MatrixTensor(input.camera1.K()),
+                                            MatrixTensor(pose.R),
+                                            t,
+                                            hyp};
     torch::jit::IValue result;
     try {
       result = module_.forward(args);
     } catch (const std::exception& e) {
-      throw std::runtime_error("TorchScript depth model '" + path_ + "' failed: " + FirstLine(e.what()));
+      throw std::runtime_error("TorchScript depth model '" + path_ +
+                               "' failed: " + FirstLine(e.what()));
     }
-    if (result.isTuple()) result = result.toTuple()->elements().back();
-    else if (result.isList()) result = result.toList().get(result.toList().size() - 1);
+    if (result.isTuple())
+      result = result.toTuple()->elements().back();
+    else if (result.isList())
+      result = result.toList().get(result.toList().size() - 1);
     if (!result.isTensor())
       throw std::runtime_error("TorchScript depth model '" + path_ + "': output is not a tensor");
     torch::Tensor o = result.toTensor().to(torch::kCPU);
@@ -94,7 +103,8 @@ class TorchScriptDepth : public DepthEstimator {
     if (o.dim() == 3 && o.size(0) == 1) o = o.squeeze(0);
     if (o.dim() == 2) {
       cv::Mat d = ToMat(o);
-      if (d.size() != input.image0.size()) cv::resize(d, d, input.image0.size(), 0, 0, cv::INTER_LINEAR);
+      if (d.size() != input.image0.size())
+        cv::resize(d, d, input.image0.size(), 0, 0, cv::INTER_LINEAR);
       d.setTo(std::numeric_limits<float>::quiet_NaN(), ValidDepthMask(d) == 0);
       out.depth = d;
       out.confidence = cv::Mat(d.size(), CV_32F, cv::Scalar(1.0f));

@@ -11,7 +11,6 @@
 namespace twoview {
 namespace {
 
-
 // A precomputed depth of image 0 ("file:PATH[,scale=S]"), resized (nearest) to the image.
 class FileDepth : public DepthEstimator {
  public:
@@ -36,14 +35,15 @@ class FileDepth : public DepthEstimator {
     return out;
   }
   std::string Name() const override { return "file"; }
-  std::string Parameters() const override { return "path=" + path_ + ",scale=" + std::to_string(png_scale_); }
+  std::string Parameters() const override {
+    return "path=" + path_ + ",scale=" + std::to_string(png_scale_);
+  }
   bool UsesHypotheses() const override { return false; }
 
  private:
   std::string path_;
   double png_scale_;
 };
-
 
 std::unique_ptr<DepthEstimator> MakeFileDepth(const SpecParams& spec) {
   std::string path = spec.argument;
@@ -56,7 +56,8 @@ std::unique_ptr<DepthEstimator> MakeFileDepth(const SpecParams& spec) {
       throw std::invalid_argument("--method '" + spec.text + "': bad scale");
     }
     path = path.substr(0, comma);
-    if (!(scale > 0)) throw std::invalid_argument("--method '" + spec.text + "': scale must be positive");
+    if (!(scale > 0))
+      throw std::invalid_argument("--method '" + spec.text + "': scale must be positive");
   }
   if (path.empty()) throw std::invalid_argument("--method '" + spec.text + "': empty path");
   return std::make_unique<FileDepth>(path, scale);
@@ -65,7 +66,9 @@ std::unique_ptr<DepthEstimator> MakeFileDepth(const SpecParams& spec) {
 }  // namespace
 
 TWOVIEW_REGISTER(DepthEstimators(),
-                 (DepthEstimatorEntry{"file", "a precomputed depth: file:PATH[,scale=S] (.pfm, .npy, 16-bit .png / S)",
-                                      true, MakeFileDepth}))
+                 (DepthEstimatorEntry{
+                     "file",
+                     "a precomputed depth: file:PATH[,scale=S] (.pfm, .npy, 16-bit .png / S)", true,
+                     MakeFileDepth}))
 
 }  // namespace twoview

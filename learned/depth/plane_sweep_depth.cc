@@ -5,20 +5,20 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
-#include <mutex>
 #include <thread>
 
 #include <Eigen/Geometry>
 #include <opencv2/imgproc.hpp>
 
 #include "geometry/structure/plane_sweep_geometry.h"
+#include "geometry/util/timer.h"
 #include "learned/depth/sweep_confidence.h"
 #include "learned/depth/sweep_fill.h"
 #include "learned/depth/sweep_kernels.h"
 #include "learned/depth/sweep_select.h"
-#include "geometry/util/timer.h"
 
 namespace twoview {
 namespace {
@@ -31,8 +31,8 @@ constexpr double kMinPeakRatio = 0.005;
 // pixels and converted to hypotheses with it.
 double StepPixels(const std::vector<Eigen::Matrix3d>& H, int W, int Ht) {
   std::vector<double> per_point;
-  for (const auto& [fx, fy] : std::vector<std::pair<double, double>>{{0.5, 0.5}, {0.25, 0.25}, {0.75, 0.25},
-                                                                      {0.25, 0.75}, {0.75, 0.75}}) {
+  for (const auto& [fx, fy] : std::vector<std::pair<double, double>>{
+           {0.5, 0.5}, {0.25, 0.25}, {0.75, 0.25}, {0.25, 0.75}, {0.75, 0.75}}) {
     const Eigen::Vector3d p(fx * (W - 1), fy * (Ht - 1), 1);
     double sum = 0;
     int n = 0;
@@ -49,15 +49,19 @@ double StepPixels(const std::vector<Eigen::Matrix3d>& H, int W, int Ht) {
   return std::max(1e-3, per_point[per_point.size() / 2]);
 }
 
-// Replaces rejected pixels by the nearest accepted one (L2), the simplest completion (fill=nearest).
+// Replaces rejected pixels by the nearest accepted one (L2), the simplest completion
+// (fill=nearest).
 void FillWithNearest(cv::Mat& index, const cv::Mat& status) {
   const cv::Mat invalid = status != kSweepValid;
-  if (cv::countNonZero(invalid) == static_cast<int>(index.total()) || cv::countNonZero(invalid) == 0) return;
+  if (cv::countNonZero(invalid) == static_cast<int>(index.total()) ||
+      cv::countNonZero(invalid) == 0)
+    return;
   cv::Mat dist, labels;
   cv::distanceTransform(invalid, dist, labels, cv::DIST_L2, cv::DIST_MASK_5, cv::DIST_LABEL_PIXEL);
   double max_label;
   cv::minMaxLoc(labels, nullptr, &max_label);
-  std::vector<float> value(static_cast<size_t>(max_label) + 1, std::numeric_limits<float>::quiet_NaN());
+  std::vector<float> value(static_cast<size_t>(max_label) + 1,
+                           std::numeric_limits<float>::quiet_NaN());
   for (int y = 0; y < index.rows; ++y)
     for (int x = 0; x < index.cols; ++x)
       if (!invalid.at<uchar>(y, x)) value[labels.at<int>(y, x)] = index.at<float>(y, x);
@@ -66,7 +70,8 @@ void FillWithNearest(cv::Mat& index, const cv::Mat& status) {
       if (invalid.at<uchar>(y, x)) index.at<float>(y, x) = value[labels.at<int>(y, x)];
 }
 
-std::vector<Eigen::Matrix3d> Homographies(const Camera& ca, const Camera& cb, const RelativePose& b_from_a,
+std::vector<Eigen::Matrix3d> Homographies(const Camera& ca, const Camera& cb,
+                                          const RelativePose& b_from_a,
                                           const std::vector<double>& depths) {
   std::vector<Eigen::Matrix3d> h;
   for (double d : depths) h.push_back(PlaneSweepHomography(ca, cb, b_from_a, d));
@@ -84,13 +89,17 @@ struct ViewStorage {
   ReusableBuffer cost, sums, backward;
 };
 
-ViewSweep SweepView(const cv::Mat& ga, const cv::Mat& gb, const std::vector<Eigen::Matrix3d>& homographies,
-                    const PlaneSweepOptions& o, int window, bool volume_lr_check, double lr_steps, bool parallel_cost,
-                    int sgm_threads, bool check_view, ViewStorage* storage, DepthMap* out, const std::string& prefix) {
+ViewSweep SweepView(const cv::Mat& ga, const cv::Mat& gb,
+                    const std::vector<Eigen::Matrix3d>& homographies, const PlaneSweepOptions& o,
+                    int window, bool volume_lr_check, double lr_steps, bool parallel_cost,
+                    int sgm_threads, bool check_view, ViewStorage* storage, DepthMap* out,
+                    const std::string& prefix) {
   Stopwatch t0;
   SweepCostOptions co;
-  co.cost = o.cost, co.census_tau = o.census_tau, co.zncc_radius = o.window_radius, co.zncc_eps = o.zncc_eps;
-  const CostVolume costs = ComputeCostVolume(ga, gb, homographies, co, &storage->cost, parallel_cost);
+  co.cost = o.cost, co.census_tau = o.census_tau, co.zncc_radius = o.window_radius,
+  co.zncc_eps = o.zncc_eps;
+  const CostVolume costs =
+      ComputeCostVolume(ga, gb, homographies, co, &storage->cost, parallel_cost);
   out->timings_ms[prefix + "cost"] = t0.ElapsedMs();
 
   t0.Restart();
@@ -99,15 +108,18 @@ ViewSweep SweepView(const cv::Mat& ga, const cv::Mat& gb, const std::vector<Eige
   // The check view (image 1, second sweep) aggregates along the 4 axis paths only: its
   // winners just have to expose disagreement; measured, this changed Abs Rel by under 0.001
   // on Middlebury and lowered it on TUM, at half the aggregation time of that view.
-  if (check_view && o.aggregation == SweepAggregation::kSgm8) so.aggregation = SweepAggregation::kSgm4;
+  if (check_view && o.aggregation == SweepAggregation::kSgm8)
+    so.aggregation = SweepAggregation::kSgm4;
   so.window = window, so.p2_tau = o.p2_tau;
-  const AggregatedVolume agg = AggregateCosts(costs, ga, so, sgm_threads, &storage->sums, &storage->backward);
+  const AggregatedVolume agg =
+      AggregateCosts(costs, ga, so, sgm_threads, &storage->sums, &storage->backward);
   out->timings_ms[prefix + "aggregation"] = t0.ElapsedMs();
 
   t0.Restart();
   ViewSweep v;
   v.win = SelectWinners(agg, window, o.subpixel);
-  const cv::Mat right = volume_lr_check ? RightWinners(agg, homographies, gb.cols, gb.rows) : cv::Mat();
+  const cv::Mat right =
+      volume_lr_check ? RightWinners(agg, homographies, gb.cols, gb.rows) : cv::Mat();
   v.status = ClassifyLeftRight(v.win, right, homographies, lr_steps, kMinPeakRatio);
   out->timings_ms[prefix + "select"] = t0.ElapsedMs();
   return v;
@@ -125,8 +137,9 @@ namespace {
 void CheckBudget(int W, int H, int L, const PlaneSweepOptions& o, double bytes) {
   if (bytes <= o.memory_budget_mb * 1024.0 * 1024.0) return;
   std::ostringstream m;
-  m << "plane sweep: cost volumes of " << W << "x" << H << "x" << L << " need " << bytes / (1024.0 * 1024.0)
-    << " MiB, over the budget of " << o.memory_budget_mb << " MiB (reduce the image with --max-size or the number "
+  m << "plane sweep: cost volumes of " << W << "x" << H << "x" << L << " need "
+    << bytes / (1024.0 * 1024.0) << " MiB, over the budget of " << o.memory_budget_mb
+    << " MiB (reduce the image with --max-size or the number "
     << "of hypotheses)";
   throw std::invalid_argument(m.str());
 }
@@ -151,8 +164,8 @@ ViewSweep SweepWithCheck(const SweepSetup& s, const DepthInput& input, const Rel
   Stopwatch t0;
   ViewSweep v0;
   if (!(o.left_right_check && o.lr_second_sweep)) {
-    v0 = SweepView(s.g0, s.g1, s.homographies, o, s.window, o.left_right_check, s.lr_steps, threads > 1, threads,
-                   false, &ws->view[0], out, "");
+    v0 = SweepView(s.g0, s.g1, s.homographies, o, s.window, o.left_right_check, s.lr_steps,
+                   threads > 1, threads, false, &ws->view[0], out, "");
     out->timings_ms["sweeps"] = t0.ElapsedMs();
     return v0;
   }
@@ -164,31 +177,37 @@ ViewSweep SweepWithCheck(const SweepSetup& s, const DepthInput& input, const Rel
   DepthMap side;  // timings of the second view, written by its thread
   const bool parallel_cost = threads > 2;
   auto sweep1 = [&] {
-    v1 = SweepView(s.g1, s.g0, h1, o, s.window, false, s.lr_steps, parallel_cost, 1, true, &ws->view[1], &side,
-                   "image1_");
+    v1 = SweepView(s.g1, s.g0, h1, o, s.window, false, s.lr_steps, parallel_cost, 1, true,
+                   &ws->view[1], &side, "image1_");
   };
   if (threads > 1) {
     std::thread worker(sweep1);
-    v0 = SweepView(s.g0, s.g1, s.homographies, o, s.window, false, s.lr_steps, parallel_cost, 1, false, &ws->view[0],
-                   out, "");
+    v0 = SweepView(s.g0, s.g1, s.homographies, o, s.window, false, s.lr_steps, parallel_cost, 1,
+                   false, &ws->view[0], out, "");
     worker.join();
   } else {
-    v0 = SweepView(s.g0, s.g1, s.homographies, o, s.window, false, s.lr_steps, false, 1, false, &ws->view[0], out, "");
+    v0 = SweepView(s.g0, s.g1, s.homographies, o, s.window, false, s.lr_steps, false, 1, false,
+                   &ws->view[0], out, "");
     sweep1();
   }
   for (const auto& [k, v] : side.timings_ms) out->timings_ms[k] = v;
   out->timings_ms["sweeps"] = t0.ElapsedMs();
-  ClassifyAgainstSecondSweep(v0.win.index, v1.win.index, v1.status, input.camera0, input.camera1, pose,
-                             input.min_depth, static_cast<int>(depths.size()), s.lr_steps, v0.status);
+  ClassifyAgainstSecondSweep(v0.win.index, v1.win.index, v1.status, input.camera0, input.camera1,
+                             pose, input.min_depth, static_cast<int>(depths.size()), s.lr_steps,
+                             v0.status);
   return v0;
 }
 
 // Counts of every status, then the chosen completion of the rejected pixels.
-void CompleteIndex(const PlaneSweepOptions& o, const cv::Mat& status, const cv::Mat& g0, int L, cv::Mat& index,
-                   DepthMap* out) {
-  for (const auto& [name, code] : std::vector<std::pair<std::string, int>>{
-           {"occluded", kSweepOccluded}, {"mismatch", kSweepMismatch}, {"out_of_view", kSweepOutOfView},
-           {"tie", kSweepTie}, {"near_bound", kSweepNearBound}, {"far_bound", kSweepFarBound}})
+void CompleteIndex(const PlaneSweepOptions& o, const cv::Mat& status, const cv::Mat& g0, int L,
+                   cv::Mat& index, DepthMap* out) {
+  for (const auto& [name, code] :
+       std::vector<std::pair<std::string, int>>{{"occluded", kSweepOccluded},
+                                                {"mismatch", kSweepMismatch},
+                                                {"out_of_view", kSweepOutOfView},
+                                                {"tie", kSweepTie},
+                                                {"near_bound", kSweepNearBound},
+                                                {"far_bound", kSweepFarBound}})
     out->counts[name] = cv::countNonZero(status == code);
   const cv::Mat rejected = status != kSweepValid;
   out->counts["rejected"] = cv::countNonZero(rejected);
@@ -220,13 +239,17 @@ cv::Mat IndexToDepth(const cv::Mat& index, double d_min, int L) {
 PlaneSweepDepth::PlaneSweepDepth(PlaneSweepOptions options)
     : options_(options), workspace_(std::make_shared<SweepWorkspace>()) {}
 
-size_t PlaneSweepVolumeBytes(int width, int height, int num_hypotheses, const PlaneSweepOptions& options) {
-  const bool sgm = options.aggregation == SweepAggregation::kSgm8 || options.aggregation == SweepAggregation::kSgm4;
-  const size_t stride = (num_hypotheses + kSweepLaneMultiple - 1) / kSweepLaneMultiple * kSweepLaneMultiple;
+size_t PlaneSweepVolumeBytes(int width, int height, int num_hypotheses,
+                             const PlaneSweepOptions& options) {
+  const bool sgm = options.aggregation == SweepAggregation::kSgm8 ||
+                   options.aggregation == SweepAggregation::kSgm4;
+  const size_t stride =
+      (num_hypotheses + kSweepLaneMultiple - 1) / kSweepLaneMultiple * kSweepLaneMultiple;
   const size_t cells = static_cast<size_t>(width) * height * stride;
   // Per view the 8-bit costs and 16-bit sums; the second sweep's view runs at the same time,
   // a single view's two SGM passes run concurrently into a second 16-bit volume.
-  if (options.left_right_check && options.lr_second_sweep) return 2 * cells * (sizeof(uint8_t) + sizeof(uint16_t));
+  if (options.left_right_check && options.lr_second_sweep)
+    return 2 * cells * (sizeof(uint8_t) + sizeof(uint16_t));
   return cells * (sizeof(uint8_t) + sizeof(uint16_t) * (sgm ? 2 : 1));
 }
 
@@ -242,16 +265,24 @@ DepthMap PlaneSweepDepth::Estimate(const DepthInput& input) {
   struct Restore {
     int n;
     bool active;
-    ~Restore() { if (active) cv::setNumThreads(n); }
+    ~Restore() {
+      if (active) cv::setNumThreads(n);
+    }
   } restore{old_threads, o.threads > 0};
   std::unique_lock<std::mutex> lock(workspace_->mutex, std::try_to_lock);
   std::unique_ptr<SweepWorkspace> own;  // when another call holds the shared workspace
-  SweepWorkspace* ws = lock.owns_lock() ? workspace_.get() : (own = std::make_unique<SweepWorkspace>()).get();
+  SweepWorkspace* ws =
+      lock.owns_lock() ? workspace_.get() : (own = std::make_unique<SweepWorkspace>()).get();
 
   DepthMap out;
   out.hypotheses = PlaneSweepDepths(input.min_depth, L);
   const RelativePose pose = NormalizedPose(input.cam1_from_cam0);
-  SweepSetup setup{o, ToGray8(input.image0), ToGray8(input.image1), {}, std::clamp(o.p1_window, 1, kSgmMaxWindow), 1};
+  SweepSetup setup{o,
+                   ToGray8(input.image0),
+                   ToGray8(input.image1),
+                   {},
+                   std::clamp(o.p1_window, 1, kSgmMaxWindow),
+                   1};
   setup.homographies = Homographies(input.camera0, input.camera1, pose, out.hypotheses);
   const double step_px = StepPixels(setup.homographies, W, H);
   setup.lr_steps = std::max(1.0, o.lr_tolerance / step_px);
@@ -260,15 +291,17 @@ DepthMap PlaneSweepDepth::Estimate(const DepthInput& input) {
   Stopwatch t0;
   cv::Mat index = v0.win.index;
   if (o.median_size > 1) cv::medianBlur(index, index, o.median_size);  // speckles of single pixels
-  out.counts["speckles"] = o.left_right_check ? RemoveSpeckles(index, v0.status, o.speckle, setup.lr_steps) : 0;
+  out.counts["speckles"] =
+      o.left_right_check ? RemoveSpeckles(index, v0.status, o.speckle, setup.lr_steps) : 0;
   out.timings_ms["check"] = t0.ElapsedMs();
   t0.Restart();
   CompleteIndex(o, v0.status, setup.g0, L, index, &out);
   out.timings_ms["fill"] = t0.ElapsedMs();
 
   out.depth = IndexToDepth(index, input.min_depth, L);
-  out.confidence = o.calibrated_confidence ? SweepConfidence(v0.status, v0.win.peak_ratio, out.depth)
-                                           : RawPeakRatio(v0.status, v0.win.peak_ratio);
+  out.confidence = o.calibrated_confidence
+                       ? SweepConfidence(v0.status, v0.win.peak_ratio, out.depth)
+                       : RawPeakRatio(v0.status, v0.win.peak_ratio);
   out.counts["valid_pixels"] = CountValidDepth(out.depth);
   out.counts["volume_mib"] = bytes / (1024.0 * 1024.0);
   out.counts["step_px"] = step_px;
@@ -278,9 +311,12 @@ DepthMap PlaneSweepDepth::Estimate(const DepthInput& input) {
 }
 
 TWOVIEW_REGISTER(DepthEstimators(),
-                 (DepthEstimatorEntry{"plane-sweep", "scale-invariant plane sweep along epipolar lines (docs/depth.md)",
-                                      false, [](const SpecParams& spec) {
-                                        return std::make_unique<PlaneSweepDepth>(PlaneSweepOptions::FromSpec(spec.text));
-                                      }}))
+                 (DepthEstimatorEntry{
+                     "plane-sweep",
+                     "scale-invariant plane sweep along epipolar lines (docs/depth.md)", false,
+                     [](const SpecParams& spec) {
+                       return std::make_unique<PlaneSweepDepth>(
+                           PlaneSweepOptions::FromSpec(spec.text));
+                     }}))
 
 }  // namespace twoview

@@ -1,9 +1,9 @@
 // Scale-invariant plane sweep (the paper's depth step): image 1 is warped into image 0 through
-// the homographies of fronto-parallel planes d_l = L * d_min / l (geometry/structure/plane_sweep_geometry.h),
-// matching costs (learned/depth/sweep_cost.h), semi-global aggregation (sweep_aggregation.h),
-// winner-take-all with a parabola in inverse depth and a left-right check against image 1's
-// winners (sweep_select.h), completion of what the checks reject (sweep_fill.h) and a
-// calibrated confidence (sweep_confidence.h).
+// the homographies of fronto-parallel planes d_l = L * d_min / l
+// (geometry/structure/plane_sweep_geometry.h), matching costs (learned/depth/sweep_cost.h),
+// semi-global aggregation (sweep_aggregation.h), winner-take-all with a parabola in inverse depth
+// and a left-right check against image 1's winners (sweep_select.h), completion of what the checks
+// reject (sweep_fill.h) and a calibrated confidence (sweep_confidence.h).
 #pragma once
 
 #include <memory>
@@ -18,12 +18,12 @@ namespace twoview {
 enum class SweepFill { kNone, kNearest, kPaths };
 
 struct PlaneSweepOptions {
-  SweepCost cost = SweepCost::kCensus;        // cost=census|zncc|mix
-  int census_tau = 0;                         // tau=: census similarity band, gray levels
-  int window_radius = 3;                      // window=R: ZNCC window (2R+1)^2
-  double zncc_eps = 16;                       // eps=: ZNCC regularizer, gray levels^2
+  SweepCost cost = SweepCost::kCensus;  // cost=census|zncc|mix
+  int census_tau = 0;                   // tau=: census similarity band, gray levels
+  int window_radius = 3;                // window=R: ZNCC window (2R+1)^2
+  double zncc_eps = 16;                 // eps=: ZNCC regularizer, gray levels^2
   SweepAggregation aggregation = SweepAggregation::kSgm8;  // agg=sgm8|sgm4|box|none
-  int box_radius = 4;                         // box=R (agg=box)
+  int box_radius = 4;                                      // box=R (agg=box)
   // SGM penalties in cost units (costs span 0..255): p1= for changes of 1..p1_window=
   // hypotheses between neighbours along a path, p2= for larger jumps; p2_tau= adapts P2 to
   // image 0's edges (P2' = P1 + (P2 - P1) tau / (tau + |dI|), 0 = constant).
@@ -34,10 +34,11 @@ struct PlaneSweepOptions {
   // equiangular "V" fit (2: two lines of opposite slope, for L1-like costs such as census).
   int subpixel = 1;
   // lr=0|1|2: check every winner against image 1's winner at its match, read from the same
-  // volume (1) or from a second sweep with image 1 as the reference (2); pixels that disagree by more than lr_tol= pixels of motion are occluded (image 1
-  // sees a nearer surface there) or mismatched. Also rejected: winners on a bound of the
-  // swept range, ties (peak ratio <= 0.005), points outside image 1, and speckles (regions
-  // of at most speckle= pixels that differ from their surroundings; 0 = off).
+  // volume (1) or from a second sweep with image 1 as the reference (2); pixels that disagree by
+  // more than lr_tol= pixels of motion are occluded (image 1 sees a nearer surface there) or
+  // mismatched. Also rejected: winners on a bound of the swept range, ties (peak ratio <= 0.005),
+  // points outside image 1, and speckles (regions of at most speckle= pixels that differ from their
+  // surroundings; 0 = off).
   bool left_right_check = true;
   bool lr_second_sweep = true;
   double lr_tolerance = 1.0;
@@ -49,16 +50,16 @@ struct PlaneSweepOptions {
   SweepFill fill = SweepFill::kPaths;
   int wmf_radius = 7;
   double wmf_sigma = 8;
-  int median_size = 3;                        // median=0|3|5: median filter of the winners
+  int median_size = 3;  // median=0|3|5: median filter of the winners
   // conf=calibrated|peak: the confidence written is the calibrated probability that the
   // pixel's match in image 1 is within 1 px of the true one (sweep_confidence.h), or the raw
   // peak ratio 1 - S_best / S_second of accepted pixels (0 elsewhere), for calibrating.
   bool calibrated_confidence = true;
-  double memory_budget_mb = 1024;             // budget_mb=: the volumes must fit
-  int threads = 0;                            // threads=: 0 = OpenCV's thread count
+  double memory_budget_mb = 1024;  // budget_mb=: the volumes must fit
+  int threads = 0;                 // threads=: 0 = OpenCV's thread count
 
-  // Keys as listed above (cost, tau, window, eps, agg, box, p1, p2, p1_window, p2_tau, conf, subpixel, lr,
-  // lr_tol, speckle, fill, wmf, wmf_sigma, median, budget_mb, threads). Throws
+  // Keys as listed above (cost, tau, window, eps, agg, box, p1, p2, p1_window, p2_tau, conf,
+  // subpixel, lr, lr_tol, speckle, fill, wmf, wmf_sigma, median, budget_mb, threads). Throws
   // std::invalid_argument naming the spec.
   static PlaneSweepOptions FromSpec(const std::string& spec);
   std::string ToString() const;
@@ -82,6 +83,7 @@ class PlaneSweepDepth : public DepthEstimator {
 
 // Bytes of the volumes the sweep holds at its peak for an image size: the 8-bit costs and two
 // 16-bit aggregation passes (for the budget check and the benchmarks).
-size_t PlaneSweepVolumeBytes(int width, int height, int num_hypotheses, const PlaneSweepOptions& options);
+size_t PlaneSweepVolumeBytes(int width, int height, int num_hypotheses,
+                             const PlaneSweepOptions& options);
 
 }  // namespace twoview

@@ -25,18 +25,28 @@ Enum Choose(const SpecParams& p, const std::string& key, Enum fallback,
 
 PlaneSweepOptions PlaneSweepOptions::FromSpec(const std::string& spec) {
   const SpecParams p = ParseSpecParams(spec, "--method");
-  if (p.name != "plane-sweep") throw std::invalid_argument("--method '" + spec + "': not a plane sweep");
-  p.CheckKeys({"cost", "window", "eps", "agg", "box", "p1", "p2", "p1_window", "p2_tau", "subpixel", "lr", "lr_tol",
-               "speckle", "fill", "wmf", "tau", "conf", "wmf_sigma", "median", "budget_mb", "threads"});
+  if (p.name != "plane-sweep")
+    throw std::invalid_argument("--method '" + spec + "': not a plane sweep");
+  p.CheckKeys({"cost",      "window", "eps",      "agg",       "box",    "p1",        "p2",
+               "p1_window", "p2_tau", "subpixel", "lr",        "lr_tol", "speckle",   "fill",
+               "wmf",       "tau",    "conf",     "wmf_sigma", "median", "budget_mb", "threads"});
   PlaneSweepOptions o;
-  o.cost = Choose(p, "cost", o.cost, {{"census", SweepCost::kCensus}, {"zncc", SweepCost::kZncc}, {"mix", SweepCost::kMix}});
+  o.cost = Choose(
+      p, "cost", o.cost,
+      {{"census", SweepCost::kCensus}, {"zncc", SweepCost::kZncc}, {"mix", SweepCost::kMix}});
   o.aggregation = Choose(p, "agg", o.aggregation,
-                         {{"sgm8", SweepAggregation::kSgm8}, {"sgm4", SweepAggregation::kSgm4},
-                          {"box", SweepAggregation::kBox}, {"none", SweepAggregation::kNone}});
+                         {{"sgm8", SweepAggregation::kSgm8},
+                          {"sgm4", SweepAggregation::kSgm4},
+                          {"box", SweepAggregation::kBox},
+                          {"none", SweepAggregation::kNone}});
   o.fill = Choose(p, "fill", o.fill,
-                  {{"paths", SweepFill::kPaths}, {"1", SweepFill::kPaths}, {"nearest", SweepFill::kNearest},
-                   {"none", SweepFill::kNone}, {"0", SweepFill::kNone}});
-  o.calibrated_confidence = Choose(p, "conf", o.calibrated_confidence, {{"calibrated", true}, {"peak", false}});
+                  {{"paths", SweepFill::kPaths},
+                   {"1", SweepFill::kPaths},
+                   {"nearest", SweepFill::kNearest},
+                   {"none", SweepFill::kNone},
+                   {"0", SweepFill::kNone}});
+  o.calibrated_confidence =
+      Choose(p, "conf", o.calibrated_confidence, {{"calibrated", true}, {"peak", false}});
   o.census_tau = p.GetInt("tau", o.census_tau);
   o.window_radius = p.GetInt("window", o.window_radius);
   o.zncc_eps = p.GetDouble("eps", o.zncc_eps);
@@ -57,13 +67,19 @@ PlaneSweepOptions PlaneSweepOptions::FromSpec(const std::string& spec) {
   o.median_size = p.GetInt("median", o.median_size);
   o.memory_budget_mb = p.GetDouble("budget_mb", o.memory_budget_mb);
   o.threads = p.GetInt("threads", o.threads);
-  if (o.census_tau < 0 || o.census_tau > 64 || o.window_radius < 1 || o.window_radius > 15 || o.box_radius < 0 || o.p1 < 0 || o.p2 < o.p1 || o.p2 > 2000 ||
-      o.p1_window < 1 || o.p1_window > 8 || o.p2_tau < 0 || !(o.lr_tolerance > 0) || o.speckle < 0 || o.wmf_radius < 0 ||
-      o.wmf_radius > 30 || !(o.wmf_sigma > 0) || !(o.memory_budget_mb > 0) || o.threads < 0 || !(o.zncc_eps > 0) ||
-      (o.median_size != 0 && o.median_size != 1 && o.median_size != 3 && o.median_size != 5) || o.subpixel < 0 || o.subpixel > 2)
-    throw std::invalid_argument("'" + spec + "': parameter out of range (tau 0..64, window 1..15, box >= 0, "
-                                "0 <= p1 <= p2 <= 2000, p1_window 1..8, p2_tau >= 0, lr_tol > 0, speckle >= 0, "
-                                "wmf 0..30, wmf_sigma > 0, budget_mb > 0, threads >= 0, eps > 0, median 0|3|5, subpixel 0|1|2)");
+  if (o.census_tau < 0 || o.census_tau > 64 || o.window_radius < 1 || o.window_radius > 15 ||
+      o.box_radius < 0 || o.p1 < 0 || o.p2 < o.p1 || o.p2 > 2000 || o.p1_window < 1 ||
+      o.p1_window > 8 || o.p2_tau < 0 || !(o.lr_tolerance > 0) || o.speckle < 0 ||
+      o.wmf_radius < 0 || o.wmf_radius > 30 || !(o.wmf_sigma > 0) || !(o.memory_budget_mb > 0) ||
+      o.threads < 0 || !(o.zncc_eps > 0) ||
+      (o.median_size != 0 && o.median_size != 1 && o.median_size != 3 && o.median_size != 5) ||
+      o.subpixel < 0 || o.subpixel > 2)
+    throw std::invalid_argument(
+        "'" + spec +
+        "': parameter out of range (tau 0..64, window 1..15, box >= 0, "
+        "0 <= p1 <= p2 <= 2000, p1_window 1..8, p2_tau >= 0, lr_tol > 0, speckle >= 0, "
+        "wmf 0..30, wmf_sigma > 0, budget_mb > 0, threads >= 0, eps > 0, median 0|3|5, subpixel "
+        "0|1|2)");
   return o;
 }
 
@@ -72,12 +88,16 @@ std::string PlaneSweepOptions::ToString() const {
   static const char* kAgg[] = {"sgm8", "sgm4", "box", "none"};
   static const char* kFill[] = {"none", "nearest", "paths"};
   std::ostringstream s;
-  s << "cost=" << kCost[static_cast<int>(cost)] << ",tau=" << census_tau << ",window=" << window_radius << ",eps=" << zncc_eps
-    << ",agg=" << kAgg[static_cast<int>(aggregation)] << ",box=" << box_radius << ",p1=" << p1 << ",p2=" << p2
-    << ",p1_window=" << p1_window << ",p2_tau=" << p2_tau << ",subpixel=" << subpixel << ",lr=" << (left_right_check ? (lr_second_sweep ? 2 : 1) : 0)
-    << ",lr_tol=" << lr_tolerance << ",speckle=" << speckle << ",fill=" << kFill[static_cast<int>(fill)]
-    << ",wmf=" << wmf_radius << ",wmf_sigma=" << wmf_sigma << ",median=" << median_size
-    << ",conf=" << (calibrated_confidence ? "calibrated" : "peak") << ",budget_mb=" << memory_budget_mb;
+  s << "cost=" << kCost[static_cast<int>(cost)] << ",tau=" << census_tau
+    << ",window=" << window_radius << ",eps=" << zncc_eps
+    << ",agg=" << kAgg[static_cast<int>(aggregation)] << ",box=" << box_radius << ",p1=" << p1
+    << ",p2=" << p2 << ",p1_window=" << p1_window << ",p2_tau=" << p2_tau
+    << ",subpixel=" << subpixel << ",lr=" << (left_right_check ? (lr_second_sweep ? 2 : 1) : 0)
+    << ",lr_tol=" << lr_tolerance << ",speckle=" << speckle
+    << ",fill=" << kFill[static_cast<int>(fill)] << ",wmf=" << wmf_radius
+    << ",wmf_sigma=" << wmf_sigma << ",median=" << median_size
+    << ",conf=" << (calibrated_confidence ? "calibrated" : "peak")
+    << ",budget_mb=" << memory_budget_mb;
   return s.str();
 }
 

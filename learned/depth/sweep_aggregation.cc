@@ -35,12 +35,13 @@ void RowP2(const cv::Mat& gray, int y, int dx, int dy, const SgmOptions& o, uint
 
 // One pass (forward: rows top to bottom, x left to right; backward: the reverse) of the four
 // paths that arrive from the already visited side, summed into `sum`.
-void SgmPass(const CostVolume& c, const cv::Mat& gray0, const SgmOptions& o, bool reverse, bool diagonals,
-             bool accumulate, uint16_t* sum) {
+void SgmPass(const CostVolume& c, const cv::Mat& gray0, const SgmOptions& o, bool reverse,
+             bool diagonals, bool accumulate, uint16_t* sum) {
   const int W = c.width, H = c.height, Lp = c.stride, slot = Lp + 2 * kSgmMaxWindow;
   const size_t row_slots = 3 * static_cast<size_t>(W + 2);
   std::vector<uint16_t> prev(row_slots * slot, 0), cur(row_slots * slot, 0), h(2 * slot, 0);
-  std::vector<uint16_t> prev_min(row_slots, 0), cur_min(row_slots, 0), p2(4 * static_cast<size_t>(W));
+  std::vector<uint16_t> prev_min(row_slots, 0), cur_min(row_slots, 0),
+      p2(4 * static_cast<size_t>(W));
   auto set_sentinels = [&](std::vector<uint16_t>& buf) {
     for (size_t s = 0; s < buf.size() / slot; ++s) {
       uint16_t* b = buf.data() + s * slot;
@@ -69,7 +70,8 @@ void SgmPass(const CostVolume& c, const cv::Mat& gray0, const SgmOptions& o, boo
     RowP2(gray0, y, -s, s, o, p2.data() + 3 * W);
     a.cost = c.data + static_cast<size_t>(y) * W * Lp;
     a.sum = sum + static_cast<size_t>(y) * W * Lp;
-    a.prev = prev.data(), a.cur = cur.data(), a.prev_min = prev_min.data(), a.cur_min = cur_min.data();
+    a.prev = prev.data(), a.cur = cur.data(), a.prev_min = prev_min.data(),
+    a.cur_min = cur_min.data();
     SgmRow(a);
     std::swap(prev, cur);
     std::swap(prev_min, cur_min);
@@ -83,18 +85,21 @@ void BoxAggregate(const CostVolume& c, int r, uint16_t* out) {
     for (int l = range.start; l < range.end; ++l) {
       for (int y = 0; y < H; ++y)
         for (int x = 0; x < W; ++x) slice.at<float>(y, x) = c.Pixel(x, y)[l];
-      cv::boxFilter(slice, mean, CV_32F, cv::Size(2 * r + 1, 2 * r + 1), cv::Point(-1, -1), true, cv::BORDER_REFLECT_101);
+      cv::boxFilter(slice, mean, CV_32F, cv::Size(2 * r + 1, 2 * r + 1), cv::Point(-1, -1), true,
+                    cv::BORDER_REFLECT_101);
       for (int y = 0; y < H; ++y)
         for (int x = 0; x < W; ++x)
-          out[(static_cast<size_t>(y) * W + x) * Lp + l] = static_cast<uint16_t>(mean.at<float>(y, x) + 0.5f);
+          out[(static_cast<size_t>(y) * W + x) * Lp + l] =
+              static_cast<uint16_t>(mean.at<float>(y, x) + 0.5f);
     }
   });
 }
 
 }  // namespace
 
-AggregatedVolume AggregateCosts(const CostVolume& c, const cv::Mat& gray0, const SgmOptions& o, int threads,
-                                ReusableBuffer* storage, ReusableBuffer* backward_storage) {
+AggregatedVolume AggregateCosts(const CostVolume& c, const cv::Mat& gray0, const SgmOptions& o,
+                                int threads, ReusableBuffer* storage,
+                                ReusableBuffer* backward_storage) {
   CV_Assert(gray0.type() == CV_8UC1 && gray0.cols == c.width && gray0.rows == c.height);
   AggregatedVolume v;
   v.width = c.width, v.height = c.height, v.num = c.num, v.stride = c.stride;
@@ -106,8 +111,10 @@ AggregatedVolume AggregateCosts(const CostVolume& c, const cv::Mat& gray0, const
     return v;
   }
   if (o.aggregation == SweepAggregation::kBox) {
-    if (o.box_radius > 0) BoxAggregate(c, o.box_radius, out);
-    else std::copy(c.data, c.data + n, out);
+    if (o.box_radius > 0)
+      BoxAggregate(c, o.box_radius, out);
+    else
+      std::copy(c.data, c.data + n, out);
     for (int y = 0; y < c.height; ++y)  // padded hypotheses never win
       for (int x = 0; x < c.width; ++x)
         std::fill(out + (static_cast<size_t>(y) * c.width + x) * c.stride + c.num,

@@ -31,13 +31,16 @@ struct SgmOptions {
 struct AggregatedVolume {
   int width = 0, height = 0, num = 0, stride = 0;
   uint16_t* data = nullptr;  // owned by the caller's storage
-  const uint16_t* Pixel(int x, int y) const { return data + (static_cast<size_t>(y) * width + x) * stride; }
+  const uint16_t* Pixel(int x, int y) const {
+    return data + (static_cast<size_t>(y) * width + x) * stride;
+  }
 };
 
 // gray0: image 0, 8-bit (for the adaptive P2). The result is written into `storage`.
 // `threads` > 1 runs the two passes concurrently (a second 16-bit volume in `backward`);
 // otherwise the backward pass accumulates in place.
-AggregatedVolume AggregateCosts(const CostVolume& costs, const cv::Mat& gray0, const SgmOptions& options, int threads,
-                                ReusableBuffer* storage, ReusableBuffer* backward);
+AggregatedVolume AggregateCosts(const CostVolume& costs, const cv::Mat& gray0,
+                                const SgmOptions& options, int threads, ReusableBuffer* storage,
+                                ReusableBuffer* backward);
 
 }  // namespace twoview

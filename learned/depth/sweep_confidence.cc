@@ -13,8 +13,10 @@ namespace {
 // scripts/calibrate_confidence.py on 12 rendered pairs (box rooms with texture contrast
 // 0.15..1 and 1..4 gray levels of noise; 2.0 M accepted pixels): the fraction of hits in
 // each peak-ratio bin, at the bin's centre. Linear in between, constant outside.
-constexpr double kPeakRatio[] = {0.005, 0.015, 0.035, 0.075, 0.15, 0.25, 0.35, 0.45, 0.55, 0.7, 0.9};
-constexpr double kHit[] = {0.855, 0.909, 0.914, 0.918, 0.933, 0.954, 0.973, 0.985, 0.993, 0.998, 0.999};
+constexpr double kPeakRatio[] = {0.005, 0.015, 0.035, 0.075, 0.15, 0.25,
+                                 0.35,  0.45,  0.55,  0.7,   0.9};
+constexpr double kHit[] = {0.855, 0.909, 0.914, 0.918, 0.933, 0.954,
+                           0.973, 0.985, 0.993, 0.998, 0.999};
 // Pixels the fill completed (0.26 M of the same pixels).
 constexpr double kFilledHit = 0.537;
 
@@ -38,8 +40,10 @@ cv::Mat SweepConfidence(const cv::Mat& status, const cv::Mat& peak_ratio, const 
     const float* d = depth.ptr<float>(y);
     float* c = conf.ptr<float>(y);
     for (int x = 0; x < status.cols; ++x) {
-      if (!std::isfinite(d[x])) c[x] = 0.f;
-      else c[x] = static_cast<float>(s[x] == kSweepValid ? Calibrated(r[x]) : kFilledHit);
+      if (!std::isfinite(d[x]))
+        c[x] = 0.f;
+      else
+        c[x] = static_cast<float>(s[x] == kSweepValid ? Calibrated(r[x]) : kFilledHit);
     }
   }
   return conf;

@@ -19,7 +19,8 @@ constexpr int kBandRows = 48;  // the census needs 3 more rows on each side: 12 
 
 cv::Mat Box(const cv::Mat& src, int r) {
   cv::Mat dst;
-  cv::boxFilter(src, dst, CV_32F, cv::Size(2 * r + 1, 2 * r + 1), cv::Point(-1, -1), true, cv::BORDER_REFLECT_101);
+  cv::boxFilter(src, dst, CV_32F, cv::Size(2 * r + 1, 2 * r + 1), cv::Point(-1, -1), true,
+                cv::BORDER_REFLECT_101);
   return dst;
 }
 
@@ -40,11 +41,12 @@ ZnccTerms MakeZnccTerms(const cv::Mat& padded0, int r, double eps) {
 }
 
 // 127.5 (1 - rho) for one row (regularized correlation, see SweepCostOptions).
-void ZnccRow(const float* ma, const float* isa, const float* mb, const float* m11, const float* m01, float eps,
-             int width, uint8_t* out) {
+void ZnccRow(const float* ma, const float* isa, const float* mb, const float* m11, const float* m01,
+             float eps, int width, uint8_t* out) {
   for (int x = 0; x < width; ++x) {
     const float varb = std::max(m11[x] - mb[x] * mb[x], 0.0f);
-    const float rho = std::clamp((m01[x] - ma[x] * mb[x]) * isa[x] / std::sqrt(varb + eps), -1.0f, 1.0f);
+    const float rho =
+        std::clamp((m01[x] - ma[x] * mb[x]) * isa[x] / std::sqrt(varb + eps), -1.0f, 1.0f);
     out[x] = static_cast<uint8_t>(127.5f * (1.0f - rho) + 0.5f);
   }
 }
@@ -63,7 +65,8 @@ struct BandContext {
 void BandSlices(const BandContext& ctx, int y0, int y1, std::vector<uint8_t>* slices) {
   const int W = ctx.gray1.cols, H = ctx.gray1.rows, L = static_cast<int>(ctx.homographies.size());
   const int rows = y1 - y0, m = ctx.margin, r = ctx.options.zncc_radius;
-  const bool census = ctx.options.cost != SweepCost::kZncc, zncc = ctx.options.cost != SweepCost::kCensus;
+  const bool census = ctx.options.cost != SweepCost::kZncc,
+             zncc = ctx.options.cost != SweepCost::kCensus;
   slices->resize(static_cast<size_t>(L) * rows * W);
   // Columns past W + kCensusRx are read by the census kernel's last vector only (its
   // results there are dropped): they are not warped.
@@ -75,8 +78,9 @@ void BandSlices(const BandContext& ctx, int y0, int y1, std::vector<uint8_t>* sl
     float Hf[9];
     for (int k = 0; k < 9; ++k) Hf[k] = static_cast<float>(ctx.homographies[l](k / 3, k % 3));
     for (int i = 0; i < warped.rows; ++i)
-      WarpRowBilinear(ctx.padded1.ptr<uint8_t>(), static_cast<ptrdiff_t>(ctx.padded1.step), W, H, Hf,
-                      static_cast<float>(-kPadLeft), static_cast<float>(y0 - m + i), warp_cols, warped.ptr<uint8_t>(i));
+      WarpRowBilinear(ctx.padded1.ptr<uint8_t>(), static_cast<ptrdiff_t>(ctx.padded1.step), W, H,
+                      Hf, static_cast<float>(-kPadLeft), static_cast<float>(y0 - m + i), warp_cols,
+                      warped.ptr<uint8_t>(i));
     if (zncc) {
       warped.convertTo(wf, CV_32F);
       mu_b = Box(wf, r);
@@ -87,11 +91,13 @@ void BandSlices(const BandContext& ctx, int y0, int y1, std::vector<uint8_t>* sl
       uint8_t* out = slices->data() + (static_cast<size_t>(l) * rows + (y - y0)) * W;
       const int i = y - y0 + m;  // row in the band buffers
       if (census)
-        CensusHammingRow(ctx.padded0.ptr<uint8_t>(y + m) + kPadLeft, warped.ptr<uint8_t>(i) + kPadLeft,
-                         static_cast<ptrdiff_t>(warped.step), W, ctx.options.census_tau, out);
+        CensusHammingRow(ctx.padded0.ptr<uint8_t>(y + m) + kPadLeft,
+                         warped.ptr<uint8_t>(i) + kPadLeft, static_cast<ptrdiff_t>(warped.step), W,
+                         ctx.options.census_tau, out);
       if (zncc) {
-        ZnccRow(ctx.zncc->mu.ptr<float>(y + m) + kPadLeft, ctx.zncc->inv_sigma.ptr<float>(y + m) + kPadLeft,
-                mu_b.ptr<float>(i) + kPadLeft, m11.ptr<float>(i) + kPadLeft, m01.ptr<float>(i) + kPadLeft,
+        ZnccRow(ctx.zncc->mu.ptr<float>(y + m) + kPadLeft,
+                ctx.zncc->inv_sigma.ptr<float>(y + m) + kPadLeft, mu_b.ptr<float>(i) + kPadLeft,
+                m11.ptr<float>(i) + kPadLeft, m01.ptr<float>(i) + kPadLeft,
                 static_cast<float>(ctx.options.zncc_eps), W, zc.data());
         if (census)
           for (int x = 0; x < W; ++x) out[x] = static_cast<uint8_t>((out[x] + zc[x] + 1) / 2);
@@ -118,8 +124,10 @@ void VisibleColumns(const Eigen::Matrix3d& H, int y, int W, int W1, int H1, int*
       return;
     }
     const double root = (eps - b) / a;
-    if (a > 0) lo = std::max(lo, root);
-    else hi = std::min(hi, root);
+    if (a > 0)
+      lo = std::max(lo, root);
+    else
+      hi = std::min(hi, root);
   };
   const double u0 = H(0, 1) * y + H(0, 2), v0 = H(1, 1) * y + H(1, 2), w0 = H(2, 1) * y + H(2, 2);
   constrain(H(2, 0), w0, true);
@@ -136,10 +144,11 @@ void VisibleColumns(const Eigen::Matrix3d& H, int y, int W, int W1, int H1, int*
 }
 
 CostVolume ComputeCostVolume(const cv::Mat& gray0, const cv::Mat& gray1,
-                             const std::vector<Eigen::Matrix3d>& homographies, const SweepCostOptions& o,
-                             ReusableBuffer* storage, bool parallel) {
+                             const std::vector<Eigen::Matrix3d>& homographies,
+                             const SweepCostOptions& o, ReusableBuffer* storage, bool parallel) {
   CV_Assert(gray0.type() == CV_8UC1 && gray1.type() == CV_8UC1 && gray0.size() == gray1.size());
-  if (o.zncc_radius < 1 || o.zncc_radius > 15) throw std::invalid_argument("plane sweep: ZNCC window radius must be 1..15");
+  if (o.zncc_radius < 1 || o.zncc_radius > 15)
+    throw std::invalid_argument("plane sweep: ZNCC window radius must be 1..15");
   const int W = gray0.cols, H = gray0.rows, L = static_cast<int>(homographies.size());
   CostVolume v;
   v.width = W, v.height = H, v.num = L;
@@ -152,7 +161,9 @@ CostVolume ComputeCostVolume(const cv::Mat& gray0, const cv::Mat& gray1,
   cv::copyMakeBorder(gray1, padded1, 0, 1, 0, 4, cv::BORDER_REPLICATE);
   ZnccTerms zncc;
   if (o.cost != SweepCost::kCensus) zncc = MakeZnccTerms(padded0, o.zncc_radius, o.zncc_eps);
-  const BandContext ctx{padded0, o.cost != SweepCost::kCensus ? &zncc : nullptr, gray1, padded1, homographies, o, margin};
+  const BandContext ctx{
+      padded0, o.cost != SweepCost::kCensus ? &zncc : nullptr, gray1, padded1, homographies, o,
+      margin};
   const int num_bands = (H + kBandRows - 1) / kBandRows;
   auto bands = [&](const cv::Range& range) {
     std::vector<uint8_t> slices;
@@ -164,17 +175,20 @@ CostVolume ComputeCostVolume(const cv::Mat& gray0, const cv::Mat& gray1,
       std::vector<const uint8_t*> src(L);
       for (int y = y0; y < y1; ++y) {
         uint8_t* row = v.data + static_cast<size_t>(y) * W * v.stride;
-        for (int l = 0; l < L; ++l) src[l] = slices.data() + l * slice + static_cast<size_t>(y - y0) * W;
+        for (int l = 0; l < L; ++l)
+          src[l] = slices.data() + l * slice + static_cast<size_t>(y - y0) * W;
         InterleaveHypotheses(src.data(), W, L, v.stride, row);
         if (L < v.stride)
           for (int x = 0; x < W; ++x)
-            std::fill(row + static_cast<size_t>(x) * v.stride + L, row + static_cast<size_t>(x + 1) * v.stride,
-                      kPaddingCost);
+            std::fill(row + static_cast<size_t>(x) * v.stride + L,
+                      row + static_cast<size_t>(x + 1) * v.stride, kPaddingCost);
       }
     }
   };
-  if (parallel) cv::parallel_for_(cv::Range(0, num_bands), bands);
-  else bands(cv::Range(0, num_bands));
+  if (parallel)
+    cv::parallel_for_(cv::Range(0, num_bands), bands);
+  else
+    bands(cv::Range(0, num_bands));
   return v;
 }
 

@@ -38,10 +38,12 @@ constexpr uint8_t kPaddingCost = 255;  // padded hypotheses (never chosen)
 
 struct CostVolume {
   int width = 0, height = 0;
-  int num = 0;     // L, hypotheses
-  int stride = 0;  // L rounded up to kSweepLaneMultiple
+  int num = 0;              // L, hypotheses
+  int stride = 0;           // L rounded up to kSweepLaneMultiple
   uint8_t* data = nullptr;  // Cells() values, owned by the caller's storage
-  const uint8_t* Pixel(int x, int y) const { return data + (static_cast<size_t>(y) * width + x) * stride; }
+  const uint8_t* Pixel(int x, int y) const {
+    return data + (static_cast<size_t>(y) * width + x) * stride;
+  }
   size_t Cells() const { return static_cast<size_t>(width) * height * stride; }
 };
 
@@ -53,7 +55,8 @@ void VisibleColumns(const Eigen::Matrix3d& H, int y, int width, int W1, int H1, 
 // written into `storage`. Images are 8-bit gray of the same size. Row bands run in parallel
 // (cv::parallel_for_) when `parallel`, else on the calling thread.
 CostVolume ComputeCostVolume(const cv::Mat& gray0, const cv::Mat& gray1,
-                             const std::vector<Eigen::Matrix3d>& homographies, const SweepCostOptions& options,
-                             ReusableBuffer* storage, bool parallel = true);
+                             const std::vector<Eigen::Matrix3d>& homographies,
+                             const SweepCostOptions& options, ReusableBuffer* storage,
+                             bool parallel = true);
 
 }  // namespace twoview

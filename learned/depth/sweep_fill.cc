@@ -20,7 +20,8 @@ int RemoveSpeckles(const cv::Mat& index, cv::Mat& status, int max_size, double m
     const uint8_t* s = status.ptr<uint8_t>(y);
     int16_t* f = fixed.ptr<int16_t>(y);
     for (int x = 0; x < index.cols; ++x)
-      f[x] = s[x] == kSweepValid ? static_cast<int16_t>(std::lround(i[x] * kScale)) : static_cast<int16_t>(kInvalid);
+      f[x] = s[x] == kSweepValid ? static_cast<int16_t>(std::lround(i[x] * kScale))
+                                 : static_cast<int16_t>(kInvalid);
   }
   cv::filterSpeckles(fixed, kInvalid, max_size, max_diff * kScale);
   int marked = 0;
@@ -39,7 +40,8 @@ int RemoveSpeckles(const cv::Mat& index, cv::Mat& status, int max_size, double m
 int FillAlongPaths(cv::Mat& index, const cv::Mat& status) {
   const int W = index.cols, H = index.rows;
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  static const int kDirs[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {-1, -1}, {1, -1}, {-1, 1}};
+  static const int kDirs[8][2] = {{1, 0}, {-1, 0},  {0, 1},  {0, -1},
+                                  {1, 1}, {-1, -1}, {1, -1}, {-1, 1}};
   // last[k](x, y): the accepted index first met walking from (x, y) against direction k.
   std::vector<cv::Mat> last(8);
   for (int k = 0; k < 8; ++k) {
@@ -60,8 +62,10 @@ int FillAlongPaths(cv::Mat& index, const cv::Mat& status) {
           continue;
         }
         const int px = x - dx;
-        if (px < 0 || px >= W || (dy != 0 && !prev_row)) out[x] = nan;
-        else out[x] = dy == 0 ? out[px] : prev_row[px];
+        if (px < 0 || px >= W || (dy != 0 && !prev_row))
+          out[x] = nan;
+        else
+          out[x] = dy == 0 ? out[px] : prev_row[px];
       }
     }
   }
@@ -82,16 +86,18 @@ int FillAlongPaths(cv::Mat& index, const cv::Mat& status) {
         continue;
       }
       std::sort(c, c + n);
-      if (st[x] == kSweepOccluded || st[x] == kSweepOutOfView) idx[x] = c[n >= 2 ? 1 : 0];  // background
-      else idx[x] = n % 2 ? c[n / 2] : 0.5f * (c[n / 2 - 1] + c[n / 2]);
+      if (st[x] == kSweepOccluded || st[x] == kSweepOutOfView)
+        idx[x] = c[n >= 2 ? 1 : 0];  // background
+      else
+        idx[x] = n % 2 ? c[n / 2] : 0.5f * (c[n / 2 - 1] + c[n / 2]);
       ++filled;
     }
   }
   return filled;
 }
 
-void WeightedMedianFill(cv::Mat& index, const cv::Mat& filled, const cv::Mat& gray0, int L, int radius,
-                        double sigma_color, double filled_weight) {
+void WeightedMedianFill(cv::Mat& index, const cv::Mat& filled, const cv::Mat& gray0, int L,
+                        int radius, double sigma_color, double filled_weight) {
   if (radius <= 0) return;
   // Every other pixel of the window (the median needs a sample of it, not all of it) and a
   // histogram at half a hypothesis: a quarter of the work of the full window, same result

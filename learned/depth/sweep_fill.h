@@ -24,7 +24,7 @@ int FillAlongPaths(cv::Mat& index, const cv::Mat& status);
 // Weighted median over a (2 radius + 1)^2 window of the pixels where `filled` is set:
 // weight exp(-|I(p) - I(q)| / sigma_color) (image 0, gray CV_8U), accepted neighbours count
 // fully, filled ones `filled_weight`. Index resolution of the median: 1/4 hypothesis.
-void WeightedMedianFill(cv::Mat& index, const cv::Mat& filled, const cv::Mat& gray0, int num_hypotheses,
-                        int radius, double sigma_color, double filled_weight);
+void WeightedMedianFill(cv::Mat& index, const cv::Mat& filled, const cv::Mat& gray0,
+                        int num_hypotheses, int radius, double sigma_color, double filled_weight);
 
 }  // namespace twoview

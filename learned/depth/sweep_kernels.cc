@@ -14,7 +14,8 @@ namespace twoview {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-void CensusHammingRowImpl(const uint8_t* a, const uint8_t* b, ptrdiff_t stride, int width, int tau, uint8_t* out) {
+void CensusHammingRowImpl(const uint8_t* a, const uint8_t* b, ptrdiff_t stride, int width, int tau,
+                          uint8_t* out) {
   const hn::ScalableTag<uint8_t> d;
   const int N = static_cast<int>(hn::Lanes(d));
   const auto vt = hn::Set(d, static_cast<uint8_t>(tau));
@@ -29,7 +30,8 @@ void CensusHammingRowImpl(const uint8_t* a, const uint8_t* b, ptrdiff_t stride, 
         const auto b0 = hn::LoadU(d, b + x + o), b1 = hn::LoadU(d, b + x - o);
         // 0xFF where the order differs: subtracting it counts one.
         if (tau == 0) {  // plain census: brighter or not
-          acc = hn::Sub(acc, hn::Xor(hn::VecFromMask(d, hn::Gt(a0, a1)), hn::VecFromMask(d, hn::Gt(b0, b1))));
+          acc = hn::Sub(
+              acc, hn::Xor(hn::VecFromMask(d, hn::Gt(a0, a1)), hn::VecFromMask(d, hn::Gt(b0, b1))));
           continue;
         }
         // Ternary order of each pair: brighter by more than tau, darker by more, or similar.
@@ -71,11 +73,13 @@ void InterleaveHypothesesImpl(const uint8_t* const* src, int width, int L, int L
       // b[(j * 2 + h) * 2 + s]: hypotheses 4j..4j+3 of pixels 8h + 4s .. +3, as 32-bit units.
       for (int j = 0; j < 4; ++j)
         for (int h = 0; h < 2; ++h) {
-          const auto lo = hn::BitCast(d16, a[2 * (2 * j) + h]), hi = hn::BitCast(d16, a[2 * (2 * j + 1) + h]);
+          const auto lo = hn::BitCast(d16, a[2 * (2 * j) + h]),
+                     hi = hn::BitCast(d16, a[2 * (2 * j + 1) + h]);
           b[(j * 2 + h) * 2] = hn::BitCast(d8, hn::InterleaveLower(d16, lo, hi));
           b[(j * 2 + h) * 2 + 1] = hn::BitCast(d8, hn::InterleaveUpper(d16, lo, hi));
         }
-      // c[(i * 4 + q) * 2 + t]: hypotheses 8i..8i+7 of pixels 4q + 2t, +1 (q = 2h + s), as 64-bit units.
+      // c[(i * 4 + q) * 2 + t]: hypotheses 8i..8i+7 of pixels 4q + 2t, +1 (q = 2h + s), as 64-bit
+      // units.
       for (int i = 0; i < 2; ++i)
         for (int q = 0; q < 4; ++q) {
           const auto lo = hn::BitCast(d32, b[((2 * i) * 2 + q / 2) * 2 + q % 2]);
@@ -86,7 +90,8 @@ void InterleaveHypothesesImpl(const uint8_t* const* src, int width, int L, int L
       // Pixel 2 pq + u: hypotheses 0..7 from c[pq], 8..15 from c[8 + pq].
       for (int pq = 0; pq < 8; ++pq) {
         const auto lo = hn::BitCast(d64, c[pq]), hi = hn::BitCast(d64, c[8 + pq]);
-        hn::StoreU(hn::BitCast(d8, hn::InterleaveLower(d64, lo, hi)), d8, dst + static_cast<size_t>(x + 2 * pq) * Lp + l);
+        hn::StoreU(hn::BitCast(d8, hn::InterleaveLower(d64, lo, hi)), d8,
+                   dst + static_cast<size_t>(x + 2 * pq) * Lp + l);
         hn::StoreU(hn::BitCast(d8, hn::InterleaveUpper(d64, lo, hi)), d8,
                    dst + static_cast<size_t>(x + 2 * pq + 1) * Lp + l);
       }
@@ -99,14 +104,15 @@ void InterleaveHypothesesImpl(const uint8_t* const* src, int width, int L, int L
     for (int l = 0; l < L; ++l) dst[static_cast<size_t>(x) * Lp + l] = src[l][x];
 }
 
-void WarpRowBilinearImpl(const uint8_t* image, ptrdiff_t stride, int width, int height, const float* H, float x0,
-                         float y, int n, uint8_t* out) {
+void WarpRowBilinearImpl(const uint8_t* image, ptrdiff_t stride, int width, int height,
+                         const float* H, float x0, float y, int n, uint8_t* out) {
   const hn::ScalableTag<float> df;
   const hn::RebindToSigned<decltype(df)> di;
   const hn::Rebind<uint8_t, decltype(df)> d8;
   const int N = static_cast<int>(hn::Lanes(df));
   const auto h00 = hn::Set(df, H[0]), h10 = hn::Set(df, H[3]), h20 = hn::Set(df, H[6]);
-  const auto cx = hn::Set(df, H[1] * y + H[2]), cy = hn::Set(df, H[4] * y + H[5]), cw = hn::Set(df, H[7] * y + H[8]);
+  const auto cx = hn::Set(df, H[1] * y + H[2]), cy = hn::Set(df, H[4] * y + H[5]),
+             cw = hn::Set(df, H[7] * y + H[8]);
   const auto zero = hn::Zero(df), umax = hn::Set(df, static_cast<float>(width - 1)),
              vmax = hn::Set(df, static_cast<float>(height - 1)), tiny = hn::Set(df, 1e-12f);
   const auto vstride = hn::Set(di, static_cast<int32_t>(stride)), byte = hn::Set(di, 0xFF);
@@ -115,9 +121,11 @@ void WarpRowBilinearImpl(const uint8_t* image, ptrdiff_t stride, int width, int 
   for (int i = 0; i < n; i += N) {
     const auto xs = hn::Iota(df, x0 + static_cast<float>(i));
     auto w = hn::MulAdd(h20, xs, cw);
-    const auto ok = hn::Gt(w, tiny);  // behind the camera: sample (0, 0), the cost is "outside" anyway
+    const auto ok =
+        hn::Gt(w, tiny);  // behind the camera: sample (0, 0), the cost is "outside" anyway
     w = hn::IfThenElse(ok, w, hn::Set(df, 1.f));
-    // 1 / w: the approximate reciprocal and one Newton step (about 23 bits), cheaper than a division.
+    // 1 / w: the approximate reciprocal and one Newton step (about 23 bits), cheaper than a
+    // division.
     const auto r0 = hn::ApproximateReciprocal(w);
     const auto inv = hn::Mul(r0, hn::NegMulAdd(w, r0, hn::Set(df, 2.f)));
     auto u = hn::IfThenElseZero(ok, hn::Mul(hn::MulAdd(h00, xs, cx), inv));
@@ -129,9 +137,12 @@ void WarpRowBilinearImpl(const uint8_t* image, ptrdiff_t stride, int width, int 
     const auto off = hn::Add(hn::Mul(hn::ConvertTo(di, vf), vstride), hn::ConvertTo(di, uf));
     const auto g0 = hn::GatherOffset(di, base, off);
     const auto g1 = hn::GatherOffset(di, base, hn::Add(off, vstride));
-    const auto p00 = hn::ConvertTo(df, hn::And(g0, byte)), p01 = hn::ConvertTo(df, hn::And(hn::ShiftRight<8>(g0), byte));
-    const auto p10 = hn::ConvertTo(df, hn::And(g1, byte)), p11 = hn::ConvertTo(df, hn::And(hn::ShiftRight<8>(g1), byte));
-    const auto top = hn::MulAdd(fu, hn::Sub(p01, p00), p00), bottom = hn::MulAdd(fu, hn::Sub(p11, p10), p10);
+    const auto p00 = hn::ConvertTo(df, hn::And(g0, byte)),
+               p01 = hn::ConvertTo(df, hn::And(hn::ShiftRight<8>(g0), byte));
+    const auto p10 = hn::ConvertTo(df, hn::And(g1, byte)),
+               p11 = hn::ConvertTo(df, hn::And(hn::ShiftRight<8>(g1), byte));
+    const auto top = hn::MulAdd(fu, hn::Sub(p01, p00), p00),
+               bottom = hn::MulAdd(fu, hn::Sub(p11, p10), p10);
     const auto value = hn::MulAdd(fv, hn::Sub(bottom, top), top);
     const auto packed = hn::DemoteTo(d8, hn::NearestInt(value));
     if (i + N <= n) {
@@ -146,9 +157,10 @@ void WarpRowBilinearImpl(const uint8_t* image, ptrdiff_t stride, int width, int 
 // One path step for all hypotheses: out = C + min(prev, min(prev(d +- 1..window)) + P1,
 // min(prev) + P2) - min(prev); sum += out (or = out when `init`). Returns min(out).
 // `prev` and `out` point at the first hypothesis of a slot (sentinels around it).
-HWY_INLINE uint16_t PathStep(const uint16_t* HWY_RESTRICT prev, uint16_t prev_min, const uint8_t* HWY_RESTRICT cost,
-                             uint16_t* HWY_RESTRICT out, uint16_t* HWY_RESTRICT sum, int Lp, int L, int window,
-                             uint16_t p1, uint16_t p2, bool init) {
+HWY_INLINE uint16_t PathStep(const uint16_t* HWY_RESTRICT prev, uint16_t prev_min,
+                             const uint8_t* HWY_RESTRICT cost, uint16_t* HWY_RESTRICT out,
+                             uint16_t* HWY_RESTRICT sum, int Lp, int L, int window, uint16_t p1,
+                             uint16_t p2, bool init) {
   const hn::ScalableTag<uint16_t> d;
   const hn::Rebind<uint8_t, decltype(d)> d8;
   const int N = static_cast<int>(hn::Lanes(d));
@@ -160,10 +172,12 @@ HWY_INLINE uint16_t PathStep(const uint16_t* HWY_RESTRICT prev, uint16_t prev_mi
   for (int o = 0; o < Lp; o += N) {
     const auto a = hn::LoadU(d, prev + o);
     auto nb = hn::Min(hn::LoadU(d, prev + o - 1), hn::LoadU(d, prev + o + 1));
-    for (int w = 2; w <= window; ++w) nb = hn::Min(nb, hn::Min(hn::LoadU(d, prev + o - w), hn::LoadU(d, prev + o + w)));
+    for (int w = 2; w <= window; ++w)
+      nb = hn::Min(nb, hn::Min(hn::LoadU(d, prev + o - w), hn::LoadU(d, prev + o + w)));
     auto v = hn::Min(hn::Min(a, hn::Add(nb, vp1)), base);
     v = hn::Sub(hn::Add(v, hn::PromoteTo(d, hn::LoadU(d8, cost + o))), pm);
-    if (o + N > L) v = hn::IfThenElse(hn::FirstN(d, static_cast<size_t>(std::max(0, L - o))), v, sentinel);
+    if (o + N > L)
+      v = hn::IfThenElse(hn::FirstN(d, static_cast<size_t>(std::max(0, L - o))), v, sentinel);
     hn::StoreU(v, d, out + o);
     vmin = hn::Min(vmin, v);
     hn::StoreU(init ? v : hn::SaturatedAdd(hn::LoadU(d, sum + o), v), d, sum + o);
@@ -196,8 +210,9 @@ void SgmRowImpl(const SgmRowArgs& g) {
       const int px = x + (dir - 1) * step;
       const size_t pi = static_cast<size_t>(dir) * (W + 2) + (px + 1);
       const size_t ci = static_cast<size_t>(dir) * (W + 2) + (x + 1);
-      cur_min[ci] = PathStep(prev + pi * slot + kSgmMaxWindow, prev_min[pi], c, cur + ci * slot + kSgmMaxWindow, s,
-                             Lp, g.L, g.window, p1, g.p2[(dir + 1) * W + x], false);
+      cur_min[ci] = PathStep(prev + pi * slot + kSgmMaxWindow, prev_min[pi], c,
+                             cur + ci * slot + kSgmMaxWindow, s, Lp, g.L, g.window, p1,
+                             g.p2[(dir + 1) * W + x], false);
     }
   }
 }
@@ -212,7 +227,8 @@ void WinnerRowImpl(const uint16_t* costs, int width, int Lp, int L, int exclusio
     auto vmin = all;
     for (int o = 0; o < Lp; o += N) {
       const auto v = hn::LoadU(d, c + o);
-      vmin = hn::Min(vmin, o + N > L ? hn::IfThenElse(hn::FirstN(d, static_cast<size_t>(L - o)), v, all) : v);
+      vmin = hn::Min(
+          vmin, o + N > L ? hn::IfThenElse(hn::FirstN(d, static_cast<size_t>(L - o)), v, all) : v);
     }
     const auto m = hn::MinOfLanes(d, vmin);
     int b = 0;
@@ -266,19 +282,21 @@ void InterleaveHypotheses(const uint8_t* const* src, int width, int L, int Lp, u
 HWY_EXPORT(TargetNameImpl);
 HWY_EXPORT(WarpRowBilinearImpl);
 
-void WarpRowBilinear(const uint8_t* image, ptrdiff_t stride, int width, int height, const float H[9], float x0,
-                     float y, int n, uint8_t* out) {
+void WarpRowBilinear(const uint8_t* image, ptrdiff_t stride, int width, int height,
+                     const float H[9], float x0, float y, int n, uint8_t* out) {
   HWY_DYNAMIC_DISPATCH(WarpRowBilinearImpl)(image, stride, width, height, H, x0, y, n, out);
 }
 
-void CensusHammingRow(const uint8_t* a, const uint8_t* b, ptrdiff_t stride, int width, int tau, uint8_t* out) {
+void CensusHammingRow(const uint8_t* a, const uint8_t* b, ptrdiff_t stride, int width, int tau,
+                      uint8_t* out) {
   HWY_DYNAMIC_DISPATCH(CensusHammingRowImpl)(a, b, stride, width, tau, out);
 }
 void SgmRow(const SgmRowArgs& args) { HWY_DYNAMIC_DISPATCH(SgmRowImpl)(args); }
 void AddSaturated(const uint16_t* a, const uint16_t* b, int Lp, uint16_t* out) {
   HWY_DYNAMIC_DISPATCH(AddSaturatedImpl)(a, b, Lp, out);
 }
-void WinnerRow(const uint16_t* costs, int width, int Lp, int L, int exclusion, uint16_t* best, uint16_t* second) {
+void WinnerRow(const uint16_t* costs, int width, int Lp, int L, int exclusion, uint16_t* best,
+               uint16_t* second) {
   HWY_DYNAMIC_DISPATCH(WinnerRowImpl)(costs, width, Lp, L, exclusion, best, second);
 }
 const char* SweepKernelTarget() { return HWY_DYNAMIC_DISPATCH(TargetNameImpl)(); }

@@ -17,18 +17,20 @@ constexpr int kSgmMaxWindow = 8;
 constexpr uint16_t kSgmSentinel = 0x3FFF;
 
 // Center-symmetric ternary census (9x7 window, 31 pairs) distance between image 0 and a
-// warped image 1, one row: out[x] = 8 times the number of the 31 pixel pairs (p + o, p - o) whose order
-// (brighter by more than tau, darker by more than tau, or similar) differs between the two
-// images (0..248, the 8-bit cost); tau = 0 is the plain census (brighter or not). `a` and `b` point at the row's first pixel of
-// images padded by at least 4 columns and 3 rows on each side; `stride` in bytes.
-void CensusHammingRow(const uint8_t* a, const uint8_t* b, ptrdiff_t stride, int width, int tau, uint8_t* out);
+// warped image 1, one row: out[x] = 8 times the number of the 31 pixel pairs (p + o, p - o) whose
+// order (brighter by more than tau, darker by more than tau, or similar) differs between the two
+// images (0..248, the 8-bit cost); tau = 0 is the plain census (brighter or not). `a` and `b` point
+// at the row's first pixel of images padded by at least 4 columns and 3 rows on each side; `stride`
+// in bytes.
+void CensusHammingRow(const uint8_t* a, const uint8_t* b, ptrdiff_t stride, int width, int tau,
+                      uint8_t* out);
 
 // One row of a perspective warp with bilinear interpolation: out[i] = image at
 // (H (x0 + i, y, 1)) for i in [0, n), coordinates clamped to the image (replicated border).
 // `image` (width x height, 8-bit, `stride` bytes) must be readable 4 bytes past the end of
 // every row and one row past the last; `H` is row-major.
-void WarpRowBilinear(const uint8_t* image, ptrdiff_t stride, int width, int height, const float H[9], float x0,
-                     float y, int n, uint8_t* out);
+void WarpRowBilinear(const uint8_t* image, ptrdiff_t stride, int width, int height,
+                     const float H[9], float x0, float y, int n, uint8_t* out);
 
 // Pixel-major interleave of one image row of L hypothesis slices: dst[x * Lp + l] =
 // src[l][x] for x < width, l < L (16 x 16 byte transposes; hypotheses L..Lp-1 untouched).
@@ -60,7 +62,7 @@ struct SgmRowArgs {
   const uint16_t* prev_min = nullptr;  // 3 x (width + 2) minima of the prev slots
   uint16_t* cur_min = nullptr;
   bool reverse = false;
-  bool diagonals = true;  // false: only the horizontal and vertical paths (4-path SGM)
+  bool diagonals = true;    // false: only the horizontal and vertical paths (4-path SGM)
   bool accumulate = false;  // add every path to `sum` (else the first path of a pixel sets it)
 };
 void SgmRow(const SgmRowArgs& args);
@@ -68,7 +70,8 @@ void SgmRow(const SgmRowArgs& args);
 // Winner-take-all of one row of an aggregated volume (width x Lp, hypotheses >= L ignored):
 // best[x] = first index of the minimum, second[x] = the minimum over hypotheses more than
 // `exclusion` away from it (0xFFFF when there is none).
-void WinnerRow(const uint16_t* costs, int width, int Lp, int L, int exclusion, uint16_t* best, uint16_t* second);
+void WinnerRow(const uint16_t* costs, int width, int Lp, int L, int exclusion, uint16_t* best,
+               uint16_t* second);
 
 // Sum of the two pass volumes of one pixel, saturated: out[d] = a[d] + b[d], Lp values.
 void AddSaturated(const uint16_t* a, const uint16_t* b, int Lp, uint16_t* out);

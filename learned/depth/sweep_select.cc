@@ -42,19 +42,22 @@ SweepWinners SelectWinners(const AggregatedVolume& s, int exclusion, int subpixe
       for (int x = 0; x < W; ++x) {
         const uint16_t* c = s.Pixel(x, y);
         const int b = best[x];
-        const double offset =
-            subpixel != 0 && b > 0 && b < L - 1 ? SubHypothesisOffset(c[b - 1], c[b], c[b + 1], subpixel) : 0.0;
+        const double offset = subpixel != 0 && b > 0 && b < L - 1
+                                  ? SubHypothesisOffset(c[b - 1], c[b], c[b + 1], subpixel)
+                                  : 0.0;
         index[x] = static_cast<float>(b + offset);
         ratio[x] = second[x] == 0xFFFF || second[x] == 0
                        ? 0.f
-                       : static_cast<float>(std::clamp(1.0 - static_cast<double>(c[b]) / second[x], 0.0, 1.0));
+                       : static_cast<float>(
+                             std::clamp(1.0 - static_cast<double>(c[b]) / second[x], 0.0, 1.0));
       }
     }
   });
   return w;
 }
 
-cv::Mat RightWinners(const AggregatedVolume& s, const std::vector<Eigen::Matrix3d>& homographies, int W1, int H1) {
+cv::Mat RightWinners(const AggregatedVolume& s, const std::vector<Eigen::Matrix3d>& homographies,
+                     int W1, int H1) {
   const int W = s.width, H = s.height, L = s.num;
   std::vector<Eigen::Matrix3f> inv(L);
   for (int l = 0; l < L; ++l) inv[l] = homographies[l].inverse().cast<float>();
@@ -69,7 +72,8 @@ cv::Mat RightWinners(const AggregatedVolume& s, const std::vector<Eigen::Matrix3
       for (int l = 0; l < L; ++l) {
         const Eigen::Matrix3f& M = inv[l];
         // p = M (u, v, 1): each coordinate is linear in u for the row.
-        const float ax = M(0, 0), bx = M(0, 1) * v + M(0, 2), ay = M(1, 0), by = M(1, 1) * v + M(1, 2);
+        const float ax = M(0, 0), bx = M(0, 1) * v + M(0, 2), ay = M(1, 0),
+                    by = M(1, 1) * v + M(1, 2);
         const float aw = M(2, 0), bw = M(2, 1) * v + M(2, 2);
         for (int u = 0; u < W1; ++u) {
           const float w = aw * u + bw;
@@ -91,8 +95,9 @@ cv::Mat RightWinners(const AggregatedVolume& s, const std::vector<Eigen::Matrix3
   return winners;
 }
 
-cv::Mat ClassifyLeftRight(const SweepWinners& w, const cv::Mat& right, const std::vector<Eigen::Matrix3d>& homographies,
-                          double tolerance, double min_peak_ratio) {
+cv::Mat ClassifyLeftRight(const SweepWinners& w, const cv::Mat& right,
+                          const std::vector<Eigen::Matrix3d>& homographies, double tolerance,
+                          double min_peak_ratio) {
   const int W = w.index.cols, H = w.index.rows, L = static_cast<int>(homographies.size());
   const int W1 = right.empty() ? W : right.cols, H1 = right.empty() ? H : right.rows;
   cv::Mat status(H, W, CV_8U);
@@ -118,18 +123,22 @@ cv::Mat ClassifyLeftRight(const SweepWinners& w, const cv::Mat& right, const std
           continue;
         }
         const int r = right.at<int16_t>(static_cast<int>(v + 0.5), static_cast<int>(u + 0.5));
-        if (r >= 0 && std::abs(r - b) <= tolerance) out[x] = kSweepValid;
-        else if (r > b) out[x] = kSweepOccluded;
-        else out[x] = kSweepMismatch;
+        if (r >= 0 && std::abs(r - b) <= tolerance)
+          out[x] = kSweepValid;
+        else if (r > b)
+          out[x] = kSweepOccluded;
+        else
+          out[x] = kSweepMismatch;
       }
     }
   });
   return status;
 }
 
-void ClassifyAgainstSecondSweep(const cv::Mat& index0, const cv::Mat& index1, const cv::Mat& status1,
-                                const Camera& cam0, const Camera& cam1, const RelativePose& cam1_from_cam0,
-                                double d_min, int L, double tolerance, cv::Mat& status0) {
+void ClassifyAgainstSecondSweep(const cv::Mat& index0, const cv::Mat& index1,
+                                const cv::Mat& status1, const Camera& cam0, const Camera& cam1,
+                                const RelativePose& cam1_from_cam0, double d_min, int L,
+                                double tolerance, cv::Mat& status0) {
   const RelativePose pose = NormalizedPose(cam1_from_cam0);
   const Eigen::Matrix3d K0_inv = cam0.K().inverse();
   const double step = 1.0 / (L * d_min);  // inverse depth per hypothesis
@@ -142,7 +151,8 @@ void ClassifyAgainstSecondSweep(const cv::Mat& index0, const cv::Mat& index1, co
         const double z = 1.0 / HypothesisInverseDepth(i0[x], d_min, L);
         const Eigen::Vector3d X1 = pose.R * (z * (K0_inv * Eigen::Vector3d(x, y, 1))) + pose.t;
         const Eigen::Vector2d q = cam1.Project(X1);
-        const int u = static_cast<int>(std::lround(q.x())), v = static_cast<int>(std::lround(q.y()));
+        const int u = static_cast<int>(std::lround(q.x())),
+                  v = static_cast<int>(std::lround(q.y()));
         if (!(X1.z() > 0) || u < 0 || v < 0 || u >= index1.cols || v >= index1.rows) {
           s0[x] = kSweepOutOfView;
           continue;

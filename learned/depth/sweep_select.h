@@ -40,22 +40,26 @@ SweepWinners SelectWinners(const AggregatedVolume& s, int exclusion, int subpixe
 // p = round(H_l^-1 q) has the smallest aggregated cost S(p, l), as StereoSGBM derives its
 // right disparity from the left volume; -1 where no hypothesis maps inside image 0.
 // `homographies`: image 0 -> image 1 per hypothesis.
-cv::Mat RightWinners(const AggregatedVolume& s, const std::vector<Eigen::Matrix3d>& homographies, int W1, int H1);
+cv::Mat RightWinners(const AggregatedVolume& s, const std::vector<Eigen::Matrix3d>& homographies,
+                     int W1, int H1);
 
 // Status of every pixel of image 0 (CV_8U, SweepStatus): bounds first, then ties, then the
 // view checks. A winner passes when image 1's
 // winner at q = round(H_best p) is within `tolerance` hypotheses; when image 1's winner is
 // nearer by more, the pixel is occluded in image 1.
 cv::Mat ClassifyLeftRight(const SweepWinners& w, const cv::Mat& right_winners,
-                          const std::vector<Eigen::Matrix3d>& homographies, double tolerance, double min_peak_ratio);
+                          const std::vector<Eigen::Matrix3d>& homographies, double tolerance,
+                          double min_peak_ratio);
 
 // Left-right check against a second sweep with image 1 as the reference (planes at the same
 // depths in camera 1): a valid pixel of image 0 whose point X1 = R X0 + t lands at q in image 1
 // keeps its status when image 1's inverse depth at q is within `tolerance` hypothesis steps
 // of 1 / z(X1); it is occluded when image 1's is nearer by more, else mismatched.
 // index0/index1: sub-hypothesis indices (CV_32F); status1: image 1's own status.
-void ClassifyAgainstSecondSweep(const cv::Mat& index0, const cv::Mat& index1, const cv::Mat& status1,
-                                const Camera& camera0, const Camera& camera1, const RelativePose& cam1_from_cam0,
-                                double d_min, int num_hypotheses, double tolerance, cv::Mat& status0);
+void ClassifyAgainstSecondSweep(const cv::Mat& index0, const cv::Mat& index1,
+                                const cv::Mat& status1, const Camera& camera0,
+                                const Camera& camera1, const RelativePose& cam1_from_cam0,
+                                double d_min, int num_hypotheses, double tolerance,
+                                cv::Mat& status0);
 
 }  // namespace twoview

@@ -10,8 +10,8 @@
 #include <opencv2/core.hpp>
 
 #include "geometry/structure/plane_sweep_geometry.h"
-#include "learned/flow/flow_matcher.h"
 #include "geometry/util/timer.h"
+#include "learned/flow/flow_matcher.h"
 #include "learned/matching/min_image_size.h"
 
 namespace twoview {
@@ -80,13 +80,14 @@ DepthMap TriangulatedFlowDepth::Estimate(const DepthInput& input) {
   input.Validate(false);
   const Stopwatch total;
   Stopwatch stage;
-  CheckImageSizeForMatcher(input.image0.size(), "image 0", options_.flow);  // before OpenCV crashes on it
+  CheckImageSizeForMatcher(input.image0.size(), "image 0",
+                           options_.flow);  // before OpenCV crashes on it
   auto matcher = MakeFlowMatcher(options_.flow);
   const FlowField field = matcher->Compute(input.image0, input.image1);
   const double flow_ms = stage.ElapsedMs();
   stage.Restart();
-  DepthMap out = TriangulateFlow(field.flow, input.camera0, input.camera1, input.cam1_from_cam0,
-                                 options_);
+  DepthMap out =
+      TriangulateFlow(field.flow, input.camera0, input.camera1, input.cam1_from_cam0, options_);
   out.timings_ms["flow"] = flow_ms;
   out.timings_ms["triangulation"] = stage.ElapsedMs();
   out.timings_ms["total"] = total.ElapsedMs();
@@ -94,14 +95,17 @@ DepthMap TriangulatedFlowDepth::Estimate(const DepthInput& input) {
 }
 
 TWOVIEW_REGISTER(DepthEstimators(),
-                 (DepthEstimatorEntry{"triangulate", "triangulated dense flow, the paper's baseline (flow, "
+                 (DepthEstimatorEntry{"triangulate",
+                                      "triangulated dense flow, the paper's baseline (flow, "
                                       "max_epipolar_px, min_angle_deg)",
                                       false, [](const SpecParams& p) {
                                         p.CheckKeys({"flow", "max_epipolar_px", "min_angle_deg"});
                                         TriangulatedFlowOptions o;
                                         if (p.Has("flow")) o.flow = p.values.at("flow");
-                                        o.max_epipolar_px = p.GetDouble("max_epipolar_px", o.max_epipolar_px);
-                                        o.min_angle_deg = p.GetDouble("min_angle_deg", o.min_angle_deg);
+                                        o.max_epipolar_px =
+                                            p.GetDouble("max_epipolar_px", o.max_epipolar_px);
+                                        o.min_angle_deg =
+                                            p.GetDouble("min_angle_deg", o.min_angle_deg);
                                         return std::make_unique<TriangulatedFlowDepth>(o);
                                       }}))
 

@@ -10,9 +10,9 @@
 namespace twoview {
 
 struct TriangulatedFlowOptions {
-  std::string flow = "dis";           // MakeFlowMatcher spec
-  double max_epipolar_px = 3.0;       // matches farther from their epipolar line are dropped
-  double min_angle_deg = 0.05;        // smaller triangulation angles are dropped
+  std::string flow = "dis";      // MakeFlowMatcher spec
+  double max_epipolar_px = 3.0;  // matches farther from their epipolar line are dropped
+  double min_angle_deg = 0.05;   // smaller triangulation angles are dropped
 };
 
 class TriangulatedFlowDepth : public DepthEstimator {

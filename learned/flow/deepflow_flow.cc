@@ -23,7 +23,9 @@ class GrayDenseFlow : public FlowMatcher {
  public:
   GrayDenseFlow(cv::Ptr<cv::DenseOpticalFlow> impl, std::string name, std::string params,
                 bool unknown_without_corners = false)
-      : impl_(std::move(impl)), name_(std::move(name)), params_(std::move(params)),
+      : impl_(std::move(impl)),
+        name_(std::move(name)),
+        params_(std::move(params)),
         unknown_without_corners_(unknown_without_corners) {}
   FlowField Compute(const cv::Mat& image0, const cv::Mat& image1) override {
     CheckImagePair(image0, image1, name_);
@@ -67,8 +69,10 @@ std::unique_ptr<FlowMatcher> MakePcaFlow(const SpecParams& spec) {
 
 }  // namespace
 
-TWOVIEW_REGISTER(FlowMatchers(), (FlowMatcherEntry{"deepflow", "OpenCV DeepFlow (variational, slow, accurate)",
-                                                   false, MakeDeepFlow}))
-TWOVIEW_REGISTER(FlowMatchers(), (FlowMatcherEntry{"pcaflow", "OpenCV PCAFlow", false, MakePcaFlow}))
+TWOVIEW_REGISTER(FlowMatchers(),
+                 (FlowMatcherEntry{"deepflow", "OpenCV DeepFlow (variational, slow, accurate)",
+                                   false, MakeDeepFlow}))
+TWOVIEW_REGISTER(FlowMatchers(),
+                 (FlowMatcherEntry{"pcaflow", "OpenCV PCAFlow", false, MakePcaFlow}))
 
 }  // namespace twoview

@@ -16,10 +16,11 @@ struct DisOptions {
   int refine_iters = -1;    // variational refinement iterations; -1: the preset's
   bool propagation = true;  // spatial propagation of patch flows
   static const OptionTable<DisOptions>& Table() {
-    static const auto t = OptionTable<DisOptions>()
-                              .Add("refine_iters", &DisOptions::refine_iters,
-                                   "variational refinement iterations (-1: the preset's)", AtLeast(-1))
-                              .Add("propagation", &DisOptions::propagation, "spatial propagation");
+    static const auto t =
+        OptionTable<DisOptions>()
+            .Add("refine_iters", &DisOptions::refine_iters,
+                 "variational refinement iterations (-1: the preset's)", AtLeast(-1))
+            .Add("propagation", &DisOptions::propagation, "spatial propagation");
     return t;
   }
 };
@@ -57,17 +58,20 @@ class DisFlow : public FlowMatcher {
 };
 
 FlowMatcherEntry Dis(const char* name, const char* help, int preset, const char* canonical) {
-  return {name, help, false,
-          [preset, canonical](const SpecParams& s) { return std::make_unique<DisFlow>(preset, canonical, s); }};
+  return {name, help, false, [preset, canonical](const SpecParams& s) {
+            return std::make_unique<DisFlow>(preset, canonical, s);
+          }};
 }
 
 }  // namespace
 
-TWOVIEW_REGISTER(FlowMatchers(), Dis("dis", "DIS, medium preset (= dis-medium; refine_iters, propagation)",
+TWOVIEW_REGISTER(FlowMatchers(),
+                 Dis("dis", "DIS, medium preset (= dis-medium; refine_iters, propagation)",
+                     cv::DISOpticalFlow::PRESET_MEDIUM, "dis-medium"))
+TWOVIEW_REGISTER(FlowMatchers(), Dis("dis-medium", "DIS, medium preset",
                                      cv::DISOpticalFlow::PRESET_MEDIUM, "dis-medium"))
-TWOVIEW_REGISTER(FlowMatchers(), Dis("dis-medium", "DIS, medium preset", cv::DISOpticalFlow::PRESET_MEDIUM,
-                                     "dis-medium"))
-TWOVIEW_REGISTER(FlowMatchers(), Dis("dis-fast", "DIS, fast preset", cv::DISOpticalFlow::PRESET_FAST, "dis-fast"))
+TWOVIEW_REGISTER(FlowMatchers(),
+                 Dis("dis-fast", "DIS, fast preset", cv::DISOpticalFlow::PRESET_FAST, "dis-fast"))
 TWOVIEW_REGISTER(FlowMatchers(), Dis("dis-ultrafast", "DIS, ultrafast preset",
                                      cv::DISOpticalFlow::PRESET_ULTRAFAST, "dis-ultrafast"))
 

@@ -30,8 +30,8 @@ class FarnebackFlow : public FlowMatcher {
   FlowField Compute(const cv::Mat& image0, const cv::Mat& image1) override {
     CheckImagePair(image0, image1, "farneback");
     FlowField out;
-    cv::calcOpticalFlowFarneback(ToGray8(image0), ToGray8(image1), out.flow, 0.5, o_.levels, o_.winsize,
-                                 o_.iters, 5, 1.1, cv::OPTFLOW_FARNEBACK_GAUSSIAN);
+    cv::calcOpticalFlowFarneback(ToGray8(image0), ToGray8(image1), out.flow, 0.5, o_.levels,
+                                 o_.winsize, o_.iters, 5, 1.1, cv::OPTFLOW_FARNEBACK_GAUSSIAN);
     return out;
   }
   std::string Name() const override { return "farneback"; }
@@ -48,7 +48,9 @@ class FarnebackFlow : public FlowMatcher {
 
 }  // namespace
 
-TWOVIEW_REGISTER(FlowMatchers(), (FlowMatcherEntry{"farneback", "OpenCV Farneback (levels, winsize, iters)", false,
-                                                   [](const SpecParams& s) { return std::make_unique<FarnebackFlow>(s); }}))
+TWOVIEW_REGISTER(FlowMatchers(),
+                 (FlowMatcherEntry{
+                     "farneback", "OpenCV Farneback (levels, winsize, iters)", false,
+                     [](const SpecParams& s) { return std::make_unique<FarnebackFlow>(s); }}))
 
 }  // namespace twoview

@@ -21,7 +21,8 @@ class FileFlow : public FlowMatcher {
     if (!std::ifstream(bwd).good()) {
       throw std::invalid_argument("matcher 'file:" + path_ +
                                   "': the forward-backward check needs the backward flow "
-                                  "(image 1 -> image 0) in '" + bwd + "'");
+                                  "(image 1 -> image 0) in '" +
+                                  bwd + "'");
     }
     return Load(bwd, image0.size());
   }
@@ -38,10 +39,10 @@ class FileFlow : public FlowMatcher {
   static FlowField Load(const std::string& path, const cv::Size& image_size) {
     FlowField f = ReadFlowWithConfidence(path);
     if (!image_size.empty() && f.flow.size() != image_size) {
-      throw std::invalid_argument(
-          "flow file '" + path + "': flow is " + std::to_string(f.flow.cols) + "x" +
-          std::to_string(f.flow.rows) + " but the images are " +
-          std::to_string(image_size.width) + "x" + std::to_string(image_size.height));
+      throw std::invalid_argument("flow file '" + path + "': flow is " +
+                                  std::to_string(f.flow.cols) + "x" + std::to_string(f.flow.rows) +
+                                  " but the images are " + std::to_string(image_size.width) + "x" +
+                                  std::to_string(image_size.height));
     }
     return f;
   }
@@ -51,8 +52,9 @@ class FileFlow : public FlowMatcher {
 }  // namespace
 
 TWOVIEW_REGISTER(FlowMatchers(),
-                 (FlowMatcherEntry{"file", "precomputed flow file: file:PATH (.flo, .pfm, KITTI .png, .npy)", true,
-                                   [](const SpecParams& s) { return MakeFileFlowMatcher(s.argument); }}))
+                 (FlowMatcherEntry{
+                     "file", "precomputed flow file: file:PATH (.flo, .pfm, KITTI .png, .npy)",
+                     true, [](const SpecParams& s) { return MakeFileFlowMatcher(s.argument); }}))
 
 std::unique_ptr<FlowMatcher> MakeFileFlowMatcher(const std::string& path) {
   return std::make_unique<FileFlow>(path);

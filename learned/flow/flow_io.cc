@@ -28,7 +28,9 @@ constexpr float kFloUnknown = 1e10f;  // Middlebury's UNKNOWN_FLOW
 
 std::string What(const std::string& path) { return "flow file '" + path + "'"; }
 
-[[noreturn]] void Fail(const std::string& path, const std::string& why) { throw InputError(What(path), why); }
+[[noreturn]] void Fail(const std::string& path, const std::string& why) {
+  throw InputError(What(path), why);
+}
 
 std::string Extension(const std::string& path) {
   const auto slash = path.find_last_of('/');
@@ -66,8 +68,8 @@ cv::Mat ReadFlo(const std::string& path) {
   if (magic != kFloMagic) Fail(path, "not a Middlebury .flo file (bad magic)");
   const size_t expected = CheckedRasterBytes(w, h, 2, 4, What(path)) + 12;
   if (b.size() != expected) {
-    Fail(path, std::to_string(w) + "x" + std::to_string(h) + " needs " +
-                   std::to_string(expected) + " bytes, file has " + std::to_string(b.size()) +
+    Fail(path, std::to_string(w) + "x" + std::to_string(h) + " needs " + std::to_string(expected) +
+                   " bytes, file has " + std::to_string(b.size()) +
                    (b.size() < expected ? " (truncated)" : " (trailing bytes)"));
   }
   cv::Mat flow(h, w, CV_32FC2);
@@ -97,7 +99,9 @@ std::string EncodeFlo(const std::string& path, const cv::Mat& flow) {
   return b;
 }
 
-void WriteFlo(const std::string& path, const cv::Mat& flow) { AtomicWriteFile(path, EncodeFlo(path, flow), What(path)); }
+void WriteFlo(const std::string& path, const cv::Mat& flow) {
+  AtomicWriteFile(path, EncodeFlo(path, flow), What(path));
+}
 
 // ---------------------------------------------------------------- PFM
 cv::Mat ReadPfm(const std::string& path) { return DecodePfm(ReadBytes(path), What(path)); }
@@ -149,8 +153,8 @@ std::string EncodeKittiFlowPng(const std::string& path, const cv::Mat& flow) {
     cv::Vec3w* dst = png.ptr<cv::Vec3w>(y);
     for (int x = 0; x < flow.cols; ++x) {
       const bool valid = std::isfinite(src[x][0]) && std::isfinite(src[x][1]);
-      dst[x] = valid ? cv::Vec3w(1, encode(src[x][1]), encode(src[x][0]))
-                     : cv::Vec3w(0, 32768, 32768);
+      dst[x] =
+          valid ? cv::Vec3w(1, encode(src[x][1]), encode(src[x][0])) : cv::Vec3w(0, 32768, 32768);
     }
   }
   std::vector<uchar> buf;
@@ -166,7 +170,8 @@ void WriteKittiFlowPng(const std::string& path, const cv::Mat& flow) {
 cv::Mat ReadNpy(const std::string& path) {
   const std::string b = ReadBytes(path);
   const NpyHeader h = ParseNpyHeader(b, What(path));
-  if (h.kind != 'f') Fail(path, ".npy dtype '" + h.descr + "' not supported (need float32 or float64)");
+  if (h.kind != 'f')
+    Fail(path, ".npy dtype '" + h.descr + "' not supported (need float32 or float64)");
   if (h.shape.size() != 2 && h.shape.size() != 3)
     Fail(path, ".npy must be H x W or H x W x C, got " + std::to_string(h.shape.size()) + " dims");
   const int64_t c = h.shape.size() == 3 ? h.shape[2] : 1;
@@ -204,8 +209,8 @@ cv::Mat ReadFlowFile(const std::string& path) {
   if (ext == ".npy") {
     flow = ReadNpy(path);
     if (flow.channels() != 2) {
-      Fail(path, "flow .npy must be H x W x 2, got " + std::to_string(flow.channels()) +
-                     " channel(s)");
+      Fail(path,
+           "flow .npy must be H x W x 2, got " + std::to_string(flow.channels()) + " channel(s)");
     }
     return flow;
   }

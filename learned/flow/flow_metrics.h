@@ -7,11 +7,11 @@
 namespace twoview {
 
 struct FlowErrorStats {
-  double epe = 0;          // mean end-point error (px) over pixels known in both flows
-  double over1_pct = 0;    // % of those pixels with EPE > 1 px
-  double over3_pct = 0;    // % with EPE > 3 px
-  int num_evaluated = 0;   // pixels known in both
-  int num_gt_valid = 0;    // pixels known in the ground truth
+  double epe = 0;         // mean end-point error (px) over pixels known in both flows
+  double over1_pct = 0;   // % of those pixels with EPE > 1 px
+  double over3_pct = 0;   // % with EPE > 3 px
+  int num_evaluated = 0;  // pixels known in both
+  int num_gt_valid = 0;   // pixels known in the ground truth
   double coverage() const { return num_gt_valid ? double(num_evaluated) / num_gt_valid : 0; }
 };
 

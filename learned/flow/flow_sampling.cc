@@ -25,8 +25,7 @@ bool BilinearAt(const cv::Mat& map, double x, double y, float* out) {
   return true;
 }
 
-float ForwardBackwardErrorAt(const cv::Mat& forward, const cv::Mat& backward, double x,
-                             double y) {
+float ForwardBackwardErrorAt(const cv::Mat& forward, const cv::Mat& backward, double x, double y) {
   float f[2], b[2];
   if (!BilinearAt(forward, x, y, f)) return std::numeric_limits<float>::quiet_NaN();
   if (!BilinearAt(backward, x + f[0], y + f[1], b)) return std::numeric_limits<float>::quiet_NaN();

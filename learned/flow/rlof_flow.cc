@@ -15,9 +15,10 @@ struct RlofOptions {
   int grid = 6;     // grid step of the sparse flows (pixels)
   double fb = 1.0;  // forward-backward threshold of the sparse flows (pixels)
   static const OptionTable<RlofOptions>& Table() {
-    static const auto t = OptionTable<RlofOptions>()
-                              .Add("grid", &RlofOptions::grid, "grid step (pixels)", AtLeast(1))
-                              .Add("fb", &RlofOptions::fb, "forward-backward threshold (pixels)", NonNegative());
+    static const auto t =
+        OptionTable<RlofOptions>()
+            .Add("grid", &RlofOptions::grid, "grid step (pixels)", AtLeast(1))
+            .Add("fb", &RlofOptions::fb, "forward-backward threshold (pixels)", NonNegative());
     return t;
   }
 };
@@ -47,6 +48,8 @@ class RlofFlow : public FlowMatcher {
 }  // namespace
 
 TWOVIEW_REGISTER(FlowMatchers(), (FlowMatcherEntry{"rlof", "OpenCV dense RLOF (grid, fb)", false,
-                                                   [](const SpecParams& s) { return std::make_unique<RlofFlow>(s); }}))
+                                                   [](const SpecParams& s) {
+                                                     return std::make_unique<RlofFlow>(s);
+                                                   }}))
 
 }  // namespace twoview

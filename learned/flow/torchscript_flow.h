@@ -20,7 +20,7 @@ namespace twoview {
 
 struct TorchScriptOptions {
   bool cuda = false;  // run on the GPU (throws when CUDA is not available)
-  int threads = 0;    // torch::set_num_threads; 0 = the process's thread budget (cv::getNumThreads())
+  int threads = 0;  // torch::set_num_threads; 0 = the process's thread budget (cv::getNumThreads())
 };
 
 #ifdef TWOVIEW_HAVE_TORCH

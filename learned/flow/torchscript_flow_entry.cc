@@ -17,17 +17,22 @@ std::unique_ptr<FlowMatcher> Make(const SpecParams& spec, bool cuda) {
 }  // namespace
 
 TWOVIEW_REGISTER(FlowMatchers(),
-                 (FlowMatcherEntry{"torchscript", "TorchScript flow model on the CPU: torchscript:MODEL.pt (needs libtorch)",
-                                   true, [](const SpecParams& s) { return Make(s, false); }}))
-TWOVIEW_REGISTER(FlowMatchers(),
-                 (FlowMatcherEntry{"torchscript-cuda",
-                                   "TorchScript flow model on the GPU: torchscript-cuda:MODEL.pt (needs libtorch)", true,
-                                   [](const SpecParams& s) { return Make(s, true); }}))
+                 (FlowMatcherEntry{
+                     "torchscript",
+                     "TorchScript flow model on the CPU: torchscript:MODEL.pt (needs libtorch)",
+                     true, [](const SpecParams& s) { return Make(s, false); }}))
+TWOVIEW_REGISTER(
+    FlowMatchers(),
+    (FlowMatcherEntry{
+        "torchscript-cuda",
+        "TorchScript flow model on the GPU: torchscript-cuda:MODEL.pt (needs libtorch)", true,
+        [](const SpecParams& s) { return Make(s, true); }}))
 
 #ifdef TWOVIEW_HAVE_TORCH
 std::unique_ptr<FlowMatcher> MakeTorchScriptFlowMatcher(const std::string& model_path,
                                                         const TorchScriptOptions& options) {
-  return GetTorchPlugin("TorchScript model '" + model_path + "'").make_flow_matcher(model_path, options);
+  return GetTorchPlugin("TorchScript model '" + model_path + "'")
+      .make_flow_matcher(model_path, options);
 }
 #endif
 

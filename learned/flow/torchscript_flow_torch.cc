@@ -4,10 +4,10 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <opencv2/core/utility.hpp>
-#include <opencv2/imgproc.hpp>
 #include <torch/script.h>
 #include <torch/torch.h>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "learned/flow/torchscript_flow.h"
 
@@ -113,7 +113,8 @@ class TorchScriptFlow : public FlowMatcher {
     if (v.isTensorList() && v.toTensorList().size() > 0) {
       return v.toTensorList().get(v.toTensorList().size() - 1);
     }
-    if (v.isList() && v.toList().size() > 0) return LastTensor(v.toList().get(v.toList().size() - 1));
+    if (v.isList() && v.toList().size() > 0)
+      return LastTensor(v.toList().get(v.toList().size() - 1));
     throw std::runtime_error("TorchScript model '" + path_ +
                              "': output is not a tensor or a non-empty tuple/list of tensors");
   }

@@ -24,9 +24,12 @@ cv::Mat ToBgr8(const cv::Mat& image) {
 
 cv::Mat ToGrayFloat(const cv::Mat& image) {
   cv::Mat gray, out;
-  if (image.channels() == 3) cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
-  else if (image.channels() == 4) cv::cvtColor(image, gray, cv::COLOR_BGRA2GRAY);
-  else gray = image;
+  if (image.channels() == 3)
+    cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
+  else if (image.channels() == 4)
+    cv::cvtColor(image, gray, cv::COLOR_BGRA2GRAY);
+  else
+    gray = image;
   gray.convertTo(out, CV_32F);
   return out;
 }

@@ -42,11 +42,13 @@ void QuietJpegMessage(j_common_ptr) {}
 
 extern "C" {
 
-png_structp png_create_read_struct(png_const_charp version, png_voidp error_ptr, png_error_ptr error_fn,
-                                   png_error_ptr warn_fn) {
-  static const auto real = reinterpret_cast<PngCreate>(::dlsym(RTLD_NEXT, "png_create_read_struct"));
+png_structp png_create_read_struct(png_const_charp version, png_voidp error_ptr,
+                                   png_error_ptr error_fn, png_error_ptr warn_fn) {
+  static const auto real =
+      reinterpret_cast<PngCreate>(::dlsym(RTLD_NEXT, "png_create_read_struct"));
   if (!real) return nullptr;
-  return real(version, error_ptr, error_fn ? error_fn : QuietPngError, warn_fn ? warn_fn : QuietPngWarning);
+  return real(version, error_ptr, error_fn ? error_fn : QuietPngError,
+              warn_fn ? warn_fn : QuietPngWarning);
 }
 
 struct jpeg_error_mgr* jpeg_std_error(struct jpeg_error_mgr* err) {
@@ -111,7 +113,8 @@ ImageHeader JpegHeader(const std::string& b, const std::string& what) {
 ImageHeader PnmHeader(const std::string& b, const std::string& what) {
   const char type = b[1];
   if (type == '1' || type == '2' || type == '3')
-    throw InputError(what, "ASCII PNM (P1-P3) is not supported; use binary PBM/PGM/PPM (P4-P6) or PNG");
+    throw InputError(what,
+                     "ASCII PNM (P1-P3) is not supported; use binary PBM/PGM/PPM (P4-P6) or PNG");
   if (type != '4' && type != '5' && type != '6') throw InputError(what, "not a PNM image");
   // Header: magic, then width, height (and maxval except for P4), whitespace and '#' comments
   // between, one whitespace byte before the data. Numbers of at most 9 digits. The magic must
@@ -145,7 +148,8 @@ ImageHeader PnmHeader(const std::string& b, const std::string& what) {
   h.height = number("height");
   const int64_t maxval = type == '4' ? 1 : number("maxval");
   if (maxval < 1 || maxval > 65535) throw InputError(what, "PNM header: maxval must be 1..65535");
-  if (p >= b.size() || !std::isspace(static_cast<unsigned char>(b[p]))) throw InputError(what, "truncated PNM header");
+  if (p >= b.size() || !std::isspace(static_cast<unsigned char>(b[p])))
+    throw InputError(what, "truncated PNM header");
   ++p;
   // OpenCV reports short data on stderr; check the length here.
   size_t need = 0;
@@ -156,7 +160,8 @@ ImageHeader PnmHeader(const std::string& b, const std::string& what) {
     need = CheckedRasterBytes(h.width, h.height, type == '6' ? 3 : 1, maxval > 255 ? 2 : 1, what);
   }
   if (b.size() - p < need)
-    throw InputError(what, "PNM data truncated (" + std::to_string(b.size() - p) + " of " + std::to_string(need) + " bytes)");
+    throw InputError(what, "PNM data truncated (" + std::to_string(b.size() - p) + " of " +
+                               std::to_string(need) + " bytes)");
   return h;
 }
 
@@ -164,11 +169,16 @@ ImageHeader PnmHeader(const std::string& b, const std::string& what) {
 
 ImageHeader ReadImageHeader(const std::string& b, const std::string& what) {
   ImageHeader h;
-  if (b.size() >= 8 && b.compare(0, 8, "\x89PNG\r\n\x1a\n", 8) == 0) h = PngHeader(b, what);
-  else if (b.size() >= 3 && static_cast<unsigned char>(b[0]) == 0xFF && static_cast<unsigned char>(b[1]) == 0xD8)
+  if (b.size() >= 8 && b.compare(0, 8, "\x89PNG\r\n\x1a\n", 8) == 0)
+    h = PngHeader(b, what);
+  else if (b.size() >= 3 && static_cast<unsigned char>(b[0]) == 0xFF &&
+           static_cast<unsigned char>(b[1]) == 0xD8)
     h = JpegHeader(b, what);
-  else if (b.size() >= 2 && b[0] == 'P' && b[1] >= '1' && b[1] <= '6') h = PnmHeader(b, what);
-  else throw InputError(what, b.empty() ? "empty file, not an image" : "not a PNG, JPEG or binary PNM image");
+  else if (b.size() >= 2 && b[0] == 'P' && b[1] >= '1' && b[1] <= '6')
+    h = PnmHeader(b, what);
+  else
+    throw InputError(
+        what, b.empty() ? "empty file, not an image" : "not a PNG, JPEG or binary PNM image");
   CheckedRasterBytes(h.width, h.height, 1, 1, what);
   return h;
 }

@@ -41,7 +41,8 @@ class DictParser {
   }
   bool Bool() {
     SkipSpace();
-    for (const auto& [word, value] : {std::pair<const char*, bool>{"True", true}, {"False", false}}) {
+    for (const auto& [word, value] :
+         {std::pair<const char*, bool>{"True", true}, {"False", false}}) {
       const size_t n = std::strlen(word);
       if (s_.compare(p_, n, word) == 0) {
         p_ += n;
@@ -68,8 +69,10 @@ class DictParser {
     while (!Peek(')')) {
       if (shape.size() >= 32) Fail("shape has more than 32 dimensions");
       shape.push_back(Integer());
-      if (Peek(',')) ++p_;
-      else if (!Peek(')')) Fail("expected ',' or ')' in the shape");
+      if (Peek(','))
+        ++p_;
+      else if (!Peek(')'))
+        Fail("expected ',' or ')' in the shape");
     }
     ++p_;
     return shape;
@@ -100,7 +103,8 @@ void ParseDescr(const std::string& descr, NpyHeader* h, const std::string& what)
   if (!std::isdigit(static_cast<unsigned char>(descr[2]))) bad();
   h->item_bytes = descr[2] - '0';
   const int n = h->item_bytes;
-  const bool ok = (h->kind == 'b' && n == 1) || ((h->kind == 'i' || h->kind == 'u') && (n == 1 || n == 2 || n == 4 || n == 8)) ||
+  const bool ok = (h->kind == 'b' && n == 1) ||
+                  ((h->kind == 'i' || h->kind == 'u') && (n == 1 || n == 2 || n == 4 || n == 8)) ||
                   (h->kind == 'f' && (n == 4 || n == 8));
   if (!ok) bad();
 }
@@ -125,22 +129,25 @@ float Load(const char* p, bool swap) {
 }  // namespace
 
 NpyHeader ParseNpyHeader(const std::string& bytes, const std::string& what) {
-  if (bytes.size() < 10 || bytes.compare(0, 6, "\x93NUMPY") != 0) throw InputError(what, "not a .npy file");
+  if (bytes.size() < 10 || bytes.compare(0, 6, "\x93NUMPY") != 0)
+    throw InputError(what, "not a .npy file");
   const int major = static_cast<unsigned char>(bytes[6]);
   size_t header_len = 0, offset = 0;
   if (major == 1) {
-    header_len = static_cast<unsigned char>(bytes[8]) | (static_cast<size_t>(static_cast<unsigned char>(bytes[9])) << 8);
+    header_len = static_cast<unsigned char>(bytes[8]) |
+                 (static_cast<size_t>(static_cast<unsigned char>(bytes[9])) << 8);
     offset = 10;
   } else if (major == 2 || major == 3) {
     if (bytes.size() < 12) throw InputError(what, "truncated .npy header");
-    for (int i = 0; i < 4; ++i) header_len |= static_cast<size_t>(static_cast<unsigned char>(bytes[8 + i])) << (8 * i);
+    for (int i = 0; i < 4; ++i)
+      header_len |= static_cast<size_t>(static_cast<unsigned char>(bytes[8 + i])) << (8 * i);
     offset = 12;
   } else {
     throw InputError(what, "unsupported .npy version " + std::to_string(major));
   }
   if (header_len > kMaxNpyHeaderBytes)
-    throw InputError(what, ".npy header of " + std::to_string(header_len) + " bytes exceeds the limit of " +
-                               std::to_string(kMaxNpyHeaderBytes));
+    throw InputError(what, ".npy header of " + std::to_string(header_len) +
+                               " bytes exceeds the limit of " + std::to_string(kMaxNpyHeaderBytes));
   if (bytes.size() - offset < header_len) throw InputError(what, "truncated .npy header");
   const std::string text = bytes.substr(offset, header_len);
   NpyHeader h;
@@ -168,8 +175,10 @@ NpyHeader ParseNpyHeader(const std::string& bytes, const std::string& what) {
     }
     if (*seen) p.Fail("key '" + key + "' given twice");
     *seen = true;
-    if (p.Peek(',')) p.Expect(',', "");
-    else if (!p.Peek('}')) p.Fail("expected ',' or '}'");
+    if (p.Peek(','))
+      p.Expect(',', "");
+    else if (!p.Peek('}'))
+      p.Fail("expected ',' or '}'");
   }
   p.Expect('}', "at the end of the header");
   if (!p.AtEnd()) p.Fail("unexpected text after the header dict");
@@ -183,12 +192,14 @@ NpyHeader ParseNpyHeader(const std::string& bytes, const std::string& what) {
 cv::Mat DecodeNpyData(const std::string& bytes, const NpyHeader& h, int64_t rows, int64_t cols,
                       int64_t channels, const std::string& what) {
   if (channels < 1 || channels > 4)
-    throw InputError(what, ".npy channel count " + std::to_string(channels) + " not supported (1 to 4)");
+    throw InputError(what,
+                     ".npy channel count " + std::to_string(channels) + " not supported (1 to 4)");
   const size_t need = CheckedRasterBytes(cols, rows, channels, h.item_bytes, what);
   const size_t have = bytes.size() - std::min(bytes.size(), h.data_offset);
   if (have != need)
     throw InputError(what, ".npy shape needs " + std::to_string(need) + " data bytes, file has " +
-                               std::to_string(have) + (have < need ? " (truncated)" : " (trailing bytes)"));
+                               std::to_string(have) +
+                               (have < need ? " (truncated)" : " (trailing bytes)"));
   cv::Mat out(static_cast<int>(rows), static_cast<int>(cols), CV_32FC(static_cast<int>(channels)));
   const bool swap = h.item_bytes > 1 && h.byte_order != '|' && h.byte_order != '=' &&
                     ((h.byte_order == '>') == LittleEndianHost());
@@ -199,15 +210,23 @@ cv::Mat DecodeNpyData(const std::string& bytes, const NpyHeader& h, int64_t rows
   for (size_t i = 0; i < n; ++i, src += k) {
     float v = 0;
     switch (h.kind) {
-      case 'f': v = k == 4 ? Load<float>(src, swap) : Load<double>(src, swap); break;
-      case 'b': v = src[0] != 0 ? 1.0f : 0.0f; break;
+      case 'f':
+        v = k == 4 ? Load<float>(src, swap) : Load<double>(src, swap);
+        break;
+      case 'b':
+        v = src[0] != 0 ? 1.0f : 0.0f;
+        break;
       case 'u':
-        v = k == 1 ? Load<uint8_t>(src, false) : k == 2 ? Load<uint16_t>(src, swap)
-            : k == 4 ? Load<uint32_t>(src, swap) : Load<uint64_t>(src, swap);
+        v = k == 1   ? Load<uint8_t>(src, false)
+            : k == 2 ? Load<uint16_t>(src, swap)
+            : k == 4 ? Load<uint32_t>(src, swap)
+                     : Load<uint64_t>(src, swap);
         break;
       default:
-        v = k == 1 ? Load<int8_t>(src, false) : k == 2 ? Load<int16_t>(src, swap)
-            : k == 4 ? Load<int32_t>(src, swap) : Load<int64_t>(src, swap);
+        v = k == 1   ? Load<int8_t>(src, false)
+            : k == 2 ? Load<int16_t>(src, swap)
+            : k == 4 ? Load<int32_t>(src, swap)
+                     : Load<int64_t>(src, swap);
     }
     dst[i] = v;
   }
@@ -216,8 +235,8 @@ cv::Mat DecodeNpyData(const std::string& bytes, const NpyHeader& h, int64_t rows
 
 std::string EncodeNpyFloat(const cv::Mat& image) {
   const cv::Mat img = image.isContinuous() ? image : image.clone();
-  std::string dict = "{'descr': '<f4', 'fortran_order': False, 'shape': (" + std::to_string(img.rows) +
-                     ", " + std::to_string(img.cols) +
+  std::string dict = "{'descr': '<f4', 'fortran_order': False, 'shape': (" +
+                     std::to_string(img.rows) + ", " + std::to_string(img.cols) +
                      (img.channels() > 1 ? ", " + std::to_string(img.channels()) : "") + "), }";
   // Pad so that the data starts at a multiple of 64 bytes; the header ends with '\n'.
   const size_t total = 10 + dict.size() + 1;

@@ -35,8 +35,8 @@ NpyHeader ParseNpyHeader(const std::string& bytes, const std::string& what);
 // The data of `bytes` as CV_32FC(channels), rows x cols, converted from the header's dtype
 // (C order: channels fastest). rows * cols * channels must equal the shape's element count;
 // sizes are checked against geometry/util/input_limits.h. Throws InputError(what, ...).
-cv::Mat DecodeNpyData(const std::string& bytes, const NpyHeader& header, int64_t rows,
-                      int64_t cols, int64_t channels, const std::string& what);
+cv::Mat DecodeNpyData(const std::string& bytes, const NpyHeader& header, int64_t rows, int64_t cols,
+                      int64_t channels, const std::string& what);
 
 // A CV_32F image with 1..4 channels as .npy bytes: '<f4', shape (H, W) or (H, W, C), header
 // padded so the data starts at a multiple of 64 bytes.

@@ -8,8 +8,8 @@ namespace {
 struct BorderMaskOptions {
   int px = 8;
   static const OptionTable<BorderMaskOptions>& Table() {
-    static const auto t = OptionTable<BorderMaskOptions>().Add(
-        "px", &BorderMaskOptions::px, "margin in pixels", AtLeast(0));
+    static const auto t = OptionTable<BorderMaskOptions>().Add("px", &BorderMaskOptions::px,
+                                                               "margin in pixels", AtLeast(0));
     return t;
   }
 };
@@ -17,7 +17,9 @@ struct BorderMaskOptions {
 class BorderMask : public MaskComponent {
  public:
   explicit BorderMask(const SpecParams& spec) : o_(MaskOptions<BorderMaskOptions>(spec)) {}
-  std::string Resolved() const override { return SpecText("border", BorderMaskOptions::Table(), o_); }
+  std::string Resolved() const override {
+    return SpecText("border", BorderMaskOptions::Table(), o_);
+  }
   void Filter(const FlowField& flow, const MaskContext&, MaskCandidates* c) const override {
     const double m = o_.px;
     const double xmax = flow.flow.cols - 1 - m, ymax = flow.flow.rows - 1 - m;

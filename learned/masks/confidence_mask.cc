@@ -15,9 +15,10 @@ struct ConfidenceMaskOptions {
   int top = 0;       // ... or, when > 0, the `top` most confident
   static const OptionTable<ConfidenceMaskOptions>& Table() {
     using O = ConfidenceMaskOptions;
-    static const auto t = OptionTable<O>()
-                              .Add("tau", &O::tau, "keep matches whose confidence exceeds tau")
-                              .Add("top", &O::top, "keep the top N instead (0: use tau)", AtLeast(0));
+    static const auto t =
+        OptionTable<O>()
+            .Add("tau", &O::tau, "keep matches whose confidence exceeds tau")
+            .Add("top", &O::top, "keep the top N instead (0: use tau)", AtLeast(0));
     return t;
   }
 };
@@ -26,7 +27,8 @@ class ConfidenceMask : public MaskComponent {
  public:
   explicit ConfidenceMask(const SpecParams& spec) {
     if (spec.Has("tau") && spec.Has("top"))
-      throw std::invalid_argument("--mask component '" + spec.text + "': give either tau or top, not both");
+      throw std::invalid_argument("--mask component '" + spec.text +
+                                  "': give either tau or top, not both");
     o_ = MaskOptions<ConfidenceMaskOptions>(spec);
   }
   std::string Resolved() const override {
@@ -51,7 +53,8 @@ class ConfidenceMask : public MaskComponent {
       const size_t k = std::min<size_t>(o_.top, n);
       std::vector<size_t> idx(n);
       std::iota(idx.begin(), idx.end(), 0);
-      std::stable_sort(idx.begin(), idx.end(), [&](size_t a, size_t b) { return conf[a] > conf[b]; });
+      std::stable_sort(idx.begin(), idx.end(),
+                       [&](size_t a, size_t b) { return conf[a] > conf[b]; });
       for (size_t r = 0; r < k; ++r) keep[idx[r]] = conf[idx[r]] > kNone;
     } else {
       const float tau = static_cast<float>(o_.tau);
@@ -66,8 +69,9 @@ class ConfidenceMask : public MaskComponent {
 
 }  // namespace
 
-TWOVIEW_REGISTER(MaskComponents(),
-                 (MaskEntry{"confidence", "the matcher's confidence above tau, or its top N (tau | top)", false,
-                            [](const SpecParams& s) { return std::make_unique<ConfidenceMask>(s); }}))
+TWOVIEW_REGISTER(
+    MaskComponents(),
+    (MaskEntry{"confidence", "the matcher's confidence above tau, or its top N (tau | top)", false,
+               [](const SpecParams& s) { return std::make_unique<ConfidenceMask>(s); }}))
 
 }  // namespace twoview

@@ -49,7 +49,8 @@ void DogDifferenceRowImpl(const float* a, const float* b, int n, float* out) {
   const hn::ScalableTag<float> d;
   const int N = static_cast<int>(hn::Lanes(d));
   int x = 0;
-  for (; x + N <= n; x += N) hn::StoreU(hn::Sub(hn::LoadU(d, a + x), hn::LoadU(d, b + x)), d, out + x);
+  for (; x + N <= n; x += N)
+    hn::StoreU(hn::Sub(hn::LoadU(d, a + x), hn::LoadU(d, b + x)), d, out + x);
   for (; x < n; ++x) out[x] = a[x] - b[x];
 }
 
@@ -73,7 +74,8 @@ int DogExtremaRowImpl(const float* const rows[9], int c0, int c1, float threshol
       mn = hn::Min(mn, x);
     };
     auto survivors = [&] {
-      return hn::Or(hn::And(hn::Gt(v, hi_thr), hn::Ge(v, mx)), hn::And(hn::Lt(v, lo_thr), hn::Le(v, mn)));
+      return hn::Or(hn::And(hn::Gt(v, hi_thr), hn::Ge(v, mx)),
+                    hn::And(hn::Lt(v, lo_thr), hn::Le(v, mn)));
     };
     fold(mid + c + 1);
     fold(up + c);
@@ -93,7 +95,8 @@ int DogExtremaRowImpl(const float* const rows[9], int c0, int c1, float threshol
     hn::StoreMaskBits(d, survivors(), bytes);
     uint64_t bits;
     std::memcpy(&bits, bytes, sizeof(bits));
-    for (bits &= ~uint64_t{0} << skip; bits; bits &= bits - 1) cols[n++] = c + __builtin_ctzll(bits);
+    for (bits &= ~uint64_t{0} << skip; bits; bits &= bits - 1)
+      cols[n++] = c + __builtin_ctzll(bits);
   };
   int c = c0;
   for (; c + N <= c1; c += N) test(c, 0);

@@ -35,8 +35,8 @@ void Check(bool ok, const std::string& what) {
 
 void Validate(const cv::Mat& image, const DogOptions& o) {
   Check(!image.empty(), "image is empty");
-  Check(image.depth() == CV_8U && (image.channels() == 1 || image.channels() == 3 ||
-                                   image.channels() == 4),
+  Check(image.depth() == CV_8U &&
+            (image.channels() == 1 || image.channels() == 3 || image.channels() == 4),
         "image must be 8-bit gray, BGR or BGRA (got " + cv::typeToString(image.type()) + ")");
   Check(o.max_keypoints >= 0, "max_keypoints must be >= 0 (0 = all)");
   Check(o.min_response >= 0, "min_response must be >= 0");
@@ -225,7 +225,8 @@ Vec2List DetectDogLocations(const cv::Mat& image, const DogOptions& options,
   const int stripes = options.threads > 0 ? options.threads : std::max(1, cv::getNumThreads());
   // The pyramid's planes are kept for the next call (see BuildPyramid and PyramidPool); the
   // first level has the image's size (twice it with `upsample`).
-  const cv::Size first = options.first_octave < 0 && options.upsample ? gray.size() * 2 : gray.size();
+  const cv::Size first =
+      options.first_octave < 0 && options.upsample ? gray.size() * 2 : gray.size();
   std::unique_ptr<std::vector<Grid>> kept = Pool().Take(first);
   std::vector<Grid>& pyr = *kept;
   BuildPyramid(gray, options, stripes, &pyr);
@@ -233,8 +234,8 @@ Vec2List DetectDogLocations(const cv::Mat& image, const DogOptions& options,
   ScanParams p;
   p.layers = options.octave_layers;
   // cv::SIFT's prefilter, floored to an integer in 0..255 units as OpenCV does.
-  p.threshold = static_cast<float>(
-      cvFloor(0.5 * options.contrast_threshold / options.octave_layers * 255));
+  p.threshold =
+      static_cast<float>(cvFloor(0.5 * options.contrast_threshold / options.octave_layers * 255));
   p.contrast_threshold = static_cast<float>(options.contrast_threshold);
   p.edge_threshold = static_cast<float>(options.edge_threshold);
   std::vector<Candidate> cands = ScanPyramid(pyr, p, stripes);

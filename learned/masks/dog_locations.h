@@ -12,12 +12,12 @@ namespace twoview {
 
 // Parameters; the defaults are cv::SIFT's (docs/matchers.md, "DoG keypoint locations").
 struct DogOptions {
-  int max_keypoints = 0;        // keep the strongest N locations (0 = all)
-  double min_response = 0;      // drop locations whose |DoG contrast| is below this
-  int octave_layers = 3;        // scales per octave (cv::SIFT nOctaveLayers)
-  double sigma = 1.6;           // blur of octave 0's first level, in pixels
+  int max_keypoints = 0;             // keep the strongest N locations (0 = all)
+  double min_response = 0;           // drop locations whose |DoG contrast| is below this
+  int octave_layers = 3;             // scales per octave (cv::SIFT nOctaveLayers)
+  double sigma = 1.6;                // blur of octave 0's first level, in pixels
   double contrast_threshold = 0.04;  // divided by octave_layers, as OpenCV does
-  double edge_threshold = 10;   // principal-curvature ratio limit
+  double edge_threshold = 10;        // principal-curvature ratio limit
   // Blur kernels reach this many sigmas. cv::SIFT's reach 4 (OpenCV's default for float
   // images); 3 is 9 % faster here and changes the recall of cv::SIFT's locations by < 1 %.
   double kernel_radius = 3;

@@ -37,7 +37,8 @@ Fit FitAt(const Grid& g, int j, int r, int c) {
   const float dxx = (I(r, c + 1) + I(r, c - 1) - v2) * kScale;
   const float dyy = (I(r + 1, c) + I(r - 1, c) - v2) * kScale;
   const float dss = (N(r, c) + P(r, c) - v2) * kScale;
-  const float dxy = (I(r + 1, c + 1) - I(r + 1, c - 1) - I(r - 1, c + 1) + I(r - 1, c - 1)) * kCross;
+  const float dxy =
+      (I(r + 1, c + 1) - I(r + 1, c - 1) - I(r - 1, c + 1) + I(r - 1, c - 1)) * kCross;
   const float dxs = (N(r, c + 1) - N(r, c - 1) - P(r, c + 1) + P(r, c - 1)) * kCross;
   const float dys = (N(r + 1, c) - N(r - 1, c) - P(r + 1, c) + P(r - 1, c)) * kCross;
   return {I(r, c) * kScale,
@@ -91,7 +92,9 @@ void ScanRows(const Grid& g, int r0, int r1, const ScanParams& p, std::vector<Ca
   const int levels = static_cast<int>(g.gauss.size()) - 1, cols = g.gauss[0].cols;
   const int rows = g.gauss[0].rows;
   const std::unique_ptr<float[]> ring(new float[static_cast<size_t>(3) * levels * cols]);
-  auto row = [&](int j, int y) { return ring.get() + (static_cast<size_t>(y % 3) * levels + j) * cols; };
+  auto row = [&](int j, int y) {
+    return ring.get() + (static_cast<size_t>(y % 3) * levels + j) * cols;
+  };
   auto fill = [&](int y) {
     for (int j = 0; j < levels; ++j) {
       const float* a = g.gauss[j + 1].ptr<float>(y);

@@ -41,7 +41,8 @@ inline void ForStripes(int n, int stripes, const F& body) {
     body(cv::Range(0, n));
     return;
   }
-  cv::parallel_for_(cv::Range(0, n), [&](const cv::Range& r) { body(r); }, stripes);
+  cv::parallel_for_(
+      cv::Range(0, n), [&](const cv::Range& r) { body(r); }, stripes);
 }
 
 // cv::SIFT's extrema of every octave of every grid, refined to sub-pixel location and scale

@@ -7,8 +7,8 @@ namespace twoview {
 namespace {
 
 struct DogMaskOptions {
-  int max = 2000;         // strongest locations kept
-  double response = 0;    // minimum |DoG contrast|
+  int max = 2000;       // strongest locations kept
+  double response = 0;  // minimum |DoG contrast|
   static const OptionTable<DogMaskOptions>& Table() {
     using O = DogMaskOptions;
     static const auto t = OptionTable<O>()
@@ -36,8 +36,10 @@ class DogMask : public MaskComponent {
 
 }  // namespace
 
-TWOVIEW_REGISTER(MaskComponents(),
-                 (MaskEntry{"dog", "difference-of-Gaussians keypoint locations at native resolution (max, response)",
-                            true, [](const SpecParams& s) { return std::make_unique<DogMask>(s); }}))
+TWOVIEW_REGISTER(
+    MaskComponents(),
+    (MaskEntry{"dog",
+               "difference-of-Gaussians keypoint locations at native resolution (max, response)",
+               true, [](const SpecParams& s) { return std::make_unique<DogMask>(s); }}))
 
 }  // namespace twoview

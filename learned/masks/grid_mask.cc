@@ -41,8 +41,8 @@ class GridMask : public MaskComponent {
 struct NoneMaskOptions {
   int max = 320000;  // 640x480 is every pixel; larger images get a stride
   static const OptionTable<NoneMaskOptions>& Table() {
-    static const auto t = OptionTable<NoneMaskOptions>().Add("max", &NoneMaskOptions::max,
-                                                             "at most this many locations", AtLeast(1));
+    static const auto t = OptionTable<NoneMaskOptions>().Add(
+        "max", &NoneMaskOptions::max, "at most this many locations", AtLeast(1));
     return t;
   }
 };

@@ -50,8 +50,9 @@ void SetLearnedConfidenceThreads(int threads) {
 #endif
 }
 
-cv::Mat PredictFlowConfidence(const std::string& model_path, const cv::Mat& image0, const cv::Mat& image1,
-                              const cv::Mat& forward, const cv::Mat& backward) {
+cv::Mat PredictFlowConfidence(const std::string& model_path, const cv::Mat& image0,
+                              const cv::Mat& image1, const cv::Mat& forward,
+                              const cv::Mat& backward) {
   return GetTorchPlugin("learned confidence model '" + model_path + "'")
       .predict_flow_confidence(model_path, image0, image1, forward, backward);
 }

@@ -46,8 +46,9 @@ FlowField BackwardFlow(const MaskContext& ctx, const FlowField& flow) {
 void ValidateLearnedMask(const SpecParams& c) {
   c.CheckKeys({"tau", "top", "model"});
   if (!HaveLearnedConfidence()) {
-    Bad(c, "needs libtorch: twoview was built without it (install libtorch-dev and configure "
-           "with -DTWOVIEW_WITH_TORCH=ON)");
+    Bad(c,
+        "needs libtorch: twoview was built without it (install libtorch-dev and configure "
+        "with -DTWOVIEW_WITH_TORCH=ON)");
   }
   if (c.Has("tau") && c.Has("top")) Bad(c, "give either tau or top, not both");
   if (c.GetInt("top", 1) < 1) Bad(c, "top must be >= 1");

@@ -8,9 +8,9 @@
 #include <stdexcept>
 #include <thread>
 
-#include <opencv2/imgproc.hpp>
 #include <torch/script.h>
 #include <torch/torch.h>
+#include <opencv2/imgproc.hpp>
 
 #include "learned/masks/learned_confidence.h"
 

@@ -21,9 +21,10 @@ class LearnedMask : public MaskComponent {
 }  // namespace
 
 TWOVIEW_REGISTER(MaskComponents(),
-                 (MaskEntry{"learned",
-                            "learned probability of a flow error under 1 px above tau, or the top k "
-                            "(tau, top, model; needs libtorch)",
-                            false, [](const SpecParams& s) { return std::make_unique<LearnedMask>(s); }}))
+                 (MaskEntry{
+                     "learned",
+                     "learned probability of a flow error under 1 px above tau, or the top k "
+                     "(tau, top, model; needs libtorch)",
+                     false, [](const SpecParams& s) { return std::make_unique<LearnedMask>(s); }}))
 
 }  // namespace twoview

@@ -28,11 +28,11 @@ struct PreparedMask;
 
 // What a mask may use besides the forward flow.
 struct MaskContext {
-  const cv::Mat* image0 = nullptr;    // 8-bit, for detectors
-  const cv::Mat* image1 = nullptr;    // for a backward flow when the mask needs it
-  FlowMatcher* matcher = nullptr;     // to compute the backward flow (fb)
+  const cv::Mat* image0 = nullptr;  // 8-bit, for detectors
+  const cv::Mat* image1 = nullptr;  // for a backward flow when the mask needs it
+  FlowMatcher* matcher = nullptr;   // to compute the backward flow (fb)
   uint64_t seed = 0;
-  const FlowField* backward = nullptr;  // precomputed flow 1 -> 0; else fb uses `matcher`
+  const FlowField* backward = nullptr;     // precomputed flow 1 -> 0; else fb uses `matcher`
   const PreparedMask* prepared = nullptr;  // from PrepareMask(spec, *image0), optional
 };
 

@@ -90,7 +90,8 @@ MaskResult ApplyMask(const MaskSpec& spec_in, const FlowField& flow, const MaskC
     if (!ctx.image0 || ctx.image0->empty())
       throw std::invalid_argument("mask '" + source_name + "' needs image 0 (MaskContext::image0)");
     if (ctx.image0->size() != flow.flow.size())
-      throw std::invalid_argument("mask '" + source_name + "': image 0 and the flow differ in size");
+      throw std::invalid_argument("mask '" + source_name +
+                                  "': image 0 and the flow differ in size");
     cands.p = source.LocationsFromImage(*ctx.image0);
   } else {
     cands.p = source.Locations(flow, ctx);
@@ -100,7 +101,8 @@ MaskResult ApplyMask(const MaskSpec& spec_in, const FlowField& flow, const MaskC
   for (size_t i = 1; i < spec.stages.size(); ++i) {
     spec.stages[i]->Filter(flow, ctx, &cands);
     const std::string resolved = spec.stages[i]->Resolved();
-    result.kept_after.emplace_back(resolved.substr(0, resolved.find(':')), static_cast<int>(cands.size()));
+    result.kept_after.emplace_back(resolved.substr(0, resolved.find(':')),
+                                   static_cast<int>(cands.size()));
     result.parameters += "+" + resolved;
   }
 

@@ -39,10 +39,10 @@ struct PreparedMask {
 PreparedMask PrepareMask(const MaskSpec& spec, const cv::Mat& image0);
 
 struct MaskResult {
-  Vec2List locations;             // kept locations in image 0 (pixels, may be sub-pixel)
-  std::vector<double> score;      // per location, higher = more reliable (for PROSAC), may be empty
-  int num_candidates = 0;         // before masking: every pixel of the flow (W x H)
-  std::string parameters;         // resolved parameters for result files
+  Vec2List locations;         // kept locations in image 0 (pixels, may be sub-pixel)
+  std::vector<double> score;  // per location, higher = more reliable (for PROSAC), may be empty
+  int num_candidates = 0;     // before masking: every pixel of the flow (W x H)
+  std::string parameters;     // resolved parameters for result files
   // Number of locations left after each component, e.g. {{"sift", 2000}, {"fb", 1432}}.
   std::vector<std::pair<std::string, int>> kept_after;
   int num_kept() const { return static_cast<int>(locations.size()); }

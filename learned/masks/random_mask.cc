@@ -13,9 +13,10 @@ struct RandomMaskOptions {
   int seed = 0;  // mixed with the pipeline's seed
   static const OptionTable<RandomMaskOptions>& Table() {
     using O = RandomMaskOptions;
-    static const auto t = OptionTable<O>()
-                              .Add("k", &O::k, "number of candidates kept", AtLeast(1))
-                              .Add("seed", &O::seed, "extra seed (mixed with the run's seed)", AtLeast(0));
+    static const auto t =
+        OptionTable<O>()
+            .Add("k", &O::k, "number of candidates kept", AtLeast(1))
+            .Add("seed", &O::seed, "extra seed (mixed with the run's seed)", AtLeast(0));
     return t;
   }
 };
@@ -23,7 +24,9 @@ struct RandomMaskOptions {
 class RandomMask : public MaskComponent {
  public:
   explicit RandomMask(const SpecParams& spec) : o_(MaskOptions<RandomMaskOptions>(spec)) {}
-  std::string Resolved() const override { return SpecText("random", RandomMaskOptions::Table(), o_); }
+  std::string Resolved() const override {
+    return SpecText("random", RandomMaskOptions::Table(), o_);
+  }
   void Filter(const FlowField&, const MaskContext& ctx, MaskCandidates* c) const override {
     const size_t n = c->size(), k = o_.k;
     if (n <= k) return;

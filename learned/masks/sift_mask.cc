@@ -6,13 +6,14 @@ namespace twoview {
 namespace {
 
 struct SiftMaskOptions {
-  int max = 2000;         // strongest locations kept
-  double response = 0;    // minimum detector response
+  int max = 2000;       // strongest locations kept
+  double response = 0;  // minimum detector response
   static const OptionTable<SiftMaskOptions>& Table() {
     using O = SiftMaskOptions;
-    static const auto t = OptionTable<O>()
-                              .Add("max", &O::max, "strongest locations kept", AtLeast(1))
-                              .Add("response", &O::response, "minimum SIFT response", NonNegative());
+    static const auto t =
+        OptionTable<O>()
+            .Add("max", &O::max, "strongest locations kept", AtLeast(1))
+            .Add("response", &O::response, "minimum SIFT response", NonNegative());
     return t;
   }
 };
@@ -32,8 +33,9 @@ class SiftMask : public MaskComponent {
 
 }  // namespace
 
-TWOVIEW_REGISTER(MaskComponents(),
-                 (MaskEntry{"sift", "cv::SIFT keypoint locations of image 0 (the paper's mask; max, response)", true,
-                            [](const SpecParams& s) { return std::make_unique<SiftMask>(s); }}))
+TWOVIEW_REGISTER(
+    MaskComponents(),
+    (MaskEntry{"sift", "cv::SIFT keypoint locations of image 0 (the paper's mask; max, response)",
+               true, [](const SpecParams& s) { return std::make_unique<SiftMask>(s); }}))
 
 }  // namespace twoview

@@ -4,12 +4,12 @@
 #include <future>
 #include <memory>
 
+#include "geometry/util/timer.h"
 #include "learned/flow/flow_matcher.h"
 #include "learned/masks/match_mask.h"
 #include "learned/matching/lk_refine.h"
 #include "learned/matching/thread_budget.h"
 #include "learned/sparse/sparse_matcher.h"
-#include "geometry/util/timer.h"
 
 namespace twoview {
 namespace {
@@ -40,8 +40,10 @@ MatchSchedule Resolve(const MatchingOptions& t, bool has_fb, bool can_duplicate)
   // The backward flow beside the forward one: fastest on an idle machine, within 2 % of
   // serial on a busy one (docs/results.md, "Pose: the thread budget").
   // With a budget of one thread (e.g. inside `study --jobs N`) nothing runs beside.
-  if (s == MatchSchedule::kAuto) s = CurrentThreadBudget() > 1 ? MatchSchedule::kConcurrent : MatchSchedule::kSerial;
-  if (s == MatchSchedule::kConcurrent && !(has_fb && can_duplicate)) s = MatchSchedule::kDetectBeside;
+  if (s == MatchSchedule::kAuto)
+    s = CurrentThreadBudget() > 1 ? MatchSchedule::kConcurrent : MatchSchedule::kSerial;
+  if (s == MatchSchedule::kConcurrent && !(has_fb && can_duplicate))
+    s = MatchSchedule::kDetectBeside;
   return s;
 }
 
@@ -60,8 +62,8 @@ struct DenseJob {
 
 // Runs the flows and the location detection as `schedule` says. The side task's exceptions
 // reach the caller after the forward flow finished (no thread is left running).
-DenseStage RunDense(const DenseJob& job, const cv::Mat& image0, const cv::Mat& image1, MatchSchedule schedule,
-                    std::map<std::string, double>* timings) {
+DenseStage RunDense(const DenseJob& job, const cv::Mat& image0, const cv::Mat& image1,
+                    MatchSchedule schedule, std::map<std::string, double>* timings) {
   DenseStage d;
   std::unique_ptr<FlowMatcher> second;
   if (job.has_fb && !job.backward_spec.empty()) second = MakeFlowMatcher(job.backward_spec);
@@ -108,7 +110,9 @@ DenseStage RunDense(const DenseJob& job, const cv::Mat& image0, const cv::Mat& i
 double FbPassFraction(const MaskResult& kept) {
   for (size_t i = 1; i < kept.kept_after.size(); ++i)
     if (kept.kept_after[i].first == "fb")
-      return kept.kept_after[i - 1].second > 0 ? double(kept.kept_after[i].second) / kept.kept_after[i - 1].second : 0.0;
+      return kept.kept_after[i - 1].second > 0
+                 ? double(kept.kept_after[i].second) / kept.kept_after[i - 1].second
+                 : 0.0;
   return -1;
 }
 
@@ -116,7 +120,8 @@ double FbPassFraction(const MaskResult& kept) {
 // trustworthy than the rest: they agree by chance, often as one coherent wrong field (two TUM
 // pairs 3 s apart gave 30 degree errors when they were kept beside the sparse matches,
 // docs/results.md), so the sparse matcher's matches replace them.
-void UseSparseMatches(const cv::Mat& image0, const cv::Mat& image1, const std::string& spec, MatchingOutput* out) {
+void UseSparseMatches(const cv::Mat& image0, const cv::Mat& image1, const std::string& spec,
+                      MatchingOutput* out) {
   Stopwatch t0;
   std::map<std::string, double> counts;
   out->counts["flow_matches"] = static_cast<double>(out->matches.size());
@@ -128,8 +133,9 @@ void UseSparseMatches(const cv::Mat& image0, const cv::Mat& image1, const std::s
 
 }  // namespace
 
-MatchingOutput ComputeMatches(const cv::Mat& image0, const cv::Mat& image1, const std::string& matcher_spec,
-                              const std::string& mask_spec, uint64_t seed, const MatchingOptions& options) {
+MatchingOutput ComputeMatches(const cv::Mat& image0, const cv::Mat& image1,
+                              const std::string& matcher_spec, const std::string& mask_spec,
+                              uint64_t seed, const MatchingOptions& options) {
   const ScopedThreadBudget budget(options.threads);  // OpenCV's pool: the flows, LK, SIFT
   MatchingOutput out;
   if (IsSparseMatcherSpec(matcher_spec)) {
@@ -146,13 +152,15 @@ MatchingOutput ComputeMatches(const cv::Mat& image0, const cv::Mat& image1, cons
     const bool has_fb = HasComponent(spec, "fb");
     std::string backward_spec = ResolveBackward(options.backward_matcher, matcher_spec);
     // A concurrent backward flow needs an instance of its own.
-    const MatchSchedule schedule = Resolve(options, has_fb, CanDuplicate(backward_spec.empty() ? matcher_spec : backward_spec));
-    if (schedule == MatchSchedule::kConcurrent && backward_spec.empty()) backward_spec = matcher_spec;
+    const MatchSchedule schedule = Resolve(
+        options, has_fb, CanDuplicate(backward_spec.empty() ? matcher_spec : backward_spec));
+    if (schedule == MatchSchedule::kConcurrent && backward_spec.empty())
+      backward_spec = matcher_spec;
     if (!backward_spec.empty() && !IsFlowMatcherSpec(backward_spec))
-      throw std::invalid_argument("backward_matcher: unknown flow matcher '" + backward_spec + "' (known: " +
-                                  FlowMatchers().Known() + ")");
-    const DenseStage d = RunDense({matcher.get(), backward_spec, &spec, has_fb}, image0, image1, schedule,
-                                  &out.timings_ms);
+      throw std::invalid_argument("backward_matcher: unknown flow matcher '" + backward_spec +
+                                  "' (known: " + FlowMatchers().Known() + ")");
+    const DenseStage d = RunDense({matcher.get(), backward_spec, &spec, has_fb}, image0, image1,
+                                  schedule, &out.timings_ms);
     Stopwatch t0;
     MaskContext context;
     context.image0 = &image0;
@@ -184,7 +192,8 @@ MatchingOutput ComputeMatches(const cv::Mat& image0, const cv::Mat& image1, cons
       }
       if (!options.dense_mask.empty()) {
         t0.Restart();
-        out.dense_matches = SampleFlow(d.forward, ApplyMask(MaskSpec::Parse(options.dense_mask), d.forward, context));
+        out.dense_matches = SampleFlow(
+            d.forward, ApplyMask(MaskSpec::Parse(options.dense_mask), d.forward, context));
         out.timings_ms["dense_mask"] = t0.ElapsedMs();
         out.counts["dense_matches"] = static_cast<double>(out.dense_matches.size());
       }

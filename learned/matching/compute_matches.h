@@ -15,11 +15,13 @@ namespace twoview {
 
 struct MatchingOutput {
   Correspondences matches;
-  Correspondences dense_matches;             // MatchingOptions::dense_mask's, else empty
-  std::map<std::string, double> timings_ms;  // "matcher", "mask" (and "flow_backward", "locations" when concurrent)
-  std::map<std::string, double> counts;      // mask_candidates, mask_kept, matches, fb_pass_fraction, fallback, fallback_matches...
+  Correspondences dense_matches;  // MatchingOptions::dense_mask's, else empty
+  std::map<std::string, double>
+      timings_ms;  // "matcher", "mask" (and "flow_backward", "locations" when concurrent)
+  std::map<std::string, double> counts;  // mask_candidates, mask_kept, matches, fb_pass_fraction,
+                                         // fallback, fallback_matches...
   std::string matcher_name, matcher_parameters;
-  std::string mask, mask_parameters;          // "-" for sparse matchers
+  std::string mask, mask_parameters;  // "-" for sparse matchers
 };
 
 // How the forward flow, the backward flow of an `fb` filter and an image-0 location source
@@ -27,7 +29,8 @@ struct MatchingOutput {
 //   kSerial:     one after the other on the calling thread (OpenCV's pool inside each);
 //   kConcurrent: backward flow (then the locations) on a second thread beside the forward flow;
 //   kDetectBeside: only the location detection beside the forward flow, the backward after it;
-//   kAuto:       kConcurrent (kSerial with a budget of one thread). On an otherwise idle 2-core machine it was the fastest at
+//   kAuto:       kConcurrent (kSerial with a budget of one thread). On an otherwise idle 2-core
+//   machine it was the fastest at
 //                640x480 (13-14 % less wall time than kSerial) and at 1600 px (2 %); on a
 //                machine busy with other work it was within 2 % of kSerial
 //                (docs/results.md, "Pose: the thread budget").
@@ -58,7 +61,8 @@ struct MatchingOptions {
 };
 
 // Throws std::invalid_argument for an unknown matcher, mask or refine spec.
-MatchingOutput ComputeMatches(const cv::Mat& image0, const cv::Mat& image1, const std::string& matcher_spec,
-                              const std::string& mask_spec, uint64_t seed, const MatchingOptions& options = {});
+MatchingOutput ComputeMatches(const cv::Mat& image0, const cv::Mat& image1,
+                              const std::string& matcher_spec, const std::string& mask_spec,
+                              uint64_t seed, const MatchingOptions& options = {});
 
 }  // namespace twoview

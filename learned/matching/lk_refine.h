@@ -12,8 +12,8 @@
 namespace twoview {
 
 struct LkRefineOptions {
-  int window = 21;        // LK window side (pixels)
-  int levels = 2;         // pyramid levels above the image (the start is already close)
+  int window = 21;  // LK window side (pixels)
+  int levels = 2;   // pyramid levels above the image (the start is already close)
   // Drop a match whose backward LK returns farther than this (pixels); 0 = no check. Off by
   // default: after the fb check it changed no result (docs/studies/refine_matches.yaml) and
   // doubles the cost.

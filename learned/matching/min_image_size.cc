@@ -12,7 +12,8 @@ int MinImageSide(const std::string& matcher_spec) {
   if (name == "rlof") return 48;
   // DIS segfaults on wide, flat images: fewer than 32 rows (16 for the medium preset) with
   // 100 or more columns (12 rows from 40 columns); it ran clean from 32 rows at any width.
-  if (name == "dis" || name == "dis-fast" || name == "dis-ultrafast" || name == "dis-medium") return 32;
+  if (name == "dis" || name == "dis-fast" || name == "dis-ultrafast" || name == "dis-medium")
+    return 32;
   return kMinImageSide;
 }
 
@@ -20,9 +21,10 @@ void CheckImageSizeForMatcher(const cv::Size& size, const std::string& image_wha
                               const std::string& matcher_spec, const std::string& note) {
   const int min_side = MinImageSide(matcher_spec);
   if (size.width >= min_side && size.height >= min_side) return;
-  throw InputError(image_what, "image is " + std::to_string(size.width) + "x" + std::to_string(size.height) +
-                                   (note.empty() ? "" : " " + note) + ", matcher '" + matcher_spec +
-                                   "' needs at least " + std::to_string(min_side) + " px a side");
+  throw InputError(image_what, "image is " + std::to_string(size.width) + "x" +
+                                   std::to_string(size.height) + (note.empty() ? "" : " " + note) +
+                                   ", matcher '" + matcher_spec + "' needs at least " +
+                                   std::to_string(min_side) + " px a side");
 }
 
 }  // namespace twoview

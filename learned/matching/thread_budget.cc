@@ -11,7 +11,8 @@ namespace twoview {
 int CurrentThreadBudget() { return std::max(1, cv::getNumThreads()); }
 
 ScopedThreadBudget::ScopedThreadBudget(int threads) {
-  if (threads < 0) throw std::invalid_argument("threads: must be >= 0, got " + std::to_string(threads));
+  if (threads < 0)
+    throw std::invalid_argument("threads: must be >= 0, got " + std::to_string(threads));
   if (threads > 0 && threads != cv::getNumThreads()) {
     previous_ = cv::getNumThreads();
     cv::setNumThreads(threads);

@@ -5,8 +5,8 @@
 
 #include <opencv2/features2d.hpp>
 
-#include "learned/image/image_convert.h"
 #include "geometry/util/spec_params.h"
+#include "learned/image/image_convert.h"
 
 namespace twoview {
 namespace {
@@ -15,10 +15,11 @@ struct FeatureOptions {
   double ratio = 0.8;  // Lowe's ratio test
   int max = 8000;      // features per image
   static const OptionTable<FeatureOptions>& Table() {
-    static const auto t = OptionTable<FeatureOptions>()
-                              .Add("ratio", &FeatureOptions::ratio, "Lowe's ratio",
-                                   [](const double& r) { return r > 0 && r <= 1 ? "" : "must be in (0, 1]"; })
-                              .Add("max", &FeatureOptions::max, "features per image", AtLeast(1));
+    static const auto t =
+        OptionTable<FeatureOptions>()
+            .Add("ratio", &FeatureOptions::ratio, "Lowe's ratio",
+                 [](const double& r) { return r > 0 && r <= 1 ? "" : "must be in (0, 1]"; })
+            .Add("max", &FeatureOptions::max, "features per image", AtLeast(1));
     return t;
   }
 };
@@ -63,8 +64,8 @@ class FeatureMatcher : public SparseMatcher {
         ++raw;
         const double ratio = m[1].distance > 0 ? m[0].distance / m[1].distance : 1.0;
         if (ratio >= ratio_) continue;
-        if (mutual_ && (knn10[m[0].trainIdx].empty() ||
-                        knn10[m[0].trainIdx][0].trainIdx != m[0].queryIdx)) {
+        if (mutual_ &&
+            (knn10[m[0].trainIdx].empty() || knn10[m[0].trainIdx][0].trainIdx != m[0].queryIdx)) {
           continue;
         }
         const cv::Point2f& p0 = k0[m[0].queryIdx].pt;
@@ -111,13 +112,17 @@ Registry<SparseMatcherEntry>& SparseMatchers() {
 }
 
 TWOVIEW_REGISTER(SparseMatchers(), Feature("sift", "SIFT + ratio test (ratio, max)", false, false))
-TWOVIEW_REGISTER(SparseMatchers(), Feature("sift-mutual", "SIFT + ratio test + mutual check (ratio, max)", false, true))
+TWOVIEW_REGISTER(SparseMatchers(),
+                 Feature("sift-mutual", "SIFT + ratio test + mutual check (ratio, max)", false,
+                         true))
 TWOVIEW_REGISTER(SparseMatchers(), Feature("orb", "ORB + ratio test (ratio, max)", true, false))
 
 std::unique_ptr<SparseMatcher> MakeSparseMatcher(const std::string& spec) {
   const SpecParams p = ParseSpecParams(spec, "matcher");
   const SparseMatcherEntry* e = SparseMatchers().Find(p.name);
-  if (!e) throw std::invalid_argument("unknown sparse matcher '" + spec + "' (known: " + SparseMatchers().Known() + ")");
+  if (!e)
+    throw std::invalid_argument("unknown sparse matcher '" + spec +
+                                "' (known: " + SparseMatchers().Known() + ")");
   return e->make(p);
 }
 

@@ -29,7 +29,8 @@ py::array AsArray(const py::handle& obj, const std::string& name, const std::str
     a = py::array::ensure(obj);
   } catch (const py::error_already_set&) {
   }
-  if (!a) ThrowType(name + ": expected " + expected + ", got " + std::string(py::str(py::type::of(obj))));
+  if (!a)
+    ThrowType(name + ": expected " + expected + ", got " + std::string(py::str(py::type::of(obj))));
   return a;
 }
 
@@ -82,7 +83,8 @@ Vec2List Points2(const py::handle& obj, const std::string& name) { return Points
 Vec3List Points3(const py::handle& obj, const std::string& name) { return Points<3>(obj, name); }
 
 std::vector<double> Vector(const py::handle& obj, const std::string& name, long n) {
-  const std::string expected = n < 0 ? "a 1-D array" : "an array of " + std::to_string(n) + " numbers";
+  const std::string expected =
+      n < 0 ? "a 1-D array" : "an array of " + std::to_string(n) + " numbers";
   py::array a = AsArray(obj, name, expected);
   RequireReal(a, name);
   if (a.ndim() != 1 || (n >= 0 && a.shape(0) != n))
@@ -93,12 +95,13 @@ std::vector<double> Vector(const py::handle& obj, const std::string& name, long 
 }
 
 Eigen::MatrixXd Matrix(const py::handle& obj, const std::string& name, int rows, int cols) {
-  const std::string expected = "a " + std::to_string(rows) + " x " + std::to_string(cols) + " array";
+  const std::string expected =
+      "a " + std::to_string(rows) + " x " + std::to_string(cols) + " array";
   py::array a = AsArray(obj, name, expected);
   RequireReal(a, name);
   if (a.ndim() != 2 || a.shape(0) != rows || a.shape(1) != cols)
-    ThrowValue(name + ": expected shape (" + std::to_string(rows) + ", " + std::to_string(cols) + "), got " +
-               ShapeText(a));
+    ThrowValue(name + ": expected shape (" + std::to_string(rows) + ", " + std::to_string(cols) +
+               "), got " + ShapeText(a));
   const py::array_t<double> d = AsDouble(a);
   RequireFinite(d.data(), d.size(), 1, name);
   Eigen::MatrixXd m(rows, cols);
@@ -107,27 +110,33 @@ Eigen::MatrixXd Matrix(const py::handle& obj, const std::string& name, int rows,
   return m;
 }
 
-Eigen::Matrix3d Matrix3(const py::handle& obj, const std::string& name) { return Matrix(obj, name, 3, 3); }
+Eigen::Matrix3d Matrix3(const py::handle& obj, const std::string& name) {
+  return Matrix(obj, name, 3, 3);
+}
 
 std::vector<int> Indices(const py::handle& obj, const std::string& name, size_t n) {
-  py::array a = AsArray(obj, name, "a bool array of " + std::to_string(n) + " flags or an integer index array");
+  py::array a = AsArray(
+      obj, name, "a bool array of " + std::to_string(n) + " flags or an integer index array");
   if (a.ndim() != 1) ThrowValue(name + ": expected a 1-D array, got shape " + ShapeText(a));
   std::vector<int> idx;
   const char kind = a.dtype().kind();
   if (kind == 'b') {
     if (static_cast<size_t>(a.shape(0)) != n)
-      ThrowValue(name + ": expected " + std::to_string(n) + " flags (one per match), got " + std::to_string(a.shape(0)));
+      ThrowValue(name + ": expected " + std::to_string(n) + " flags (one per match), got " +
+                 std::to_string(a.shape(0)));
     const auto b = py::array_t<bool, py::array::c_style | py::array::forcecast>::ensure(a);
     for (size_t i = 0; i < n; ++i)
       if (b.data()[i]) idx.push_back(static_cast<int>(i));
     return idx;
   }
-  if (kind != 'i' && kind != 'u') ThrowType(name + ": expected bool flags or integer indices, got dtype " + DtypeText(a));
+  if (kind != 'i' && kind != 'u')
+    ThrowType(name + ": expected bool flags or integer indices, got dtype " + DtypeText(a));
   const auto v = py::array_t<long long, py::array::c_style | py::array::forcecast>::ensure(a);
   for (py::ssize_t i = 0; i < v.size(); ++i) {
     const long long k = v.data()[i];
     if (k < 0 || static_cast<size_t>(k) >= n)
-      ThrowValue(name + ": index " + std::to_string(k) + " out of range for " + std::to_string(n) + " matches");
+      ThrowValue(name + ": index " + std::to_string(k) + " out of range for " + std::to_string(n) +
+                 " matches");
     idx.push_back(static_cast<int>(k));
   }
   std::sort(idx.begin(), idx.end());
@@ -174,7 +183,8 @@ py::array_t<bool> ToBoolArray(const std::vector<char>& flags) {
 }
 
 HeldMat Image8(const py::handle& obj, const std::string& name) {
-  const std::string expected = "an image array (H x W or H x W x 1|3|4, uint8 BGR or float in [0, 1])";
+  const std::string expected =
+      "an image array (H x W or H x W x 1|3|4, uint8 BGR or float in [0, 1])";
   py::array a = AsArray(obj, name, expected);
   const int channels = a.ndim() == 2 ? 1 : a.ndim() == 3 ? static_cast<int>(a.shape(2)) : 0;
   if (channels != 1 && channels != 3 && channels != 4)
@@ -189,9 +199,11 @@ HeldMat Image8(const py::handle& obj, const std::string& name) {
                         row_stride >= static_cast<py::ssize_t>(cols) * channels;
     if (!packed)
       ThrowValue(name + ": pixels are not contiguous in memory (strides " +
-                 std::string(py::str(py::tuple(a.attr("strides")))) + "); pass numpy.ascontiguousarray(" +
-                 name + ")");
-    return {cv::Mat(rows, cols, CV_8UC(channels), const_cast<void*>(a.data()), static_cast<size_t>(row_stride)), a};
+                 std::string(py::str(py::tuple(a.attr("strides")))) +
+                 "); pass numpy.ascontiguousarray(" + name + ")");
+    return {cv::Mat(rows, cols, CV_8UC(channels), const_cast<void*>(a.data()),
+                    static_cast<size_t>(row_stride)),
+            a};
   }
   if (kind != 'f') ThrowType(name + ": expected uint8 or float pixels, got dtype " + DtypeText(a));
   // float images in [0, 1] (PyTorch, scikit-image): scaled to 8 bits.
@@ -212,23 +224,28 @@ HeldMat Image8(const py::handle& obj, const std::string& name) {
 }
 
 HeldMat FloatMap(const py::handle& obj, const std::string& name, int channels) {
-  const std::string expected = channels == 1 ? "an H x W array" : "an H x W x " + std::to_string(channels) + " array";
+  const std::string expected =
+      channels == 1 ? "an H x W array" : "an H x W x " + std::to_string(channels) + " array";
   py::array a = AsArray(obj, name, expected);
-  const bool shape_ok = (a.ndim() == 3 && a.shape(2) == channels) || (channels == 1 && a.ndim() == 2);
+  const bool shape_ok =
+      (a.ndim() == 3 && a.shape(2) == channels) || (channels == 1 && a.ndim() == 2);
   if (!shape_ok) ThrowValue(name + ": expected " + expected + ", got shape " + ShapeText(a));
   const char kind = a.dtype().kind();
-  if (kind != 'f' && kind != 'i' && kind != 'u') ThrowType(name + ": expected float values, got dtype " + DtypeText(a));
+  if (kind != 'f' && kind != 'i' && kind != 'u')
+    ThrowType(name + ": expected float values, got dtype " + DtypeText(a));
   const int rows = static_cast<int>(a.shape(0)), cols = static_cast<int>(a.shape(1));
   if (rows < 1 || cols < 1) ThrowValue(name + ": empty array, shape " + ShapeText(a));
   if (kind == 'f' && a.itemsize() == 4) {
     const py::ssize_t pixel = static_cast<py::ssize_t>(channels) * 4;
-    const bool packed = (a.ndim() == 2 || a.strides(2) == 4) && a.strides(1) == pixel && a.strides(0) >= cols * pixel &&
-                        a.strides(0) % 4 == 0;
+    const bool packed = (a.ndim() == 2 || a.strides(2) == 4) && a.strides(1) == pixel &&
+                        a.strides(0) >= cols * pixel && a.strides(0) % 4 == 0;
     if (!packed)
       ThrowValue(name + ": values are not contiguous in memory (strides " +
-                 std::string(py::str(py::tuple(a.attr("strides")))) + "); pass numpy.ascontiguousarray(" +
-                 name + ")");
-    return {cv::Mat(rows, cols, CV_32FC(channels), const_cast<void*>(a.data()), static_cast<size_t>(a.strides(0))), a};
+                 std::string(py::str(py::tuple(a.attr("strides")))) +
+                 "); pass numpy.ascontiguousarray(" + name + ")");
+    return {cv::Mat(rows, cols, CV_32FC(channels), const_cast<void*>(a.data()),
+                    static_cast<size_t>(a.strides(0))),
+            a};
   }
   const auto f = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
   return {cv::Mat(rows, cols, CV_32FC(channels), const_cast<float*>(f.data())).clone(), py::none()};
@@ -239,18 +256,30 @@ py::object ToNumpy(const cv::Mat& mat) {
   std::string format;
   size_t item = 0;
   switch (mat.depth()) {
-    case CV_8U: format = py::format_descriptor<uint8_t>::format(), item = 1; break;
-    case CV_16U: format = py::format_descriptor<uint16_t>::format(), item = 2; break;
-    case CV_32S: format = py::format_descriptor<int32_t>::format(), item = 4; break;
-    case CV_32F: format = py::format_descriptor<float>::format(), item = 4; break;
-    case CV_64F: format = py::format_descriptor<double>::format(), item = 8; break;
-    default: throw std::runtime_error("unsupported cv::Mat depth " + std::to_string(mat.depth()));
+    case CV_8U:
+      format = py::format_descriptor<uint8_t>::format(), item = 1;
+      break;
+    case CV_16U:
+      format = py::format_descriptor<uint16_t>::format(), item = 2;
+      break;
+    case CV_32S:
+      format = py::format_descriptor<int32_t>::format(), item = 4;
+      break;
+    case CV_32F:
+      format = py::format_descriptor<float>::format(), item = 4;
+      break;
+    case CV_64F:
+      format = py::format_descriptor<double>::format(), item = 8;
+      break;
+    default:
+      throw std::runtime_error("unsupported cv::Mat depth " + std::to_string(mat.depth()));
   }
   auto* owner = new cv::Mat(mat);  // shares the pixels; freed with the array
   py::capsule capsule(owner, FreeMat);
   const int ch = mat.channels();
-  std::vector<py::ssize_t> shape = {mat.rows, mat.cols}, strides = {static_cast<py::ssize_t>(mat.step[0]),
-                                                                     static_cast<py::ssize_t>(item * ch)};
+  std::vector<py::ssize_t> shape = {mat.rows, mat.cols},
+                           strides = {static_cast<py::ssize_t>(mat.step[0]),
+                                      static_cast<py::ssize_t>(item * ch)};
   if (ch > 1) {
     shape.push_back(ch);
     strides.push_back(static_cast<py::ssize_t>(item));
@@ -261,7 +290,8 @@ py::object ToNumpy(const cv::Mat& mat) {
 std::string PathArg(const py::handle& obj, const std::string& name) {
   if (py::isinstance<py::str>(obj)) return obj.cast<std::string>();
   if (py::hasattr(obj, "__fspath__")) return py::str(py::module_::import("os").attr("fspath")(obj));
-  ThrowType(name + ": expected a path (str or os.PathLike), got " + std::string(py::str(py::type::of(obj))));
+  ThrowType(name + ": expected a path (str or os.PathLike), got " +
+            std::string(py::str(py::type::of(obj))));
 }
 
 py::dict ToDict(const std::map<std::string, double>& values) {
@@ -270,7 +300,9 @@ py::dict ToDict(const std::map<std::string, double>& values) {
   return d;
 }
 
-py::object JsonLoads(const std::string& text) { return py::module_::import("json").attr("loads")(text); }
+py::object JsonLoads(const std::string& text) {
+  return py::module_::import("json").attr("loads")(text);
+}
 
 std::string JsonDumps(const py::handle& obj) {
   try {

@@ -61,7 +61,7 @@ std::vector<int> Indices(const py::handle& obj, const std::string& name, size_t 
 py::array_t<double> ToArray(const Vec2List& v);
 py::array_t<double> ToArray(const Vec3List& v);
 py::array_t<double> ToArray(const std::vector<double>& v);
-py::array_t<double> ToArray(const Eigen::MatrixXd& m);  // row-major copy, shape (rows, cols)
+py::array_t<double> ToArray(const Eigen::MatrixXd& m);   // row-major copy, shape (rows, cols)
 py::array_t<double> ToVector(const Eigen::VectorXd& v);  // shape (n,)
 py::array_t<bool> ToBoolArray(const std::vector<char>& flags);
 
@@ -109,7 +109,8 @@ py::object PoseResultObject(PoseResult result, const Camera& camera0, const Came
                             py::object json = py::none(), py::object matches = py::none());
 
 // x0, x1 (N x 2 each, same N) and an optional confidence (N) as the library's matches.
-Correspondences MatchesArg(const py::handle& x0, const py::handle& x1, const py::handle& confidence);
+Correspondences MatchesArg(const py::handle& x0, const py::handle& x1,
+                           const py::handle& confidence);
 
 // A user's flow (H x W x 2, image 0 -> 1) and optional confidence (H x W) read in place when
 // float32 and contiguous; `keep` holds the arrays they point into.

@@ -19,14 +19,16 @@
 
 namespace twoview::python {
 
-Correspondences MatchesArg(const py::handle& x0, const py::handle& x1, const py::handle& confidence) {
+Correspondences MatchesArg(const py::handle& x0, const py::handle& x1,
+                           const py::handle& confidence) {
   Correspondences m;
   m.x0 = Points2(x0, "x0");
   m.x1 = Points2(x1, "x1");
   if (m.x0.size() != m.x1.size())
-    ThrowValue("x0, x1: must hold the same number of matches, got " + std::to_string(m.x0.size()) + " and " +
-               std::to_string(m.x1.size()));
-  if (!confidence.is_none()) m.confidence = Vector(confidence, "match_confidence", static_cast<long>(m.x0.size()));
+    ThrowValue("x0, x1: must hold the same number of matches, got " + std::to_string(m.x0.size()) +
+               " and " + std::to_string(m.x1.size()));
+  if (!confidence.is_none())
+    m.confidence = Vector(confidence, "match_confidence", static_cast<long>(m.x0.size()));
   return m;
 }
 
@@ -34,7 +36,8 @@ namespace {
 
 // Library exceptions (std::invalid_argument) become ValueError through pybind11's default
 // translation; the calls below run without the GIL.
-PoseResult Estimate(const Camera& c0, const Camera& c1, const Correspondences& m, const RelativePoseOptions& o) {
+PoseResult Estimate(const Camera& c0, const Camera& c1, const Correspondences& m,
+                    const RelativePoseOptions& o) {
   py::gil_scoped_release release;
   return EstimateRelativePose(c0, c1, m, o);
 }
@@ -49,19 +52,23 @@ std::vector<int> AllOrGiven(const py::object& inliers, size_t n) {
 }
 
 py::object EstimateFn(const py::object& x0, const py::object& x1, const py::object& camera0,
-                      const py::object& camera1, const py::object& confidence, const py::kwargs& kwargs) {
+                      const py::object& camera1, const py::object& confidence,
+                      const py::kwargs& kwargs) {
   const Correspondences m = MatchesArg(x0, x1, confidence);
   const Camera c0 = CameraArg(camera0, "camera0"), c1 = CameraArg(camera1, "camera1");
-  const RelativePoseOptions o = OptionsFrom(RelativePoseOptions::Table(), kwargs, "estimate_relative_pose");
+  const RelativePoseOptions o =
+      OptionsFrom(RelativePoseOptions::Table(), kwargs, "estimate_relative_pose");
   return PoseResultObject(Estimate(c0, c1, m, o), c0, c1);
 }
 
-py::object RefineFn(const py::object& x0, const py::object& x1, const py::object& camera0, const py::object& camera1,
-                    const py::object& pose, const py::object& inliers, const py::kwargs& kwargs) {
+py::object RefineFn(const py::object& x0, const py::object& x1, const py::object& camera0,
+                    const py::object& camera1, const py::object& pose, const py::object& inliers,
+                    const py::kwargs& kwargs) {
   const Correspondences m = MatchesArg(x0, x1, py::none());
   const Camera c0 = CameraArg(camera0, "camera0"), c1 = CameraArg(camera1, "camera1");
   RelativePose p = PoseArg(pose, "pose");
-  if (!(p.t.norm() > 0)) ThrowValue("pose: the translation is zero (a relative pose needs a direction)");
+  if (!(p.t.norm() > 0))
+    ThrowValue("pose: the translation is zero (a relative pose needs a direction)");
   const double scale = p.t.norm();
   p.t /= scale;
   const std::vector<int> idx = AllOrGiven(inliers, m.size());
@@ -85,8 +92,8 @@ py::object RefineFn(const py::object& x0, const py::object& x1, const py::object
   return MakeRecord("RefineResult", d);
 }
 
-py::object PolishFn(const py::object& x0, const py::object& x1, const py::object& camera0, const py::object& camera1,
-                    const py::object& pose, const py::kwargs& kwargs) {
+py::object PolishFn(const py::object& x0, const py::object& x1, const py::object& camera0,
+                    const py::object& camera1, const py::object& pose, const py::kwargs& kwargs) {
   const Correspondences m = MatchesArg(x0, x1, py::none());
   const Camera c0 = CameraArg(camera0, "camera0"), c1 = CameraArg(camera1, "camera1");
   const RelativePose p = PoseArg(pose, "pose");
@@ -120,13 +127,14 @@ py::object PolishFn(const py::object& x0, const py::object& x1, const py::object
 }
 
 py::object DegeneracyFn(const py::object& x0, const py::object& x1, const py::object& camera0,
-                        const py::object& camera1, const py::object& pose, const py::object& inliers,
-                        double threshold_px, const py::kwargs& kwargs) {
+                        const py::object& camera1, const py::object& pose,
+                        const py::object& inliers, double threshold_px, const py::kwargs& kwargs) {
   const Correspondences m = MatchesArg(x0, x1, py::none());
   const Camera c0 = CameraArg(camera0, "camera0"), c1 = CameraArg(camera1, "camera1");
   RelativePose p = PoseArg(pose, "pose");
   if (p.t.norm() > 0) p.t.normalize();
-  if (!(threshold_px > 0)) ThrowValue("threshold_px: must be positive, got " + ShortestNumber(threshold_px));
+  if (!(threshold_px > 0))
+    ThrowValue("threshold_px: must be positive, got " + ShortestNumber(threshold_px));
   const std::vector<int> idx = AllOrGiven(inliers, m.size());
   const DegeneracyOptions o = OptionsFrom(DegeneracyOptions::Table(), kwargs, "analyze_degeneracy");
   DegeneracyReport r;
@@ -151,7 +159,8 @@ py::object DegeneracyFn(const py::object& x0, const py::object& x1, const py::ob
 }
 
 py::object TriangulateFn(const py::object& x0, const py::object& x1, const py::object& camera0,
-                         const py::object& camera1, const py::object& pose, const py::kwargs& kwargs) {
+                         const py::object& camera1, const py::object& pose,
+                         const py::kwargs& kwargs) {
   const Correspondences m = MatchesArg(x0, x1, py::none());
   const Camera c0 = CameraArg(camera0, "camera0"), c1 = CameraArg(camera1, "camera1");
   const RelativePose p = PoseArg(pose, "pose");
@@ -168,8 +177,9 @@ py::object TriangulateFn(const py::object& x0, const py::object& x1, const py::o
     // Pixels -> normalized units with the mean focal of both cameras.
     checks.max_reprojection_error = o.max_reprojection_px * 2.0 / (c0.MeanFocal() + c1.MeanFocal());
     for (size_t i = 0; i < n; ++i) {
-      const TriangulatedPoint tp = o.method == TriangulationMethod::kDlt ? TriangulateDlt(p.R, p.t, nm.x0[i], nm.x1[i])
-                                                                         : TriangulateMidpoint(p.R, p.t, nm.x0[i], nm.x1[i]);
+      const TriangulatedPoint tp = o.method == TriangulationMethod::kDlt
+                                       ? TriangulateDlt(p.R, p.t, nm.x0[i], nm.x1[i])
+                                       : TriangulateMidpoint(p.R, p.t, nm.x0[i], nm.x1[i]);
       const bool finite = nm.x0[i].allFinite() && nm.x1[i].allFinite() && tp.X0.allFinite();
       valid[i] = finite && PassesChecks(p.R, p.t, tp, nm.x0[i], nm.x1[i], checks);
       X[i] = finite ? tp.X0 : Eigen::Vector3d::Constant(NAN);
@@ -214,11 +224,13 @@ py::dict RobustFit(const py::object& x0, const py::object& x1, const Camera& c0,
 }
 
 py::object HomographyFn(const py::object& x0, const py::object& x1, const py::object& camera0,
-                        const py::object& camera1, const py::object& confidence, const py::kwargs& kwargs) {
+                        const py::object& camera1, const py::object& confidence,
+                        const py::kwargs& kwargs) {
   const Camera c0 = CameraArg(camera0, "camera0"), c1 = CameraArg(camera1, "camera1");
   Eigen::Matrix3d Hn;
   bool ok = false;
-  py::dict d = RobustFit<HomographyEstimator>(x0, x1, c0, c1, confidence, kwargs, "find_homography", &Hn, &ok);
+  py::dict d = RobustFit<HomographyEstimator>(x0, x1, c0, c1, confidence, kwargs, "find_homography",
+                                              &Hn, &ok);
   // Pixel homography of the pinhole parts: x1_px ~ K1 Hn K0^-1 x0_px.
   Eigen::Matrix3d H = c1.K() * Hn * c0.K().inverse();
   if (ok && std::abs(H(2, 2)) > 1e-15) H /= H(2, 2);
@@ -227,12 +239,14 @@ py::object HomographyFn(const py::object& x0, const py::object& x1, const py::ob
   return MakeRecord("HomographyResult", d);
 }
 
-py::object RotationFn(const py::object& x0, const py::object& x1, const py::object& camera0, const py::object& camera1,
-                      const py::object& confidence, const py::kwargs& kwargs) {
+py::object RotationFn(const py::object& x0, const py::object& x1, const py::object& camera0,
+                      const py::object& camera1, const py::object& confidence,
+                      const py::kwargs& kwargs) {
   const Camera c0 = CameraArg(camera0, "camera0"), c1 = CameraArg(camera1, "camera1");
   Eigen::Matrix3d R;
   bool ok = false;
-  py::dict d = RobustFit<RotationEstimator>(x0, x1, c0, c1, confidence, kwargs, "find_rotation", &R, &ok);
+  py::dict d =
+      RobustFit<RotationEstimator>(x0, x1, c0, c1, confidence, kwargs, "find_rotation", &R, &ok);
   d["R"] = ok ? py::object(ToArray(Eigen::MatrixXd(R))) : py::none();
   return MakeRecord("RotationResult", d);
 }
@@ -245,56 +259,76 @@ const char* kMatchesDoc =
 
 void RegisterEstimators(py::module_& m) {
   const std::string matches = kMatchesDoc;
-  m.def("estimate_relative_pose", &EstimateFn, py::arg("x0"), py::arg("x1"), py::arg("camera0"), py::arg("camera1"),
-        py::kw_only(), py::arg("match_confidence") = py::none(),
-        DocWithOptions("estimate_relative_pose",
-                       "estimate_relative_pose(x0, x1, camera0, camera1, *, match_confidence=None, **options) -> PoseResult\n\n"
-                       "cam1_from_cam0 from pixel matches: LO-RANSAC over a registered five-point solver\n"
-                       "(solvers.names()), pose from E with cheirality, Ceres refinement, degeneracy checks.\n"
-                       "Degenerate geometry is result.status ('degenerate' | 'failed'), never an exception.\n" +
-                           matches + "\nmatch_confidence: optional N scores per match (higher first; PROSAC sampling).",
-                       {"relative_pose"}));
-  m.def("refine_relative_pose", &RefineFn, py::arg("x0"), py::arg("x1"), py::arg("camera0"), py::arg("camera1"),
-        py::arg("pose"), py::kw_only(), py::arg("inliers") = py::none(),
-        DocWithOptions("refine_relative_pose",
-                       "refine_relative_pose(x0, x1, camera0, camera1, pose, *, inliers=None, **options) -> Record\n\n"
-                       "Ceres refinement of `pose` (cam1_from_cam0; |t| kept) on the matches (all, or the\n"
-                       "given inlier flags / indices): Sampson residuals under a robust loss.\n" + matches,
-                       {"refine"}));
-  m.def("polish_pose", &PolishFn, py::arg("x0"), py::arg("x1"), py::arg("camera0"), py::arg("camera1"),
-        py::arg("pose"),
-        DocWithOptions("polish_pose",
-                       "polish_pose(x0, x1, camera0, camera1, pose, **options) -> Record\n\n"
-                       "Polishes a given pose (from another source) on the matches within a gate of it.\n" + matches,
-                       {"polish", "refine"}));
-  m.def("analyze_degeneracy", &DegeneracyFn, py::arg("x0"), py::arg("x1"), py::arg("camera0"), py::arg("camera1"),
-        py::arg("pose"), py::kw_only(), py::arg("inliers") = py::none(), py::arg("threshold_px") = 1.0,
-        DocWithOptions("analyze_degeneracy",
-                       "analyze_degeneracy(x0, x1, camera0, camera1, pose, *, inliers=None, threshold_px=1.0, **options)\n\n"
-                       "The degeneracy report of a pose over its inliers: pure rotation, low parallax,\n"
-                       "collinear inliers, planar scene.\n" + matches,
-                       {"degeneracy"}));
-  m.def("triangulate", &TriangulateFn, py::arg("x0"), py::arg("x1"), py::arg("camera0"), py::arg("camera1"),
-        py::arg("pose"),
-        DocWithOptions("triangulate",
-                       "triangulate(x0, x1, camera0, camera1, pose, **options) -> Record\n\n"
-                       "Points (N x 3, camera 0) of the matches for cam1_from_cam0 `pose`, with valid flags\n"
-                       "(in front of both cameras and passing the checks), depths and triangulation angles.\n" +
-                           matches,
-                       {"triangulate"}));
-  m.def("find_homography", &HomographyFn, py::arg("x0"), py::arg("x1"), py::arg("camera0"), py::arg("camera1"),
-        py::kw_only(), py::arg("match_confidence") = py::none(),
-        DocWithOptions("find_homography",
-                       "find_homography(x0, x1, camera0, camera1, *, match_confidence=None, **options) -> Record\n\n"
-                       "Robust homography x1 ~ H x0 (LO-RANSAC, 4-point DLT, transfer error in pixels of\n"
-                       "image 1): H in pixels, H_normalized between normalized points, inliers.\n" + matches,
-                       {"ransac"}));
-  m.def("find_rotation", &RotationFn, py::arg("x0"), py::arg("x1"), py::arg("camera0"), py::arg("camera1"),
-        py::kw_only(), py::arg("match_confidence") = py::none(),
+  m.def(
+      "estimate_relative_pose", &EstimateFn, py::arg("x0"), py::arg("x1"), py::arg("camera0"),
+      py::arg("camera1"), py::kw_only(), py::arg("match_confidence") = py::none(),
+      DocWithOptions(
+          "estimate_relative_pose",
+          "estimate_relative_pose(x0, x1, camera0, camera1, *, match_confidence=None, **options) "
+          "-> PoseResult\n\n"
+          "cam1_from_cam0 from pixel matches: LO-RANSAC over a registered five-point solver\n"
+          "(solvers.names()), pose from E with cheirality, Ceres refinement, degeneracy checks.\n"
+          "Degenerate geometry is result.status ('degenerate' | 'failed'), never an exception.\n" +
+              matches +
+              "\nmatch_confidence: optional N scores per match (higher first; PROSAC sampling).",
+          {"relative_pose"}));
+  m.def("refine_relative_pose", &RefineFn, py::arg("x0"), py::arg("x1"), py::arg("camera0"),
+        py::arg("camera1"), py::arg("pose"), py::kw_only(), py::arg("inliers") = py::none(),
+        DocWithOptions(
+            "refine_relative_pose",
+            "refine_relative_pose(x0, x1, camera0, camera1, pose, *, inliers=None, **options) -> "
+            "Record\n\n"
+            "Ceres refinement of `pose` (cam1_from_cam0; |t| kept) on the matches (all, or the\n"
+            "given inlier flags / indices): Sampson residuals under a robust loss.\n" +
+                matches,
+            {"refine"}));
+  m.def("polish_pose", &PolishFn, py::arg("x0"), py::arg("x1"), py::arg("camera0"),
+        py::arg("camera1"), py::arg("pose"),
+        DocWithOptions(
+            "polish_pose",
+            "polish_pose(x0, x1, camera0, camera1, pose, **options) -> Record\n\n"
+            "Polishes a given pose (from another source) on the matches within a gate of it.\n" +
+                matches,
+            {"polish", "refine"}));
+  m.def("analyze_degeneracy", &DegeneracyFn, py::arg("x0"), py::arg("x1"), py::arg("camera0"),
+        py::arg("camera1"), py::arg("pose"), py::kw_only(), py::arg("inliers") = py::none(),
+        py::arg("threshold_px") = 1.0,
+        DocWithOptions(
+            "analyze_degeneracy",
+            "analyze_degeneracy(x0, x1, camera0, camera1, pose, *, inliers=None, threshold_px=1.0, "
+            "**options)\n\n"
+            "The degeneracy report of a pose over its inliers: pure rotation, low parallax,\n"
+            "collinear inliers, planar scene.\n" +
+                matches,
+            {"degeneracy"}));
+  m.def(
+      "triangulate", &TriangulateFn, py::arg("x0"), py::arg("x1"), py::arg("camera0"),
+      py::arg("camera1"), py::arg("pose"),
+      DocWithOptions(
+          "triangulate",
+          "triangulate(x0, x1, camera0, camera1, pose, **options) -> Record\n\n"
+          "Points (N x 3, camera 0) of the matches for cam1_from_cam0 `pose`, with valid flags\n"
+          "(in front of both cameras and passing the checks), depths and triangulation angles.\n" +
+              matches,
+          {"triangulate"}));
+  m.def("find_homography", &HomographyFn, py::arg("x0"), py::arg("x1"), py::arg("camera0"),
+        py::arg("camera1"), py::kw_only(), py::arg("match_confidence") = py::none(),
+        DocWithOptions(
+            "find_homography",
+            "find_homography(x0, x1, camera0, camera1, *, match_confidence=None, **options) -> "
+            "Record\n\n"
+            "Robust homography x1 ~ H x0 (LO-RANSAC, 4-point DLT, transfer error in pixels of\n"
+            "image 1): H in pixels, H_normalized between normalized points, inliers.\n" +
+                matches,
+            {"ransac"}));
+  m.def("find_rotation", &RotationFn, py::arg("x0"), py::arg("x1"), py::arg("camera0"),
+        py::arg("camera1"), py::kw_only(), py::arg("match_confidence") = py::none(),
         DocWithOptions("find_rotation",
-                       "find_rotation(x0, x1, camera0, camera1, *, match_confidence=None, **options) -> Record\n\n"
+                       "find_rotation(x0, x1, camera0, camera1, *, match_confidence=None, "
+                       "**options) -> Record\n\n"
                        "Robust pure rotation x1 ~ K1 R K0^-1 x0 (LO-RANSAC, 2-point samples): R\n"
-                       "(cam1_from_cam0), inliers.\n" + matches,
+                       "(cam1_from_cam0), inliers.\n" +
+                           matches,
                        {"ransac"}));
 }
 

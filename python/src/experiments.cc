@@ -30,7 +30,8 @@ py::object SceneRecord(const SyntheticScene& s) {
   return MakeRecord("SyntheticScene", d);
 }
 
-py::object SyntheticSceneFn(const py::object& distortion0, const py::object& distortion1, const py::kwargs& kwargs) {
+py::object SyntheticSceneFn(const py::object& distortion0, const py::object& distortion1,
+                            const py::kwargs& kwargs) {
   SyntheticSceneOptions o = OptionsFrom(SyntheticSceneTable(), kwargs, "synthetic_scene");
   if (!distortion0.is_none()) o.distortion0 = Vector(distortion0, "distortion0");
   if (!distortion1.is_none()) o.distortion1 = Vector(distortion1, "distortion1");
@@ -70,7 +71,8 @@ py::object PairRecord(const DatasetPair& p) {
   d["gt_baseline"] = p.gt_baseline;
   d["gt_map0"] = MapRecord(p.gt_map0);
   d["gt_map1"] = MapRecord(p.gt_map1);
-  d["synthetic"] = p.synthetic ? py::object(OptionsDict(SyntheticSceneTable(), *p.synthetic)) : py::none();
+  d["synthetic"] =
+      p.synthetic ? py::object(OptionsDict(SyntheticSceneTable(), *p.synthetic)) : py::none();
   d["frame0"] = p.frame0;
   d["frame1"] = p.frame1;
   d["stamp0"] = p.stamp0;
@@ -94,8 +96,8 @@ py::list LoadDatasetFn(const py::object& config, const py::object& base_dir) {
   return out;
 }
 
-py::object RunStudyFn(const py::object& config_path, const py::object& output, int jobs, const std::string& shard,
-                      bool progress, bool dry_run) {
+py::object RunStudyFn(const py::object& config_path, const py::object& output, int jobs,
+                      const std::string& shard, bool progress, bool dry_run) {
   const StudyConfig config = LoadStudyConfig(PathArg(config_path, "config_path"));
   StudyRunOptions o;
   o.jobs = jobs;
@@ -129,7 +131,8 @@ std::vector<std::string> Paths(const py::object& obj, const std::string& name) {
 
 py::object ReadResultsFn(const py::object& paths) {
   py::list out;
-  for (const nlohmann::json& line : ReadResultLines(Paths(paths, "paths"))) out.append(JsonLoads(line.dump()));
+  for (const nlohmann::json& line : ReadResultLines(Paths(paths, "paths")))
+    out.append(JsonLoads(line.dump()));
   return out;
 }
 
@@ -140,8 +143,10 @@ std::string ReportFn(const py::object& paths, const std::string& format, const p
   o.format = format;
   o.layout = layout;
   if (!group_by.is_none()) o.group_by = group_by.cast<std::vector<std::string>>();
-  if (!columns.is_none()) o.columns = columns.cast<std::vector<std::string>>();
-  else if (AllDepthResults(lines)) o.columns = DefaultDepthReportColumns();
+  if (!columns.is_none())
+    o.columns = columns.cast<std::vector<std::string>>();
+  else if (AllDepthResults(lines))
+    o.columns = DefaultDepthReportColumns();
   return FormatReport(SummarizeResults(lines, o.group_by), o);
 }
 
@@ -158,7 +163,8 @@ py::dict TimeEstimateFn(const py::object& x0, const py::object& x1, const py::ob
                         const py::object& camera1, int repeats, const py::kwargs& kwargs) {
   const Correspondences m = MatchesArg(x0, x1, py::none());
   const Camera c0 = CameraArg(camera0, "camera0"), c1 = CameraArg(camera1, "camera1");
-  const RelativePoseOptions o = OptionsFrom(RelativePoseOptions::Table(), kwargs, "_time_estimate_relative_pose");
+  const RelativePoseOptions o =
+      OptionsFrom(RelativePoseOptions::Table(), kwargs, "_time_estimate_relative_pose");
   std::vector<double> wall, cpu;
   {
     py::gil_scoped_release release;
@@ -183,12 +189,14 @@ py::dict TimeEstimateFn(const py::object& x0, const py::object& x1, const py::ob
 void RegisterExperiments(py::module_& m) {
   m.def("synthetic_scene", &SyntheticSceneFn, py::kw_only(), py::arg("distortion0") = py::none(),
         py::arg("distortion1") = py::none(),
-        DocWithOptions("synthetic_scene",
-                       "synthetic_scene(*, distortion0=None, distortion1=None, **options) -> Record\n\n"
-                       "A synthetic two-view problem: camera0, camera1, pose (cam1_from_cam0, unit t), gt_baseline,\n"
-                       "x0, x1 (pixels, outliers included), is_inlier, points0 (camera 0, NaN for outliers).\n"
-                       "distortion0/1: the lens parameters of camera_model0/1 after the pinhole part.",
-                       {"synthetic_scene"}));
+        DocWithOptions(
+            "synthetic_scene",
+            "synthetic_scene(*, distortion0=None, distortion1=None, **options) -> Record\n\n"
+            "A synthetic two-view problem: camera0, camera1, pose (cam1_from_cam0, unit t), "
+            "gt_baseline,\n"
+            "x0, x1 (pixels, outliers included), is_inlier, points0 (camera 0, NaN for outliers).\n"
+            "distortion0/1: the lens parameters of camera_model0/1 after the pinhole part.",
+            {"synthetic_scene"}));
   m.def(
       "datasets",
       [] {
@@ -215,24 +223,31 @@ void RegisterExperiments(py::module_& m) {
         return out;
       },
       "The registered baselines (pose(..., baseline=NAME), `baseline:` in studies): name, help.");
-  m.def("load_dataset", &LoadDatasetFn, py::arg("config"), py::arg("base_dir") = py::none(),
-        "load_dataset(config, base_dir=None) -> list of Record\n\n"
-        "The pairs of a study config's dataset entry, e.g. {'type': 'tum', 'path': ..., 'max_pairs': 5}\n"
-        "(types: datasets()): image paths, camera0/1, pose (ground truth, unit t) or None, gt_baseline,\n"
-        "gt_map0/1, frame and stamp indices. Relative paths resolve against base_dir (default '.').");
-  m.def("run_study", &RunStudyFn, py::arg("config_path"), py::arg("output") = py::none(), py::arg("jobs") = 1,
-        py::kw_only(), py::arg("shard") = "", py::arg("progress") = false, py::arg("dry_run") = false,
-        "run_study(config_path, output=None, jobs=1, *, shard='', progress=False, dry_run=False) -> Record\n\n"
-        "Runs a study config (YAML or JSON) as `twoview study` does: one JSON line per (pair, method)\n"
+  m.def(
+      "load_dataset", &LoadDatasetFn, py::arg("config"), py::arg("base_dir") = py::none(),
+      "load_dataset(config, base_dir=None) -> list of Record\n\n"
+      "The pairs of a study config's dataset entry, e.g. {'type': 'tum', 'path': ..., 'max_pairs': "
+      "5}\n"
+      "(types: datasets()): image paths, camera0/1, pose (ground truth, unit t) or None, "
+      "gt_baseline,\n"
+      "gt_map0/1, frame and stamp indices. Relative paths resolve against base_dir (default '.').");
+  m.def("run_study", &RunStudyFn, py::arg("config_path"), py::arg("output") = py::none(),
+        py::arg("jobs") = 1, py::kw_only(), py::arg("shard") = "", py::arg("progress") = false,
+        py::arg("dry_run") = false,
+        "run_study(config_path, output=None, jobs=1, *, shard='', progress=False, dry_run=False) "
+        "-> Record\n\n"
+        "Runs a study config (YAML or JSON) as `twoview study` does: one JSON line per (pair, "
+        "method)\n"
         "appended to `output` (default: the config's), finished keys skipped. Returns the counts.");
   m.def("read_results", &ReadResultsFn, py::arg("paths"),
         "The result lines (dicts) of one or more study results files (.jsonl).");
   m.def("report", &ReportFn, py::arg("results"), py::arg("format") = "md", py::kw_only(),
-        py::arg("group_by") = py::none(), py::arg("columns") = py::none(), py::arg("layout") = "wide",
+        py::arg("group_by") = py::none(), py::arg("columns") = py::none(),
+        py::arg("layout") = "wide",
         "report(results, format='md', *, group_by=None, columns=None, layout='wide') -> str\n\n"
         "The table `twoview report` prints for results files: md | latex | csv.");
-  m.def("_time_estimate_relative_pose", &TimeEstimateFn, py::arg("x0"), py::arg("x1"), py::arg("camera0"),
-        py::arg("camera1"), py::arg("repeats") = 10,
+  m.def("_time_estimate_relative_pose", &TimeEstimateFn, py::arg("x0"), py::arg("x1"),
+        py::arg("camera0"), py::arg("camera1"), py::arg("repeats") = 10,
         "{'wall': [...], 'cpu': [...]}: seconds per EstimateRelativePose call timed in C++ (wall\n"
         "and calling-thread CPU time), for the overhead benchmark.");
 }

@@ -21,8 +21,10 @@ const OptionTable<SyntheticSceneOptions>& SyntheticSceneTable() {
   static const OptionTable<O> table =
       OptionTable<O>()
           .AddChoice("scene", &O::type,
-                     {{"general", SceneType::kGeneral}, {"forward", SceneType::kForward},
-                      {"sideways", SceneType::kSideways}, {"planar", SceneType::kPlanar},
+                     {{"general", SceneType::kGeneral},
+                      {"forward", SceneType::kForward},
+                      {"sideways", SceneType::kSideways},
+                      {"planar", SceneType::kPlanar},
                       {"rotation", SceneType::kRotation}},
                      "camera motion and structure")
           .Add("num_points", &O::num_points, "correspondences (inliers + outliers)", PositiveInt())
@@ -36,8 +38,10 @@ const OptionTable<SyntheticSceneOptions>& SyntheticSceneTable() {
           .Add("baseline", &O::baseline, "|t| (0 for rotation scenes)", NonNegative())
           .Add("max_rotation_deg", &O::max_rotation_deg, "largest rotation angle", NonNegative())
           .Add("seed", &O::seed, "random seed (same seed, same scene)")
-          .AddChoice("camera_model0", &O::camera_model0, ModelNames(), "lens model of camera 0 (COLMAP name)")
-          .AddChoice("camera_model1", &O::camera_model1, ModelNames(), "lens model of camera 1 (COLMAP name)")
+          .AddChoice("camera_model0", &O::camera_model0, ModelNames(),
+                     "lens model of camera 0 (COLMAP name)")
+          .AddChoice("camera_model1", &O::camera_model1, ModelNames(),
+                     "lens model of camera 1 (COLMAP name)")
           .Require({"min_depth", "max_depth"}, [](const O& o) {
             return o.min_depth < o.max_depth ? std::string() : "must be below max_depth";
           });
@@ -49,11 +53,15 @@ const OptionTable<TrajectoryEvalOptions>& TrajectoryEvalTable() {
   static const OptionTable<O> table =
       OptionTable<O>()
           .AddChoice("alignment", &O::alignment,
-                     {{"none", TrajectoryAlignment::kNone}, {"scale", TrajectoryAlignment::kScale},
-                      {"6dof", TrajectoryAlignment::kSe3}, {"7dof", TrajectoryAlignment::kSim3}},
+                     {{"none", TrajectoryAlignment::kNone},
+                      {"scale", TrajectoryAlignment::kScale},
+                      {"6dof", TrajectoryAlignment::kSe3},
+                      {"7dof", TrajectoryAlignment::kSim3}},
                      "Umeyama alignment of the estimate to the ground truth")
-          .Add("step_frames", &O::step_frames, "a segment starts every N ground-truth frames", AtLeast(1))
-          .Add("max_dt", &O::max_dt, "TUM association: largest |t_gt - t_est| (seconds)", Positive());
+          .Add("step_frames", &O::step_frames, "a segment starts every N ground-truth frames",
+               AtLeast(1))
+          .Add("max_dt", &O::max_dt, "TUM association: largest |t_gt - t_est| (seconds)",
+               Positive());
   return table;
 }
 
@@ -61,9 +69,10 @@ const OptionTable<TriangulatedFlowOptions>& TriangulatedFlowTable() {
   using O = TriangulatedFlowOptions;
   static const OptionTable<O> table =
       OptionTable<O>()
-          .Add("max_epipolar_px", &O::max_epipolar_px, "matches farther from their epipolar line are dropped",
-               Positive())
-          .Add("min_angle_deg", &O::min_angle_deg, "smaller triangulation angles are dropped", NonNegative());
+          .Add("max_epipolar_px", &O::max_epipolar_px,
+               "matches farther from their epipolar line are dropped", Positive())
+          .Add("min_angle_deg", &O::min_angle_deg, "smaller triangulation angles are dropped",
+               NonNegative());
   return table;
 }
 
@@ -71,13 +80,18 @@ const OptionTable<MinDepthOptions>& MinDepthTable() {
   using O = MinDepthOptions;
   static const OptionTable<O> table =
       OptionTable<O>()
-          .Add("max_reprojection_px", &O::max_reprojection_px, "matches with a larger error are outliers", Positive())
-          .Add("min_angle_deg", &O::min_angle_deg, "ill-conditioned points are not used", NonNegative())
-          .Add("percentile", &O::percentile, "robust minimum: this percentile of the inlier depths", InRange(0, 1))
+          .Add("max_reprojection_px", &O::max_reprojection_px,
+               "matches with a larger error are outliers", Positive())
+          .Add("min_angle_deg", &O::min_angle_deg, "ill-conditioned points are not used",
+               NonNegative())
+          .Add("percentile", &O::percentile, "robust minimum: this percentile of the inlier depths",
+               InRange(0, 1))
           .Add("margin", &O::margin, "d_min = margin * percentile depth", Positive())
           .Add("min_points", &O::min_points, "fewest triangulated points", AtLeast(1))
-          .Add("max_depth_ratio", &O::max_depth_ratio, "depths below median / ratio are mismatches", Positive())
-          .Add("min_rank", &O::min_rank, "the percentile depth is at least the (rank+1)-th smallest", AtLeast(0));
+          .Add("max_depth_ratio", &O::max_depth_ratio, "depths below median / ratio are mismatches",
+               Positive())
+          .Add("min_rank", &O::min_rank,
+               "the percentile depth is at least the (rank+1)-th smallest", AtLeast(0));
   return table;
 }
 
@@ -87,11 +101,13 @@ const OptionTable<PolishOptions>& PolishTable() {
       OptionTable<O>()
           .Add("refine_translation", &O::refine_translation, "polish the translation direction too")
           .Add("gate_px", &O::gate_px, "first round: matches within this Sampson error", Positive())
-          .Add("final_gate_px", &O::final_gate_px, "second round: gate around the polished pose", Positive())
+          .Add("final_gate_px", &O::final_gate_px, "second round: gate around the polished pose",
+               Positive())
           .Add("min_matches", &O::min_matches, "fewest matches within the gate", AtLeast(1))
           .Add("min_observability", &O::min_observability,
                "rotation only: eigenvalue ratio of the directions refined", InRange(0, 1))
-          .Add("max_iterations", &O::max_iterations, "rotation only: Gauss-Newton steps per round", PositiveInt());
+          .Add("max_iterations", &O::max_iterations, "rotation only: Gauss-Newton steps per round",
+               PositiveInt());
   return table;
 }
 
@@ -109,13 +125,20 @@ const OptionTable<DepthEvalArgs>& DepthEvalArgs::Table() {
                  }
                  return std::string();
                })
-          .Add("min_depth", &O::min_depth, "ground truth kept above, prediction clamped", NonNegative())
-          .Add("max_depth", &O::max_depth, "ground truth kept below, prediction clamped", Positive())
-          .AddChoice("crop", &O::crop, {{"none", DepthCrop::kNone}, {"garg", DepthCrop::kGarg}, {"eigen", DepthCrop::kEigen}},
+          .Add("min_depth", &O::min_depth, "ground truth kept above, prediction clamped",
+               NonNegative())
+          .Add("max_depth", &O::max_depth, "ground truth kept below, prediction clamped",
+               Positive())
+          .AddChoice("crop", &O::crop,
+                     {{"none", DepthCrop::kNone},
+                      {"garg", DepthCrop::kGarg},
+                      {"eigen", DepthCrop::kEigen}},
                      "KITTI crop")
-          .Add("focal_baseline", &O::focal_baseline, "focal * baseline: enables D1-all and bad-N rates", NonNegative())
-          .AddChoice("holes", &O::holes, {{"median", DepthHoles::kMedian}, {"skip", DepthHoles::kSkip}},
-                     "ground truth without a prediction: scored as the median prediction, or skipped")
+          .Add("focal_baseline", &O::focal_baseline,
+               "focal * baseline: enables D1-all and bad-N rates", NonNegative())
+          .AddChoice(
+              "holes", &O::holes, {{"median", DepthHoles::kMedian}, {"skip", DepthHoles::kSkip}},
+              "ground truth without a prediction: scored as the median prediction, or skipped")
           .Require({"min_depth", "max_depth"}, [](const O& o) {
             return o.min_depth < o.max_depth ? std::string() : "must be below max_depth";
           });
@@ -137,11 +160,15 @@ const OptionTable<TriangulateArgs>& TriangulateArgs::Table() {
   using O = TriangulateArgs;
   static const OptionTable<O> table =
       OptionTable<O>()
-          .AddChoice("method", &O::method, {{"dlt", TriangulationMethod::kDlt}, {"midpoint", TriangulationMethod::kMidpoint}},
-                     "linear (DLT) or midpoint triangulation")
-          .Add("min_angle_deg", &O::min_angle_deg, "points with a smaller triangulation angle are invalid", NonNegative())
+          .AddChoice(
+              "method", &O::method,
+              {{"dlt", TriangulationMethod::kDlt}, {"midpoint", TriangulationMethod::kMidpoint}},
+              "linear (DLT) or midpoint triangulation")
+          .Add("min_angle_deg", &O::min_angle_deg,
+               "points with a smaller triangulation angle are invalid", NonNegative())
           .Add("max_reprojection_px", &O::max_reprojection_px,
-               "points with a larger reprojection error (either image) are invalid; 0 = no check", NonNegative());
+               "points with a larger reprojection error (either image) are invalid; 0 = no check",
+               NonNegative());
   return table;
 }
 

@@ -53,11 +53,13 @@ PyFlowMatcher MakeMatcher(const std::string& spec, const py::kwargs& params) {
 
 void CheckPair(const cv::Mat& a, const cv::Mat& b) {
   if (a.size() != b.size())
-    ThrowValue("image1: size " + std::to_string(b.cols) + "x" + std::to_string(b.rows) + " differs from image0 (" +
-               std::to_string(a.cols) + "x" + std::to_string(a.rows) + ")");
+    ThrowValue("image1: size " + std::to_string(b.cols) + "x" + std::to_string(b.rows) +
+               " differs from image0 (" + std::to_string(a.cols) + "x" + std::to_string(a.rows) +
+               ")");
 }
 
-py::object Compute(PyFlowMatcher& m, const py::object& image0, const py::object& image1, bool backward) {
+py::object Compute(PyFlowMatcher& m, const py::object& image0, const py::object& image1,
+                   bool backward) {
   const HeldMat a = Image8(image0, "image0"), b = Image8(image1, "image1");
   CheckPair(a.mat, b.mat);
   FlowField f;
@@ -71,7 +73,8 @@ py::object Compute(PyFlowMatcher& m, const py::object& image0, const py::object&
 
 py::object SparseMatch(const py::object& image0, const py::object& image1, const std::string& spec,
                        const py::kwargs& params) {
-  const std::unique_ptr<SparseMatcher> m = MakeSparseMatcher(SpecWithParams(spec, params, "matcher"));
+  const std::unique_ptr<SparseMatcher> m =
+      MakeSparseMatcher(SpecWithParams(spec, params, "matcher"));
   const HeldMat a = Image8(image0, "image0"), b = Image8(image1, "image1");
   Correspondences c;
   std::map<std::string, double> counts;
@@ -97,7 +100,8 @@ py::list EntryList(const Registry& r, const std::string& kind) {
     d["name"] = e.name;
     d["help"] = e.help;
     d["type"] = kind;
-    if constexpr (std::is_same_v<std::decay_t<decltype(e)>, FlowMatcherEntry>) d["takes_path"] = e.takes_path;
+    if constexpr (std::is_same_v<std::decay_t<decltype(e)>, FlowMatcherEntry>)
+      d["takes_path"] = e.takes_path;
     out.append(MakeRecord("Matcher", d));
   }
   return out;
@@ -113,39 +117,58 @@ void RegisterFlows(py::module_& m) {
         for (const auto& e : EntryList(SparseMatchers(), "sparse")) out.append(e);
         return out;
       },
-      "The registered matchers: dense flow (type 'flow': compute_flow, FlowMatcher) and sparse ('sparse':\n"
+      "The registered matchers: dense flow (type 'flow': compute_flow, FlowMatcher) and sparse "
+      "('sparse':\n"
       "sparse_match); records with name, help, type. Any of them is a `matcher` of pose().");
-  py::class_<PyFlowMatcher>(m, "FlowMatcher",
-                            "A dense flow matcher made once from its spec (FlowMatchers(): 'dis', 'deepflow',\n"
-                            "'file:PATH', ...); keyword parameters are the component's own (preset='fast').")
+  py::class_<PyFlowMatcher>(
+      m, "FlowMatcher",
+      "A dense flow matcher made once from its spec (FlowMatchers(): 'dis', 'deepflow',\n"
+      "'file:PATH', ...); keyword parameters are the component's own (preset='fast').")
       .def(py::init(&MakeMatcher), py::arg("spec") = "dis")
-      .def("compute", [](PyFlowMatcher& m, const py::object& a, const py::object& b) { return Compute(m, a, b, false); },
-           py::arg("image0"), py::arg("image1"),
-           "Flow image0 -> image1: Record(flow H x W x 2 float32 (NaN = unknown), confidence or None).")
-      .def("compute_backward",
-           [](PyFlowMatcher& m, const py::object& a, const py::object& b) { return Compute(m, a, b, true); },
-           py::arg("image0"), py::arg("image1"), "Flow image1 -> image0 (for a forward-backward check).")
+      .def(
+          "compute",
+          [](PyFlowMatcher& m, const py::object& a, const py::object& b) {
+            return Compute(m, a, b, false);
+          },
+          py::arg("image0"), py::arg("image1"),
+          "Flow image0 -> image1: Record(flow H x W x 2 float32 (NaN = unknown), confidence or "
+          "None).")
+      .def(
+          "compute_backward",
+          [](PyFlowMatcher& m, const py::object& a, const py::object& b) {
+            return Compute(m, a, b, true);
+          },
+          py::arg("image0"), py::arg("image1"),
+          "Flow image1 -> image0 (for a forward-backward check).")
       .def_property_readonly("name", [](const PyFlowMatcher& m) { return m.matcher->Name(); })
-      .def_property_readonly("parameters", [](const PyFlowMatcher& m) { return m.matcher->Parameters(); })
+      .def_property_readonly("parameters",
+                             [](const PyFlowMatcher& m) { return m.matcher->Parameters(); })
       .def_property_readonly("spec", [](const PyFlowMatcher& m) { return m.spec; })
       .def("__repr__", [](const PyFlowMatcher& m) { return "FlowMatcher('" + m.spec + "')"; });
   m.def(
       "compute_flow",
-      [](const py::object& image0, const py::object& image1, const std::string& matcher, bool backward,
-         const py::kwargs& params) {
+      [](const py::object& image0, const py::object& image1, const std::string& matcher,
+         bool backward, const py::kwargs& params) {
         PyFlowMatcher fm = MakeMatcher(matcher, params);
         return Compute(fm, image0, image1, backward);
       },
-      py::arg("image0"), py::arg("image1"), py::arg("matcher") = "dis", py::kw_only(), py::arg("backward") = false,
-      "compute_flow(image0, image1, matcher='dis', *, backward=False, **params) -> Record(flow, confidence)\n\n"
-      "Dense flow of any FlowMatchers() entry on uint8 gray/BGR (or float [0, 1]) images: flow H x W x 2\n"
+      py::arg("image0"), py::arg("image1"), py::arg("matcher") = "dis", py::kw_only(),
+      py::arg("backward") = false,
+      "compute_flow(image0, image1, matcher='dis', *, backward=False, **params) -> Record(flow, "
+      "confidence)\n\n"
+      "Dense flow of any FlowMatchers() entry on uint8 gray/BGR (or float [0, 1]) images: flow H x "
+      "W x 2\n"
       "float32 (pixel (x, y) of image 0 moves to (x + u, y + v)), confidence H x W or None.");
-  m.def("sparse_match", &SparseMatch, py::arg("image0"), py::arg("image1"), py::arg("matcher") = "sift",
-        "sparse_match(image0, image1, matcher='sift', **params) -> Record(x0, x1, confidence, counts)\n\n"
+  m.def("sparse_match", &SparseMatch, py::arg("image0"), py::arg("image1"),
+        py::arg("matcher") = "sift",
+        "sparse_match(image0, image1, matcher='sift', **params) -> Record(x0, x1, confidence, "
+        "counts)\n\n"
         "Sparse feature matches of any SparseMatchers() entry (sift, orb, ...).");
 
   m.def(
-      "read_flow", [](const py::object& path) { return ToNumpy(ReadFlowFile(PathArg(path, "path"))); }, py::arg("path"),
+      "read_flow",
+      [](const py::object& path) { return ToNumpy(ReadFlowFile(PathArg(path, "path"))); },
+      py::arg("path"),
       "A flow file (.flo, .pfm, .png KITTI 16-bit, .npy) as H x W x 2 float32, NaN = unknown.");
   m.def(
       "write_flow",
@@ -154,9 +177,11 @@ void RegisterFlows(py::module_& m) {
         const FlowField f = FlowArg(flow, py::none(), "flow", &keep);
         WriteFlowFile(PathArg(path, "path"), f.flow);
       },
-      py::arg("path"), py::arg("flow"), "Writes an H x W x 2 flow; the format follows the extension.");
+      py::arg("path"), py::arg("flow"),
+      "Writes an H x W x 2 flow; the format follows the extension.");
   m.def(
-      "read_confidence", [](const py::object& path) { return ToNumpy(ReadConfidenceFile(PathArg(path, "path"))); },
+      "read_confidence",
+      [](const py::object& path) { return ToNumpy(ReadConfidenceFile(PathArg(path, "path"))); },
       py::arg("path"), "A one-channel map (.pfm, .npy) as H x W float32.");
   m.def(
       "write_confidence",
@@ -171,7 +196,8 @@ void RegisterFlows(py::module_& m) {
         const std::string p = PathArg(path, "path");
         return FlowRecord(ReadFlowWithConfidence(p), "file", p);
       },
-      py::arg("path"), "A flow file and the confidence beside it (STEM.conf.pfm / .npy) when present.");
+      py::arg("path"),
+      "A flow file and the confidence beside it (STEM.conf.pfm / .npy) when present.");
 }
 
 }  // namespace twoview::python

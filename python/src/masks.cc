@@ -9,19 +9,19 @@
 
 namespace twoview::python {
 
-
 namespace {
 
 py::object ApplyMaskFn(const py::object& image0, const py::object& image1, const py::object& flow,
-                       const std::string& mask, const py::object& confidence, const py::object& backward,
-                       const py::object& matcher, uint64_t seed) {
+                       const std::string& mask, const py::object& confidence,
+                       const py::object& backward, const py::object& matcher, uint64_t seed) {
   std::vector<py::object> keep;
   const MaskSpec spec = MaskSpec::Parse(mask);
   const FlowField fwd = FlowArg(flow, confidence, "flow", &keep);
   const HeldMat a = Image8(image0, "image0"), b = Image8(image1, "image1");
   if (a.mat.size() != fwd.flow.size() || b.mat.size() != fwd.flow.size())
     ThrowValue("flow: size " + std::to_string(fwd.flow.cols) + "x" + std::to_string(fwd.flow.rows) +
-               " differs from the images' (" + std::to_string(a.mat.cols) + "x" + std::to_string(a.mat.rows) + ")");
+               " differs from the images' (" + std::to_string(a.mat.cols) + "x" +
+               std::to_string(a.mat.rows) + ")");
   FlowField bwd;
   if (!backward.is_none()) {
     bwd = FlowArg(backward, py::none(), "backward", &keep);
@@ -29,7 +29,8 @@ py::object ApplyMaskFn(const py::object& image0, const py::object& image1, const
   }
   std::unique_ptr<FlowMatcher> m;
   if (!matcher.is_none()) {
-    if (!py::isinstance<py::str>(matcher)) ThrowType("matcher: expected a flow matcher spec (str) or None");
+    if (!py::isinstance<py::str>(matcher))
+      ThrowType("matcher: expected a flow matcher spec (str) or None");
     m = MakeFlowMatcher(matcher.cast<std::string>());
   }
   MaskResult r;
@@ -78,15 +79,19 @@ void RegisterMasks(py::module_& m) {
       },
       "The registered mask components (sources pick locations, filters keep some): name, help,\n"
       "is_source. A mask spec chains them: 'sift+fb', 'dog:max=2000+fb:tau=0.5+border:px=8'.");
-  m.def("apply_mask", &ApplyMaskFn, py::arg("image0"), py::arg("image1"), py::arg("flow"), py::arg("mask") = "sift+fb",
-        py::kw_only(), py::arg("confidence") = py::none(), py::arg("backward") = py::none(),
-        py::arg("matcher") = py::none(), py::arg("seed") = 0,
-        "apply_mask(image0, image1, flow, mask='sift+fb', *, confidence=None, backward=None, matcher=None,\n"
+  m.def("apply_mask", &ApplyMaskFn, py::arg("image0"), py::arg("image1"), py::arg("flow"),
+        py::arg("mask") = "sift+fb", py::kw_only(), py::arg("confidence") = py::none(),
+        py::arg("backward") = py::none(), py::arg("matcher") = py::none(), py::arg("seed") = 0,
+        "apply_mask(image0, image1, flow, mask='sift+fb', *, confidence=None, backward=None, "
+        "matcher=None,\n"
         "           seed=0) -> Record\n\n"
-        "Runs a mask spec on a forward flow (H x W x 2, image 0 -> 1; e.g. a network's output) and samples\n"
-        "the flow at the kept locations: x0, x1 (N x 2 pixel matches), score (the flow's confidence, or\n"
+        "Runs a mask spec on a forward flow (H x W x 2, image 0 -> 1; e.g. a network's output) and "
+        "samples\n"
+        "the flow at the kept locations: x0, x1 (N x 2 pixel matches), score (the flow's "
+        "confidence, or\n"
         "1 / (1 + fb error), or empty), kept_after [(component, count), ...], num_candidates.\n"
-        "The 'fb' filter needs the backward flow (image 1 -> 0): `backward`, or a `matcher` spec that\n"
+        "The 'fb' filter needs the backward flow (image 1 -> 0): `backward`, or a `matcher` spec "
+        "that\n"
         "computes it. `confidence` (H x W) feeds the 'confidence' filter and the scores.");
 }
 

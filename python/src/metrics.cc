@@ -4,8 +4,8 @@
 #include <cstring>
 
 #include "bindings.h"
-#include "geometry/core/camera_io.h"
 #include "extra_tables.h"
+#include "geometry/core/camera_io.h"
 #include "geometry/metrics/demon_metrics.h"
 #include "geometry/metrics/pose_metrics.h"
 #include "geometry/trajectory/trajectory_io.h"
@@ -59,18 +59,30 @@ py::object EvalDepthFn(const py::object& pred, const py::object& gt, const py::k
   const py::array_t<float> p = Map32(pred, "pred"), g = Map32(gt, "gt");
   if (p.shape(0) != g.shape(0) || p.shape(1) != g.shape(1))
     ThrowValue("pred: shape (" + std::to_string(p.shape(0)) + ", " + std::to_string(p.shape(1)) +
-               ") differs from gt (" + std::to_string(g.shape(0)) + ", " + std::to_string(g.shape(1)) + ")");
+               ") differs from gt (" + std::to_string(g.shape(0)) + ", " +
+               std::to_string(g.shape(1)) + ")");
   const DepthEvalOptions o = OptionsFrom(DepthEvalArgs::Table(), kwargs, "eval_depth").ToOptions();
   DepthMetrics m;
   {
     py::gil_scoped_release release;
-    m = ComputeDepthMetrics(p.data(), g.data(), static_cast<int>(p.shape(1)), static_cast<int>(p.shape(0)), o);
+    m = ComputeDepthMetrics(p.data(), g.data(), static_cast<int>(p.shape(1)),
+                            static_cast<int>(p.shape(0)), o);
   }
   py::dict d;
-  for (const auto& [k, v] : std::vector<std::pair<const char*, double>>{
-           {"abs_rel", m.abs_rel}, {"sq_rel", m.sq_rel}, {"rmse", m.rmse}, {"rmse_log", m.rmse_log}, {"a1", m.a1},
-           {"a2", m.a2}, {"a3", m.a3}, {"l1_inv", m.l1_inv}, {"sc_inv", m.sc_inv}, {"l1_rel", m.l1_rel},
-           {"scale", m.scale}, {"coverage", m.coverage}, {"hole_depth", m.hole_depth}})
+  for (const auto& [k, v] :
+       std::vector<std::pair<const char*, double>>{{"abs_rel", m.abs_rel},
+                                                   {"sq_rel", m.sq_rel},
+                                                   {"rmse", m.rmse},
+                                                   {"rmse_log", m.rmse_log},
+                                                   {"a1", m.a1},
+                                                   {"a2", m.a2},
+                                                   {"a3", m.a3},
+                                                   {"l1_inv", m.l1_inv},
+                                                   {"sc_inv", m.sc_inv},
+                                                   {"l1_rel", m.l1_rel},
+                                                   {"scale", m.scale},
+                                                   {"coverage", m.coverage},
+                                                   {"hole_depth", m.hole_depth}})
     d[k] = v;
   d["d1_all"] = m.has_disparity ? py::object(py::float_(m.d1_all)) : py::none();
   for (const auto& [thr, rate] : m.bad_rates) d[py::str("bad_" + ShortestNumber(thr))] = rate;
@@ -82,9 +94,11 @@ py::object EvalDepthFn(const py::object& pred, const py::object& gt, const py::k
 
 py::object DemonDepthFn(const py::object& pred, const py::object& gt, double translation_norm) {
   const py::array_t<float> p = Map32(pred, "pred"), g = Map32(gt, "gt");
-  if (p.shape(0) != g.shape(0) || p.shape(1) != g.shape(1)) ThrowValue("pred: shape differs from gt");
+  if (p.shape(0) != g.shape(0) || p.shape(1) != g.shape(1))
+    ThrowValue("pred: shape differs from gt");
   const DemonDepthErrors e =
-      ComputeDemonDepthErrors(p.data(), g.data(), static_cast<int>(p.shape(1)), static_cast<int>(p.shape(0)), translation_norm);
+      ComputeDemonDepthErrors(p.data(), g.data(), static_cast<int>(p.shape(1)),
+                              static_cast<int>(p.shape(0)), translation_norm);
   py::dict d;
   d["l1_inv"] = e.l1_inv;
   d["sc_inv"] = e.sc_inv;
@@ -104,8 +118,10 @@ py::object DemonMotionFn(const py::object& gt, const py::object& est) {
 }
 
 // Trajectories: (stamps (N,), poses N x 4 x 4 world_from_cam) arrays or a file path.
-Trajectory TrajectoryArg(const py::object& obj, const std::string& format, const std::string& name) {
-  if (py::isinstance<py::str>(obj) || py::hasattr(obj, "__fspath__")) return ReadTrajectory(PathArg(obj, name), format);
+Trajectory TrajectoryArg(const py::object& obj, const std::string& format,
+                         const std::string& name) {
+  if (py::isinstance<py::str>(obj) || py::hasattr(obj, "__fspath__"))
+    return ReadTrajectory(PathArg(obj, name), format);
   Trajectory t;
   py::object poses = obj, stamps = py::none();
   if (py::isinstance<py::tuple>(obj) && py::len(obj) == 2) {
@@ -124,7 +140,8 @@ Trajectory TrajectoryArg(const py::object& obj, const std::string& format, const
     if (!T.allFinite()) ThrowValue(name + ": pose " + std::to_string(i) + " is not finite");
     t.world_from_cam.push_back(T);
   }
-  t.stamps = stamps.is_none() ? std::vector<double>() : Vector(stamps, name + " stamps", static_cast<long>(n));
+  t.stamps = stamps.is_none() ? std::vector<double>()
+                              : Vector(stamps, name + " stamps", static_cast<long>(n));
   if (stamps.is_none())
     for (size_t i = 0; i < n; ++i) t.stamps.push_back(static_cast<double>(i));
   return t;
@@ -132,7 +149,8 @@ Trajectory TrajectoryArg(const py::object& obj, const std::string& format, const
 
 py::object EvalTrajectoryFn(const py::object& gt, const py::object& est, const std::string& format,
                             const py::object& segment_lengths, const py::kwargs& kwargs) {
-  if (format != "kitti" && format != "tum") ThrowValue("format: must be kitti or tum, got '" + format + "'");
+  if (format != "kitti" && format != "tum")
+    ThrowValue("format: must be kitti or tum, got '" + format + "'");
   const Trajectory g = TrajectoryArg(gt, format, "gt"), e = TrajectoryArg(est, format, "est");
   TrajectoryEvalOptions o = OptionsFrom(TrajectoryEvalTable(), kwargs, "eval_trajectory");
   if (!segment_lengths.is_none()) o.segment_lengths = Vector(segment_lengths, "segment_lengths");
@@ -166,7 +184,8 @@ py::object ReadTrajectoryFn(const py::object& path, const std::string& format) {
 void RegisterMetrics(py::module_& m) {
   m.def("pose_errors", &PoseErrorsFn, py::arg("gt"), py::arg("est"),
         "pose_errors(gt, est) -> Record(rotation_deg, translation_deg, pose_deg)\n\n"
-        "Angle of R_gt^T R_est, angle between the translation directions, and SuperGlue's pair error\n"
+        "Angle of R_gt^T R_est, angle between the translation directions, and SuperGlue's pair "
+        "error\n"
         "max(R, min(t, 180 - t)). gt, est: Pose, 4 x 4, (R, t), or a PoseResult.");
   m.def(
       "pose_auc",
@@ -177,24 +196,33 @@ void RegisterMetrics(py::module_& m) {
       },
       py::arg("errors"), py::arg("thresholds") = std::vector<double>{5, 10, 20},
       "SuperGlue's pose AUC (in [0, 1]) at each threshold (deg); failures as inf / None / 180.");
-  m.def("eval_depth", &EvalDepthFn, py::arg("pred"), py::arg("gt"),
-        DocWithOptions("eval_depth",
-                       "eval_depth(pred, gt, **options) -> Record(abs_rel, sq_rel, rmse, rmse_log, a1..a3, ...)\n\n"
-                       "Depth metrics as published (KITTI set, DeMoN's, D1-all with focal_baseline) of an H x W\n"
-                       "prediction against ground truth; dense protocol (holes score as the median) by default.",
-                       {"depth_eval"}));
-  m.def("demon_depth_errors", &DemonDepthFn, py::arg("pred"), py::arg("gt"), py::arg("translation_norm"),
-        "DeMoN's L1-inv, sc-inv, L1-rel of a unit-baseline prediction against metric ground truth.");
+  m.def(
+      "eval_depth", &EvalDepthFn, py::arg("pred"), py::arg("gt"),
+      DocWithOptions(
+          "eval_depth",
+          "eval_depth(pred, gt, **options) -> Record(abs_rel, sq_rel, rmse, rmse_log, a1..a3, "
+          "...)\n\n"
+          "Depth metrics as published (KITTI set, DeMoN's, D1-all with focal_baseline) of an H x "
+          "W\n"
+          "prediction against ground truth; dense protocol (holes score as the median) by default.",
+          {"depth_eval"}));
+  m.def(
+      "demon_depth_errors", &DemonDepthFn, py::arg("pred"), py::arg("gt"),
+      py::arg("translation_norm"),
+      "DeMoN's L1-inv, sc-inv, L1-rel of a unit-baseline prediction against metric ground truth.");
   m.def("demon_motion_errors", &DemonMotionFn, py::arg("gt"), py::arg("est"),
         "DeMoN's rotation / translation-angle / translation-distance errors.");
-  m.def("eval_trajectory", &EvalTrajectoryFn, py::arg("gt"), py::arg("est"), py::arg("format") = "kitti",
-        py::kw_only(), py::arg("segment_lengths") = py::none(),
-        DocWithOptions("eval_trajectory",
-                       "eval_trajectory(gt, est, format='kitti', *, segment_lengths=None, **options) -> Record\n\n"
-                       "KITTI odometry errors (t_err %, r_err deg / 100 m over 100..800 m segments) and ATE RMSE\n"
-                       "after Umeyama alignment. gt, est: paths (KITTI / TUM text), N x 4 x 4 world_from_cam\n"
-                       "arrays, or (stamps, poses).",
-                       {"trajectory_eval"}));
+  m.def("eval_trajectory", &EvalTrajectoryFn, py::arg("gt"), py::arg("est"),
+        py::arg("format") = "kitti", py::kw_only(), py::arg("segment_lengths") = py::none(),
+        DocWithOptions(
+            "eval_trajectory",
+            "eval_trajectory(gt, est, format='kitti', *, segment_lengths=None, **options) -> "
+            "Record\n\n"
+            "KITTI odometry errors (t_err %, r_err deg / 100 m over 100..800 m segments) and ATE "
+            "RMSE\n"
+            "after Umeyama alignment. gt, est: paths (KITTI / TUM text), N x 4 x 4 world_from_cam\n"
+            "arrays, or (stamps, poses).",
+            {"trajectory_eval"}));
   m.def("read_trajectory", &ReadTrajectoryFn, py::arg("path"), py::arg("format") = "kitti",
         "(stamps (N,), world_from_cam N x 4 x 4) of a KITTI or TUM trajectory file.");
 }

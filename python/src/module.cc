@@ -12,7 +12,8 @@ PYBIND11_MODULE(_twoview, m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const cv::Exception& e) {
-      PyErr_SetString(PyExc_ValueError, ("OpenCV rejected the input: " + e.err + " (" + e.func + ")").c_str());
+      PyErr_SetString(PyExc_ValueError,
+                      ("OpenCV rejected the input: " + e.err + " (" + e.func + ")").c_str());
     }
   });
   // Order matters: tables before the functions whose docstrings list them, the record and

@@ -32,11 +32,15 @@ std::map<std::string, std::vector<std::string>>& Functions() {
 
 const char* TypeName(OptionType t) {
   switch (t) {
-    case OptionType::kBool: return "bool";
+    case OptionType::kBool:
+      return "bool";
     case OptionType::kInt:
-    case OptionType::kUInt64: return "int";
-    case OptionType::kDouble: return "float";
-    default: return "str";
+    case OptionType::kUInt64:
+      return "int";
+    case OptionType::kDouble:
+      return "float";
+    default:
+      return "str";
   }
 }
 
@@ -80,15 +84,22 @@ size_t Distance(const std::string& a, const std::string& b) {
 
 py::object TypedValue(const OptionInfo& info, const std::string& text) {
   switch (info.type) {
-    case OptionType::kBool: return py::bool_(option_text::ParseBool(text));
-    case OptionType::kInt: return py::int_(option_text::ParseInt(text));
-    case OptionType::kUInt64: return py::int_(option_text::ParseUInt64(text));
-    case OptionType::kDouble: return py::float_(option_text::ParseDouble(text));
-    default: return py::str(text);
+    case OptionType::kBool:
+      return py::bool_(option_text::ParseBool(text));
+    case OptionType::kInt:
+      return py::int_(option_text::ParseInt(text));
+    case OptionType::kUInt64:
+      return py::int_(option_text::ParseUInt64(text));
+    case OptionType::kDouble:
+      return py::float_(option_text::ParseDouble(text));
+    default:
+      return py::str(text);
   }
 }
 
-std::string DefaultRepr(const OptionInfo& info) { return Repr(TypedValue(info, info.default_text)); }
+std::string DefaultRepr(const OptionInfo& info) {
+  return Repr(TypedValue(info, info.default_text));
+}
 
 py::list InfoList(const std::vector<OptionInfo>& infos) {
   py::list out;
@@ -132,12 +143,14 @@ std::string OptionText(const OptionInfo& info, const py::handle& value) {
     }
     default:
       if (py::isinstance<py::str>(value)) return value.cast<std::string>();
-      if (py::hasattr(value, "__fspath__")) return py::str(py::module_::import("os").attr("fspath")(value));
+      if (py::hasattr(value, "__fspath__"))
+        return py::str(py::module_::import("os").attr("fspath")(value));
       ThrowValue(key + ": must be a string, got " + Repr(value));
   }
 }
 
-void UnknownOption(const std::string& where, const std::string& key, const std::vector<OptionInfo>& infos) {
+void UnknownOption(const std::string& where, const std::string& key,
+                   const std::vector<OptionInfo>& infos) {
   std::string known, close;
   size_t best = 3;  // suggest only near misses
   for (const OptionInfo& i : infos) {
@@ -145,11 +158,12 @@ void UnknownOption(const std::string& where, const std::string& key, const std::
     const size_t d = Distance(key, i.key);
     if (d < best) best = d, close = i.key;
   }
-  ThrowValue(where + ": unknown option '" + key + "'" + (close.empty() ? "" : " (did you mean '" + close + "'?)") +
-             "; known: " + known);
+  ThrowValue(where + ": unknown option '" + key + "'" +
+             (close.empty() ? "" : " (did you mean '" + close + "'?)") + "; known: " + known);
 }
 
-py::dict OptionsDict(const std::vector<OptionInfo>& infos, const std::function<std::string(const std::string&)>& get) {
+py::dict OptionsDict(const std::vector<OptionInfo>& infos,
+                     const std::function<std::string(const std::string&)>& get) {
   py::dict d;
   for (const OptionInfo& i : infos) d[py::str(i.key)] = TypedValue(i, get(i.key));
   return d;
@@ -159,7 +173,8 @@ std::string OptionsDoc(const std::vector<OptionInfo>& infos, const std::string& 
   std::ostringstream s;
   s << title << " (keyword arguments):\n";
   for (const OptionInfo& i : infos) {
-    s << "    " << i.key << ": " << TypeName(i.type) << " = " << DefaultRepr(i) << "\n        " << i.help;
+    s << "    " << i.key << ": " << TypeName(i.type) << " = " << DefaultRepr(i) << "\n        "
+      << i.help;
     if (!i.choices.empty()) {
       s << " (one of:";
       for (const std::string& c : i.choices) s << " " << c;
@@ -171,7 +186,8 @@ std::string OptionsDoc(const std::vector<OptionInfo>& infos, const std::string& 
 }
 
 const char* DocWithOptions(const std::string& function, const std::string& summary,
-                           const std::vector<std::string>& table_names, const std::string& extra_keywords) {
+                           const std::vector<std::string>& table_names,
+                           const std::string& extra_keywords) {
   static std::deque<std::string> docs;  // stable addresses
   Functions()[function] = table_names;
   std::string doc = summary;
@@ -184,13 +200,17 @@ const char* DocWithOptions(const std::string& function, const std::string& summa
   return docs.back().c_str();
 }
 
-void RegisterTable(const std::string& name, const std::string& cxx_struct, std::vector<OptionInfo> infos) {
+void RegisterTable(const std::string& name, const std::string& cxx_struct,
+                   std::vector<OptionInfo> infos) {
   Tables()[name] = NamedTable{cxx_struct, std::move(infos)};
 }
 
-const std::vector<OptionInfo>& TableInfos(const std::string& name) { return Tables().at(name).infos; }
+const std::vector<OptionInfo>& TableInfos(const std::string& name) {
+  return Tables().at(name).infos;
+}
 
-std::string SpecWithParams(const std::string& spec, const py::kwargs& params, const std::string& name) {
+std::string SpecWithParams(const std::string& spec, const py::kwargs& params,
+                           const std::string& name) {
   if (params.empty()) return spec;
   std::string text = spec;
   char sep = spec.find(':') == std::string::npos ? ':' : ',';
@@ -206,10 +226,12 @@ std::string SpecWithParams(const std::string& spec, const py::kwargs& params, co
     } else if (py::isinstance<py::str>(v)) {
       value = v.cast<std::string>();
     } else {
-      ThrowValue(name + ": parameter " + key + ": must be a number, a bool or a string, got " + Repr(v));
+      ThrowValue(name + ": parameter " + key + ": must be a number, a bool or a string, got " +
+                 Repr(v));
     }
     if (value.find_first_of(",:+") != std::string::npos)
-      ThrowValue(name + ": parameter " + key + ": value '" + value + "' may not hold ',', ':' or '+'");
+      ThrowValue(name + ": parameter " + key + ": value '" + value +
+                 "' may not hold ',', ':' or '+'");
     text += sep + key + "=" + value;
     sep = ',';
   }

@@ -27,8 +27,8 @@ std::string OptionText(const OptionInfo& info, const py::handle& value);
 // Sets the fields of `table` named in `kwargs` on *options; keys in `extra` are left to the
 // caller, any other key raises. The whole struct is then validated ("<key>: ...").
 template <class T>
-void SetOptions(const OptionTable<T>& table, const py::kwargs& kwargs, T* options, const std::string& where,
-                const std::set<std::string>& extra = {}) {
+void SetOptions(const OptionTable<T>& table, const py::kwargs& kwargs, T* options,
+                const std::string& where, const std::set<std::string>& extra = {}) {
   for (const auto& [k, v] : kwargs) {
     const std::string key = py::cast<std::string>(k);
     if (extra.count(key)) continue;
@@ -55,10 +55,12 @@ T OptionsFrom(const OptionTable<T>& table, const py::kwargs& kwargs, const std::
 }
 
 // {key: value} of every field, typed (bool, int, float, str).
-py::dict OptionsDict(const std::vector<OptionInfo>& infos, const std::function<std::string(const std::string&)>& get);
+py::dict OptionsDict(const std::vector<OptionInfo>& infos,
+                     const std::function<std::string(const std::string&)>& get);
 template <class T>
 py::dict OptionsDict(const OptionTable<T>& table, const T& options) {
-  return OptionsDict(table.Infos(), [&](const std::string& key) { return table.Get(options, key); });
+  return OptionsDict(table.Infos(),
+                     [&](const std::string& key) { return table.Get(options, key); });
 }
 
 // The "Options" section of a docstring: one entry per key with its type, default, choices
@@ -68,14 +70,17 @@ std::string OptionsDoc(const std::vector<OptionInfo>& infos, const std::string& 
 // records `function -> table_names` for the .pyi generator (`_twoview._option_functions`).
 // The text lives as long as the module (pybind11 keeps the pointer).
 const char* DocWithOptions(const std::string& function, const std::string& summary,
-                           const std::vector<std::string>& table_names, const std::string& extra_keywords = "");
+                           const std::vector<std::string>& table_names,
+                           const std::string& extra_keywords = "");
 
 // A named table for docstrings, `twoview.options(name)` and the stubs.
-void RegisterTable(const std::string& name, const std::string& cxx_struct, std::vector<OptionInfo> infos);
+void RegisterTable(const std::string& name, const std::string& cxx_struct,
+                   std::vector<OptionInfo> infos);
 const std::vector<OptionInfo>& TableInfos(const std::string& name);
 
 // kwargs of a spec component ("dis", preset="fast") -> "dis:preset=fast"; values formatted
 // as the component's own table parses them.
-std::string SpecWithParams(const std::string& spec, const py::kwargs& params, const std::string& name);
+std::string SpecWithParams(const std::string& spec, const py::kwargs& params,
+                           const std::string& name);
 
 }  // namespace twoview::python

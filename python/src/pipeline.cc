@@ -8,7 +8,9 @@
 namespace twoview::python {
 namespace {
 
-bool IsPath(const py::handle& obj) { return py::isinstance<py::str>(obj) || py::hasattr(obj, "__fspath__"); }
+bool IsPath(const py::handle& obj) {
+  return py::isinstance<py::str>(obj) || py::hasattr(obj, "__fspath__");
+}
 
 // An image argument: a path (read as the CLI reads it) or an array (read in place).
 void ImageInto(const py::handle& obj, const std::string& name, std::string* path, cv::Mat* mat,
@@ -49,7 +51,8 @@ py::object PoseFn(const py::object& image0, const py::object& image1, const py::
     f["confidence"] = ToArray(out.matches.matches.confidence);
     matches = MakeRecord("PoseMatches", f);
   }
-  return PoseResultObject(std::move(out.result), in.camera0, in.camera1, JsonLoads(out.json.dump()), matches);
+  return PoseResultObject(std::move(out.result), in.camera0, in.camera1, JsonLoads(out.json.dump()),
+                          matches);
 }
 
 py::object DepthFn(const py::object& image0, const py::object& image1, const py::object& camera0,
@@ -84,24 +87,31 @@ py::object DepthFn(const py::object& image0, const py::object& image1, const py:
 }  // namespace
 
 void RegisterPipeline(py::module_& m) {
-  m.def("pose", &PoseFn, py::arg("image0"), py::arg("image1"), py::arg("camera0"), py::arg("camera1") = py::none(),
-        py::kw_only(), py::arg("gt_pose") = py::none(),
-        DocWithOptions("pose",
-                       "pose(image0, image1, camera0, camera1=None, *, gt_pose=None, **options) -> PoseResult\n\n"
-                       "The whole pose pipeline of `twoview pose`: dense matcher -> mask -> LO-RANSAC five-point ->\n"
-                       "refinement (or a baseline). Same inputs and seed give the CLI's pose bit for bit.\n"
-                       "image0, image1: uint8 BGR / gray arrays (OpenCV's layout; float in [0, 1] is converted), or\n"
-                       "paths. camera1 defaults to camera0. gt_pose: optional ground truth (Pose or 4 x 4) for the\n"
-                       "errors in result.json. result.json is the object the CLI writes.",
-                       {"pose_pipeline"}));
-  m.def("depth", &DepthFn, py::arg("image0"), py::arg("image1"), py::arg("camera0"), py::arg("camera1") = py::none(),
-        py::kw_only(), py::arg("pose"),
-        DocWithOptions("depth",
-                       "depth(image0, image1, camera0, camera1=None, *, pose, **options) -> Record\n\n"
-                       "The depth path of `twoview depth` for a known pose (cam1_from_cam0; depth at unit\n"
-                       "baseline): optional pose polishing, d_min from triangulated matches, the depth method\n"
-                       "(depth_methods()). Gives depth (H x W float32, NaN = unknown), confidence, hypotheses.",
-                       {"depth_pipeline"}));
+  m.def("pose", &PoseFn, py::arg("image0"), py::arg("image1"), py::arg("camera0"),
+        py::arg("camera1") = py::none(), py::kw_only(), py::arg("gt_pose") = py::none(),
+        DocWithOptions(
+            "pose",
+            "pose(image0, image1, camera0, camera1=None, *, gt_pose=None, **options) -> "
+            "PoseResult\n\n"
+            "The whole pose pipeline of `twoview pose`: dense matcher -> mask -> LO-RANSAC "
+            "five-point ->\n"
+            "refinement (or a baseline). Same inputs and seed give the CLI's pose bit for bit.\n"
+            "image0, image1: uint8 BGR / gray arrays (OpenCV's layout; float in [0, 1] is "
+            "converted), or\n"
+            "paths. camera1 defaults to camera0. gt_pose: optional ground truth (Pose or 4 x 4) "
+            "for the\n"
+            "errors in result.json. result.json is the object the CLI writes.",
+            {"pose_pipeline"}));
+  m.def(
+      "depth", &DepthFn, py::arg("image0"), py::arg("image1"), py::arg("camera0"),
+      py::arg("camera1") = py::none(), py::kw_only(), py::arg("pose"),
+      DocWithOptions(
+          "depth",
+          "depth(image0, image1, camera0, camera1=None, *, pose, **options) -> Record\n\n"
+          "The depth path of `twoview depth` for a known pose (cam1_from_cam0; depth at unit\n"
+          "baseline): optional pose polishing, d_min from triangulated matches, the depth method\n"
+          "(depth_methods()). Gives depth (H x W float32, NaN = unknown), confidence, hypotheses.",
+          {"depth_pipeline"}));
 }
 
 }  // namespace twoview::python

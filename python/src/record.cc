@@ -40,9 +40,10 @@ py::object MakeRecord(const std::string& kind, py::dict fields) {
 }
 
 void RegisterRecord(py::module_& m) {
-  py::class_<Record>(m, "Record",
-                     "A read-only result: its fields are attributes (`r.depth`), also reachable as r['depth'];\n"
-                     "`as_dict()` gives them as a dict. Picklable.")
+  py::class_<Record>(
+      m, "Record",
+      "A read-only result: its fields are attributes (`r.depth`), also reachable as r['depth'];\n"
+      "`as_dict()` gives them as a dict. Picklable.")
       .def("__getattr__",
            [](const Record& r, const std::string& name) -> py::object {
              if (r.fields.contains(name)) return r.fields[py::str(name)];
@@ -53,7 +54,8 @@ void RegisterRecord(py::module_& m) {
              if (r.fields.contains(name)) return r.fields[py::str(name)];
              throw py::key_error(name);
            })
-      .def("__contains__", [](const Record& r, const std::string& name) { return r.fields.contains(name); })
+      .def("__contains__",
+           [](const Record& r, const std::string& name) { return r.fields.contains(name); })
       .def("__dir__",
            [](const Record& r) {
              py::list names;
@@ -64,8 +66,11 @@ void RegisterRecord(py::module_& m) {
              return names;
            })
       .def("keys", [](const Record& r) { return py::list(r.fields.attr("keys")()); })
-      .def("as_dict", [](const Record& r) { return py::dict(r.fields); }, "The fields as a new dict.")
-      .def_property_readonly("kind", [](const Record& r) { return r.kind; }, "What the record holds.")
+      .def(
+          "as_dict", [](const Record& r) { return py::dict(r.fields); },
+          "The fields as a new dict.")
+      .def_property_readonly(
+          "kind", [](const Record& r) { return r.kind; }, "What the record holds.")
       .def("__repr__",
            [](const Record& r) {
              std::string s = r.kind + "(";

@@ -50,7 +50,8 @@ py::list EssentialFn(const py::object& f0, const py::object& f1, const std::stri
   const opengv::bearingVectors_t b0 = Bearings(f0, "f0"), b1 = Bearings(f1, "f1");
   if (b0.size() != b1.size()) ThrowValue("f0, f1: must hold the same number of bearing vectors");
   // A minimal solver gets exactly its sample; a non-minimal one (eight-point) any larger set.
-  RequireCount(b0.size(), static_cast<size_t>(e.sample_size), e.sample_size >= 8, "solver '" + solver + "'");
+  RequireCount(b0.size(), static_cast<size_t>(e.sample_size), e.sample_size >= 8,
+               "solver '" + solver + "'");
   std::vector<Eigen::Matrix3d> Es;
   {
     py::gil_scoped_release release;
@@ -76,7 +77,8 @@ py::list SevenPointFn(const py::object& x0, const py::object& x1) {
 py::object EightPointFn(const py::object& x0, const py::object& x1, const py::object& weights) {
   const auto [a, b] = Pair(x0, x1);
   RequireCount(a.size(), 8, true, "eight_point");
-  const std::vector<double> w = weights.is_none() ? std::vector<double>{} : Vector(weights, "weights", a.size());
+  const std::vector<double> w =
+      weights.is_none() ? std::vector<double>{} : Vector(weights, "weights", a.size());
   Eigen::Matrix3d F;
   bool ok;
   {
@@ -86,10 +88,12 @@ py::object EightPointFn(const py::object& x0, const py::object& x1, const py::ob
   return ok ? py::object(ToArray(Eigen::MatrixXd(F))) : py::none();
 }
 
-py::object EssentialEightPointFn(const py::object& x0n, const py::object& x1n, const py::object& weights) {
+py::object EssentialEightPointFn(const py::object& x0n, const py::object& x1n,
+                                 const py::object& weights) {
   const auto [a, b] = Pair(x0n, x1n);
   RequireCount(a.size(), 8, true, "essential_eight_point");
-  const std::vector<double> w = weights.is_none() ? std::vector<double>{} : Vector(weights, "weights", a.size());
+  const std::vector<double> w =
+      weights.is_none() ? std::vector<double>{} : Vector(weights, "weights", a.size());
   Eigen::Matrix3d E;
   const bool ok = EightPointWeighted(a, b, Iota(a.size()), w, &E);
   return ok ? py::object(ToArray(Eigen::MatrixXd(E))) : py::none();
@@ -108,7 +112,8 @@ py::object HomographyFn(const py::object& x0n, const py::object& x1n) {
   const NormalizedMatches m = Normalized(x0n, x1n);
   RequireCount(m.size(), 4, true, "homography");
   Eigen::Matrix3d H;
-  return FitHomography(m, Iota(m.size()), &H) ? py::object(ToArray(Eigen::MatrixXd(H))) : py::none();
+  return FitHomography(m, Iota(m.size()), &H) ? py::object(ToArray(Eigen::MatrixXd(H)))
+                                              : py::none();
 }
 
 py::object RotationFn(const py::object& x0n, const py::object& x1n) {
@@ -137,7 +142,8 @@ MinimalProblemType ProblemType(const std::string& name) {
 
 py::object MinimalProblemFn(const std::string& type, int num_points, uint64_t seed) {
   const MinimalProblemType t = ProblemType(type);
-  if (num_points < 1) ThrowValue("num_points: must be at least 1, got " + std::to_string(num_points));
+  if (num_points < 1)
+    ThrowValue("num_points: must be at least 1, got " + std::to_string(num_points));
   std::mt19937_64 rng(seed);
   const MinimalProblem p = MakeMinimalProblem(t, num_points, &rng);
   py::dict d;
@@ -156,8 +162,11 @@ py::object MinimalProblemFn(const std::string& type, int num_points, uint64_t se
 }  // namespace
 
 void RegisterSolvers(py::module_& parent) {
-  py::module_ m = parent.def_submodule("solvers", "Minimal solvers on bearing vectors and normalized points.");
-  m.def("names", [] { return EssentialSolvers().Names(); }, "Names of the registered essential-matrix solvers.");
+  py::module_ m =
+      parent.def_submodule("solvers", "Minimal solvers on bearing vectors and normalized points.");
+  m.def(
+      "names", [] { return EssentialSolvers().Names(); },
+      "Names of the registered essential-matrix solvers.");
   m.def(
       "info",
       [] {
@@ -172,24 +181,32 @@ void RegisterSolvers(py::module_& parent) {
         return out;
       },
       "The registered essential-matrix solvers: name, help, sample_size.");
-  m.def("five_point", &EssentialFn, py::arg("f0"), py::arg("f1"), py::arg("solver") = kDefaultEssentialSolver,
-        "five_point(f0, f1, solver='stewenius') -> list of 3 x 3 E\n\n"
-        "The candidate essential matrices (f1^T E f0 = 0, E = [t]x R of cam1_from_cam0, unit Frobenius\n"
-        "norm) of bearing vectors f0, f1 (N x 3; normalized here). `solver` is any name of names();\n"
-        "a minimal solver takes exactly its sample size (5), 'eight-point' 8 or more.");
-  m.def("essential", &EssentialFn, py::arg("f0"), py::arg("f1"), py::arg("solver") = kDefaultEssentialSolver,
+  m.def(
+      "five_point", &EssentialFn, py::arg("f0"), py::arg("f1"),
+      py::arg("solver") = kDefaultEssentialSolver,
+      "five_point(f0, f1, solver='stewenius') -> list of 3 x 3 E\n\n"
+      "The candidate essential matrices (f1^T E f0 = 0, E = [t]x R of cam1_from_cam0, unit "
+      "Frobenius\n"
+      "norm) of bearing vectors f0, f1 (N x 3; normalized here). `solver` is any name of names();\n"
+      "a minimal solver takes exactly its sample size (5), 'eight-point' 8 or more.");
+  m.def("essential", &EssentialFn, py::arg("f0"), py::arg("f1"),
+        py::arg("solver") = kDefaultEssentialSolver,
         "Same as five_point (any registered solver, e.g. 'eight-point').");
   m.def("seven_point", &SevenPointFn, py::arg("x0"), py::arg("x1"),
         "seven_point(x0, x1) -> list of 3 x 3 F (x1^T F x0 = 0) of 7 correspondences (pixels or\n"
         "normalized); up to 3 real solutions.");
   m.def("eight_point", &EightPointFn, py::arg("x0"), py::arg("x1"), py::arg("weights") = py::none(),
-        "eight_point(x0, x1, weights=None) -> 3 x 3 F or None: normalized (optionally weighted) eight-point\n"
+        "eight_point(x0, x1, weights=None) -> 3 x 3 F or None: normalized (optionally weighted) "
+        "eight-point\n"
         "fundamental matrix of N >= 8 correspondences, rank 2, unit Frobenius norm.");
-  m.def("essential_eight_point", &EssentialEightPointFn, py::arg("x0n"), py::arg("x1n"), py::arg("weights") = py::none(),
-        "Weighted eight-point E on normalized points (z = 1), projected onto the essential manifold; None\n"
+  m.def("essential_eight_point", &EssentialEightPointFn, py::arg("x0n"), py::arg("x1n"),
+        py::arg("weights") = py::none(),
+        "Weighted eight-point E on normalized points (z = 1), projected onto the essential "
+        "manifold; None\n"
         "when degenerate.");
   m.def("homography", &HomographyFn, py::arg("x0n"), py::arg("x1n"),
-        "Least-squares DLT homography x1n ~ H x0n of N >= 4 normalized points; None when degenerate.");
+        "Least-squares DLT homography x1n ~ H x0n of N >= 4 normalized points; None when "
+        "degenerate.");
   m.def("rotation", &RotationFn, py::arg("x0n"), py::arg("x1n"),
         "Least-squares rotation x1n ~ R x0n (pure rotation) of N >= 2 normalized points.");
   m.def(
@@ -200,18 +217,23 @@ void RegisterSolvers(py::module_& parent) {
         return names;
       },
       "Names of the minimal problem types of minimal_problem().");
-  m.def("minimal_problem", &MinimalProblemFn, py::arg("problem") = "general", py::arg("num_points") = 5,
-        py::arg("seed") = 0,
+  m.def("minimal_problem", &MinimalProblemFn, py::arg("problem") = "general",
+        py::arg("num_points") = 5, py::arg("seed") = 0,
         "minimal_problem(problem='general', num_points=5, seed=0) -> Record\n\n"
         "A random problem for the solvers (the generator of the C++ solver tests and benchmarks):\n"
-        "pose, camera0/1, the true E and F (unit Frobenius norm), bearings f0, f1 and pixels x0, x1.\n"
+        "pose, camera0/1, the true E and F (unit Frobenius norm), bearings f0, f1 and pixels x0, "
+        "x1.\n"
         "problem: one of problem_types() (general, near_planar, small_baseline, forward, ...).");
   m.def(
       "distance_up_to_scale",
-      [](const py::object& A, const py::object& B) { return DistanceUpToScale(Matrix3(A, "A"), Matrix3(B, "B")); },
-      py::arg("A"), py::arg("B"), "min over the sign of ||A/|A| -/+ B/|B|||_F: how far two E's or F's differ.");
+      [](const py::object& A, const py::object& B) {
+        return DistanceUpToScale(Matrix3(A, "A"), Matrix3(B, "B"));
+      },
+      py::arg("A"), py::arg("B"),
+      "min over the sign of ||A/|A| -/+ B/|B|||_F: how far two E's or F's differ.");
   m.def("pose_from_essential", &PoseFromEssentialFn, py::arg("E"), py::arg("x0n"), py::arg("x1n"),
-        "pose_from_essential(E, x0n, x1n) -> (Pose, num_in_front): the decomposition of E with the most\n"
+        "pose_from_essential(E, x0n, x1n) -> (Pose, num_in_front): the decomposition of E with the "
+        "most\n"
         "normalized points in front of both cameras.");
 }
 

@@ -61,14 +61,15 @@ PoseResult ExpectAccurate(const std::string& baseline, const BaselineInput& in,
 // COLMAP's own threads are seeded from the clock, so its matches and verified geometry change
 // from run to run (1027-1035 raw matches on the rendered pair); about one run in tens returned
 // a pose 0.8 deg / 5 deg off there. The pose must be accurate in at least 2 of 3 runs.
-void ExpectAccurateMostRuns(const std::string& baseline, const BaselineInput& in, const RelativePose& gt,
-                            double max_r_deg, double max_t_deg) {
+void ExpectAccurateMostRuns(const std::string& baseline, const BaselineInput& in,
+                            const RelativePose& gt, double max_r_deg, double max_t_deg) {
   int accurate = 0;
   for (int run = 0; run < 3 && accurate < 2; ++run) {
     const PoseResult r = RunBaseline(baseline, in);
     ASSERT_EQ(r.status, PoseStatus::kOk) << baseline << ": " << r.detail;
     const Errors e = PoseErrors(gt, r);
-    std::cout << baseline << " run " << run << ": R err " << e.r << " deg, t err " << e.t << " deg\n";
+    std::cout << baseline << " run " << run << ": R err " << e.r << " deg, t err " << e.t
+              << " deg\n";
     accurate += e.r < max_r_deg && e.t < max_t_deg;
   }
   EXPECT_GE(accurate, 2) << baseline;

@@ -6,8 +6,8 @@
 #include <fstream>
 #include <set>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 #include <opencv2/imgcodecs.hpp>
 
 #include "baselines/colmap/colmap_database.h"
@@ -50,10 +50,9 @@ class ColmapDatabaseTest : public ::testing::Test {
       const auto list = ws_->dir() / (std::string(name) + ".txt");
       std::ofstream(list) << name << "\n";
       ws_->RunOrThrow({"feature_extractor", "--database_path", ws_->database().string(),
-                       "--image_path", ws_->images().string(), "--image_list_path",
-                       list.string(), "--ImageReader.camera_model", "PINHOLE",
-                       "--ImageReader.camera_params", ColmapPinholeParams(kTum),
-                       "--SiftExtraction.use_gpu", "0"});
+                       "--image_path", ws_->images().string(), "--image_list_path", list.string(),
+                       "--ImageReader.camera_model", "PINHOLE", "--ImageReader.camera_params",
+                       ColmapPinholeParams(kTum), "--SiftExtraction.use_gpu", "0"});
     }
     ws_->RunOrThrow({"exhaustive_matcher", "--database_path", ws_->database().string(),
                      "--SiftMatching.use_gpu", "0"});
@@ -73,7 +72,7 @@ TEST_F(ColmapDatabaseTest, ImagesAndCamerasAreReadByName) {
   const ColmapImage im0 = db.ReadImageByName(kColmapImage0);
   const ColmapImage im1 = db.ReadImageByName(kColmapImage1);
   EXPECT_EQ(im1.image_id, 1);
-  EXPECT_EQ(im0.image_id, 2);  // not in name order
+  EXPECT_EQ(im0.image_id, 2);               // not in name order
   EXPECT_NE(im0.camera_id, im1.camera_id);  // one camera per extractor run
   const ColmapCamera cam = db.ReadCamera(im0.camera_id);
   EXPECT_EQ(cam.model, kColmapPinhole);
@@ -214,7 +213,8 @@ TEST(ColmapDatabaseWriter, EveryCameraModelRoundTrips) {
   for (const CameraModelInfo& info : SupportedCameraModels()) {
     std::vector<double> d(info.num_distortion);
     for (int k = 0; k < info.num_distortion; ++k) d[k] = 0.01 * (k + 1);
-    cameras.emplace_back(info.model, 500, info.num_focal == 1 ? 500 : 510, 319.5, 239.5, 640, 480, d);
+    cameras.emplace_back(info.model, 500, info.num_focal == 1 ? 500 : 510, 319.5, 239.5, 640, 480,
+                         d);
   }
   std::vector<int64_t> ids;
   {

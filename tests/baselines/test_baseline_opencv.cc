@@ -53,8 +53,8 @@ class OpenCvMethods : public ::testing::TestWithParam<OpenCvEssentialMethod> {};
 TEST_P(OpenCvMethods, RecoversSyntheticPose) {
   for (uint64_t seed : {1u, 2u, 3u}) {
     const SyntheticScene s = Scene(seed);
-    const PoseResult r = EstimateRelativePoseOpenCv(s.camera0, s.camera1, s.matches, GetParam(),
-                                                    Options(seed));
+    const PoseResult r =
+        EstimateRelativePoseOpenCv(s.camera0, s.camera1, s.matches, GetParam(), Options(seed));
     ASSERT_EQ(r.status, PoseStatus::kOk) << r.detail;
     EXPECT_LT(RotationErrorDeg(s.gt_cam1_from_cam0.R, r.cam1_from_cam0.R), 0.5) << seed;
     EXPECT_LT(TranslationErrorDeg(s.gt_cam1_from_cam0.t, r.cam1_from_cam0.t), 3.0) << seed;
@@ -175,9 +175,9 @@ TEST(BaselinesOnImages, OpenCvOnDenseMatches) {
 
 TEST(BaselineRegistry, NamesAndUnknownName) {
   const std::vector<std::string> names = BaselineNames();
-  for (const char* expected : {"colmap-two-view", "colmap-mapper", "colmap-on-our-matches",
-                               "sift-5pt", "opencv-ransac", "opencv-lmeds", "opencv-magsac",
-                               "opencv-accurate"})
+  for (const char* expected :
+       {"colmap-two-view", "colmap-mapper", "colmap-on-our-matches", "sift-5pt", "opencv-ransac",
+        "opencv-lmeds", "opencv-magsac", "opencv-accurate"})
     EXPECT_NE(std::find(names.begin(), names.end(), expected), names.end()) << expected;
   try {
     RunBaseline("no-such-baseline", BaselineInput{});

@@ -24,31 +24,40 @@ class HostileInput : public ::testing::Test {
     EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
     EXPECT_EQ(SnapshotDiff(before, Snapshot(dir_.path.string())), "") << args;
   }
-  std::string Images() const { return "--image0 " + SampleImage(0) + " --image1 " + SampleImage(1); }
+  std::string Images() const {
+    return "--image0 " + SampleImage(0) + " --image1 " + SampleImage(1);
+  }
   ScratchDir dir_;
 };
 
 TEST_F(HostileInput, CaseA_WideNpyDtype) {
-  WriteBytes(P("f16.npy"), NpyBytes("{'descr': '<f16', 'fortran_order': False, 'shape': (2, 2), }", std::string(64, 'z')));
-  WriteBytes(P("ok.npy"), NpyBytes("{'descr': '<f4', 'fortran_order': False, 'shape': (2, 2), }", std::string(16, '\0')));
+  WriteBytes(P("f16.npy"), NpyBytes("{'descr': '<f16', 'fortran_order': False, 'shape': (2, 2), }",
+                                    std::string(64, 'z')));
+  WriteBytes(P("ok.npy"), NpyBytes("{'descr': '<f4', 'fortran_order': False, 'shape': (2, 2), }",
+                                   std::string(16, '\0')));
   WritePoseJson(P("pose.json"));
   ExpectInputError("eval-depth --pred f16.npy --gt ok.npy", "f16.npy");
   ExpectInputError("eval-depth --pred ok.npy --gt f16.npy", "f16.npy");
-  ExpectInputError("depth " + Images() + " --intrinsics " + SampleK() + " --pose pose.json --method file:f16.npy --output-dir out",
+  ExpectInputError("depth " + Images() + " --intrinsics " + SampleK() +
+                       " --pose pose.json --method file:f16.npy --output-dir out",
                    "f16.npy");
 }
 
 TEST_F(HostileInput, CaseB_LongNpyHeader) {
   std::string shape = "(";
   while (shape.size() < 200000) shape += "1, ";
-  WriteBytes(P("long.npy"), NpyBytes("{'descr': '<f4', 'fortran_order': False, 'shape': " + shape + "), }", "", 2));
+  WriteBytes(
+      P("long.npy"),
+      NpyBytes("{'descr': '<f4', 'fortran_order': False, 'shape': " + shape + "), }", "", 2));
   ExpectInputError("flow " + Images() + " --matcher file:long.npy --output f.flo", "long.npy");
-  ExpectInputError("pose " + Images() + " --intrinsics " + SampleK() + " --matcher file:long.npy", "long.npy");
+  ExpectInputError("pose " + Images() + " --intrinsics " + SampleK() + " --matcher file:long.npy",
+                   "long.npy");
   ExpectInputError("eval-depth --pred long.npy --gt long.npy", "long.npy");
 }
 
 TEST_F(HostileInput, CaseC_PfmSizeWrap) {
-  WriteBytes(P("wrap.pfm"), std::string("PF\n2147380029 715862424\n-1.0\n") + std::string(64, '\0'));
+  WriteBytes(P("wrap.pfm"),
+             std::string("PF\n2147380029 715862424\n-1.0\n") + std::string(64, '\0'));
   ExpectInputError("eval-depth --pred wrap.pfm --gt wrap.pfm", "wrap.pfm");
   ExpectInputError("flow " + Images() + " --gt wrap.pfm --output f.flo", "wrap.pfm");
 }
@@ -59,17 +68,24 @@ TEST_F(HostileInput, CaseD_PfmHeaderAtEndOfFile) {
 }
 
 TEST_F(HostileInput, NpyShapeOutOfRange) {
-  WriteBytes(P("s.npy"), NpyBytes("{'descr': '<f4', 'fortran_order': False, 'shape': (99999999999999999999, 2), }", ""));
+  WriteBytes(
+      P("s.npy"),
+      NpyBytes("{'descr': '<f4', 'fortran_order': False, 'shape': (99999999999999999999, 2), }",
+               ""));
   ExpectInputError("eval-depth --pred s.npy --gt s.npy", "s.npy");
   ExpectInputError("flow " + Images() + " --matcher file:s.npy --output f.flo", "s.npy");
 }
 
 TEST_F(HostileInput, FoldersGivenAsFiles) {
   std::filesystem::create_directory(P("d.json"));
-  ExpectInputError("depth " + Images() + " --intrinsics " + SampleK() + " --pose d.json --output-dir out", "d.json");
+  ExpectInputError(
+      "depth " + Images() + " --intrinsics " + SampleK() + " --pose d.json --output-dir out",
+      "d.json");
   ExpectInputError("solve --matches d.json", "d.json");
-  ExpectInputError("pose " + Images() + " --intrinsics " + SampleK() + " --gt-pose d.json", "d.json");
-  WriteBytes(P("c.yaml"), "datasets: [{type: synthetic, count: 1, num_points: 50}]\nmethods: [{}]\n");
+  ExpectInputError("pose " + Images() + " --intrinsics " + SampleK() + " --gt-pose d.json",
+                   "d.json");
+  WriteBytes(P("c.yaml"),
+             "datasets: [{type: synthetic, count: 1, num_points: 50}]\nmethods: [{}]\n");
   ExpectInputError("study --config c.yaml -o d.json --quiet", "d.json");
   ExpectInputError("report d.json", "d.json");
   ExpectInputError("eval-trajectory --gt d.json --est d.json", "d.json");
@@ -90,12 +106,17 @@ TEST_F(HostileInput, ImagesTooLargeCorruptOrTooSmall) {
   // Matchers that crash, throw or allocate without bound on small images.
   WriteNoiseImage(P("tiny.png"), 8, 8);
   for (const std::string m : {"rlof", "dis", "pcaflow", "orb", "sift"})
-    ExpectInputError("pose --image0 tiny.png --image1 tiny.png --intrinsics 8,8,4,4 --matcher " + m, "tiny.png", 30);
-  ExpectInputError("pose --image0 tiny.png --image1 tiny.png --intrinsics 8,8,4,4 --baseline opencv-magsac", "tiny.png");
-  ExpectInputError("flow --image0 tiny.png --image1 tiny.png --matcher rlof --output f.flo", "tiny.png", 30);
+    ExpectInputError("pose --image0 tiny.png --image1 tiny.png --intrinsics 8,8,4,4 --matcher " + m,
+                     "tiny.png", 30);
+  ExpectInputError(
+      "pose --image0 tiny.png --image1 tiny.png --intrinsics 8,8,4,4 --baseline opencv-magsac",
+      "tiny.png");
+  ExpectInputError("flow --image0 tiny.png --image1 tiny.png --matcher rlof --output f.flo",
+                   "tiny.png", 30);
   WriteNoiseImage(P("flat.png"), 300, 20);  // DIS segfaulted on wide images of few rows
   ExpectInputError("flow --image0 flat.png --image1 flat.png --output f.flo", "flat.png");
-  ExpectInputError("pose " + Images() + " --intrinsics " + SampleK() + " --max-size 1", "--max-size 1");
+  ExpectInputError("pose " + Images() + " --intrinsics " + SampleK() + " --max-size 1",
+                   "--max-size 1");
 }
 
 TEST_F(HostileInput, OptionValuesOutOfRange) {
@@ -107,7 +128,9 @@ TEST_F(HostileInput, OptionValuesOutOfRange) {
 
 TEST_F(HostileInput, TextThatIsNotUtf8) {
   // Paths and names go into JSON outputs; nlohmann::json threw type_error 316 when dumping.
-  ExpectInputError("pose --image0 $'\\xff.png' --image1 x.png" + std::string(" --intrinsics ") + SampleK(), "not valid UTF-8");
+  ExpectInputError(
+      "pose --image0 $'\\xff.png' --image1 x.png" + std::string(" --intrinsics ") + SampleK(),
+      "not valid UTF-8");
   WriteBytes(P("c.yaml"), "name: caf\xe9\ndatasets: [{type: synthetic}]\nmethods: [{}]\n");
   ExpectInputError("study --config c.yaml --dry-run", "c.yaml: not valid UTF-8");
   WriteBytes(P("list.txt"), "\xff.png b.png 500 500 320 240\n");
@@ -119,7 +142,8 @@ TEST_F(HostileInput, AllUnknownGroundTruthFlowIsAnError) {
   std::string flo;
   const float magic = 202021.25f, unknown = 1e10f;
   const int32_t w = 640, h = 480;
-  flo.append(reinterpret_cast<const char*>(&magic), 4).append(reinterpret_cast<const char*>(&w), 4)
+  flo.append(reinterpret_cast<const char*>(&magic), 4)
+      .append(reinterpret_cast<const char*>(&w), 4)
       .append(reinterpret_cast<const char*>(&h), 4);
   for (int i = 0; i < w * h * 2; ++i) flo.append(reinterpret_cast<const char*>(&unknown), 4);
   WriteBytes(P("nan.flo"), flo);

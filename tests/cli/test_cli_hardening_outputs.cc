@@ -22,7 +22,9 @@ using namespace twoview::testing;
 class HostileOutput : public ::testing::Test {
  protected:
   std::string P(const std::string& name) const { return dir_ / name; }
-  LimitedRun Run(const std::string& args, int seconds = 120) { return RunTwoviewIn(dir_.path.string(), args, seconds); }
+  LimitedRun Run(const std::string& args, int seconds = 120) {
+    return RunTwoviewIn(dir_.path.string(), args, seconds);
+  }
   void ExpectFailsCleanly(const std::string& args, const std::string& input) {
     const auto before = Snapshot(dir_.path.string());
     const LimitedRun r = Run(args);
@@ -31,7 +33,9 @@ class HostileOutput : public ::testing::Test {
     EXPECT_NE(r.err.find(input), std::string::npos) << r.err;
     EXPECT_EQ(SnapshotDiff(before, Snapshot(dir_.path.string())), "") << args;
   }
-  std::string Images() const { return "--image0 " + SampleImage(0) + " --image1 " + SampleImage(1); }
+  std::string Images() const {
+    return "--image0 " + SampleImage(0) + " --image1 " + SampleImage(1);
+  }
   // A fast depth run on the sample pair: 160 px, a given pose and d_min, 8 planes.
   std::string DepthArgs(const std::string& out) const {
     return "depth " + Images() + " --intrinsics " + SampleK() +
@@ -52,9 +56,12 @@ TEST_F(HostileOutput, FlowWritesNothingWhenAnOutputCannotBeWritten) {
 TEST_F(HostileOutput, EvalTrajectoryWritesTheEstimateOnlyAfterTheEvaluation) {
   WriteBytes(P("gt.tum"), "1 0 0 0 0 0 0 1\n2 1 0 0 0 0 0 1\n3 2 0 0 0 0 0 1\n");
   WriteBytes(P("est.tum"), "100 0 0 0 0 0 0 1\n101 1 0 0 0 0 0 1\n102 2 0 0 0 0 0 1\n");
-  ExpectFailsCleanly("eval-trajectory --format tum --gt gt.tum --est est.tum --write-est w.tum", "max_dt");
+  ExpectFailsCleanly("eval-trajectory --format tum --gt gt.tum --est est.tum --write-est w.tum",
+                     "max_dt");
   EXPECT_FALSE(fs::exists(P("w.tum")));
-  ExpectFailsCleanly("eval-trajectory --format tum --gt gt.tum --est est.tum --write-est nodir/w.tum", "nodir/w.tum");
+  ExpectFailsCleanly(
+      "eval-trajectory --format tum --gt gt.tum --est est.tum --write-est nodir/w.tum",
+      "nodir/w.tum");
 }
 
 TEST_F(HostileOutput, DepthRefusesToReplaceAFileOrUseAnUnwritableFolder) {
@@ -76,8 +83,8 @@ TEST_F(HostileOutput, DepthFolderSurvivesAKillAtEveryStep) {
     WriteBytes(P("out/old.txt"), "old");
   };
   const auto complete_new = [&] {
-    for (const char* f : {"depth.pfm", "confidence.pfm", "depth.png", "cloud.ply", "result.json", "colmap/cameras.txt",
-                          "colmap/images.txt", "colmap/points3D.txt"})
+    for (const char* f : {"depth.pfm", "confidence.pfm", "depth.png", "cloud.ply", "result.json",
+                          "colmap/cameras.txt", "colmap/images.txt", "colmap/points3D.txt"})
       if (!fs::exists(P("out/") + f)) return false;
     return !fs::exists(P("out/old.txt"));
   };
@@ -88,8 +95,8 @@ TEST_F(HostileOutput, DepthFolderSurvivesAKillAtEveryStep) {
   make_old();
   const LimitedRun traced = Run(DepthArgs("out"), 300);
   ASSERT_EQ(traced.exit_code, 0) << traced.err;
-  const LimitedRun counted =
-      RunTwoviewIn(dir_.path.string(), DepthArgs("out"), 300, strace + "-o " + P("trace.log") + " -e trace=" + set);
+  const LimitedRun counted = RunTwoviewIn(dir_.path.string(), DepthArgs("out"), 300,
+                                          strace + "-o " + P("trace.log") + " -e trace=" + set);
   ASSERT_EQ(counted.exit_code, 0) << counted.err;
   std::map<std::string, int> calls;
   const std::regex call("^(?:\\[pid +\\d+\\] |\\d+ +)?(\\w+)\\(");
@@ -116,7 +123,8 @@ TEST_F(HostileOutput, DepthFolderSurvivesAKillAtEveryStep) {
       ASSERT_EQ(next.exit_code, 0) << next.err;
       EXPECT_TRUE(complete_new()) << name << " #" << k;
       int entries = 0;
-      for (const auto& e : fs::directory_iterator(dir_.path)) entries += e.path().filename() != "pose.json";
+      for (const auto& e : fs::directory_iterator(dir_.path))
+        entries += e.path().filename() != "pose.json";
       EXPECT_EQ(entries, 1) << "leftovers after " << name << " #" << k;
     }
   }
@@ -124,12 +132,15 @@ TEST_F(HostileOutput, DepthFolderSurvivesAKillAtEveryStep) {
 }
 
 TEST_F(HostileOutput, TwoStudiesCannotWriteOneResultsFile) {
-  WriteBytes(P("c.yaml"), "datasets: [{type: synthetic, count: 3, num_points: 60}]\nmethods: [{threshold_px: [1, 2]}]\n");
+  WriteBytes(P("c.yaml"),
+             "datasets: [{type: synthetic, count: 3, num_points: 60}]\nmethods: [{threshold_px: "
+             "[1, 2]}]\n");
   {
     ResultsLock held(P("r.jsonl"));  // as a running study holds it
     const LimitedRun second = Run("study --config c.yaml -o r.jsonl --quiet");
     EXPECT_EQ(second.exit_code, 2) << second.err;
-    EXPECT_NE(second.err.find("in use by PID " + std::to_string(::getpid())), std::string::npos) << second.err;
+    EXPECT_NE(second.err.find("in use by PID " + std::to_string(::getpid())), std::string::npos)
+        << second.err;
   }
   EXPECT_EQ(ReadBytes(P("r.jsonl")), "");
   const LimitedRun first = Run("study --config c.yaml -o r.jsonl --quiet");
@@ -144,7 +155,8 @@ TEST_F(HostileOutput, TwoStudiesCannotWriteOneResultsFile) {
 TEST_F(HostileOutput, StudyConfigsThatExpandWithoutBoundEnd) {
   // The name and the matcher refer to the same placeholder: looped forever, even --dry-run.
   WriteBytes(P("loop.yaml"),
-             "datasets: [{type: synthetic, count: 1}]\nmethods: [{matcher: \"file:{matcher}.flo\", name: \"{matcher}\"}]\n");
+             "datasets: [{type: synthetic, count: 1}]\nmethods: [{matcher: \"file:{matcher}.flo\", "
+             "name: \"{matcher}\"}]\n");
   const LimitedRun loop = Run("study --config loop.yaml --dry-run", 60);
   EXPECT_EQ(loop.exit_code, 0) << loop.err;  // 124: timed out
   EXPECT_NE(loop.err.find("1 jobs"), std::string::npos) << loop.err;
@@ -158,8 +170,8 @@ TEST_F(HostileOutput, StudyConfigsThatExpandWithoutBoundEnd) {
   ExpectFailsCleanly("study --config bomb.yaml --dry-run", "bomb.yaml");
   const std::string axis = "[1, 2, 3, 4, 5, 6, 7, 8, 9, 10]";
   std::string grid = "datasets: [{type: synthetic}]\nmethods:\n  - {";
-  for (const char* k : {"threshold_px", "seed", "min_iterations", "max_iterations", "min_matches", "min_inliers",
-                        "refine_max_iterations", "confidence", "loss_scale_px"})
+  for (const char* k : {"threshold_px", "seed", "min_iterations", "max_iterations", "min_matches",
+                        "min_inliers", "refine_max_iterations", "confidence", "loss_scale_px"})
     grid += std::string(k) + ": " + axis + ", ";
   WriteBytes(P("grid.yaml"), grid + "name: x}\n");
   ExpectFailsCleanly("study --config grid.yaml --dry-run", "grid.yaml");
@@ -170,9 +182,13 @@ TEST_F(HostileOutput, StudyConfigsThatExpandWithoutBoundEnd) {
 }
 
 TEST_F(HostileOutput, ReportRejectsWronglyTypedRows) {
-  WriteBytes(P("r.jsonl"), R"({"dataset":"d","pair":"p","method":"m","status":"ok","errors":{"rotation_deg":1,"translation_deg":1,"pose_deg":-5}})" "\n");
+  WriteBytes(
+      P("r.jsonl"),
+      R"({"dataset":"d","pair":"p","method":"m","status":"ok","errors":{"rotation_deg":1,"translation_deg":1,"pose_deg":-5}})"
+      "\n");
   ExpectFailsCleanly("report r.jsonl --output t.md", "r.jsonl:1");  // AUC@5 117.8 % before
-  WriteBytes(P("r.jsonl"), R"({"dataset":"d","pair":"p","method":["m"]})" "\n");
+  WriteBytes(P("r.jsonl"), R"({"dataset":"d","pair":"p","method":["m"]})"
+                           "\n");
   ExpectFailsCleanly("report r.jsonl --output t.md", "r.jsonl:1");
 }
 

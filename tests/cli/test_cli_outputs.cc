@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -30,8 +30,8 @@ void ExpectConforms(const std::string& command, const nlohmann::json& j) {
 }
 
 std::string SamplePose() {
-  return "pose --image0 " + SamplePath("rgb0.png") + " --image1 " + SamplePath("rgb1.png") + " --intrinsics " +
-         SampleIntrinsics() + " --gt-pose " + SamplePath("T_0to1.txt");
+  return "pose --image0 " + SamplePath("rgb0.png") + " --image1 " + SamplePath("rgb1.png") +
+         " --intrinsics " + SampleIntrinsics() + " --gt-pose " + SamplePath("T_0to1.txt");
 }
 
 Eigen::Matrix3d Matrix(const nlohmann::json& j) {
@@ -60,7 +60,8 @@ TEST(CliOutputs, PoseJsonOnStdoutConformsAndEFAgree) {
   EXPECT_NEAR(E.norm(), 1.0, 1e-9);
   // E is [t]x R of the reported pose.
   Eigen::Matrix3d R = Matrix(j["cam1_from_cam0"]["R"]);
-  Eigen::Vector3d t(j["cam1_from_cam0"]["t"][0], j["cam1_from_cam0"]["t"][1], j["cam1_from_cam0"]["t"][2]);
+  Eigen::Vector3d t(j["cam1_from_cam0"]["t"][0], j["cam1_from_cam0"]["t"][1],
+                    j["cam1_from_cam0"]["t"][2]);
   Eigen::Matrix3d tx;
   tx << 0, -t.z(), t.y(), t.z(), 0, -t.x(), -t.y(), t.x(), 0;
   EXPECT_LT((E - tx * R / (tx * R).norm()).norm(), 1e-9);
@@ -68,7 +69,8 @@ TEST(CliOutputs, PoseJsonOnStdoutConformsAndEFAgree) {
 
 TEST(CliOutputs, SaveMatchesCsvAndNpyAgreeWithTheJson) {
   TempDir dir;
-  const CommandResult csv = RunTwoview(SamplePose() + " --output " + dir / "p.json" + " --save-matches " + dir / "m.csv");
+  const CommandResult csv =
+      RunTwoview(SamplePose() + " --output " + dir / "p.json" + " --save-matches " + dir / "m.csv");
   ASSERT_EQ(csv.exit_code, 0) << csv.err;
   EXPECT_TRUE(csv.out.empty()) << "--output given: nothing on stdout";
   const nlohmann::json j = nlohmann::json::parse(ReadAll(dir / "p.json"));
@@ -91,7 +93,8 @@ TEST(CliOutputs, SaveMatchesCsvAndNpyAgreeWithTheJson) {
       max_inlier_sampson = std::max(max_inlier_sampson, v[5]);
       const Eigen::Vector3d x0(v[0], v[1], 1), x1(v[2], v[3], 1);
       const Eigen::Vector3d l = F * x0;
-      max_algebraic = std::max(max_algebraic, std::abs(x1.dot(l)) / l.head<2>().norm());  // point-line px
+      max_algebraic =
+          std::max(max_algebraic, std::abs(x1.dot(l)) / l.head<2>().norm());  // point-line px
     }
   }
   EXPECT_EQ(rows, j["num_matches"].get<int>());
@@ -104,7 +107,8 @@ TEST(CliOutputs, SaveMatchesCsvAndNpyAgreeWithTheJson) {
   const std::string bytes = ReadAll(dir / "m.npy");
   ASSERT_GT(bytes.size(), 10u);
   EXPECT_EQ(bytes.substr(0, 6), "\x93NUMPY");
-  const size_t header = static_cast<unsigned char>(bytes[8]) + 256 * static_cast<unsigned char>(bytes[9]);
+  const size_t header =
+      static_cast<unsigned char>(bytes[8]) + 256 * static_cast<unsigned char>(bytes[9]);
   EXPECT_EQ((10 + header) % 64, 0u);
   EXPECT_NE(bytes.find("(" + std::to_string(rows) + ", 7)"), std::string::npos);
   EXPECT_EQ(bytes.size(), 10 + header + rows * 7 * sizeof(double));
@@ -119,10 +123,12 @@ TEST(CliOutputs, BadSaveMatchesExtensionIsNamed) {
 
 TEST(CliOutputs, EveryCommandConformsToItsSchema) {
   TempDir dir;
-  const std::string images = " --image0 " + SamplePath("rgb0.png") + " --image1 " + SamplePath("rgb1.png");
+  const std::string images =
+      " --image0 " + SamplePath("rgb0.png") + " --image1 " + SamplePath("rgb1.png");
   ASSERT_EQ(RunTwoview(SamplePose() + " --output " + dir / "pose.json").exit_code, 0);
-  const CommandResult depth = RunTwoview("depth" + images + " --intrinsics " + SampleIntrinsics() + " --pose " +
-                                         dir / "pose.json" + " --max-size 160 --output-dir " + dir / "d");
+  const CommandResult depth =
+      RunTwoview("depth" + images + " --intrinsics " + SampleIntrinsics() + " --pose " +
+                 dir / "pose.json" + " --max-size 160 --output-dir " + dir / "d");
   ASSERT_EQ(depth.exit_code, 0) << depth.err;
   ExpectConforms("depth", nlohmann::json::parse(depth.out));
   ExpectConforms("depth", nlohmann::json::parse(ReadAll(dir / "d/result.json")));
@@ -137,14 +143,14 @@ TEST(CliOutputs, EveryCommandConformsToItsSchema) {
   ASSERT_EQ(solve.exit_code, 0) << solve.err;
   ExpectConforms("solve", nlohmann::json::parse(solve.out));
 
-  const CommandResult eval = RunTwoview("eval-depth --pred " + dir / "d/depth.pfm" + " --gt " + dir / "d/depth.pfm" +
-                                        " --scale median");
+  const CommandResult eval = RunTwoview("eval-depth --pred " + dir / "d/depth.pfm" + " --gt " +
+                                        dir / "d/depth.pfm" + " --scale median");
   ASSERT_EQ(eval.exit_code, 0) << eval.err;
   ExpectConforms("eval-depth", nlohmann::json::parse(eval.out));
 
   std::ofstream(dir / "traj.txt") << "1.0 0 0 0 0 0 0 1\n2.0 1 0 0 0 0 0 1\n3.0 2 0.1 0 0 0 0 1\n";
-  const CommandResult traj = RunTwoview("eval-trajectory --format tum --gt " + dir / "traj.txt" + " --est " +
-                                        dir / "traj.txt");
+  const CommandResult traj = RunTwoview("eval-trajectory --format tum --gt " + dir / "traj.txt" +
+                                        " --est " + dir / "traj.txt");
   ASSERT_EQ(traj.exit_code, 0) << traj.err;
   ExpectConforms("eval-trajectory", nlohmann::json::parse(traj.out));
 }
@@ -153,10 +159,10 @@ TEST(CliOutputs, EveryCommandConformsToItsSchema) {
 TEST(CliOutputs, DepthColmapModelTextAndBinaryAgree) {
   TempDir dir;
   ASSERT_EQ(RunTwoview(SamplePose() + " --output " + dir / "pose.json").exit_code, 0);
-  const CommandResult depth = RunTwoview("depth --image0 " + SamplePath("rgb0.png") + " --image1 " + SamplePath("rgb1.png") +
-                                         " --camera \"PINHOLE 640 480 535.4 539.2 320.6 248.1\" --pose " +
-                                         dir / "pose.json" + " --max-size 160 --output-dir " + dir / "d" + " --output " +
-                                         dir / "depth.json");
+  const CommandResult depth = RunTwoview(
+      "depth --image0 " + SamplePath("rgb0.png") + " --image1 " + SamplePath("rgb1.png") +
+      " --camera \"PINHOLE 640 480 535.4 539.2 320.6 248.1\" --pose " + dir / "pose.json" +
+      " --max-size 160 --output-dir " + dir / "d" + " --output " + dir / "depth.json");
   ASSERT_EQ(depth.exit_code, 0) << depth.err;
   EXPECT_TRUE(depth.out.empty());
   std::ifstream text(dir / "d/colmap/points3D.txt");
@@ -191,18 +197,22 @@ TEST(CliOutputs, VerboseReportsStagesOnStderr) {
 // The flow picture's saturation is in the JSON; the legend is drawn in the corner.
 TEST(CliOutputs, FlowPictureHasItsSaturationAndLegend) {
   TempDir dir;
-  const std::string args = "flow --image0 " + SamplePath("rgb0.png") + " --image1 " + SamplePath("rgb1.png") +
-                           " --output " + dir / "f.flo" + " --visualize " + dir / "f.png";
+  const std::string args = "flow --image0 " + SamplePath("rgb0.png") + " --image1 " +
+                           SamplePath("rgb1.png") + " --output " + dir / "f.flo" + " --visualize " +
+                           dir / "f.png";
   const nlohmann::json j = nlohmann::json::parse(RunTwoview(args + " --max-flow 12.5").out);
   EXPECT_DOUBLE_EQ(j["visualize_saturation_px"].get<double>(), 12.5);
   const nlohmann::json largest = nlohmann::json::parse(RunTwoview(args).out);
-  EXPECT_GT(largest["visualize_saturation_px"].get<double>(), 12.5);  // the largest flow: 39 px measured
+  EXPECT_GT(largest["visualize_saturation_px"].get<double>(),
+            12.5);  // the largest flow: 39 px measured
   const cv::Mat picture = cv::imread(dir / "f.png");
   ASSERT_FALSE(picture.empty());
   // The wheel's rim is white (drawn) and its centre (zero flow) white too; colours around it.
   const int r = std::min(picture.cols, picture.rows) / 10;
-  const cv::Vec3b right = picture.at<cv::Vec3b>(4 + r, 4 + 2 * r - 3), left = picture.at<cv::Vec3b>(4 + r, 4 + 3);
-  EXPECT_GT(cv::norm(cv::Vec3d(right) - cv::Vec3d(left)), 100.0) << "opposite directions have different colours";
+  const cv::Vec3b right = picture.at<cv::Vec3b>(4 + r, 4 + 2 * r - 3),
+                  left = picture.at<cv::Vec3b>(4 + r, 4 + 3);
+  EXPECT_GT(cv::norm(cv::Vec3d(right) - cv::Vec3d(left)), 100.0)
+      << "opposite directions have different colours";
 }
 
 TEST(CliOutputs, TheCheckerRejectsAnOutputMissingAKey) {

@@ -14,8 +14,9 @@ namespace {
 TEST(CliTrajectory, AteStatisticsMatchTumsEvaluateAte) {
   const std::string d = std::string(TWOVIEW_SHARED_DATA) + "/trajectories_evo/";
   if (!std::filesystem::exists(d + "fr2_desk_ORB.txt")) GTEST_SKIP() << "no " << d;
-  const CommandResult r = RunTwoview("eval-trajectory --format tum --align 6dof --max-dt 0.02 --gt " + d +
-                                     "fr2_desk_groundtruth.txt --est " + d + "fr2_desk_ORB.txt");
+  const CommandResult r =
+      RunTwoview("eval-trajectory --format tum --align 6dof --max-dt 0.02 --gt " + d +
+                 "fr2_desk_groundtruth.txt --est " + d + "fr2_desk_ORB.txt");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json ate = nlohmann::json::parse(r.out)["ate"];
   // evaluate_ate.py: 2223 pairs, rmse 0.008144, mean 0.007514, median 0.007432, std 0.003140,
@@ -38,8 +39,9 @@ TEST(CliTrajectory, RpeOfAConstantStepError) {
   }
   gt.close(), est.close();
   for (const int delta : {1, 3}) {
-    const CommandResult r = RunTwoview("eval-trajectory --format tum --align none --rpe-delta " + std::to_string(delta) +
-                                       " --gt " + dir / "gt.txt" + " --est " + dir / "est.txt");
+    const CommandResult r =
+        RunTwoview("eval-trajectory --format tum --align none --rpe-delta " +
+                   std::to_string(delta) + " --gt " + dir / "gt.txt" + " --est " + dir / "est.txt");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const nlohmann::json rpe = nlohmann::json::parse(r.out)["rpe"];
     EXPECT_EQ(rpe["translation_m"]["count"], 20 - delta);
@@ -48,8 +50,8 @@ TEST(CliTrajectory, RpeOfAConstantStepError) {
     EXPECT_NEAR(rpe["rotation_deg"]["max"].get<double>(), 0.0, 1e-6);
   }
   // With a similarity alignment the scale is corrected first: no relative error left.
-  const CommandResult r = RunTwoview("eval-trajectory --format tum --align 7dof --gt " + dir / "gt.txt" + " --est " +
-                                     dir / "est.txt");
+  const CommandResult r = RunTwoview("eval-trajectory --format tum --align 7dof --gt " +
+                                     dir / "gt.txt" + " --est " + dir / "est.txt");
   EXPECT_NEAR(nlohmann::json::parse(r.out)["rpe"]["translation_m"]["max"].get<double>(), 0.0, 1e-9);
 }
 

@@ -9,8 +9,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "tests/support/cli_test_util.h"
 #include "learned/depth/depth_file_io.h"
+#include "tests/support/cli_test_util.h"
 
 namespace twoview {
 namespace {
@@ -22,7 +22,8 @@ using testing::TempDir;
 
 // The sample's ground-truth pose as the JSON `twoview pose` writes, its rotation optionally
 // turned by `turn_deg` about the optical axis.
-std::string WriteGtPoseJson(const TempDir& dir, double turn_deg = 0, const std::string& name = "pose.json") {
+std::string WriteGtPoseJson(const TempDir& dir, double turn_deg = 0,
+                            const std::string& name = "pose.json") {
   std::ifstream in(SamplePath("T_0to1.txt"));
   double T[16];
   for (double& v : T) in >> v;
@@ -71,8 +72,8 @@ TEST(DepthCli, PlaneSweepWritesAConsistentFolder) {
   EXPECT_NEAR(std::hypot(t[0].get<double>(), t[1].get<double>(), t[2].get<double>()), 1.0, 1e-9);
   const cv::Mat depth = ReadPfm(out + "/depth.pfm");
   ASSERT_EQ(depth.size(), cv::Size(320, 240));
-  // Depths lie inside the swept range; most pixels pass the left-right check. The TUM scene is 1-4 m away
-  // with a 0.137 m baseline: 7..30 at unit baseline, the median near 17.
+  // Depths lie inside the swept range; most pixels pass the left-right check. The TUM scene is 1-4
+  // m away with a 0.137 m baseline: 7..30 at unit baseline, the median near 17.
   std::vector<float> v;
   for (int y = 0; y < depth.rows; ++y)
     for (int x = 0; x < depth.cols; ++x)
@@ -86,7 +87,8 @@ TEST(DepthCli, PlaneSweepWritesAConsistentFolder) {
   EXPECT_EQ(CountEntries(dir.path), 2);  // pose.json and depth/: no temporary folder left
   // COLMAP reads the model.
   if (std::system("command -v colmap >/dev/null 2>&1") == 0) {
-    const std::string cmd = "colmap model_analyzer --path " + out + "/colmap > " + (dir / "ma.txt") + " 2>&1";
+    const std::string cmd =
+        "colmap model_analyzer --path " + out + "/colmap > " + (dir / "ma.txt") + " 2>&1";
     EXPECT_EQ(std::system(cmd.c_str()), 0) << testing::ReadAll(dir / "ma.txt");
     const std::string log = testing::ReadAll(dir / "ma.txt");
     EXPECT_NE(log.find("Registered images: 2"), std::string::npos) << log;
@@ -101,7 +103,8 @@ TEST(DepthCli, TriangulatedFlowAndEvalDepth) {
   // eval-depth of a prediction against itself times 3: median scaling makes it exact.
   cv::Mat d = ReadPfm(out + "/depth.pfm");
   WritePfm(dir / "gt.pfm", d * 3.0);
-  r = RunTwoview("eval-depth --pred " + out + "/depth.pfm --gt " + (dir / "gt.pfm") + " --max-depth 1000");
+  r = RunTwoview("eval-depth --pred " + out + "/depth.pfm --gt " + (dir / "gt.pfm") +
+                 " --max-depth 1000");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_NEAR(j["abs_rel"].get<double>(), 0.0, 1e-6);
@@ -118,7 +121,8 @@ TEST(DepthCli, TriangulatedFlowAndEvalDepth) {
   WritePfm(dir / "small.pfm", cv::Mat(5, 5, CV_32F, cv::Scalar(1.0f)));
   r = RunTwoview("eval-depth --pred " + (dir / "small.pfm") + " --gt " + (dir / "gt.pfm"));
   EXPECT_EQ(r.exit_code, 2);
-  r = RunTwoview("eval-depth --pred " + out + "/depth.pfm --gt " + (dir / "gt.pfm") + " --scale gt:abc");
+  r = RunTwoview("eval-depth --pred " + out + "/depth.pfm --gt " + (dir / "gt.pfm") +
+                 " --scale gt:abc");
   EXPECT_EQ(r.exit_code, 2);
 }
 
@@ -127,7 +131,8 @@ TEST(DepthCli, RefinePosePolishesAWrongRotation) {
   // border. Rotation-only polishing takes most of it out and keeps t.
   TempDir dir;
   const std::string pose = WriteGtPoseJson(dir, 0.5), out = dir / "tri";
-  auto r = RunTwoview(DepthArgs(pose, out) + " --max-size 320 --method triangulate --refine-pose rotation");
+  auto r = RunTwoview(DepthArgs(pose, out) +
+                      " --max-size 320 --method triangulate --refine-pose rotation");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(testing::ReadAll(out + "/result.json"));
   const nlohmann::json& p = j["pose_refinement"];
@@ -137,9 +142,11 @@ TEST(DepthCli, RefinePosePolishesAWrongRotation) {
   EXPECT_GT(p["rotation_change_deg"].get<double>(), 0.3);
   EXPECT_LT(p["rotation_change_deg"].get<double>(), 0.7);
   EXPECT_LT(p["translation_change_deg"].get<double>(), 1e-9);
-  EXPECT_LT(p["median_sampson_after_px"].get<double>(), 0.5 * p["median_sampson_before_px"].get<double>());
+  EXPECT_LT(p["median_sampson_after_px"].get<double>(),
+            0.5 * p["median_sampson_before_px"].get<double>());
   // The depth used the polished pose, not the given one.
-  const double r_used = j["cam1_from_cam0"]["R"][0][1], r_given = p["cam1_from_cam0_given"]["R"][0][1];
+  const double r_used = j["cam1_from_cam0"]["R"][0][1],
+               r_given = p["cam1_from_cam0_given"]["R"][0][1];
   EXPECT_GT(std::abs(r_used - r_given), 1e-3);
 }
 
@@ -153,7 +160,8 @@ TEST(DepthCli, BadInputExitsTwoAndWritesNothing) {
   cv::imwrite(dir / "small.png", small);
   // Image 1 is 320x240 but its camera says 640x480.
   const std::string sizes_differ = "depth --image0 " + SamplePath("rgb0.png") + " --image1 " +
-                                   (dir / "small.png") + " --camera \"PINHOLE 640 480 535.4 539.2 320.6 248.1\"" +
+                                   (dir / "small.png") +
+                                   " --camera \"PINHOLE 640 480 535.4 539.2 320.6 248.1\"" +
                                    " --pose " + pose + " --output-dir " + out;
   for (const std::string& args :
        {DepthArgs(dir / "broken.json", out), DepthArgs(dir / "nopose.json", out),

@@ -39,7 +39,8 @@ class FlowCli : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
-           ("twoview_flow_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+           ("twoview_flow_cli_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -52,9 +53,9 @@ class FlowCli : public ::testing::Test {
 };
 
 TEST_F(FlowCli, WritesFlowPictureAndReportsEpe) {
-  const CliRun r = Twoview("flow " + Images() + " --matcher dis --output " + Path("f.npy") +
-                        " --visualize " + Path("f.png") + " --gt " + kPair + "flow10.flo" +
-                        " --backward " + Path("f.bwd.npy"));
+  const CliRun r =
+      Twoview("flow " + Images() + " --matcher dis --output " + Path("f.npy") + " --visualize " +
+              Path("f.png") + " --gt " + kPair + "flow10.flo" + " --backward " + Path("f.bwd.npy"));
   ASSERT_EQ(r.code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["matcher"], "dis-medium");
@@ -70,9 +71,9 @@ TEST_F(FlowCli, WritesFlowPictureAndReportsEpe) {
 
   // The written flow plugged back in as a precomputed file gives the same EPE, and its
   // backward companion feeds the forward-backward statistics.
-  const CliRun back = Twoview("flow " + Images() + " --matcher file:" + Path("f.npy") +
-                           " --output " + Path("g.flo") + " --gt " + kPair + "flow10.flo" +
-                           " --backward " + Path("g.bwd.flo"));
+  const CliRun back =
+      Twoview("flow " + Images() + " --matcher file:" + Path("f.npy") + " --output " +
+              Path("g.flo") + " --gt " + kPair + "flow10.flo" + " --backward " + Path("g.bwd.flo"));
   ASSERT_EQ(back.code, 0) << back.out;
   const auto k = nlohmann::json::parse(back.out);
   EXPECT_NEAR(k["gt"]["epe"].get<double>(), j["gt"]["epe"].get<double>(), 1e-9);
@@ -83,7 +84,10 @@ TEST_F(FlowCli, WritesFlowPictureAndReportsEpe) {
 TEST_F(FlowCli, BadInputsExitWithCode2AndLeaveNoOutput) {
   const std::string out = " --output " + Path("o.flo");
   const std::string gt = " --gt " + kPair + "flow10.flo";
-  EXPECT_EQ(Twoview("flow --image0 " + Path("none.png") + " --image1 " + kPair + "frame11.png" + out).code, 2);
+  EXPECT_EQ(
+      Twoview("flow --image0 " + Path("none.png") + " --image1 " + kPair + "frame11.png" + out)
+          .code,
+      2);
   EXPECT_EQ(Twoview("flow " + Images() + " --matcher bogus" + out).code, 2);
   EXPECT_EQ(Twoview("flow " + Images() + " --output " + Path("o.txt")).code, 2);
   EXPECT_EQ(Twoview("flow " + Images() + out + " --visualize " + Path("v.xyz")).code, 2);
@@ -95,8 +99,10 @@ TEST_F(FlowCli, BadInputsExitWithCode2AndLeaveNoOutput) {
   EXPECT_EQ(Twoview("flow " + Images() + out + " --matcher file:" + Path("small.flo")).code, 2);
   // Images of different sizes work, but not with a backward flow.
   cv::imwrite(Path("tiny.png"), cv::Mat::zeros(20, 20, CV_8UC3));
-  EXPECT_EQ(Twoview("flow --image0 " + kPair + "frame10.png --image1 " + Path("tiny.png") + out + " --backward " +
-                    Path("b.flo")).code, 2);
+  EXPECT_EQ(Twoview("flow --image0 " + kPair + "frame10.png --image1 " + Path("tiny.png") + out +
+                    " --backward " + Path("b.flo"))
+                .code,
+            2);
   EXPECT_FALSE(fs::exists(Path("o.flo")));
   EXPECT_FALSE(fs::exists(Path("o.txt")));
 }

@@ -24,10 +24,10 @@ const std::string kFixture = std::string(TWOVIEW_SOURCE_DIR) + "/tests/data/conf
 
 TEST(LearnedConfidenceCli, FlowWritesTheModelsMapForItsOwnFlow) {
   TempDir dir;
-  const auto r = RunTwoview("flow --image0 " + kFixture + "image0.png --image1 " + kFixture +
-                            "image1.png --output " + (dir / "f.npy") + " --backward " +
-                            (dir / "b.npy") + " --confidence-model default --confidence " +
-                            (dir / "c.npy"));
+  const auto r =
+      RunTwoview("flow --image0 " + kFixture + "image0.png --image1 " + kFixture +
+                 "image1.png --output " + (dir / "f.npy") + " --backward " + (dir / "b.npy") +
+                 " --confidence-model default --confidence " + (dir / "c.npy"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["confidence_model"], DefaultConfidenceModelPath());
@@ -35,9 +35,9 @@ TEST(LearnedConfidenceCli, FlowWritesTheModelsMapForItsOwnFlow) {
   const cv::Mat conf = ReadConfidenceFile(dir / "c.npy");
   const cv::Mat image0 = cv::imread(kFixture + "image0.png", cv::IMREAD_UNCHANGED);
   const cv::Mat image1 = cv::imread(kFixture + "image1.png", cv::IMREAD_UNCHANGED);
-  const cv::Mat expect = PredictFlowConfidence(DefaultConfidenceModelPath(), image0, image1,
-                                               ReadFlowFile(dir / "f.npy"),
-                                               ReadFlowFile(dir / "b.npy"));
+  const cv::Mat expect =
+      PredictFlowConfidence(DefaultConfidenceModelPath(), image0, image1,
+                            ReadFlowFile(dir / "f.npy"), ReadFlowFile(dir / "b.npy"));
   ASSERT_EQ(conf.size(), image0.size());
   EXPECT_LT(cv::norm(conf, expect, cv::NORM_INF), 1e-6);
 }
@@ -56,8 +56,8 @@ TEST(LearnedConfidenceCli, PoseRunsTheLearnedMask) {
 TEST(LearnedConfidenceCli, AMissingModelIsABadInput) {
   TempDir dir;
   const auto r = RunTwoview("flow --image0 " + kFixture + "image0.png --image1 " + kFixture +
-                            "image1.png --output " + (dir / "f.npy") +
-                            " --confidence-model " + (dir / "none.pt"));
+                            "image1.png --output " + (dir / "f.npy") + " --confidence-model " +
+                            (dir / "none.pt"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("none.pt"), std::string::npos) << r.err;
 }
@@ -66,8 +66,9 @@ TEST(LearnedConfidenceCli, AMissingModelIsABadInput) {
 
 TEST(LearnedConfidenceCli, WithoutLibtorchTheOptionSaysSo) {
   TempDir dir;
-  const auto r = RunTwoview("flow --image0 " + kFixture + "image0.png --image1 " + kFixture +
-                            "image1.png --output " + (dir / "f.npy") + " --confidence-model default");
+  const auto r =
+      RunTwoview("flow --image0 " + kFixture + "image0.png --image1 " + kFixture +
+                 "image1.png --output " + (dir / "f.npy") + " --confidence-model default");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("libtorch"), std::string::npos) << r.err;
 }

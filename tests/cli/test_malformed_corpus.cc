@@ -27,10 +27,12 @@ void WriteCompanions(const ScratchDir& dir) {
   std::string pfm = "Pf\n4 4\n-1.0\n";
   pfm.append(reinterpret_cast<const char*>(d.data), 64);
   WriteBytes(dir / "ok.pfm", pfm);
-  WriteBytes(dir / "ok.kitti", "1 0 0 0 0 1 0 0 0 0 1 0\n1 0 0 1 0 1 0 0 0 0 1 0\n1 0 0 2 0 1 0 0 0 0 1 0\n");
+  WriteBytes(dir / "ok.kitti",
+             "1 0 0 0 0 1 0 0 0 0 1 0\n1 0 0 1 0 1 0 0 0 0 1 0\n1 0 0 2 0 1 0 0 0 0 1 0\n");
   WriteBytes(dir / "gt.tum", "1 0 0 0 0 0 0 1\n2 1 0 0 0 0 0 1\n3 2 0 0 0 0 0 1\n");
   WriteBytes(dir / "far.tum", "100 0 0 0 0 0 0 1\n101 1 0 0 0 0 0 1\n102 2 0 0 0 0 0 1\n");
-  WriteBytes(dir / "ok.yaml", "datasets: [{type: synthetic, count: 2, num_points: 40}]\nmethods: [{}]\n");
+  WriteBytes(dir / "ok.yaml",
+             "datasets: [{type: synthetic, count: 2, num_points: 40}]\nmethods: [{}]\n");
   WriteBytes(dir / "list.txt", "a.png b.png 1 2 x\n");  // a malformed list for the dataset readers
 }
 
@@ -41,8 +43,10 @@ TEST_P(MalformedCorpusTest, ExitsTwoNamingTheInputAndWritesNothing) {
   ScratchDir dir;
   WriteCompanions(dir);
   if (!c.file.empty()) {
-    if (c.bytes == "<dir>") std::filesystem::create_directory(dir / c.file);
-    else WriteBytes(dir / c.file, c.bytes);
+    if (c.bytes == "<dir>")
+      std::filesystem::create_directory(dir / c.file);
+    else
+      WriteBytes(dir / c.file, c.bytes);
   }
   std::string args = c.args;
   for (size_t p; (p = args.find("BAD")) != std::string::npos;) args.replace(p, 3, c.file);
@@ -56,7 +60,9 @@ TEST_P(MalformedCorpusTest, ExitsTwoNamingTheInputAndWritesNothing) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Corpus, MalformedCorpusTest, ::testing::Range<size_t>(0, Corpus().size()),
-                         [](const ::testing::TestParamInfo<size_t>& info) { return Corpus()[info.param].name; });
+                         [](const ::testing::TestParamInfo<size_t>& info) {
+                           return Corpus()[info.param].name;
+                         });
 
 }  // namespace
 }  // namespace twoview

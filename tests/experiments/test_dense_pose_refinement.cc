@@ -2,8 +2,8 @@
 // result alone, and checks its spec.
 #include <random>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "experiments/pipelines/dense_pose_refinement.h"
 #include "geometry/metrics/pose_metrics.h"
@@ -26,8 +26,10 @@ Scene MakeScene() {
   while (s.matches.size() < 3000) {
     const Eigen::Vector3d X0 = Eigen::Vector3d(u(rng), 0.75 * u(rng), 1) * depth(rng);
     const Eigen::Vector3d X1 = s.gt.R * X0 + 0.5 * s.gt.t;
-    const Eigen::Vector2d x0(s.cam.fx * X0.x() / X0.z() + s.cam.cx, s.cam.fy * X0.y() / X0.z() + s.cam.cy);
-    const Eigen::Vector2d x1(s.cam.fx * X1.x() / X1.z() + s.cam.cx, s.cam.fy * X1.y() / X1.z() + s.cam.cy);
+    const Eigen::Vector2d x0(s.cam.fx * X0.x() / X0.z() + s.cam.cx,
+                             s.cam.fy * X0.y() / X0.z() + s.cam.cy);
+    const Eigen::Vector2d x1(s.cam.fx * X1.x() / X1.z() + s.cam.cx,
+                             s.cam.fy * X1.y() / X1.z() + s.cam.cy);
     if (x1.x() < 0 || x1.y() < 0 || x1.x() > 639 || x1.y() > 479) continue;
     s.matches.x0.push_back(x0);
     s.matches.x1.push_back(x1);
@@ -39,7 +41,8 @@ TEST(DensePoseRefinement, PullsAPerturbedPoseOntoExactMatches) {
   const Scene s = MakeScene();
   PoseResult r;
   r.status = PoseStatus::kOk;
-  r.cam1_from_cam0.R = Eigen::AngleAxisd(0.003, Eigen::Vector3d::UnitX()).toRotationMatrix() * s.gt.R;  // 0.17 deg
+  r.cam1_from_cam0.R =
+      Eigen::AngleAxisd(0.003, Eigen::Vector3d::UnitX()).toRotationMatrix() * s.gt.R;  // 0.17 deg
   r.cam1_from_cam0.t = (s.gt.t + Eigen::Vector3d(0, 0.01, 0)).normalized();
   ASSERT_GT(RotationErrorDeg(s.gt.R, r.cam1_from_cam0.R), 0.15);
   RefinePoseOnDenseMatches(s.cam, s.cam, s.matches, &r);

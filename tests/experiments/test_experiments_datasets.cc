@@ -7,8 +7,8 @@
 #include <stdexcept>
 #include <string>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "experiments/datasets/dataset.h"
 #include "experiments/datasets/readers.h"
@@ -19,13 +19,11 @@ namespace {
 namespace fs = std::filesystem;
 const std::string kShared = TWOVIEW_SHARED_DATA;
 
-#define REQUIRE_SHARED(rel)                                                                 \
-  if (!fs::exists(kShared + "/" + rel))                                                     \
+#define REQUIRE_SHARED(rel)             \
+  if (!fs::exists(kShared + "/" + rel)) \
   GTEST_SKIP() << "shared data " << kShared << "/" << rel << " is absent (set up ../shared/data)"
 
-double AngleDeg(const Eigen::Matrix3d& R) {
-  return Eigen::AngleAxisd(R).angle() * 180.0 / M_PI;
-}
+double AngleDeg(const Eigen::Matrix3d& R) { return Eigen::AngleAxisd(R).angle() * 180.0 / M_PI; }
 
 std::string TempDir(const std::string& name) {
   const std::string dir =
@@ -73,7 +71,8 @@ double EpipolarResidual(const DatasetPair& p, const Eigen::Matrix4d& cam0_from_w
 
 TEST(ScanNetPairs, SharedListMatchesAssemblerCheck) {
   REQUIRE_SHARED("scannet_superglue/pairs_with_gt.txt");
-  const auto pairs = LoadDataset({{"type", "scannet"}, {"path", "scannet_superglue/pairs_with_gt.txt"}}, kShared);
+  const auto pairs =
+      LoadDataset({{"type", "scannet"}, {"path", "scannet_superglue/pairs_with_gt.txt"}}, kShared);
   ASSERT_EQ(pairs.size(), 10u);
   const DatasetPair& p = pairs[0];
   EXPECT_EQ(p.dataset, "scannet");
@@ -90,7 +89,8 @@ TEST(ScanNetPairs, SharedListMatchesAssemblerCheck) {
 TEST(TumRgbd, OneHertzSequenceHasNinePosePairs) {
   REQUIRE_SHARED("tum_fr3_long_office_household/seq_1hz/rgb.txt");
   const auto pairs = LoadDataset(
-      {{"type", "tum"}, {"name", "tum1hz"}, {"path", "tum_fr3_long_office_household/seq_1hz"}}, kShared);
+      {{"type", "tum"}, {"name", "tum1hz"}, {"path", "tum_fr3_long_office_household/seq_1hz"}},
+      kShared);
   // Frame 0 precedes the GT by 67 ms: 10 frames with a pose, 9 adjacent pairs.
   ASSERT_EQ(pairs.size(), 9u);
   const DatasetPair& p = pairs[0];
@@ -103,18 +103,17 @@ TEST(TumRgbd, OneHertzSequenceHasNinePosePairs) {
   EXPECT_NEAR(AngleDeg(p.cam1_from_cam0->R), 3.563, 1e-3);
   EXPECT_FALSE(p.gt_map0.has_value());  // no depth.txt in seq_1hz
   // gap 2: pairs (1,3), ..., (8,10).
-  const auto gap2 = LoadDataset({{"type", "tum"}, {"path", "tum_fr3_long_office_household/seq_1hz"},
-                                 {"gap", "2"}}, kShared);
+  const auto gap2 = LoadDataset(
+      {{"type", "tum"}, {"path", "tum_fr3_long_office_household/seq_1hz"}, {"gap", "2"}}, kShared);
   ASSERT_EQ(gap2.size(), 8u);
   EXPECT_EQ(gap2[0].frame1, 3);
 }
 
 TEST(TumRgbd, ClipWithDepthAssociatesDepthFrames) {
   REQUIRE_SHARED("tum_fr3_long_office_household/clip_30hz_rgbd/depth.txt");
-  const auto pairs = LoadDataset({{"type", "tum"},
-                                  {"path", "tum_fr3_long_office_household/clip_30hz_rgbd"},
-                                  {"gap", 4}},
-                                 kShared);
+  const auto pairs = LoadDataset(
+      {{"type", "tum"}, {"path", "tum_fr3_long_office_household/clip_30hz_rgbd"}, {"gap", 4}},
+      kShared);
   // Frames 2..15 get a pose (frame 2 is 3 ms before the first GT sample: nearest pose).
   ASSERT_EQ(pairs.size(), 10u);
   EXPECT_EQ(pairs[0].frame0, 2);
@@ -128,7 +127,8 @@ TEST(TumRgbd, ClipWithDepthAssociatesDepthFrames) {
 
 TEST(Strecha, FountainAdjacentAndAllPairs) {
   REQUIRE_SHARED("strecha_fountain-P11/gt_dense_cameras/0000.jpg.camera");
-  const auto adjacent = LoadDataset({{"type", "strecha"}, {"path", "strecha_fountain-P11"}}, kShared);
+  const auto adjacent =
+      LoadDataset({{"type", "strecha"}, {"path", "strecha_fountain-P11"}}, kShared);
   ASSERT_EQ(adjacent.size(), 10u);
   const DatasetPair& p = adjacent[0];
   EXPECT_EQ(p.id, "0000__0001");
@@ -138,7 +138,8 @@ TEST(Strecha, FountainAdjacentAndAllPairs) {
   EXPECT_NEAR(p.camera0.fx, 2759.48, 1e-9);
   EXPECT_NEAR(p.gt_baseline, 1.6281, 1e-4);
   EXPECT_NEAR(AngleDeg(p.cam1_from_cam0->R), 8.881, 1e-3);
-  const auto all = LoadDataset({{"type", "strecha"}, {"path", "strecha_fountain-P11"}, {"pairs", "all"}}, kShared);
+  const auto all = LoadDataset(
+      {{"type", "strecha"}, {"path", "strecha_fountain-P11"}, {"pairs", "all"}}, kShared);
   EXPECT_EQ(all.size(), 55u);
 }
 
@@ -146,7 +147,8 @@ TEST(Strecha, ConventionSatisfiesEpipolarConstraint) {
   const std::string dir = TempDir("strecha");
   // Two cameras looking down +z of the world, camera 1 moved and turned.
   const Eigen::Matrix3d R0 = Eigen::AngleAxisd(0.1, Eigen::Vector3d(0, 1, 0)).toRotationMatrix();
-  const Eigen::Matrix3d R1 = Eigen::AngleAxisd(-0.2, Eigen::Vector3d(0.3, 1, 0).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d R1 =
+      Eigen::AngleAxisd(-0.2, Eigen::Vector3d(0.3, 1, 0).normalized()).toRotationMatrix();
   const Eigen::Vector3d C0(0.5, 0, 0), C1(-1.0, 0.2, 0.3);
   auto camera_text = [](const Eigen::Matrix3d& R, const Eigen::Vector3d& C) {
     std::ostringstream s;
@@ -172,13 +174,15 @@ TEST(Strecha, ConventionSatisfiesEpipolarConstraint) {
   EXPECT_NEAR(pairs[0].gt_baseline, (C1 - C0).norm(), 1e-9);
   EXPECT_EQ(pairs[0].image0, dir + "/images/a.png");
   // 25 numbers: error names the file.
-  Write(dir + "/gt_dense_cameras/b.png.camera", "1 0 0\n0 1 0\n0 0 1\n0 0 0\n1 0 0 0 1 0 0 0 1\n0 0 0\n640\n");
+  Write(dir + "/gt_dense_cameras/b.png.camera",
+        "1 0 0\n0 1 0\n0 0 1\n0 0 0\n1 0 0 0 1 0 0 0 1\n0 0 0\n640\n");
   EXPECT_NE(ErrorOf([&] { datasets::ReadStrecha(opt); }).find("b.png.camera"), std::string::npos);
 }
 
 TEST(Middlebury, StereoScenesWithDisparityScales) {
   REQUIRE_SHARED("middlebury_stereo/tsukuba/disp3.pgm");
-  const auto pairs = LoadDataset({{"type", "middlebury-stereo"}, {"path", "middlebury_stereo"}}, kShared);
+  const auto pairs =
+      LoadDataset({{"type", "middlebury-stereo"}, {"path", "middlebury_stereo"}}, kShared);
   ASSERT_EQ(pairs.size(), 3u);  // teddy, tsukuba, venus (name order)
   EXPECT_EQ(pairs[0].id, "teddy");
   EXPECT_NEAR(pairs[0].gt_map0->scale, 0.25, 1e-15);
@@ -191,7 +195,8 @@ TEST(Middlebury, StereoScenesWithDisparityScales) {
   EXPECT_NEAR(pairs[2].gt_map0->scale, 1.0 / 8, 1e-15);
   EXPECT_FALSE(pairs[2].intrinsics_known);
   EXPECT_NEAR(pairs[2].cam1_from_cam0->t.x(), -1.0, 1e-15);
-  const auto flow = LoadDataset({{"type", "middlebury-flow"}, {"path", "middlebury_flow"}}, kShared);
+  const auto flow =
+      LoadDataset({{"type", "middlebury-flow"}, {"path", "middlebury_flow"}}, kShared);
   ASSERT_EQ(flow.size(), 4u);
   EXPECT_EQ(flow[0].id, "Dimetrodon_10");
   EXPECT_EQ(flow[0].gt_map0->kind, GroundTruthMap::Kind::kFlow);
@@ -226,8 +231,10 @@ TEST(KittiOdometry, PosesAndCalibrationOfCameraTwo) {
   std::ostringstream calib;
   calib.precision(17);
   calib << "P0: " << f << " 0 " << cx << " 0 0 " << f << " " << cy << " 0 0 0 1 0\n";
-  calib << "P1: " << f << " 0 " << cx << " " << -386.1448 << " 0 " << f << " " << cy << " 0 0 0 1 0\n";
-  calib << "P2: " << f << " 0 " << cx << " " << f * 0.06 << " 0 " << f << " " << cy << " 0 0 0 1 0\n";
+  calib << "P1: " << f << " 0 " << cx << " " << -386.1448 << " 0 " << f << " " << cy
+        << " 0 0 0 1 0\n";
+  calib << "P2: " << f << " 0 " << cx << " " << f * 0.06 << " 0 " << f << " " << cy
+        << " 0 0 0 1 0\n";
   calib << "P3: " << f << " 0 " << cx << " 0 0 " << f << " " << cy << " 0 0 0 1 0\n";
   Write(seq + "/calib.txt", calib.str());
   // Three poses of camera 0 (world = camera 0 at frame 0), turning about y.
@@ -236,7 +243,8 @@ TEST(KittiOdometry, PosesAndCalibrationOfCameraTwo) {
   std::vector<Eigen::Matrix4d> w_from_c0;
   for (int i = 0; i < 3; ++i) {
     Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
-    T.topLeftCorner<3, 3>() = Eigen::AngleAxisd(0.05 * i, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    T.topLeftCorner<3, 3>() =
+        Eigen::AngleAxisd(0.05 * i, Eigen::Vector3d::UnitY()).toRotationMatrix();
     T.topRightCorner<3, 1>() = Eigen::Vector3d(0.1 * i, 0, 1.0 * i);
     w_from_c0.push_back(T);
     for (int r = 0; r < 3; ++r)
@@ -270,7 +278,8 @@ TEST(PairLists, GenericListAndMalformedLinesNameFileAndLine) {
         "# img0 img1 fx fy cx cy [T]\n"
         "a.png b.png 500 510 320 240\n"
         "c.png d.png 500 500 320 240 1 0 0 2 0 1 0 0 0 0 1 0 0 0 0 1\n");
-  const auto pairs = LoadDataset({{"type", "list"}, {"path", dir + "/list.txt"}, {"name", "mine"}}, "");
+  const auto pairs =
+      LoadDataset({{"type", "list"}, {"path", dir + "/list.txt"}, {"name", "mine"}}, "");
   ASSERT_EQ(pairs.size(), 2u);
   EXPECT_EQ(pairs[0].image0, dir + "/a.png");
   EXPECT_NEAR(pairs[0].camera0.fy, 510, 1e-12);
@@ -280,15 +289,21 @@ TEST(PairLists, GenericListAndMalformedLinesNameFileAndLine) {
   EXPECT_EQ(pairs[1].dataset, "mine");
 
   Write(dir + "/bad.txt", "a.png b.png 500 500 320 240\na.png b.png 500 x 320 240\n");
-  EXPECT_NE(ErrorOf([&] { LoadDataset({{"type", "list"}, {"path", dir + "/bad.txt"}}, ""); })
-                .find("bad.txt:2"), std::string::npos);
+  EXPECT_NE(ErrorOf([&] {
+              LoadDataset({{"type", "list"}, {"path", dir + "/bad.txt"}}, "");
+            }).find("bad.txt:2"),
+            std::string::npos);
   Write(dir + "/bad_pairs.txt", "a.jpg b.jpg 0 0 1 0 2 0 1 3 0 0 1\n");
-  const std::string e = ErrorOf([&] { LoadDataset({{"type", "pairs"}, {"path", dir + "/bad_pairs.txt"}}, ""); });
+  const std::string e = ErrorOf([&] {
+    LoadDataset({{"type", "pairs"}, {"path", dir + "/bad_pairs.txt"}}, "");
+  });
   EXPECT_NE(e.find("bad_pairs.txt:1"), std::string::npos) << e;
   EXPECT_NE(e.find("38 fields"), std::string::npos) << e;
   Write(dir + "/not_rot.txt", "a.png b.png 500 500 320 240 2 0 0 2 0 1 0 0 0 0 1 0 0 0 0 1\n");
-  EXPECT_NE(ErrorOf([&] { LoadDataset({{"type", "list"}, {"path", dir + "/not_rot.txt"}}, ""); })
-                .find("not_rot.txt:1"), std::string::npos);
+  EXPECT_NE(ErrorOf([&] {
+              LoadDataset({{"type", "list"}, {"path", dir + "/not_rot.txt"}}, "");
+            }).find("not_rot.txt:1"),
+            std::string::npos);
 }
 
 TEST(LoadDataset, CommonOptionsAndUnknownKeys) {
@@ -297,17 +312,26 @@ TEST(LoadDataset, CommonOptionsAndUnknownKeys) {
   EXPECT_EQ(all[0].id, "seed000100");
   ASSERT_TRUE(all[3].synthetic.has_value());
   EXPECT_EQ(all[3].synthetic->seed, 103u);
-  const auto some = LoadDataset({{"type", "synthetic"}, {"count", 10}, {"every", 3}, {"max_pairs", 3}}, "");
+  const auto some =
+      LoadDataset({{"type", "synthetic"}, {"count", 10}, {"every", 3}, {"max_pairs", 3}}, "");
   ASSERT_EQ(some.size(), 3u);
   EXPECT_EQ(some[2].id, "seed000006");
-  EXPECT_NE(ErrorOf([] { LoadDataset({{"type", "synthetic"}, {"cuont", 3}}, ""); }).find("'cuont'"),
+  EXPECT_NE(ErrorOf([] {
+              LoadDataset({{"type", "synthetic"}, {"cuont", 3}}, "");
+            }).find("'cuont'"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([] { LoadDataset({{"type", "nope"}}, ""); }).find("unknown dataset type 'nope'"),
+  EXPECT_NE(ErrorOf([] {
+              LoadDataset({{"type", "nope"}}, "");
+            }).find("unknown dataset type 'nope'"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([] { LoadDataset({{"type", "synthetic"}, {"count", "many"}}, ""); }).find("count"),
+  EXPECT_NE(ErrorOf([] {
+              LoadDataset({{"type", "synthetic"}, {"count", "many"}}, "");
+            }).find("count"),
             std::string::npos);
   // Listed up front: capped (a fuzzer's 900 000 pairs took 18 s and 2.5 GB under ASan).
-  EXPECT_NE(ErrorOf([] { LoadDataset({{"type", "synthetic"}, {"count", 100001}}, ""); }).find("count must be at most 100000"),
+  EXPECT_NE(ErrorOf([] {
+              LoadDataset({{"type", "synthetic"}, {"count", 100001}}, "");
+            }).find("count must be at most 100000"),
             std::string::npos);
 }
 

@@ -8,8 +8,8 @@
 #include <map>
 #include <string>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 #include <opencv2/imgcodecs.hpp>
 
 #include "experiments/datasets/dataset.h"
@@ -40,15 +40,27 @@ Eigen::Matrix3d Rot(const Eigen::Vector3d& axis, double deg) {
 
 // The generator's world-to-camera poses.
 Eigen::Matrix3d R(int k) {
-  return k == 0 ? Rot(Eigen::Vector3d::UnitY(), 10) : k == 1 ? Rot(Eigen::Vector3d::UnitX(), 5) : Rot(Eigen::Vector3d::UnitZ(), -8);
+  return k == 0   ? Rot(Eigen::Vector3d::UnitY(), 10)
+         : k == 1 ? Rot(Eigen::Vector3d::UnitX(), 5)
+                  : Rot(Eigen::Vector3d::UnitZ(), -8);
 }
 Eigen::Vector3d T(int k) {
-  return k == 0 ? Eigen::Vector3d(0.1, 0, 0) : k == 1 ? Eigen::Vector3d(0.5, -0.2, 0.3) : Eigen::Vector3d(-0.4, 0.1, 0.2);
+  return k == 0   ? Eigen::Vector3d(0.1, 0, 0)
+         : k == 1 ? Eigen::Vector3d(0.5, -0.2, 0.3)
+                  : Eigen::Vector3d(-0.4, 0.1, 0.2);
 }
-float Depth(int x, int y) { return (x == 0 && y == 0) || (x == 7 && y == 5) ? 0.f : 2.0f + x / 16.0f + y / 8.0f; }
+float Depth(int x, int y) {
+  return (x == 0 && y == 0) || (x == 7 && y == 5) ? 0.f : 2.0f + x / 16.0f + y / 8.0f;
+}
 
-std::vector<DatasetPair> Load(const testing::TempDir& dir, int width, int height, const std::string& file = "demon_small.h5") {
-  return LoadDataset({{"type", "demon"}, {"path", kData + file}, {"extract_dir", dir / "x"}, {"width", width}, {"height", height}}, "/");
+std::vector<DatasetPair> Load(const testing::TempDir& dir, int width, int height,
+                              const std::string& file = "demon_small.h5") {
+  return LoadDataset({{"type", "demon"},
+                      {"path", kData + file},
+                      {"extract_dir", dir / "x"},
+                      {"width", width},
+                      {"height", height}},
+                     "/");
 }
 
 TEST(Demon, PairsPosesIntrinsicsImagesAndDepth) {
@@ -77,7 +89,8 @@ TEST(Demon, PairsPosesIntrinsicsImagesAndDepth) {
   const cv::Mat image = cv::imread(p.image0, cv::IMREAD_COLOR);
   ASSERT_EQ(image.size(), cv::Size(32, 24));
   EXPECT_EQ(image.at<cv::Vec3b>(3, 5), cv::Vec3b((5 + 3) * 5 % 256, 3 * 10 % 256, 5 * 8 % 256));
-  EXPECT_EQ(cv::imread(pairs[1].image0).at<cv::Vec3b>(0, 1), cv::Vec3b((1 * 5 + 2) % 256, (0 + 6) % 256, (8 + 2) % 256));
+  EXPECT_EQ(cv::imread(pairs[1].image0).at<cv::Vec3b>(0, 1),
+            cv::Vec3b((1 * 5 + 2) % 256, (0 + 6) % 256, (8 + 2) % 256));
   // Depth: float16 values, zero = invalid.
   double fb = 0;
   const cv::Mat d = ReadGroundTruthDepthMap(p, &fb);
@@ -117,10 +130,12 @@ TEST(Demon, ResamplingKeepsNormalizedIntrinsics) {
 TEST(Demon, StudyGivesDemonErrors) {
   const testing::TempDir dir;
   WritePfm(dir / "depth.pfm", cv::Mat(24, 32, CV_32F, cv::Scalar(1.0)));
-  std::ofstream(dir / "study.yaml") << "datasets:\n  - {name: mvs, type: demon, path: " << kData << "demon_small.h5, width: 0, "
-                                    << "height: 0, extract_dir: " << (dir / "x") << "}\nmethods:\n  - {depth: 'file:"
-                                    << (dir / "depth.pfm") << "', name: unit}\n";
-  const auto r = testing::RunTwoview("study --config " + (dir / "study.yaml") + " --output " + (dir / "r.jsonl") + " --quiet");
+  std::ofstream(dir / "study.yaml")
+      << "datasets:\n  - {name: mvs, type: demon, path: " << kData << "demon_small.h5, width: 0, "
+      << "height: 0, extract_dir: " << (dir / "x")
+      << "}\nmethods:\n  - {depth: 'file:" << (dir / "depth.pfm") << "', name: unit}\n";
+  const auto r = testing::RunTwoview("study --config " + (dir / "study.yaml") + " --output " +
+                                     (dir / "r.jsonl") + " --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto pairs = Load(dir, 0, 0);
   std::ifstream results(dir / "r.jsonl");
@@ -131,7 +146,8 @@ TEST(Demon, StudyGivesDemonErrors) {
     double fb = 0;
     const cv::Mat gt = ReadGroundTruthDepthMap(pairs[k], &fb);
     const cv::Mat pred(gt.size(), CV_32F, cv::Scalar(1.0));
-    const DemonDepthErrors e = ComputeDemonDepthErrors(pred.ptr<float>(), gt.ptr<float>(), gt.cols, gt.rows, pairs[k].gt_baseline);
+    const DemonDepthErrors e = ComputeDemonDepthErrors(pred.ptr<float>(), gt.ptr<float>(), gt.cols,
+                                                       gt.rows, pairs[k].gt_baseline);
     EXPECT_NEAR(line["depth_metrics"]["demon_l1_inv"].get<double>(), e.l1_inv, 1e-9);
     EXPECT_NEAR(line["depth_metrics"]["demon_l1_rel"].get<double>(), e.l1_rel, 1e-9);
     EXPECT_NEAR(line["depth_metrics"]["demon_sc_inv"].get<double>(), e.sc_inv, 1e-9);
@@ -139,7 +155,9 @@ TEST(Demon, StudyGivesDemonErrors) {
   }
   const auto rep = testing::RunTwoview("report " + (dir / "r.jsonl") + " --reported paper:demon");
   ASSERT_EQ(rep.exit_code, 0) << rep.err;
-  EXPECT_NE(rep.out.find("| mvs | DeMoN | reported | 0.047 | 0.202 | 0.305 | 5.156 | 14.447 |"), std::string::npos) << rep.out;
+  EXPECT_NE(rep.out.find("| mvs | DeMoN | reported | 0.047 | 0.202 | 0.305 | 5.156 | 14.447 |"),
+            std::string::npos)
+      << rep.out;
   EXPECT_NE(rep.out.find("| mvs | unit | measured |"), std::string::npos) << rep.out;
 }
 
@@ -151,11 +169,13 @@ TEST(Demon, PaperStudyConfigsLoad) {
   for (const char* name : {"mvs", "scenes11", "sun3d"})
     fs::copy_file(kData + "demon_small.h5", dir / (std::string("demon/") + name + "_test.h5"));
   for (const char* config : {"demon.yaml", "pose_from_flow.yaml", "flow_finetune.yaml"}) {
-    const auto r = testing::RunTwoview("study --config " + std::string(TWOVIEW_SOURCE_DIR) + "/docs/studies/paper/" + config +
-                                       " --data-root " + dir.path.string() + " --output " + (dir / "r.jsonl") + " --dry-run");
+    const auto r = testing::RunTwoview(
+        "study --config " + std::string(TWOVIEW_SOURCE_DIR) + "/docs/studies/paper/" + config +
+        " --data-root " + dir.path.string() + " --output " + (dir / "r.jsonl") + " --dry-run");
     EXPECT_EQ(r.exit_code, 0) << config << ": " << r.err;
-    const std::map<std::string, std::string> jobs = {
-        {"demon.yaml", "study: 36 jobs"}, {"pose_from_flow.yaml", "study: 14 jobs"}, {"flow_finetune.yaml", "study: 12 jobs"}};
+    const std::map<std::string, std::string> jobs = {{"demon.yaml", "study: 36 jobs"},
+                                                     {"pose_from_flow.yaml", "study: 14 jobs"},
+                                                     {"flow_finetune.yaml", "study: 12 jobs"}};
     EXPECT_NE(r.err.find(jobs.at(config)), std::string::npos) << r.err;
   }
 }
@@ -179,16 +199,15 @@ TEST(Demon, MalformedFilesAreNamed) {
   }
   const std::string text = dir / "text.h5";
   std::ofstream(text) << "not hdf5\n";
-  const std::string e = ErrorOf([&] {
-    LoadDataset({{"type", "demon"}, {"path", text}}, "/");
-  });
+  const std::string e = ErrorOf([&] { LoadDataset({{"type", "demon"}, {"path", text}}, "/"); });
   EXPECT_NE(e.find("text.h5: not an HDF5 file"), std::string::npos) << e;
   EXPECT_NE(ErrorOf([&] { Load(dir, 16, 0); }).find("width and height"), std::string::npos);
   // The CLI turns it into exit code 2 with the file named.
-  std::ofstream(dir / "study.yaml") << "datasets:\n  - {type: demon, path: " << kData
-                                    << "truncated_depth.h5, extract_dir: " << (dir / "y")
-                                    << "}\nmethods:\n  - {matcher: dis}\n";
-  const auto r = testing::RunTwoview("study --config " + (dir / "study.yaml") + " --dry-run --quiet");
+  std::ofstream(dir / "study.yaml")
+      << "datasets:\n  - {type: demon, path: " << kData
+      << "truncated_depth.h5, extract_dir: " << (dir / "y") << "}\nmethods:\n  - {matcher: dis}\n";
+  const auto r =
+      testing::RunTwoview("study --config " + (dir / "study.yaml") + " --dry-run --quiet");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("truncated_depth.h5"), std::string::npos) << r.err;
 }

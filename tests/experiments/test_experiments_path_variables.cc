@@ -21,9 +21,11 @@ std::string ErrorOf(const std::string& text) {
 
 TEST(PathVariables, ExpandsFromTheEnvironment) {
   setenv("TWOVIEW_TEST_ROOT", "/data/root", 1);
-  EXPECT_EQ(ExpandVariables("${TWOVIEW_TEST_ROOT}/kitti/${TWOVIEW_TEST_ROOT}", "x"), "/data/root/kitti//data/root");
+  EXPECT_EQ(ExpandVariables("${TWOVIEW_TEST_ROOT}/kitti/${TWOVIEW_TEST_ROOT}", "x"),
+            "/data/root/kitti//data/root");
   EXPECT_EQ(ExpandVariables("no variables, $HOME stays", "x"), "no variables, $HOME stays");
-  const nlohmann::json entry = {{"path", "${TWOVIEW_TEST_ROOT}/a"}, {"n", 3}, {"list", {"${TWOVIEW_TEST_ROOT}", 1}}};
+  const nlohmann::json entry = {
+      {"path", "${TWOVIEW_TEST_ROOT}/a"}, {"n", 3}, {"list", {"${TWOVIEW_TEST_ROOT}", 1}}};
   const nlohmann::json out = ExpandVariablesIn(entry, "x");
   EXPECT_EQ(out["path"], "/data/root/a");
   EXPECT_EQ(out["n"], 3);
@@ -32,7 +34,9 @@ TEST(PathVariables, ExpandsFromTheEnvironment) {
 
 TEST(PathVariables, ErrorsNameTheEntryAndTheVariable) {
   unsetenv("TWOVIEW_TEST_UNSET");
-  EXPECT_NE(ErrorOf("${TWOVIEW_TEST_UNSET}/a").find("dataset 'x': ${TWOVIEW_TEST_UNSET} is not set"), std::string::npos);
+  EXPECT_NE(
+      ErrorOf("${TWOVIEW_TEST_UNSET}/a").find("dataset 'x': ${TWOVIEW_TEST_UNSET} is not set"),
+      std::string::npos);
   EXPECT_NE(ErrorOf("${TWOVIEW_DATA_UNSET_X").find("unclosed"), std::string::npos);
   EXPECT_NE(ErrorOf("${1A}").find("bad variable name"), std::string::npos);
   EXPECT_NE(ErrorOf("${}").find("bad variable name"), std::string::npos);

@@ -13,12 +13,15 @@ namespace twoview {
 namespace {
 
 nlohmann::json Line(const std::string& dataset, const std::string& method, const std::string& pair,
-                    const std::string& status, double rot, double trans, double pose, double time_ms,
-                    int method_index) {
-  nlohmann::json j = {{"dataset", dataset}, {"pair", pair}, {"method", method}, {"status", status},
-                      {"time_ms", time_ms}, {"method_index", method_index}, {"dataset_index", 0},
-                      {"params", {{"mask", method == "A" ? "sift" : "grid"}}}};
-  if (status == "ok") j["errors"] = {{"rotation_deg", rot}, {"translation_deg", trans}, {"pose_deg", pose}};
+                    const std::string& status, double rot, double trans, double pose,
+                    double time_ms, int method_index) {
+  nlohmann::json j = {
+      {"dataset", dataset}, {"pair", pair},
+      {"method", method},   {"status", status},
+      {"time_ms", time_ms}, {"method_index", method_index},
+      {"dataset_index", 0}, {"params", {{"mask", method == "A" ? "sift" : "grid"}}}};
+  if (status == "ok")
+    j["errors"] = {{"rotation_deg", rot}, {"translation_deg", trans}, {"pose_deg", pose}};
   return j;
 }
 
@@ -81,7 +84,8 @@ TEST(ReportTable, FormatsWithBestValuesInBold) {
   EXPECT_NE(wide.find("\\toprule"), std::string::npos);
   EXPECT_NE(wide.find("\\multicolumn{4}{c}{\\textbf{d}}"), std::string::npos) << wide;
   EXPECT_NE(wide.find("B & \\textbf{0.500} & \\textbf{92.50} & \\textbf{0} & \\textbf{20.0} \\\\"),
-            std::string::npos) << wide;
+            std::string::npos)
+      << wide;
   EXPECT_NE(wide.find("A & 1.500 & 37.50 & 1 & 250.0 \\\\"), std::string::npos) << wide;
   EXPECT_NE(wide.find("\\caption{Masks \\& baselines}"), std::string::npos);
   EXPECT_NE(wide.find("\\bottomrule"), std::string::npos);
@@ -136,29 +140,42 @@ TEST(ReportTable, ReadsFilesSkipsDuplicatesAndNamesBadLines) {
   }
   // The command line: report + --group-by.
   const std::string out = dir + "/report.md";
-  const std::string cmd = std::string(TWOVIEW_BINARY) + " report " + a + " --group-by method --columns n,fail --output " + out;
+  const std::string cmd = std::string(TWOVIEW_BINARY) + " report " + a +
+                          " --group-by method --columns n,fail --output " + out;
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   std::ifstream in(out);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_EQ(text, "| method | pairs | fail |\n|---|---:|---:|\n| A | 4 | 1 |\n| B | 2 | **0** |\n");
   // A column where all rows tie has no bold value.
-  const auto tie = SummarizeResults({Line("d", "A", "p1", "ok", 1, 1, 1, 5, 0), Line("d", "B", "p1", "ok", 2, 1, 2, 5, 1)},
-                                    {"method"});
+  const auto tie = SummarizeResults(
+      {Line("d", "A", "p1", "ok", 1, 1, 1, 5, 0), Line("d", "B", "p1", "ok", 2, 1, 2, 5, 1)},
+      {"method"});
   ReportOptions o;
   o.group_by = {"method"};
   o.columns = {"rot", "fail"};
-  EXPECT_EQ(FormatReport(tie, o), "| method | rot (deg) | fail |\n|---|---:|---:|\n| A | **1.000** | 0 |\n| B | 2.000 | 0 |\n");
+  EXPECT_EQ(
+      FormatReport(tie, o),
+      "| method | rot (deg) | fail |\n|---|---:|---:|\n| A | **1.000** | 0 |\n| B | 2.000 | 0 |\n");
 }
 
 // Depth lines as the study writes them (experiments/studies/study_depth.h).
-nlohmann::json DepthLine(const std::string& method, const std::string& pair, double abs_rel, int method_index) {
-  return {{"dataset", "tum_clip"}, {"pair", pair}, {"method", method}, {"status", "ok"}, {"time_ms", 5.0},
-          {"method_index", method_index}, {"dataset_index", 0}, {"params", {{"depth", "plane-sweep"}}},
-          {"depth_metrics", {{"abs_rel", abs_rel}, {"a1", 0.9}, {"coverage", 0.8}, {"bad_1", 0.1}}}};
+nlohmann::json DepthLine(const std::string& method, const std::string& pair, double abs_rel,
+                         int method_index) {
+  return {
+      {"dataset", "tum_clip"},
+      {"pair", pair},
+      {"method", method},
+      {"status", "ok"},
+      {"time_ms", 5.0},
+      {"method_index", method_index},
+      {"dataset_index", 0},
+      {"params", {{"depth", "plane-sweep"}}},
+      {"depth_metrics", {{"abs_rel", abs_rel}, {"a1", 0.9}, {"coverage", 0.8}, {"bad_1", 0.1}}}};
 }
 
 TEST(ReportTable, DepthLinesGiveMeansAndDepthColumns) {
-  std::vector<nlohmann::json> lines = {DepthLine("ps_(gt) & 100%", "p1", 0.10, 0), DepthLine("ps_(gt) & 100%", "p2", 0.20, 0),
+  std::vector<nlohmann::json> lines = {DepthLine("ps_(gt) & 100%", "p1", 0.10, 0),
+                                       DepthLine("ps_(gt) & 100%", "p2", 0.20, 0),
                                        DepthLine("tri", "p1", 0.12, 1)};
   lines.push_back(DepthLine("tri", "p2", 0.0, 1));
   lines.back()["status"] = "failed";  // counted in fail, not in the mean
@@ -184,11 +201,13 @@ TEST(ReportTable, DepthLinesGiveMeansAndDepthColumns) {
 // The LaTeX tables compile (booktabs, escaped names, both layouts) where pdflatex is
 // installed; elsewhere the test is skipped. Checked with Debian 12's TeX Live 2022.
 TEST(ReportTable, LatexCompilesWithPdflatex) {
-  if (std::system("command -v pdflatex > /dev/null 2>&1") != 0) GTEST_SKIP() << "pdflatex not installed";
+  if (std::system("command -v pdflatex > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "pdflatex not installed";
   const std::string dir = testing::TempDir() + "/twoview_report_latex";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
-  std::vector<nlohmann::json> depth = {DepthLine("ps_(gt) & 100%", "p1", 0.1, 0), DepthLine("tri {x}", "p1", 0.2, 1)};
+  std::vector<nlohmann::json> depth = {DepthLine("ps_(gt) & 100%", "p1", 0.1, 0),
+                                       DepthLine("tri {x}", "p1", 0.2, 1)};
   ReportOptions o;
   o.format = "latex";
   o.caption = "Pose & depth_tables";
@@ -197,10 +216,12 @@ TEST(ReportTable, LatexCompilesWithPdflatex) {
   std::ofstream(dir + "/depth_wide.tex") << FormatReport(SummarizeResults(depth, o.group_by), o);
   o.layout = "long";
   std::ofstream(dir + "/depth_long.tex") << FormatReport(SummarizeResults(depth, o.group_by), o);
-  std::ofstream(dir + "/main.tex") << "\\documentclass{article}\n\\usepackage{booktabs}\n\\begin{document}\n"
-                                      "\\input{pose_wide.tex}\n\\input{depth_wide.tex}\n\\input{depth_long.tex}\n"
-                                      "\\end{document}\n";
-  const std::string cmd = "cd " + dir + " && pdflatex -interaction=nonstopmode -halt-on-error main.tex > log.txt 2>&1";
+  std::ofstream(dir + "/main.tex")
+      << "\\documentclass{article}\n\\usepackage{booktabs}\n\\begin{document}\n"
+         "\\input{pose_wide.tex}\n\\input{depth_wide.tex}\n\\input{depth_long.tex}\n"
+         "\\end{document}\n";
+  const std::string cmd =
+      "cd " + dir + " && pdflatex -interaction=nonstopmode -halt-on-error main.tex > log.txt 2>&1";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << "see " << dir << "/log.txt";
   EXPECT_TRUE(std::filesystem::exists(dir + "/main.pdf"));
 }

@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "experiments/io/pose_json.h"
 #include "experiments/reports/report_table.h"
@@ -22,7 +22,8 @@ PoseList Drive(int frames) {
   PoseList w(frames, Eigen::Matrix4d::Identity());
   for (int k = 1; k < frames; ++k) {
     w[k] = w[k - 1];
-    w[k].topLeftCorner<3, 3>() = w[k - 1].topLeftCorner<3, 3>() * Eigen::AngleAxisd(0.2 * M_PI / 180, Eigen::Vector3d::UnitY());
+    w[k].topLeftCorner<3, 3>() = w[k - 1].topLeftCorner<3, 3>() *
+                                 Eigen::AngleAxisd(0.2 * M_PI / 180, Eigen::Vector3d::UnitY());
     w[k].topRightCorner<3, 1>() += w[k - 1].topLeftCorner<3, 3>() * Eigen::Vector3d(0, 0, 1.2);
   }
   return w;
@@ -37,9 +38,15 @@ std::vector<nlohmann::json> Lines(const PoseList& w, double noise_deg, const std
     gt.t /= baseline;
     RelativePose est = gt;
     est.R = Eigen::AngleAxisd(noise_deg * M_PI / 180, Eigen::Vector3d::UnitX()) * gt.R;
-    lines.push_back({{"dataset", "kitti_09"}, {"pair", std::to_string(k)}, {"method", method}, {"status", "ok"},
-                     {"frame0", k}, {"frame1", k + 1}, {"gt_baseline", baseline},
-                     {"cam1_from_cam0", PoseToJson(est)}, {"gt_cam1_from_cam0", PoseToJson(gt)},
+    lines.push_back({{"dataset", "kitti_09"},
+                     {"pair", std::to_string(k)},
+                     {"method", method},
+                     {"status", "ok"},
+                     {"frame0", k},
+                     {"frame1", k + 1},
+                     {"gt_baseline", baseline},
+                     {"cam1_from_cam0", PoseToJson(est)},
+                     {"gt_cam1_from_cam0", PoseToJson(gt)},
                      {"errors", {{"rotation_deg", noise_deg}, {"translation_deg", 0.0}}}});
   }
   return lines;
@@ -58,8 +65,8 @@ TEST(ReportTrajectory, ChainsAndScoresLikeEvalTrajectory) {
   ASSERT_EQ(groups.size(), 2u);
   EXPECT_LT(groups[0].values.at("terr"), 1e-6);  // exact poses
   EXPECT_LT(groups[0].values.at("rerr"), 1e-6);
-  const TrajectoryErrors e = EvaluateKittiTrajectory(gt, ChainStudyResults(lines, "kitti_09", "noisy", false),
-                                                     TrajectoryEvalOptions());
+  const TrajectoryErrors e = EvaluateKittiTrajectory(
+      gt, ChainStudyResults(lines, "kitti_09", "noisy", false), TrajectoryEvalOptions());
   EXPECT_GT(e.num_segments, 20);
   EXPECT_GT(e.t_err_percent, 0.1);
   EXPECT_DOUBLE_EQ(groups[1].values.at("terr"), e.t_err_percent);
@@ -67,7 +74,8 @@ TEST(ReportTrajectory, ChainsAndScoresLikeEvalTrajectory) {
   ReportOptions o;
   o.columns = {"terr", "rerr", "n"};
   const std::string table = FormatReport(groups, o);
-  EXPECT_NE(table.find("| kitti_09 | exact | **0.00** | **0.00** | 300 |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| kitti_09 | exact | **0.00** | **0.00** | 300 |"), std::string::npos)
+      << table;
   // A broken chain (a missing pair) or a line without ground truth gives no VO value.
   lines.erase(lines.begin() + 10);
   lines[300].erase("gt_cam1_from_cam0");

@@ -33,7 +33,8 @@ std::string ErrorOf(const std::function<void()>& f) {
   return "";
 }
 
-const ReportedRow& Row(const ReportedTable& t, const std::string& dataset, const std::string& method) {
+const ReportedRow& Row(const ReportedTable& t, const std::string& dataset,
+                       const std::string& method) {
   for (const ReportedRow& r : t.rows)
     if (r.fields.at("dataset") == dataset && r.fields.at("method") == method) return r;
   throw std::invalid_argument("no row " + dataset + " / " + method);
@@ -41,7 +42,8 @@ const ReportedRow& Row(const ReportedTable& t, const std::string& dataset, const
 
 TEST(ReportedRows, PaperTablesHoldThePublishedNumbers) {
   const ReportedTable demon = ReadReportedTable("paper:demon");
-  EXPECT_EQ(demon.metric_columns, (std::vector<std::string>{"l1inv", "scinv", "l1rel", "rotmean", "transmean"}));
+  EXPECT_EQ(demon.metric_columns,
+            (std::vector<std::string>{"l1inv", "scinv", "l1rel", "rotmean", "transmean"}));
   EXPECT_EQ(demon.rows.size(), 24u);
   EXPECT_DOUBLE_EQ(Row(demon, "mvs", "DeMoN").values.at("l1inv"), 0.047);
   EXPECT_DOUBLE_EQ(Row(demon, "mvs", "DeMoN").values.at("rotmean"), 5.156);
@@ -50,8 +52,12 @@ TEST(ReportedRows, PaperTablesHoldThePublishedNumbers) {
   const ReportedTable kitti = ReadReportedTable("paper:kitti_depth");
   EXPECT_DOUBLE_EQ(Row(kitti, "eigen", "Ours").values.at("rmse"), 2.273);
   EXPECT_DOUBLE_EQ(Row(kitti, "eigen_sfm", "Ours").values.at("d1"), 0.031);
-  EXPECT_DOUBLE_EQ(Row(ReadReportedTable("paper:kitti_vo"), "kitti_10", "Ours").values.at("rerr"), 0.55);
-  EXPECT_DOUBLE_EQ(Row(ReadReportedTable("paper:pose_from_flow"), "mvs", "5-point (Flow matches, SIFT loc)").values.at("rotmean"), 2.417);
+  EXPECT_DOUBLE_EQ(Row(ReadReportedTable("paper:kitti_vo"), "kitti_10", "Ours").values.at("rerr"),
+                   0.55);
+  EXPECT_DOUBLE_EQ(
+      Row(ReadReportedTable("paper:pose_from_flow"), "mvs", "5-point (Flow matches, SIFT loc)")
+          .values.at("rotmean"),
+      2.417);
 }
 
 // --- The paper's LaTeX: rows of a table, cleaned of markup. ---
@@ -61,8 +67,8 @@ std::string Clean(std::string s) {
   for (const std::string cmd : {"\\cite{", "\\cline{"}) {
     for (size_t p; (p = s.find(cmd)) != std::string::npos;) s.erase(p, s.find('}', p) - p + 1);
   }
-  for (const std::string drop : {"\\hline", "\\textbf", "\\multirow", "\\rotatebox", "\\bottomrule", "~", "$", "{", "}",
-                                 "\n", "*"}) {
+  for (const std::string drop : {"\\hline", "\\textbf", "\\multirow", "\\rotatebox", "\\bottomrule",
+                                 "~", "$", "{", "}", "\n", "*"}) {
     for (size_t p; (p = s.find(drop)) != std::string::npos;) s.erase(p, drop.size());
   }
   const size_t a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
@@ -95,8 +101,8 @@ std::string Lower(std::string s) {
 
 struct TableSpec {
   std::string csv, label;
-  std::vector<std::string> columns;  // per dataset, in the paper's order
-  size_t per_row;                    // numbers at the end of each row
+  std::vector<std::string> columns;                             // per dataset, in the paper's order
+  size_t per_row;                                               // numbers at the end of each row
   std::map<std::string, std::pair<std::string, int>> datasets;  // section marker, first number
 };
 
@@ -107,14 +113,32 @@ TEST(ReportedRows, EveryNumberMatchesThePaperSource) {
   ss << in.rdbuf();
   const std::string tex = ss.str();
   const std::vector<TableSpec> specs = {
-      {"kitti_depth", "tab:kitti_depth", {"absrel", "sqrel", "rmse", "rmselog", "d1", "a1", "a2", "a3"}, 8,
+      {"kitti_depth",
+       "tab:kitti_depth",
+       {"absrel", "sqrel", "rmse", "rmselog", "d1", "a1", "a2", "a3"},
+       8,
        {{"eigen", {"", 0}}, {"eigen_sfm", {"Eigen SfM", 0}}}},
-      {"demon", "tab:demon_depth_pose", {"l1inv", "scinv", "l1rel", "rotmean", "transmean"}, 15,
+      {"demon",
+       "tab:demon_depth_pose",
+       {"l1inv", "scinv", "l1rel", "rotmean", "transmean"},
+       15,
        {{"mvs", {"", 0}}, {"scenes11", {"", 5}}, {"sun3d", {"", 10}}}},
-      {"kitti_vo", "tab:kitti_pose", {"terr", "rerr"}, 4, {{"kitti_09", {"", 0}}, {"kitti_10", {"", 2}}}},
-      {"flow_finetune", "tab:refine-pose", {"rotmean", "transmean"}, 6, {{"mvs", {"", 0}}, {"scenes11", {"", 2}}, {"sun3d", {"", 4}}}},
+      {"kitti_vo",
+       "tab:kitti_pose",
+       {"terr", "rerr"},
+       4,
+       {{"kitti_09", {"", 0}}, {"kitti_10", {"", 2}}}},
+      {"flow_finetune",
+       "tab:refine-pose",
+       {"rotmean", "transmean"},
+       6,
+       {{"mvs", {"", 0}}, {"scenes11", {"", 2}}, {"sun3d", {"", 4}}}},
       {"pose_from_flow", "tab:ab_pose_from_flow", {"rotmean", "transmean"}, 2, {{"mvs", {"", 0}}}},
-      {"depth_scale", "tab:ab_depth_scale_inv_or_not", {"absrel", "sqrel", "rmse", "rmselog"}, 4, {{"eigen", {"", 0}}}}};
+      {"depth_scale",
+       "tab:ab_depth_scale_inv_or_not",
+       {"absrel", "sqrel", "rmse", "rmselog"},
+       4,
+       {{"eigen", {"", 0}}}}};
   int checked = 0;
   for (const TableSpec& spec : specs) {
     const ReportedTable table = ReadReportedTable("paper:" + spec.csv);
@@ -134,10 +158,12 @@ TEST(ReportedRows, EveryNumberMatchesThePaperSource) {
       bool after_marker = marker.empty();
       const std::vector<std::string>* found = nullptr;
       for (const auto& cells : rows) {
-        for (const std::string& c : cells) after_marker = after_marker || c.find(marker) != std::string::npos;
+        for (const std::string& c : cells)
+          after_marker = after_marker || c.find(marker) != std::string::npos;
         if (!after_marker || cells.size() < numbers + 1) continue;
         const bool match = spec.csv == "pose_from_flow"
-                               ? Lower(cells[0]) == Lower(r.fields.at("estimator")) && Lower(cells[1]) == Lower(r.fields.at("input")) &&
+                               ? Lower(cells[0]) == Lower(r.fields.at("estimator")) &&
+                                     Lower(cells[1]) == Lower(r.fields.at("input")) &&
                                      Lower(cells[2]) == Lower(r.fields.at("mask"))
                                : std::find(cells.begin(), cells.end(), method) != cells.end();
         if (match) {
@@ -152,8 +178,10 @@ TEST(ReportedRows, EveryNumberMatchesThePaperSource) {
         if (cell == "-") {
           EXPECT_EQ(v, r.values.end()) << spec.csv << " " << method << " " << spec.columns[c];
         } else {
-          ASSERT_NE(v, r.values.end()) << spec.csv << " " << method << " " << spec.columns[c] << " = " << cell;
-          EXPECT_DOUBLE_EQ(v->second, std::stod(cell)) << spec.csv << " " << method << " " << spec.columns[c];
+          ASSERT_NE(v, r.values.end())
+              << spec.csv << " " << method << " " << spec.columns[c] << " = " << cell;
+          EXPECT_DOUBLE_EQ(v->second, std::stod(cell))
+              << spec.csv << " " << method << " " << spec.columns[c];
         }
         ++checked;
       }
@@ -170,27 +198,35 @@ TEST(ReportedRows, MalformedTablesAreNamed) {
   };
   EXPECT_NE(error("dataset,method,rot\nd,m,1\n").find("'source'"), std::string::npos);
   EXPECT_NE(error("dataset,method,source,rot\nd,m,s,abc\n").find("t.csv:2"), std::string::npos);
-  EXPECT_NE(error("# c\ndataset,method,source,rot\nd,m,s\n").find("t.csv:3: 3 fields"), std::string::npos);
-  EXPECT_NE(error("dataset,method,source,note\nd,m,s,x\n").find("no column is a report column"), std::string::npos);
-  EXPECT_NE(error("dataset,method,source,rot\nd,\"m,s,1\n").find("unclosed quote"), std::string::npos);
-  EXPECT_NE(ErrorOf([] { ReadReportedTable("paper:no_such_table"); }).find("no_such_table.csv"), std::string::npos);
+  EXPECT_NE(error("# c\ndataset,method,source,rot\nd,m,s\n").find("t.csv:3: 3 fields"),
+            std::string::npos);
+  EXPECT_NE(error("dataset,method,source,note\nd,m,s,x\n").find("no column is a report column"),
+            std::string::npos);
+  EXPECT_NE(error("dataset,method,source,rot\nd,\"m,s,1\n").find("unclosed quote"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([] { ReadReportedTable("paper:no_such_table"); }).find("no_such_table.csv"),
+            std::string::npos);
 }
 
-nlohmann::json PoseLine(const std::string& dataset, const std::string& pair, double rot, double trans, const std::string& status = "ok") {
-  nlohmann::json j = {{"dataset", dataset}, {"pair", pair}, {"method", "dis+sift"}, {"status", status},
-                      {"dataset_index", 0}, {"method_index", 0}, {"time_ms", 1.0}};
+nlohmann::json PoseLine(const std::string& dataset, const std::string& pair, double rot,
+                        double trans, const std::string& status = "ok") {
+  nlohmann::json j = {{"dataset", dataset}, {"pair", pair},       {"method", "dis+sift"},
+                      {"status", status},   {"dataset_index", 0}, {"method_index", 0},
+                      {"time_ms", 1.0}};
   if (status == "ok") j["errors"] = {{"rotation_deg", rot}, {"translation_deg", trans}};
   return j;
 }
 
 TEST(ReportedRows, PrintedBesideMeasuredRows) {
   testing::TempDir dir;
-  std::ofstream(dir / "t.csv") << "dataset,method,source,rotmean,transmean\nmvs,\"DeMoN, v1\",Table 2,5.156,-\n";
-  std::vector<GroupSummary> groups = ReportedGroups(ReadReportedTable(dir / "t.csv"), {"dataset", "method"});
+  std::ofstream(dir / "t.csv")
+      << "dataset,method,source,rotmean,transmean\nmvs,\"DeMoN, v1\",Table 2,5.156,-\n";
+  std::vector<GroupSummary> groups =
+      ReportedGroups(ReadReportedTable(dir / "t.csv"), {"dataset", "method"});
   // Means count a failed pair as 180 deg: (1 + 2 + 180) / 3 and (3 + 6 + 180) / 3.
-  for (GroupSummary& g :
-       SummarizeResults({PoseLine("mvs", "a", 1, 3), PoseLine("mvs", "b", 2, 6), PoseLine("mvs", "c", 0, 0, "failed")},
-                        {"dataset", "method"}))
+  for (GroupSummary& g : SummarizeResults({PoseLine("mvs", "a", 1, 3), PoseLine("mvs", "b", 2, 6),
+                                           PoseLine("mvs", "c", 0, 0, "failed")},
+                                          {"dataset", "method"}))
     groups.push_back(g);
   ASSERT_EQ(groups.size(), 2u);
   EXPECT_NEAR(groups[1].mean_rotation_deg, 61.0, 1e-12);
@@ -209,9 +245,12 @@ TEST(ReportedRows, PrintedBesideMeasuredRows) {
   o.format = "latex";
   const std::string latex = FormatReport(groups, o);
   EXPECT_NE(latex.find("\\begin{tabular}{llrrr}"), std::string::npos) << latex;
-  EXPECT_NE(latex.find("method & Source & Rot (mean) & Tran (mean) & Fail \\\\"), std::string::npos) << latex;
-  EXPECT_NE(latex.find("DeMoN, v1 & reported & \\textbf{5.156} & - & - \\\\"), std::string::npos) << latex;
-  EXPECT_NE(latex.find("dis+sift & measured & 61.000 & 63.000 & 1 \\\\"), std::string::npos) << latex;
+  EXPECT_NE(latex.find("method & Source & Rot (mean) & Tran (mean) & Fail \\\\"), std::string::npos)
+      << latex;
+  EXPECT_NE(latex.find("DeMoN, v1 & reported & \\textbf{5.156} & - & - \\\\"), std::string::npos)
+      << latex;
+  EXPECT_NE(latex.find("dis+sift & measured & 61.000 & 63.000 & 1 \\\\"), std::string::npos)
+      << latex;
   o.layout = "long";
   EXPECT_NE(FormatReport(groups, o).find("mvs & dis+sift & measured & 61.000"), std::string::npos);
 }
@@ -219,8 +258,11 @@ TEST(ReportedRows, PrintedBesideMeasuredRows) {
 TEST(ReportedRows, CliPrintsAPublishedTableAlone) {
   const auto r = testing::RunTwoview("report --reported paper:kitti_vo");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("| dataset | method | source | t_err (%) | r_err (deg/100m) |"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("| kitti_09 | Ours | reported | **1.70** | **0.48** |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| dataset | method | source | t_err (%) | r_err (deg/100m) |"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("| kitti_09 | Ours | reported | **1.70** | **0.48** |"), std::string::npos)
+      << r.out;
   const auto bad = testing::RunTwoview("report --reported paper:nope");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("nope.csv"), std::string::npos) << bad.err;

@@ -8,12 +8,12 @@
 
 #include <gtest/gtest.h>
 
+#include "experiments/io/pose_json.h"
 #include "experiments/reports/report_table.h"
 #include "experiments/studies/study_config.h"
 #include "experiments/studies/study_output.h"
 #include "experiments/studies/study_runner.h"
 #include "experiments/studies/study_trajectory.h"
-#include "experiments/io/pose_json.h"
 #include "geometry/trajectory/trajectory_chain.h"
 #include "geometry/trajectory/trajectory_metrics.h"
 
@@ -23,7 +23,8 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string TempDir(const std::string& name) {
-  const std::string dir = fs::path(testing::TempDir() + "/twoview_study_" + name).lexically_normal().string();
+  const std::string dir =
+      fs::path(testing::TempDir() + "/twoview_study_" + name).lexically_normal().string();
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -76,7 +77,8 @@ methods:
   - {matcher: dis, mask: sift, seed: [1, 2], name: "s{seed}"}
   - {baseline: opencv-ransac, mask: sift}
   - {baseline: opencv-ransac, mask: [grid, none]}
-)", "inline", "/base");
+)",
+                                         "inline", "/base");
   ASSERT_EQ(c.methods.size(), 12u);
   EXPECT_EQ(c.methods[9].name, "opencv-ransac");  // a fixed mask stays out of the name
   EXPECT_EQ(c.methods[9].params["mask"], "sift");
@@ -88,7 +90,7 @@ methods:
   EXPECT_EQ(c.methods[5].name, "dis+none,refine=false");
   EXPECT_FALSE(c.methods[1].options.estimator.refine.enabled);
   EXPECT_EQ(c.methods[0].options.estimator.ransac.threshold_px, 2.0);  // from defaults
-  EXPECT_EQ(c.methods[6].name, "sift");                                 // sparse: no mask
+  EXPECT_EQ(c.methods[6].name, "sift");                                // sparse: no mask
   EXPECT_EQ(c.methods[6].options.estimator.ransac.threshold_px, 1.0);  // overrides defaults
   EXPECT_EQ(c.methods[6].params["mask"], "-");
   EXPECT_EQ(c.methods[8].name, "s2");
@@ -105,15 +107,25 @@ methods:
 
 TEST(StudyConfig, ErrorsNameTheEntry) {
   auto parse = [](const std::string& text) { ParseStudyConfig(text, "bad.yaml", ""); };
-  EXPECT_NE(ErrorOf([&] { parse("datasets: [{type: synthetic}]\nmethods: [{threshhold_px: 1}]"); })
-                .find("'threshhold_px'"), std::string::npos);
-  EXPECT_NE(ErrorOf([&] { parse("datasets: [{type: synthetic}]\nmethods: [{baseline: nope}]"); })
-                .find("unknown baseline 'nope'"), std::string::npos);
-  EXPECT_NE(ErrorOf([&] { parse("datasets: [{type: synthetic}]\nmethods: [{mask: [sift, grid], name: x}]"); })
-                .find("'x' is used twice"), std::string::npos);
-  EXPECT_NE(ErrorOf([&] { parse("datasets: [{type: synthetic}]\nmethods: [{refine: maybe}]"); })
-                .find("refine"), std::string::npos);
-  EXPECT_NE(ErrorOf([&] { parse("datasets: [{type: synthetic}\nmethods: []"); }).find("bad.yaml: YAML error"),
+  EXPECT_NE(ErrorOf([&] {
+              parse("datasets: [{type: synthetic}]\nmethods: [{threshhold_px: 1}]");
+            }).find("'threshhold_px'"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] {
+              parse("datasets: [{type: synthetic}]\nmethods: [{baseline: nope}]");
+            }).find("unknown baseline 'nope'"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] {
+              parse("datasets: [{type: synthetic}]\nmethods: [{mask: [sift, grid], name: x}]");
+            }).find("'x' is used twice"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] {
+              parse("datasets: [{type: synthetic}]\nmethods: [{refine: maybe}]");
+            }).find("refine"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] {
+              parse("datasets: [{type: synthetic}\nmethods: []");
+            }).find("bad.yaml: YAML error"),
             std::string::npos);
   EXPECT_NE(ErrorOf([&] { parse("datasets: [{type: synthetic}]\nmethod: [{}]"); }).find("'method'"),
             std::string::npos);
@@ -133,7 +145,8 @@ TEST(StudyShards, DisjointAndComplete) {
   for (int i = 1; i <= 3; ++i) {
     const auto shard = ShardJobs(jobs, i, 3);
     total += shard.size();
-    for (const auto& j : shard) keys.insert(StudyResultKey(j.pair->dataset, j.pair->id, j.method->name));
+    for (const auto& j : shard)
+      keys.insert(StudyResultKey(j.pair->dataset, j.pair->id, j.method->name));
   }
   EXPECT_EQ(total, jobs.size());
   EXPECT_EQ(std::set<std::string>(keys.begin(), keys.end()).size(), jobs.size());
@@ -175,12 +188,14 @@ TEST(StudyRunner, ResumeAfterKillAndMergedShardsGiveTheSameReport) {
   o.output = dir + "/shard2.jsonl";
   o.shard = "2/2";
   EXPECT_EQ(RunStudy(c, o).ran, 24);
-  std::ofstream(dir + "/merged.jsonl") << ReadText(dir + "/shard1.jsonl") << ReadText(dir + "/shard2.jsonl");
+  std::ofstream(dir + "/merged.jsonl")
+      << ReadText(dir + "/shard1.jsonl") << ReadText(dir + "/shard2.jsonl");
   EXPECT_EQ(Report({dir + "/merged.jsonl"}), reference);
   EXPECT_EQ(Report({dir + "/shard2.jsonl", dir + "/shard1.jsonl"}), reference);
 
   // The results file must not be resumed by a config whose method changed under its name.
-  const std::string changed = std::string(kSyntheticStudy) + "  - {threshold_px: 3.0, name: norefine2}\n";
+  const std::string changed =
+      std::string(kSyntheticStudy) + "  - {threshold_px: 3.0, name: norefine2}\n";
   StudyConfig c2 = ParseStudyConfig(changed, dir + "/s.yaml", dir);
   c2.methods[2].params["threshold_px"] = 9.0;
   o.shard.clear();
@@ -242,24 +257,33 @@ TEST(StudyCommand, RunsAndReportsFromTheCommandLine) {
   const std::string dir = TempDir("cli");
   std::ofstream(dir + "/s.yaml") << kSyntheticStudy;
   const std::string bin = TWOVIEW_BINARY;
-  ASSERT_EQ(std::system((bin + " study --config " + dir + "/s.yaml --jobs 2 --shard 1/2 2>" + dir + "/log").c_str()), 0)
+  ASSERT_EQ(std::system(
+                (bin + " study --config " + dir + "/s.yaml --jobs 2 --shard 1/2 2>" + dir + "/log")
+                    .c_str()),
+            0)
       << ReadText(dir + "/log");
   const std::string shard = dir + "/s.results.shard-1-of-2.jsonl";
   ASSERT_TRUE(fs::exists(shard));
   const std::string log = ReadText(dir + "/log");
   EXPECT_NE(log.find("24/24 (100%)"), std::string::npos) << log;  // plain progress lines (no TTY)
-  ASSERT_EQ(std::system((bin + " report " + shard + " --format csv --columns n,fail --output " + dir + "/r.csv").c_str()), 0);
+  ASSERT_EQ(std::system((bin + " report " + shard + " --format csv --columns n,fail --output " +
+                         dir + "/r.csv")
+                            .c_str()),
+            0);
   EXPECT_EQ(ReadText(dir + "/r.csv"),
             "dataset,method,pairs,failures\n"
             "synth,t0.75,6,0\nsynth,t1.5,6,0\nsynth,norefine,6,0\n"
             "planar,t0.75,2,0\nplanar,t1.5,2,0\nplanar,norefine,2,0\n");
-  EXPECT_EQ(WEXITSTATUS(std::system((bin + " study --config " + dir + "/s.yaml --shard 0/2 2>/dev/null").c_str())), 2);
+  EXPECT_EQ(WEXITSTATUS(std::system(
+                (bin + " study --config " + dir + "/s.yaml --shard 0/2 2>/dev/null").c_str())),
+            2);
 }
 
 TEST(StudyRunner, RealPairThroughThePosePipeline) {
   // The shipped TUM sample pair (0.14 m, 3.6 deg) through the real pipeline for two methods.
   const std::string dir = TempDir("sample");
-  const StudyConfig c = LoadStudyConfig(std::string(TWOVIEW_SOURCE_DIR) + "/tests/data/experiments/sample_study.yaml");
+  const StudyConfig c = LoadStudyConfig(std::string(TWOVIEW_SOURCE_DIR) +
+                                        "/tests/data/experiments/sample_study.yaml");
   StudyRunOptions o;
   o.jobs = 2;
   o.progress = false;
@@ -270,7 +294,8 @@ TEST(StudyRunner, RealPairThroughThePosePipeline) {
   for (const auto& l : lines) {
     ASSERT_EQ(l["status"], "ok") << l.dump();
     EXPECT_LT(l["errors"]["rotation_deg"].get<double>(), 0.5) << l["method"];  // measured 0.10
-    EXPECT_LT(l["errors"]["translation_deg"].get<double>(), 6.0) << l["method"];  // measured 3.2-3.6
+    EXPECT_LT(l["errors"]["translation_deg"].get<double>(), 6.0)
+        << l["method"];  // measured 3.2-3.6
     EXPECT_NEAR(l["gt_baseline"].get<double>(), 0.1376, 1e-3);
     EXPECT_GT(l["num_inliers"].get<int>(), 50);
   }
@@ -283,7 +308,8 @@ TEST(StudyTrajectory, ChainsConsecutivePairsWithGtScale) {
   for (int i = 0; i < 30; ++i) {
     gt.push_back(T);
     Eigen::Matrix4d step = Eigen::Matrix4d::Identity();
-    step.topLeftCorner<3, 3>() = Eigen::AngleAxisd(0.03, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    step.topLeftCorner<3, 3>() =
+        Eigen::AngleAxisd(0.03, Eigen::Vector3d::UnitY()).toRotationMatrix();
     step(2, 3) = 0.5;
     T = T * step;
   }
@@ -292,9 +318,16 @@ TEST(StudyTrajectory, ChainsConsecutivePairsWithGtScale) {
     RelativePose p = RelativePoseBetween(gt[k], gt[k + 1]);
     const double b = p.t.norm();
     p.t /= b;
-    lines.push_back({{"dataset", "seq"}, {"method", "m"}, {"pair", std::to_string(k)}, {"status", "ok"},
-                     {"frame0", 10 + k}, {"frame1", 11 + k}, {"gt_baseline", b},
-                     {"stamp0", 100.0 + k}, {"stamp1", 101.0 + k}, {"cam1_from_cam0", PoseToJson(p)}});
+    lines.push_back({{"dataset", "seq"},
+                     {"method", "m"},
+                     {"pair", std::to_string(k)},
+                     {"status", "ok"},
+                     {"frame0", 10 + k},
+                     {"frame1", 11 + k},
+                     {"gt_baseline", b},
+                     {"stamp0", 100.0 + k},
+                     {"stamp1", 101.0 + k},
+                     {"cam1_from_cam0", PoseToJson(p)}});
   }
   lines.push_back({{"dataset", "seq"}, {"method", "other"}, {"pair", "0"}});
   const Trajectory est = ChainStudyResults(lines, "seq", "m", false);
@@ -305,8 +338,10 @@ TEST(StudyTrajectory, ChainsConsecutivePairsWithGtScale) {
   EXPECT_EQ(ChainStudyResults(lines, "seq", "m", true).stamps.back(), 129.0);  // times
   // A gap in the chain is an error naming the frame.
   lines.erase(lines.begin() + 5);
-  EXPECT_NE(ErrorOf([&] { ChainStudyResults(lines, "seq", "m", false); }).find("frame"), std::string::npos);
-  EXPECT_NE(ErrorOf([&] { ChainStudyResults(lines, "seq", "x", false); }).find("no results"), std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ChainStudyResults(lines, "seq", "m", false); }).find("frame"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ChainStudyResults(lines, "seq", "x", false); }).find("no results"),
+            std::string::npos);
 }
 
 }  // namespace

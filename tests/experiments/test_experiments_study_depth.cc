@@ -24,7 +24,8 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string TempDir(const std::string& name) {
-  const std::string dir = fs::path(testing::TempDir() + "/twoview_study_depth_" + name).lexically_normal().string();
+  const std::string dir =
+      fs::path(testing::TempDir() + "/twoview_study_depth_" + name).lexically_normal().string();
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -49,10 +50,12 @@ void RenderRectified(cv::Mat* image0_out, cv::Mat* image1_out, cv::Mat* disparit
   // x1 = x0 - d(x0, y0) = 0.95 x0 - 0.02 y0 - 20: image1 = image0 warped by that affine map.
   const cv::Mat A = (cv::Mat_<double>(2, 3) << 0.95, -0.02, -20.0, 0.0, 1.0, 0.0);
   cv::Mat image1;
-  cv::warpAffine(texture(cv::Rect(0, 0, w + 80, h)), image1, A, cv::Size(w, h), cv::INTER_LINEAR, cv::BORDER_REFLECT);
+  cv::warpAffine(texture(cv::Rect(0, 0, w + 80, h)), image1, A, cv::Size(w, h), cv::INTER_LINEAR,
+                 cv::BORDER_REFLECT);
   disparity->create(h, w, CV_32F);
   for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) disparity->at<float>(y, x) = static_cast<float>(20 + 0.05 * x + 0.02 * y);
+    for (int x = 0; x < w; ++x)
+      disparity->at<float>(y, x) = static_cast<float>(20 + 0.05 * x + 0.02 * y);
   *image0_out = image0;
   *image1_out = image1;
 }
@@ -85,11 +88,14 @@ void WriteCalibratedScene(const std::string& dir) {
 std::string Config(const std::string& root) {
   return "name: depth_test\n"
          "datasets:\n"
-         "  - {type: middlebury-stereo, name: rendered, path: " + root + ", disparity_divisor: 4,"
+         "  - {type: middlebury-stereo, name: rendered, path: " +
+         root +
+         ", disparity_divisor: 4,"
          " intrinsics: \"300,300,159.5,119.5\"}\n"
          "methods:\n"
          "  - {depth: [plane-sweep, triangulate], depth_pose: gt}\n"
-         "  - {depth: plane-sweep, depth_pose: gt, refine_pose: rotation, num_hypotheses: 48, name: polished}\n";
+         "  - {depth: plane-sweep, depth_pose: gt, refine_pose: rotation, num_hypotheses: 48, "
+         "name: polished}\n";
 }
 
 TEST(StudyDepth, RenderedRectifiedPairThroughDepthMethods) {
@@ -121,7 +127,8 @@ TEST(StudyDepth, RenderedRectifiedPairThroughDepthMethods) {
     // of the pixels, under valid_only); the GT disparity is quantized to 1/4 px on 20-41 px
     // (up to 0.6 % relative error alone).
     EXPECT_LT(m["abs_rel"].get<double>(), l["method"] == "triangulate" ? 0.025 : 0.015);
-    EXPECT_LT(m["valid_only"]["abs_rel"].get<double>(), l["method"] == "triangulate" ? 0.012 : 0.015);
+    EXPECT_LT(m["valid_only"]["abs_rel"].get<double>(),
+              l["method"] == "triangulate" ? 0.012 : 0.015);
     EXPECT_GT(m["a1"].get<double>(), 0.97);
     EXPECT_GT(m["coverage"].get<double>(), 0.6);
     EXPECT_TRUE(m.contains("bad_1"));  // disparity GT: bad-N rates in disparity pixels
@@ -133,7 +140,8 @@ TEST(StudyDepth, RenderedRectifiedPairThroughDepthMethods) {
   ro.columns = DefaultDepthReportColumns();
   const auto groups = SummarizeResults(lines, ro.group_by);
   ASSERT_EQ(groups.size(), 3u);
-  EXPECT_NEAR(groups[0].depth_mean.at("abs_rel"), lines[0]["depth_metrics"]["abs_rel"].get<double>(), 1e-12);
+  EXPECT_NEAR(groups[0].depth_mean.at("abs_rel"),
+              lines[0]["depth_metrics"]["abs_rel"].get<double>(), 1e-12);
   EXPECT_TRUE(std::isnan(groups[0].auc5));  // no pose columns for depth lines
   EXPECT_NE(FormatReport(groups, ro).find("| Abs Rel |"), std::string::npos);
 }
@@ -165,7 +173,9 @@ TEST(StudyDepth, GroundTruthScaleOnACalibratedPair) {
   WriteRectifiedScene(dir + "/scenes/uncalibrated");
   const std::string config =
       "datasets:\n"
-      "  - {type: middlebury-stereo, path: " + dir + "/scenes, disparity_divisor: 4, intrinsics: \"300,300,159.5,119.5\"}\n"
+      "  - {type: middlebury-stereo, path: " +
+      dir +
+      "/scenes, disparity_divisor: 4, intrinsics: \"300,300,159.5,119.5\"}\n"
       "methods:\n"
       "  - {depth: plane-sweep, depth_scale: gt}\n";
   const StudyConfig c = ParseStudyConfig(config, dir + "/s.yaml", dir);
@@ -181,8 +191,9 @@ TEST(StudyDepth, GroundTruthScaleOnACalibratedPair) {
     if (l["pair"] == "calibrated") {
       ASSERT_EQ(l["status"], "ok");
       EXPECT_NEAR(l["depth_metrics"]["scale"].get<double>(), 0.1, 1e-12);  // |t_gt| = 100 mm
-      EXPECT_LT(l["depth_metrics"]["abs_rel"].get<double>(), 0.005);  // measured 0.0020
-      EXPECT_LT(l["depth_metrics"]["bad_1"].get<double>(), 0.01);  // fb = 300 * 0.1: pixels; measured 0.001
+      EXPECT_LT(l["depth_metrics"]["abs_rel"].get<double>(), 0.005);       // measured 0.0020
+      EXPECT_LT(l["depth_metrics"]["bad_1"].get<double>(),
+                0.01);  // fb = 300 * 0.1: pixels; measured 0.001
     } else {
       EXPECT_EQ(l["status"], "failed");  // no metric baseline
       EXPECT_NE(l["detail"].get<std::string>().find("no metric baseline"), std::string::npos);
@@ -193,35 +204,46 @@ TEST(StudyDepth, GroundTruthScaleOnACalibratedPair) {
 TEST(StudyDepth, ConfigErrorsNameTheEntry) {
   auto error = [](const std::string& methods) {
     try {
-      ParseStudyConfig("datasets: [{type: synthetic, count: 1}]\nmethods:\n" + methods, "c.yaml", ".");
+      ParseStudyConfig("datasets: [{type: synthetic, count: 1}]\nmethods:\n" + methods, "c.yaml",
+                       ".");
     } catch (const std::invalid_argument& e) {
       return std::string(e.what());
     }
     return std::string();
   };
-  EXPECT_NE(error("  - {depth: plane-sweep, depth_pose: sideways}\n").find("depth_pose: must be gt or estimated"),
+  EXPECT_NE(error("  - {depth: plane-sweep, depth_pose: sideways}\n")
+                .find("depth_pose: must be gt or estimated"),
             std::string::npos);
-  EXPECT_NE(error("  - {refine_pose: rotation}\n").find("refine_pose: needs a 'depth' method"), std::string::npos);
-  EXPECT_NE(error("  - {depth: triangulate, depth_scale: mean}\n").find("depth_scale: must be median or gt"),
+  EXPECT_NE(error("  - {refine_pose: rotation}\n").find("refine_pose: needs a 'depth' method"),
+            std::string::npos);
+  EXPECT_NE(error("  - {depth: triangulate, depth_scale: mean}\n")
+                .find("depth_scale: must be median or gt"),
             std::string::npos);
   // A study's error names the YAML key, not the command-line flag.
   const std::string twice = error("  - {depth: plane-sweep, refine_pose: twice}\n");
-  EXPECT_NE(twice.find("c.yaml: method 1: refine_pose: must be none, rotation or full"), std::string::npos) << twice;
+  EXPECT_NE(twice.find("c.yaml: method 1: refine_pose: must be none, rotation or full"),
+            std::string::npos)
+      << twice;
   EXPECT_EQ(twice.find("--refine-pose"), std::string::npos) << twice;
   EXPECT_NE(error("  - {depth: bogus}\n").find("c.yaml: method 1"), std::string::npos);
-  EXPECT_NE(error("  - {depth: plane-sweep, baseline: opencv-magsac}\n").find("cannot have a baseline"),
-            std::string::npos);
+  EXPECT_NE(
+      error("  - {depth: plane-sweep, baseline: opencv-magsac}\n").find("cannot have a baseline"),
+      std::string::npos);
 }
 
 TEST(StudyDepth, SyntheticPairsAreLeftOutOfDepthMethods) {
   const StudyConfig c = ParseStudyConfig(
-      "datasets: [{type: synthetic, count: 3}]\nmethods:\n  - {depth: triangulate}\n  - {threshold_px: 1}\n", "c.yaml", ".");
+      "datasets: [{type: synthetic, count: 3}]\nmethods:\n  - {depth: triangulate}\n  - "
+      "{threshold_px: 1}\n",
+      "c.yaml", ".");
   std::vector<std::vector<DatasetPair>> pairs;
   for (const auto& d : c.datasets) pairs.push_back(LoadDataset(d, "."));
   std::string note;
   const auto jobs = BuildStudyJobs(c, pairs, &note);
   EXPECT_EQ(jobs.size(), 3u);  // the pose method only
-  EXPECT_NE(note.find("3 jobs of depth methods on pairs without ground-truth depth"), std::string::npos) << note;
+  EXPECT_NE(note.find("3 jobs of depth methods on pairs without ground-truth depth"),
+            std::string::npos)
+      << note;
 }
 
 }  // namespace

@@ -32,12 +32,13 @@ std::vector<DatasetPair> ReadToySet(datasets::OptionsReader& o, const std::strin
 TWOVIEW_REGISTER(Datasets(), (DatasetEntry{"toy-set", "synthetic pairs (count)", ReadToySet}))
 
 // A baseline that always reports a failure.
-TWOVIEW_REGISTER(Baselines(), (BaselineEntry{"always-fails", "never finds a pose", [](const BaselineInput&) {
-                                               PoseResult r;
-                                               r.status = PoseStatus::kFailed;
-                                               r.detail = "by design";
-                                               return r;
-                                             }}))
+TWOVIEW_REGISTER(Baselines(),
+                 (BaselineEntry{"always-fails", "never finds a pose", [](const BaselineInput&) {
+                                  PoseResult r;
+                                  r.status = PoseStatus::kFailed;
+                                  r.detail = "by design";
+                                  return r;
+                                }}))
 
 TEST(ExtensionPoints, ARegisteredDatasetIsAStudyType) {
   const std::vector<DatasetPair> pairs = LoadDataset({{"type", "toy-set"}, {"count", "3"}}, ".");
@@ -57,7 +58,8 @@ TEST(ExtensionPoints, ARegisteredBaselineIsAMethod) {
   EXPECT_EQ(c.methods[0].name, "always-fails");
   const PoseResult r = RunBaseline("always-fails", BaselineInput());
   EXPECT_EQ(r.status, PoseStatus::kFailed);
-  EXPECT_THROW(ParseStudyConfig("datasets: [{type: toy-set}]\nmethods:\n  - {baseline: nope}\n", "c.yaml", "."),
+  EXPECT_THROW(ParseStudyConfig("datasets: [{type: toy-set}]\nmethods:\n  - {baseline: nope}\n",
+                                "c.yaml", "."),
                std::invalid_argument);
 }
 

@@ -42,12 +42,17 @@ TEST(OutputFiles, AtomicWriteReplacesAndChecksTheFolder) {
   AtomicWriteFile(dir / "a.txt", "new");
   EXPECT_EQ(ReadBytes(dir / "a.txt"), "new");
   EXPECT_EQ(Entries(dir.path), 1);  // no temporary left
-  EXPECT_NE(InputErrorOf([&] { AtomicWriteFile(dir / "nodir/a.txt", "x"); }).find("does not exist"), std::string::npos);
-  fs::create_directory(dir / "sub");
-  EXPECT_NE(InputErrorOf([&] { AtomicWriteFile(dir / "sub", "x"); }).find("is a folder"), std::string::npos);
-  EXPECT_NE(InputErrorOf([&] { AtomicWriteFile("/proc/twoview_test.txt", "x"); }).find("/proc/twoview_test.txt"),
+  EXPECT_NE(InputErrorOf([&] { AtomicWriteFile(dir / "nodir/a.txt", "x"); }).find("does not exist"),
             std::string::npos);
-  EXPECT_NE(InputErrorOf([&] { CheckOutputFile("", "--output"); }).find("no output file name"), std::string::npos);
+  fs::create_directory(dir / "sub");
+  EXPECT_NE(InputErrorOf([&] { AtomicWriteFile(dir / "sub", "x"); }).find("is a folder"),
+            std::string::npos);
+  EXPECT_NE(InputErrorOf([&] {
+              AtomicWriteFile("/proc/twoview_test.txt", "x");
+            }).find("/proc/twoview_test.txt"),
+            std::string::npos);
+  EXPECT_NE(InputErrorOf([&] { CheckOutputFile("", "--output"); }).find("no output file name"),
+            std::string::npos);
 }
 
 TEST(OutputFiles, StagedOutputsAreAllOrNothing) {
@@ -57,14 +62,17 @@ TEST(OutputFiles, StagedOutputsAreAllOrNothing) {
     StagedFiles staged;
     staged.Stage(dir / "out.flo", "new flow", "--output");
     // The second output cannot be written: the first one must stay as it was.
-    EXPECT_FALSE(InputErrorOf([&] { staged.Stage(dir / "nodir/b.flo", "x", "--backward"); }).empty());
+    EXPECT_FALSE(
+        InputErrorOf([&] { staged.Stage(dir / "nodir/b.flo", "x", "--backward"); }).empty());
   }
   EXPECT_EQ(ReadBytes(dir / "out.flo"), "existing");
   EXPECT_EQ(Entries(dir.path), 1);
   StagedFiles staged;
   staged.Stage(dir / "out.flo", "new flow", "--output");
   staged.Stage(dir / "v.png", "picture", "--visualize");
-  EXPECT_NE(InputErrorOf([&] { staged.Stage(dir / "./out.flo", "x", "--backward"); }).find("also given as --output"),
+  EXPECT_NE(InputErrorOf([&] {
+              staged.Stage(dir / "./out.flo", "x", "--backward");
+            }).find("also given as --output"),
             std::string::npos);
   staged.Commit();
   EXPECT_EQ(ReadBytes(dir / "out.flo"), "new flow");
@@ -114,16 +122,25 @@ TEST(OutputDir, ReplacesAFolderInOneStep) {
 TEST(OutputDir, RefusesFilesAndUnwritableOrEmptyNames) {
   ScratchDir dir;
   WriteBytes(dir / "file", "keep me");
-  EXPECT_NE(InputErrorOf([&] { StagedDir s(dir / "file", "--output-dir"); }).find("exists and is not a folder"),
+  EXPECT_NE(InputErrorOf([&] {
+              StagedDir s(dir / "file", "--output-dir");
+            }).find("exists and is not a folder"),
             std::string::npos);
   EXPECT_EQ(ReadBytes(dir / "file"), "keep me");
-  EXPECT_NE(InputErrorOf([&] { CheckOutputDir("", "--output-dir"); }).find("--output-dir: no output folder"),
+  EXPECT_NE(InputErrorOf([&] {
+              CheckOutputDir("", "--output-dir");
+            }).find("--output-dir: no output folder"),
             std::string::npos);
-  EXPECT_NE(InputErrorOf([&] { CheckOutputDir(dir / "no/such/out", "--output-dir"); }).find("does not exist"),
+  EXPECT_NE(InputErrorOf([&] {
+              CheckOutputDir(dir / "no/such/out", "--output-dir");
+            }).find("does not exist"),
             std::string::npos);
-  EXPECT_NE(InputErrorOf([&] { StagedDir s("/proc/twoview_out", "--output-dir"); }).find("--output-dir /proc/twoview_out"),
+  EXPECT_NE(InputErrorOf([&] {
+              StagedDir s("/proc/twoview_out", "--output-dir");
+            }).find("--output-dir /proc/twoview_out"),
             std::string::npos);
-  EXPECT_NE(InputErrorOf([&] { CheckOutputDir("/", "--output-dir"); }).find("root"), std::string::npos);
+  EXPECT_NE(InputErrorOf([&] { CheckOutputDir("/", "--output-dir"); }).find("root"),
+            std::string::npos);
 }
 
 TEST(OutputDir, LeftoversOfAKilledRunAreCleanedOrRestored) {
@@ -139,7 +156,7 @@ TEST(OutputDir, LeftoversOfAKilledRunAreCleanedOrRestored) {
   {
     StagedDir staged(out, "--output-dir");
     EXPECT_EQ(ReadBytes(out + "/result.json"), "old");  // restored under its name first
-    EXPECT_EQ(Entries(dir.path), 2);                     // depth + this run's staging folder
+    EXPECT_EQ(Entries(dir.path), 2);                    // depth + this run's staging folder
   }
   EXPECT_EQ(Entries(dir.path), 1);
 }

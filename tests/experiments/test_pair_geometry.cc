@@ -12,7 +12,8 @@ TEST(PairGeometry, PerAxisScalingMapsPixelsOfTheSameRay) {
   const double sx = 0.75, sy = 0.5;
   const Camera s = ScaledPerAxis(c, sx, sy);
   const AxisScale a{sx, sy};
-  for (const Eigen::Vector2d px : {Eigen::Vector2d(10, 20), Eigen::Vector2d(600, 400), Eigen::Vector2d(320, 240)}) {
+  for (const Eigen::Vector2d px :
+       {Eigen::Vector2d(10, 20), Eigen::Vector2d(600, 400), Eigen::Vector2d(320, 240)}) {
     const Eigen::Vector2d scaled(sx * (px.x() + 0.5) - 0.5, sy * (px.y() + 0.5) - 0.5);
     EXPECT_LT((c.PixelToNormalized(px) - s.PixelToNormalized(scaled)).norm(), 1e-12);
     EXPECT_LT((a.ToInput(scaled) - px).norm(), 1e-12);
@@ -20,7 +21,8 @@ TEST(PairGeometry, PerAxisScalingMapsPixelsOfTheSameRay) {
 }
 
 TEST(PairGeometry, CommonSizeResizesImage1AndItsCamera) {
-  const cv::Mat image0(480, 640, CV_8UC3, cv::Scalar(1, 2, 3)), image1(240, 320, CV_8UC3, cv::Scalar(1, 2, 3));
+  const cv::Mat image0(480, 640, CV_8UC3, cv::Scalar(1, 2, 3)),
+      image1(240, 320, CV_8UC3, cv::Scalar(1, 2, 3));
   const Camera c0(500, 500, 319.5, 239.5), c1(250, 250, 159.5, 119.5);
   const WorkingPair dense = MakeWorkingPair(image0, image1, c0, c1, 0, true);
   EXPECT_EQ(dense.image1.size(), image0.size());
@@ -35,7 +37,8 @@ TEST(PairGeometry, CommonSizeResizesImage1AndItsCamera) {
 
 TEST(PairGeometry, MatchesWithoutARayAreDropped) {
   // A strong fisheye: pixels far outside the image circle lie beyond 90 degrees or the fold.
-  const Camera fisheye(CameraModel::kOpenCVFisheye, 200, 200, 320, 240, 640, 480, {0.0, 0.0, 0.0, 0.0});
+  const Camera fisheye(CameraModel::kOpenCVFisheye, 200, 200, 320, 240, 640, 480,
+                       {0.0, 0.0, 0.0, 0.0});
   Correspondences m;
   m.x0 = {{320, 240}, {5000, 240}, {330, 250}};
   m.x1 = {{321, 241}, {322, 242}, {-4000, 250}};

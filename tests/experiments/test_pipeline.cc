@@ -8,9 +8,9 @@
 
 #include <Eigen/Geometry>
 
-#include "tests/support/cli_test_util.h"
 #include "experiments/io/pose_json.h"
 #include "experiments/pipelines/pose_pipeline.h"
+#include "tests/support/cli_test_util.h"
 
 namespace twoview {
 namespace {
@@ -44,19 +44,26 @@ TEST_P(PipelineRoute, RecoversGroundTruthOnSamplePair) {
   EXPECT_LT(out.json["errors"]["translation_deg"].get<double>(), route.max_translation_deg);
   EXPECT_GT(out.result.num_inliers, 50);
   if (route.max_size > 0) {
-    EXPECT_EQ(std::max(out.json["images"]["width"].get<int>(), out.json["images"]["height"].get<int>()), route.max_size);
+    EXPECT_EQ(
+        std::max(out.json["images"]["width"].get<int>(), out.json["images"]["height"].get<int>()),
+        route.max_size);
     // Intrinsics follow the image: fx scales by max_size / 640.
-    EXPECT_NEAR(out.json["intrinsics"]["camera0"][0].get<double>(), 535.4 * route.max_size / 640.0, 1e-6);
+    EXPECT_NEAR(out.json["intrinsics"]["camera0"][0].get<double>(), 535.4 * route.max_size / 640.0,
+                1e-6);
   }
 }
 
 INSTANTIATE_TEST_SUITE_P(Sample, PipelineRoute,
-                         ::testing::Values(Route{"dis", "dog+fb", 0, 0.5, 5.0}, Route{"dis", "sift", 0, 0.5, 5.0}, Route{"dis", "grid", 0, 0.5, 5.0},
-                                           Route{"sift", "", 0, 0.5, 5.0}, Route{"dis", "sift", 480, 0.7, 7.0}),
+                         ::testing::Values(Route{"dis", "dog+fb", 0, 0.5, 5.0},
+                                           Route{"dis", "sift", 0, 0.5, 5.0},
+                                           Route{"dis", "grid", 0, 0.5, 5.0},
+                                           Route{"sift", "", 0, 0.5, 5.0},
+                                           Route{"dis", "sift", 480, 0.7, 7.0}),
                          [](const ::testing::TestParamInfo<Route>& info) {
                            std::string name = info.param.matcher + "_" + info.param.mask + "_" +
                                               std::to_string(info.param.max_size);
-                           for (char& c : name) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+                           for (char& c : name)
+                             c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
                            return name;
                          });
 
@@ -99,7 +106,8 @@ TEST(Pipeline, SparseFallbackRecoversAPairTheFlowCannotFollow) {
   cv::rotate(cv::imread(in.image1_path), in.image1, cv::ROTATE_180);
   in.camera1.cx = in.image1.cols - 1 - in.camera1.cx;
   in.camera1.cy = in.image1.rows - 1 - in.camera1.cy;
-  const Eigen::Matrix3d half_turn = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d half_turn =
+      Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   RelativePose gt = *in.gt_cam1_from_cam0;
   gt.R = half_turn * gt.R;
   gt.t = half_turn * gt.t;
@@ -118,7 +126,8 @@ TEST(Pipeline, SparseFallbackRecoversAPairTheFlowCannotFollow) {
   flow_only.sparse_fallback = "none";
   const PosePipelineOutput lost = RunPosePipeline(in, flow_only);
   EXPECT_EQ(lost.result.counts.count("fallback"), 0u);
-  EXPECT_TRUE(lost.result.status != PoseStatus::kOk || lost.json["errors"]["rotation_deg"].get<double>() > 10)
+  EXPECT_TRUE(lost.result.status != PoseStatus::kOk ||
+              lost.json["errors"]["rotation_deg"].get<double>() > 10)
       << lost.json["errors"];
 }
 

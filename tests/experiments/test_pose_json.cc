@@ -3,13 +3,13 @@
 #include <filesystem>
 #include <fstream>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
-#include "tests/support/cli_test_util.h"
 #include "experiments/io/pose_json.h"
 #include "experiments/io/scene_json.h"
 #include "geometry/synthetic/synthetic_scene.h"
+#include "tests/support/cli_test_util.h"
 
 namespace twoview {
 namespace {

@@ -44,7 +44,8 @@ TEST(StudyLimits, PlaceholdersAreSubstitutedOnce) {
       "datasets: [{type: synthetic, count: 1}]\n"
       "methods:\n  - {matcher: [dis, farneback], name: \"{matcher}-{name}\"}\n");
   ASSERT_EQ(c.methods.size(), 2u);
-  EXPECT_EQ(c.methods[0].name, "dis-{matcher}-{name}");  // {name} is the template itself, not rescanned
+  EXPECT_EQ(c.methods[0].name,
+            "dis-{matcher}-{name}");  // {name} is the template itself, not rescanned
 }
 
 TEST(StudyLimits, AliasBombIsRejectedQuickly) {
@@ -57,7 +58,8 @@ TEST(StudyLimits, AliasBombIsRejectedQuickly) {
   }
   yaml += "datasets: [{type: synthetic}]\nmethods: [{}]\n";
   // Expanded, this would take gigabytes (and minutes) before failing; the walk stops early.
-  EXPECT_NE(InputErrorOf([&] { Parse(yaml); }).find("more than 100000 YAML nodes"), std::string::npos);
+  EXPECT_NE(InputErrorOf([&] { Parse(yaml); }).find("more than 100000 YAML nodes"),
+            std::string::npos);
   std::string deep = "datasets: [{type: synthetic}]\nmethods: [{}]\nx: ";
   for (int i = 0; i < 200; ++i) deep += "[";
   EXPECT_FALSE(ErrorOf([&] { Parse(deep); }).empty());
@@ -66,34 +68,53 @@ TEST(StudyLimits, AliasBombIsRejectedQuickly) {
 TEST(StudyLimits, ScalarsThatAreNotUtf8AreInputErrors) {
   // Found by fuzz_study_config: a NUL and a control byte inside a plain scalar made yaml-cpp
   // return a string with a lone 0xA0, and dumping it threw nlohmann type_error 316.
-  const std::string yaml("datasets: [{type: tum, path: a/fr3\x0e\x00_long/clip, gap: 12}]\nmethods: [{}]\n", 72);
+  const std::string yaml(
+      "datasets: [{type: tum, path: a/fr3\x0e\x00_long/clip, gap: 12}]\nmethods: [{}]\n", 72);
   EXPECT_FALSE(InputErrorOf([&] { Parse(yaml); }).empty());
-  EXPECT_NE(InputErrorOf([] { Parse("name: caf\xe9\ndatasets: [{type: synthetic}]\nmethods: [{}]\n"); }).find("UTF-8"),
+  EXPECT_NE(InputErrorOf([] {
+              Parse("name: caf\xe9\ndatasets: [{type: synthetic}]\nmethods: [{}]\n");
+            }).find("UTF-8"),
             std::string::npos);
 }
 
 TEST(StudyLimits, HugeMethodGridsAreRejectedBeforeExpansion) {
   std::string axis = "[1, 2, 3, 4, 5, 6, 7, 8, 9, 10]";
-  std::string yaml = "datasets: [{type: synthetic}]\nmethods:\n  - {threshold_px: " + axis + ", seed: " + axis +
-                     ", min_iterations: " + axis + ", max_iterations: " + axis + ", min_matches: " + axis +
-                     ", min_inliers: " + axis + ", refine_max_iterations: " + axis + ", confidence: " + axis +
+  std::string yaml = "datasets: [{type: synthetic}]\nmethods:\n  - {threshold_px: " + axis +
+                     ", seed: " + axis + ", min_iterations: " + axis + ", max_iterations: " + axis +
+                     ", min_matches: " + axis + ", min_inliers: " + axis +
+                     ", refine_max_iterations: " + axis + ", confidence: " + axis +
                      ", loss_scale_px: " + axis + "}\n";  // 10^9 combinations
   EXPECT_NE(InputErrorOf([&] { Parse(yaml); }).find("more than 10000 methods"), std::string::npos);
 }
 
 TEST(StudyLimits, SeedsAndSyntheticOptionsAreCheckedAtLoad) {
-  EXPECT_NE(ErrorOf([] { Parse("datasets: [{type: synthetic}]\nmethods: [{seed: -1}]\n"); }).find("seed"),
+  EXPECT_NE(
+      ErrorOf([] { Parse("datasets: [{type: synthetic}]\nmethods: [{seed: -1}]\n"); }).find("seed"),
+      std::string::npos);
+  EXPECT_NE(ErrorOf([] {
+              Parse("datasets: [{type: synthetic}]\nmethods: [{seed: 1.5}]\n");
+            }).find("seed"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([] { Parse("datasets: [{type: synthetic}]\nmethods: [{seed: 1.5}]\n"); }).find("seed"),
-            std::string::npos);
-  EXPECT_EQ(Parse("datasets: [{type: synthetic}]\nmethods: [{seed: 12345678901}]\n").methods[0].options.estimator.ransac.seed,
+  EXPECT_EQ(Parse("datasets: [{type: synthetic}]\nmethods: [{seed: 12345678901}]\n")
+                .methods[0]
+                .options.estimator.ransac.seed,
             12345678901u);
   // Before: the study ran and every job failed with status "error", exit 0.
-  EXPECT_NE(ErrorOf([] { LoadDataset({{"type", "synthetic"}, {"focal", -1}}, "."); }).find("focal"), std::string::npos);
-  EXPECT_NE(ErrorOf([] { LoadDataset({{"type", "synthetic"}, {"outlier_ratio", 2}}, "."); }).find("outlier"),
+  EXPECT_NE(ErrorOf([] {
+              LoadDataset({{"type", "synthetic"}, {"focal", -1}}, ".");
+            }).find("focal"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([] { LoadDataset({{"type", "synthetic"}, {"seed", -3}}, "."); }).find("seed"), std::string::npos);
-  EXPECT_NE(ErrorOf([] { LoadDataset({{"type", "synthetic"}, {"num_points", 2000000000}}, "."); }).find("num-points"),
+  EXPECT_NE(ErrorOf([] {
+              LoadDataset({{"type", "synthetic"}, {"outlier_ratio", 2}}, ".");
+            }).find("outlier"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([] {
+              LoadDataset({{"type", "synthetic"}, {"seed", -3}}, ".");
+            }).find("seed"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([] {
+              LoadDataset({{"type", "synthetic"}, {"num_points", 2000000000}}, ".");
+            }).find("num-points"),
             std::string::npos);
 }
 
@@ -103,15 +124,21 @@ TEST(ResultsLock, ASecondWriterIsToldWhoHoldsTheFile) {
   {
     ResultsLock first(path);
     const std::string e = InputErrorOf([&] { ResultsLock second(path); });
-    EXPECT_NE(e.find("--output " + path + ": in use by PID " + std::to_string(::getpid())), std::string::npos) << e;
+    EXPECT_NE(e.find("--output " + path + ": in use by PID " + std::to_string(::getpid())),
+              std::string::npos)
+        << e;
   }
   ResultsLock again(path);  // released with the first
 }
 
 TEST(ResultLines, TypesAndRangesAreChecked) {
-  const nlohmann::json ok = {{"dataset", "d"}, {"pair", "p"}, {"method", "m"}, {"status", "ok"},
-                             {"errors", {{"rotation_deg", 1.0}, {"translation_deg", 2.0}, {"pose_deg", 2.0}}},
-                             {"time_ms", 5.0}};
+  const nlohmann::json ok = {
+      {"dataset", "d"},
+      {"pair", "p"},
+      {"method", "m"},
+      {"status", "ok"},
+      {"errors", {{"rotation_deg", 1.0}, {"translation_deg", 2.0}, {"pose_deg", 2.0}}},
+      {"time_ms", 5.0}};
   ValidateResultLine(ok, "r:1");
   const auto with = [&](const std::string& key, const nlohmann::json& v) {
     nlohmann::json j = ok;
@@ -119,18 +146,24 @@ TEST(ResultLines, TypesAndRangesAreChecked) {
     return ErrorOf([&] { ValidateResultLine(j, "r:7"); });
   };
   // "pose_deg": -5 gave AUC@5 = 117.8 %.
-  EXPECT_NE(with("/errors/pose_deg", -5).find("r:7: \"errors.pose_deg\" must be in [0, 180]"), std::string::npos);
+  EXPECT_NE(with("/errors/pose_deg", -5).find("r:7: \"errors.pose_deg\" must be in [0, 180]"),
+            std::string::npos);
   EXPECT_NE(with("/errors/rotation_deg", "1").find("must be a number"), std::string::npos);
   EXPECT_NE(with("/errors/translation_deg", 500).find("[0, 180]"), std::string::npos);
   EXPECT_NE(with("/method", 3).find("\"method\" must be a string"), std::string::npos);
   EXPECT_NE(with("/status", nullptr).find("\"status\" must be a string"), std::string::npos);
   EXPECT_NE(with("/time_ms", -1).find("time_ms"), std::string::npos);
   EXPECT_NE(with("/method_index", 1.5).find("method_index"), std::string::npos);
-  EXPECT_NE(with("/depth_metrics", nlohmann::json{{"a1", 2.0}}).find("depth_metrics.a1"), std::string::npos);
+  EXPECT_NE(with("/depth_metrics", nlohmann::json{{"a1", 2.0}}).find("depth_metrics.a1"),
+            std::string::npos);
   EXPECT_TRUE(with("/depth_metrics", nlohmann::json{{"a1", nullptr}, {"abs_rel", 0.1}}).empty());
   ScratchDir dir;
-  WriteBytes(dir / "r.jsonl", ok.dump() + "\n" + R"({"dataset":"d","pair":"q","method":"m","status":"ok","errors":{"pose_deg":-5}})" "\n");
-  EXPECT_NE(ErrorOf([&] { ReadResultLines({dir / "r.jsonl"}); }).find("r.jsonl:2"), std::string::npos);
+  WriteBytes(dir / "r.jsonl",
+             ok.dump() + "\n" +
+                 R"({"dataset":"d","pair":"q","method":"m","status":"ok","errors":{"pose_deg":-5}})"
+                 "\n");
+  EXPECT_NE(ErrorOf([&] { ReadResultLines({dir / "r.jsonl"}); }).find("r.jsonl:2"),
+            std::string::npos);
 }
 
 }  // namespace

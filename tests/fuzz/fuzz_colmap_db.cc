@@ -7,7 +7,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string path = fuzz::WriteInput("in.db", data, size);
   fuzz::ExpectOnlyInputErrors([&] {
     ColmapDatabase db(path, false);
-    for (const ColmapCamera& c : db.ReadCameras()) fuzz::ExpectOnlyInputErrors([&] { c.ToCamera(); });
+    for (const ColmapCamera& c : db.ReadCameras())
+      fuzz::ExpectOnlyInputErrors([&] { c.ToCamera(); });
     const std::vector<ColmapImage> images = db.ReadImages();
     for (size_t i = 0; i < images.size() && i < 8; ++i) {
       fuzz::ExpectOnlyInputErrors([&] { db.ReadKeypoints(images[i].image_id); });
@@ -17,8 +18,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       }
       for (size_t j = 0; j < images.size() && j < 8; ++j) {
         if (i == j) continue;
-        fuzz::ExpectOnlyInputErrors([&] { db.ReadMatches(images[i].image_id, images[j].image_id); });
-        fuzz::ExpectOnlyInputErrors([&] { db.ReadTwoViewGeometry(images[i].image_id, images[j].image_id); });
+        fuzz::ExpectOnlyInputErrors(
+            [&] { db.ReadMatches(images[i].image_id, images[j].image_id); });
+        fuzz::ExpectOnlyInputErrors(
+            [&] { db.ReadTwoViewGeometry(images[i].image_id, images[j].image_id); });
       }
     }
   });

@@ -12,7 +12,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;
   const std::string text = fuzz::Text(data + 1, size - 1);
   const size_t bar = text.find('|');
-  const std::string first = text.substr(0, bar), second = bar == std::string::npos ? "" : text.substr(bar + 1);
+  const std::string first = text.substr(0, bar),
+                    second = bar == std::string::npos ? "" : text.substr(bar + 1);
   const auto file = [](const std::string& name, const std::string& s) {
     return fuzz::WriteInput(name, reinterpret_cast<const uint8_t*>(s.data()), s.size());
   };
@@ -22,10 +23,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       fuzz::ExpectOnlyInputErrors([&] { datasets::ReadPairsList({file("pairs.txt", text), dir}); });
       break;
     case 1:
-      fuzz::ExpectOnlyInputErrors([&] { datasets::ReadGenericList({file("list.txt", text), dir}); });
+      fuzz::ExpectOnlyInputErrors([&] {
+        datasets::ReadGenericList({file("list.txt", text), dir});
+      });
       break;
     case 2:
-      fuzz::ExpectOnlyInputErrors([&] { datasets::ReadKittiProjection(file("calib.txt", text), data[0] / 6 % 4); });
+      fuzz::ExpectOnlyInputErrors(
+          [&] { datasets::ReadKittiProjection(file("calib.txt", text), data[0] / 6 % 4); });
       break;
     case 3: {
       datasets::TumOptions o;
@@ -50,14 +54,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
     default:
       fuzz::ExpectOnlyInputErrors([&] {
-        const nlohmann::json entry = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+        const nlohmann::json entry =
+            nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
         if (entry.is_discarded() || !entry.is_object()) return;
         // Only types that read no more than the files above (no folder scans of the host); a
         // "type" that is not a string goes to the reader too, which must reject it.
         const auto it = entry.find("type");
         const bool named = it != entry.end() && it->is_string();
         const std::string type = named ? it->get<std::string>() : "";
-        if (!named || type == "synthetic" || type == "list" || type == "pairs") LoadDataset(entry, dir);
+        if (!named || type == "synthetic" || type == "list" || type == "pairs")
+          LoadDataset(entry, dir);
       });
   }
   return 0;

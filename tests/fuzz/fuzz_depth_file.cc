@@ -8,10 +8,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using twoview::DepthGtFormat;
   static const char* kExt[] = {".pfm", ".npy", ".png", ".pgm"};
   const int pick = data[0] % 4;
-  const std::string path = twoview::fuzz::WriteInput(std::string("in") + kExt[pick], data + 1, size - 1);
+  const std::string path =
+      twoview::fuzz::WriteInput(std::string("in") + kExt[pick], data + 1, size - 1);
   twoview::fuzz::ExpectOnlyInputErrors([&] { twoview::ReadDepthFile(path, 1000.0); });
-  const DepthGtFormat formats[] = {DepthGtFormat::kPfm, DepthGtFormat::kNpy, DepthGtFormat::kKittiPng,
-                                   DepthGtFormat::kMiddleburyDisparity};
-  twoview::fuzz::ExpectOnlyInputErrors([&] { twoview::ReadGroundTruthDepth(path, formats[pick], 4.0, 100.0); });
+  const DepthGtFormat formats[] = {DepthGtFormat::kPfm, DepthGtFormat::kNpy,
+                                   DepthGtFormat::kKittiPng, DepthGtFormat::kMiddleburyDisparity};
+  twoview::fuzz::ExpectOnlyInputErrors(
+      [&] { twoview::ReadGroundTruthDepth(path, formats[pick], 4.0, 100.0); });
   return 0;
 }

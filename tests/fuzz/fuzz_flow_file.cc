@@ -6,8 +6,10 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;
   static const char* kExt[] = {".flo", ".pfm", ".npy", ".png"};
-  const std::string path = twoview::fuzz::WriteInput(std::string("in") + kExt[data[0] % 4], data + 1, size - 1);
+  const std::string path =
+      twoview::fuzz::WriteInput(std::string("in") + kExt[data[0] % 4], data + 1, size - 1);
   twoview::fuzz::ExpectOnlyInputErrors([&] { twoview::ReadFlowWithConfidence(path); });
-  if (data[0] % 4 == 1 || data[0] % 4 == 2) twoview::fuzz::ExpectOnlyInputErrors([&] { twoview::ReadConfidenceFile(path); });
+  if (data[0] % 4 == 1 || data[0] % 4 == 2)
+    twoview::fuzz::ExpectOnlyInputErrors([&] { twoview::ReadConfidenceFile(path); });
   return 0;
 }

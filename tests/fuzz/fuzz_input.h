@@ -32,7 +32,9 @@ inline std::string WriteInput(const std::string& name, const uint8_t* data, size
   return path;
 }
 
-inline std::string Text(const uint8_t* data, size_t size) { return std::string(reinterpret_cast<const char*>(data), size); }
+inline std::string Text(const uint8_t* data, size_t size) {
+  return std::string(reinterpret_cast<const char*>(data), size);
+}
 
 // Runs f and swallows the input errors of the contract.
 template <typename F>

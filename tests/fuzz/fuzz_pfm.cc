@@ -3,6 +3,7 @@
 #include "tests/fuzz/fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  twoview::fuzz::ExpectOnlyInputErrors([&] { twoview::DecodePfm(twoview::fuzz::Text(data, size), "in.pfm"); });
+  twoview::fuzz::ExpectOnlyInputErrors(
+      [&] { twoview::DecodePfm(twoview::fuzz::Text(data, size), "in.pfm"); });
   return 0;
 }

@@ -10,7 +10,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string path = fuzz::WriteInput("in.jsonl", data, size);
   fuzz::ExpectOnlyInputErrors([&] {
     const std::vector<nlohmann::json> lines = ReadResultLines({path});
-    for (const auto& group_by : std::vector<std::vector<std::string>>{{"dataset", "method"}, {"params.mask", "status"}}) {
+    for (const auto& group_by :
+         std::vector<std::vector<std::string>>{{"dataset", "method"}, {"params.mask", "status"}}) {
       const auto groups = SummarizeResults(lines, group_by);
       for (const char* format : {"md", "latex", "csv"}) {
         ReportOptions o;
@@ -22,7 +23,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
     if (!lines.empty()) {
       fuzz::ExpectOnlyInputErrors([&] {
-        ChainStudyResults(lines, GroupField(lines[0], "dataset"), GroupField(lines[0], "method"), size % 2);
+        ChainStudyResults(lines, GroupField(lines[0], "dataset"), GroupField(lines[0], "method"),
+                          size % 2);
       });
     }
   });

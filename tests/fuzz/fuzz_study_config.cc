@@ -3,7 +3,9 @@
 #include "tests/fuzz/fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  twoview::fuzz::ExpectOnlyInputErrors(
-      [&] { twoview::ParseStudyConfig(twoview::fuzz::Text(data, size), "in.yaml", twoview::fuzz::ScratchFolder()); });
+  twoview::fuzz::ExpectOnlyInputErrors([&] {
+    twoview::ParseStudyConfig(twoview::fuzz::Text(data, size), "in.yaml",
+                              twoview::fuzz::ScratchFolder());
+  });
   return 0;
 }

@@ -14,8 +14,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     TrajectoryEvalOptions o;
     o.segment_lengths = {1, 10};
     o.step_frames = 1;
-    if (tum) EvaluateTumTrajectory(t, t, o);
-    else EvaluateKittiTrajectory(t, t, o);
+    if (tum)
+      EvaluateTumTrajectory(t, t, o);
+    else
+      EvaluateKittiTrajectory(t, t, o);
   });
   return 0;
 }

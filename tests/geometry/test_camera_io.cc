@@ -1,11 +1,11 @@
 // Camera text forms: the --intrinsics shorthand, COLMAP lines and cameras.txt, K files.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
 #include <random>
-#include <cmath>
 #include <sstream>
 #include <stdexcept>
 #include <string>

@@ -1,11 +1,11 @@
 // Depth metrics against hand-computed values, and the plane-sweep geometry formulas.
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
+#include <gtest/gtest.h>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
-#include <gtest/gtest.h>
 
 #include "geometry/metrics/depth_metrics.h"
 #include "geometry/structure/plane_sweep_geometry.h"
@@ -30,13 +30,14 @@ TEST(DepthMetrics, KittiAndDemonSetsByHand) {
   const DepthMetrics m = ComputeDepthMetrics(kPred, kGt, 2, 2, o);
   EXPECT_EQ(m.num_valid, 4);
   EXPECT_DOUBLE_EQ(m.scale, 1.0);
-  EXPECT_NEAR(m.a1, 0.5, 1e-12);    // only ratios 1 and 1 are < 1.25
-  EXPECT_NEAR(m.a2, 0.75, 1e-12);   // 1.5 < 1.5625
-  EXPECT_NEAR(m.a3, 0.75, 1e-12);   // 2 >= 1.953
+  EXPECT_NEAR(m.a1, 0.5, 1e-12);   // only ratios 1 and 1 are < 1.25
+  EXPECT_NEAR(m.a2, 0.75, 1e-12);  // 1.5 < 1.5625
+  EXPECT_NEAR(m.a3, 0.75, 1e-12);  // 2 >= 1.953
   EXPECT_NEAR(m.rmse, std::sqrt(5.0 / 4), 1e-12);
   EXPECT_NEAR(m.abs_rel, (1.0 / 2 + 2.0 / 4) / 4, 1e-12);
   EXPECT_NEAR(m.sq_rel, (1.0 / 2 + 4.0 / 4) / 4, 1e-12);
-  EXPECT_NEAR(m.rmse_log, std::sqrt((std::pow(std::log(2.0), 2) + std::pow(std::log(4.0 / 6), 2)) / 4), 1e-12);
+  EXPECT_NEAR(m.rmse_log,
+              std::sqrt((std::pow(std::log(2.0), 2) + std::pow(std::log(4.0 / 6), 2)) / 4), 1e-12);
   EXPECT_NEAR(m.rmse_log, 0.40151431101872537, 1e-9);
   EXPECT_NEAR(m.l1_inv, (0.5 + (1.0 / 4 - 1.0 / 6)) / 4, 1e-9);
   EXPECT_NEAR(m.sc_inv, 0.39502048178190363, 1e-9);
@@ -162,7 +163,8 @@ TEST(PlaneSweepGeometry, HomographyMapsPlanePointsWithUnitTranslation) {
   const Eigen::Vector3d t_unit = pose.t.normalized();
   const double depth = 6.5;
   const Eigen::Matrix3d H = PlaneSweepHomography(c0, c1, pose, depth);
-  for (const Eigen::Vector2d& p0 : {Eigen::Vector2d(10, 20), Eigen::Vector2d(600, 400), Eigen::Vector2d(320, 240)}) {
+  for (const Eigen::Vector2d& p0 :
+       {Eigen::Vector2d(10, 20), Eigen::Vector2d(600, 400), Eigen::Vector2d(320, 240)}) {
     const Eigen::Vector3d X0 = depth * c0.PixelToNormalized(p0).homogeneous();
     const Eigen::Vector2d p1 = c1.Project(pose.R * X0 + t_unit);
     EXPECT_LT(((H * p0.homogeneous()).hnormalized() - p1).norm(), 1e-9);
@@ -190,9 +192,11 @@ TEST(PlaneSweepGeometry, MidpointTriangulationAndMinDepth) {
   std::sort(depths.begin(), depths.end());
   MinDepthOptions mo;
   mo.min_angle_deg = 0;
-  const MinDepthResult r = MinDepthFromMatches(s.camera0, s.camera1, s.gt_cam1_from_cam0, s.matches, mo);
+  const MinDepthResult r =
+      MinDepthFromMatches(s.camera0, s.camera1, s.gt_cam1_from_cam0, s.matches, mo);
   ASSERT_EQ(r.num_points, static_cast<int>(depths.size()));
-  EXPECT_NEAR(r.d_min, mo.margin * depths[static_cast<size_t>(mo.percentile * depths.size())], 1e-6);
+  EXPECT_NEAR(r.d_min, mo.margin * depths[static_cast<size_t>(mo.percentile * depths.size())],
+              1e-6);
   EXPECT_NEAR(r.median_depth, depths[depths.size() / 2], 1e-6);
   EXPECT_EQ(r.num_near_outliers, 0);
   // One gross mismatch far in front of the scene (a point at 1/25 of the median depth, seen
@@ -201,14 +205,16 @@ TEST(PlaneSweepGeometry, MidpointTriangulationAndMinDepth) {
   const double near_z = depths[depths.size() / 2] * s.gt_baseline / 25;
   for (const Eigen::Vector3d& X : s.points0) {
     const Eigen::Vector3d near = X * (near_z / X.z());
-    const Eigen::Vector3d near1 = s.gt_cam1_from_cam0.R * near + s.gt_cam1_from_cam0.t * s.gt_baseline;
+    const Eigen::Vector3d near1 =
+        s.gt_cam1_from_cam0.R * near + s.gt_cam1_from_cam0.t * s.gt_baseline;
     if (near1.z() < 0.5 * near_z) continue;
     with_outlier.x0.push_back(s.camera0.Project(near));
     with_outlier.x1.push_back(s.camera1.Project(near1));
     break;
   }
   ASSERT_EQ(with_outlier.size(), s.matches.size() + 1);
-  const MinDepthResult ro = MinDepthFromMatches(s.camera0, s.camera1, s.gt_cam1_from_cam0, with_outlier, mo);
+  const MinDepthResult ro =
+      MinDepthFromMatches(s.camera0, s.camera1, s.gt_cam1_from_cam0, with_outlier, mo);
   EXPECT_EQ(ro.num_near_outliers, 1);
   EXPECT_NEAR(ro.d_min, r.d_min, 1e-6);
   // Too few matches: d_min stays 0 (the caller must ask for --min-depth).

@@ -3,15 +3,15 @@
 
 #include <gtest/gtest.h>
 
-#include "geometry/pose/degeneracy.h"
-#include "geometry/pose/estimate_relative_pose.h"
 #include "geometry/estimators/homography_estimator.h"
 #include "geometry/estimators/rotation_estimator.h"
+#include "geometry/metrics/pose_metrics.h"
+#include "geometry/pose/degeneracy.h"
+#include "geometry/pose/estimate_relative_pose.h"
 #include "geometry/pose/homography_decomposition.h"
 #include "geometry/pose/pose_from_essential.h"
-#include "geometry/metrics/pose_metrics.h"
-#include "geometry/synthetic/synthetic_scene.h"
 #include "geometry/solvers/rotation_only.h"
+#include "geometry/synthetic/synthetic_scene.h"
 
 namespace twoview {
 namespace {
@@ -146,8 +146,7 @@ TEST(HomographyModels, DecompositionContainsTheTruePose) {
     o.num_points = 200;
     o.seed = seed;
     const SyntheticScene s = MakeSyntheticScene(o);
-    const NormalizedMatches m =
-        NormalizeMatches(s.camera0, s.camera1, s.matches.x0, s.matches.x1);
+    const NormalizedMatches m = NormalizeMatches(s.camera0, s.camera1, s.matches.x0, s.matches.x1);
     std::vector<int> idx(200);
     for (int i = 0; i < 200; ++i) idx[i] = i;
     Eigen::Matrix3d H;

@@ -5,8 +5,8 @@
 #include <random>
 #include <vector>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "geometry/metrics/demon_metrics.h"
 #include "geometry/metrics/pose_metrics.h"
@@ -37,13 +37,16 @@ TEST(DemonMetrics, DepthErrorsAtUnitBaseline) {
 
 TEST(DemonMetrics, MotionErrors) {
   const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(3.0 * M_PI / 180, Eigen::Vector3d(1, 2, 2).normalized()).toRotationMatrix();
-  const DemonMotionErrors e = ComputeDemonMotionErrors(I, Eigen::Vector3d(2, 0, 0), R, Eigen::Vector3d(0, 5, 0));
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(3.0 * M_PI / 180, Eigen::Vector3d(1, 2, 2).normalized()).toRotationMatrix();
+  const DemonMotionErrors e =
+      ComputeDemonMotionErrors(I, Eigen::Vector3d(2, 0, 0), R, Eigen::Vector3d(0, 5, 0));
   EXPECT_NEAR(e.rotation_deg, 3.0, 1e-9);
   EXPECT_NEAR(e.translation_deg, 90.0, 1e-9);
   EXPECT_NEAR(e.translation_distance, std::sqrt(2.0), 1e-12);
   // A translation estimate shorter than 1e-6 is not normalized (DeMoN's rule).
-  const DemonMotionErrors z = ComputeDemonMotionErrors(I, Eigen::Vector3d(1, 0, 0), I, Eigen::Vector3d(1e-7, 0, 0));
+  const DemonMotionErrors z =
+      ComputeDemonMotionErrors(I, Eigen::Vector3d(1, 0, 0), I, Eigen::Vector3d(1e-7, 0, 0));
   EXPECT_NEAR(z.translation_deg, 90.0, 1e-4);
   EXPECT_NEAR(z.translation_distance, 1.0, 1e-6);
 }
@@ -56,8 +59,10 @@ TEST(DemonMetrics, AgreeWithThePoseErrorsOfResultLines) {
   for (int i = 0; i < 200; ++i) {
     const Eigen::Vector3d a(n(rng), n(rng), n(rng)), b(n(rng), n(rng), n(rng));
     const Eigen::Matrix3d Rg = Eigen::AngleAxisd(n(rng), a.normalized()).toRotationMatrix();
-    const Eigen::Matrix3d Re = Eigen::AngleAxisd(0.2 * n(rng), b.normalized()).toRotationMatrix() * Rg;
-    const Eigen::Vector3d tg(n(rng), n(rng), n(rng)), te = tg + 0.3 * Eigen::Vector3d(n(rng), n(rng), n(rng));
+    const Eigen::Matrix3d Re =
+        Eigen::AngleAxisd(0.2 * n(rng), b.normalized()).toRotationMatrix() * Rg;
+    const Eigen::Vector3d tg(n(rng), n(rng), n(rng)),
+        te = tg + 0.3 * Eigen::Vector3d(n(rng), n(rng), n(rng));
     const DemonMotionErrors e = ComputeDemonMotionErrors(Rg, tg, Re, te);
     EXPECT_NEAR(e.rotation_deg, RotationErrorDeg(Rg, Re), 1e-6);
     EXPECT_NEAR(e.translation_deg, TranslationErrorDeg(tg, te), 1e-6);

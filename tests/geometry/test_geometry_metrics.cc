@@ -2,8 +2,8 @@
 #include <cmath>
 #include <limits>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "geometry/metrics/pose_metrics.h"
 
@@ -12,11 +12,13 @@ namespace {
 
 TEST(PoseMetrics, RotationErrorIsTheRelativeAngle) {
   const Eigen::Matrix3d A = Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).matrix();
-  const Eigen::Matrix3d B = A * Eigen::AngleAxisd(7.0 * M_PI / 180, Eigen::Vector3d::UnitY()).matrix();
+  const Eigen::Matrix3d B =
+      A * Eigen::AngleAxisd(7.0 * M_PI / 180, Eigen::Vector3d::UnitY()).matrix();
   EXPECT_NEAR(RotationErrorDeg(A, B), 7.0, 1e-9);
   EXPECT_NEAR(RotationErrorDeg(A, A), 0.0, 1e-12);
   // Accurate for tiny angles (acos would lose digits there).
-  const Eigen::Matrix3d C = A * Eigen::AngleAxisd(1e-8 * M_PI / 180, Eigen::Vector3d::UnitX()).matrix();
+  const Eigen::Matrix3d C =
+      A * Eigen::AngleAxisd(1e-8 * M_PI / 180, Eigen::Vector3d::UnitX()).matrix();
   EXPECT_NEAR(RotationErrorDeg(A, C), 1e-8, 1e-12);
   const Eigen::Matrix3d D = A * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).matrix();
   EXPECT_NEAR(RotationErrorDeg(A, D), 180.0, 1e-6);

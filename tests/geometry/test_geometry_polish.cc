@@ -3,11 +3,11 @@
 #include <cmath>
 #include <stdexcept>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
-#include "geometry/refine/polish_pose.h"
 #include "geometry/metrics/pose_metrics.h"
+#include "geometry/refine/polish_pose.h"
 #include "geometry/synthetic/synthetic_scene.h"
 
 namespace twoview {
@@ -46,7 +46,7 @@ TEST(PolishPose, RotationOnlyRecoversTheObservedRotationAndKeepsTranslation) {
     EXPECT_NEAR(r.rotation_change_deg, 0.3, 0.02);
     EXPECT_LT(r.translation_change_deg, 1e-9);
     EXPECT_LT((r.cam1_from_cam0.t - given.t).norm(), 1e-12);  // direction and scale kept
-    EXPECT_GT(r.median_sampson_before_px, 0.4);  // within the 3 px gate
+    EXPECT_GT(r.median_sampson_before_px, 0.4);               // within the 3 px gate
     EXPECT_LT(r.median_sampson_after_px, 0.25);
     EXPECT_GT(r.num_matches, 1000);
     EXPECT_EQ(r.refined_directions, 2);

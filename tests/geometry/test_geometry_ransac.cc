@@ -3,10 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include "geometry/metrics/pose_metrics.h"
 #include "geometry/pose/estimate_relative_pose.h"
 #include "geometry/robust/ransac_options.h"
 #include "geometry/solvers/essential_matrix.h"
-#include "geometry/metrics/pose_metrics.h"
 #include "geometry/synthetic/synthetic_scene.h"
 
 namespace twoview {

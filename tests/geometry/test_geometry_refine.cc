@@ -1,11 +1,11 @@
 // Ceres refinement on SO(3) x S^2 with Sampson residuals.
 #include <numeric>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
-#include "geometry/pose/estimate_relative_pose.h"
 #include "geometry/metrics/pose_metrics.h"
+#include "geometry/pose/estimate_relative_pose.h"
 #include "geometry/refine/refine_relative_pose.h"
 #include "geometry/synthetic/synthetic_scene.h"
 

@@ -3,15 +3,15 @@
 #include <algorithm>
 #include <numeric>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
+#include "geometry/estimators/sampson_error.h"
+#include "geometry/metrics/pose_metrics.h"
+#include "geometry/pose/pose_from_essential.h"
 #include "geometry/solvers/eight_point.h"
 #include "geometry/solvers/essential_matrix.h"
 #include "geometry/solvers/essential_solver.h"
-#include "geometry/pose/pose_from_essential.h"
-#include "geometry/metrics/pose_metrics.h"
-#include "geometry/estimators/sampson_error.h"
 #include "geometry/synthetic/synthetic_scene.h"
 
 namespace twoview {
@@ -32,8 +32,7 @@ Problem MakeProblem(SceneType type, uint64_t seed, int n = 100) {
   o.seed = seed;
   Problem p;
   p.scene = MakeSyntheticScene(o);
-  p.m = NormalizeMatches(p.scene.camera0, p.scene.camera1, p.scene.matches.x0,
-                         p.scene.matches.x1);
+  p.m = NormalizeMatches(p.scene.camera0, p.scene.camera1, p.scene.matches.x0, p.scene.matches.x1);
   for (size_t i = 0; i < p.m.size(); ++i) {
     p.f0.push_back(Eigen::Vector3d(p.m.x0[i].x(), p.m.x0[i].y(), 1).normalized());
     p.f1.push_back(Eigen::Vector3d(p.m.x1[i].x(), p.m.x1[i].y(), 1).normalized());
@@ -63,7 +62,8 @@ TEST_P(FivePointTest, RecoversNoiseFreePose) {
     for (uint64_t seed = 0; seed < 5; ++seed) {
       const Problem p = MakeProblem(type, seed);
       std::vector<Eigen::Matrix3d> Es;
-      const int n = EssentialSolvers().Get(GetParam(), "solver").solve(p.f0, p.f1, {0, 1, 2, 3, 4}, &Es);
+      const int n =
+          EssentialSolvers().Get(GetParam(), "solver").solve(p.f0, p.f1, {0, 1, 2, 3, 4}, &Es);
       ASSERT_GT(n, 0);
       ASSERT_EQ(static_cast<size_t>(n), Es.size());
       ASSERT_LE(n, 10);
@@ -81,8 +81,7 @@ TEST_P(FivePointTest, RecoversNoiseFreePose) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Solvers, FivePointTest,
-                         ::testing::Values("stewenius", "nister"));
+INSTANTIATE_TEST_SUITE_P(Solvers, FivePointTest, ::testing::Values("stewenius", "nister"));
 
 TEST(EightPoint, WeightedAndOpenGvRecoverNoiseFreePose) {
   for (uint64_t seed = 0; seed < 5; ++seed) {
@@ -130,8 +129,8 @@ TEST(PoseFromEssential, CheiralityPicksTheRightOneOfFour) {
     for (int k = 0; k < 4; ++k) {
       EXPECT_NEAR(poses[k].R.determinant(), 1.0, 1e-12);
       EXPECT_NEAR(poses[k].t.norm(), 1.0, 1e-12);
-      const bool same = RotationErrorDeg(gt.R, poses[k].R) < 1e-6 &&
-                        TranslationErrorDeg(gt.t, poses[k].t) < 1e-6;
+      const bool same =
+          RotationErrorDeg(gt.R, poses[k].R) < 1e-6 && TranslationErrorDeg(gt.t, poses[k].t) < 1e-6;
       if (same) {
         EXPECT_EQ(matching, -1);
         matching = k;
@@ -155,7 +154,8 @@ TEST(PoseFromEssential, CheiralityPicksTheRightOneOfFour) {
 TEST(SampsonError, EqualsPixelSampsonOfTheFundamentalMatrix) {
   // Different focal lengths per axis and camera, so a wrong scaling would show.
   const Camera c0(400, 450, 300, 200), c1(600, 550, 320, 260);
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.2, Eigen::Vector3d(0.3, 1, 0.1).normalized()).matrix();
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(0.2, Eigen::Vector3d(0.3, 1, 0.1).normalized()).matrix();
   const Eigen::Vector3d t = Eigen::Vector3d(0.5, -0.2, 0.8).normalized();
   const Eigen::Matrix3d E = Skew(t) * R;
   const Eigen::Matrix3d F = c1.K().inverse().transpose() * E * c0.K().inverse();

@@ -1,9 +1,9 @@
 // Synthetic scenes: visibility, depth, outlier counts, motion types, determinism.
 #include <cmath>
 
+#include <gtest/gtest.h>
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
-#include <gtest/gtest.h>
 
 #include "geometry/metrics/pose_metrics.h"
 #include "geometry/synthetic/synthetic_scene.h"

@@ -1,12 +1,12 @@
 // Linear and midpoint triangulation with cheirality, angle and reprojection checks.
 #include <cmath>
 
+#include <gtest/gtest.h>
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
-#include <gtest/gtest.h>
 
-#include "geometry/synthetic/synthetic_scene.h"
 #include "geometry/structure/triangulation.h"
+#include "geometry/synthetic/synthetic_scene.h"
 
 namespace twoview {
 namespace {

@@ -11,13 +11,14 @@ namespace twoview {
 namespace {
 
 TEST(Utf8, AcceptsWellFormedText) {
-  for (const std::string s : {"", "plain ascii", "caf\xc3\xa9", "\xe2\x82\xac 5", "\xf0\x9f\x98\x80", "\xf4\x8f\xbf\xbf"})
+  for (const std::string s :
+       {"", "plain ascii", "caf\xc3\xa9", "\xe2\x82\xac 5", "\xf0\x9f\x98\x80", "\xf4\x8f\xbf\xbf"})
     EXPECT_TRUE(IsValidUtf8(s)) << s;
 }
 
 TEST(Utf8, RejectsMalformedSequencesAndNamesTheOffset) {
-  for (const std::string s : {"\xff", "a\xc3", "\xc0\xaf", "\xe0\x80\xaf", "\xed\xa0\x80", "\xf4\x90\x80\x80", "\x80",
-                              "\xe2\x82", "ok\xf0\x9f\x98"})
+  for (const std::string s : {"\xff", "a\xc3", "\xc0\xaf", "\xe0\x80\xaf", "\xed\xa0\x80",
+                              "\xf4\x90\x80\x80", "\x80", "\xe2\x82", "ok\xf0\x9f\x98"})
     EXPECT_FALSE(IsValidUtf8(s)) << s;
   try {
     CheckUtf8("name: caf\xe9", "c.yaml");

@@ -30,7 +30,8 @@ struct Toy {
                               .Add("flag", &Toy::flag, "a flag")
                               .Add("seed", &Toy::seed, "a seed")
                               .Add("name", &Toy::name, "a name")
-                              .AddChoice("color", &Toy::color, {{"red", Color::kRed}, {"blue", Color::kBlue}}, "a colour")
+                              .AddChoice("color", &Toy::color,
+                                         {{"red", Color::kRed}, {"blue", Color::kBlue}}, "a colour")
                               .Alias("colour")
                               .Include(&Toy::inner, Inner::Table())
                               .Require({"count"}, [](const Toy& o) {
@@ -66,9 +67,9 @@ TEST(OptionTable, SetsParsesAndChecks) {
   EXPECT_EQ(t.color, Color::kRed);
   EXPECT_EQ(t.inner.scale, 0.25);
   EXPECT_EQ(table.Get(t, "color"), "red");
-  EXPECT_THROW(table.Set(&t, "count", "0"), OptionValueError);     // check
-  EXPECT_THROW(table.Set(&t, "count", "2.5"), OptionValueError);   // not an integer
-  EXPECT_THROW(table.Set(&t, "seed", "-1"), OptionValueError);     // no wrap-around
+  EXPECT_THROW(table.Set(&t, "count", "0"), OptionValueError);    // check
+  EXPECT_THROW(table.Set(&t, "count", "2.5"), OptionValueError);  // not an integer
+  EXPECT_THROW(table.Set(&t, "seed", "-1"), OptionValueError);    // no wrap-around
   EXPECT_THROW(table.Set(&t, "scale", "nan"), OptionValueError);
   EXPECT_THROW(table.Set(&t, "color", "green"), OptionValueError);
   EXPECT_THROW(table.Set(&t, "flag", "maybe"), OptionValueError);
@@ -109,8 +110,9 @@ TEST(OptionTable, DoublesPrintShortestRoundTrip) {
 
 TEST(RelativePoseOptions, OneFlatTableForThePosePath) {
   const auto& table = RelativePoseOptions::Table();
-  for (const char* key : {"threshold_px", "seed", "confidence", "max_iterations", "solver", "refine",
-                          "refine_loss", "loss_scale_px", "min_inliers", "planar_inlier_ratio"}) {
+  for (const char* key :
+       {"threshold_px", "seed", "confidence", "max_iterations", "solver", "refine", "refine_loss",
+        "loss_scale_px", "min_inliers", "planar_inlier_ratio"}) {
     EXPECT_TRUE(table.Has(key)) << key;
   }
   EXPECT_TRUE(table.Has("loss"));  // older key

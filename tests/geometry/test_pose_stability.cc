@@ -57,7 +57,7 @@ TEST(PoseStability, NoFarWrongPoseFromFewInliersPassesAsOk) {
   // and the sanitizers: RANSAC on these marginal scenes follows the rounding).
   EXPECT_GE(far_unchecked, 2);
   EXPECT_EQ(far_checked, 0);
-  EXPECT_GE(ok_checked, 10);    // and the check keeps some
+  EXPECT_GE(ok_checked, 10);  // and the check keeps some
 }
 
 // Hundreds of inliers: every pose passes, its spread a fraction of a degree, and the same
@@ -71,11 +71,14 @@ TEST(PoseStability, DeterminedPosesPassWithASmallSpread) {
     EXPECT_GT(spread, 0.0);
     EXPECT_LT(spread, 1.0);
     EXPECT_LT(PoseError(s, r), 1.0);
-    EXPECT_EQ(EstimateRelativePose(s.camera0, s.camera1, s.matches, WithResamples(10)).counts.at("pose_spread_deg"),
+    EXPECT_EQ(EstimateRelativePose(s.camera0, s.camera1, s.matches, WithResamples(10))
+                  .counts.at("pose_spread_deg"),
               spread);
     RelativePoseOptions threaded = WithResamples(10);
     threaded.stability.threads = 3;  // the subsamples do not depend on the threads
-    EXPECT_EQ(EstimateRelativePose(s.camera0, s.camera1, s.matches, threaded).counts.at("pose_spread_deg"), spread);
+    EXPECT_EQ(EstimateRelativePose(s.camera0, s.camera1, s.matches, threaded)
+                  .counts.at("pose_spread_deg"),
+              spread);
   }
 }
 

@@ -5,9 +5,9 @@
 #include <random>
 #include <vector>
 
+#include <gtest/gtest.h>
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
-#include <gtest/gtest.h>
 
 #include "geometry/robust/iterated_fit.h"
 #include "geometry/robust/lo_ransac.h"
@@ -66,7 +66,8 @@ LineData MakeLine(int n, double outlier_ratio, double sigma, uint64_t seed) {
   for (int i = 0; i < n; ++i) {
     const bool inlier = i >= outlier_ratio * n;
     const double x = u(rng);
-    d.points.emplace_back(inlier ? Eigen::Vector2d(x, 0.5 * x + 2 + noise(rng)) : Eigen::Vector2d(x, u(rng)));
+    d.points.emplace_back(inlier ? Eigen::Vector2d(x, 0.5 * x + 2 + noise(rng))
+                                 : Eigen::Vector2d(x, u(rng)));
     d.is_inlier.push_back(inlier);
   }
   return d;

@@ -6,9 +6,9 @@
 #include <random>
 #include <stdexcept>
 
+#include <gtest/gtest.h>
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
-#include <gtest/gtest.h>
 
 #include "geometry/solvers/eight_point.h"
 #include "geometry/solvers/eight_point_fundamental.h"
@@ -25,13 +25,15 @@ namespace {
 // Solvers by registry name (geometry/solvers/essential_solver.h).
 enum class MinimalSolver { kNisterSturm, kStewenius, kNister };
 const char* RegistryName(MinimalSolver s) {
-  return s == MinimalSolver::kNisterSturm ? "nister-sturm" : s == MinimalSolver::kStewenius ? "stewenius" : "nister";
+  return s == MinimalSolver::kNisterSturm ? "nister-sturm"
+         : s == MinimalSolver::kStewenius ? "stewenius"
+                                          : "nister";
 }
-int FivePoint(MinimalSolver s, const opengv::bearingVectors_t& f0, const opengv::bearingVectors_t& f1,
-              const std::vector<int>& idx, std::vector<Eigen::Matrix3d>* Es) {
+int FivePoint(MinimalSolver s, const opengv::bearingVectors_t& f0,
+              const opengv::bearingVectors_t& f1, const std::vector<int>& idx,
+              std::vector<Eigen::Matrix3d>* Es) {
   return EssentialSolvers().Get(RegistryName(s), "solver").solve(f0, f1, idx, Es);
 }
-
 
 constexpr int kProblemsPerType = 1000;
 
@@ -133,8 +135,8 @@ double CheckedBestError(const MinimalProblem& p, const std::vector<Eigen::Matrix
 }
 
 double Rate(const std::vector<double>& errors, double threshold) {
-  return static_cast<double>(std::count_if(errors.begin(), errors.end(),
-                                           [&](double e) { return e < threshold; })) /
+  return static_cast<double>(
+             std::count_if(errors.begin(), errors.end(), [&](double e) { return e < threshold; })) /
          errors.size();
 }
 
@@ -189,7 +191,7 @@ TEST(FivePointEssential, DegenerateInputGivesValidOrNoSolutions) {
   std::vector<MinimalProblem> cases(5, base);
   cases[0].f0[4] = cases[0].f0[3], cases[0].f1[4] = cases[0].f1[3];  // a repeated point
   for (int i = 0; i < 5; ++i) {
-    cases[1].f1[i] = cases[1].f0[i];  // no motion at all
+    cases[1].f1[i] = cases[1].f0[i];                                     // no motion at all
     cases[2].f1[i] = (base.cam1_from_cam0.R * base.f0[i]).normalized();  // pure rotation
     // Points on one 3D line.
     const Eigen::Vector3d X(0.2 * i, 0.1 * i, 3.0 + 0.5 * i);

@@ -19,13 +19,11 @@ namespace {
 
 const std::string kShared = TWOVIEW_SHARED_DATA;
 
-bool HaveShared(const std::string& rel) {
-  return std::ifstream(kShared + "/" + rel).good();
-}
+bool HaveShared(const std::string& rel) { return std::ifstream(kShared + "/" + rel).good(); }
 
-#define REQUIRE_SHARED(rel)                                                         \
-  if (!HaveShared(rel)) GTEST_SKIP() << "shared data " << kShared << "/" << rel     \
-                                     << " is absent (set up ../shared/data)"
+#define REQUIRE_SHARED(rel) \
+  if (!HaveShared(rel))     \
+  GTEST_SKIP() << "shared data " << kShared << "/" << rel << " is absent (set up ../shared/data)"
 
 std::string WriteTemp(const std::string& name, const std::string& text) {
   const std::string path = testing::TempDir() + "/" + name;
@@ -36,8 +34,8 @@ std::string WriteTemp(const std::string& name, const std::string& text) {
 Eigen::Matrix4d Pose(const Eigen::Vector3d& axis_angle, const Eigen::Vector3d& t) {
   Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
   if (axis_angle.norm() > 0)
-    T.topLeftCorner<3, 3>() = Eigen::AngleAxisd(axis_angle.norm(), axis_angle.normalized())
-                                  .toRotationMatrix();
+    T.topLeftCorner<3, 3>() =
+        Eigen::AngleAxisd(axis_angle.norm(), axis_angle.normalized()).toRotationMatrix();
   T.topRightCorner<3, 1>() = t;
   return T;
 }
@@ -56,7 +54,8 @@ Trajectory CarPath(int n) {
 
 TEST(KittiOdomEval, Sequence09MatchesReferenceTool) {
   REQUIRE_SHARED("kitti_odom_eval/result/example_0/09.txt");
-  const Trajectory gt = ReadKittiTrajectory(kShared + "/kitti_odom_eval/dataset/kitti_odom/gt_poses/09.txt");
+  const Trajectory gt =
+      ReadKittiTrajectory(kShared + "/kitti_odom_eval/dataset/kitti_odom/gt_poses/09.txt");
   const Trajectory est = ReadKittiTrajectory(kShared + "/kitti_odom_eval/result/example_0/09.txt");
   EXPECT_EQ(gt.size(), 1591u);
   EXPECT_EQ(est.size(), 1589u);
@@ -71,7 +70,8 @@ TEST(KittiOdomEval, Sequence09MatchesReferenceTool) {
 
 TEST(KittiOdomEval, Sequence10MatchesReferenceTool) {
   REQUIRE_SHARED("kitti_odom_eval/result/example_0/10.txt");
-  const Trajectory gt = ReadKittiTrajectory(kShared + "/kitti_odom_eval/dataset/kitti_odom/gt_poses/10.txt");
+  const Trajectory gt =
+      ReadKittiTrajectory(kShared + "/kitti_odom_eval/dataset/kitti_odom/gt_poses/10.txt");
   const Trajectory est = ReadKittiTrajectory(kShared + "/kitti_odom_eval/result/example_0/10.txt");
   const TrajectoryErrors e = EvaluateKittiTrajectory(gt, est, {});
   EXPECT_NEAR(e.t_err_percent, 3.297839536933298, 3.297839536933298 * 1e-6);
@@ -256,7 +256,8 @@ TEST(EvalTrajectoryCommand, PrintsJsonWithReferenceNumbers) {
   const std::string cmd = std::string(TWOVIEW_BINARY) + " eval-trajectory --gt " + kShared +
                           "/kitti_odom_eval/dataset/kitti_odom/gt_poses/09.txt --est " + kShared +
                           "/kitti_odom_eval/result/example_0/09.txt --format kitti --align 7dof"
-                          " --output " + out;
+                          " --output " +
+                          out;
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   nlohmann::json j;
   std::ifstream(out) >> j;
@@ -265,7 +266,8 @@ TEST(EvalTrajectoryCommand, PrintsJsonWithReferenceNumbers) {
   EXPECT_EQ(j["num_segments"].get<int>(), 950);
   EXPECT_GT(j["ate_rmse_m"].get<double>(), 8.38);
   // Unknown alignment: usage error, exit code 2.
-  const std::string bad = std::string(TWOVIEW_BINARY) + " eval-trajectory --gt a --est b --align 5dof 2>/dev/null";
+  const std::string bad =
+      std::string(TWOVIEW_BINARY) + " eval-trajectory --gt a --est b --align 5dof 2>/dev/null";
   EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 2);
 }
 

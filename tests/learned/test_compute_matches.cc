@@ -18,7 +18,8 @@ namespace twoview {
 namespace {
 
 cv::Mat Sample(const char* name) {
-  cv::Mat m = cv::imread(std::string(TWOVIEW_SOURCE_DIR) + "/data/sample/tum_fr3/" + name, cv::IMREAD_COLOR);
+  cv::Mat m = cv::imread(std::string(TWOVIEW_SOURCE_DIR) + "/data/sample/tum_fr3/" + name,
+                         cv::IMREAD_COLOR);
   EXPECT_FALSE(m.empty()) << name;
   return m;
 }
@@ -34,9 +35,11 @@ class Schedules : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(Schedules, EveryScheduleGivesTheSerialMatches) {
   const cv::Mat a = Sample("rgb0.png"), b = Sample("rgb1.png");
-  const MatchingOutput serial = ComputeMatches(a, b, "dis", GetParam(), 0, With(2, MatchSchedule::kSerial));
+  const MatchingOutput serial =
+      ComputeMatches(a, b, "dis", GetParam(), 0, With(2, MatchSchedule::kSerial));
   ASSERT_GT(serial.matches.size(), 300u);
-  for (MatchSchedule s : {MatchSchedule::kConcurrent, MatchSchedule::kDetectBeside, MatchSchedule::kAuto}) {
+  for (MatchSchedule s :
+       {MatchSchedule::kConcurrent, MatchSchedule::kDetectBeside, MatchSchedule::kAuto}) {
     const MatchingOutput other = ComputeMatches(a, b, "dis", GetParam(), 0, With(2, s));
     ASSERT_EQ(other.matches.size(), serial.matches.size()) << static_cast<int>(s);
     for (size_t i = 0; i < serial.matches.size(); i += 37) {
@@ -49,7 +52,8 @@ TEST_P(Schedules, EveryScheduleGivesTheSerialMatches) {
 INSTANTIATE_TEST_SUITE_P(Masks, Schedules, ::testing::Values("dog+fb", "sift+fb", "grid+fb", "dog"),
                          [](const ::testing::TestParamInfo<std::string>& info) {
                            std::string n = info.param;
-                           for (char& c : n) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+                           for (char& c : n)
+                             c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
                            return n;
                          });
 
@@ -97,7 +101,8 @@ TEST(ComputeMatches, SparseFallbackReplacesTheFlowBelowTheFbPassRate) {
 
 TEST(ComputeMatches, ConcurrentScheduleReportsTheBackwardFlowBeside) {
   const cv::Mat a = Sample("rgb0.png"), b = Sample("rgb1.png");
-  const MatchingOutput m = ComputeMatches(a, b, "dis", "dog+fb", 0, With(2, MatchSchedule::kConcurrent));
+  const MatchingOutput m =
+      ComputeMatches(a, b, "dis", "dog+fb", 0, With(2, MatchSchedule::kConcurrent));
   EXPECT_EQ(m.timings_ms.count("flow_backward"), 1u);
   EXPECT_EQ(m.timings_ms.count("locations"), 1u);
   const MatchingOutput s = ComputeMatches(a, b, "dis", "dog", 0, With(1, MatchSchedule::kAuto));
@@ -111,7 +116,8 @@ TEST(ComputeMatches, BackwardMatcherIsUsedForTheCheckAndChecked) {
   const MatchingOutput automatic = ComputeMatches(a, b, "dis", "dog+fb", 0, o);
   o.backward_matcher = "dis-fast";
   const MatchingOutput fast_preset = ComputeMatches(a, b, "dis", "dog+fb", 0, o);
-  EXPECT_EQ(automatic.counts.at("mask_kept"), fast_preset.counts.at("mask_kept"));  // auto = dis-fast behind dis
+  EXPECT_EQ(automatic.counts.at("mask_kept"),
+            fast_preset.counts.at("mask_kept"));  // auto = dis-fast behind dis
   o.backward_matcher = "";
   const MatchingOutput same = ComputeMatches(a, b, "dis", "dog+fb", 0, o);
   o.backward_matcher = "dis-ultrafast";
@@ -125,7 +131,9 @@ TEST(ComputeMatches, BackwardMatcherIsUsedForTheCheckAndChecked) {
     ComputeMatches(a, b, "dis", "dog+fb", 0, o);
     FAIL() << "no exception";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("backward_matcher: unknown flow matcher 'nope'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("backward_matcher: unknown flow matcher 'nope'"),
+              std::string::npos)
+        << e.what();
   }
 }
 

@@ -6,8 +6,8 @@
 #include <limits>
 #include <sstream>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 #include <opencv2/imgcodecs.hpp>
 
 #include "experiments/pipelines/depth_outputs.h"
@@ -86,7 +86,7 @@ TEST(DepthFileIo, ScaledPngAndGroundTruthEncodings) {
   WriteScaledPng(dir + "/d.png", d, 5000);
   const cv::Mat raw = cv::imread(dir + "/d.png", cv::IMREAD_UNCHANGED);
   ASSERT_EQ(raw.type(), CV_16UC1);
-  EXPECT_EQ(raw.at<uint16_t>(0, 0), 0);                  // unknown
+  EXPECT_EQ(raw.at<uint16_t>(0, 0), 0);  // unknown
   EXPECT_EQ(raw.at<uint16_t>(2, 3), std::lround((0.5 + 0.03 + 0.2) * 5000));
   ExpectSame(ReadScaledPng(dir + "/d.png", 5000), d, 0.5 / 5000 + 1e-6);
   ExpectSame(ReadGroundTruthDepth(dir + "/d.png", DepthGtFormat::kTumPng), d, 0.5 / 5000 + 1e-6);
@@ -95,9 +95,11 @@ TEST(DepthFileIo, ScaledPngAndGroundTruthEncodings) {
   EXPECT_NEAR(k.at<float>(2, 3), raw.at<uint16_t>(2, 3) / 256.0, 1e-4);
   // Middlebury: 8-bit disparity * scale; depth = fb / d, 0 unknown.
   cv::Mat disp8(2, 2, CV_8U);
-  disp8.at<uchar>(0, 0) = 0, disp8.at<uchar>(0, 1) = 40, disp8.at<uchar>(1, 0) = 80, disp8.at<uchar>(1, 1) = 160;
+  disp8.at<uchar>(0, 0) = 0, disp8.at<uchar>(0, 1) = 40, disp8.at<uchar>(1, 0) = 80,
+                     disp8.at<uchar>(1, 1) = 160;
   ASSERT_TRUE(cv::imwrite(dir + "/disp.pgm", disp8));
-  const cv::Mat md = ReadGroundTruthDepth(dir + "/disp.pgm", DepthGtFormat::kMiddleburyDisparity, 8, 100);
+  const cv::Mat md =
+      ReadGroundTruthDepth(dir + "/disp.pgm", DepthGtFormat::kMiddleburyDisparity, 8, 100);
   EXPECT_TRUE(std::isnan(md.at<float>(0, 0)));
   EXPECT_NEAR(md.at<float>(0, 1), 100.0 / 5, 1e-5);
   EXPECT_NEAR(md.at<float>(1, 1), 100.0 / 20, 1e-5);
@@ -144,7 +146,8 @@ TEST(DepthEstimatorFactory, FileMethodAndTorchscriptWithoutModel) {
   const DepthMap p = MakeDepthEstimator("file:" + dir + "/d.png,scale=100")->Estimate(in);
   EXPECT_NEAR(p.depth.at<float>(0, 0), d.at<float>(0, 0), 0.006);
   EXPECT_THROW(MakeDepthEstimator("file:" + dir + "/d.png,scale=-2"), std::invalid_argument);
-  EXPECT_THROW(MakeDepthEstimator("file:" + dir + "/missing.pfm")->Estimate(in), std::invalid_argument);
+  EXPECT_THROW(MakeDepthEstimator("file:" + dir + "/missing.pfm")->Estimate(in),
+               std::invalid_argument);
   // A model file that is not TorchScript: a clear invalid_argument in both builds.
   std::ofstream(dir + "/model.pt") << "not a model";
   EXPECT_THROW(MakeDepthEstimator("torchscript:" + dir + "/model.pt"), std::invalid_argument);
@@ -161,10 +164,12 @@ TEST(DepthEstimatorFactory, TorchScriptDepthMapAndCostVolume) {
   in.cam1_from_cam0.t = Eigen::Vector3d(2, 0, 0);
   in.min_depth = 1.5;
   in.num_hypotheses = 16;
-  const DepthMap a = MakeDepthEstimator("torchscript:" + kFixtures + "const_depth.pt")->Estimate(in);
-  ASSERT_EQ(a.depth.size(), cv::Size(32, 24));  // upsampled from 16 x 12
+  const DepthMap a =
+      MakeDepthEstimator("torchscript:" + kFixtures + "const_depth.pt")->Estimate(in);
+  ASSERT_EQ(a.depth.size(), cv::Size(32, 24));                 // upsampled from 16 x 12
   EXPECT_NEAR(a.depth.at<float>(23, 31), 16 * 1.5 / 9, 1e-5);  // hypotheses[8] = L d_min / 9
-  const DepthMap b = MakeDepthEstimator("torchscript:" + kFixtures + "cost_volume.pt")->Estimate(in);
+  const DepthMap b =
+      MakeDepthEstimator("torchscript:" + kFixtures + "cost_volume.pt")->Estimate(in);
   EXPECT_NEAR(b.depth.at<float>(5, 7), 16 * 1.5 / 5, 1e-5);  // minimum at index 4: l = 5
 }
 #else
@@ -198,8 +203,8 @@ TEST(DepthOutputs, FolderHasEveryFileAndColmapConventions) {
   DepthOutputs o = SmallOutputs();
   WriteDepthOutputs(out, o);
   for (const char* f : {"depth.pfm", "confidence.pfm", "depth.png", "cloud.ply", "result.json",
-                        "colmap/cameras.txt", "colmap/images.txt", "colmap/points3D.txt", "colmap/cameras.bin",
-                        "colmap/images.bin", "colmap/points3D.bin"})
+                        "colmap/cameras.txt", "colmap/images.txt", "colmap/points3D.txt",
+                        "colmap/cameras.bin", "colmap/images.bin", "colmap/points3D.bin"})
     EXPECT_TRUE(fs::is_regular_file(out + "/" + f)) << f;
   ExpectSame(ReadPfm(out + "/depth.pfm"), o.depth.depth, 0);
   // Preview: the map plus a scale bar on the right and a 24-row caption with the unit below.
@@ -214,7 +219,8 @@ TEST(DepthOutputs, FolderHasEveryFileAndColmapConventions) {
   EXPECT_EQ(count, std::to_string(40 * 30 - 1));
   // COLMAP: principal point + 0.5, image 1 at identity, image 2 with unit t and qw >= 0.
   std::ifstream cams(out + "/colmap/cameras.txt");
-  std::getline(cams, line), std::getline(cams, line), std::getline(cams, line), std::getline(cams, line);
+  std::getline(cams, line), std::getline(cams, line), std::getline(cams, line),
+      std::getline(cams, line);
   EXPECT_EQ(line, "1 PINHOLE 40 30 50 50 20 15");
   std::ifstream imgs(out + "/colmap/images.txt");
   std::vector<std::string> lines;

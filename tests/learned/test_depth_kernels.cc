@@ -27,9 +27,11 @@ TEST(SweepKernels, CensusHammingMatchesScalarReference) {
   const int y = 4;
   for (const int tau : {0, 3, 250}) {
     SCOPED_TRACE(tau);
-    CensusHammingRow(a.data() + y * stride + pad_l, b.data() + y * stride + pad_l, stride, W, tau, out.data());
+    CensusHammingRow(a.data() + y * stride + pad_l, b.data() + y * stride + pad_l, stride, W, tau,
+                     out.data());
     auto state = [&](const std::vector<uint8_t>& m, int yy, int xx, int dy, int dx) {
-      const int p = m[(yy + dy) * stride + pad_l + xx + dx], q = m[(yy - dy) * stride + pad_l + xx - dx];
+      const int p = m[(yy + dy) * stride + pad_l + xx + dx],
+                q = m[(yy - dy) * stride + pad_l + xx - dx];
       if (tau == 0) return p > q ? 1 : 0;  // plain census: brighter or not
       return p > q + tau ? 1 : q > p + tau ? -1 : 0;
     };
@@ -58,16 +60,18 @@ TEST(SweepKernels, WarpMatchesBilinearReference) {
   int worst = 0;
   for (int y = 0; y < image.rows; ++y) {
     const int n = image.cols + 5;  // a partial last vector
-    WarpRowBilinear(padded.ptr<uint8_t>(), static_cast<ptrdiff_t>(padded.step), image.cols, image.rows, Hf, -2.f,
-                    static_cast<float>(y), n, row.data());
+    WarpRowBilinear(padded.ptr<uint8_t>(), static_cast<ptrdiff_t>(padded.step), image.cols,
+                    image.rows, Hf, -2.f, static_cast<float>(y), n, row.data());
     for (int i = 0; i < n; ++i) {
       const cv::Vec3d q = H * cv::Vec3d(i - 2.0, y, 1.0);
-      const double u = std::clamp(q[0] / q[2], 0.0, image.cols - 1.0), v = std::clamp(q[1] / q[2], 0.0, image.rows - 1.0);
+      const double u = std::clamp(q[0] / q[2], 0.0, image.cols - 1.0),
+                   v = std::clamp(q[1] / q[2], 0.0, image.rows - 1.0);
       const int u0 = static_cast<int>(u), v0 = static_cast<int>(v);
       const int u1 = std::min(u0 + 1, image.cols - 1), v1 = std::min(v0 + 1, image.rows - 1);
       const double fu = u - u0, fv = v - v0;
       auto at = [&](int yy, int xx) { return static_cast<double>(image.at<uint8_t>(yy, xx)); };
-      const double ref = (1 - fv) * ((1 - fu) * at(v0, u0) + fu * at(v0, u1)) + fv * ((1 - fu) * at(v1, u0) + fu * at(v1, u1));
+      const double ref = (1 - fv) * ((1 - fu) * at(v0, u0) + fu * at(v0, u1)) +
+                         fv * ((1 - fu) * at(v1, u0) + fu * at(v1, u1));
       worst = std::max(worst, static_cast<int>(std::ceil(std::abs(row[i] - ref) - 0.5 - 1e-3)));
     }
   }
@@ -87,7 +91,8 @@ TEST(SweepKernels, InterleaveIsATranspose) {
     InterleaveHypotheses(src.data(), W, L, Lp, dst.data());
     for (int x = 0; x < W; ++x)
       for (int l = 0; l < Lp; ++l)
-        ASSERT_EQ(dst[static_cast<size_t>(x) * Lp + l], l < L ? slices[l][x] : 0xAB) << "L " << L << " x " << x << " l " << l;
+        ASSERT_EQ(dst[static_cast<size_t>(x) * Lp + l], l < L ? slices[l][x] : 0xAB)
+            << "L " << L << " x " << x << " l " << l;
   }
 }
 

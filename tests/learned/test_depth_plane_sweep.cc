@@ -4,8 +4,8 @@
 #include <random>
 #include <vector>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 #include <opencv2/imgproc.hpp>
 
 #include "geometry/structure/plane_sweep_geometry.h"
@@ -116,9 +116,10 @@ TEST(PlaneSweep, RecoversFrontoParallelPlane) {
 
 TEST(PlaneSweep, RecoversSlantedPlaneWithEachCostAndAggregation) {
   const PlaneScene s = RenderPlane(Eigen::Vector3d(0.3, -0.2, 1), 4.0, 240, 180, 2);
-  for (const char* spec : {"plane-sweep", "plane-sweep:agg=sgm4", "plane-sweep:agg=box", "plane-sweep:cost=zncc",
-                           "plane-sweep:cost=mix", "plane-sweep:cost=census,tau=4", "plane-sweep:lr=1",
-                           "plane-sweep:lr=0", "plane-sweep:fill=nearest", "plane-sweep:p2_tau=8"}) {
+  for (const char* spec :
+       {"plane-sweep", "plane-sweep:agg=sgm4", "plane-sweep:agg=box", "plane-sweep:cost=zncc",
+        "plane-sweep:cost=mix", "plane-sweep:cost=census,tau=4", "plane-sweep:lr=1",
+        "plane-sweep:lr=0", "plane-sweep:fill=nearest", "plane-sweep:p2_tau=8"}) {
     SCOPED_TRACE(spec);
     auto est = MakeDepthEstimator(spec);
     const DepthMap m = est->Estimate(MakeInput(s, 2.0, 64));
@@ -152,7 +153,8 @@ TEST(PlaneSweep, SubHypothesisRefinementBeatsTheHypothesisGrid) {
 TEST(PlaneSweep, RejectedPixelsAreNaNOrFilled) {
   // Image 1 sees only part of image 0: the out-of-view pixels fail the checks.
   const PlaneScene s = RenderPlane(Eigen::Vector3d::UnitZ(), 5.0, 200, 150, 7);
-  const DepthMap holes = MakeDepthEstimator("plane-sweep:fill=none")->Estimate(MakeInput(s, 3.0, 64));
+  const DepthMap holes =
+      MakeDepthEstimator("plane-sweep:fill=none")->Estimate(MakeInput(s, 3.0, 64));
   const int unknown = static_cast<int>(holes.depth.total()) - CountValidDepth(holes.depth);
   EXPECT_GT(unknown, 0.1 * holes.depth.total());
   EXPECT_EQ(holes.counts.at("rejected"), unknown);
@@ -165,7 +167,8 @@ TEST(PlaneSweep, RejectedPixelsAreNaNOrFilled) {
   const cv::Mat plausible = (filled.depth > 4.0) & (filled.depth < 6.5);
   EXPECT_GT(cv::countNonZero(plausible), 0.93 * filled.depth.total());
   const cv::Mat accepted = ValidDepthMask(holes.depth);
-  EXPECT_GT(cv::mean(filled.confidence, accepted)[0], cv::mean(filled.confidence, accepted == 0)[0] + 0.2);
+  EXPECT_GT(cv::mean(filled.confidence, accepted)[0],
+            cv::mean(filled.confidence, accepted == 0)[0] + 0.2);
 }
 
 // A textured square at depth 4 in front of a textured wall at depth 8, camera 1 half a unit
@@ -188,7 +191,8 @@ OcclusionScene RenderOcclusion(int w, int h) {
   rng.fill(noise, cv::RNG::UNIFORM, 0, 255);
   cv::GaussianBlur(noise, box_tex, cv::Size(0, 0), 1.0);
   const double kBox = 4, kWall = 8, kHalf = 0.9;
-  auto hits_box = [&](const Eigen::Vector3d& c, const Eigen::Vector3d& X) {  // segment c -> X crosses the square
+  auto hits_box = [&](const Eigen::Vector3d& c,
+                      const Eigen::Vector3d& X) {  // segment c -> X crosses the square
     const double a = (kBox - c.z()) / (X.z() - c.z());
     const Eigen::Vector3d P = c + a * (X - c);
     return a > 0 && a < 1 && std::abs(P.x()) < kHalf && std::abs(P.y()) < kHalf;
@@ -206,7 +210,8 @@ OcclusionScene RenderOcclusion(int w, int h) {
         const bool box = std::abs(X.x()) < kHalf && std::abs(X.y()) < kHalf;
         if (!box) X = c + ray * (kWall / ray.z());
         const cv::Mat& tex = box ? box_tex : wall_tex;
-        const int u = static_cast<int>(std::floor(X.x() * 40 + 128)) & 255, v = static_cast<int>(std::floor(X.y() * 40 + 128)) & 255;
+        const int u = static_cast<int>(std::floor(X.x() * 40 + 128)) & 255,
+                  v = static_cast<int>(std::floor(X.y() * 40 + 128)) & 255;
         img.at<uint8_t>(y, x) = static_cast<uint8_t>(tex.at<float>(v, u));
         if (reference) {
           s.gt_depth.at<float>(y, x) = static_cast<float>(X.z());
@@ -236,7 +241,8 @@ TEST(PlaneSweep, OccludedPixelsAreDetectedAndTakeTheBackground) {
       for (int x = 10; x < s.image0.cols - 10; ++x) {
         if (!s.occluded.at<uint8_t>(y, x)) continue;
         ++n;
-        hits += std::abs(m.depth.at<float>(y, x) * 0.5 - s.gt_depth.at<float>(y, x)) < 0.05 * s.gt_depth.at<float>(y, x);
+        hits += std::abs(m.depth.at<float>(y, x) * 0.5 - s.gt_depth.at<float>(y, x)) <
+                0.05 * s.gt_depth.at<float>(y, x);
       }
     EXPECT_GT(n, 500);
     return static_cast<double>(hits) / n;
@@ -246,14 +252,16 @@ TEST(PlaneSweep, OccludedPixelsAreDetectedAndTakeTheBackground) {
   const double paths = near_wall(m);
   const double nearest = near_wall(MakeDepthEstimator("plane-sweep:fill=nearest")->Estimate(in));
   const double unchecked = near_wall(MakeDepthEstimator("plane-sweep:lr=0")->Estimate(in));
-  std::printf("hidden strip at the wall depth: paths %.3f, nearest %.3f, no check %.3f\n", paths, nearest, unchecked);
+  std::printf("hidden strip at the wall depth: paths %.3f, nearest %.3f, no check %.3f\n", paths,
+              nearest, unchecked);
   EXPECT_GT(paths, 0.6);
   EXPECT_GT(paths, nearest + 0.1);
   EXPECT_GT(paths, unchecked + 0.1);
 }
 
 TEST(PlaneSweep, SpecRoundTripAndBadKeys) {
-  const PlaneSweepOptions o = PlaneSweepOptions::FromSpec("plane-sweep:cost=mix,p1=10,p2=50,lr=1,fill=nearest,wmf=3");
+  const PlaneSweepOptions o =
+      PlaneSweepOptions::FromSpec("plane-sweep:cost=mix,p1=10,p2=50,lr=1,fill=nearest,wmf=3");
   EXPECT_EQ(o.cost, SweepCost::kMix);
   EXPECT_EQ(o.p1, 10);
   EXPECT_TRUE(o.left_right_check);
@@ -272,7 +280,8 @@ TEST(PlaneSweep, MemoryBudgetAndBadInput) {
   const PlaneScene s = RenderPlane(Eigen::Vector3d::UnitZ(), 5.0, 120, 90, 4);
   // Two views (second sweep) of 8-bit costs and 16-bit sums, 64 hypotheses per pixel.
   EXPECT_EQ(PlaneSweepVolumeBytes(120, 90, 64, PlaneSweepOptions{}), 2u * 120 * 90 * 64 * 3);
-  EXPECT_EQ(PlaneSweepVolumeBytes(120, 90, 40, PlaneSweepOptions::FromSpec("plane-sweep:lr=0")), 120u * 90 * 64 * 5);
+  EXPECT_EQ(PlaneSweepVolumeBytes(120, 90, 40, PlaneSweepOptions::FromSpec("plane-sweep:lr=0")),
+            120u * 90 * 64 * 5);
   PlaneSweepOptions tiny;
   tiny.memory_budget_mb = 0.5;
   EXPECT_THROW(PlaneSweepDepth(tiny).Estimate(MakeInput(s, 3.0, 64)), std::invalid_argument);
@@ -308,8 +317,8 @@ TEST(TriangulatedFlow, ExactFlowGivesExactDepth) {
   cv::Mat flow(s.gt_depth.size(), CV_32FC2);
   for (int y = 0; y < flow.rows; ++y)
     for (int x = 0; x < flow.cols; ++x) {
-      const Eigen::Vector3d X = s.gt_depth.at<float>(y, x) *
-                                (s.camera.K().inverse() * Eigen::Vector3d(x, y, 1));
+      const Eigen::Vector3d X =
+          s.gt_depth.at<float>(y, x) * (s.camera.K().inverse() * Eigen::Vector3d(x, y, 1));
       const Eigen::Vector2d p = s.camera.Project(s.pose.R * X + s.pose.t);
       flow.at<cv::Vec2f>(y, x) = cv::Vec2f(p.x() - x, p.y() - y);
     }
@@ -344,7 +353,9 @@ TEST(PlaneSweep, EquiangularFitRecoversAVShapedMinimum) {
   const int W = 4, H = 2, L = 16, stride = 32;
   std::vector<uint16_t> data(static_cast<size_t>(W) * H * stride, 0xFFFF);
   for (int p = 0; p < W * H; ++p)
-    for (int l = 0; l < L; ++l) data[static_cast<size_t>(p) * stride + l] = static_cast<uint16_t>(100 + std::lround(40 * std::abs(l - 5.3)));
+    for (int l = 0; l < L; ++l)
+      data[static_cast<size_t>(p) * stride + l] =
+          static_cast<uint16_t>(100 + std::lround(40 * std::abs(l - 5.3)));
   AggregatedVolume volume;
   volume.width = W;
   volume.height = H;
@@ -357,7 +368,7 @@ TEST(PlaneSweep, EquiangularFitRecoversAVShapedMinimum) {
     for (int x = 0; x < W; ++x) {
       EXPECT_EQ(none.index.at<float>(y, x), 5.0f);
       EXPECT_NEAR(vfit.index.at<float>(y, x), 5.3, 0.01);  // costs rounded to integers
-      EXPECT_LT(parabola.index.at<float>(y, x), 5.25);  // 5.21
+      EXPECT_LT(parabola.index.at<float>(y, x), 5.25);     // 5.21
     }
   EXPECT_THROW(PlaneSweepOptions::FromSpec("plane-sweep:subpixel=3"), std::invalid_argument);
   EXPECT_EQ(PlaneSweepOptions::FromSpec("plane-sweep:subpixel=2").subpixel, 2);

@@ -29,8 +29,8 @@ cv::Mat BlobImage(const std::vector<Blob>& blobs, int w, int h) {
     for (int x = 0; x < w; ++x) {
       double v = 90;
       for (const Blob& b : blobs) {
-        v += b.amplitude * std::exp(-((x - b.x) * (x - b.x) + (y - b.y) * (y - b.y)) /
-                                    (2 * b.sigma * b.sigma));
+        v += b.amplitude *
+             std::exp(-((x - b.x) * (x - b.x) + (y - b.y) * (y - b.y)) / (2 * b.sigma * b.sigma));
       }
       img.at<uchar>(y, x) = cv::saturate_cast<uchar>(v);
     }
@@ -60,10 +60,10 @@ cv::Mat SampleFrame() {
 // Blobs from 1.5 to 8 px (octaves -1 to 1), centres off the pixel grid so that only the
 // sub-pixel refinement puts the locations within 0.3 px (cv::SIFT's are 0.29-0.38 px off
 // here: its points sit 0.25 px right of and below the blobs).
-const std::vector<Blob> kBlobs = {
-    {40.3, 40.7, 1.5, 150},  {110.55, 42.2, 2.0, -40}, {190.8, 45.45, 3.0, 150},
-    {290.25, 60.6, 4.0, -45}, {70.65, 150.35, 5.0, 150}, {200.4, 160.9, 6.0, 150},
-    {330.7, 170.15, 8.0, -50}, {40.5, 210.5, 2.5, 120}};
+const std::vector<Blob> kBlobs = {{40.3, 40.7, 1.5, 150},    {110.55, 42.2, 2.0, -40},
+                                  {190.8, 45.45, 3.0, 150},  {290.25, 60.6, 4.0, -45},
+                                  {70.65, 150.35, 5.0, 150}, {200.4, 160.9, 6.0, 150},
+                                  {330.7, 170.15, 8.0, -50}, {40.5, 210.5, 2.5, 120}};
 
 // The dispatched vector extremum test against the pixel-at-a-time one, on rows of few
 // distinct values (ties with neighbours everywhere: >= and <= must match exactly), with
@@ -77,8 +77,10 @@ TEST(DogKernels, VectorExtremumTestEqualsScalarOne) {
   for (int trial = 0; trial < 400; ++trial) {
     std::vector<std::vector<float>> data(9, std::vector<float>(kCols));
     // Sparse peaks above a noise floor, so that some pixels pass all 26 comparisons.
-    for (auto& row : data) for (float& v : row) v = 0.5f * level(rng);
-    for (int c = 2; c < kCols - 2; c += 3 + trial % 5) data[4][c] = (c % 2 ? 4.f : -4.f) * (1 + trial % 3);
+    for (auto& row : data)
+      for (float& v : row) v = 0.5f * level(rng);
+    for (int c = 2; c < kCols - 2; c += 3 + trial % 5)
+      data[4][c] = (c % 2 ? 4.f : -4.f) * (1 + trial % 3);
     const float* rows[9];
     for (int k = 0; k < 9; ++k) rows[k] = data[k].data();
     const int c0 = 1 + trial % 17, c1 = kCols - 1 - trial % 13;
@@ -91,7 +93,8 @@ TEST(DogKernels, VectorExtremumTestEqualsScalarOne) {
     passing += nb;
     for (int w = 0; w <= 40; ++w) {  // narrow rows: below, at and just past a vector's width
       const int m = dog_internal::DogExtremaRow(rows, c0, c0 + w, threshold, a.data());
-      ASSERT_EQ(m, dog_internal::DogExtremaRowScalar(rows, c0, c0 + w, threshold, b.data())) << "width " << w;
+      ASSERT_EQ(m, dog_internal::DogExtremaRowScalar(rows, c0, c0 + w, threshold, b.data()))
+          << "width " << w;
       EXPECT_TRUE(std::equal(a.begin(), a.begin() + m, b.begin())) << "width " << w;
     }
   }

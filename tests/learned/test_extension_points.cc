@@ -20,14 +20,17 @@ namespace {
 struct EveryKthOptions {
   int k = 2;
   static const OptionTable<EveryKthOptions>& Table() {
-    static const auto t = OptionTable<EveryKthOptions>().Add("k", &EveryKthOptions::k, "keep every k-th", AtLeast(1));
+    static const auto t =
+        OptionTable<EveryKthOptions>().Add("k", &EveryKthOptions::k, "keep every k-th", AtLeast(1));
     return t;
   }
 };
 class EveryKthMask : public MaskComponent {
  public:
   explicit EveryKthMask(const SpecParams& s) : o_(MaskOptions<EveryKthOptions>(s)) {}
-  std::string Resolved() const override { return SpecText("every-kth", EveryKthOptions::Table(), o_); }
+  std::string Resolved() const override {
+    return SpecText("every-kth", EveryKthOptions::Table(), o_);
+  }
   void Filter(const FlowField&, const MaskContext&, MaskCandidates* c) const override {
     std::vector<char> keep(c->size());
     for (size_t i = 0; i < keep.size(); ++i) keep[i] = i % o_.k == 0;
@@ -37,8 +40,9 @@ class EveryKthMask : public MaskComponent {
  private:
   EveryKthOptions o_;
 };
-TWOVIEW_REGISTER(MaskComponents(), (MaskEntry{"every-kth", "every k-th candidate (k)", false,
-                                              [](const SpecParams& s) { return std::make_unique<EveryKthMask>(s); }}))
+TWOVIEW_REGISTER(MaskComponents(),
+                 (MaskEntry{"every-kth", "every k-th candidate (k)", false,
+                            [](const SpecParams& s) { return std::make_unique<EveryKthMask>(s); }}))
 
 // A matcher returning a constant flow.
 class ConstantFlow : public FlowMatcher {
@@ -52,10 +56,12 @@ class ConstantFlow : public FlowMatcher {
  private:
   float u_;
 };
-TWOVIEW_REGISTER(FlowMatchers(), (FlowMatcherEntry{"constant", "a constant flow (u)", false, [](const SpecParams& s) {
-                                                     s.CheckKeys({"u"});
-                                                     return std::make_unique<ConstantFlow>(s.GetDouble("u", 1));
-                                                   }}))
+TWOVIEW_REGISTER(FlowMatchers(),
+                 (FlowMatcherEntry{"constant", "a constant flow (u)", false,
+                                   [](const SpecParams& s) {
+                                     s.CheckKeys({"u"});
+                                     return std::make_unique<ConstantFlow>(s.GetDouble("u", 1));
+                                   }}))
 
 // A depth method returning a constant depth.
 class ConstantDepth : public DepthEstimator {
@@ -69,16 +75,20 @@ class ConstantDepth : public DepthEstimator {
   std::string Name() const override { return "constant-depth"; }
   bool UsesHypotheses() const override { return false; }
 };
-TWOVIEW_REGISTER(DepthEstimators(), (DepthEstimatorEntry{"constant-depth", "depth 7 everywhere", false,
-                                                         [](const SpecParams&) { return std::make_unique<ConstantDepth>(); }}))
+TWOVIEW_REGISTER(DepthEstimators(), (DepthEstimatorEntry{"constant-depth", "depth 7 everywhere",
+                                                         false, [](const SpecParams&) {
+                                                           return std::make_unique<ConstantDepth>();
+                                                         }}))
 
 // A solver: OpenGV's Stewenius under another name.
-TWOVIEW_REGISTER(EssentialSolvers(), (EssentialSolverEntry{"my-5pt", "a copy of stewenius", 5, FivePointStewenius}))
+TWOVIEW_REGISTER(EssentialSolvers(),
+                 (EssentialSolverEntry{"my-5pt", "a copy of stewenius", 5, FivePointStewenius}))
 
 TEST(ExtensionPoints, ARegisteredMaskWorksInSpecs) {
   const FlowField f{cv::Mat(48, 64, CV_32FC2, cv::Scalar(0, 0)), cv::Mat()};
   const MaskResult all = ApplyMask(MaskSpec::Parse("grid:stride=8"), f, MaskContext());
-  const MaskResult half = ApplyMask(MaskSpec::Parse("grid:stride=8+every-kth:k=2"), f, MaskContext());
+  const MaskResult half =
+      ApplyMask(MaskSpec::Parse("grid:stride=8+every-kth:k=2"), f, MaskContext());
   EXPECT_EQ(all.num_kept(), 48);
   EXPECT_EQ(half.num_kept(), 24);
   EXPECT_EQ(half.parameters, "grid:stride=8+every-kth:k=2");

@@ -127,8 +127,8 @@ TEST(LearnedConfidence, BadInputIsAClearError) {
   f.forward.convertTo(flow1, CV_64FC2);
   EXPECT_THROW(PredictFlowConfidence(model, f.image0, f.image1, flow1, f.backward),
                std::invalid_argument);
-  EXPECT_THROW(PredictFlowConfidence(model, f.image0, f.image1(cv::Rect(0, 0, 40, 40)),
-                                     f.forward, f.backward),
+  EXPECT_THROW(PredictFlowConfidence(model, f.image0, f.image1(cv::Rect(0, 0, 40, 40)), f.forward,
+                                     f.backward),
                std::invalid_argument);
   // Mask specs are checked when parsed.
   EXPECT_THROW(MaskSpec::Parse("learned:top=10,tau=0.5"), std::invalid_argument);
@@ -159,8 +159,8 @@ TEST(LearnedConfidence, WithoutLibtorchTheMaskSaysItNeedsIt) {
     EXPECT_NE(std::string(e.what()).find("libtorch"), std::string::npos) << e.what();
   }
   const Fixture f = Load();
-  EXPECT_THROW(PredictFlowConfidence(DefaultConfidenceModelPath(), f.image0, f.image1,
-                                     f.forward, f.backward),
+  EXPECT_THROW(PredictFlowConfidence(DefaultConfidenceModelPath(), f.image0, f.image1, f.forward,
+                                     f.backward),
                std::invalid_argument);
 }
 

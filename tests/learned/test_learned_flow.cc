@@ -36,7 +36,7 @@ const Pair& RubberWhale() {
 
 struct Bound {
   const char* spec;
-  double max_epe;      // measured on this pair: docs/matchers.md (bound = about 1.5x)
+  double max_epe;  // measured on this pair: docs/matchers.md (bound = about 1.5x)
   double max_over3_pct;
 };
 
@@ -59,10 +59,10 @@ TEST_P(FlowAccuracy, EpeOnRubberWhaleIsWithinBound) {
 // Measured EPE (px): ultrafast 0.54, fast 0.45, medium 0.22, farneback 0.33, pcaflow 0.29,
 // rlof 0.37, deepflow 0.12. The zero flow has EPE 2.2 here (ZeroFlowIsFarOff).
 INSTANTIATE_TEST_SUITE_P(Methods, FlowAccuracy,
-                         ::testing::Values(Bound{"dis-ultrafast", 0.8, 3}, Bound{"dis-fast", 0.65, 2},
-                                           Bound{"dis", 0.33, 1}, Bound{"farneback", 0.5, 2},
-                                           Bound{"pcaflow", 0.45, 1}, Bound{"rlof", 0.55, 2},
-                                           Bound{"deepflow", 0.2, 0.5}),
+                         ::testing::Values(Bound{"dis-ultrafast", 0.8, 3},
+                                           Bound{"dis-fast", 0.65, 2}, Bound{"dis", 0.33, 1},
+                                           Bound{"farneback", 0.5, 2}, Bound{"pcaflow", 0.45, 1},
+                                           Bound{"rlof", 0.55, 2}, Bound{"deepflow", 0.2, 0.5}),
                          [](const auto& info) {
                            std::string n = info.param.spec;
                            std::replace(n.begin(), n.end(), '-', '_');

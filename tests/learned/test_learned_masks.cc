@@ -23,7 +23,8 @@ FlowField AffineFlow(int w = 64, int h = 48) {
   f.flow.create(h, w, CV_32FC2);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
-      f.flow.at<cv::Vec2f>(y, x) = cv::Vec2f(0.5f + 0.01f * x - 0.02f * y, 0.25f + 0.01f * x - 0.005f * y);
+      f.flow.at<cv::Vec2f>(y, x) =
+          cv::Vec2f(0.5f + 0.01f * x - 0.02f * y, 0.25f + 0.01f * x - 0.005f * y);
   return f;
 }
 
@@ -56,13 +57,13 @@ TEST(SampleFlow, BilinearIsExactOnAnAffineFlow) {
 TEST(SampleFlow, DropsUnknownOutsideAndKeepsScoresAligned) {
   FlowField f = ConstantFlow(20, 10, 2.0f, 0.0f);
   f.flow.at<cv::Vec2f>(5, 5) = cv::Vec2f(kNan, kNan);
-  MaskResult m = Locations({{1, 1},       // kept
-                            {5, 5},       // unknown flow
-                            {4.5, 5},     // neighbour of the unknown pixel carries weight
-                            {4, 5},       // integer location next to it: exact, kept
-                            {18, 3},      // lands at x = 20 > W - 0.5
-                            {-0.1, 3},    // outside image 0
-                            {3, 9.5}});   // outside image 0
+  MaskResult m = Locations({{1, 1},      // kept
+                            {5, 5},      // unknown flow
+                            {4.5, 5},    // neighbour of the unknown pixel carries weight
+                            {4, 5},      // integer location next to it: exact, kept
+                            {18, 3},     // lands at x = 20 > W - 0.5
+                            {-0.1, 3},   // outside image 0
+                            {3, 9.5}});  // outside image 0
   m.score = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7};
   const Correspondences c = SampleFlow(f, m);
   ASSERT_EQ(c.size(), 2u);
@@ -79,9 +80,9 @@ TEST(MaskSpec, ParsesComponentsAndRejectsBadSpecs) {
   EXPECT_EQ(s.components[0].name, "sift");
   EXPECT_EQ(s.components[0].GetInt("max", 0), 500);
   EXPECT_DOUBLE_EQ(s.components[1].GetDouble("tau", 0), 1.5);
-  for (const char* bad : {"", "bogus", "sift+", "+sift", "sift:max=", "sift:max=abc",
-                          "sift:foo=1", "fb+sift", "grid:stride=0", "fb:tau=-1",
-                          "confidence:tau=0.5,top=10", "random:k=0", "sift+grid"}) {
+  for (const char* bad :
+       {"", "bogus", "sift+", "+sift", "sift:max=", "sift:max=abc", "sift:foo=1", "fb+sift",
+        "grid:stride=0", "fb:tau=-1", "confidence:tau=0.5,top=10", "random:k=0", "sift+grid"}) {
     EXPECT_THROW(MaskSpec::Parse(bad), std::invalid_argument) << bad;
   }
   try {

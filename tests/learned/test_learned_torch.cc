@@ -43,7 +43,7 @@ TEST(TorchScriptFlow, KnownModelGivesTheDocumentedLayoutScalingAndConfidence) {
       const cv::Vec2f uv = f.flow.at<cv::Vec2f>(y, x);
       ASSERT_NEAR(uv[0], p[2] / 25.5 + x / 100.0, 1e-4) << x << "," << y;  // R of image 0
       ASSERT_NEAR(uv[1], q[0] / 25.5 - y / 100.0, 1e-4) << x << "," << y;  // B of image 1
-      ASSERT_NEAR(f.confidence.at<float>(y, x), p[1] / 255.0, 1e-6);      // G of image 0
+      ASSERT_NEAR(f.confidence.at<float>(y, x), p[1] / 255.0, 1e-6);       // G of image 0
     }
   }
   // Grayscale input is accepted (replicated to three channels).

@@ -25,7 +25,8 @@ std::string Floats(std::initializer_list<float> v) {
 }
 
 TEST(NpyHeader, ParsesWhatNumpyWrites) {
-  const std::string b = NpyBytes("{'descr': '<f4', 'fortran_order': False, 'shape': (2, 3), }", Floats({1, 2, 3, 4, 5, 6}));
+  const std::string b = NpyBytes("{'descr': '<f4', 'fortran_order': False, 'shape': (2, 3), }",
+                                 Floats({1, 2, 3, 4, 5, 6}));
   const NpyHeader h = ParseNpyHeader(b, "x.npy");
   EXPECT_EQ(h.kind, 'f');
   EXPECT_EQ(h.item_bytes, 4);
@@ -36,8 +37,10 @@ TEST(NpyHeader, ParsesWhatNumpyWrites) {
   const cv::Mat m = DecodeNpyData(b, h, 2, 3, 1, "x.npy");
   EXPECT_EQ(m.at<float>(1, 2), 6.0f);
   // Key order, double quotes, Python 2 longs, a one-element tuple and version 2 are accepted.
-  const NpyHeader v2 = ParseNpyHeader(
-      NpyBytes("{\"shape\": (4L,), \"fortran_order\": False, \"descr\": '>u2'}", std::string(8, '\0'), 2), "y.npy");
+  const NpyHeader v2 =
+      ParseNpyHeader(NpyBytes("{\"shape\": (4L,), \"fortran_order\": False, \"descr\": '>u2'}",
+                              std::string(8, '\0'), 2),
+                     "y.npy");
   EXPECT_EQ(v2.byte_order, '>');
   ASSERT_EQ(v2.shape.size(), 1u);
   EXPECT_EQ(v2.shape[0], 4);
@@ -46,7 +49,8 @@ TEST(NpyHeader, ParsesWhatNumpyWrites) {
 TEST(NpyHeader, BigEndianAndIntegerDataAreConverted) {
   std::string be(8, '\0');  // int16 big endian: 258, -2
   be[0] = 1, be[1] = 2, be[2] = '\xff', be[3] = '\xfe';
-  const std::string b = NpyBytes("{'descr': '>i2', 'fortran_order': False, 'shape': (1, 2), }", be.substr(0, 4));
+  const std::string b =
+      NpyBytes("{'descr': '>i2', 'fortran_order': False, 'shape': (1, 2), }", be.substr(0, 4));
   const cv::Mat m = DecodeNpyData(b, ParseNpyHeader(b, "i.npy"), 1, 2, 1, "i.npy");
   EXPECT_EQ(m.at<float>(0, 0), 258.0f);
   EXPECT_EQ(m.at<float>(0, 1), -2.0f);
@@ -54,16 +58,23 @@ TEST(NpyHeader, BigEndianAndIntegerDataAreConverted) {
 
 TEST(NpyHeader, WideDtypeIsRejectedBeforeAnyCopy) {
   // Case A: '<f16' (16-byte items) used to be memcpy'd into an 8-byte buffer.
-  const std::string b = NpyBytes("{'descr': '<f16', 'fortran_order': False, 'shape': (2, 2), }", std::string(64, '\x7f'));
-  EXPECT_NE(InputErrorOf([&] { ParseNpyHeader(b, "wide.npy"); }).find("wide.npy: .npy dtype '<f16' not supported"),
+  const std::string b = NpyBytes("{'descr': '<f16', 'fortran_order': False, 'shape': (2, 2), }",
+                                 std::string(64, '\x7f'));
+  EXPECT_NE(InputErrorOf([&] {
+              ParseNpyHeader(b, "wide.npy");
+            }).find("wide.npy: .npy dtype '<f16' not supported"),
             std::string::npos);
   testing::ScratchDir dir;
   testing::WriteBytes(dir / "wide.npy", b);
   EXPECT_NE(InputErrorOf([&] { ReadNpy(dir / "wide.npy"); }).find("wide.npy"), std::string::npos);
-  EXPECT_NE(InputErrorOf([&] { ReadFlowFile(dir / "wide.npy"); }).find("wide.npy"), std::string::npos);
+  EXPECT_NE(InputErrorOf([&] { ReadFlowFile(dir / "wide.npy"); }).find("wide.npy"),
+            std::string::npos);
   for (const char* d : {"<c8", "<U4", "|O", "<M8", "<f2", "<i3"})
     EXPECT_FALSE(InputErrorOf([&] {
-                   ParseNpyHeader(NpyBytes(std::string("{'descr': '") + d + "', 'fortran_order': False, 'shape': (1, 1), }", "x"), "d.npy");
+                   ParseNpyHeader(NpyBytes(std::string("{'descr': '") + d +
+                                               "', 'fortran_order': False, 'shape': (1, 1), }",
+                                           "x"),
+                                  "d.npy");
                  }).empty())
         << d;
 }
@@ -73,24 +84,34 @@ TEST(NpyHeader, LongHeadersAreLinearAndCapped) {
   std::string shape = "(";
   while (shape.size() < 200000) shape += "1, ";
   shape += ")";
-  const std::string huge = NpyBytes("{'descr': '<f4', 'fortran_order': False, 'shape': " + shape + ", }", "", 2);
-  EXPECT_NE(InputErrorOf([&] { ParseNpyHeader(huge, "long.npy"); }).find("exceeds the limit"), std::string::npos);
+  const std::string huge =
+      NpyBytes("{'descr': '<f4', 'fortran_order': False, 'shape': " + shape + ", }", "", 2);
+  EXPECT_NE(InputErrorOf([&] { ParseNpyHeader(huge, "long.npy"); }).find("exceeds the limit"),
+            std::string::npos);
   // Within the cap, 60 kB of padding parses fine.
-  const std::string padded = NpyBytes("{'descr': '<f4', 'fortran_order': False, 'shape': (1, 1), }" + std::string(60000, ' '),
-                                      std::string(4, '\0'), 2);
+  const std::string padded = NpyBytes(
+      "{'descr': '<f4', 'fortran_order': False, 'shape': (1, 1), }" + std::string(60000, ' '),
+      std::string(4, '\0'), 2);
   EXPECT_EQ(ParseNpyHeader(padded, "pad.npy").shape.size(), 2u);
   // Many dimensions: an error, not a crash.
   std::string dims = "(";
   for (int i = 0; i < 40; ++i) dims += "1, ";
-  EXPECT_NE(InputErrorOf([&] { ParseNpyHeader(NpyBytes("{'descr': '<f4', 'fortran_order': False, 'shape': " + dims + "), }", ""), "d.npy"); })
-                .find("32 dimensions"),
-            std::string::npos);
+  EXPECT_NE(
+      InputErrorOf([&] {
+        ParseNpyHeader(
+            NpyBytes("{'descr': '<f4', 'fortran_order': False, 'shape': " + dims + "), }", ""),
+            "d.npy");
+      }).find("32 dimensions"),
+      std::string::npos);
 }
 
 TEST(NpyHeader, ShapeNumbersOutOfRangeNameTheFile) {
   // std::stol threw "stol" (exit 1); std::atoll wrapped silently.
-  for (const std::string shape : {"(99999999999999999999, 2)", "(3037000500, 3037000500)", "(-1, 2)", "(2, 0x10)", "(2 2)"}) {
-    const std::string b = NpyBytes("{'descr': '<f4', 'fortran_order': False, 'shape': " + shape + ", }", std::string(16, '\0'));
+  for (const std::string shape :
+       {"(99999999999999999999, 2)", "(3037000500, 3037000500)", "(-1, 2)", "(2, 0x10)", "(2 2)"}) {
+    const std::string b =
+        NpyBytes("{'descr': '<f4', 'fortran_order': False, 'shape': " + shape + ", }",
+                 std::string(16, '\0'));
     testing::ScratchDir dir;
     testing::WriteBytes(dir / "s.npy", b);
     const std::string depth = InputErrorOf([&] { ReadNpy(dir / "s.npy"); });
@@ -106,21 +127,30 @@ TEST(NpyHeader, MalformedDictsAreErrors) {
         "{'descr': '<f4', 'descr': '<f4', 'fortran_order': False, 'shape': (1,)}",
         "{'descr': [('x', '<f4')], 'fortran_order': False, 'shape': (1,)}",
         "{'descr': '<f4', 'fortran_order': False, 'shape': (1,), 'extra': 1}",
-        "{'descr': '<f4', 'fortran_order': False, 'shape': (1,)} junk", "{'descr': '<f4\\'', 'shape': (1,)}",
-        "{'descr': '<f4', 'fortran_order': Maybe, 'shape': (1,)}", "{'descr': '<f4', 'fortran_order': False, 'shape': (1,"}) {
-    EXPECT_FALSE(InputErrorOf([&] { ParseNpyHeader(NpyBytes(dict, ""), "m.npy"); }).empty()) << dict;
+        "{'descr': '<f4', 'fortran_order': False, 'shape': (1,)} junk",
+        "{'descr': '<f4\\'', 'shape': (1,)}",
+        "{'descr': '<f4', 'fortran_order': Maybe, 'shape': (1,)}",
+        "{'descr': '<f4', 'fortran_order': False, 'shape': (1,"}) {
+    EXPECT_FALSE(InputErrorOf([&] { ParseNpyHeader(NpyBytes(dict, ""), "m.npy"); }).empty())
+        << dict;
   }
   EXPECT_FALSE(InputErrorOf([&] { ParseNpyHeader("\x93NUMPY\x01", "t.npy"); }).empty());
-  EXPECT_FALSE(InputErrorOf([&] { ParseNpyHeader(std::string("\x93NUMPY\x09\x00\x10\x00", 10), "v.npy"); }).empty());
+  EXPECT_FALSE(InputErrorOf([&] {
+                 ParseNpyHeader(std::string("\x93NUMPY\x09\x00\x10\x00", 10), "v.npy");
+               }).empty());
 }
 
 TEST(NpyHeader, DataLengthMustMatchTheShape) {
   const std::string dict = "{'descr': '<f4', 'fortran_order': False, 'shape': (2, 2), }";
   const std::string shortb = NpyBytes(dict, std::string(12, '\0'));
-  EXPECT_NE(InputErrorOf([&] { DecodeNpyData(shortb, ParseNpyHeader(shortb, "a"), 2, 2, 1, "a"); }).find("truncated"),
+  EXPECT_NE(InputErrorOf([&] {
+              DecodeNpyData(shortb, ParseNpyHeader(shortb, "a"), 2, 2, 1, "a");
+            }).find("truncated"),
             std::string::npos);
   const std::string longb = NpyBytes(dict, std::string(20, '\0'));
-  EXPECT_NE(InputErrorOf([&] { DecodeNpyData(longb, ParseNpyHeader(longb, "a"), 2, 2, 1, "a"); }).find("trailing"),
+  EXPECT_NE(InputErrorOf([&] {
+              DecodeNpyData(longb, ParseNpyHeader(longb, "a"), 2, 2, 1, "a");
+            }).find("trailing"),
             std::string::npos);
 }
 

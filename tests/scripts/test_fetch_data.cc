@@ -17,7 +17,8 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::string kTumUrl =
-    "https://cvg.cit.tum.de/rgbd/dataset/freiburg3/rgbd_dataset_freiburg3_long_office_household.tgz";
+    "https://cvg.cit.tum.de/rgbd/dataset/freiburg3/"
+    "rgbd_dataset_freiburg3_long_office_household.tgz";
 
 CommandResult Shell(const std::string& command) {
   TempDir dir;
@@ -40,8 +41,8 @@ int Lines(const std::string& path) {
 
 TEST(FetchData, MirrorRoundTrip) {
   TempDir dir;
-  const CommandResult mirror =
-      Shell("/usr/bin/python3 " + std::string(TWOVIEW_SOURCE_DIR) + "/tests/support/make_fetch_mirror.py " + dir / "mirror");
+  const CommandResult mirror = Shell("/usr/bin/python3 " + std::string(TWOVIEW_SOURCE_DIR) +
+                                     "/tests/support/make_fetch_mirror.py " + dir / "mirror");
   ASSERT_EQ(mirror.exit_code, 0) << mirror.err;
   std::string tum_sha = mirror.out.substr(0, 64);
   const std::string m = " --mirror file://" + dir / "mirror";
@@ -53,10 +54,12 @@ TEST(FetchData, MirrorRoundTrip) {
   EXPECT_FALSE(fs::exists(dir / "data/tum_fr3_long_office_household"));
 
   // A wrong recorded sum fails; the right one passes without --allow-unverified.
-  r = Shell(Fetch("tum-fr3-office --to " + dir / "data" + m + " --sha256 " + kTumUrl + "=" + std::string(64, '0')));
+  r = Shell(Fetch("tum-fr3-office --to " + dir / "data" + m + " --sha256 " + kTumUrl + "=" +
+                  std::string(64, '0')));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("mismatch"), std::string::npos) << r.err;
-  r = Shell(Fetch("tum-fr3-office --to " + dir / "data" + m + " --sha256 " + kTumUrl + "=" + tum_sha));
+  r = Shell(
+      Fetch("tum-fr3-office --to " + dir / "data" + m + " --sha256 " + kTumUrl + "=" + tum_sha));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string seq = dir / "data/tum_fr3_long_office_household";
   EXPECT_EQ(Lines(seq + "/seq_1hz/rgb.txt"), 11);
@@ -77,7 +80,8 @@ TEST(FetchData, MirrorRoundTrip) {
   EXPECT_NE(ReadAll(dir / "data/SHA256SUMS").find("(unverified)"), std::string::npos);
   r = Shell(Fetch("scannet-pairs --allow-unverified --to " + dir / "data" + m));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(ReadAll(dir / "data/scannet_superglue/scannet_test_pairs_with_gt.txt"), "a.jpg b.jpg 0 0\n");
+  EXPECT_EQ(ReadAll(dir / "data/scannet_superglue/scannet_test_pairs_with_gt.txt"),
+            "a.jpg b.jpg 0 0\n");
 
   r = Shell(Fetch("scannet-sample --allow-unverified --to " + dir / "data" + m));
   ASSERT_EQ(r.exit_code, 0) << r.err;

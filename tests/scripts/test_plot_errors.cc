@@ -21,9 +21,9 @@ TEST(PlotErrors, LegendAucEqualsTheReports) {
     std::ofstream out(dir / "r.jsonl");
     for (int k = 0; k < 40; ++k) {
       const double e = u(rng);
-      out << "{\"dataset\":\"d\",\"pair\":\"" << k << "\",\"method\":\"m\",\"status\":\"" << (k % 9 ? "ok" : "failed")
-          << "\",\"time_ms\":1,\"errors\":{\"pose_deg\":" << e << ",\"rotation_deg\":" << e / 2
-          << ",\"translation_deg\":" << e << "}}\n";
+      out << "{\"dataset\":\"d\",\"pair\":\"" << k << "\",\"method\":\"m\",\"status\":\""
+          << (k % 9 ? "ok" : "failed") << "\",\"time_ms\":1,\"errors\":{\"pose_deg\":" << e
+          << ",\"rotation_deg\":" << e / 2 << ",\"translation_deg\":" << e << "}}\n";
     }
   }
   const CommandResult report = RunTwoview("report " + dir / "r.jsonl" + " --format csv");
@@ -38,10 +38,11 @@ TEST(PlotErrors, LegendAucEqualsTheReports) {
   ASSERT_GE(f.size(), 7u);  // dataset, method, median R, median t, auc5, auc10, auc20
 
   const std::string scripts = std::string(TWOVIEW_SOURCE_DIR) + "/scripts";
-  const std::string py = "/usr/bin/python3 -c \"import sys, json; sys.path.insert(0, '" + scripts +
-                         "'); import plot_errors as p; e = [p.error_of(json.loads(l), 'pose_deg') for l in open('" +
-                         dir / "r.jsonl" + "')]; print(' '.join('%.6f' % a for a in p.pose_auc(e, [5, 10, 20])))\" > " +
-                         dir / "auc.txt";
+  const std::string py =
+      "/usr/bin/python3 -c \"import sys, json; sys.path.insert(0, '" + scripts +
+      "'); import plot_errors as p; e = [p.error_of(json.loads(l), 'pose_deg') for l in open('" +
+      dir / "r.jsonl" +
+      "')]; print(' '.join('%.6f' % a for a in p.pose_auc(e, [5, 10, 20])))\" > " + dir / "auc.txt";
   ASSERT_EQ(std::system(py.c_str()), 0);
   std::istringstream auc(ReadAll(dir / "auc.txt"));
   for (int k = 0; k < 3; ++k) {
@@ -49,8 +50,8 @@ TEST(PlotErrors, LegendAucEqualsTheReports) {
     auc >> a;
     EXPECT_NEAR(a, std::stod(f[4 + k]), 1e-3) << "AUC@" << (k == 0 ? 5 : k == 1 ? 10 : 20);
   }
-  const std::string plot = "/usr/bin/python3 " + scripts + "/plot_errors.py " + dir / "r.jsonl" + " --output " +
-                           dir / "c.png" + " > /dev/null";
+  const std::string plot = "/usr/bin/python3 " + scripts + "/plot_errors.py " + dir / "r.jsonl" +
+                           " --output " + dir / "c.png" + " > /dev/null";
   ASSERT_EQ(std::system(plot.c_str()), 0);
   EXPECT_GT(std::filesystem::file_size(dir / "c.png"), 1000u);
 }

@@ -50,8 +50,10 @@ inline LimitedRun RunTwoviewIn(const std::string& cwd, const std::string& args, 
   char tmpl[] = "/tmp/twoview_run_XXXXXX";
   const std::string io = ::mkdtemp(tmpl);
   const std::string limit = SanitizerBuild() ? "" : "ulimit -v 4194304; ";
-  const std::string script = "cd " + ShellQuote(cwd) + " && " + limit + "exec timeout -k 5 " + std::to_string(seconds) +
-                             " " + prefix + " " + std::string(TWOVIEW_BINARY) + " " + args + " >" + io + "/out 2>" + io + "/err";
+  const std::string script = "cd " + ShellQuote(cwd) + " && " + limit + "exec timeout -k 5 " +
+                             std::to_string(seconds) + " " + prefix + " " +
+                             std::string(TWOVIEW_BINARY) + " " + args + " >" + io + "/out 2>" + io +
+                             "/err";
   const int status = std::system(("bash -c " + ShellQuote(script)).c_str());
   LimitedRun r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);

@@ -21,7 +21,8 @@ inline std::string SampleImage(int k) {
 }
 
 inline std::string SampleK() {
-  std::string k = ReadBytes(std::string(TWOVIEW_SOURCE_DIR) + "/data/sample/tum_fr3/intrinsics.txt");
+  std::string k =
+      ReadBytes(std::string(TWOVIEW_SOURCE_DIR) + "/data/sample/tum_fr3/intrinsics.txt");
   while (!k.empty() && (k.back() == '\n' || k.back() == ' ')) k.pop_back();
   return k;
 }
@@ -36,7 +37,9 @@ inline void WriteNoiseImage(const std::string& path, int width, int height, int 
 
 // `twoview pose`-style result with an identity rotation and t = (1, 0, 0).
 inline void WritePoseJson(const std::string& path) {
-  WriteBytes(path, R"({"status": "ok", "cam1_from_cam0": {"R": [[1,0,0],[0,1,0],[0,0,1]], "t": [1,0,0]}})");
+  WriteBytes(
+      path,
+      R"({"status": "ok", "cam1_from_cam0": {"R": [[1,0,0],[0,1,0],[0,0,1]], "t": [1,0,0]}})");
 }
 
 // Relative path -> bytes of every file below `dir` (folders as "<dir>").
@@ -55,8 +58,10 @@ inline std::string SnapshotDiff(const std::map<std::string, std::string>& before
   std::string d;
   for (const auto& [k, v] : after) {
     const auto it = before.find(k);
-    if (it == before.end()) d += "new: " + k + "; ";
-    else if (it->second != v) d += "changed: " + k + "; ";
+    if (it == before.end())
+      d += "new: " + k + "; ";
+    else if (it->second != v)
+      d += "changed: " + k + "; ";
   }
   for (const auto& [k, v] : before)
     if (!after.count(k)) d += "removed: " + k + "; ";

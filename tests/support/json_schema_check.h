@@ -21,8 +21,9 @@ inline bool HasJsonType(const nlohmann::json& v, const std::string& type) {
   return false;
 }
 
-inline void CheckSchema(const nlohmann::json& schema, const nlohmann::json& root, const nlohmann::json& v,
-                        const std::string& path, std::vector<std::string>* problems) {
+inline void CheckSchema(const nlohmann::json& schema, const nlohmann::json& root,
+                        const nlohmann::json& v, const std::string& path,
+                        std::vector<std::string>* problems) {
   if (schema.contains("$ref")) {
     const std::string ref = schema["$ref"];
     const std::string prefix = "#/$defs/";
@@ -34,21 +35,25 @@ inline void CheckSchema(const nlohmann::json& schema, const nlohmann::json& root
     return;
   }
   if (schema.contains("type")) {
-    const nlohmann::json types = schema["type"].is_array() ? schema["type"] : nlohmann::json::array({schema["type"]});
+    const nlohmann::json types =
+        schema["type"].is_array() ? schema["type"] : nlohmann::json::array({schema["type"]});
     bool ok = false;
     for (const auto& t : types) ok = ok || HasJsonType(v, t.get<std::string>());
     if (!ok) {
-      problems->push_back(path + ": expected type " + types.dump() + ", got " + v.dump().substr(0, 80));
+      problems->push_back(path + ": expected type " + types.dump() + ", got " +
+                          v.dump().substr(0, 80));
       return;
     }
   }
   if (schema.contains("const") && v != schema["const"])
     problems->push_back(path + ": expected " + schema["const"].dump() + ", got " + v.dump());
-  if (schema.contains("enum") && std::find(schema["enum"].begin(), schema["enum"].end(), v) == schema["enum"].end())
+  if (schema.contains("enum") &&
+      std::find(schema["enum"].begin(), schema["enum"].end(), v) == schema["enum"].end())
     problems->push_back(path + ": " + v.dump() + " not in " + schema["enum"].dump());
   if (v.is_object()) {
     for (const auto& key : schema.value("required", nlohmann::json::array()))
-      if (!v.contains(key.get<std::string>())) problems->push_back(path + ": missing required key " + key.dump());
+      if (!v.contains(key.get<std::string>()))
+        problems->push_back(path + ": missing required key " + key.dump());
     if (schema.contains("properties"))
       for (const auto& [key, sub] : schema["properties"].items())
         if (v.contains(key)) CheckSchema(sub, root, v[key], path + "." + key, problems);
@@ -64,7 +69,8 @@ inline void CheckSchema(const nlohmann::json& schema, const nlohmann::json& root
   }
 }
 
-inline std::vector<std::string> SchemaProblems(const nlohmann::json& schema, const nlohmann::json& value) {
+inline std::vector<std::string> SchemaProblems(const nlohmann::json& schema,
+                                               const nlohmann::json& value) {
   std::vector<std::string> problems;
   CheckSchema(schema, schema, value, "$", &problems);
   return problems;

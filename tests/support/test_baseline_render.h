@@ -94,7 +94,8 @@ inline RenderedPair RenderTexturedPlanes(uint64_t seed, bool different_intrinsic
   pair.image0 = cv::Mat(h, w, CV_8U, cv::Scalar(0));
   pair.image1 = cv::Mat(h, w, CV_8U, cv::Scalar(0));
   for (const auto& p : planes) {
-    const cv::Mat texture = RandomTexture(p.size_m > 10 ? 2400 : 600, p.size_m, 60.0 / p.origin.z(), rng);
+    const cv::Mat texture =
+        RandomTexture(p.size_m > 10 ? 2400 : 600, p.size_m, 60.0 / p.origin.z(), rng);
     DrawPlane(p, texture, pair.camera0, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(),
               &pair.image0);
     DrawPlane(p, texture, pair.camera1, R, t, &pair.image1);
@@ -103,7 +104,8 @@ inline RenderedPair RenderTexturedPlanes(uint64_t seed, bool different_intrinsic
 }
 
 // Baseline input on a rendered pair (seed, optional different intrinsics) and its ground truth.
-inline BaselineInput RenderedBaselineInput(uint64_t seed, bool different_intrinsics, RelativePose* gt) {
+inline BaselineInput RenderedBaselineInput(uint64_t seed, bool different_intrinsics,
+                                           RelativePose* gt) {
   const RenderedPair pair = RenderTexturedPlanes(seed, different_intrinsics);
   BaselineInput in;
   in.image0 = pair.image0;

@@ -10,9 +10,10 @@ int main() {
   twoview::SyntheticSceneOptions options;
   options.seed = 3;
   const twoview::SyntheticScene scene = twoview::MakeSyntheticScene(options);
-  const twoview::PoseResult r =
-      twoview::EstimateRelativePose(scene.camera0, scene.camera1, scene.matches, twoview::RelativePoseOptions());
+  const twoview::PoseResult r = twoview::EstimateRelativePose(
+      scene.camera0, scene.camera1, scene.matches, twoview::RelativePoseOptions());
   const double err = twoview::RotationErrorDeg(scene.gt_cam1_from_cam0.R, r.cam1_from_cam0.R);
-  std::printf("status %s rotation_error_deg %.4f inliers %d\n", twoview::ToString(r.status), err, r.num_inliers);
+  std::printf("status %s rotation_error_deg %.4f inliers %d\n", twoview::ToString(r.status), err,
+              r.num_inliers);
   return r.status == twoview::PoseStatus::kOk && err < 0.5 ? 0 : 1;
 }
