@@ -76,8 +76,8 @@ DepthPair PrepareDepthPair(const DepthArgs& a, Camera input_cam0, Camera input_c
   // outputs are those of the undistorted image 0.
   const cv::Mat raw0 = ReadImageOrThrow(a.image0, "--image0"),
                 raw1 = ReadImageOrThrow(a.image1, "--image1");
-  CheckCameraFitsImage(input_cam0, raw0, "--camera (image 0)");
-  CheckCameraFitsImage(input_cam1, raw1, "--camera1 (image 1)");
+  CheckImagePair(raw0, raw1, input_cam0, input_cam1, {"image0 " + a.image0, "image1 " + a.image1},
+                 a.depth.matcher);
   input_cam0 = SizedLike(input_cam0, raw0);
   input_cam1 = SizedLike(input_cam1, raw1);
   if (input_cam0.HasDistortion() || input_cam1.HasDistortion())

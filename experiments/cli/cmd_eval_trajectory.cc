@@ -14,6 +14,7 @@
 #include "experiments/studies/study_trajectory.h"
 #include "geometry/trajectory/trajectory_metrics.h"
 #include "geometry/util/file_write.h"
+#include "geometry/util/input_error.h"
 
 namespace twoview::cli {
 namespace {
@@ -51,6 +52,18 @@ int Run(const Args& a) {
       throw std::invalid_argument("--results needs --dataset and --method");
     est = ChainStudyResults(ReadResultLines(a.results), a.dataset, a.method, a.format == "tum");
   }
+  // Alignment and relative errors need two poses; name the file that has fewer.
+  const std::string est_name = a.est.empty() ? "--results " + a.results.front() : "--est " + a.est;
+  const std::vector<std::pair<const Trajectory*, std::string>> inputs = {{&gt, "--gt " + a.gt},
+                                                                         {&est, est_name}};
+  for (const auto& [t, name] : inputs) {
+    if (t->size() < 2)
+      throw InputError(name, "trajectory has " + std::to_string(t->size()) +
+                                 (t->size() == 1 ? " pose" : " poses") + "; at least 2 are needed");
+    if (t->repeated_stamps > 0)
+      std::cerr << "twoview eval-trajectory: " << name << ": " << t->repeated_stamps
+                << " repeated timestamp(s), the later line of each kept\n";
+  }
   const TrajectoryErrors e = a.format == "kitti" ? EvaluateKittiTrajectory(gt, est, options)
                                                  : EvaluateTumTrajectory(gt, est, options);
   nlohmann::json j;
@@ -65,6 +78,7 @@ int Run(const Args& a) {
   j["num_matched"] = e.num_matched;
   j["num_gt"] = gt.size();
   j["num_est"] = est.size();
+  j["repeated_stamps"] = {{"gt", gt.repeated_stamps}, {"est", est.repeated_stamps}};
   j["alignment_scale"] = e.alignment_scale;
   if (a.format == "tum") j["max_dt"] = a.max_dt;
   if (a.rpe_delta < 1) throw std::invalid_argument("--rpe-delta must be at least 1");

@@ -12,6 +12,7 @@
 #include "experiments/cli/progress.h"
 #include "experiments/io/command_json.h"
 #include "experiments/io/pose_json.h"
+#include "experiments/pipelines/pair_geometry.h"
 #include "experiments/pipelines/pose_pipeline.h"
 #include "geometry/util/file_write.h"
 #include "geometry/util/input_error.h"
@@ -142,13 +143,14 @@ void WriteFlowOutputs(const FlowArgs& a, const FlowField& flow, const FlowField&
   StampCommandJson("flow", out);
   if (!a.json.empty()) outputs.Stage(a.json, out->dump(2) + "\n", "--json " + a.json);
   outputs.Commit();
-  if (a.json.empty()) std::cout << out->dump(2) << "\n";
+  if (a.json.empty()) AtomicWriteFile("-", out->dump(2) + "\n", "standard output");
 }
 
 int RunFlow(const FlowArgs& a) {
   CheckFlowOutputs(a);
   const cv::Mat image0 = ReadImageOrThrow(a.image0, "--image0");
   const cv::Mat input1 = ReadImageOrThrow(a.image1, "--image1");
+  CheckPairImageSides(image0, input1, {"--image0 " + a.image0, "--image1 " + a.image1}, a.matcher);
   // Images of different sizes: the flow runs on image 1 resized to image 0's size and is
   // mapped back to image 1's own pixels (per axis, pixel centres kept).
   const bool resized = input1.size() != image0.size();
@@ -160,7 +162,6 @@ int RunFlow(const FlowArgs& a) {
   cv::Mat image1 = input1;
   if (resized) cv::resize(input1, image1, image0.size(), 0, 0, cv::INTER_AREA);
   const cv::Mat gt = ReadGroundTruthFlow(a, image0.size());
-  CheckImageSizeForMatcher(image0.size(), "--image0 " + a.image0, a.matcher);
   auto matcher = MakeFlowMatcher(a.matcher);
   nlohmann::json out;
   out["method"] = {{"name", matcher->Name()}, {"parameters", matcher->Parameters()}};

@@ -32,7 +32,8 @@ std::function<int()> SetupPose(CLI::App& app) {
   AddCameraOptions(app, &a->cameras);
   a->progress.AddFlag(app);
   app.add_option("--gt-pose", a->gt_pose,
-                 "ground truth: 16 numbers, row-major 4x4 T_0to1 (X1 = R X0 + t)");
+                 "ground truth: a file of 16 numbers, or the 16 numbers (comma-separated): "
+                 "row-major 4x4 T_0to1 (X1 = R X0 + t)");
   app.add_option("--output", a->output, "result JSON (stdout when absent)");
   app.add_option("--save-matches", a->save_matches,
                  "the sampled matches (.npy: float64 N x 7, or .csv): "
@@ -46,7 +47,7 @@ std::function<int()> SetupPose(CLI::App& app) {
     in.image0_path = a->image0;
     in.image1_path = a->image1;
     std::tie(in.camera0, in.camera1) = ResolveCameras(a->cameras);
-    if (!a->gt_pose.empty()) in.gt_cam1_from_cam0 = ReadPoseFile(a->gt_pose);
+    if (!a->gt_pose.empty()) in.gt_cam1_from_cam0 = ParsePoseArgument(a->gt_pose, "--gt-pose");
     if (!a->save_matches.empty()) {
       CheckMatchesPath(a->save_matches, "--save-matches");
       if (!pipeline.baseline.empty())

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <new>
 
+#include "experiments/cli/cli_messages.h"
 #include "experiments/cli/command.h"
 #include "geometry/util/utf8.h"
 
@@ -46,8 +47,26 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  // The command: the first argument that is not an option (only --help and --version come
+  // before it).
+  CLI::App* command = nullptr;
+  for (int i = 1; i < argc && !command; ++i) {
+    if (argv[i][0] == '-') continue;
+    const std::string unknown = twoview::cli::UnknownCommandMessage(app, argv[i]);
+    if (!unknown.empty()) {
+      std::cerr << "twoview: " << unknown << "\n";
+      return 2;
+    }
+    command = app.get_subcommand(argv[i]);
+  }
   try {
     app.parse(argc, argv);
+  } catch (const CLI::ExtrasError& e) {
+    std::cerr << "twoview: "
+              << (command ? twoview::cli::UnexpectedArgumentsMessage(*command, command->remaining())
+                          : std::string(e.what()))
+              << " (see --help)\n";
+    return 2;
   } catch (const CLI::ParseError& e) {
     // --help/--version exit 0; usage errors exit 2 with one line.
     if (e.get_exit_code() == 0) return app.exit(e);
@@ -56,11 +75,14 @@ int main(int argc, char** argv) {
   }
   // The error contract, in one place: bad input (InputError, geometry/util/input_error.h, and
   // every other std::invalid_argument of input validation) is one line and exit 2; anything
-  // else escaping a command is a bug and exits 1.
+  // else escaping a command is a bug and exits 1. The library names option keys; the message
+  // shows the command's flags (cli_messages.h).
   try {
     return run ? run() : 2;
   } catch (const std::invalid_argument& e) {
-    std::cerr << "twoview: error: " << e.what() << "\n";
+    std::cerr << "twoview: error: "
+              << (command ? twoview::cli::KeysToFlags(e.what(), *command) : std::string(e.what()))
+              << "\n";
     return 2;
   } catch (const std::bad_alloc&) {
     std::cerr << "twoview: internal error: out of memory\n";

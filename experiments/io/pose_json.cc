@@ -1,6 +1,7 @@
 #include "experiments/io/pose_json.h"
 
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
@@ -12,6 +13,7 @@
 #include "geometry/util/file_read.h"
 #include "geometry/util/file_write.h"
 #include "geometry/util/input_error.h"
+#include "geometry/util/utf8.h"
 
 namespace twoview {
 namespace {
@@ -76,9 +78,13 @@ nlohmann::json PoseResultToJson(const PoseResult& result, const std::optional<Re
   return j;
 }
 
-RelativePose ReadPoseFile(const std::string& path) {
-  // A pose file is 16 numbers: 64 kB is far more than any such file.
-  std::istringstream in(ReadFileBytes(path, path, 1 << 16));
+namespace {
+
+// 16 numbers (row-major 4x4 T_0to1) separated by white space or commas.
+RelativePose PoseFromNumbers(std::string text, const std::string& what, const std::string& kind) {
+  for (char& c : text)
+    if (c == ',') c = ' ';
+  std::istringstream in(text);
   std::vector<double> v;
   std::string token;
   while (in >> token) {
@@ -88,12 +94,33 @@ RelativePose ReadPoseFile(const std::string& path) {
       if (used != token.size()) throw std::invalid_argument(token);
       if (v.size() > 16) break;  // reported below
     } catch (const std::exception&) {
-      throw Bad(path, "pose file has a non-number \"" + token + "\"");
+      throw Bad(what, kind + " has a non-number " + QuoteForMessage(token));
     }
   }
   if (v.size() != 16)
-    throw Bad(path, "pose file must hold 16 numbers (row-major 4x4 T_0to1), found " +
+    throw Bad(what, kind + " must hold 16 numbers (row-major 4x4 T_0to1), found " +
                         (v.size() > 16 ? std::string("more") : std::to_string(v.size())));
+  return PoseFromMatrixValues(v, what);
+}
+
+}  // namespace
+
+RelativePose ReadPoseFile(const std::string& path) {
+  // A pose file is 16 numbers: 64 kB is far more than any such file.
+  return PoseFromNumbers(ReadFileBytes(path, path, 1 << 16), path, "pose file");
+}
+
+RelativePose ParsePoseArgument(const std::string& text, const std::string& what) {
+  std::error_code ec;
+  if (std::filesystem::exists(text, ec)) return ReadPoseFile(text);
+  if (text.find_first_of("/") != std::string::npos ||
+      text.find_first_of(", \t") == std::string::npos)
+    throw Bad(what + " " + QuoteForMessage(text, 200),
+              "no such file (give a file of 16 numbers, or the 16 numbers themselves)");
+  return PoseFromNumbers(text, what, "pose");
+}
+
+RelativePose PoseFromMatrixValues(const std::vector<double>& v, const std::string& path) {
   RelativePose pose;
   for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 3; ++c) pose.R(r, c) = v[4 * r + c];
@@ -111,12 +138,8 @@ nlohmann::json ReadJsonFile(const std::string& path) {
 }
 
 void WriteFileAtomic(const std::string& path, const std::string& text) {
-  if (path.empty() || path == "-") {
-    std::cout << text;
-    std::cout.flush();
-    return;
-  }
-  AtomicWriteFile(path, text);
+  AtomicWriteFile(path.empty() ? "-" : path, text,
+                  path.empty() || path == "-" ? "standard output" : path);
 }
 
 }  // namespace twoview

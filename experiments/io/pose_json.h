@@ -3,6 +3,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -20,6 +21,11 @@ RelativePose PoseFromJson(const nlohmann::json& j, const std::string& what);
 
 // Reads 16 numbers (row-major 4x4 T_0to1, X1 = R X0 + t); throws naming the file.
 RelativePose ReadPoseFile(const std::string& path);
+// A pose given as text: a file of 16 numbers (ReadPoseFile), or the 16 numbers themselves
+// separated by commas or spaces. Throws naming `what`.
+RelativePose ParsePoseArgument(const std::string& text, const std::string& what);
+// The pose of a row-major 4x4 T_0to1 (16 values): last row 0 0 0 1, R a rotation, finite.
+RelativePose PoseFromMatrixValues(const std::vector<double>& values, const std::string& what);
 // Parses a JSON file; throws std::invalid_argument naming the file on failure.
 nlohmann::json ReadJsonFile(const std::string& path);
 // Writes text to path atomically (temporary file + rename). "-" or empty writes to stdout.

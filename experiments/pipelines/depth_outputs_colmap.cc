@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
@@ -13,6 +12,7 @@
 
 #include "experiments/pipelines/depth_outputs.h"
 #include "geometry/structure/plane_sweep_geometry.h"
+#include "geometry/util/file_write.h"
 
 namespace twoview {
 namespace {
@@ -26,11 +26,7 @@ cv::Vec3b Colour(const cv::Mat& image, int x, int y) {
   return image.at<cv::Vec3b>(y, x);  // BGR
 }
 
-void WriteFile(const std::string& path, const std::string& bytes) {
-  std::ofstream f(path, std::ios::binary);
-  f << bytes;
-  if (!f) throw std::runtime_error(path + ": write failed");
-}
+void WriteFile(const std::string& path, const std::string& bytes) { AtomicWriteFile(path, bytes); }
 
 Eigen::Quaterniond Rotation(const RelativePose& pose) {
   Eigen::Quaterniond q(pose.R);

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "experiments/io/pose_json.h"
+#include "experiments/pipelines/pair_geometry.h"
 #include "geometry/refine/polish_pose.h"
 #include "geometry/structure/plane_sweep_geometry.h"
 #include "geometry/util/timer.h"
@@ -113,6 +114,8 @@ DepthPipelineOutput RunDepthPipeline(const cv::Mat& image0, const cv::Mat& image
                                      const DepthPipelineOptions& options,
                                      DepthEstimator* estimator) {
   options.Validate();
+  // The matcher's minimum size is checked where it runs (a depth file needs none).
+  CheckImagePair(image0, image1, camera0, camera1, PairNames{}, "");
   std::unique_ptr<DepthEstimator> owned;
   if (estimator == nullptr) {
     owned = MakeDepthEstimator(options.method);

@@ -6,6 +6,9 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "geometry/util/input_error.h"
+#include "learned/matching/min_image_size.h"
+
 namespace twoview {
 namespace {
 
@@ -36,6 +39,51 @@ void CheckCameraFitsImage(const Camera& camera, const cv::Mat& image, const std:
                               std::to_string(camera.height) + " but its image is " +
                               std::to_string(image.cols) + "x" + std::to_string(image.rows) +
                               " (scale the intrinsics to the image)");
+}
+
+namespace {
+
+std::string SizeOf(const cv::Mat& image) {
+  return std::to_string(image.cols) + "x" + std::to_string(image.rows);
+}
+
+// "`image0` a.png" for the name "image0 a.png": a key inside a message is marked, so that the
+// command line shows its flag (experiments/cli/cli_messages.h).
+std::string Mention(const std::string& name) {
+  const size_t space = name.find(' ');
+  return "`" + name.substr(0, space) + "`" + (space == std::string::npos ? "" : name.substr(space));
+}
+
+bool SameIntrinsics(const Camera& a, const Camera& b) {
+  return a.model == b.model && a.fx == b.fx && a.fy == b.fy && a.cx == b.cx && a.cy == b.cy &&
+         a.distortion == b.distortion;
+}
+
+}  // namespace
+
+void CheckPairImageSides(const cv::Mat& image0, const cv::Mat& image1, const PairNames& names,
+                         const std::string& matcher_spec) {
+  if (matcher_spec.empty()) return;
+  CheckImageSizeForMatcher(image0.size(), names.image0, matcher_spec);
+  CheckImageSizeForMatcher(image1.size(), names.image1, matcher_spec);
+}
+
+void CheckImagePair(const cv::Mat& image0, const cv::Mat& image1, const Camera& camera0,
+                    const Camera& camera1, const PairNames& names,
+                    const std::string& matcher_spec) {
+  CheckPairImageSides(image0, image1, names, matcher_spec);
+  CheckCameraFitsImage(camera0, image0, "camera0 (of " + names.image0 + ")");
+  CheckCameraFitsImage(camera1, image1, "camera1 (of " + names.image1 + ")");
+  const bool sizeless =
+      camera0.width == 0 && camera0.height == 0 && camera1.width == 0 && camera1.height == 0;
+  if (image0.size() != image1.size() && sizeless && SameIntrinsics(camera0, camera1))
+    throw InputError(
+        names.image1,
+        "is " + SizeOf(image1) + " but " + Mention(names.image0) + " is " + SizeOf(image0) +
+            ", and one camera without a size is given for both: its intrinsics "
+            "fit one size only. Give image 1 its own camera (`camera1`), or give "
+            "the camera its image size (a COLMAP line \"PINHOLE " +
+            std::to_string(image0.cols) + " " + std::to_string(image0.rows) + " fx fy cx cy\")");
 }
 
 Camera ScaledPerAxis(const Camera& c, double sx, double sy) {

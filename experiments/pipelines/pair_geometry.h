@@ -28,6 +28,24 @@ struct AxisScale {
 // cameras.txt gives one) other than the image's: its intrinsics are for another resolution.
 void CheckCameraFitsImage(const Camera& camera, const cv::Mat& image, const std::string& what);
 
+// The names of a pair's images in messages, e.g. "image0 a.png" (library messages name the
+// option key; the command line shows its flag).
+struct PairNames {
+  std::string image0 = "image0", image1 = "image1";
+};
+
+// Both images at least `matcher_spec`'s minimum side (MinImageSide), before any work (no check
+// for an empty spec: no matcher runs on the pair). Throws InputError naming the image.
+void CheckPairImageSides(const cv::Mat& image0, const cv::Mat& image1, const PairNames& names,
+                         const std::string& matcher_spec);
+
+// The check every command and the Python module run on a pair before any work: the image
+// sides (above), each camera against its image (CheckCameraFitsImage), and one camera without
+// a size for two images of different sizes, whose intrinsics can fit only one of them (the
+// same fx, fy, cx, cy and model for both and no size: a K given once). Throws InputError.
+void CheckImagePair(const cv::Mat& image0, const cv::Mat& image1, const Camera& camera0,
+                    const Camera& camera1, const PairNames& names, const std::string& matcher_spec);
+
 // `camera` after resizing its image by (sx, sy) per axis; the distortion stays.
 Camera ScaledPerAxis(const Camera& camera, double sx, double sy);
 

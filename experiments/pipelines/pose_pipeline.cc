@@ -189,6 +189,10 @@ const OptionTable<PosePipelineOptions>& PosePipelineOptions::Table() {
   return table;
 }
 
+std::string ImageName(const std::string& key, const std::string& path) {
+  return path.empty() || path == key ? key : key + " " + path;
+}
+
 cv::Mat ReadImageOrThrow(const std::string& path, const std::string& what) {
   if (path.empty()) throw InputError(what, "no image path given");
   return ReadImageFile(path, cv::IMREAD_COLOR, what + " " + path);
@@ -286,20 +290,21 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input,
 
   Stopwatch t0;
   const cv::Mat original0 =
-      input.image0.empty() ? ReadImageOrThrow(input.image0_path, "--image0") : input.image0;
+      input.image0.empty() ? ReadImageOrThrow(input.image0_path, "image0") : input.image0;
   const cv::Mat original1 =
-      input.image1.empty() ? ReadImageOrThrow(input.image1_path, "--image1") : input.image1;
+      input.image1.empty() ? ReadImageOrThrow(input.image1_path, "image1") : input.image1;
   timings["load"] = t0.ElapsedMs();
-  input.camera0.Validate("--intrinsics");
-  input.camera1.Validate("--intrinsics1");
-  CheckCameraFitsImage(input.camera0, original0, "--camera (image 0)");
-  CheckCameraFitsImage(input.camera1, original1, "--camera1 (image 1)");
+  input.camera0.Validate("camera0");
+  input.camera1.Validate("camera1");
   PosePipelineOptions::Table().Validate(options);
+  const PairNames names{ImageName("image0", input.image0_path),
+                        ImageName("image1", input.image1_path)};
+  CheckImagePair(original0, original1, input.camera0, input.camera1, names, options.matcher);
   const bool sizes_differ = original0.size() != original1.size();
   if (sizes_differ && !options.baseline.empty())
-    throw std::invalid_argument("--image1 " + input.image1_path + ": size " + SizeText(original1) +
-                                " differs from --image0 (" + SizeText(original0) +
-                                "); --baseline " + options.baseline + " needs images of one size");
+    throw InputError(names.image1, "size " + SizeText(original1) + " differs from `image0`'s (" +
+                                       SizeText(original0) + "); `baseline` " + options.baseline +
+                                       " needs images of one size");
   const ScopedThreadBudget budget(options.threads);
 
   // Dense flows on a common size (image 1 resized, camera 1 following), sparse matchers on the
@@ -312,8 +317,8 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input,
   say("images " + SizeText(original0) + " and " + SizeText(original1) + ", working at " +
       SizeText(w.image0) + " and " + SizeText(w.image1));
   CheckImageSizeForMatcher(
-      w.image0.size(), "--image0 " + input.image0_path, options.matcher,
-      w.scale != 1.0 ? "after --max-size " + std::to_string(options.max_size) : "");
+      w.image0.size(), names.image0, options.matcher,
+      w.scale != 1.0 ? "after `max_size` " + std::to_string(options.max_size) : "");
 
   PosePipelineOutput out;
   nlohmann::json method;

@@ -76,6 +76,9 @@ struct PosePipelineOutput {
 PosePipelineOutput RunPosePipeline(const PosePipelineInput& input,
                                    const PosePipelineOptions& options);
 
+// "image0 a.png" (the key and the path; the key alone for an in-memory image).
+std::string ImageName(const std::string& key, const std::string& path);
+
 // Reads an image (8-bit, colour kept); throws naming the path when missing or unreadable.
 cv::Mat ReadImageOrThrow(const std::string& path, const std::string& what);
 

@@ -5,10 +5,12 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
+
+#include "geometry/util/file_read.h"
+#include "geometry/util/file_write.h"
 
 namespace twoview {
 namespace {
@@ -204,8 +206,7 @@ std::map<int, Camera> ParseColmapCameras(std::istream& in, const std::string& wh
 }
 
 std::map<int, Camera> ReadColmapCameras(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(path + ": cannot open the COLMAP cameras file");
+  std::istringstream in(ReadFileBytes(path, path));
   return ParseColmapCameras(in, path);
 }
 
@@ -223,28 +224,11 @@ std::string ColmapCamerasText(const std::map<int, Camera>& cameras) {
 
 void WriteColmapCameras(const std::string& path, const std::map<int, Camera>& cameras) {
   for (const auto& [id, cam] : cameras) cam.Validate(path + ": camera " + std::to_string(id));
-  const std::string text = ColmapCamerasText(cameras);
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    if (!out.good()) {
-      std::remove(tmp.c_str());
-      throw std::invalid_argument(path + ": cannot write the COLMAP cameras file");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw std::invalid_argument(path + ": cannot write the COLMAP cameras file (" + ec.message() +
-                                ")");
-  }
+  AtomicWriteFile(path, ColmapCamerasText(cameras), path);
 }
 
 Camera ReadCameraFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(path + ": cannot open the camera file");
+  std::istringstream in(ReadFileBytes(path, path));
   std::string content, line;
   int lines = 0;
   while (std::getline(in, line)) {

@@ -113,8 +113,15 @@ Trajectory ReadTumTrajectory(const std::string& path) {
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(),
                    [&](size_t a, size_t b) { return traj.stamps[a] < traj.stamps[b]; });
+  // A time given twice (TUM's own fr2/desk ground truth has one): the later line wins, as in
+  // TUM's evaluate_ate.py, which reads the file into a dictionary.
   Trajectory sorted;
-  for (size_t i : order) {
+  for (size_t k = 0; k < order.size(); ++k) {
+    const size_t i = order[k];
+    if (k + 1 < order.size() && traj.stamps[order[k + 1]] == traj.stamps[i]) {
+      ++sorted.repeated_stamps;
+      continue;
+    }
     sorted.stamps.push_back(traj.stamps[i]);
     sorted.world_from_cam.push_back(traj.world_from_cam[i]);
   }

@@ -19,6 +19,7 @@ struct Trajectory {
   // KITTI: frame index (line number, or the leading index of 13-column files); TUM: seconds.
   std::vector<double> stamps;
   PoseList world_from_cam;
+  int repeated_stamps = 0;  // TUM lines dropped for a later line of the same time
 
   size_t size() const { return stamps.size(); }
   bool empty() const { return stamps.empty(); }
@@ -27,7 +28,8 @@ struct Trajectory {
 // Both readers skip blank lines and lines starting with '#'; a malformed line (a KITTI frame
 // index that is not a non-negative integer below 2^31 included) throws
 // std::invalid_argument naming the file and line, and so does a rotation block that is not
-// a rotation up to text rounding (|R^T R - I| > 1e-3). TUM quaternions are normalized.
+// a rotation up to text rounding (|R^T R - I| > 1e-3). TUM quaternions are normalized, poses
+// sorted by time, and of two lines with one time the later is kept (repeated_stamps).
 Trajectory ReadKittiTrajectory(const std::string& path);
 Trajectory ReadTumTrajectory(const std::string& path);
 // format: "kitti" | "tum"; throws std::invalid_argument for another name.

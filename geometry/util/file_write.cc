@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <iostream>
 
 #include "geometry/util/input_error.h"
 
@@ -21,6 +22,81 @@ std::string Errno(int e) { return std::strerror(e); }
 std::string FolderOf(const std::string& path) {
   const fs::path parent = fs::path(path).parent_path();
   return parent.empty() ? "." : parent.string();
+}
+
+// The open descriptor a path names: "-" and /dev/stdout 1, /dev/stderr 2, /dev/fd/N and
+// /proc/self/fd/N N; -1 for any other path. Opening /dev/stdout anew would start at offset 0
+// of a redirected file (and lose `>>`'s append), so these are written through the descriptor.
+int DescriptorOf(const std::string& path) {
+  if (path == "-" || path == "/dev/stdout") return 1;
+  if (path == "/dev/stderr") return 2;
+  for (const std::string prefix : {"/dev/fd/", "/proc/self/fd/"}) {
+    if (path.size() <= prefix.size() || path.size() > prefix.size() + 6 ||
+        path.compare(0, prefix.size(), prefix) != 0)
+      continue;
+    int fd = 0;
+    for (size_t i = prefix.size(); i < path.size(); ++i) {
+      if (path[i] < '0' || path[i] > '9') return -1;
+      fd = 10 * fd + (path[i] - '0');
+    }
+    return fd;
+  }
+  return -1;
+}
+
+// Writes all of `bytes` to `fd`; the errno of the first failure, 0 on success.
+int WriteAll(int fd, const std::string& bytes) {
+  size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) return errno;
+    done += static_cast<size_t>(n);
+  }
+  return 0;
+}
+
+// Opens an existing non-regular target for writing. A FIFO without a reader refuses a
+// non-blocking open (ENXIO): retry for up to 5 s, then fail instead of blocking for ever.
+int OpenInPlace(const std::string& path, const std::string& what) {
+  for (int attempt = 0;; ++attempt) {
+    const int fd = ::open(path.c_str(), O_WRONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+    if (fd >= 0) {
+      const int flags = ::fcntl(fd, F_GETFL);
+      if (flags >= 0) ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
+      return fd;
+    }
+    if (errno == ENXIO && attempt < 500) {
+      ::usleep(10000);
+      continue;
+    }
+    if (errno == ENXIO) throw InputError(what, "is a FIFO that no process reads (waited 5 s)");
+    throw InputError(what, "cannot open for writing (" + Errno(errno) + ")");
+  }
+}
+
+void WriteInPlace(const std::string& path, const std::string& bytes, const std::string& what) {
+  const int direct = DescriptorOf(path);
+  int error = 0;
+  if (direct >= 0) {
+    if (direct == 1) std::cout.flush();
+    if (direct == 2) std::cerr.flush();
+    error = WriteAll(direct, bytes);
+  } else {
+    const int fd = OpenInPlace(path, what);
+    error = WriteAll(fd, bytes);
+    if (::close(fd) != 0 && !error && errno != EINTR) error = errno;
+  }
+  if (error) throw InputError(what, "writing failed (" + Errno(error) + ")");
+}
+
+// The file a regular target's rename must replace: a link's target, so that the link stays.
+std::string RenameTarget(const std::string& path) {
+  struct stat st;
+  if (::lstat(path.c_str(), &st) != 0 || !S_ISLNK(st.st_mode)) return path;
+  std::error_code ec;
+  const fs::path target = fs::canonical(path, ec);
+  return ec ? path : target.string();
 }
 
 // Creates the temporary for `path` and writes `bytes` into it (flushed to disk).
@@ -62,6 +138,12 @@ void RenameInto(const std::string& tmp, const std::string& path, const std::stri
 
 }  // namespace
 
+bool WritesInPlace(const std::string& path) {
+  if (DescriptorOf(path) >= 0) return true;
+  struct stat st;
+  return ::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode);
+}
+
 bool ProcessAlive(long pid) {
   if (pid <= 0) return false;
   return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM;
@@ -94,6 +176,18 @@ void CheckOutputFile(const std::string& path, const std::string& what_in) {
   const std::string what = what_in.empty() ? path : what_in;
   if (path.empty()) throw InputError(what.empty() ? "output" : what, "no output file name given");
   struct stat st;
+  const int direct = DescriptorOf(path);
+  if (direct >= 0) {
+    const int flags = ::fcntl(direct, F_GETFL);
+    if (flags < 0 || (flags & O_ACCMODE) == O_RDONLY)
+      throw InputError(what, "descriptor " + std::to_string(direct) + " is not open for writing");
+    return;
+  }
+  if (WritesInPlace(path)) {
+    if (::access(path.c_str(), W_OK) != 0)
+      throw InputError(what, "is not writable (" + Errno(errno) + ")");
+    return;
+  }
   const std::string folder = FolderOf(path);
   if (::stat(folder.c_str(), &st) != 0)
     throw InputError(what, "output folder " + folder + " does not exist");
@@ -107,7 +201,13 @@ void CheckOutputFile(const std::string& path, const std::string& what_in) {
 void AtomicWriteFile(const std::string& path, const std::string& bytes,
                      const std::string& what_in) {
   const std::string what = what_in.empty() ? path : what_in;
-  RenameInto(WriteTemporary(path, bytes, what), path, what);
+  if (WritesInPlace(path)) {
+    CheckOutputFile(path, what);
+    WriteInPlace(path, bytes, what);
+    return;
+  }
+  const std::string target = RenameTarget(path);
+  RenameInto(WriteTemporary(target, bytes, what), target, what);
 }
 
 StagedFiles::~StagedFiles() {
@@ -121,12 +221,24 @@ void StagedFiles::Stage(const std::string& path, const std::string& bytes,
   for (const Entry& e : entries_)
     if (fs::path(e.path).lexically_normal() == fs::path(path).lexically_normal())
       throw InputError(what, "is also given as " + e.what + " (each output needs its own file)");
-  entries_.push_back({path, "", what});
-  entries_.back().tmp = WriteTemporary(path, bytes, what);
+  Entry e{path, "", what};
+  if (WritesInPlace(path)) {
+    CheckOutputFile(path, what);
+    e.in_place = true;
+    e.bytes = bytes;
+  } else {
+    e.path = RenameTarget(path);
+    e.tmp = WriteTemporary(e.path, bytes, what);
+  }
+  entries_.push_back(std::move(e));
 }
 
 void StagedFiles::Commit() {
+  // In place first: a failing device then leaves the regular files untouched.
+  for (Entry& e : entries_)
+    if (e.in_place) WriteInPlace(e.path, e.bytes, e.what);
   for (Entry& e : entries_) {
+    if (e.in_place) continue;
     const std::string tmp = e.tmp;
     e.tmp.clear();
     RenameInto(tmp, e.path, e.what);

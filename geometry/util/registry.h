@@ -10,9 +10,12 @@
 #pragma once
 
 #include <algorithm>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "geometry/util/nearest_name.h"
 
 namespace twoview {
 
@@ -38,11 +41,13 @@ class Registry {
   }
 
   // The entry of `name`; throws std::invalid_argument "<what>: unknown <kind> '<name>'
-  // (known: a, b, ...)" otherwise.
+  // (did you mean 'x'?; known: a, b, ...)" otherwise.
   const Entry& Get(const std::string& name, const std::string& what) const {
     if (const Entry* e = Find(name)) return *e;
-    throw std::invalid_argument(what + ": unknown " + kind_ + " '" + name + "' (known: " + Known() +
-                                ")");
+    const std::optional<std::string> near = NearestName(name, Names());
+    throw std::invalid_argument(what + ": unknown " + kind_ + " '" + name + "' (" +
+                                (near ? "did you mean '" + *near + "'?; " : "") +
+                                "known: " + Known() + ")");
   }
 
   // Sorted by name, so listings do not depend on link order.

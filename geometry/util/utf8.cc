@@ -56,4 +56,24 @@ void CheckUtf8(const std::string& text, const std::string& what) {
     throw InputError(what, "not valid UTF-8 (at byte " + std::to_string(at) + ")");
 }
 
+std::string QuoteForMessage(const std::string& text, size_t max_chars) {
+  static const char* kHex = "0123456789abcdef";
+  std::string out = "\"";
+  for (size_t i = 0; i < text.size(); ++i) {
+    if (i == max_chars) {
+      out += "...";
+      break;
+    }
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (c >= 0x20 && c < 0x7f && c != '"' && c != '\\') {
+      out += static_cast<char>(c);
+    } else {
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
+    }
+  }
+  return out + "\"";
+}
+
 }  // namespace twoview

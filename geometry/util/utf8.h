@@ -14,4 +14,9 @@ bool IsValidUtf8(const std::string& text);
 // Throws InputError(what, ...) naming the byte offset of the first invalid sequence.
 void CheckUtf8(const std::string& text, const std::string& what);
 
+// `text` quoted for a one-line message: "abc", bytes outside printable ASCII as \xNN and at
+// most `max_chars` characters ("..." after them), so a binary file cannot put raw bytes or
+// newlines into an error.
+std::string QuoteForMessage(const std::string& text, size_t max_chars = 24);
+
 }  // namespace twoview

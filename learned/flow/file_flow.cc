@@ -1,8 +1,8 @@
 #include "learned/flow/file_flow.h"
 
-#include <fstream>
 #include <stdexcept>
 
+#include "geometry/util/file_read.h"
 #include "learned/flow/flow_io.h"
 
 namespace twoview {
@@ -18,7 +18,7 @@ class FileFlow : public FlowMatcher {
   }
   FlowField ComputeBackward(const cv::Mat& image0, const cv::Mat&) override {
     const std::string bwd = CompanionPath(path_, ".bwd" + Ext());
-    if (!std::ifstream(bwd).good()) {
+    if (!IsRegularFile(bwd)) {
       throw std::invalid_argument("matcher 'file:" + path_ +
                                   "': the forward-backward check needs the backward flow "
                                   "(image 1 -> image 0) in '" +

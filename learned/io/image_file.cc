@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <string>
 
 #include <jpeglib.h>
 #include <png.h>
@@ -21,7 +22,8 @@
 // file" to stderr before OpenCV reports the failure (the CLI promises one line). OpenCV has
 // no hook for them, so the two constructors are wrapped here: the wrappers call the real
 // functions (dlsym RTLD_NEXT) and install quiet handlers. Errors still abort decoding exactly
-// as before (libpng longjmps back into OpenCV; libjpeg's error_exit is OpenCV's own).
+// as before (libpng longjmps back into OpenCV; libjpeg's error_exit is OpenCV's own); libjpeg's
+// warnings are recorded, and make the decode fail (below).
 namespace {
 
 using PngCreate = png_structp (*)(png_const_charp, png_voidp, png_error_ptr, png_error_ptr);
@@ -37,6 +39,20 @@ void QuietPngError(png_structp png, png_const_charp) {
 }
 
 void QuietJpegMessage(j_common_ptr) {}
+
+// libjpeg reports a truncated or corrupt stream ("Premature end of JPEG file", "Corrupt JPEG
+// data: ... extraneous bytes") as a warning and decodes on, filling the rest with grey; the
+// first warning of each decode is kept here and DecodeImage refuses the image.
+thread_local std::string jpeg_warning;
+
+void RecordJpegWarning(j_common_ptr cinfo, int msg_level) {
+  if (msg_level >= 0) return;  // trace messages
+  if (cinfo->err->num_warnings++ == 0) {
+    char text[JMSG_LENGTH_MAX];
+    cinfo->err->format_message(cinfo, text);
+    if (jpeg_warning.empty()) jpeg_warning = text;
+  }
+}
 
 }  // namespace
 
@@ -56,6 +72,7 @@ struct jpeg_error_mgr* jpeg_std_error(struct jpeg_error_mgr* err) {
   if (!real) return err;
   real(err);
   err->output_message = QuietJpegMessage;
+  err->emit_message = RecordJpegWarning;
   return err;
 }
 
@@ -103,6 +120,11 @@ ImageHeader JpegHeader(const std::string& b, const std::string& what) {
     const bool sof = m >= 0xC0 && m <= 0xCF && m != 0xC4 && m != 0xC8 && m != 0xCC;
     if (sof) {
       if (len < 8 || p + 9 > b.size()) break;
+      // A stream cut short makes OpenCV's decoder stop at the end of its data and return the
+      // rest of the image grey, without an error; in the entropy-coded data a 0xFF byte is
+      // always escaped, so an end-of-image marker after the frame header is the stream's end.
+      if (b.find("\xFF\xD9", p + 2 + len) == std::string::npos)
+        throw InputError(what, "truncated JPEG (no end-of-image marker)");
       return {"jpeg", BigEndian16(b, p + 7), BigEndian16(b, p + 5)};
     }
     p += 2 + len;
@@ -190,6 +212,7 @@ ImageHeader ReadImageHeader(const std::string& b, const std::string& what) {
 cv::Mat DecodeImage(const std::string& bytes, int imread_flags, const std::string& what) {
   ReadImageHeader(bytes, what);
   cv::Mat image;
+  jpeg_warning.clear();
   try {
     const cv::Mat buffer(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data()));
     image = cv::imdecode(buffer, imread_flags);
@@ -197,6 +220,8 @@ cv::Mat DecodeImage(const std::string& bytes, int imread_flags, const std::strin
     throw InputError(what, std::string("cannot decode the image (") + e.err + ")");
   }
   if (image.empty()) throw InputError(what, "cannot decode the image (corrupt or truncated)");
+  if (!jpeg_warning.empty())
+    throw InputError(what, "corrupt or truncated JPEG (" + jpeg_warning + ")");
   return image;
 }
 

@@ -1,12 +1,12 @@
 #include "learned/masks/learned_confidence_mask.h"
 
 #include <algorithm>
-#include <fstream>
 #include <limits>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
 
+#include "geometry/util/file_read.h"
 #include "learned/flow/flow_sampling.h"
 #include "learned/masks/learned_confidence.h"
 
@@ -55,7 +55,7 @@ void ValidateLearnedMask(const SpecParams& c) {
   const double tau = c.GetDouble("tau", kTau);
   if (!(tau >= 0 && tau < 1)) Bad(c, "tau must be in [0, 1) (a probability)");
   const std::string model = ModelPath(c);
-  if (!std::ifstream(model).good()) Bad(c, "model file '" + model + "' cannot be read");
+  if (!IsRegularFile(model)) Bad(c, "model file '" + model + "' is not a readable file");
 }
 
 std::string ResolvedLearnedMask(const SpecParams& c) {

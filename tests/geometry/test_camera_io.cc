@@ -194,7 +194,9 @@ TEST(CameraFiles, ColmapCamerasTxtErrorsNameFileAndLine) {
             "model/cameras.txt:1: expected CAMERA_ID MODEL WIDTH HEIGHT PARAMS[], got "
             "'x1 PINHOLE 10 10 5 5 5 5'");
   EXPECT_EQ(ErrorOf([] { ReadColmapCameras("/nonexistent/cameras.txt"); }),
-            "/nonexistent/cameras.txt: cannot open the COLMAP cameras file");
+            "/nonexistent/cameras.txt: cannot be opened (no such file)");
+  // A folder or a FIFO is refused before it is opened (a FIFO would block the read).
+  EXPECT_EQ(ErrorOf([] { ReadColmapCameras("/tmp"); }), "/tmp: is a folder, not a file");
 }
 
 TEST(CameraFiles, ReadCameraFileKMatrixShorthandOrLine) {
@@ -228,7 +230,7 @@ TEST(CameraFiles, ReadCameraFileKMatrixShorthandOrLine) {
   EXPECT_EQ(ErrorOf([&] { ReadCameraFile(two); }),
             two + ": a camera file holds one COLMAP camera line, found 2 lines");
   EXPECT_EQ(ErrorOf([] { ReadCameraFile("/nonexistent/K.txt"); }),
-            "/nonexistent/K.txt: cannot open the camera file");
+            "/nonexistent/K.txt: cannot be opened (no such file)");
   for (const std::string& p : {k, line, skew, eight, word, two}) std::remove(p.c_str());
 }
 

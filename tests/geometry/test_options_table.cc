@@ -142,7 +142,7 @@ TEST(Registry, SortedLookupAndKnownList) {
     r.Get("beta", "--toy");
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "--toy: unknown toy 'beta' (known: alpha, zeta)");
+    EXPECT_STREQ(e.what(), "--toy: unknown toy 'beta' (did you mean 'zeta'?; known: alpha, zeta)");
   }
 }
 

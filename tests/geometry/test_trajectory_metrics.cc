@@ -90,7 +90,9 @@ TEST(TumAte, Fr2DeskMatchesEvaluateAteAndEvo) {
   REQUIRE_SHARED("trajectories_evo/fr2_desk_ORB.txt");
   const Trajectory gt = ReadTumTrajectory(kShared + "/trajectories_evo/fr2_desk_groundtruth.txt");
   const Trajectory est = ReadTumTrajectory(kShared + "/trajectories_evo/fr2_desk_ORB.txt");
-  EXPECT_EQ(gt.size(), 20957u);
+  // 20957 lines, two of them at 1311868229.5760 (the later is kept, as evaluate_ate.py does).
+  EXPECT_EQ(gt.size(), 20956u);
+  EXPECT_EQ(gt.repeated_stamps, 1);
   EXPECT_EQ(est.size(), 2893u);
   TrajectoryEvalOptions o;
   o.alignment = TrajectoryAlignment::kSe3;

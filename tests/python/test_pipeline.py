@@ -124,10 +124,17 @@ def test_pose_errors():
         twoview.pose(image, image, K, matchr="dis")
     with pytest.raises(ValueError, match="mask"):
         twoview.pose(image, image, K, mask="nonsense")
-    # images of different sizes work (camera 1 follows), except for the baselines
-    with pytest.raises(ValueError, match="image1.*needs images of one size"):
-        twoview.pose(image, np.zeros((40, 64, 3), np.uint8), K, baseline="opencv-ransac")
-    assert twoview.pose(image, np.zeros((40, 64, 3), np.uint8), K).status in ("degenerate", "failed")
+    # one K without a size for images of two sizes fits only one of them: refused, naming both
+    other = np.zeros((40, 64, 3), np.uint8)
+    with pytest.raises(ValueError, match=r"image1: is 64x40 but `image0` is 64x48, and one camera "
+                                         r"without a size is given for both.*\(`camera1`\)"):
+        twoview.pose(image, other, K)
+    # with its own camera, image 1 may differ in size, except for the baselines
+    K1 = K.copy()
+    K1[1] *= 40 / 48
+    with pytest.raises(ValueError, match="image1: size 64x40 differs from `image0`'s.*needs images"):
+        twoview.pose(image, other, K, K1, baseline="opencv-ransac")
+    assert twoview.pose(image, other, K, K1).status in ("degenerate", "failed")
     with pytest.raises(TypeError, match="image0: expected uint8 or float pixels"):
         twoview.pose(image.astype(np.int32), image, K)
     with pytest.raises(ValueError, match="image0: pixels are not contiguous"):
