@@ -9,6 +9,8 @@
 #include "experiments/datasets/path_variables.h"
 #include "experiments/datasets/readers.h"
 #include "experiments/datasets/text_lines.h"
+#include "geometry/util/file_read.h"
+#include "geometry/util/input_error.h"
 
 namespace twoview {
 
@@ -70,6 +72,21 @@ std::vector<DatasetPair> LoadDataset(const nlohmann::json& raw_config,
     pairs.push_back(std::move(p));
   }
   return pairs;
+}
+
+void CheckImageFilesExist(const std::vector<DatasetPair>& pairs, const std::string& what) {
+  int missing = 0;
+  std::string first;
+  for (const DatasetPair& p : pairs) {
+    for (const std::string* image : {&p.image0, &p.image1}) {
+      if (image->empty() || IsRegularFile(*image)) continue;
+      if (missing++ == 0) first = *image;
+    }
+  }
+  if (missing > 0)
+    throw InputError(what, std::to_string(missing) + " image file" +
+                               (missing == 1 ? " does" : "s do") + " not exist (first: " + first +
+                               ")");
 }
 
 }  // namespace twoview

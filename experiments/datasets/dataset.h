@@ -80,6 +80,10 @@ struct DatasetEntry {
 };
 Registry<DatasetEntry>& Datasets();
 
+// Throws InputError(what, ...) naming the first of the pairs' image files that does not exist,
+// so that a study refuses before its first job rather than logging an error for each.
+void CheckImageFilesExist(const std::vector<DatasetPair>& pairs, const std::string& what);
+
 // Types LoadDataset accepts, with their options, for `--help` and docs.
 std::vector<std::string> DatasetTypes();
 

@@ -1,6 +1,7 @@
 #include "experiments/datasets/options_reader.h"
 
 #include "experiments/datasets/text_lines.h"
+#include "geometry/util/nearest_name.h"
 
 #include <cmath>
 #include <cstdlib>
@@ -99,7 +100,9 @@ bool OptionsReader::Bool(const std::string& key, bool fallback) {
 
 void OptionsReader::RejectUnknown() const {
   for (const auto& [key, value] : object_.items())
-    if (!used_.count(key)) Bad(key, "is unknown");
+    if (!used_.count(key))
+      Bad(key,
+          "is unknown" + DidYouMean(key, std::vector<std::string>(used_.begin(), used_.end())));
 }
 
 std::string DatasetPath(OptionsReader& o, const std::string& base_dir, bool required) {

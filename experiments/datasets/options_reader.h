@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "experiments/io/options_json.h"
+
 namespace twoview::datasets {
 
 class OptionsReader {
@@ -24,6 +26,16 @@ class OptionsReader {
   // read as); a negative seed would wrap to 2^64 - 1.
   uint64_t Seed(const std::string& key, uint64_t fallback);
   bool Bool(const std::string& key, bool fallback);
+  // The keys of `table` that the entry sets, read into *options and marked as known; then
+  // the whole struct is validated. Errors name the entry and the key.
+  template <class T>
+  void ReadTable(const OptionTable<T>& table, T* options) {
+    OptionsFromJson(table, object_, options, what_);
+    for (const OptionInfo& info : table.Infos()) {
+      used_.insert(info.key);
+      used_.insert(info.aliases.begin(), info.aliases.end());
+    }
+  }
   // Marks a key as known without reading it.
   void Ignore(const std::string& key) { used_.insert(key); }
   // Throws std::invalid_argument naming the first key that was never read.

@@ -22,11 +22,7 @@ std::vector<DatasetPair> MakeSyntheticDataset(const SyntheticDatasetOptions& opt
   if (options.count > kMaxSyntheticPairs)
     throw std::invalid_argument("synthetic dataset: count must be at most " +
                                 std::to_string(kMaxSyntheticPairs));
-  try {
-    ValidateSyntheticSceneOptions(options.scene);  // fail at load, not once per job
-  } catch (const std::invalid_argument& e) {
-    throw InputError("synthetic dataset", e.what());
-  }
+  ValidateSyntheticSceneOptions(options.scene);  // fail at load, not once per job
   std::vector<DatasetPair> pairs;
   for (int i = 0; i < options.count; ++i) {
     DatasetPair pair;
@@ -51,20 +47,8 @@ TWOVIEW_REGISTER(
         "focal, noise_px, outlier_ratio, min_depth, max_depth, baseline, max_rotation_deg)",
         [](OptionsReader& o, const std::string&) {
           SyntheticDatasetOptions opt;
-          SyntheticSceneOptions& s = opt.scene;
           opt.count = o.Int("count", opt.count);
-          s.seed = o.Seed("seed", 0);
-          s.type = SceneTypeFromString(o.String("scene", ToString(s.type)));
-          s.num_points = o.Int("num_points", s.num_points);
-          s.width = o.Int("width", s.width);
-          s.height = o.Int("height", s.height);
-          s.focal = o.Number("focal", s.focal);
-          s.noise_px = o.Number("noise_px", s.noise_px);
-          s.outlier_ratio = o.Number("outlier_ratio", s.outlier_ratio);
-          s.min_depth = o.Number("min_depth", s.min_depth);
-          s.max_depth = o.Number("max_depth", s.max_depth);
-          s.baseline = o.Number("baseline", s.baseline);
-          s.max_rotation_deg = o.Number("max_rotation_deg", s.max_rotation_deg);
+          o.ReadTable(SyntheticSceneOptions::Table(), &opt.scene);
           return MakeSyntheticDataset(opt);
         }}))
 

@@ -1,5 +1,7 @@
 #include "experiments/io/scene_json.h"
 
+#include "experiments/io/options_json.h"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -52,9 +54,7 @@ Vec2List PointsFromJson(const nlohmann::json& a, const std::string& what) {
 
 nlohmann::json SceneToJson(const SyntheticScene& s, const SyntheticSceneOptions& o) {
   nlohmann::json j;
-  j["scene"] = {{"type", ToString(o.type)}, {"num_points", o.num_points},
-                {"noise_px", o.noise_px},   {"outlier_ratio", o.outlier_ratio},
-                {"seed", o.seed},           {"focal", o.focal}};
+  j["scene"] = OptionsToJson(SyntheticSceneOptions::Table(), o);
   j["camera0"] = CameraToJson(s.camera0);
   j["camera1"] = CameraToJson(s.camera1);
   j["x0"] = PointsToJson(s.matches.x0);

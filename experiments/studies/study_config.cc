@@ -14,6 +14,7 @@
 #include "experiments/io/options_json.h"
 #include "experiments/studies/config_limits.h"
 #include "geometry/util/file_read.h"
+#include "geometry/util/nearest_name.h"
 #include "geometry/util/utf8.h"
 #include "learned/depth/depth_estimator.h"
 #include "learned/flow/flow_matcher.h"
@@ -118,7 +119,6 @@ std::vector<nlohmann::ordered_json> ExpandGrid(const nlohmann::ordered_json& ent
   for (const auto& [key, value] : entry.items()) {
     std::vector<nlohmann::ordered_json> next;
     const bool axis = value.is_array();
-    if (axis && value.empty()) return {};
     for (const auto& c : combos) {
       if (!axis) {
         next.push_back(c);
@@ -133,6 +133,15 @@ std::vector<nlohmann::ordered_json> ExpandGrid(const nlohmann::ordered_json& ent
     combos = std::move(next);
   }
   return combos;
+}
+
+// Every key a method entry takes (for suggestions).
+std::vector<std::string> MethodKeys() {
+  std::vector<std::string> keys = {"name", "depth"};
+  for (const OptionInfo& i : PosePipelineOptions::Table().Infos()) keys.push_back(i.key);
+  for (const OptionInfo& i : DepthPipelineOptions::Table().Infos()) keys.push_back(i.key);
+  for (const OptionInfo& i : DepthEvaluation::Table().Infos()) keys.push_back(i.key);
+  return keys;
 }
 
 StudyMethod ResolveMethod(const nlohmann::ordered_json& entry, const std::string& what) {
@@ -159,7 +168,8 @@ StudyMethod ResolveMethod(const nlohmann::ordered_json& entry, const std::string
     if (!m.is_depth &&
         (DepthPipelineOptions::Table().Has(key) || DepthEvaluation::Table().Has(key)))
       throw std::invalid_argument(what + ": " + key + ": needs a 'depth' method");
-    throw std::invalid_argument(what + ": unknown key '" + key + "'");
+    throw std::invalid_argument(what + ": unknown key '" + key + "'" +
+                                DidYouMean(key, MethodKeys()));
   }
   if (!m.is_depth && (j.contains("depth_pose") || j.contains("depth_scale")))
     throw std::invalid_argument(what + ": depth_pose and depth_scale need a 'depth' method");
@@ -201,8 +211,10 @@ StudyConfig ParseStudyConfig(const std::string& text, const std::string& what,
   for (const auto& [key, value] : root.items()) {
     if (key != "name" && key != "output" && key != "defaults" && key != "datasets" &&
         key != "methods")
-      throw std::invalid_argument(what + ": unknown top-level key '" + key +
-                                  "' (name, output, defaults, datasets, methods)");
+      throw std::invalid_argument(
+          what + ": unknown top-level key '" + key + "'" +
+          DidYouMean(key, {"name", "output", "defaults", "datasets", "methods"}) +
+          " (name, output, defaults, datasets, methods)");
   }
   config.name = root.contains("name") ? ScalarText(root["name"]) : datasets::Stem(what);
   if (root.contains("output") && !root["output"].is_null())
@@ -238,8 +250,14 @@ StudyConfig ParseStudyConfig(const std::string& text, const std::string& what,
     nlohmann::ordered_json entry = defaults;
     for (const auto& [k, v] : raw.items()) entry[k] = v;
     std::vector<std::string> axes;
-    for (const auto& [k, v] : entry.items())
-      if (v.is_array()) axes.push_back(k);
+    for (const auto& [k, v] : entry.items()) {
+      if (!v.is_array()) continue;
+      // An empty axis would drop the whole entry ("0 jobs run"): a typo, not a choice.
+      if (v.empty())
+        throw std::invalid_argument(what + ": method " + std::to_string(entry_no) + ": " + k +
+                                    ": an empty list (give at least one value)");
+      axes.push_back(k);
+    }
     if (entry.contains("name") && entry["name"].is_array())
       throw std::invalid_argument(what + ": method " + std::to_string(entry_no) +
                                   ": name cannot be a list");

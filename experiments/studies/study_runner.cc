@@ -171,8 +171,11 @@ StudyRunSummary RunStudy(const StudyConfig& config, const StudyRunOptions& optio
   if (options.output.empty())
     throw std::invalid_argument("no --output given and the config has no 'output'");
   std::vector<std::vector<DatasetPair>> pairs;
-  for (const nlohmann::json& entry : config.datasets)
+  for (const nlohmann::json& entry : config.datasets) {
     pairs.push_back(LoadDataset(entry, config.base_dir));
+    const std::string name = pairs.back().empty() ? "" : pairs.back().front().dataset;
+    CheckImageFilesExist(pairs.back(), "dataset '" + name + "'");
+  }
   std::string note;
   std::vector<StudyJob> jobs = BuildStudyJobs(config, pairs, &note);
   if (!options.shard.empty()) {

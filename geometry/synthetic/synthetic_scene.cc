@@ -14,8 +14,10 @@ SceneType SceneTypeFromString(const std::string& s) {
   if (s == "sideways") return SceneType::kSideways;
   if (s == "planar") return SceneType::kPlanar;
   if (s == "rotation") return SceneType::kRotation;
-  throw std::invalid_argument("--scene: unknown scene '" + s +
-                              "' (expected general|forward|sideways|planar|rotation)");
+  throw std::invalid_argument(
+      "scene: must be one of general, forward, sideways, planar, "
+      "rotation, got '" +
+      s + "'");
 }
 
 const char* ToString(SceneType t) {
@@ -56,36 +58,11 @@ Eigen::Matrix3d RandomRotation(std::mt19937_64& rng, double max_angle_deg) {
 }  // namespace
 
 void ValidateSyntheticSceneOptions(const SyntheticSceneOptions& o) {
-  if (o.num_points < 0) throw std::invalid_argument("--num-points: must not be negative");
-  if (o.num_points > kMaxSyntheticPoints)
-    throw std::invalid_argument("--num-points: at most " + std::to_string(kMaxSyntheticPoints) +
-                                ", got " + std::to_string(o.num_points));
-  if (o.width <= 0 || o.height <= 0 || o.width > kMaxSyntheticImageSide ||
-      o.height > kMaxSyntheticImageSide)
-    throw std::invalid_argument("image size: must be 1.." + std::to_string(kMaxSyntheticImageSide) +
-                                " pixels");
-  if (!(o.focal > 0) || !std::isfinite(o.focal))
-    throw std::invalid_argument("focal: must be positive");
-  if (!(o.noise_px >= 0) || !std::isfinite(o.noise_px)) {
-    throw std::invalid_argument("--noise-px: must be a non-negative number");
-  }
-  if (!(o.outlier_ratio >= 0 && o.outlier_ratio <= 1)) {
-    throw std::invalid_argument("--outlier-ratio: must be in [0, 1]");
-  }
-  if (!(o.min_depth > 0 && o.max_depth >= o.min_depth)) {
-    throw std::invalid_argument("depth range: need 0 < min_depth <= max_depth");
-  }
-  if (!(o.baseline >= 0) || !std::isfinite(o.baseline)) {
-    throw std::invalid_argument("baseline: must be a non-negative number");
-  }
+  SyntheticSceneOptions::Table().Validate(o);
   Camera(o.camera_model0, o.focal, o.focal, 0, 0, o.width, o.height, o.distortion0)
-      .Validate("synthetic camera 0");
+      .Validate("distortion0");
   Camera(o.camera_model1, o.focal, o.focal, 0, 0, o.width, o.height, o.distortion1)
-      .Validate("synthetic camera 1");
-  if (!std::isfinite(o.max_depth))
-    throw std::invalid_argument("depth range: max_depth must be finite");
-  if (!(o.max_rotation_deg >= 0 && o.max_rotation_deg <= 180))
-    throw std::invalid_argument("max_rotation_deg: must be in [0, 180]");
+      .Validate("distortion1");
 }
 
 namespace {

@@ -9,6 +9,7 @@
 
 #include "geometry/core/camera.h"
 #include "geometry/core/types.h"
+#include "geometry/util/options.h"
 
 namespace twoview {
 
@@ -35,6 +36,11 @@ struct SyntheticSceneOptions {
   std::vector<double> distortion0;
   CameraModel camera_model1 = CameraModel::kPinhole;
   std::vector<double> distortion1;
+
+  // Every field but the distortions (scene = type): the flags of `twoview synth`, the keys of
+  // a `synthetic` dataset, the `scene` object of scene.json and the keywords of
+  // twoview.synthetic_scene. Checks name the key.
+  static const OptionTable<SyntheticSceneOptions>& Table();
 };
 
 struct SyntheticScene {
@@ -50,8 +56,9 @@ struct SyntheticScene {
 constexpr int kMaxSyntheticPoints = 1000000;
 constexpr int kMaxSyntheticImageSide = 65536;
 
-// Throws std::invalid_argument naming the option when a value is out of range; called by
-// MakeSyntheticScene, and by readers that take options from a config before any scene is made.
+// Throws std::invalid_argument naming the key when a value is out of range (Table()) or a
+// lens model's parameters are wrong; called by MakeSyntheticScene, and by readers that take
+// options from a config before any scene is made.
 void ValidateSyntheticSceneOptions(const SyntheticSceneOptions& options);
 
 SyntheticScene MakeSyntheticScene(const SyntheticSceneOptions& options);

@@ -109,6 +109,13 @@ OptionCheck<int> AtLeast(int min) {
                     : "must be >= " + std::to_string(min) + ", got " + std::to_string(v);
   };
 }
+OptionCheck<int> IntRange(int lo, int hi) {
+  return [lo, hi](const int& v) {
+    return v >= lo && v <= hi ? std::string()
+                              : "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                                    "], got " + std::to_string(v);
+  };
+}
 OptionCheck<double> AtLeast(double min) {
   return [min](const double& v) {
     return v >= min ? std::string()

@@ -53,6 +53,7 @@ OptionCheck<double> Positive();
 OptionCheck<int> PositiveInt();
 OptionCheck<double> NonNegative();
 OptionCheck<int> AtLeast(int min);
+OptionCheck<int> IntRange(int lo, int hi);  // lo <= v <= hi
 OptionCheck<double> AtLeast(double min);
 OptionCheck<double> InRange(double lo, double hi);    // lo <= v <= hi
 OptionCheck<double> OpenRange(double lo, double hi);  // lo < v < hi

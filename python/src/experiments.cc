@@ -32,7 +32,7 @@ py::object SceneRecord(const SyntheticScene& s) {
 
 py::object SyntheticSceneFn(const py::object& distortion0, const py::object& distortion1,
                             const py::kwargs& kwargs) {
-  SyntheticSceneOptions o = OptionsFrom(SyntheticSceneTable(), kwargs, "synthetic_scene");
+  SyntheticSceneOptions o = OptionsFrom(SyntheticSceneOptions::Table(), kwargs, "synthetic_scene");
   if (!distortion0.is_none()) o.distortion0 = Vector(distortion0, "distortion0");
   if (!distortion1.is_none()) o.distortion1 = Vector(distortion1, "distortion1");
   SyntheticScene s;
@@ -71,8 +71,9 @@ py::object PairRecord(const DatasetPair& p) {
   d["gt_baseline"] = p.gt_baseline;
   d["gt_map0"] = MapRecord(p.gt_map0);
   d["gt_map1"] = MapRecord(p.gt_map1);
-  d["synthetic"] =
-      p.synthetic ? py::object(OptionsDict(SyntheticSceneTable(), *p.synthetic)) : py::none();
+  d["synthetic"] = p.synthetic
+                       ? py::object(OptionsDict(SyntheticSceneOptions::Table(), *p.synthetic))
+                       : py::none();
   d["frame0"] = p.frame0;
   d["frame1"] = p.frame1;
   d["stamp0"] = p.stamp0;

@@ -6,47 +6,6 @@
 #include "options.h"
 
 namespace twoview::python {
-namespace {
-
-std::vector<std::pair<std::string, CameraModel>> ModelNames() {
-  std::vector<std::pair<std::string, CameraModel>> names;
-  for (const CameraModelInfo& i : SupportedCameraModels()) names.emplace_back(i.name, i.model);
-  return names;
-}
-
-}  // namespace
-
-const OptionTable<SyntheticSceneOptions>& SyntheticSceneTable() {
-  using O = SyntheticSceneOptions;
-  static const OptionTable<O> table =
-      OptionTable<O>()
-          .AddChoice("scene", &O::type,
-                     {{"general", SceneType::kGeneral},
-                      {"forward", SceneType::kForward},
-                      {"sideways", SceneType::kSideways},
-                      {"planar", SceneType::kPlanar},
-                      {"rotation", SceneType::kRotation}},
-                     "camera motion and structure")
-          .Add("num_points", &O::num_points, "correspondences (inliers + outliers)", PositiveInt())
-          .Add("width", &O::width, "image width (pixels)", PositiveInt())
-          .Add("height", &O::height, "image height (pixels)", PositiveInt())
-          .Add("focal", &O::focal, "focal length (pixels)", Positive())
-          .Add("noise_px", &O::noise_px, "Gaussian pixel noise (sigma)", NonNegative())
-          .Add("outlier_ratio", &O::outlier_ratio, "fraction of random matches", InRange(0, 1))
-          .Add("min_depth", &O::min_depth, "nearest point depth in camera 0", Positive())
-          .Add("max_depth", &O::max_depth, "farthest point depth in camera 0", Positive())
-          .Add("baseline", &O::baseline, "|t| (0 for rotation scenes)", NonNegative())
-          .Add("max_rotation_deg", &O::max_rotation_deg, "largest rotation angle", NonNegative())
-          .Add("seed", &O::seed, "random seed (same seed, same scene)")
-          .AddChoice("camera_model0", &O::camera_model0, ModelNames(),
-                     "lens model of camera 0 (COLMAP name)")
-          .AddChoice("camera_model1", &O::camera_model1, ModelNames(),
-                     "lens model of camera 1 (COLMAP name)")
-          .Require({"min_depth", "max_depth"}, [](const O& o) {
-            return o.min_depth < o.max_depth ? std::string() : "must be below max_depth";
-          });
-  return table;
-}
 
 const OptionTable<TrajectoryEvalOptions>& TrajectoryEvalTable() {
   using O = TrajectoryEvalOptions;
@@ -173,7 +132,7 @@ const OptionTable<TriangulateArgs>& TriangulateArgs::Table() {
 }
 
 void RegisterExtraTables() {
-  RegisterTable("synthetic_scene", "SyntheticSceneOptions", SyntheticSceneTable().Infos());
+  RegisterTable("synthetic_scene", "SyntheticSceneOptions", SyntheticSceneOptions::Table().Infos());
   RegisterTable("trajectory_eval", "TrajectoryEvalOptions", TrajectoryEvalTable().Infos());
   RegisterTable("triangulated_flow", "TriangulatedFlowOptions", TriangulatedFlowTable().Infos());
   RegisterTable("min_depth", "MinDepthOptions", MinDepthTable().Infos());

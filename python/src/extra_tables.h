@@ -16,7 +16,6 @@
 
 namespace twoview::python {
 
-const OptionTable<SyntheticSceneOptions>& SyntheticSceneTable();  // distortion0/1: extra keywords
 const OptionTable<TrajectoryEvalOptions>& TrajectoryEvalTable();  // segment_lengths: extra keyword
 const OptionTable<TriangulatedFlowOptions>& TriangulatedFlowTable();
 const OptionTable<MinDepthOptions>& MinDepthTable();

@@ -337,6 +337,8 @@ TEST(KittiEigen, PaperStudyConfigsLoad) {
           "P2: 8 0 4 0.5 0 8 3 0 0 0 1 0\nP3: 8 0 4 -3.5 0 8 3 0 0 0 1 0\n");
     Write(data + "/kitti_odometry/poses/" + seq + ".txt",
           "1 0 0 0 0 1 0 0 0 0 1 0\n1 0 0 0 0 1 0 0 0 0 1 1\n1 0 0 0 0 1 0 0 0 0 1 2\n");
+    for (const char* frame : {"000000", "000001", "000002"})
+      Write(data + "/kitti_odometry/sequences/" + seq + "/image_2/" + frame + ".png", "");
   }
   // kitti_depth: 3 + 2 pairs x 3 methods; kitti_vo: 2 sequences x 2 pairs x 3 methods.
   for (const auto& [config, jobs] :

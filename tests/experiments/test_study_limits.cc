@@ -112,10 +112,19 @@ TEST(StudyLimits, SeedsAndSyntheticOptionsAreCheckedAtLoad) {
               LoadDataset({{"type", "synthetic"}, {"seed", -3}}, ".");
             }).find("seed"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([] {
+  // The key as written in the config (not a command-line flag), and 0 points is no scene.
+  EXPECT_EQ(ErrorOf([] {
               LoadDataset({{"type", "synthetic"}, {"num_points", 2000000000}}, ".");
-            }).find("num-points"),
-            std::string::npos);
+            }),
+            "dataset 'synthetic': num_points: must be in [1, 1000000], got 2000000000");
+  EXPECT_EQ(ErrorOf([] {
+              LoadDataset({{"type", "synthetic"}, {"num_points", 0}}, ".");
+            }),
+            "dataset 'synthetic': num_points: must be in [1, 1000000], got 0");
+  EXPECT_EQ(ErrorOf([] {
+              LoadDataset({{"type", "synthetic"}, {"num_point", 10}}, ".");
+            }),
+            "dataset 'synthetic': option 'num_point' is unknown (did you mean 'num_points'?)");
 }
 
 TEST(ResultsLock, ASecondWriterIsToldWhoHoldsTheFile) {

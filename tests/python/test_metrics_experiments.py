@@ -89,7 +89,7 @@ def test_synthetic_scene_matches_its_ground_truth():
     assert np.array_equal(a.x0, b.x0)
     with pytest.raises(ValueError, match="scene: must be one of"):
         twoview.synthetic_scene(scene="sphere")
-    with pytest.raises(ValueError, match="min_depth: must be below max_depth"):
+    with pytest.raises(ValueError, match="min_depth: must be at most max_depth"):
         twoview.synthetic_scene(min_depth=5, max_depth=4)
     with pytest.raises(ValueError, match="outlier_ratio"):
         twoview.synthetic_scene(outlier_ratio=2)
