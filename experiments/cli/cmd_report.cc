@@ -4,37 +4,72 @@
 
 #include "experiments/cli/command.h"
 #include "experiments/io/pose_json.h"
+#include "experiments/reports/report_compare.h"
 #include "experiments/reports/report_table.h"
 #include "experiments/reports/report_trajectory.h"
 #include "experiments/reports/reported_rows.h"
+#include "geometry/util/input_error.h"
 
 namespace twoview::cli {
 namespace {
 
 struct Args {
-  std::vector<std::string> inputs, methods, reported;
+  std::vector<std::string> inputs, methods, reported, compare;
+  std::string reference;
   ReportOptions options;
+  CompareOptions compare_options;
   std::string output = "-";
   bool columns_given = false;
 };
 
+// --compare A,B | --compare all --reference NAME | --reference NAME: the paired comparison
+// instead of the table.
+std::string Comparison(const Args& a, const std::vector<nlohmann::json>& lines) {
+  CompareOptions o = a.compare_options;
+  o.bootstrap = a.options.intervals;
+  const bool all = a.compare.size() == 1 && a.compare[0] == "all";
+  if (!a.reported.empty())
+    throw InputError("--compare/--reference", "compares measured results; drop --reported");
+  if (!a.reference.empty()) {
+    if (!a.compare.empty() && !all)
+      throw InputError("--compare " + a.compare[0],
+                       "with --reference NAME give --compare all (or no --compare)");
+    return FormatComparisons(CompareWithReference(lines, a.reference, o), o, a.options.format,
+                             true);
+  }
+  if (all) throw InputError("--compare all", "needs --reference NAME");
+  if (a.compare.size() != 2)
+    throw InputError("--compare",
+                     "expected two method names, --compare A,B, or --compare all "
+                     "--reference NAME");
+  return FormatComparisons(CompareMethods(lines, a.compare[0], a.compare[1], o), o,
+                           a.options.format, false);
+}
+
 int Run(const Args& a) {
   if (a.inputs.empty() && a.reported.empty())
     throw std::invalid_argument("give results files, --reported tables, or both");
+  CheckBootstrapSpec(a.options.intervals);
   int duplicates = 0;
   auto lines =
-      a.inputs.empty() ? std::vector<nlohmann::json>() : ReadResultLines(a.inputs, &duplicates);
+      a.inputs.empty() ? std::vector<nlohmann::json>() : ReadReportLines(a.inputs, &duplicates);
   if (!a.methods.empty() && !lines.empty()) lines = SelectMethods(lines, a.methods);
   if (!a.inputs.empty() && lines.empty())
     throw std::invalid_argument("no result lines in the given results files");
   if (duplicates > 0)
     std::cerr << "twoview report: " << duplicates
               << " repeated (dataset, pair, method) lines ignored\n";
+  if (!a.compare.empty() || !a.reference.empty()) {
+    WriteFileAtomic(a.output, Comparison(a, lines));
+    return 0;
+  }
   ReportOptions options = a.options;
   std::vector<GroupSummary> groups;
-  std::vector<std::string> reported_columns;
+  std::vector<std::string> reported_columns, reported_fields;
   for (const std::string& spec : a.reported) {
     const ReportedTable table = ReadReportedTable(spec);
+    for (const ReportedRow& row : table.rows)
+      for (const auto& kv : row.fields) reported_fields.push_back(kv.first);
     for (const std::string& c : table.metric_columns)
       if (std::find(reported_columns.begin(), reported_columns.end(), c) == reported_columns.end())
         reported_columns.push_back(c);
@@ -47,6 +82,7 @@ int Run(const Args& a) {
     else if (AllDepthResults(lines))
       options.columns = DefaultDepthReportColumns();
   }
+  if (!lines.empty()) CheckGroupBy(lines, options.group_by, reported_fields);
   if (!lines.empty()) {
     std::vector<GroupSummary> measured = SummarizeResults(lines, options.group_by);
     const auto& c = options.columns;
@@ -71,7 +107,8 @@ std::function<int()> SetupReport(CLI::App& app) {
       ->check(CLI::IsMember({"md", "latex", "csv"}))
       ->capture_default_str();
   app.add_option("--group-by", a->options.group_by,
-                 "fields: dataset, method, status, params.<name> (comma-separated)")
+                 "fields: dataset, method, status, gap (frame1 - frame0), another top-level field "
+                 "of the lines, params.<name> (comma-separated)")
       ->delimiter(',')
       ->capture_default_str();
   app.add_option(
@@ -91,6 +128,26 @@ std::function<int()> SetupReport(CLI::App& app) {
   app.add_option("--methods", a->methods, "only these methods, in this order (comma-separated)")
       ->delimiter(',');
   app.add_option("--caption", a->options.caption, "LaTeX table caption");
+  app.add_option("--ci", a->options.intervals.ci_percent,
+                 "confidence level in % of the intervals in brackets (rot, trans, rotmean, "
+                 "transmean, auc5/10/20, depth means; --compare: the AUC differences), from a "
+                 "bootstrap over pairs; 0: no intervals")
+      ->capture_default_str();
+  app.add_option("--bootstrap", a->options.intervals.resamples, "bootstrap resamples")
+      ->capture_default_str();
+  app.add_option("--seed", a->options.intervals.seed, "seed of the bootstrap")
+      ->capture_default_str();
+  app.add_option("--compare", a->compare,
+                 "A,B: paired comparison of two methods on their common pairs (per dataset: "
+                 "wins/ties/losses, AUC differences with paired-bootstrap intervals, Wilcoxon "
+                 "signed-rank p, verdict) instead of the table; all: every method against "
+                 "--reference")
+      ->delimiter(',');
+  app.add_option("--reference", a->reference,
+                 "compare every other method with this one (Holm-adjusted p-values)");
+  app.add_option("--alpha", a->compare_options.alpha,
+                 "significance level of the comparison's verdict")
+      ->capture_default_str();
   app.add_option("--output", a->output, "output file (default stdout)");
   CLI::App* sub = &app;
   return [a, sub] {

@@ -3,11 +3,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <map>
 #include <stdexcept>
 
 #include "experiments/reports/report_columns.h"
+#include "experiments/reports/result_errors.h"
+#include "experiments/reports/statistics.h"
 #include "geometry/metrics/pose_metrics.h"
 
 namespace twoview {
@@ -15,41 +18,38 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-double Median(std::vector<double> v) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  if (n % 2) return v[n / 2];
-  // Mean of the middle two; inf when either is inf (more than half the pairs failed).
-  if (std::isinf(v[n / 2 - 1]) || std::isinf(v[n / 2])) return kInf;
-  return 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 double NumberOr(const nlohmann::json& j, const char* key, double fallback) {
   const auto it = j.find(key);
   return it != j.end() && it->is_number() ? it->get<double>() : fallback;
+}
+
+// A field's text as a number, +inf when it is none ("-").
+double NumberOrInf(const std::string& text) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  return end != text.c_str() && *end == '\0' ? v : kInf;
 }
 
 using report::DepthKeys;
 
 bool IsDepthLine(const nlohmann::json& line) { return GroupField(line, "params.depth") != "-"; }
 
-// Mean of pose errors where a failure (+inf) counts as 180 deg, the largest possible error.
-double MeanCappedAt180(const std::vector<double>& v) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  double sum = 0;
-  for (double x : v) sum += std::min(x, 180.0);
-  return sum / v.size();
-}
-
 // One group's values as the lines arrive.
 struct Accumulator {
   std::vector<std::string> key;
   std::vector<std::pair<double, std::string>> order;  // per field: (study index, text)
-  std::vector<double> rot, trans, pose, time;
+  // Per pair: its (dataset, pair, method) key, to sort by, and its errors.
+  std::vector<std::pair<std::string, LinePoseErrors>> pose;
+  std::vector<double> time;
   int failures = 0, lines = 0;
-  std::map<std::string, std::vector<double>> depth;  // depth_metrics key -> values
+  // depth_metrics key -> (pair key, value) of the evaluated pairs
+  std::map<std::string, std::vector<std::pair<std::string, double>>> depth;
 };
+
+std::string PairKey(const nlohmann::json& line) {
+  return GroupField(line, "dataset") + "\x1f" + GroupField(line, "pair") + "\x1f" +
+         GroupField(line, "method");
+}
 
 // A group sorts by the study's order of its datasets and methods (their smallest index), then
 // by text.
@@ -60,6 +60,7 @@ void UpdateOrder(const nlohmann::json& line, const std::vector<std::string>& gro
     double index = kInf;
     if (group_by[i] == "dataset") index = NumberOr(line, "dataset_index", kInf);
     if (group_by[i] == "method") index = NumberOr(line, "method_index", kInf);
+    if (group_by[i] == "gap") index = NumberOrInf(a->key[i]);  // 2 before 10
     if (first)
       a->order.emplace_back(index, a->key[i]);
     else
@@ -82,49 +83,49 @@ void AddDepthLine(const nlohmann::json& line, Accumulator* a) {
       sub = &*vo;
     }
     const auto v = sub->find(nested ? key.substr(11) : key);
-    if (v != sub->end() && v->is_number()) a->depth[key].push_back(v->get<double>());
+    if (v != sub->end() && v->is_number())
+      a->depth[key].emplace_back(PairKey(line), v->get<double>());
   }
 }
 
 // A pose line: its errors, or +inf for each when the pair failed.
 void AddPoseLine(const nlohmann::json& line, Accumulator* a) {
-  const auto errors = line.find("errors");
-  const bool ok = GroupField(line, "status") == "ok" && errors != line.end() && errors->is_object();
-  if (!ok) {
-    ++a->failures;
-    a->rot.push_back(kInf);
-    a->trans.push_back(kInf);
-    a->pose.push_back(kInf);
-    return;
-  }
-  const double r = NumberOr(*errors, "rotation_deg", kInf);
-  const double t = NumberOr(*errors, "translation_deg", kInf);
-  a->rot.push_back(r);
-  a->trans.push_back(t);
-  a->pose.push_back(NumberOr(*errors, "pose_deg", PoseErrorDeg(r, t)));
+  const LinePoseErrors e = PoseErrorsOf(line);
+  if (e.failed) ++a->failures;
+  a->pose.emplace_back(PairKey(line), e);
 }
 
-GroupSummary Summarize(const Accumulator& a) {
+GroupSummary Summarize(Accumulator a) {
   GroupSummary g;
   g.key = a.key;
   g.num_pairs = a.lines;
   g.num_failures = a.failures;
-  g.median_rotation_deg = Median(a.rot);
-  g.median_translation_deg = Median(a.trans);
-  g.mean_rotation_deg = MeanCappedAt180(a.rot);
-  g.mean_translation_deg = MeanCappedAt180(a.trans);
+  std::sort(a.pose.begin(), a.pose.end(),
+            [](const auto& x, const auto& y) { return x.first < y.first; });
+  for (const auto& [k, e] : a.pose) {
+    g.rotation_errors.push_back(e.rotation_deg);
+    g.translation_errors.push_back(e.translation_deg);
+    g.pose_errors.push_back(e.pose_deg);
+  }
+  g.median_rotation_deg = Median(g.rotation_errors);
+  g.median_translation_deg = Median(g.translation_errors);
+  g.mean_rotation_deg = MeanCappedAt(g.rotation_errors, 180);
+  g.mean_translation_deg = MeanCappedAt(g.translation_errors, 180);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   g.auc5 = g.auc10 = g.auc20 = nan;  // no pose lines (depth only): empty cells
-  if (!a.pose.empty()) {
-    const std::vector<double> auc = PoseAuc(a.pose, {5.0, 10.0, 20.0});
+  if (!g.pose_errors.empty()) {
+    const std::vector<double> auc = PoseAuc(g.pose_errors, {5.0, 10.0, 20.0});
     g.auc5 = auc[0];
     g.auc10 = auc[1];
     g.auc20 = auc[2];
   }
-  for (const auto& [key, v] : a.depth) {
+  for (auto& [key, v] : a.depth) {
+    std::sort(v.begin(), v.end());
+    std::vector<double>& values = g.depth_values[key];
+    for (const auto& kv : v) values.push_back(kv.second);
     double sum = 0;
-    for (double x : v) sum += x;
-    g.depth_mean[key] = sum / v.size();
+    for (double x : values) sum += x;
+    g.depth_mean[key] = sum / values.size();
   }
   g.median_time_ms = Median(a.time);
   return g;
@@ -154,12 +155,12 @@ std::vector<GroupSummary> SummarizeResults(const std::vector<nlohmann::json>& li
     const double t = NumberOr(line, "time_ms", std::numeric_limits<double>::quiet_NaN());
     if (!std::isnan(t)) a.time.push_back(t);
   }
-  std::vector<const Accumulator*> sorted;
-  for (const auto& [k, a] : acc) sorted.push_back(&a);
+  std::vector<Accumulator*> sorted;
+  for (auto& [k, a] : acc) sorted.push_back(&a);
   std::sort(sorted.begin(), sorted.end(),
             [](const Accumulator* x, const Accumulator* y) { return x->order < y->order; });
   std::vector<GroupSummary> out;
-  for (const Accumulator* a : sorted) out.push_back(Summarize(*a));
+  for (Accumulator* a : sorted) out.push_back(Summarize(std::move(*a)));
   return out;
 }
 

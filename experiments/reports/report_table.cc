@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "experiments/reports/report_columns.h"
+#include "experiments/reports/report_intervals.h"
 #include "geometry/metrics/pose_metrics.h"
 
 namespace twoview {
@@ -91,17 +92,58 @@ bool IsBest(double v, double best) {
          std::abs(v - best) <= 1e-12 * std::max(1.0, std::abs(best));
 }
 
+// Column id -> interval, per group (report_intervals.h).
+using IntervalMap = std::map<std::string, Interval>;
+using Intervals = std::map<const GroupSummary*, IntervalMap>;
+
+Intervals IntervalsOf(const std::vector<GroupSummary>& groups, const ReportOptions& o) {
+  const std::vector<IntervalMap> iv = GroupIntervals(groups, o.columns, o.intervals);
+  Intervals out;
+  for (size_t i = 0; i < groups.size(); ++i)
+    if (!iv[i].empty()) out[&groups[i]] = iv[i];
+  return out;
+}
+
+// The value, bold when best, then its interval in brackets when it has one.
 std::string Cell(const GroupSummary& g, const std::string& id, const std::string& format,
-                 const std::map<std::string, double>& best) {
+                 const std::map<std::string, double>& best, const Intervals& intervals) {
   const double v = Value(g, id);
   std::string t = Text(v, id, format);
+  if (t == "-") return t;
+  std::string interval;
+  const auto gi = intervals.find(&g);
+  if (gi != intervals.end()) {
+    const auto it = gi->second.find(id);
+    if (it != gi->second.end())
+      interval =
+          " [" + Text(it->second.lo, id, format) + ", " + Text(it->second.hi, id, format) + "]";
+  }
   // Bold compares the printed values, so ties after rounding are all bold.
   const bool bold =
       IsBest(v, best.at(id)) || (!std::isnan(best.at(id)) && t == Text(best.at(id), id, format));
-  if (!bold || t == "-") return t;
-  if (format == "latex") return "\\textbf{" + t + "}";
-  if (format == "md") return "**" + t + "**";
-  return t;
+  if (bold && format == "latex") t = "\\textbf{" + t + "}";
+  if (bold && format == "md") t = "**" + t + "**";
+  return t + interval;
+}
+
+// CSV: <column>_lo, <column>_hi of every column with an interval, after the other columns,
+// then the bootstrap's level, resamples and seed; present when intervals are on and a row is
+// measured, so a file's columns do not depend on its values.
+std::vector<std::string> CsvIntervalColumns(const std::vector<GroupSummary>& groups,
+                                            const ReportOptions& o) {
+  std::vector<std::string> out;
+  bool measured = false;
+  for (const GroupSummary& g : groups) measured = measured || !g.reported;
+  if (o.intervals.ci_percent <= 0 || !measured) return out;
+  for (const std::string& c : o.columns)
+    if (HasInterval(c)) out.push_back(c);
+  return out;
+}
+
+std::string CsvNumber(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.6g", v);
+  return std::isnan(v) ? "" : std::isinf(v) ? "inf" : buf;
 }
 
 std::string CsvQuote(const std::string& s) {
@@ -143,6 +185,12 @@ std::vector<std::vector<const GroupSummary*>> Blocks(const std::vector<GroupSumm
   return blocks;
 }
 
+// What the brackets are, under the tabular.
+std::string LatexNote(const Intervals& intervals, const ReportOptions& o) {
+  if (intervals.empty()) return "";
+  return "\\par\\smallskip{\\footnotesize " + IntervalNote(o.intervals, "latex") + "}\n";
+}
+
 std::string LongTable(const std::vector<GroupSummary>& groups, const ReportOptions& o) {
   const int dfield = DatasetField(o.group_by);
   std::map<const GroupSummary*, std::map<std::string, double>> best;
@@ -152,19 +200,32 @@ std::string LongTable(const std::vector<GroupSummary>& groups, const ReportOptio
   }
   const bool source = AnyReported(groups);
   std::ostringstream out;
+  const Intervals intervals = IntervalsOf(groups, o);
   if (o.format == "csv") {
+    const std::vector<std::string> ic = CsvIntervalColumns(groups, o);
     for (size_t i = 0; i < o.group_by.size(); ++i) out << (i ? "," : "") << CsvQuote(o.group_by[i]);
     if (source) out << ",source";
     for (const std::string& c : o.columns) out << "," << FindColumn(c).csv;
+    for (const std::string& c : ic)
+      out << "," << FindColumn(c).csv << "_lo," << FindColumn(c).csv << "_hi";
+    if (!ic.empty()) out << ",ci_percent,bootstrap,bootstrap_seed";
     out << "\n";
     for (const GroupSummary& g : groups) {
       for (size_t i = 0; i < g.key.size(); ++i) out << (i ? "," : "") << CsvQuote(g.key[i]);
       if (source) out << "," << SourceOf(g);
-      for (const std::string& c : o.columns) {
-        char buf[64];
-        const double v = Value(g, c);
-        std::snprintf(buf, sizeof(buf), "%.6g", v);
-        out << "," << (std::isnan(v) ? "" : std::isinf(v) ? "inf" : buf);
+      for (const std::string& c : o.columns) out << "," << CsvNumber(Value(g, c));
+      const auto gi = intervals.find(&g);
+      for (const std::string& c : ic) {
+        const bool has = gi != intervals.end() && gi->second.count(c);
+        out << "," << (has ? CsvNumber(gi->second.at(c).lo) : "") << ","
+            << (has ? CsvNumber(gi->second.at(c).hi) : "");
+      }
+      if (!ic.empty()) {
+        if (g.reported)
+          out << ",,,";
+        else
+          out << "," << CsvNumber(o.intervals.ci_percent) << "," << o.intervals.resamples << ","
+              << o.intervals.seed;
       }
       out << "\n";
     }
@@ -183,9 +244,11 @@ std::string LongTable(const std::vector<GroupSummary>& groups, const ReportOptio
       out << "|";
       for (const std::string& k : g.key) out << " " << k << " |";
       if (source) out << " " << SourceOf(g) << " |";
-      for (const std::string& c : o.columns) out << " " << Cell(g, c, "md", best[&g]) << " |";
+      for (const std::string& c : o.columns)
+        out << " " << Cell(g, c, "md", best[&g], intervals) << " |";
       out << "\n";
     }
+    if (!intervals.empty()) out << "\n" << IntervalNote(o.intervals, "md") << "\n";
     return out.str();
   }
   // LaTeX, one row per group.
@@ -205,15 +268,16 @@ std::string LongTable(const std::vector<GroupSummary>& groups, const ReportOptio
     if (dfield >= 0) last_dataset = g.key[dfield];
     for (size_t i = 0; i < g.key.size(); ++i) out << (i ? " & " : "") << LatexEscape(g.key[i]);
     if (source) out << " & " << SourceOf(g);
-    for (const std::string& c : o.columns) out << " & " << Cell(g, c, "latex", best[&g]);
+    for (const std::string& c : o.columns) out << " & " << Cell(g, c, "latex", best[&g], intervals);
     out << " \\\\\n";
   }
-  out << "\\bottomrule\n\\end{tabular}\n\\end{table}\n";
+  out << "\\bottomrule\n\\end{tabular}\n" << LatexNote(intervals, o) << "\\end{table}\n";
   return out.str();
 }
 
 // The paper's layout: rows = methods, one block of columns per dataset.
 std::string WideLatex(const std::vector<GroupSummary>& groups, const ReportOptions& o) {
+  const Intervals intervals = IntervalsOf(groups, o);
   const int dfield = DatasetField(o.group_by);
   const auto blocks = Blocks(groups, dfield);
   const bool source = AnyReported(groups);
@@ -261,11 +325,12 @@ std::string WideLatex(const std::vector<GroupSummary>& groups, const ReportOptio
     for (const std::string& d : datasets) {
       const auto it = cell.find({row, d});
       for (const std::string& c : o.columns)
-        out << " & " << (it == cell.end() ? "-" : Cell(*it->second, c, "latex", best[d]));
+        out << " & "
+            << (it == cell.end() ? "-" : Cell(*it->second, c, "latex", best[d], intervals));
     }
     out << " \\\\\n";
   }
-  out << "\\bottomrule\n\\end{tabular}\n\\end{table*}\n";
+  out << "\\bottomrule\n\\end{tabular}\n" << LatexNote(intervals, o) << "\\end{table*}\n";
   return out.str();
 }
 
@@ -285,6 +350,7 @@ std::string FormatReport(const std::vector<GroupSummary>& groups, const ReportOp
   if (options.layout != "wide" && options.layout != "long")
     throw std::invalid_argument("unknown report layout '" + options.layout + "' (wide|long)");
   for (const std::string& c : options.columns) FindColumn(c);
+  CheckBootstrapSpec(options.intervals);
   for (const GroupSummary& g : groups)
     if (g.key.size() != options.group_by.size())
       throw std::invalid_argument("report: group keys do not match --group-by");

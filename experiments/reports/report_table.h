@@ -11,6 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "experiments/reports/statistics.h"
+
 namespace twoview {
 
 // Reads result lines from files ("-" = stdin). Blank lines are skipped; a malformed line
@@ -25,9 +27,26 @@ std::vector<nlohmann::json> ReadResultLines(const std::vector<std::string>& path
 std::vector<nlohmann::json> SelectMethods(const std::vector<nlohmann::json>& lines,
                                           const std::vector<std::string>& methods);
 
+// Like ReadResultLines, for a report: a file (or stdin) without a result line, an empty file
+// or one of blank lines only, throws InputError naming it ("results file a.jsonl: no result
+// lines").
+std::vector<nlohmann::json> ReadReportLines(const std::vector<std::string>& paths,
+                                            int* duplicates = nullptr);
+
 // Value of a group-by field of a result line: a top-level field ("dataset", "method",
-// "status") or a method parameter ("params.mask"); "-" when absent.
+// "status") or a method parameter ("params.mask"); "-" when absent. "gap" (unless the line has
+// such a field) is frame1 - frame0 of a sequence pair, "-" without frames.
 std::string GroupField(const nlohmann::json& line, const std::string& field);
+
+// The group-by fields the lines have: dataset, method, status, gap (when a line has frame0 and
+// frame1), the other top-level fields with a scalar value, params.<name> of every parameter.
+std::vector<std::string> KnownGroupFields(const std::vector<nlohmann::json>& lines);
+// Throws InputError(option, "unknown field 'x' (did you mean 'y'?; known: ...)") for a field
+// that is neither in KnownGroupFields(lines) nor in `also_known` (a published table's columns).
+void CheckGroupBy(const std::vector<nlohmann::json>& lines,
+                  const std::vector<std::string>& group_by,
+                  const std::vector<std::string>& also_known = {},
+                  const std::string& option = "--group-by");
 
 struct GroupSummary {
   std::vector<std::string> key;  // one value per group-by field
@@ -46,6 +65,12 @@ struct GroupSummary {
   // the numbers of a published row.
   std::map<std::string, double> values;
   bool reported = false;  // a published row (reported_rows.h): only `values`, marked "reported"
+  // The per-pair values behind the statistics, for their intervals (report_intervals.h), in
+  // (dataset, pair, method) order so that a bootstrap does not depend on the order of the
+  // lines: pose errors of every pose line (+inf for a failure) and, per depth_metrics key, the
+  // values of the evaluated pairs.
+  std::vector<double> rotation_errors, translation_errors, pose_errors;
+  std::map<std::string, std::vector<double>> depth_values;
 };
 
 // Groups lines by the fields. Groups are ordered field by field: "dataset" and "method" by
@@ -72,8 +97,12 @@ struct ReportOptions {
   // group-by field; "long" gives one row per group.
   std::string layout = "wide";
   std::string caption;
+  // Intervals of rot, trans, rotmean, transmean, auc5/10/20 and the depth means in brackets,
+  // "76.50 [68.10, 84.00]" (CSV: <column>_lo, <column>_hi after the other columns), from a
+  // bootstrap over each group's pairs (report_intervals.h); ci_percent 0: none.
+  BootstrapSpec intervals;
 };
-// Throws std::invalid_argument for an unknown format, column or layout.
+// Throws std::invalid_argument for an unknown format, column or layout, or a bad bootstrap.
 std::string FormatReport(const std::vector<GroupSummary>& groups, const ReportOptions& options);
 
 }  // namespace twoview

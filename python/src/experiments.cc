@@ -3,10 +3,14 @@
 #include <time.h>
 
 #include <chrono>
+#include <cmath>
+#include <set>
 
 #include "baselines/baseline.h"
 #include "bindings.h"
 #include "experiments/datasets/dataset.h"
+#include "experiments/io/result_line.h"
+#include "experiments/reports/report_compare.h"
 #include "experiments/reports/report_table.h"
 #include "experiments/studies/study_config.h"
 #include "experiments/studies/study_runner.h"
@@ -136,18 +140,131 @@ py::object ReadResultsFn(const py::object& paths) {
   return out;
 }
 
-std::string ReportFn(const py::object& paths, const std::string& format, const py::object& group_by,
-                     const py::object& columns, const std::string& layout) {
-  const std::vector<nlohmann::json> lines = ReadResultLines(Paths(paths, "results"));
+// Result lines from paths (str / PathLike / a list of them) or from a list of dicts (as
+// read_results gives them): checked as a results file's lines are, repeats keeping the first.
+std::vector<nlohmann::json> ResultsArg(const py::object& obj, const std::string& name) {
+  if (!py::isinstance<py::list>(obj) && !py::isinstance<py::tuple>(obj))
+    return ReadReportLines(Paths(obj, name));
+  const py::sequence items = py::reinterpret_borrow<py::sequence>(obj);
+  size_t dicts = 0;
+  for (const auto& item : items) dicts += py::isinstance<py::dict>(item);
+  if (dicts == 0 && py::len(items) > 0) return ReadReportLines(Paths(obj, name));
+  if (dicts != py::len(items))
+    ThrowType(name + ": expected paths or result lines (dicts), not a mix of both");
+  std::vector<nlohmann::json> lines;
+  std::set<std::string> seen;
+  for (size_t i = 0; i < py::len(items); ++i) {
+    nlohmann::json j = nlohmann::json::parse(JsonDumps(items[i]));
+    ValidateResultLine(j, name + "[" + std::to_string(i) + "]");
+    const std::string key = GroupField(j, "dataset") + "\x1f" + GroupField(j, "pair") + "\x1f" +
+                            GroupField(j, "method");
+    if (seen.insert(key).second) lines.push_back(std::move(j));
+  }
+  if (lines.empty()) ThrowValue(name + ": no result lines");
+  return lines;
+}
+
+BootstrapSpec BootstrapArg(double ci, int bootstrap, uint64_t seed) {
+  BootstrapSpec spec{ci, bootstrap, seed};
+  CheckBootstrapSpec(spec, "ci", "bootstrap");
+  return spec;
+}
+
+std::string ReportFn(const py::object& results, const std::string& format,
+                     const py::object& group_by, const py::object& columns,
+                     const std::string& layout, double ci, int bootstrap, uint64_t seed) {
+  const std::vector<nlohmann::json> lines = ResultsArg(results, "results");
   ReportOptions o;
   o.format = format;
   o.layout = layout;
+  o.intervals = BootstrapArg(ci, bootstrap, seed);
   if (!group_by.is_none()) o.group_by = group_by.cast<std::vector<std::string>>();
+  CheckGroupBy(lines, o.group_by, {}, "group_by");
   if (!columns.is_none())
     o.columns = columns.cast<std::vector<std::string>>();
   else if (AllDepthResults(lines))
     o.columns = DefaultDepthReportColumns();
   return FormatReport(SummarizeResults(lines, o.group_by), o);
+}
+
+// {5: x, 10: y, 20: z}: one value per AUC threshold.
+py::dict PerThreshold(const std::vector<double>& thresholds, const std::vector<double>& v) {
+  py::dict d;
+  for (size_t k = 0; k < thresholds.size(); ++k) {
+    const double t = thresholds[k];
+    if (t == std::floor(t))
+      d[py::int_(static_cast<long long>(t))] = v[k];
+    else
+      d[py::float_(t)] = v[k];
+  }
+  return d;
+}
+
+py::object ComparisonRecord(const PairedComparison& c, const CompareOptions& o) {
+  py::dict d;
+  d["dataset"] = c.dataset;
+  d["a"] = c.a;
+  d["b"] = c.b;
+  d["n"] = c.error_a.size();
+  d["pairs"] = c.pairs;
+  d["error_a"] = ToArray(c.error_a);
+  d["error_b"] = ToArray(c.error_b);
+  std::vector<double> diff;
+  for (size_t i = 0; i < c.error_a.size(); ++i) diff.push_back(c.error_a[i] - c.error_b[i]);
+  d["differences"] = ToArray(diff);
+  d["wins"] = c.wins;
+  d["ties"] = c.ties;
+  d["losses"] = c.losses;
+  d["median_difference_deg"] = c.median_difference_deg;
+  d["auc_a"] = PerThreshold(o.thresholds, c.auc_a);
+  d["auc_b"] = PerThreshold(o.thresholds, c.auc_b);
+  d["auc_diff"] = PerThreshold(o.thresholds, c.auc_diff);
+  if (c.auc_diff_interval.empty()) {
+    d["auc_diff_lo"] = py::none();
+    d["auc_diff_hi"] = py::none();
+  } else {
+    std::vector<double> lo, hi;
+    for (const Interval& iv : c.auc_diff_interval) {
+      lo.push_back(iv.lo);
+      hi.push_back(iv.hi);
+    }
+    d["auc_diff_lo"] = PerThreshold(o.thresholds, lo);
+    d["auc_diff_hi"] = PerThreshold(o.thresholds, hi);
+  }
+  d["wilcoxon_n"] = c.wilcoxon.n;
+  d["statistic"] = c.wilcoxon.statistic;
+  d["exact"] = c.wilcoxon.exact;
+  d["p_value"] = c.wilcoxon.p_value;
+  d["p_adjusted"] = c.p_adjusted;
+  d["better"] = c.better.empty() ? py::object(py::none()) : py::object(py::str(c.better));
+  d["verdict"] = c.verdict;
+  return MakeRecord("Comparison", d);
+}
+
+py::list CompareFn(const py::object& results, const py::object& a, const py::object& b,
+                   const py::object& reference, double ci, int bootstrap, uint64_t seed,
+                   double alpha, const py::object& datasets) {
+  const std::vector<nlohmann::json> lines = ResultsArg(results, "results");
+  CompareOptions o;
+  o.bootstrap = BootstrapArg(ci, bootstrap, seed);
+  o.alpha = alpha;
+  if (!datasets.is_none()) o.datasets = datasets.cast<std::vector<std::string>>();
+  if (!reference.is_none() && (!a.is_none() || !b.is_none()))
+    ThrowValue("compare: give a and b, or reference alone (every method against it)");
+  if (reference.is_none() && (a.is_none() || b.is_none()))
+    ThrowValue("compare: give two methods a and b, or reference=NAME");
+  const std::string ref = reference.is_none() ? "" : reference.cast<std::string>();
+  const std::string ma = a.is_none() ? "" : a.cast<std::string>();
+  const std::string mb = b.is_none() ? "" : b.cast<std::string>();
+  std::vector<PairedComparison> out;
+  {
+    py::gil_scoped_release release;
+    out = ref.empty() ? CompareMethods(lines, ma, mb, o, "compare")
+                      : CompareWithReference(lines, ref, o, "reference");
+  }
+  py::list records;
+  for (const PairedComparison& c : out) records.append(ComparisonRecord(c, o));
+  return records;
 }
 
 // Seconds per EstimateRelativePose call timed in C++ on the same data, the other side of the
@@ -243,9 +360,25 @@ void RegisterExperiments(py::module_& m) {
         "The result lines (dicts) of one or more study results files (.jsonl).");
   m.def("report", &ReportFn, py::arg("results"), py::arg("format") = "md", py::kw_only(),
         py::arg("group_by") = py::none(), py::arg("columns") = py::none(),
-        py::arg("layout") = "wide",
-        "report(results, format='md', *, group_by=None, columns=None, layout='wide') -> str\n\n"
-        "The table `twoview report` prints for results files: md | latex | csv.");
+        py::arg("layout") = "wide", py::arg("ci") = 95.0, py::arg("bootstrap") = 2000,
+        py::arg("seed") = 0,
+        "report(results, format='md', *, group_by=None, columns=None, layout='wide', ci=95.0, "
+        "bootstrap=2000, seed=0) -> str\n\n"
+        "The table `twoview report` prints for results files (or a list of result-line dicts):\n"
+        "md | latex | csv. ci: level in % of the bootstrap intervals over pairs (0: none).");
+  m.def(
+      "compare", &CompareFn, py::arg("results"), py::arg("a") = py::none(),
+      py::arg("b") = py::none(), py::kw_only(), py::arg("reference") = py::none(),
+      py::arg("ci") = 95.0, py::arg("bootstrap") = 2000, py::arg("seed") = 0,
+      py::arg("alpha") = 0.05, py::arg("datasets") = py::none(),
+      "compare(results, a=None, b=None, *, reference=None, ci=95.0, bootstrap=2000, seed=0, "
+      "alpha=0.05, datasets=None) -> list\n\n"
+      "Paired comparison of methods a and b (or of every method with `reference`, Holm-adjusted)\n"
+      "on their common (dataset, pair), as `twoview report --compare`: one Record per dataset\n"
+      "(and 'all datasets' with several) with n, pairs, error_a, error_b, differences (a - b,\n"
+      "deg, a failure as 180), wins, ties, losses (a's), median_difference_deg, auc_a, auc_b,\n"
+      "auc_diff, auc_diff_lo, auc_diff_hi ({5: ..., 10: ..., 20: ...}, %), wilcoxon_n,\n"
+      "statistic, exact, p_value, p_adjusted, better (a method or None), verdict.");
   m.def("_time_estimate_relative_pose", &TimeEstimateFn, py::arg("x0"), py::arg("x1"),
         py::arg("camera0"), py::arg("camera1"), py::arg("repeats") = 10,
         "{'wall': [...], 'cpu': [...]}: seconds per EstimateRelativePose call timed in C++ (wall\n"

@@ -15,3 +15,6 @@ twoview_add_test(NAME test_study_limits SOURCES test_study_limits.cc LINK twovie
 twoview_add_test(NAME test_pair_geometry SOURCES test_pair_geometry.cc LINK twoview_experiments)
 twoview_add_test(NAME test_list_cameras SOURCES test_list_cameras.cc LINK twoview_experiments)
 twoview_add_test(NAME test_dense_pose_refinement SOURCES test_dense_pose_refinement.cc LINK twoview_experiments)
+twoview_add_test(NAME test_report_statistics SOURCES test_report_statistics.cc LINK twoview_experiments)
+twoview_add_test(NAME test_report_intervals SOURCES test_report_intervals.cc LINK twoview_experiments)
+twoview_add_test(NAME test_report_compare SOURCES test_report_compare.cc LINK twoview_experiments)

@@ -67,6 +67,7 @@ TEST(ReportTable, MediansAucAndFailures) {
 TEST(ReportTable, FormatsWithBestValuesInBold) {
   const auto groups = SummarizeResults(Lines(), {"dataset", "method"});
   ReportOptions o;
+  o.intervals.ci_percent = 0;  // the point values alone (intervals: test_report_intervals.cc)
   o.columns = {"rot", "auc5", "fail", "time"};
   o.format = "md";
   EXPECT_EQ(FormatReport(groups, o),
@@ -151,6 +152,7 @@ TEST(ReportTable, ReadsFilesSkipsDuplicatesAndNamesBadLines) {
       {Line("d", "A", "p1", "ok", 1, 1, 1, 5, 0), Line("d", "B", "p1", "ok", 2, 1, 2, 5, 1)},
       {"method"});
   ReportOptions o;
+  o.intervals.ci_percent = 0;
   o.group_by = {"method"};
   o.columns = {"rot", "fail"};
   EXPECT_EQ(
@@ -190,6 +192,7 @@ TEST(ReportTable, DepthLinesGiveMeansAndDepthColumns) {
   EXPECT_EQ(groups[1].num_failures, 1);
   EXPECT_EQ(groups[1].num_pairs, 2);
   ReportOptions o;
+  o.intervals.ci_percent = 0;
   o.columns = {"absrel", "a1", "bad1", "fail"};
   EXPECT_EQ(FormatReport(groups, o),
             "| dataset | method | Abs Rel | δ<1.25 | bad-1px | fail |\n"

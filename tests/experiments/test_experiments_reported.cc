@@ -231,6 +231,7 @@ TEST(ReportedRows, PrintedBesideMeasuredRows) {
   ASSERT_EQ(groups.size(), 2u);
   EXPECT_NEAR(groups[1].mean_rotation_deg, 61.0, 1e-12);
   ReportOptions o;
+  o.intervals.ci_percent = 0;  // the point values (intervals: test_report_intervals.cc)
   o.columns = {"rotmean", "transmean", "fail"};
   EXPECT_EQ(FormatReport(groups, o),
             "| dataset | method | source | rot mean (deg) | trans mean (deg) | fail |\n"
