@@ -88,9 +88,13 @@ std::vector<nlohmann::json> SelectMethods(const std::vector<nlohmann::json>& lin
     out.push_back(line);
     out.back()["method_index"] = it->second;
   }
+  std::vector<std::string> names;
+  for (const nlohmann::json& line : lines) names.push_back(GroupField(line, "method"));
+  std::sort(names.begin(), names.end());
+  names.erase(std::unique(names.begin(), names.end()), names.end());
   for (const std::string& m : methods)
     if (!found.count(m))
-      throw std::invalid_argument("--methods: no result line of method '" + m + "'");
+      throw InputError("--methods", "no result line of method '" + m + "'" + DidYouMean(m, names));
   return out;
 }
 

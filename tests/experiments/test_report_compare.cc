@@ -176,6 +176,22 @@ TEST(ReportCompare, BadInputNamesIt) {
             std::string::npos);
 }
 
+// The LaTeX of a comparison compiles where pdflatex is installed (Debian's TeX Live 2022).
+TEST(ReportCompare, LatexCompilesWithPdflatex) {
+  if (std::system("command -v pdflatex > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "pdflatex not installed";
+  testing::TempDir dir;
+  std::vector<nlohmann::json> lines = Lines("d_1");
+  for (auto& l : lines) l["method"] = l["method"].get<std::string>() + " & {x}_%";
+  const auto c = CompareWithReference(lines, "good & {x}_%", CompareOptions());
+  std::ofstream(dir / "c.tex") << FormatComparisons(c, CompareOptions(), "latex", true);
+  std::ofstream(dir / "main.tex") << "\\documentclass{article}\n\\usepackage{booktabs}\n"
+                                     "\\begin{document}\n\\input{c.tex}\n\\end{document}\n";
+  const std::string cmd = "cd " + dir.path.string() +
+                          " && pdflatex -interaction=nonstopmode -halt-on-error main.tex > log.txt";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << testing::ReadAll(dir / "log.txt");
+}
+
 // A real study: `same` is `base` under another name, `loose` another threshold.
 TEST(ReportCompare, CommandComparesTheMethodsOfAStudy) {
   testing::TempDir dir;

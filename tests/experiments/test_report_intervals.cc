@@ -224,6 +224,11 @@ TEST(ReportGroupBy, TheCommandNamesTheBadFieldAndTheEmptyFile) {
     EXPECT_NE(run.err.find("results file " + dir / name + ": no result lines"), std::string::npos)
         << run.err;
   }
+  run = testing::RunTwoview("report " + dir / "r.jsonl" + " --methods A,b");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("--methods: no result line of method 'b' (did you mean 'B'?)"),
+            std::string::npos)
+      << run.err;
   // The options: the interval note states N and the seed; --ci 0 turns intervals off.
   run = testing::RunTwoview("report " + dir / "r.jsonl" + " --bootstrap 100 --seed 3 --ci 90");
   EXPECT_EQ(run.exit_code, 0) << run.err;
