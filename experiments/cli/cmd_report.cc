@@ -82,7 +82,7 @@ int Run(const Args& a) {
     else if (AllDepthResults(lines))
       options.columns = DefaultDepthReportColumns();
   }
-  if (!lines.empty()) CheckGroupBy(lines, options.group_by, reported_fields);
+  CheckGroupBy(lines, options.group_by, reported_fields);
   if (!lines.empty()) {
     std::vector<GroupSummary> measured = SummarizeResults(lines, options.group_by);
     const auto& c = options.columns;

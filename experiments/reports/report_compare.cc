@@ -110,12 +110,22 @@ void CheckMethod(const std::vector<nlohmann::json>& lines, const std::string& me
                    "no result line of method '" + method + "'" + DidYouMean(method, methods));
 }
 
+bool DepthOnly(const std::vector<nlohmann::json>& lines, const std::string& method) {
+  std::vector<nlohmann::json> own;
+  for (const nlohmann::json& l : lines)
+    if (GroupField(l, "method") == method) own.push_back(l);
+  return AllDepthResults(own);
+}
+
 // Per dataset (then all datasets) without the verdict.
 std::vector<PairedComparison> ComparePair(const std::vector<nlohmann::json>& lines,
                                           const std::string& a, const std::string& b,
                                           const CompareOptions& o, const std::string& option) {
   CheckMethod(lines, a, option);
   CheckMethod(lines, b, option);
+  for (const std::string& m : {a, b})
+    if (DepthOnly(lines, m))
+      throw InputError(option, "compares pose errors; method '" + m + "' has depth results");
   if (a == b) throw InputError(option, "compares method '" + a + "' with itself");
   const ByPair la = LinesOf(lines, a), lb = LinesOf(lines, b);
   std::vector<PairedComparison> out;
@@ -160,8 +170,6 @@ void CheckOptions(const std::vector<nlohmann::json>& lines, const CompareOptions
     throw InputError("--alpha " + std::to_string(o.alpha), "must be in (0, 1), e.g. 0.05");
   if (!(o.tie_tolerance_deg >= 0)) throw InputError(option, "the tie tolerance must be >= 0 deg");
   if (o.thresholds.empty()) throw InputError(option, "no AUC threshold");
-  if (AllDepthResults(lines))
-    throw InputError(option, "compares pose errors; these are depth results");
   const std::vector<std::string> datasets = InStudyOrder(lines, "dataset", "dataset_index");
   for (const std::string& d : o.datasets)
     if (std::find(datasets.begin(), datasets.end(), d) == datasets.end())
@@ -186,9 +194,11 @@ std::vector<PairedComparison> CompareWithReference(const std::vector<nlohmann::j
                                                    const std::string& option) {
   CheckOptions(lines, options, option);
   CheckMethod(lines, reference, option);
+  if (DepthOnly(lines, reference))
+    throw InputError(option, "compares pose errors; method '" + reference + "' has depth results");
   std::vector<PairedComparison> out;
   for (const std::string& m : InStudyOrder(lines, "method", "method_index")) {
-    if (m == reference) continue;
+    if (m == reference || DepthOnly(lines, m)) continue;
     try {
       for (PairedComparison& c : ComparePair(lines, m, reference, options, option))
         out.push_back(std::move(c));

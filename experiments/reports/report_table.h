@@ -2,7 +2,9 @@
 // error, pose AUC@5/10/20 (SuperGlue; failures count as infinite error), failure count and
 // median time, as Markdown, LaTeX (booktabs, best value in bold) or CSV. Depth lines (a
 // `depth_metrics` object, experiments/studies/study_depth.h) give per-group means of the depth
-// metrics over the evaluated pairs; their pose columns stay empty.
+// metrics over the evaluated pairs; their pose columns stay empty. Statistics carry a bootstrap
+// interval over the group's pairs (report_intervals.h); paired comparisons of methods are in
+// report_compare.h.
 #pragma once
 
 #include <map>

@@ -170,6 +170,16 @@ TEST(ReportCompare, BadInputNamesIt) {
               CompareMethods(disjoint, "a", "b", CompareOptions());
             }).find("no (dataset, pair) has results of both 'a' and 'b'"),
             std::string::npos);
+  std::vector<nlohmann::json> with_depth = Lines();
+  with_depth.push_back({{"dataset", "d"},
+                        {"pair", "p0"},
+                        {"method", "ps"},
+                        {"status", "ok"},
+                        {"params", {{"depth", "plane-sweep"}}},
+                        {"depth_metrics", {{"abs_rel", 0.1}}}});
+  EXPECT_EQ(message([&] { CompareMethods(with_depth, "good", "ps", CompareOptions()); }),
+            "--compare: compares pose errors; method 'ps' has depth results");
+  EXPECT_EQ(CompareWithReference(with_depth, "good", CompareOptions()).size(), 2u);  // no ps
   CompareOptions o;
   o.datasets = {"e"};
   EXPECT_NE(message([&] { CompareMethods(Lines(), "good", "worse", o); }).find("dataset 'e'"),
