@@ -5,7 +5,8 @@
 #   lib/cmake/twoview/  twoviewConfig.cmake, twoviewConfigVersion.cmake, twoviewTargets.cmake
 #   lib/pkgconfig/twoview.pc
 #   share/twoview/paper/*.csv (read by `twoview report --reported paper:NAME`), share/twoview/schema/,
-#   share/twoview/models/confidence_dis.pt (the learned mask's default model)
+#   share/twoview/models/confidence_dis.pt (the learned mask's default model),
+#   share/twoview/confidence/*.py (the renderer of `type: rendered` study datasets)
 include(CMakePackageConfigHelpers)
 
 set_target_properties(twoview PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
@@ -21,6 +22,12 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/schema/ DESTINATION ${CMAKE_INSTALL
         FILES_MATCHING PATTERN "*.json")
 # The shipped learned-confidence model (found by learned/masks/learned_confidence.cc).
 install(FILES ${PROJECT_SOURCE_DIR}/data/models/confidence_dis.pt DESTINATION ${CMAKE_INSTALL_DATADIR}/twoview/models)
+# The renderer of rendered study datasets (found by experiments/datasets/renderer_process.cc).
+install(FILES ${PROJECT_SOURCE_DIR}/learned/confidence/render_dataset.py
+              ${PROJECT_SOURCE_DIR}/learned/confidence/render.py
+              ${PROJECT_SOURCE_DIR}/learned/confidence/scene.py
+              ${PROJECT_SOURCE_DIR}/learned/confidence/textures.py
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/twoview/confidence)
 
 set(TWOVIEW_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/twoview)
 install(EXPORT twoviewTargets NAMESPACE twoview:: DESTINATION ${TWOVIEW_CMAKE_DIR})

@@ -19,6 +19,10 @@ target_include_directories(twoview_experiments PRIVATE ${HDF5_C_INCLUDE_DIRS} ${
 # `twoview report --reported paper:NAME` reads docs/paper/NAME.csv.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/reports/reported_rows.cc PROPERTIES
   COMPILE_DEFINITIONS TWOVIEW_PAPER_DIR="${PROJECT_SOURCE_DIR}/docs/paper")
+# `type: rendered` datasets run learned/confidence/render_dataset.py (installed under
+# share/twoview/confidence, cmake/TwoviewInstall.cmake).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/datasets/renderer_process.cc PROPERTIES
+  COMPILE_DEFINITIONS TWOVIEW_RENDERER_SCRIPT="${PROJECT_SOURCE_DIR}/learned/confidence/render_dataset.py")
 
 # Each subcommand registers itself (cli/command.h); the files are compiled into the program.
 file(GLOB TWOVIEW_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "experiments/datasets/options_reader.h"
+#include "experiments/datasets/pair_selection.h"
 #include "experiments/datasets/readers.h"
 #include "experiments/datasets/text_lines.h"
 #include "geometry/trajectory/trajectory_chain.h"
@@ -34,7 +35,10 @@ std::vector<DatasetPair> ReadKittiOdometry(const KittiOdometryOptions& options) 
   const std::string& dir = options.path;
   if (!IsDirectory(dir))
     throw std::invalid_argument("KITTI sequence folder " + dir + " does not exist");
-  if (options.gap < 1) throw std::invalid_argument("KITTI " + dir + ": gap must be at least 1");
+  if (options.gap < 0) throw std::invalid_argument("KITTI " + dir + ": gap must be at least 1");
+  const PairSelection selection =
+      ParsePairSelection(options.gap > 0 ? "gap:" + std::to_string(options.gap) : options.pairs,
+                         "KITTI " + dir + ": pairs");
   const std::string seq = fs::path(dir).lexically_normal().filename().string();
   std::string poses = options.poses.empty() ? "" : ResolvePath(dir, options.poses);
   if (poses.empty()) {
@@ -57,9 +61,11 @@ std::vector<DatasetPair> ReadKittiOdometry(const KittiOdometryOptions& options) 
 
   std::vector<DatasetPair> pairs;
   const std::string image_dir = ResolvePath(dir, "image_" + std::to_string(options.camera));
-  for (size_t a = 0; a + options.gap < traj.size(); ++a) {
-    const size_t b = a + options.gap;
-    const int f0 = static_cast<int>(traj.stamps[a]), f1 = static_cast<int>(traj.stamps[b]);
+  // Frame numbers: the poses file's leading index (13 numbers a line) or its line.
+  std::vector<int> frames;
+  for (const double stamp : traj.stamps) frames.push_back(static_cast<int>(stamp));
+  for (const auto& [a, b] : SelectPairs(selection, frames, "KITTI " + poses)) {
+    const int f0 = frames[a], f1 = frames[b];
     char name0[32], name1[32];
     std::snprintf(name0, sizeof(name0), "%06d", f0);
     std::snprintf(name1, sizeof(name1), "%06d", f1);
@@ -82,14 +88,16 @@ std::vector<DatasetPair> ReadKittiOdometry(const KittiOdometryOptions& options) 
 }
 
 TWOVIEW_REGISTER(Datasets(),
-                 (DatasetEntry{"kitti", "KITTI odometry sequence (path, poses, calib, camera, gap)",
+                 (DatasetEntry{"kitti",
+                               "KITTI odometry sequence (path, poses, calib, camera, pairs: "
+                               "adjacent|gap:K|within:K|all, gap (= pairs gap:K))",
                                [](OptionsReader& o, const std::string& base_dir) {
                                  KittiOdometryOptions opt;
                                  opt.path = DatasetPath(o, base_dir);
                                  opt.poses = o.String("poses", "");
                                  opt.calib = o.String("calib", "");
                                  opt.camera = o.Int("camera", opt.camera);
-                                 opt.gap = o.Int("gap", opt.gap);
+                                 opt.pairs = PairsOption(o, opt.pairs, /*legacy_gap=*/true);
                                  return ReadKittiOdometry(opt);
                                }}))
 

@@ -97,6 +97,32 @@ bool OptionsReader::Bool(const std::string& key, bool fallback) {
   return v ? JsonBool(*v, what_ + ": option '" + key + "'") : fallback;
 }
 
+std::vector<std::string> OptionsReader::List(const std::string& key,
+                                             const std::vector<std::string>& fallback) {
+  const nlohmann::json* v = Find(key);
+  if (!v) return fallback;
+  std::vector<std::string> out;
+  if (v->is_array()) {
+    for (const nlohmann::json& item : *v) {
+      if (item.is_object() || item.is_array()) Bad(key, "must be a list of single values");
+      out.push_back(JsonString(item));
+    }
+    return out;
+  }
+  if (v->is_object()) Bad(key, "must be a list (a sequence or comma-separated values)");
+  const std::string text = JsonString(*v);
+  for (size_t start = 0;;) {
+    const size_t comma = text.find(',', start);
+    std::string item = text.substr(start, comma == std::string::npos ? comma : comma - start);
+    while (!item.empty() && item.front() == ' ') item.erase(item.begin());
+    while (!item.empty() && item.back() == ' ') item.pop_back();
+    out.push_back(item);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
 void OptionsReader::RejectUnknown() const {
   for (const auto& [key, value] : object_.items())
     if (!used_.count(key)) Bad(key, "is unknown");

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <set>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -24,6 +25,9 @@ class OptionsReader {
   // read as); a negative seed would wrap to 2^64 - 1.
   uint64_t Seed(const std::string& key, uint64_t fallback);
   bool Bool(const std::string& key, bool fallback);
+  // A list: a sequence (`[a, b]`) or one string of comma-separated items ("a,b"); items are
+  // strings as JsonString gives them.
+  std::vector<std::string> List(const std::string& key, const std::vector<std::string>& fallback);
   // Marks a key as known without reading it.
   void Ignore(const std::string& key) { used_.insert(key); }
   // Throws std::invalid_argument naming the first key that was never read.

@@ -3,6 +3,7 @@
 // image paths in list files are relative to `images_dir` (default: the list's folder).
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,7 +41,8 @@ std::vector<DatasetPair> ReadGenericList(const GenericListOptions& options);
 // TUM RGB-D sequence: rgb.txt (+ depth.txt) and groundtruth.txt (camera-to-world,
 // `t tx ty tz qx qy qz qw`). Each RGB frame gets the GT pose interpolated at its time (linear
 // position, slerp rotation, bracketing samples at most max_gap apart) or the nearest GT pose
-// within max_dt; frames without either are dropped. Pairs: (i, i + gap) of the kept frames.
+// within max_dt; frames without either are not usable. Pairs: `pairs` of the usable frames
+// (experiments/datasets/pair_selection.h), frame0 / frame1 = lines of rgb.txt in time order.
 // Depth: nearest depth frame within depth_max_dt, metres = value / 5000.
 struct TumOptions {
   std::string path;         // the sequence folder (holding rgb.txt)
@@ -49,7 +51,8 @@ struct TumOptions {
   std::string groundtruth;  // default: path/groundtruth.txt, else path/../groundtruth.txt
   std::string
       intrinsics;  // "fx,fy,cx,cy" or fr1 | fr2 | fr3; default: from "freiburgN"/"frN" in the path
-  int gap = 1;
+  std::string pairs = "adjacent";  // adjacent | gap:K | within:K | all
+  int gap = 0;                     // the older form of pairs = "gap:K" (when > 0)
   double max_dt = 0.02, max_gap = 0.05, depth_max_dt = 0.02;
 };
 std::vector<DatasetPair> ReadTumRgbd(const TumOptions& options);
@@ -57,12 +60,13 @@ std::vector<DatasetPair> ReadTumRgbd(const TumOptions& options);
 Camera TumIntrinsics(const std::string& name_or_values);
 
 // Strecha-style `.camera` files (26 numbers: K, 3 zeros, R camera-to-world, C, width height);
-// image `<images>/<name>` for camera file `<name>.camera`. pairs: "adjacent" or "all".
+// image `<images>/<name>` for camera file `<name>.camera`. Pairs: `pairs` of the images in
+// file name order (pair_selection.h), frame0 / frame1 = positions in that order.
 struct StrechaOptions {
-  std::string path;     // folder holding gt_dense_cameras/ and images/
-  std::string cameras;  // default: path/gt_dense_cameras
-  std::string images;   // default: path/images
-  std::string pairs = "adjacent";
+  std::string path;                // folder holding gt_dense_cameras/ and images/
+  std::string cameras;             // default: path/gt_dense_cameras
+  std::string images;              // default: path/images
+  std::string pairs = "adjacent";  // adjacent | gap:K | within:K | all
 };
 std::vector<DatasetPair> ReadStrecha(const StrechaOptions& options);
 
@@ -93,13 +97,15 @@ std::vector<DatasetPair> ReadMiddleburyFlow(const MiddleburyFlowOptions& options
 Eigen::Matrix<double, 3, 4> ReadKittiProjection(const std::string& path, int index);
 
 // KITTI odometry sequence: image_<camera>/NNNNNN.png, calib.txt, poses (3x4 rows of camera 0,
-// 12 numbers or 13 with a leading frame index). Pairs (i, i + gap) of frames with poses.
+// 12 numbers or 13 with a leading frame index). Pairs: `pairs` of the frames with poses
+// (pair_selection.h), frame0 / frame1 = frame numbers.
 struct KittiOdometryOptions {
-  std::string path;   // sequences/NN
-  std::string poses;  // default: path/../../poses/NN.txt, else path/poses.txt
-  std::string calib;  // default: path/calib.txt
-  int camera = 0;     // 0..3
-  int gap = 1;
+  std::string path;                // sequences/NN
+  std::string poses;               // default: path/../../poses/NN.txt, else path/poses.txt
+  std::string calib;               // default: path/calib.txt
+  int camera = 0;                  // 0..3
+  std::string pairs = "adjacent";  // adjacent | gap:K | within:K | all
+  int gap = 0;                     // the older form of pairs = "gap:K" (when > 0)
 };
 std::vector<DatasetPair> ReadKittiOdometry(const KittiOdometryOptions& options);
 
@@ -140,6 +146,27 @@ struct DemonOptions {
 };
 std::vector<DatasetPair> ReadDemon(const DemonOptions& options);
 DemonOptions DemonOptionsFrom(OptionsReader& o, const std::string& base_dir);
+
+// Rendered pairs (experiments/datasets/rendered.cc): learned/confidence/render_dataset.py
+// renders what `cache` lacks (its progress on stderr), then pair i is seed + i with motion kind
+// kinds[i mod n]: 8-bit gray images, K, cam1_from_cam0 (unit t, metric |t| in gt_baseline;
+// t = 0 for pure rotations) and the exact depth of both images (PFM, metres; none for pure
+// rotations). Ids: seed<seed>_<kind>_<cache key>. Throws InputError naming `what`.
+struct RenderedOptions {
+  std::string name = "rendered";  // must contain "rendered"
+  std::string cache;              // required
+  int count = 100;
+  uint64_t seed = 0;
+  std::vector<std::string> kinds = {"general", "forward", "sideways", "planar", "rotation"};
+  int width = 640, height = 480;
+  bool effects = true;                   // exposure, blur, noise, JPEG
+  double baseline[2] = {0.002, 0.1};     // fraction of the scene depth, log-uniform
+  double rotation_deg[2] = {0.05, 8.0};  // range of the rotation's bound, log-uniform
+  bool flow = false;                     // also flow.flo and visible.png in the cache
+  int jobs = 1;                          // renderer processes
+};
+std::vector<DatasetPair> ReadRendered(const RenderedOptions& options, const std::string& what);
+RenderedOptions RenderedOptionsFrom(OptionsReader& o, const std::string& base_dir);
 
 // Synthetic pairs: MakeSyntheticScene with seeds seed, seed + 1, ... (no image files).
 struct SyntheticDatasetOptions {

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "experiments/datasets/options_reader.h"
+#include "experiments/datasets/pair_selection.h"
 #include "experiments/datasets/readers.h"
 #include "experiments/datasets/text_lines.h"
 
@@ -64,9 +65,8 @@ std::vector<DatasetPair> ReadStrecha(const StrechaOptions& options) {
                                                         : ResolvePath(options.path, options.images);
   if (!IsDirectory(cameras_dir))
     throw std::invalid_argument("Strecha camera folder " + cameras_dir + " does not exist");
-  if (options.pairs != "adjacent" && options.pairs != "all")
-    throw std::invalid_argument("Strecha " + options.path +
-                                ": pairs must be adjacent or all, got '" + options.pairs + "'");
+  const PairSelection selection =
+      ParsePairSelection(options.pairs, "Strecha " + options.path + ": pairs");
   std::vector<std::string> files;
   for (const auto& entry : std::filesystem::directory_iterator(cameras_dir))
     if (entry.path().extension() == ".camera") files.push_back(entry.path().string());
@@ -76,40 +76,39 @@ std::vector<DatasetPair> ReadStrecha(const StrechaOptions& options) {
   std::vector<StrechaCamera> cams;
   for (const std::string& f : files) cams.push_back(ReadCameraFile(f, images_dir));
 
+  std::vector<int> frames;
+  for (size_t i = 0; i < cams.size(); ++i) frames.push_back(static_cast<int>(i));
   std::vector<DatasetPair> pairs;
-  for (size_t i = 0; i < cams.size(); ++i) {
-    for (size_t j = i + 1; j < cams.size(); ++j) {
-      if (options.pairs == "adjacent" && j != i + 1) break;
-      DatasetPair pair;
-      pair.image0 = cams[i].image;
-      pair.image1 = cams[j].image;
-      pair.id = cams[i].name + "__" + cams[j].name;
-      pair.camera0 = cams[i].K;
-      pair.camera1 = cams[j].K;
-      // T_0to1 = T_cw1 * inv(T_cw0).
-      double baseline = 0;
-      pair.cam1_from_cam0 = PoseFromMatrix(
-          cams[j].cam_from_world * cams[i].cam_from_world.inverse(), files[i], &baseline);
-      pair.gt_baseline = baseline;
-      pair.frame0 = static_cast<int>(i);
-      pair.frame1 = static_cast<int>(j);
-      pairs.push_back(std::move(pair));
-    }
+  for (const auto& [i, j] : SelectPairs(selection, frames, "Strecha " + cameras_dir)) {
+    DatasetPair pair;
+    pair.image0 = cams[i].image;
+    pair.image1 = cams[j].image;
+    pair.id = cams[i].name + "__" + cams[j].name;
+    pair.camera0 = cams[i].K;
+    pair.camera1 = cams[j].K;
+    // T_0to1 = T_cw1 * inv(T_cw0).
+    double baseline = 0;
+    pair.cam1_from_cam0 = PoseFromMatrix(cams[j].cam_from_world * cams[i].cam_from_world.inverse(),
+                                         files[i], &baseline);
+    pair.gt_baseline = baseline;
+    pair.frame0 = i;  // the image's position in file name order
+    pair.frame1 = j;
+    pairs.push_back(std::move(pair));
   }
   return pairs;
 }
 
 TWOVIEW_REGISTER(Datasets(),
-                 (DatasetEntry{
-                     "strecha",
-                     "Strecha-style .camera files (path, cameras, images, pairs: adjacent|all)",
-                     [](OptionsReader& o, const std::string& base_dir) {
-                       StrechaOptions opt;
-                       opt.path = DatasetPath(o, base_dir);
-                       opt.cameras = o.String("cameras", "");
-                       opt.images = o.String("images", "");
-                       opt.pairs = o.String("pairs", opt.pairs);
-                       return ReadStrecha(opt);
-                     }}))
+                 (DatasetEntry{"strecha",
+                               "Strecha-style .camera files (path, cameras, images, pairs: "
+                               "adjacent|gap:K|within:K|all)",
+                               [](OptionsReader& o, const std::string& base_dir) {
+                                 StrechaOptions opt;
+                                 opt.path = DatasetPath(o, base_dir);
+                                 opt.cameras = o.String("cameras", "");
+                                 opt.images = o.String("images", "");
+                                 opt.pairs = PairsOption(o, opt.pairs, /*legacy_gap=*/false);
+                                 return ReadStrecha(opt);
+                               }}))
 
 }  // namespace twoview::datasets

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "experiments/datasets/options_reader.h"
+#include "experiments/datasets/pair_selection.h"
 #include "experiments/datasets/readers.h"
 #include "experiments/datasets/text_lines.h"
 #include "geometry/trajectory/trajectory_chain.h"
@@ -88,7 +89,10 @@ std::vector<DatasetPair> ReadTumRgbd(const TumOptions& options) {
   const std::string& dir = options.path;
   if (!IsDirectory(dir))
     throw std::invalid_argument("TUM sequence folder " + dir + " does not exist");
-  if (options.gap < 1) throw std::invalid_argument("TUM " + dir + ": gap must be at least 1");
+  if (options.gap < 0) throw std::invalid_argument("TUM " + dir + ": gap must be at least 1");
+  const PairSelection selection =
+      ParsePairSelection(options.gap > 0 ? "gap:" + std::to_string(options.gap) : options.pairs,
+                         "TUM " + dir + ": pairs");
   const std::string rgb_list =
       options.rgb.empty() ? ResolvePath(dir, "rgb.txt") : ResolvePath(dir, options.rgb);
   std::string depth_list;
@@ -119,10 +123,12 @@ std::vector<DatasetPair> ReadTumRgbd(const TumOptions& options) {
     f.depth = depth.empty() ? -1 : Nearest(depth, rgb[i].stamp, options.depth_max_dt);
     frames.push_back(f);
   }
+  std::vector<int> usable;
+  for (const Frame& f : frames) usable.push_back(f.index);
   std::vector<DatasetPair> pairs;
-  for (size_t a = 0; a + options.gap < frames.size(); ++a) {
+  for (const auto& [a, b] : SelectPairs(selection, usable, "TUM " + dir)) {
     const Frame& f0 = frames[a];
-    const Frame& f1 = frames[a + options.gap];
+    const Frame& f1 = frames[b];
     DatasetPair pair;
     pair.image0 = rgb[f0.index].path;
     pair.image1 = rgb[f1.index].path;
@@ -155,8 +161,8 @@ TWOVIEW_REGISTER(
     Datasets(),
     (DatasetEntry{
         "tum",
-        "TUM RGB-D sequence (path, rgb, depth, groundtruth, intrinsics, gap, max_dt, max_gap, "
-        "depth_max_dt)",
+        "TUM RGB-D sequence (path, pairs: adjacent|gap:K|within:K|all, gap (= pairs gap:K), rgb, "
+        "depth, groundtruth, intrinsics, max_dt, max_gap, depth_max_dt)",
         [](OptionsReader& o, const std::string& base_dir) {
           TumOptions opt;
           opt.path = DatasetPath(o, base_dir);
@@ -164,7 +170,7 @@ TWOVIEW_REGISTER(
           opt.depth = o.String("depth", "");
           opt.groundtruth = o.String("groundtruth", "");
           opt.intrinsics = o.String("intrinsics", "");
-          opt.gap = o.Int("gap", opt.gap);
+          opt.pairs = PairsOption(o, opt.pairs, /*legacy_gap=*/true);
           opt.max_dt = o.Number("max_dt", opt.max_dt);
           opt.max_gap = o.Number("max_gap", opt.max_gap);
           opt.depth_max_dt = o.Number("depth_max_dt", opt.depth_max_dt);

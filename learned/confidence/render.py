@@ -97,12 +97,19 @@ def _in_view(rng, depth):
     return np.array([rng.uniform(-0.5, 0.5) * z, rng.uniform(-0.35, 0.35) * z, z])
 
 
-def make_motion(rng, kind, depth):
+BASELINE = (0.002, 0.1)  # fraction of the scene depth
+ROTATION_DEG = (0.05, 8.0)  # range of the rotation's bound
+
+
+def make_motion(rng, kind, depth, baseline_range=BASELINE, rotation_range_deg=ROTATION_DEG):
     """cam1_from_cam0 (R, t) for a motion kind, as MakeSyntheticScene draws them, with a
-    baseline of 0.2..10 % of the scene depth and rotations up to 8 degrees (log-uniform, so
-    that small motions, as in video, are as common as large ones)."""
-    max_rot = np.radians(np.exp(rng.uniform(np.log(0.05), np.log(8.0))))
-    baseline = depth * np.exp(rng.uniform(np.log(0.002), np.log(0.1)))
+    baseline of 0.2..10 % of the scene depth and rotations up to a bound of 0.05..8 degrees
+    (both log-uniform, so that small motions, as in video, are as common as large ones; the
+    angle is uniform below the bound). Forward and sideways motions keep the bound below 5
+    degrees, pure rotations above 1 degree."""
+    max_rot = np.radians(np.exp(rng.uniform(np.log(rotation_range_deg[0]),
+                                            np.log(rotation_range_deg[1]))))
+    baseline = depth * np.exp(rng.uniform(np.log(baseline_range[0]), np.log(baseline_range[1])))
     if kind in ("general", "planar"):
         R, c1 = random_rotation(rng, max_rot), baseline * unit(rng)
     elif kind == "forward":
@@ -191,12 +198,15 @@ def photometric(rng, L, shape, gain, gamma, bias):
     return img
 
 
-def render_pair(seed, width=640, height=480, kind=None, effects=True):
+def render_pair(seed, width=640, height=480, kind=None, effects=True, baseline_range=BASELINE,
+                rotation_range_deg=ROTATION_DEG):
     """Renders one pair. Returns a dict: image0, image1 (uint8 H x W gray), flow (float32
-    H x W x 2, exact 0 -> 1), visible (bool H x W), depth0 (float32, z in camera 0), K, R, t
-    (cam1_from_cam0), kind, seed, moving (bool H x W, on an independently moving object),
-    motions, and the scenes at both times and the cameras (for tests). effects=False gives
-    the radiance images without exposure changes, blur, noise or compression (x 255, float)."""
+    H x W x 2, exact 0 -> 1), visible (bool H x W), depth0 (float32, z in camera 0), depth1
+    (float32, z in camera 1 of what image 1 shows), K, R, t (cam1_from_cam0), kind, seed,
+    moving (bool H x W, on an independently moving object), motions, and the scenes at both
+    times and the cameras (for tests). effects=False gives the radiance images without
+    exposure changes, blur, noise or compression (x 255, float). `baseline_range` and
+    `rotation_range_deg` are make_motion's ranges (the defaults give the training data's pairs)."""
     rng = np.random.default_rng(seed)
     for _attempt in range(20):
         kind_i = kind or KINDS[int(rng.integers(0, len(KINDS)))]
@@ -204,7 +214,7 @@ def render_pair(seed, width=640, height=480, kind=None, effects=True):
         f = width * rng.uniform(0.65, 1.1)
         K = np.array([[f, 0, (width - 1) / 2], [0, f, (height - 1) / 2], [0, 0, 1.0]])
         scene = make_scene(rng, kind_i, depth)
-        R, t = make_motion(rng, kind_i, depth)
+        R, t = make_motion(rng, kind_i, depth, baseline_range, rotation_range_deg)
         cam0 = Camera(K, np.eye(3), np.zeros(3), width, height)
         cam1 = Camera(K, R, t, width, height)
         yy, xx = np.mgrid[0:height, 0:width].astype(float)
@@ -224,7 +234,7 @@ def render_pair(seed, width=640, height=480, kind=None, effects=True):
         mag = np.linalg.norm(flow, axis=2)
         if vis.mean() < 0.3 or np.median(mag) > 150:  # too little overlap / too large
             continue
-        L1, _, t1, _ = cast_pixels(scene1, cam1, px, py)
+        L1, X1_seen, t1, _ = cast_pixels(scene1, cam1, px, py)
         if not np.all(np.isfinite(t1)):
             continue
         break
@@ -248,5 +258,6 @@ def render_pair(seed, width=640, height=480, kind=None, effects=True):
             "visible": vis.reshape(height, width),
             "moving": moving.reshape(height, width),
             "depth0": X0[:, 2].reshape(height, width).astype(np.float32),
+            "depth1": (X1_seen @ R[2] + t[2]).reshape(height, width).astype(np.float32),
             "K": K, "R": R, "t": t, "kind": kind_i, "seed": seed, "motions": motions,
             "scene": scene, "scene1": scene1, "cam0": cam0, "cam1": cam1}

@@ -15,3 +15,5 @@ twoview_add_test(NAME test_study_limits SOURCES test_study_limits.cc LINK twovie
 twoview_add_test(NAME test_pair_geometry SOURCES test_pair_geometry.cc LINK twoview_experiments)
 twoview_add_test(NAME test_list_cameras SOURCES test_list_cameras.cc LINK twoview_experiments)
 twoview_add_test(NAME test_dense_pose_refinement SOURCES test_dense_pose_refinement.cc LINK twoview_experiments)
+twoview_add_test(NAME test_experiments_pair_selection SOURCES test_experiments_pair_selection.cc LINK twoview_experiments)
+twoview_add_test(NAME test_experiments_rendered SOURCES test_experiments_rendered.cc LINK twoview_experiments)
