@@ -1,4 +1,3 @@
-#!/usr/bin/python3
 """Rendered benchmark pairs with exact ground truth, cached on disk (twoview's `rendered` type).
 
 Pair i of a request is render.render_pair(seed + i, width, height, kind=kinds[i % len(kinds)],
@@ -129,9 +128,13 @@ def render_one(job):
     sys.path.insert(0, HERE)
     from render import render_pair
     t0 = time.time()
-    p = render_pair(seed, o["width"], o["height"], kind=kind, effects=o["effects"],
-                    baseline_range=tuple(o["baseline"]),
-                    rotation_range_deg=tuple(o["rotation_deg"]))
+    try:
+        p = render_pair(seed, o["width"], o["height"], kind=kind, effects=o["effects"],
+                        baseline_range=tuple(o["baseline"]),
+                        rotation_range_deg=tuple(o["rotation_deg"]))
+    except RuntimeError as e:  # no scene with enough overlap: the ranges are too wide
+        raise UserError(f"{e} (kind {kind}, baseline {o['baseline']}, rotation_deg "
+                        f"{o['rotation_deg']}: smaller motions leave more overlap)") from None
     files = encode_pair(p, o["flow"])
     name = pair_name(seed, kind)
     tmp = os.path.join(folder, f".tmp-{name}-{os.getpid()}")

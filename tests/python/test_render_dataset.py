@@ -123,3 +123,14 @@ def test_a_manifest_that_disagrees_is_an_error(tmp_path, capsys):
             "--width", str(W), "--height", str(H), "--jobs", "1"]
     assert rd.main(argv) == 2
     assert "disagrees" in json.loads(capsys.readouterr().out.strip().splitlines()[-1])["error"]
+
+
+def test_a_pair_without_a_valid_scene_is_a_user_error(tmp_path, monkeypatch):
+    import render
+
+    def no_scene(seed, *args, **kwargs):
+        raise RuntimeError(f"render_pair(seed={seed}): no valid scene in 20 attempts")
+
+    monkeypatch.setattr(render, "render_pair", no_scene)
+    with pytest.raises(rd.UserError, match="seed=5.*kind forward.*smaller motions"):
+        rd.ensure(tmp_path, 5, 1, ["forward"], OPTIONS, jobs=1, log=quiet)
