@@ -1,5 +1,6 @@
 // Datasets as lists of image pairs with ground truth, in one form for every source (pairs
-// lists, TUM RGB-D, Strecha, Middlebury, KITTI odometry, generic lists, synthetic scenes).
+// lists, TUM RGB-D, Strecha, Middlebury, KITTI odometry, generic lists, synthetic scenes,
+// rendered pairs).
 // Conventions: OpenCV pixel centres; cam1_from_cam0 (a file's T_0to1) maps camera-0 points to
 // camera 1 (X1 = R X0 + t), with a unit translation and the metric length kept in gt_baseline.
 #pragma once
@@ -51,7 +52,9 @@ struct DatasetPair {
   double gt_baseline = 0;  // |t| of the ground truth in metres; 0 when only the direction is known
   std::optional<GroundTruthMap> gt_map0, gt_map1;  // for image0 / image1
   std::optional<SyntheticSceneOptions> synthetic;  // synthetic pairs have no image files
-  // Frame indices in a sequence (TUM, KITTI: for chaining into a trajectory); -1 otherwise.
+  // Sequence indices of the two frames (TUM: line of rgb.txt in time order; Strecha: image in
+  // file name order; KITTI: frame number), for chaining into a trajectory and for grouping by
+  // gap = frame1 - frame0 (experiments/datasets/pair_selection.h); -1 otherwise.
   int frame0 = -1, frame1 = -1;
   double stamp0 = 0, stamp1 = 0;  // seconds (TUM) when known
 };
