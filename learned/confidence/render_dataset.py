@@ -3,7 +3,7 @@
 Pair i of a request is render.render_pair(seed + i, width, height, kind=kinds[i % len(kinds)],
 effects, baseline_range, rotation_range_deg), stored as
 
-    CACHE/<key>/manifest.json            renderer version, options, every pair with its files' SHA-256
+    CACHE/<key>/manifest.json            renderer version, options, each pair and its files' SHA-256
     CACHE/<key>/seed001000_general/      image0.png image1.png (8-bit gray), depth0.pfm depth1.pfm
                                          (float32 z in metres, camera 0 / camera 1), pair.json
                                          (K, R, t = cam1_from_cam0 in metres, files), and with
@@ -125,7 +125,8 @@ def render_one(job):
     folder, key, seed, kind, o = job
     import cv2
     cv2.setNumThreads(1)
-    sys.path.insert(0, HERE)
+    if HERE not in sys.path:
+        sys.path.insert(0, HERE)
     from render import render_pair
     t0 = time.time()
     try:
@@ -188,7 +189,7 @@ def check_manifest(path, version, key, options):
         if m.get(field) != want:
             raise UserError(f"{path}: the manifest's {field} {json.dumps(m.get(field))} disagrees "
                             f"with the request's {json.dumps(want)}; this folder was not rendered "
-                            "for these options: delete it (or move it away) to render again")
+                            "for this request: delete it (or move it away) to render again")
     return m
 
 
@@ -222,7 +223,8 @@ def other_renderings(cache, key):
                 with open(path) as fh:
                     m = json.load(fh)
                 lines.append(f"{name} (renderer {m.get('renderer_version')}, "
-                             f"{len(m.get('pairs', {}))} pairs, options {json.dumps(m.get('options'))})")
+                             f"{len(m.get('pairs', {}))} pairs, "
+                             f"options {json.dumps(m.get('options'))})")
             except (OSError, ValueError):
                 lines.append(f"{name} (unreadable manifest)")
     return lines
@@ -309,7 +311,8 @@ def _kinds(text):
     v = text.split(",")
     bad = [k for k in v if k not in KINDS]
     if bad or not v or len(set(v)) != len(v):
-        raise argparse.ArgumentTypeError(f"expected distinct kinds of {','.join(KINDS)}, got '{text}'")
+        raise argparse.ArgumentTypeError(
+            f"expected distinct kinds of {','.join(KINDS)}, got '{text}'")
     return v
 
 
