@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <set>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -36,6 +37,9 @@ class OptionsReader {
       used_.insert(info.aliases.begin(), info.aliases.end());
     }
   }
+  // A list: a sequence (`[a, b]`) or one string of comma-separated items ("a,b"); items are
+  // strings as JsonString gives them.
+  std::vector<std::string> List(const std::string& key, const std::vector<std::string>& fallback);
   // Marks a key as known without reading it.
   void Ignore(const std::string& key) { used_.insert(key); }
   // Throws std::invalid_argument naming the first key that was never read.

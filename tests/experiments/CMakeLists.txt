@@ -18,3 +18,5 @@ twoview_add_test(NAME test_dense_pose_refinement SOURCES test_dense_pose_refinem
 twoview_add_test(NAME test_report_statistics SOURCES test_report_statistics.cc LINK twoview_experiments)
 twoview_add_test(NAME test_report_intervals SOURCES test_report_intervals.cc LINK twoview_experiments)
 twoview_add_test(NAME test_report_compare SOURCES test_report_compare.cc LINK twoview_experiments)
+twoview_add_test(NAME test_experiments_pair_selection SOURCES test_experiments_pair_selection.cc LINK twoview_experiments)
+twoview_add_test(NAME test_experiments_rendered SOURCES test_experiments_rendered.cc LINK twoview_experiments)
