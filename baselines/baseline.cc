@@ -12,7 +12,7 @@ Registry<BaselineEntry>& Baselines() {
 std::vector<std::string> BaselineNames() { return Baselines().Names(); }
 
 PoseResult RunBaseline(const std::string& name, const BaselineInput& input) {
-  const BaselineEntry& entry = Baselines().Get(name, "--baseline");
+  const BaselineEntry& entry = Baselines().Get(name, "baseline");
   const Stopwatch watch;
   PoseResult result = entry.run(input);
   result.timings_ms["total"] = watch.ElapsedMs();

@@ -81,10 +81,8 @@ const OptionTable<DepthPipelineOptions>& DepthPipelineOptions::Table() {
                    "triangulate[:flow=SPEC], torchscript:PATH, file:PATH[,scale=S])",
                [](const std::string& spec) {
                  const std::string name = spec.substr(0, spec.find(':'));
-                 return DepthEstimators().Find(name)
-                            ? std::string()
-                            : "unknown depth method '" + spec +
-                                  "' (known: " + DepthEstimators().Known() + ")";
+                 return DepthEstimators().Find(name) ? std::string()
+                                                     : DepthEstimators().Unknown(name);
                })
           .Add("num_hypotheses", &O::num_hypotheses, "L, planes d_l = L * d_min / l", AtLeast(2))
           .Add("min_depth", &O::min_depth,

@@ -99,8 +99,11 @@ SavedMatches SaveMatches(const WorkingPair& w, const Correspondences& matches,
 
 std::string CheckMatcher(const std::string& spec) {
   if (IsFlowMatcherSpec(spec) || IsSparseMatcherSpec(spec)) return "";
-  return "unknown matcher '" + spec + "' (dense: " + FlowMatchers().Known() +
-         "; sparse: " + SparseMatchers().Known() + ")";
+  std::vector<std::string> names = FlowMatchers().Names();
+  for (const std::string& n : SparseMatchers().Names()) names.push_back(n);
+  const std::string name = spec.substr(0, spec.find(':'));
+  return "unknown matcher '" + spec + "'" + DidYouMean(name, names) +
+         " (dense: " + FlowMatchers().Known() + "; sparse: " + SparseMatchers().Known() + ")";
 }
 
 std::string CheckMask(const std::string& spec) {
@@ -125,7 +128,7 @@ std::string CheckRefineMatches(const std::string& spec) {
 
 std::string CheckBaseline(const std::string& name) {
   if (name.empty() || Baselines().Find(name)) return "";
-  return "unknown baseline '" + name + "' (known: " + Baselines().Known() + ")";
+  return Baselines().Unknown(name);
 }
 
 }  // namespace
@@ -156,8 +159,7 @@ const OptionTable<PosePipelineOptions>& PosePipelineOptions::Table() {
                [](const std::string& m) {
                  return m.empty() || m == "auto" || IsFlowMatcherSpec(m)
                             ? std::string()
-                            : "unknown flow matcher '" + m + "' (known: " + FlowMatchers().Known() +
-                                  ", auto)";
+                            : FlowMatchers().Unknown(m, {"auto"});
                })
           .Add("sparse_fallback", &O::sparse_fallback,
                "sparse matcher (" + SparseMatchers().Known("|") +
@@ -167,8 +169,7 @@ const OptionTable<PosePipelineOptions>& PosePipelineOptions::Table() {
                [](const std::string& m) {
                  return m == "none" || IsSparseMatcherSpec(m)
                             ? std::string()
-                            : "unknown sparse matcher '" + m +
-                                  "' (known: " + SparseMatchers().Known() + ", none)";
+                            : SparseMatchers().Unknown(m, {"none"});
                })
           .Add("fallback_below", &O::fallback_below,
                "fb pass rate (0-1) of the mask's locations below which sparse_fallback's matches "

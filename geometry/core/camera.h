@@ -82,7 +82,7 @@ struct Camera {
   // COLMAP's line form "MODEL WIDTH HEIGHT PARAMS..." (optionally after a camera id, as in
   // cameras.txt; COLMAP's pixel convention), e.g. "OPENCV 640 480 fx fy cx cy k1 k2 p1 p2".
   // Throws std::invalid_argument naming `what` on failure.
-  static Camera FromString(const std::string& text, const std::string& what = "--intrinsics");
+  static Camera FromString(const std::string& text, const std::string& what = "camera");
   // COLMAP's line form without the camera id, numbers in their shortest exact form, so that
   // FromString(ToColmapLine()) gives back the same camera bit for bit.
   std::string ToColmapLine() const;

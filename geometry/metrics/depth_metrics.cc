@@ -44,12 +44,12 @@ DepthScale DepthScale::Parse(const std::string& text) {
       s.alpha = std::stod(text.substr(3), &used);
       if (used != text.size() - 3) throw std::invalid_argument("trailing characters");
     } catch (const std::exception&) {
-      throw std::invalid_argument("--scale: cannot parse ALPHA in '" + text + "'");
+      throw std::invalid_argument("scale: cannot parse ALPHA in '" + text + "'");
     }
     if (!(s.alpha > 0) || !std::isfinite(s.alpha))
-      throw std::invalid_argument("--scale: ALPHA must be positive in '" + text + "'");
+      throw std::invalid_argument("scale: ALPHA must be positive in '" + text + "'");
   } else {
-    throw std::invalid_argument("--scale: expected none, median or gt:ALPHA, got '" + text + "'");
+    throw std::invalid_argument("scale: expected none, median or gt:ALPHA, got '" + text + "'");
   }
   return s;
 }
@@ -58,13 +58,13 @@ DepthCrop DepthCropFromString(const std::string& text) {
   if (text == "none" || text.empty()) return DepthCrop::kNone;
   if (text == "garg") return DepthCrop::kGarg;
   if (text == "eigen") return DepthCrop::kEigen;
-  throw std::invalid_argument("--crop: expected none, garg or eigen, got '" + text + "'");
+  throw std::invalid_argument("crop: expected none, garg or eigen, got '" + text + "'");
 }
 
 DepthHoles DepthHolesFromString(const std::string& text) {
   if (text == "median") return DepthHoles::kMedian;
   if (text == "skip") return DepthHoles::kSkip;
-  throw std::invalid_argument("--holes: expected median or skip, got '" + text + "'");
+  throw std::invalid_argument("holes: expected median or skip, got '" + text + "'");
 }
 
 const char* ToString(DepthHoles holes) { return holes == DepthHoles::kMedian ? "median" : "skip"; }

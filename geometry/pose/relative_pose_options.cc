@@ -12,10 +12,8 @@ const OptionTable<RelativePoseOptions>& RelativePoseOptions::Table() {
           .Add("solver", &O::solver,
                "minimal solver inside RANSAC: " + EssentialSolvers().Known("|"),
                [](const std::string& name) {
-                 return EssentialSolvers().Find(name)
-                            ? std::string()
-                            : "unknown solver '" + name +
-                                  "' (known: " + EssentialSolvers().Known() + ")";
+                 return EssentialSolvers().Find(name) ? std::string()
+                                                      : EssentialSolvers().Unknown(name);
                })
           .Include(&O::refine, RefineOptions::Table())
           .Include(&O::degeneracy, DegeneracyOptions::Table())

@@ -40,14 +40,22 @@ class Registry {
     return nullptr;
   }
 
-  // The entry of `name`; throws std::invalid_argument "<what>: unknown <kind> '<name>'
-  // (did you mean 'x'?; known: a, b, ...)" otherwise.
+  // The entry of `name`; throws std::invalid_argument "<what>: " + Unknown(name) otherwise.
   const Entry& Get(const std::string& name, const std::string& what) const {
     if (const Entry* e = Find(name)) return *e;
-    const std::optional<std::string> near = NearestName(name, Names());
-    throw std::invalid_argument(what + ": unknown " + kind_ + " '" + name + "' (" +
-                                (near ? "did you mean '" + *near + "'?; " : "") +
-                                "known: " + Known() + ")");
+    throw std::invalid_argument(what + ": " + Unknown(name));
+  }
+
+  // "unknown <kind> '<name>' (did you mean 'x'?; known: a, b, ...)", with `also` (other
+  // accepted words, e.g. "none") among the known names.
+  std::string Unknown(const std::string& name, const std::vector<std::string>& also = {}) const {
+    std::vector<std::string> names = Names();
+    names.insert(names.end(), also.begin(), also.end());
+    const std::optional<std::string> near = NearestName(name, names);
+    std::string known;
+    for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
+    return "unknown " + kind_ + " '" + name + "' (" +
+           (near ? "did you mean '" + *near + "'?; " : "") + "known: " + known + ")";
   }
 
   // Sorted by name, so listings do not depend on link order.

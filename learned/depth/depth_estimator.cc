@@ -51,14 +51,14 @@ std::unique_ptr<DepthEstimator> MakeDepthEstimator(const std::string& spec) {
   const DepthEstimatorEntry* entry = DepthEstimators().Find(name);
   if (!entry) {
     throw std::invalid_argument(
-        "--method '" + spec + "': unknown depth method (known: " + DepthEstimators().Known() + ")");
+        "method '" + spec + "': unknown depth method (known: " + DepthEstimators().Known() + ")");
   }
-  if (!entry->takes_path) return entry->make(ParseSpecParams(spec, "--method"));
+  if (!entry->takes_path) return entry->make(ParseSpecParams(spec, "method"));
   SpecParams p;
   p.name = name;
   p.text = spec;
   p.argument = spec.find(':') == std::string::npos ? "" : spec.substr(spec.find(':') + 1);
-  if (p.argument.empty()) throw std::invalid_argument("--method '" + spec + "': empty path");
+  if (p.argument.empty()) throw std::invalid_argument("method '" + spec + "': empty path");
   return entry->make(p);
 }
 

@@ -103,7 +103,7 @@ DepthGtFormat DepthGtFormatFromString(const std::string& text) {
   if (text == "middlebury-disparity") return DepthGtFormat::kMiddleburyDisparity;
   if (text == "kitti-png") return DepthGtFormat::kKittiPng;
   throw std::invalid_argument(
-      "--gt-format: expected pfm, npy, tum-png, middlebury-disparity or "
+      "gt_format: expected pfm, npy, tum-png, middlebury-disparity or "
       "kitti-png, got '" +
       text + "'");
 }

@@ -11,7 +11,7 @@ TWOVIEW_REGISTER(
     (DepthEstimatorEntry{
         "torchscript", "a TorchScript depth model: torchscript:MODEL.pt (needs libtorch)", true,
         [](const SpecParams& spec) {
-          return GetTorchPlugin("--method '" + spec.text + "'").make_depth_estimator(spec.argument);
+          return GetTorchPlugin("method '" + spec.text + "'").make_depth_estimator(spec.argument);
         }}))
 
 }  // namespace twoview

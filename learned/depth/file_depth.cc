@@ -53,13 +53,13 @@ std::unique_ptr<DepthEstimator> MakeFileDepth(const SpecParams& spec) {
     try {
       scale = std::stod(path.substr(comma + 7));
     } catch (const std::exception&) {
-      throw std::invalid_argument("--method '" + spec.text + "': bad scale");
+      throw std::invalid_argument("method '" + spec.text + "': bad scale");
     }
     path = path.substr(0, comma);
     if (!(scale > 0))
-      throw std::invalid_argument("--method '" + spec.text + "': scale must be positive");
+      throw std::invalid_argument("method '" + spec.text + "': scale must be positive");
   }
-  if (path.empty()) throw std::invalid_argument("--method '" + spec.text + "': empty path");
+  if (path.empty()) throw std::invalid_argument("method '" + spec.text + "': empty path");
   return std::make_unique<FileDepth>(path, scale);
 }
 

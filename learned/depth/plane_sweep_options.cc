@@ -24,9 +24,9 @@ Enum Choose(const SpecParams& p, const std::string& key, Enum fallback,
 }  // namespace
 
 PlaneSweepOptions PlaneSweepOptions::FromSpec(const std::string& spec) {
-  const SpecParams p = ParseSpecParams(spec, "--method");
+  const SpecParams p = ParseSpecParams(spec, "method");
   if (p.name != "plane-sweep")
-    throw std::invalid_argument("--method '" + spec + "': not a plane sweep");
+    throw std::invalid_argument("method '" + spec + "': not a plane sweep");
   p.CheckKeys({"cost",      "window", "eps",      "agg",       "box",    "p1",        "p2",
                "p1_window", "p2_tau", "subpixel", "lr",        "lr_tol", "speckle",   "fill",
                "wmf",       "tau",    "conf",     "wmf_sigma", "median", "budget_mb", "threads"});

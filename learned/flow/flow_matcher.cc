@@ -19,8 +19,7 @@ Registry<FlowMatcherEntry>& FlowMatchers() {
 std::unique_ptr<FlowMatcher> MakeFlowMatcher(const std::string& spec) {
   const FlowMatcherEntry* entry = EntryOf(spec);
   if (!entry) {
-    throw std::invalid_argument("unknown flow matcher '" + spec +
-                                "' (known: " + FlowMatchers().Known() + ")");
+    throw std::invalid_argument(FlowMatchers().Unknown(spec));
   }
   if (!entry->takes_path) return entry->make(ParseSpecParams(spec, "matcher"));
   SpecParams p;

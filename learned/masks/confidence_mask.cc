@@ -27,7 +27,7 @@ class ConfidenceMask : public MaskComponent {
  public:
   explicit ConfidenceMask(const SpecParams& spec) {
     if (spec.Has("tau") && spec.Has("top"))
-      throw std::invalid_argument("--mask component '" + spec.text +
+      throw std::invalid_argument("mask component '" + spec.text +
                                   "': give either tau or top, not both");
     o_ = MaskOptions<ConfidenceMaskOptions>(spec);
   }

@@ -16,7 +16,7 @@ namespace {
 constexpr double kTau = 0.5;
 
 [[noreturn]] void Bad(const SpecParams& c, const std::string& why) {
-  throw std::invalid_argument("--mask component '" + c.text + "': " + why);
+  throw std::invalid_argument("mask component '" + c.text + "': " + why);
 }
 
 std::string ModelPath(const SpecParams& c) {

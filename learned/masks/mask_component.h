@@ -72,10 +72,10 @@ struct MaskEntry {
 
 Registry<MaskEntry>& MaskComponents();
 
-// Options of a mask component from its spec, errors prefixed "--mask component '<spec>'".
+// Options of a mask component from its spec, errors prefixed "mask component '<spec>'".
 template <class T>
 T MaskOptions(const SpecParams& spec) {
-  return SpecOptions(T::Table(), spec, "--mask component");
+  return SpecOptions(T::Table(), spec, "mask component");
 }
 
 }  // namespace twoview

@@ -9,7 +9,9 @@ namespace twoview {
 namespace {
 
 std::shared_ptr<const MaskComponent> Make(const SpecParams& c) {
-  return MaskComponents().Get(c.name, "--mask component '" + c.text + "'").make(c);
+  const MaskEntry* e = MaskComponents().Find(c.name);
+  if (!e) throw std::invalid_argument(MaskComponents().Unknown(c.name));
+  return e->make(c);
 }
 
 bool IsSource(const std::string& name) {
@@ -38,15 +40,15 @@ MaskSpec MaskSpec::Parse(const std::string& text) {
   std::stringstream ss(text);
   std::string part;
   while (std::getline(ss, part, '+')) {
-    spec.components.push_back(ParseSpecParams(part, "--mask '" + text + "'"));
+    spec.components.push_back(ParseSpecParams(part, "'" + text + "'"));
     spec.stages.push_back(Make(spec.components.back()));
   }
   if (spec.components.empty() || text.empty() || text.back() == '+') {
-    throw std::invalid_argument("--mask '" + text + "': empty mask spec or component");
+    throw std::invalid_argument("'" + text + "': empty mask spec or component");
   }
   for (size_t i = 1; i < spec.components.size(); ++i) {
     if (IsSource(spec.components[i].name)) {
-      throw std::invalid_argument("--mask '" + text + "': '" + spec.components[i].name +
+      throw std::invalid_argument("'" + text + "': '" + spec.components[i].name +
                                   "' selects locations and must come first (at most one of " +
                                   SourceNames() + ")");
     }

@@ -120,9 +120,7 @@ TWOVIEW_REGISTER(SparseMatchers(), Feature("orb", "ORB + ratio test (ratio, max)
 std::unique_ptr<SparseMatcher> MakeSparseMatcher(const std::string& spec) {
   const SpecParams p = ParseSpecParams(spec, "matcher");
   const SparseMatcherEntry* e = SparseMatchers().Find(p.name);
-  if (!e)
-    throw std::invalid_argument("unknown sparse matcher '" + spec +
-                                "' (known: " + SparseMatchers().Known() + ")");
+  if (!e) throw std::invalid_argument(SparseMatchers().Unknown(spec));
   return e->make(p);
 }
 

@@ -47,7 +47,11 @@ inline std::map<std::string, std::string> Snapshot(const std::string& dir) {
   std::map<std::string, std::string> s;
   for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
     const std::string rel = std::filesystem::relative(e.path(), dir).string();
-    s[rel] = e.is_directory() ? "<dir>" : ReadBytes(e.path().string());
+    // Devices and FIFOs are recorded by their type: reading a FIFO would block.
+    s[rel] = e.is_directory()        ? "<dir>"
+             : e.is_fifo()           ? "<fifo>"
+             : e.is_character_file() ? "<character device>"
+                                     : ReadBytes(e.path().string());
   }
   return s;
 }
