@@ -10,3 +10,4 @@ twoview_add_test(NAME test_cli_outputs SOURCES test_cli_outputs.cc LINK twoview_
 twoview_add_test(NAME test_cli_cameras SOURCES test_cli_cameras.cc LINK twoview_experiments)
 twoview_add_test(NAME test_cli_trajectory SOURCES test_cli_trajectory.cc LINK twoview_experiments)
 twoview_add_test(NAME test_cli_hardening_pairs SOURCES test_cli_hardening_pairs.cc LINK twoview_experiments)
+twoview_add_test(NAME test_cli_hardening_devices SOURCES test_cli_hardening_devices.cc LINK twoview_experiments)

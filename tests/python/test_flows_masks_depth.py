@@ -171,3 +171,36 @@ def test_images_below_a_matchers_minimum_are_refused(name, side):
     flow = np.zeros((side, side, 2), np.float32)
     with pytest.raises(ValueError, match="needs at least"):
         twoview.apply_mask(small, small, flow, "grid+fb", matcher=name)
+
+
+def test_write_flow_to_a_device_or_fifo_writes_in_place(tmp_path):
+    """A device or FIFO is written in place (renaming over it would replace it by a file); a
+    full device is an error naming the path, and a truncated JPEG is refused."""
+    import os
+    import stat
+    import threading
+
+    flow = np.zeros((4, 5, 2), np.float32)
+    full = tmp_path / "full.flo"
+    try:
+        os.mknod(full, stat.S_IFCHR | 0o666, os.makedev(1, 7))
+    except PermissionError:
+        pytest.skip("no mknod here")
+    with pytest.raises(ValueError, match=r"full\.flo.*No space left on device"):
+        twoview.write_flow(full, flow)
+    assert stat.S_ISCHR(os.stat(full).st_mode)
+    fifo = tmp_path / "fifo.flo"
+    os.mkfifo(fifo)
+    got = {}
+    reader = threading.Thread(target=lambda: got.update(data=open(fifo, "rb").read()))
+    reader.start()
+    twoview.write_flow(fifo, flow)
+    reader.join(10)
+    assert stat.S_ISFIFO(os.stat(fifo).st_mode)
+    assert got["data"][:4] == b"PIEH" and len(got["data"]) == 12 + flow.size * 4
+    image = cv2.imread(str(SAMPLE / "rgb0.png"))
+    ok, jpeg = cv2.imencode(".jpg", image)
+    (tmp_path / "cut.jpg").write_bytes(jpeg.tobytes()[: len(jpeg) // 2])
+    with pytest.raises(ValueError, match=r"image0 .*cut\.jpg: truncated JPEG"):
+        twoview.pose(str(tmp_path / "cut.jpg"), str(SAMPLE / "rgb1.png"),
+                     np.array([[500.0, 0, 320], [0, 500, 240], [0, 0, 1]]))
