@@ -10,7 +10,13 @@ SHA-256 recorded below. A file whose sum is not recorded yet ("unverified") is r
 --allow-unverified is given; then its sum is printed and written to DATA/SHA256SUMS so that it
 can be recorded. --mirror BASE fetches https://HOST/PATH from BASE/HOST/PATH instead (a local
 file:// copy, or a proxy). Licences differ per set: see each set's `licence`.
+
+Without a network, fetch the files elsewhere (the URLs: `--list --urls`), put them where
+`--list --urls` says, and check the layout:
+
+    scripts/fetch_data.py --verify DATA [DATASET]
 """
+import glob
 import argparse
 import hashlib
 import os
@@ -89,6 +95,149 @@ DATASETS = {
 
 def fail(message):
     sys.exit("fetch_data.py: " + message)
+
+
+def listed_files(list_path):
+    """The files a TUM list (rgb.txt, depth.txt) names, relative to its folder."""
+    folder = os.path.dirname(list_path)
+    return [os.path.normpath(os.path.join(folder, name)) for _, name in read_list(list_path)]
+
+
+def check_tum(root):
+    seq = os.path.join(root, "tum_fr3_long_office_household")
+    need = [os.path.join(seq, "groundtruth.txt")]
+    lists = [os.path.join(seq, "seq_1hz", "rgb.txt"), os.path.join(seq, "clip_30hz_rgbd", "rgb.txt"),
+             os.path.join(seq, "clip_30hz_rgbd", "depth.txt")]
+    need += lists
+    for lst in lists:
+        if os.path.isfile(lst):
+            need += listed_files(lst)
+    return need
+
+
+def check_counted(folder, patterns, count):
+    """`count` files matching one of `patterns` in `folder`, as one entry per missing file."""
+    found = sorted(set(f for p in patterns for f in glob.glob(os.path.join(folder, p))))
+    if len(found) >= count:
+        return found[:count]
+    return found + [os.path.join(folder, "%s (%d of %d found)" % ("|".join(patterns), len(found), count))]
+
+
+def check_one_of(root, *names):
+    """The first of several accepted names (e.g. the .ppm a download gives or a .png copy)."""
+    paths = [os.path.join(root, n) for n in names]
+    return next((p for p in paths if os.path.isfile(p)), " or ".join(paths))
+
+
+def check_middlebury_stereo(root):
+    mb = os.path.join(root, "middlebury_stereo")
+    need = []
+    for scene, files in (("tsukuba", ("im3", "im4", "disp3")), ("venus", ("im2", "im6", "disp2")),
+                         ("teddy", ("im2", "im6", "disp2"))):
+        for f in files:
+            need.append(check_one_of(os.path.join(mb, scene), f + ".ppm", f + ".png", f + ".pgm"))
+    return need
+
+
+def check_middlebury_flow(root):
+    need = []
+    for seq in ("Dimetrodon", "Hydrangea", "RubberWhale", "Venus"):
+        folder = os.path.join(root, "middlebury_flow", seq)
+        need += [os.path.join(folder, "frame10.png"), os.path.join(folder, "frame11.png"),
+                 os.path.join(folder, "flow10.flo")]
+    return need
+
+
+def check_strecha(root):
+    base = os.path.join(root, "strecha_fountain-P11")
+    return (check_counted(os.path.join(base, "images"), ["*.jpg", "*.png"], 11) +
+            check_counted(os.path.join(base, "gt_dense_cameras"), ["*.camera"], 11))
+
+
+def check_kitti_poses(root):
+    return [os.path.join(root, "kitti_odometry", "poses", "%02d.txt" % i) for i in range(11)]
+
+
+def check_scannet_sample(root):
+    folder = os.path.join(root, "scannet_superglue")
+    pairs = os.path.join(folder, "pairs_with_gt.txt")
+    need = [pairs]
+    if os.path.isfile(pairs):
+        with open(pairs) as f:
+            for line in f:
+                if line.strip():
+                    need += [os.path.join(folder, "images", n) for n in line.split()[:2]]
+    return need
+
+
+CHECKS = {
+    "tum-fr3-office": check_tum,
+    "middlebury-stereo": check_middlebury_stereo,
+    "middlebury-flow": check_middlebury_flow,
+    "strecha-fountain": check_strecha,
+    "kitti-odometry-poses": check_kitti_poses,
+    "scannet-sample": check_scannet_sample,
+    "scannet-pairs": lambda root: [os.path.join(root, "scannet_superglue", "scannet_test_pairs_with_gt.txt")],
+}
+
+
+def recorded_sums(root):
+    """url -> SHA-256 from DATA/SHA256SUMS (written by earlier fetches) and the table above."""
+    sums = {url: sha for spec in DATASETS.values() for url, sha, _, _ in spec["files"] if sha}
+    path = os.path.join(root, "SHA256SUMS")
+    if os.path.isfile(path):
+        with open(path) as f:
+            for line in f:
+                parts = line.split()
+                if len(parts) >= 2 and len(parts[0]) == 64:
+                    sums.setdefault(parts[1], parts[0])
+    return sums
+
+
+def verify(root, names):
+    """Prints, per data set, whether its layout is complete under root (and whether the files
+    fetched as they are match a recorded SHA-256). Returns the exit code: 0 when every set
+    asked for is complete (with no name: every set that is there at all), 1 otherwise."""
+    if not os.path.isdir(root):
+        fail("--verify %s: no such folder" % root)
+    sums = recorded_sums(root)
+    bad = 0
+    for name in names or sorted(DATASETS):
+        need = CHECKS[name](root)
+        missing = [p for p in need if not os.path.isfile(p)]
+        if missing and len(missing) == len(need) and not names:
+            print("%-22s absent" % name)
+            continue
+        wrong = []
+        for url, _, kind, target in DATASETS[name]["files"]:
+            path = os.path.join(root, target)
+            if kind is None and url in sums and os.path.isfile(path) and sha256_of(path) != sums[url]:
+                wrong.append(path)
+        if not missing and not wrong:
+            print("%-22s complete (%d files)" % (name, len(need)))
+            continue
+        bad += 1
+        print("%-22s INCOMPLETE: %d of %d files missing%s" % (
+            name, len(missing), len(need), ", %d with a wrong SHA-256" % len(wrong) if wrong else ""))
+        for p in missing[:20]:
+            print("    missing: %s" % os.path.relpath(p, root))
+        if len(missing) > 20:
+            print("    ... and %d more" % (len(missing) - 20))
+        for p in wrong:
+            print("    SHA-256 differs from the recorded one: %s" % os.path.relpath(p, root))
+        if name == "tum-fr3-office" and any("seq_1hz" in p or "clip_30hz" in p for p in missing):
+            print("    (the sub-sequences are made from the unpacked sequence by: "
+                  "scripts/fetch_data.py tum-fr3-office --to %s --layout-only)" % root)
+    return 1 if bad else 0
+
+
+def manual_steps(name, root):
+    """Where each file of a data set goes when it is fetched by hand."""
+    lines = []
+    for url, _, kind, target in DATASETS[name]["files"]:
+        how = {"tgz": "unpack the .tgz into", "zip": "unpack the .zip into"}.get(kind, "save as")
+        lines.append("  %s\n    -> %s %s" % (url, how, os.path.join(root, target)))
+    return "\n".join(lines)
 
 
 def source_url(url, mirror):
@@ -202,8 +351,9 @@ class Fetcher:
     """Downloads one file at a time from its URL (or the mirror), checks its SHA-256 and
     remembers the sums for SHA256SUMS."""
 
-    def __init__(self, name, mirror, allow_unverified, expected, tmp):
+    def __init__(self, name, mirror, allow_unverified, expected, tmp, root):
         self.name, self.mirror, self.allow, self.expected, self.tmp = name, mirror, allow_unverified, expected, tmp
+        self.root = root
         self.sums = []
 
     def __call__(self, url, dest, sha=None, kind=None):
@@ -217,7 +367,10 @@ class Fetcher:
         try:
             download(src, path)
         except Exception as e:  # urllib raises several types; all mean the same here
-            fail("%s: cannot download %s (%s)" % (self.name, src, e))
+            fail("%s: cannot download %s (%s).\nWithout a network, fetch the files on another "
+                 "machine and place them by hand:\n%s\nthen lay them out and check them with: "
+                 "scripts/fetch_data.py %s --to %s --layout-only" % (
+                     self.name, src, e, manual_steps(self.name, self.root), self.name, self.root))
         got = sha256_of(path)
         if sha is not None and got != sha:
             fail("%s: SHA-256 mismatch for %s: expected %s, got %s" % (self.name, url, sha, got))
@@ -235,7 +388,7 @@ def fetch(name, root, mirror, allow_unverified, expected):
     spec = DATASETS[name]
     os.makedirs(root, exist_ok=True)
     with tempfile.TemporaryDirectory(dir=root) as tmp:
-        get = Fetcher(name, mirror, allow_unverified, expected, tmp)
+        get = Fetcher(name, mirror, allow_unverified, expected, tmp, root)
         for url, sha, kind, target in spec["files"]:
             get(url, os.path.join(root, target), sha, kind)
         if spec.get("layout"):
@@ -254,12 +407,25 @@ def main():
     p.add_argument("--sha256", action="append", default=[], metavar="URL=SUM",
                    help="expected SHA-256 of a file (overrides the recorded one; repeatable)")
     p.add_argument("--list", action="store_true", help="list the data sets and exit")
+    p.add_argument("--urls", action="store_true",
+                   help="with --list: each file's URL and where it goes under --to (default DATA)")
+    p.add_argument("--layout-only", action="store_true",
+                   help="only lay out files already under --to (after fetching them by hand)")
+    p.add_argument("--verify", metavar="DIR",
+                   help="check the layout of a local copy (the data set given, or every one there) "
+                        "and the SHA-256 of files whose sum is recorded; exit 1 when incomplete")
     a = p.parse_args()
+    if a.verify:
+        if a.dataset and a.dataset not in DATASETS:
+            fail("unknown data set %r (known: %s)" % (a.dataset, ", ".join(sorted(DATASETS))))
+        sys.exit(verify(a.verify, [a.dataset] if a.dataset else []))
     if a.list or not a.dataset:
         for name in sorted(DATASETS):
             d = DATASETS[name]
             verified = all(f[1] for f in d["files"])
             print("%-22s %s [%s; %s]" % (name, d["help"], d["licence"], "verified" if verified else "unverified sums"))
+            if a.urls:
+                print(manual_steps(name, a.to or "DATA"))
         return
     if a.dataset not in DATASETS:
         fail("unknown data set %r (known: %s)" % (a.dataset, ", ".join(sorted(DATASETS))))
@@ -271,6 +437,13 @@ def main():
         if not url or len(digest) != 64:
             fail("--sha256 %r: expected URL=SHA256 (64 hex digits)" % item)
         expected[url] = digest.lower()
+    if a.layout_only:
+        layout = DATASETS[a.dataset].get("layout")
+        if layout == "tum":
+            layout_tum(a.to)
+        elif layout:
+            fail("%s: its layout step downloads files; run it without --layout-only" % a.dataset)
+        sys.exit(verify(a.to, [a.dataset]))
     fetch(a.dataset, a.to, a.mirror, a.allow_unverified, expected)
 
 

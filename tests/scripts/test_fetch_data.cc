@@ -96,5 +96,53 @@ TEST(FetchData, MirrorRoundTrip) {
   EXPECT_NE(r.err.find("tum-fr3-office"), std::string::npos) << r.err;
 }
 
+// Without a network: the failed download says where each file goes by hand and how to check
+// it; --layout-only lays out a sequence unpacked by hand; --verify checks a local copy.
+TEST(FetchData, OfflineHintsLayoutAndVerify) {
+  TempDir dir;
+  const CommandResult mirror = Shell("/usr/bin/python3 " + std::string(TWOVIEW_SOURCE_DIR) +
+                                     "/tests/support/make_fetch_mirror.py " + dir / "mirror");
+  ASSERT_EQ(mirror.exit_code, 0) << mirror.err;
+  const std::string data = dir / "data";
+  CommandResult r = Shell(Fetch("tum-fr3-office --allow-unverified --to " + data +
+                                " --mirror file://" + dir / "nowhere"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("place them by hand"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("-> unpack the .tgz into " + data + "/tum_fr3_long_office_household"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("--layout-only"), std::string::npos) << r.err;
+
+  // The sequence unpacked by hand (here: from the mirror's archive), then laid out.
+  const std::string seq = data + "/tum_fr3_long_office_household";
+  fs::create_directories(seq);
+  const std::string tgz = dir /
+                          "mirror/cvg.cit.tum.de/rgbd/dataset/freiburg3/"
+                          "rgbd_dataset_freiburg3_long_office_household.tgz";
+  ASSERT_EQ(Shell("tar -xzf " + tgz + " -C " + seq + " --strip-components 1").exit_code, 0);
+  r = Shell(Fetch("--verify " + data + " tum-fr3-office"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.out.find("tum-fr3-office         INCOMPLETE"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("missing: tum_fr3_long_office_household/seq_1hz/rgb.txt"), std::string::npos)
+      << r.out;
+  r = Shell(Fetch("tum-fr3-office --to " + data + " --layout-only"));
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("tum-fr3-office         complete"), std::string::npos) << r.out;
+  EXPECT_EQ(Lines(seq + "/seq_1hz/rgb.txt"), 11);
+
+  // Every set: the present ones checked, the absent ones named; a deleted image is listed.
+  r = Shell(Fetch("--verify " + data));
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("strecha-fountain       absent"), std::string::npos) << r.out;
+  fs::remove(seq + "/groundtruth.txt");
+  r = Shell(Fetch("--verify " + data));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.out.find("missing: tum_fr3_long_office_household/groundtruth.txt"), std::string::npos)
+      << r.out;
+  r = Shell(Fetch("--verify " + dir / "none"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("no such folder"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace twoview::testing
