@@ -67,8 +67,7 @@ void SweepAt640x480(benchmark::State& state, int L) {
   const Pair p = LoadTeddy(cv::Size(640, 480));
   const twoview::DepthInput in = RectifiedInput(p, kMaxDisparity640, L);
   twoview::PlaneSweepOptions options;
-  options.left_right_check = state.range(0) != 0;
-  options.lr_second_sweep = state.range(0) == 2;
+  options.left_right = static_cast<int>(state.range(0));
   twoview::PlaneSweepDepth sweep(options);
   for (auto _ : state) {
     const twoview::DepthMap m = sweep.Estimate(in);

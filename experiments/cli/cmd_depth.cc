@@ -228,6 +228,7 @@ int RunDepth(DepthArgs& a) {
 
 std::function<int()> SetupDepth(CLI::App& app) {
   auto a = std::make_shared<DepthArgs>();
+  app.footer(DepthMethodsHelp() + MatchersHelp() + MasksHelp() + SolversHelp());
   app.add_option("--image0", a->image0, "reference image (its depth is computed)")->required();
   app.add_option("--image1", a->image1,
                  "second image (any size: resized to image 0's, its camera following)")

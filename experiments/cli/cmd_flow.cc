@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "experiments/cli/command.h"
+#include "experiments/cli/common.h"
 #include "experiments/cli/flow_picture.h"
 #include "experiments/cli/progress.h"
 #include "experiments/io/command_json.h"
@@ -222,6 +223,7 @@ int RunFlow(const FlowArgs& a) {
 
 std::function<int()> SetupFlow(CLI::App& app) {
   auto a = std::make_shared<FlowArgs>();
+  app.footer(MatchersHelp());
   app.add_option("--image0", a->image0, "first image")->required();
   app.add_option("--image1", a->image1,
                  "second image (another size: resized to image 0's for the flow)")

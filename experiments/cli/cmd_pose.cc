@@ -25,6 +25,7 @@ struct PoseArgs {
 
 std::function<int()> SetupPose(CLI::App& app) {
   auto a = std::make_shared<PoseArgs>();
+  app.footer(MatchersHelp() + MasksHelp() + BaselinesHelp() + SolversHelp());
   app.add_option("--image0", a->image0, "first image")->required();
   app.add_option("--image1", a->image1,
                  "second image (any size; dense flows resize it to image 0's)")

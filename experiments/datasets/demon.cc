@@ -113,15 +113,28 @@ Camera OpenCvCamera(const Eigen::Matrix3d& K) {
 
 }  // namespace
 
+const OptionTable<DemonOptions>& DemonOptions::Table() {
+  using O = DemonOptions;
+  static const OptionTable<O> table =
+      OptionTable<O>()
+          .Add("path", &O::path, "the .h5 file")
+          .Add("extract_dir", &O::extract_dir,
+               "where images and depths are decoded (default: beside the file)")
+          .Add("width", &O::width, "evaluation width (0 = as stored)", AtLeast(0))
+          .Add("height", &O::height, "evaluation height (0 = as stored)", AtLeast(0))
+          .Require({"width", "height"}, [](const O& o) {
+            return (o.width > 0) == (o.height > 0) ? std::string()
+                                                   : "width and height: both positive, or both 0";
+          });
+  return table;
+}
+
 DemonOptions DemonOptionsFrom(OptionsReader& o, const std::string& base_dir) {
   DemonOptions opt;
-  opt.path = o.String("path", "");
+  o.ReadTable(DemonOptions::Table(), &opt);
   if (opt.path.empty()) throw std::invalid_argument(o.what() + ": option 'path' is required");
   opt.path = ResolvePath(base_dir, opt.path);
-  opt.extract_dir = o.String("extract_dir", "");
   if (!opt.extract_dir.empty()) opt.extract_dir = ResolvePath(base_dir, opt.extract_dir);
-  opt.width = o.Int("width", opt.width);
-  opt.height = o.Int("height", opt.height);
   return opt;
 }
 
@@ -195,7 +208,7 @@ std::vector<DatasetPair> ReadDemon(const DemonOptions& o) {
 }
 
 TWOVIEW_REGISTER(Datasets(),
-                 (DatasetEntry{"demon", "DeMoN's HDF5 test sets (path, extract_dir, width, height)",
+                 (DatasetEntry{"demon", WithKeys("DeMoN's HDF5 test sets", DemonOptions::Table()),
                                [](OptionsReader& o, const std::string& base_dir) {
                                  return ReadDemon(DemonOptionsFrom(o, base_dir));
                                }}))

@@ -213,25 +213,43 @@ std::vector<DatasetPair> ReadKittiEigen(const KittiEigenOptions& o) {
   return pairs;
 }
 
-KittiEigenOptions KittiEigenOptionsFrom(OptionsReader& o, const std::string& base_dir) {
-  auto resolved = [&](const std::string& key, bool required) {
-    const std::string v = o.String(key, "");
-    if (v.empty() && required)
-      throw std::invalid_argument(o.what() + ": option '" + key + "' is required");
-    return v.empty() ? v : ResolvePath(base_dir, v);
+const OptionTable<KittiEigenOptions>& KittiEigenOptions::Table() {
+  using O = KittiEigenOptions;
+  auto one_of = [](std::vector<std::string> names) {
+    return [names](const std::string& v) {
+      std::string list;
+      for (const std::string& n : names) {
+        if (v == n) return std::string();
+        list += (list.empty() ? "" : ", ") + n;
+      }
+      return "must be one of " + list + ", got '" + v + "'";
+    };
   };
+  static const OptionTable<O> table =
+      OptionTable<O>()
+          .Add("path", &O::path, "KITTI raw root")
+          .Add("split", &O::split, "the split file (test_files.txt)")
+          .Add("ground_truth", &O::ground_truth, "velodyne | annotated",
+               one_of({"velodyne", "annotated"}))
+          .Add("depth_root", &O::depth_root, "annotated maps (default: path)")
+          .Add("subset", &O::subset, "all | sfm (the Eigen SfM subset)", one_of({"all", "sfm"}))
+          .Add("sfm_mask", &O::sfm_mask, "boolean .npy, one entry per split line")
+          .Add("min_translation", &O::min_translation,
+               "subset sfm without a mask: pairs with |t_gt| below (m) are dropped", NonNegative())
+          .Add("velodyne_depth", &O::velodyne_depth, "x (monodepth2's) | z", one_of({"x", "z"}))
+          .Add("image_ext", &O::image_ext, "image file extension")
+          .Add("crop", &O::crop, "none | garg | eigen", one_of({"none", "garg", "eigen"}))
+          .Add("offset", &O::offset, "partner frame = frame + offset");
+  return table;
+}
+
+KittiEigenOptions KittiEigenOptionsFrom(OptionsReader& o, const std::string& base_dir) {
   KittiEigenOptions opt;
-  opt.path = resolved("path", true);
-  opt.split = resolved("split", true);
-  opt.ground_truth = o.String("ground_truth", opt.ground_truth);
-  opt.depth_root = resolved("depth_root", false);
-  opt.subset = o.String("subset", opt.subset);
-  opt.sfm_mask = resolved("sfm_mask", false);
-  opt.min_translation = o.Number("min_translation", opt.min_translation);
-  opt.velodyne_depth = o.String("velodyne_depth", opt.velodyne_depth);
-  opt.image_ext = o.String("image_ext", opt.image_ext);
-  opt.crop = o.String("crop", opt.crop);
-  opt.offset = o.Int("offset", opt.offset);
+  o.ReadTable(KittiEigenOptions::Table(), &opt);
+  for (const char* key : {"path", "split"})
+    if (!o.Has(key)) throw std::invalid_argument(o.what() + ": option '" + key + "' is required");
+  for (std::string* p : {&opt.path, &opt.split, &opt.depth_root, &opt.sfm_mask})
+    if (!p->empty()) *p = ResolvePath(base_dir, *p);
   return opt;
 }
 
@@ -306,13 +324,10 @@ std::vector<bool> ReadNpyMask(const std::string& path) {
 }
 
 TWOVIEW_REGISTER(Datasets(),
-                 (DatasetEntry{
-                     "kitti_eigen",
-                     "KITTI Eigen depth splits (path, split, ground_truth: velodyne|annotated, "
-                     "depth_root, subset: all|sfm, sfm_mask, min_translation, velodyne_depth: x|z, "
-                     "image_ext, crop, offset)",
-                     [](OptionsReader& o, const std::string& base_dir) {
-                       return ReadKittiEigen(KittiEigenOptionsFrom(o, base_dir));
-                     }}))
+                 (DatasetEntry{"kitti_eigen",
+                               WithKeys("KITTI Eigen depth splits", KittiEigenOptions::Table()),
+                               [](OptionsReader& o, const std::string& base_dir) {
+                                 return ReadKittiEigen(KittiEigenOptionsFrom(o, base_dir));
+                               }}))
 
 }  // namespace twoview::datasets

@@ -87,16 +87,26 @@ std::vector<DatasetPair> ReadKittiOdometry(const KittiOdometryOptions& options) 
   return pairs;
 }
 
+const OptionTable<KittiOdometryOptions>& KittiOdometryOptions::Table() {
+  using O = KittiOdometryOptions;
+  static const OptionTable<O> table =
+      OptionTable<O>()
+          .Add("poses", &O::poses,
+               "poses file (default: path/../../poses/NN.txt, else path/poses.txt)")
+          .Add("calib", &O::calib, "calibration (default: path/calib.txt)")
+          .Add("camera", &O::camera, "camera 0..3 (image_N)", IntRange(0, 3));
+  return table;
+}
+
 TWOVIEW_REGISTER(Datasets(),
                  (DatasetEntry{"kitti",
-                               "KITTI odometry sequence (path, poses, calib, camera, pairs: "
-                               "adjacent|gap:K|within:K|all, gap (= pairs gap:K))",
+                               WithKeys("KITTI odometry sequence (path; pairs: "
+                                        "adjacent|gap:K|within:K|all, gap = pairs gap:K)",
+                                        KittiOdometryOptions::Table()),
                                [](OptionsReader& o, const std::string& base_dir) {
                                  KittiOdometryOptions opt;
+                                 o.ReadTable(KittiOdometryOptions::Table(), &opt);
                                  opt.path = DatasetPath(o, base_dir);
-                                 opt.poses = o.String("poses", "");
-                                 opt.calib = o.String("calib", "");
-                                 opt.camera = o.Int("camera", opt.camera);
                                  opt.pairs = PairsOption(o, opt.pairs, /*legacy_gap=*/true);
                                  return ReadKittiOdometry(opt);
                                }}))

@@ -218,20 +218,28 @@ std::vector<DatasetPair> ReadMiddleburyFlow(const MiddleburyFlowOptions& options
   return pairs;
 }
 
-TWOVIEW_REGISTER(Datasets(),
-                 (DatasetEntry{
-                     "middlebury-stereo",
-                     "Middlebury stereo scenes (path, disparity_divisor, intrinsics, focal_factor)",
-                     [](OptionsReader& o, const std::string& base_dir) {
-                       MiddleburyStereoOptions opt;
-                       opt.path = DatasetPath(o, base_dir);
-                       opt.disparity_divisor = o.Number("disparity_divisor", 0);
-                       opt.intrinsics = o.String("intrinsics", "");
-                       opt.focal_factor = o.Number("focal_factor", 0);
-                       if (opt.focal_factor < 0)
-                         throw std::invalid_argument(o.what() + ": focal_factor must be positive");
-                       return ReadMiddleburyStereo(opt);
-                     }}))
+const OptionTable<MiddleburyStereoOptions>& MiddleburyStereoOptions::Table() {
+  using O = MiddleburyStereoOptions;
+  static const OptionTable<O> table =
+      OptionTable<O>()
+          .Add("disparity_divisor", &O::disparity_divisor,
+               "stored disparity / divisor = pixels (0 = the scene's own)", NonNegative())
+          .Add("intrinsics", &O::intrinsics, "fx,fy,cx,cy of scenes without calib.txt")
+          .Add("focal_factor", &O::focal_factor,
+               "scenes without calib.txt or intrinsics: f = factor * width (0 = unknown)",
+               NonNegative());
+  return table;
+}
+
+TWOVIEW_REGISTER(Datasets(), (DatasetEntry{"middlebury-stereo",
+                                           WithKeys("Middlebury stereo scenes (path)",
+                                                    MiddleburyStereoOptions::Table()),
+                                           [](OptionsReader& o, const std::string& base_dir) {
+                                             MiddleburyStereoOptions opt;
+                                             o.ReadTable(MiddleburyStereoOptions::Table(), &opt);
+                                             opt.path = DatasetPath(o, base_dir);
+                                             return ReadMiddleburyStereo(opt);
+                                           }}))
 TWOVIEW_REGISTER(Datasets(), (DatasetEntry{"middlebury-flow", "Middlebury flow sequences (path)",
                                            [](OptionsReader& o, const std::string& base_dir) {
                                              MiddleburyFlowOptions opt;

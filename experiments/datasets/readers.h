@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 
 #include "experiments/datasets/dataset.h"
+#include "geometry/util/options.h"
 
 namespace twoview::datasets {
 
@@ -54,6 +55,7 @@ struct TumOptions {
   std::string pairs = "adjacent";  // adjacent | gap:K | within:K | all
   int gap = 0;                     // the older form of pairs = "gap:K" (when > 0)
   double max_dt = 0.02, max_gap = 0.05, depth_max_dt = 0.02;
+  static const OptionTable<TumOptions>& Table();  // all but path, pairs and gap
 };
 std::vector<DatasetPair> ReadTumRgbd(const TumOptions& options);
 // TUM's published intrinsics of fr1/fr2/fr3 (RGB camera).
@@ -67,6 +69,7 @@ struct StrechaOptions {
   std::string cameras;             // default: path/gt_dense_cameras
   std::string images;              // default: path/images
   std::string pairs = "adjacent";  // adjacent | gap:K | within:K | all
+  static const OptionTable<StrechaOptions>& Table();  // cameras, images
 };
 std::vector<DatasetPair> ReadStrecha(const StrechaOptions& options);
 
@@ -83,6 +86,7 @@ struct MiddleburyStereoOptions {
   // Scenes without calib.txt and without `intrinsics`: when > 0, f = focal_factor * width and
   // the principal point at the image centre (a guess for an uncalibrated rectified pair).
   double focal_factor = 0;
+  static const OptionTable<MiddleburyStereoOptions>& Table();  // all but path
 };
 std::vector<DatasetPair> ReadMiddleburyStereo(const MiddleburyStereoOptions& options);
 
@@ -106,6 +110,7 @@ struct KittiOdometryOptions {
   int camera = 0;                  // 0..3
   std::string pairs = "adjacent";  // adjacent | gap:K | within:K | all
   int gap = 0;                     // the older form of pairs = "gap:K" (when > 0)
+  static const OptionTable<KittiOdometryOptions>& Table();  // poses, calib, camera
 };
 std::vector<DatasetPair> ReadKittiOdometry(const KittiOdometryOptions& options);
 
@@ -125,8 +130,9 @@ struct KittiEigenOptions {
   double min_translation = 0.5;  // subset sfm without a mask: pairs with |t_gt| below are dropped
   std::string velodyne_depth = "x";  // x (monodepth2's export_gt_depth) | z
   std::string image_ext = ".png";
-  std::string crop = "garg";  // none | garg | eigen
-  int offset = 1;             // partner frame = frame + offset
+  std::string crop = "garg";                             // none | garg | eigen
+  int offset = 1;                                        // partner frame = frame + offset
+  static const OptionTable<KittiEigenOptions>& Table();  // all; paths resolved after reading
 };
 std::vector<DatasetPair> ReadKittiEigen(const KittiEigenOptions& options);
 // The options of a study config's dataset entry (paths resolved against base_dir).
@@ -143,6 +149,7 @@ struct DemonOptions {
   std::string path;               // the .h5 file
   std::string extract_dir;        // default: <path without .h5>.twoview beside the file
   int width = 640, height = 480;  // DeMoN's evaluation size (its reader resamples); 0 = as stored
+  static const OptionTable<DemonOptions>& Table();  // all; paths resolved after reading
 };
 std::vector<DatasetPair> ReadDemon(const DemonOptions& options);
 DemonOptions DemonOptionsFrom(OptionsReader& o, const std::string& base_dir);

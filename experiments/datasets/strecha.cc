@@ -98,17 +98,26 @@ std::vector<DatasetPair> ReadStrecha(const StrechaOptions& options) {
   return pairs;
 }
 
-TWOVIEW_REGISTER(Datasets(),
-                 (DatasetEntry{"strecha",
-                               "Strecha-style .camera files (path, cameras, images, pairs: "
-                               "adjacent|gap:K|within:K|all)",
-                               [](OptionsReader& o, const std::string& base_dir) {
-                                 StrechaOptions opt;
-                                 opt.path = DatasetPath(o, base_dir);
-                                 opt.cameras = o.String("cameras", "");
-                                 opt.images = o.String("images", "");
-                                 opt.pairs = PairsOption(o, opt.pairs, /*legacy_gap=*/false);
-                                 return ReadStrecha(opt);
-                               }}))
+const OptionTable<StrechaOptions>& StrechaOptions::Table() {
+  using O = StrechaOptions;
+  static const OptionTable<O> table =
+      OptionTable<O>()
+          .Add("cameras", &O::cameras, "folder of .camera files (default: path/gt_dense_cameras)")
+          .Add("images", &O::images, "image folder (default: path/images)");
+  return table;
+}
+
+TWOVIEW_REGISTER(Datasets(), (DatasetEntry{"strecha",
+                                           WithKeys("Strecha-style .camera files (path; pairs: "
+                                                    "adjacent|gap:K|within:K|all)",
+                                                    StrechaOptions::Table()),
+                                           [](OptionsReader& o, const std::string& base_dir) {
+                                             StrechaOptions opt;
+                                             o.ReadTable(StrechaOptions::Table(), &opt);
+                                             opt.path = DatasetPath(o, base_dir);
+                                             opt.pairs =
+                                                 PairsOption(o, opt.pairs, /*legacy_gap=*/false);
+                                             return ReadStrecha(opt);
+                                           }}))
 
 }  // namespace twoview::datasets

@@ -157,24 +157,36 @@ std::vector<DatasetPair> ReadTumRgbd(const TumOptions& options) {
   return pairs;
 }
 
-TWOVIEW_REGISTER(
-    Datasets(),
-    (DatasetEntry{
-        "tum",
-        "TUM RGB-D sequence (path, pairs: adjacent|gap:K|within:K|all, gap (= pairs gap:K), rgb, "
-        "depth, groundtruth, intrinsics, max_dt, max_gap, depth_max_dt)",
-        [](OptionsReader& o, const std::string& base_dir) {
-          TumOptions opt;
-          opt.path = DatasetPath(o, base_dir);
-          opt.rgb = o.String("rgb", "");
-          opt.depth = o.String("depth", "");
-          opt.groundtruth = o.String("groundtruth", "");
-          opt.intrinsics = o.String("intrinsics", "");
-          opt.pairs = PairsOption(o, opt.pairs, /*legacy_gap=*/true);
-          opt.max_dt = o.Number("max_dt", opt.max_dt);
-          opt.max_gap = o.Number("max_gap", opt.max_gap);
-          opt.depth_max_dt = o.Number("depth_max_dt", opt.depth_max_dt);
-          return ReadTumRgbd(opt);
-        }}))
+const OptionTable<TumOptions>& TumOptions::Table() {
+  using O = TumOptions;
+  static const OptionTable<O> table =
+      OptionTable<O>()
+          .Add("rgb", &O::rgb, "image list (default: path/rgb.txt)")
+          .Add("depth", &O::depth, "depth list (default: path/depth.txt when present; none)")
+          .Add("groundtruth", &O::groundtruth,
+               "trajectory (default: path/groundtruth.txt, else path/../groundtruth.txt)")
+          .Add("intrinsics", &O::intrinsics,
+               "fr1 | fr2 | fr3 | fx,fy,cx,cy (default: from the path)")
+          .Add("max_dt", &O::max_dt, "nearest ground-truth pose within (seconds)", Positive())
+          .Add("max_gap", &O::max_gap, "interpolate between poses at most this far apart (s)",
+               Positive())
+          .Add("depth_max_dt", &O::depth_max_dt, "nearest depth frame within (seconds)",
+               Positive());
+  return table;
+}
+
+TWOVIEW_REGISTER(Datasets(),
+                 (DatasetEntry{
+                     "tum",
+                     WithKeys("TUM RGB-D sequence (path; pairs: adjacent|gap:K|within:K|all, gap = "
+                              "pairs gap:K)",
+                              TumOptions::Table()),
+                     [](OptionsReader& o, const std::string& base_dir) {
+                       TumOptions opt;
+                       o.ReadTable(TumOptions::Table(), &opt);
+                       opt.path = DatasetPath(o, base_dir);
+                       opt.pairs = PairsOption(o, opt.pairs, /*legacy_gap=*/true);
+                       return ReadTumRgbd(opt);
+                     }}))
 
 }  // namespace twoview::datasets

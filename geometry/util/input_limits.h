@@ -13,6 +13,9 @@ namespace twoview {
 // 2^27 px (134 MP; a 2^27-pixel flow field is 1 GiB).
 constexpr int64_t kMaxImageSide = int64_t{1} << 16;
 constexpr int64_t kMaxImagePixels = int64_t{1} << 27;
+// Smallest image side any matcher takes (matchers with a larger minimum say so in their
+// registry entry): below it no pose can be estimated.
+constexpr int kMinImageSide = 12;
 // Largest input file read into memory (2 GiB - 1, what OpenCV decodes from memory).
 constexpr size_t kMaxInputFileBytes = (size_t{1} << 31) - 1;
 

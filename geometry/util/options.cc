@@ -88,6 +88,12 @@ std::string OptionFlag(const std::string& key) {
   return flag;
 }
 
+std::string WithKeys(const std::string& help, const std::vector<OptionInfo>& infos) {
+  std::string keys;
+  for (const OptionInfo& i : infos) keys += (keys.empty() ? "" : ", ") + i.key;
+  return keys.empty() ? help : help + " (" + keys + ")";
+}
+
 OptionCheck<double> Positive() {
   return [](const double& v) {
     return v > 0 ? std::string() : "must be positive, got " + option_text::Format(v);

@@ -70,6 +70,16 @@ struct OptionInfo {
 // "threshold_px" -> "--threshold-px".
 std::string OptionFlag(const std::string& key);
 
+// "help (key1, key2)": a plug-in's help with the keys of its options, so that a registry's help
+// text cannot list other keys than its table; `help` alone when there are none.
+std::string WithKeys(const std::string& help, const std::vector<OptionInfo>& infos);
+template <class T>
+class OptionTable;
+template <class T>
+std::string WithKeys(const std::string& help, const OptionTable<T>& table) {
+  return WithKeys(help, table.Infos());
+}
+
 template <class T>
 class OptionTable {
  public:

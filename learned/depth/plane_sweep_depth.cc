@@ -139,7 +139,7 @@ void CheckBudget(int W, int H, int L, const PlaneSweepOptions& o, double bytes) 
   std::ostringstream m;
   m << "plane sweep: cost volumes of " << W << "x" << H << "x" << L << " need "
     << bytes / (1024.0 * 1024.0) << " MiB, over the budget of " << o.memory_budget_mb
-    << " MiB (reduce the image with --max-size or the number "
+    << " MiB (reduce the image with `max_size` or the number "
     << "of hypotheses)";
   throw std::invalid_argument(m.str());
 }
@@ -163,8 +163,8 @@ ViewSweep SweepWithCheck(const SweepSetup& s, const DepthInput& input, const Rel
   const int threads = std::max(1, cv::getNumThreads());
   Stopwatch t0;
   ViewSweep v0;
-  if (!(o.left_right_check && o.lr_second_sweep)) {
-    v0 = SweepView(s.g0, s.g1, s.homographies, o, s.window, o.left_right_check, s.lr_steps,
+  if (o.left_right != 2) {
+    v0 = SweepView(s.g0, s.g1, s.homographies, o, s.window, o.left_right > 0, s.lr_steps,
                    threads > 1, threads, false, &ws->view[0], out, "");
     out->timings_ms["sweeps"] = t0.ElapsedMs();
     return v0;
@@ -248,8 +248,7 @@ size_t PlaneSweepVolumeBytes(int width, int height, int num_hypotheses,
   const size_t cells = static_cast<size_t>(width) * height * stride;
   // Per view the 8-bit costs and 16-bit sums; the second sweep's view runs at the same time,
   // a single view's two SGM passes run concurrently into a second 16-bit volume.
-  if (options.left_right_check && options.lr_second_sweep)
-    return 2 * cells * (sizeof(uint8_t) + sizeof(uint16_t));
+  if (options.left_right == 2) return 2 * cells * (sizeof(uint8_t) + sizeof(uint16_t));
   return cells * (sizeof(uint8_t) + sizeof(uint16_t) * (sgm ? 2 : 1));
 }
 
@@ -292,7 +291,7 @@ DepthMap PlaneSweepDepth::Estimate(const DepthInput& input) {
   cv::Mat index = v0.win.index;
   if (o.median_size > 1) cv::medianBlur(index, index, o.median_size);  // speckles of single pixels
   out.counts["speckles"] =
-      o.left_right_check ? RemoveSpeckles(index, v0.status, o.speckle, setup.lr_steps) : 0;
+      o.left_right > 0 ? RemoveSpeckles(index, v0.status, o.speckle, setup.lr_steps) : 0;
   out.timings_ms["check"] = t0.ElapsedMs();
   t0.Restart();
   CompleteIndex(o, v0.status, setup.g0, L, index, &out);
@@ -313,8 +312,9 @@ DepthMap PlaneSweepDepth::Estimate(const DepthInput& input) {
 TWOVIEW_REGISTER(DepthEstimators(),
                  (DepthEstimatorEntry{
                      "plane-sweep",
-                     "scale-invariant plane sweep along epipolar lines (docs/depth.md)", false,
-                     [](const SpecParams& spec) {
+                     WithKeys("scale-invariant plane sweep along epipolar lines (docs/depth.md)",
+                              PlaneSweepOptions::Table()),
+                     false, [](const SpecParams& spec) {
                        return std::make_unique<PlaneSweepDepth>(
                            PlaneSweepOptions::FromSpec(spec.text));
                      }}))

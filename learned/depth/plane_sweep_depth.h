@@ -9,6 +9,7 @@
 #include <memory>
 #include <string>
 
+#include "geometry/util/options.h"
 #include "learned/depth/depth_estimator.h"
 #include "learned/depth/sweep_aggregation.h"
 #include "learned/depth/sweep_cost.h"
@@ -39,8 +40,7 @@ struct PlaneSweepOptions {
   // mismatched. Also rejected: winners on a bound of the swept range, ties (peak ratio <= 0.005),
   // points outside image 1, and speckles (regions of at most speckle= pixels that differ from their
   // surroundings; 0 = off).
-  bool left_right_check = true;
-  bool lr_second_sweep = true;
+  int left_right = 2;
   double lr_tolerance = 1.0;
   int speckle = 100;
   // fill=paths|nearest|none (1 = paths, 0 = none): rejected pixels take the background
@@ -58,11 +58,12 @@ struct PlaneSweepOptions {
   double memory_budget_mb = 1024;  // budget_mb=: the volumes must fit
   int threads = 0;                 // threads=: 0 = OpenCV's thread count
 
-  // Keys as listed above (cost, tau, window, eps, agg, box, p1, p2, p1_window, p2_tau, conf,
-  // subpixel, lr, lr_tol, speckle, fill, wmf, wmf_sigma, median, budget_mb, threads). Throws
-  // std::invalid_argument naming the spec.
+  // The keys above: the `plane-sweep:key=value,...` spec, its resolved parameters (ToString),
+  // --help and the docs. Range errors name the key.
+  static const OptionTable<PlaneSweepOptions>& Table();
+  // Throws std::invalid_argument naming the spec and the key.
   static PlaneSweepOptions FromSpec(const std::string& spec);
-  std::string ToString() const;
+  std::string ToString() const;  // "key=value,..." of every key
 };
 
 struct SweepWorkspace;  // the volumes, kept between calls (plane_sweep_depth.cc)

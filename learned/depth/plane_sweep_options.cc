@@ -1,104 +1,76 @@
 // PlaneSweepOptions: the `plane-sweep:key=value,...` spec keys (documented in the header).
-#include <sstream>
 #include <stdexcept>
 
 #include "geometry/util/spec_params.h"
 #include "learned/depth/plane_sweep_depth.h"
 
 namespace twoview {
-namespace {
 
-template <typename Enum>
-Enum Choose(const SpecParams& p, const std::string& key, Enum fallback,
-            const std::vector<std::pair<std::string, Enum>>& names) {
-  if (!p.Has(key)) return fallback;
-  const std::string v = p.values.at(key);
-  std::string list;
-  for (const auto& [name, value] : names) {
-    if (v == name) return value;
-    list += (list.empty() ? "" : ", ") + name;
-  }
-  throw std::invalid_argument("'" + p.text + "': " + key + " must be one of " + list);
+const OptionTable<PlaneSweepOptions>& PlaneSweepOptions::Table() {
+  using O = PlaneSweepOptions;
+  static const OptionTable<O> table =
+      OptionTable<O>()
+          .AddChoice("cost", &O::cost,
+                     {{"census", SweepCost::kCensus},
+                      {"zncc", SweepCost::kZncc},
+                      {"mix", SweepCost::kMix}},
+                     "matching cost")
+          .Add("tau", &O::census_tau, "census similarity band (gray levels)", IntRange(0, 64))
+          .Add("window", &O::window_radius, "ZNCC window radius R, (2R+1)^2", IntRange(1, 15))
+          .Add("eps", &O::zncc_eps, "ZNCC regularizer (gray levels^2)", Positive())
+          .AddChoice("agg", &O::aggregation,
+                     {{"sgm8", SweepAggregation::kSgm8},
+                      {"sgm4", SweepAggregation::kSgm4},
+                      {"box", SweepAggregation::kBox},
+                      {"none", SweepAggregation::kNone}},
+                     "cost aggregation")
+          .Add("box", &O::box_radius, "box filter radius (agg=box)", AtLeast(0))
+          .Add("p1", &O::p1, "SGM penalty for small changes (cost units, 0..255)", AtLeast(0))
+          .Add("p2", &O::p2, "SGM penalty for jumps (cost units)", IntRange(0, 2000))
+          .Add("p1_window", &O::p1_window, "hypotheses a change of P1 spans", IntRange(1, 8))
+          .Add("p2_tau", &O::p2_tau, "P2 adapted to image 0's edges (0 = constant)", NonNegative())
+          .Add("subpixel", &O::subpixel, "sub-hypothesis fit: 0 none, 1 parabola, 2 equiangular",
+               IntRange(0, 2))
+          .Add("lr", &O::left_right,
+               "left-right check: 0 off, 1 from the same volume, 2 from a second sweep",
+               IntRange(0, 2))
+          .Add("lr_tol", &O::lr_tolerance, "left-right disagreement allowed (pixels of motion)",
+               Positive())
+          .Add("speckle", &O::speckle, "largest rejected speckle (pixels; 0 = off)", AtLeast(0))
+          .AddChoice("fill", &O::fill,
+                     {{"paths", SweepFill::kPaths},
+                      {"1", SweepFill::kPaths},
+                      {"nearest", SweepFill::kNearest},
+                      {"none", SweepFill::kNone},
+                      {"0", SweepFill::kNone}},
+                     "rejected pixels: along 8 paths, the nearest accepted one, or NaN")
+          .Add("wmf", &O::wmf_radius, "weighted median radius after the fill (0 = off)",
+               IntRange(0, 30))
+          .Add("wmf_sigma", &O::wmf_sigma, "weighted median's colour sigma (gray levels)",
+               Positive())
+          .Add("median", &O::median_size, "median filter of the winners: 0 (off), 3 or 5",
+               [](const int& v) {
+                 return v == 0 || v == 1 || v == 3 || v == 5 ? std::string() : "must be 0, 3 or 5";
+               })
+          .AddChoice("conf", &O::calibrated_confidence, {{"calibrated", true}, {"peak", false}},
+                     "confidence written: calibrated probability, or the raw peak ratio")
+          .Add("budget_mb", &O::memory_budget_mb, "memory the volumes may take (MiB)", Positive())
+          .Add("threads", &O::threads, "threads (0 = OpenCV's count)", AtLeast(0))
+          .Require({"p1", "p2"},
+                   [](const O& o) { return o.p1 <= o.p2 ? std::string() : "must be at most p2"; });
+  return table;
 }
-
-}  // namespace
 
 PlaneSweepOptions PlaneSweepOptions::FromSpec(const std::string& spec) {
   const SpecParams p = ParseSpecParams(spec, "method");
   if (p.name != "plane-sweep")
     throw std::invalid_argument("method '" + spec + "': not a plane sweep");
-  p.CheckKeys({"cost",      "window", "eps",      "agg",       "box",    "p1",        "p2",
-               "p1_window", "p2_tau", "subpixel", "lr",        "lr_tol", "speckle",   "fill",
-               "wmf",       "tau",    "conf",     "wmf_sigma", "median", "budget_mb", "threads"});
-  PlaneSweepOptions o;
-  o.cost = Choose(
-      p, "cost", o.cost,
-      {{"census", SweepCost::kCensus}, {"zncc", SweepCost::kZncc}, {"mix", SweepCost::kMix}});
-  o.aggregation = Choose(p, "agg", o.aggregation,
-                         {{"sgm8", SweepAggregation::kSgm8},
-                          {"sgm4", SweepAggregation::kSgm4},
-                          {"box", SweepAggregation::kBox},
-                          {"none", SweepAggregation::kNone}});
-  o.fill = Choose(p, "fill", o.fill,
-                  {{"paths", SweepFill::kPaths},
-                   {"1", SweepFill::kPaths},
-                   {"nearest", SweepFill::kNearest},
-                   {"none", SweepFill::kNone},
-                   {"0", SweepFill::kNone}});
-  o.calibrated_confidence =
-      Choose(p, "conf", o.calibrated_confidence, {{"calibrated", true}, {"peak", false}});
-  o.census_tau = p.GetInt("tau", o.census_tau);
-  o.window_radius = p.GetInt("window", o.window_radius);
-  o.zncc_eps = p.GetDouble("eps", o.zncc_eps);
-  o.box_radius = p.GetInt("box", o.box_radius);
-  o.p1 = p.GetInt("p1", o.p1);
-  o.p2 = p.GetInt("p2", o.p2);
-  o.p1_window = p.GetInt("p1_window", o.p1_window);
-  o.p2_tau = p.GetDouble("p2_tau", o.p2_tau);
-  o.subpixel = p.GetInt("subpixel", o.subpixel);
-  const int lr = p.GetInt("lr", o.left_right_check ? (o.lr_second_sweep ? 2 : 1) : 0);
-  if (lr < 0 || lr > 2) throw std::invalid_argument("'" + spec + "': lr must be 0, 1 or 2");
-  o.left_right_check = lr != 0;
-  o.lr_second_sweep = lr == 2;
-  o.lr_tolerance = p.GetDouble("lr_tol", o.lr_tolerance);
-  o.speckle = p.GetInt("speckle", o.speckle);
-  o.wmf_radius = p.GetInt("wmf", o.wmf_radius);
-  o.wmf_sigma = p.GetDouble("wmf_sigma", o.wmf_sigma);
-  o.median_size = p.GetInt("median", o.median_size);
-  o.memory_budget_mb = p.GetDouble("budget_mb", o.memory_budget_mb);
-  o.threads = p.GetInt("threads", o.threads);
-  if (o.census_tau < 0 || o.census_tau > 64 || o.window_radius < 1 || o.window_radius > 15 ||
-      o.box_radius < 0 || o.p1 < 0 || o.p2 < o.p1 || o.p2 > 2000 || o.p1_window < 1 ||
-      o.p1_window > 8 || o.p2_tau < 0 || !(o.lr_tolerance > 0) || o.speckle < 0 ||
-      o.wmf_radius < 0 || o.wmf_radius > 30 || !(o.wmf_sigma > 0) || !(o.memory_budget_mb > 0) ||
-      o.threads < 0 || !(o.zncc_eps > 0) ||
-      (o.median_size != 0 && o.median_size != 1 && o.median_size != 3 && o.median_size != 5) ||
-      o.subpixel < 0 || o.subpixel > 2)
-    throw std::invalid_argument(
-        "'" + spec +
-        "': parameter out of range (tau 0..64, window 1..15, box >= 0, "
-        "0 <= p1 <= p2 <= 2000, p1_window 1..8, p2_tau >= 0, lr_tol > 0, speckle >= 0, "
-        "wmf 0..30, wmf_sigma > 0, budget_mb > 0, threads >= 0, eps > 0, median 0|3|5, subpixel "
-        "0|1|2)");
-  return o;
+  return SpecOptions(Table(), p, "method");
 }
 
 std::string PlaneSweepOptions::ToString() const {
-  static const char* kCost[] = {"zncc", "census", "mix"};
-  static const char* kAgg[] = {"sgm8", "sgm4", "box", "none"};
-  static const char* kFill[] = {"none", "nearest", "paths"};
-  std::ostringstream s;
-  s << "cost=" << kCost[static_cast<int>(cost)] << ",tau=" << census_tau
-    << ",window=" << window_radius << ",eps=" << zncc_eps
-    << ",agg=" << kAgg[static_cast<int>(aggregation)] << ",box=" << box_radius << ",p1=" << p1
-    << ",p2=" << p2 << ",p1_window=" << p1_window << ",p2_tau=" << p2_tau
-    << ",subpixel=" << subpixel << ",lr=" << (left_right_check ? (lr_second_sweep ? 2 : 1) : 0)
-    << ",lr_tol=" << lr_tolerance << ",speckle=" << speckle
-    << ",fill=" << kFill[static_cast<int>(fill)] << ",wmf=" << wmf_radius
-    << ",wmf_sigma=" << wmf_sigma << ",median=" << median_size
-    << ",conf=" << (calibrated_confidence ? "calibrated" : "peak")
-    << ",budget_mb=" << memory_budget_mb;
-  return s.str();
+  const std::string text = SpecText("plane-sweep", Table(), *this);
+  return text.substr(text.find(':') + 1);
 }
 
 }  // namespace twoview

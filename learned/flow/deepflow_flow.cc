@@ -72,7 +72,11 @@ std::unique_ptr<FlowMatcher> MakePcaFlow(const SpecParams& spec) {
 TWOVIEW_REGISTER(FlowMatchers(),
                  (FlowMatcherEntry{"deepflow", "OpenCV DeepFlow (variational, slow, accurate)",
                                    false, MakeDeepFlow}))
-TWOVIEW_REGISTER(FlowMatchers(),
-                 (FlowMatcherEntry{"pcaflow", "OpenCV PCAFlow", false, MakePcaFlow}))
+TWOVIEW_REGISTER(FlowMatchers(), ([] {
+                   // PCAFlow corrupted the heap at sizes up to 62x62 and ran clean from 64 px.
+                   FlowMatcherEntry e{"pcaflow", "OpenCV PCAFlow", false, MakePcaFlow};
+                   e.min_side = 64;
+                   return e;
+                 }()))
 
 }  // namespace twoview

@@ -57,17 +57,24 @@ class DisFlow : public FlowMatcher {
   cv::Ptr<cv::DISOpticalFlow> dis_;
 };
 
+// DIS segfaults on wide, flat images: fewer than 32 rows (16 for the medium preset) with 100
+// or more columns (12 rows from 40 columns); it ran clean from 32 rows at any width. The medium
+// preset's fb check runs on DIS fast's backward flow (a quarter of the cost, as accurate on
+// every real set: docs/results.md).
 FlowMatcherEntry Dis(const char* name, const char* help, int preset, const char* canonical) {
-  return {name, help, false, [preset, canonical](const SpecParams& s) {
-            return std::make_unique<DisFlow>(preset, canonical, s);
-          }};
+  FlowMatcherEntry e{name, WithKeys(help, DisOptions::Table()), false,
+                     [preset, canonical](const SpecParams& s) {
+                       return std::make_unique<DisFlow>(preset, canonical, s);
+                     }};
+  e.min_side = 32;
+  if (preset == cv::DISOpticalFlow::PRESET_MEDIUM) e.auto_backward = "dis-fast";
+  return e;
 }
 
 }  // namespace
 
-TWOVIEW_REGISTER(FlowMatchers(),
-                 Dis("dis", "DIS, medium preset (= dis-medium; refine_iters, propagation)",
-                     cv::DISOpticalFlow::PRESET_MEDIUM, "dis-medium"))
+TWOVIEW_REGISTER(FlowMatchers(), Dis("dis", "DIS, medium preset (= dis-medium)",
+                                     cv::DISOpticalFlow::PRESET_MEDIUM, "dis-medium"))
 TWOVIEW_REGISTER(FlowMatchers(), Dis("dis-medium", "DIS, medium preset",
                                      cv::DISOpticalFlow::PRESET_MEDIUM, "dis-medium"))
 TWOVIEW_REGISTER(FlowMatchers(),

@@ -50,7 +50,7 @@ class FarnebackFlow : public FlowMatcher {
 
 TWOVIEW_REGISTER(FlowMatchers(),
                  (FlowMatcherEntry{
-                     "farneback", "OpenCV Farneback (levels, winsize, iters)", false,
+                     "farneback", WithKeys("OpenCV Farneback", FarnebackOptions::Table()), false,
                      [](const SpecParams& s) { return std::make_unique<FarnebackFlow>(s); }}))
 
 }  // namespace twoview

@@ -8,6 +8,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "geometry/util/input_limits.h"
 #include "geometry/util/registry.h"
 #include "geometry/util/spec_params.h"
 
@@ -42,6 +43,12 @@ struct FlowMatcherEntry {
   std::string help;
   bool takes_path = false;
   std::function<std::unique_ptr<FlowMatcher>(const SpecParams&)> make;
+  // The smallest width and height it takes (checked before it runs: below it some OpenCV
+  // matchers crash or allocate without bound).
+  int min_side = kMinImageSide;
+  // The matcher of the forward-backward check's backward flow when that is "auto" and this
+  // matcher is named without parameters; "" = this matcher itself.
+  std::string auto_backward;
 };
 Registry<FlowMatcherEntry>& FlowMatchers();
 

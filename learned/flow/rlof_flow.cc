@@ -47,9 +47,13 @@ class RlofFlow : public FlowMatcher {
 
 }  // namespace
 
-TWOVIEW_REGISTER(FlowMatchers(), (FlowMatcherEntry{"rlof", "OpenCV dense RLOF (grid, fb)", false,
-                                                   [](const SpecParams& s) {
-                                                     return std::make_unique<RlofFlow>(s);
-                                                   }}))
+// Dense RLOF ran out of a 3 GiB limit on every size up to 38x38 and worked from 40x40.
+TWOVIEW_REGISTER(FlowMatchers(), ([] {
+                   FlowMatcherEntry e{
+                       "rlof", WithKeys("OpenCV dense RLOF", RlofOptions::Table()), false,
+                       [](const SpecParams& s) { return std::make_unique<RlofFlow>(s); }};
+                   e.min_side = 48;
+                   return e;
+                 }()))
 
 }  // namespace twoview

@@ -42,7 +42,10 @@ class BorderMask : public MaskComponent {
 }  // namespace
 
 TWOVIEW_REGISTER(MaskComponents(),
-                 (MaskEntry{"border", "both ends at least px pixels inside the images (px)", false,
+                 (MaskEntry{"border",
+                            WithKeys("both ends at least px pixels inside the images",
+                                     BorderMaskOptions::Table()),
+                            false,
                             [](const SpecParams& s) { return std::make_unique<BorderMask>(s); }}))
 
 }  // namespace twoview

@@ -69,9 +69,12 @@ class ConfidenceMask : public MaskComponent {
 
 }  // namespace
 
-TWOVIEW_REGISTER(
-    MaskComponents(),
-    (MaskEntry{"confidence", "the matcher's confidence above tau, or its top N (tau | top)", false,
-               [](const SpecParams& s) { return std::make_unique<ConfidenceMask>(s); }}))
+TWOVIEW_REGISTER(MaskComponents(),
+                 (MaskEntry{"confidence",
+                            WithKeys("the matcher's confidence above tau, or its top N",
+                                     ConfidenceMaskOptions::Table()),
+                            false, [](const SpecParams& s) {
+                              return std::make_unique<ConfidenceMask>(s);
+                            }}))
 
 }  // namespace twoview

@@ -36,10 +36,11 @@ class DogMask : public MaskComponent {
 
 }  // namespace
 
-TWOVIEW_REGISTER(
-    MaskComponents(),
-    (MaskEntry{"dog",
-               "difference-of-Gaussians keypoint locations at native resolution (max, response)",
-               true, [](const SpecParams& s) { return std::make_unique<DogMask>(s); }}))
+TWOVIEW_REGISTER(MaskComponents(),
+                 (MaskEntry{
+                     "dog",
+                     WithKeys("difference-of-Gaussians keypoint locations at native resolution",
+                              DogMaskOptions::Table()),
+                     true, [](const SpecParams& s) { return std::make_unique<DogMask>(s); }}))
 
 }  // namespace twoview

@@ -63,8 +63,14 @@ class FbMask : public MaskComponent {
 
 }  // namespace
 
-TWOVIEW_REGISTER(MaskComponents(),
-                 (MaskEntry{"fb", "forward-backward consistency below tau pixels (tau)", false,
-                            [](const SpecParams& s) { return std::make_unique<FbMask>(s); }}))
+TWOVIEW_REGISTER(MaskComponents(), ([] {
+                   MaskEntry e{"fb",
+                               WithKeys("forward-backward consistency below tau pixels",
+                                        FbMaskOptions::Table()),
+                               false,
+                               [](const SpecParams& s) { return std::make_unique<FbMask>(s); }};
+                   e.checks_backward = true;
+                   return e;
+                 }()))
 
 }  // namespace twoview

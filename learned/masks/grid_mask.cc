@@ -67,10 +67,12 @@ class NoneMask : public MaskComponent {
 }  // namespace
 
 TWOVIEW_REGISTER(MaskComponents(),
-                 (MaskEntry{"grid", "every stride-th pixel (stride)", true,
+                 (MaskEntry{"grid", WithKeys("every stride-th pixel", GridMaskOptions::Table()),
+                            true,
                             [](const SpecParams& s) { return std::make_unique<GridMask>(s); }}))
-TWOVIEW_REGISTER(MaskComponents(),
-                 (MaskEntry{"none", "every pixel, thinned to at most max (max)", true,
-                            [](const SpecParams& s) { return std::make_unique<NoneMask>(s); }}))
+TWOVIEW_REGISTER(
+    MaskComponents(),
+    (MaskEntry{"none", WithKeys("every pixel, thinned to at most max", NoneMaskOptions::Table()),
+               true, [](const SpecParams& s) { return std::make_unique<NoneMask>(s); }}))
 
 }  // namespace twoview

@@ -13,15 +13,12 @@
 namespace twoview {
 namespace {
 
-constexpr double kTau = 0.5;
-
 [[noreturn]] void Bad(const SpecParams& c, const std::string& why) {
   throw std::invalid_argument("mask component '" + c.text + "': " + why);
 }
 
-std::string ModelPath(const SpecParams& c) {
-  const auto it = c.values.find("model");
-  return it == c.values.end() ? DefaultConfidenceModelPath() : it->second;
+std::string ModelPath(const LearnedMaskOptions& o) {
+  return o.model.empty() ? DefaultConfidenceModelPath() : o.model;
 }
 
 // The flow 1 -> 0: given, or computed by the matcher with the images swapped.
@@ -43,34 +40,46 @@ FlowField BackwardFlow(const MaskContext& ctx, const FlowField& flow) {
 
 }  // namespace
 
-void ValidateLearnedMask(const SpecParams& c) {
-  c.CheckKeys({"tau", "top", "model"});
+const OptionTable<LearnedMaskOptions>& LearnedMaskOptions::Table() {
+  using O = LearnedMaskOptions;
+  static const auto t =
+      OptionTable<O>()
+          .Add("tau", &O::tau, "keep probabilities above tau",
+               [](const double& v) {
+                 return v >= 0 && v < 1 ? std::string() : "must be in [0, 1) (a probability)";
+               })
+          .Add("top", &O::top, "keep the top k instead (0: use tau)", AtLeast(0))
+          .Add("model", &O::model, "TorchScript model (default: data/models/confidence_dis.pt)");
+  return t;
+}
+
+LearnedMaskOptions LearnedMaskOptionsOf(const SpecParams& c) {
   if (!HaveLearnedConfidence()) {
     Bad(c,
         "needs libtorch: twoview was built without it (install libtorch-dev and configure "
         "with -DTWOVIEW_WITH_TORCH=ON)");
   }
   if (c.Has("tau") && c.Has("top")) Bad(c, "give either tau or top, not both");
-  if (c.GetInt("top", 1) < 1) Bad(c, "top must be >= 1");
-  const double tau = c.GetDouble("tau", kTau);
-  if (!(tau >= 0 && tau < 1)) Bad(c, "tau must be in [0, 1) (a probability)");
-  const std::string model = ModelPath(c);
-  if (!IsRegularFile(model)) Bad(c, "model file '" + model + "' is not a readable file");
+  const LearnedMaskOptions o = SpecOptions(LearnedMaskOptions::Table(), c, "mask component");
+  if (c.Has("top") && o.top < 1) Bad(c, "top must be >= 1");
+  if (!IsRegularFile(ModelPath(o)))
+    Bad(c, "model file '" + ModelPath(o) + "' is not a readable file");
+  return o;
 }
 
-std::string ResolvedLearnedMask(const SpecParams& c) {
+std::string ResolvedLearnedMask(const LearnedMaskOptions& o) {
   std::ostringstream s;
   s << "learned:";
-  if (c.Has("top")) {
-    s << "top=" << c.GetInt("top", 1);
+  if (o.top > 0) {
+    s << "top=" << o.top;
   } else {
-    s << "tau=" << c.GetDouble("tau", kTau);
+    s << "tau=" << o.tau;
   }
-  s << ",model=" << ModelPath(c);
+  s << ",model=" << ModelPath(o);
   return s.str();
 }
 
-std::vector<char> LearnedMaskKeep(const SpecParams& c, const FlowField& flow,
+std::vector<char> LearnedMaskKeep(const LearnedMaskOptions& o, const FlowField& flow,
                                   const MaskContext& ctx, const Vec2List& points,
                                   std::vector<float>* probability) {
   if (!ctx.image0 || !ctx.image1 || ctx.image0->empty() || ctx.image1->empty()) {
@@ -81,7 +90,7 @@ std::vector<char> LearnedMaskKeep(const SpecParams& c, const FlowField& flow,
   }
   const FlowField backward = BackwardFlow(ctx, flow);
   const cv::Mat prob =
-      PredictFlowConfidence(ModelPath(c), *ctx.image0, *ctx.image1, flow.flow, backward.flow);
+      PredictFlowConfidence(ModelPath(o), *ctx.image0, *ctx.image1, flow.flow, backward.flow);
   const size_t n = points.size();
   constexpr float kNone = -std::numeric_limits<float>::infinity();
   std::vector<float> p(n);
@@ -90,8 +99,8 @@ std::vector<char> LearnedMaskKeep(const SpecParams& c, const FlowField& flow,
     p[i] = BilinearAt(prob, points[i].x(), points[i].y(), &v) ? v : kNone;
   }
   std::vector<char> keep(n, 0);
-  if (c.Has("top")) {
-    const size_t k = std::min<size_t>(c.GetInt("top", 1), n);
+  if (o.top > 0) {
+    const size_t k = std::min<size_t>(o.top, n);
     std::vector<size_t> idx(n);
     std::iota(idx.begin(), idx.end(), 0);
     // A strict order (ties by position in the source), so the selection does not depend on
@@ -100,7 +109,7 @@ std::vector<char> LearnedMaskKeep(const SpecParams& c, const FlowField& flow,
     if (k < n) std::nth_element(idx.begin(), idx.begin() + k, idx.end(), before);
     for (size_t r = 0; r < k; ++r) keep[idx[r]] = p[idx[r]] > kNone;
   } else {
-    const float tau = static_cast<float>(c.GetDouble("tau", kTau));
+    const float tau = static_cast<float>(o.tau);
     for (size_t i = 0; i < n; ++i) keep[i] = p[i] > tau;
   }
   if (probability) *probability = std::move(p);

@@ -8,14 +8,14 @@ namespace {
 
 class LearnedMask : public MaskComponent {
  public:
-  explicit LearnedMask(const SpecParams& spec) : spec_(spec) { ValidateLearnedMask(spec_); }
-  std::string Resolved() const override { return ResolvedLearnedMask(spec_); }
+  explicit LearnedMask(const SpecParams& spec) : o_(LearnedMaskOptionsOf(spec)) {}
+  std::string Resolved() const override { return ResolvedLearnedMask(o_); }
   void Filter(const FlowField& flow, const MaskContext& ctx, MaskCandidates* c) const override {
-    c->Keep(LearnedMaskKeep(spec_, flow, ctx, c->p));
+    c->Keep(LearnedMaskKeep(o_, flow, ctx, c->p));
   }
 
  private:
-  SpecParams spec_;
+  LearnedMaskOptions o_;
 };
 
 }  // namespace
@@ -23,8 +23,9 @@ class LearnedMask : public MaskComponent {
 TWOVIEW_REGISTER(MaskComponents(),
                  (MaskEntry{
                      "learned",
-                     "learned probability of a flow error under 1 px above tau, or the top k "
-                     "(tau, top, model; needs libtorch)",
+                     WithKeys("learned probability of a flow error under 1 px above tau, or the "
+                              "top k (needs libtorch)",
+                              LearnedMaskOptions::Table()),
                      false, [](const SpecParams& s) { return std::make_unique<LearnedMask>(s); }}))
 
 }  // namespace twoview

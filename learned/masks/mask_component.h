@@ -68,6 +68,10 @@ struct MaskEntry {
   std::string help;
   bool is_source = false;
   std::function<std::unique_ptr<MaskComponent>(const SpecParams&)> make;
+  // Checks the flow against the backward flow: the matching stage computes that flow for it,
+  // and the share of locations it keeps tells whether the flow lost the motion (the sparse
+  // fallback, learned/matching/compute_matches.h).
+  bool checks_backward = false;
 };
 
 Registry<MaskEntry>& MaskComponents();

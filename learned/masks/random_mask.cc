@@ -48,7 +48,8 @@ class RandomMask : public MaskComponent {
 }  // namespace
 
 TWOVIEW_REGISTER(MaskComponents(),
-                 (MaskEntry{"random", "k candidates drawn at random (k, seed)", false,
-                            [](const SpecParams& s) { return std::make_unique<RandomMask>(s); }}))
+                 (MaskEntry{
+                     "random", WithKeys("k candidates drawn at random", RandomMaskOptions::Table()),
+                     false, [](const SpecParams& s) { return std::make_unique<RandomMask>(s); }}))
 
 }  // namespace twoview

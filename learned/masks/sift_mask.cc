@@ -33,9 +33,11 @@ class SiftMask : public MaskComponent {
 
 }  // namespace
 
-TWOVIEW_REGISTER(
-    MaskComponents(),
-    (MaskEntry{"sift", "cv::SIFT keypoint locations of image 0 (the paper's mask; max, response)",
-               true, [](const SpecParams& s) { return std::make_unique<SiftMask>(s); }}))
+TWOVIEW_REGISTER(MaskComponents(),
+                 (MaskEntry{"sift",
+                            WithKeys("cv::SIFT keypoint locations of image 0 (the paper's mask)",
+                                     SiftMaskOptions::Table()),
+                            true,
+                            [](const SpecParams& s) { return std::make_unique<SiftMask>(s); }}))
 
 }  // namespace twoview

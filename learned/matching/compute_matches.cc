@@ -6,6 +6,7 @@
 
 #include "geometry/util/timer.h"
 #include "learned/flow/flow_matcher.h"
+#include "learned/masks/mask_component.h"
 #include "learned/masks/match_mask.h"
 #include "learned/matching/lk_refine.h"
 #include "learned/matching/thread_budget.h"
@@ -14,9 +15,14 @@
 namespace twoview {
 namespace {
 
-bool HasComponent(const MaskSpec& spec, const std::string& name) {
+bool ChecksBackward(const std::string& component) {
+  const MaskEntry* e = MaskComponents().Find(component);
+  return e && e->checks_backward;
+}
+
+bool HasBackwardCheck(const MaskSpec& spec) {
   for (const SpecParams& c : spec.components)
-    if (c.name == name) return true;
+    if (ChecksBackward(c.name)) return true;
   return false;
 }
 
@@ -28,11 +34,11 @@ bool CanDuplicate(const std::string& matcher_spec) {
   return e && !e->takes_path;
 }
 
-// "auto": DIS medium's fb check runs on DIS fast's backward flow (a quarter of the cost, as
-// accurate on every real set, docs/results.md); other matchers check against themselves.
+// "auto": the matcher entry's auto_backward (DIS medium: DIS fast), else the matcher itself.
 std::string ResolveBackward(const std::string& backward, const std::string& matcher_spec) {
   if (backward != "auto") return backward;
-  return matcher_spec == "dis" || matcher_spec == "dis-medium" ? "dis-fast" : "";
+  const FlowMatcherEntry* e = FlowMatchers().Find(matcher_spec);  // named without parameters
+  return e ? e->auto_backward : "";
 }
 
 MatchSchedule Resolve(const MatchingOptions& t, bool has_fb, bool can_duplicate) {
@@ -106,10 +112,11 @@ DenseStage RunDense(const DenseJob& job, const cv::Mat& image0, const cv::Mat& i
   return d;
 }
 
-// Of the locations reaching the `fb` component, the fraction it keeps; -1 without one.
+// Of the locations reaching the (first) backward-checking component, the fraction it keeps;
+// -1 without one.
 double FbPassFraction(const MaskResult& kept) {
   for (size_t i = 1; i < kept.kept_after.size(); ++i)
-    if (kept.kept_after[i].first == "fb")
+    if (ChecksBackward(kept.kept_after[i].first))
       return kept.kept_after[i - 1].second > 0
                  ? double(kept.kept_after[i].second) / kept.kept_after[i - 1].second
                  : 0.0;
@@ -149,7 +156,7 @@ MatchingOutput ComputeMatches(const cv::Mat& image0, const cv::Mat& image1,
   } else {
     auto matcher = MakeFlowMatcher(matcher_spec);
     const MaskSpec spec = MaskSpec::Parse(mask_spec);
-    const bool has_fb = HasComponent(spec, "fb");
+    const bool has_fb = HasBackwardCheck(spec);
     std::string backward_spec = ResolveBackward(options.backward_matcher, matcher_spec);
     // A concurrent backward flow needs an instance of its own.
     const MatchSchedule schedule = Resolve(
@@ -157,8 +164,7 @@ MatchingOutput ComputeMatches(const cv::Mat& image0, const cv::Mat& image1,
     if (schedule == MatchSchedule::kConcurrent && backward_spec.empty())
       backward_spec = matcher_spec;
     if (!backward_spec.empty() && !IsFlowMatcherSpec(backward_spec))
-      throw std::invalid_argument("backward_matcher: unknown flow matcher '" + backward_spec +
-                                  "' (known: " + FlowMatchers().Known() + ")");
+      throw std::invalid_argument("backward_matcher: " + FlowMatchers().Unknown(backward_spec));
     const DenseStage d = RunDense({matcher.get(), backward_spec, &spec, has_fb}, image0, image1,
                                   schedule, &out.timings_ms);
     Stopwatch t0;

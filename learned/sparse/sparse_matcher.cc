@@ -99,7 +99,7 @@ class FeatureMatcher : public SparseMatcher {
 };
 
 SparseMatcherEntry Feature(const char* name, const char* help, bool orb, bool mutual) {
-  return {name, help, [name, orb, mutual](const SpecParams& s) {
+  return {name, WithKeys(help, FeatureOptions::Table()), [name, orb, mutual](const SpecParams& s) {
             return std::make_unique<FeatureMatcher>(name, orb, mutual, s);
           }};
 }
@@ -111,11 +111,10 @@ Registry<SparseMatcherEntry>& SparseMatchers() {
   return registry;
 }
 
-TWOVIEW_REGISTER(SparseMatchers(), Feature("sift", "SIFT + ratio test (ratio, max)", false, false))
+TWOVIEW_REGISTER(SparseMatchers(), Feature("sift", "SIFT + ratio test", false, false))
 TWOVIEW_REGISTER(SparseMatchers(),
-                 Feature("sift-mutual", "SIFT + ratio test + mutual check (ratio, max)", false,
-                         true))
-TWOVIEW_REGISTER(SparseMatchers(), Feature("orb", "ORB + ratio test (ratio, max)", true, false))
+                 Feature("sift-mutual", "SIFT + ratio test + mutual check", false, true))
+TWOVIEW_REGISTER(SparseMatchers(), Feature("orb", "ORB + ratio test", true, false))
 
 std::unique_ptr<SparseMatcher> MakeSparseMatcher(const std::string& spec) {
   const SpecParams p = ParseSpecParams(spec, "matcher");

@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 
 #include "geometry/core/types.h"
+#include "geometry/util/input_limits.h"
 #include "geometry/util/registry.h"
 #include "geometry/util/spec_params.h"
 
@@ -30,6 +31,7 @@ struct SparseMatcherEntry {
   std::string name;
   std::string help;
   std::function<std::unique_ptr<SparseMatcher>(const SpecParams&)> make;
+  int min_side = kMinImageSide;  // the smallest width and height it takes
 };
 Registry<SparseMatcherEntry>& SparseMatchers();
 

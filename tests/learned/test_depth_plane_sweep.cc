@@ -264,12 +264,11 @@ TEST(PlaneSweep, SpecRoundTripAndBadKeys) {
       PlaneSweepOptions::FromSpec("plane-sweep:cost=mix,p1=10,p2=50,lr=1,fill=nearest,wmf=3");
   EXPECT_EQ(o.cost, SweepCost::kMix);
   EXPECT_EQ(o.p1, 10);
-  EXPECT_TRUE(o.left_right_check);
-  EXPECT_FALSE(o.lr_second_sweep);
+  EXPECT_EQ(o.left_right, 1);
   EXPECT_EQ(o.fill, SweepFill::kNearest);
   const PlaneSweepOptions back = PlaneSweepOptions::FromSpec("plane-sweep:" + o.ToString());
   EXPECT_EQ(back.ToString(), o.ToString());
-  EXPECT_EQ(PlaneSweepOptions::FromSpec("plane-sweep:lr=0").left_right_check, false);
+  EXPECT_EQ(PlaneSweepOptions::FromSpec("plane-sweep:lr=0").left_right, 0);
   EXPECT_THROW(PlaneSweepOptions::FromSpec("plane-sweep:lr=3"), std::invalid_argument);
   EXPECT_THROW(PlaneSweepOptions::FromSpec("plane-sweep:fill=zero"), std::invalid_argument);
   EXPECT_THROW(PlaneSweepOptions::FromSpec("plane-sweep:p1=50,p2=10"), std::invalid_argument);
