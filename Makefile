@@ -3,6 +3,9 @@
 #   make test   install what is missing, build, run every test (ctest)
 #   make test-sanitize   the whole test suite built with AddressSanitizer + UBSan (clang,
 #                        build-sanitize/)
+#   make test-slurm      build, then run a 2000-job rendered study through docs/studies/slurm_array.sh on
+#                        a private single-node Slurm (installs slurm-wlm and munge; root) and check its
+#                        shards, merge, resume and report against a local run (tests/slurm/; .ci/run runs it)
 #   make fuzz            build the libFuzzer harnesses in the same folder and run each for
 #                        FUZZ_SECONDS (default 60); findings go to build-sanitize/artifacts/
 #   make install  build, then install into PREFIX (default /usr/local): libraries, headers,
@@ -37,7 +40,7 @@ SANITIZE_PACKAGES := clang libclang-rt-14-dev
 FUZZ_SECONDS ?= 60
 CCACHE_LAUNCHER := $$(command -v ccache >/dev/null && echo -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 
-.PHONY: all deps configure build demo test bench clean sanitize-deps test-sanitize fuzz train-confidence install \
+.PHONY: all deps configure build demo test test-slurm bench clean sanitize-deps test-sanitize fuzz train-confidence install \
   format format-check
 
 all: build
@@ -66,6 +69,11 @@ demo: build
 
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 600
+
+# docs/experiments.md, "Slurm arrays". KEEP=1 keeps the temporary folder; PAIRS, WIDTH, HEIGHT,
+# SHARDS, COLD_PAIRS, TIMEOUT as tests/slurm/run_slurm_test.sh says.
+test-slurm: build
+	TWOVIEW=$(TWOVIEW) bash tests/slurm/run_slurm_test.sh
 
 # One instrumented build serves both (clang, build-sanitize/): AddressSanitizer + UBSan with
 # libFuzzer's coverage hooks. Torch off: libtorch is not instrumented and its headers cost
