@@ -21,22 +21,27 @@ void EssentialEstimator::PrepareScoring(const std::vector<int>& order) {
   }
 }
 
+void EssentialEstimator::RefitWeights(const Model& E, const std::vector<int>& inliers,
+                                      std::vector<int>* idx, std::vector<double>* weights) const {
+  const SampsonWeights sw = SampsonWeightsOf(m_);
+  idx->clear();
+  weights->clear();
+  idx->reserve(inliers.size());
+  weights->reserve(inliers.size());
+  for (int i : inliers) {
+    const SampsonTerms<double> s =
+        SampsonTermsOf(E, m_.x0[i].x(), m_.x0[i].y(), m_.x1[i].x(), m_.x1[i].y(), sw);
+    if (!SampsonMeasurable(s)) continue;  // an outlier: its weight would be infinite
+    idx->push_back(i);
+    weights->push_back(1.0 / s.den);
+  }
+}
+
 bool EssentialEstimator::Refit(const Model& E, const std::vector<int>& inliers,
                                Model* refit) const {
   std::vector<int> idx;
   std::vector<double> w;
-  idx.reserve(inliers.size());
-  w.reserve(inliers.size());
-  for (int i : inliers) {
-    const Eigen::Vector3d x0h(m_.x0[i].x(), m_.x0[i].y(), 1.0);
-    const Eigen::Vector3d x1h(m_.x1[i].x(), m_.x1[i].y(), 1.0);
-    const Eigen::Vector3d a = E * x0h, b = E.transpose() * x1h;
-    const double den = a.x() * a.x() * m_.inv_fx1_sq + a.y() * a.y() * m_.inv_fy1_sq +
-                       b.x() * b.x() * m_.inv_fx0_sq + b.y() * b.y() * m_.inv_fy0_sq;
-    if (!(den > 0)) continue;
-    idx.push_back(i);
-    w.push_back(1.0 / den);
-  }
+  RefitWeights(E, inliers, &idx, &w);
   if (idx.size() < 8) return false;
   // Normalize the weights to keep the normal matrix well scaled.
   const double mean_w = std::accumulate(w.begin(), w.end(), 0.0) / w.size();

@@ -34,35 +34,28 @@ class EssentialEstimator {
   }
   double ErrorSq(const Model& E, size_t i) const { return SampsonErrorSqPx(E, m_, i); }
   bool Refit(const Model& E, const std::vector<int>& inliers, Model* refit) const;
+  // The refit's data and weights 1 / den (Sampson's denominator, sampson_error.h): the
+  // inliers whose error is measurable, before the weights are normalized to mean 1.
+  void RefitWeights(const Model& E, const std::vector<int>& inliers, std::vector<int>* idx,
+                    std::vector<double>* weights) const;
 
   // Structure of arrays in scoring order, cache-friendly for the hot loop.
   void PrepareScoring(const std::vector<int>& order);
   class Kernel {
    public:
-    Kernel(const Model& E, const EssentialEstimator& est) : d_(est) {
-      e00 = E(0, 0), e01 = E(0, 1), e02 = E(0, 2);
-      e10 = E(1, 0), e11 = E(1, 1), e12 = E(1, 2);
-      e20 = E(2, 0), e21 = E(2, 1), e22 = E(2, 2);
-    }
+    Kernel(const Model& E, const EssentialEstimator& est)
+        : d_(est), E_(E), w_(SampsonWeightsOf(est.m_)) {}
     // min(Sampson^2, cap_sq) of the k-th datum in scoring order, without a division for
-    // data above the cap.
+    // data above the cap (and the cap where the error is not measurable: sampson_error.h).
     double operator()(size_t k, double cap_sq) const {
-      const double u0 = d_.u0_[k], v0 = d_.v0_[k], u1 = d_.u1_[k], v1 = d_.v1_[k];
-      const double a0 = e00 * u0 + e01 * v0 + e02;
-      const double a1 = e10 * u0 + e11 * v0 + e12;
-      const double a2 = e20 * u0 + e21 * v0 + e22;
-      const double b0 = e00 * u1 + e10 * v1 + e20;
-      const double b1 = e01 * u1 + e11 * v1 + e21;
-      const double r = u1 * a0 + v1 * a1 + a2;
-      const double den = a0 * a0 * d_.m_.inv_fx1_sq + a1 * a1 * d_.m_.inv_fy1_sq +
-                         b0 * b0 * d_.m_.inv_fx0_sq + b1 * b1 * d_.m_.inv_fy0_sq;
-      const double r2 = r * r;  // r^2 / den < cap  <=>  r^2 < cap den (den >= 0)
-      return r2 < cap_sq * den ? r2 / den : cap_sq;
+      return CappedSampsonErrorSq(
+          SampsonTermsOf(E_, d_.u0_[k], d_.v0_[k], d_.u1_[k], d_.v1_[k], w_), cap_sq);
     }
 
    private:
     const EssentialEstimator& d_;
-    double e00, e01, e02, e10, e11, e12, e20, e21, e22;
+    Eigen::Matrix3d E_;
+    SampsonWeights w_;
   };
   Kernel ScoringKernel(const Model& E) const { return Kernel(E, *this); }
 

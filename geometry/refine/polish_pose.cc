@@ -39,11 +39,13 @@ std::vector<int> Gate(const Eigen::Matrix3d& E, const NormalizedMatches& m, doub
   return EvenSubset(std::move(idx), max_count);
 }
 
-// Signed Sampson residual in pixels (the sign of x1^T E x0).
+// Signed Sampson residual in pixels (the sign of x1^T E x0); infinite where the error is not
+// measurable (sampson_error.h).
 double SignedSampsonPx(const Eigen::Matrix3d& E, const NormalizedMatches& m, size_t i) {
-  const double e = std::sqrt(SampsonErrorSqPx(E, m, i));
-  const Eigen::Vector3d x0(m.x0[i].x(), m.x0[i].y(), 1.0), x1(m.x1[i].x(), m.x1[i].y(), 1.0);
-  return x1.dot(E * x0) >= 0 ? e : -e;
+  const SampsonTerms<double> s =
+      SampsonTermsOf(E, m.x0[i].x(), m.x0[i].y(), m.x1[i].x(), m.x1[i].y(), SampsonWeightsOf(m));
+  const double e = std::sqrt(SampsonErrorSq(s));
+  return s.r >= 0 ? e : -e;
 }
 
 // Rotation-only robust Gauss-Newton restricted to the well-observed directions (see the
@@ -66,6 +68,7 @@ void PolishRotation(const NormalizedMatches& m, const std::vector<int>& idx,
       const double r = SignedSampsonPx(E, m, i);
       Eigen::Vector3d J;
       for (int k = 0; k < 3; ++k) J(k) = (SignedSampsonPx(Ek[k], m, i) - r) / h;
+      if (!std::isfinite(r) || !J.allFinite()) continue;  // not measurable: an outlier
       // Cauchy IRLS weight for either robust loss (Huber and Cauchy agree near the optimum).
       const double w = robust ? 1.0 / (1.0 + r * r / s2) : 1.0;
       H.noalias() += w * J * J.transpose();

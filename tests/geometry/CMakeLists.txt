@@ -18,3 +18,5 @@ twoview_add_test(NAME test_solvers_minimal SOURCES test_solvers_minimal.cc LINK 
 twoview_add_test(NAME test_geometry_utf8 SOURCES test_geometry_utf8.cc LINK twoview_geometry)
 twoview_add_test(NAME test_pose_stability SOURCES test_pose_stability.cc LINK twoview_geometry)
 twoview_add_test(NAME test_nearest_name SOURCES test_nearest_name.cc LINK twoview_geometry)
+twoview_add_test(NAME test_sampson_agreement SOURCES test_sampson_agreement.cc LINK twoview_geometry)
+twoview_add_test(NAME test_formula_definitions SOURCES test_formula_definitions.cc LINK twoview_geometry)
