@@ -65,9 +65,8 @@ void AddEpipolarMatrices(const PoseResult& r, const Camera& cam0, const Camera& 
     return;
   }
   const Eigen::Matrix3d E = (Skew(r.cam1_from_cam0.t) * r.cam1_from_cam0.R).normalized();
-  const Eigen::Matrix3d F = (cam1.K().inverse().transpose() * E * cam0.K().inverse()).normalized();
   (*j)["E"] = MatrixJson(E);
-  (*j)["F"] = MatrixJson(F);
+  (*j)["F"] = MatrixJson(FundamentalFromEssential(cam0, cam1, E));
 }
 
 // The sampled matches in the input pixels with the estimate's inlier flags and Sampson

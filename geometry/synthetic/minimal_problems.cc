@@ -107,8 +107,7 @@ MinimalProblem MakeMinimalProblem(MinimalProblemType type, int num_points, std::
   p.cam1_from_cam0.t = t.normalized();
   const Eigen::Matrix3d E = Skew(t) * R;
   p.E = E / E.norm();
-  const Eigen::Matrix3d F = p.camera1.K().inverse().transpose() * E * p.camera0.K().inverse();
-  p.F = F / F.norm();
+  p.F = FundamentalFromEssential(p.camera0, p.camera1, E);
 
   // Plane n^T X = 5 n_z through (0, 0, 5), tilted up to 60 degrees.
   const Eigen::Vector3d plane_n = Perturb(Eigen::Vector3d::UnitZ(), 60.0, rng);

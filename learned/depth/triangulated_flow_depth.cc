@@ -5,34 +5,24 @@
 #include <sstream>
 
 #include <Eigen/Geometry>
-#include <Eigen/LU>
 
 #include <opencv2/core.hpp>
 
+#include "geometry/solvers/essential_matrix.h"
 #include "geometry/structure/plane_sweep_geometry.h"
 #include "geometry/util/timer.h"
 #include "learned/flow/flow_matcher.h"
 #include "learned/matching/min_image_size.h"
 
 namespace twoview {
-namespace {
-
-Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
-
-}  // namespace
 
 DepthMap TriangulateFlow(const cv::Mat& flow, const Camera& cam0, const Camera& cam1,
                          const RelativePose& cam1_from_cam0,
                          const TriangulatedFlowOptions& options) {
   if (flow.type() != CV_32FC2) throw std::invalid_argument("flow: expected CV_32FC2");
   const RelativePose pose = NormalizedPose(cam1_from_cam0);
-  // Fundamental matrix for the epipolar distance of each match.
-  const Eigen::Matrix3d F =
-      cam1.K().inverse().transpose() * Skew(pose.t) * pose.R * cam0.K().inverse();
+  // Fundamental matrix for the epipolar distance of each match (scale-free).
+  const Eigen::Matrix3d F = FundamentalFromEssential(cam0, cam1, Skew(pose.t) * pose.R);
   const double cos_min = std::cos(options.min_angle_deg * M_PI / 180.0);
   const Eigen::Vector3d c1 = -pose.R.transpose() * pose.t;
   DepthMap out;

@@ -1,8 +1,7 @@
 // twoview.PoseResult: the result of estimate_relative_pose and pose() (PoseResult of
 // geometry/core/types.h), with F from the cameras' K and, for pose(), the pipeline's JSON.
-#include <Eigen/LU>
-
 #include "bindings.h"
+#include "geometry/solvers/essential_matrix.h"
 
 namespace twoview::python {
 namespace {
@@ -13,9 +12,9 @@ PoseStatus StatusFromName(const std::string& s) {
   return PoseStatus::kFailed;
 }
 
-// F = K1^-T E K0^-1: the pixel epipolar constraint x1^T F x0 = 0 of the pinhole parts.
+// F = K1^-T E K0^-1 at unit Frobenius norm, as in `twoview pose`'s JSON.
 Eigen::Matrix3d Fundamental(const PyPoseResult& r) {
-  return r.camera1.K().inverse().transpose() * r.result.E * r.camera0.K().inverse();
+  return FundamentalFromEssential(r.camera0, r.camera1, r.result.E);
 }
 
 py::dict AsDict(const PyPoseResult& r) {
@@ -75,7 +74,7 @@ void RegisterResults(py::module_& m) {
           "Essential matrix, x1n^T E x0n = 0 for normalized points.")
       .def_property_readonly(
           "F", [](const R& r) { return ToArray(Eigen::MatrixXd(Fundamental(r))); },
-          "Fundamental matrix K1^-T E K0^-1 (pixels).")
+          "Fundamental matrix K1^-T E K0^-1 (pixels), Frobenius norm 1, the sign of E.")
       .def_property_readonly(
           "inliers", [](const R& r) { return ToBoolArray(r.result.inliers); },
           "bool array, one flag per input match.")

@@ -1,6 +1,6 @@
 // Formulas with one definition: a scan of the library sources (geometry/, learned/,
-// baselines/, experiments/, python/src/) for a second copy of the Sampson denominator. Tests may
-// keep their own independent computations.
+// baselines/, experiments/, python/src/) for a second copy of the Sampson denominator or of
+// F = K1^-T E K0^-1. Tests may keep their own independent computations.
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -19,6 +19,8 @@ namespace fs = std::filesystem;
 // wrote it (`a0 * a0 * m.inv_fx1_sq`, `a.x() * a.x() * m_.inv_fx1_sq`, `a0 * a0 * w1x_`).
 const std::regex kSampsonDenominator(
     R"(([A-Za-z_][\w.]*(\(\))?) \* \1 \* [\w.>-]*(inv_f[xy][01]_sq|w[01][xy]_?)\b)");
+// F from E: the inverse transposed intrinsics on the left.
+const std::regex kFundamentalFromEssential(R"(inverse\(\)\.transpose\(\))");
 
 // Source files (relative to the source tree) with a line matching `re`.
 std::set<std::string> FilesMatching(const std::regex& re) {
@@ -52,11 +54,19 @@ TEST(FormulaDefinitions, PatternsCatchTheFormsTheCopiesHad) {
   }
   EXPECT_FALSE(
       std::regex_search(std::string("return dx * dx / m.inv_fx1_sq;"), kSampsonDenominator));
+  EXPECT_TRUE(
+      std::regex_search(std::string("cam1.K().inverse().transpose() * E * cam0.K().inverse()"),
+                        kFundamentalFromEssential));
 }
 
 TEST(FormulaDefinitions, SampsonDenominatorIsWrittenInOneFile) {
   EXPECT_EQ(FilesMatching(kSampsonDenominator),
             std::set<std::string>{"geometry/estimators/sampson_error.h"});
+}
+
+TEST(FormulaDefinitions, FundamentalFromEssentialIsWrittenInOneFile) {
+  EXPECT_EQ(FilesMatching(kFundamentalFromEssential),
+            std::set<std::string>{"geometry/solvers/essential_matrix.cc"});
 }
 
 }  // namespace
