@@ -1,15 +1,16 @@
 #include "experiments/datasets/kitti_raw.h"
 
 #include <cmath>
-#include <fstream>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
-#include <opencv2/imgcodecs.hpp>
 
 #include "experiments/datasets/text_lines.h"
+#include "geometry/util/file_read.h"
+#include "learned/depth/ground_truth_depth.h"
 
 namespace twoview::datasets {
 namespace {
@@ -121,17 +122,14 @@ KittiRawCalibration ReadKittiRawCalibration(const std::string& dir, int camera, 
 }
 
 std::vector<Eigen::Vector4f> ReadVelodyneScan(const std::string& path) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw std::invalid_argument("velodyne scan " + path + ": cannot open");
-  const std::streamoff bytes = in.tellg();
-  if (bytes % 16 != 0)
+  const std::string what = "velodyne scan " + path;
+  const std::string bytes = ReadFileBytes(path, what);
+  if (bytes.size() % 16 != 0)
     throw std::invalid_argument(
-        "velodyne scan " + path + ": " + std::to_string(bytes) +
+        what + ": " + std::to_string(bytes.size()) +
         " bytes is not a whole number of 16-byte points (x, y, z, reflectance)");
-  std::vector<Eigen::Vector4f> points(static_cast<size_t>(bytes / 16));
-  in.seekg(0);
-  if (!points.empty() && !in.read(reinterpret_cast<char*>(points.data()), bytes))
-    throw std::invalid_argument("velodyne scan " + path + ": read failed");
+  std::vector<Eigen::Vector4f> points(bytes.size() / 16);
+  if (!points.empty()) std::memcpy(static_cast<void*>(points.data()), bytes.data(), bytes.size());
   return points;
 }
 
@@ -169,15 +167,7 @@ cv::Mat KittiVelodyneDepth(const std::string& scan, const std::string& calib_dir
 }
 
 cv::Mat ReadKittiDepthPng(const std::string& path) {
-  const cv::Mat raw = cv::imread(path, cv::IMREAD_UNCHANGED);
-  if (raw.empty())
-    throw std::invalid_argument("KITTI depth map " + path + ": cannot read the image");
-  if (raw.channels() != 1 || raw.depth() != CV_16U)
-    throw std::invalid_argument("KITTI depth map " + path +
-                                ": expected a one-channel 16-bit PNG (depth * 256)");
-  cv::Mat depth;
-  raw.convertTo(depth, CV_32F, 1.0 / 256.0);
-  return depth;
+  return ReadGroundTruthValues(path, GroundTruthEncoding::File::kKittiPng);
 }
 
 std::array<double, 6> ReadOxtsPacket(const std::string& path) {

@@ -58,7 +58,8 @@ cv::Mat KittiVelodyneDepth(const std::string& scan, const std::string& calib_dir
                            bool depth_is_x);
 
 // KITTI's annotated depth maps (data_depth_annotated): 16-bit PNG, metres = value / 256,
-// 0 = no ground truth (returned as 0). Throws when the file is not a one-channel 16-bit PNG.
+// 0 = no ground truth (returned as 0). Read by the ground-truth reader
+// (learned/depth/ground_truth_depth.h); throws when the file is not a one-channel 16-bit PNG.
 cv::Mat ReadKittiDepthPng(const std::string& path);
 
 // One OXTS packet (oxts/data/NNNNNNNNNN.txt): the first six of its 30 numbers, lat (deg),

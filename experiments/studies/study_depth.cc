@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 
 #include <opencv2/imgcodecs.hpp>
@@ -14,8 +13,7 @@
 #include "experiments/pipelines/pose_pipeline.h"
 #include "geometry/metrics/demon_metrics.h"
 #include "geometry/metrics/depth_metrics.h"
-#include "learned/depth/depth_file_io.h"
-#include "learned/io/image_file.h"
+#include "learned/depth/ground_truth_depth.h"
 
 namespace twoview {
 
@@ -49,40 +47,29 @@ cv::Mat ReadGroundTruthDepthMap(const DatasetPair& pair, double* focal_baseline)
     throw std::invalid_argument("pair " + pair.id +
                                 ": no ground-truth depth or disparity of image 0");
   const GroundTruthMap& map = *pair.gt_map0;
-  cv::Mat raw;
-  if (map.format == "pfm") {
-    raw = ReadPfm(map.path);
-  } else if (map.format == "kitti-velodyne" || map.format == "kitti-velodyne-z") {
-    raw = datasets::KittiVelodyneDepth(map.path, map.calib, map.camera,
-                                       map.format == "kitti-velodyne");
-  } else if (map.format == "kitti-png") {
-    raw = datasets::ReadKittiDepthPng(map.path);
-  } else {
-    const cv::Mat img = ReadImageFile(map.path, cv::IMREAD_UNCHANGED, "ground truth " + map.path);
-    if (img.channels() != 1)
-      throw std::invalid_argument("ground truth " + map.path + ": cannot read a one-channel image");
-    img.convertTo(raw, CV_32F);
-  }
   const bool disparity = map.kind == GroundTruthMap::Kind::kDisparity;
   // Depth benchmarks with a stereo rig (KITTI) give their own focal * baseline for D1-all.
   const double metric_fb = map.disparity_focal_baseline > 0 ? map.disparity_focal_baseline
                            : pair.gt_baseline > 0           ? pair.camera0.fx * pair.gt_baseline
                                                             : 0.0;
   const double fb = disparity ? (metric_fb > 0 ? metric_fb : 1.0) : metric_fb;
-  cv::Mat depth(raw.size(), CV_32F);
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  for (int y = 0; y < raw.rows; ++y) {
-    const float* r = raw.ptr<float>(y);
-    float* d = depth.ptr<float>(y);
-    for (int x = 0; x < raw.cols; ++x) {
-      // 0 (and non-finite values in PFM) mark unknown pixels.
-      if (!(std::isfinite(r[x]) && r[x] > 0)) {
-        d[x] = nan;
-        continue;
-      }
-      const double v = r[x] * map.scale;
-      d[x] = disparity ? static_cast<float>(fb / (v + map.offset)) : static_cast<float>(v);
-    }
+  // The reader of eval-depth and Python (learned/depth/ground_truth_depth.h); velodyne scans
+  // are projected here first.
+  GroundTruthEncoding e;
+  e.file = map.format == "pfm"         ? GroundTruthEncoding::File::kPfm
+           : map.format == "kitti-png" ? GroundTruthEncoding::File::kKittiPng
+                                       : GroundTruthEncoding::File::kImage;
+  e.scale = map.scale;
+  e.disparity = disparity;
+  e.offset = map.offset;
+  e.focal_baseline = fb;
+  cv::Mat depth;
+  if (map.format == "kitti-velodyne" || map.format == "kitti-velodyne-z") {
+    depth = GroundTruthValuesToDepth(datasets::KittiVelodyneDepth(map.path, map.calib, map.camera,
+                                                                  map.format == "kitti-velodyne"),
+                                     e);
+  } else {
+    depth = ReadGroundTruthMap(map.path, e);
   }
   *focal_baseline = fb;
   return depth;

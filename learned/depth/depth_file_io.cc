@@ -12,6 +12,7 @@
 #include "geometry/util/file_read.h"
 #include "geometry/util/file_write.h"
 #include "geometry/util/input_error.h"
+#include "learned/depth/ground_truth_depth.h"
 #include "learned/io/image_file.h"
 #include "learned/io/npy_format.h"
 #include "learned/io/pfm_format.h"
@@ -110,24 +111,32 @@ DepthGtFormat DepthGtFormatFromString(const std::string& text) {
 
 cv::Mat ReadGroundTruthDepth(const std::string& path, DepthGtFormat format, double disparity_scale,
                              double focal_baseline) {
+  using File = GroundTruthEncoding::File;
+  GroundTruthEncoding e;
   switch (format) {
     case DepthGtFormat::kPfm:
-      return ReadPfm(path);
+      e.file = File::kPfm;
+      break;
     case DepthGtFormat::kNpy:
-      return ReadNpy(path);
+      e.file = File::kNpy;
+      break;
     case DepthGtFormat::kTumPng:
-      return ReadScaledPng(path, 5000.0);
+      e.file = File::kImage;
+      e.scale = 1.0 / 5000.0;
+      break;
     case DepthGtFormat::kKittiPng:
-      return ReadScaledPng(path, 256.0);
-    case DepthGtFormat::kMiddleburyDisparity: {
+      e.file = File::kKittiPng;
+      break;
+    case DepthGtFormat::kMiddleburyDisparity:
       if (!(focal_baseline > 0)) throw Bad(path, "focal * baseline must be positive");
-      cv::Mat disp = ReadScaledPng(path, disparity_scale);  // 0 -> NaN
-      cv::Mat depth;
-      cv::divide(focal_baseline, disp, depth);
-      return depth;
-    }
+      if (!(disparity_scale > 0)) throw Bad(path, "disparity_scale must be positive");
+      e.file = File::kImage;
+      e.scale = 1.0 / disparity_scale;
+      e.disparity = true;
+      e.focal_baseline = focal_baseline;
+      break;
   }
-  throw Bad(path, "unknown ground-truth format");
+  return ReadGroundTruthMap(path, e);
 }
 
 }  // namespace twoview

@@ -26,8 +26,9 @@ cv::Mat ReadDepthFile(const std::string& path, double png_scale = 1000.0);
 enum class DepthGtFormat { kPfm, kNpy, kTumPng, kMiddleburyDisparity, kKittiPng };
 // "pfm" | "npy" | "tum-png" | "middlebury-disparity" | "kitti-png"; throws.
 DepthGtFormat DepthGtFormatFromString(const std::string& text);
-// Ground-truth depth: TUM PNG / 5000; KITTI depth PNG / 256; Middlebury disparity
-// (value / disparity_scale, 0 unknown) turned into depth = focal_baseline / disparity.
+// Ground-truth depth through the one reader of learned/depth/ground_truth_depth.h: TUM PNG /
+// 5000; KITTI depth PNG (16-bit) / 256; Middlebury disparity (value / disparity_scale) turned
+// into depth = focal_baseline / disparity. 0, negative and non-finite values are NaN.
 cv::Mat ReadGroundTruthDepth(const std::string& path, DepthGtFormat format,
                              double disparity_scale = 1.0, double focal_baseline = 1.0);
 
