@@ -5,7 +5,7 @@
 // This header is the one place that writes the formula. The RANSAC scoring kernel, the
 // eight-point refit's weights, the Ceres refinement's residual and Jacobian, the polish and
 // every metric go through SampsonTermsOf (tests/geometry/test_sampson_agreement.cc checks
-// that they agree and that no other source file writes the denominator).
+// that they agree, test_formula_definitions.cc that no other source file writes it).
 //
 // Zero denominator. den = 0 means that neither E x0 nor E^T x1 has an image-plane part: x0
 // and x1 are epipoles of E (then r = 0 as well, 0 / 0), or E x0 is the line at infinity
