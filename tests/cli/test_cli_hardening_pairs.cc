@@ -196,8 +196,9 @@ TEST_F(HostilePair, TyposGetTheNearestName) {
                    {"unknown key 'treshold_px' (did you mean 'threshold_px'?)"});
   ExpectInputError(study("dataset: [{type: synthetic}]\nmethods: [{}]\n"),
                    {"unknown top-level key 'dataset' (did you mean 'datasets'?)"});
-  ExpectInputError(study("datasets: [{type: synthetic}]\nmethods: [{baseline: colmap-two-veiw}]\n"),
-                   {"baseline: unknown baseline 'colmap-two-veiw' (did you mean 'colmap-two-view'?"});
+  ExpectInputError(
+      study("datasets: [{type: synthetic}]\nmethods: [{baseline: colmap-two-veiw}]\n"),
+      {"baseline: unknown baseline 'colmap-two-veiw' (did you mean 'colmap-two-view'?"});
 }
 
 }  // namespace

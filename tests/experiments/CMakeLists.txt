@@ -22,3 +22,4 @@ twoview_add_test(NAME test_experiments_pair_selection SOURCES test_experiments_p
 twoview_add_test(NAME test_experiments_rendered SOURCES test_experiments_rendered.cc LINK twoview_experiments)
 twoview_add_test(NAME test_option_surfaces SOURCES test_option_surfaces.cc LINK twoview_experiments)
 twoview_add_test(NAME test_source_rules SOURCES test_source_rules.cc LINK twoview_experiments)
+twoview_add_test(NAME test_ground_truth_depth SOURCES test_ground_truth_depth.cc LINK twoview_experiments)
