@@ -170,7 +170,10 @@ struct RenderedOptions {
   double baseline[2] = {0.002, 0.1};     // fraction of the scene depth, log-uniform
   double rotation_deg[2] = {0.05, 8.0};  // range of the rotation's bound, log-uniform
   bool flow = false;                     // also flow.flo and visible.png in the cache
-  int jobs = 1;                          // renderer processes
+  // smooth: the learned confidence's training textures; rich: detail down to the pixel and
+  // sharp edges, as in photographs (a pose benchmark: keypoints to detect)
+  std::string texture = "smooth";
+  int jobs = 1;  // renderer processes
 };
 std::vector<DatasetPair> ReadRendered(const RenderedOptions& options, const std::string& what);
 RenderedOptions RenderedOptionsFrom(OptionsReader& o, const std::string& base_dir);

@@ -54,6 +54,8 @@ void CheckOptions(const RenderedOptions& o, const std::string& what) {
   if (!(o.rotation_deg[0] > 0 && o.rotation_deg[0] <= o.rotation_deg[1] && o.rotation_deg[1] <= 45))
     bad("rotation_deg", "must be [lo, hi] with 0 < lo <= hi <= 45 (degrees)");
   if (o.jobs < 1) bad("render_jobs", "must be at least 1");
+  if (o.texture != "smooth" && o.texture != "rich")
+    bad("texture", "must be smooth or rich, got '" + o.texture + "'");
   if (o.name.find("rendered") == std::string::npos)
     throw InputError(what,
                      "the name of a rendered dataset must contain 'rendered' (e.g. "
@@ -78,6 +80,7 @@ std::vector<std::string> RendererCommand(const RenderedOptions& o, const std::st
       "--rotation-deg", Number(o.rotation_deg[0]) + "," + Number(o.rotation_deg[1]),
       "--jobs",         std::to_string(o.jobs)};
   if (o.flow) argv.push_back("--flow");
+  argv.insert(argv.end(), {"--texture", o.texture});
   return argv;
 }
 
@@ -101,6 +104,10 @@ void CheckManifestOptions(const nlohmann::json& m, const RenderedOptions& o,
   if (opt.at("height").get<int>() != o.height) disagree("height", std::to_string(o.height));
   if (opt.at("effects").get<bool>() != o.effects) disagree("effects", o.effects ? "true" : "false");
   if (opt.at("flow").get<bool>() != o.flow) disagree("flow", o.flow ? "true" : "false");
+  if (opt.value("texture", "smooth") != o.texture)
+    throw InputError(what, path + ": the manifest's texture " + opt.value("texture", "smooth") +
+                               " disagrees with the requested " + o.texture +
+                               "; delete the folder to render it again");
   for (const auto& [key, range] : {std::pair<std::string, const double*>{"baseline", o.baseline},
                                    {"rotation_deg", o.rotation_deg}}) {
     const auto v = opt.at(key).get<std::vector<double>>();
@@ -222,6 +229,7 @@ RenderedOptions RenderedOptionsFrom(OptionsReader& o, const std::string& base_di
     for (int i = 0; i < 2; ++i) range[i] = JsonNumber(v[i], o.what() + ": option '" + key + "'");
   }
   opt.flow = o.Bool("flow", opt.flow);
+  opt.texture = o.String("texture", opt.texture);
   opt.jobs =
       o.Int("render_jobs", static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
   return opt;
@@ -231,7 +239,7 @@ TWOVIEW_REGISTER(Datasets(),
                  (DatasetEntry{
                      "rendered",
                      "pairs rendered with exact depth and pose, cached (cache, count, seed, kinds, "
-                     "width, height, effects, baseline, rotation_deg, flow, render_jobs)",
+                     "width, height, effects, baseline, rotation_deg, flow, texture, render_jobs)",
                      [](OptionsReader& o, const std::string& base_dir) {
                        const RenderedOptions options = RenderedOptionsFrom(o, base_dir);
                        o.RejectUnknown();  // a typo is reported before a long render

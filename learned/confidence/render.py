@@ -59,9 +59,9 @@ class Camera:
         return uvw[:, :2] / uvw[:, 2:3], Xc[:, 2]
 
 
-def make_scene(rng, kind, depth):
+def make_scene(rng, kind, depth, rich_textures=False):
     """Random surfaces around camera 0, `depth` the typical scene depth (m)."""
-    tex = lambda: Texture(rng)  # noqa: E731
+    tex = lambda: Texture(rng, rich=rich_textures)  # noqa: E731
     surfaces = []
     if kind == "planar":
         n = rotation(unit(rng), np.radians(30) * rng.random()) @ np.array([0.0, 0.0, 1.0])
@@ -199,21 +199,24 @@ def photometric(rng, L, shape, gain, gamma, bias):
 
 
 def render_pair(seed, width=640, height=480, kind=None, effects=True, baseline_range=BASELINE,
-                rotation_range_deg=ROTATION_DEG):
+                rotation_range_deg=ROTATION_DEG, texture="smooth"):
     """Renders one pair. Returns a dict: image0, image1 (uint8 H x W gray), flow (float32
     H x W x 2, exact 0 -> 1), visible (bool H x W), depth0 (float32, z in camera 0), depth1
     (float32, z in camera 1 of what image 1 shows), K, R, t (cam1_from_cam0), kind, seed,
     moving (bool H x W, on an independently moving object), motions, and the scenes at both
     times and the cameras (for tests). effects=False gives the radiance images without
     exposure changes, blur, noise or compression (x 255, float). `baseline_range` and
-    `rotation_range_deg` are make_motion's ranges (the defaults give the training data's pairs)."""
+    `rotation_range_deg` are make_motion's ranges (the defaults give the training data's pairs);
+    texture="rich" gives textures with detail down to the pixel (textures.Texture)."""
+    if texture not in ("smooth", "rich"):
+        raise ValueError(f"texture must be smooth or rich, got {texture!r}")
     rng = np.random.default_rng(seed)
     for _attempt in range(20):
         kind_i = kind or KINDS[int(rng.integers(0, len(KINDS)))]
         depth = np.exp(rng.uniform(np.log(1.5), np.log(8.0)))
         f = width * rng.uniform(0.65, 1.1)
         K = np.array([[f, 0, (width - 1) / 2], [0, f, (height - 1) / 2], [0, 0, 1.0]])
-        scene = make_scene(rng, kind_i, depth)
+        scene = make_scene(rng, kind_i, depth, rich_textures=texture == "rich")
         R, t = make_motion(rng, kind_i, depth, baseline_range, rotation_range_deg)
         cam0 = Camera(K, np.eye(3), np.zeros(3), width, height)
         cam1 = Camera(K, R, t, width, height)

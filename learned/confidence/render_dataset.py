@@ -132,7 +132,8 @@ def render_one(job):
     try:
         p = render_pair(seed, o["width"], o["height"], kind=kind, effects=o["effects"],
                         baseline_range=tuple(o["baseline"]),
-                        rotation_range_deg=tuple(o["rotation_deg"]))
+                        rotation_range_deg=tuple(o["rotation_deg"]),
+                        texture=o.get("texture", "smooth"))
     except RuntimeError as e:  # no scene with enough overlap: the ranges are too wide
         raise UserError(f"{e} (kind {kind}, baseline {o['baseline']}, rotation_deg "
                         f"{o['rotation_deg']}: smaller motions leave more overlap)") from None
@@ -332,6 +333,9 @@ def main(argv=None):
     ap.add_argument("--rotation-deg", type=_range, default=[0.05, 8.0],
                     help="LO,HI: range of the rotation's bound in degrees (log-uniform)")
     ap.add_argument("--flow", action="store_true", help="also write flow.flo and visible.png")
+    ap.add_argument("--texture", choices=("smooth", "rich"), default="smooth",
+                    help="smooth (the learned confidence's training textures) or rich (detail "
+                         "down to the pixel, sharp edges: a pose benchmark)")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--verify", action="store_true", help="check every file's SHA-256")
     a = ap.parse_args(argv)
@@ -340,6 +344,8 @@ def main(argv=None):
             raise UserError("need count >= 1, seed >= 0, jobs >= 1, width and height >= 16")
         options = {"width": a.width, "height": a.height, "effects": bool(a.effects),
                    "baseline": a.baseline, "rotation_deg": a.rotation_deg, "flow": a.flow}
+        if a.texture != "smooth":  # the key of a smooth cache stays what it was
+            options["texture"] = a.texture
         summary = ensure(a.cache, a.seed, a.count, a.kinds, options, a.jobs, a.verify)
     except UserError as e:
         print(json.dumps({"error": str(e)}))

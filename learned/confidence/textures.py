@@ -52,7 +52,13 @@ class Texture:
 
     KINDS = ("noise", "grating", "checker", "blobs", "flat")
 
-    def __init__(self, rng, kind=None):
+    def __init__(self, rng, kind=None, rich=False):
+        """rich=False: the learned confidence's training textures (smooth, often low in detail).
+        rich=True: detail down to the pixel and sharp edges more often, as in real photographs
+        (corners for keypoint detectors); a pose benchmark's textures."""
+        if rich:
+            self._init_rich(rng, kind)
+            return
         self.kind = kind or rng.choice(self.KINDS, p=[0.4, 0.15, 0.15, 0.2, 0.1])
         self.noise = ValueNoise(rng)
         self.albedo = np.sort(rng.uniform(0.03, 0.97, 2))
@@ -68,6 +74,27 @@ class Texture:
                           rng.uniform(0, 2 * np.pi)) for _ in range(int(rng.integers(1, 4)))]
         self.sharpness = np.exp(rng.uniform(np.log(2.0), np.log(60.0)))  # of blob edges
         self.detail = rng.uniform(0.0, 0.3)  # fine noise added to structured patterns
+
+    def _init_rich(self, rng, kind):
+        self.kind = kind or rng.choice(self.KINDS, p=[0.3, 0.1, 0.2, 0.35, 0.05])
+        self.noise = ValueNoise(rng)
+        self.albedo = np.sort(rng.uniform(0.03, 0.97, 2))
+        if self.albedo[1] - self.albedo[0] < 0.25:  # contrast of a printed or painted surface
+            self.albedo = np.clip(self.albedo.mean() + np.array([-0.15, 0.15]), 0.0, 1.0)
+        if self.kind == "flat":
+            mid = rng.uniform(0.15, 0.85)
+            self.albedo = mid + np.array([-1.0, 1.0]) * rng.uniform(0.02, 0.06)
+        self.base_freq = np.exp(rng.uniform(np.log(2.0), np.log(40.0)))
+        self.octaves = int(rng.integers(5, 9))  # the finest octaves fade at the pixel footprint
+        self.persistence = rng.uniform(0.55, 0.85)
+        self.angle = rng.uniform(0, np.pi)
+        self.offsets = rng.uniform(0, TABLE, (8, 2))
+        self.gratings = [(rng.uniform(0, np.pi), np.exp(rng.uniform(np.log(1.0), np.log(40.0))),
+                          rng.uniform(0, 2 * np.pi)) for _ in range(int(rng.integers(2, 4)))]
+        self.sharpness = np.exp(rng.uniform(np.log(10.0), np.log(100.0)))
+        self.detail = rng.uniform(0.2, 0.5)
+        # Many octaves average out: a larger gain keeps the noise's contrast near a photograph's.
+        self.noise_gain = rng.uniform(4.0, 8.0)
 
     def _fractal(self, u, v, footprint, freq, octaves, persistence):
         c, s = np.cos(self.angle), np.sin(self.angle)
@@ -95,7 +122,8 @@ class Texture:
     def pattern(self, u, v, footprint=None):
         f = self.base_freq
         if self.kind in ("noise", "flat"):
-            p = 0.5 + 1.6 * self._fractal(u, v, footprint, f, self.octaves, self.persistence)
+            gain = getattr(self, "noise_gain", 1.6)
+            p = 0.5 + gain * self._fractal(u, v, footprint, f, self.octaves, self.persistence)
         elif self.kind == "grating":
             p = np.zeros_like(u)
             for ang, freq, phase in self.gratings:
