@@ -14,6 +14,7 @@
 #include "experiments/cli/option_flags.h"
 #include "experiments/cli/progress.h"
 #include "experiments/io/command_json.h"
+#include "experiments/io/depth_record.h"
 #include "experiments/io/output_dir.h"
 #include "experiments/io/pose_json.h"
 #include "experiments/pipelines/depth_outputs.h"
@@ -193,9 +194,8 @@ int RunDepth(DepthArgs& a) {
   }
   pose = d.cam1_from_cam0;
 
-  result["status"] = "ok";
-  result.update(d.json);  // hypotheses, method, counts, pose_refinement
-  result["cam1_from_cam0"] = PoseToJson(pose);
+  // status, cam1_from_cam0, hypotheses, method, counts, pose_refinement; timings_ms below
+  result.update(DepthResultToJson(d));
   result["images"] = {{"image0", a.image0},
                       {"image1", a.image1},
                       {"width", image0.cols},

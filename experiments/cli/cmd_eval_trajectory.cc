@@ -9,6 +9,7 @@
 #include "experiments/cli/command.h"
 #include "experiments/cli/trajectory_stats.h"
 #include "experiments/io/command_json.h"
+#include "experiments/io/metric_records.h"
 #include "experiments/io/pose_json.h"
 #include "experiments/reports/report_table.h"
 #include "experiments/studies/study_trajectory.h"
@@ -66,20 +67,12 @@ int Run(const Args& a) {
   }
   const TrajectoryErrors e = a.format == "kitti" ? EvaluateKittiTrajectory(gt, est, options)
                                                  : EvaluateTumTrajectory(gt, est, options);
-  nlohmann::json j;
+  // alignment, the segment errors, ATE, num_matched, alignment_scale (Python's eval_trajectory).
+  nlohmann::json j = TrajectoryErrorsToJson(e, options.alignment);
   j["format"] = a.format;
-  j["alignment"] = ToString(options.alignment);
-  j["num_segments"] = e.num_segments;
-  // No segment (a trajectory shorter than the shortest length): the segment errors are null.
-  j["t_err_percent"] = e.num_segments ? nlohmann::json(e.t_err_percent) : nlohmann::json();
-  j["r_err_deg_per_100m"] =
-      e.num_segments ? nlohmann::json(e.r_err_deg_per_100m) : nlohmann::json();
-  j["ate_rmse_m"] = e.ate_rmse_m;
-  j["num_matched"] = e.num_matched;
   j["num_gt"] = gt.size();
   j["num_est"] = est.size();
   j["repeated_stamps"] = {{"gt", gt.repeated_stamps}, {"est", est.repeated_stamps}};
-  j["alignment_scale"] = e.alignment_scale;
   if (a.format == "tum") j["max_dt"] = a.max_dt;
   if (a.rpe_delta < 1) throw std::invalid_argument("--rpe-delta must be at least 1");
   // evo-style ATE and RPE statistics (trajectory_stats.h) next to the devkit's numbers.

@@ -11,6 +11,7 @@
 #include "experiments/cli/flow_picture.h"
 #include "experiments/cli/progress.h"
 #include "experiments/io/command_json.h"
+#include "experiments/io/match_records.h"
 #include "experiments/io/pose_json.h"
 #include "experiments/pipelines/pair_geometry.h"
 #include "experiments/pipelines/pose_pipeline.h"
@@ -163,12 +164,8 @@ int RunFlow(const FlowArgs& a) {
   if (resized) cv::resize(input1, image1, image0.size(), 0, 0, cv::INTER_AREA);
   const cv::Mat gt = ReadGroundTruthFlow(a, image0.size());
   auto matcher = MakeFlowMatcher(a.matcher);
-  nlohmann::json out;
-  out["method"] = {{"name", matcher->Name()}, {"parameters", matcher->Parameters()}};
-  out["matcher"] = matcher->Name();
-  out["matcher_parameters"] = matcher->Parameters();
-  out["width"] = image0.cols;
-  out["height"] = image0.rows;
+  nlohmann::json out =
+      FlowResultToJson(matcher->Name(), matcher->Parameters(), image0.cols, image0.rows);
   a.progress("flow " + matcher->Name() + " on " + std::to_string(image0.cols) + "x" +
              std::to_string(image0.rows) +
              (resized ? " (image 1 resized from " + std::to_string(input1.cols) + "x" +

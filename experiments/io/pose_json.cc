@@ -69,13 +69,19 @@ nlohmann::json PoseResultToJson(const PoseResult& result, const std::optional<Re
   }
   if (gt) {
     // Failed results have no pose: their error is 180 deg (what AUC treats as a miss).
-    const bool has_pose = result.status != PoseStatus::kFailed;
-    const double r = has_pose ? RotationErrorDeg(gt->R, result.cam1_from_cam0.R) : 180.0;
-    const double t = has_pose ? TranslationErrorDeg(gt->t, result.cam1_from_cam0.t) : 180.0;
-    j["errors"] = {{"rotation_deg", r}, {"translation_deg", t}, {"pose_deg", PoseErrorDeg(r, t)}};
+    j["errors"] =
+        result.status != PoseStatus::kFailed
+            ? PoseErrorsToJson(*gt, result.cam1_from_cam0)
+            : nlohmann::json{
+                  {"rotation_deg", 180.0}, {"translation_deg", 180.0}, {"pose_deg", 180.0}};
     j["gt_cam1_from_cam0"] = PoseToJson(*gt);
   }
   return j;
+}
+
+nlohmann::json PoseErrorsToJson(const RelativePose& gt, const RelativePose& est) {
+  const double r = RotationErrorDeg(gt.R, est.R), t = TranslationErrorDeg(gt.t, est.t);
+  return {{"rotation_deg", r}, {"translation_deg", t}, {"pose_deg", PoseErrorDeg(r, t)}};
 }
 
 namespace {

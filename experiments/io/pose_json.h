@@ -11,10 +11,16 @@
 
 namespace twoview {
 
-// {"status", "detail", "cam1_from_cam0": {"R", "t"}, "num_matches", "num_inliers",
-//  "timings_ms", "counts", "errors"?}
+// The record of a PoseResult (docs/schema/solve.json without its stamp): {"status", "detail"
+// (when not empty), "cam1_from_cam0": {"R", "t"}, "num_matches", "num_inliers",
+// "ransac_iterations", "timings_ms", "counts" (when not empty), and with a ground truth
+// "errors" and "gt_cam1_from_cam0"}. `twoview solve`, `twoview pose`, the study's result lines
+// and Python's PoseResult are all made from it.
 nlohmann::json PoseResultToJson(const PoseResult& result,
                                 const std::optional<RelativePose>& gt = std::nullopt);
+// {"rotation_deg", "translation_deg", "pose_deg"} of `est` against `gt` (the "errors" of a
+// pose record, Python's pose_errors).
+nlohmann::json PoseErrorsToJson(const RelativePose& gt, const RelativePose& est);
 nlohmann::json PoseToJson(const RelativePose& pose);
 // Throws std::invalid_argument naming `what` when the object is malformed.
 RelativePose PoseFromJson(const nlohmann::json& j, const std::string& what);

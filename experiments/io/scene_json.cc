@@ -31,12 +31,6 @@ Camera CameraFromJson(const nlohmann::json& j, const std::string& what) {
   return c;
 }
 
-nlohmann::json PointsToJson(const Vec2List& pts) {
-  nlohmann::json a = nlohmann::json::array();
-  for (const auto& p : pts) a.push_back({p.x(), p.y()});
-  return a;
-}
-
 Vec2List PointsFromJson(const nlohmann::json& a, const std::string& what) {
   if (!a.is_array()) throw std::invalid_argument(what + ": expected an array of [x, y]");
   Vec2List pts;
@@ -51,6 +45,12 @@ Vec2List PointsFromJson(const nlohmann::json& a, const std::string& what) {
 }
 
 }  // namespace
+
+nlohmann::json PointsToJson(const Vec2List& pts) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& p : pts) a.push_back({p.x(), p.y()});
+  return a;
+}
 
 nlohmann::json SceneToJson(const SyntheticScene& s, const SyntheticSceneOptions& o) {
   nlohmann::json j;

@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "experiments/io/estimate_records.h"
 #include "experiments/io/pose_json.h"
 #include "experiments/pipelines/pair_geometry.h"
 #include "geometry/refine/polish_pose.h"
@@ -131,17 +132,9 @@ DepthPipelineOutput RunDepthPipeline(const cv::Mat& image0, const cv::Mat& image
     po.refine_translation = options.refine_pose == "full";
     const PolishResult pr = PolishPose(camera0, camera1, mo.matches, pose, po);
     out.timings_ms["refine_pose"] = t0.ElapsedMs();
-    out.json["pose_refinement"] = {
-        {"mode", options.refine_pose},
-        {"ok", pr.ok},
-        {"matches", pr.num_matches},
-        {"median_sampson_before_px", pr.median_sampson_before_px},
-        {"median_sampson_after_px", pr.median_sampson_after_px},
-        {"rotation_change_deg", pr.rotation_change_deg},
-        {"translation_change_deg", pr.translation_change_deg},
-        {"observability", {pr.observability(0), pr.observability(1), pr.observability(2)}},
-        {"refined_directions", pr.refined_directions},
-        {"cam1_from_cam0_given", PoseToJson(pose)}};
+    out.json["pose_refinement"] = PolishResultToJson(pr);
+    out.json["pose_refinement"]["mode"] = options.refine_pose;
+    out.json["pose_refinement"]["cam1_from_cam0_given"] = PoseToJson(pose);
     if (!pr.ok) {
       out.detail = pr.detail;
       return out;
@@ -172,10 +165,8 @@ DepthPipelineOutput RunDepthPipeline(const cv::Mat& image0, const cv::Mat& image
       return out;
     }
     in.min_depth = r.d_min;
+    hyp.update(MinDepthToJson(r));
     hyp["d_min_source"] = source;
-    hyp["triangulated_points"] = r.num_points;
-    hyp["near_outliers"] = r.num_near_outliers;
-    hyp["median_sparse_depth"] = r.median_depth;
   }
   if (in.min_depth > 0) {
     hyp["d_min"] = in.min_depth;

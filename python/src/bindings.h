@@ -11,12 +11,14 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+#include <nlohmann/json.hpp>
 
 #include <opencv2/core.hpp>
 
@@ -29,6 +31,7 @@ namespace twoview::python {
 namespace py = pybind11;
 
 void RegisterRecord(py::module_& m);
+void RegisterRecordKinds(py::module_& m);
 void RegisterOptions(py::module_& m);
 void RegisterCameras(py::module_& m);
 void RegisterResults(py::module_& m);
@@ -98,15 +101,72 @@ py::object PoseObject(const RelativePose& pose);
 // shape), pickling, `as_dict()`. `kind` is the name shown in its repr.
 py::object MakeRecord(const std::string& kind, py::dict fields);
 
-// PoseResult plus the cameras it was estimated with (for F) and the pipeline's JSON.
+// How a key of a result's JSON record becomes a Python value. Keys without a type keep their
+// JSON value (dict, list, number, str; null is None).
+enum class FieldType {
+  kPose,    // {"R", "t"} -> twoview.Pose
+  kVector,  // [numbers] -> float64 array (n,)
+  kPoints,  // [[x, y], ...] -> float64 array N x 2 (also when empty)
+  kMatrix,  // [[numbers], ...] -> float64 array rows x cols
+  kBools,   // [booleans] -> bool array
+  kPairs,   // [[name, count], ...] -> [(name, count), ...]
+};
+
+// The Python form of a result record (experiments/io/*ToJson): its name, the keys converted
+// by type, the values of optional keys a record leaves out, the attributes Python adds that
+// the JSON does not hold (`extras`: large arrays, conveniences) and deprecated names of keys.
+// docs/schema/`schema` describes the record and, under "x-python", the extras and aliases;
+// tests/python/test_records.py holds the two together.
+struct RecordKind {
+  std::string name;
+  std::string schema;  // "solve.json", "records.json#/$defs/MaskResult", ...
+  std::map<std::string, FieldType> types;
+  std::map<std::string, nlohmann::json> defaults;
+  std::vector<std::string> extras;
+  std::map<std::string, std::string> aliases;  // deprecated name -> key
+  bool null_is_nan = false;                    // metrics: null (not finite) reads as nan
+
+  RecordKind(std::string kind_name, std::string schema_location)
+      : name(std::move(kind_name)), schema(std::move(schema_location)) {}
+  RecordKind& Types(std::map<std::string, FieldType> t) { return types = std::move(t), *this; }
+  RecordKind& Defaults(std::map<std::string, nlohmann::json> d) {
+    return defaults = std::move(d), *this;
+  }
+  RecordKind& Extras(std::vector<std::string> e) { return extras = std::move(e), *this; }
+  RecordKind& Aliases(std::map<std::string, std::string> a) {
+    return aliases = std::move(a), *this;
+  }
+  RecordKind& NullIsNan() { return null_is_nan = true, *this; }
+};
+// Keeps `kind` for `twoview._record_kinds()`; call once per kind (a static).
+const RecordKind& DeclareRecordKind(RecordKind kind);
+
+// The fields of `record` as `kind` converts them, with `values` set over them: Python values
+// for record keys (a Camera for a camera's JSON) or for the kind's extras (anything else is a
+// logic error: a Python name the schema does not know).
+py::dict RecordFields(const RecordKind& kind, const nlohmann::json& record,
+                      const py::dict& values = py::dict());
+// A twoview.Record of those fields that keeps the record (`_record()`) and the aliases.
+py::object MakeRecord(const RecordKind& kind, const nlohmann::json& record,
+                      py::dict values = py::dict());
+py::object JsonToPython(const nlohmann::json& j);
+// DeprecationWarning "<kind>.<old> is deprecated: use .<key> ...".
+void WarnDeprecated(const std::string& kind, const std::string& old, const std::string& key);
+
+// PoseResult plus the cameras it was estimated with (for F), the ground truth it was scored
+// against and, for pose(), the pipeline's JSON and matches. `fields` are its record's
+// (experiments/io/pose_json.h, PoseResultToJson).
 struct PyPoseResult {
   PoseResult result;
   Camera camera0, camera1;
   py::object json = py::none();
   py::object matches = py::none();  // pose(): the pipeline's matches (a Record), else None
+  std::optional<RelativePose> gt;
+  py::dict fields;
 };
 py::object PoseResultObject(PoseResult result, const Camera& camera0, const Camera& camera1,
-                            py::object json = py::none(), py::object matches = py::none());
+                            py::object json = py::none(), py::object matches = py::none(),
+                            const std::optional<RelativePose>& gt = std::nullopt);
 
 // x0, x1 (N x 2 each, same N) and an optional confidence (N) as the library's matches.
 Correspondences MatchesArg(const py::handle& x0, const py::handle& x1,
@@ -118,7 +178,7 @@ FlowField FlowArg(const py::handle& flow, const py::handle& confidence, const st
                   std::vector<py::object>* keep);
 
 py::dict ToDict(const std::map<std::string, double>& values);
-// nlohmann-free JSON exchange: text through Python's json module.
+// JSON text through Python's json module.
 py::object JsonLoads(const std::string& text);
 std::string JsonDumps(const py::handle& obj);
 

@@ -2,6 +2,8 @@
 // known pose, depth triangulated from a user's flow array, d_min from sparse matches, and
 // the depth and disparity file formats (learned/depth/depth_file_io.h).
 #include "bindings.h"
+#include "experiments/io/estimate_records.h"
+#include "experiments/pipelines/depth_pipeline.h"
 #include "extra_tables.h"
 #include "geometry/core/camera_io.h"
 #include "learned/depth/depth_estimator.h"
@@ -12,6 +14,16 @@
 namespace twoview::python {
 
 namespace {
+
+// The keys of the depth result's "hypotheses" for the same numbers.
+const RecordKind& MinDepthKind() {
+  static const RecordKind& kind =
+      DeclareRecordKind(RecordKind("MinDepth", "records.json#/$defs/MinDepth")
+                            .Aliases({{"num_points", "triangulated_points"},
+                                      {"num_near_outliers", "near_outliers"},
+                                      {"median_depth", "median_sparse_depth"}}));
+  return kind;
+}
 
 py::object DepthRecord(const DepthMap& d, const std::string& name, const std::string& parameters) {
   py::dict r;
@@ -82,13 +94,7 @@ py::object MinDepthFn(const py::object& x0, const py::object& x1, const py::obje
   const Camera c0 = CameraArg(camera0, "camera0"), c1 = CameraArg(camera1, "camera1");
   const RelativePose p = PoseArg(pose, "pose");
   const MinDepthOptions o = OptionsFrom(MinDepthTable(), kwargs, "min_depth_from_matches");
-  const MinDepthResult r = MinDepthFromMatches(c0, c1, p, m, o);
-  py::dict d;
-  d["d_min"] = r.d_min;
-  d["num_points"] = r.num_points;
-  d["num_near_outliers"] = r.num_near_outliers;
-  d["median_depth"] = r.median_depth;
-  return MakeRecord("MinDepth", d);
+  return MakeRecord(MinDepthKind(), MinDepthToJson(MinDepthFromMatches(c0, c1, p, m, o)));
 }
 
 }  // namespace
@@ -108,19 +114,28 @@ void RegisterDepth(py::module_& m) {
         return out;
       },
       "The registered depth methods (DepthEstimators()): name, help, takes_path.");
+  MinDepthKind();
+  // The depth pipeline's method, d_min and hypotheses are the defaults (DepthPipelineOptions).
+  const auto& table = DepthPipelineOptions::Table();
+  const py::object method = OptionDefault(table, "method"),
+                   min_depth = OptionDefault(table, "min_depth"),
+                   num_hypotheses = OptionDefault(table, "num_hypotheses");
+  static const std::string estimate_doc =
+      "estimate_depth(image0, image1, camera0, camera1=None, *, pose, method=" +
+      std::string(py::repr(method)) + ", min_depth=" + std::string(py::repr(min_depth)) +
+      ",\n"
+      "               num_hypotheses=" +
+      std::string(py::repr(num_hypotheses)) +
+      ", **params) -> Record(depth, confidence, hypotheses, ...)\n\n"
+      "Depth of image 0 at unit baseline (|t| normalized) with any depth_methods() spec; params "
+      "are the\n"
+      "method's own (plane-sweep: cost='census', ...). Sweeping methods need min_depth > 0 "
+      "(d_min at\n"
+      "unit baseline, e.g. from min_depth_from_matches). depth is H x W float32, NaN = unknown.";
   m.def("estimate_depth", &EstimateDepthFn, py::arg("image0"), py::arg("image1"),
         py::arg("camera0"), py::arg("camera1") = py::none(), py::kw_only(), py::arg("pose"),
-        py::arg("method") = "plane-sweep", py::arg("min_depth") = 0.0,
-        py::arg("num_hypotheses") = 64,
-        "estimate_depth(image0, image1, camera0, camera1=None, *, pose, method='plane-sweep', "
-        "min_depth=0,\n"
-        "               num_hypotheses=64, **params) -> Record(depth, confidence, hypotheses, "
-        "...)\n\n"
-        "Depth of image 0 at unit baseline (|t| normalized) with any depth_methods() spec; params "
-        "are the\n"
-        "method's own (plane-sweep: cost='census', ...). Sweeping methods need min_depth > 0 "
-        "(d_min at\n"
-        "unit baseline, e.g. from min_depth_from_matches). depth is H x W float32, NaN = unknown.");
+        py::arg("method") = method, py::arg("min_depth") = min_depth,
+        py::arg("num_hypotheses") = num_hypotheses, estimate_doc.c_str());
   m.def(
       "triangulate_flow", &TriangulateFlowFn, py::arg("flow"), py::arg("camera0"),
       py::arg("camera1") = py::none(), py::kw_only(), py::arg("pose"),

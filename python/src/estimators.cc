@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "bindings.h"
+#include "experiments/io/estimate_records.h"
 #include "extra_tables.h"
 #include "geometry/core/camera_io.h"
 #include "geometry/core/normalized_matches.h"
@@ -33,6 +34,26 @@ Correspondences MatchesArg(const py::handle& x0, const py::handle& x1,
 }
 
 namespace {
+
+// The keys of a PoseResult's counts and of the depth result's "pose_refinement" for the same
+// numbers (experiments/io/estimate_records.h).
+const RecordKind& DegeneracyKind() {
+  static const RecordKind& kind =
+      DeclareRecordKind(RecordKind("DegeneracyReport", "records.json#/$defs/DegeneracyReport")
+                            .Types({{"rotation_only_R", FieldType::kMatrix},
+                                    {"homography_normalized", FieldType::kMatrix}})
+                            .Aliases({{"rotation_fraction", "rotation_only_fraction"}}));
+  return kind;
+}
+
+const RecordKind& PolishKind() {
+  static const RecordKind& kind =
+      DeclareRecordKind(RecordKind("PolishResult", "records.json#/$defs/PolishResult")
+                            .Types({{"observability", FieldType::kVector}})
+                            .Extras({"pose", "detail"})
+                            .Aliases({{"num_matches", "matches"}}));
+  return kind;
+}
 
 // Library exceptions (std::invalid_argument) become ValueError through pybind11's default
 // translation; the calls below run without the GIL.
@@ -113,17 +134,9 @@ py::object PolishFn(const py::object& x0, const py::object& x1, const py::object
     r = PolishPose(c0, c1, m, p, o);
   }
   py::dict d;
-  d["ok"] = r.ok;
   d["pose"] = PoseObject(r.cam1_from_cam0);
-  d["num_matches"] = r.num_matches;
-  d["median_sampson_before_px"] = r.median_sampson_before_px;
-  d["median_sampson_after_px"] = r.median_sampson_after_px;
-  d["rotation_change_deg"] = r.rotation_change_deg;
-  d["translation_change_deg"] = r.translation_change_deg;
-  d["observability"] = ToVector(r.observability);
-  d["refined_directions"] = r.refined_directions;
   d["detail"] = r.detail;
-  return MakeRecord("PolishResult", d);
+  return MakeRecord(PolishKind(), PolishResultToJson(r), d);
 }
 
 py::object DegeneracyFn(const py::object& x0, const py::object& x1, const py::object& camera0,
@@ -142,20 +155,7 @@ py::object DegeneracyFn(const py::object& x0, const py::object& x1, const py::ob
     py::gil_scoped_release release;
     r = AnalyzeDegeneracy(NormalizeMatches(c0, c1, m.x0, m.x1), idx, p, threshold_px, o);
   }
-  py::dict d;
-  d["degenerate"] = r.degenerate();
-  d["collinear"] = r.collinear;
-  d["pure_rotation"] = r.pure_rotation;
-  d["low_parallax"] = r.low_parallax;
-  d["planar"] = r.planar;
-  d["rotation_fraction"] = r.rotation_fraction;
-  d["homography_fraction"] = r.homography_fraction;
-  d["median_triangulation_angle_deg"] = r.median_triangulation_angle_deg;
-  d["min_spread_px"] = r.min_spread_px;
-  d["rotation_only_R"] = ToArray(Eigen::MatrixXd(r.rotation_only_R));
-  d["homography_normalized"] = ToArray(Eigen::MatrixXd(r.homography));
-  d["detail"] = r.detail;
-  return MakeRecord("DegeneracyReport", d);
+  return MakeRecord(DegeneracyKind(), DegeneracyReportToJson(r));
 }
 
 py::object TriangulateFn(const py::object& x0, const py::object& x1, const py::object& camera0,
@@ -258,7 +258,11 @@ const char* kMatchesDoc =
 }  // namespace
 
 void RegisterEstimators(py::module_& m) {
+  DegeneracyKind();
+  PolishKind();
   const std::string matches = kMatchesDoc;
+  // The estimator's threshold is the default (RansacOptions: threshold_px).
+  const py::object threshold = OptionDefault(RansacOptions::Table(), "threshold_px");
   m.def(
       "estimate_relative_pose", &EstimateFn, py::arg("x0"), py::arg("x1"), py::arg("camera0"),
       py::arg("camera1"), py::kw_only(), py::arg("match_confidence") = py::none(),
@@ -292,13 +296,14 @@ void RegisterEstimators(py::module_& m) {
             {"polish", "refine"}));
   m.def("analyze_degeneracy", &DegeneracyFn, py::arg("x0"), py::arg("x1"), py::arg("camera0"),
         py::arg("camera1"), py::arg("pose"), py::kw_only(), py::arg("inliers") = py::none(),
-        py::arg("threshold_px") = 1.0,
+        py::arg("threshold_px") = threshold,
         DocWithOptions(
             "analyze_degeneracy",
-            "analyze_degeneracy(x0, x1, camera0, camera1, pose, *, inliers=None, threshold_px=1.0, "
-            "**options)\n\n"
-            "The degeneracy report of a pose over its inliers: pure rotation, low parallax,\n"
-            "collinear inliers, planar scene.\n" +
+            "analyze_degeneracy(x0, x1, camera0, camera1, pose, *, inliers=None, threshold_px=" +
+                std::string(py::repr(threshold)) +
+                ", **options)\n\n"
+                "The degeneracy report of a pose over its inliers: pure rotation, low parallax,\n"
+                "collinear inliers, planar scene.\n" +
                 matches,
             {"degeneracy"}));
   m.def(

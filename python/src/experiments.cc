@@ -10,6 +10,7 @@
 #include "bindings.h"
 #include "experiments/datasets/dataset.h"
 #include "experiments/io/result_line.h"
+#include "experiments/io/scene_json.h"
 #include "experiments/reports/report_compare.h"
 #include "experiments/reports/report_table.h"
 #include "experiments/studies/study_config.h"
@@ -21,17 +22,27 @@
 namespace twoview::python {
 namespace {
 
-py::object SceneRecord(const SyntheticScene& s) {
+// The scene's record (SceneToJson, what `twoview synth` writes) with the cameras as
+// twoview.Camera (their models and distortion included), the ground-truth pose also as `pose`
+// (what functions taking a pose read) and the 3-D points.
+const RecordKind& SceneKind() {
+  static const RecordKind& kind =
+      DeclareRecordKind(RecordKind("SyntheticScene", "synth.json")
+                            .Types({{"x0", FieldType::kPoints},
+                                    {"x1", FieldType::kPoints},
+                                    {"is_inlier", FieldType::kBools},
+                                    {"gt_cam1_from_cam0", FieldType::kPose}})
+                            .Extras({"pose", "points0"}));
+  return kind;
+}
+
+py::object SceneRecord(const SyntheticScene& s, const SyntheticSceneOptions& o) {
   py::dict d;
   d["camera0"] = s.camera0;
   d["camera1"] = s.camera1;
   d["pose"] = PoseObject(s.gt_cam1_from_cam0);
-  d["gt_baseline"] = s.gt_baseline;
-  d["x0"] = ToArray(s.matches.x0);
-  d["x1"] = ToArray(s.matches.x1);
-  d["is_inlier"] = ToBoolArray(s.is_inlier);
   d["points0"] = ToArray(s.points0);
-  return MakeRecord("SyntheticScene", d);
+  return MakeRecord(SceneKind(), SceneToJson(s, o), d);
 }
 
 py::object SyntheticSceneFn(const py::object& distortion0, const py::object& distortion1,
@@ -44,7 +55,7 @@ py::object SyntheticSceneFn(const py::object& distortion0, const py::object& dis
     py::gil_scoped_release release;
     s = MakeSyntheticScene(o);
   }
-  return SceneRecord(s);
+  return SceneRecord(s, o);
 }
 
 const char* MapKind(GroundTruthMap::Kind k) { return ToString(k); }
@@ -305,14 +316,17 @@ py::dict TimeEstimateFn(const py::object& x0, const py::object& x1, const py::ob
 }  // namespace
 
 void RegisterExperiments(py::module_& m) {
+  SceneKind();
   m.def("synthetic_scene", &SyntheticSceneFn, py::kw_only(), py::arg("distortion0") = py::none(),
         py::arg("distortion1") = py::none(),
         DocWithOptions(
             "synthetic_scene",
             "synthetic_scene(*, distortion0=None, distortion1=None, **options) -> Record\n\n"
-            "A synthetic two-view problem: camera0, camera1, pose (cam1_from_cam0, unit t), "
-            "gt_baseline,\n"
-            "x0, x1 (pixels, outliers included), is_inlier, points0 (camera 0, NaN for outliers).\n"
+            "A synthetic two-view problem, with the keys of `twoview synth`'s scene.json: camera0, "
+            "camera1,\n"
+            "gt_cam1_from_cam0 (unit t; also `pose`), gt_baseline, x0, x1 (pixels, outliers "
+            "included),\n"
+            "is_inlier, scene (the options); and points0 (camera 0, NaN for outliers).\n"
             "distortion0/1: the lens parameters of camera_model0/1 after the pinhole part.",
             {"synthetic_scene"}));
   m.def(
@@ -349,37 +363,59 @@ void RegisterExperiments(py::module_& m) {
       "(types: datasets()): image paths, camera0/1, pose (ground truth, unit t) or None, "
       "gt_baseline,\n"
       "gt_map0/1, frame and stamp indices. Relative paths resolve against base_dir (default '.').");
+  // The defaults are the library's (StudyRunOptions, ReportOptions, CompareOptions), as
+  // `twoview study` and `twoview report` have them; progress is off in Python.
+  const StudyRunOptions run;
+  const ReportOptions report;
+  const CompareOptions compare;
+  const BootstrapSpec& bs = report.intervals;
+  const auto kw = [](const char* name, const py::object& v) {
+    return std::string(name) + "=" + std::string(py::repr(v));
+  };
+  static const std::string run_doc =
+      "run_study(config_path, output=None, " + kw("jobs", py::int_(run.jobs)) + ", *, " +
+      kw("shard", py::str(run.shard)) + ", progress=False, " +
+      kw("dry_run", py::bool_(run.dry_run)) +
+      ") -> Record\n\n"
+      "Runs a study config (YAML or JSON) as `twoview study` does: one JSON line per (pair, "
+      "method)\n"
+      "appended to `output` (default: the config's), finished keys skipped. Returns the counts.";
   m.def("run_study", &RunStudyFn, py::arg("config_path"), py::arg("output") = py::none(),
-        py::arg("jobs") = 1, py::kw_only(), py::arg("shard") = "", py::arg("progress") = false,
-        py::arg("dry_run") = false,
-        "run_study(config_path, output=None, jobs=1, *, shard='', progress=False, dry_run=False) "
-        "-> Record\n\n"
-        "Runs a study config (YAML or JSON) as `twoview study` does: one JSON line per (pair, "
-        "method)\n"
-        "appended to `output` (default: the config's), finished keys skipped. Returns the counts.");
+        py::arg("jobs") = run.jobs, py::kw_only(), py::arg("shard") = run.shard,
+        py::arg("progress") = false, py::arg("dry_run") = run.dry_run, run_doc.c_str());
   m.def("read_results", &ReadResultsFn, py::arg("paths"),
         "The result lines (dicts) of one or more study results files (.jsonl).");
-  m.def("report", &ReportFn, py::arg("results"), py::arg("format") = "md", py::kw_only(),
+  const std::string intervals = kw("ci", py::float_(bs.ci_percent)) + ", " +
+                                kw("bootstrap", py::int_(bs.resamples)) + ", " +
+                                kw("seed", py::int_(bs.seed));
+  static const std::string report_doc =
+      "report(results, " + kw("format", py::str(report.format)) +
+      ", *, group_by=None, columns=None, " + kw("layout", py::str(report.layout)) + ", " +
+      intervals +
+      ") -> str\n\n"
+      "The table `twoview report` prints for results files (or a list of result-line dicts):\n"
+      "md | latex | csv. ci: level in % of the bootstrap intervals over pairs (0: none).";
+  m.def("report", &ReportFn, py::arg("results"), py::arg("format") = report.format, py::kw_only(),
         py::arg("group_by") = py::none(), py::arg("columns") = py::none(),
-        py::arg("layout") = "wide", py::arg("ci") = 95.0, py::arg("bootstrap") = 2000,
-        py::arg("seed") = 0,
-        "report(results, format='md', *, group_by=None, columns=None, layout='wide', ci=95.0, "
-        "bootstrap=2000, seed=0) -> str\n\n"
-        "The table `twoview report` prints for results files (or a list of result-line dicts):\n"
-        "md | latex | csv. ci: level in % of the bootstrap intervals over pairs (0: none).");
-  m.def(
-      "compare", &CompareFn, py::arg("results"), py::arg("a") = py::none(),
-      py::arg("b") = py::none(), py::kw_only(), py::arg("reference") = py::none(),
-      py::arg("ci") = 95.0, py::arg("bootstrap") = 2000, py::arg("seed") = 0,
-      py::arg("alpha") = 0.05, py::arg("datasets") = py::none(),
-      "compare(results, a=None, b=None, *, reference=None, ci=95.0, bootstrap=2000, seed=0, "
-      "alpha=0.05, datasets=None) -> list\n\n"
+        py::arg("layout") = report.layout, py::arg("ci") = bs.ci_percent,
+        py::arg("bootstrap") = bs.resamples, py::arg("seed") = bs.seed, report_doc.c_str());
+  const BootstrapSpec& cb = compare.bootstrap;
+  static const std::string compare_doc =
+      "compare(results, a=None, b=None, *, reference=None, " + kw("ci", py::float_(cb.ci_percent)) +
+      ", " + kw("bootstrap", py::int_(cb.resamples)) + ", " + kw("seed", py::int_(cb.seed)) + ", " +
+      kw("alpha", py::float_(compare.alpha)) +
+      ", datasets=None) -> list\n\n"
       "Paired comparison of methods a and b (or of every method with `reference`, Holm-adjusted)\n"
       "on their common (dataset, pair), as `twoview report --compare`: one Record per dataset\n"
       "(and 'all datasets' with several) with n, pairs, error_a, error_b, differences (a - b,\n"
       "deg, a failure as 180), wins, ties, losses (a's), median_difference_deg, auc_a, auc_b,\n"
       "auc_diff, auc_diff_lo, auc_diff_hi ({5: ..., 10: ..., 20: ...}, %), wilcoxon_n,\n"
-      "statistic, exact, p_value, p_adjusted, better (a method or None), verdict.");
+      "statistic, exact, p_value, p_adjusted, better (a method or None), verdict.";
+  m.def("compare", &CompareFn, py::arg("results"), py::arg("a") = py::none(),
+        py::arg("b") = py::none(), py::kw_only(), py::arg("reference") = py::none(),
+        py::arg("ci") = cb.ci_percent, py::arg("bootstrap") = cb.resamples,
+        py::arg("seed") = cb.seed, py::arg("alpha") = compare.alpha,
+        py::arg("datasets") = py::none(), compare_doc.c_str());
   m.def("_time_estimate_relative_pose", &TimeEstimateFn, py::arg("x0"), py::arg("x1"),
         py::arg("camera0"), py::arg("camera1"), py::arg("repeats") = 10,
         "{'wall': [...], 'cpu': [...]}: seconds per EstimateRelativePose call timed in C++ (wall\n"

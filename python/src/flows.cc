@@ -4,6 +4,8 @@
 #include <mutex>
 
 #include "bindings.h"
+#include "experiments/io/match_records.h"
+#include "experiments/pipelines/pose_pipeline.h"
 #include "learned/flow/flow_io.h"
 #include "learned/flow/flow_matcher.h"
 #include "learned/sparse/sparse_matcher.h"
@@ -11,15 +13,25 @@
 
 namespace twoview::python {
 
-// The flow image of a FlowField as a record: flow H x W x 2 float32 (NaN = unknown) and
-// confidence H x W float32 or None.
+namespace {
+
+const RecordKind& FlowKind() {
+  static const RecordKind& kind =
+      DeclareRecordKind(RecordKind("Flow", "flow.json")
+                            .Extras({"flow", "confidence"})
+                            .Aliases({{"name", "matcher"}, {"parameters", "matcher_parameters"}}));
+  return kind;
+}
+
+}  // namespace
+
+// A flow as its record (FlowResultToJson: what `twoview flow` says of the matcher and size)
+// with the flow H x W x 2 float32 (NaN = unknown) and confidence H x W float32 or None.
 py::object FlowRecord(const FlowField& f, const std::string& name, const std::string& parameters) {
   py::dict d;
   d["flow"] = ToNumpy(f.flow);
   d["confidence"] = ToNumpy(f.confidence);
-  d["name"] = name;
-  d["parameters"] = parameters;
-  return MakeRecord("Flow", d);
+  return MakeRecord(FlowKind(), FlowResultToJson(name, parameters, f.flow.cols, f.flow.rows), d);
 }
 
 FlowField FlowArg(const py::handle& flow, const py::handle& confidence, const std::string& name,
@@ -110,6 +122,17 @@ py::list EntryList(const Registry& r, const std::string& kind) {
 }  // namespace
 
 void RegisterFlows(py::module_& m) {
+  FlowKind();
+  // The pipeline's matcher is the default (PosePipelineOptions: matcher).
+  const py::object matcher = OptionDefault(PosePipelineOptions::Table(), "matcher");
+  static const std::string compute_doc =
+      "compute_flow(image0, image1, matcher=" + std::string(py::repr(matcher)) +
+      ", *, backward=False, **params) -> Record\n\n"
+      "Dense flow of any FlowMatchers() entry on uint8 gray/BGR (or float [0, 1]) images: flow H "
+      "x W x 2\n"
+      "float32 (pixel (x, y) of image 0 moves to (x + u, y + v)), confidence H x W or None; and "
+      "the keys\n"
+      "of `twoview flow`'s result: matcher, matcher_parameters, method, width, height.";
   m.def(
       "matchers",
       [] {
@@ -124,7 +147,7 @@ void RegisterFlows(py::module_& m) {
       m, "FlowMatcher",
       "A dense flow matcher made once from its spec (FlowMatchers(): 'dis', 'deepflow',\n"
       "'file:PATH', ...); keyword parameters are the component's own (preset='fast').")
-      .def(py::init(&MakeMatcher), py::arg("spec") = "dis")
+      .def(py::init(&MakeMatcher), py::arg("spec") = matcher)
       .def(
           "compute",
           [](PyFlowMatcher& m, const py::object& a, const py::object& b) {
@@ -132,7 +155,8 @@ void RegisterFlows(py::module_& m) {
           },
           py::arg("image0"), py::arg("image1"),
           "Flow image0 -> image1: Record(flow H x W x 2 float32 (NaN = unknown), confidence or "
-          "None).")
+          "None,\n"
+          "matcher, matcher_parameters, method, width, height).")
       .def(
           "compute_backward",
           [](PyFlowMatcher& m, const py::object& a, const py::object& b) {
@@ -152,13 +176,8 @@ void RegisterFlows(py::module_& m) {
         PyFlowMatcher fm = MakeMatcher(matcher, params);
         return Compute(fm, image0, image1, backward);
       },
-      py::arg("image0"), py::arg("image1"), py::arg("matcher") = "dis", py::kw_only(),
-      py::arg("backward") = false,
-      "compute_flow(image0, image1, matcher='dis', *, backward=False, **params) -> Record(flow, "
-      "confidence)\n\n"
-      "Dense flow of any FlowMatchers() entry on uint8 gray/BGR (or float [0, 1]) images: flow H x "
-      "W x 2\n"
-      "float32 (pixel (x, y) of image 0 moves to (x + u, y + v)), confidence H x W or None.");
+      py::arg("image0"), py::arg("image1"), py::arg("matcher") = matcher, py::kw_only(),
+      py::arg("backward") = false, compute_doc.c_str());
   m.def("sparse_match", &SparseMatch, py::arg("image0"), py::arg("image1"),
         py::arg("matcher") = "sift",
         "sparse_match(image0, image1, matcher='sift', **params) -> Record(x0, x1, confidence, "

@@ -1,15 +1,29 @@
 // Masks: any MaskComponents() spec ("sift+fb", "dog+fb", "grid:stride=8+confidence", ...) on
 // an image pair and a user's flow (a learned network's output as numpy arrays), giving the
-// sampled matches and the kept-after counts (learned/masks/match_mask.h).
+// mask's record (experiments/io/match_records.h): the sampled matches and the kept-after counts.
 #include <memory>
 
 #include "bindings.h"
+#include "experiments/io/match_records.h"
+#include "experiments/pipelines/pose_pipeline.h"
 #include "learned/flow/flow_matcher.h"
 #include "learned/masks/match_mask.h"
+#include "options.h"
 
 namespace twoview::python {
 
 namespace {
+
+const RecordKind& Kind() {
+  static const RecordKind& kind =
+      DeclareRecordKind(RecordKind("MaskResult", "records.json#/$defs/MaskResult")
+                            .Types({{"x0", FieldType::kPoints},
+                                    {"x1", FieldType::kPoints},
+                                    {"locations", FieldType::kPoints},
+                                    {"score", FieldType::kVector},
+                                    {"kept_after", FieldType::kPairs}}));
+  return kind;
+}
 
 py::object ApplyMaskFn(const py::object& image0, const py::object& image1, const py::object& flow,
                        const std::string& mask, const py::object& confidence,
@@ -46,19 +60,7 @@ py::object ApplyMaskFn(const py::object& image0, const py::object& image1, const
     r = ApplyMask(spec, fwd, ctx);
     c = SampleFlow(fwd, r);
   }
-  py::dict d;
-  d["x0"] = ToArray(c.x0);
-  d["x1"] = ToArray(c.x1);
-  d["score"] = ToArray(c.confidence);
-  d["locations"] = ToArray(r.locations);
-  d["num_candidates"] = r.num_candidates;
-  d["num_kept"] = r.num_kept();
-  d["num_matches"] = static_cast<int>(c.size());
-  py::list kept;
-  for (const auto& [name, n] : r.kept_after) kept.append(py::make_tuple(name, n));
-  d["kept_after"] = kept;
-  d["parameters"] = r.parameters;
-  return MakeRecord("MaskResult", d);
+  return MakeRecord(Kind(), MaskResultToJson(r, c));
 }
 
 }  // namespace
@@ -79,20 +81,29 @@ void RegisterMasks(py::module_& m) {
       },
       "The registered mask components (sources pick locations, filters keep some): name, help,\n"
       "is_source. A mask spec chains them: 'sift+fb', 'dog:max=2000+fb:tau=0.5+border:px=8'.");
+  // The pipeline's mask and seed are the defaults (PosePipelineOptions: mask, seed).
+  const py::object mask = OptionDefault(PosePipelineOptions::Table(), "mask");
+  const py::object seed = OptionDefault(PosePipelineOptions::Table(), "seed");
+  static const std::string doc =
+      "apply_mask(image0, image1, flow, mask=" + std::string(py::repr(mask)) +
+      ", *, confidence=None, backward=None, matcher=None,\n"
+      "           seed=" +
+      std::string(py::repr(seed)) +
+      ") -> Record\n\n"
+      "Runs a mask spec on a forward flow (H x W x 2, image 0 -> 1; e.g. a network's output) and "
+      "samples\n"
+      "the flow at the kept locations: x0, x1 (N x 2 pixel matches), score (the flow's "
+      "confidence, or\n"
+      "1 / (1 + fb error), or empty), kept_after [(component, count), ...], num_candidates.\n"
+      "The default mask is the pipeline's (pose(), `twoview pose`); 'sift+fb' is the paper's.\n"
+      "The 'fb' filter needs the backward flow (image 1 -> 0): `backward`, or a `matcher` spec "
+      "that\n"
+      "computes it. `confidence` (H x W) feeds the 'confidence' filter and the scores.";
+  Kind();
   m.def("apply_mask", &ApplyMaskFn, py::arg("image0"), py::arg("image1"), py::arg("flow"),
-        py::arg("mask") = "sift+fb", py::kw_only(), py::arg("confidence") = py::none(),
-        py::arg("backward") = py::none(), py::arg("matcher") = py::none(), py::arg("seed") = 0,
-        "apply_mask(image0, image1, flow, mask='sift+fb', *, confidence=None, backward=None, "
-        "matcher=None,\n"
-        "           seed=0) -> Record\n\n"
-        "Runs a mask spec on a forward flow (H x W x 2, image 0 -> 1; e.g. a network's output) and "
-        "samples\n"
-        "the flow at the kept locations: x0, x1 (N x 2 pixel matches), score (the flow's "
-        "confidence, or\n"
-        "1 / (1 + fb error), or empty), kept_after [(component, count), ...], num_candidates.\n"
-        "The 'fb' filter needs the backward flow (image 1 -> 0): `backward`, or a `matcher` spec "
-        "that\n"
-        "computes it. `confidence` (H x W) feeds the 'confidence' filter and the scores.");
+        py::arg("mask") = mask, py::kw_only(), py::arg("confidence") = py::none(),
+        py::arg("backward") = py::none(), py::arg("matcher") = py::none(), py::arg("seed") = seed,
+        doc.c_str());
 }
 
 }  // namespace twoview::python

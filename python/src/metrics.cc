@@ -4,6 +4,9 @@
 #include <cstring>
 
 #include "bindings.h"
+#include "experiments/io/metric_records.h"
+#include "experiments/io/pose_json.h"
+#include "experiments/studies/study_depth.h"
 #include "extra_tables.h"
 #include "geometry/core/camera_io.h"
 #include "geometry/metrics/demon_metrics.h"
@@ -36,14 +39,30 @@ RelativePose PoseOf(const py::object& pose, const std::string& name) {
   return PoseArg(pose, name);
 }
 
+// The records of the metrics that have one: the "errors" of a pose result, the depth metrics
+// of `twoview eval-depth` and of a study's "depth_metrics", `twoview eval-trajectory`'s errors.
+const RecordKind& PoseErrorsKind() {
+  static const RecordKind& kind =
+      DeclareRecordKind(RecordKind("PoseErrors", "pose.json#/properties/errors"));
+  return kind;
+}
+
+const RecordKind& DepthMetricsKind() {
+  static const RecordKind& kind =
+      DeclareRecordKind(RecordKind("DepthMetrics", "eval-depth.json")
+                            .Defaults({{"d1_all", nullptr}, {"hole_depth", NAN}})
+                            .NullIsNan());
+  return kind;
+}
+
+const RecordKind& TrajectoryKind() {
+  static const RecordKind& kind = DeclareRecordKind(
+      RecordKind("TrajectoryErrors", "eval-trajectory.json").Extras({"alignment_transform"}));
+  return kind;
+}
+
 py::object PoseErrorsFn(const py::object& gt, const py::object& est) {
-  const RelativePose g = PoseOf(gt, "gt"), e = PoseOf(est, "est");
-  const double r = RotationErrorDeg(g.R, e.R), t = TranslationErrorDeg(g.t, e.t);
-  py::dict d;
-  d["rotation_deg"] = r;
-  d["translation_deg"] = t;
-  d["pose_deg"] = PoseErrorDeg(r, t);
-  return MakeRecord("PoseErrors", d);
+  return MakeRecord(PoseErrorsKind(), PoseErrorsToJson(PoseOf(gt, "gt"), PoseOf(est, "est")));
 }
 
 // An H x W float map as a contiguous float32 copy or view.
@@ -62,34 +81,13 @@ py::object EvalDepthFn(const py::object& pred, const py::object& gt, const py::k
                ") differs from gt (" + std::to_string(g.shape(0)) + ", " +
                std::to_string(g.shape(1)) + ")");
   const DepthEvalOptions o = OptionsFrom(DepthEvalArgs::Table(), kwargs, "eval_depth").ToOptions();
-  DepthMetrics m;
+  nlohmann::json record;
   {
     py::gil_scoped_release release;
-    m = ComputeDepthMetrics(p.data(), g.data(), static_cast<int>(p.shape(1)),
-                            static_cast<int>(p.shape(0)), o);
+    record = DepthEvaluationJson(p.data(), g.data(), static_cast<int>(p.shape(1)),
+                                 static_cast<int>(p.shape(0)), o);
   }
-  py::dict d;
-  for (const auto& [k, v] :
-       std::vector<std::pair<const char*, double>>{{"abs_rel", m.abs_rel},
-                                                   {"sq_rel", m.sq_rel},
-                                                   {"rmse", m.rmse},
-                                                   {"rmse_log", m.rmse_log},
-                                                   {"a1", m.a1},
-                                                   {"a2", m.a2},
-                                                   {"a3", m.a3},
-                                                   {"l1_inv", m.l1_inv},
-                                                   {"sc_inv", m.sc_inv},
-                                                   {"l1_rel", m.l1_rel},
-                                                   {"scale", m.scale},
-                                                   {"coverage", m.coverage},
-                                                   {"hole_depth", m.hole_depth}})
-    d[k] = v;
-  d["d1_all"] = m.has_disparity ? py::object(py::float_(m.d1_all)) : py::none();
-  for (const auto& [thr, rate] : m.bad_rates) d[py::str("bad_" + ShortestNumber(thr))] = rate;
-  d["num_valid"] = m.num_valid;
-  d["num_gt_valid"] = m.num_gt_valid;
-  d["num_scored"] = m.num_scored;
-  return MakeRecord("DepthMetrics", d);
+  return MakeRecord(DepthMetricsKind(), record);
 }
 
 py::object DemonDepthFn(const py::object& pred, const py::object& gt, double translation_norm) {
@@ -160,14 +158,8 @@ py::object EvalTrajectoryFn(const py::object& gt, const py::object& est, const s
     r = format == "kitti" ? EvaluateKittiTrajectory(g, e, o) : EvaluateTumTrajectory(g, e, o);
   }
   py::dict d;
-  d["t_err_percent"] = r.t_err_percent;
-  d["r_err_deg_per_100m"] = r.r_err_deg_per_100m;
-  d["num_segments"] = r.num_segments;
-  d["ate_rmse_m"] = r.ate_rmse_m;
-  d["num_matched"] = r.num_matched;
-  d["alignment_scale"] = r.alignment_scale;
-  d["alignment"] = ToArray(Eigen::MatrixXd(r.alignment));
-  return MakeRecord("TrajectoryErrors", d);
+  d["alignment_transform"] = ToArray(Eigen::MatrixXd(r.alignment));
+  return MakeRecord(TrajectoryKind(), TrajectoryErrorsToJson(r, o.alignment), d);
 }
 
 py::object ReadTrajectoryFn(const py::object& path, const std::string& format) {
@@ -182,6 +174,9 @@ py::object ReadTrajectoryFn(const py::object& path, const std::string& format) {
 }  // namespace
 
 void RegisterMetrics(py::module_& m) {
+  PoseErrorsKind();
+  DepthMetricsKind();
+  TrajectoryKind();
   m.def("pose_errors", &PoseErrorsFn, py::arg("gt"), py::arg("est"),
         "pose_errors(gt, est) -> Record(rotation_deg, translation_deg, pose_deg)\n\n"
         "Angle of R_gt^T R_est, angle between the translation directions, and SuperGlue's pair "
@@ -218,9 +213,12 @@ void RegisterMetrics(py::module_& m) {
             "eval_trajectory",
             "eval_trajectory(gt, est, format='kitti', *, segment_lengths=None, **options) -> "
             "Record\n\n"
-            "KITTI odometry errors (t_err %, r_err deg / 100 m over 100..800 m segments) and ATE "
-            "RMSE\n"
-            "after Umeyama alignment. gt, est: paths (KITTI / TUM text), N x 4 x 4 world_from_cam\n"
+            "KITTI odometry errors (t_err %, r_err deg / 100 m over 100..800 m segments; None "
+            "without a\n"
+            "segment) and ATE RMSE after Umeyama alignment (`alignment` names it, "
+            "alignment_scale and\n"
+            "the 4 x 4 alignment_transform apply it), as `twoview eval-trajectory` reports them.\n"
+            "gt, est: paths (KITTI / TUM text), N x 4 x 4 world_from_cam\n"
             "arrays, or (stamps, poses).",
             {"trajectory_eval"}));
   m.def("read_trajectory", &ReadTrajectoryFn, py::arg("path"), py::arg("format") = "kitti",

@@ -30,4 +30,5 @@ PYBIND11_MODULE(_twoview, m) {
   tp::RegisterPipeline(m);
   tp::RegisterMetrics(m);
   tp::RegisterExperiments(m);
+  tp::RegisterRecordKinds(m);  // after every Register* declared its record kinds
 }

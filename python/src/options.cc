@@ -162,6 +162,12 @@ void UnknownOption(const std::string& where, const std::string& key,
              (close.empty() ? "" : " (did you mean '" + close + "'?)") + "; known: " + known);
 }
 
+py::object OptionDefault(const std::vector<OptionInfo>& infos, const std::string& key) {
+  for (const OptionInfo& i : infos)
+    if (i.key == key) return TypedValue(i, i.default_text);
+  throw std::logic_error("OptionDefault: no option '" + key + "'");
+}
+
 py::dict OptionsDict(const std::vector<OptionInfo>& infos,
                      const std::function<std::string(const std::string&)>& get) {
   py::dict d;

@@ -54,6 +54,14 @@ T OptionsFrom(const OptionTable<T>& table, const py::kwargs& kwargs, const std::
   return options;
 }
 
+// The default of option `key` (its struct's initializer) as a typed Python value: the default
+// of a keyword argument that an options table also declares, so that it is written once.
+py::object OptionDefault(const std::vector<OptionInfo>& infos, const std::string& key);
+template <class T>
+py::object OptionDefault(const OptionTable<T>& table, const std::string& key) {
+  return OptionDefault(table.Infos(), key);
+}
+
 // {key: value} of every field, typed (bool, int, float, str).
 py::dict OptionsDict(const std::vector<OptionInfo>& infos,
                      const std::function<std::string(const std::string&)>& get);

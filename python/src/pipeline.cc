@@ -1,6 +1,7 @@
 // The pipelines on two images: twoview.pose (RunPosePipeline, what `twoview pose` runs) and
 // twoview.depth (RunDepthPipeline, what `twoview depth` runs after the pose).
 #include "bindings.h"
+#include "experiments/io/depth_record.h"
 #include "experiments/pipelines/depth_pipeline.h"
 #include "experiments/pipelines/pose_pipeline.h"
 #include "options.h"
@@ -51,8 +52,23 @@ py::object PoseFn(const py::object& image0, const py::object& image1, const py::
     f["confidence"] = ToArray(out.matches.matches.confidence);
     matches = MakeRecord("PoseMatches", f);
   }
-  return PoseResultObject(std::move(out.result), in.camera0, in.camera1, JsonLoads(out.json.dump()),
-                          matches);
+  return PoseResultObject(std::move(out.result), in.camera0, in.camera1, JsonToPython(out.json),
+                          matches, in.gt_cam1_from_cam0);
+}
+
+// depth(): the depth record (DepthResultToJson, docs/schema/depth.json) with the maps beside it.
+const RecordKind& DepthKind() {
+  static const RecordKind& kind = DeclareRecordKind(
+      RecordKind("DepthResult", "depth.json")
+          .Types({{"cam1_from_cam0", FieldType::kPose}})
+          .Defaults({{"detail", ""},
+                     {"cam1_from_cam0", nullptr},
+                     {"hypotheses", nullptr},
+                     {"method", nullptr},
+                     {"counts", nlohmann::json::object()},
+                     {"pose_refinement", nullptr}})
+          .Extras({"ok", "pose", "depth", "confidence", "hypothesis_depths", "json"}));
+  return kind;
 }
 
 py::object DepthFn(const py::object& image0, const py::object& image1, const py::object& camera0,
@@ -71,22 +87,21 @@ py::object DepthFn(const py::object& image0, const py::object& image1, const py:
     py::gil_scoped_release release;
     out = RunDepthPipeline(m0, m1, c0, c1, p, o);
   }
+  const nlohmann::json record = DepthResultToJson(out);
   py::dict d;
   d["ok"] = out.ok;
-  d["detail"] = out.detail;
   d["pose"] = PoseObject(out.cam1_from_cam0);
   d["depth"] = ToNumpy(out.depth.depth);
   d["confidence"] = ToNumpy(out.depth.confidence);
-  d["hypotheses"] = ToArray(out.depth.hypotheses);
-  d["timings_ms"] = ToDict(out.timings_ms);
-  d["counts"] = ToDict(out.depth.counts);
-  d["json"] = JsonLoads(out.json.dump());
-  return MakeRecord("DepthResult", d);
+  d["hypothesis_depths"] = ToArray(out.depth.hypotheses);
+  d["json"] = JsonToPython(record);
+  return MakeRecord(DepthKind(), record, d);
 }
 
 }  // namespace
 
 void RegisterPipeline(py::module_& m) {
+  DepthKind();
   m.def("pose", &PoseFn, py::arg("image0"), py::arg("image1"), py::arg("camera0"),
         py::arg("camera1") = py::none(), py::kw_only(), py::arg("gt_pose") = py::none(),
         DocWithOptions(
@@ -110,7 +125,9 @@ void RegisterPipeline(py::module_& m) {
           "depth(image0, image1, camera0, camera1=None, *, pose, **options) -> Record\n\n"
           "The depth path of `twoview depth` for a known pose (cam1_from_cam0; depth at unit\n"
           "baseline): optional pose polishing, d_min from triangulated matches, the depth method\n"
-          "(depth_methods()). Gives depth (H x W float32, NaN = unknown), confidence, hypotheses.",
+          "(depth_methods()). Gives the keys of `twoview depth`'s result (status, detail,\n"
+          "cam1_from_cam0, hypotheses: num, d_min, d_max, ..., method, counts, pose_refinement,\n"
+          "timings_ms) and depth (H x W float32, NaN = unknown), confidence, hypothesis_depths.",
           {"depth_pipeline"}));
 }
 

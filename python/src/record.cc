@@ -1,6 +1,8 @@
 // twoview.Record: the small read-only result objects of the module (a flow, a triangulation,
 // a dataset summary, ...): attribute access to named fields, a repr that lists them with
-// arrays shown by shape, `as_dict()`, `keys()`, `[key]` and pickling.
+// arrays shown by shape, `as_dict()`, `keys()`, `[key]` and pickling. Records of results
+// (MakeRecord with a RecordKind) also keep their JSON record and answer the deprecated names
+// of their keys.
 #include <sstream>
 
 #include "bindings.h"
@@ -11,6 +13,8 @@ namespace {
 struct Record {
   std::string kind;
   py::dict fields;
+  py::dict aliases;             // deprecated name -> key
+  std::string record = "null";  // the JSON record the fields were made from (results only)
 };
 
 std::string Short(const py::handle& v) {
@@ -33,10 +37,28 @@ std::string Short(const py::handle& v) {
   return r.size() <= 80 ? r : r.substr(0, 77) + "...";
 }
 
+// A field by its name or by a deprecated name (with a DeprecationWarning); null when neither.
+py::object Field(const Record& r, const std::string& name) {
+  if (r.fields.contains(name)) return r.fields[py::str(name)];
+  if (r.aliases.contains(name)) {
+    const std::string key = py::cast<std::string>(r.aliases[py::str(name)]);
+    WarnDeprecated(r.kind, name, key);
+    return r.fields[py::str(key)];
+  }
+  return py::object();
+}
+
 }  // namespace
 
 py::object MakeRecord(const std::string& kind, py::dict fields) {
-  return py::cast(Record{kind, std::move(fields)});
+  return py::cast(Record{kind, std::move(fields), py::dict(), "null"});
+}
+
+py::object MakeRecord(const RecordKind& kind, const nlohmann::json& record, py::dict values) {
+  py::dict aliases;
+  for (const auto& [old, key] : kind.aliases) aliases[py::str(old)] = key;
+  return py::cast(
+      Record{kind.name, RecordFields(kind, record, values), std::move(aliases), record.dump()});
 }
 
 void RegisterRecord(py::module_& m) {
@@ -46,12 +68,14 @@ void RegisterRecord(py::module_& m) {
       "`as_dict()` gives them as a dict. Picklable.")
       .def("__getattr__",
            [](const Record& r, const std::string& name) -> py::object {
-             if (r.fields.contains(name)) return r.fields[py::str(name)];
+             py::object v = Field(r, name);
+             if (v) return v;
              throw py::attribute_error(r.kind + " has no field '" + name + "'");
            })
       .def("__getitem__",
            [](const Record& r, const std::string& name) -> py::object {
-             if (r.fields.contains(name)) return r.fields[py::str(name)];
+             py::object v = Field(r, name);
+             if (v) return v;
              throw py::key_error(name);
            })
       .def("__contains__",
@@ -71,6 +95,9 @@ void RegisterRecord(py::module_& m) {
           "The fields as a new dict.")
       .def_property_readonly(
           "kind", [](const Record& r) { return r.kind; }, "What the record holds.")
+      .def(
+          "_record", [](const Record& r) { return JsonLoads(r.record); },
+          "The JSON record the fields were made from (None for a listing).")
       .def("__repr__",
            [](const Record& r) {
              std::string s = r.kind + "(";
@@ -81,11 +108,15 @@ void RegisterRecord(py::module_& m) {
              }
              return s + ")";
            })
-      .def(py::pickle([](const Record& r) { return py::make_tuple(r.kind, r.fields); },
-                      [](const py::tuple& t) {
-                        if (t.size() != 2) throw std::runtime_error("Record: bad pickle state");
-                        return Record{t[0].cast<std::string>(), t[1].cast<py::dict>()};
-                      }));
+      .def(py::pickle(
+          [](const Record& r) { return py::make_tuple(r.kind, r.fields, r.aliases, r.record); },
+          [](const py::tuple& t) {
+            if (t.size() == 2)  // pickled before records kept their JSON
+              return Record{t[0].cast<std::string>(), t[1].cast<py::dict>(), py::dict(), "null"};
+            if (t.size() != 4) throw std::runtime_error("Record: bad pickle state");
+            return Record{t[0].cast<std::string>(), t[1].cast<py::dict>(), t[2].cast<py::dict>(),
+                          t[3].cast<std::string>()};
+          }));
 }
 
 }  // namespace twoview::python

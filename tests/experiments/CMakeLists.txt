@@ -20,3 +20,4 @@ twoview_add_test(NAME test_report_intervals SOURCES test_report_intervals.cc LIN
 twoview_add_test(NAME test_report_compare SOURCES test_report_compare.cc LINK twoview_experiments)
 twoview_add_test(NAME test_experiments_pair_selection SOURCES test_experiments_pair_selection.cc LINK twoview_experiments)
 twoview_add_test(NAME test_experiments_rendered SOURCES test_experiments_rendered.cc LINK twoview_experiments)
+twoview_add_test(NAME test_records SOURCES test_records.cc LINK twoview_experiments)

@@ -22,7 +22,7 @@ def test_recovers_the_pose_and_flags_outliers(problem):
     assert r.inliers[~problem.outlier].mean() > 0.95
     assert r.inliers[problem.outlier].mean() < 0.05
     assert r.num_inliers == r.inliers.sum() and r.num_matches == 300
-    assert r.iterations > 0 and "ransac" in r.timings_ms
+    assert r.ransac_iterations > 0 and "ransac" in r.timings_ms
     # E and F agree with the matches
     h0 = np.column_stack([problem.x0, np.ones(300)])
     h1 = np.column_stack([problem.x1, np.ones(300)])
@@ -166,7 +166,7 @@ def test_polish_pose_and_degeneracy():
     assert not d.degenerate and d.median_triangulation_angle_deg > 1
     q = Problem(n=300, baseline=0, angle=8)
     d = twoview.analyze_degeneracy(q.x0, q.x1, q.K, q.K, twoview.Pose(q.R, [1, 0, 0]))
-    assert d.degenerate and d.pure_rotation and d.rotation_fraction > 0.99
+    assert d.degenerate and d.pure_rotation and d.rotation_only_fraction > 0.99
     with pytest.raises(ValueError, match="threshold_px: must be positive"):
         twoview.analyze_degeneracy(q.x0, q.x1, q.K, q.K, np.eye(4), threshold_px=0)
 

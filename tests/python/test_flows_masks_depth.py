@@ -132,7 +132,7 @@ def test_plane_sweep_and_triangulated_flow_depth(tmp_path):
     assert np.array_equal(from_file.depth, tri.depth, equal_nan=True)
     s = twoview.sparse_match(IMAGE0, IMAGE1)
     dmin = twoview.min_depth_from_matches(s.x0, s.x1, K, K, GT.normalized())
-    assert 1 < dmin.d_min < dmin.median_depth and dmin.num_points > 50
+    assert 1 < dmin.d_min < dmin.median_sparse_depth and dmin.triangulated_points > 50
     with pytest.raises(ValueError, match="min_depth: must be positive"):
         twoview.estimate_depth(SMALL0, SMALL1, KS, pose=GT)
     with pytest.raises(ValueError, match="max_epipolar_px: must be positive"):

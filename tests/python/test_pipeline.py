@@ -38,7 +38,7 @@ def test_pose_is_bit_identical_to_the_cli(binary, tmp_path, flags, kwargs):
     t = np.array(cli["cam1_from_cam0"]["t"], float)
     assert np.array_equal(r.R, R) and np.array_equal(r.t, t)
     assert r.num_inliers == cli["num_inliers"] and r.num_matches == cli["num_matches"]
-    assert r.iterations == cli["ransac_iterations"]
+    assert r.ransac_iterations == cli["ransac_iterations"]
     assert r.json["cam1_from_cam0"] == cli["cam1_from_cam0"] and r.json["counts"] == cli["counts"]
     assert r.json["estimator"] == cli["estimator"]
 
@@ -176,7 +176,7 @@ def test_synth_and_solve_are_identical_to_the_cli(binary, tmp_path):
     assert np.array_equal(s.x0, np.array(cli_scene["x0"])) and np.array_equal(s.x1, np.array(cli_scene["x1"]))
     r = twoview.estimate_relative_pose(s.x0, s.x1, s.camera0, s.camera1, seed=2, solver="nister-sturm")
     assert np.array_equal(r.R, np.array(cli["cam1_from_cam0"]["R"])) and np.array_equal(r.t, np.array(cli["cam1_from_cam0"]["t"]))
-    assert r.num_inliers == cli["num_inliers"] and r.iterations == cli["ransac_iterations"]
+    assert r.num_inliers == cli["num_inliers"] and r.ransac_iterations == cli["ransac_iterations"]
 
 
 def test_depth_is_identical_to_the_cli(binary, tmp_path):

@@ -1,8 +1,12 @@
 // The subset of JSON Schema that docs/schema/*.json use: type (one or a list), required,
-// properties, items, minItems, maxItems, enum, const and local "$ref": "#/$defs/NAME".
-// Returns the problems found, each with the JSON path; empty when the value conforms.
+// properties, patternProperties, additionalProperties (false or a schema), items, minItems,
+// maxItems, enum, const and local "$ref": "#/$defs/NAME". Returns the problems found, each
+// with the JSON path; empty when the value conforms. tests/python/schema_check.py is the same
+// checker for the Python records.
 #pragma once
 
+#include <algorithm>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -54,9 +58,28 @@ inline void CheckSchema(const nlohmann::json& schema, const nlohmann::json& root
     for (const auto& key : schema.value("required", nlohmann::json::array()))
       if (!v.contains(key.get<std::string>()))
         problems->push_back(path + ": missing required key " + key.dump());
-    if (schema.contains("properties"))
-      for (const auto& [key, sub] : schema["properties"].items())
-        if (v.contains(key)) CheckSchema(sub, root, v[key], path + "." + key, problems);
+    const nlohmann::json none = nlohmann::json::object();
+    const nlohmann::json& properties = schema.contains("properties") ? schema["properties"] : none;
+    const nlohmann::json& patterns =
+        schema.contains("patternProperties") ? schema["patternProperties"] : none;
+    for (const auto& [key, value] : v.items()) {
+      bool known = false;
+      if (properties.contains(key)) {
+        known = true;
+        CheckSchema(properties[key], root, value, path + "." + key, problems);
+      }
+      for (const auto& [pattern, sub] : patterns.items()) {
+        if (!std::regex_search(key, std::regex(pattern))) continue;
+        known = true;
+        CheckSchema(sub, root, value, path + "." + key, problems);
+      }
+      if (known || !schema.contains("additionalProperties")) continue;
+      const nlohmann::json& extra = schema["additionalProperties"];
+      if (extra.is_boolean() && !extra.get<bool>())
+        problems->push_back(path + ": key \"" + key + "\" is not in the schema");
+      else if (extra.is_object())
+        CheckSchema(extra, root, value, path + "." + key, problems);
+    }
   }
   if (v.is_array()) {
     if (schema.contains("minItems") && v.size() < schema["minItems"].get<size_t>())
