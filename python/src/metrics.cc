@@ -6,6 +6,7 @@
 #include "bindings.h"
 #include "experiments/io/metric_records.h"
 #include "experiments/io/pose_json.h"
+#include "experiments/reports/report_compare.h"
 #include "experiments/studies/study_depth.h"
 #include "extra_tables.h"
 #include "geometry/core/camera_io.h"
@@ -189,7 +190,7 @@ void RegisterMetrics(py::module_& m) {
         for (const auto& v : errors) e.push_back(v.is_none() ? INFINITY : v.cast<double>());
         return PoseAuc(e, Vector(thresholds, "thresholds"));
       },
-      py::arg("errors"), py::arg("thresholds") = std::vector<double>{5, 10, 20},
+      py::arg("errors"), py::arg("thresholds") = CompareOptions().thresholds,  // the report's
       "SuperGlue's pose AUC (in [0, 1]) at each threshold (deg); failures as inf / None / 180.");
   m.def(
       "eval_depth", &EvalDepthFn, py::arg("pred"), py::arg("gt"),
