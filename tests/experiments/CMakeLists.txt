@@ -23,3 +23,4 @@ twoview_add_test(NAME test_experiments_rendered SOURCES test_experiments_rendere
 twoview_add_test(NAME test_option_surfaces SOURCES test_option_surfaces.cc LINK twoview_experiments)
 twoview_add_test(NAME test_source_rules SOURCES test_source_rules.cc LINK twoview_experiments)
 twoview_add_test(NAME test_ground_truth_depth SOURCES test_ground_truth_depth.cc LINK twoview_experiments)
+twoview_add_test(NAME test_records SOURCES test_records.cc LINK twoview_experiments)
