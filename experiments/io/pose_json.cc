@@ -10,6 +10,7 @@
 
 #include "experiments/io/json_input.h"
 #include "geometry/metrics/pose_metrics.h"
+#include "geometry/refine/pose_covariance.h"
 #include "geometry/util/file_read.h"
 #include "geometry/util/file_write.h"
 #include "geometry/util/input_error.h"
@@ -67,6 +68,8 @@ nlohmann::json PoseResultToJson(const PoseResult& result, const std::optional<Re
     j["counts"] = nlohmann::json::object();
     for (const auto& [k, v] : result.counts) j["counts"][k] = v;
   }
+  const PoseCovariance& c = result.covariance;
+  if (c.valid) j["uncertainty"] = PoseCovarianceToJson(c);
   if (gt) {
     // Failed results have no pose: their error is 180 deg (what AUC treats as a miss).
     j["errors"] =
@@ -74,9 +77,37 @@ nlohmann::json PoseResultToJson(const PoseResult& result, const std::optional<Re
             ? PoseErrorsToJson(*gt, result.cam1_from_cam0)
             : nlohmann::json{
                   {"rotation_deg", 180.0}, {"translation_deg", 180.0}, {"pose_deg", 180.0}};
+    // The error in units of the covariance (chi-squared with 3, 2 and 5 degrees of freedom
+    // when the covariance is right): what its calibration is judged by.
+    if (c.valid && result.status == PoseStatus::kOk) {
+      const MahalanobisDistances d =
+          PoseMahalanobis(c, PoseTangentError(c, result.cam1_from_cam0, *gt));
+      j["errors"]["rotation_mahalanobis_sq"] = d.rotation_sq;
+      if (gt->t.norm() > 0) {
+        j["errors"]["translation_mahalanobis_sq"] = d.translation_sq;
+        j["errors"]["pose_mahalanobis_sq"] = d.pose_sq;
+      }
+    }
     j["gt_cam1_from_cam0"] = PoseToJson(*gt);
   }
   return j;
+}
+
+nlohmann::json PoseCovarianceToJson(const PoseCovariance& c) {
+  nlohmann::json cov = nlohmann::json::array(), basis = nlohmann::json::array();
+  for (int r = 0; r < 5; ++r) {
+    cov.push_back(nlohmann::json::array());
+    for (int k = 0; k < 5; ++k) cov.back().push_back(c.covariance(r, k));
+  }
+  for (int r = 0; r < 3; ++r)
+    basis.push_back({c.translation_basis(r, 0), c.translation_basis(r, 1)});
+  return {{"method", c.method},
+          {"sigma_rotation_deg", c.sigma_rotation_deg},
+          {"sigma_translation_deg", c.sigma_translation_deg},
+          {"residual_sigma_px", c.residual_sigma_px},
+          {"num_matches", c.num_matches},
+          {"covariance", cov},
+          {"translation_basis", basis}};
 }
 
 nlohmann::json PoseErrorsToJson(const RelativePose& gt, const RelativePose& est) {

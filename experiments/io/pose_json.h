@@ -20,6 +20,10 @@ nlohmann::json PoseResultToJson(const PoseResult& result,
                                 const std::optional<RelativePose>& gt = std::nullopt);
 // {"rotation_deg", "translation_deg", "pose_deg"} of `est` against `gt` (the "errors" of a
 // pose record, Python's pose_errors).
+// The pose's uncertainty: method, sigma_rotation_deg, sigma_translation_deg (1-sigma RMS
+// angular bounds), residual_sigma_px, num_matches, the 5 x 5 tangent covariance (rotation,
+// translation direction; radians^2) and the translation's tangent basis (3 x 2).
+nlohmann::json PoseCovarianceToJson(const PoseCovariance& covariance);
 nlohmann::json PoseErrorsToJson(const RelativePose& gt, const RelativePose& est);
 nlohmann::json PoseToJson(const RelativePose& pose);
 // Throws std::invalid_argument naming `what` when the object is malformed.

@@ -34,6 +34,20 @@ struct Correspondences {
   }
 };
 
+// How sure a pose is (geometry/refine/pose_covariance.h computes it): the covariance of
+// cam1_from_cam0 on SO(3) x S^2 in tangent coordinates (radians), rotation (3) then the
+// translation direction (2) in `translation_basis`.
+struct PoseCovariance {
+  bool valid = false;
+  Eigen::Matrix<double, 5, 5> covariance = Eigen::Matrix<double, 5, 5>::Zero();
+  Eigen::Matrix<double, 3, 2> translation_basis = Eigen::Matrix<double, 3, 2>::Zero();
+  double sigma_rotation_deg = 0;     // sqrt(trace of the rotation block): the RMS error
+  double sigma_translation_deg = 0;  // sqrt(trace of the translation block)
+  double residual_sigma_px = 0;      // the pixel noise it was scaled by
+  int num_matches = 0;               // matches it was computed from
+  std::string method;                // "analytic" | "cell-bootstrap"
+};
+
 enum class PoseStatus { kOk, kDegenerate, kFailed };
 const char* ToString(PoseStatus s);  // "ok" | "degenerate" | "failed"
 
@@ -50,6 +64,7 @@ struct PoseResult {
   int ransac_iterations = 0;
   std::map<std::string, double> timings_ms;  // stage -> milliseconds
   std::map<std::string, double> counts;      // extra counts (keypoints, raw matches, ...)
+  PoseCovariance covariance;                 // invalid when the pose was not refined
 };
 
 }  // namespace twoview

@@ -171,6 +171,37 @@ bool DegeneracyStage(const RelativePoseOptions& options, Estimate* est, PoseResu
   return true;
 }
 
+// The pose's covariance (geometry/refine/pose_covariance.h) from the refinement's set; a pose
+// whose bound exceeds the options' is not determined by the data.
+bool UncertaintyStage(const RelativePoseOptions& options, const Estimate& est, PoseResult* result) {
+  const UncertaintyOptions& uo = options.uncertainty;
+  if (!options.refine.enabled || uo.method == UncertaintyMethod::kNone) return true;
+  const Stopwatch watch;
+  const double gate = options.refine.threshold_factor * options.ransac.threshold_px;
+  const std::vector<int> loose =
+      EvenSubset(IndicesBelow(est.E, est.m, gate), options.refine.max_matches);
+  result->covariance = uo.method == UncertaintyMethod::kAnalytic
+                           ? EstimatePoseCovariance(est.m, loose, result->cam1_from_cam0, gate)
+                           : CellBootstrapCovariance(est.m, loose, result->cam1_from_cam0, gate,
+                                                     options.refine, uo, options.ransac.seed);
+  result->timings_ms["uncertainty"] = watch.ElapsedMs();
+  const PoseCovariance& c = result->covariance;
+  if (!c.valid) return true;
+  std::ostringstream msg;
+  msg.precision(3);
+  if (uo.max_sigma_translation_deg > 0 && c.sigma_translation_deg > uo.max_sigma_translation_deg)
+    msg << "translation not determined: its 1-sigma bound is " << c.sigma_translation_deg
+        << " deg (> max_sigma_translation_deg " << uo.max_sigma_translation_deg << ")";
+  else if (uo.max_sigma_rotation_deg > 0 && c.sigma_rotation_deg > uo.max_sigma_rotation_deg)
+    msg << "rotation not determined: its 1-sigma bound is " << c.sigma_rotation_deg
+        << " deg (> max_sigma_rotation_deg " << uo.max_sigma_rotation_deg << ")";
+  else
+    return true;
+  const std::string before = result->detail;
+  Stop(*result, PoseStatus::kDegenerate, msg.str() + (before.empty() ? "" : "; " + before));
+  return false;
+}
+
 // The pose estimated again on random subsamples of the matches: a pose whose spread exceeds
 // max_spread_deg is not determined by the matches, however many inliers it has.
 bool StabilityStage(const RelativePoseOptions& options, const Estimate& est,
@@ -261,6 +292,7 @@ PoseResult EstimateRelativePose(const Camera& cam0, const Camera& cam1,
                 "cheirality: only " + std::to_string(static_cast<int>(in_front)) + " of " +
                     std::to_string(result.num_inliers) + " inliers in front of both cameras");
   }
+  if (!UncertaintyStage(options, est, &result)) return result;
   if (!StabilityStage(options, est, matches.confidence, &result)) return result;
   result.status = PoseStatus::kOk;
   return result;

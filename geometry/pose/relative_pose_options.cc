@@ -17,6 +17,7 @@ const OptionTable<RelativePoseOptions>& RelativePoseOptions::Table() {
                })
           .Include(&O::refine, RefineOptions::Table())
           .Include(&O::degeneracy, DegeneracyOptions::Table())
+          .Include(&O::uncertainty, UncertaintyOptions::Table())
           .Include(&O::stability, StabilityOptions::Table());
   return table;
 }

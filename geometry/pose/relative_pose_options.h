@@ -1,12 +1,13 @@
 // Every option of the relative-pose path (geometry/pose/estimate_relative_pose.h) in one
-// struct and one flat table: RANSAC, the minimal solver, refinement, degeneracy checks,
-// the stability check.
+// struct and one flat table: RANSAC, the minimal solver, refinement, degeneracy checks, the
+// pose's uncertainty, the stability check.
 #pragma once
 
 #include <string>
 
 #include "geometry/pose/degeneracy.h"
 #include "geometry/pose/pose_stability.h"
+#include "geometry/refine/pose_covariance.h"
 #include "geometry/refine/refine_relative_pose.h"
 #include "geometry/robust/ransac_options.h"
 #include "geometry/util/options.h"
@@ -18,6 +19,7 @@ struct RelativePoseOptions {
   std::string solver = "stewenius";  // a name of EssentialSolvers()
   RefineOptions refine;
   DegeneracyOptions degeneracy;
+  UncertaintyOptions uncertainty;
   StabilityOptions stability;
 
   // Every field above, with flat keys (threshold_px, solver, refine_loss, min_inliers, ...).

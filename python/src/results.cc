@@ -21,9 +21,10 @@ const RecordKind& Kind() {
           .Defaults({{"detail", ""},
                      {"counts", nlohmann::json::object()},
                      {"errors", nullptr},
+                     {"uncertainty", nullptr},
                      {"gt_cam1_from_cam0", nullptr}})
           .Extras({"ok", "pose", "R", "t", "E", "F", "inliers", "camera0", "camera1", "json",
-                   "matches"})
+                   "matches", "covariance", "sigma_rotation_deg", "sigma_translation_deg"})
           .Aliases({{"iterations", "ransac_iterations"}}));
   return kind;
 }
@@ -34,9 +35,29 @@ const nlohmann::json& FullRecord() {
     PoseResult full;
     full.detail = "-";
     full.counts["-"] = 0;
+    full.covariance.valid = true;
     return PoseResultToJson(full, RelativePose());
   }();
   return record;
+}
+
+// The pose's uncertainty back from its record (pickles).
+PoseCovariance CovarianceFromPython(const py::handle& obj) {
+  const py::dict u = obj.cast<py::dict>();
+  PoseCovariance c;
+  c.valid = true;
+  c.method = u["method"].cast<std::string>();
+  c.sigma_rotation_deg = u["sigma_rotation_deg"].cast<double>();
+  c.sigma_translation_deg = u["sigma_translation_deg"].cast<double>();
+  c.residual_sigma_px = u["residual_sigma_px"].cast<double>();
+  c.num_matches = u["num_matches"].cast<int>();
+  const auto cov = u["covariance"].cast<std::vector<std::vector<double>>>();
+  const auto basis = u["translation_basis"].cast<std::vector<std::vector<double>>>();
+  for (int r = 0; r < 5; ++r)
+    for (int k = 0; k < 5; ++k) c.covariance(r, k) = cov.at(r).at(k);
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 2; ++k) c.translation_basis(r, k) = basis.at(r).at(k);
+  return c;
 }
 
 PoseStatus StatusFromName(const std::string& s) {
@@ -93,6 +114,7 @@ py::dict State(const PyPoseResult& r) {
   d["timings_ms"] = ToDict(p.timings_ms);
   d["counts"] = ToDict(p.counts);
   if (r.gt) d["gt"] = PoseObject(*r.gt);
+  if (p.covariance.valid) d["uncertainty"] = JsonToPython(PoseCovarianceToJson(p.covariance));
   return d;
 }
 
@@ -113,6 +135,7 @@ PyPoseResult FromState(const py::tuple& t) {
       (d.contains("ransac_iterations") ? d["ransac_iterations"] : d["iterations"]).cast<int>();
   p.timings_ms = d["timings_ms"].cast<std::map<std::string, double>>();
   p.counts = d["counts"].cast<std::map<std::string, double>>();
+  if (d.contains("uncertainty")) p.covariance = CovarianceFromPython(d["uncertainty"]);
   std::optional<RelativePose> gt;
   if (d.contains("gt")) gt = PoseArg(d["gt"], "gt");
   return Make(std::move(p), t[2].cast<Camera>(), t[3].cast<Camera>(), t[4], t[5], gt);
@@ -183,6 +206,29 @@ void RegisterResults(py::module_& m) {
       .def_property_readonly(
           "inliers", [](const R& r) { return ToBoolArray(r.result.inliers); },
           "bool array, one flag per input match.")
+      .def_property_readonly(
+          "covariance",
+          [](const R& r) -> py::object {
+            if (!r.result.covariance.valid) return py::none();
+            return ToArray(Eigen::MatrixXd(r.result.covariance.covariance));
+          },
+          "5 x 5 covariance of the pose in tangent coordinates (radians^2): the rotation as\n"
+          "R_true = Exp(w) R, then the translation direction in uncertainty['translation_basis'];\n"
+          "None when the pose has none (not refined, or degenerate before the estimate).")
+      .def_property_readonly(
+          "sigma_rotation_deg",
+          [](const R& r) -> py::object {
+            if (!r.result.covariance.valid) return py::none();
+            return py::float_(r.result.covariance.sigma_rotation_deg);
+          },
+          "1-sigma (RMS) bound of the rotation error in degrees, or None.")
+      .def_property_readonly(
+          "sigma_translation_deg",
+          [](const R& r) -> py::object {
+            if (!r.result.covariance.valid) return py::none();
+            return py::float_(r.result.covariance.sigma_translation_deg);
+          },
+          "1-sigma (RMS) bound of the translation direction's error in degrees, or None.")
       .def_property_readonly("camera0", [](const R& r) { return r.camera0; })
       .def_property_readonly("camera1", [](const R& r) { return r.camera1; })
       .def_property_readonly(

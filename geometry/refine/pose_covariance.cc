@@ -1,0 +1,218 @@
+#include "geometry/refine/pose_covariance.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include <ceres/jet.h>
+#include <ceres/rotation.h>
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+
+#include "geometry/estimators/sampson_error.h"
+
+namespace twoview {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+using Jet5 = ceres::Jet<double, 5>;
+
+// An orthonormal basis of the plane orthogonal to the unit vector t.
+Eigen::Matrix<double, 3, 2> TangentBasis(const Eigen::Vector3d& t) {
+  Eigen::Vector3d a = Eigen::Vector3d::Zero();
+  int k = 0;
+  t.cwiseAbs().minCoeff(&k);
+  a[k] = 1;
+  const Eigen::Vector3d b1 = t.cross(a).normalized();
+  Eigen::Matrix<double, 3, 2> B;
+  B.col(0) = b1;
+  B.col(1) = t.cross(b1);
+  return B;
+}
+
+// The Gaussian scale whose |r| truncated at `gate` has the median `median` (MAD corrected for
+// the gate): solves 2 Phi(m / s) - 1 = (2 Phi(g / s) - 1) / 2 by bisection.
+double TruncatedGaussianScale(double median, double gate) {
+  const double plain = median / 0.6744897501960817;
+  if (!(gate > 0) || !(median > 0)) return plain;
+  auto mass = [](double x) { return std::erf(x / std::sqrt(2.0)); };  // 2 Phi(x) - 1
+  auto excess = [&](double s) { return mass(median / s) - 0.5 * mass(gate / s); };
+  // excess > 0 for small s (m/s large), and falls to m/g - 1/2 as s grows.
+  if (median >= 0.5 * gate) return std::numeric_limits<double>::infinity();  // not Gaussian
+  double lo = plain * 0.5, hi = plain;
+  while (excess(hi) > 0 && hi < 1e6 * plain) hi *= 2;
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (excess(mid) > 0 ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+// The inverse of a symmetric positive semi-definite matrix, with directions whose eigenvalue
+// is below 1e-15 of the largest given the variance of that floor (huge, finite).
+template <int N>
+Eigen::Matrix<double, N, N> SymmetricInverse(const Eigen::Matrix<double, N, N>& H) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, N, N>> eig(H);
+  Eigen::Matrix<double, N, 1> lambda = eig.eigenvalues();
+  const double floor = std::max(lambda.maxCoeff(), 1e-300) * 1e-15;
+  for (int i = 0; i < N; ++i) lambda[i] = 1.0 / std::max(lambda[i], floor);
+  return eig.eigenvectors() * lambda.asDiagonal() * eig.eigenvectors().transpose();
+}
+
+}  // namespace
+
+PoseCovariance EstimatePoseCovariance(const NormalizedMatches& m, const std::vector<int>& idx,
+                                      const RelativePose& pose, double gate_px) {
+  PoseCovariance c;
+  if (!(pose.t.norm() > 0) || !pose.R.allFinite()) return c;
+  const Eigen::Vector3d t = pose.t.normalized();
+  c.translation_basis = TangentBasis(t);
+  // E(w, b) = [normalize(t + B b)]x Exp(w) R as jets of the 5 tangent coordinates at 0.
+  Jet5 w[3], tb[3];
+  for (int k = 0; k < 3; ++k) w[k] = Jet5(0.0, k);
+  const Jet5 b0(0.0, 3), b1(0.0, 4);
+  for (int k = 0; k < 3; ++k)
+    tb[k] = t[k] + c.translation_basis(k, 0) * b0 + c.translation_basis(k, 1) * b1;
+  const Jet5 norm = ceres::sqrt(tb[0] * tb[0] + tb[1] * tb[1] + tb[2] * tb[2]);
+  for (Jet5& v : tb) v /= norm;
+  Eigen::Matrix<Jet5, 3, 3, Eigen::RowMajor> Rw;
+  ceres::AngleAxisToRotationMatrix(w, ceres::RowMajorAdapter3x3(Rw.data()));
+  Eigen::Matrix<Jet5, 3, 3> Tx;
+  Tx << Jet5(0.0), -tb[2], tb[1], tb[2], Jet5(0.0), -tb[0], -tb[1], tb[0], Jet5(0.0);
+  const Eigen::Matrix<Jet5, 3, 3> E = Tx * Rw * pose.R.cast<Jet5>();
+
+  const SampsonWeights weights = SampsonWeightsOf(m);
+  std::vector<double> abs_r;
+  std::vector<Eigen::Matrix<double, 5, 1>> gradients;
+  abs_r.reserve(idx.size());
+  gradients.reserve(idx.size());
+  for (int i : idx) {
+    const SampsonTerms<Jet5> s =
+        SampsonTermsOf(E, m.x0[i].x(), m.x0[i].y(), m.x1[i].x(), m.x1[i].y(), weights);
+    if (!(s.den.a > 0)) continue;  // not measurable (sampson_error.h): no information
+    const Jet5 r = s.r / ceres::sqrt(s.den);
+    if (!(std::abs(r.a) < gate_px)) continue;
+    abs_r.push_back(std::abs(r.a));
+    gradients.push_back(r.v);
+  }
+  c.num_matches = static_cast<int>(abs_r.size());
+  if (c.num_matches < 8) return c;
+  std::vector<double> sorted = abs_r;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  c.residual_sigma_px = TruncatedGaussianScale(sorted[sorted.size() / 2], gate_px);
+  if (!std::isfinite(c.residual_sigma_px)) return c;
+  Eigen::Matrix<double, 5, 5> H = Eigen::Matrix<double, 5, 5>::Zero();
+  for (const auto& g : gradients) H.selfadjointView<Eigen::Lower>().rankUpdate(g);
+  H = H.selfadjointView<Eigen::Lower>();
+  c.covariance = c.residual_sigma_px * c.residual_sigma_px * SymmetricInverse<5>(H);
+  c.sigma_rotation_deg = std::sqrt(c.covariance.topLeftCorner<3, 3>().trace()) * kRadToDeg;
+  c.sigma_translation_deg = std::sqrt(c.covariance.bottomRightCorner<2, 2>().trace()) * kRadToDeg;
+  c.valid = std::isfinite(c.sigma_rotation_deg) && std::isfinite(c.sigma_translation_deg);
+  c.method = "analytic";
+  return c;
+}
+
+Eigen::Matrix<double, 5, 1> PoseTangentError(const PoseCovariance& c, const RelativePose& estimate,
+                                             const RelativePose& truth) {
+  Eigen::Matrix<double, 5, 1> e = Eigen::Matrix<double, 5, 1>::Zero();
+  const Eigen::AngleAxisd aa(truth.R * estimate.R.transpose());
+  e.head<3>() = aa.angle() * aa.axis();
+  const Eigen::Vector3d t = estimate.t.normalized();
+  Eigen::Vector3d u = truth.t.normalized();
+  if (u.dot(t) < 0) u = -u;  // the translation's sign is the cheirality's, not the noise's
+  const Eigen::Vector2d p = c.translation_basis.transpose() * u;
+  const double angle = std::atan2(p.norm(), u.dot(t));
+  if (p.norm() > 0) e.tail<2>() = angle * p.normalized();
+  return e;
+}
+
+MahalanobisDistances PoseMahalanobis(const PoseCovariance& c,
+                                     const Eigen::Matrix<double, 5, 1>& e) {
+  MahalanobisDistances d;
+  const Eigen::Matrix3d Sr = c.covariance.topLeftCorner<3, 3>();
+  const Eigen::Matrix2d St = c.covariance.bottomRightCorner<2, 2>();
+  d.rotation_sq = e.head<3>().dot(SymmetricInverse<3>(Sr) * e.head<3>());
+  d.translation_sq = e.tail<2>().dot(SymmetricInverse<2>(St) * e.tail<2>());
+  d.pose_sq = e.dot(SymmetricInverse<5>(c.covariance) * e);
+  return d;
+}
+
+const OptionTable<UncertaintyOptions>& UncertaintyOptions::Table() {
+  using O = UncertaintyOptions;
+  static const OptionTable<O> table =
+      OptionTable<O>()
+          .AddChoice("uncertainty", &O::method,
+                     {{"analytic", UncertaintyMethod::kAnalytic},
+                      {"cell-bootstrap", UncertaintyMethod::kCellBootstrap},
+                      {"none", UncertaintyMethod::kNone}},
+                     "pose covariance: the normal equations, or a bootstrap over spatial cells "
+                     "of the matches")
+          .Add("uncertainty_cells", &O::cells, "cell bootstrap: cells per image side",
+               IntRange(2, 64))
+          .Add("uncertainty_resamples", &O::resamples, "cell bootstrap: resamples",
+               IntRange(2, 1000))
+          .Add("max_sigma_rotation_deg", &O::max_sigma_rotation_deg,
+               "degenerate when the rotation's 1-sigma bound exceeds this (0 = off)", NonNegative())
+          .Add("max_sigma_translation_deg", &O::max_sigma_translation_deg,
+               "degenerate when the translation direction's 1-sigma bound exceeds this (0 = off)",
+               NonNegative());
+  return table;
+}
+
+PoseCovariance CellBootstrapCovariance(const NormalizedMatches& m, const std::vector<int>& idx,
+                                       const RelativePose& pose, double gate_px,
+                                       const RefineOptions& refine,
+                                       const UncertaintyOptions& options, uint64_t seed) {
+  PoseCovariance c = EstimatePoseCovariance(m, idx, pose, gate_px);
+  c.method = "cell-bootstrap";
+  if (!c.valid) return c;
+  // Cells of image 0 over the matches' extent; only occupied cells are drawn.
+  double x_lo = 1e300, x_hi = -1e300, y_lo = 1e300, y_hi = -1e300;
+  for (int i : idx) {
+    x_lo = std::min(x_lo, m.x0[i].x()), x_hi = std::max(x_hi, m.x0[i].x());
+    y_lo = std::min(y_lo, m.x0[i].y()), y_hi = std::max(y_hi, m.x0[i].y());
+  }
+  const int n = options.cells;
+  std::vector<std::vector<int>> cells(static_cast<size_t>(n * n));
+  for (int i : idx) {
+    const int cx =
+        std::min(n - 1, static_cast<int>(n * (m.x0[i].x() - x_lo) / (x_hi - x_lo + 1e-12)));
+    const int cy =
+        std::min(n - 1, static_cast<int>(n * (m.x0[i].y() - y_lo) / (y_hi - y_lo + 1e-12)));
+    cells[static_cast<size_t>(cy * n + cx)].push_back(i);
+  }
+  std::vector<const std::vector<int>*> occupied;
+  for (const auto& cell : cells)
+    if (!cell.empty()) occupied.push_back(&cell);
+  if (occupied.size() < 2) {
+    c.valid = false;
+    return c;
+  }
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<size_t> pick(0, occupied.size() - 1);
+  Eigen::Matrix<double, 5, 5> second = Eigen::Matrix<double, 5, 5>::Zero();
+  int used = 0;
+  for (int b = 0; b < options.resamples; ++b) {
+    std::vector<int> sample;
+    for (size_t k = 0; k < occupied.size(); ++k) {
+      const std::vector<int>& cell = *occupied[pick(rng)];
+      sample.insert(sample.end(), cell.begin(), cell.end());
+    }
+    RelativePose refined = pose;
+    if (!RefineRelativePose(m, sample, refine, &refined)) continue;
+    const Eigen::Matrix<double, 5, 1> d = PoseTangentError(c, pose, refined);
+    second += d * d.transpose();
+    ++used;
+  }
+  if (used < 2) {
+    c.valid = false;
+    return c;
+  }
+  c.covariance = second / used;
+  c.sigma_rotation_deg = std::sqrt(c.covariance.topLeftCorner<3, 3>().trace()) * kRadToDeg;
+  c.sigma_translation_deg = std::sqrt(c.covariance.bottomRightCorner<2, 2>().trace()) * kRadToDeg;
+  return c;
+}
+
+}  // namespace twoview
