@@ -18,6 +18,10 @@ const std::vector<Column>& AllColumns() {
       {"auc20", "AUC@20", "AUC@20", "auc20_percent", true},
       {"fail", "fail", "Fail", "failures", false},
       {"time", "time (ms)", "Time (ms)", "median_time_ms", false},
+      {"sigR", "sigR (deg)", "$\\sigma_R$", "median_sigma_rotation_deg", false},
+      {"sigt", "sigt (deg)", "$\\sigma_t$", "median_sigma_translation_deg", false},
+      {"in68", "in 1σ (%)", "in $1\\sigma$ (\\%)", "coverage_68_percent", true},
+      {"in95", "in 95% (%)", "in 95\\% (\\%)", "coverage_95_percent", true},
       {"n", "pairs", "Pairs", "pairs", true},
       {"absrel", "Abs Rel", "Abs Rel", "mean_abs_rel", false},
       {"sqrel", "Sq Rel", "Sq Rel", "mean_sq_rel", false},
@@ -106,6 +110,10 @@ std::string Text(double v, const std::string& id, const std::string& format) {
   if (id == "fail" || id == "n")
     std::snprintf(buf, sizeof(buf), "%d", static_cast<int>(v));
   else if (id == "time")
+    std::snprintf(buf, sizeof(buf), "%.1f", v);
+  else if (id == "sigR" || id == "sigt")
+    std::snprintf(buf, sizeof(buf), "%.3g", v);
+  else if (id == "in68" || id == "in95")
     std::snprintf(buf, sizeof(buf), "%.1f", v);
   else if (id == "rot" || id == "trans" || id == "rotmean" || id == "transmean" || id == "a1" ||
            id == "a2" || id == "a3" || id == "cover" || id == "bad1" || id == "bad2" ||

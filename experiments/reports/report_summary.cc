@@ -17,6 +17,10 @@ namespace twoview {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// Quantiles of the chi-square distribution with 5 degrees of freedom (the pose's tangent
+// space): the 68.27 % (1 sigma) and 95 % bounds.
+constexpr double kChiSquare5Dof68 = 5.8876;
+constexpr double kChiSquare5Dof95 = 11.0705;
 
 double NumberOr(const nlohmann::json& j, const char* key, double fallback) {
   const auto it = j.find(key);
@@ -41,6 +45,9 @@ struct Accumulator {
   // Per pair: its (dataset, pair, method) key, to sort by, and its errors.
   std::vector<std::pair<std::string, LinePoseErrors>> pose;
   std::vector<double> time;
+  // Of the ok pose lines with an uncertainty: the 1-sigma bounds, and the squared Mahalanobis
+  // distance of the true pose error (5 dof) where the line has a ground truth.
+  std::vector<double> sigma_rotation, sigma_translation, mahalanobis_sq;
   int failures = 0, lines = 0;
   // depth_metrics key -> (pair key, value) of the evaluated pairs
   std::map<std::string, std::vector<std::pair<std::string, double>>> depth;
@@ -93,6 +100,27 @@ void AddPoseLine(const nlohmann::json& line, Accumulator* a) {
   const LinePoseErrors e = PoseErrorsOf(line);
   if (e.failed) ++a->failures;
   a->pose.emplace_back(PairKey(line), e);
+  const auto u = line.find("uncertainty");
+  if (e.failed || u == line.end() || !u->is_object()) return;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double sr = NumberOr(*u, "sigma_rotation_deg", nan);
+  const double st = NumberOr(*u, "sigma_translation_deg", nan);
+  if (std::isfinite(sr)) a->sigma_rotation.push_back(sr);
+  if (std::isfinite(st)) a->sigma_translation.push_back(st);
+  const auto errors = line.find("errors");
+  if (errors != line.end() && errors->is_object()) {
+    const double m = NumberOr(*errors, "pose_mahalanobis_sq", nan);
+    if (!std::isnan(m)) a->mahalanobis_sq.push_back(m);
+  }
+}
+
+// The percentage of squared Mahalanobis distances (5 dof) below the chi-square quantile of
+// `quantile`; NaN without any.
+double CoveragePercent(const std::vector<double>& d2, double quantile) {
+  if (d2.empty()) return std::numeric_limits<double>::quiet_NaN();
+  int inside = 0;
+  for (double d : d2) inside += d <= quantile;
+  return 100.0 * inside / d2.size();
 }
 
 GroupSummary Summarize(Accumulator a) {
@@ -128,6 +156,12 @@ GroupSummary Summarize(Accumulator a) {
     g.depth_mean[key] = sum / values.size();
   }
   g.median_time_ms = Median(a.time);
+  if (!a.sigma_rotation.empty()) g.values["sigR"] = Median(a.sigma_rotation);
+  if (!a.sigma_translation.empty()) g.values["sigt"] = Median(a.sigma_translation);
+  if (!a.mahalanobis_sq.empty()) {
+    g.values["in68"] = CoveragePercent(a.mahalanobis_sq, kChiSquare5Dof68);
+    g.values["in95"] = CoveragePercent(a.mahalanobis_sq, kChiSquare5Dof95);
+  }
   return g;
 }
 

@@ -5,6 +5,7 @@
 #include "geometry/pose/pose_from_essential.h"
 #include "geometry/robust/lo_ransac.h"
 #include "geometry/solvers/essential_matrix.h"
+#include "geometry/structure/triangulation.h"
 #include "geometry/util/even_subset.h"
 
 namespace twoview {
@@ -31,8 +32,8 @@ bool RansacEssential(const NormalizedMatches& m, const std::vector<double>& conf
 
 void RefineEssential(const NormalizedMatches& m, double threshold_px, const RefineOptions& refine,
                      EssentialFit* fit) {
-  const std::vector<int> loose = EvenSubset(
-      IndicesBelow(fit->E, m, refine.threshold_factor * threshold_px), refine.max_matches);
+  const std::vector<int> loose =
+      RefinementSet(m, fit->pose, refine.threshold_factor * threshold_px, refine.max_matches);
   RelativePose refined = fit->pose;
   fit->refine = RefineSummary();
   fit->refine_matches = static_cast<int>(loose.size());
@@ -45,6 +46,18 @@ void RefineEssential(const NormalizedMatches& m, double threshold_px, const Refi
     fit->E = E_ref / E_ref.norm();
     fit->inliers.swap(inliers_ref);
   }
+}
+
+std::vector<int> RefinementSet(const NormalizedMatches& m, const RelativePose& pose, double gate_px,
+                               int max_matches) {
+  const std::vector<int> near = IndicesBelow(Skew(pose.t) * pose.R, m, gate_px);
+  std::vector<int> in_front;
+  in_front.reserve(near.size());
+  for (int i : near) {
+    const TriangulatedPoint p = TriangulateMidpoint(pose.R, pose.t, m.x0[i], m.x1[i]);
+    if (p.valid && p.depth0 > 0 && p.depth1 > 0) in_front.push_back(i);
+  }
+  return EvenSubset(in_front, max_matches);
 }
 
 }  // namespace twoview

@@ -36,4 +36,12 @@ bool RansacEssential(const NormalizedMatches& m, const std::vector<double>& conf
 void RefineEssential(const NormalizedMatches& m, double threshold_px, const RefineOptions& refine,
                      EssentialFit* fit);
 
+// The matches the refinement (and the pose covariance) uses: Sampson error at `pose` below
+// gate_px and triangulated in front of both cameras, evenly thinned to max_matches (0 = all).
+// A wrong match can lie on its epipolar line yet triangulate behind a camera; such matches
+// sit far from the inliers' depths and pull the pose like many inliers do (a handful among
+// hundreds moves the translation by several times its spread on synthetic scenes).
+std::vector<int> RefinementSet(const NormalizedMatches& m, const RelativePose& pose, double gate_px,
+                               int max_matches);
+
 }  // namespace twoview

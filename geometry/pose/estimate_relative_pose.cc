@@ -44,27 +44,33 @@ void ValidateInput(const Camera& cam0, const Camera& cam1, const Correspondences
 // of the cameras (refined like the main estimate), and say so when both remain possible.
 void ResolvePlanarAmbiguity(const NormalizedMatches& m, const Eigen::Matrix3d& H,
                             const RelativePoseOptions& options, RelativePose* pose,
-                            Eigen::Matrix3d* E, std::vector<int>* inliers, PoseResult* result) {
+                            Eigen::Matrix3d* E, std::vector<int>* inliers,
+                            std::vector<RelativePose>* plausible, PoseResult* result) {
   const double thr = options.ransac.threshold_px;
   const int current_front = CountInFront(*pose, m.x0, m.x1, *inliers);
   const int n = static_cast<int>(inliers->size());
   int best_front = -1;
   RelativePose best;
   bool ambiguous = false;
+  plausible->clear();
   for (const RelativePose& cand : DecomposeHomography(H, m, *inliers)) {
     const int front = CountInFront(cand, m.x0, m.x1, *inliers);
     if (front > best_front) {
       best_front = front;
       best = cand;
     }
-    if (front >= 0.98 * n && RotationErrorDeg(cand.R, pose->R) > 1.0) ambiguous = true;
+    // Plausible: (nearly) as many matches in front as the estimate; wrong matches among the
+    // inliers may lie behind either pose, so the count is relative to the estimate's.
+    if (front >= 0.98 * std::min(n, current_front) && RotationErrorDeg(cand.R, pose->R) > 1.0) {
+      ambiguous = true;
+      plausible->push_back(cand);
+    }
   }
   if (best_front > current_front + 0.02 * n) {
     RelativePose refined = best;
     if (options.refine.enabled) {
       const std::vector<int> loose =
-          EvenSubset(IndicesBelow(Skew(best.t) * best.R, m, options.refine.threshold_factor * thr),
-                     options.refine.max_matches);
+          RefinementSet(m, best, options.refine.threshold_factor * thr, options.refine.max_matches);
       if (!RefineRelativePose(m, loose, options.refine, &refined)) refined = best;
     }
     const Eigen::Matrix3d E_new = Skew(refined.t) * refined.R;
@@ -82,6 +88,7 @@ void ResolvePlanarAmbiguity(const NormalizedMatches& m, const Eigen::Matrix3d& H
       result->counts["in_front"] = front_new;
       result->detail += "; pose chosen by cheirality among the homography's decompositions";
       ambiguous = false;
+      plausible->clear();
     }
   }
   if (ambiguous) result->detail += "; two-fold planar ambiguity (both poses in front)";
@@ -96,6 +103,8 @@ struct Estimate {
   // Poses the matches cannot tell from `pose` by construction: a planar scene's homography
   // decompositions (the five-point solver returns either of its two-fold solutions).
   std::vector<RelativePose> twins;
+  // The twins the cheirality test could not rule out (the planar two-fold ambiguity unresolved).
+  std::vector<RelativePose> plausible_twins;
 };
 
 // A degenerate or failed result with no translation direction.
@@ -165,7 +174,7 @@ bool DegeneracyStage(const RelativePoseOptions& options, Estimate* est, PoseResu
   }
   if (report.planar) {
     ResolvePlanarAmbiguity(est->m, report.homography, options, &est->pose, &est->E, &est->inliers,
-                           result);
+                           &est->plausible_twins, result);
     est->twins = DecomposeHomography(report.homography, est->m, est->inliers);
   }
   return true;
@@ -179,11 +188,22 @@ bool UncertaintyStage(const RelativePoseOptions& options, const Estimate& est, P
   const Stopwatch watch;
   const double gate = options.refine.threshold_factor * options.ransac.threshold_px;
   const std::vector<int> loose =
-      EvenSubset(IndicesBelow(est.E, est.m, gate), options.refine.max_matches);
-  result->covariance = uo.method == UncertaintyMethod::kAnalytic
-                           ? EstimatePoseCovariance(est.m, loose, result->cam1_from_cam0, gate)
-                           : CellBootstrapCovariance(est.m, loose, result->cam1_from_cam0, gate,
-                                                     options.refine, uo, options.ransac.seed);
+      RefinementSet(est.m, result->cam1_from_cam0, gate, options.refine.max_matches);
+  result->covariance =
+      uo.method == UncertaintyMethod::kAnalytic
+          ? EstimatePoseCovariance(est.m, loose, result->cam1_from_cam0, gate, options.refine)
+          : CellBootstrapCovariance(est.m, loose, result->cam1_from_cam0, gate, options.refine, uo,
+                                    options.ransac.seed);
+  // An unresolved two-fold ambiguity: either pose may be the true one, so the bound covers
+  // the twin too (the second moment of the two equally likely poses about the estimate).
+  if (result->covariance.valid) {
+    for (RelativePose twin : est.plausible_twins) {  // refined as the estimate was
+      RefineRelativePose(est.m, RefinementSet(est.m, twin, gate, options.refine.max_matches),
+                         options.refine, &twin);
+      AddAlternativePose(result->cam1_from_cam0, twin, 0.5 / est.plausible_twins.size(),
+                         &result->covariance);
+    }
+  }
   result->timings_ms["uncertainty"] = watch.ElapsedMs();
   const PoseCovariance& c = result->covariance;
   if (!c.valid) return true;

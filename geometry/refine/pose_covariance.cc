@@ -18,6 +18,13 @@ namespace {
 constexpr double kRadToDeg = 180.0 / M_PI;
 using Jet5 = ceres::Jet<double, 5>;
 
+// The linearization ignores what RANSAC's choice of inliers and the wrong matches left inside
+// the gate add to the error; on synthetic scenes (general, forward, sideways; 0.25-2 px noise,
+// 0-50 % outliers, 30-2000 matches) its bounds cover 59-62 % and 85-87 % of the true errors
+// for 68 % and 95 %. This factor on sigma, chosen on one set of seeds and confirmed on
+// another (docs/uncertainty.md, scripts/pose_calibration.py), brings both to their targets.
+constexpr double kCalibration = 1.15;
+
 // An orthonormal basis of the plane orthogonal to the unit vector t.
 Eigen::Matrix<double, 3, 2> TangentBasis(const Eigen::Vector3d& t) {
   Eigen::Vector3d a = Eigen::Vector3d::Zero();
@@ -63,7 +70,8 @@ Eigen::Matrix<double, N, N> SymmetricInverse(const Eigen::Matrix<double, N, N>& 
 }  // namespace
 
 PoseCovariance EstimatePoseCovariance(const NormalizedMatches& m, const std::vector<int>& idx,
-                                      const RelativePose& pose, double gate_px) {
+                                      const RelativePose& pose, double gate_px,
+                                      const RefineOptions& refine) {
   PoseCovariance c;
   if (!(pose.t.norm() > 0) || !pose.R.allFinite()) return c;
   const Eigen::Vector3d t = pose.t.normalized();
@@ -102,10 +110,32 @@ PoseCovariance EstimatePoseCovariance(const NormalizedMatches& m, const std::vec
   std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
   c.residual_sigma_px = TruncatedGaussianScale(sorted[sorted.size() / 2], gate_px);
   if (!std::isfinite(c.residual_sigma_px)) return c;
+  // Huber's covariance of an M-estimator with one noise scale: K^2 [sum psi^2 / (n - 5)] /
+  // [mean psi']^2 (sum g g^T)^-1, K = 1 + (5 / n) var(psi') / mean(psi')^2 (the small-sample
+  // correction; least squares gives sigma^2 (J^T J)^-1 with the unbiased sigma^2). One scale
+  // rather than per-match weights (the sandwich) keeps the bound steady with few matches.
   Eigen::Matrix<double, 5, 5> H = Eigen::Matrix<double, 5, 5>::Zero();
-  for (const auto& g : gradients) H.selfadjointView<Eigen::Lower>().rankUpdate(g);
+  double sum_psi2 = 0, sum_dpsi = 0, sum_dpsi2 = 0;
+  for (size_t k = 0; k < gradients.size(); ++k) {
+    const double r = abs_r[k];
+    double rho[3];
+    EvaluateRefineLoss(refine, r * r, rho);
+    const double psi = rho[1] * r, dpsi = rho[1] + 2 * rho[2] * r * r;
+    sum_psi2 += psi * psi;
+    sum_dpsi += dpsi;
+    sum_dpsi2 += dpsi * dpsi;
+    H.selfadjointView<Eigen::Lower>().rankUpdate(gradients[k]);
+  }
   H = H.selfadjointView<Eigen::Lower>();
-  c.covariance = c.residual_sigma_px * c.residual_sigma_px * SymmetricInverse<5>(H);
+  const double n = static_cast<double>(gradients.size());
+  const double mean_dpsi = sum_dpsi / n;
+  if (!(mean_dpsi > 0)) return c;
+  const double var_dpsi = std::max(0.0, sum_dpsi2 / n - mean_dpsi * mean_dpsi);
+  const double K = 1 + 5 / n * var_dpsi / (mean_dpsi * mean_dpsi);
+  const double scale = kCalibration * kCalibration * K * K * sum_psi2 / (n - 5) /
+                       (mean_dpsi * mean_dpsi);
+  c.covariance = scale * SymmetricInverse<5>(H);
+  c.covariance = 0.5 * (c.covariance + c.covariance.transpose()).eval();
   c.sigma_rotation_deg = std::sqrt(c.covariance.topLeftCorner<3, 3>().trace()) * kRadToDeg;
   c.sigma_translation_deg = std::sqrt(c.covariance.bottomRightCorner<2, 2>().trace()) * kRadToDeg;
   c.valid = std::isfinite(c.sigma_rotation_deg) && std::isfinite(c.sigma_translation_deg);
@@ -125,6 +155,14 @@ Eigen::Matrix<double, 5, 1> PoseTangentError(const PoseCovariance& c, const Rela
   const double angle = std::atan2(p.norm(), u.dot(t));
   if (p.norm() > 0) e.tail<2>() = angle * p.normalized();
   return e;
+}
+
+void AddAlternativePose(const RelativePose& estimate, const RelativePose& alternative,
+                        double weight, PoseCovariance* c) {
+  const Eigen::Matrix<double, 5, 1> d = PoseTangentError(*c, estimate, alternative);
+  c->covariance += weight * d * d.transpose();
+  c->sigma_rotation_deg = std::sqrt(c->covariance.topLeftCorner<3, 3>().trace()) * kRadToDeg;
+  c->sigma_translation_deg = std::sqrt(c->covariance.bottomRightCorner<2, 2>().trace()) * kRadToDeg;
 }
 
 MahalanobisDistances PoseMahalanobis(const PoseCovariance& c,
@@ -164,7 +202,7 @@ PoseCovariance CellBootstrapCovariance(const NormalizedMatches& m, const std::ve
                                        const RelativePose& pose, double gate_px,
                                        const RefineOptions& refine,
                                        const UncertaintyOptions& options, uint64_t seed) {
-  PoseCovariance c = EstimatePoseCovariance(m, idx, pose, gate_px);
+  PoseCovariance c = EstimatePoseCovariance(m, idx, pose, gate_px, refine);
   c.method = "cell-bootstrap";
   if (!c.valid) return c;
   // Cells of image 0 over the matches' extent; only occupied cells are drawn.

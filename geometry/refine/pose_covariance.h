@@ -37,12 +37,17 @@ struct UncertaintyOptions {
   static const OptionTable<UncertaintyOptions>& Table();
 };
 
-// The covariance of `pose` (unit t) from the matches `idx` of `m` whose Sampson error is below
-// `gate_px` (the refinement's set). The noise scale is the MAD of those residuals (1.4826 x
-// median |r|), corrected for the gate's truncation of a Gaussian, so that neither outliers
-// inside the gate nor the gate itself bias it. Invalid with fewer than 8 matches.
+// The covariance of `pose` (unit t), the refinement's optimum over the matches `idx` of `m`
+// whose Sampson error is below `gate_px` (the refinement's set), under the refinement's loss:
+// the M-estimator's sandwich A^-1 B A^-1 with A = sum psi'(r) g g^T and B = sum psi(r)^2 g g^T
+// (g the gradient of the signed Sampson residual r in pixels, psi the loss's influence), so
+// the residuals' own spread sets the scale and a loss narrower than the noise, which makes the
+// estimate less efficient, widens the bound as it should. residual_sigma_px is the MAD of the
+// residuals corrected for the gate's truncation (for display). Invalid with fewer than 8
+// matches.
 PoseCovariance EstimatePoseCovariance(const NormalizedMatches& m, const std::vector<int>& idx,
-                                      const RelativePose& pose, double gate_px);
+                                      const RelativePose& pose, double gate_px,
+                                      const RefineOptions& refine);
 
 // The cell bootstrap: the second moment, about `pose`, of the pose refined (`refine`, from
 // `pose`) on resamples of spatial cells of the matches `idx` (cells of image 0's normalized
@@ -51,6 +56,11 @@ PoseCovariance CellBootstrapCovariance(const NormalizedMatches& m, const std::ve
                                        const RelativePose& pose, double gate_px,
                                        const RefineOptions& refine,
                                        const UncertaintyOptions& options, uint64_t seed);
+
+// Widens c by weight x d d^T, d the tangent error of `alternative` relative to `estimate`: a
+// discrete ambiguity (a plane's two poses) that the local covariance cannot see.
+void AddAlternativePose(const RelativePose& estimate, const RelativePose& alternative,
+                        double weight, PoseCovariance* c);
 
 // The tangent coordinates of `truth` relative to `estimate` (rotation w, translation b in the
 // estimate's basis; the sign of the truth's translation chosen nearer the estimate's), for

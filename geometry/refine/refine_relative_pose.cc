@@ -28,6 +28,15 @@ std::unique_ptr<ceres::LossFunction> MakeLoss(RobustLoss loss, double scale_px) 
 
 }  // namespace
 
+void EvaluateRefineLoss(const RefineOptions& options, double s, double rho[3]) {
+  const std::unique_ptr<ceres::LossFunction> loss = MakeLoss(options.loss, options.loss_scale_px);
+  if (!loss) {
+    rho[0] = s, rho[1] = 1, rho[2] = 0;
+    return;
+  }
+  loss->Evaluate(s, rho);
+}
+
 const OptionTable<RefineOptions>& RefineOptions::Table() {
   using O = RefineOptions;
   static const OptionTable<O> table =

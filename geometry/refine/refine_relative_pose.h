@@ -38,6 +38,10 @@ struct RefineSummary {
   bool usable = false;  // Ceres returned a usable solution
 };
 
+// The refinement's robust loss at s = r^2 (r in pixels), Ceres' convention: rho[0] = rho(s),
+// rho[1] = rho'(s), rho[2] = rho''(s); the identity (s, 1, 0) for no loss.
+void EvaluateRefineLoss(const RefineOptions& options, double s, double rho[3]);
+
 // Refines *pose (unit t) over the matches `idx` of `m`. Returns false (pose untouched) when
 // there are too few matches or Ceres fails.
 bool RefineRelativePose(const NormalizedMatches& m, const std::vector<int>& idx,

@@ -20,3 +20,4 @@ twoview_add_test(NAME test_pose_stability SOURCES test_pose_stability.cc LINK tw
 twoview_add_test(NAME test_nearest_name SOURCES test_nearest_name.cc LINK twoview_geometry)
 twoview_add_test(NAME test_sampson_agreement SOURCES test_sampson_agreement.cc LINK twoview_geometry)
 twoview_add_test(NAME test_formula_definitions SOURCES test_formula_definitions.cc LINK twoview_geometry)
+twoview_add_test(NAME test_pose_covariance SOURCES test_pose_covariance.cc LINK twoview_geometry)
