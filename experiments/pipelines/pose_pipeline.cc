@@ -19,7 +19,9 @@
 #include "experiments/pipelines/dense_pose_refinement.h"
 #include "experiments/pipelines/pair_geometry.h"
 #include "geometry/estimators/sampson_error.h"
+#include "geometry/metrics/pose_metrics.h"
 #include "geometry/pose/estimate_relative_pose.h"
+#include "geometry/refine/refine_relative_pose.h"
 #include "geometry/solvers/essential_matrix.h"
 #include "geometry/util/input_error.h"
 #include "geometry/util/timer.h"
@@ -278,6 +280,28 @@ PoseResult RunOursOnPair(const PosePipelineOptions& options, const WorkingPair& 
   return result;
 }
 
+// The ground truth's own disagreement with the matches: the pose error of the ground truth
+// refined on this result's inliers (`errors.noise_floor_deg`, max of R and t as `pose_deg`).
+// Where the ground truth is exact and the matches unbiased it is the matches' noise; on TUM it
+// is the trajectory's error. Differences between methods below it say little.
+void AddNoiseFloor(const RelativePose& gt, const Camera& camera0, const Camera& camera1,
+                   const SavedMatches& saved, const RefineOptions& refine, nlohmann::json* json) {
+  if (!(gt.t.norm() > 0)) return;
+  std::vector<int> idx;
+  for (size_t i = 0; i < saved.inliers.size(); ++i)
+    if (saved.inliers[i]) idx.push_back(static_cast<int>(i));
+  if (idx.size() < 8) return;
+  const NormalizedMatches m =
+      NormalizeMatches(camera0, camera1, saved.matches.x0, saved.matches.x1);
+  RelativePose refit = gt;
+  refit.t.normalize();
+  RefineOptions o = refine;
+  o.enabled = true;
+  if (!RefineRelativePose(m, idx, o, &refit)) return;
+  (*json)["errors"]["noise_floor_deg"] =
+      PoseErrorDeg(RotationErrorDeg(gt.R, refit.R), TranslationErrorDeg(gt.t, refit.t));
+}
+
 }  // namespace
 
 PosePipelineOutput RunPosePipeline(const PosePipelineInput& input,
@@ -348,6 +372,9 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input,
                          {"camera1", CameraToJson(WithSize(input.camera1, original1))}};
   AddEpipolarMatrices(result, WithSize(input.camera0, original0),
                       WithSize(input.camera1, original1), &out.json);
+  if (gt && out.json.contains("errors"))
+    AddNoiseFloor(*gt, WithSize(input.camera0, original0), WithSize(input.camera1, original1),
+                  out.matches, options.estimator.refine, &out.json);
   return out;
 }
 

@@ -18,6 +18,7 @@ const std::vector<Column>& AllColumns() {
       {"auc20", "AUC@20", "AUC@20", "auc20_percent", true},
       {"fail", "fail", "Fail", "failures", false},
       {"time", "time (ms)", "Time (ms)", "median_time_ms", false},
+      {"floor", "GT floor (deg)", "GT floor", "median_noise_floor_deg", false},
       {"sigR", "sigR (deg)", "$\\sigma_R$", "median_sigma_rotation_deg", false},
       {"sigt", "sigt (deg)", "$\\sigma_t$", "median_sigma_translation_deg", false},
       {"in68", "in 1σ (%)", "in $1\\sigma$ (\\%)", "coverage_68_percent", true},
@@ -111,6 +112,8 @@ std::string Text(double v, const std::string& id, const std::string& format) {
     std::snprintf(buf, sizeof(buf), "%d", static_cast<int>(v));
   else if (id == "time")
     std::snprintf(buf, sizeof(buf), "%.1f", v);
+  else if (id == "floor")
+    std::snprintf(buf, sizeof(buf), "%.3f", v);
   else if (id == "sigR" || id == "sigt")
     std::snprintf(buf, sizeof(buf), "%.3g", v);
   else if (id == "in68" || id == "in95")

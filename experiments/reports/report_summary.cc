@@ -48,6 +48,7 @@ struct Accumulator {
   // Of the ok pose lines with an uncertainty: the 1-sigma bounds, and the squared Mahalanobis
   // distance of the true pose error (5 dof) where the line has a ground truth.
   std::vector<double> sigma_rotation, sigma_translation, mahalanobis_sq;
+  std::vector<double> noise_floor;  // errors.noise_floor_deg of the lines that have one
   int failures = 0, lines = 0;
   // depth_metrics key -> (pair key, value) of the evaluated pairs
   std::map<std::string, std::vector<std::pair<std::string, double>>> depth;
@@ -100,14 +101,18 @@ void AddPoseLine(const nlohmann::json& line, Accumulator* a) {
   const LinePoseErrors e = PoseErrorsOf(line);
   if (e.failed) ++a->failures;
   a->pose.emplace_back(PairKey(line), e);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const auto errors = line.find("errors");
+  if (errors != line.end() && errors->is_object()) {
+    const double floor = NumberOr(*errors, "noise_floor_deg", nan);
+    if (std::isfinite(floor)) a->noise_floor.push_back(floor);
+  }
   const auto u = line.find("uncertainty");
   if (e.failed || u == line.end() || !u->is_object()) return;
-  const double nan = std::numeric_limits<double>::quiet_NaN();
   const double sr = NumberOr(*u, "sigma_rotation_deg", nan);
   const double st = NumberOr(*u, "sigma_translation_deg", nan);
   if (std::isfinite(sr)) a->sigma_rotation.push_back(sr);
   if (std::isfinite(st)) a->sigma_translation.push_back(st);
-  const auto errors = line.find("errors");
   if (errors != line.end() && errors->is_object()) {
     const double m = NumberOr(*errors, "pose_mahalanobis_sq", nan);
     if (!std::isnan(m)) a->mahalanobis_sq.push_back(m);
@@ -156,6 +161,7 @@ GroupSummary Summarize(Accumulator a) {
     g.depth_mean[key] = sum / values.size();
   }
   g.median_time_ms = Median(a.time);
+  if (!a.noise_floor.empty()) g.values["floor"] = Median(a.noise_floor);
   if (!a.sigma_rotation.empty()) g.values["sigR"] = Median(a.sigma_rotation);
   if (!a.sigma_translation.empty()) g.values["sigt"] = Median(a.sigma_translation);
   if (!a.mahalanobis_sq.empty()) {

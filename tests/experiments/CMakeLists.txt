@@ -24,3 +24,4 @@ twoview_add_test(NAME test_option_surfaces SOURCES test_option_surfaces.cc LINK 
 twoview_add_test(NAME test_source_rules SOURCES test_source_rules.cc LINK twoview_experiments)
 twoview_add_test(NAME test_ground_truth_depth SOURCES test_ground_truth_depth.cc LINK twoview_experiments)
 twoview_add_test(NAME test_records SOURCES test_records.cc LINK twoview_experiments)
+twoview_add_test(NAME test_report_uncertainty SOURCES test_report_uncertainty.cc LINK twoview_experiments)

@@ -140,3 +140,29 @@ TEST(Pipeline, SparseFallbackStaysOffWhereTheFlowFollows) {
 
 }  // namespace
 }  // namespace twoview
+
+namespace twoview {
+namespace {
+
+TEST(PipelineNoiseFloor, IsHowFarTheMatchesMoveTheGroundTruth) {
+  // With the estimate itself as the ground truth the matches hardly move it; with the
+  // ground truth turned 4 deg off they move it back by about that much.
+  PosePipelineInput in = SampleInput();
+  const PosePipelineOutput first = RunPosePipeline(in, PosePipelineOptions());
+  ASSERT_EQ(first.result.status, PoseStatus::kOk);
+  const double floor = first.json["errors"]["noise_floor_deg"].get<double>();
+  EXPECT_GT(floor, 0.0);
+  in.gt_cam1_from_cam0 = first.result.cam1_from_cam0;
+  EXPECT_LT(
+      RunPosePipeline(in, PosePipelineOptions()).json["errors"]["noise_floor_deg"].get<double>(),
+      0.1);
+  RelativePose turned = first.result.cam1_from_cam0;
+  turned.R = Eigen::AngleAxisd(4.0 * M_PI / 180, Eigen::Vector3d::UnitY()) * turned.R;
+  in.gt_cam1_from_cam0 = turned;
+  EXPECT_NEAR(
+      RunPosePipeline(in, PosePipelineOptions()).json["errors"]["noise_floor_deg"].get<double>(),
+      4.0, 0.5);
+}
+
+}  // namespace
+}  // namespace twoview
