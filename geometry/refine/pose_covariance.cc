@@ -132,8 +132,8 @@ PoseCovariance EstimatePoseCovariance(const NormalizedMatches& m, const std::vec
   if (!(mean_dpsi > 0)) return c;
   const double var_dpsi = std::max(0.0, sum_dpsi2 / n - mean_dpsi * mean_dpsi);
   const double K = 1 + 5 / n * var_dpsi / (mean_dpsi * mean_dpsi);
-  const double scale = kCalibration * kCalibration * K * K * sum_psi2 / (n - 5) /
-                       (mean_dpsi * mean_dpsi);
+  const double scale =
+      kCalibration * kCalibration * K * K * sum_psi2 / (n - 5) / (mean_dpsi * mean_dpsi);
   c.covariance = scale * SymmetricInverse<5>(H);
   c.covariance = 0.5 * (c.covariance + c.covariance.transpose()).eval();
   c.sigma_rotation_deg = std::sqrt(c.covariance.topLeftCorner<3, 3>().trace()) * kRadToDeg;
