@@ -13,6 +13,9 @@ namespace twoview::report {
 struct Column {
   std::string id, md, latex, csv;
   bool higher_better;
+  // False for columns that describe the data rather than rank the methods (pairs, the
+  // ground truth's noise floor, uncertainty bounds and their coverage): never bold.
+  bool ranked = true;
 };
 const std::vector<Column>& AllColumns();
 bool IsColumn(const std::string& id);

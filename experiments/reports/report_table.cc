@@ -63,14 +63,15 @@ std::string LatexEscape(const std::string& s) {
   return out;
 }
 
-// Best value of each column among `rows` (NaN when no finite value); "n" has none.
+// Best value of each column among `rows` (NaN when no finite value); unranked columns have
+// none.
 std::map<std::string, double> BestValues(const std::vector<const GroupSummary*>& rows,
                                          const std::vector<std::string>& columns) {
   std::map<std::string, double> best;
   for (const std::string& id : columns) {
     const Column& c = FindColumn(id);
     double b = std::numeric_limits<double>::quiet_NaN();
-    if (id == "n" || rows.size() < 2) {
+    if (!c.ranked || rows.size() < 2) {
       best[id] = b;
       continue;
     }
