@@ -30,10 +30,31 @@
 #include "learned/matching/lk_refine.h"
 #include "learned/matching/min_image_size.h"
 #include "learned/matching/thread_budget.h"
+#include "learned/sparse/array_matches.h"
 #include "learned/sparse/sparse_matcher.h"
 
 namespace twoview {
 namespace {
+
+// Whether the pair is matched by a dense flow (options.matcher's, or a given one) and the
+// spec that names the matcher in size checks and messages ("arrays" for given matches: the
+// smallest side of a precomputed file's).
+bool IsDense(const PosePipelineInput& in, const PosePipelineOptions& o) {
+  return in.flow || (!in.matches && !IsSparseMatcherSpec(o.matcher));
+}
+std::string MatcherSpecOf(const PosePipelineInput& in, const PosePipelineOptions& o) {
+  return in.flow || in.matches ? std::string("arrays") : o.matcher;
+}
+
+// Given matches in the input pixels -> the working pixels (w = s (p + 0.5) - 0.5; exact
+// identity at scale 1).
+Vec2List ToWorking(const Vec2List& p, double sx, double sy) {
+  if (sx == 1.0 && sy == 1.0) return p;
+  Vec2List w(p.size());
+  for (size_t i = 0; i < p.size(); ++i)
+    w[i] = {sx * (p[i].x() + 0.5) - 0.5, sy * (p[i].y() + 0.5) - 0.5};
+  return w;
+}
 
 std::string SizeText(const cv::Mat& m) {
   return std::to_string(m.cols) + "x" + std::to_string(m.rows);
@@ -225,13 +246,24 @@ PoseResult RunBaselineOnPair(const PosePipelineInput& input, const PosePipelineO
   return RunBaseline(options.baseline, b);
 }
 
-// Our matching (flow + mask, or a sparse matcher) and estimator on the working pair.
-PoseResult RunOursOnPair(const PosePipelineOptions& options, const WorkingPair& w, int threads,
-                         const Say& say, std::map<std::string, double>* timings,
-                         nlohmann::json* method, PosePipelineOutput* out) {
-  say("matching: " + options.matcher +
-      (IsSparseMatcherSpec(options.matcher) ? "" : ", mask " + options.mask));
+// Our matching (flow + mask, or a sparse matcher, or the given flow or matches) and estimator
+// on the working pair.
+PoseResult RunOursOnPair(const PosePipelineInput& input, const PosePipelineOptions& options,
+                         const WorkingPair& w, int threads, const Say& say,
+                         std::map<std::string, double>* timings, nlohmann::json* method,
+                         PosePipelineOutput* out) {
+  const bool dense = IsDense(input, options);
+  say("matching: " + MatcherSpecOf(input, options) + (dense ? ", mask " + options.mask : ""));
   MatchingOptions mo;
+  mo.flow = input.flow.get();
+  std::unique_ptr<SparseMatcher> given;
+  if (input.matches) {
+    Correspondences working = *input.matches;
+    working.x0 = ToWorking(input.matches->x0, w.scale0.sx, w.scale0.sy);
+    working.x1 = ToWorking(input.matches->x1, w.scale1.sx, w.scale1.sy);
+    given = MakeArrayMatcher(std::move(working));
+    mo.sparse = given.get();
+  }
   mo.threads = threads;
   mo.refine = options.refine_matches;
   mo.backward_matcher = options.backward_matcher;
@@ -256,7 +288,7 @@ PoseResult RunOursOnPair(const PosePipelineOptions& options, const WorkingPair& 
                                {"mask", m.mask},
                                {"mask_parameters", m.mask_parameters},
                                {"threads", threads}};
-  if (IsFlowMatcherSpec(options.matcher)) {
+  if (dense) {
     parameters["refine_matches"] = options.refine_matches;
     parameters["backward_matcher"] = options.backward_matcher;
     parameters["sparse_fallback"] = options.sparse_fallback;
@@ -299,7 +331,15 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input,
   PosePipelineOptions::Table().Validate(options);
   const PairNames names{ImageName("image0", input.image0_path),
                         ImageName("image1", input.image1_path)};
-  CheckImagePair(original0, original1, input.camera0, input.camera1, names, options.matcher);
+  const std::string matcher_spec = MatcherSpecOf(input, options);
+  CheckImagePair(original0, original1, input.camera0, input.camera1, names, matcher_spec);
+  if (input.flow && input.matches)
+    throw InputError("matches", "give a flow (`flow`) or sparse matches (`matches`), not both");
+  if ((input.flow || input.matches) && !options.baseline.empty())
+    throw InputError(input.flow ? "flow" : "matches",
+                     "a baseline runs its own matching; leave `baseline` out to estimate from the "
+                     "given " +
+                         std::string(input.flow ? "flow" : "matches"));
   const bool sizes_differ = original0.size() != original1.size();
   if (sizes_differ && !options.baseline.empty())
     throw InputError(names.image1, "size " + SizeText(original1) + " differs from `image0`'s (" +
@@ -312,19 +352,19 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input,
   t0.Restart();
   const WorkingPair w = MakeWorkingPair(original0, original1, WithSize(input.camera0, original0),
                                         WithSize(input.camera1, original1), options.max_size,
-                                        !IsSparseMatcherSpec(options.matcher));
+                                        IsDense(input, options));
   if (w.scale != 1.0 || sizes_differ) timings["resize"] = t0.ElapsedMs();
   say("images " + SizeText(original0) + " and " + SizeText(original1) + ", working at " +
       SizeText(w.image0) + " and " + SizeText(w.image1));
   CheckImageSizeForMatcher(
-      w.image0.size(), names.image0, options.matcher,
+      w.image0.size(), names.image0, matcher_spec,
       w.scale != 1.0 ? "after `max_size` " + std::to_string(options.max_size) : "");
 
   PosePipelineOutput out;
   nlohmann::json method;
   PoseResult& result = out.result;
   result = options.baseline.empty()
-               ? RunOursOnPair(options, w, budget.threads(), say, &timings, &method, &out)
+               ? RunOursOnPair(input, options, w, budget.threads(), say, &timings, &method, &out)
                : RunBaselineOnPair(input, options, w, say, &method);
   say(std::string("pose ") + ToString(result.status) + ": " + std::to_string(result.num_inliers) +
       " of " + std::to_string(result.num_matches) + " matches are inliers");

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -17,6 +18,8 @@
 #include "learned/image/resize.h"
 
 namespace twoview {
+
+class FlowMatcher;
 
 struct PosePipelineOptions {
   std::string matcher = "dis";  // dense flow spec or sparse matcher spec
@@ -60,6 +63,12 @@ struct PosePipelineInput {
   cv::Mat image0, image1;   // loaded if empty; sizes may differ
   Camera camera0, camera1;  // of the input images (width and height are taken from them)
   std::optional<RelativePose> gt_cam1_from_cam0;  // any translation scale
+  // Matches given by the caller in place of options.matcher's (the Python module's `flow=` and
+  // `matches=`), at most one: a dense flow (learned/flow/array_flow.h) of image 0's working
+  // size, run exactly as a "file:PATH" flow is; or sparse matches in the input images' pixels
+  // (`confidence` optional), run as a sparse matcher's are. Not with a baseline.
+  std::shared_ptr<FlowMatcher> flow;
+  std::optional<Correspondences> matches;
   // Called with one line per stage when set (`--verbose`).
   std::function<void(const std::string&)> progress;
 };

@@ -59,6 +59,15 @@ DepthMap TriangulateFlow(const cv::Mat& flow, const Camera& cam0, const Camera& 
   return out;
 }
 
+TriangulatedFlowOptions TriangulatedFlowOptionsOf(const SpecParams& p) {
+  p.CheckKeys({"flow", "max_epipolar_px", "min_angle_deg"});
+  TriangulatedFlowOptions o;
+  if (p.Has("flow")) o.flow = p.values.at("flow");
+  o.max_epipolar_px = p.GetDouble("max_epipolar_px", o.max_epipolar_px);
+  o.min_angle_deg = p.GetDouble("min_angle_deg", o.min_angle_deg);
+  return o;
+}
+
 std::string TriangulatedFlowDepth::Parameters() const {
   std::ostringstream s;
   s << "flow=" << options_.flow << ",max_epipolar_px=" << options_.max_epipolar_px
@@ -72,7 +81,12 @@ DepthMap TriangulatedFlowDepth::Estimate(const DepthInput& input) {
   Stopwatch stage;
   CheckImageSizeForMatcher(input.image0.size(), "image 0",
                            options_.flow);  // before OpenCV crashes on it
-  auto matcher = MakeFlowMatcher(options_.flow);
+  std::unique_ptr<FlowMatcher> made;
+  FlowMatcher* matcher = flow_.get();
+  if (!matcher) {
+    made = MakeFlowMatcher(options_.flow);
+    matcher = made.get();
+  }
   const FlowField field = matcher->Compute(input.image0, input.image1);
   const double flow_ms = stage.ElapsedMs();
   stage.Restart();
@@ -89,14 +103,8 @@ TWOVIEW_REGISTER(DepthEstimators(),
                                       "triangulated dense flow, the paper's baseline (flow, "
                                       "max_epipolar_px, min_angle_deg)",
                                       false, [](const SpecParams& p) {
-                                        p.CheckKeys({"flow", "max_epipolar_px", "min_angle_deg"});
-                                        TriangulatedFlowOptions o;
-                                        if (p.Has("flow")) o.flow = p.values.at("flow");
-                                        o.max_epipolar_px =
-                                            p.GetDouble("max_epipolar_px", o.max_epipolar_px);
-                                        o.min_angle_deg =
-                                            p.GetDouble("min_angle_deg", o.min_angle_deg);
-                                        return std::make_unique<TriangulatedFlowDepth>(o);
+                                        return std::make_unique<TriangulatedFlowDepth>(
+                                            TriangulatedFlowOptionsOf(p));
                                       }}))
 
 }  // namespace twoview

@@ -3,9 +3,11 @@
 // distance of the match and with a small triangulation angle.
 #pragma once
 
+#include <memory>
 #include <string>
 
 #include "learned/depth/depth_estimator.h"
+#include "learned/flow/flow_matcher.h"
 
 namespace twoview {
 
@@ -18,6 +20,10 @@ struct TriangulatedFlowOptions {
 class TriangulatedFlowDepth : public DepthEstimator {
  public:
   explicit TriangulatedFlowDepth(TriangulatedFlowOptions options = {}) : options_(options) {}
+  // The flow of a given matcher (e.g. arrays, learned/flow/array_flow.h) in place of the one
+  // options.flow names; options.flow is then only its name in Parameters().
+  TriangulatedFlowDepth(TriangulatedFlowOptions options, std::shared_ptr<FlowMatcher> flow)
+      : options_(std::move(options)), flow_(std::move(flow)) {}
   DepthMap Estimate(const DepthInput& input) override;
   std::string Name() const override { return "triangulate"; }
   std::string Parameters() const override;
@@ -25,7 +31,12 @@ class TriangulatedFlowDepth : public DepthEstimator {
 
  private:
   TriangulatedFlowOptions options_;
+  std::shared_ptr<FlowMatcher> flow_;
 };
+
+// The options of a "triangulate[:flow=SPEC,max_epipolar_px=P,min_angle_deg=A]" spec; throws
+// std::invalid_argument naming the spec for an unknown key or a bad value.
+TriangulatedFlowOptions TriangulatedFlowOptionsOf(const SpecParams& spec);
 
 // Depth from a given flow field (the core of TriangulatedFlowDepth; flow NaN -> depth NaN).
 DepthMap TriangulateFlow(const cv::Mat& flow, const Camera& cam0, const Camera& cam1,

@@ -145,8 +145,19 @@ MatchingOutput ComputeMatches(const cv::Mat& image0, const cv::Mat& image1,
                               uint64_t seed, const MatchingOptions& options) {
   const ScopedThreadBudget budget(options.threads);  // OpenCV's pool: the flows, LK, SIFT
   MatchingOutput out;
-  if (IsSparseMatcherSpec(matcher_spec)) {
-    auto matcher = MakeSparseMatcher(matcher_spec);
+  if (options.flow && options.sparse)
+    throw std::invalid_argument("matches: give a flow or sparse matches, not both");
+  // A given matcher has no registry entry: its spec is empty below (no duplicate, no
+  // "auto" backward matcher), as a file's spec finds none.
+  const bool given = options.flow || options.sparse;
+  const std::string spec_of_entry = given ? std::string() : matcher_spec;
+  if (options.sparse || (!given && IsSparseMatcherSpec(matcher_spec))) {
+    std::unique_ptr<SparseMatcher> made;
+    SparseMatcher* matcher = options.sparse;
+    if (!matcher) {
+      made = MakeSparseMatcher(matcher_spec);
+      matcher = made.get();
+    }
     Stopwatch t0;
     out.matches = matcher->Match(image0, image1, &out.counts);
     out.timings_ms["matcher"] = t0.ElapsedMs();
@@ -154,24 +165,29 @@ MatchingOutput ComputeMatches(const cv::Mat& image0, const cv::Mat& image1,
     out.matcher_parameters = matcher->Parameters();
     out.mask = out.mask_parameters = "-";
   } else {
-    auto matcher = MakeFlowMatcher(matcher_spec);
+    std::unique_ptr<FlowMatcher> made;
+    FlowMatcher* matcher = options.flow;
+    if (!matcher) {
+      made = MakeFlowMatcher(matcher_spec);
+      matcher = made.get();
+    }
     const MaskSpec spec = MaskSpec::Parse(mask_spec);
     const bool has_fb = HasBackwardCheck(spec);
-    std::string backward_spec = ResolveBackward(options.backward_matcher, matcher_spec);
+    std::string backward_spec = ResolveBackward(options.backward_matcher, spec_of_entry);
     // A concurrent backward flow needs an instance of its own.
     const MatchSchedule schedule = Resolve(
-        options, has_fb, CanDuplicate(backward_spec.empty() ? matcher_spec : backward_spec));
+        options, has_fb, CanDuplicate(backward_spec.empty() ? spec_of_entry : backward_spec));
     if (schedule == MatchSchedule::kConcurrent && backward_spec.empty())
       backward_spec = matcher_spec;
     if (!backward_spec.empty() && !IsFlowMatcherSpec(backward_spec))
       throw std::invalid_argument("backward_matcher: " + FlowMatchers().Unknown(backward_spec));
-    const DenseStage d = RunDense({matcher.get(), backward_spec, &spec, has_fb}, image0, image1,
-                                  schedule, &out.timings_ms);
+    const DenseStage d = RunDense({matcher, backward_spec, &spec, has_fb}, image0, image1, schedule,
+                                  &out.timings_ms);
     Stopwatch t0;
     MaskContext context;
     context.image0 = &image0;
     context.image1 = &image1;
-    context.matcher = matcher.get();
+    context.matcher = matcher;
     context.seed = seed;
     context.prepared = &d.prepared;
     if (d.has_backward) context.backward = &d.backward;

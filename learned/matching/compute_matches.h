@@ -13,6 +13,9 @@
 
 namespace twoview {
 
+class FlowMatcher;
+class SparseMatcher;
+
 struct MatchingOutput {
   Correspondences matches;
   Correspondences dense_matches;  // MatchingOptions::dense_mask's, else empty
@@ -58,9 +61,16 @@ struct MatchingOptions {
   // the mask; empty = never.
   std::string sparse_fallback;
   double fallback_below = 0.25;
+  // A dense flow or sparse matches given by the caller (arrays: learned/flow/array_flow.h,
+  // learned/sparse/array_matches.h) in place of the matcher `matcher_spec` names, which is then
+  // ignored. A given flow runs as a precomputed file's matcher does: never duplicated, its own
+  // backward flow unless `backward_matcher` names one. Not owned; at most one of the two.
+  FlowMatcher* flow = nullptr;
+  SparseMatcher* sparse = nullptr;
 };
 
 // Throws std::invalid_argument for an unknown matcher, mask or refine spec.
+// (`matcher_spec` is ignored when options.flow or options.sparse is set.)
 MatchingOutput ComputeMatches(const cv::Mat& image0, const cv::Mat& image1,
                               const std::string& matcher_spec, const std::string& mask_spec,
                               uint64_t seed, const MatchingOptions& options = {});

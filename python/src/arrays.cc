@@ -1,6 +1,7 @@
 // numpy <-> library types: point lists, small matrices, images and float maps.
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <sstream>
 
 #include <opencv2/core.hpp>
@@ -197,13 +198,12 @@ HeldMat Image8(const py::handle& obj, const std::string& name) {
     const py::ssize_t col_stride = a.strides(1), row_stride = a.strides(0);
     const bool packed = (a.ndim() == 2 || a.strides(2) == 1) && col_stride == channels &&
                         row_stride >= static_cast<py::ssize_t>(cols) * channels;
-    if (!packed)
-      ThrowValue(name + ": pixels are not contiguous in memory (strides " +
-                 std::string(py::str(py::tuple(a.attr("strides")))) +
-                 "); pass numpy.ascontiguousarray(" + name + ")");
-    return {cv::Mat(rows, cols, CV_8UC(channels), const_cast<void*>(a.data()),
-                    static_cast<size_t>(row_stride)),
-            a};
+    // Other layouts (img[:, :, ::-1], img[::2, ::2], a transpose) are copied.
+    py::array held = a;
+    if (!packed) held = py::array_t<uint8_t, py::array::c_style | py::array::forcecast>::ensure(a);
+    return {cv::Mat(rows, cols, CV_8UC(channels), const_cast<void*>(held.data()),
+                    static_cast<size_t>(packed ? row_stride : cols * channels)),
+            held};
   }
   if (kind != 'f') ThrowType(name + ": expected uint8 or float pixels, got dtype " + DtypeText(a));
   // float images in [0, 1] (PyTorch, scikit-image): scaled to 8 bits.
@@ -239,16 +239,54 @@ HeldMat FloatMap(const py::handle& obj, const std::string& name, int channels) {
     const py::ssize_t pixel = static_cast<py::ssize_t>(channels) * 4;
     const bool packed = (a.ndim() == 2 || a.strides(2) == 4) && a.strides(1) == pixel &&
                         a.strides(0) >= cols * pixel && a.strides(0) % 4 == 0;
-    if (!packed)
-      ThrowValue(name + ": values are not contiguous in memory (strides " +
-                 std::string(py::str(py::tuple(a.attr("strides")))) +
-                 "); pass numpy.ascontiguousarray(" + name + ")");
-    return {cv::Mat(rows, cols, CV_32FC(channels), const_cast<void*>(a.data()),
-                    static_cast<size_t>(a.strides(0))),
-            a};
+    if (packed)
+      return {cv::Mat(rows, cols, CV_32FC(channels), const_cast<void*>(a.data()),
+                      static_cast<size_t>(a.strides(0))),
+              a};
+    // Other layouts (a strided view, a transpose) are copied below.
   }
   const auto f = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
   return {cv::Mat(rows, cols, CV_32FC(channels), const_cast<float*>(f.data())).clone(), py::none()};
+}
+
+HeldMat FlowValues(const py::handle& obj, const std::string& name) {
+  HeldMat m = FloatMap(obj, name, 2);
+  bool half_unknown = false;
+  for (int y = 0; y < m.mat.rows; ++y) {
+    const cv::Vec2f* f = m.mat.ptr<cv::Vec2f>(y);
+    for (int x = 0; x < m.mat.cols; ++x) {
+      if (std::isinf(f[x][0]) || std::isinf(f[x][1]))
+        ThrowValue(name + ": infinite value at pixel (x=" + std::to_string(x) +
+                   ", y=" + std::to_string(y) + "); mark unknown flow with NaN");
+      half_unknown = half_unknown || (std::isnan(f[x][0]) != std::isnan(f[x][1]));
+    }
+  }
+  if (half_unknown) {  // unknown as a whole, as the flow files store it (a copy)
+    cv::Mat whole = m.mat.clone();
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    whole.forEach<cv::Vec2f>([nan](cv::Vec2f& f, const int*) {
+      if (std::isnan(f[0]) || std::isnan(f[1])) f = cv::Vec2f(nan, nan);
+    });
+    m = {whole, py::none()};
+  }
+  return m;
+}
+
+HeldMat FiniteMap(const py::handle& obj, const std::string& name, const cv::Size& size,
+                  const std::string& size_of) {
+  HeldMat m = FloatMap(obj, name, 1);
+  if (m.mat.size() != size)
+    ThrowValue(name + ": size " + std::to_string(m.mat.cols) + "x" + std::to_string(m.mat.rows) +
+               " differs from " + size_of + "'s (" + std::to_string(size.width) + "x" +
+               std::to_string(size.height) + ")");
+  for (int y = 0; y < m.mat.rows; ++y) {
+    const float* p = m.mat.ptr<float>(y);
+    for (int x = 0; x < m.mat.cols; ++x)
+      if (!std::isfinite(p[x]))
+        ThrowValue(name + ": non-finite value at pixel (x=" + std::to_string(x) +
+                   ", y=" + std::to_string(y) + ")");
+  }
+  return m;
 }
 
 py::object ToNumpy(const cv::Mat& mat) {

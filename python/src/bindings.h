@@ -81,6 +81,13 @@ HeldMat Image8(const py::handle& obj, const std::string& name);
 // A float map read in place when float32 with contiguous pixels (float64 is converted):
 // H x W x channels (channels == 1 also accepts H x W). ValueError names the argument.
 HeldMat FloatMap(const py::handle& obj, const std::string& name, int channels);
+// A flow (H x W x 2, image 0 -> image 1) through FloatMap: NaN marks an unknown pixel (one NaN
+// component makes the whole pixel unknown, as the flow files store it: a copy then); an
+// infinite value is a ValueError naming `name` and the pixel.
+HeldMat FlowValues(const py::handle& obj, const std::string& name);
+// A map of finite values (H x W) of `size`, the size of `size_of` (ValueError naming `name`).
+HeldMat FiniteMap(const py::handle& obj, const std::string& name, const cv::Size& size,
+                  const std::string& size_of);
 // A cv::Mat as a numpy array sharing its memory (the array keeps the Mat alive). An empty Mat
 // gives None.
 py::object ToNumpy(const cv::Mat& mat);
@@ -168,14 +175,19 @@ py::object PoseResultObject(PoseResult result, const Camera& camera0, const Came
                             py::object json = py::none(), py::object matches = py::none(),
                             const std::optional<RelativePose>& gt = std::nullopt);
 
-// x0, x1 (N x 2 each, same N) and an optional confidence (N) as the library's matches.
-Correspondences MatchesArg(const py::handle& x0, const py::handle& x1,
-                           const py::handle& confidence);
+// x0, x1 (N x 2 each, same N) and an optional confidence (N scores; every one NaN = none) as
+// the library's matches; the names are the keywords in messages.
+Correspondences MatchesArg(const py::handle& x0, const py::handle& x1, const py::handle& confidence,
+                           const std::string& x0_name = "x0", const std::string& x1_name = "x1",
+                           const std::string& confidence_name = "match_confidence");
+// N scores per match (None: empty; every one NaN: empty, i.e. no score), finite otherwise.
+std::vector<double> Scores(const py::handle& obj, const std::string& name, size_t n);
 
-// A user's flow (H x W x 2, image 0 -> 1) and optional confidence (H x W) read in place when
-// float32 and contiguous; `keep` holds the arrays they point into.
+// A user's flow (H x W x 2, image 0 -> 1; FlowValues) and optional confidence (H x W,
+// FiniteMap; its keyword `confidence_name`) read in place when float32 and contiguous; `keep`
+// holds the arrays they point into.
 FlowField FlowArg(const py::handle& flow, const py::handle& confidence, const std::string& name,
-                  std::vector<py::object>* keep);
+                  std::vector<py::object>* keep, const std::string& confidence_name = "confidence");
 
 py::dict ToDict(const std::map<std::string, double>& values);
 // JSON text through Python's json module.

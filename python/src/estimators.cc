@@ -20,16 +20,37 @@
 
 namespace twoview::python {
 
-Correspondences MatchesArg(const py::handle& x0, const py::handle& x1,
-                           const py::handle& confidence) {
+std::vector<double> Scores(const py::handle& obj, const std::string& name, size_t n) {
+  if (obj.is_none()) return {};
+  py::array a;
+  try {
+    a = py::array::ensure(obj);
+  } catch (const py::error_already_set&) {
+  }
+  // All NaN: no score (what a mask without scores gives, MaskResult.score), uniform sampling.
+  if (a && a.ndim() == 1 && static_cast<size_t>(a.shape(0)) == n && a.dtype().kind() == 'f') {
+    const auto d = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
+    size_t nan = 0;
+    for (size_t i = 0; i < n; ++i) nan += std::isnan(d.data()[i]) ? 1 : 0;
+    if (n > 0 && nan == n) return {};
+    for (size_t i = 0; i < n; ++i)
+      if (!std::isfinite(d.data()[i]))
+        ThrowValue(name + ": non-finite value at index " + std::to_string(i) +
+                   " (NaN means no score only when every match has NaN)");
+  }
+  return Vector(obj, name, static_cast<long>(n));
+}
+
+Correspondences MatchesArg(const py::handle& x0, const py::handle& x1, const py::handle& confidence,
+                           const std::string& x0_name, const std::string& x1_name,
+                           const std::string& confidence_name) {
   Correspondences m;
-  m.x0 = Points2(x0, "x0");
-  m.x1 = Points2(x1, "x1");
+  m.x0 = Points2(x0, x0_name);
+  m.x1 = Points2(x1, x1_name);
   if (m.x0.size() != m.x1.size())
-    ThrowValue("x0, x1: must hold the same number of matches, got " + std::to_string(m.x0.size()) +
-               " and " + std::to_string(m.x1.size()));
-  if (!confidence.is_none())
-    m.confidence = Vector(confidence, "match_confidence", static_cast<long>(m.x0.size()));
+    ThrowValue(x0_name + ", " + x1_name + ": must hold the same number of matches, got " +
+               std::to_string(m.x0.size()) + " and " + std::to_string(m.x1.size()));
+  m.confidence = Scores(confidence, confidence_name, m.x0.size());
   return m;
 }
 
@@ -274,7 +295,8 @@ void RegisterEstimators(py::module_& m) {
           "(solvers.names()), pose from E with cheirality, Ceres refinement, degeneracy checks.\n"
           "Degenerate geometry is result.status ('degenerate' | 'failed'), never an exception.\n" +
               matches +
-              "\nmatch_confidence: optional N scores per match (higher first; PROSAC sampling).",
+              "\nmatch_confidence: optional N scores per match (higher first; PROSAC sampling; all "
+              "NaN = none).",
           {"relative_pose"}));
   m.def("refine_relative_pose", &RefineFn, py::arg("x0"), py::arg("x1"), py::arg("camera0"),
         py::arg("camera1"), py::arg("pose"), py::kw_only(), py::arg("inliers") = py::none(),

@@ -35,14 +35,13 @@ py::object FlowRecord(const FlowField& f, const std::string& name, const std::st
 }
 
 FlowField FlowArg(const py::handle& flow, const py::handle& confidence, const std::string& name,
-                  std::vector<py::object>* keep) {
+                  std::vector<py::object>* keep, const std::string& confidence_name) {
   FlowField f;
-  HeldMat m = FloatMap(flow, name, 2);
+  HeldMat m = FlowValues(flow, name);
   f.flow = m.mat;
   keep->push_back(m.owner);
   if (!confidence.is_none()) {
-    HeldMat c = FloatMap(confidence, name + "_confidence", 1);
-    if (c.mat.size() != f.flow.size()) ThrowValue(name + "_confidence: size differs from " + name);
+    HeldMat c = FiniteMap(confidence, confidence_name, f.flow.size(), name);
     f.confidence = c.mat;
     keep->push_back(c.owner);
   }
@@ -192,9 +191,8 @@ void RegisterFlows(py::module_& m) {
   m.def(
       "write_flow",
       [](const py::object& path, const py::object& flow) {
-        std::vector<py::object> keep;
-        const FlowField f = FlowArg(flow, py::none(), "flow", &keep);
-        WriteFlowFile(PathArg(path, "path"), f.flow);
+        const HeldMat f = FloatMap(flow, "flow", 2);  // non-finite values: unknown in the file
+        WriteFlowFile(PathArg(path, "path"), f.mat);
       },
       py::arg("path"), py::arg("flow"),
       "Writes an H x W x 2 flow; the format follows the extension.");

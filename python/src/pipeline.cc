@@ -4,6 +4,9 @@
 #include "experiments/io/depth_record.h"
 #include "experiments/pipelines/depth_pipeline.h"
 #include "experiments/pipelines/pose_pipeline.h"
+#include "geometry/util/spec_params.h"
+#include "learned/depth/triangulated_flow_depth.h"
+#include "learned/flow/array_flow.h"
 #include "options.h"
 
 namespace twoview::python {
@@ -27,22 +30,74 @@ void ImageInto(const py::handle& obj, const std::string& name, std::string* path
   keep->push_back(held.owner);
 }
 
+bool Given(const py::kwargs& kwargs, const char* key) { return kwargs.contains(key); }
+
+// flow=, backward_flow=, flow_confidence= as a matcher in place of `matcher`'s (the arrays in
+// `keep`). (`confidence` is RANSAC's option.)
+std::shared_ptr<FlowMatcher> FlowSource(const py::object& flow, const py::object& backward,
+                                        const py::object& confidence, const py::kwargs& kwargs,
+                                        std::vector<py::object>* keep) {
+  if (flow.is_none()) {
+    if (!backward.is_none()) ThrowValue("backward_flow: needs the forward flow (`flow`)");
+    if (!confidence.is_none()) ThrowValue("flow_confidence: needs the forward flow (`flow`)");
+    return nullptr;
+  }
+  if (Given(kwargs, "matcher"))
+    ThrowValue("matcher: the matches come from `flow`; leave `matcher` out");
+  const FlowField forward = FlowArg(flow, confidence, "flow", keep, "flow_confidence");
+  FlowField back;
+  if (!backward.is_none()) {
+    const HeldMat held = FlowValues(backward, "backward_flow");
+    back.flow = held.mat;
+    keep->push_back(held.owner);
+    if (back.flow.size() != forward.flow.size())
+      ThrowValue("backward_flow: size " + std::to_string(back.flow.cols) + "x" +
+                 std::to_string(back.flow.rows) + " differs from flow's (" +
+                 std::to_string(forward.flow.cols) + "x" + std::to_string(forward.flow.rows) + ")");
+  }
+  return std::shared_ptr<FlowMatcher>(MakeArrayFlowMatcher(forward, back));
+}
+
+// matches=(x0, x1), scores= (N x 2 pixels of the input images, N scores).
+std::optional<Correspondences> GivenMatches(const py::object& matches, const py::object& scores,
+                                            const py::kwargs& kwargs) {
+  if (matches.is_none()) {
+    if (!scores.is_none()) ThrowValue("scores: needs the matches (`matches`)");
+    return std::nullopt;
+  }
+  for (const char* key : {"matcher", "mask"})
+    if (Given(kwargs, key))
+      ThrowValue(std::string(key) + ": the matches come from `matches`; leave `" + key + "` out");
+  if (!py::isinstance<py::sequence>(matches) || py::isinstance<py::str>(matches) ||
+      py::len(matches) != 2)
+    ThrowType("matches: expected a pair (x0, x1) of N x 2 pixel arrays, got " +
+              std::string(py::str(py::type::of(matches))));
+  const py::sequence pair = matches;
+  return MatchesArg(pair[0], pair[1], scores, "matches[0]", "matches[1]", "scores");
+}
+
 py::object PoseFn(const py::object& image0, const py::object& image1, const py::object& camera0,
-                  const py::object& camera1, const py::object& gt_pose, const py::kwargs& kwargs) {
+                  const py::object& camera1, const py::object& gt_pose, const py::object& flow,
+                  const py::object& backward_flow, const py::object& confidence,
+                  const py::object& matches, const py::object& scores, const py::kwargs& kwargs) {
   PosePipelineInput in;
-  std::vector<py::object> keep;  // the arrays the images point into
+  std::vector<py::object> keep;  // the arrays the images and flows point into
   ImageInto(image0, "image0", &in.image0_path, &in.image0, &keep);
   ImageInto(image1, "image1", &in.image1_path, &in.image1, &keep);
   in.camera0 = CameraArg(camera0, "camera0");
   in.camera1 = camera1.is_none() ? in.camera0 : CameraArg(camera1, "camera1");
   if (!gt_pose.is_none()) in.gt_cam1_from_cam0 = PoseArg(gt_pose, "gt_pose");
+  if (!flow.is_none() && !matches.is_none())
+    ThrowValue("matches: give a flow (`flow`) or sparse matches (`matches`), not both");
+  in.flow = FlowSource(flow, backward_flow, confidence, kwargs, &keep);
+  in.matches = GivenMatches(matches, scores, kwargs);
   const PosePipelineOptions o = OptionsFrom(PosePipelineOptions::Table(), kwargs, "pose");
   PosePipelineOutput out;
   {
     py::gil_scoped_release release;
     out = RunPosePipeline(in, o);
   }
-  py::object matches = py::none();
+  py::object saved = py::none();
   if (out.matches.matches.size() > 0 || o.baseline.empty()) {  // ours: even none is an answer
     py::dict f;
     f["x0"] = ToArray(out.matches.matches.x0);
@@ -50,10 +105,10 @@ py::object PoseFn(const py::object& image0, const py::object& image1, const py::
     f["inliers"] = ToBoolArray(out.matches.inliers);
     f["sampson_px"] = ToArray(out.matches.sampson_px);
     f["confidence"] = ToArray(out.matches.matches.confidence);
-    matches = MakeRecord("PoseMatches", f);
+    saved = MakeRecord("PoseMatches", f);
   }
   return PoseResultObject(std::move(out.result), in.camera0, in.camera1, JsonToPython(out.json),
-                          matches, in.gt_cam1_from_cam0);
+                          saved, in.gt_cam1_from_cam0);
 }
 
 // depth(): the depth record (DepthResultToJson, docs/schema/depth.json) with the maps beside it.
@@ -71,8 +126,25 @@ const RecordKind& DepthKind() {
   return kind;
 }
 
+// depth(flow=...): the triangulate method (`method`'s parameters) on the given flow.
+std::unique_ptr<DepthEstimator> TriangulateGivenFlow(const py::object& flow,
+                                                     const DepthPipelineOptions& o,
+                                                     std::vector<py::object>* keep) {
+  const SpecParams spec = ParseSpecParams(o.method, "method");
+  if (spec.name != "triangulate")
+    ThrowValue("method: `flow` is the flow of method 'triangulate', got '" + o.method + "'");
+  if (spec.Has("flow"))
+    ThrowValue("method '" + o.method + "': the flow comes from `flow`; leave its flow= out");
+  TriangulatedFlowOptions to = TriangulatedFlowOptionsOf(spec);
+  to.flow = "arrays";
+  const FlowField f = FlowArg(flow, py::none(), "flow", keep);
+  return std::make_unique<TriangulatedFlowDepth>(
+      to, std::shared_ptr<FlowMatcher>(MakeArrayFlowMatcher(f)));
+}
+
 py::object DepthFn(const py::object& image0, const py::object& image1, const py::object& camera0,
-                   const py::object& camera1, const py::object& pose, const py::kwargs& kwargs) {
+                   const py::object& camera1, const py::object& pose, const py::object& flow,
+                   const py::kwargs& kwargs) {
   std::string p0, p1;
   cv::Mat m0, m1;
   std::vector<py::object> keep;
@@ -81,11 +153,16 @@ py::object DepthFn(const py::object& image0, const py::object& image1, const py:
   const Camera c0 = CameraArg(camera0, "camera0");
   const Camera c1 = camera1.is_none() ? c0 : CameraArg(camera1, "camera1");
   const RelativePose p = PoseArg(pose, "pose");
-  const DepthPipelineOptions o = OptionsFrom(DepthPipelineOptions::Table(), kwargs, "depth");
+  DepthPipelineOptions defaults;
+  if (!flow.is_none()) defaults.method = "triangulate";  // the method that takes a flow
+  const DepthPipelineOptions o =
+      OptionsFrom(DepthPipelineOptions::Table(), kwargs, "depth", {}, defaults);
+  std::unique_ptr<DepthEstimator> given;
+  if (!flow.is_none()) given = TriangulateGivenFlow(flow, o, &keep);
   DepthPipelineOutput out;
   {
     py::gil_scoped_release release;
-    out = RunDepthPipeline(m0, m1, c0, c1, p, o);
+    out = RunDepthPipeline(m0, m1, c0, c1, p, o, given.get());
   }
   const nlohmann::json record = DepthResultToJson(out);
   py::dict d;
@@ -104,10 +181,14 @@ void RegisterPipeline(py::module_& m) {
   DepthKind();
   m.def("pose", &PoseFn, py::arg("image0"), py::arg("image1"), py::arg("camera0"),
         py::arg("camera1") = py::none(), py::kw_only(), py::arg("gt_pose") = py::none(),
+        py::arg("flow") = py::none(), py::arg("backward_flow") = py::none(),
+        py::arg("flow_confidence") = py::none(), py::arg("matches") = py::none(),
+        py::arg("scores") = py::none(),
         DocWithOptions(
             "pose",
-            "pose(image0, image1, camera0, camera1=None, *, gt_pose=None, **options) -> "
-            "PoseResult\n\n"
+            "pose(image0, image1, camera0, camera1=None, *, gt_pose=None, flow=None, "
+            "backward_flow=None,\n"
+            "     flow_confidence=None, matches=None, scores=None, **options) -> PoseResult\n\n"
             "The whole pose pipeline of `twoview pose`: dense matcher -> mask -> LO-RANSAC "
             "five-point ->\n"
             "refinement (or a baseline). Same inputs and seed give the CLI's pose bit for bit.\n"
@@ -115,14 +196,28 @@ void RegisterPipeline(py::module_& m) {
             "converted), or\n"
             "paths. camera1 defaults to camera0. gt_pose: optional ground truth (Pose or 4 x 4) "
             "for the\n"
-            "errors in result.json. result.json is the object the CLI writes.",
+            "errors in result.json. result.json is the object the CLI writes.\n"
+            "flow: your dense flow in place of `matcher`'s (H x W x 2 float32, image 0 -> 1 at "
+            "image 0's\n"
+            "working size, NaN = unknown), with optional backward_flow (image 1 -> 0, for the fb "
+            "check) and\n"
+            "flow_confidence (H x W): the same mask, Lucas-Kanade refinement, sparse fallback and "
+            "estimator as\n"
+            "matcher='file:F.flo' with those arrays in files, bit for bit. matches=(x0, x1): "
+            "your sparse\n"
+            "matches (N x 2 pixels of the input images) with optional scores (N, higher first) "
+            "instead.",
             {"pose_pipeline"}));
   m.def(
       "depth", &DepthFn, py::arg("image0"), py::arg("image1"), py::arg("camera0"),
-      py::arg("camera1") = py::none(), py::kw_only(), py::arg("pose"),
+      py::arg("camera1") = py::none(), py::kw_only(), py::arg("pose"), py::arg("flow") = py::none(),
       DocWithOptions(
           "depth",
-          "depth(image0, image1, camera0, camera1=None, *, pose, **options) -> Record\n\n"
+          "depth(image0, image1, camera0, camera1=None, *, pose, flow=None, **options) -> "
+          "Record\n\n"
+          "flow: your dense flow (H x W x 2 float32) for method 'triangulate' (the default "
+          "with a flow),\n"
+          "as method='triangulate:flow=file:F.flo' with it in a file.\n"
           "The depth path of `twoview depth` for a known pose (cam1_from_cam0; depth at unit\n"
           "baseline): optional pose polishing, d_min from triangulated matches, the depth method\n"
           "(depth_methods()). Gives the keys of `twoview depth`'s result (status, detail,\n"

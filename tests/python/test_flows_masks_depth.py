@@ -108,8 +108,9 @@ def test_mask_with_confidence_and_errors():
         twoview.apply_mask(SMALL0, SMALL1, fwd, "sift+magic")
     with pytest.raises(ValueError, match="flow: size 80x60 differs"):
         twoview.apply_mask(SMALL0, SMALL1, fwd[:60, :80], "grid")
-    with pytest.raises(ValueError, match="flow: values are not contiguous"):
-        twoview.apply_mask(SMALL0, SMALL1, np.ascontiguousarray(np.tile(fwd, (1, 1, 2)))[..., ::2], "grid")
+    # a strided flow is copied (test_given_matches.py)
+    strided = twoview.apply_mask(SMALL0, SMALL1, np.repeat(fwd, 2, axis=2)[..., ::2], "grid")
+    assert np.array_equal(strided.x1, twoview.apply_mask(SMALL0, SMALL1, fwd, "grid").x1)
     with pytest.raises(TypeError, match="flow: expected float values"):
         twoview.apply_mask(SMALL0, SMALL1, fwd.astype(complex), "grid")
 

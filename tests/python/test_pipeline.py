@@ -137,8 +137,10 @@ def test_pose_errors():
     assert twoview.pose(image, other, K, K1).status in ("degenerate", "failed")
     with pytest.raises(TypeError, match="image0: expected uint8 or float pixels"):
         twoview.pose(image.astype(np.int32), image, K)
-    with pytest.raises(ValueError, match="image0: pixels are not contiguous"):
-        twoview.pose(image[:, ::2], image[:, ::2], K)
+    # pixels that are not contiguous are copied
+    strided = twoview.pose(image[:, ::2], image[:, ::2], K)
+    packed = twoview.pose(image[:, ::2].copy(), image[:, ::2].copy(), K)
+    assert strided.status == packed.status and np.array_equal(strided.R, packed.R)
     with pytest.raises(ValueError, match="image0: float images must hold values in"):
         twoview.pose(image.astype(np.float32) + 2, image, K)
     with pytest.raises(ValueError, match="nonexistent.png"):
