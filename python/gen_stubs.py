@@ -30,7 +30,7 @@ ARGS = {
 }
 # Options that take more than their table's type in one function: estimate_relative_pose's
 # solver is a name or a Python function.
-OPTION_TYPES: dict = {}
+OPTION_TYPES = {("estimate_relative_pose", "solver"): "str | _SolverFn"}
 # Argument types of one function where the name means something else than in ARGS, and the
 # results of functions returning arrays through pybind11's `object`.
 ARGS_OF = {

@@ -114,13 +114,20 @@ void Take(EssentialFit&& fit, Estimate* est) {
 }
 
 // RANSAC on the minimal solver, then the pose from E with cheirality. False: no E found.
+// The caller's solver, else the registry's entry of options.solver.
+const EssentialSolverEntry& SolverOf(const RelativePoseOptions& options,
+                                     const EssentialSolverEntry* given) {
+  return given ? *given : EssentialSolvers().Get(options.solver, "solver");
+}
+
 bool RansacStage(const Camera& cam0, const Camera& cam1, const Correspondences& matches,
-                 const RelativePoseOptions& options, Estimate* est, PoseResult* result) {
+                 const RelativePoseOptions& options, const EssentialSolverEntry* solver,
+                 Estimate* est, PoseResult* result) {
   const Stopwatch watch;
   est->m = NormalizeMatches(cam0, cam1, matches.x0, matches.x1);
   EssentialFit fit;
-  const bool found = RansacEssential(est->m, matches.confidence, options.ransac,
-                                     EssentialSolvers().Get(options.solver, "solver"), &fit);
+  const bool found =
+      RansacEssential(est->m, matches.confidence, options.ransac, SolverOf(options, solver), &fit);
   result->ransac_iterations = fit.ransac_iterations;
   result->counts["local_optimizations"] = fit.local_optimizations;
   if (found) Take(std::move(fit), est);
@@ -204,8 +211,9 @@ bool UncertaintyStage(const RelativePoseOptions& options, const Estimate& est, P
 
 // The pose estimated again on random subsamples of the matches: a pose whose spread exceeds
 // max_spread_deg is not determined by the matches, however many inliers it has.
-bool StabilityStage(const RelativePoseOptions& options, const Estimate& est,
-                    const std::vector<double>& confidence, PoseResult* result) {
+bool StabilityStage(const RelativePoseOptions& options, const EssentialSolverEntry* given,
+                    const Estimate& est, const std::vector<double>& confidence,
+                    PoseResult* result) {
   const StabilityOptions& so = options.stability;
   if (so.resamples <= 0) return true;
   const Stopwatch watch;
@@ -219,7 +227,7 @@ bool StabilityStage(const RelativePoseOptions& options, const Estimate& est,
   ransac.max_iterations = std::max(
       RequiredIterations(ratio, ransac.confidence, 5, ransac.min_iterations, ransac.max_iterations),
       std::min(ransac.max_iterations, 2 * result->ransac_iterations));
-  const EssentialSolverEntry& solver = EssentialSolvers().Get(options.solver, "solver");
+  const EssentialSolverEntry& solver = SolverOf(options, given);
   // Each subsample is estimated as the full set was: RANSAC, cheirality, refinement.
   const auto estimate = [&](const NormalizedMatches& sub, const std::vector<double>& sub_confidence,
                             uint64_t seed, RelativePose* pose) {
@@ -248,11 +256,8 @@ bool StabilityStage(const RelativePoseOptions& options, const Estimate& est,
   return false;
 }
 
-}  // namespace
-
-PoseResult EstimateRelativePose(const Camera& cam0, const Camera& cam1,
-                                const Correspondences& matches,
-                                const RelativePoseOptions& options) {
+PoseResult EstimateWith(const Camera& cam0, const Camera& cam1, const Correspondences& matches,
+                        const RelativePoseOptions& options, const EssentialSolverEntry* solver) {
   ValidateInput(cam0, cam1, matches, options);
   PoseResult result;
   const int n = static_cast<int>(matches.size());
@@ -264,7 +269,7 @@ PoseResult EstimateRelativePose(const Camera& cam0, const Camera& cam1,
                 "too few matches: " + std::to_string(n) + " < " + std::to_string(min_matches));
   }
   Estimate est;
-  if (!RansacStage(cam0, cam1, matches, options, &est, &result)) {
+  if (!RansacStage(cam0, cam1, matches, options, solver, &est, &result)) {
     result.status = PoseStatus::kFailed;
     result.detail = "no essential matrix found";
     return result;
@@ -293,9 +298,26 @@ PoseResult EstimateRelativePose(const Camera& cam0, const Camera& cam1,
                     std::to_string(result.num_inliers) + " inliers in front of both cameras");
   }
   if (!UncertaintyStage(options, est, &result)) return result;
-  if (!StabilityStage(options, est, matches.confidence, &result)) return result;
+  if (!StabilityStage(options, solver, est, matches.confidence, &result)) return result;
   result.status = PoseStatus::kOk;
   return result;
+}
+
+}  // namespace
+
+PoseResult EstimateRelativePose(const Camera& cam0, const Camera& cam1,
+                                const Correspondences& matches,
+                                const RelativePoseOptions& options) {
+  return EstimateWith(cam0, cam1, matches, options, nullptr);
+}
+
+PoseResult EstimateRelativePose(const Camera& cam0, const Camera& cam1,
+                                const Correspondences& matches, const RelativePoseOptions& options,
+                                const EssentialSolverEntry& solver) {
+  if (!solver.solve || solver.sample_size < 5)
+    throw std::invalid_argument("solver '" + solver.name +
+                                "': needs a solve function and a sample size of at least 5");
+  return EstimateWith(cam0, cam1, matches, options, &solver);
 }
 
 }  // namespace twoview

@@ -11,6 +11,8 @@
 
 namespace twoview {
 
+struct EssentialSolverEntry;  // geometry/solvers/essential_solver.h
+
 // Estimates cam1_from_cam0 from pixel correspondences. Never throws on degenerate geometry
 // (that is a status); throws std::invalid_argument on invalid input (sizes differ, NaN, bad
 // intrinsics, an invalid option, naming its key). Fills timings_ms with "ransac", "refine",
@@ -18,5 +20,13 @@ namespace twoview {
 PoseResult EstimateRelativePose(const Camera& cam0, const Camera& cam1,
                                 const Correspondences& matches,
                                 const RelativePoseOptions& options = {});
+
+// The same with the minimal solver given as an entry the caller holds (e.g. a Python function,
+// the Python module's `solver=`) in place of the registry's entry of options.solver, in the
+// RANSAC stage and in the stability check's subsamples. Exceptions of its solve function
+// reach the caller.
+PoseResult EstimateRelativePose(const Camera& cam0, const Camera& cam1,
+                                const Correspondences& matches, const RelativePoseOptions& options,
+                                const EssentialSolverEntry& solver);
 
 }  // namespace twoview

@@ -1,7 +1,10 @@
 #include "geometry/pose/pose_stability.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
+#include <mutex>
 #include <numeric>
 #include <random>
 #include <thread>
@@ -69,14 +72,25 @@ double PoseSpreadDeg(const NormalizedMatches& m, const std::vector<double>& conf
     deviation[b] = std::min(180.0, scale * nearest);
   };
   const int workers = std::max(1, std::min(threads, resamples));
+  // An exception of `estimate` (e.g. of a solver the caller gave) stops the workers and reaches
+  // the caller after they are joined.
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  std::atomic<bool> failed{false};
+  const auto share = [&](int first) {
+    try {
+      for (int b = first; b < resamples && !failed; b += workers) run(b);
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(failure_mutex);
+      if (!failure) failure = std::current_exception();
+      failed = true;
+    }
+  };
   std::vector<std::thread> pool;
-  for (int w = 1; w < workers; ++w) {
-    pool.emplace_back([&, w] {
-      for (int b = w; b < resamples; b += workers) run(b);
-    });
-  }
-  for (int b = 0; b < resamples; b += workers) run(b);
+  for (int w = 1; w < workers; ++w) pool.emplace_back(share, w);
+  share(0);
   for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
   std::nth_element(deviation.begin(), deviation.begin() + deviation.size() / 2, deviation.end());
   return deviation[deviation.size() / 2];
 }

@@ -24,6 +24,7 @@
 
 #include "geometry/core/camera.h"
 #include "geometry/core/types.h"
+#include "geometry/solvers/essential_solver.h"
 #include "learned/flow/flow_matcher.h"
 
 namespace twoview::python {
@@ -43,6 +44,7 @@ void RegisterDepth(py::module_& m);
 void RegisterPipeline(py::module_& m);
 void RegisterMetrics(py::module_& m);
 void RegisterExperiments(py::module_& m);
+void RegisterPythonSolvers(py::module_& m);
 
 // ---- exceptions -------------------------------------------------------------------------
 [[noreturn]] void ThrowType(const std::string& message);   // TypeError
@@ -188,6 +190,11 @@ std::vector<double> Scores(const py::handle& obj, const std::string& name, size_
 // holds the arrays they point into.
 FlowField FlowArg(const py::handle& flow, const py::handle& confidence, const std::string& name,
                   std::vector<py::object>* keep, const std::string& confidence_name = "confidence");
+
+// `solver` as a solver for one call when it is a Python function (not a name): fn(f0, f1) on
+// the sample's bearing vectors -> candidate E's (python_solvers.cc); its sample size is
+// fn.sample_size when set, else 5. The entry borrows `solver`, which must outlive it.
+std::optional<EssentialSolverEntry> CallableSolver(const py::handle& solver);
 
 py::dict ToDict(const std::map<std::string, double>& values);
 // JSON text through Python's json module.

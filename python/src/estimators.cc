@@ -79,9 +79,9 @@ const RecordKind& PolishKind() {
 // Library exceptions (std::invalid_argument) become ValueError through pybind11's default
 // translation; the calls below run without the GIL.
 PoseResult Estimate(const Camera& c0, const Camera& c1, const Correspondences& m,
-                    const RelativePoseOptions& o) {
+                    const RelativePoseOptions& o, const EssentialSolverEntry* solver = nullptr) {
   py::gil_scoped_release release;
-  return EstimateRelativePose(c0, c1, m, o);
+  return solver ? EstimateRelativePose(c0, c1, m, o, *solver) : EstimateRelativePose(c0, c1, m, o);
 }
 
 std::vector<int> AllOrGiven(const py::object& inliers, size_t n) {
@@ -98,9 +98,13 @@ py::object EstimateFn(const py::object& x0, const py::object& x1, const py::obje
                       const py::kwargs& kwargs) {
   const Correspondences m = MatchesArg(x0, x1, confidence);
   const Camera c0 = CameraArg(camera0, "camera0"), c1 = CameraArg(camera1, "camera1");
+  // solver=fn: a Python function for this call (python_solvers.cc), else a registered name.
+  std::optional<EssentialSolverEntry> callable;
+  if (kwargs.contains("solver")) callable = CallableSolver(kwargs["solver"]);
   const RelativePoseOptions o =
-      OptionsFrom(RelativePoseOptions::Table(), kwargs, "estimate_relative_pose");
-  return PoseResultObject(Estimate(c0, c1, m, o), c0, c1);
+      OptionsFrom(RelativePoseOptions::Table(), kwargs, "estimate_relative_pose",
+                  callable ? std::set<std::string>{"solver"} : std::set<std::string>{});
+  return PoseResultObject(Estimate(c0, c1, m, o, callable ? &*callable : nullptr), c0, c1);
 }
 
 py::object RefineFn(const py::object& x0, const py::object& x1, const py::object& camera0,
@@ -296,7 +300,12 @@ void RegisterEstimators(py::module_& m) {
           "Degenerate geometry is result.status ('degenerate' | 'failed'), never an exception.\n" +
               matches +
               "\nmatch_confidence: optional N scores per match (higher first; PROSAC sampling; all "
-              "NaN = none).",
+              "NaN = none).\n"
+              "solver: a name of solvers.names() (register_solver adds Python ones) or a Python "
+              "function\n"
+              "fn(f0, f1) -> list of 3 x 3 E, called on each sample (two k x 3 float64 arrays of "
+              "unit bearing\n"
+              "vectors; k = fn.sample_size if set, else 5).",
           {"relative_pose"}));
   m.def("refine_relative_pose", &RefineFn, py::arg("x0"), py::arg("x1"), py::arg("camera0"),
         py::arg("camera1"), py::arg("pose"), py::kw_only(), py::arg("inliers") = py::none(),

@@ -24,6 +24,7 @@ PYBIND11_MODULE(_twoview, m) {
   tp::RegisterResults(m);
   tp::RegisterEstimators(m);
   tp::RegisterSolvers(m);
+  tp::RegisterPythonSolvers(m);
   tp::RegisterFlows(m);
   tp::RegisterMasks(m);
   tp::RegisterDepth(m);

@@ -2,6 +2,9 @@
 // essential-matrix solvers are the EssentialSolvers() registry (a new entry appears here with
 // no binding code); seven- and eight-point F, the weighted eight-point E, the homography DLT and
 // the rotation-only fit are the library's free functions.
+#include <cmath>
+#include <limits>
+
 #include "bindings.h"
 #include "geometry/core/normalized_matches.h"
 #include "geometry/pose/pose_from_essential.h"
@@ -16,13 +19,17 @@
 namespace twoview::python {
 namespace {
 
-// Bearing vectors (N x 3), normalized to unit length; zero rows are a ValueError.
+// Bearing vectors (N x 3), normalized to unit length; zero rows are a ValueError. Rows of unit
+// length to rounding (as the robust loop hands a Python solver its sample) are kept as they
+// are, so that a solver called from Python sees the very numbers it sees inside the loop.
 opengv::bearingVectors_t Bearings(const py::object& obj, const std::string& name) {
   const Vec3List v = Points3(obj, name);
   opengv::bearingVectors_t out(v.size());
   for (size_t i = 0; i < v.size(); ++i) {
     if (!(v[i].norm() > 0)) ThrowValue(name + ": row " + std::to_string(i) + " is the zero vector");
-    out[i] = v[i].normalized();
+    const bool unit =
+        std::abs(v[i].squaredNorm() - 1.0) <= 4 * std::numeric_limits<double>::epsilon();
+    out[i] = unit ? v[i] : v[i].normalized();
   }
   return out;
 }

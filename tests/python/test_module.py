@@ -42,7 +42,8 @@ def test_stubs_in_the_package_parse_and_carry_the_options():
     ast.parse(text)
     ast.parse((folder / "solvers.pyi").read_text())
     line = next(l for l in text.splitlines() if l.startswith("def estimate_relative_pose("))
-    assert "threshold_px: float = 1.0" in line and "solver: str = 'stewenius'" in line
+    # a solver name, or a Python function (solver=fn) in estimate_relative_pose
+    assert "threshold_px: float = 1.0" in line and "solver: str | _SolverFn = 'stewenius'" in line
     pose_line = next(l for l in text.splitlines() if l.startswith("def pose("))
     assert "solver: str = 'stewenius'" in pose_line and "flow: ArrayLike | None = None" in pose_line
     assert line.endswith("-> PoseResult:") and "    def K(self) -> NDArray[numpy.float64]: ..." in text
