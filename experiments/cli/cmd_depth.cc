@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "experiments/cli/camera_args.h"
+#include "experiments/cli/cli_messages.h"
 #include "experiments/cli/command.h"
 #include "experiments/cli/common.h"
 #include "experiments/cli/option_flags.h"
@@ -40,6 +41,7 @@ struct DepthArgs {
   std::unique_ptr<OptionFlags<PosePipelineOptions>> pose_flags;
   DepthPipelineOptions depth;  // method, hypotheses, d_min, refine_pose (matcher: pipeline's)
   PosePipelineOptions pipeline;
+  const CLI::App* app = nullptr;  // for the flags of the library's messages (cli_messages.h)
 };
 
 nlohmann::json CameraJson(const Camera& c) { return {c.fx, c.fy, c.cx, c.cy}; }
@@ -189,7 +191,7 @@ int RunDepth(DepthArgs& a) {
       RunDepthPipeline(image0, image1, cam0, cam1, pose, a.depth, estimator.get());
   for (const auto& [k, v] : d.timings_ms) timings[k] = v;
   if (!d.ok) {
-    std::cerr << "twoview: depth: " << d.detail << "; no depth written\n";
+    std::cerr << "twoview: depth: " << KeysToFlags(d.detail, *a.app) << "; no depth written\n";
     return 3;
   }
   pose = d.cam1_from_cam0;
@@ -228,6 +230,7 @@ int RunDepth(DepthArgs& a) {
 
 std::function<int()> SetupDepth(CLI::App& app) {
   auto a = std::make_shared<DepthArgs>();
+  a->app = &app;
   app.footer(DepthMethodsHelp() + MatchersHelp() + MasksHelp() + SolversHelp());
   app.add_option("--image0", a->image0, "reference image (its depth is computed)")->required();
   app.add_option("--image1", a->image1,

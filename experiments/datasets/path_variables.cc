@@ -25,9 +25,8 @@ std::string ExpandVariables(const std::string& text, const std::string& what) {
     if (!value || !*value)
       throw std::invalid_argument(
           what + ": ${" + name + "} is not set" +
-          (name == "TWOVIEW_DATA"
-               ? " (pass --data-root DIR to twoview study, or export TWOVIEW_DATA)"
-               : " (export it)"));
+          (name == "TWOVIEW_DATA" ? " (give the data root as `data_root`, or export TWOVIEW_DATA)"
+                                  : " (export it)"));
     out += value;
     i = close + 1;
   }

@@ -161,7 +161,7 @@ DepthPipelineOutput RunDepthPipeline(const cv::Mat& image0, const cv::Mat& image
     out.timings_ms["min_depth"] = t0.ElapsedMs();
     if (!(r.d_min > 0)) {
       out.detail = "too few triangulated matches to choose d_min (" + std::to_string(r.num_points) +
-                   "); give --min-depth";
+                   "); give `min_depth`";
       return out;
     }
     in.min_depth = r.d_min;

@@ -167,7 +167,7 @@ void CheckOptions(const std::vector<nlohmann::json>& lines, const CompareOptions
                   const std::string& option) {
   CheckBootstrapSpec(o.bootstrap);
   if (!(o.alpha > 0 && o.alpha < 1))
-    throw InputError("--alpha " + std::to_string(o.alpha), "must be in (0, 1), e.g. 0.05");
+    throw InputError("alpha " + std::to_string(o.alpha), "must be in (0, 1), e.g. 0.05");
   if (!(o.tie_tolerance_deg >= 0)) throw InputError(option, "the tie tolerance must be >= 0 deg");
   if (o.thresholds.empty()) throw InputError(option, "no AUC threshold");
   const std::vector<std::string> datasets = InStudyOrder(lines, "dataset", "dataset_index");

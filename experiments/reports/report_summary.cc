@@ -135,7 +135,7 @@ GroupSummary Summarize(Accumulator a) {
 
 std::vector<GroupSummary> SummarizeResults(const std::vector<nlohmann::json>& lines,
                                            const std::vector<std::string>& group_by) {
-  if (group_by.empty()) throw std::invalid_argument("--group-by needs at least one field");
+  if (group_by.empty()) throw std::invalid_argument("group_by: needs at least one field");
   std::map<std::string, Accumulator> acc;
   for (const nlohmann::json& line : lines) {
     std::vector<std::string> key;

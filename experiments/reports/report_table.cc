@@ -353,7 +353,7 @@ std::string FormatReport(const std::vector<GroupSummary>& groups, const ReportOp
   CheckBootstrapSpec(options.intervals);
   for (const GroupSummary& g : groups)
     if (g.key.size() != options.group_by.size())
-      throw std::invalid_argument("report: group keys do not match --group-by");
+      throw std::invalid_argument("report: group keys do not match `group_by`");
   if (options.format == "latex" && options.layout == "wide" && DatasetField(options.group_by) >= 0)
     return WideLatex(groups, options);
   return LongTable(groups, options);

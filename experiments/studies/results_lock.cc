@@ -38,7 +38,7 @@ long FlockHolder(int fd) {
 }
 
 ResultsLock::ResultsLock(const std::string& path) {
-  const std::string what = "--output " + path;
+  const std::string what = "output " + path;
   struct stat st;
   if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
     throw InputError(what, "is a folder, not a results file");
@@ -61,7 +61,7 @@ ResultsLock::ResultsLock(const std::string& path) {
   throw InputError(
       what, "in use by " +
                 (holder > 0 ? "PID " + std::to_string(holder) : std::string("another process")) +
-                " (another study is writing it; wait for it or use another --output)");
+                " (another study is writing it; wait for it or use another `output`)");
 }
 
 ResultsLock::~ResultsLock() {

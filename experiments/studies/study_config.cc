@@ -280,7 +280,7 @@ StudyConfig ParseStudyConfig(const std::string& text, const std::string& what,
 }
 
 StudyConfig LoadStudyConfig(const std::string& path) {
-  const std::string text = ReadFileBytes(path, "--config " + path, kMaxStudyConfigBytes);
+  const std::string text = ReadFileBytes(path, "config " + path, kMaxStudyConfigBytes);
   const std::string dir = std::filesystem::path(path).parent_path().string();
   return ParseStudyConfig(text, path, dir.empty() ? "." : dir);
 }

@@ -49,7 +49,7 @@ ResultsAppender::ResultsAppender(const std::string& path, bool fsync_each)
     : path_(path), fsync_(fsync_each) {
   fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0)
-    throw std::invalid_argument("--output " + path + ": cannot open for appending (" +
+    throw std::invalid_argument("output " + path + ": cannot open for appending (" +
                                 std::strerror(errno) + ")");
 }
 

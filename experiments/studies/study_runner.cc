@@ -103,7 +103,7 @@ std::pair<int, int> ParseShard(const std::string& text) {
     }
   } catch (const std::exception&) {
   }
-  throw std::invalid_argument("--shard '" + text + "': expected i/N with 1 <= i <= N (e.g. 1/4)");
+  throw std::invalid_argument("shard '" + text + "': expected i/N with 1 <= i <= N (e.g. 1/4)");
 }
 
 std::vector<StudyJob> ShardJobs(const std::vector<StudyJob>& jobs, int index, int count) {
@@ -167,9 +167,9 @@ nlohmann::json RunStudyJob(const StudyConfig& config, const StudyJob& job) {
 }
 
 StudyRunSummary RunStudy(const StudyConfig& config, const StudyRunOptions& options) {
-  if (options.jobs < 1) throw std::invalid_argument("--jobs must be at least 1");
+  if (options.jobs < 1) throw std::invalid_argument("jobs: must be at least 1");
   if (options.output.empty())
-    throw std::invalid_argument("no --output given and the config has no 'output'");
+    throw std::invalid_argument("output: none given and the config has no 'output'");
   std::vector<std::vector<DatasetPair>> pairs;
   for (const nlohmann::json& entry : config.datasets) {
     pairs.push_back(LoadDataset(entry, config.base_dir));
@@ -200,7 +200,7 @@ StudyRunSummary RunStudy(const StudyConfig& config, const StudyRunOptions& optio
     if (it->second != expected)
       throw std::invalid_argument(options.output + " holds results of method '" + job.method->name +
                                   "' with other parameters (" + it->second.dump() + " vs " +
-                                  expected.dump() + "): use another --output or rename the method");
+                                  expected.dump() + "): use another `output` or rename the method");
     ++summary.skipped;
   }
   if (!note.empty()) std::cerr << "study: " << note << "\n";

@@ -28,7 +28,8 @@ const FlowField& Backward(const MaskContext& ctx, FlowField* storage, const Flow
   }
   if (!ctx.matcher || !ctx.image0 || !ctx.image1) {
     throw std::invalid_argument(
-        "mask 'fb' needs a backward flow: a matcher and both images in MaskContext");
+        "mask 'fb' needs a backward flow (image 1 -> image 0): give it (`backward`) or a "
+        "flow matcher that computes it (`matcher`)");
   }
   *storage = ctx.matcher->ComputeBackward(*ctx.image0, *ctx.image1);
   if (storage->flow.size() != flow.flow.size() || storage->flow.type() != CV_32FC2) {

@@ -30,7 +30,8 @@ FlowField BackwardFlow(const MaskContext& ctx, const FlowField& flow) {
     b = ctx.matcher->ComputeBackward(*ctx.image0, *ctx.image1);
   } else {
     throw std::invalid_argument(
-        "mask 'learned' needs a backward flow: a matcher and both images in MaskContext");
+        "mask 'learned' needs a backward flow (image 1 -> image 0): give it (`backward`) "
+        "or a flow matcher that computes it (`matcher`)");
   }
   if (b.flow.size() != flow.flow.size() || b.flow.type() != CV_32FC2) {
     throw std::invalid_argument("mask 'learned': the backward flow differs in size or type");
@@ -83,7 +84,7 @@ std::vector<char> LearnedMaskKeep(const LearnedMaskOptions& o, const FlowField& 
                                   const MaskContext& ctx, const Vec2List& points,
                                   std::vector<float>* probability) {
   if (!ctx.image0 || !ctx.image1 || ctx.image0->empty() || ctx.image1->empty()) {
-    throw std::invalid_argument("mask 'learned' needs both images (MaskContext::image0/1)");
+    throw std::invalid_argument("mask 'learned' needs both images (`image0`, `image1`)");
   }
   if (ctx.image0->size() != flow.flow.size() || ctx.image1->size() != flow.flow.size()) {
     throw std::invalid_argument("mask 'learned': the images and the flow differ in size");

@@ -90,7 +90,7 @@ MaskResult ApplyMask(const MaskSpec& spec_in, const FlowField& flow, const MaskC
     cands.p = ctx.prepared->locations;
   } else if (source.NeedsOnlyImage0()) {
     if (!ctx.image0 || ctx.image0->empty())
-      throw std::invalid_argument("mask '" + source_name + "' needs image 0 (MaskContext::image0)");
+      throw std::invalid_argument("mask '" + source_name + "' needs image 0 (`image0`)");
     if (ctx.image0->size() != flow.flow.size())
       throw std::invalid_argument("mask '" + source_name +
                                   "': image 0 and the flow differ in size");

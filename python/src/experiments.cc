@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <set>
 
 #include "baselines/baseline.h"
@@ -96,7 +97,20 @@ py::object PairRecord(const DatasetPair& p) {
   return MakeRecord("DatasetPair", d);
 }
 
-py::list LoadDatasetFn(const py::object& config, const py::object& base_dir) {
+// data_root=: the data root of ${TWOVIEW_DATA} in dataset paths (as `twoview study --data-root`
+// sets it: the environment variable, made absolute).
+void SetDataRoot(const py::object& data_root) {
+  if (data_root.is_none()) return;
+  const std::string root = PathArg(data_root, "data_root");
+  if (root.empty()) ThrowValue("data_root: must not be empty");
+  // Through os.environ, so that Python's view of the environment stays the process's.
+  py::module_::import("os").attr("environ")["TWOVIEW_DATA"] =
+      std::filesystem::absolute(root).string();
+}
+
+py::list LoadDatasetFn(const py::object& config, const py::object& base_dir,
+                       const py::object& data_root) {
+  SetDataRoot(data_root);
   if (!py::isinstance<py::dict>(config))
     ThrowType("config: expected a dict such as {'type': 'tum', 'path': ...}, got " +
               std::string(py::str(py::type::of(config))));
@@ -113,7 +127,9 @@ py::list LoadDatasetFn(const py::object& config, const py::object& base_dir) {
 }
 
 py::object RunStudyFn(const py::object& config_path, const py::object& output, int jobs,
-                      const std::string& shard, bool progress, bool dry_run) {
+                      const std::string& shard, bool progress, bool dry_run,
+                      const py::object& data_root) {
+  SetDataRoot(data_root);
   const StudyConfig config = LoadStudyConfig(PathArg(config_path, "config_path"));
   StudyRunOptions o;
   o.jobs = jobs;
@@ -357,12 +373,14 @@ void RegisterExperiments(py::module_& m) {
       "The registered baselines (pose(..., baseline=NAME), `baseline:` in studies): name, help.");
   m.def(
       "load_dataset", &LoadDatasetFn, py::arg("config"), py::arg("base_dir") = py::none(),
-      "load_dataset(config, base_dir=None) -> list of Record\n\n"
+      py::kw_only(), py::arg("data_root") = py::none(),
+      "load_dataset(config, base_dir=None, *, data_root=None) -> list of Record\n\n"
       "The pairs of a study config's dataset entry, e.g. {'type': 'tum', 'path': ..., 'max_pairs': "
       "5}\n"
       "(types: datasets()): image paths, camera0/1, pose (ground truth, unit t) or None, "
       "gt_baseline,\n"
-      "gt_map0/1, frame and stamp indices. Relative paths resolve against base_dir (default '.').");
+      "gt_map0/1, frame and stamp indices. Relative paths resolve against base_dir (default '.');\n"
+      "${TWOVIEW_DATA} in paths is data_root when given (it sets the environment variable).");
   // The defaults are the library's (StudyRunOptions, ReportOptions, CompareOptions), as
   // `twoview study` and `twoview report` have them; progress is off in Python.
   const StudyRunOptions run;
@@ -376,13 +394,16 @@ void RegisterExperiments(py::module_& m) {
       "run_study(config_path, output=None, " + kw("jobs", py::int_(run.jobs)) + ", *, " +
       kw("shard", py::str(run.shard)) + ", progress=False, " +
       kw("dry_run", py::bool_(run.dry_run)) +
-      ") -> Record\n\n"
+      ", data_root=None) -> Record\n\n"
       "Runs a study config (YAML or JSON) as `twoview study` does: one JSON line per (pair, "
       "method)\n"
-      "appended to `output` (default: the config's), finished keys skipped. Returns the counts.";
+      "appended to `output` (default: the config's), finished keys skipped. Returns the counts.\n"
+      "data_root: the folder of ${TWOVIEW_DATA} in the config's paths (sets the environment "
+      "variable).";
   m.def("run_study", &RunStudyFn, py::arg("config_path"), py::arg("output") = py::none(),
         py::arg("jobs") = run.jobs, py::kw_only(), py::arg("shard") = run.shard,
-        py::arg("progress") = false, py::arg("dry_run") = run.dry_run, run_doc.c_str());
+        py::arg("progress") = false, py::arg("dry_run") = run.dry_run,
+        py::arg("data_root") = py::none(), run_doc.c_str());
   m.def("read_results", &ReadResultsFn, py::arg("paths"),
         "The result lines (dicts) of one or more study results files (.jsonl).");
   const std::string intervals = kw("ci", py::float_(bs.ci_percent)) + ", " +

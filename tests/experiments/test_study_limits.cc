@@ -133,9 +133,8 @@ TEST(ResultsLock, ASecondWriterIsToldWhoHoldsTheFile) {
   {
     ResultsLock first(path);
     const std::string e = InputErrorOf([&] { ResultsLock second(path); });
-    EXPECT_NE(e.find("--output " + path + ": in use by PID " + std::to_string(::getpid())),
-              std::string::npos)
-        << e;
+    // the library names the key (`output`); the command line shows --output
+    EXPECT_EQ(e.find("output " + path + ": in use by PID " + std::to_string(::getpid())), 0u) << e;
   }
   ResultsLock again(path);  // released with the first
 }
