@@ -47,7 +47,8 @@ endforeach()
 
 # The stubs (.pyi) are written by importing the freshly built module: the options come from
 # the same tables as the keyword arguments, so the stubs cannot go out of date.
-add_custom_command(OUTPUT ${TWOVIEW_PYTHON_DIR}/__init__.pyi ${TWOVIEW_PYTHON_DIR}/solvers.pyi ${TWOVIEW_PYTHON_DIR}/py.typed
+add_custom_command(OUTPUT ${TWOVIEW_PYTHON_DIR}/__init__.pyi ${TWOVIEW_PYTHON_DIR}/solvers.pyi
+                          ${TWOVIEW_PYTHON_DIR}/viz.pyi ${TWOVIEW_PYTHON_DIR}/py.typed
                    COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${PROJECT_BINARY_DIR}/python
                            ${TWOVIEW_PYTHON_SANITIZE_ENV} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gen_stubs.py ${TWOVIEW_PYTHON_DIR}
                    DEPENDS _twoview ${copied} ${CMAKE_CURRENT_SOURCE_DIR}/gen_stubs.py

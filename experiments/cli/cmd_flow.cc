@@ -9,7 +9,6 @@
 
 #include "experiments/cli/command.h"
 #include "experiments/cli/common.h"
-#include "experiments/cli/flow_picture.h"
 #include "experiments/cli/progress.h"
 #include "experiments/io/command_json.h"
 #include "experiments/io/match_records.h"
@@ -22,6 +21,7 @@
 #include "learned/flow/flow_io.h"
 #include "learned/flow/flow_matcher.h"
 #include "learned/flow/flow_metrics.h"
+#include "learned/flow/flow_picture.h"
 #include "learned/flow/flow_sampling.h"
 #include "learned/masks/learned_confidence.h"
 #include "learned/matching/min_image_size.h"

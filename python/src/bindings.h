@@ -45,6 +45,7 @@ void RegisterPipeline(py::module_& m);
 void RegisterMetrics(py::module_& m);
 void RegisterExperiments(py::module_& m);
 void RegisterPythonSolvers(py::module_& m);
+void RegisterViz(py::module_& m);
 
 // ---- exceptions -------------------------------------------------------------------------
 [[noreturn]] void ThrowType(const std::string& message);   // TypeError

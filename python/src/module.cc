@@ -31,5 +31,6 @@ PYBIND11_MODULE(_twoview, m) {
   tp::RegisterPipeline(m);
   tp::RegisterMetrics(m);
   tp::RegisterExperiments(m);
+  tp::RegisterViz(m);
   tp::RegisterRecordKinds(m);  // after every Register* declared its record kinds
 }

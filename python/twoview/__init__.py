@@ -10,6 +10,7 @@ matchers, masks, solvers, depth methods and datasets from its registries (`match
 from . import _twoview
 from ._twoview import *  # noqa: F401,F403
 from . import solvers  # noqa: F401
+from . import viz  # noqa: F401
 
 __all__ = [name for name in dir(_twoview) if not name.startswith("_")]
 __version__ = "0.1.0"

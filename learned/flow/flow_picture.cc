@@ -1,4 +1,4 @@
-#include "experiments/cli/flow_picture.h"
+#include "learned/flow/flow_picture.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 
 #include "learned/flow/flow_metrics.h"
 
-namespace twoview::cli {
+namespace twoview {
 
 double FlowSaturation(const cv::Mat& flow, double max_flow) {
   if (max_flow > 0) return max_flow;
@@ -55,4 +55,4 @@ cv::Mat FlowPictureWithLegend(const cv::Mat& flow, double saturation) {
   return picture;
 }
 
-}  // namespace twoview::cli
+}  // namespace twoview

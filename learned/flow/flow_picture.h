@@ -1,10 +1,11 @@
-// The picture of `twoview flow --visualize`: the Middlebury colour coding of the flow with a
-// colour-wheel legend and the saturation magnitude written in the top-left corner.
+// The picture of a flow that `twoview flow` writes and Python's twoview.viz.flow_to_color
+// returns: the Middlebury colour coding of the flow with a colour-wheel legend and the
+// saturation magnitude written in the top-left corner.
 #pragma once
 
 #include <opencv2/core.hpp>
 
-namespace twoview::cli {
+namespace twoview {
 
 // The magnitude that saturates the colours: max_flow when positive, else the largest finite
 // flow magnitude (1 when there is none), as FlowToColor picks it.
@@ -14,4 +15,4 @@ double FlowSaturation(const cv::Mat& flow, double max_flow);
 // in each direction, and the text "max N px".
 cv::Mat FlowPictureWithLegend(const cv::Mat& flow, double saturation);
 
-}  // namespace twoview::cli
+}  // namespace twoview
