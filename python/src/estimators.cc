@@ -20,16 +20,37 @@
 
 namespace twoview::python {
 
-Correspondences MatchesArg(const py::handle& x0, const py::handle& x1,
-                           const py::handle& confidence) {
+std::vector<double> Scores(const py::handle& obj, const std::string& name, size_t n) {
+  if (obj.is_none()) return {};
+  py::array a;
+  try {
+    a = py::array::ensure(obj);
+  } catch (const py::error_already_set&) {
+  }
+  // All NaN: no score (what a mask without scores gives, MaskResult.score), uniform sampling.
+  if (a && a.ndim() == 1 && static_cast<size_t>(a.shape(0)) == n && a.dtype().kind() == 'f') {
+    const auto d = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
+    size_t nan = 0;
+    for (size_t i = 0; i < n; ++i) nan += std::isnan(d.data()[i]) ? 1 : 0;
+    if (n > 0 && nan == n) return {};
+    for (size_t i = 0; i < n; ++i)
+      if (!std::isfinite(d.data()[i]))
+        ThrowValue(name + ": non-finite value at index " + std::to_string(i) +
+                   " (NaN means no score only when every match has NaN)");
+  }
+  return Vector(obj, name, static_cast<long>(n));
+}
+
+Correspondences MatchesArg(const py::handle& x0, const py::handle& x1, const py::handle& confidence,
+                           const std::string& x0_name, const std::string& x1_name,
+                           const std::string& confidence_name) {
   Correspondences m;
-  m.x0 = Points2(x0, "x0");
-  m.x1 = Points2(x1, "x1");
+  m.x0 = Points2(x0, x0_name);
+  m.x1 = Points2(x1, x1_name);
   if (m.x0.size() != m.x1.size())
-    ThrowValue("x0, x1: must hold the same number of matches, got " + std::to_string(m.x0.size()) +
-               " and " + std::to_string(m.x1.size()));
-  if (!confidence.is_none())
-    m.confidence = Vector(confidence, "match_confidence", static_cast<long>(m.x0.size()));
+    ThrowValue(x0_name + ", " + x1_name + ": must hold the same number of matches, got " +
+               std::to_string(m.x0.size()) + " and " + std::to_string(m.x1.size()));
+  m.confidence = Scores(confidence, confidence_name, m.x0.size());
   return m;
 }
 
@@ -58,9 +79,9 @@ const RecordKind& PolishKind() {
 // Library exceptions (std::invalid_argument) become ValueError through pybind11's default
 // translation; the calls below run without the GIL.
 PoseResult Estimate(const Camera& c0, const Camera& c1, const Correspondences& m,
-                    const RelativePoseOptions& o) {
+                    const RelativePoseOptions& o, const EssentialSolverEntry* solver = nullptr) {
   py::gil_scoped_release release;
-  return EstimateRelativePose(c0, c1, m, o);
+  return solver ? EstimateRelativePose(c0, c1, m, o, *solver) : EstimateRelativePose(c0, c1, m, o);
 }
 
 std::vector<int> AllOrGiven(const py::object& inliers, size_t n) {
@@ -77,9 +98,13 @@ py::object EstimateFn(const py::object& x0, const py::object& x1, const py::obje
                       const py::kwargs& kwargs) {
   const Correspondences m = MatchesArg(x0, x1, confidence);
   const Camera c0 = CameraArg(camera0, "camera0"), c1 = CameraArg(camera1, "camera1");
+  // solver=fn: a Python function for this call (python_solvers.cc), else a registered name.
+  std::optional<EssentialSolverEntry> callable;
+  if (kwargs.contains("solver")) callable = CallableSolver(kwargs["solver"]);
   const RelativePoseOptions o =
-      OptionsFrom(RelativePoseOptions::Table(), kwargs, "estimate_relative_pose");
-  return PoseResultObject(Estimate(c0, c1, m, o), c0, c1);
+      OptionsFrom(RelativePoseOptions::Table(), kwargs, "estimate_relative_pose",
+                  callable ? std::set<std::string>{"solver"} : std::set<std::string>{});
+  return PoseResultObject(Estimate(c0, c1, m, o, callable ? &*callable : nullptr), c0, c1);
 }
 
 py::object RefineFn(const py::object& x0, const py::object& x1, const py::object& camera0,
@@ -274,7 +299,13 @@ void RegisterEstimators(py::module_& m) {
           "(solvers.names()), pose from E with cheirality, Ceres refinement, degeneracy checks.\n"
           "Degenerate geometry is result.status ('degenerate' | 'failed'), never an exception.\n" +
               matches +
-              "\nmatch_confidence: optional N scores per match (higher first; PROSAC sampling).",
+              "\nmatch_confidence: optional N scores per match (higher first; PROSAC sampling; all "
+              "NaN = none).\n"
+              "solver: a name of solvers.names() (register_solver adds Python ones) or a Python "
+              "function\n"
+              "fn(f0, f1) -> list of 3 x 3 E, called on each sample (two k x 3 float64 arrays of "
+              "unit bearing\n"
+              "vectors; k = fn.sample_size if set, else 5).",
           {"relative_pose"}));
   m.def("refine_relative_pose", &RefineFn, py::arg("x0"), py::arg("x1"), py::arg("camera0"),
         py::arg("camera1"), py::arg("pose"), py::kw_only(), py::arg("inliers") = py::none(),

@@ -24,11 +24,13 @@ PYBIND11_MODULE(_twoview, m) {
   tp::RegisterResults(m);
   tp::RegisterEstimators(m);
   tp::RegisterSolvers(m);
+  tp::RegisterPythonSolvers(m);
   tp::RegisterFlows(m);
   tp::RegisterMasks(m);
   tp::RegisterDepth(m);
   tp::RegisterPipeline(m);
   tp::RegisterMetrics(m);
   tp::RegisterExperiments(m);
+  tp::RegisterViz(m);
   tp::RegisterRecordKinds(m);  // after every Register* declared its record kinds
 }
