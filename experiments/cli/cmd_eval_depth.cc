@@ -52,8 +52,11 @@ int RunEvalDepth(const EvalDepthArgs& a) {
       DepthGtFormatFromString(a.gt_format.empty() ? GuessFormat(a.gt) : a.gt_format);
   const cv::Mat pred = ReadDepthFile(a.pred, a.pred_png_scale);
   // Middlebury disparity becomes depth = fb / d (fb = 1 when not given: depth up to scale).
-  cv::Mat gt =
-      ReadGroundTruthDepth(a.gt, format, a.gt_scale, a.focal_baseline > 0 ? a.focal_baseline : 1.0);
+  // The same fb turns depth back into the ground truth's disparity pixels, so the bad-N rates
+  // and D1-all of a disparity ground truth need no --focal-baseline.
+  const double fb = a.focal_baseline > 0 ? a.focal_baseline : 1.0;
+  if (format == DepthGtFormat::kMiddleburyDisparity) o.focal_baseline = fb;
+  cv::Mat gt = ReadGroundTruthDepth(a.gt, format, a.gt_scale, fb);
   if (pred.size() != gt.size())
     throw std::invalid_argument("--pred " + a.pred + ": size " + std::to_string(pred.cols) + "x" +
                                 std::to_string(pred.rows) + " differs from --gt (" +
@@ -76,7 +79,7 @@ int RunEvalDepth(const EvalDepthArgs& a) {
                   {"crop", a.crop},
                   {"min_depth", a.min_depth},
                   {"max_depth", a.max_depth},
-                  {"focal_baseline", a.focal_baseline},
+                  {"focal_baseline", o.focal_baseline},
                   {"holes", a.holes}};
   j.update(metrics);
   WriteCommandJson("eval-depth", a.output, j);
@@ -104,7 +107,8 @@ std::function<int()> SetupEvalDepth(CLI::App& app) {
       ->capture_default_str();
   app.add_option("--crop", a->crop, "none|garg|eigen (KITTI crops)")->capture_default_str();
   app.add_option("--focal-baseline", a->focal_baseline,
-                 "focal * baseline: enables D1-all and bad-N rates (disparity = FB / depth)");
+                 "focal * baseline: enables D1-all and bad-N rates (disparity = FB / depth; "
+                 "middlebury-disparity: 1 when absent, the ground truth's own pixels)");
   app.add_option("--same-pixels-as", a->same_pixels_as,
                  "score only pixels where this other prediction is known (equal coverage)");
   app.add_option(

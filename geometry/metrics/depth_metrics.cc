@@ -156,7 +156,10 @@ DepthMetrics ComputeDepthMetrics(const float* pred, const float* gt, int width, 
       const double dg = o.focal_baseline / gv, dp = o.focal_baseline / pv;
       const double dd = std::abs(dg - dp);
       d1 += dd > 3.0 && dd / dg > 0.05;
-      for (size_t k = 0; k < bad.size(); ++k) bad[k] += dd > o.bad_thresholds_px[k];
+      // A hole (the pixels after the num_valid predicted ones) is bad at every threshold, as
+      // in Middlebury's evaluation: its median stand-in does not count as a match.
+      const bool hole = i >= static_cast<size_t>(m.num_valid);
+      for (size_t k = 0; k < bad.size(); ++k) bad[k] += hole || dd > o.bad_thresholds_px[k];
     }
   }
   m.a1 /= n, m.a2 /= n, m.a3 /= n;

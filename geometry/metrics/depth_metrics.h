@@ -47,7 +47,9 @@ struct DepthMetrics {
   // DeMoN set.
   double l1_inv = 0, sc_inv = 0, l1_rel = 0;
   // With focal_baseline > 0: D1-all (|dd| > 3 px and |dd| / d > 5 %) and bad-N rates
-  // (|dd| > N px), fractions in [0, 1].
+  // (|dd| > N px), fractions in [0, 1], disparity d = focal_baseline / depth after the scaling.
+  // Dense protocol: a hole counts as bad at every N (Middlebury), while D1-all scores it as
+  // the median prediction like the other metrics (KITTI's devkit interpolates holes).
   bool has_disparity = false;
   double d1_all = 0;
   std::vector<std::pair<double, double>> bad_rates;  // (threshold px, fraction)

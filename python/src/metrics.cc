@@ -192,16 +192,18 @@ void RegisterMetrics(py::module_& m) {
       },
       py::arg("errors"), py::arg("thresholds") = CompareOptions().thresholds,  // the report's
       "SuperGlue's pose AUC (in [0, 1]) at each threshold (deg); failures as inf / None / 180.");
-  m.def(
-      "eval_depth", &EvalDepthFn, py::arg("pred"), py::arg("gt"),
-      DocWithOptions(
-          "eval_depth",
-          "eval_depth(pred, gt, **options) -> Record(abs_rel, sq_rel, rmse, rmse_log, a1..a3, "
-          "...)\n\n"
-          "Depth metrics as published (KITTI set, DeMoN's, D1-all with focal_baseline) of an H x "
-          "W\n"
-          "prediction against ground truth; dense protocol (holes score as the median) by default.",
-          {"depth_eval"}));
+  m.def("eval_depth", &EvalDepthFn, py::arg("pred"), py::arg("gt"),
+        DocWithOptions(
+            "eval_depth",
+            "eval_depth(pred, gt, **options) -> Record(abs_rel, sq_rel, rmse, rmse_log, a1..a3, "
+            "...)\n\n"
+            "Depth metrics as published (KITTI set, DeMoN's; with focal_baseline D1-all and the "
+            "bad-N\n"
+            "rates bad_1, bad_2, bad_3, disparity = focal_baseline / depth) of an H x W prediction "
+            "against\n"
+            "ground truth; dense protocol (holes score as the median, and as bad in bad_N) by "
+            "default.",
+            {"depth_eval"}));
   m.def(
       "demon_depth_errors", &DemonDepthFn, py::arg("pred"), py::arg("gt"),
       py::arg("translation_norm"),

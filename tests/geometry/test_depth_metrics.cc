@@ -128,6 +128,58 @@ TEST(DepthMetrics, DenseProtocolScoresHolesAsTheMedianPrediction) {
   EXPECT_THROW(DepthHolesFromString("zero"), std::invalid_argument);
 }
 
+TEST(DepthMetrics, BadPixelRatesCountHolesAsBadAfterMedianScaling) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  // Middlebury-like: fb = 1, so disparities are 1 / depth. Ground-truth disparities 10, 10, 20,
+  // 20, 40, 40 px (the last pixel has none); the prediction is twice the depth of disparities
+  // 10, (hole), 21, 19, 44, (hole).
+  const float gt[] = {0.1f, 0.1f, 0.05f, 0.05f, 0.025f, 0.025f, 0};
+  const float pred[] = {2 / 10.0f, nan, 2 / 21.0f, 2 / 19.0f, 2 / 44.0f, 0, 7};
+  DepthEvalOptions o;  // median scaling
+  o.focal_baseline = 1;
+  const DepthMetrics m = ComputeDepthMetrics(pred, gt, 7, 1, o);
+  EXPECT_EQ(m.num_gt_valid, 6);
+  EXPECT_EQ(m.num_valid, 4);
+  // np.median of the known predictions: (2/21 + 2/19) / 2 = 0.1002506; the holes take it, so
+  // it stays the median; np.median(gt) = 0.05: scale 0.49875, and every scaled disparity is
+  // 1.0025063 times the one above: 10.025, 21.053, 19.048, 44.110 px, errors 0.025, 1.053,
+  // 0.952, 4.110 px. Bad-1: 21 and 44 and the two holes, 4 of 6; bad-2 and bad-3: 44 and the
+  // holes, 3 of 6.
+  EXPECT_NEAR(m.scale, 0.05 / (0.5 * (2 / 21.0 + 2 / 19.0)), 1e-6);
+  ASSERT_EQ(m.bad_rates.size(), 3u);
+  EXPECT_NEAR(m.bad_rates[0].second, 4.0 / 6, 1e-12);
+  EXPECT_NEAR(m.bad_rates[1].second, 3.0 / 6, 1e-12);
+  EXPECT_NEAR(m.bad_rates[2].second, 3.0 / 6, 1e-12);
+  // Valid pixels only: 21 and 44 over 1 px (2 of 4), 44 over 2 px (1 of 4).
+  DepthEvalOptions skip = o;
+  skip.holes = DepthHoles::kSkip;
+  const DepthMetrics ms = ComputeDepthMetrics(pred, gt, 7, 1, skip);
+  EXPECT_NEAR(ms.scale, m.scale, 1e-12);
+  EXPECT_NEAR(ms.bad_rates[0].second, 2.0 / 4, 1e-12);
+  EXPECT_NEAR(ms.bad_rates[1].second, 1.0 / 4, 1e-12);
+
+  // Exact disparities with holes: only the holes are bad, at 1 px and at 2 px.
+  // Twice the depth, holes at gt 0.1 and 0.025: np.median stays 2 x np.median(gt).
+  const float exact[] = {0.2f, nan, 0.1f, 0.1f, 0.05f, 0, 7};
+  const DepthMetrics e = ComputeDepthMetrics(exact, gt, 7, 1, o);
+  EXPECT_NEAR(e.scale, 0.5, 1e-7);
+  EXPECT_NEAR(e.bad_rates[0].second, 2.0 / 6, 1e-12);
+  EXPECT_NEAR(e.bad_rates[1].second, 2.0 / 6, 1e-12);
+  // Abs Rel scores the holes as the median depth 0.1 x 0.5 = 0.05 (against 0.1 and 0.025).
+  EXPECT_NEAR(e.abs_rel, (std::abs(0.1 - 0.05) / 0.1 + std::abs(0.025 - 0.05) / 0.025) / 6, 1e-6);
+  // Valid pixels only: no hole, no bad pixel.
+  o.holes = DepthHoles::kSkip;
+  const DepthMetrics v = ComputeDepthMetrics(exact, gt, 7, 1, o);
+  EXPECT_NEAR(v.bad_rates[0].second, 0.0, 1e-12);
+  // Half a pixel off everywhere (disparity 10.5 for 10, ...): under 1 px, but over 0.25 px.
+  const float off[] = {1 / 10.5f, 1 / 10.5f, 1 / 20.5f, 1 / 20.5f, 1 / 40.5f, 1 / 40.5f, 0};
+  o.scale.mode = DepthScaleMode::kNone;
+  o.bad_thresholds_px = {0.25, 1.0};
+  const DepthMetrics h = ComputeDepthMetrics(off, gt, 7, 1, o);
+  EXPECT_NEAR(h.bad_rates[0].second, 1.0, 1e-12);
+  EXPECT_NEAR(h.bad_rates[1].second, 0.0, 1e-12);
+}
+
 TEST(DepthMetrics, GargAndEigenCrops) {
   // monodepth2 truncates the crop fractions: on 100 x 100, Garg keeps rows 40..98 and
   // columns 3..95 (59 x 93), Eigen rows 33..90 and columns 3..95 (58 x 93).
