@@ -54,6 +54,15 @@ double CappedError(const nlohmann::json& line) {
   return std::min(PoseErrorsOf(line).pose_deg, 180.0);
 }
 
+// A depth line's dense Abs Rel, +inf when the job failed.
+double AbsRelOf(const nlohmann::json& line) {
+  if (line.value("status", "") != "ok") return kInf;
+  const auto m = line.find("depth_metrics");
+  if (m == line.end() || !m->is_object()) return kInf;
+  const auto v = m->find("abs_rel");
+  return v != m->end() && v->is_number() ? v->get<double>() : kInf;
+}
+
 std::vector<double> Pick(const std::vector<double>& v, const std::vector<size_t>& idx) {
   std::vector<double> out;
   out.reserve(idx.size());
@@ -61,16 +70,46 @@ std::vector<double> Pick(const std::vector<double>& v, const std::vector<size_t>
   return out;
 }
 
+// Depth: the means of Abs Rel over the pairs both evaluated and the interval of their
+// difference.
+void CompareMeans(const CompareOptions& o, PairedComparison* c) {
+  std::vector<double> a, b;
+  for (size_t i = 0; i < c->error_a.size(); ++i)
+    if (std::isfinite(c->error_a[i]) && std::isfinite(c->error_b[i]))
+      a.push_back(c->error_a[i]), b.push_back(c->error_b[i]);
+  c->evaluated = static_cast<int>(a.size());
+  auto mean = [](const std::vector<double>& v) {
+    double s = 0;
+    for (double x : v) s += x;
+    return v.empty() ? std::numeric_limits<double>::quiet_NaN() : s / v.size();
+  };
+  c->mean_a = mean(a);
+  c->mean_b = mean(b);
+  c->mean_diff = c->mean_a - c->mean_b;
+  if (o.bootstrap.ci_percent > 0 && !a.empty())
+    c->mean_diff_interval =
+        BootstrapIntervals(a.size(), o.bootstrap, [&](const std::vector<size_t>& idx) {
+          return std::vector<double>{mean(Pick(a, idx)) - mean(Pick(b, idx))};
+        });
+}
+
 // The statistics of one comparison (the verdict waits for the adjusted p).
 PairedComparison Compare(PairedComparison c, const CompareOptions& o) {
   std::vector<double> d;
   for (size_t i = 0; i < c.error_a.size(); ++i) {
-    double x = c.error_a[i] - c.error_b[i];
+    // Two failed depth jobs (both +inf) tie.
+    double x = c.error_a[i] == c.error_b[i] ? 0.0 : c.error_a[i] - c.error_b[i];
     if (std::abs(x) <= o.tie_tolerance_deg) x = 0;
     d.push_back(x);
     (x < 0 ? c.wins : x > 0 ? c.losses : c.ties)++;
   }
   c.median_difference_deg = Median(d);
+  if (c.metric == "abs_rel") {
+    CompareMeans(o, &c);
+    c.wilcoxon = WilcoxonSignedRank(d);
+    c.p_adjusted = c.wilcoxon.p_value;
+    return c;
+  }
   c.auc_a = PoseAuc(c.error_a, o.thresholds);
   c.auc_b = PoseAuc(c.error_b, o.thresholds);
   for (size_t k = 0; k < o.thresholds.size(); ++k) {
@@ -123,16 +162,21 @@ std::vector<PairedComparison> ComparePair(const std::vector<nlohmann::json>& lin
                                           const CompareOptions& o, const std::string& option) {
   CheckMethod(lines, a, option);
   CheckMethod(lines, b, option);
-  for (const std::string& m : {a, b})
-    if (DepthOnly(lines, m))
-      throw InputError(option, "compares pose errors; method '" + m + "' has depth results");
+  const bool depth = DepthOnly(lines, a);
+  if (depth != DepthOnly(lines, b))
+    throw InputError(option, "compares like with like: method '" + (depth ? a : b) +
+                                 "' has depth results, '" + (depth ? b : a) + "' pose results");
   if (a == b) throw InputError(option, "compares method '" + a + "' with itself");
   const ByPair la = LinesOf(lines, a), lb = LinesOf(lines, b);
+  const auto error = [depth](const nlohmann::json& l) {
+    return depth ? AbsRelOf(l) : CappedError(l);
+  };
   std::vector<PairedComparison> out;
   PairedComparison all;
   all.dataset = kAllDatasets;
   all.a = a;
   all.b = b;
+  all.metric = depth ? "abs_rel" : "pose";
   int datasets = 0;
   for (const std::string& dataset : InStudyOrder(lines, "dataset", "dataset_index")) {
     if (!o.datasets.empty() &&
@@ -142,13 +186,14 @@ std::vector<PairedComparison> ComparePair(const std::vector<nlohmann::json>& lin
     c.dataset = dataset;
     c.a = a;
     c.b = b;
+    c.metric = all.metric;
     for (auto it = la.lower_bound({dataset, ""}); it != la.end() && it->first.first == dataset;
          ++it) {
       const auto other = lb.find(it->first);
       if (other == lb.end()) continue;
       c.pairs.push_back(it->first.second);
-      c.error_a.push_back(CappedError(*it->second));
-      c.error_b.push_back(CappedError(*other->second));
+      c.error_a.push_back(error(*it->second));
+      c.error_b.push_back(error(*other->second));
       all.pairs.push_back(dataset + "/" + it->first.second);
       all.error_a.push_back(c.error_a.back());
       all.error_b.push_back(c.error_b.back());
@@ -194,11 +239,11 @@ std::vector<PairedComparison> CompareWithReference(const std::vector<nlohmann::j
                                                    const std::string& option) {
   CheckOptions(lines, options, option);
   CheckMethod(lines, reference, option);
-  if (DepthOnly(lines, reference))
-    throw InputError(option, "compares pose errors; method '" + reference + "' has depth results");
+  // The reference's kind (depth or pose) picks the methods compared with it.
+  const bool depth = DepthOnly(lines, reference);
   std::vector<PairedComparison> out;
   for (const std::string& m : InStudyOrder(lines, "method", "method_index")) {
-    if (m == reference || DepthOnly(lines, m)) continue;
+    if (m == reference || DepthOnly(lines, m) != depth) continue;
     try {
       for (PairedComparison& c : ComparePair(lines, m, reference, options, option))
         out.push_back(std::move(c));

@@ -16,6 +16,10 @@
 //   methods are compared with a reference) is below alpha, the direction given by the larger
 //   rank sum; else "no significant difference at 5 %". The intervals size the difference;
 //   they do not enter the verdict.
+// - Depth results (both methods' lines are depth lines): a pair's error is its dense Abs Rel
+//   (`depth_metrics.abs_rel`, every ground-truth pixel scored); a failed job counts as +inf
+//   (both failed: a tie). Instead of ΔAUC, Δ mean Abs Rel = mean_A - mean_B over the pairs both
+//   evaluated, with its paired-bootstrap interval. Depth and pose methods are never compared.
 #pragma once
 
 #include <string>
@@ -39,14 +43,20 @@ struct CompareOptions {
 inline const char* kAllDatasets = "all datasets";
 
 struct PairedComparison {
-  std::string dataset;                   // a dataset, or kAllDatasets
-  std::string a, b;                      // method names; differences are A - B
-  std::vector<std::string> pairs;        // "dataset/pair" for kAllDatasets, else the pair id
-  std::vector<double> error_a, error_b;  // per pair, deg, a failure as 180
-  int wins = 0, ties = 0, losses = 0;    // A's: a win is a smaller error
-  double median_difference_deg = 0;
+  std::string dataset;                         // a dataset, or kAllDatasets
+  std::string a, b;                            // method names; differences are A - B
+  std::vector<std::string> pairs;              // "dataset/pair" for kAllDatasets, else the pair id
+  std::vector<double> error_a, error_b;        // per pair, deg, a failure as 180
+  int wins = 0, ties = 0, losses = 0;          // A's: a win is a smaller error
+  double median_difference_deg = 0;            // (depth: of Abs Rel)
   std::vector<double> auc_a, auc_b, auc_diff;  // per threshold, in %
   std::vector<Interval> auc_diff_interval;     // empty when ci_percent is 0
+  // Depth comparisons (metric "abs_rel"; "pose" otherwise, then the AUC fields above): the
+  // errors are Abs Rel, a failure +inf; means over the `evaluated` pairs both have finite.
+  std::string metric = "pose";
+  int evaluated = 0;
+  double mean_a = 0, mean_b = 0, mean_diff = 0;
+  std::vector<Interval> mean_diff_interval;  // one interval; empty when ci_percent is 0
   WilcoxonResult wilcoxon;
   double p_adjusted = 1;  // Holm over the methods compared with the reference, else = p
   std::string better;     // a or b when significant, else ""

@@ -48,8 +48,21 @@ std::string DeltaAuc(const PairedComparison& c, size_t k) {
   return t;
 }
 
+bool IsDepth(const std::vector<PairedComparison>& comparisons) {
+  return !comparisons.empty() && comparisons.front().metric == "abs_rel";
+}
+
+std::string DeltaMean(const PairedComparison& c) {
+  std::string t = Format("%+.4f", c.mean_diff);
+  if (!c.mean_diff_interval.empty())
+    t += " [" + Format("%.4f", c.mean_diff_interval[0].lo) + ", " +
+         Format("%.4f", c.mean_diff_interval[0].hi) + "]";
+  return t;
+}
+
 // The text cells of a row, in the header's order.
 std::vector<std::string> Cells(const PairedComparison& c, bool holm) {
+  const bool depth = c.metric == "abs_rel";
   std::vector<std::string> cells = {c.dataset,
                                     c.a,
                                     c.b,
@@ -57,7 +70,11 @@ std::vector<std::string> Cells(const PairedComparison& c, bool holm) {
                                     std::to_string(c.wins),
                                     std::to_string(c.ties),
                                     std::to_string(c.losses),
-                                    Format("%+.3f", c.median_difference_deg)};
+                                    Format(depth ? "%+.4f" : "%+.3f", c.median_difference_deg)};
+  if (depth) {
+    cells.push_back(std::to_string(c.evaluated));
+    cells.push_back(DeltaMean(c));
+  }
   for (size_t k = 0; k < c.auc_diff.size(); ++k) cells.push_back(DeltaAuc(c, k));
   cells.push_back(Format("%.3g", c.wilcoxon.p_value));
   if (holm) cells.push_back(Format("%.3g", c.p_adjusted));
@@ -65,28 +82,40 @@ std::vector<std::string> Cells(const PairedComparison& c, bool holm) {
   return cells;
 }
 
-std::vector<std::string> Header(const CompareOptions& o, bool holm, bool latex) {
+std::vector<std::string> Header(const CompareOptions& o, bool holm, bool latex, bool depth) {
+  const std::string unit = depth ? "(Abs Rel)" : "(deg)";
   std::vector<std::string> h = {
       "dataset", "A",    "B",      "pairs",
-      "A wins",  "ties", "B wins", latex ? "median A$-$B (deg)" : "median A-B (deg)"};
-  for (double t : o.thresholds) h.push_back((latex ? "$\\Delta$AUC@" : "ΔAUC@") + Format("%g", t));
+      "A wins",  "ties", "B wins", (latex ? "median A$-$B " : "median A-B ") + unit};
+  if (depth) {
+    h.push_back("both evaluated");
+    h.push_back(latex ? "$\\Delta$ mean Abs Rel" : "Δ mean Abs Rel");
+  } else {
+    for (double t : o.thresholds)
+      h.push_back((latex ? "$\\Delta$AUC@" : "ΔAUC@") + Format("%g", t));
+  }
   h.push_back("p");
   if (holm) h.push_back("p (Holm)");
   h.push_back("verdict");
   return h;
 }
 
-std::string Note(const CompareOptions& o, bool holm, bool latex) {
+std::string Note(const CompareOptions& o, bool holm, bool latex, bool depth) {
   const std::string pct = latex ? "\\,\\%" : " %";
-  const std::string delta = latex ? "$\\Delta$AUC" : "ΔAUC";
+  const std::string delta = depth ? (latex ? "$\\Delta$ mean Abs Rel" : "Δ mean Abs Rel")
+                                  : (latex ? "$\\Delta$AUC" : "ΔAUC");
   std::string s =
-      "A - B per pair: pose error max(R, min(t, 180 - t)) in deg, a failure counted "
-      "as 180 deg; a tie: |A - B| <= " +
-      Format("%g", o.tie_tolerance_deg) + " deg. " + delta + ": A - B in points";
+      depth ? "A - B per pair: Abs Rel on every ground-truth pixel, a failed job counted as "
+              "infinite (both failed: a tie); a tie: |A - B| <= " +
+                  Format("%g", o.tie_tolerance_deg) + ". " + delta +
+                  ": mean A - mean B over the pairs both evaluated"
+            : "A - B per pair: pose error max(R, min(t, 180 - t)) in deg, a failure counted "
+              "as 180 deg; a tie: |A - B| <= " +
+                  Format("%g", o.tie_tolerance_deg) + " deg. " + delta + ": A - B in points";
   if (o.bootstrap.ci_percent > 0)
     s += ", in brackets its " + Format("%g", o.bootstrap.ci_percent) + pct +
-         " paired-bootstrap interval over the common pairs (" +
-         std::to_string(o.bootstrap.resamples) + " resamples, seed " +
+         " paired-bootstrap interval over " + std::string(depth ? "those" : "the common") +
+         " pairs (" + std::to_string(o.bootstrap.resamples) + " resamples, seed " +
          std::to_string(o.bootstrap.seed) + ")";
   s += ". p: two-sided Wilcoxon signed-rank test (ties dropped; exact for up to 25 pairs "
        "without tied ranks, else the normal approximation)";
@@ -114,9 +143,15 @@ std::string Note(const CompareOptions& o, bool holm, bool latex) {
 std::string FormatComparisons(const std::vector<PairedComparison>& comparisons,
                               const CompareOptions& o, const std::string& format, bool holm) {
   std::ostringstream out;
+  const bool depth = IsDepth(comparisons);
   if (format == "csv") {
-    out << "dataset,a,b,pairs,wins,ties,losses,median_difference_deg";
-    for (double t : o.thresholds) {
+    out << "dataset,a,b,pairs,wins,ties,losses,"
+        << (depth ? "median_difference" : "median_difference_deg");
+    if (depth) {
+      out << ",evaluated,mean_a,mean_b,mean_diff";
+      if (o.bootstrap.ci_percent > 0) out << ",mean_diff_lo,mean_diff_hi";
+    }
+    for (double t : depth ? std::vector<double>() : o.thresholds) {
       const std::string k = "auc" + Format("%g", t);
       out << "," << k << "_a," << k << "_b," << k << "_diff";
       if (o.bootstrap.ci_percent > 0) out << "," << k << "_diff_lo," << k << "_diff_hi";
@@ -128,6 +163,13 @@ std::string FormatComparisons(const std::vector<PairedComparison>& comparisons,
       out << Csv(c.dataset) << "," << Csv(c.a) << "," << Csv(c.b) << "," << c.error_a.size() << ","
           << c.wins << "," << c.ties << "," << c.losses << ","
           << CsvNumber(c.median_difference_deg);
+      if (depth) {
+        out << "," << c.evaluated << "," << CsvNumber(c.mean_a) << "," << CsvNumber(c.mean_b) << ","
+            << CsvNumber(c.mean_diff);
+        if (o.bootstrap.ci_percent > 0)
+          out << "," << (c.mean_diff_interval.empty() ? "" : CsvNumber(c.mean_diff_interval[0].lo))
+              << "," << (c.mean_diff_interval.empty() ? "" : CsvNumber(c.mean_diff_interval[0].hi));
+      }
       for (size_t k = 0; k < c.auc_diff.size(); ++k) {
         out << "," << CsvNumber(c.auc_a[k]) << "," << CsvNumber(c.auc_b[k]) << ","
             << CsvNumber(c.auc_diff[k]);
@@ -146,7 +188,7 @@ std::string FormatComparisons(const std::vector<PairedComparison>& comparisons,
     return out.str();
   }
   if (format == "md") {
-    const std::vector<std::string> header = Header(o, holm, false);
+    const std::vector<std::string> header = Header(o, holm, false, depth);
     out << "|";
     for (const std::string& h : header) out << " " << h << " |";
     out << "\n|";
@@ -158,12 +200,12 @@ std::string FormatComparisons(const std::vector<PairedComparison>& comparisons,
       for (const std::string& cell : Cells(c, holm)) out << " " << cell << " |";
       out << "\n";
     }
-    out << "\n" << Note(o, holm, false) << "\n";
+    out << "\n" << Note(o, holm, false, depth) << "\n";
     return out.str();
   }
   if (format != "latex")
     throw std::invalid_argument("unknown report format '" + format + "' (md|latex|csv)");
-  const std::vector<std::string> header = Header(o, holm, true);
+  const std::vector<std::string> header = Header(o, holm, true, depth);
   out << "\\begin{table}[t]\n\\centering\n\\begin{tabular}{lll"
       << std::string(header.size() - 4, 'r') << "l}\n\\toprule\n";
   for (size_t i = 0; i < header.size(); ++i) out << (i ? " & " : "") << header[i];
@@ -173,8 +215,8 @@ std::string FormatComparisons(const std::vector<PairedComparison>& comparisons,
     for (size_t i = 0; i < cells.size(); ++i) out << (i ? " & " : "") << Latex(cells[i]);
     out << " \\\\\n";
   }
-  out << "\\bottomrule\n\\end{tabular}\n\\par\\smallskip{\\footnotesize " << Note(o, holm, true)
-      << "}\n\\end{table}\n";
+  out << "\\bottomrule\n\\end{tabular}\n\\par\\smallskip{\\footnotesize "
+      << Note(o, holm, true, depth) << "}\n\\end{table}\n";
   return out.str();
 }
 

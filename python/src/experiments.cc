@@ -222,12 +222,22 @@ py::object ComparisonRecord(const PairedComparison& c, const CompareOptions& o) 
   d["error_a"] = ToArray(c.error_a);
   d["error_b"] = ToArray(c.error_b);
   std::vector<double> diff;
-  for (size_t i = 0; i < c.error_a.size(); ++i) diff.push_back(c.error_a[i] - c.error_b[i]);
+  for (size_t i = 0; i < c.error_a.size(); ++i)  // two failed depth jobs (+inf each) tie
+    diff.push_back(c.error_a[i] == c.error_b[i] ? 0.0 : c.error_a[i] - c.error_b[i]);
   d["differences"] = ToArray(diff);
   d["wins"] = c.wins;
   d["ties"] = c.ties;
   d["losses"] = c.losses;
-  d["median_difference_deg"] = c.median_difference_deg;
+  d["median_difference_deg"] = c.median_difference_deg;  // depth: of Abs Rel
+  d["metric"] = c.metric;                                // "pose" or "abs_rel" (depth)
+  d["evaluated"] = c.evaluated;
+  d["mean_a"] = c.mean_a;
+  d["mean_b"] = c.mean_b;
+  d["mean_diff"] = c.mean_diff;
+  d["mean_diff_lo"] = c.mean_diff_interval.empty() ? py::object(py::none())
+                                                   : py::float_(c.mean_diff_interval[0].lo);
+  d["mean_diff_hi"] = c.mean_diff_interval.empty() ? py::object(py::none())
+                                                   : py::float_(c.mean_diff_interval[0].hi);
   d["auc_a"] = PerThreshold(o.thresholds, c.auc_a);
   d["auc_b"] = PerThreshold(o.thresholds, c.auc_b);
   d["auc_diff"] = PerThreshold(o.thresholds, c.auc_diff);

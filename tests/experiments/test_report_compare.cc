@@ -1,8 +1,10 @@
 // Paired comparisons of methods: identical methods, a clearly worse one, failures at 180 deg,
 // Holm's adjustment against a reference, the seeded paired bootstrap, bad input, and
 // `twoview report --compare` on the results of a real study.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -178,12 +180,75 @@ TEST(ReportCompare, BadInputNamesIt) {
                         {"params", {{"depth", "plane-sweep"}}},
                         {"depth_metrics", {{"abs_rel", 0.1}}}});
   EXPECT_EQ(message([&] { CompareMethods(with_depth, "good", "ps", CompareOptions()); }),
-            "--compare: compares pose errors; method 'ps' has depth results");
+            "--compare: compares like with like: method 'ps' has depth results, 'good' pose "
+            "results");
   EXPECT_EQ(CompareWithReference(with_depth, "good", CompareOptions()).size(), 2u);  // no ps
   CompareOptions o;
   o.datasets = {"e"};
   EXPECT_NE(message([&] { CompareMethods(Lines(), "good", "worse", o); }).find("dataset 'e'"),
             std::string::npos);
+}
+
+nlohmann::json DepthLine(const std::string& method, int pair, double abs_rel, int method_index) {
+  nlohmann::json j = {{"dataset", "d"},
+                      {"pair", "p" + std::to_string(pair)},
+                      {"method", method},
+                      {"status", std::isfinite(abs_rel) ? "ok" : "failed"},
+                      {"method_index", method_index},
+                      {"dataset_index", 0},
+                      {"params", {{"depth", method}}}};
+  if (std::isfinite(abs_rel)) j["depth_metrics"] = {{"abs_rel", abs_rel}, {"coverage", 1.0}};
+  return j;
+}
+
+TEST(ReportCompare, DepthMethodsByAbsRelWithFailuresAsInfinite) {
+  // a fails on p4, c is a copy of a (binary fractions: the differences are exact).
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::vector<double> a = {0.125, 0.25, 0.375, 0.5, inf},
+                            b = {0.1875, 0.1875, 0.4375, 0.625, 0.25};
+  std::vector<nlohmann::json> lines;
+  for (int i = 0; i < 5; ++i) {
+    lines.push_back(DepthLine("a", i, a[i], 0));
+    lines.push_back(DepthLine("b", i, b[i], 1));
+    lines.push_back(DepthLine("c", i, a[i], 2));
+  }
+  CompareOptions o;
+  const std::vector<PairedComparison> r = CompareMethods(lines, "a", "b", o);
+  ASSERT_EQ(r.size(), 1u);
+  const PairedComparison& c = r[0];
+  EXPECT_EQ(c.metric, "abs_rel");
+  EXPECT_TRUE(c.auc_diff.empty());
+  // A - B: -1/16, +1/16, -1/16, -1/8, +inf: 3 wins, 2 losses; median -1/16.
+  EXPECT_EQ(c.wins, 3);
+  EXPECT_EQ(c.losses, 2);
+  EXPECT_NEAR(c.median_difference_deg, -0.0625, 1e-12);
+  // Means over the 4 pairs both evaluated: 0.3125 and 0.359375.
+  EXPECT_EQ(c.evaluated, 4);
+  EXPECT_NEAR(c.mean_a, 0.3125, 1e-12);
+  EXPECT_NEAR(c.mean_b, 0.359375, 1e-12);
+  EXPECT_NEAR(c.mean_diff, -0.046875, 1e-12);
+  ASSERT_EQ(c.mean_diff_interval.size(), 1u);
+  EXPECT_LE(c.mean_diff_interval[0].lo, c.mean_diff);
+  EXPECT_GE(c.mean_diff_interval[0].hi, c.mean_diff);
+  // |d| ranks: 1/16 x3 (tied, rank 2), 1/8 (4), inf (5): R+ = 2 + 5 = 7, R- = 2 + 2 + 4 = 8.
+  EXPECT_NEAR(c.wilcoxon.r_plus, 7, 1e-12);
+  EXPECT_NEAR(c.wilcoxon.r_minus, 8, 1e-12);
+  EXPECT_FALSE(c.wilcoxon.exact);  // tied magnitudes: the normal approximation
+  // Two failures of the same pair tie.
+  const PairedComparison ac = CompareMethods(lines, "a", "c", o)[0];
+  EXPECT_EQ(ac.ties, 5);
+  EXPECT_EQ(ac.verdict, "no significant difference at 5 %");
+  // A depth reference compares the depth methods; the text says what was compared.
+  const std::vector<PairedComparison> ref = CompareWithReference(lines, "b", o);
+  ASSERT_EQ(ref.size(), 2u);
+  const std::string md = FormatComparisons(ref, o, "md", true);
+  EXPECT_NE(md.find("Δ mean Abs Rel"), std::string::npos) << md;
+  EXPECT_NE(md.find("| -0.0469 ["), std::string::npos) << md;
+  EXPECT_NE(md.find("a failed job counted as infinite"), std::string::npos) << md;
+  const std::string csv = FormatComparisons(ref, o, "csv", true);
+  EXPECT_NE(csv.find("evaluated,mean_a,mean_b,mean_diff,mean_diff_lo,mean_diff_hi"),
+            std::string::npos)
+      << csv;
 }
 
 // The LaTeX of a comparison compiles where pdflatex is installed (Debian's TeX Live 2022).
