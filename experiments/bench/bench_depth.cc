@@ -1,5 +1,7 @@
 // Plane sweep speed at 640x480 with L = 64 (and 128) next to OpenCV's StereoSGBM on the same
-// rectified Middlebury pair (teddy, resized), printed as a ratio; and the 1242x375, L = 128 case
+// rectified Middlebury pair (teddy, resized), printed as a ratio, and next to the whole
+// `opencv-sgbm` depth method (rectification, StereoSGBM over the same depth range, depth of image
+// 0's pixels) on the same input; and the 1242x375, L = 128 case
 // whose peak memory is measured with `/usr/bin/time -v bench_depth --benchmark_filter=Kitti`. The
 // plane sweep's arguments: 2 = the default (second sweep of image 1 for the left-right check), 1 =
 // the check read from image 0's volume, 0 = no check (one sweep).
@@ -13,6 +15,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "baselines/opencv/opencv_sgbm_depth.h"
 #include "learned/depth/plane_sweep_depth.h"
 #include "learned/depth/sweep_kernels.h"
 
@@ -95,6 +98,20 @@ void BM_StereoSGBM_640x480_D80(benchmark::State& state) {
   }
 }
 
+// The depth method `opencv-sgbm` (mode = the argument) on the plane sweep's input: the same pose
+// and d_min .. 64 d_min.
+void BM_OpenCvSgbmDepth_640x480_L64(benchmark::State& state) {
+  const Pair p = LoadTeddy(cv::Size(640, 480));
+  const twoview::DepthInput in = RectifiedInput(p, kMaxDisparity640, 64);
+  twoview::OpenCvSgbmOptions options;
+  options.mode = static_cast<twoview::SgbmMode>(state.range(0));
+  twoview::OpenCvSgbmDepth sgbm(options);
+  for (auto _ : state) {
+    const twoview::DepthMap m = sgbm.Estimate(in);
+    for (const auto& [stage, ms] : m.timings_ms) state.counters[stage + "_ms"] = ms;
+  }
+}
+
 void BM_PlaneSweep_Kitti_1242x375_L128(benchmark::State& state) {
   const Pair p = LoadTeddy(cv::Size(1242, 375));
   const twoview::DepthInput in = RectifiedInput(p, 150, 128);
@@ -116,6 +133,11 @@ BENCHMARK(BM_StereoSGBM_640x480_D80)
     ->Arg(cv::StereoSGBM::MODE_SGBM)
     ->Arg(cv::StereoSGBM::MODE_HH)
     ->Arg(cv::StereoSGBM::MODE_SGBM_3WAY)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
+BENCHMARK(BM_OpenCvSgbmDepth_640x480_L64)
+    ->Arg(static_cast<int>(twoview::SgbmMode::kSgbm))
+    ->Arg(static_cast<int>(twoview::SgbmMode::kThreeWay))
     ->Unit(benchmark::kMillisecond)
     ->MinTime(2.0);
 BENCHMARK(BM_PlaneSweep_Kitti_1242x375_L128)->Unit(benchmark::kMillisecond)->Iterations(2);
@@ -142,7 +164,7 @@ int main(int argc, char** argv) {
   for (const auto& [sweep_name, sweep_ms] : reporter.ms_) {
     if (sweep_name.rfind("BM_PlaneSweep_640x480", 0) != 0) continue;
     for (const auto& [name, ms] : reporter.ms_) {
-      if (name.rfind("BM_StereoSGBM", 0) != 0) continue;
+      if (name.rfind("BM_StereoSGBM", 0) != 0 && name.rfind("BM_OpenCvSgbmDepth", 0) != 0) continue;
       std::printf("ratio %s / %s = %.2f (%.1f ms vs %.1f ms)\n", sweep_name.c_str(), name.c_str(),
                   sweep_ms / ms, sweep_ms, ms);
     }

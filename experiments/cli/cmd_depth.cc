@@ -249,6 +249,9 @@ std::function<int()> SetupDepth(CLI::App& app) {
       app, PosePipelineOptions::Table(),
       "Pose estimation (without --pose; --matcher also serves --refine-pose)",
       std::set<std::string>{"baseline"});
+  // --max-size sizes the depth too (the images are downsampled once, before the pose): listed
+  // with the depth flags.
+  if (CLI::Option* max_size = app.get_option_no_throw("--max-size")) max_size->group("Depth");
   return [a]() { return RunDepth(*a); };
 }
 

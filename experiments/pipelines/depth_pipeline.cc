@@ -78,7 +78,7 @@ const OptionTable<DepthPipelineOptions>& DepthPipelineOptions::Table() {
       OptionTable<O>()
           .Add("method", &O::method,
                "depth method: " + DepthEstimators().Known("|") +
-                   " (plane-sweep[:key=value,...], "
+                   " (plane-sweep[:key=value,...], opencv-sgbm[:key=value,...], "
                    "triangulate[:flow=SPEC], torchscript:PATH, file:PATH[,scale=S])",
                [](const std::string& spec) {
                  const std::string name = spec.substr(0, spec.find(':'));
@@ -181,6 +181,10 @@ DepthPipelineOutput RunDepthPipeline(const cv::Mat& image0, const cv::Mat& image
                         {"name", estimator->Name()},
                         {"parameters", estimator->Parameters()}};
   out.json["counts"] = out.depth.counts;
+  if (!out.depth.unusable.empty()) {
+    out.detail = estimator->Name() + ": " + out.depth.unusable;
+    return out;
+  }
   out.ok = true;
   return out;
 }

@@ -31,7 +31,8 @@ struct DepthPipelineOptions {
 };
 
 struct DepthPipelineOutput {
-  bool ok = false;  // false: polishing failed or too few points for d_min (detail)
+  bool ok = false;  // false: polishing failed, too few points for d_min, or the method cannot
+                    // work on this geometry (DepthMap::unusable); the reason in detail
   std::string detail;
   RelativePose cam1_from_cam0;  // the pose used, |t| = 1
   DepthMap depth;

@@ -37,6 +37,10 @@ struct DepthMap {
   std::vector<double> hypotheses;  // plane depths used (empty when none)
   std::map<std::string, double> timings_ms;  // stage -> milliseconds
   std::map<std::string, double> counts;      // extra numbers for result files
+  // Non-empty when the method cannot give a depth for this pair's geometry (why, e.g. an
+  // epipole inside the image for a rectifying method): a result status, not an input error.
+  // The depth pipeline then returns ok = false with this as its detail.
+  std::string unusable;
 };
 
 class DepthEstimator {

@@ -34,6 +34,7 @@ py::object DepthRecord(const DepthMap& d, const std::string& name, const std::st
   r["counts"] = ToDict(d.counts);
   r["name"] = name;
   r["parameters"] = parameters;
+  r["unusable"] = d.unusable;  // non-empty: the method cannot work on this geometry (why)
   return MakeRecord("DepthMap", r);
 }
 
@@ -131,7 +132,10 @@ void RegisterDepth(py::module_& m) {
       "are the\n"
       "method's own (plane-sweep: cost='census', ...). Sweeping methods need min_depth > 0 "
       "(d_min at\n"
-      "unit baseline, e.g. from min_depth_from_matches). depth is H x W float32, NaN = unknown.";
+      "unit baseline, e.g. from min_depth_from_matches). depth is H x W float32, NaN = unknown.\n"
+      "unusable is non-empty (the reason; depth all NaN) when the method cannot work on the "
+      "pair's\n"
+      "geometry, e.g. opencv-sgbm with an epipole inside the image.";
   m.def("estimate_depth", &EstimateDepthFn, py::arg("image0"), py::arg("image1"),
         py::arg("camera0"), py::arg("camera1") = py::none(), py::kw_only(), py::arg("pose"),
         py::arg("method") = method, py::arg("min_depth") = min_depth,

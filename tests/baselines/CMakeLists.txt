@@ -1,3 +1,4 @@
 twoview_add_test(NAME test_baseline_colmap SOURCES test_baseline_colmap.cc LINK twoview_experiments SQLite::SQLite3)
 twoview_add_test(NAME test_baseline_colmap_database SOURCES test_baseline_colmap_database.cc LINK twoview_experiments SQLite::SQLite3)
 twoview_add_test(NAME test_baseline_opencv SOURCES test_baseline_opencv.cc LINK twoview_baselines)
+twoview_add_test(NAME test_baseline_opencv_sgbm SOURCES test_baseline_opencv_sgbm.cc LINK twoview_baselines)

@@ -126,6 +126,50 @@ TEST(DepthCli, TriangulatedFlowAndEvalDepth) {
   EXPECT_EQ(r.exit_code, 2);
 }
 
+TEST(DepthCli, OpenCvSgbmOnTheSamplePairAndForwardMotion) {
+  TempDir dir;
+  const std::string pose = WriteGtPoseJson(dir), out = dir / "sgbm";
+  auto r = RunTwoview(DepthArgs(pose, out) + " --max-size 320 --method opencv-sgbm:mode=3way");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(testing::ReadAll(out + "/result.json"));
+  EXPECT_EQ(j["method"]["name"], "opencv-sgbm");
+  EXPECT_NE(j["method"]["parameters"].get<std::string>().find("mode=3way"), std::string::npos);
+  // Camera 1 sits to the left of camera 0 on this pair: SGBM ran on mirrored images.
+  EXPECT_EQ(j["counts"]["mirrored"], 1);
+  const cv::Mat depth = ReadPfm(out + "/depth.pfm");
+  ASSERT_EQ(depth.size(), cv::Size(320, 240));
+  std::vector<float> v;
+  for (int y = 0; y < depth.rows; ++y)
+    for (int x = 0; x < depth.cols; ++x)
+      if (std::isfinite(depth.at<float>(y, x))) v.push_back(depth.at<float>(y, x));
+  EXPECT_EQ(v.size() + j["counts"]["holes"].get<size_t>(), depth.total());
+  EXPECT_GT(v.size(), 0.6 * depth.total());
+  std::sort(v.begin(), v.end());
+  // The same scene as the plane sweep's test: about 17 at unit baseline.
+  EXPECT_GT(v[v.size() / 2], 10.0);
+  EXPECT_LT(v[v.size() / 2], 30.0);
+
+  // Forward motion: the epipole is inside image 0; exit 3, one line naming it, nothing written.
+  nlohmann::json forward;
+  forward["status"] = "ok";
+  forward["cam1_from_cam0"]["R"] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  forward["cam1_from_cam0"]["t"] = {0.01, 0.0, -1.0};
+  std::ofstream(dir / "forward.json") << forward.dump();
+  r = RunTwoview(DepthArgs(dir / "forward.json", dir / "fwd") +
+                 " --max-size 320 --min-depth 5 --method opencv-sgbm");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("opencv-sgbm: the epipole lies inside image 0"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no depth written"), std::string::npos) << r.err;
+  EXPECT_EQ(testing::CountLines(r.err), 1) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "fwd"));
+  // A NaN pose is bad input: exit 2.
+  forward["cam1_from_cam0"]["t"] = {0.01, 0.0, "nan"};
+  std::ofstream(dir / "nan.json") << forward.dump();
+  r = RunTwoview(DepthArgs(dir / "nan.json", dir / "nan") + " --max-size 320 --method opencv-sgbm");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "nan"));
+}
+
 TEST(DepthCli, RefinePosePolishesAWrongRotation) {
   // The ground truth with 0.5 deg of extra roll: about 1.5 px of epipolar error at the image
   // border. Rotation-only polishing takes most of it out and keeps t.
