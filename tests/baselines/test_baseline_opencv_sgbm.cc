@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
+#include <opencv2/imgproc.hpp>
 
 #include "baselines/opencv/opencv_sgbm_depth.h"
 #include "geometry/metrics/depth_metrics.h"
@@ -131,6 +132,41 @@ TEST(OpenCvSgbmDepth, EveryModeAndGrayMatching) {
     ASSERT_TRUE(m.unusable.empty());
     EXPECT_LT(Score(s, m.depth).known.abs_rel, 0.04);
   }
+}
+
+// A distorting camera: the images as an OPENCV camera with barrel distortion would see the
+// scene. The depth is of the distorted image 0's own pixels.
+TEST(OpenCvSgbmDepth, DistortingCamerasAreUndistortedByTheirModel) {
+  const test::DepthScene s = test::MakeDepthScene(Pose(Eigen::Vector3d(-0.25, 0.01, 0.02)));
+  const Camera pinhole = s.camera;
+  const Camera lens(CameraModel::kOpenCV, pinhole.fx, pinhole.fy, pinhole.cx, pinhole.cy,
+                    pinhole.width, pinhole.height, {-0.12, 0.02, 0.0005, -0.0003});
+  // Each distorted pixel looks up its ray's pixel in the pinhole rendering.
+  cv::Mat mx(s.image0.size(), CV_32F), my(s.image0.size(), CV_32F);
+  for (int y = 0; y < mx.rows; ++y)
+    for (int x = 0; x < mx.cols; ++x) {
+      const Eigen::Vector2d q =
+          pinhole.NormalizedToPixel(lens.PixelToNormalized(Eigen::Vector2d(x, y)));
+      mx.at<float>(y, x) = static_cast<float>(q.x());
+      my.at<float>(y, x) = static_cast<float>(q.y());
+    }
+  test::DepthScene d = s;
+  cv::remap(s.image0, d.image0, mx, my, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+  cv::remap(s.image1, d.image1, mx, my, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+  cv::remap(s.gt_depth0, d.gt_depth0, mx, my, cv::INTER_NEAREST, cv::BORDER_CONSTANT,
+            cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
+  DepthInput in = InputFor(d);
+  in.camera0 = in.camera1 = lens;
+  const DepthMap m = OpenCvSgbmDepth().Estimate(in);
+  ASSERT_TRUE(m.unusable.empty()) << m.unusable;
+  const Scores sc = Score(d, m.depth);
+  EXPECT_LT(sc.median_error, 0.02);
+  EXPECT_NEAR(sc.median_ratio, 1.0, 0.02);
+  EXPECT_GT(sc.known.coverage, 0.7);
+  // Ignoring the distortion (the same images as if pinhole) is measurably worse.
+  in.camera0 = in.camera1 = pinhole;
+  const Scores wrong = Score(d, OpenCvSgbmDepth().Estimate(in).depth);
+  EXPECT_GT(wrong.median_error, 1.5 * sc.median_error);
 }
 
 TEST(OpenCvSgbmDepth, ForwardMotionIsUnusableNamingTheEpipole) {

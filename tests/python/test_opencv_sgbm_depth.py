@@ -39,6 +39,9 @@ def test_a_plane_at_the_exact_disparity():
                                mode="3way", block=3)
     assert e.unusable == "" and "mode=3way,block=3" in e.parameters
     assert np.median(e.depth[np.isfinite(e.depth)]) == pytest.approx(F / 10, rel=0.01)
+    # through the pipeline, the keys in the spec
+    p = twoview.depth(image0, image1, K, pose=SIDEWAYS, method="opencv-sgbm:mode=3way", min_depth=10.0)
+    assert p.status == "ok" and "mode=3way" in p.method["parameters"]
     # bad-N rates count every hole as bad: exactly the unknown fraction here
     gt = np.full(image0.shape, F / 10, np.float32)
     m = twoview.eval_depth(d.depth, gt, focal_baseline=F)
