@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 #include <tuple>
 
 #include <opencv2/imgproc.hpp>
@@ -171,12 +172,33 @@ int RunDepth(DepthArgs& a) {
   Camera &cam0 = pair.cam0, &cam1 = pair.cam1;
   CheckOutputDir(a.output_dir, "--output-dir");  // experiments/io/output_dir.h, before any work
 
-  const double scale = DownsampleToMaxSize(a.pipeline.max_size, &image0, &image1, &cam0, &cam1);
+  double scale = DownsampleToMaxSize(a.pipeline.max_size, &image0, &image1, &cam0, &cam1);
+  // Over the method's memory budget (the plane sweep's volumes): downsampled to fit, said on
+  // stderr and in the JSON, rather than refused.
+  const DepthBudgetFit fit =
+      FitDepthToMemoryBudget(*estimator, a.depth.num_hypotheses, &image0, &image1, &cam0, &cam1);
+  nlohmann::json result;
+  if (fit.downsampled) {
+    scale *= fit.scale;
+    std::ostringstream m;
+    m.precision(0);
+    m << std::fixed << "twoview: depth: " << fit.from.width << "x" << fit.from.height << " with "
+      << a.depth.num_hypotheses << " hypotheses needs " << fit.needed_mib << " MiB for "
+      << estimator->Name() << ", over its budget of " << fit.budget_mib << " MiB: downsampled to "
+      << fit.to.width << "x" << fit.to.height << " (as --max-size " << fit.max_size << ")\n";
+    std::cerr << m.str();
+    result["memory_downsample"] = {{"from", {fit.from.width, fit.from.height}},
+                                   {"to", {fit.to.width, fit.to.height}},
+                                   {"needed_mib", fit.needed_mib},
+                                   {"budget_mib", fit.budget_mib},
+                                   {"max_size", fit.max_size}};
+  }
   CheckImageSizeForMatcher(
       image0.size(), "--image0 " + a.image0, a.depth.matcher,
-      scale != 1.0 ? "after --max-size " + std::to_string(a.pipeline.max_size) : "");
+      scale != 1.0 ? (fit.downsampled ? "after downsampling to the memory budget"
+                                      : "after --max-size " + std::to_string(a.pipeline.max_size))
+                   : "");
 
-  nlohmann::json result;
   std::map<std::string, double> timings;
   if (pose_file) {
     result["pose_source"] = a.pose;

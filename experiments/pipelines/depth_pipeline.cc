@@ -1,5 +1,6 @@
 #include "experiments/pipelines/depth_pipeline.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -11,6 +12,7 @@
 #include "geometry/structure/plane_sweep_geometry.h"
 #include "geometry/util/timer.h"
 #include "learned/flow/flow_matcher.h"
+#include "learned/image/resize.h"
 #include "learned/matching/compute_matches.h"
 #include "learned/matching/min_image_size.h"
 #include "learned/sparse/sparse_matcher.h"
@@ -41,6 +43,34 @@ MinDepthResult ChooseMinDepth(const cv::Mat& image0, const cv::Mat& image1, cons
 }
 
 }  // namespace
+
+DepthBudgetFit FitDepthToMemoryBudget(const DepthEstimator& estimator, int num_hypotheses,
+                                      cv::Mat* image0, cv::Mat* image1, Camera* camera0,
+                                      Camera* camera1) {
+  DepthBudgetFit fit;
+  fit.from = fit.to = image0->size();
+  const double budget = estimator.MemoryBudgetBytes();
+  const double needed = estimator.MemoryBytes(fit.from, num_hypotheses);
+  if (!(budget > 0) || needed <= budget) return fit;
+  fit.needed_mib = needed / (1024.0 * 1024.0);
+  fit.budget_mib = budget / (1024.0 * 1024.0);
+  const int longer = std::max(fit.from.width, fit.from.height);
+  // Memory grows with the pixels: start from the square-root ratio, then shrink by 1 % steps
+  // until it fits (the sizes round as DownsampleToMaxSize rounds them).
+  auto size_at = [&](int max_size) {
+    const double s = static_cast<double>(max_size) / longer;
+    return cv::Size(static_cast<int>(std::lround(fit.from.width * s)),
+                    static_cast<int>(std::lround(fit.from.height * s)));
+  };
+  int max_size = std::max(1, static_cast<int>(std::floor(longer * std::sqrt(budget / needed))));
+  while (max_size > 1 && estimator.MemoryBytes(size_at(max_size), num_hypotheses) > budget)
+    max_size -= std::max(1, max_size / 100);
+  fit.scale = DownsampleToMaxSize(max_size, image0, image1, camera0, camera1);
+  fit.to = image0->size();
+  fit.max_size = max_size;
+  fit.downsampled = true;
+  return fit;
+}
 
 nlohmann::json DepthMetricsToJson(const DepthMetrics& m) {
   auto num = [](double v) {

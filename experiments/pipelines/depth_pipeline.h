@@ -51,6 +51,22 @@ DepthPipelineOutput RunDepthPipeline(const cv::Mat& image0, const cv::Mat& image
                                      const DepthPipelineOptions& options,
                                      DepthEstimator* estimator = nullptr);
 
+// How `twoview depth` fitted a method's memory budget (DepthEstimator::MemoryBytes).
+struct DepthBudgetFit {
+  bool downsampled = false;
+  cv::Size from, to;                      // image 0 before and after
+  double needed_mib = 0, budget_mib = 0;  // at `from`
+  int max_size = 0;                       // the longer side it was downsampled to
+  double scale = 1;                       // to.width / from.width
+};
+
+// Downsamples both images (INTER_AREA, the cameras following, as max_size does) until the
+// estimator's memory for `num_hypotheses` fits its budget; nothing when it fits or the method
+// has no budget.
+DepthBudgetFit FitDepthToMemoryBudget(const DepthEstimator& estimator, int num_hypotheses,
+                                      cv::Mat* image0, cv::Mat* image1, Camera* camera0,
+                                      Camera* camera1);
+
 // The metrics as `twoview eval-depth` prints them: abs_rel ... l1_rel, d1_all and bad_N (with
 // a focal-baseline), scale, num_valid, num_gt_valid, coverage; NaN becomes null.
 nlohmann::json DepthMetricsToJson(const DepthMetrics& m);

@@ -52,6 +52,13 @@ class DepthEstimator {
   // False for estimators that ignore the hypotheses (files, triangulation): the caller may
   // then skip choosing d_min.
   virtual bool UsesHypotheses() const { return true; }
+  // The memory Estimate needs for images of `size` with `num_hypotheses`, and the budget it
+  // refuses to exceed (bytes; 0 = none), so that a caller can downsample to fit first.
+  virtual double MemoryBytes(cv::Size size, int num_hypotheses) const {
+    (void)size, (void)num_hypotheses;
+    return 0;
+  }
+  virtual double MemoryBudgetBytes() const { return 0; }
 };
 
 // A registered depth estimator: "name[:key=value,...]", or "name:ARGUMENT" for entries that

@@ -252,6 +252,11 @@ size_t PlaneSweepVolumeBytes(int width, int height, int num_hypotheses,
   return cells * (sizeof(uint8_t) + sizeof(uint16_t) * (sgm ? 2 : 1));
 }
 
+double PlaneSweepDepth::MemoryBytes(cv::Size size, int num_hypotheses) const {
+  return static_cast<double>(
+      PlaneSweepVolumeBytes(size.width, size.height, num_hypotheses, options_));
+}
+
 DepthMap PlaneSweepDepth::Estimate(const DepthInput& input) {
   input.Validate();
   Stopwatch t_start;

@@ -76,6 +76,8 @@ class PlaneSweepDepth : public DepthEstimator {
   DepthMap Estimate(const DepthInput& input) override;
   std::string Name() const override { return "plane-sweep"; }
   std::string Parameters() const override { return options_.ToString(); }
+  double MemoryBytes(cv::Size size, int num_hypotheses) const override;
+  double MemoryBudgetBytes() const override { return options_.memory_budget_mb * 1024.0 * 1024.0; }
 
  private:
   PlaneSweepOptions options_;

@@ -155,6 +155,46 @@ TEST(CliOutputs, EveryCommandConformsToItsSchema) {
   ExpectConforms("eval-trajectory", nlohmann::json::parse(traj.out));
 }
 
+// Over the plane sweep's memory budget the depth is computed at a size that fits, said on
+// stderr and in the JSON (which still conforms), instead of refused.
+TEST(CliOutputs, DepthOverTheMemoryBudgetDownsamplesToFit) {
+  TempDir dir;
+  ASSERT_EQ(RunTwoview(SamplePose() + " --output " + dir / "pose.json").exit_code, 0);
+  // 640x480 with 16 planes (32 lanes) and the second sweep: 2 x 3 bytes a cell, 56.25 MiB.
+  const CommandResult r = RunTwoview(
+      "depth --image0 " + SamplePath("rgb0.png") + " --image1 " + SamplePath("rgb1.png") +
+      " --intrinsics " + SampleIntrinsics() + " --pose " + dir / "pose.json" +
+      " --num-hypotheses 16 --method plane-sweep:budget_mb=8 --output-dir " + dir / "d");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("twoview: depth: 640x480 with 16 hypotheses needs 56 MiB for plane-sweep, "
+                       "over its budget of 8 MiB: downsampled to "),
+            std::string::npos)
+      << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ExpectConforms("depth", j);
+  const nlohmann::json& m = j["memory_downsample"];
+  EXPECT_EQ(m["from"], nlohmann::json({640, 480}));
+  EXPECT_NEAR(m["needed_mib"].get<double>(), 56.25, 1e-9);
+  EXPECT_EQ(m["budget_mib"], 8);
+  const int w = m["to"][0], h = m["to"][1];
+  EXPECT_EQ(j["images"]["width"], w);
+  EXPECT_EQ(j["images"]["height"], h);
+  EXPECT_EQ(m["max_size"], w);
+  EXPECT_NEAR(j["images"]["scale"].get<double>(), w / 640.0, 1e-12);
+  // It fits, and not by much less: sqrt(8 / 56.25) of 640 is 241 px.
+  EXPECT_LE(j["counts"]["volume_mib"].get<double>(), 8.0);
+  EXPECT_GT(w, 200);
+  EXPECT_LE(w, 242);
+  // Within the budget nothing changes.
+  const CommandResult fits = RunTwoview(
+      "depth --image0 " + SamplePath("rgb0.png") + " --image1 " + SamplePath("rgb1.png") +
+      " --intrinsics " + SampleIntrinsics() + " --pose " + dir / "pose.json" +
+      " --max-size 160 --num-hypotheses 16 --output-dir " + dir / "e");
+  ASSERT_EQ(fits.exit_code, 0) << fits.err;
+  EXPECT_FALSE(nlohmann::json::parse(fits.out).contains("memory_downsample"));
+  EXPECT_EQ(fits.err.find("budget"), std::string::npos) << fits.err;
+}
+
 // The depth folder's COLMAP model in text and binary holds the same cameras and points.
 TEST(CliOutputs, DepthColmapModelTextAndBinaryAgree) {
   TempDir dir;
