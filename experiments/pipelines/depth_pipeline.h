@@ -31,7 +31,8 @@ struct DepthPipelineOptions {
 };
 
 struct DepthPipelineOutput {
-  bool ok = false;  // false: polishing failed or too few points for d_min (detail)
+  bool ok = false;  // false: polishing failed, too few points for d_min, or the method cannot
+                    // work on this geometry (DepthMap::unusable); the reason in detail
   std::string detail;
   RelativePose cam1_from_cam0;  // the pose used, |t| = 1
   DepthMap depth;
@@ -49,6 +50,22 @@ DepthPipelineOutput RunDepthPipeline(const cv::Mat& image0, const cv::Mat& image
                                      const RelativePose& cam1_from_cam0,
                                      const DepthPipelineOptions& options,
                                      DepthEstimator* estimator = nullptr);
+
+// How `twoview depth` fitted a method's memory budget (DepthEstimator::MemoryBytes).
+struct DepthBudgetFit {
+  bool downsampled = false;
+  cv::Size from, to;                      // image 0 before and after
+  double needed_mib = 0, budget_mib = 0;  // at `from`
+  int max_size = 0;                       // the longer side it was downsampled to
+  double scale = 1;                       // to.width / from.width
+};
+
+// Downsamples both images (INTER_AREA, the cameras following, as max_size does) until the
+// estimator's memory for `num_hypotheses` fits its budget; nothing when it fits or the method
+// has no budget.
+DepthBudgetFit FitDepthToMemoryBudget(const DepthEstimator& estimator, int num_hypotheses,
+                                      cv::Mat* image0, cv::Mat* image1, Camera* camera0,
+                                      Camera* camera1);
 
 // The metrics as `twoview eval-depth` prints them: abs_rel ... l1_rel, d1_all and bad_N (with
 // a focal-baseline), scale, num_valid, num_gt_valid, coverage; NaN becomes null.

@@ -37,6 +37,10 @@ struct DepthMap {
   std::vector<double> hypotheses;  // plane depths used (empty when none)
   std::map<std::string, double> timings_ms;  // stage -> milliseconds
   std::map<std::string, double> counts;      // extra numbers for result files
+  // Non-empty when the method cannot give a depth for this pair's geometry (why, e.g. an
+  // epipole inside the image for a rectifying method): a result status, not an input error.
+  // The depth pipeline then returns ok = false with this as its detail.
+  std::string unusable;
 };
 
 class DepthEstimator {
@@ -48,6 +52,13 @@ class DepthEstimator {
   // False for estimators that ignore the hypotheses (files, triangulation): the caller may
   // then skip choosing d_min.
   virtual bool UsesHypotheses() const { return true; }
+  // The memory Estimate needs for images of `size` with `num_hypotheses`, and the budget it
+  // refuses to exceed (bytes; 0 = none), so that a caller can downsample to fit first.
+  virtual double MemoryBytes(cv::Size size, int num_hypotheses) const {
+    (void)size, (void)num_hypotheses;
+    return 0;
+  }
+  virtual double MemoryBudgetBytes() const { return 0; }
 };
 
 // A registered depth estimator: "name[:key=value,...]", or "name:ARGUMENT" for entries that
