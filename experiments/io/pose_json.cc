@@ -66,7 +66,8 @@ nlohmann::json PoseResultToJson(const PoseResult& result, const std::optional<Re
   for (const auto& [k, v] : result.timings_ms) j["timings_ms"][k] = v;
   if (!result.counts.empty()) {
     j["counts"] = nlohmann::json::object();
-    for (const auto& [k, v] : result.counts) j["counts"][k] = v;
+    for (const auto& [k, v] : result.counts)
+      if (k != kNoiseFloorCount) j["counts"][k] = v;
   }
   const PoseCovariance& c = result.covariance;
   if (c.valid) j["uncertainty"] = PoseCovarianceToJson(c);
@@ -88,6 +89,8 @@ nlohmann::json PoseResultToJson(const PoseResult& result, const std::optional<Re
         j["errors"]["pose_mahalanobis_sq"] = d.pose_sq;
       }
     }
+    const auto floor = result.counts.find(kNoiseFloorCount);
+    if (floor != result.counts.end()) j["errors"]["noise_floor_deg"] = floor->second;
     j["gt_cam1_from_cam0"] = PoseToJson(*gt);
   }
   return j;

@@ -11,6 +11,11 @@
 
 namespace twoview {
 
+// The ground truth's noise floor of a result (the pose pipeline's, computed from its matches
+// and the ground truth): held in PoseResult::counts under this key and written as
+// errors.noise_floor_deg (not under counts) when the record has a ground truth.
+inline constexpr const char* kNoiseFloorCount = "gt_noise_floor_deg";
+
 // The record of a PoseResult (docs/schema/solve.json without its stamp): {"status", "detail"
 // (when not empty), "cam1_from_cam0": {"R", "t"}, "num_matches", "num_inliers",
 // "ransac_iterations", "timings_ms", "counts" (when not empty), and with a ground truth

@@ -313,11 +313,12 @@ PoseResult RunOursOnPair(const PosePipelineInput& input, const PosePipelineOptio
 }
 
 // The ground truth's own disagreement with the matches: the pose error of the ground truth
-// refined on this result's inliers (`errors.noise_floor_deg`, max of R and t as `pose_deg`).
+// refined on this result's inliers (kNoiseFloorCount, written as `errors.noise_floor_deg`; max
+// of R and t as `pose_deg`).
 // Where the ground truth is exact and the matches unbiased it is the matches' noise; on TUM it
 // is the trajectory's error. Differences between methods below it say little.
 void AddNoiseFloor(const RelativePose& gt, const Camera& camera0, const Camera& camera1,
-                   const SavedMatches& saved, const RefineOptions& refine, nlohmann::json* json) {
+                   const SavedMatches& saved, const RefineOptions& refine, PoseResult* result) {
   if (!(gt.t.norm() > 0)) return;
   std::vector<int> idx;
   for (size_t i = 0; i < saved.inliers.size(); ++i)
@@ -330,7 +331,7 @@ void AddNoiseFloor(const RelativePose& gt, const Camera& camera0, const Camera& 
   RefineOptions o = refine;
   o.enabled = true;
   if (!RefineRelativePose(m, idx, o, &refit)) return;
-  (*json)["errors"]["noise_floor_deg"] =
+  result->counts[kNoiseFloorCount] =
       PoseErrorDeg(RotationErrorDeg(gt.R, refit.R), TranslationErrorDeg(gt.t, refit.t));
 }
 
@@ -396,6 +397,9 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input,
   result.timings_ms["total"] = t_start.ElapsedMs();
 
   std::optional<RelativePose> gt = input.gt_cam1_from_cam0;
+  if (gt)
+    AddNoiseFloor(*gt, WithSize(input.camera0, original0), WithSize(input.camera1, original1),
+                  out.matches, options.estimator.refine, &result);
   out.json = PoseResultToJson(result, gt);
   out.json["method"] = method;
   out.json["estimator"] = OptionsToJson(RelativePoseOptions::Table(), options.estimator);
@@ -412,9 +416,6 @@ PosePipelineOutput RunPosePipeline(const PosePipelineInput& input,
                          {"camera1", CameraToJson(WithSize(input.camera1, original1))}};
   AddEpipolarMatrices(result, WithSize(input.camera0, original0),
                       WithSize(input.camera1, original1), &out.json);
-  if (gt && out.json.contains("errors"))
-    AddNoiseFloor(*gt, WithSize(input.camera0, original0), WithSize(input.camera1, original1),
-                  out.matches, options.estimator.refine, &out.json);
   return out;
 }
 

@@ -24,7 +24,8 @@ const OptionTable<DegeneracyOptions>& DegeneracyOptions::Table() {
                "pure rotation when the rotation-only model explains this fraction of the inliers",
                InRange(0, 1))
           .Add("min_triangulation_angle_deg", &O::min_median_triangulation_angle_deg,
-               "translation unobservable below this median triangulation angle", NonNegative())
+               "translation unobservable below this median triangulation angle (0 = off)",
+               NonNegative())
           .Add("planar_inlier_ratio", &O::planar_inlier_ratio,
                "planar scene (flagged) when a homography explains this fraction of the inliers",
                InRange(0, 1))

@@ -20,8 +20,10 @@ struct DegeneracyOptions {
   // fraction of the E inliers, the translation is unobservable.
   double rotation_inlier_ratio = 0.9;
   // Median triangulation angle (deg) of the inliers below this is also reported as
-  // translation unobservable.
-  double min_median_triangulation_angle_deg = 0.25;
+  // translation unobservable. Off (0) by default: a small angle is no evidence that the data
+  // do not determine the pose (the pose's own bound says that, docs/uncertainty.md); at 0.25
+  // it rejected 34 of 1000 rendered pairs of which 25 were within 5 deg once returned.
+  double min_median_triangulation_angle_deg = 0;
   // Planar: when a homography explains at least this fraction of the E inliers the result is
   // still returned but flagged ("planar scene") in PoseResult::detail.
   double planar_inlier_ratio = 0.9;

@@ -180,12 +180,13 @@ const OptionTable<UncertaintyOptions>& UncertaintyOptions::Table() {
   using O = UncertaintyOptions;
   static const OptionTable<O> table =
       OptionTable<O>()
-          .AddChoice("uncertainty", &O::method,
-                     {{"analytic", UncertaintyMethod::kAnalytic},
-                      {"cell-bootstrap", UncertaintyMethod::kCellBootstrap},
-                      {"none", UncertaintyMethod::kNone}},
-                     "pose covariance: the normal equations, or a bootstrap over spatial cells "
-                     "of the matches")
+          .AddChoice(
+              "uncertainty", &O::method,
+              {{"analytic", UncertaintyMethod::kAnalytic},
+               {"cell-bootstrap", UncertaintyMethod::kCellBootstrap},
+               {"none", UncertaintyMethod::kNone}},
+              "pose covariance: the refinement's at the optimum, or a bootstrap over spatial "
+              "cells of the matches")
           .Add("uncertainty_cells", &O::cells, "cell bootstrap: cells per image side",
                IntRange(2, 64))
           .Add("uncertainty_resamples", &O::resamples, "cell bootstrap: resamples",

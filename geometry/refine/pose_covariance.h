@@ -1,6 +1,6 @@
 // How sure a refined pose is: the 5 x 5 covariance of cam1_from_cam0 on SO(3) x S^2 from the
-// Gauss-Newton normal equations of the Sampson residuals at the optimum, scaled by the
-// residuals' own variance.
+// Sampson residuals at the refinement's optimum (the M-estimator's covariance, its scale from
+// the residuals themselves), calibrated on synthetic scenes (docs/uncertainty.md).
 //
 // Tangent coordinates (radians): the rotation as a left perturbation, R_true = Exp(w) R, and
 // the translation direction as t_true = normalize(t + B b) with B = [b1 b2] an orthonormal
