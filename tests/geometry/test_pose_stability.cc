@@ -37,7 +37,7 @@ RelativePoseOptions WithResamples(int resamples) {
 TEST(PoseStability, NoFarWrongPoseFromFewInliersPassesAsOk) {
   int far_unchecked = 0, far_checked = 0, ok_checked = 0;
   for (const auto& [n, outliers, noise] : {std::tuple{30, 0.2, 2.5}, std::tuple{40, 0.3, 2.0}}) {
-    for (uint64_t seed = 0; seed < 30; ++seed) {
+    for (uint64_t seed = 0; seed < 50; ++seed) {
       const SyntheticScene s = Scene(n, outliers, noise, seed);
       const PoseResult a = EstimateRelativePose(s.camera0, s.camera1, s.matches, WithResamples(0));
       const PoseResult b = EstimateRelativePose(s.camera0, s.camera1, s.matches, WithResamples(10));
@@ -53,8 +53,9 @@ TEST(PoseStability, NoFarWrongPoseFromFewInliersPassesAsOk) {
       }
     }
   }
-  // The scenes do produce far wrong poses without the check (5 with g++ -O2, 3 with clang -O1
-  // and the sanitizers: RANSAC on these marginal scenes follows the rounding).
+  // The scenes do produce far wrong poses without the check (RANSAC on these marginal scenes
+  // follows the rounding, so the count differs between g++ -O2 and clang -O1 with the
+  // sanitizers; 100 scenes give at least 2 with both).
   EXPECT_GE(far_unchecked, 2);
   EXPECT_EQ(far_checked, 0);
   EXPECT_GE(ok_checked, 10);  // and the check keeps some
