@@ -38,6 +38,12 @@ Eigen::Matrix<double, 3, 2> TangentBasis(const Eigen::Vector3d& t) {
   return B;
 }
 
+// The 1-sigma angular bounds of c.covariance: sqrt of the trace of each block, in degrees.
+void SetSigmas(PoseCovariance* c) {
+  c->sigma_rotation_deg = std::sqrt(c->covariance.topLeftCorner<3, 3>().trace()) * kRadToDeg;
+  c->sigma_translation_deg = std::sqrt(c->covariance.bottomRightCorner<2, 2>().trace()) * kRadToDeg;
+}
+
 // The Gaussian scale whose |r| truncated at `gate` has the median `median` (MAD corrected for
 // the gate): solves 2 Phi(m / s) - 1 = (2 Phi(g / s) - 1) / 2 by bisection.
 double TruncatedGaussianScale(double median, double gate) {
@@ -136,8 +142,7 @@ PoseCovariance EstimatePoseCovariance(const NormalizedMatches& m, const std::vec
       kCalibration * kCalibration * K * K * sum_psi2 / (n - 5) / (mean_dpsi * mean_dpsi);
   c.covariance = scale * SymmetricInverse<5>(H);
   c.covariance = 0.5 * (c.covariance + c.covariance.transpose()).eval();
-  c.sigma_rotation_deg = std::sqrt(c.covariance.topLeftCorner<3, 3>().trace()) * kRadToDeg;
-  c.sigma_translation_deg = std::sqrt(c.covariance.bottomRightCorner<2, 2>().trace()) * kRadToDeg;
+  SetSigmas(&c);
   c.valid = std::isfinite(c.sigma_rotation_deg) && std::isfinite(c.sigma_translation_deg);
   c.method = "analytic";
   return c;
@@ -161,8 +166,7 @@ void AddAlternativePose(const RelativePose& estimate, const RelativePose& altern
                         double weight, PoseCovariance* c) {
   const Eigen::Matrix<double, 5, 1> d = PoseTangentError(*c, estimate, alternative);
   c->covariance += weight * d * d.transpose();
-  c->sigma_rotation_deg = std::sqrt(c->covariance.topLeftCorner<3, 3>().trace()) * kRadToDeg;
-  c->sigma_translation_deg = std::sqrt(c->covariance.bottomRightCorner<2, 2>().trace()) * kRadToDeg;
+  SetSigmas(c);
 }
 
 MahalanobisDistances PoseMahalanobis(const PoseCovariance& c,
@@ -249,8 +253,7 @@ PoseCovariance CellBootstrapCovariance(const NormalizedMatches& m, const std::ve
     return c;
   }
   c.covariance = second / used;
-  c.sigma_rotation_deg = std::sqrt(c.covariance.topLeftCorner<3, 3>().trace()) * kRadToDeg;
-  c.sigma_translation_deg = std::sqrt(c.covariance.bottomRightCorner<2, 2>().trace()) * kRadToDeg;
+  SetSigmas(&c);
   return c;
 }
 

@@ -14,6 +14,15 @@
 
 namespace twoview {
 namespace {
+
+// The finite values of a depth map (holes are NaN), row by row.
+std::vector<float> FiniteValues(const cv::Mat& depth) {
+  std::vector<float> v;
+  for (int y = 0; y < depth.rows; ++y)
+    for (int x = 0; x < depth.cols; ++x)
+      if (std::isfinite(depth.at<float>(y, x))) v.push_back(depth.at<float>(y, x));
+  return v;
+}
 namespace fs = std::filesystem;
 using testing::RunTwoview;
 using testing::SampleIntrinsics;
@@ -74,10 +83,7 @@ TEST(DepthCli, PlaneSweepWritesAConsistentFolder) {
   ASSERT_EQ(depth.size(), cv::Size(320, 240));
   // Depths lie inside the swept range; most pixels pass the left-right check. The TUM scene is 1-4
   // m away with a 0.137 m baseline: 7..30 at unit baseline, the median near 17.
-  std::vector<float> v;
-  for (int y = 0; y < depth.rows; ++y)
-    for (int x = 0; x < depth.cols; ++x)
-      if (std::isfinite(depth.at<float>(y, x))) v.push_back(depth.at<float>(y, x));
+  std::vector<float> v = FiniteValues(depth);
   EXPECT_GT(v.size(), 0.5 * depth.total());  // left-right rejected pixels are NaN
   std::sort(v.begin(), v.end());
   EXPECT_GE(v.front(), d_min * 0.999);
@@ -138,10 +144,7 @@ TEST(DepthCli, OpenCvSgbmOnTheSamplePairAndForwardMotion) {
   EXPECT_EQ(j["counts"]["mirrored"], 1);
   const cv::Mat depth = ReadPfm(out + "/depth.pfm");
   ASSERT_EQ(depth.size(), cv::Size(320, 240));
-  std::vector<float> v;
-  for (int y = 0; y < depth.rows; ++y)
-    for (int x = 0; x < depth.cols; ++x)
-      if (std::isfinite(depth.at<float>(y, x))) v.push_back(depth.at<float>(y, x));
+  std::vector<float> v = FiniteValues(depth);
   EXPECT_EQ(v.size() + j["counts"]["holes"].get<size_t>(), depth.total());
   EXPECT_GT(v.size(), 0.6 * depth.total());
   std::sort(v.begin(), v.end());
