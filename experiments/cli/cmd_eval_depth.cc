@@ -10,10 +10,13 @@
 #include <opencv2/imgproc.hpp>
 
 #include "experiments/cli/command.h"
+#include "experiments/cli/option_flags.h"
 #include "experiments/io/command_json.h"
+#include "experiments/io/options_json.h"
 #include "experiments/io/pose_json.h"
 #include "experiments/pipelines/depth_pipeline.h"
 #include "experiments/studies/study_depth.h"
+#include "geometry/metrics/depth_eval_settings.h"
 #include "geometry/metrics/depth_metrics.h"
 #include "learned/depth/depth_estimator.h"
 #include "learned/depth/depth_file_io.h"
@@ -22,9 +25,10 @@ namespace twoview::cli {
 namespace {
 
 struct EvalDepthArgs {
-  std::string pred, gt, gt_format, scale = "median", crop = "none", output, same_pixels_as,
-                                   holes = "median";
-  double min_depth = 1e-3, max_depth = 80, focal_baseline = 0, gt_scale = 1, pred_png_scale = 1000;
+  std::string pred, gt, gt_format, output, same_pixels_as;
+  double gt_scale = 1, pred_png_scale = 1000;
+  DepthEvalSettings settings;
+  std::unique_ptr<OptionFlags<DepthEvalSettings>> flags;
 };
 
 std::string GuessFormat(const std::string& path) {
@@ -37,25 +41,19 @@ std::string GuessFormat(const std::string& path) {
                               "middlebury-disparity, kitti-png)");
 }
 
-int RunEvalDepth(const EvalDepthArgs& a) {
-  DepthEvalOptions o;
-  o.scale = DepthScale::Parse(a.scale);
-  o.crop = DepthCropFromString(a.crop);
-  o.min_depth = a.min_depth;
-  o.max_depth = a.max_depth;
-  o.focal_baseline = a.focal_baseline;
-  o.holes = DepthHolesFromString(a.holes);
-  if (!(a.min_depth >= 0) || !(a.max_depth > a.min_depth))
-    throw std::invalid_argument("--min-depth/--max-depth: need 0 <= min < max");
-  if (a.focal_baseline < 0) throw std::invalid_argument("--focal-baseline: must be positive");
+int RunEvalDepth(EvalDepthArgs& a) {
+  a.flags->Apply(&a.settings);
+  DepthEvalSettings& settings = a.settings;
+  DepthEvalOptions o = settings.ToOptions();
   const DepthGtFormat format =
       DepthGtFormatFromString(a.gt_format.empty() ? GuessFormat(a.gt) : a.gt_format);
   const cv::Mat pred = ReadDepthFile(a.pred, a.pred_png_scale);
   // Middlebury disparity becomes depth = fb / d (fb = 1 when not given: depth up to scale).
   // The same fb turns depth back into the ground truth's disparity pixels, so the bad-N rates
   // and D1-all of a disparity ground truth need no --focal-baseline.
-  const double fb = a.focal_baseline > 0 ? a.focal_baseline : 1.0;
-  if (format == DepthGtFormat::kMiddleburyDisparity) o.focal_baseline = fb;
+  const double fb = settings.focal_baseline > 0 ? settings.focal_baseline : 1.0;
+  if (format == DepthGtFormat::kMiddleburyDisparity)
+    o.focal_baseline = settings.focal_baseline = fb;
   cv::Mat gt = ReadGroundTruthDepth(a.gt, format, a.gt_scale, fb);
   if (pred.size() != gt.size())
     throw std::invalid_argument("--pred " + a.pred + ": size " + std::to_string(pred.cols) + "x" +
@@ -75,12 +73,7 @@ int RunEvalDepth(const EvalDepthArgs& a) {
   nlohmann::json j;
   j["pred"] = a.pred;
   j["gt"] = a.gt;
-  j["options"] = {{"scale", a.scale},
-                  {"crop", a.crop},
-                  {"min_depth", a.min_depth},
-                  {"max_depth", a.max_depth},
-                  {"focal_baseline", o.focal_baseline},
-                  {"holes", a.holes}};
+  j["options"] = OptionsToJson(DepthEvalSettings::Table(), settings);
   j.update(metrics);
   WriteCommandJson("eval-depth", a.output, j);
   return m.num_valid > 0 ? 0 : 3;
@@ -95,28 +88,16 @@ std::function<int()> SetupEvalDepth(CLI::App& app) {
       ->capture_default_str();
   app.add_option("--gt", a->gt, "ground truth file")->required();
   app.add_option("--gt-format", a->gt_format,
-                 "pfm|npy|tum-png (/5000)|middlebury-disparity (/--gt-scale)|kitti-png (/256)");
+                 "pfm|npy|tum-png (/5000)|middlebury-disparity (/--gt-scale; without "
+                 "--focal-baseline the ground truth's own pixels)|kitti-png (/256)");
   app.add_option("--gt-scale", a->gt_scale,
                  "middlebury-disparity: disparity = value / scale (tsukuba 16, venus 8, teddy 4)")
       ->capture_default_str();
-  app.add_option("--scale", a->scale, "prediction scale: gt:ALPHA | median | none")
-      ->capture_default_str();
-  app.add_option("--min-depth", a->min_depth, "ground truth kept above, prediction clamped")
-      ->capture_default_str();
-  app.add_option("--max-depth", a->max_depth, "ground truth kept below, prediction clamped")
-      ->capture_default_str();
-  app.add_option("--crop", a->crop, "none|garg|eigen (KITTI crops)")->capture_default_str();
-  app.add_option("--focal-baseline", a->focal_baseline,
-                 "focal * baseline: enables D1-all and bad-N rates (disparity = FB / depth; "
-                 "middlebury-disparity: 1 when absent, the ground truth's own pixels)");
   app.add_option("--same-pixels-as", a->same_pixels_as,
                  "score only pixels where this other prediction is known (equal coverage)");
-  app.add_option(
-         "--holes", a->holes,
-         "ground truth without a prediction: median (scored as the median prediction, every "
-         "pixel counts; valid-only metrics under valid_only) | skip (not scored)")
-      ->capture_default_str();
   app.add_option("--output", a->output, "JSON file (stdout when absent)");
+  a->flags =
+      std::make_unique<OptionFlags<DepthEvalSettings>>(app, DepthEvalSettings::Table(), "Metrics");
   return [a]() { return RunEvalDepth(*a); };
 }
 

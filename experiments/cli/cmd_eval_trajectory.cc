@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "experiments/cli/command.h"
+#include "experiments/cli/option_flags.h"
 #include "experiments/cli/trajectory_stats.h"
 #include "experiments/io/command_json.h"
 #include "experiments/io/metric_records.h"
@@ -21,24 +22,18 @@ namespace twoview::cli {
 namespace {
 
 struct Args {
-  std::string gt, est, format = "kitti", align = "7dof", output = "-";
+  std::string gt, est, format = "kitti", output = "-";
   std::vector<std::string> results;  // study results to chain instead of --est
   std::string dataset, method, write_est;
-  double max_dt = 0.02;
-  std::vector<double> lengths = {100, 200, 300, 400, 500, 600, 700, 800};
-  int step = 10;
+  TrajectoryEvalOptions options;
+  std::unique_ptr<OptionFlags<TrajectoryEvalOptions>> flags;
   int rpe_delta = 1;
 };
 
-int Run(const Args& a) {
-  TrajectoryEvalOptions options;
-  options.alignment = TrajectoryAlignmentFromString(a.align);
-  options.segment_lengths = a.lengths;
-  options.step_frames = a.step;
-  options.max_dt = a.max_dt;
-  if (a.step < 1) throw std::invalid_argument("--step must be at least 1");
-  if (!(a.max_dt > 0)) throw std::invalid_argument("--max-dt must be positive");
-  for (double l : a.lengths)
+int Run(Args& a) {
+  a.flags->Apply(&a.options);
+  const TrajectoryEvalOptions& options = a.options;
+  for (double l : options.segment_lengths)
     if (!(l > 0)) throw std::invalid_argument("--segment-lengths must be positive");
   if (!a.write_est.empty()) CheckOutputFile(a.write_est, "--write-est " + a.write_est);
   if (!a.output.empty() && a.output != "-") CheckOutputFile(a.output, "--output " + a.output);
@@ -73,10 +68,10 @@ int Run(const Args& a) {
   j["num_gt"] = gt.size();
   j["num_est"] = est.size();
   j["repeated_stamps"] = {{"gt", gt.repeated_stamps}, {"est", est.repeated_stamps}};
-  if (a.format == "tum") j["max_dt"] = a.max_dt;
+  if (a.format == "tum") j["max_dt"] = options.max_dt;
   if (a.rpe_delta < 1) throw std::invalid_argument("--rpe-delta must be at least 1");
   // evo-style ATE and RPE statistics (trajectory_stats.h) next to the devkit's numbers.
-  j.update(EvoStyleErrors(gt, est, AssociatedPoses(gt, est, a.format == "tum", a.max_dt),
+  j.update(EvoStyleErrors(gt, est, AssociatedPoses(gt, est, a.format == "tum", options.max_dt),
                           options.alignment, a.rpe_delta));
   // Written only once the evaluation succeeded, so a failing run leaves no estimate behind.
   if (!a.write_est.empty())
@@ -99,17 +94,15 @@ std::function<int()> SetupEvalTrajectory(CLI::App& app) {
   app.add_option("--format", a->format, "kitti (3x4 rows, optional frame index) | tum")
       ->check(CLI::IsMember({"kitti", "tum"}))
       ->capture_default_str();
-  app.add_option("--align", a->align, "none | scale | 6dof | 7dof (Umeyama)")
-      ->check(CLI::IsMember({"none", "scale", "6dof", "7dof"}))
+  app.add_option("--segment-lengths", a->options.segment_lengths, "segment lengths in metres")
+      ->delimiter(',')
       ->capture_default_str();
-  app.add_option("--max-dt", a->max_dt, "TUM association: max |dt| in seconds")
-      ->capture_default_str();
-  app.add_option("--segment-lengths", a->lengths, "segment lengths in metres")->delimiter(',');
-  app.add_option("--step", a->step, "segment start every N GT frames")->capture_default_str();
   app.add_option("--rpe-delta", a->rpe_delta,
                  "RPE between associated poses this many frames apart (evo's --delta)")
       ->capture_default_str();
   app.add_option("--output", a->output, "JSON output file (default stdout)");
+  a->flags = std::make_unique<OptionFlags<TrajectoryEvalOptions>>(
+      app, TrajectoryEvalOptions::Table(), "Metrics");
   return [a] { return Run(*a); };
 }
 

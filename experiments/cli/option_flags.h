@@ -26,11 +26,13 @@ class OptionFlags {
     for (const OptionInfo& info : table.Infos()) {
       if (skip.count(info.key)) continue;
       const std::string flag = OptionFlag(info.key);
+      std::string names = flag;  // an alias (an older key) is an older flag
+      for (const std::string& alias : info.aliases) names += "," + OptionFlag(alias);
       auto values = values_;
       const std::string key = info.key;
       if (info.type == OptionType::kBool) {
         app.add_flag_function(
-               flag + ",!--no-" + flag.substr(2),
+               names + ",!--no-" + flag.substr(2),
                [values, key](int64_t n) { (*values)[key] = n > 0 ? "true" : "false"; },
                info.help + " (default " + info.default_text + ")")
             ->group(group);
@@ -42,7 +44,7 @@ class OptionFlags {
           help += ": " + choices;
         }
         app.add_option_function<std::string>(
-               flag, [values, key](const std::string& v) { (*values)[key] = v; }, help)
+               names, [values, key](const std::string& v) { (*values)[key] = v; }, help)
             ->default_str(info.default_text)
             ->type_name(TypeName(info.type))
             ->group(group);

@@ -20,6 +20,9 @@
 
 namespace twoview {
 
+template <class T>
+class OptionTable;
+
 struct PolishOptions {
   bool refine_translation = true;  // false: rotation only, t direction kept
   // Matches within this Sampson error (px) of the given pose enter the first round; the
@@ -30,6 +33,8 @@ struct PolishOptions {
   int min_matches = 30;
   double min_observability = 0.05;  // rotation only: eigenvalue ratio of the kept directions
   int max_iterations = 20;          // rotation only: Gauss-Newton steps per round
+  // Every field but `refine` (whose keys are RefineOptions::Table()'s).
+  static const OptionTable<PolishOptions>& Table();
 };
 
 struct PolishResult {

@@ -13,6 +13,9 @@
 
 namespace twoview {
 
+template <class T>
+class OptionTable;
+
 // d_l = L * d_min / l for l = 1..L: element 0 is the farthest plane (L * d_min), element
 // L-1 is d_min. Throws std::invalid_argument when d_min <= 0 (or not finite) or L < 2.
 std::vector<double> PlaneSweepDepths(double d_min, int num_hypotheses);
@@ -52,6 +55,7 @@ struct MinDepthOptions {
   // front of the scene (measured on a TUM pair: d_min 1.4 against a median of 96).
   double max_depth_ratio = 20;
   int min_rank = 2;  // the percentile depth is at least the 3rd smallest
+  static const OptionTable<MinDepthOptions>& Table();
 };
 
 struct MinDepthResult {

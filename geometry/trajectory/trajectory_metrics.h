@@ -18,6 +18,9 @@
 
 namespace twoview {
 
+template <class T>
+class OptionTable;
+
 enum class TrajectoryAlignment { kNone, kScale, kSe3, kSim3 };
 // "none" | "scale" | "6dof" | "7dof"; throws std::invalid_argument otherwise.
 TrajectoryAlignment TrajectoryAlignmentFromString(const std::string& name);
@@ -28,6 +31,8 @@ struct TrajectoryEvalOptions {
   std::vector<double> segment_lengths = {100, 200, 300, 400, 500, 600, 700, 800};  // metres
   int step_frames = 10;
   double max_dt = 0.02;  // TUM association: max |t_gt - t_est| in seconds
+  // alignment, step_frames, max_dt (segment_lengths is a list; the callers read it).
+  static const OptionTable<TrajectoryEvalOptions>& Table();
 };
 
 struct TrajectoryErrors {

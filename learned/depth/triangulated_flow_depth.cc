@@ -10,6 +10,8 @@
 
 #include "geometry/solvers/essential_matrix.h"
 #include "geometry/structure/plane_sweep_geometry.h"
+#include "geometry/util/options.h"
+#include "geometry/util/spec_params.h"
 #include "geometry/util/timer.h"
 #include "learned/flow/flow_matcher.h"
 #include "learned/matching/min_image_size.h"
@@ -59,20 +61,25 @@ DepthMap TriangulateFlow(const cv::Mat& flow, const Camera& cam0, const Camera& 
   return out;
 }
 
-TriangulatedFlowOptions TriangulatedFlowOptionsOf(const SpecParams& p) {
-  p.CheckKeys({"flow", "max_epipolar_px", "min_angle_deg"});
-  TriangulatedFlowOptions o;
-  if (p.Has("flow")) o.flow = p.values.at("flow");
-  o.max_epipolar_px = p.GetDouble("max_epipolar_px", o.max_epipolar_px);
-  o.min_angle_deg = p.GetDouble("min_angle_deg", o.min_angle_deg);
-  return o;
+const OptionTable<TriangulatedFlowOptions>& TriangulatedFlowOptions::Table() {
+  using O = TriangulatedFlowOptions;
+  static const OptionTable<O> table =
+      OptionTable<O>()
+          .Add("flow", &O::flow, "dense flow matcher (a matcher name or spec)")
+          .Add("max_epipolar_px", &O::max_epipolar_px,
+               "matches farther from their epipolar line are dropped", Positive())
+          .Add("min_angle_deg", &O::min_angle_deg, "smaller triangulation angles are dropped",
+               NonNegative());
+  return table;
+}
+
+TriangulatedFlowOptions TriangulatedFlowOptionsOf(const SpecParams& spec) {
+  return SpecOptions(TriangulatedFlowOptions::Table(), spec, "method");
 }
 
 std::string TriangulatedFlowDepth::Parameters() const {
-  std::ostringstream s;
-  s << "flow=" << options_.flow << ",max_epipolar_px=" << options_.max_epipolar_px
-    << ",min_angle_deg=" << options_.min_angle_deg;
-  return s.str();
+  const std::string text = SpecText("triangulate", TriangulatedFlowOptions::Table(), options_);
+  return text.substr(text.find(':') + 1);
 }
 
 DepthMap TriangulatedFlowDepth::Estimate(const DepthInput& input) {
@@ -100,8 +107,8 @@ DepthMap TriangulatedFlowDepth::Estimate(const DepthInput& input) {
 
 TWOVIEW_REGISTER(DepthEstimators(),
                  (DepthEstimatorEntry{"triangulate",
-                                      "triangulated dense flow, the paper's baseline (flow, "
-                                      "max_epipolar_px, min_angle_deg)",
+                                      WithKeys("triangulated dense flow, the paper's baseline",
+                                               TriangulatedFlowOptions::Table()),
                                       false, [](const SpecParams& p) {
                                         return std::make_unique<TriangulatedFlowDepth>(
                                             TriangulatedFlowOptionsOf(p));

@@ -11,10 +11,15 @@
 
 namespace twoview {
 
+template <class T>
+class OptionTable;
+
 struct TriangulatedFlowOptions {
   std::string flow = "dis";      // MakeFlowMatcher spec
   double max_epipolar_px = 3.0;  // matches farther from their epipolar line are dropped
   double min_angle_deg = 0.05;   // smaller triangulation angles are dropped
+  // The `triangulate:key=value` keys of the depth method (flow, max_epipolar_px, ...).
+  static const OptionTable<TriangulatedFlowOptions>& Table();
 };
 
 class TriangulatedFlowDepth : public DepthEstimator {

@@ -80,7 +80,7 @@ py::object TriangulateFlowFn(const py::object& flow, const py::object& camera0,
   const RelativePose p = PoseArg(pose, "pose");
   if (!(p.t.norm() > 0)) ThrowValue("pose: the translation is zero");
   const TriangulatedFlowOptions o =
-      OptionsFrom(TriangulatedFlowTable(), kwargs, "triangulate_flow");
+      OptionsFrom(TriangulatedFlowOptions::Table(), kwargs, "triangulate_flow");
   DepthMap d;
   {
     py::gil_scoped_release release;
@@ -94,7 +94,7 @@ py::object MinDepthFn(const py::object& x0, const py::object& x1, const py::obje
   const Correspondences m = MatchesArg(x0, x1, py::none());
   const Camera c0 = CameraArg(camera0, "camera0"), c1 = CameraArg(camera1, "camera1");
   const RelativePose p = PoseArg(pose, "pose");
-  const MinDepthOptions o = OptionsFrom(MinDepthTable(), kwargs, "min_depth_from_matches");
+  const MinDepthOptions o = OptionsFrom(MinDepthOptions::Table(), kwargs, "min_depth_from_matches");
   return MakeRecord(MinDepthKind(), MinDepthToJson(MinDepthFromMatches(c0, c1, p, m, o)));
 }
 

@@ -148,10 +148,10 @@ py::object PolishFn(const py::object& x0, const py::object& x1, const py::object
   py::kwargs own, refine;
   for (const auto& [k, v] : kwargs) {
     const std::string key = py::cast<std::string>(k);
-    const bool is_refine = RefineOptions::Table().Has(key) && !PolishTable().Has(key);
+    const bool is_refine = RefineOptions::Table().Has(key) && !PolishOptions::Table().Has(key);
     (is_refine ? refine : own)[k] = v;
   }
-  SetOptions(PolishTable(), own, &o, "polish_pose");
+  SetOptions(PolishOptions::Table(), own, &o, "polish_pose");
   SetOptions(RefineOptions::Table(), refine, &o.refine, "polish_pose");
   PolishResult r;
   {

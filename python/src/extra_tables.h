@@ -1,12 +1,11 @@
-// Options tables for library structs that have none yet (synthetic scenes, depth metrics,
-// trajectory metrics, triangulation, d_min, pose polishing), declared here the same way the
-// library declares its own (geometry/util/options.h), so that every keyword argument of the
-// module goes through one mechanism. Registered for docstrings by RegisterExtraTables().
+// The library tables of the module's free functions (synthetic scenes, depth and trajectory
+// metrics, triangulated flow, d_min, pose polishing) registered for docstrings and stubs by
+// RegisterExtraTables(), and the one table of a Python-only function (triangulate()).
 #pragma once
 
 #include <string>
 
-#include "geometry/metrics/depth_metrics.h"
+#include "geometry/metrics/depth_eval_settings.h"
 #include "geometry/refine/polish_pose.h"
 #include "geometry/structure/plane_sweep_geometry.h"
 #include "geometry/synthetic/synthetic_scene.h"
@@ -15,22 +14,6 @@
 #include "learned/depth/triangulated_flow_depth.h"
 
 namespace twoview::python {
-
-const OptionTable<TrajectoryEvalOptions>& TrajectoryEvalTable();  // segment_lengths: extra keyword
-const OptionTable<TriangulatedFlowOptions>& TriangulatedFlowTable();
-const OptionTable<MinDepthOptions>& MinDepthTable();
-const OptionTable<PolishOptions>& PolishTable();
-
-// DepthEvalOptions in table form: scale as text ("median", "none", "gt:ALPHA").
-struct DepthEvalArgs {
-  std::string scale = "median";
-  double min_depth = 1e-3, max_depth = 80.0;
-  DepthCrop crop = DepthCrop::kNone;
-  double focal_baseline = 0;
-  DepthHoles holes = DepthHoles::kMedian;
-  static const OptionTable<DepthEvalArgs>& Table();
-  DepthEvalOptions ToOptions() const;
-};
 
 // triangulate(): method and the acceptance checks.
 enum class TriangulationMethod { kDlt, kMidpoint };

@@ -81,7 +81,8 @@ py::object EvalDepthFn(const py::object& pred, const py::object& gt, const py::k
     ThrowValue("pred: shape (" + std::to_string(p.shape(0)) + ", " + std::to_string(p.shape(1)) +
                ") differs from gt (" + std::to_string(g.shape(0)) + ", " +
                std::to_string(g.shape(1)) + ")");
-  const DepthEvalOptions o = OptionsFrom(DepthEvalArgs::Table(), kwargs, "eval_depth").ToOptions();
+  const DepthEvalOptions o =
+      OptionsFrom(DepthEvalSettings::Table(), kwargs, "eval_depth").ToOptions();
   nlohmann::json record;
   {
     py::gil_scoped_release release;
@@ -151,7 +152,7 @@ py::object EvalTrajectoryFn(const py::object& gt, const py::object& est, const s
   if (format != "kitti" && format != "tum")
     ThrowValue("format: must be kitti or tum, got '" + format + "'");
   const Trajectory g = TrajectoryArg(gt, format, "gt"), e = TrajectoryArg(est, format, "est");
-  TrajectoryEvalOptions o = OptionsFrom(TrajectoryEvalTable(), kwargs, "eval_trajectory");
+  TrajectoryEvalOptions o = OptionsFrom(TrajectoryEvalOptions::Table(), kwargs, "eval_trajectory");
   if (!segment_lengths.is_none()) o.segment_lengths = Vector(segment_lengths, "segment_lengths");
   TrajectoryErrors r;
   {

@@ -8,9 +8,12 @@
 #include "experiments/datasets/dataset.h"
 #include "experiments/io/options_json.h"
 #include "experiments/io/scene_json.h"
+#include "geometry/metrics/depth_eval_settings.h"
 #include "geometry/synthetic/synthetic_scene.h"
+#include "geometry/trajectory/trajectory_metrics.h"
 #include "learned/depth/depth_estimator.h"
 #include "learned/depth/plane_sweep_depth.h"
+#include "learned/depth/triangulated_flow_depth.h"
 #include "tests/support/cli_test_util.h"
 
 namespace twoview {
@@ -71,6 +74,53 @@ TEST(OptionSurfaces, EveryPlaneSweepKeyIsASpecParameterAndInItsResolvedText) {
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "method 'plane-sweep:wmf=31': wmf must be in [0, 30], got 31");
   }
+}
+
+// eval-depth's metric settings, eval-trajectory's protocol and the triangulate depth method read
+// their keys from the tables beside their structs: each key is a flag (or spec parameter), in
+// the echo of the result, and a range error names it.
+TEST(OptionSurfaces, EvalDepthEvalTrajectoryAndTriangulateKeysComeFromTheirTables) {
+  const testing::CommandResult depth_help = testing::RunTwoview("eval-depth --help");
+  const testing::CommandResult trajectory_help = testing::RunTwoview("eval-trajectory --help");
+  ASSERT_EQ(depth_help.exit_code, 0);
+  ASSERT_EQ(trajectory_help.exit_code, 0);
+  const nlohmann::json echo = OptionsToJson(DepthEvalSettings::Table(), DepthEvalSettings{});
+  ASSERT_EQ(DepthEvalSettings::Table().Infos().size(), 6u);
+  for (const OptionInfo& info : DepthEvalSettings::Table().Infos()) {
+    EXPECT_NE(depth_help.out.find(OptionFlag(info.key) + " "), std::string::npos) << info.key;
+    EXPECT_NE(depth_help.out.find(info.help), std::string::npos) << info.key;
+    EXPECT_TRUE(echo.contains(info.key)) << info.key;
+  }
+  ASSERT_EQ(TrajectoryEvalOptions::Table().Infos().size(), 3u);
+  for (const OptionInfo& info : TrajectoryEvalOptions::Table().Infos()) {
+    EXPECT_NE(trajectory_help.out.find(OptionFlag(info.key)), std::string::npos) << info.key;
+    for (const std::string& alias : info.aliases)  // the older flag still works
+      EXPECT_NE(trajectory_help.out.find(OptionFlag(alias)), std::string::npos) << alias;
+  }
+  const std::string resolved = MakeDepthEstimator("triangulate")->Parameters();
+  ASSERT_EQ(TriangulatedFlowOptions::Table().Infos().size(), 3u);
+  for (const OptionInfo& info : TriangulatedFlowOptions::Table().Infos()) {
+    EXPECT_NE(resolved.find(info.key + "=" + info.default_text), std::string::npos)
+        << info.key << " in " << resolved;
+    EXPECT_NO_THROW(MakeDepthEstimator("triangulate:" + info.key + "=" + info.default_text))
+        << info.key;
+  }
+  try {
+    MakeDepthEstimator("triangulate:max_epipolar_px=-1");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "method 'triangulate:max_epipolar_px=-1': max_epipolar_px must be positive, "
+                 "got -1");
+  }
+  const testing::CommandResult bad =
+      testing::RunTwoview("eval-depth --pred a.npy --gt b.npy --min-depth 5 --max-depth 1");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--min-depth: must be below --max-depth"), std::string::npos) << bad.err;
+  const testing::CommandResult step =
+      testing::RunTwoview("eval-trajectory --gt a.txt --est a.txt --step 0");
+  EXPECT_EQ(step.exit_code, 2);
+  EXPECT_NE(step.err.find("--step-frames: must be >= 1, got 0"), std::string::npos) << step.err;
 }
 
 }  // namespace
