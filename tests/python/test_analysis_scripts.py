@@ -114,3 +114,34 @@ def test_disparity_layers_reports_each_layers_median_error_and_share():
         assert abs(cells["a"][0] - 0.5) < 0.02 and cells["a"][1] == 0.0  # all 0.4-0.6 px off
         assert abs(cells["b"][0]) < 0.02 and cells["b"][1] == 1.0
     assert dl.layers(gt, method, min_pixels=4000)[0][0] == 5.0 and len(dl.layers(gt, method, min_pixels=4000)) == 1
+
+
+def test_interval_coverage_counts_intervals_that_contain_the_whole_set(tmp_path):
+    """scripts/interval_coverage.py on 60 synthetic pairs: subsets of 58 pairs nearly are the
+    population, so every 95 % interval holds its value; 1 % intervals are a point-like sliver
+    around each subset's own value and miss it in most subsets."""
+    config = tmp_path / "s.yaml"
+    config.write_text(
+        "name: s\noutput: s.jsonl\ndefaults: {stability_resamples: 0}\n"
+        "datasets:\n  - {name: general, type: synthetic, count: 60, seed: 5, num_points: 60,"
+        " noise_px: 2.0, outlier_ratio: 0.4}\nmethods:\n  - {name: default}\n")
+    twoview.run_study(str(config), str(tmp_path / "s.jsonl"), jobs=2)
+    binary = os.environ.get("TWOVIEW_BINARY", str(ROOT / "build" / "bin" / "twoview"))
+    script = ROOT / "scripts" / "interval_coverage.py"
+
+    def run(*args):
+        done = subprocess.run([sys.executable, str(script), str(tmp_path / "s.jsonl"),
+                               "--twoview", binary, "--samples", "10", *args],
+                              capture_output=True, text=True, timeout=300)
+        assert done.returncode == 0, done.stdout + done.stderr
+        return json.loads(done.stdout)
+
+    wide = run("--size", "58")
+    assert wide["pairs"] == 60 and wide["samples"] == 10
+    assert 0 < wide["population_value"] < 100
+    assert wide["coverage"] == 1.0 and wide["misses"] == []
+    narrow = run("--size", "30", "--ci", "1")
+    assert narrow["coverage"] <= 0.5 and len(narrow["misses"]) == round(10 * (1 - narrow["coverage"]))
+    bad = subprocess.run([sys.executable, str(script), str(tmp_path / "s.jsonl"), "--twoview",
+                          binary, "--size", "60"], capture_output=True, text=True, timeout=60)
+    assert bad.returncode != 0 and "--size 60: must be below the 60 pairs" in bad.stderr
