@@ -1,14 +1,36 @@
 // twoview solve: runs the robust estimator on the correspondences of a scene.json.
+#include <iostream>
+
 #include "experiments/cli/command.h"
 #include "experiments/cli/common.h"
 #include "experiments/cli/option_flags.h"
 #include "experiments/io/command_json.h"
+#include "experiments/io/estimate_records.h"
 #include "experiments/io/pose_json.h"
 #include "experiments/io/scene_json.h"
 #include "geometry/pose/estimate_relative_pose.h"
+#include "geometry/pose/fit_two_view_model.h"
 
 namespace twoview::cli {
 namespace {
+
+// F or H by the same loop: the record of ModelFitToJson; with a ground truth, F's pose errors.
+int SolveModel(TwoViewModel model, const SyntheticScene& scene, const nlohmann::json& in,
+               const RelativePoseOptions& options, const std::string& matches,
+               const std::string& output) {
+  const ModelFitResult r =
+      FitTwoViewModel(model, scene.camera0, scene.camera1, scene.matches, options.ransac);
+  nlohmann::json j = ModelFitToJson(r);
+  if (in.contains("gt_cam1_from_cam0") && r.cam1_from_cam0 && scene.gt_cam1_from_cam0.t.norm() > 0)
+    j["errors"] = PoseErrorsToJson(scene.gt_cam1_from_cam0, *r.cam1_from_cam0);
+  WriteCommandJson("solve", output, j);
+  if (!r.ok) {
+    std::cerr << "twoview solve: " << matches << ": no " << ToString(model)
+              << " found (too few inliers)\n";
+    return 3;
+  }
+  return 0;
+}
 
 std::function<int()> SetupSolve(CLI::App& app) {
   auto matches = std::make_shared<std::string>();
@@ -16,13 +38,23 @@ std::function<int()> SetupSolve(CLI::App& app) {
   app.add_option("--matches", *matches, "scene.json (from twoview synth, or your own matches)")
       ->required();
   app.add_option("--output", *output, "result JSON (stdout when absent)");
+  auto model = std::make_shared<std::string>("E");
+  app.add_option("--model", *model,
+                 "E: the relative pose (the whole estimator); F: fundamental matrix (7-point "
+                 "samples, 8-point refit); H: homography (4-point samples, DLT refit). F and H "
+                 "run the same LO-RANSAC with the --threshold-px, --confidence, --max-iterations, "
+                 "--seed, --prosac and local-optimization flags and ignore the rest")
+      ->check(CLI::IsMember({"E", "F", "H"}))
+      ->capture_default_str();
   auto flags = std::make_shared<OptionFlags<RelativePoseOptions>>(app, RelativePoseOptions::Table(),
                                                                   "Estimator");
-  return [matches, output, flags]() {
+  return [matches, output, flags, model]() {
     RelativePoseOptions options;
     flags->Apply(&options);
     const nlohmann::json in = ReadJsonFile(*matches);
     const SyntheticScene scene = SceneFromJson(in, *matches);
+    if (*model != "E")
+      return SolveModel(TwoViewModelFromString(*model), scene, in, options, *matches, *output);
     const PoseResult result =
         EstimateRelativePose(scene.camera0, scene.camera1, scene.matches, options);
     std::optional<RelativePose> gt;

@@ -1,5 +1,7 @@
 #include "experiments/io/estimate_records.h"
 
+#include "experiments/io/pose_json.h"
+
 namespace twoview {
 namespace {
 
@@ -35,6 +37,25 @@ nlohmann::json PolishResultToJson(const PolishResult& r) {
           {"translation_change_deg", r.translation_change_deg},
           {"observability", {r.observability(0), r.observability(1), r.observability(2)}},
           {"refined_directions", r.refined_directions}};
+}
+
+nlohmann::json ModelFitToJson(const ModelFitResult& r) {
+  const std::string name = ToString(r.model);
+  nlohmann::json j = {{"model", name},
+                      {"status", r.ok ? "ok" : "failed"},
+                      {"num_matches", r.inliers.size()},
+                      {"num_inliers", r.num_inliers},
+                      {"ransac_iterations", r.iterations},
+                      {"local_optimizations", r.num_local_optimizations},
+                      {"cost", r.cost},
+                      {"median_error_px", r.median_error_px},
+                      {"time_ms", r.time_ms}};
+  if (r.ok) {
+    j[name] = MatrixToJson(r.pixels);
+    j[name + "_normalized"] = MatrixToJson(r.normalized);
+    if (r.cam1_from_cam0) j["cam1_from_cam0"] = PoseToJson(*r.cam1_from_cam0);
+  }
+  return j;
 }
 
 nlohmann::json MinDepthToJson(const MinDepthResult& r) {

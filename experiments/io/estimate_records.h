@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "geometry/pose/degeneracy.h"
+#include "geometry/pose/fit_two_view_model.h"
 #include "geometry/refine/polish_pose.h"
 #include "geometry/structure/plane_sweep_geometry.h"
 
@@ -27,5 +28,12 @@ nlohmann::json PolishResultToJson(const PolishResult& result);
 // {"d_min", "triangulated_points", "near_outliers", "median_sparse_depth"}: the depth
 // result's "hypotheses" holds them when d_min came from the matches.
 nlohmann::json MinDepthToJson(const MinDepthResult& result);
+
+// {"model" ("F" | "H"), "status" ("ok" | "failed"), "num_matches", "num_inliers",
+//  "ransac_iterations", "local_optimizations", "cost", "median_error_px", "time_ms"} and, when
+// ok, the model in pixels and in normalized coordinates ("F" and "F_normalized", or "H" and
+// "H_normalized") and, for F, "cam1_from_cam0": what `twoview solve --model F|H` writes and
+// twoview.find_fundamental / find_homography return.
+nlohmann::json ModelFitToJson(const ModelFitResult& result);
 
 }  // namespace twoview

@@ -11,6 +11,7 @@
 #include <opengv/types.hpp>
 
 #include "geometry/core/normalized_matches.h"
+#include "geometry/estimators/epipolar_scoring.h"
 #include "geometry/estimators/sampson_error.h"
 #include "geometry/solvers/essential_solver.h"
 
@@ -24,7 +25,7 @@ class EssentialEstimator {
   // estimator.
   EssentialEstimator(const NormalizedMatches& m, const opengv::bearingVectors_t& f0,
                      const opengv::bearingVectors_t& f1, const EssentialSolverEntry& solver)
-      : m_(m), f0_(f0), f1_(f1), solver_(solver) {}
+      : m_(m), f0_(f0), f1_(f1), solver_(solver), scoring_(m) {}
 
   size_t size() const { return m_.size(); }
   int SampleSize() const { return solver_.sample_size; }
@@ -37,34 +38,21 @@ class EssentialEstimator {
   // The refit's data and weights 1 / den (Sampson's denominator, sampson_error.h): the
   // inliers whose error is measurable, before the weights are normalized to mean 1.
   void RefitWeights(const Model& E, const std::vector<int>& inliers, std::vector<int>* idx,
-                    std::vector<double>* weights) const;
+                    std::vector<double>* weights) const {
+    scoring_.RefitWeights(E, inliers, idx, weights);
+  }
 
-  // Structure of arrays in scoring order, cache-friendly for the hot loop.
-  void PrepareScoring(const std::vector<int>& order);
-  class Kernel {
-   public:
-    Kernel(const Model& E, const EssentialEstimator& est)
-        : d_(est), E_(E), w_(SampsonWeightsOf(est.m_)) {}
-    // min(Sampson^2, cap_sq) of the k-th datum in scoring order, without a division for
-    // data above the cap (and the cap where the error is not measurable: sampson_error.h).
-    double operator()(size_t k, double cap_sq) const {
-      return CappedSampsonErrorSq(
-          SampsonTermsOf(E_, d_.u0_[k], d_.v0_[k], d_.u1_[k], d_.v1_[k], w_), cap_sq);
-    }
-
-   private:
-    const EssentialEstimator& d_;
-    Eigen::Matrix3d E_;
-    SampsonWeights w_;
-  };
-  Kernel ScoringKernel(const Model& E) const { return Kernel(E, *this); }
+  // Scoring on a structure-of-arrays copy in the loop's order (epipolar_scoring.h).
+  void PrepareScoring(const std::vector<int>& order) { scoring_.PrepareScoring(order); }
+  using Kernel = EpipolarScoring::Kernel;
+  Kernel ScoringKernel(const Model& E) const { return scoring_.ScoringKernel(E); }
 
  private:
   const NormalizedMatches& m_;
   const opengv::bearingVectors_t& f0_;
   const opengv::bearingVectors_t& f1_;
   const EssentialSolverEntry& solver_;
-  std::vector<double> u0_, v0_, u1_, v1_;
+  EpipolarScoring scoring_;
 };
 
 }  // namespace twoview

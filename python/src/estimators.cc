@@ -248,20 +248,55 @@ py::dict RobustFit(const py::object& x0, const py::object& x1, const Camera& c0,
   return d;
 }
 
+// The kind of find_fundamental's and find_homography's records (records.json#/$defs/ModelFit).
+const RecordKind& ModelFitKind() {
+  static const RecordKind& kind =
+      DeclareRecordKind(RecordKind("ModelFit", "records.json#/$defs/ModelFit")
+                            .Types({{"F", FieldType::kMatrix},
+                                    {"F_normalized", FieldType::kMatrix},
+                                    {"H", FieldType::kMatrix},
+                                    {"H_normalized", FieldType::kMatrix},
+                                    {"cam1_from_cam0", FieldType::kPose}})
+                            .Defaults({{"F", nullptr},
+                                       {"F_normalized", nullptr},
+                                       {"H", nullptr},
+                                       {"H_normalized", nullptr},
+                                       {"cam1_from_cam0", nullptr}})
+                            .Extras({"inliers"})
+                            .Aliases({{"iterations", "ransac_iterations"}}));
+  return kind;
+}
+
+// F or H by the library's loop (FitTwoViewModel): the record `twoview solve --model` writes.
+py::object ModelFitFn(TwoViewModel model, const py::object& x0, const py::object& x1,
+                      const py::object& camera0, const py::object& camera1,
+                      const py::object& confidence, const py::kwargs& kwargs,
+                      const std::string& where) {
+  const Camera c0 = CameraArg(camera0, "camera0"), c1 = CameraArg(camera1, "camera1");
+  const Correspondences m = MatchesArg(x0, x1, confidence);
+  const RansacOptions o = OptionsFrom(RansacOptions::Table(), kwargs, where);
+  ModelFitResult r;
+  {
+    py::gil_scoped_release release;
+    r = FitTwoViewModel(model, c0, c1, m, o);
+  }
+  py::dict d;
+  d["inliers"] = ToBoolArray(r.inliers);
+  return MakeRecord(ModelFitKind(), ModelFitToJson(r), d);
+}
+
+py::object FundamentalFn(const py::object& x0, const py::object& x1, const py::object& camera0,
+                         const py::object& camera1, const py::object& confidence,
+                         const py::kwargs& kwargs) {
+  return ModelFitFn(TwoViewModel::kFundamental, x0, x1, camera0, camera1, confidence, kwargs,
+                    "find_fundamental");
+}
+
 py::object HomographyFn(const py::object& x0, const py::object& x1, const py::object& camera0,
                         const py::object& camera1, const py::object& confidence,
                         const py::kwargs& kwargs) {
-  const Camera c0 = CameraArg(camera0, "camera0"), c1 = CameraArg(camera1, "camera1");
-  Eigen::Matrix3d Hn;
-  bool ok = false;
-  py::dict d = RobustFit<HomographyEstimator>(x0, x1, c0, c1, confidence, kwargs, "find_homography",
-                                              &Hn, &ok);
-  // Pixel homography of the pinhole parts: x1_px ~ K1 Hn K0^-1 x0_px.
-  Eigen::Matrix3d H = c1.K() * Hn * c0.K().inverse();
-  if (ok && std::abs(H(2, 2)) > 1e-15) H /= H(2, 2);
-  d["H"] = ok ? py::object(ToArray(Eigen::MatrixXd(H))) : py::none();
-  d["H_normalized"] = ok ? py::object(ToArray(Eigen::MatrixXd(Hn))) : py::none();
-  return MakeRecord("HomographyResult", d);
+  return ModelFitFn(TwoViewModel::kHomography, x0, x1, camera0, camera1, confidence, kwargs,
+                    "find_homography");
 }
 
 py::object RotationFn(const py::object& x0, const py::object& x1, const py::object& camera0,
@@ -353,8 +388,25 @@ void RegisterEstimators(py::module_& m) {
             "find_homography",
             "find_homography(x0, x1, camera0, camera1, *, match_confidence=None, **options) -> "
             "Record\n\n"
-            "Robust homography x1 ~ H x0 (LO-RANSAC, 4-point DLT, transfer error in pixels of\n"
-            "image 1): H in pixels, H_normalized between normalized points, inliers.\n" +
+            "Robust homography x1 ~ H x0 (the pose estimator's LO-RANSAC with 4-point samples,\n"
+            "DLT refit, transfer error in pixels of image 1): H in pixels (H[2, 2] = 1),\n"
+            "H_normalized between normalized points, inliers, median_error_px; None when\n"
+            "status is 'failed'. The record of `twoview solve --model H`.\n" +
+                matches,
+            {"ransac"}));
+  ModelFitKind();
+  m.def("find_fundamental", &FundamentalFn, py::arg("x0"), py::arg("x1"), py::arg("camera0"),
+        py::arg("camera1"), py::kw_only(), py::arg("match_confidence") = py::none(),
+        DocWithOptions(
+            "find_fundamental",
+            "find_fundamental(x0, x1, camera0, camera1, *, match_confidence=None, **options) -> "
+            "Record\n\n"
+            "Robust fundamental matrix x1^T F x0 = 0 (the pose estimator's LO-RANSAC with\n"
+            "7-point samples, reweighted 8-point refit, Sampson error in pixels): F in pixels\n"
+            "(unit Frobenius norm), F_normalized between normalized points, inliers,\n"
+            "median_error_px, and cam1_from_cam0 from the essential matrix nearest F_normalized\n"
+            "(cheirality on the inliers); None when status is 'failed'. The record of\n"
+            "`twoview solve --model F`.\n" +
                 matches,
             {"ransac"}));
   m.def("find_rotation", &RotationFn, py::arg("x0"), py::arg("x1"), py::arg("camera0"),

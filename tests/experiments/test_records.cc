@@ -92,6 +92,36 @@ TEST_F(SceneRecords, SceneAndPoseRecordsConform) {
   EXPECT_EQ(failed["errors"]["pose_deg"], 180.0);
 }
 
+// `twoview solve --model F|H` writes the ModelFit record that Python's find_fundamental and
+// find_homography return, F with the pose errors of its essential matrix.
+TEST_F(SceneRecords, SolveModelWritesTheModelFitRecord) {
+  testing::TempDir dir;
+  nlohmann::json scene_json = SceneToJson(scene, SceneOptions());
+  std::ofstream(dir / "scene.json") << scene_json.dump();
+  for (const std::string model : {"F", "H"}) {
+    const testing::CommandResult r =
+        testing::RunTwoview("solve --matches " + (dir / "scene.json") + " --model " + model);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    ExpectRecordConforms("records.json#/$defs/ModelFit", j, true);
+    EXPECT_EQ(j["model"], model);
+    EXPECT_TRUE(j.contains(model) && j.contains(model + "_normalized"));
+    if (model == "F") {
+      EXPECT_LT(j["errors"]["rotation_deg"].get<double>(), 1.0);
+      EXPECT_EQ(j["num_inliers"].get<int>() > 0.6 * scene.matches.size(), true);
+    }
+  }
+  const ModelFitResult failed = FitTwoViewModel(TwoViewModel::kFundamental, scene.camera0,
+                                                scene.camera1, Correspondences(), {});
+  const nlohmann::json f = ModelFitToJson(failed);
+  ExpectRecordConforms("records.json#/$defs/ModelFit", f);
+  EXPECT_EQ(f["status"], "failed");
+  EXPECT_FALSE(f.contains("F"));
+  const testing::CommandResult bad =
+      testing::RunTwoview("solve --matches " + (dir / "scene.json") + " --model G");
+  EXPECT_EQ(bad.exit_code, 2);
+}
+
 TEST_F(SceneRecords, DegeneracyKeysAreThoseOfThePoseCounts) {
   const DegeneracyReport report = AnalyzeDegeneracy(normalized, inliers, estimate.cam1_from_cam0,
                                                     1.0, RelativePoseOptions().degeneracy);

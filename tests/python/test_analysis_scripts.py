@@ -145,3 +145,23 @@ def test_interval_coverage_counts_intervals_that_contain_the_whole_set(tmp_path)
     bad = subprocess.run([sys.executable, str(script), str(tmp_path / "s.jsonl"), "--twoview",
                           binary, "--size", "60"], capture_output=True, text=True, timeout=60)
     assert bad.returncode != 0 and "--size 60: must be below the 60 pairs" in bad.stderr
+
+
+def test_compare_fundamental_sampson_is_the_records_error_in_pixels():
+    """scripts/compare_fundamental.py scores an F between pixels; on find_fundamental's F it
+    gives the record's median error (the library's Sampson error between normalized points,
+    weighted to pixels) and zero for noise-free matches."""
+    cf = load_script("compare_fundamental")
+    s = twoview.synthetic_scene(num_points=200, noise_px=0.5, outlier_ratio=0.2, seed=8)
+    r = twoview.find_fundamental(s.x0, s.x1, s.camera0, s.camera1, seed=0)
+    assert r.status == "ok"
+    d = cf.sampson_px(r.F, s.x0[r.inliers], s.x1[r.inliers])
+    assert np.isclose(np.median(d), r.median_error_px, rtol=1e-6)
+    clean = twoview.synthetic_scene(num_points=50, noise_px=0.0, outlier_ratio=0.0, seed=8)
+    K0, K1 = clean.camera0.K, clean.camera1.K
+    R, t = clean.pose.R, clean.pose.t
+    tx = np.array([[0, -t[2], t[1]], [t[2], 0, -t[0]], [-t[1], t[0], 0]])
+    F = np.linalg.inv(K1).T @ tx @ R @ np.linalg.inv(K0)
+    assert np.max(cf.sampson_px(F, clean.x0, clean.x1)) < 1e-6
+    rot, trans = cf.pose_errors(F, K0, K1, clean.x0, clean.x1, np.ones(50, bool), clean.pose)
+    assert rot < 1e-4 and trans < 1e-3

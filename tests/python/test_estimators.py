@@ -207,3 +207,24 @@ def test_find_homography_and_rotation():
     assert few.status == "failed" and few.H is None
     with pytest.raises(ValueError, match="find_rotation: unknown option 'refine'"):
         twoview.find_rotation(p.x0, p.x1, p.K, p.K, refine=True)
+
+
+def test_find_fundamental_finds_the_inliers_and_the_pose():
+    s = twoview.synthetic_scene(num_points=300, noise_px=0.5, outlier_ratio=0.3, seed=4)
+    r = twoview.find_fundamental(s.x0, s.x1, s.camera0, s.camera1, seed=2)
+    assert r.status == "ok" and r.model == "F"
+    inl = np.asarray(s.is_inlier, bool)
+    assert r.inliers[inl].mean() > 0.85 and r.inliers[~inl].mean() < 0.05
+    assert np.isclose(np.linalg.norm(r.F), 1.0)
+    # Every true inlier is near its epipolar line under F (pixels, x1^T F x0 = 0).
+    h0 = np.c_[s.x0, np.ones(len(s.x0))]
+    h1 = np.c_[s.x1, np.ones(len(s.x1))]
+    lines = h0 @ r.F.T
+    dist = np.abs(np.sum(h1 * lines, 1)) / np.linalg.norm(lines[:, :2], axis=1)
+    assert np.median(dist[inl]) < 1.0
+    assert r.median_error_px < 0.6
+    assert angle_deg(r.cam1_from_cam0.R.T @ s.pose.R) < 1.0
+    few = twoview.find_fundamental(s.x0[:7], s.x1[:7], s.camera0, s.camera1)
+    assert few.status == "failed" and few.F is None and few.cam1_from_cam0 is None
+    h = twoview.find_homography(s.x0, s.x1, s.camera0, s.camera1)
+    assert h.model == "H" and h.F is None

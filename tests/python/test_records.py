@@ -43,6 +43,8 @@ def objects():
         twoview.pose_errors(scene.pose, est),
         twoview.eval_depth(depth.depth, depth.depth * 1.2, scale="none", focal_baseline=8.0),
         twoview.eval_trajectory(T, T, "kitti"),
+        twoview.find_fundamental(scene.x0, scene.x1, scene.camera0, scene.camera1, seed=1),
+        twoview.find_homography(scene.x0[:3], scene.x1[:3], scene.camera0, scene.camera1),
     ]
 
 

@@ -1,0 +1,146 @@
+// F and H through the pose estimator's loop (geometry/pose/fit_two_view_model.h): the inliers
+// of synthetic scenes with 30 % outliers, the model against the ground truth, F's pose, the
+// shared scoring, and the failure paths.
+#include <cmath>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+#include <Eigen/LU>
+
+#include "geometry/core/normalized_matches.h"
+#include "geometry/estimators/essential_estimator.h"
+#include "geometry/estimators/fundamental_estimator.h"
+#include "geometry/metrics/pose_metrics.h"
+#include "geometry/pose/fit_two_view_model.h"
+#include "geometry/solvers/essential_matrix.h"
+#include "geometry/synthetic/synthetic_scene.h"
+
+namespace twoview {
+namespace {
+
+SyntheticScene Scene(SceneType kind, uint64_t seed) {
+  SyntheticSceneOptions o;
+  o.type = kind;
+  o.num_points = 300;
+  o.noise_px = 0.5;
+  o.outlier_ratio = 0.3;
+  o.seed = seed;
+  return MakeSyntheticScene(o);
+}
+
+// Ground-truth inliers found, outliers left out (a few outliers near their epipolar line may
+// pass: they are consistent with the true F too).
+void ExpectInliersOf(const SyntheticScene& s, const ModelFitResult& r, double min_recall) {
+  int true_inliers = 0, found = 0, wrong = 0;
+  for (size_t i = 0; i < s.matches.size(); ++i) {
+    true_inliers += s.is_inlier[i];
+    found += s.is_inlier[i] && r.inliers[i];
+    wrong += !s.is_inlier[i] && r.inliers[i];
+  }
+  EXPECT_GE(found, min_recall * true_inliers);
+  EXPECT_LE(wrong, 0.05 * true_inliers);
+}
+
+TEST(FitTwoViewModel, FundamentalFindsTheInliersAndThePoseOfGeneralScenes) {
+  for (uint64_t seed = 0; seed < 10; ++seed) {
+    const SyntheticScene s = Scene(SceneType::kGeneral, seed);
+    const ModelFitResult r =
+        FitTwoViewModel(TwoViewModel::kFundamental, s.camera0, s.camera1, s.matches, {});
+    ASSERT_TRUE(r.ok) << seed;
+    ExpectInliersOf(s, r, 0.85);  // |Sampson| < 1 px holds for ~95 % of 0.5 px noise
+    // Median Sampson error of the inliers near the noise (0.5 px in each image).
+    EXPECT_LT(r.median_error_px, 0.6) << seed;
+    // F in pixels is K1^-T F_normalized K0^-1 at unit norm; the true F's inliers fit it.
+    EXPECT_NEAR(r.pixels.norm(), 1.0, 1e-12);
+    EXPECT_TRUE(r.pixels.isApprox(FundamentalFromEssential(s.camera0, s.camera1, r.normalized)));
+    ASSERT_TRUE(r.cam1_from_cam0.has_value());
+    EXPECT_LT(RotationErrorDeg(s.gt_cam1_from_cam0.R, r.cam1_from_cam0->R), 1.0) << seed;
+    EXPECT_LT(TranslationErrorDeg(s.gt_cam1_from_cam0.t, r.cam1_from_cam0->t), 5.0) << seed;
+  }
+}
+
+TEST(FitTwoViewModel, HomographyOfAPlanarSceneIsTheTrueOne) {
+  for (uint64_t seed = 0; seed < 5; ++seed) {
+    const SyntheticScene s = Scene(SceneType::kPlanar, seed);
+    RansacOptions o;
+    o.threshold_px = 2.0;  // a transfer error carries the noise of both images
+    const ModelFitResult r =
+        FitTwoViewModel(TwoViewModel::kHomography, s.camera0, s.camera1, s.matches, o);
+    ASSERT_TRUE(r.ok) << seed;
+    ExpectInliersOf(s, r, 0.9);
+    EXPECT_DOUBLE_EQ(r.pixels(2, 2), 1.0);
+    EXPECT_FALSE(r.cam1_from_cam0.has_value());
+    // Every ground-truth inlier lies within a few noise sigmas of H's transfer.
+    for (size_t i = 0; i < s.matches.size(); ++i) {
+      if (!s.is_inlier[i]) continue;
+      const Eigen::Vector3d p = r.pixels * s.matches.x0[i].homogeneous();
+      EXPECT_LT((p.hnormalized() - s.matches.x1[i]).norm(), 4.0) << seed << " " << i;
+    }
+  }
+}
+
+TEST(FitTwoViewModel, FundamentalAndEssentialScoreAlike) {
+  // The two estimators share their scoring: one matrix, the same kernel values and weights.
+  const SyntheticScene s = Scene(SceneType::kGeneral, 3);
+  const NormalizedMatches m = NormalizeMatches(s.camera0, s.camera1, s.matches.x0, s.matches.x1);
+  opengv::bearingVectors_t f0, f1;
+  EssentialEstimator e(m, f0, f1, EssentialSolvers().Get("stewenius", "solver"));
+  FundamentalEstimator f(m);
+  std::vector<int> order(m.size());
+  for (size_t i = 0; i < m.size(); ++i) order[i] = static_cast<int>(m.size() - 1 - i);
+  e.PrepareScoring(order);
+  f.PrepareScoring(order);
+  const Eigen::Matrix3d E = Skew(s.gt_cam1_from_cam0.t) * s.gt_cam1_from_cam0.R;
+  const auto ke = e.ScoringKernel(E);
+  const auto kf = f.ScoringKernel(E);
+  for (size_t k = 0; k < m.size(); ++k) {
+    EXPECT_EQ(ke(k, 4.0), kf(k, 4.0));
+    EXPECT_EQ(f.ErrorSq(E, order[k]), e.ErrorSq(E, order[k]));
+  }
+  // The refit of the true inliers fits them at least as well as the true geometry does
+  // (least squares over 7 more parameters), and about as well as the 0.5 px noise allows.
+  std::vector<int> inliers;
+  for (size_t i = 0; i < m.size(); ++i)
+    if (s.is_inlier[i]) inliers.push_back(static_cast<int>(i));
+  Eigen::Matrix3d F;
+  ASSERT_TRUE(f.Refit(E, inliers, &F));
+  double sum_f = 0, sum_e = 0;
+  for (int i : inliers) {
+    sum_f += f.ErrorSq(F, i);
+    sum_e += f.ErrorSq(E, i);
+  }
+  EXPECT_LE(sum_f, sum_e);
+  EXPECT_GT(std::sqrt(sum_f / inliers.size()), 0.3);
+  // Seven-point samples of true inliers give at least one F that fits them.
+  std::vector<Eigen::Matrix3d> models;
+  f.MinimalSolve({inliers[0], inliers[1], inliers[2], inliers[3], inliers[4], inliers[5],
+                  inliers[6]},
+                 &models);
+  ASSERT_GE(models.size(), 1u);
+  ASSERT_LE(models.size(), 3u);
+}
+
+TEST(FitTwoViewModel, TooFewMatchesFailAndEssentialIsThePoseEstimators) {
+  const SyntheticScene s = Scene(SceneType::kGeneral, 0);
+  Correspondences few;
+  for (int i = 0; i < 7; ++i) {
+    few.x0.push_back(s.matches.x0[i]);
+    few.x1.push_back(s.matches.x1[i]);
+  }
+  const ModelFitResult r =
+      FitTwoViewModel(TwoViewModel::kFundamental, s.camera0, s.camera1, few, {});
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.inliers.size(), 7u);
+  EXPECT_EQ(r.num_inliers, 0);
+  EXPECT_THROW(FitTwoViewModel(TwoViewModel::kEssential, s.camera0, s.camera1, s.matches, {}),
+               std::invalid_argument);
+  RansacOptions bad;
+  bad.threshold_px = -1;
+  EXPECT_THROW(FitTwoViewModel(TwoViewModel::kHomography, s.camera0, s.camera1, s.matches, bad),
+               std::invalid_argument);
+  EXPECT_EQ(TwoViewModelFromString("F"), TwoViewModel::kFundamental);
+  EXPECT_THROW(TwoViewModelFromString("G"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace twoview
