@@ -26,7 +26,7 @@ PACKAGES := cmake ninja-build g++ pkg-config ccache libeigen3-dev libopengv-dev 
   libhdf5-dev liblz4-dev libwebp-dev libhwy-dev python3-h5py python3-lz4 python3-numpy python3-opencv \
   python3-pytest python3-scipy pybind11-dev python3-pybind11 mypy
 ifeq ($(TORCH),1)
-PACKAGES += libtorch-dev python3-torch
+PACKAGES += libtorch-dev python3-torch python3-torchvision
 endif
 
 # Relative paths in ccache's hash, so that a second clone reuses the first one's objects.
