@@ -25,8 +25,6 @@ namespace twoview {
 
 namespace {
 
-constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
-
 cv::Mat KMat(const Camera& c) {
   cv::Mat K;
   cv::eigen2cv(c.K(), K);

@@ -32,8 +32,8 @@ struct ModelFitResult {
   Eigen::Matrix3d pixels = Eigen::Matrix3d::Zero();
   std::vector<char> inliers;  // per match: error below the threshold
   int num_inliers = 0, iterations = 0, num_local_optimizations = 0;
-  double cost = 0;                 // MSAC cost (px^2)
-  double median_error_px = 0;      // Sampson (F) or transfer (H) error of the inliers
+  double cost = 0;             // MSAC cost (px^2)
+  double median_error_px = 0;  // Sampson (F) or transfer (H) error of the inliers
   // F only: the pose of the essential matrix closest to Fn, by cheirality on the inliers
   // (the classical "F, then E from the intrinsics" route).
   std::optional<RelativePose> cam1_from_cam0;

@@ -113,9 +113,9 @@ TEST(FitTwoViewModel, FundamentalAndEssentialScoreAlike) {
   EXPECT_GT(std::sqrt(sum_f / inliers.size()), 0.3);
   // Seven-point samples of true inliers give at least one F that fits them.
   std::vector<Eigen::Matrix3d> models;
-  f.MinimalSolve({inliers[0], inliers[1], inliers[2], inliers[3], inliers[4], inliers[5],
-                  inliers[6]},
-                 &models);
+  f.MinimalSolve(
+      {inliers[0], inliers[1], inliers[2], inliers[3], inliers[4], inliers[5], inliers[6]},
+      &models);
   ASSERT_GE(models.size(), 1u);
   ASSERT_LE(models.size(), 3u);
 }
