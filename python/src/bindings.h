@@ -44,6 +44,7 @@ void RegisterDepth(py::module_& m);
 void RegisterPipeline(py::module_& m);
 void RegisterMetrics(py::module_& m);
 void RegisterExperiments(py::module_& m);
+void RegisterReports(py::module_& m);
 void RegisterPythonSolvers(py::module_& m);
 void RegisterViz(py::module_& m);
 

@@ -31,6 +31,7 @@ PYBIND11_MODULE(_twoview, m) {
   tp::RegisterPipeline(m);
   tp::RegisterMetrics(m);
   tp::RegisterExperiments(m);
+  tp::RegisterReports(m);
   tp::RegisterViz(m);
   tp::RegisterRecordKinds(m);  // after every Register* declared its record kinds
 }
