@@ -22,6 +22,7 @@ methods:
   - {name: "default, fallback below 50 %", fallback_below: 0.5}
   - {name: "previous default (dis+sift+fb)", matcher: dis, mask: sift+fb, refine_matches: none, backward_matcher: "", sparse_fallback: none}
   - {name: "default, sift locations", mask: sift+fb}
+  - {name: "default with the grid mask", mask: grid}
   - {name: "default, DIS medium backward", backward_matcher: ""}
   - {name: "default, LK round trip 1 px", refine_matches: "lk:round_trip=1"}
   - {name: "sift matching + 5pt", matcher: sift}

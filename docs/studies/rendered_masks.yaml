@@ -1,7 +1,8 @@
 # The mask study on 300 rendered pairs with exact ground truth (four motion kinds, rich
-# texture): the default (DIS flow at DoG locations with the forward-backward check) against the
-# paper's SIFT locations with and without the check, no mask, and SIFT matching + five-point,
-# each compared with the default on the same pairs (Wilcoxon, Holm-corrected).
+# texture, seeds not used for anything else): the default (DIS flow at DoG locations with the
+# forward-backward check) against the paper's SIFT locations with and without the check, the
+# other masks and SIFT matching + five-point, each compared with the default on the same pairs
+# (Wilcoxon, Holm-corrected).
 #   twoview study --config docs/studies/rendered_masks.yaml --jobs 2
 #   twoview report rendered_masks.results.jsonl --columns auc5,auc10,auc20,rot,trans,fail,n
 #   twoview report rendered_masks.results.jsonl --reference default
@@ -17,3 +18,15 @@ methods:
   - {name: "mask sift+fb", mask: sift+fb}
   - {name: "mask sift", mask: sift}
   - {name: "sift matching + 5pt", matcher: sift}
+  # The confirmation of the 1000-pair study (rendered_masks_1000.yaml) on these other pairs,
+  # with its controls: the default under a second name (identical results) and with another
+  # RANSAC seed.
+  - {name: "default again"}
+  - {name: "default, seed 1", seed: 1}
+  - {name: "mask random:k=8", mask: "random:k=8"}
+  - {name: "mask grid", mask: grid}
+  - {name: "mask dog", mask: dog}
+  - {name: "mask grid+learned", mask: grid+learned}
+  - {name: "sift-5pt", baseline: sift-5pt}
+  - {name: "sift-mutual-5pt", baseline: sift-mutual-5pt}
+  - {name: "opencv-magsac", baseline: opencv-magsac}
