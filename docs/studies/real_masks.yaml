@@ -21,3 +21,6 @@ methods:
   - {name: "sift-5pt", baseline: sift-5pt}
   - {name: "sift-mutual-5pt", baseline: sift-mutual-5pt}
   - {name: "opencv-magsac", baseline: opencv-magsac}
+  # The Lucas-Kanade refinement of the default's matches, which the rendered pairs reject
+  # (rendered_defaults.yaml).
+  - {name: "without the Lucas-Kanade refinement", refine_matches: none}
