@@ -1,7 +1,7 @@
 # The default pose pipeline (`twoview pose` with no method option: DIS medium, `dog+fb` with
-# DIS fast's backward flow, Lucas-Kanade refinement, mutual SIFT matches in place of the
-# flow's where it lost the motion, five-point LO-RANSAC, the stability check) against the previous
-# default (`dis` + `sift+fb`) and SIFT matching + five-point, on every real pose set of
+# DIS fast's backward flow, mutual SIFT matches in place of the flow's where it lost the
+# motion, five-point LO-RANSAC, the stability check) against its variants, the paper's
+# matches (`dis` + `sift+fb`) and SIFT matching + five-point, on every real pose set of
 # the data root (`--data-root DATA`).
 #   twoview study --config docs/studies/pipeline_final.yaml --data-root DATA --jobs 2
 #   twoview report docs/studies/pipeline_final.results.jsonl --columns rot,trans,auc5,auc10,auc20,fail
@@ -20,7 +20,8 @@ methods:
   - {name: "default, sift fallback without the mutual check", sparse_fallback: sift}
   - {name: "default, fallback below 10 %", fallback_below: 0.1}
   - {name: "default, fallback below 50 %", fallback_below: 0.5}
-  - {name: "previous default (dis+sift+fb)", matcher: dis, mask: sift+fb, refine_matches: none, backward_matcher: "", sparse_fallback: none}
+  - {name: "dis+sift+fb (the paper's matches with the fb check)", matcher: dis, mask: sift+fb, refine_matches: none, backward_matcher: "", sparse_fallback: none}
+  - {name: "default with the LK refinement", refine_matches: lk}
   - {name: "default, sift locations", mask: sift+fb}
   - {name: "default with the grid mask", mask: grid}
   - {name: "default, DIS medium backward", backward_matcher: ""}

@@ -23,4 +23,4 @@ methods:
   - {name: "opencv-magsac", baseline: opencv-magsac}
   # The Lucas-Kanade refinement of the default's matches, which the rendered pairs reject
   # (rendered_defaults.yaml).
-  - {name: "without the Lucas-Kanade refinement", refine_matches: none}
+  - {name: "with the Lucas-Kanade refinement", refine_matches: lk}

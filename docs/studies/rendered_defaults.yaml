@@ -16,7 +16,7 @@ datasets:
      baseline: [0.03, 0.2], rotation_deg: [1, 10], texture: rich, render_jobs: 2}
 methods:
   - {name: default}
-  - {name: "without the Lucas-Kanade refinement", refine_matches: none}
+  - {name: "with the Lucas-Kanade refinement", refine_matches: lk}
   - {name: "DIS medium backward flow", backward_matcher: ""}
   - {name: "without the sparse fallback", sparse_fallback: none}
   - {name: "without the stability check", stability_resamples: 0}

@@ -5,9 +5,9 @@
 // `tum-gap2`) and Strecha fountain (max size 1600).
 // Wall and process CPU time (all threads) per pair, decode excluded, the methods interleaved
 // per repetition; medians per set and the ratio ours / OpenCV are printed as a Markdown table.
-// Variants of ours: cv::SIFT locations, DIS medium backward flow, no LK refinement, no sparse
-// fallback (`ours-no-fallback`), no stability check (`ours-no-stability`), one thread,
-// and each thread schedule (learned/matching/compute_matches.h).
+// Variants of ours: cv::SIFT locations, DIS medium backward flow, the LK refinement (`ours-lk`), no
+// sparse fallback (`ours-no-fallback`), no stability check (`ours-no-stability`), one thread, and
+// each thread schedule (learned/matching/compute_matches.h).
 //
 //   bench_pipeline [--data=../shared/data] [--sample=data/sample/tum_fr3] [--reps=3]
 //                  [--sets=sample,tum,tum-gap2,strecha] [--methods=opencv,ours,...] [--verbose]
@@ -48,7 +48,7 @@ using namespace twoview;
 std::string g_data = "../shared/data", g_sample;  // empty: DefaultSampleDir()
 std::string g_sets = "sample,tum,strecha";
 std::string g_methods =
-    "opencv,ours,ours-bwd-medium,ours-sift,ours-no-lk,ours-threads1,ours-detect-beside,ours-"
+    "opencv,ours,ours-bwd-medium,ours-sift,ours-lk,ours-threads1,ours-detect-beside,ours-"
     "concurrent";
 int g_reps = 3;
 bool g_verbose = false;
@@ -201,7 +201,7 @@ std::function<Run(const Pair&)> Method(const std::string& name) {
     return [](const Pair& p) { return RunOurs(p, "", 0, nullptr, nullptr, "none"); };
   if (name == "ours-no-stability")
     return [](const Pair& p) { return RunOurs(p, "", 0, nullptr, nullptr, nullptr, 0); };
-  if (name == "ours-no-lk") return [](const Pair& p) { return RunOurs(p, "", 0, nullptr, "none"); };
+  if (name == "ours-lk") return [](const Pair& p) { return RunOurs(p, "", 0, nullptr, "lk"); };
   if (name == "ours-threads1") return [](const Pair& p) { return RunOurs(p, "", 1); };
   if (name == "ours-serial")
     return [](const Pair& p) { return RunSchedule(p, MatchSchedule::kSerial); };

@@ -38,23 +38,22 @@ std::function<int()> SetupSolve(CLI::App& app) {
   app.add_option("--matches", *matches, "scene.json (from twoview synth, or your own matches)")
       ->required();
   app.add_option("--output", *output, "result JSON (stdout when absent)");
-  auto model = std::make_shared<std::string>("E");
-  app.add_option("--model", *model,
-                 "E: the relative pose (the whole estimator); F: fundamental matrix (7-point "
-                 "samples, 8-point refit); H: homography (4-point samples, DLT refit). F and H "
-                 "run the same LO-RANSAC with the --threshold-px, --confidence, --max-iterations, "
-                 "--seed, --prosac and local-optimization flags and ignore the rest")
-      ->check(CLI::IsMember({"E", "F", "H"}))
-      ->capture_default_str();
+  auto model_record = std::make_shared<bool>(false);
+  app.add_flag("--model-only", *model_record,
+               "with --model F or H: write the fitted matrix (its record, the loop alone) "
+               "instead of the pose estimated through it");
   auto flags = std::make_shared<OptionFlags<RelativePoseOptions>>(app, RelativePoseOptions::Table(),
                                                                   "Estimator");
-  return [matches, output, flags, model]() {
+  return [matches, output, flags, model_record]() {
     RelativePoseOptions options;
     flags->Apply(&options);
     const nlohmann::json in = ReadJsonFile(*matches);
     const SyntheticScene scene = SceneFromJson(in, *matches);
-    if (*model != "E")
-      return SolveModel(TwoViewModelFromString(*model), scene, in, options, *matches, *output);
+    if (*model_record) {
+      if (options.model == "E") throw std::invalid_argument("--model-only: needs --model F or H");
+      return SolveModel(TwoViewModelFromString(options.model), scene, in, options, *matches,
+                        *output);
+    }
     const PoseResult result =
         EstimateRelativePose(scene.camera0, scene.camera1, scene.matches, options);
     std::optional<RelativePose> gt;

@@ -29,10 +29,11 @@ struct PosePipelineOptions {
   std::string mask = "dog+fb";  // ignored for sparse matchers
   std::string baseline;         // empty = our pipeline
   int max_size = 0;             // longer image side after downsampling, 0 = keep
-  // Lucas-Kanade from the flow at each kept location: better on every real set (TUM AUC@5
-  // 73.2 -> 75.9, Strecha 98.2 -> 98.4; docs/results.md). "none" = the flow as is.
+  // The flow's matches as they are: Lucas-Kanade from the flow at each kept location ("lk")
+  // loses AUC@5 on both rendered splits (-4.9 and -6.2 points, paired) and wins nothing
+  // significant on the real sets (docs/results.md, "The default's other choices").
   std::string refine_matches =
-      "lk";  // "none" | "lk[:window=W,levels=L,round_trip=T]" (dense matchers)
+      "none";  // "none" | "lk[:window=W,levels=L,round_trip=T]" (dense matchers)
   // Flow of the fb check's backward flow: "auto" = dis-fast behind DIS medium (as accurate on
   // every real set at a quarter of the cost, docs/studies/backward_flow.yaml), else `matcher`;
   // "" = `matcher`.

@@ -1,7 +1,10 @@
 #include "geometry/pose/essential_fit.h"
 
 #include "geometry/estimators/essential_estimator.h"
+#include "geometry/estimators/fundamental_estimator.h"
+#include "geometry/estimators/homography_estimator.h"
 #include "geometry/estimators/sampson_error.h"
+#include "geometry/pose/homography_decomposition.h"
 #include "geometry/pose/pose_from_essential.h"
 #include "geometry/robust/lo_ransac.h"
 #include "geometry/solvers/essential_matrix.h"
@@ -27,6 +30,66 @@ bool RansacEssential(const NormalizedMatches& m, const std::vector<double>& conf
   fit->E = result.model / result.model.norm();
   fit->inliers = IndicesBelow(fit->E, m, ransac.threshold_px);
   fit->pose = PoseFromEssential(fit->E, m.x0, m.x1, fit->inliers);
+  return true;
+}
+
+namespace {
+
+// A pose found by another model: its essential matrix and inliers.
+void TakePose(const NormalizedMatches& m, const RelativePose& pose, double threshold_px,
+              EssentialFit* fit) {
+  fit->pose = pose;
+  const Eigen::Matrix3d E = Skew(pose.t) * pose.R;
+  fit->E = E / E.norm();
+  fit->inliers = IndicesBelow(fit->E, m, threshold_px);
+}
+
+template <class Estimator>
+RansacResult<Eigen::Matrix3d> RunModel(Estimator& est, const std::vector<double>& confidence,
+                                       const RansacOptions& ransac, EssentialFit* fit) {
+  auto result = RunLoRansac(est, ransac, confidence, MsacScorer(ransac.threshold_px));
+  fit->ransac_iterations = result.iterations;
+  fit->local_optimizations = result.num_local_optimizations;
+  return result;
+}
+
+std::vector<int> Indices(const std::vector<char>& flags) {
+  std::vector<int> idx;
+  for (size_t i = 0; i < flags.size(); ++i)
+    if (flags[i]) idx.push_back(static_cast<int>(i));
+  return idx;
+}
+
+}  // namespace
+
+bool RansacModelPose(TwoViewModel model, const NormalizedMatches& m,
+                     const std::vector<double>& confidence, const RansacOptions& ransac,
+                     const EssentialSolverEntry& solver, EssentialFit* fit) {
+  if (model == TwoViewModel::kEssential) return RansacEssential(m, confidence, ransac, solver, fit);
+  if (model == TwoViewModel::kFundamental) {
+    if (m.size() <= 7) return false;
+    FundamentalEstimator est(m);
+    const auto r = RunModel(est, confidence, ransac, fit);
+    if (!r.success) return false;
+    TakePose(m, PoseFromEssential(ProjectToEssential(r.model), m.x0, m.x1, Indices(r.inliers)),
+             ransac.threshold_px, fit);
+    return true;
+  }
+  if (m.size() <= 4) return false;
+  HomographyEstimator est(m);
+  const auto r = RunModel(est, confidence, ransac, fit);
+  if (!r.success) return false;
+  const std::vector<int> idx = Indices(r.inliers);
+  int best_front = -1;
+  for (const RelativePose& cand : DecomposeHomography(r.model, m, idx)) {
+    const int front = CountInFront(cand, m.x0, m.x1, idx);
+    if (front > best_front) {
+      best_front = front;
+      fit->pose = cand;
+    }
+  }
+  if (best_front < 0) return false;
+  TakePose(m, fit->pose, ransac.threshold_px, fit);
   return true;
 }
 

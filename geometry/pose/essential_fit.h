@@ -9,6 +9,7 @@
 
 #include "geometry/core/normalized_matches.h"
 #include "geometry/core/types.h"
+#include "geometry/pose/fit_two_view_model.h"
 #include "geometry/refine/refine_relative_pose.h"
 #include "geometry/robust/ransac_options.h"
 #include "geometry/solvers/essential_solver.h"
@@ -30,6 +31,15 @@ struct EssentialFit {
 bool RansacEssential(const NormalizedMatches& m, const std::vector<double>& confidence,
                      const RansacOptions& ransac, const EssentialSolverEntry& solver,
                      EssentialFit* fit);
+
+// The same for the model of the loop: E as above (the solver); F by seven-point samples and
+// the eight-point refit, the pose of the essential matrix nearest to F; H by four-point
+// samples and the DLT refit, the decomposition with most of H's inliers in front of both
+// cameras. `fit` holds E = [t]x R of that pose and its inliers (Sampson, as for E), so the
+// refinement and every check after it run the same for the three.
+bool RansacModelPose(TwoViewModel model, const NormalizedMatches& m,
+                     const std::vector<double>& confidence, const RansacOptions& ransac,
+                     const EssentialSolverEntry& solver, EssentialFit* fit);
 
 // Ceres refinement on the matches within refine.threshold_factor * threshold_px of E (a
 // looser set than RANSAC's inliers), kept when it keeps at least half the support.

@@ -136,7 +136,8 @@ bool RansacStage(const Camera& cam0, const Camera& cam1, const Correspondences& 
   est->m = NormalizeMatches(cam0, cam1, matches.x0, matches.x1);
   EssentialFit fit;
   const bool found =
-      RansacEssential(est->m, matches.confidence, options.ransac, SolverOf(options, solver), &fit);
+      RansacModelPose(TwoViewModelFromString(options.model), est->m, matches.confidence,
+                      options.ransac, SolverOf(options, solver), &fit);
   result->ransac_iterations = fit.ransac_iterations;
   result->counts["local_optimizations"] = fit.local_optimizations;
   if (found) Take(std::move(fit), est);
@@ -248,13 +249,14 @@ bool StabilityStage(const RelativePoseOptions& options, const EssentialSolverEnt
       RequiredIterations(ratio, ransac.confidence, 5, ransac.min_iterations, ransac.max_iterations),
       std::min(ransac.max_iterations, 2 * result->ransac_iterations));
   const EssentialSolverEntry& solver = SolverOf(options, given);
+  const TwoViewModel model = TwoViewModelFromString(options.model);
   // Each subsample is estimated as the full set was: RANSAC, cheirality, refinement.
   const auto estimate = [&](const NormalizedMatches& sub, const std::vector<double>& sub_confidence,
                             uint64_t seed, RelativePose* pose) {
     RansacOptions o = ransac;
     o.seed = seed;
     EssentialFit fit;
-    if (!RansacEssential(sub, sub_confidence, o, solver, &fit)) return false;
+    if (!RansacModelPose(model, sub, sub_confidence, o, solver, &fit)) return false;
     if (options.refine.enabled &&
         static_cast<int>(fit.inliers.size()) >= options.degeneracy.min_inliers) {
       RefineEssential(sub, o.threshold_px, options.refine, &fit);
@@ -291,7 +293,9 @@ PoseResult EstimateWith(const Camera& cam0, const Camera& cam1, const Correspond
   Estimate est;
   if (!RansacStage(cam0, cam1, matches, options, solver, &est, &result)) {
     result.status = PoseStatus::kFailed;
-    result.detail = "no essential matrix found";
+    result.detail = options.model == "F"   ? "no fundamental matrix found"
+                    : options.model == "H" ? "no homography found"
+                                           : "no essential matrix found";
     return result;
   }
   RefineStage(options, &est, &result);
@@ -337,6 +341,9 @@ PoseResult EstimateRelativePose(const Camera& cam0, const Camera& cam1,
   if (!solver.solve || solver.sample_size < 5)
     throw std::invalid_argument("solver '" + solver.name +
                                 "': needs a solve function and a sample size of at least 5");
+  if (options.model != "E")
+    throw std::invalid_argument("solver '" + solver.name +
+                                "': a minimal solver of E, but model is " + options.model);
   return EstimateWith(cam0, cam1, matches, options, &solver);
 }
 

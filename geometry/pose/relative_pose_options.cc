@@ -9,8 +9,16 @@ const OptionTable<RelativePoseOptions>& RelativePoseOptions::Table() {
   static const OptionTable<O> table =
       OptionTable<O>()
           .Include(&O::ransac, RansacOptions::Table())
+          .Add("model", &O::model,
+               "model of the robust loop: E (the minimal solver's essential matrix), F "
+               "(7-point fundamental matrix, pose of the nearest E) or H (4-point homography, "
+               "pose by its decomposition); refinement and checks follow on the pose",
+               [](const std::string& m) {
+                 return m == "E" || m == "F" || m == "H" ? std::string()
+                                                         : "must be E, F or H, got '" + m + "'";
+               })
           .Add("solver", &O::solver,
-               "minimal solver inside RANSAC: " + EssentialSolvers().Known("|"),
+               "minimal solver inside RANSAC (model E): " + EssentialSolvers().Known("|"),
                [](const std::string& name) {
                  return EssentialSolvers().Find(name) ? std::string()
                                                       : EssentialSolvers().Unknown(name);

@@ -16,7 +16,12 @@ namespace twoview {
 
 struct RelativePoseOptions {
   RansacOptions ransac;
-  std::string solver = "stewenius";  // a name of EssentialSolvers()
+  // The model of the robust loop (geometry/pose/essential_fit.h, RansacModelPose): "E" (the
+  // minimal solver below), "F" (seven-point samples; the pose of the nearest essential matrix)
+  // or "H" (four-point samples; the homography's decomposition with most matches in front).
+  // Refinement, checks and uncertainty are the same for all three.
+  std::string model = "E";
+  std::string solver = "stewenius";  // a name of EssentialSolvers(), for model E
   RefineOptions refine;
   DegeneracyOptions degeneracy;
   UncertaintyOptions uncertainty;

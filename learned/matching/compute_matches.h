@@ -48,7 +48,7 @@ struct MatchingOptions {
   // The flow matcher of the `fb` check's backward flow; empty = the forward matcher; "auto" =
   // dis-fast when the forward matcher is DIS medium (`dis`, `dis-medium`), else the forward one.
   // The plain defaults here (no LK, same backward matcher) keep the baselines that run on
-  // "our matches" as they were; the pose pipeline's defaults are "auto" and "lk".
+  // "our matches" as they were; the pose pipeline's default backward matcher is "auto".
   std::string backward_matcher;
   // Dense matchers: a second mask (e.g. "grid+fb") sampled from the same flows into
   // MatchingOutput::dense_matches, for a dense pose refinement; empty = none.

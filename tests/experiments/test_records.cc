@@ -92,15 +92,16 @@ TEST_F(SceneRecords, SceneAndPoseRecordsConform) {
   EXPECT_EQ(failed["errors"]["pose_deg"], 180.0);
 }
 
-// `twoview solve --model F|H` writes the ModelFit record that Python's find_fundamental and
-// find_homography return, F with the pose errors of its essential matrix.
+// `twoview solve --model F|H --model-only` writes the ModelFit record that Python's
+// find_fundamental and find_homography return, F with the pose errors of its essential matrix;
+// without --model-only, the pose estimated through the model (the solve.json record).
 TEST_F(SceneRecords, SolveModelWritesTheModelFitRecord) {
   testing::TempDir dir;
   nlohmann::json scene_json = SceneToJson(scene, SceneOptions());
   std::ofstream(dir / "scene.json") << scene_json.dump();
   for (const std::string model : {"F", "H"}) {
-    const testing::CommandResult r =
-        testing::RunTwoview("solve --matches " + (dir / "scene.json") + " --model " + model);
+    const testing::CommandResult r = testing::RunTwoview("solve --matches " + (dir / "scene.json") +
+                                                         " --model " + model + " --model-only");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const nlohmann::json j = nlohmann::json::parse(r.out);
     ExpectRecordConforms("records.json#/$defs/ModelFit", j, true);
@@ -120,6 +121,19 @@ TEST_F(SceneRecords, SolveModelWritesTheModelFitRecord) {
   const testing::CommandResult bad =
       testing::RunTwoview("solve --matches " + (dir / "scene.json") + " --model G");
   EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--model: must be E, F or H, got 'G'"), std::string::npos) << bad.err;
+  const testing::CommandResult only_e =
+      testing::RunTwoview("solve --matches " + (dir / "scene.json") + " --model-only");
+  EXPECT_EQ(only_e.exit_code, 2);
+  EXPECT_NE(only_e.err.find("--model-only: needs --model F or H"), std::string::npos) << only_e.err;
+  // Through F the pose is refined and checked as through E: the solve.json record.
+  const testing::CommandResult pose =
+      testing::RunTwoview("solve --matches " + (dir / "scene.json") + " --model F");
+  ASSERT_EQ(pose.exit_code, 0) << pose.err;
+  const nlohmann::json p = nlohmann::json::parse(pose.out);
+  ExpectRecordConforms("solve.json", p);
+  EXPECT_EQ(p["status"], "ok");
+  EXPECT_LT(p["errors"]["pose_deg"].get<double>(), 1.0);
 }
 
 TEST_F(SceneRecords, DegeneracyKeysAreThoseOfThePoseCounts) {

@@ -228,3 +228,20 @@ def test_find_fundamental_finds_the_inliers_and_the_pose():
     assert few.status == "failed" and few.F is None and few.cam1_from_cam0 is None
     h = twoview.find_homography(s.x0, s.x1, s.camera0, s.camera1)
     assert h.model == "H" and h.F is None
+
+
+def test_estimate_relative_pose_through_f_and_h():
+    # The pose through F is refined and checked as through E: the same pose on a general scene.
+    s = twoview.synthetic_scene(num_points=300, noise_px=0.5, outlier_ratio=0.3, seed=4)
+    e = twoview.estimate_relative_pose(s.x0, s.x1, s.camera0, s.camera1)
+    f = twoview.estimate_relative_pose(s.x0, s.x1, s.camera0, s.camera1, model="F")
+    assert e.status == f.status == "ok"
+    assert angle_deg(f.R.T @ e.R) < 0.05 and angle_deg(f.R.T @ s.pose.R) < 0.5
+    p = twoview.synthetic_scene(scene="planar", num_points=300, noise_px=0.5, outlier_ratio=0.3, seed=1)
+    h = twoview.estimate_relative_pose(p.x0, p.x1, p.camera0, p.camera1, model="H")
+    assert h.status == "ok" and angle_deg(h.R.T @ p.pose.R) < 0.5
+    with pytest.raises(ValueError, match="model: must be E, F or H, got 'G'"):
+        twoview.estimate_relative_pose(s.x0, s.x1, s.camera0, s.camera1, model="G")
+    with pytest.raises(ValueError, match="a minimal solver of E, but model is F"):
+        twoview.estimate_relative_pose(s.x0, s.x1, s.camera0, s.camera1, model="F",
+                                       solver=lambda f0, f1: twoview.solvers.five_point(f0, f1))

@@ -94,28 +94,34 @@ def test_pose_half_turned_image_through_the_sparse_fallback():
 def test_pose_stability_check_on_patches_of_the_sample_pair():
     # Matches from one 60-80 px patch of image 0 do not determine the pose: without the check
     # (the bare estimator's default) several wrong poses come back ok; with it (the pipeline's
-    # default) every ok pose is right and its spread small.
+    # default) every ok pose is right and its spread small, or its detail says that the plane
+    # leaves two poses (one patch of the flow's matches: the wrong twin, 87 deg off, with a
+    # spread of 5.5 deg; the check cannot see the other solution).
     gt = twoview.Pose.read(SAMPLE / "T_0to1.txt")
-    full = twoview.pose(SAMPLE / "rgb0.png", SAMPLE / "rgb1.png", K)
-    assert full.status == "ok" and 0 < full.counts["pose_spread_deg"] < 1
-    x0, x1 = full.matches.x0, full.matches.x1
 
     def error(r):
         e = twoview.pose_errors(gt, r.pose)
         return max(e["rotation_deg"], min(e["translation_deg"], 180 - e["translation_deg"]))
 
-    wrong_unchecked = 0
-    for size in (60, 80):
-        for cx, cy in ((100, 100), (320, 240), (500, 380)):
-            sel = (np.abs(x0[:, 0] - cx) < size / 2) & (np.abs(x0[:, 1] - cy) < size / 2)
-            unchecked = twoview.estimate_relative_pose(x0[sel], x1[sel], K, K, stability_resamples=0)
-            checked = twoview.estimate_relative_pose(x0[sel], x1[sel], K, K, stability_resamples=10)
-            wrong_unchecked += unchecked.status == "ok" and error(unchecked) > 10
-            if checked.status == "ok":
-                assert error(checked) < 10 and checked.counts["pose_spread_deg"] <= 10
-            elif unchecked.status == "ok":
-                assert "unstable pose" in checked.detail
-    assert wrong_unchecked >= 3
+    wrong_unchecked = caught = 0
+    for refine in ("none", "lk"):  # the flow's matches, and as Lucas-Kanade refines them
+        full = twoview.pose(SAMPLE / "rgb0.png", SAMPLE / "rgb1.png", K, refine_matches=refine)
+        assert full.status == "ok" and 0 < full.counts["pose_spread_deg"] < 1
+        x0, x1 = full.matches.x0, full.matches.x1
+        for size in (60, 80):
+            for cx, cy in ((100, 100), (320, 240), (500, 380)):
+                sel = (np.abs(x0[:, 0] - cx) < size / 2) & (np.abs(x0[:, 1] - cy) < size / 2)
+                unchecked = twoview.estimate_relative_pose(x0[sel], x1[sel], K, K, stability_resamples=0)
+                checked = twoview.estimate_relative_pose(x0[sel], x1[sel], K, K, stability_resamples=10)
+                wrong = unchecked.status == "ok" and error(unchecked) > 10
+                wrong_unchecked += wrong
+                if checked.status == "ok":
+                    assert checked.counts["pose_spread_deg"] <= 10
+                    assert error(checked) < 10 or "two-fold planar ambiguity" in checked.detail
+                elif unchecked.status == "ok":
+                    assert "unstable pose" in checked.detail
+                    caught += wrong
+    assert wrong_unchecked >= 5 and caught >= 4
 
 
 def test_pose_errors():
