@@ -65,8 +65,8 @@ def both_routes(tmp_path, image0, image1, cam0, cam1, fwd, bwd, conf=None, **opt
 
 
 @pytest.mark.parametrize("options", [
-    {},                                                   # the pipeline's defaults: dog+fb, LK, fallback
-    {"mask": "sift+fb", "refine_matches": "none", "seed": 3},
+    {},                                                   # the pipeline's defaults: dog+fb, fallback
+    {"mask": "sift+fb", "refine_matches": "lk", "seed": 3},  # Lucas-Kanade on the flow's matches
     {"fallback_below": 0.99},                             # the sparse fallback replaces the flow's matches
     {"mask": "grid:stride=8+fb+confidence:tau=0.2", "dense_refine": "grid+fb", "max_size": 0},
     {"backward_matcher": "dis-fast"},                     # the backward flow computed instead
