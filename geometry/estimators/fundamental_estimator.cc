@@ -7,6 +7,7 @@ namespace twoview {
 
 void FundamentalEstimator::MinimalSolve(const std::vector<int>& sample,
                                         std::vector<Model>* models) const {
+  if (solver_) return solver_->Solve(m_.x0, m_.x1, sample, models);
   if (sample.size() != 7) return;
   Eigen::Vector2d x0[7], x1[7];
   for (int k = 0; k < 7; ++k) {

@@ -13,6 +13,7 @@
 #include "geometry/core/normalized_matches.h"
 #include "geometry/estimators/epipolar_scoring.h"
 #include "geometry/estimators/sampson_error.h"
+#include "geometry/solvers/model_solver.h"
 
 namespace twoview {
 
@@ -20,10 +21,13 @@ class FundamentalEstimator {
  public:
   using Model = Eigen::Matrix3d;
 
-  explicit FundamentalEstimator(const NormalizedMatches& m) : m_(m), scoring_(m) {}
+  // `solver`: the caller's minimal solver in place of the seven-point one (not owned).
+  explicit FundamentalEstimator(const NormalizedMatches& m,
+                                const ModelSolverEntry* solver = nullptr)
+      : m_(m), scoring_(m), solver_(solver) {}
 
   size_t size() const { return m_.size(); }
-  int SampleSize() const { return 7; }
+  int SampleSize() const { return solver_ ? solver_->sample_size : 7; }
   int RefitSize() const { return 8; }
   void MinimalSolve(const std::vector<int>& sample, std::vector<Model>* models) const;
   double ErrorSq(const Model& F, size_t i) const { return SampsonErrorSqPx(F, m_, i); }
@@ -36,6 +40,7 @@ class FundamentalEstimator {
  private:
   const NormalizedMatches& m_;
   EpipolarScoring scoring_;
+  const ModelSolverEntry* solver_;
 };
 
 }  // namespace twoview

@@ -10,17 +10,21 @@
 #include "geometry/estimators/transfer_error.h"
 #include "geometry/robust/iterated_fit.h"
 #include "geometry/solvers/homography_dlt.h"
+#include "geometry/solvers/model_solver.h"
 
 namespace twoview {
 
 class HomographyEstimator {
  public:
   using Model = Eigen::Matrix3d;
-  explicit HomographyEstimator(const NormalizedMatches& m) : m_(m) {}
+  // `solver`: the caller's minimal solver in place of the four-point DLT (not owned).
+  explicit HomographyEstimator(const NormalizedMatches& m, const ModelSolverEntry* solver = nullptr)
+      : m_(m), solver_(solver) {}
 
   size_t size() const { return m_.size(); }
-  int SampleSize() const { return 4; }
+  int SampleSize() const { return solver_ ? solver_->sample_size : 4; }
   void MinimalSolve(const std::vector<int>& sample, std::vector<Model>* models) const {
+    if (solver_) return solver_->Solve(m_.x0, m_.x1, sample, models);
     Model H;
     if (FitHomography(m_, sample, &H)) models->push_back(H);
   }
@@ -31,6 +35,7 @@ class HomographyEstimator {
 
  private:
   const NormalizedMatches& m_;
+  const ModelSolverEntry* solver_;
 };
 
 // The homography that explains most of the indexed matches (SampledFitSupport).

@@ -62,14 +62,20 @@ void Fit(Estimator& est, const RansacOptions& o, const Correspondences& matches,
 }  // namespace
 
 ModelFitResult FitTwoViewModel(TwoViewModel model, const Camera& cam0, const Camera& cam1,
-                               const Correspondences& matches, const RansacOptions& options) {
+                               const Correspondences& matches, const RansacOptions& options,
+                               const ModelSolverEntry* solver) {
   if (model == TwoViewModel::kEssential)
     throw std::invalid_argument("model: E is fitted by the pose estimator (EstimateRelativePose)");
   RansacOptions::Table().Validate(options);
+  const size_t minimal = model == TwoViewModel::kFundamental ? 7 : 4;
+  if (solver && (!solver->solve || solver->sample_size < static_cast<int>(minimal)))
+    throw std::invalid_argument("solver '" + solver->name +
+                                "': needs a solve function and a sample size of at least " +
+                                std::to_string(minimal) + " for " + ToString(model));
   const Stopwatch watch;
   ModelFitResult out;
   out.model = model;
-  const size_t sample = model == TwoViewModel::kFundamental ? 7 : 4;
+  const size_t sample = solver ? solver->sample_size : minimal;
   if (matches.size() <= sample) {  // no model to find: a failed fit, as for E
     out.inliers.assign(matches.size(), 0);
     out.time_ms = watch.ElapsedMs();
@@ -77,7 +83,7 @@ ModelFitResult FitTwoViewModel(TwoViewModel model, const Camera& cam0, const Cam
   }
   const NormalizedMatches nm = NormalizeMatches(cam0, cam1, matches.x0, matches.x1);
   if (model == TwoViewModel::kFundamental) {
-    FundamentalEstimator est(nm);
+    FundamentalEstimator est(nm, solver);
     Fit(est, options, matches, &out);
     if (out.ok) {
       out.pixels = FundamentalFromEssential(cam0, cam1, out.normalized);
@@ -87,7 +93,7 @@ ModelFitResult FitTwoViewModel(TwoViewModel model, const Camera& cam0, const Cam
       out.cam1_from_cam0 = PoseFromEssential(ProjectToEssential(out.normalized), nm.x0, nm.x1, idx);
     }
   } else {
-    HomographyEstimator est(nm);
+    HomographyEstimator est(nm, solver);
     Fit(est, options, matches, &out);
     if (out.ok) {
       out.pixels = cam1.K() * out.normalized * cam0.K().inverse();

@@ -14,6 +14,7 @@
 #include "geometry/core/camera.h"
 #include "geometry/core/types.h"
 #include "geometry/robust/ransac_options.h"
+#include "geometry/solvers/model_solver.h"
 
 namespace twoview {
 
@@ -41,9 +42,12 @@ struct ModelFitResult {
 };
 
 // F or H from pixel matches (not ok with no more matches than a sample); throws
-// std::invalid_argument for kEssential (the pose estimator, EstimateRelativePose, fits E) and
-// for invalid options.
+// std::invalid_argument for kEssential (the pose estimator, EstimateRelativePose, fits E), for
+// invalid options and for a `solver` without a solve function or with a sample smaller than
+// the model's minimal one (7 for F, 4 for H). `solver`: the caller's minimal solver in place
+// of the seven- or four-point one; its exceptions reach the caller.
 ModelFitResult FitTwoViewModel(TwoViewModel model, const Camera& cam0, const Camera& cam1,
-                               const Correspondences& matches, const RansacOptions& options);
+                               const Correspondences& matches, const RansacOptions& options,
+                               const ModelSolverEntry* solver = nullptr);
 
 }  // namespace twoview

@@ -25,6 +25,7 @@
 #include "geometry/core/camera.h"
 #include "geometry/core/types.h"
 #include "geometry/solvers/essential_solver.h"
+#include "geometry/solvers/model_solver.h"
 #include "learned/flow/flow_matcher.h"
 
 namespace twoview::python {
@@ -197,6 +198,12 @@ FlowField FlowArg(const py::handle& flow, const py::handle& confidence, const st
 // the sample's bearing vectors -> candidate E's (python_solvers.cc); its sample size is
 // fn.sample_size when set, else 5. The entry borrows `solver`, which must outlive it.
 std::optional<EssentialSolverEntry> CallableSolver(const py::handle& solver);
+
+// find_fundamental's and find_homography's `solver`: a Python function fn(x0n, x1n) on the
+// sample's normalized points -> candidate F's or H's (sample size fn.sample_size, else 7 for
+// F and 4 for H; borrowed), or the name of one registered with register_solver(...,
+// model="F"|"H"). model: "F" or "H".
+ModelSolverEntry ModelSolverArg(const py::handle& solver, const std::string& model);
 
 py::dict ToDict(const std::map<std::string, double>& values);
 // JSON text through Python's json module.

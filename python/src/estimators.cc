@@ -274,11 +274,21 @@ py::object ModelFitFn(TwoViewModel model, const py::object& x0, const py::object
                       const std::string& where) {
   const Camera c0 = CameraArg(camera0, "camera0"), c1 = CameraArg(camera1, "camera1");
   const Correspondences m = MatchesArg(x0, x1, confidence);
-  const RansacOptions o = OptionsFrom(RansacOptions::Table(), kwargs, where);
+  // solver=fn or a name registered for this model (python_solvers.cc) in place of the
+  // seven- or four-point solver.
+  std::optional<ModelSolverEntry> solver;
+  py::kwargs options;
+  for (const auto& [k, v] : kwargs) {
+    if (py::cast<std::string>(k) == "solver")
+      solver = ModelSolverArg(v, ToString(model));
+    else
+      options[k] = v;
+  }
+  const RansacOptions o = OptionsFrom(RansacOptions::Table(), options, where);
   ModelFitResult r;
   {
     py::gil_scoped_release release;
-    r = FitTwoViewModel(model, c0, c1, m, o);
+    r = FitTwoViewModel(model, c0, c1, m, o, solver ? &*solver : nullptr);
   }
   py::dict d;
   d["inliers"] = ToBoolArray(r.inliers);
@@ -391,7 +401,9 @@ void RegisterEstimators(py::module_& m) {
             "Robust homography x1 ~ H x0 (the pose estimator's LO-RANSAC with 4-point samples,\n"
             "DLT refit, transfer error in pixels of image 1): H in pixels (H[2, 2] = 1),\n"
             "H_normalized between normalized points, inliers, median_error_px; None when\n"
-            "status is 'failed'. The record of `twoview solve --model H`.\n" +
+            "status is 'failed'. The record of `twoview solve --model H --model-only`.\n"
+            "solver=fn (or a name of register_solver(..., model='H')): your minimal solver,\n"
+            "fn(x0n, x1n) on the sample's normalized points -> candidate H's.\n" +
                 matches,
             {"ransac"}));
   ModelFitKind();
@@ -406,7 +418,10 @@ void RegisterEstimators(py::module_& m) {
             "(unit Frobenius norm), F_normalized between normalized points, inliers,\n"
             "median_error_px, and cam1_from_cam0 from the essential matrix nearest F_normalized\n"
             "(cheirality on the inliers); None when status is 'failed'. The record of\n"
-            "`twoview solve --model F`.\n" +
+            "`twoview solve --model F --model-only`.\n"
+            "solver=fn (or a name of register_solver(..., model='F')): your minimal solver,\n"
+            "fn(x0n, x1n) on the sample's normalized points (fn.sample_size of them, else 7)\n"
+            "-> candidate F's in normalized coordinates.\n" +
                 matches,
             {"ransac"}));
   m.def("find_rotation", &RotationFn, py::arg("x0"), py::arg("x1"), py::arg("camera0"),

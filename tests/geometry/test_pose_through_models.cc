@@ -41,8 +41,8 @@ Errors RunModel(SceneType kind, const std::string& model, int seeds) {
     ++e.ok;
     e.worst_rotation =
         std::max(e.worst_rotation, RotationErrorDeg(s.gt_cam1_from_cam0.R, r.cam1_from_cam0.R));
-    e.worst_translation = std::max(
-        e.worst_translation, TranslationErrorDeg(s.gt_cam1_from_cam0.t, r.cam1_from_cam0.t));
+    e.worst_translation = std::max(e.worst_translation,
+                                   TranslationErrorDeg(s.gt_cam1_from_cam0.t, r.cam1_from_cam0.t));
   }
   std::printf("%s %s: %d ok, worst %.3f / %.3f deg\n", ToString(kind), model.c_str(), e.ok,
               e.worst_rotation, e.worst_translation);
@@ -73,8 +73,7 @@ TEST(PoseThroughModels, HomographyGivesThePoseOfPlanarScenes) {
     const bool close = RotationErrorDeg(s.gt_cam1_from_cam0.R, r.cam1_from_cam0.R) < 0.5 &&
                        TranslationErrorDeg(s.gt_cam1_from_cam0.t, r.cam1_from_cam0.t) < 3.0;
     right += close;
-    if (!close)
-      EXPECT_NE(r.detail.find("two-fold planar ambiguity"), std::string::npos) << seed;
+    if (!close) EXPECT_NE(r.detail.find("two-fold planar ambiguity"), std::string::npos) << seed;
   }
   EXPECT_GE(right, 12);
 }
@@ -91,7 +90,8 @@ TEST(PoseThroughModels, TheModelIsCheckedAndAGivenSolverIsOneOfE) {
   }
   o.model = "F";
   try {
-    EstimateRelativePose(s.camera0, s.camera1, s.matches, o, EssentialSolvers().Get("stewenius", "solver"));
+    EstimateRelativePose(s.camera0, s.camera1, s.matches, o,
+                         EssentialSolvers().Get("stewenius", "solver"));
     FAIL() << "a solver of E with model F accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "solver 'stewenius': a minimal solver of E, but model is F");

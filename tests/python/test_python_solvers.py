@@ -118,8 +118,10 @@ def test_python_solver_errors():
     with pytest.raises(KeyError, match="late failure"):
         twoview.pose(SMALL0, SMALL1, KS, solver="py-late", threads=2, stability_resamples=10)
     assert calls[0] > 400
-    with pytest.raises(ValueError, match="model: only 'E'"):
-        twoview.register_solver("py-f", five_point, model="F")
+    with pytest.raises(ValueError, match="model: must be E, F or H, got 'G'"):
+        twoview.register_solver("py-g", five_point, model="G")
+    with pytest.raises(ValueError, match="sample_size: must be 7 to 64"):
+        twoview.register_solver("py-f", five_point, model="F", sample_size=5)
     with pytest.raises(ValueError, match="name: 'stewenius' is a solver of the library"):
         twoview.register_solver("stewenius", five_point)
     with pytest.raises(ValueError, match="sample_size: must be 5 to 64"):
@@ -150,3 +152,63 @@ def test_the_gil_is_free_between_solver_calls():
         done.set()
         t.join()
     assert r.status == "ok" and ticks[0] > 100
+
+
+def seven_point_cv(x0, x1):
+    """OpenCV's seven-point solver on the sample's normalized points: up to three F's."""
+    F, _ = cv2.findFundamentalMat(x0, x1, cv2.FM_7POINT)
+    return [] if F is None else list(F.reshape(-1, 3, 3))
+
+
+def test_a_python_fundamental_solver_gives_the_builtin_fit():
+    # OpenCV's seven-point solver in place of ours: the same candidates up to rounding, so the
+    # same inliers, iterations and F; by name after register_solver(..., model="F") too.
+    calls = []
+
+    def solver(x0, x1):
+        assert x0.shape == (7, 2) and x1.shape == (7, 2) and x0.dtype == np.float64
+        calls.append(1)
+        return seven_point_cv(x0, x1)
+
+    a = twoview.find_fundamental(SCENE.x0, SCENE.x1, SCENE.camera0, SCENE.camera1, seed=2)
+    b = twoview.find_fundamental(SCENE.x0, SCENE.x1, SCENE.camera0, SCENE.camera1, seed=2, solver=solver)
+    assert a.status == b.status == "ok"
+    assert np.array_equal(a.inliers, b.inliers) and a.ransac_iterations == b.ransac_iterations
+    assert len(calls) == b.ransac_iterations
+    assert np.allclose(a.F * np.sign(a.F[2, 2]), b.F * np.sign(b.F[2, 2]), atol=1e-12)
+    twoview.register_solver("cv-seven-point", seven_point_cv, model="F")
+    c = twoview.find_fundamental(SCENE.x0, SCENE.x1, SCENE.camera0, SCENE.camera1, seed=2, solver="cv-seven-point")
+    assert np.array_equal(c.inliers, b.inliers)
+    with pytest.raises(ValueError, match="no fundamental solver 'nope' registered"):
+        twoview.find_fundamental(SCENE.x0, SCENE.x1, SCENE.camera0, SCENE.camera1, solver="nope")
+    six = lambda x0, x1: []  # noqa: E731
+    six.sample_size = 6
+    with pytest.raises(ValueError, match="solver.sample_size: must be 7 to 64"):
+        twoview.find_fundamental(SCENE.x0, SCENE.x1, SCENE.camera0, SCENE.camera1, solver=six)
+    with pytest.raises(ValueError, match="model: must be E, F or H, got 'Q'"):
+        twoview.register_solver("q", seven_point_cv, model="Q")
+
+
+def test_a_python_homography_solver_and_its_errors():
+    plane = twoview.synthetic_scene(scene="planar", num_points=300, noise_px=0.5, outlier_ratio=0.3, seed=1)
+
+    def dlt(x0, x1):
+        H, _ = cv2.findHomography(x0, x1, 0)
+        return [] if H is None else [H]
+
+    a = twoview.find_homography(plane.x0, plane.x1, plane.camera0, plane.camera1)
+    b = twoview.find_homography(plane.x0, plane.x1, plane.camera0, plane.camera1, solver=dlt)
+    assert a.status == b.status == "ok" and np.array_equal(a.inliers, b.inliers)
+    assert np.allclose(a.H, b.H, atol=1e-9)
+
+    def wrong(x0, x1):
+        return [np.eye(2)]
+
+    with pytest.raises(ValueError, match=r"solver 'python:wrong': candidate 0: expected shape \(3, 3\)"):
+        twoview.find_homography(plane.x0, plane.x1, plane.camera0, plane.camera1, solver=wrong)
+
+    def broken(x0, x1):
+        raise ZeroDivisionError("in the user's code")
+
+    with pytest.raises(ZeroDivisionError, match="in the user's code"):
+        twoview.find_homography(plane.x0, plane.x1, plane.camera0, plane.camera1, solver=broken)
