@@ -23,6 +23,8 @@ methods:
   - {name: "mask sift", mask: sift}
   - {name: "mask sift+fb", mask: sift+fb}
   - {name: "mask grid+learned", mask: grid+learned}
+  # The learned confidence with the forward-backward check, which also triggers the fallback.
+  - {name: "mask grid+learned+fb", mask: grid+learned+fb}
   - {name: "sift-5pt", baseline: sift-5pt}
   - {name: "sift-mutual-5pt", baseline: sift-mutual-5pt}
   - {name: "opencv-magsac", baseline: opencv-magsac}
