@@ -73,6 +73,20 @@ int AppendCandidates(const py::handle& out, const std::string& what,
   return static_cast<int>(i);
 }
 
+// fn(a, b) with the GIL held: a Python exception of `fn` propagates as itself, with a note
+// naming the solver (`what`).
+py::object CallSolverFn(PyObject* fn, const std::string& what, const py::array& a,
+                        const py::array& b) {
+  try {
+    return py::reinterpret_borrow<py::object>(fn)(a, b);
+  } catch (py::error_already_set& e) {
+    if (py::hasattr(e.value(), "add_note"))
+      e.value().attr("add_note")("raised by the Python " + what + " inside LO-RANSAC");
+    (void)e.what();  // its text is made now, with the GIL
+    throw;
+  }
+}
+
 // Calls `fn(f0, f1)` on the sample (two k x 3 float64 arrays of unit bearing vectors) with
 // the GIL, appending its candidates. A Python exception of `fn` propagates as itself (a note
 // names the solver); a wrong answer is a TypeError / ValueError naming the solver.
@@ -89,16 +103,7 @@ int CallPython(PyObject* fn, const std::string& name, const opengv::bearingVecto
       pb[3 * i + c] = f1[idx[i]][c];
     }
   const std::string what = "solver '" + name + "'";
-  py::object out;
-  try {
-    out = py::reinterpret_borrow<py::object>(fn)(a, b);
-  } catch (py::error_already_set& e) {
-    if (py::hasattr(e.value(), "add_note"))
-      e.value().attr("add_note")("raised by the Python " + what + " inside LO-RANSAC");
-    (void)e.what();  // its text is made now, with the GIL
-    throw;
-  }
-  return AppendCandidates(out, what, Es);
+  return AppendCandidates(CallSolverFn(fn, what, a, b), what, Es);
 }
 
 // Calls `fn(x0n, x1n)` on the sample (two k x 2 float64 arrays of normalized points) with the
@@ -116,16 +121,7 @@ void CallPythonModel(PyObject* fn, const std::string& name, const std::string& k
       pb[2 * i + c] = x1n[i][c];
     }
   const std::string what = "solver '" + name + "'";
-  py::object result;
-  try {
-    result = py::reinterpret_borrow<py::object>(fn)(a, b);
-  } catch (py::error_already_set& e) {
-    if (py::hasattr(e.value(), "add_note"))
-      e.value().attr("add_note")("raised by the Python " + what + " inside LO-RANSAC");
-    (void)e.what();
-    throw;
-  }
-  AppendCandidates(result, what, out, kind);
+  AppendCandidates(CallSolverFn(fn, what, a, b), what, out, kind);
 }
 
 // The functions registered for F and H (model -> name -> function), as PythonSolvers().

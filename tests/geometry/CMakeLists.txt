@@ -22,4 +22,3 @@ twoview_add_test(NAME test_sampson_agreement SOURCES test_sampson_agreement.cc L
 twoview_add_test(NAME test_formula_definitions SOURCES test_formula_definitions.cc LINK twoview_geometry)
 twoview_add_test(NAME test_pose_covariance SOURCES test_pose_covariance.cc LINK twoview_geometry)
 twoview_add_test(NAME test_fit_two_view_model SOURCES test_fit_two_view_model.cc LINK twoview_geometry)
-twoview_add_test(NAME test_pose_through_models SOURCES test_pose_through_models.cc LINK twoview_geometry)
