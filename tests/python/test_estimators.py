@@ -239,10 +239,11 @@ def test_estimate_relative_pose_through_f_and_h():
     assert angle_deg(f.R.T @ e.R) < 0.05 and angle_deg(f.R.T @ s.pose.R) < 0.5
     p = twoview.synthetic_scene(scene="planar", num_points=300, noise_px=0.5, outlier_ratio=0.3, seed=1)
     h = twoview.estimate_relative_pose(p.x0, p.x1, p.camera0, p.camera1, model="H")
-    # A plane fits two poses; where both are in front either may come back, and the detail says so
-    # (builds with other floating-point code, e.g. the sanitizer's, pick the other one here).
-    assert h.status == "ok" and h.detail.startswith("planar scene")
-    assert angle_deg(h.R.T @ p.pose.R) < 0.5 or "two-fold planar ambiguity" in h.detail
+    # A plane fits two poses and either may come back (builds with other floating-point code, e.g.
+    # the sanitizer's, return the other one here, 6.3 deg off); the counts of which one over 20
+    # scenes are tests/geometry/test_fit_two_view_model.cc's.
+    assert h.status == "ok" and h.detail.startswith("planar scene") and h.num_inliers > 150
+    assert angle_deg(h.R.T @ p.pose.R) < 10
     with pytest.raises(ValueError, match="model: must be E, F or H, got 'G'"):
         twoview.estimate_relative_pose(s.x0, s.x1, s.camera0, s.camera1, model="G")
     with pytest.raises(ValueError, match="a minimal solver of E, but model is F"):
