@@ -66,11 +66,12 @@ twoview::DepthInput RectifiedInput(const Pair& p, double max_disparity, int L) {
 
 constexpr double kMaxDisparity640 = 80;  // teddy's 52.75 px at 450 wide, scaled to 640
 
-void SweepAt640x480(benchmark::State& state, int L) {
+void SweepAt640x480(benchmark::State& state, int L, const std::string& prior = "dis") {
   const Pair p = LoadTeddy(cv::Size(640, 480));
   const twoview::DepthInput in = RectifiedInput(p, kMaxDisparity640, L);
   twoview::PlaneSweepOptions options;
   options.left_right = static_cast<int>(state.range(0));
+  options.prior = prior;
   twoview::PlaneSweepDepth sweep(options);
   for (auto _ : state) {
     const twoview::DepthMap m = sweep.Estimate(in);
@@ -79,6 +80,11 @@ void SweepAt640x480(benchmark::State& state, int L) {
 }
 
 void BM_PlaneSweep_640x480_L64(benchmark::State& state) { SweepAt640x480(state, 64); }
+
+// The sweep without the flow prior (`plane-sweep:prior=none`).
+void BM_PlaneSweep_640x480_L64_NoPrior(benchmark::State& state) {
+  SweepAt640x480(state, 64, "none");
+}
 
 // `--num-hypotheses 128`, the finer sampling measured in docs/depth.md.
 void BM_PlaneSweep_640x480_L128(benchmark::State& state) { SweepAt640x480(state, 128); }
@@ -128,6 +134,7 @@ BENCHMARK(BM_PlaneSweep_640x480_L64)
     ->Arg(0)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(2.0);
+BENCHMARK(BM_PlaneSweep_640x480_L64_NoPrior)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_PlaneSweep_640x480_L128)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_StereoSGBM_640x480_D80)
     ->Arg(cv::StereoSGBM::MODE_SGBM)

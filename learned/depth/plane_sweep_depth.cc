@@ -18,6 +18,7 @@
 #include "learned/depth/sweep_confidence.h"
 #include "learned/depth/sweep_fill.h"
 #include "learned/depth/sweep_kernels.h"
+#include "learned/depth/sweep_prior.h"
 #include "learned/depth/sweep_select.h"
 
 namespace twoview {
@@ -70,6 +71,13 @@ void FillWithNearest(cv::Mat& index, const cv::Mat& status) {
       if (invalid.at<uchar>(y, x)) index.at<float>(y, x) = value[labels.at<int>(y, x)];
 }
 
+RelativePose InversePose(const RelativePose& p) {
+  RelativePose inv;
+  inv.R = p.R.transpose();
+  inv.t = -p.R.transpose() * p.t;
+  return inv;
+}
+
 std::vector<Eigen::Matrix3d> Homographies(const Camera& ca, const Camera& cb,
                                           const RelativePose& b_from_a,
                                           const std::vector<double>& depths) {
@@ -92,14 +100,17 @@ struct ViewStorage {
 ViewSweep SweepView(const cv::Mat& ga, const cv::Mat& gb,
                     const std::vector<Eigen::Matrix3d>& homographies, const PlaneSweepOptions& o,
                     int window, bool volume_lr_check, double lr_steps, bool parallel_cost,
-                    int sgm_threads, bool check_view, ViewStorage* storage, DepthMap* out,
-                    const std::string& prefix) {
+                    int sgm_threads, bool check_view, const cv::Mat& prior, ViewStorage* storage,
+                    DepthMap* out, const std::string& prefix) {
   Stopwatch t0;
   SweepCostOptions co;
   co.cost = o.cost, co.census_tau = o.census_tau, co.zncc_radius = o.window_radius,
   co.zncc_eps = o.zncc_eps;
   const CostVolume costs =
       ComputeCostVolume(ga, gb, homographies, co, &storage->cost, parallel_cost);
+  if (!prior.empty())
+    AddFlowPrior(costs, prior, o.prior_weight, o.prior_cap, o.prior_evidence,
+                 static_cast<float>(o.prior_dead_zone));
   out->timings_ms[prefix + "cost"] = t0.ElapsedMs();
 
   t0.Restart();
@@ -152,6 +163,7 @@ struct SweepSetup {
   std::vector<Eigen::Matrix3d> homographies;
   int window = 1;
   double lr_steps = 1;
+  cv::Mat prior0, prior1;  // hypothesis indices of the flow prior per view (empty = none)
 };
 
 // Image 0's sweep with its status after the left-right check. With the second sweep the two
@@ -165,29 +177,27 @@ ViewSweep SweepWithCheck(const SweepSetup& s, const DepthInput& input, const Rel
   ViewSweep v0;
   if (o.left_right != 2) {
     v0 = SweepView(s.g0, s.g1, s.homographies, o, s.window, o.left_right > 0, s.lr_steps,
-                   threads > 1, threads, false, &ws->view[0], out, "");
+                   threads > 1, threads, false, s.prior0, &ws->view[0], out, "");
     out->timings_ms["sweeps"] = t0.ElapsedMs();
     return v0;
   }
-  RelativePose inv;
-  inv.R = pose.R.transpose();
-  inv.t = -pose.R.transpose() * pose.t;
+  const RelativePose inv = InversePose(pose);
   const std::vector<Eigen::Matrix3d> h1 = Homographies(input.camera1, input.camera0, inv, depths);
   ViewSweep v1;
   DepthMap side;  // timings of the second view, written by its thread
   const bool parallel_cost = threads > 2;
   auto sweep1 = [&] {
-    v1 = SweepView(s.g1, s.g0, h1, o, s.window, false, s.lr_steps, parallel_cost, 1, true,
+    v1 = SweepView(s.g1, s.g0, h1, o, s.window, false, s.lr_steps, parallel_cost, 1, true, s.prior1,
                    &ws->view[1], &side, "image1_");
   };
   if (threads > 1) {
     std::thread worker(sweep1);
     v0 = SweepView(s.g0, s.g1, s.homographies, o, s.window, false, s.lr_steps, parallel_cost, 1,
-                   false, &ws->view[0], out, "");
+                   false, s.prior0, &ws->view[0], out, "");
     worker.join();
   } else {
     v0 = SweepView(s.g0, s.g1, s.homographies, o, s.window, false, s.lr_steps, false, 1, false,
-                   &ws->view[0], out, "");
+                   s.prior0, &ws->view[0], out, "");
     sweep1();
   }
   for (const auto& [k, v] : side.timings_ms) out->timings_ms[k] = v;
@@ -286,8 +296,20 @@ DepthMap PlaneSweepDepth::Estimate(const DepthInput& input) {
                    ToGray8(input.image1),
                    {},
                    std::clamp(o.p1_window, 1, kSgmMaxWindow),
-                   1};
+                   1,
+                   {},
+                   {}};
   setup.homographies = Homographies(input.camera0, input.camera1, pose, out.hypotheses);
+  if (o.prior != "none") {
+    Stopwatch tp;
+    FlowPrior prior =
+        ComputeFlowPrior(input.image0, input.image1, input.camera0, input.camera1, pose,
+                         input.min_depth, L, o.prior, o.prior_fb, o.left_right == 2);
+    setup.prior0 = prior.index0;
+    setup.prior1 = prior.index1;
+    out.counts["prior_pixels"] = prior.kept0;
+    out.timings_ms["prior"] = tp.ElapsedMs();
+  }
   const double step_px = StepPixels(setup.homographies, W, H);
   setup.lr_steps = std::max(1.0, o.lr_tolerance / step_px);
   ViewSweep v0 = SweepWithCheck(setup, input, pose, out.hypotheses, ws, &out);

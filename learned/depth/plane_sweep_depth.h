@@ -55,6 +55,18 @@ struct PlaneSweepOptions {
   // pixel's match in image 1 is within 1 px of the true one (sweep_confidence.h), or the raw
   // peak ratio 1 - S_best / S_second of accepted pixels (0 elsewhere), for calibrating.
   bool calibrated_confidence = true;
+  // prior=SPEC (default dis): a data term from that dense flow triangulated with the pose
+  // (sweep_prior.h), in both views, from the matches whose forward-backward error is at most
+  // prior_fb= px (0 = every match); "none" = off. Each hypothesis pays prior_weight= cost
+  // units per hypothesis of distance from the flow's depth, beyond prior_dz= hypotheses, at
+  // most prior_cap=; prior_evidence=E shrinks the term where the cost itself has evidence
+  // (0 = never).
+  std::string prior = "dis";
+  int prior_weight = 8;
+  int prior_cap = 32;
+  double prior_dead_zone = 0;
+  double prior_evidence = 0;
+  double prior_fb = 1.0;
   double memory_budget_mb = 1024;  // budget_mb=: the volumes must fit
   int threads = 0;                 // threads=: 0 = OpenCV's thread count
 

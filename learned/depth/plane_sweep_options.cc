@@ -3,6 +3,7 @@
 
 #include "geometry/util/spec_params.h"
 #include "learned/depth/plane_sweep_depth.h"
+#include "learned/flow/flow_matcher.h"
 
 namespace twoview {
 
@@ -54,6 +55,24 @@ const OptionTable<PlaneSweepOptions>& PlaneSweepOptions::Table() {
                })
           .AddChoice("conf", &O::calibrated_confidence, {{"calibrated", true}, {"peak", false}},
                      "confidence written: calibrated probability, or the raw peak ratio")
+          .Add("prior", &O::prior,
+               "dense flow whose triangulated depth is a data term (a flow matcher; none = off)",
+               [](const std::string& v) {
+                 return v == "none" || IsFlowMatcherSpec(v)
+                            ? std::string()
+                            : "must be none or a dense flow matcher";
+               })
+          .Add("prior_weight", &O::prior_weight, "prior: cost units per hypothesis of distance",
+               IntRange(0, 255))
+          .Add("prior_cap", &O::prior_cap, "prior: the term's largest value (cost units)",
+               IntRange(0, 254))
+          .Add("prior_evidence", &O::prior_evidence,
+               "prior: evidence (mean - best cost) at which the term vanishes (0 = never)",
+               NonNegative())
+          .Add("prior_dz", &O::prior_dead_zone,
+               "prior: hypotheses around the flow's depth that cost nothing", NonNegative())
+          .Add("prior_fb", &O::prior_fb,
+               "prior: largest forward-backward error of its matches (px; 0 = any)", NonNegative())
           .Add("budget_mb", &O::memory_budget_mb, "memory the volumes may take (MiB)", Positive())
           .Add("threads", &O::threads, "threads (0 = OpenCV's count)", AtLeast(0))
           .Require({"p1", "p2"},

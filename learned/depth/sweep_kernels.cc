@@ -261,6 +261,24 @@ void AddSaturatedImpl(const uint16_t* a, const uint16_t* b, int Lp, uint16_t* ou
     hn::StoreU(hn::SaturatedAdd(hn::LoadU(d, a + o), hn::LoadU(d, b + o)), d, out + o);
 }
 
+void AddTermRowImpl(uint8_t* costs, const uint8_t* table, const int32_t* offset, int width, int Lp,
+                    uint8_t max_cost) {
+  const hn::CappedTag<uint8_t, kSweepLaneMultiple> d;  // Lp is a multiple of these lanes
+  const int N = static_cast<int>(hn::Lanes(d));
+  const auto vmax = hn::Set(d, max_cost);
+  const auto zero = hn::Zero(d);
+  for (int x = 0; x < width; ++x) {
+    if (offset[x] < 0) continue;
+    uint8_t* c = costs + static_cast<size_t>(x) * Lp;
+    const uint8_t* t = table + offset[x];
+    for (int o = 0; o < Lp; o += N) {
+      const auto vc = hn::LoadU(d, c + o), vt = hn::LoadU(d, t + o);
+      const auto sum = hn::Min(hn::SaturatedAdd(vc, vt), vmax);
+      hn::StoreU(hn::IfThenElse(hn::Eq(vt, zero), vc, sum), d, c + o);
+    }
+  }
+}
+
 const char* TargetNameImpl() { return hwy::TargetName(HWY_TARGET); }
 
 }  // namespace HWY_NAMESPACE
@@ -275,6 +293,12 @@ HWY_EXPORT(SgmRowImpl);
 HWY_EXPORT(AddSaturatedImpl);
 HWY_EXPORT(WinnerRowImpl);
 HWY_EXPORT(InterleaveHypothesesImpl);
+HWY_EXPORT(AddTermRowImpl);
+
+void AddTermRow(uint8_t* costs, const uint8_t* table, const int32_t* offset, int width, int Lp,
+                uint8_t max_cost) {
+  HWY_DYNAMIC_DISPATCH(AddTermRowImpl)(costs, table, offset, width, Lp, max_cost);
+}
 
 void InterleaveHypotheses(const uint8_t* const* src, int width, int L, int Lp, uint8_t* dst) {
   HWY_DYNAMIC_DISPATCH(InterleaveHypothesesImpl)(src, width, L, Lp, dst);

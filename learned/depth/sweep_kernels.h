@@ -73,6 +73,11 @@ void SgmRow(const SgmRowArgs& args);
 void WinnerRow(const uint16_t* costs, int width, int Lp, int L, int exclusion, uint16_t* best,
                uint16_t* second);
 
+// A term added to one row of an 8-bit cost volume (width x Lp): for every pixel x with
+// offset[x] >= 0, costs[x * Lp + l] = min(max_cost, costs + table[offset[x] + l]) where the
+// table's value is > 0 (lanes where it is 0, e.g. padding, are left as they are).
+void AddTermRow(uint8_t* costs, const uint8_t* table, const int32_t* offset, int width, int Lp,
+                uint8_t max_cost);
 // Sum of the two pass volumes of one pixel, saturated: out[d] = a[d] + b[d], Lp values.
 void AddSaturated(const uint16_t* a, const uint16_t* b, int Lp, uint16_t* out);
 

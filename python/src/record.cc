@@ -94,7 +94,12 @@ void RegisterRecord(py::module_& m) {
           "as_dict", [](const Record& r) { return py::dict(r.fields); },
           "The fields as a new dict.")
       .def_property_readonly(
-          "kind", [](const Record& r) { return r.kind; }, "What the record holds.")
+          "kind",
+          [](const Record& r) -> py::object {
+            py::object field = Field(r, "kind");  // a field of that name is what r.kind reads
+            return field ? field : py::str(r.kind);
+          },
+          "What the record holds (its field `kind` where it has one, e.g. a ground-truth map's).")
       .def(
           "_record", [](const Record& r) { return JsonLoads(r.record); },
           "The JSON record the fields were made from (None for a listing).")

@@ -197,7 +197,9 @@ TEST(PoseThroughModels, HomographyGivesThePoseOfPlanarScenes) {
     const bool close = RotationErrorDeg(s.gt_cam1_from_cam0.R, r.cam1_from_cam0.R) < 0.5 &&
                        TranslationErrorDeg(s.gt_cam1_from_cam0.t, r.cam1_from_cam0.t) < 3.0;
     right += close;
-    if (!close) EXPECT_NE(r.detail.find("two-fold planar ambiguity"), std::string::npos) << seed;
+    if (!close) {
+      EXPECT_NE(r.detail.find("two-fold planar ambiguity"), std::string::npos) << seed;
+    }
   }
   EXPECT_GE(right, 12);
 }

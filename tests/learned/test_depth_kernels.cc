@@ -136,6 +136,27 @@ std::vector<int> ReferenceSgm(const CostVolume& c, int p1, int p2, int window) {
   return total;
 }
 
+TEST(SweepKernels, AddTermRowMatchesScalarReference) {
+  const int width = 37, Lp = 64, rows = 5;
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<int> byte(0, 255), row(-1, rows - 1);
+  std::vector<uint8_t> costs(static_cast<size_t>(width) * Lp),
+      table(static_cast<size_t>(rows) * Lp);
+  for (auto& c : costs) c = static_cast<uint8_t>(byte(rng));
+  for (auto& t : table) t = static_cast<uint8_t>(byte(rng) < 64 ? 0 : byte(rng));
+  std::vector<int32_t> offset(width);
+  for (auto& o : offset) o = row(rng) < 0 ? -1 : row(rng) * Lp;
+  std::vector<uint8_t> expected = costs;
+  for (int x = 0; x < width; ++x)
+    for (int l = 0; offset[x] >= 0 && l < Lp; ++l) {
+      const int t = table[offset[x] + l];
+      uint8_t& c = expected[static_cast<size_t>(x) * Lp + l];
+      if (t > 0) c = static_cast<uint8_t>(std::min(254, c + t));
+    }
+  AddTermRow(costs.data(), table.data(), offset.data(), width, Lp, 254);
+  EXPECT_EQ(costs, expected);
+}
+
 TEST(SweepKernels, SgmMatchesScalarReference) {
   for (const int L : {40, 64}) {  // 40: padded hypotheses must never leak into the result
     for (const int window : {1, 3}) {

@@ -141,3 +141,10 @@ def test_run_study_and_report(tmp_path):
         twoview.run_study(tmp_path / "missing.yaml", out)
     with pytest.raises(ValueError, match="jobs"):
         twoview.run_study(config, out, jobs=0)
+
+
+def test_a_field_named_kind_is_what_kind_reads(tmp_path):
+    pair = twoview.load_dataset({"type": "rendered", "cache": str(tmp_path), "count": 1,
+                                 "kinds": ["general"], "width": 64, "height": 48})[0]
+    assert pair.gt_map0.kind == "depth" == pair.gt_map0["kind"]
+    assert pair.kind == "DatasetPair"  # no such field: the record's own kind
