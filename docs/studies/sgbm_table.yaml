@@ -1,4 +1,4 @@
-# Dense depth against what a user would do instead: the plane sweep (default), OpenCV's
+# Dense depth against what a user would do instead: the plane sweep without its flow prior, OpenCV's
 # StereoSGBM after stereoRectify (opencv-sgbm) and triangulated flow, all from the ground-truth
 # pose, on the shared real pairs with ground-truth depth, on 60 rendered pairs (15 of each
 # motion kind with depth: general, forward, sideways, planar; the texture-rich rendering,
@@ -19,4 +19,5 @@ datasets:
      kinds: [sideways], width: 640, height: 480, effects: true,
      baseline: [0.03, 0.2], rotation_deg: [1, 10], texture: rich}
 methods:
-  - {depth: [plane-sweep, opencv-sgbm, triangulate], depth_pose: gt, name: "{depth}"}
+  - {depth: "plane-sweep:prior=none", depth_pose: gt, name: plane-sweep without the prior}
+  - {depth: [opencv-sgbm, triangulate], depth_pose: gt, name: "{depth}"}

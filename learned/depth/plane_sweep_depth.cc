@@ -308,6 +308,8 @@ DepthMap PlaneSweepDepth::Estimate(const DepthInput& input) {
     setup.prior0 = prior.index0;
     setup.prior1 = prior.index1;
     out.counts["prior_pixels"] = prior.kept0;
+    out.timings_ms["prior_flows"] = prior.flow_ms;
+    out.timings_ms["prior_triangulation"] = prior.triangulation_ms;
     out.timings_ms["prior"] = tp.ElapsedMs();
   }
   const double step_px = StepPixels(setup.homographies, W, H);

@@ -2,14 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <exception>
+#include <functional>
+#include <limits>
 #include <thread>
 #include <vector>
 
+#include "geometry/util/timer.h"
+#include "learned/depth/sweep_kernels.h"
 #include "learned/depth/triangulated_flow_depth.h"
 #include "learned/flow/flow_matcher.h"
-#include "learned/depth/sweep_kernels.h"
 #include "learned/flow/flow_sampling.h"
 
 namespace twoview {
@@ -88,8 +90,8 @@ void AddFlowPrior(const CostVolume& v, const cv::Mat& index, int weight, int cap
       const float* p = index.ptr<float>(y);
       for (int x = 0; x < v.width; ++x)
         offset[x] = std::isfinite(p[x])
-                        ? static_cast<int32_t>(std::lround((std::clamp(p[x], p_lo, p_hi) - p_lo) *
-                                                           kPriorSteps)) *
+                        ? static_cast<int32_t>(
+                              std::lround((std::clamp(p[x], p_lo, p_hi) - p_lo) * kPriorSteps)) *
                               v.stride
                         : -1;
       AddTermRow(const_cast<uint8_t*>(v.Pixel(0, y)), table.data(), offset.data(), v.width,
@@ -103,19 +105,14 @@ namespace {
 cv::Mat ViewPriorIndex(const cv::Mat& forward, const cv::Mat& backward, const Camera& cam_a,
                        const Camera& cam_b, const RelativePose& b_from_a, double d_min, int L,
                        double max_fb_px, double* kept) {
-  cv::Mat index = DepthToHypothesisIndex(TriangulateFlow(forward, cam_a, cam_b, b_from_a).depth,
-                                         d_min, L);
-  if (max_fb_px > 0) {
-    const cv::Mat fb = ForwardBackwardError(forward, backward);
-    cv::Mat bad;
-    cv::compare(fb, max_fb_px, bad, cv::CMP_LE);  // NaN compares false: unknown is bad
-    index.setTo(std::numeric_limits<float>::quiet_NaN(), ~bad);
-  }
-  int n = 0;
-  for (int y = 0; y < index.rows; ++y)
-    for (int x = 0; x < index.cols; ++x) n += std::isfinite(index.at<float>(y, x));
-  *kept = static_cast<double>(n) / index.total();
-  return index;
+  std::function<bool(int, int)> keep;
+  if (max_fb_px > 0)  // NaN (unknown, or leaving the image) fails the check
+    keep = [&](int x, int y) {
+      return ForwardBackwardErrorAt(forward, backward, x, y) <= max_fb_px;
+    };
+  const cv::Mat depth = TriangulateFlowDepth(forward, cam_a, cam_b, b_from_a, {}, keep);
+  *kept = static_cast<double>(CountValidDepth(depth)) / depth.total();
+  return DepthToHypothesisIndex(depth, d_min, L);
 }
 
 }  // namespace
@@ -126,6 +123,7 @@ FlowPrior ComputeFlowPrior(const cv::Mat& image0, const cv::Mat& image1, const C
                            bool both_views) {
   // The two flows side by side (a matcher per thread: they keep state between calls); the
   // backward one only when the check or image 1's prior needs it.
+  Stopwatch clock;
   const bool backward_needed = both_views || max_fb_px > 0;
   const std::unique_ptr<FlowMatcher> forward = MakeFlowMatcher(flow_spec);
   const std::unique_ptr<FlowMatcher> backward =
@@ -150,15 +148,18 @@ FlowPrior ComputeFlowPrior(const cv::Mat& image0, const cv::Mat& image1, const C
   if (worker.joinable()) worker.join();
   if (failure) std::rethrow_exception(failure);
   FlowPrior prior;
+  prior.flow_ms = clock.ElapsedMs();
+  clock.Restart();
   prior.index0 = ViewPriorIndex(f01, f10, cam0, cam1, cam1_from_cam0, d_min, num_hypotheses,
                                 max_fb_px, &prior.kept0);
   if (both_views) {
     RelativePose inv;
     inv.R = cam1_from_cam0.R.transpose();
     inv.t = -cam1_from_cam0.R.transpose() * cam1_from_cam0.t;
-    prior.index1 = ViewPriorIndex(f10, f01, cam1, cam0, inv, d_min, num_hypotheses, max_fb_px,
-                                  &prior.kept1);
+    prior.index1 =
+        ViewPriorIndex(f10, f01, cam1, cam0, inv, d_min, num_hypotheses, max_fb_px, &prior.kept1);
   }
+  prior.triangulation_ms = clock.ElapsedMs();
   return prior;
 }
 

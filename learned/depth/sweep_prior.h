@@ -32,8 +32,9 @@ void AddFlowPrior(const CostVolume& volume, const cv::Mat& index, int weight, in
 // error is at most `max_fb_px` (0 = every match), as hypothesis indices of image 0's planes
 // and of image 1's (the same depths, the second sweep's).
 struct FlowPrior {
-  cv::Mat index0, index1;  // index1 empty without both_views
-  double kept0 = 0, kept1 = 0;  // fraction of the pixels with a prior
+  cv::Mat index0, index1;                    // index1 empty without both_views
+  double kept0 = 0, kept1 = 0;               // fraction of the pixels with a prior
+  double flow_ms = 0, triangulation_ms = 0;  // the two flows; triangulations and checks
 };
 FlowPrior ComputeFlowPrior(const cv::Mat& image0, const cv::Mat& image1, const Camera& cam0,
                            const Camera& cam1, const RelativePose& cam1_from_cam0, double d_min,

@@ -3,6 +3,7 @@
 // distance of the match and with a small triangulation angle.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -47,5 +48,12 @@ TriangulatedFlowOptions TriangulatedFlowOptionsOf(const SpecParams& spec);
 DepthMap TriangulateFlow(const cv::Mat& flow, const Camera& cam0, const Camera& cam1,
                          const RelativePose& cam1_from_cam0,
                          const TriangulatedFlowOptions& options = {});
+
+// The depth alone (no confidence) of the matches at pixels where `keep(x, y)` is true (empty:
+// every pixel; called from several threads), with the same checks; NaN elsewhere.
+cv::Mat TriangulateFlowDepth(const cv::Mat& flow, const Camera& cam0, const Camera& cam1,
+                             const RelativePose& cam1_from_cam0,
+                             const TriangulatedFlowOptions& options,
+                             const std::function<bool(int, int)>& keep);
 
 }  // namespace twoview

@@ -87,8 +87,7 @@ double NearFraction(const cv::Mat& m, const cv::Mat& flow, double depth) {
   for (int y = 0; y < m.rows; ++y)
     for (int x = 0; x < m.cols; ++x) {
       const cv::Vec2f f = flow.at<cv::Vec2f>(y, x);
-      if (x + f[0] < 2 || y + f[1] < 2 || x + f[0] > m.cols - 3 || y + f[1] > m.rows - 3)
-        continue;
+      if (x + f[0] < 2 || y + f[1] < 2 || x + f[0] > m.cols - 3 || y + f[1] > m.rows - 3) continue;
       ++seen;
       near += std::abs(m.at<float>(y, x) - depth) / depth < 0.02;
     }
@@ -110,8 +109,8 @@ TEST(SweepPrior, PriorIsTheEvidenceWhereTheImagesHaveNone) {
       const Eigen::Vector3d X = depth * camera.PixelToBearing(Eigen::Vector2d(x, y)) /
                                 camera.PixelToBearing(Eigen::Vector2d(x, y)).z();
       const Eigen::Vector2d p = camera.Project(pose.R * X + pose.t);
-      flow.at<cv::Vec2f>(y, x) = cv::Vec2f(static_cast<float>(p.x() - x),
-                                           static_cast<float>(p.y() - y));
+      flow.at<cv::Vec2f>(y, x) =
+          cv::Vec2f(static_cast<float>(p.x() - x), static_cast<float>(p.y() - y));
     }
   std::string dir = (std::filesystem::temp_directory_path() / "twoview_prior_XXXXXX").string();
   ASSERT_NE(mkdtemp(dir.data()), nullptr);
@@ -126,16 +125,15 @@ TEST(SweepPrior, PriorIsTheEvidenceWhereTheImagesHaveNone) {
   in.min_depth = 3.0;
   in.num_hypotheses = 32;
   // One view (lr=1) and every match (prior_fb=0): the one flow file is image 0's.
-  const DepthMap plain = PlaneSweepDepth(PlaneSweepOptions::FromSpec(
-                                             "plane-sweep:lr=1,fill=none"))
-                             .Estimate(in);
+  const DepthMap plain =
+      PlaneSweepDepth(PlaneSweepOptions::FromSpec("plane-sweep:lr=1,fill=none")).Estimate(in);
   // Every hypothesis costs the same inside image 1: what the sweep returns is not the plane.
   EXPECT_LT(NearFraction(plain.depth, flow, depth), 0.2);
 
-  const DepthMap with = PlaneSweepDepth(PlaneSweepOptions::FromSpec(
-                                            "plane-sweep:lr=1,fill=none,prior_fb=0,prior=file:" +
-                                            flo))
-                            .Estimate(in);
+  const DepthMap with =
+      PlaneSweepDepth(
+          PlaneSweepOptions::FromSpec("plane-sweep:lr=1,fill=none,prior_fb=0,prior=file:" + flo))
+          .Estimate(in);
   EXPECT_NEAR(with.counts.at("prior_pixels"), 1.0, 1e-9);
   EXPECT_GT(NearFraction(with.depth, flow, depth), 0.95);
   std::filesystem::remove_all(dir);
