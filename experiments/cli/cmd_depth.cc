@@ -182,18 +182,10 @@ int RunDepth(DepthArgs& a) {
   nlohmann::json result;
   if (fit.downsampled) {
     scale *= fit.scale;
-    std::ostringstream m;
-    m.precision(0);
-    m << std::fixed << "twoview: depth: " << fit.from.width << "x" << fit.from.height << " with "
-      << a.depth.num_hypotheses << " hypotheses needs " << fit.needed_mib << " MiB for "
-      << estimator->Name() << ", over its budget of " << fit.budget_mib << " MiB: downsampled to "
-      << fit.to.width << "x" << fit.to.height << " (as --max-size " << fit.max_size << ")\n";
-    std::cerr << m.str();
-    result["memory_downsample"] = {{"from", {fit.from.width, fit.from.height}},
-                                   {"to", {fit.to.width, fit.to.height}},
-                                   {"needed_mib", fit.needed_mib},
-                                   {"budget_mib", fit.budget_mib},
-                                   {"max_size", fit.max_size}};
+    std::cerr << "twoview: depth: "
+              << DepthBudgetFitMessage(fit, a.depth.num_hypotheses, estimator->Name(), "--max-size")
+              << "\n";
+    result["memory_downsample"] = DepthBudgetFitToJson(fit);
   }
   CheckImageSizeForMatcher(
       image0.size(), "--image0 " + a.image0, a.depth.matcher,

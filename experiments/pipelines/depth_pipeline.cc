@@ -72,6 +72,25 @@ DepthBudgetFit FitDepthToMemoryBudget(const DepthEstimator& estimator, int num_h
   return fit;
 }
 
+nlohmann::json DepthBudgetFitToJson(const DepthBudgetFit& fit) {
+  return {{"from", {fit.from.width, fit.from.height}},
+          {"to", {fit.to.width, fit.to.height}},
+          {"needed_mib", fit.needed_mib},
+          {"budget_mib", fit.budget_mib},
+          {"max_size", fit.max_size}};
+}
+
+std::string DepthBudgetFitMessage(const DepthBudgetFit& fit, int num_hypotheses,
+                                  const std::string& method, const std::string& max_size_name) {
+  std::ostringstream m;
+  m.precision(0);
+  m << std::fixed << fit.from.width << "x" << fit.from.height << " with " << num_hypotheses
+    << " hypotheses needs " << fit.needed_mib << " MiB for " << method << ", over its budget of "
+    << fit.budget_mib << " MiB: downsampled to " << fit.to.width << "x" << fit.to.height << " (as "
+    << max_size_name << " " << fit.max_size << ")";
+  return m.str();
+}
+
 nlohmann::json DepthMetricsToJson(const DepthMetrics& m) {
   auto num = [](double v) {
     return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);

@@ -67,6 +67,13 @@ DepthBudgetFit FitDepthToMemoryBudget(const DepthEstimator& estimator, int num_h
                                       cv::Mat* image0, cv::Mat* image1, Camera* camera0,
                                       Camera* camera1);
 
+// The fit as result files record it (`memory_downsample`: from, to, needed_mib, budget_mib,
+// max_size), and the line saying so ("W0xH0 with L hypotheses needs N MiB for METHOD, over its
+// budget of B MiB: downsampled to W1xH1 (as max-size M)"; `max_size_name` names the option).
+nlohmann::json DepthBudgetFitToJson(const DepthBudgetFit& fit);
+std::string DepthBudgetFitMessage(const DepthBudgetFit& fit, int num_hypotheses,
+                                  const std::string& method, const std::string& max_size_name);
+
 // The metrics as `twoview eval-depth` prints them: abs_rel ... l1_rel, d1_all and bad_N (with
 // a focal-baseline), scale, num_valid, num_gt_valid, coverage; NaN becomes null.
 nlohmann::json DepthMetricsToJson(const DepthMetrics& m);

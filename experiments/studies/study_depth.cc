@@ -119,7 +119,14 @@ void RunDepthStudyJob(const StudyMethod& method, const DatasetPair& pair, int ma
     }
     pose = p.result.cam1_from_cam0;
   }
-  const DepthPipelineOutput d = RunDepthPipeline(image0, image1, cam0, cam1, pose, method.depth);
+  // Over the method's memory budget: downsampled to fit (the depth is scored at the ground
+  // truth's size), as `twoview depth` does.
+  const std::unique_ptr<DepthEstimator> estimator = MakeDepthEstimator(method.depth.method);
+  const DepthBudgetFit fit = FitDepthToMemoryBudget(*estimator, method.depth.num_hypotheses,
+                                                    &image0, &image1, &cam0, &cam1);
+  if (fit.downsampled) (*line)["memory_downsample"] = DepthBudgetFitToJson(fit);
+  const DepthPipelineOutput d =
+      RunDepthPipeline(image0, image1, cam0, cam1, pose, method.depth, estimator.get());
   for (const auto& [k, v] : d.json.items()) {
     if (k == "method")
       (*line)["resolved"] = v;  // "method" is the study's method name

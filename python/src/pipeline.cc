@@ -150,21 +150,31 @@ py::object DepthFn(const py::object& image0, const py::object& image1, const py:
   std::vector<py::object> keep;
   ImageInto(image0, "image0", &p0, &m0, &keep);
   ImageInto(image1, "image1", &p1, &m1, &keep);
-  const Camera c0 = CameraArg(camera0, "camera0");
-  const Camera c1 = camera1.is_none() ? c0 : CameraArg(camera1, "camera1");
+  Camera c0 = CameraArg(camera0, "camera0");
+  Camera c1 = camera1.is_none() ? c0 : CameraArg(camera1, "camera1");
   const RelativePose p = PoseArg(pose, "pose");
   DepthPipelineOptions defaults;
   if (!flow.is_none()) defaults.method = "triangulate";  // the method that takes a flow
   const DepthPipelineOptions o =
       OptionsFrom(DepthPipelineOptions::Table(), kwargs, "depth", {}, defaults);
-  std::unique_ptr<DepthEstimator> given;
-  if (!flow.is_none()) given = TriangulateGivenFlow(flow, o, &keep);
+  std::unique_ptr<DepthEstimator> given =
+      flow.is_none() ? MakeDepthEstimator(o.method) : TriangulateGivenFlow(flow, o, &keep);
+  // Over the method's memory budget: both images downsampled to fit, as `twoview depth` does
+  // (the depth is then of the smaller image 0; a warning says so).
+  DepthBudgetFit fit;
+  if (!m0.empty() && !m1.empty() && m0.size() == m1.size())
+    fit = FitDepthToMemoryBudget(*given, o.num_hypotheses, &m0, &m1, &c0, &c1);
+  if (fit.downsampled)
+    py::module_::import("warnings")
+        .attr("warn")("depth: " +
+                      DepthBudgetFitMessage(fit, o.num_hypotheses, given->Name(), "max_size"));
   DepthPipelineOutput out;
   {
     py::gil_scoped_release release;
     out = RunDepthPipeline(m0, m1, c0, c1, p, o, given.get());
   }
-  const nlohmann::json record = DepthResultToJson(out);
+  nlohmann::json record = DepthResultToJson(out);
+  if (fit.downsampled) record["memory_downsample"] = DepthBudgetFitToJson(fit);
   py::dict d;
   d["ok"] = out.ok;
   d["pose"] = PoseObject(out.cam1_from_cam0);

@@ -177,7 +177,9 @@ TEST(Rendered, ReusesResumesAndRegeneratesByteIdentically) {
   for (const auto& [path, content] : bytes) {
     ASSERT_TRUE(fs::exists(path)) << path;
     EXPECT_EQ(Bytes(path), content) << path;  // same seed, same bytes
-    if (path.rfind(gone, 0) != 0) EXPECT_EQ(fs::last_write_time(path), times[path]) << path;
+    if (path.rfind(gone, 0) != 0) {
+      EXPECT_EQ(fs::last_write_time(path), times[path]) << path;
+    }
   }
   EXPECT_NE(fs::last_write_time(gone + "/image0.png"), times[gone + "/image0.png"]);
   // Another request of the same folder (more pairs) renders only the new ones.

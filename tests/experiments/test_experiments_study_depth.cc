@@ -146,6 +146,37 @@ TEST(StudyDepth, RenderedRectifiedPairThroughDepthMethods) {
   EXPECT_NE(FormatReport(groups, ro).find("| Abs Rel |"), std::string::npos);
 }
 
+// Over its memory budget the sweep runs on downsampled images (recorded) and is scored at
+// the ground truth's size, where it used to refuse.
+TEST(StudyDepth, OverTheMemoryBudgetTheImagesAreDownsampled) {
+  const std::string dir = TempDir("budget");
+  WriteRectifiedScene(dir + "/scenes/slanted");
+  const std::string config =
+      "name: depth_budget\n"
+      "datasets:\n"
+      "  - {type: middlebury-stereo, name: rendered, path: " +
+      dir +
+      "/scenes, disparity_divisor: 4, intrinsics: \"300,300,159.5,119.5\"}\n"
+      "methods:\n"
+      "  - {depth: \"plane-sweep:budget_mb=4\", depth_pose: gt, name: small}\n";
+  StudyRunOptions o;
+  o.progress = false;
+  o.output = dir + "/r.jsonl";
+  const StudyRunSummary s = RunStudy(ParseStudyConfig(config, dir + "/s.yaml", dir), o);
+  EXPECT_EQ(s.not_ok, 0);
+  const auto lines = ReadResultLines({o.output});
+  ASSERT_EQ(lines.size(), 1u);
+  const auto& l = lines[0];
+  SCOPED_TRACE(l.dump());
+  ASSERT_EQ(l["status"], "ok");
+  // 320 x 240 x 64 planes, two views of 3 bytes a cell: 28.1 MiB, over 4 MiB.
+  EXPECT_EQ(l["memory_downsample"]["from"], nlohmann::json({320, 240}));
+  EXPECT_LT(l["memory_downsample"]["to"][0].get<int>(), 320 / 2);
+  EXPECT_EQ(l["depth_metrics"]["num_gt_valid"].get<int>(),
+            l["depth_metrics"]["num_scored"].get<int>());
+  EXPECT_LT(l["depth_metrics"]["abs_rel"].get<double>(), 0.05);
+}
+
 TEST(StudyDepth, GroundTruthMapsBecomeDepth) {
   const std::string dir = TempDir("gt");
   WriteRectifiedScene(dir + "/slanted");

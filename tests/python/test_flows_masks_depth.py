@@ -205,3 +205,15 @@ def test_write_flow_to_a_device_or_fifo_writes_in_place(tmp_path):
     with pytest.raises(ValueError, match=r"image0 .*cut\.jpg: truncated JPEG"):
         twoview.pose(str(tmp_path / "cut.jpg"), str(SAMPLE / "rgb1.png"),
                      np.array([[500.0, 0, 320], [0, 500, 240], [0, 0, 1]]))
+
+
+def test_depth_over_the_memory_budget_is_downsampled_with_a_warning():
+    # 160 x 120 with 32 planes needs 3.5 MiB of volumes: a 1 MiB budget halves the images
+    with pytest.warns(UserWarning, match=r"160x120 with 32 hypotheses needs 4 MiB for plane-sweep.*downsampled to"):
+        d = twoview.depth(SMALL0, SMALL1, KS, pose=GT, num_hypotheses=32, method="plane-sweep:budget_mb=1")
+    fit = d.json["memory_downsample"]
+    assert fit["from"] == [160, 120] and fit["budget_mib"] == 1.0
+    assert d.ok and d.depth.shape == (fit["to"][1], fit["to"][0]) and fit["to"][0] < 160
+    assert d.memory_downsample == fit
+    fits = twoview.depth(SMALL0, SMALL1, KS, pose=GT, num_hypotheses=32)
+    assert "memory_downsample" not in fits.json and fits.depth.shape == (120, 160)
