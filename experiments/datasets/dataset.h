@@ -57,6 +57,9 @@ struct DatasetPair {
   // gap = frame1 - frame0 (experiments/datasets/pair_selection.h); -1 otherwise.
   int frame0 = -1, frame1 = -1;
   double stamp0 = 0, stamp1 = 0;  // seconds (TUM) when known
+  // Motion kind of a rendered pair (general, forward, sideways, planar, rotation); empty
+  // otherwise. Study lines carry it as "motion", so reports can --group-by dataset,motion.
+  std::string motion;
 };
 
 // A dataset entry of a study config: {"type": ..., "path": ..., "name": ..., options...}.

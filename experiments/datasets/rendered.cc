@@ -198,6 +198,7 @@ std::vector<DatasetPair> ReadRendered(const RenderedOptions& options, const std:
       if (!records.contains(name))
         throw std::invalid_argument(manifest_path + ": pair " + name + " is missing");
       pairs.push_back(PairFromRecord(records.at(name), dir, options, key));
+      pairs.back().motion = options.kinds[i % options.kinds.size()];
     }
   } catch (const nlohmann::json::exception& e) {
     throw InputError(what, manifest_path + ": malformed manifest (" + e.what() + ")");

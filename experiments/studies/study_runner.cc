@@ -124,6 +124,7 @@ nlohmann::json RunStudyJob(const StudyConfig& config, const StudyJob& job) {
   line["method"] = method.name;
   line["method_index"] = method.index;
   line["params"] = method.params;
+  if (!pair.motion.empty()) line["motion"] = pair.motion;
   if (pair.frame0 >= 0) {
     // Sequence pairs: frames and times, so results can be chained into a trajectory.
     line["frame0"] = pair.frame0;

@@ -91,6 +91,7 @@ py::object PairRecord(const DatasetPair& p) {
   d["frame1"] = p.frame1;
   d["stamp0"] = p.stamp0;
   d["stamp1"] = p.stamp1;
+  d["motion"] = p.motion;  // rendered pairs' motion kind, else ""
   return MakeRecord("DatasetPair", d);
 }
 

@@ -100,6 +100,9 @@ TEST(Rendered, PairsCarryExactGroundTruth) {
   EXPECT_EQ(pairs[1].id, "seed000041_rotation_" + key);
   EXPECT_EQ(pairs[2].id, "seed000042_forward_" + key);
   EXPECT_EQ(pairs[0].dataset, "rendered_small");
+  EXPECT_EQ(pairs[0].motion, "general");  // study lines' "motion", for --group-by
+  EXPECT_EQ(pairs[1].motion, "rotation");
+  EXPECT_EQ(pairs[2].motion, "forward");
   for (const DatasetPair& p : pairs) {
     const cv::Mat image = cv::imread(p.image1, cv::IMREAD_UNCHANGED);
     EXPECT_EQ(image.type(), CV_8UC1) << p.id;

@@ -143,8 +143,21 @@ def test_run_study_and_report(tmp_path):
         twoview.run_study(config, out, jobs=0)
 
 
-def test_a_field_named_kind_is_what_kind_reads(tmp_path):
+def test_rendered_pairs_fields_kind_and_motion(tmp_path):
     pair = twoview.load_dataset({"type": "rendered", "cache": str(tmp_path), "count": 1,
                                  "kinds": ["general"], "width": 64, "height": 48})[0]
     assert pair.gt_map0.kind == "depth" == pair.gt_map0["kind"]
     assert pair.kind == "DatasetPair"  # no such field: the record's own kind
+    assert pair.motion == "general"  # a rendered pair's motion kind
+    # study lines carry it as "motion", and reports group by it
+    config = tmp_path / "study.yaml"
+    config.write_text(
+        "name: kinds\n"
+        f"datasets:\n  - {{name: rendered_r, type: rendered, cache: {tmp_path}, count: 2, kinds: [general, sideways],"
+        " width: 64, height: 48}\n"
+        "methods:\n  - {name: t}\n")
+    out = tmp_path / "r.jsonl"
+    twoview.run_study(config, out, jobs=1)
+    assert [l["motion"] for l in twoview.read_results(out)] == ["general", "sideways"]
+    table = twoview.report(out, "csv", group_by=["dataset", "motion"])
+    assert {row.split(",")[1] for row in table.splitlines()[1:]} == {"general", "sideways"}
