@@ -10,10 +10,6 @@
 namespace twoview {
 namespace {
 
-bool IsPinholeModel(CameraModel m) {
-  return m == CameraModel::kPinhole || m == CameraModel::kSimplePinhole;
-}
-
 bool IsFisheyeModel(CameraModel m) {
   return m == CameraModel::kOpenCVFisheye || m == CameraModel::kSimpleRadialFisheye ||
          m == CameraModel::kRadialFisheye || m == CameraModel::kThinPrismFisheye;

@@ -44,6 +44,10 @@ const CameraModelInfo& ModelInfo(CameraModel model);
 std::string ParamName(const CameraModelInfo& info, int i);
 const std::vector<CameraModelInfo>& SupportedCameraModels();
 const char* ToString(CameraModel model);  // COLMAP's name
+// PINHOLE or SIMPLE_PINHOLE: no lens model at all (pixels map to rays by K alone).
+inline bool IsPinholeModel(CameraModel m) {
+  return m == CameraModel::kPinhole || m == CameraModel::kSimplePinhole;
+}
 // Throws std::invalid_argument naming `what` and listing the known names.
 CameraModel CameraModelFromName(const std::string& name, const std::string& what);
 // "SIMPLE_PINHOLE, PINHOLE, ..." in COLMAP's id order.

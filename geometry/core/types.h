@@ -17,6 +17,14 @@ using Vec3List = std::vector<Eigen::Vector3d>;
 struct RelativePose {
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   Eigen::Vector3d t = Eigen::Vector3d::UnitZ();  // unit length unless a scale is explicit
+
+  // cam0_from_cam1 of this cam1_from_cam0: X0 = R^T X1 - R^T t.
+  RelativePose Inverse() const {
+    RelativePose inv;
+    inv.R = R.transpose();
+    inv.t = -(inv.R * t);
+    return inv;
+  }
 };
 
 // Pixel correspondences x0[i] <-> x1[i]. `confidence` is empty or one value per match

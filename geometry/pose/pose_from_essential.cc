@@ -3,6 +3,7 @@
 #include <Eigen/LU>
 #include <Eigen/SVD>
 
+#include "geometry/solvers/essential_matrix.h"
 #include "geometry/structure/triangulation.h"
 
 namespace twoview {
@@ -55,6 +56,15 @@ RelativePose PoseFromEssential(const Eigen::Matrix3d& E, const std::vector<Eigen
   }
   if (num_in_front) *num_in_front = best_count;
   return poses[best];
+}
+
+RelativePose PoseFromFundamental(const Eigen::Matrix3d& F, const std::vector<Eigen::Vector2d>& x0n,
+                                 const std::vector<Eigen::Vector2d>& x1n,
+                                 const std::vector<char>& inliers) {
+  std::vector<int> idx;
+  for (size_t i = 0; i < inliers.size(); ++i)
+    if (inliers[i]) idx.push_back(static_cast<int>(i));
+  return PoseFromEssential(ProjectToEssential(F), x0n, x1n, idx);
 }
 
 }  // namespace twoview

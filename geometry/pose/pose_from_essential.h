@@ -24,4 +24,10 @@ RelativePose PoseFromEssential(const Eigen::Matrix3d& E, const std::vector<Eigen
                                const std::vector<Eigen::Vector2d>& x1n, const std::vector<int>& idx,
                                int* num_in_front = nullptr);
 
+// The pose of a fundamental matrix between normalized points (x1n^T F x0n = 0): that of the
+// nearest essential matrix, by cheirality on the matches flagged in `inliers` (one per match).
+RelativePose PoseFromFundamental(const Eigen::Matrix3d& F, const std::vector<Eigen::Vector2d>& x0n,
+                                 const std::vector<Eigen::Vector2d>& x1n,
+                                 const std::vector<char>& inliers);
+
 }  // namespace twoview

@@ -43,21 +43,8 @@ Eigen::Matrix3d PlaneSweepHomography(const Camera& cam0, const Camera& cam1,
 Eigen::Vector3d TriangulateMidpoint(const Eigen::Vector3d& bearing0,
                                     const Eigen::Vector3d& bearing1_in_cam1,
                                     const RelativePose& cam1_from_cam0, bool* ok) {
-  // Rays in camera-0 coordinates: lambda0 * f0 and c1 + lambda1 * g1.
   const Eigen::Vector3d c1 = -cam1_from_cam0.R.transpose() * cam1_from_cam0.t;
-  const Eigen::Vector3d g1 = cam1_from_cam0.R.transpose() * bearing1_in_cam1;
-  const Eigen::Vector3d& f0 = bearing0;
-  const double a = f0.dot(f0), b = f0.dot(g1), c = g1.dot(g1);
-  const double d = f0.dot(c1), e = g1.dot(c1);
-  const double den = a * c - b * b;
-  if (!(den > 1e-12 * a * c)) {
-    *ok = false;
-    return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
-  }
-  const double l0 = (c * d - b * e) / den;
-  const double l1 = (b * d - a * e) / den;
-  *ok = l0 > 0 && l1 > 0;
-  return 0.5 * (l0 * f0 + c1 + l1 * g1);
+  return TriangulateMidpoint(bearing0, cam1_from_cam0.R.transpose() * bearing1_in_cam1, c1, ok);
 }
 
 MinDepthResult MinDepthFromMatches(const Camera& cam0, const Camera& cam1,

@@ -4,6 +4,7 @@
 // H_l = K1 (R + t n^T / d_l) K0^-1, n = (0, 0, 1). Depths are at unit baseline.
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -40,6 +41,24 @@ RelativePose NormalizedPose(const RelativePose& cam1_from_cam0);
 Eigen::Vector3d TriangulateMidpoint(const Eigen::Vector3d& bearing0,
                                     const Eigen::Vector3d& bearing1_in_cam1,
                                     const RelativePose& cam1_from_cam0, bool* ok);
+
+// The same with camera 1's ray already in camera-0 coordinates (g1 = R^T bearing1) and its
+// centre c1 = -R^T t: for loops over every pixel of one pose (inline, the same arithmetic).
+inline Eigen::Vector3d TriangulateMidpoint(const Eigen::Vector3d& f0, const Eigen::Vector3d& g1,
+                                           const Eigen::Vector3d& c1, bool* ok) {
+  // Rays lambda0 * f0 and c1 + lambda1 * g1; the midpoint of their closest points.
+  const double a = f0.dot(f0), b = f0.dot(g1), c = g1.dot(g1);
+  const double d = f0.dot(c1), e = g1.dot(c1);
+  const double den = a * c - b * b;
+  if (!(den > 1e-12 * a * c)) {
+    *ok = false;
+    return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  }
+  const double l0 = (c * d - b * e) / den;
+  const double l1 = (b * d - a * e) / den;
+  *ok = l0 > 0 && l1 > 0;
+  return 0.5 * (l0 * f0 + c1 + l1 * g1);
+}
 
 struct MinDepthOptions {
   double max_reprojection_px = 2.0;  // matches with a larger error (either view) are outliers

@@ -71,13 +71,6 @@ void FillWithNearest(cv::Mat& index, const cv::Mat& status) {
       if (invalid.at<uchar>(y, x)) index.at<float>(y, x) = value[labels.at<int>(y, x)];
 }
 
-RelativePose InversePose(const RelativePose& p) {
-  RelativePose inv;
-  inv.R = p.R.transpose();
-  inv.t = -p.R.transpose() * p.t;
-  return inv;
-}
-
 std::vector<Eigen::Matrix3d> Homographies(const Camera& ca, const Camera& cb,
                                           const RelativePose& b_from_a,
                                           const std::vector<double>& depths) {
@@ -181,7 +174,7 @@ ViewSweep SweepWithCheck(const SweepSetup& s, const DepthInput& input, const Rel
     out->timings_ms["sweeps"] = t0.ElapsedMs();
     return v0;
   }
-  const RelativePose inv = InversePose(pose);
+  const RelativePose inv = pose.Inverse();
   const std::vector<Eigen::Matrix3d> h1 = Homographies(input.camera1, input.camera0, inv, depths);
   ViewSweep v1;
   DepthMap side;  // timings of the second view, written by its thread

@@ -153,11 +153,8 @@ FlowPrior ComputeFlowPrior(const cv::Mat& image0, const cv::Mat& image1, const C
   prior.index0 = ViewPriorIndex(f01, f10, cam0, cam1, cam1_from_cam0, d_min, num_hypotheses,
                                 max_fb_px, &prior.kept0);
   if (both_views) {
-    RelativePose inv;
-    inv.R = cam1_from_cam0.R.transpose();
-    inv.t = -cam1_from_cam0.R.transpose() * cam1_from_cam0.t;
-    prior.index1 =
-        ViewPriorIndex(f10, f01, cam1, cam0, inv, d_min, num_hypotheses, max_fb_px, &prior.kept1);
+    prior.index1 = ViewPriorIndex(f10, f01, cam1, cam0, cam1_from_cam0.Inverse(), d_min,
+                                  num_hypotheses, max_fb_px, &prior.kept1);
   }
   prior.triangulation_ms = clock.ElapsedMs();
   return prior;

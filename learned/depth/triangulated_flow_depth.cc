@@ -20,9 +20,18 @@ namespace twoview {
 
 namespace {
 
-// Every pixel's match triangulated with the checks of the method: `pixel(x, y, X, epi,
-// cos_angle)` is called for the matches that pass them (point X in camera 0), `skip(x, y)`
-// (when given) drops a pixel before any work. Rows in parallel.
+// What the checks measured of a match, for those who need the numbers (squares and products,
+// so that the checks themselves need no root or division: this runs for every pixel).
+struct MatchQuality {
+  double residual, line_norm_sq;  // x1^T F x0 and |(F x0)_xy|^2
+  double dot, norms_sq;           // X . (X - c1) and |X|^2 |X - c1|^2
+  double EpipolarPx() const { return std::abs(residual) / std::sqrt(line_norm_sq); }
+  double CosAngle() const { return dot / std::sqrt(norms_sq); }
+};
+
+// Every pixel's match triangulated with the checks of the method: `on_point(x, y, X, quality)`
+// is called for the matches that pass them (point X in camera 0), `skip(x, y)` drops a pixel
+// before any work. Rows in parallel.
 template <class OnPoint, class Skip>
 void ForEachTriangulatedMatch(const cv::Mat& flow, const Camera& cam0, const Camera& cam1,
                               const RelativePose& cam1_from_cam0,
@@ -33,7 +42,16 @@ void ForEachTriangulatedMatch(const cv::Mat& flow, const Camera& cam0, const Cam
   // Fundamental matrix for the epipolar distance of each match (scale-free).
   const Eigen::Matrix3d F = FundamentalFromEssential(cam0, cam1, Skew(pose.t) * pose.R);
   const double cos_min = std::cos(options.min_angle_deg * M_PI / 180.0);
-  const Eigen::Vector3d c1 = -pose.R.transpose() * pose.t;
+  const double cos_min_sq = cos_min * cos_min,
+               max_epi_sq = options.max_epipolar_px * options.max_epipolar_px;
+  const Eigen::Matrix3d Rt = pose.R.transpose();
+  const Eigen::Vector3d c1 = -Rt * pose.t;
+  // Rays of any length do for the midpoint: pinhole pixels map to (K^-1 p) inline, other models
+  // through the camera's unit bearings.
+  const auto ray = [](const Camera& cam, const Eigen::Vector2d& px) -> Eigen::Vector3d {
+    if (!IsPinholeModel(cam.model)) return cam.PixelToBearing(px);
+    return {(px.x() - cam.cx) / cam.fx, (px.y() - cam.cy) / cam.fy, 1.0};
+  };
   cv::parallel_for_(cv::Range(0, flow.rows), [&](const cv::Range& range) {
     for (int y = range.start; y < range.end; ++y) {
       const cv::Vec2f* f = flow.ptr<cv::Vec2f>(y);
@@ -41,19 +59,27 @@ void ForEachTriangulatedMatch(const cv::Mat& flow, const Camera& cam0, const Cam
         if (!std::isfinite(f[x][0]) || !std::isfinite(f[x][1]) || skip(x, y)) continue;
         const Eigen::Vector2d p0(x, y), p1(x + f[x][0], y + f[x][1]);
         const Eigen::Vector3d l = F * p0.homogeneous();
-        const double epi = std::abs(l.dot(p1.homogeneous())) / std::hypot(l.x(), l.y());
-        if (!(epi <= options.max_epipolar_px)) continue;
+        MatchQuality q;
+        q.residual = l.dot(p1.homogeneous());
+        q.line_norm_sq = l.x() * l.x() + l.y() * l.y();
+        // Epipolar distance |r| / |l_xy| <= max (a NaN fails).
+        if (!(q.line_norm_sq > 0 && q.residual * q.residual <= max_epi_sq * q.line_norm_sq))
+          continue;
         bool ok = false;
-        const Eigen::Vector3d X =
-            TriangulateMidpoint(cam0.PixelToBearing(p0), cam1.PixelToBearing(p1), pose, &ok);
+        const Eigen::Vector3d X = TriangulateMidpoint(ray(cam0, p0), Rt * ray(cam1, p1), c1, &ok);
         if (!ok || X.z() <= 0 || (pose.R * X + pose.t).z() <= 0) continue;
-        const double cos_angle = X.normalized().dot((X - c1).normalized());
-        if (cos_angle > cos_min) continue;
-        on_point(x, y, X, epi, cos_angle);
+        // The angle between the rays at X at least min_angle_deg: cos <= cos_min.
+        const Eigen::Vector3d from1 = X - c1;
+        q.dot = X.dot(from1);
+        q.norms_sq = X.squaredNorm() * from1.squaredNorm();
+        if (q.dot > 0 && q.dot * q.dot > cos_min_sq * q.norms_sq) continue;
+        on_point(x, y, X, q);
       }
     }
   });
 }
+
+const double kCosOneDegree = std::cos(M_PI / 180.0);
 
 }  // namespace
 
@@ -66,12 +92,16 @@ DepthMap TriangulateFlow(const cv::Mat& flow, const Camera& cam0, const Camera& 
   out.confidence = cv::Mat::zeros(flow.size(), CV_32F);
   ForEachTriangulatedMatch(
       flow, cam0, cam1, cam1_from_cam0, options, [](int, int) { return false; },
-      [&](int x, int y, const Eigen::Vector3d& X, double epi, double cos_angle) {
+      [&](int x, int y, const Eigen::Vector3d& X, const MatchQuality& q) {
         out.depth.at<float>(y, x) = static_cast<float>(X.z());
-        // Gaussian in the epipolar distance (sigma 1 px) times a parallax factor.
-        const double angle = std::acos(std::min(1.0, cos_angle)) * 180.0 / M_PI;
-        out.confidence.at<float>(y, x) =
-            static_cast<float>(std::exp(-0.5 * epi * epi) * std::min(1.0, angle / 1.0));
+        // Gaussian in the epipolar distance (sigma 1 px) times a parallax factor, min(1, angle
+        // in degrees): 1 from 1 degree on, where no arc cosine is needed.
+        const double epi = q.EpipolarPx(), cos_angle = q.CosAngle();
+        const double parallax =
+            cos_angle <= kCosOneDegree
+                ? 1.0
+                : std::min(1.0, std::acos(std::min(1.0, cos_angle)) * 180.0 / M_PI);
+        out.confidence.at<float>(y, x) = static_cast<float>(std::exp(-0.5 * epi * epi) * parallax);
       });
   out.counts["valid_pixels"] = CountValidDepth(out.depth);
   return out;
@@ -84,7 +114,7 @@ cv::Mat TriangulateFlowDepth(const cv::Mat& flow, const Camera& cam0, const Came
   cv::Mat depth(flow.size(), CV_32F, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
   ForEachTriangulatedMatch(
       flow, cam0, cam1, cam1_from_cam0, options, [&](int x, int y) { return keep && !keep(x, y); },
-      [&](int x, int y, const Eigen::Vector3d& X, double, double) {
+      [&](int x, int y, const Eigen::Vector3d& X, const MatchQuality&) {
         depth.at<float>(y, x) = static_cast<float>(X.z());
       });
   return depth;

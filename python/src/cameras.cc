@@ -317,13 +317,7 @@ void RegisterPose(py::module_& m) {
           },
           "Unit quaternion (w, x, y, z) of R.")
       .def(
-          "inverse",
-          [](const RelativePose& p) {
-            RelativePose q;
-            q.R = p.R.transpose();
-            q.t = -(q.R * p.t);
-            return q;
-          },
+          "inverse", [](const RelativePose& p) { return p.Inverse(); },
           "cam0_from_cam1 of cam1_from_cam0.")
       .def(
           "compose",
