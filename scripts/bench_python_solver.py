@@ -35,17 +35,18 @@ def main():
 
     def estimate(solver):
         cpu, start = time.thread_time(), time.perf_counter()
-        r = twoview.estimate_relative_pose(scene.x0, scene.x1, scene.camera0, scene.camera1, seed=0, solver=solver)
+        extra = {} if solver is None else {"solver": solver}  # None: the built-in default
+        r = twoview.estimate_relative_pose(scene.x0, scene.x1, scene.camera0, scene.camera1, seed=0, **extra)
         return r, time.perf_counter() - start, time.thread_time() - cpu
 
-    ref, _, _ = estimate("stewenius")  # warm up
+    ref, _, _ = estimate(None)  # warm up
     calls[0] = 0
     mine, _, _ = estimate(five_point)
     per_estimate = calls[0]
     assert np.array_equal(ref.R, mine.R) and np.array_equal(ref.t, mine.t), "the two solvers disagree"
     t = {"cxx_wall": [], "cxx_cpu": [], "py_wall": [], "py_cpu": []}
     for _ in range(args.rounds):
-        _, wall, cpu = estimate("stewenius")
+        _, wall, cpu = estimate(None)
         t["cxx_wall"].append(wall)
         t["cxx_cpu"].append(cpu)
         _, wall, cpu = estimate(five_point)

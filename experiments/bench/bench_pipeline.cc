@@ -6,7 +6,8 @@
 // Wall and process CPU time (all threads) per pair, decode excluded, the methods interleaved
 // per repetition; medians per set and the ratio ours / OpenCV are printed as a Markdown table.
 // Variants of ours: cv::SIFT locations, DIS medium backward flow, the LK refinement (`ours-lk`), no
-// sparse fallback (`ours-no-fallback`), no stability check (`ours-no-stability`), one thread, and
+// sparse fallback (`ours-no-fallback`), no stability check (`ours-no-stability`), either minimal
+// solver (`ours-stewenius`, `ours-nister-sturm`), one thread, and
 // each thread schedule (learned/matching/compute_matches.h).
 //
 //   bench_pipeline [--data=../shared/data] [--sample=data/sample/tum_fr3] [--reps=3]
@@ -138,21 +139,15 @@ Run RunOpenCv(const Pair& p) {
 }
 
 // ---- ours, through RunPosePipeline as `twoview pose` runs it ----
-Run RunOurs(const Pair& p, const std::string& mask, int threads, const char* backward = nullptr,
-            const char* refine = nullptr, const char* fallback = nullptr,
-            int stability_resamples = -1) {
+// The default options, changed by `variant` (a variant of ours).
+Run RunOurs(const Pair& p, const std::function<void(PosePipelineOptions&)>& variant = {}) {
   PosePipelineInput in;
   in.image0 = p.image0;
   in.image1 = p.image1;
   in.camera0 = p.camera0;
   in.camera1 = p.camera1;
   PosePipelineOptions o;
-  if (!mask.empty()) o.mask = mask;
-  o.threads = threads;
-  if (backward) o.backward_matcher = backward;
-  if (refine) o.refine_matches = refine;
-  if (fallback) o.sparse_fallback = fallback;
-  if (stability_resamples >= 0) o.estimator.stability.resamples = stability_resamples;
+  if (variant) variant(o);
   const double c0 = CpuMs();
   const PoseResult res = RunPosePipeline(in, o).result;
   Run r;
@@ -190,19 +185,25 @@ Run RunSchedule(const Pair& p, MatchSchedule schedule) {
 
 std::function<Run(const Pair&)> Method(const std::string& name) {
   if (name == "opencv") return RunOpenCv;
-  if (name == "ours") return [](const Pair& p) { return RunOurs(p, "", 0); };
-  if (name == "ours-sift") return [](const Pair& p) { return RunOurs(p, "sift+fb", 0); };
-  if (name == "ours-dog") return [](const Pair& p) { return RunOurs(p, "dog+fb", 0); };
-  if (name == "ours-bwd-medium") return [](const Pair& p) { return RunOurs(p, "", 0, "dis"); };
-  if (name == "ours-bwd-fast") return [](const Pair& p) { return RunOurs(p, "", 0, "dis-fast"); };
+  using Options = PosePipelineOptions;
+  const auto ours = [](std::function<void(Options&)> variant) {
+    return [variant](const Pair& p) { return RunOurs(p, variant); };
+  };
+  if (name == "ours") return ours({});
+  if (name == "ours-sift") return ours([](Options& o) { o.mask = "sift+fb"; });
+  if (name == "ours-dog") return ours([](Options& o) { o.mask = "dog+fb"; });
+  if (name == "ours-bwd-medium") return ours([](Options& o) { o.backward_matcher = "dis"; });
+  if (name == "ours-bwd-fast") return ours([](Options& o) { o.backward_matcher = "dis-fast"; });
   if (name == "ours-bwd-ultrafast")
-    return [](const Pair& p) { return RunOurs(p, "", 0, "dis-ultrafast"); };
-  if (name == "ours-no-fallback")
-    return [](const Pair& p) { return RunOurs(p, "", 0, nullptr, nullptr, "none"); };
+    return ours([](Options& o) { o.backward_matcher = "dis-ultrafast"; });
+  if (name == "ours-no-fallback") return ours([](Options& o) { o.sparse_fallback = "none"; });
   if (name == "ours-no-stability")
-    return [](const Pair& p) { return RunOurs(p, "", 0, nullptr, nullptr, nullptr, 0); };
-  if (name == "ours-lk") return [](const Pair& p) { return RunOurs(p, "", 0, nullptr, "lk"); };
-  if (name == "ours-threads1") return [](const Pair& p) { return RunOurs(p, "", 1); };
+    return ours([](Options& o) { o.estimator.stability.resamples = 0; });
+  if (name == "ours-lk") return ours([](Options& o) { o.refine_matches = "lk"; });
+  if (name == "ours-stewenius") return ours([](Options& o) { o.estimator.solver = "stewenius"; });
+  if (name == "ours-nister-sturm")
+    return ours([](Options& o) { o.estimator.solver = "nister-sturm"; });
+  if (name == "ours-threads1") return ours([](Options& o) { o.threads = 1; });
   if (name == "ours-serial")
     return [](const Pair& p) { return RunSchedule(p, MatchSchedule::kSerial); };
   if (name == "ours-concurrent")

@@ -64,19 +64,21 @@ std::vector<int> Indices(const std::vector<char>& flags) {
 
 bool RansacModelPose(TwoViewModel model, const NormalizedMatches& m,
                      const std::vector<double>& confidence, const RansacOptions& ransac,
-                     const EssentialSolverEntry& solver, EssentialFit* fit) {
+                     const EssentialSolverEntry& solver, EssentialFit* fit,
+                     const ModelSolverEntry* model_solver) {
   if (model == TwoViewModel::kEssential) return RansacEssential(m, confidence, ransac, solver, fit);
+  const size_t sample = model_solver                          ? model_solver->sample_size
+                        : model == TwoViewModel::kFundamental ? 7
+                                                              : 4;
+  if (m.size() <= sample) return false;
   if (model == TwoViewModel::kFundamental) {
-    if (m.size() <= 7) return false;
-    FundamentalEstimator est(m);
+    FundamentalEstimator est(m, model_solver);
     const auto r = RunModel(est, confidence, ransac, fit);
     if (!r.success) return false;
-    TakePose(m, PoseFromEssential(ProjectToEssential(r.model), m.x0, m.x1, Indices(r.inliers)),
-             ransac.threshold_px, fit);
+    TakePose(m, PoseFromFundamental(r.model, m.x0, m.x1, r.inliers), ransac.threshold_px, fit);
     return true;
   }
-  if (m.size() <= 4) return false;
-  HomographyEstimator est(m);
+  HomographyEstimator est(m, model_solver);
   const auto r = RunModel(est, confidence, ransac, fit);
   if (!r.success) return false;
   const std::vector<int> idx = Indices(r.inliers);

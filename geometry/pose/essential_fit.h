@@ -36,10 +36,12 @@ bool RansacEssential(const NormalizedMatches& m, const std::vector<double>& conf
 // the eight-point refit, the pose of the essential matrix nearest to F; H by four-point
 // samples and the DLT refit, the decomposition with most of H's inliers in front of both
 // cameras. `fit` holds E = [t]x R of that pose and its inliers (Sampson, as for E), so the
-// refinement and every check after it run the same for the three.
+// refinement and every check after it run the same for the three. `model_solver` (F or H,
+// optional): the caller's minimal solver in place of the seven- or four-point one.
 bool RansacModelPose(TwoViewModel model, const NormalizedMatches& m,
                      const std::vector<double>& confidence, const RansacOptions& ransac,
-                     const EssentialSolverEntry& solver, EssentialFit* fit);
+                     const EssentialSolverEntry& solver, EssentialFit* fit,
+                     const ModelSolverEntry* model_solver = nullptr);
 
 // Ceres refinement on the matches within refine.threshold_factor * threshold_px of E (a
 // looser set than RANSAC's inliers), kept when it keeps at least half the support.

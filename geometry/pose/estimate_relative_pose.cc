@@ -122,22 +122,28 @@ void Take(EssentialFit&& fit, Estimate* est) {
   est->inliers = std::move(fit.inliers);
 }
 
-// RANSAC on the minimal solver, then the pose from E with cheirality. False: no E found.
-// The caller's solver, else the registry's entry of options.solver.
-const EssentialSolverEntry& SolverOf(const RelativePoseOptions& options,
-                                     const EssentialSolverEntry* given) {
-  return given ? *given : EssentialSolvers().Get(options.solver, "solver");
+// The caller's minimal solver, if any: of E (in options.solver's place) or of model F / H (in
+// the seven- or four-point solver's).
+struct GivenSolver {
+  const EssentialSolverEntry* essential = nullptr;
+  const ModelSolverEntry* model = nullptr;
+};
+
+// The caller's E solver, else the registry's entry of options.solver.
+const EssentialSolverEntry& SolverOf(const RelativePoseOptions& options, const GivenSolver& given) {
+  return given.essential ? *given.essential : EssentialSolvers().Get(options.solver, "solver");
 }
 
+// RANSAC on the minimal solver, then the pose from E with cheirality. False: no E found.
 bool RansacStage(const Camera& cam0, const Camera& cam1, const Correspondences& matches,
-                 const RelativePoseOptions& options, const EssentialSolverEntry* solver,
-                 Estimate* est, PoseResult* result) {
+                 const RelativePoseOptions& options, const GivenSolver& solver, Estimate* est,
+                 PoseResult* result) {
   const Stopwatch watch;
   est->m = NormalizeMatches(cam0, cam1, matches.x0, matches.x1);
   EssentialFit fit;
   const bool found =
       RansacModelPose(TwoViewModelFromString(options.model), est->m, matches.confidence,
-                      options.ransac, SolverOf(options, solver), &fit);
+                      options.ransac, SolverOf(options, solver), &fit, solver.model);
   result->ransac_iterations = fit.ransac_iterations;
   result->counts["local_optimizations"] = fit.local_optimizations;
   if (found) Take(std::move(fit), est);
@@ -232,7 +238,7 @@ bool UncertaintyStage(const RelativePoseOptions& options, const Estimate& est, P
 
 // The pose estimated again on random subsamples of the matches: a pose whose spread exceeds
 // max_spread_deg is not determined by the matches, however many inliers it has.
-bool StabilityStage(const RelativePoseOptions& options, const EssentialSolverEntry* given,
+bool StabilityStage(const RelativePoseOptions& options, const GivenSolver& given,
                     const Estimate& est, const std::vector<double>& confidence,
                     PoseResult* result) {
   const StabilityOptions& so = options.stability;
@@ -243,20 +249,24 @@ bool StabilityStage(const RelativePoseOptions& options, const EssentialSolverEnt
   // Each subsample has the full set's inlier ratio in expectation: the iterations uniform
   // sampling needs at that ratio (or twice the estimate's, if more) bound a subsample that
   // finds no consensus, which would otherwise run to max_iterations.
-  RansacOptions ransac = options.ransac;
-  const double ratio = static_cast<double>(result->num_inliers) / std::max(result->num_matches, 1);
-  ransac.max_iterations = std::max(
-      RequiredIterations(ratio, ransac.confidence, 5, ransac.min_iterations, ransac.max_iterations),
-      std::min(ransac.max_iterations, 2 * result->ransac_iterations));
   const EssentialSolverEntry& solver = SolverOf(options, given);
   const TwoViewModel model = TwoViewModelFromString(options.model);
+  const int sample_size = model == TwoViewModel::kEssential     ? solver.sample_size
+                          : given.model                         ? given.model->sample_size
+                          : model == TwoViewModel::kFundamental ? 7
+                                                                : 4;
+  RansacOptions ransac = options.ransac;
+  const double ratio = static_cast<double>(result->num_inliers) / std::max(result->num_matches, 1);
+  ransac.max_iterations = std::max(RequiredIterations(ratio, ransac.confidence, sample_size,
+                                                      ransac.min_iterations, ransac.max_iterations),
+                                   std::min(ransac.max_iterations, 2 * result->ransac_iterations));
   // Each subsample is estimated as the full set was: RANSAC, cheirality, refinement.
   const auto estimate = [&](const NormalizedMatches& sub, const std::vector<double>& sub_confidence,
                             uint64_t seed, RelativePose* pose) {
     RansacOptions o = ransac;
     o.seed = seed;
     EssentialFit fit;
-    if (!RansacModelPose(model, sub, sub_confidence, o, solver, &fit)) return false;
+    if (!RansacModelPose(model, sub, sub_confidence, o, solver, &fit, given.model)) return false;
     if (options.refine.enabled &&
         static_cast<int>(fit.inliers.size()) >= options.degeneracy.min_inliers) {
       RefineEssential(sub, o.threshold_px, options.refine, &fit);
@@ -279,7 +289,7 @@ bool StabilityStage(const RelativePoseOptions& options, const EssentialSolverEnt
 }
 
 PoseResult EstimateWith(const Camera& cam0, const Camera& cam1, const Correspondences& matches,
-                        const RelativePoseOptions& options, const EssentialSolverEntry* solver) {
+                        const RelativePoseOptions& options, const GivenSolver& solver) {
   ValidateInput(cam0, cam1, matches, options);
   PoseResult result;
   const int n = static_cast<int>(matches.size());
@@ -332,7 +342,7 @@ PoseResult EstimateWith(const Camera& cam0, const Camera& cam1, const Correspond
 PoseResult EstimateRelativePose(const Camera& cam0, const Camera& cam1,
                                 const Correspondences& matches,
                                 const RelativePoseOptions& options) {
-  return EstimateWith(cam0, cam1, matches, options, nullptr);
+  return EstimateWith(cam0, cam1, matches, options, {});
 }
 
 PoseResult EstimateRelativePose(const Camera& cam0, const Camera& cam1,
@@ -344,7 +354,21 @@ PoseResult EstimateRelativePose(const Camera& cam0, const Camera& cam1,
   if (options.model != "E")
     throw std::invalid_argument("solver '" + solver.name +
                                 "': a minimal solver of E, but model is " + options.model);
-  return EstimateWith(cam0, cam1, matches, options, &solver);
+  return EstimateWith(cam0, cam1, matches, options, {&solver, nullptr});
+}
+
+PoseResult EstimateRelativePose(const Camera& cam0, const Camera& cam1,
+                                const Correspondences& matches, const RelativePoseOptions& options,
+                                const ModelSolverEntry& solver) {
+  if (options.model != "F" && options.model != "H")
+    throw std::invalid_argument("solver '" + solver.name +
+                                "': a minimal solver of F or H, but model is " + options.model);
+  const int minimal = options.model == "F" ? 7 : 4;
+  if (!solver.solve || solver.sample_size < minimal)
+    throw std::invalid_argument("solver '" + solver.name +
+                                "': needs a solve function and a sample size of at least " +
+                                std::to_string(minimal) + " for " + options.model);
+  return EstimateWith(cam0, cam1, matches, options, {nullptr, &solver});
 }
 
 }  // namespace twoview

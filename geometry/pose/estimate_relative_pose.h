@@ -12,6 +12,7 @@
 namespace twoview {
 
 struct EssentialSolverEntry;  // geometry/solvers/essential_solver.h
+struct ModelSolverEntry;      // geometry/solvers/model_solver.h
 
 // Estimates cam1_from_cam0 from pixel correspondences. Never throws on degenerate geometry
 // (that is a status); throws std::invalid_argument on invalid input (sizes differ, NaN, bad
@@ -28,5 +29,13 @@ PoseResult EstimateRelativePose(const Camera& cam0, const Camera& cam1,
 PoseResult EstimateRelativePose(const Camera& cam0, const Camera& cam1,
                                 const Correspondences& matches, const RelativePoseOptions& options,
                                 const EssentialSolverEntry& solver);
+
+// The same for options.model F or H with the caller's minimal solver of that model (normalized
+// points in, candidate F or H out) in place of the seven- or four-point solver, in the RANSAC
+// stage and in the stability check's subsamples. Throws std::invalid_argument for model E or a
+// sample smaller than the model's minimal one.
+PoseResult EstimateRelativePose(const Camera& cam0, const Camera& cam1,
+                                const Correspondences& matches, const RelativePoseOptions& options,
+                                const ModelSolverEntry& solver);
 
 }  // namespace twoview

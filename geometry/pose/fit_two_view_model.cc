@@ -17,11 +17,16 @@
 
 namespace twoview {
 
+std::string TwoViewModelProblem(const std::string& name) {
+  return name == "E" || name == "F" || name == "H" ? std::string()
+                                                   : "must be E, F or H, got '" + name + "'";
+}
+
 TwoViewModel TwoViewModelFromString(const std::string& name) {
   if (name == "E") return TwoViewModel::kEssential;
   if (name == "F") return TwoViewModel::kFundamental;
   if (name == "H") return TwoViewModel::kHomography;
-  throw std::invalid_argument("model: must be E, F or H, got '" + name + "'");
+  throw std::invalid_argument("model: " + TwoViewModelProblem(name));
 }
 
 const char* ToString(TwoViewModel model) {
@@ -87,10 +92,7 @@ ModelFitResult FitTwoViewModel(TwoViewModel model, const Camera& cam0, const Cam
     Fit(est, options, matches, &out);
     if (out.ok) {
       out.pixels = FundamentalFromEssential(cam0, cam1, out.normalized);
-      std::vector<int> idx;
-      for (size_t i = 0; i < matches.size(); ++i)
-        if (out.inliers[i]) idx.push_back(static_cast<int>(i));
-      out.cam1_from_cam0 = PoseFromEssential(ProjectToEssential(out.normalized), nm.x0, nm.x1, idx);
+      out.cam1_from_cam0 = PoseFromFundamental(out.normalized, nm.x0, nm.x1, out.inliers);
     }
   } else {
     HomographyEstimator est(nm, solver);

@@ -21,6 +21,8 @@ namespace twoview {
 enum class TwoViewModel { kEssential, kFundamental, kHomography };
 // "E" | "F" | "H"; throws std::invalid_argument naming the value.
 TwoViewModel TwoViewModelFromString(const std::string& name);
+// Empty when `name` is a model, else the message (the option table's check).
+std::string TwoViewModelProblem(const std::string& name);
 const char* ToString(TwoViewModel model);
 
 struct ModelFitResult {

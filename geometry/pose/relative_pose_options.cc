@@ -1,5 +1,6 @@
 #include "geometry/pose/relative_pose_options.h"
 
+#include "geometry/pose/fit_two_view_model.h"
 #include "geometry/solvers/essential_solver.h"
 
 namespace twoview {
@@ -13,10 +14,7 @@ const OptionTable<RelativePoseOptions>& RelativePoseOptions::Table() {
                "model of the robust loop: E (the minimal solver's essential matrix), F "
                "(7-point fundamental matrix, pose of the nearest E) or H (4-point homography, "
                "pose by its decomposition); refinement and checks follow on the pose",
-               [](const std::string& m) {
-                 return m == "E" || m == "F" || m == "H" ? std::string()
-                                                         : "must be E, F or H, got '" + m + "'";
-               })
+               TwoViewModelProblem)
           .Add("solver", &O::solver,
                "minimal solver inside RANSAC (model E): " + EssentialSolvers().Known("|"),
                [](const std::string& name) {

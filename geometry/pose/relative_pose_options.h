@@ -21,7 +21,11 @@ struct RelativePoseOptions {
   // or "H" (four-point samples; the homography's decomposition with most matches in front).
   // Refinement, checks and uncertainty are the same for all three.
   std::string model = "E";
-  std::string solver = "stewenius";  // a name of EssentialSolvers(), for model E
+  // A name of EssentialSolvers(), for model E. Our Nister + Sturm: 4-5x faster than OpenGV's
+  // Stewenius per call and more accurate at small baselines (docs/solvers.md), with the same
+  // poses on every set (docs/studies/solver_default.yaml); the pose pipeline runs it 11 times
+  // per pair with the stability check.
+  std::string solver = "nister-sturm";
   RefineOptions refine;
   DegeneracyOptions degeneracy;
   UncertaintyOptions uncertainty;

@@ -34,7 +34,4 @@ struct EssentialSolverEntry {
 
 Registry<EssentialSolverEntry>& EssentialSolvers();
 
-// The default solver's name.
-inline const char* kDefaultEssentialSolver = "stewenius";
-
 }  // namespace twoview

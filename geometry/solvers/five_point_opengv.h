@@ -1,5 +1,5 @@
 // OpenGV's five-point solvers (Stewenius' Groebner basis, Nister's method) behind our E
-// convention; registered as the solvers "stewenius" (the default) and "nister".
+// convention; registered as the solvers "stewenius" and "nister".
 #pragma once
 
 #include <vector>

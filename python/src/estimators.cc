@@ -79,8 +79,10 @@ const RecordKind& PolishKind() {
 // Library exceptions (std::invalid_argument) become ValueError through pybind11's default
 // translation; the calls below run without the GIL.
 PoseResult Estimate(const Camera& c0, const Camera& c1, const Correspondences& m,
-                    const RelativePoseOptions& o, const EssentialSolverEntry* solver = nullptr) {
+                    const RelativePoseOptions& o, const EssentialSolverEntry* solver = nullptr,
+                    const ModelSolverEntry* model_solver = nullptr) {
   py::gil_scoped_release release;
+  if (model_solver) return EstimateRelativePose(c0, c1, m, o, *model_solver);
   return solver ? EstimateRelativePose(c0, c1, m, o, *solver) : EstimateRelativePose(c0, c1, m, o);
 }
 
@@ -98,13 +100,25 @@ py::object EstimateFn(const py::object& x0, const py::object& x1, const py::obje
                       const py::kwargs& kwargs) {
   const Correspondences m = MatchesArg(x0, x1, confidence);
   const Camera c0 = CameraArg(camera0, "camera0"), c1 = CameraArg(camera1, "camera1");
-  // solver=fn: a Python function for this call (python_solvers.cc), else a registered name.
+  // solver=fn: a Python function for this call (python_solvers.cc), else a registered name;
+  // with model="F" or "H" a solver of that model (a function or a name registered for it).
   std::optional<EssentialSolverEntry> callable;
-  if (kwargs.contains("solver")) callable = CallableSolver(kwargs["solver"]);
-  const RelativePoseOptions o =
-      OptionsFrom(RelativePoseOptions::Table(), kwargs, "estimate_relative_pose",
-                  callable ? std::set<std::string>{"solver"} : std::set<std::string>{});
-  return PoseResultObject(Estimate(c0, c1, m, o, callable ? &*callable : nullptr), c0, c1);
+  std::optional<ModelSolverEntry> model_solver;
+  const std::string model = kwargs.contains("model") && py::isinstance<py::str>(kwargs["model"])
+                                ? py::cast<std::string>(kwargs["model"])
+                                : std::string("E");
+  if (kwargs.contains("solver")) {
+    if (model == "F" || model == "H")
+      model_solver = ModelSolverArg(kwargs["solver"], model);
+    else
+      callable = CallableSolver(kwargs["solver"]);
+  }
+  const RelativePoseOptions o = OptionsFrom(
+      RelativePoseOptions::Table(), kwargs, "estimate_relative_pose",
+      callable || model_solver ? std::set<std::string>{"solver"} : std::set<std::string>{});
+  return PoseResultObject(Estimate(c0, c1, m, o, callable ? &*callable : nullptr,
+                                   model_solver ? &*model_solver : nullptr),
+                          c0, c1);
 }
 
 py::object RefineFn(const py::object& x0, const py::object& x1, const py::object& camera0,
@@ -350,7 +364,13 @@ void RegisterEstimators(py::module_& m) {
               "function\n"
               "fn(f0, f1) -> list of 3 x 3 E, called on each sample (two k x 3 float64 arrays of "
               "unit bearing\n"
-              "vectors; k = fn.sample_size if set, else 5).",
+              "vectors; k = fn.sample_size if set, else 5).\n"
+              "With model='F' or 'H': a function fn(x0n, x1n) -> list of 3 x 3 F or H (normalized "
+              "points,\n"
+              "k x 2; k = fn.sample_size if set, else 7 or 4) or a name of register_solver(..., "
+              "model=...),\n"
+              "in place of the seven- or four-point solver; the pose, refinement and checks "
+              "follow as for E.",
           {"relative_pose"}));
   m.def("refine_relative_pose", &RefineFn, py::arg("x0"), py::arg("x1"), py::arg("camera0"),
         py::arg("camera1"), py::arg("pose"), py::kw_only(), py::arg("inliers") = py::none(),

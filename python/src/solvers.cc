@@ -8,6 +8,7 @@
 #include "bindings.h"
 #include "geometry/core/normalized_matches.h"
 #include "geometry/pose/pose_from_essential.h"
+#include "geometry/pose/relative_pose_options.h"
 #include "geometry/solvers/eight_point.h"
 #include "geometry/solvers/eight_point_fundamental.h"
 #include "geometry/solvers/essential_solver.h"
@@ -190,14 +191,14 @@ void RegisterSolvers(py::module_& parent) {
       "The registered essential-matrix solvers: name, help, sample_size.");
   m.def(
       "five_point", &EssentialFn, py::arg("f0"), py::arg("f1"),
-      py::arg("solver") = kDefaultEssentialSolver,
-      "five_point(f0, f1, solver='stewenius') -> list of 3 x 3 E\n\n"
+      py::arg("solver") = RelativePoseOptions().solver,
+      "five_point(f0, f1, solver='nister-sturm') -> list of 3 x 3 E\n\n"
       "The candidate essential matrices (f1^T E f0 = 0, E = [t]x R of cam1_from_cam0, unit "
       "Frobenius\n"
       "norm) of bearing vectors f0, f1 (N x 3; normalized here). `solver` is any name of names();\n"
       "a minimal solver takes exactly its sample size (5), 'eight-point' 8 or more.");
   m.def("essential", &EssentialFn, py::arg("f0"), py::arg("f1"),
-        py::arg("solver") = kDefaultEssentialSolver,
+        py::arg("solver") = RelativePoseOptions().solver,
         "Same as five_point (any registered solver, e.g. 'eight-point').");
   m.def("seven_point", &SevenPointFn, py::arg("x0"), py::arg("x1"),
         "seven_point(x0, x1) -> list of 3 x 3 F (x1^T F x0 = 0) of 7 correspondences (pixels or\n"

@@ -17,6 +17,9 @@
 #include "geometry/pose/fit_two_view_model.h"
 #include "geometry/solvers/essential_matrix.h"
 #include "geometry/solvers/essential_solver.h"
+#include "geometry/solvers/homography_dlt.h"
+#include "geometry/solvers/model_solver.h"
+#include "geometry/solvers/seven_point.h"
 #include "geometry/synthetic/synthetic_scene.h"
 
 namespace twoview {
@@ -202,6 +205,69 @@ TEST(PoseThroughModels, HomographyGivesThePoseOfPlanarScenes) {
     }
   }
   EXPECT_GE(right, 12);
+}
+
+// The caller's seven-point solver (here the built-in one, called through a ModelSolverEntry) in
+// the pose estimator with model F: the same pose, inliers and iterations as the built-in route,
+// with the stability check's subsamples running it too; a four-point one for H likewise.
+TEST(PoseThroughModels, AGivenSolverOfFOrHRunsInThePoseEstimator) {
+  int calls = 0;
+  const ModelSolverEntry seven{
+      "seven-point", 7,
+      [&calls](const Vec2List& x0, const Vec2List& x1, std::vector<Eigen::Matrix3d>* out) {
+        ++calls;
+        SevenPointFundamental(x0.data(), x1.data(), out);
+      }};
+  const SyntheticScene s = Scene(SceneType::kGeneral, 3);
+  RelativePoseOptions o;
+  o.model = "F";
+  o.stability.resamples = 4;
+  const PoseResult a = EstimateRelativePose(s.camera0, s.camera1, s.matches, o);
+  const PoseResult b = EstimateRelativePose(s.camera0, s.camera1, s.matches, o, seven);
+  ASSERT_EQ(a.status, PoseStatus::kOk) << a.detail;
+  ASSERT_EQ(b.status, PoseStatus::kOk) << b.detail;
+  EXPECT_EQ(a.inliers, b.inliers);
+  EXPECT_EQ(a.ransac_iterations, b.ransac_iterations);
+  EXPECT_LT(RotationErrorDeg(a.cam1_from_cam0.R, b.cam1_from_cam0.R), 1e-9);
+  EXPECT_LT(TranslationErrorDeg(a.cam1_from_cam0.t, b.cam1_from_cam0.t), 1e-9);
+  EXPECT_DOUBLE_EQ(a.counts.at("pose_spread_deg"), b.counts.at("pose_spread_deg"));
+  // The full set's iterations and each subsample's.
+  EXPECT_GT(calls, b.ransac_iterations);
+
+  o.model = "H";
+  const ModelSolverEntry four{
+      "dlt", 4, [](const Vec2List& x0, const Vec2List& x1, std::vector<Eigen::Matrix3d>* out) {
+        NormalizedMatches m;
+        m.x0 = x0;
+        m.x1 = x1;
+        Eigen::Matrix3d H;
+        if (FitHomography(m, {0, 1, 2, 3}, &H)) out->push_back(H);
+      }};
+  const SyntheticScene p = Scene(SceneType::kPlanar, 2);
+  const PoseResult h = EstimateRelativePose(p.camera0, p.camera1, p.matches, o);
+  const PoseResult g = EstimateRelativePose(p.camera0, p.camera1, p.matches, o, four);
+  ASSERT_EQ(h.status, g.status) << g.detail;
+  EXPECT_EQ(h.inliers, g.inliers);
+  EXPECT_LT(RotationErrorDeg(h.cam1_from_cam0.R, g.cam1_from_cam0.R), 1e-6);
+
+  o.model = "E";
+  try {
+    EstimateRelativePose(s.camera0, s.camera1, s.matches, o, seven);
+    FAIL() << "a solver of F with model E accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "solver 'seven-point': a minimal solver of F or H, but model is E");
+  }
+  o.model = "F";
+  ModelSolverEntry six = seven;
+  six.sample_size = 6;
+  try {
+    EstimateRelativePose(s.camera0, s.camera1, s.matches, o, six);
+    FAIL() << "a six-point sample for F accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "solver 'seven-point': needs a solve function and a sample size of at least 7 "
+                 "for F");
+  }
 }
 
 TEST(PoseThroughModels, TheModelIsCheckedAndAGivenSolverIsOneOfE) {

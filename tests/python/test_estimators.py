@@ -246,6 +246,6 @@ def test_estimate_relative_pose_through_f_and_h():
     assert angle_deg(h.R.T @ p.pose.R) < 10
     with pytest.raises(ValueError, match="model: must be E, F or H, got 'G'"):
         twoview.estimate_relative_pose(s.x0, s.x1, s.camera0, s.camera1, model="G")
-    with pytest.raises(ValueError, match="a minimal solver of E, but model is F"):
-        twoview.estimate_relative_pose(s.x0, s.x1, s.camera0, s.camera1, model="F",
-                                       solver=lambda f0, f1: twoview.solvers.five_point(f0, f1))
+    # With model F the solver is one of F: a name of an E solver is not one of them.
+    with pytest.raises(ValueError, match="no fundamental solver 'stewenius' registered"):
+        twoview.estimate_relative_pose(s.x0, s.x1, s.camera0, s.camera1, model="F", solver="stewenius")

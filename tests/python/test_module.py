@@ -43,9 +43,9 @@ def test_stubs_in_the_package_parse_and_carry_the_options():
     ast.parse((folder / "solvers.pyi").read_text())
     line = next(l for l in text.splitlines() if l.startswith("def estimate_relative_pose("))
     # a solver name, or a Python function (solver=fn) in estimate_relative_pose
-    assert "threshold_px: float = 1.0" in line and "solver: str | _SolverFn = 'stewenius'" in line
+    assert "threshold_px: float = 1.0" in line and "solver: str | _SolverFn = 'nister-sturm'" in line
     pose_line = next(l for l in text.splitlines() if l.startswith("def pose("))
-    assert "solver: str = 'stewenius'" in pose_line and "flow: ArrayLike | None = None" in pose_line
+    assert "solver: str = 'nister-sturm'" in pose_line and "flow: ArrayLike | None = None" in pose_line
     assert line.endswith("-> PoseResult:") and "    def K(self) -> NDArray[numpy.float64]: ..." in text
     assert "**" not in line
     assert "def five_point(" in (folder / "solvers.pyi").read_text()

@@ -55,24 +55,24 @@ def test_a_python_solver_gives_the_builtin_pose():
 
 
 def test_a_registered_python_solver_works_wherever_a_name_does(tmp_path):
-    twoview.register_solver("py-stewenius", five_point, help="Stewenius through Python")
-    assert "py-stewenius" in twoview.solvers.names()
-    info = {s.name: s for s in twoview.solvers.info()}["py-stewenius"]
-    assert info.sample_size == 5 and info.help == "Stewenius through Python"
-    assert np.array_equal(estimate(solver="py-stewenius").R, estimate().R)
+    twoview.register_solver("py-five-point", five_point, help="the default solver through Python")
+    assert "py-five-point" in twoview.solvers.names()
+    info = {s.name: s for s in twoview.solvers.info()}["py-five-point"]
+    assert info.sample_size == 5 and info.help == "the default solver through Python"
+    assert np.array_equal(estimate(solver="py-five-point").R, estimate().R)
     f0, f1 = SCENE.camera0.unproject(SCENE.x0[-5:]), SCENE.camera1.unproject(SCENE.x1[-5:])
-    assert [E.tolist() for E in twoview.solvers.five_point(f0, f1, solver="py-stewenius")] == \
+    assert [E.tolist() for E in twoview.solvers.five_point(f0, f1, solver="py-five-point")] == \
         [E.tolist() for E in twoview.solvers.five_point(f0, f1)]
     # the pipeline, its stability check on two threads included
-    a = twoview.pose(SMALL0, SMALL1, KS, solver="py-stewenius", threads=2)
+    a = twoview.pose(SMALL0, SMALL1, KS, solver="py-five-point", threads=2)
     b = twoview.pose(SMALL0, SMALL1, KS, threads=2)
     assert a.status == b.status and np.array_equal(a.R, b.R) and np.array_equal(a.t, b.t)
-    assert a.json["estimator"]["solver"] == "py-stewenius"
+    assert a.json["estimator"]["solver"] == "py-five-point"
     # a study run from Python
     config = tmp_path / "study.yaml"
     config.write_text("defaults: {stability_resamples: 0}\n"
                       "datasets:\n  - {name: g, type: synthetic, count: 3, seed: 0, num_points: 300, outlier_ratio: 0.3}\n"
-                      "methods:\n  - {solver: [stewenius, py-stewenius]}\n")
+                      "methods:\n  - {solver: [nister-sturm, py-five-point]}\n")
     s = twoview.run_study(config, tmp_path / "r.jsonl", jobs=2)
     assert s.ran == 6 and s.errors == 0 and s.not_ok == 0
     lines = twoview.read_results(tmp_path / "r.jsonl")
@@ -83,9 +83,9 @@ def test_a_registered_python_solver_works_wherever_a_name_does(tmp_path):
         (x, y) = pair.values()
         assert x["cam1_from_cam0"] == y["cam1_from_cam0"]
     # a new function for the name; the sample size stays
-    twoview.register_solver("py-stewenius", lambda f0, f1: five_point(f0, f1))
-    with pytest.raises(ValueError, match="sample_size: 'py-stewenius' was registered with 5"):
-        twoview.register_solver("py-stewenius", five_point, sample_size=6)
+    twoview.register_solver("py-five-point", lambda f0, f1: five_point(f0, f1))
+    with pytest.raises(ValueError, match="sample_size: 'py-five-point' was registered with 5"):
+        twoview.register_solver("py-five-point", five_point, sample_size=6)
 
 
 def test_python_solver_errors():
@@ -187,6 +187,40 @@ def test_a_python_fundamental_solver_gives_the_builtin_fit():
         twoview.find_fundamental(SCENE.x0, SCENE.x1, SCENE.camera0, SCENE.camera1, solver=six)
     with pytest.raises(ValueError, match="model: must be E, F or H, got 'Q'"):
         twoview.register_solver("q", seven_point_cv, model="Q")
+
+
+def test_a_python_fundamental_or_homography_solver_in_the_pose_estimator():
+    # model="F" with solver=fn: the seven-point step of the pose estimator, its stability
+    # subsamples included; twoview.solvers.seven_point gives the built-in pose bit for bit.
+    calls = []
+
+    def seven(x0, x1):
+        calls.append(1)
+        return twoview.solvers.seven_point(x0, x1)
+
+    a = estimate(model="F", stability_resamples=3)
+    b = estimate(model="F", stability_resamples=3, solver=seven)
+    assert a.status == b.status == "ok"
+    assert np.array_equal(a.inliers, b.inliers) and a.ransac_iterations == b.ransac_iterations
+    assert np.array_equal(a.cam1_from_cam0.R, b.cam1_from_cam0.R)
+    assert np.array_equal(a.cam1_from_cam0.t, b.cam1_from_cam0.t)
+    assert len(calls) > b.ransac_iterations  # the subsamples ran it too
+    twoview.register_solver("py-seven", seven, model="F")
+    c = estimate(model="F", solver="py-seven")
+    assert c.status == "ok" and np.array_equal(c.inliers, estimate(model="F").inliers)
+    with pytest.raises(ValueError, match="no fundamental solver 'nope' registered"):
+        estimate(model="F", solver="nope")
+    plane = twoview.synthetic_scene(scene="planar", num_points=300, noise_px=0.5, outlier_ratio=0.3, seed=1)
+
+    def dlt(x0, x1):
+        H, _ = cv2.findHomography(x0, x1, 0)
+        return [] if H is None else [H]
+
+    h = twoview.estimate_relative_pose(plane.x0, plane.x1, plane.camera0, plane.camera1, model="H", seed=0)
+    g = twoview.estimate_relative_pose(plane.x0, plane.x1, plane.camera0, plane.camera1, model="H", seed=0,
+                                       solver=dlt)
+    assert h.status == g.status and np.array_equal(h.inliers, g.inliers)
+    assert np.allclose(h.cam1_from_cam0.R, g.cam1_from_cam0.R, atol=1e-9)
 
 
 def test_a_python_homography_solver_and_its_errors():
