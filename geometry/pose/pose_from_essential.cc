@@ -1,10 +1,11 @@
 #include "geometry/pose/pose_from_essential.h"
 
+#include <cmath>
+
 #include <Eigen/LU>
 #include <Eigen/SVD>
 
 #include "geometry/solvers/essential_matrix.h"
-#include "geometry/structure/triangulation.h"
 
 namespace twoview {
 
@@ -30,27 +31,64 @@ std::array<RelativePose, 4> DecomposeEssential(const Eigen::Matrix3d& E) {
   return poses;
 }
 
-int CountInFront(const RelativePose& pose, const std::vector<Eigen::Vector2d>& x0n,
-                 const std::vector<Eigen::Vector2d>& x1n, const std::vector<int>& idx) {
+namespace {
+
+// Matches in front of both cameras for (R, t) and for (R, -t) in one pass. The midpoint of
+// TriangulateMidpoint (the same arithmetic, R^T and the centre hoisted out of the loop):
+// negating t negates c1, both ray parameters and the point exactly (rounding is symmetric), so
+// the matches in front for -t are those behind both cameras for t.
+struct InFront {
+  int plus = 0, minus = 0;
+};
+
+InFront CountBothSigns(const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
+                       const std::vector<Eigen::Vector2d>& x0n,
+                       const std::vector<Eigen::Vector2d>& x1n, const std::vector<int>& idx) {
+  const Eigen::Matrix3d Rt = R.transpose();
+  const Eigen::Vector3d c1 = -Rt * t;
   const size_t n = idx.empty() ? x0n.size() : idx.size();
-  int count = 0;
+  InFront count;
   for (size_t k = 0; k < n; ++k) {
     const int i = idx.empty() ? static_cast<int>(k) : idx[k];
-    const TriangulatedPoint p = TriangulateMidpoint(pose.R, pose.t, x0n[i], x1n[i]);
-    count += p.valid && p.depth0 > 0 && p.depth1 > 0;
+    const Eigen::Vector3d d0(x0n[i].x(), x0n[i].y(), 1.0);
+    const Eigen::Vector3d d1 = Rt * Eigen::Vector3d(x1n[i].x(), x1n[i].y(), 1.0);
+    const double a = d0.dot(d0), b = d0.dot(d1), c = d1.dot(d1);
+    const double d = d0.dot(c1), e = d1.dot(c1);
+    const double det = a * c - b * b;
+    if (!(std::abs(det) > 1e-14 * a * c)) continue;
+    const double s = (d * c - b * e) / det;
+    const double u = (b * d - a * e) / det;
+    const Eigen::Vector3d X0 = 0.5 * (s * d0 + (c1 + u * d1));
+    if (!X0.allFinite()) continue;
+    const double depth0 = X0.z(), depth1 = (R * X0 + t).z();
+    count.plus += depth0 > 0 && depth1 > 0;
+    count.minus += depth0 < 0 && depth1 < 0;
   }
   return count;
+}
+
+}  // namespace
+
+int CountInFront(const RelativePose& pose, const std::vector<Eigen::Vector2d>& x0n,
+                 const std::vector<Eigen::Vector2d>& x1n, const std::vector<int>& idx) {
+  return CountBothSigns(pose.R, pose.t, x0n, x1n, idx).plus;
 }
 
 RelativePose PoseFromEssential(const Eigen::Matrix3d& E, const std::vector<Eigen::Vector2d>& x0n,
                                const std::vector<Eigen::Vector2d>& x1n, const std::vector<int>& idx,
                                int* num_in_front) {
   const std::array<RelativePose, 4> poses = DecomposeEssential(E);
+  // poses[2k + 1] is poses[2k] with -t.
+  int counts[4];
+  for (int k = 0; k < 4; k += 2) {
+    const InFront c = CountBothSigns(poses[k].R, poses[k].t, x0n, x1n, idx);
+    counts[k] = c.plus;
+    counts[k + 1] = c.minus;
+  }
   int best = -1, best_count = -1;
   for (int k = 0; k < 4; ++k) {
-    const int c = CountInFront(poses[k], x0n, x1n, idx);
-    if (c > best_count) {
-      best_count = c;
+    if (counts[k] > best_count) {
+      best_count = counts[k];
       best = k;
     }
   }

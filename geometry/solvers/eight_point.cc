@@ -4,6 +4,7 @@
 #include <opengv/relative_pose/CentralRelativeAdapter.hpp>
 #include <opengv/relative_pose/methods.hpp>
 
+#include "geometry/solvers/epipolar_normal_matrix.h"
 #include "geometry/solvers/essential_matrix.h"
 #include "geometry/solvers/essential_solver.h"
 
@@ -20,16 +21,13 @@ bool EightPointWeighted(const std::vector<Eigen::Vector2d>& x0n,
                         const std::vector<Eigen::Vector2d>& x1n, const std::vector<int>& idx,
                         const std::vector<double>& weights, Eigen::Matrix3d* E) {
   if (idx.size() < 8) return false;
-  // Row a_i of the system a_i . vec(E) = 0 with x1^T E x0 = 0 and vec row-major.
-  Eigen::Matrix<double, 9, 9> AtA = Eigen::Matrix<double, 9, 9>::Zero();
-  Eigen::Matrix<double, 9, 1> a;
+  // Rows a_i of the system a_i . vec(E) = 0 with x1^T E x0 = 0 and vec row-major.
+  EpipolarNormalMatrix normal;
   for (size_t k = 0; k < idx.size(); ++k) {
     const int i = idx[k];
-    const double w = weights.empty() ? 1.0 : weights[k];
-    const double u0 = x0n[i].x(), v0 = x0n[i].y(), u1 = x1n[i].x(), v1 = x1n[i].y();
-    a << u1 * u0, u1 * v0, u1, v1 * u0, v1 * v0, v1, u0, v0, 1.0;
-    AtA.selfadjointView<Eigen::Lower>().rankUpdate(a, w);
+    normal.Add(x0n[i].x(), x0n[i].y(), x1n[i].x(), x1n[i].y(), weights.empty() ? 1.0 : weights[k]);
   }
+  const Eigen::Matrix<double, 9, 9> AtA = normal.Matrix();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 9, 9>> eig(AtA);
   if (eig.info() != Eigen::Success) return false;
   const Eigen::Matrix<double, 9, 1> e = eig.eigenvectors().col(0);

@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 
+#include "geometry/solvers/epipolar_normal_matrix.h"
 #include "geometry/solvers/hartley_normalization.h"
 
 namespace twoview {
@@ -35,19 +36,14 @@ bool EightPointFundamental(const Vec2List& x0, const Vec2List& x1,
   const int count = static_cast<int>(n);
   const Eigen::Matrix3d T0 = HartleyNormalization(x0.data(), count, w);
   const Eigen::Matrix3d T1 = HartleyNormalization(x1.data(), count, w);
-  // Row a_i of a_i . vec(F) = 0 with x1^T F x0 = 0 and vec row-major, scaled by sqrt(w_i):
-  // A^T A as one matrix product (a third of the time of a rank-one update per point at 2000
-  // points).
-  Eigen::Matrix<double, 9, Eigen::Dynamic> At(9, count);
+  // Rows a_i of a_i . vec(F) = 0 with x1^T F x0 = 0 and vec row-major, in Hartley's
+  // coordinates, weighted by w_i.
+  EpipolarNormalMatrix normal;
   for (size_t i = 0; i < n; ++i) {
     const Eigen::Vector3d p = T0 * x0[i].homogeneous(), q = T1 * x1[i].homogeneous();
-    const double s = w ? std::sqrt(w[i]) : 1.0;
-    At.col(i) << s * q(0) * p, s * q(1) * p, s * q(2) * p;
+    normal.Add(p(0), p(1), q(0), q(1), w ? w[i] : 1.0);
   }
-  Eigen::Matrix<double, 9, 9> AtA = Eigen::Matrix<double, 9, 9>::Zero();
-  AtA.selfadjointView<Eigen::Lower>().rankUpdate(At);
-  // Reads the lower triangle, the one rankUpdate filled.
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 9, 9>> eig(AtA);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 9, 9>> eig(normal.Matrix());
   if (eig.info() != Eigen::Success) return false;
   const Eigen::Matrix<double, 9, 1> f = eig.eigenvectors().col(0);
   Eigen::Matrix3d Fn;

@@ -2,6 +2,7 @@
 // synthetic scenes: every solver must recover the true pose to numerical precision.
 #include <algorithm>
 #include <numeric>
+#include <random>
 
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
@@ -10,8 +11,10 @@
 #include "geometry/metrics/pose_metrics.h"
 #include "geometry/pose/pose_from_essential.h"
 #include "geometry/solvers/eight_point.h"
+#include "geometry/solvers/epipolar_normal_matrix.h"
 #include "geometry/solvers/essential_matrix.h"
 #include "geometry/solvers/essential_solver.h"
+#include "geometry/structure/triangulation.h"
 #include "geometry/synthetic/synthetic_scene.h"
 
 namespace twoview {
@@ -149,6 +152,58 @@ TEST(PoseFromEssential, CheiralityPicksTheRightOneOfFour) {
     EXPECT_LT(RotationErrorDeg(gt.R, chosen.R), 1e-6);
     EXPECT_LT(TranslationErrorDeg(gt.t, chosen.t), 1e-6);
   }
+}
+
+// The counts of one pass for t and -t against each pose triangulated on its own, on matches
+// where neither sign has all points in front (every other match a random point of image 1).
+TEST(PoseFromEssential, CountsOfBothSignsEqualTriangulationPerPose) {
+  int in_front_plus = 0, in_front_minus = 0;  // over the poses with +t and with -t
+  for (uint64_t seed = 0; seed < 5; ++seed) {
+    const Problem p = MakeProblem(SceneType::kGeneral, seed, 200);
+    std::mt19937 rng(static_cast<unsigned>(seed));
+    std::uniform_real_distribution<double> u(-0.6, 0.6);
+    std::vector<Eigen::Vector2d> x1 = p.m.x1;
+    for (size_t i = 0; i < x1.size(); i += 2) x1[i] = Eigen::Vector2d(u(rng), u(rng));
+    const std::array<RelativePose, 4> poses =
+        DecomposeEssential(Skew(p.scene.gt_cam1_from_cam0.t) * p.scene.gt_cam1_from_cam0.R);
+    int best = -1;
+    for (int k = 0; k < 4; ++k) {
+      int expected = 0;
+      for (size_t i = 0; i < x1.size(); ++i) {
+        const TriangulatedPoint q = TriangulateMidpoint(poses[k].R, poses[k].t, p.m.x0[i], x1[i]);
+        expected += q.valid && q.depth0 > 0 && q.depth1 > 0;
+      }
+      EXPECT_EQ(CountInFront(poses[k], p.m.x0, x1, {}), expected) << "pose " << k;
+      (k % 2 ? in_front_minus : in_front_plus) += expected;
+      best = std::max(best, expected);
+    }
+    int count = 0;
+    PoseFromEssential(Skew(p.scene.gt_cam1_from_cam0.t) * p.scene.gt_cam1_from_cam0.R, p.m.x0, x1,
+                      {}, &count);
+    EXPECT_EQ(count, best);
+  }
+  // Both signs were counted on many matches (not only 0 or all).
+  EXPECT_GT(in_front_plus, 100);
+  EXPECT_GT(in_front_minus, 100);
+}
+
+// The moments' normal matrix against sum w a a^T with a = kron(q, p) written out.
+TEST(EpipolarNormalMatrix, EqualsTheSumOfWeightedOuterProducts) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-2.0, 2.0), w(0.1, 3.0);
+  EpipolarNormalMatrix normal;
+  Eigen::Matrix<double, 9, 9> expected = Eigen::Matrix<double, 9, 9>::Zero();
+  for (int i = 0; i < 500; ++i) {
+    const Eigen::Vector3d p(u(rng), u(rng), 1.0), q(u(rng), u(rng), 1.0);
+    const double wi = w(rng);
+    Eigen::Matrix<double, 9, 1> a;
+    a << q(0) * p, q(1) * p, q(2) * p;
+    expected += wi * a * a.transpose();
+    normal.Add(p(0), p(1), q(0), q(1), wi);
+  }
+  const Eigen::Matrix<double, 9, 9> got = normal.Matrix();
+  EXPECT_LT((got - expected).norm(), 1e-12 * expected.norm());
+  EXPECT_EQ((got - got.transpose()).norm(), 0.0);
 }
 
 TEST(SampsonError, EqualsPixelSampsonOfTheFundamentalMatrix) {
