@@ -165,3 +165,43 @@ def test_compare_fundamental_sampson_is_the_records_error_in_pixels():
     assert np.max(cf.sampson_px(F, clean.x0, clean.x1)) < 1e-6
     rot, trans = cf.pose_errors(F, K0, K1, clean.x0, clean.x1, np.ones(50, bool), clean.pose)
     assert rot < 1e-4 and trans < 1e-3
+
+
+def test_bound_coverage_finds_the_factor_of_bounds_too_small_by_two(tmp_path):
+    """scripts/bound_coverage.py on 100 ok lines whose squared distances are chi2(5) quantiles
+    times 4 (every bound half as wide as it should be): the bounds scaled by 2 cover 95 %, the
+    bounds as they are the chi2(5) probability of a quarter of the 95 % quantile, and the factor
+    for 95 % is 2; lines that are not ok are left out, gross and ambiguous poses counted."""
+    from scipy.stats import chi2
+    lines = []
+    for i in range(100):
+        gross = i >= 97
+        lines.append({"method": "m", "motion": "planar" if i % 2 else "general", "status": "ok",
+                      "num_inliers": 50 + 20 * i,
+                      "detail": "two-fold planar ambiguity (both poses in front)" if i == 99 else "",
+                      "errors": {"pose_mahalanobis_sq": 4 * chi2.ppf((i + 0.5) / 100, 5),
+                                 "rotation_deg": 0.1, "translation_deg": 30.0 if gross else 1.0}})
+    lines.append({"method": "m", "status": "degenerate", "errors": {}})
+    results = tmp_path / "r.jsonl"
+    results.write_text("".join(json.dumps(r) + "\n" for r in lines))
+    out = tmp_path / "out.json"
+    script = ROOT / "scripts" / "bound_coverage.py"
+    done = subprocess.run([sys.executable, str(script), str(results), "--factors", "1,2",
+                           "--json", str(out)], capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0, done.stdout + done.stderr
+    [s] = json.loads(out.read_text())
+    assert s["lines"] == 101 and s["ok"] == 100
+    assert s["in95_by_factor"]["2.0"] == 95.0
+    expected = 100 * np.mean([(i + 0.5) / 100 < chi2.cdf(chi2.ppf(0.95, 5) / 4, 5)
+                              for i in range(100)])
+    assert s["in95_by_factor"]["1.0"] == expected and 20 < expected < 35
+    assert abs(s["factor_for_95"] - 2.0) < 0.05
+    assert s["gross"] == 3 and s["ambiguous"] == 1 and s["ambiguous_gross"] == 1
+    assert s["median_normalized_error_by_inliers"]["0-100"]["poses"] == 3
+    assert "| m | 100 | " in done.stdout
+    grouped = subprocess.run([sys.executable, str(script), str(results), "--group-by", "motion"],
+                             capture_output=True, text=True, timeout=60)
+    assert "| m | general | 50 |" in grouped.stdout and "| m | planar | 50 |" in grouped.stdout
+    bad = subprocess.run([sys.executable, str(script), str(results), "--factors", "0,2"],
+                         capture_output=True, text=True, timeout=60)
+    assert bad.returncode != 0 and "--factors: every factor must be positive" in bad.stderr
