@@ -38,6 +38,9 @@ void RegisterOptions(py::module_& m);
 void RegisterCameras(py::module_& m);
 void RegisterResults(py::module_& m);
 void RegisterEstimators(py::module_& m);
+void RegisterModelFits(py::module_& m);  // model_fits.cc
+// The documentation of x0, x1, camera0, camera1 shared by the estimators (estimators.cc).
+extern const char* const kMatchesDoc;
 void RegisterSolvers(py::module_& m);
 void RegisterFlows(py::module_& m);
 void RegisterMasks(py::module_& m);

@@ -23,6 +23,7 @@ PYBIND11_MODULE(_twoview, m) {
   tp::RegisterCameras(m);
   tp::RegisterResults(m);
   tp::RegisterEstimators(m);
+  tp::RegisterModelFits(m);
   tp::RegisterSolvers(m);
   tp::RegisterPythonSolvers(m);
   tp::RegisterFlows(m);
