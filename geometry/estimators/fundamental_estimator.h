@@ -27,7 +27,7 @@ class FundamentalEstimator {
       : m_(m), scoring_(m), solver_(solver) {}
 
   size_t size() const { return m_.size(); }
-  int SampleSize() const { return solver_ ? solver_->sample_size : 7; }
+  int SampleSize() const { return solver_ ? solver_->sample_size : kFundamentalMinimalSample; }
   int RefitSize() const { return 8; }
   void MinimalSolve(const std::vector<int>& sample, std::vector<Model>* models) const;
   double ErrorSq(const Model& F, size_t i) const { return SampsonErrorSqPx(F, m_, i); }

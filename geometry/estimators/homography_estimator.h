@@ -22,7 +22,7 @@ class HomographyEstimator {
       : m_(m), solver_(solver) {}
 
   size_t size() const { return m_.size(); }
-  int SampleSize() const { return solver_ ? solver_->sample_size : 4; }
+  int SampleSize() const { return solver_ ? solver_->sample_size : kHomographyMinimalSample; }
   void MinimalSolve(const std::vector<int>& sample, std::vector<Model>* models) const {
     if (solver_) return solver_->Solve(m_.x0, m_.x1, sample, models);
     Model H;

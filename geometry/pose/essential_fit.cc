@@ -67,9 +67,7 @@ bool RansacModelPose(TwoViewModel model, const NormalizedMatches& m,
                      const EssentialSolverEntry& solver, EssentialFit* fit,
                      const ModelSolverEntry* model_solver) {
   if (model == TwoViewModel::kEssential) return RansacEssential(m, confidence, ransac, solver, fit);
-  const size_t sample = model_solver                          ? model_solver->sample_size
-                        : model == TwoViewModel::kFundamental ? 7
-                                                              : 4;
+  const size_t sample = ModelSampleSize(model, model_solver);
   if (m.size() <= sample) return false;
   if (model == TwoViewModel::kFundamental) {
     FundamentalEstimator est(m, model_solver);

@@ -251,10 +251,8 @@ bool StabilityStage(const RelativePoseOptions& options, const GivenSolver& given
   // finds no consensus, which would otherwise run to max_iterations.
   const EssentialSolverEntry& solver = SolverOf(options, given);
   const TwoViewModel model = TwoViewModelFromString(options.model);
-  const int sample_size = model == TwoViewModel::kEssential     ? solver.sample_size
-                          : given.model                         ? given.model->sample_size
-                          : model == TwoViewModel::kFundamental ? 7
-                                                                : 4;
+  const int sample_size =
+      model == TwoViewModel::kEssential ? solver.sample_size : ModelSampleSize(model, given.model);
   RansacOptions ransac = options.ransac;
   const double ratio = static_cast<double>(result->num_inliers) / std::max(result->num_matches, 1);
   ransac.max_iterations = std::max(RequiredIterations(ratio, ransac.confidence, sample_size,
@@ -363,11 +361,7 @@ PoseResult EstimateRelativePose(const Camera& cam0, const Camera& cam1,
   if (options.model != "F" && options.model != "H")
     throw std::invalid_argument("solver '" + solver.name +
                                 "': a minimal solver of F or H, but model is " + options.model);
-  const int minimal = options.model == "F" ? 7 : 4;
-  if (!solver.solve || solver.sample_size < minimal)
-    throw std::invalid_argument("solver '" + solver.name +
-                                "': needs a solve function and a sample size of at least " +
-                                std::to_string(minimal) + " for " + options.model);
+  ModelSampleSize(TwoViewModelFromString(options.model), &solver);  // throws for a bad solver
   return EstimateWith(cam0, cam1, matches, options, {nullptr, &solver});
 }
 

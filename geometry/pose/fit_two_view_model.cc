@@ -40,6 +40,19 @@ const char* ToString(TwoViewModel model) {
   }
 }
 
+int ModelSampleSize(TwoViewModel model, const ModelSolverEntry* solver) {
+  if (model == TwoViewModel::kEssential)
+    throw std::invalid_argument("model: E draws the sample size of its essential solver");
+  const int minimal =
+      model == TwoViewModel::kFundamental ? kFundamentalMinimalSample : kHomographyMinimalSample;
+  if (!solver) return minimal;
+  if (!solver->solve || solver->sample_size < minimal)
+    throw std::invalid_argument("solver '" + solver->name +
+                                "': needs a solve function and a sample size of at least " +
+                                std::to_string(minimal) + " for " + ToString(model));
+  return solver->sample_size;
+}
+
 namespace {
 
 template <class Estimator>
@@ -72,15 +85,10 @@ ModelFitResult FitTwoViewModel(TwoViewModel model, const Camera& cam0, const Cam
   if (model == TwoViewModel::kEssential)
     throw std::invalid_argument("model: E is fitted by the pose estimator (EstimateRelativePose)");
   RansacOptions::Table().Validate(options);
-  const size_t minimal = model == TwoViewModel::kFundamental ? 7 : 4;
-  if (solver && (!solver->solve || solver->sample_size < static_cast<int>(minimal)))
-    throw std::invalid_argument("solver '" + solver->name +
-                                "': needs a solve function and a sample size of at least " +
-                                std::to_string(minimal) + " for " + ToString(model));
+  const size_t sample = ModelSampleSize(model, solver);
   const Stopwatch watch;
   ModelFitResult out;
   out.model = model;
-  const size_t sample = solver ? solver->sample_size : minimal;
   if (matches.size() <= sample) {  // no model to find: a failed fit, as for E
     out.inliers.assign(matches.size(), 0);
     out.time_ms = watch.ElapsedMs();

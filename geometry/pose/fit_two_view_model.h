@@ -24,6 +24,11 @@ TwoViewModel TwoViewModelFromString(const std::string& name);
 // Empty when `name` is a model, else the message (the option table's check).
 std::string TwoViewModelProblem(const std::string& name);
 const char* ToString(TwoViewModel model);
+// The sample the robust loop draws for F or H: `solver`'s when given, else the minimal one of
+// the model's own solver (7 for F, 4 for H). Throws std::invalid_argument naming the solver when
+// it has no solve function or a sample smaller than that minimal one, and for kEssential (whose
+// sample is its EssentialSolverEntry's).
+int ModelSampleSize(TwoViewModel model, const ModelSolverEntry* solver);
 
 struct ModelFitResult {
   bool ok = false;

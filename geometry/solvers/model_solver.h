@@ -12,6 +12,10 @@
 
 namespace twoview {
 
+// The minimal samples of the robust loop's own solvers of F (seven-point) and H (four-point).
+constexpr int kFundamentalMinimalSample = 7;
+constexpr int kHomographyMinimalSample = 4;
+
 struct ModelSolverEntry {
   std::string name;
   int sample_size = 0;

@@ -8,6 +8,7 @@
 #include <map>
 
 #include "bindings.h"
+#include "geometry/pose/fit_two_view_model.h"
 #include "geometry/solvers/essential_solver.h"
 
 namespace twoview::python {
@@ -130,7 +131,9 @@ std::map<std::string, PythonSolver>& PythonModelSolvers(const std::string& model
   return (*solvers)[model];
 }
 
-int MinimalSample(const std::string& model) { return model == "F" ? 7 : 4; }
+int MinimalSample(const std::string& model) {
+  return ModelSampleSize(TwoViewModelFromString(model), nullptr);
+}
 const char* KindOf(const std::string& model) { return model == "F" ? "fundamental" : "homography"; }
 
 // A solver name as specs and option values can hold it.
