@@ -13,6 +13,10 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 # Never -march=native / -mavx*: Eigen's alignment changes and OpenGV crashes (DESIGN.md).
 add_compile_options(-Wall -Wextra)
+# No floating-point traps are used, so the compiler may turn the branch-free selects of the
+# robust loop's scoring (a division for every datum, then the cap) into vector code. This
+# changes no value: it does not reassociate or contract (Clang's default; GCC traps by default).
+add_compile_options(-fno-trapping-math)
 
 option(TWOVIEW_WITH_TORCH "Build the TorchScript matchers/depth models when libtorch is found" ON)
 option(TWOVIEW_BUILD_TESTS "Build the GoogleTest suites" ON)

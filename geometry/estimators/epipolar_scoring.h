@@ -29,6 +29,22 @@ class EpipolarScoring {
       return CappedSampsonErrorSq(
           SampsonTermsOf(M_, d_.u0_[k], d_.v0_[k], d_.u1_[k], d_.v1_[k], w_), cap_sq);
     }
+    // The same values for k in [begin, end) into out[0, end - begin), bit for bit: the
+    // division is done for every datum and the cap selected after it, so the loop has no
+    // branch and the compiler vectorizes it (the robust loop scores blocks of data this way).
+    void Block(size_t begin, size_t end, double cap_sq, double* __restrict out) const {
+      const Eigen::Matrix3d M = M_;
+      const SampsonWeights w = w_;
+      const double* __restrict u0 = d_.u0_.data();
+      const double* __restrict v0 = d_.v0_.data();
+      const double* __restrict u1 = d_.u1_.data();
+      const double* __restrict v1 = d_.v1_.data();
+      for (size_t k = begin; k < end; ++k) {
+        const SampsonTerms<double> s = SampsonTermsOf(M, u0[k], v0[k], u1[k], v1[k], w);
+        const double r2 = s.r * s.r, q = r2 / s.den;
+        out[k - begin] = r2 < cap_sq * s.den ? q : cap_sq;
+      }
+    }
 
    private:
     const EpipolarScoring& d_;

@@ -5,7 +5,7 @@ namespace twoview {
 void SampsonErrorsSqPx(const Eigen::Matrix3d& E, const NormalizedMatches& m,
                        std::vector<double>* errors_sq) {
   errors_sq->resize(m.size());
-  for (size_t i = 0; i < m.size(); ++i) (*errors_sq)[i] = SampsonErrorSqPx(E, m, i);
+  SampsonErrorsSqPx(E, m, 0, m.size(), errors_sq->data());
 }
 
 std::vector<int> IndicesBelow(const Eigen::Matrix3d& E, const NormalizedMatches& m, double thr_px) {

@@ -106,6 +106,23 @@ inline double SampsonErrorSqPx(const Eigen::Matrix3d& E, const NormalizedMatches
       SampsonTermsOf(E, m.x0[i].x(), m.x0[i].y(), m.x1[i].x(), m.x1[i].y(), SampsonWeightsOf(m)));
 }
 
+// SampsonErrorSqPx of matches begin..end-1 into out[0, end - begin), bit for bit: the division
+// is done for every match and +infinity selected after it, so the loop has no branch and the
+// compiler vectorizes it.
+inline void SampsonErrorsSqPx(const Eigen::Matrix3d& E, const NormalizedMatches& m, size_t begin,
+                              size_t end, double* __restrict out) {
+  const Eigen::Matrix3d M = E;
+  const SampsonWeights w = SampsonWeightsOf(m);
+  const Eigen::Vector2d* __restrict x0 = m.x0.data();
+  const Eigen::Vector2d* __restrict x1 = m.x1.data();
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  for (size_t i = begin; i < end; ++i) {
+    const SampsonTerms<double> s = SampsonTermsOf(M, x0[i].x(), x0[i].y(), x1[i].x(), x1[i].y(), w);
+    const double q = s.r * s.r / s.den;
+    out[i - begin] = s.den > 0 ? q : kInf;
+  }
+}
+
 // Squared Sampson errors (pixels^2) of all matches.
 void SampsonErrorsSqPx(const Eigen::Matrix3d& E, const NormalizedMatches& m,
                        std::vector<double>* errors_sq);

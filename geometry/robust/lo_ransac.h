@@ -14,8 +14,9 @@
 //   bool Refit(const Model& model, const std::vector<int>& inliers, Model* refit) const;
 //       // non-minimal fit on the inliers of `model` (local optimisation)
 //   void PrepareScoring(const std::vector<int>& order);
-//   Kernel ScoringKernel(const Model& model) const;   // kernel(k, cap_sq) = min(r^2, cap_sq)
-//       // for datum order[k]: a fast structure-of-arrays path for the hot loop
+//   Kernel ScoringKernel(const Model& model) const;
+//       // kernel.Block(begin, end, cap_sq, out): out[k - begin] = min(r^2, cap_sq) for datum
+//       // order[k], begin <= k < end: a fast structure-of-arrays path for the hot loop
 #pragma once
 
 #include <algorithm>
@@ -63,6 +64,13 @@ struct HasKernel<E, std::void_t<decltype(std::declval<const E&>().ScoringKernel(
                         std::declval<const typename E::Model&>()))>> : std::true_type {};
 
 template <class E, class = void>
+struct HasErrorsSq : std::false_type {};
+template <class E>
+struct HasErrorsSq<E, std::void_t<decltype(std::declval<const E&>().ErrorsSq(
+                          std::declval<const typename E::Model&>(), size_t(0), size_t(0),
+                          std::declval<double*>()))>> : std::true_type {};
+
+template <class E, class = void>
 struct HasRefitSize : std::false_type {};
 template <class E>
 struct HasRefitSize<E, std::void_t<decltype(std::declval<const E&>().RefitSize())>>
@@ -85,27 +93,36 @@ class OrderedScorer {
   double Cost(const typename Estimator::Model& model, double bail) const {
     if constexpr (HasKernel<Estimator>::value) {
       const auto kernel = est_.ScoringKernel(model);
-      return Accumulate([&](size_t k, double cap) { return kernel(k, cap); }, bail);
+      return AccumulateBlocks([&](size_t start, size_t end, double cap,
+                                  double* out) { kernel.Block(start, end, cap, out); },
+                              bail);
     } else {
-      return Accumulate(
-          [&](size_t k, double cap) { return std::min(est_.ErrorSq(model, order_[k]), cap); },
+      return AccumulateBlocks(
+          [&](size_t start, size_t end, double cap, double* out) {
+            for (size_t k = start; k < end; ++k)
+              out[k - start] = std::min(est_.ErrorSq(model, order_[k]), cap);
+          },
           bail);
     }
   }
 
  private:
-  template <class Capped>
-  double Accumulate(const Capped& capped, double bail) const {
+  static constexpr size_t kBlock = 64;
+
+  // block(start, end, cap, out): the capped residuals of data start..end-1 in scoring order.
+  // They are summed in that order, so a vectorized block gives the same cost bit for bit.
+  template <class BlockOf>
+  double AccumulateBlocks(const BlockOf& block_of, double bail) const {
     const size_t n = order_.size();
-    constexpr size_t kBlock = 64;
     const double cap = scorer_.cap_sq(), max_loss = scorer_.max_loss();
     const bool preemptive = std::isfinite(bail);
     const double bail_per_datum = preemptive ? bail / n : 0.0;
-    double cost = 0.0;
+    double cost = 0.0, capped[kBlock];
     for (size_t start = 0; start < n; start += kBlock) {
       const size_t end = std::min(n, start + kBlock);
+      block_of(start, end, cap, capped);
       double block = 0.0;
-      for (size_t k = start; k < end; ++k) block += scorer_.Loss(capped(k, cap));
+      for (size_t k = 0; k < end - start; ++k) block += scorer_.Loss(capped[k]);
       cost += block;
       if (cost > bail) return std::numeric_limits<double>::infinity();
       if (preemptive && end < n &&
@@ -121,10 +138,33 @@ class OrderedScorer {
   std::vector<int> order_;
 };
 
-// Local optimisation: refit on the inliers of the best model while the cost drops.
-template <class Estimator, class Scoring, class IsInlier>
-void LocalOptimize(const Estimator& est, const Scoring& scoring, const IsInlier& is_inlier,
-                   const RansacOptions& o, typename Estimator::Model* best, double* best_cost) {
+// flags[i]: whether datum i is an inlier of `model` (in blocks of ErrorsSq when the estimator
+// has it: the same values as ErrorSq, vectorized).
+template <class Estimator, class Scorer>
+void InlierFlags(const Estimator& est, const Scorer& scorer, const typename Estimator::Model& model,
+                 std::vector<char>* flags) {
+  const size_t n = est.size();
+  flags->resize(n);
+  if constexpr (HasErrorsSq<Estimator>::value) {
+    constexpr size_t kBlock = 64;
+    double errors[kBlock];
+    for (size_t start = 0; start < n; start += kBlock) {
+      const size_t end = std::min(n, start + kBlock);
+      est.ErrorsSq(model, start, end, errors);
+      for (size_t i = start; i < end; ++i) (*flags)[i] = scorer.IsInlier(errors[i - start]);
+    }
+  } else {
+    for (size_t i = 0; i < n; ++i) (*flags)[i] = scorer.IsInlier(est.ErrorSq(model, i));
+  }
+}
+
+// Local optimisation: refit on the inliers of the best model while the cost drops. `flags`
+// ends as the inlier flags of the final best model (InlierFlags).
+template <class Estimator, class Scoring, class Scorer>
+void LocalOptimize(const Estimator& est, const Scoring& scoring, const Scorer& scorer,
+                   const RansacOptions& o, typename Estimator::Model* best, double* best_cost,
+                   std::vector<char>* flags) {
+  InlierFlags(est, scorer, *best, flags);
   if constexpr (HasRefit<Estimator>::value) {
     constexpr size_t kMaxLocalData = 20000;  // data entering one local-optimisation fit
     int refit_size = est.SampleSize();
@@ -134,7 +174,7 @@ void LocalOptimize(const Estimator& est, const Scoring& scoring, const IsInlier&
     for (int it = 0; it < o.lo_iterations; ++it) {
       inliers.clear();
       for (int i = 0; i < n; ++i)
-        if (is_inlier(*best, i)) inliers.push_back(i);
+        if ((*flags)[i]) inliers.push_back(i);
       if (static_cast<int>(inliers.size()) < refit_size) return;
       typename Estimator::Model refit;
       if (!est.Refit(*best, EvenSubset(inliers, kMaxLocalData), &refit)) return;
@@ -143,23 +183,24 @@ void LocalOptimize(const Estimator& est, const Scoring& scoring, const IsInlier&
       const bool converged = c > *best_cost * (1.0 - 1e-6);
       *best = refit;
       *best_cost = c;
+      InlierFlags(est, scorer, *best, flags);
       if (converged) return;
     }
   }
 }
 
-// Inlier ratio for the adaptive stopping. PROSAC draws from the n most confident data, so
-// there the ratio within those n is what counts (an uninformative confidence makes it the
-// global ratio again).
-template <class Model, class IsInlier>
-double InlierRatio(const Model& best, const IsInlier& is_inlier, int n,
-                   const std::vector<int>& sorted, int prosac_n) {
+// Inlier ratio for the adaptive stopping from the best model's inlier flags. PROSAC draws from
+// the n most confident data, so there the ratio within those n is what counts (an
+// uninformative confidence makes it the global ratio again).
+inline double InlierRatio(const std::vector<char>& flags, const std::vector<int>& sorted,
+                          int prosac_n) {
+  const int n = static_cast<int>(flags.size());
   int top = n, inl = 0;
   if (!sorted.empty()) {
     top = std::min(n, std::max(prosac_n, 50));
-    for (int k = 0; k < top; ++k) inl += is_inlier(best, sorted[k]);
+    for (int k = 0; k < top; ++k) inl += flags[sorted[k]];
   } else {
-    for (int i = 0; i < n; ++i) inl += is_inlier(best, i);
+    for (int i = 0; i < n; ++i) inl += flags[i];
   }
   return static_cast<double>(inl) / top;
 }
@@ -182,9 +223,6 @@ RansacResult<typename Estimator::Model> RunLoRansac(Estimator& est, const Ransac
   std::iota(order.begin(), order.end(), 0);
   std::shuffle(order.begin(), order.end(), rng);
   const ransac_detail::OrderedScorer<Estimator, Scorer> scoring(est, scorer, std::move(order));
-  const auto is_inlier = [&](const Model& model, int i) {
-    return scorer.IsInlier(est.ErrorSq(model, i));
-  };
 
   // PROSAC order: most confident first (stable for ties, so it is deterministic).
   const bool prosac = o.use_prosac && confidence.size() == est.size();
@@ -201,6 +239,7 @@ RansacResult<typename Estimator::Model> RunLoRansac(Estimator& est, const Ransac
   std::vector<int> sample(m), pos(m);
   std::vector<Model> candidates;
   Model best{};
+  std::vector<char> best_inliers;            // InlierFlags of best
   double best_cost = n * scorer.max_loss();  // cost of a model without inliers
   bool found = false;
   int required = o.max_iterations;
@@ -226,11 +265,13 @@ RansacResult<typename Estimator::Model> RunLoRansac(Estimator& est, const Ransac
     }
     if (!improved) continue;
     if (o.local_optimization && ransac_detail::HasRefit<Estimator>::value) {
-      ransac_detail::LocalOptimize(est, scoring, is_inlier, o, &best, &best_cost);
+      ransac_detail::LocalOptimize(est, scoring, scorer, o, &best, &best_cost, &best_inliers);
       ++result.num_local_optimizations;
+    } else {
+      ransac_detail::InlierFlags(est, scorer, best, &best_inliers);
     }
     // Adaptive stopping from the best model's inlier ratio.
-    const double ratio = ransac_detail::InlierRatio(best, is_inlier, n, sorted, prosac_sampler.n());
+    const double ratio = ransac_detail::InlierRatio(best_inliers, sorted, prosac_sampler.n());
     required = RequiredIterations(ratio, o.confidence, m, o.min_iterations, o.max_iterations);
   }
   result.iterations = it;
@@ -239,11 +280,9 @@ RansacResult<typename Estimator::Model> RunLoRansac(Estimator& est, const Ransac
   result.success = true;
   result.model = best;
   result.cost = best_cost;
-  result.inliers.assign(n, 0);
-  for (int i = 0; i < n; ++i) {
-    result.inliers[i] = is_inlier(best, i);
-    result.num_inliers += result.inliers[i];
-  }
+  result.inliers = std::move(best_inliers);
+  result.num_inliers =
+      static_cast<int>(std::count(result.inliers.begin(), result.inliers.end(), 1));
   return result;
 }
 

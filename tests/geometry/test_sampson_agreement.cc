@@ -87,6 +87,13 @@ void CheckAll(const Motion& mo, const Camera& c0, const Camera& c1, const Normal
   size_t next_refit = 0;
   std::vector<double> errors;
   SampsonErrorsSqPx(E, m, &errors);
+  // The robust loop scores blocks of data (Block, vectorized): per datum the kernel's values.
+  const double cap = 4.0;
+  std::vector<double> block_inf(m.size()), block_cap(m.size()), offset(m.size());
+  kernel.Block(0, m.size(), kInf, block_inf.data());
+  kernel.Block(0, m.size(), cap, block_cap.data());
+  const size_t from = m.size() / 3;
+  kernel.Block(from, m.size(), cap, offset.data());
 
   for (size_t i = 0; i < m.size(); ++i) {
     const double e = SampsonErrorSqPx(E, m, i);
@@ -94,8 +101,10 @@ void CheckAll(const Motion& mo, const Camera& c0, const Camera& c1, const Normal
     EXPECT_EQ(e, est.ErrorSq(E, i));
     // The kernel without a cap is the error itself; with a cap, the capped error.
     const double k_inf = kernel(i, kInf);
-    const double cap = 4.0;
     const double k_cap = kernel(i, cap);
+    EXPECT_EQ(block_inf[i], k_inf) << i;
+    EXPECT_EQ(block_cap[i], k_cap) << i;
+    if (i >= from) EXPECT_EQ(offset[i - from], k_cap) << i;
     const SampsonCost cost(m.x0[i], m.x1[i], SampsonWeightsOf(m), &callback);
     double residual = 0, jq[4], jt[3];
     double* jacobians[2] = {jq, jt};
@@ -249,9 +258,12 @@ TEST(SampsonAgreement, ZeroRowsAndNanEAreOutliersForKernelMetricAndRefit) {
     Eigen::Matrix3d refit;
     EXPECT_FALSE(est.Refit(E, all, &refit));
     EXPECT_TRUE(IndicesBelow(E, m, 1e6).empty());
+    std::vector<double> block(m.size());
+    kernel.Block(0, m.size(), 9.0, block.data());
     for (size_t i = 0; i < m.size(); ++i) {
       EXPECT_EQ(SampsonErrorSqPx(E, m, i), kInf);
       EXPECT_EQ(kernel(i, 9.0), 9.0);
+      EXPECT_EQ(block[i], 9.0);
       EXPECT_EQ(kernel(i, kInf), kInf);
     }
   }
