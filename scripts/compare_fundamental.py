@@ -4,7 +4,8 @@ reweighted 8-point refit, LO-RANSAC) against cv2.findFundamentalMat(USAC_MAGSAC)
 SIFT matches of real pairs, with the same threshold (Sampson, px) and confidence. Per pair:
 the median Sampson error of both estimates over the same matches (the union of their inliers),
 the pose of E = K1^T F K0 by cv2.recoverPose for both (one decomposition for both) against the
-ground truth, and the time of each call (median of --repeat runs, in the same process).
+ground truth, and the time of each call (median of --repeat runs, in the same process, the
+two methods' calls alternating).
 
 usage: scripts/compare_fundamental.py --data-root DATA [--sets tum,strecha] [--repeat 5]
                                       [--threshold 1.0] [--json out.json]
@@ -68,13 +69,16 @@ def pose_errors(F, K0, K1, x0, x1, inliers, gt):
     return float(np.degrees(np.linalg.norm(rvec))), float(np.degrees(angle_t))
 
 
-def timed(fn, repeat):
-    times, out = [], None
+def timed(fns, repeat):
+    """Each function's last output and median time in ms; the calls alternate (one of each per
+    round), so a change of clock speed or load during the run reaches both alike."""
+    times, outs = [[] for _ in fns], [None] * len(fns)
     for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append((time.perf_counter() - t0) * 1e3)
-    return out, float(np.median(times))
+        for k, fn in enumerate(fns):
+            t0 = time.perf_counter()
+            outs[k] = fn()
+            times[k].append((time.perf_counter() - t0) * 1e3)
+    return outs, [float(np.median(t)) for t in times]
 
 
 def main(argv=None):
@@ -98,10 +102,11 @@ def main(argv=None):
             S[0, 2] = S[1, 2] = 0.5 * scale - 0.5
             K0, K1 = S @ pair.camera0.K, S @ pair.camera1.K
             x0, x1 = sift_matches(pair.image0, pair.image1, scale)
-            ours, t_ours = timed(lambda: twoview.find_fundamental(
-                x0, x1, K0, K1, threshold_px=a.threshold, confidence=0.9999, seed=0), a.repeat)
-            (F_cv, mask), t_cv = timed(lambda: cv2.findFundamentalMat(
-                x0, x1, cv2.USAC_MAGSAC, a.threshold, 0.9999, 10000), a.repeat)
+            (ours, (F_cv, mask)), (t_ours, t_cv) = timed(
+                [lambda: twoview.find_fundamental(x0, x1, K0, K1, threshold_px=a.threshold,
+                                                  confidence=0.9999, seed=0),
+                 lambda: cv2.findFundamentalMat(x0, x1, cv2.USAC_MAGSAC, a.threshold, 0.9999,
+                                                10000)], a.repeat)
             row = {"set": name, "pair": pair.id, "matches": len(x0),
                    "time_ms": {"twoview": t_ours, "usac_magsac": t_cv}}
             inl_cv = mask.ravel().astype(bool) if mask is not None else np.zeros(len(x0), bool)
