@@ -48,6 +48,9 @@ struct RansacResult {
 
 namespace ransac_detail {
 
+// Data scored at a time: the preemptive test's block and the vectorized kernels' buffer.
+constexpr size_t kBlock = 64;
+
 template <class E, class = void>
 struct HasRefit : std::false_type {};
 template <class E>
@@ -107,8 +110,6 @@ class OrderedScorer {
   }
 
  private:
-  static constexpr size_t kBlock = 64;
-
   // block(start, end, cap, out): the capped residuals of data start..end-1 in scoring order.
   // They are summed in that order, so a vectorized block gives the same cost bit for bit.
   template <class BlockOf>
@@ -146,7 +147,6 @@ void InlierFlags(const Estimator& est, const Scorer& scorer, const typename Esti
   const size_t n = est.size();
   flags->resize(n);
   if constexpr (HasErrorsSq<Estimator>::value) {
-    constexpr size_t kBlock = 64;
     double errors[kBlock];
     for (size_t start = 0; start < n; start += kBlock) {
       const size_t end = std::min(n, start + kBlock);
