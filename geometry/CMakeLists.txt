@@ -1,5 +1,10 @@
-# Geometry: Eigen, OpenGV, Ceres only. No OpenCV, no image I/O. util/ is the base of every
-# layer (registry, options table, timer, spec parsing) and depends on the C++ library alone.
+# Geometry: Eigen, OpenGV, Ceres (and Highway for the SIMD scoring kernel) only. No OpenCV, no
+# image I/O. util/ is the base of every layer (registry, options table, timer, spec parsing) and
+# depends on the C++ library alone.
+find_package(hwy REQUIRED)
 twoview_library(twoview_geometry
   DIRS util core solvers estimators robust pose refine structure synthetic metrics trajectory
-  LINK Eigen3::Eigen opengv Ceres::ceres Threads::Threads)
+  LINK Eigen3::Eigen opengv Ceres::ceres Threads::Threads
+  PRIVATE hwy::hwy)  # Highway: the scoring kernel, dispatched at run time
+# Every instruction set must give the scalar formula's values: no fused multiply-adds.
+set_source_files_properties(estimators/sampson_block.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

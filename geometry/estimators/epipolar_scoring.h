@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "geometry/core/normalized_matches.h"
+#include "geometry/estimators/sampson_block.h"
 #include "geometry/estimators/sampson_error.h"
 
 namespace twoview {
@@ -22,34 +23,32 @@ class EpipolarScoring {
   class Kernel {
    public:
     Kernel(const Eigen::Matrix3d& M, const EpipolarScoring& d)
-        : d_(d), M_(M), w_(SampsonWeightsOf(d.m_)) {}
+        : d_(d), M_(M), w_(SampsonWeightsOf(d.m_)) {
+      for (int i = 0; i < 9; ++i) row_major_[i] = M(i / 3, i % 3);
+    }
     // min(Sampson^2, cap_sq) of the k-th datum in scoring order, without a division for
     // data above the cap (and the cap where the error is not measurable: sampson_error.h).
     double operator()(size_t k, double cap_sq) const {
       return CappedSampsonErrorSq(
           SampsonTermsOf(M_, d_.u0_[k], d_.v0_[k], d_.u1_[k], d_.v1_[k], w_), cap_sq);
     }
-    // The same values for k in [begin, end) into out[0, end - begin), bit for bit: the
-    // division is done for every datum and the cap selected after it, so the loop has no
-    // branch and the compiler vectorizes it (the robust loop scores blocks of data this way).
-    void Block(size_t begin, size_t end, double cap_sq, double* __restrict out) const {
-      const Eigen::Matrix3d M = M_;
-      const SampsonWeights w = w_;
-      const double* __restrict u0 = d_.u0_.data();
-      const double* __restrict v0 = d_.v0_.data();
-      const double* __restrict u1 = d_.u1_.data();
-      const double* __restrict v1 = d_.v1_.data();
-      for (size_t k = begin; k < end; ++k) {
-        const SampsonTerms<double> s = SampsonTermsOf(M, u0[k], v0[k], u1[k], v1[k], w);
-        const double r2 = s.r * s.r, q = r2 / s.den;
-        out[k - begin] = r2 < cap_sq * s.den ? q : cap_sq;
-      }
+    // The same values for k in [begin, end) into out[0, end - begin), bit for bit, in vector
+    // registers (sampson_block.h: the robust loop scores blocks of data this way).
+    void Block(size_t begin, size_t end, double cap_sq, double* out) const {
+      Block(begin, end, cap_sq, out, nullptr);
+    }
+    // Block, and the uncapped errors (SampsonErrorSqPx's values: +infinity where den is not
+    // positive) into errors[0, end - begin) unless it is null: the inlier flags come from them.
+    void Block(size_t begin, size_t end, double cap_sq, double* out, double* errors) const {
+      SampsonBlock(row_major_, w_, d_.u0_.data() + begin, d_.v0_.data() + begin,
+                   d_.u1_.data() + begin, d_.v1_.data() + begin, end - begin, cap_sq, out, errors);
     }
 
    private:
     const EpipolarScoring& d_;
     Eigen::Matrix3d M_;
     SampsonWeights w_;
+    double row_major_[9];  // M_ for SampsonBlock
   };
   Kernel ScoringKernel(const Eigen::Matrix3d& M) const { return Kernel(M, *this); }
 

@@ -34,9 +34,6 @@ class EssentialEstimator {
     solver_.solve(f0_, f1_, sample, models);
   }
   double ErrorSq(const Model& E, size_t i) const { return SampsonErrorSqPx(E, m_, i); }
-  void ErrorsSq(const Model& E, size_t begin, size_t end, double* out) const {
-    SampsonErrorsSqPx(E, m_, begin, end, out);
-  }
   bool Refit(const Model& E, const std::vector<int>& inliers, Model* refit) const;
   // The refit's data and weights 1 / den (Sampson's denominator, sampson_error.h): the
   // inliers whose error is measurable, before the weights are normalized to mean 1.

@@ -31,9 +31,6 @@ class FundamentalEstimator {
   int RefitSize() const { return 8; }
   void MinimalSolve(const std::vector<int>& sample, std::vector<Model>* models) const;
   double ErrorSq(const Model& F, size_t i) const { return SampsonErrorSqPx(F, m_, i); }
-  void ErrorsSq(const Model& F, size_t begin, size_t end, double* out) const {
-    SampsonErrorsSqPx(F, m_, begin, end, out);
-  }
   bool Refit(const Model& F, const std::vector<int>& inliers, Model* refit) const;
 
   void PrepareScoring(const std::vector<int>& order) { scoring_.PrepareScoring(order); }

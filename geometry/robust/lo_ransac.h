@@ -16,7 +16,9 @@
 //   void PrepareScoring(const std::vector<int>& order);
 //   Kernel ScoringKernel(const Model& model) const;
 //       // kernel.Block(begin, end, cap_sq, out): out[k - begin] = min(r^2, cap_sq) for datum
-//       // order[k], begin <= k < end: a fast structure-of-arrays path for the hot loop
+//       // order[k], begin <= k < end: a fast structure-of-arrays path for the hot loop;
+//       // kernel.Block(begin, end, cap_sq, out, errors): also errors[k - begin] = ErrorSq of
+//       // datum order[k], bit for bit (the inlier flags come from the scoring pass)
 #pragma once
 
 #include <algorithm>
@@ -67,13 +69,6 @@ struct HasKernel<E, std::void_t<decltype(std::declval<const E&>().ScoringKernel(
                         std::declval<const typename E::Model&>()))>> : std::true_type {};
 
 template <class E, class = void>
-struct HasErrorsSq : std::false_type {};
-template <class E>
-struct HasErrorsSq<E, std::void_t<decltype(std::declval<const E&>().ErrorsSq(
-                          std::declval<const typename E::Model&>(), size_t(0), size_t(0),
-                          std::declval<double*>()))>> : std::true_type {};
-
-template <class E, class = void>
 struct HasRefitSize : std::false_type {};
 template <class E>
 struct HasRefitSize<E, std::void_t<decltype(std::declval<const E&>().RefitSize())>>
@@ -93,20 +88,40 @@ class OrderedScorer {
     if constexpr (HasKernel<Estimator>::value) est_.PrepareScoring(order_);
   }
 
-  double Cost(const typename Estimator::Model& model, double bail) const {
+  // `errors`: where not null, receives ErrorSq of every datum in scoring order (n values,
+  // complete when the returned cost is finite, i.e. the model was not abandoned).
+  double Cost(const typename Estimator::Model& model, double bail, double* errors = nullptr) const {
     if constexpr (HasKernel<Estimator>::value) {
       const auto kernel = est_.ScoringKernel(model);
+      if (errors) {
+        return AccumulateBlocks(
+            [&](size_t start, size_t end, double cap, double* out) {
+              kernel.Block(start, end, cap, out, errors + start);
+            },
+            bail);
+      }
       return AccumulateBlocks([&](size_t start, size_t end, double cap,
                                   double* out) { kernel.Block(start, end, cap, out); },
                               bail);
     } else {
       return AccumulateBlocks(
           [&](size_t start, size_t end, double cap, double* out) {
-            for (size_t k = start; k < end; ++k)
-              out[k - start] = std::min(est_.ErrorSq(model, order_[k]), cap);
+            for (size_t k = start; k < end; ++k) {
+              const double e = est_.ErrorSq(model, order_[k]);
+              if (errors) errors[k] = e;
+              out[k - start] = std::min(e, cap);
+            }
           },
           bail);
     }
+  }
+
+  // flags[i]: whether datum i is an inlier, from the errors in scoring order of a full Cost
+  // pass (the flags are in index order).
+  void InlierFlags(const std::vector<double>& errors, std::vector<char>* flags) const {
+    const size_t n = order_.size();
+    flags->resize(n);
+    for (size_t k = 0; k < n; ++k) (*flags)[order_[k]] = scorer_.IsInlier(errors[k]);
   }
 
  private:
@@ -139,32 +154,15 @@ class OrderedScorer {
   std::vector<int> order_;
 };
 
-// flags[i]: whether datum i is an inlier of `model` (in blocks of ErrorsSq when the estimator
-// has it: the same values as ErrorSq, vectorized).
-template <class Estimator, class Scorer>
-void InlierFlags(const Estimator& est, const Scorer& scorer, const typename Estimator::Model& model,
-                 std::vector<char>* flags) {
-  const size_t n = est.size();
-  flags->resize(n);
-  if constexpr (HasErrorsSq<Estimator>::value) {
-    double errors[kBlock];
-    for (size_t start = 0; start < n; start += kBlock) {
-      const size_t end = std::min(n, start + kBlock);
-      est.ErrorsSq(model, start, end, errors);
-      for (size_t i = start; i < end; ++i) (*flags)[i] = scorer.IsInlier(errors[i - start]);
-    }
-  } else {
-    for (size_t i = 0; i < n; ++i) (*flags)[i] = scorer.IsInlier(est.ErrorSq(model, i));
-  }
-}
-
-// Local optimisation: refit on the inliers of the best model while the cost drops. `flags`
-// ends as the inlier flags of the final best model (InlierFlags).
-template <class Estimator, class Scoring, class Scorer>
-void LocalOptimize(const Estimator& est, const Scoring& scoring, const Scorer& scorer,
-                   const RansacOptions& o, typename Estimator::Model* best, double* best_cost,
-                   std::vector<char>* flags) {
-  InlierFlags(est, scorer, *best, flags);
+// Local optimisation: refit on the inliers of the best model while the cost drops. `errors`
+// holds the best model's errors in scoring order (from its Cost pass) and `scratch` is a
+// buffer of the same size; both end as the final best model's errors and `flags` as its
+// inlier flags.
+template <class Estimator, class Scoring>
+void LocalOptimize(const Estimator& est, const Scoring& scoring, const RansacOptions& o,
+                   typename Estimator::Model* best, double* best_cost, std::vector<double>* errors,
+                   std::vector<double>* scratch, std::vector<char>* flags) {
+  scoring.InlierFlags(*errors, flags);
   if constexpr (HasRefit<Estimator>::value) {
     constexpr size_t kMaxLocalData = 20000;  // data entering one local-optimisation fit
     int refit_size = est.SampleSize();
@@ -178,12 +176,14 @@ void LocalOptimize(const Estimator& est, const Scoring& scoring, const Scorer& s
       if (static_cast<int>(inliers.size()) < refit_size) return;
       typename Estimator::Model refit;
       if (!est.Refit(*best, EvenSubset(inliers, kMaxLocalData), &refit)) return;
-      const double c = scoring.Cost(refit, std::numeric_limits<double>::infinity());
+      const double c =
+          scoring.Cost(refit, std::numeric_limits<double>::infinity(), scratch->data());
       if (!(c < *best_cost)) return;
       const bool converged = c > *best_cost * (1.0 - 1e-6);
       *best = refit;
       *best_cost = c;
-      InlierFlags(est, scorer, *best, flags);
+      errors->swap(*scratch);
+      scoring.InlierFlags(*errors, flags);
       if (converged) return;
     }
   }
@@ -239,7 +239,9 @@ RansacResult<typename Estimator::Model> RunLoRansac(Estimator& est, const Ransac
   std::vector<int> sample(m), pos(m);
   std::vector<Model> candidates;
   Model best{};
-  std::vector<char> best_inliers;            // InlierFlags of best
+  std::vector<char> best_inliers;  // inlier flags of best
+  // Errors in scoring order of best and of the candidate being scored (swapped on a new best).
+  std::vector<double> best_errors(n), errors(n);
   double best_cost = n * scorer.max_loss();  // cost of a model without inliers
   bool found = false;
   int required = o.max_iterations;
@@ -255,8 +257,9 @@ RansacResult<typename Estimator::Model> RunLoRansac(Estimator& est, const Ransac
     est.MinimalSolve(sample, &candidates);
     bool improved = false;
     for (const Model& model : candidates) {
-      const double c = scoring.Cost(model, best_cost);
+      const double c = scoring.Cost(model, best_cost, errors.data());
       if (c < best_cost) {
+        best_errors.swap(errors);
         best_cost = c;
         best = model;
         improved = true;
@@ -265,10 +268,11 @@ RansacResult<typename Estimator::Model> RunLoRansac(Estimator& est, const Ransac
     }
     if (!improved) continue;
     if (o.local_optimization && ransac_detail::HasRefit<Estimator>::value) {
-      ransac_detail::LocalOptimize(est, scoring, scorer, o, &best, &best_cost, &best_inliers);
+      ransac_detail::LocalOptimize(est, scoring, o, &best, &best_cost, &best_errors, &errors,
+                                   &best_inliers);
       ++result.num_local_optimizations;
     } else {
-      ransac_detail::InlierFlags(est, scorer, best, &best_inliers);
+      scoring.InlierFlags(best_errors, &best_inliers);
     }
     // Adaptive stopping from the best model's inlier ratio.
     const double ratio = ransac_detail::InlierRatio(best_inliers, sorted, prosac_sampler.n());

@@ -12,6 +12,7 @@
 #include "geometry/core/normalized_matches.h"
 #include "geometry/estimators/essential_estimator.h"
 #include "geometry/estimators/fundamental_estimator.h"
+#include "geometry/estimators/sampson_error.h"
 #include "geometry/metrics/pose_metrics.h"
 #include "geometry/pose/estimate_relative_pose.h"
 #include "geometry/pose/fit_two_view_model.h"
@@ -55,6 +56,14 @@ TEST(FitTwoViewModel, FundamentalFindsTheInliersAndThePoseOfGeneralScenes) {
         FitTwoViewModel(TwoViewModel::kFundamental, s.camera0, s.camera1, s.matches, {});
     ASSERT_TRUE(r.ok) << seed;
     ExpectInliersOf(s, r, 0.85);  // |Sampson| < 1 px holds for ~95 % of 0.5 px noise
+    // The loop's flags (from its scoring pass, in random order) are the matches below the
+    // threshold under the returned F, exactly.
+    const NormalizedMatches m = NormalizeMatches(s.camera0, s.camera1, s.matches.x0, s.matches.x1);
+    std::vector<int> flagged;
+    for (size_t i = 0; i < r.inliers.size(); ++i)
+      if (r.inliers[i]) flagged.push_back(static_cast<int>(i));
+    EXPECT_EQ(flagged, IndicesBelow(r.normalized, m, 1.0)) << seed;
+    EXPECT_EQ(r.num_inliers, static_cast<int>(flagged.size())) << seed;
     // Median Sampson error of the inliers near the noise (0.5 px in each image).
     EXPECT_LT(r.median_error_px, 0.6) << seed;
     // F in pixels is K1^-T F_normalized K0^-1 at unit norm; the true F's inliers fit it.

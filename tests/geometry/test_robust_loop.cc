@@ -89,6 +89,10 @@ TEST(RobustLoop, FitsALineThroughOutliers) {
   for (size_t i = 0; i < d.points.size(); ++i) true_pos += d.is_inlier[i] && r.inliers[i];
   EXPECT_GE(true_pos, 190);  // 200 inliers, 3-sigma threshold
   EXPECT_LE(r.num_inliers, 215);
+  // The flags come from the scoring pass in random order: they are the data below the
+  // threshold under the returned model, in index order.
+  for (size_t i = 0; i < d.points.size(); ++i)
+    EXPECT_EQ(r.inliers[i], est.ErrorSq(r.model, i) < o.threshold_px * o.threshold_px) << i;
   EXPECT_GT(r.num_local_optimizations, 0);
   EXPECT_GT(est.refits, 0);
   // Adaptive stopping: 40 % inliers and 2-point samples need ~ log(1e-4)/log(0.84) = 53.

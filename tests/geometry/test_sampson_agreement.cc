@@ -94,6 +94,9 @@ void CheckAll(const Motion& mo, const Camera& c0, const Camera& c1, const Normal
   kernel.Block(0, m.size(), cap, block_cap.data());
   const size_t from = m.size() / 3;
   kernel.Block(from, m.size(), cap, offset.data());
+  // With the errors too (the inlier flags of the loop come from them), at an offset.
+  std::vector<double> with_errors(m.size()), block_errors(m.size());
+  kernel.Block(from, m.size(), cap, with_errors.data(), block_errors.data());
 
   for (size_t i = 0; i < m.size(); ++i) {
     const double e = SampsonErrorSqPx(E, m, i);
@@ -104,7 +107,11 @@ void CheckAll(const Motion& mo, const Camera& c0, const Camera& c1, const Normal
     const double k_cap = kernel(i, cap);
     EXPECT_EQ(block_inf[i], k_inf) << i;
     EXPECT_EQ(block_cap[i], k_cap) << i;
-    if (i >= from) EXPECT_EQ(offset[i - from], k_cap) << i;
+    if (i >= from) {
+      EXPECT_EQ(offset[i - from], k_cap) << i;
+      EXPECT_EQ(with_errors[i - from], k_cap) << i;
+      EXPECT_EQ(block_errors[i - from], e) << i;
+    }
     const SampsonCost cost(m.x0[i], m.x1[i], SampsonWeightsOf(m), &callback);
     double residual = 0, jq[4], jt[3];
     double* jacobians[2] = {jq, jt};
@@ -258,12 +265,15 @@ TEST(SampsonAgreement, ZeroRowsAndNanEAreOutliersForKernelMetricAndRefit) {
     Eigen::Matrix3d refit;
     EXPECT_FALSE(est.Refit(E, all, &refit));
     EXPECT_TRUE(IndicesBelow(E, m, 1e6).empty());
-    std::vector<double> block(m.size());
+    std::vector<double> block(m.size()), block2(m.size()), block_errors(m.size());
     kernel.Block(0, m.size(), 9.0, block.data());
+    kernel.Block(0, m.size(), 9.0, block2.data(), block_errors.data());
     for (size_t i = 0; i < m.size(); ++i) {
       EXPECT_EQ(SampsonErrorSqPx(E, m, i), kInf);
       EXPECT_EQ(kernel(i, 9.0), 9.0);
       EXPECT_EQ(block[i], 9.0);
+      EXPECT_EQ(block2[i], 9.0);
+      EXPECT_EQ(block_errors[i], kInf);
       EXPECT_EQ(kernel(i, kInf), kInf);
     }
   }
