@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <opengv/relative_pose/CentralRelativeAdapter.hpp>
 #include <opengv/relative_pose/methods.hpp>
+#include <vector>
 
 #include "geometry/solvers/epipolar_normal_matrix.h"
 #include "geometry/solvers/essential_matrix.h"
@@ -22,11 +23,18 @@ bool EightPointWeighted(const std::vector<Eigen::Vector2d>& x0n,
                         const std::vector<double>& weights, Eigen::Matrix3d* E) {
   if (idx.size() < 8) return false;
   // Rows a_i of the system a_i . vec(E) = 0 with x1^T E x0 = 0 and vec row-major.
-  EpipolarNormalMatrix normal;
-  for (size_t k = 0; k < idx.size(); ++k) {
+  const size_t n = idx.size();
+  std::vector<double> coords(4 * n);
+  double *u0 = coords.data(), *v0 = u0 + n, *u1 = v0 + n, *v1 = u1 + n;
+  for (size_t k = 0; k < n; ++k) {
     const int i = idx[k];
-    normal.Add(x0n[i].x(), x0n[i].y(), x1n[i].x(), x1n[i].y(), weights.empty() ? 1.0 : weights[k]);
+    u0[k] = x0n[i].x();
+    v0[k] = x0n[i].y();
+    u1[k] = x1n[i].x();
+    v1[k] = x1n[i].y();
   }
+  EpipolarNormalMatrix normal;
+  normal.AddAll(u0, v0, u1, v1, weights.empty() ? nullptr : weights.data(), n);
   const Eigen::Matrix<double, 9, 9> AtA = normal.Matrix();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 9, 9>> eig(AtA);
   if (eig.info() != Eigen::Success) return false;

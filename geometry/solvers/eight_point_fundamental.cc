@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
@@ -38,11 +39,17 @@ bool EightPointFundamental(const Vec2List& x0, const Vec2List& x1,
   const Eigen::Matrix3d T1 = HartleyNormalization(x1.data(), count, w);
   // Rows a_i of a_i . vec(F) = 0 with x1^T F x0 = 0 and vec row-major, in Hartley's
   // coordinates, weighted by w_i.
-  EpipolarNormalMatrix normal;
+  std::vector<double> coords(4 * n);
+  double *u0 = coords.data(), *v0 = u0 + n, *u1 = v0 + n, *v1 = u1 + n;
   for (size_t i = 0; i < n; ++i) {
     const Eigen::Vector3d p = T0 * x0[i].homogeneous(), q = T1 * x1[i].homogeneous();
-    normal.Add(p(0), p(1), q(0), q(1), w ? w[i] : 1.0);
+    u0[i] = p(0);
+    v0[i] = p(1);
+    u1[i] = q(0);
+    v1[i] = q(1);
   }
+  EpipolarNormalMatrix normal;
+  normal.AddAll(u0, v0, u1, v1, w, n);
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 9, 9>> eig(normal.Matrix());
   if (eig.info() != Eigen::Success) return false;
   const Eigen::Matrix<double, 9, 1> f = eig.eigenvectors().col(0);

@@ -6,6 +6,8 @@
 // update of the 9 x n matrix A^T, callgrind).
 #pragma once
 
+#include <cstddef>
+
 #include <Eigen/Core>
 
 namespace twoview {
@@ -18,6 +20,11 @@ class EpipolarNormalMatrix {
     for (int a = 0; a < 6; ++a)
       for (int c = 0; c < 6; ++c) moments_[a][c] += q[a] * p[c];
   }
+  // Add for points k < n of structure-of-arrays coordinates, weights w[k] (1 where w is null),
+  // in vector registers (Highway, dispatched at run time): the same products and sums in the
+  // same order, so the same moments bit for bit.
+  void AddAll(const double* u0, const double* v0, const double* u1, const double* v1,
+              const double* w, size_t n);
 
   // The 9 x 9 matrix sum w a a^T (symmetric, both triangles filled).
   Eigen::Matrix<double, 9, 9> Matrix() const {
@@ -32,7 +39,8 @@ class EpipolarNormalMatrix {
   }
 
  private:
-  double moments_[6][6] = {};
+  // moments_[a][c] = sum w q_a p_c; columns 6 and 7 pad each row to 8 doubles for the vectors.
+  alignas(64) double moments_[6][8] = {};
 };
 
 }  // namespace twoview

@@ -206,6 +206,27 @@ TEST(EpipolarNormalMatrix, EqualsTheSumOfWeightedOuterProducts) {
   EXPECT_EQ((got - got.transpose()).norm(), 0.0);
 }
 
+// AddAll (vector registers) gives Add's moments bit for bit, weighted and not, on top of
+// earlier points.
+TEST(EpipolarNormalMatrix, AddAllEqualsAddBitForBit) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-3.0, 3.0), w(0.1, 3.0);
+  const size_t n = 203;  // not a multiple of any vector width
+  std::vector<double> u0(n), v0(n), u1(n), v1(n), wt(n);
+  for (size_t k = 0; k < n; ++k) {
+    u0[k] = u(rng), v0[k] = u(rng), u1[k] = u(rng), v1[k] = u(rng), wt[k] = w(rng);
+  }
+  for (const bool weighted : {false, true}) {
+    EpipolarNormalMatrix one, all;
+    one.Add(0.3, -0.2, 0.1, 0.7, 2.0);
+    all.Add(0.3, -0.2, 0.1, 0.7, 2.0);
+    for (size_t k = 0; k < n; ++k) one.Add(u0[k], v0[k], u1[k], v1[k], weighted ? wt[k] : 1.0);
+    all.AddAll(u0.data(), v0.data(), u1.data(), v1.data(), weighted ? wt.data() : nullptr, n);
+    const Eigen::Matrix<double, 9, 9> a = one.Matrix(), b = all.Matrix();
+    for (int i = 0; i < 81; ++i) EXPECT_EQ(a(i), b(i)) << weighted << " " << i;
+  }
+}
+
 TEST(SampsonError, EqualsPixelSampsonOfTheFundamentalMatrix) {
   // Different focal lengths per axis and camera, so a wrong scaling would show.
   const Camera c0(400, 450, 300, 200), c1(600, 550, 320, 260);
