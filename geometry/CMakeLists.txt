@@ -1,5 +1,5 @@
-# Geometry: Eigen, OpenGV, Ceres (and Highway for the SIMD kernels of the scoring and
-# the eight-point moments) only. No OpenCV, no
+# Geometry: Eigen, OpenGV, Ceres (and Highway for the SIMD kernels of the scoring, the
+# eight-point moments and the cheirality count) only. No OpenCV, no
 # image I/O. util/ is the base of every layer (registry, options table, timer, spec parsing) and
 # depends on the C++ library alone.
 find_package(hwy REQUIRED)
@@ -9,4 +9,5 @@ twoview_library(twoview_geometry
   PRIVATE hwy::hwy)  # Highway: the scoring kernel, dispatched at run time
 # Every instruction set must give the scalar formula's values: no fused multiply-adds.
 set_source_files_properties(estimators/sampson_block.cc solvers/epipolar_normal_matrix.cc
+  pose/cheirality_kernel.cc
   PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

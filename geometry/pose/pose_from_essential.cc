@@ -1,10 +1,12 @@
 #include "geometry/pose/pose_from_essential.h"
 
 #include <cmath>
+#include <vector>
 
 #include <Eigen/LU>
 #include <Eigen/SVD>
 
+#include "geometry/pose/cheirality_kernel.h"
 #include "geometry/solvers/essential_matrix.h"
 
 namespace twoview {
@@ -33,38 +35,22 @@ std::array<RelativePose, 4> DecomposeEssential(const Eigen::Matrix3d& E) {
 
 namespace {
 
-// Matches in front of both cameras for (R, t) and for (R, -t) in one pass. The midpoint of
-// TriangulateMidpoint (the same arithmetic, R^T and the centre hoisted out of the loop):
-// negating t negates c1, both ray parameters and the point exactly (rounding is symmetric), so
-// the matches in front for -t are those behind both cameras for t.
-struct InFront {
-  int plus = 0, minus = 0;
-};
-
-InFront CountBothSigns(const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
-                       const std::vector<Eigen::Vector2d>& x0n,
-                       const std::vector<Eigen::Vector2d>& x1n, const std::vector<int>& idx) {
-  const Eigen::Matrix3d Rt = R.transpose();
-  const Eigen::Vector3d c1 = -Rt * t;
+// Matches in front of both cameras for (R, t) and for (R, -t) in one pass (cheirality_kernel.h),
+// on a structure-of-arrays copy of the matches.
+InFrontCounts CountBothSigns(const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
+                             const std::vector<Eigen::Vector2d>& x0n,
+                             const std::vector<Eigen::Vector2d>& x1n, const std::vector<int>& idx) {
   const size_t n = idx.empty() ? x0n.size() : idx.size();
-  InFront count;
+  std::vector<double> coords(4 * n);
+  double *u0 = coords.data(), *v0 = u0 + n, *u1 = v0 + n, *v1 = u1 + n;
   for (size_t k = 0; k < n; ++k) {
-    const int i = idx.empty() ? static_cast<int>(k) : idx[k];
-    const Eigen::Vector3d d0(x0n[i].x(), x0n[i].y(), 1.0);
-    const Eigen::Vector3d d1 = Rt * Eigen::Vector3d(x1n[i].x(), x1n[i].y(), 1.0);
-    const double a = d0.dot(d0), b = d0.dot(d1), c = d1.dot(d1);
-    const double d = d0.dot(c1), e = d1.dot(c1);
-    const double det = a * c - b * b;
-    if (!(std::abs(det) > 1e-14 * a * c)) continue;
-    const double s = (d * c - b * e) / det;
-    const double u = (b * d - a * e) / det;
-    const Eigen::Vector3d X0 = 0.5 * (s * d0 + (c1 + u * d1));
-    if (!X0.allFinite()) continue;
-    const double depth0 = X0.z(), depth1 = (R * X0 + t).z();
-    count.plus += depth0 > 0 && depth1 > 0;
-    count.minus += depth0 < 0 && depth1 < 0;
+    const size_t i = idx.empty() ? k : static_cast<size_t>(idx[k]);
+    u0[k] = x0n[i].x();
+    v0[k] = x0n[i].y();
+    u1[k] = x1n[i].x();
+    v1[k] = x1n[i].y();
   }
-  return count;
+  return CountInFrontBothSigns(R, t, u0, v0, u1, v1, n);
 }
 
 }  // namespace
@@ -81,7 +67,7 @@ RelativePose PoseFromEssential(const Eigen::Matrix3d& E, const std::vector<Eigen
   // poses[2k + 1] is poses[2k] with -t.
   int counts[4];
   for (int k = 0; k < 4; k += 2) {
-    const InFront c = CountBothSigns(poses[k].R, poses[k].t, x0n, x1n, idx);
+    const InFrontCounts c = CountBothSigns(poses[k].R, poses[k].t, x0n, x1n, idx);
     counts[k] = c.plus;
     counts[k + 1] = c.minus;
   }
