@@ -21,17 +21,30 @@ void EpipolarScoring::PrepareScoring(const std::vector<int>& order) {
 
 void EpipolarScoring::RefitWeights(const Eigen::Matrix3d& M, const std::vector<int>& inliers,
                                    std::vector<int>* idx, std::vector<double>* weights) const {
-  const SampsonWeights sw = SampsonWeightsOf(m_);
+  // The inliers' coordinates as structure of arrays, their denominators in vector registers
+  // (sampson_block.h), then the measurable ones kept.
+  const size_t n = inliers.size();
+  std::vector<double> buffer(6 * n);
+  double *u0 = buffer.data(), *v0 = u0 + n, *u1 = v0 + n, *v1 = u1 + n, *den = v1 + n,
+         *inv = den + n;
+  for (size_t k = 0; k < n; ++k) {
+    const int i = inliers[k];
+    u0[k] = m_.x0[i].x();
+    v0[k] = m_.x0[i].y();
+    u1[k] = m_.x1[i].x();
+    v1[k] = m_.x1[i].y();
+  }
+  double row_major[9];
+  for (int j = 0; j < 9; ++j) row_major[j] = M(j / 3, j % 3);
+  SampsonDenominators(row_major, SampsonWeightsOf(m_), u0, v0, u1, v1, n, den, inv);
   idx->clear();
   weights->clear();
-  idx->reserve(inliers.size());
-  weights->reserve(inliers.size());
-  for (int i : inliers) {
-    const SampsonTerms<double> s =
-        SampsonTermsOf(M, m_.x0[i].x(), m_.x0[i].y(), m_.x1[i].x(), m_.x1[i].y(), sw);
-    if (!SampsonMeasurable(s)) continue;  // an outlier: its weight would be infinite
-    idx->push_back(i);
-    weights->push_back(1.0 / s.den);
+  idx->reserve(n);
+  weights->reserve(n);
+  for (size_t k = 0; k < n; ++k) {
+    if (!(den[k] > 0)) continue;  // not measurable (SampsonMeasurable): an outlier
+    idx->push_back(inliers[k]);
+    weights->push_back(inv[k]);
   }
 }
 

@@ -58,6 +58,40 @@ void SampsonBlockImpl(const double* m, const SampsonWeights& w, const double* u0
   }
 }
 
+void SampsonDenominatorsImpl(const double* m, const SampsonWeights& w, const double* u0,
+                             const double* v0, const double* u1, const double* v1, size_t count,
+                             double* den_out, double* inv_out) {
+  const hn::ScalableTag<double> d;
+  const size_t N = hn::Lanes(d);
+  const auto e00 = hn::Set(d, m[0]), e01 = hn::Set(d, m[1]), e02 = hn::Set(d, m[2]);
+  const auto e10 = hn::Set(d, m[3]), e11 = hn::Set(d, m[4]), e12 = hn::Set(d, m[5]);
+  const auto e20 = hn::Set(d, m[6]), e21 = hn::Set(d, m[7]);
+  const auto wx0 = hn::Set(d, w.inv_fx0_sq), wy0 = hn::Set(d, w.inv_fy0_sq);
+  const auto wx1 = hn::Set(d, w.inv_fx1_sq), wy1 = hn::Set(d, w.inv_fy1_sq);
+  const auto one = hn::Set(d, 1.0);
+  size_t k = 0;
+  for (; k + N <= count; k += N) {
+    const auto x0 = hn::LoadU(d, u0 + k), y0 = hn::LoadU(d, v0 + k);
+    const auto x1 = hn::LoadU(d, u1 + k), y1 = hn::LoadU(d, v1 + k);
+    const auto a0 = hn::Add(hn::Add(hn::Mul(e00, x0), hn::Mul(e01, y0)), e02);
+    const auto a1 = hn::Add(hn::Add(hn::Mul(e10, x0), hn::Mul(e11, y0)), e12);
+    const auto b0 = hn::Add(hn::Add(hn::Mul(e00, x1), hn::Mul(e10, y1)), e20);
+    const auto b1 = hn::Add(hn::Add(hn::Mul(e01, x1), hn::Mul(e11, y1)), e21);
+    const auto den =
+        hn::Add(hn::Add(hn::Add(hn::Mul(hn::Mul(a0, a0), wx1), hn::Mul(hn::Mul(a1, a1), wy1)),
+                        hn::Mul(hn::Mul(b0, b0), wx0)),
+                hn::Mul(hn::Mul(b1, b1), wy0));
+    hn::StoreU(den, d, den_out + k);
+    hn::StoreU(hn::Div(one, den), d, inv_out + k);
+  }
+  const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> M =
+      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(m);
+  for (; k < count; ++k) {  // the tail, with the scalar formula
+    den_out[k] = SampsonTermsOf(M, u0[k], v0[k], u1[k], v1[k], w).den;
+    inv_out[k] = 1.0 / den_out[k];
+  }
+}
+
 const char* SampsonTargetNameImpl() { return hwy::TargetName(HWY_TARGET); }
 
 }  // namespace HWY_NAMESPACE
@@ -68,12 +102,19 @@ HWY_AFTER_NAMESPACE();
 namespace twoview {
 
 HWY_EXPORT(SampsonBlockImpl);
+HWY_EXPORT(SampsonDenominatorsImpl);
 HWY_EXPORT(SampsonTargetNameImpl);
 
 void SampsonBlock(const double m[9], const SampsonWeights& w, const double* u0, const double* v0,
                   const double* u1, const double* v1, size_t count, double cap_sq, double* capped,
                   double* errors) {
   HWY_DYNAMIC_DISPATCH(SampsonBlockImpl)(m, w, u0, v0, u1, v1, count, cap_sq, capped, errors);
+}
+
+void SampsonDenominators(const double m[9], const SampsonWeights& w, const double* u0,
+                         const double* v0, const double* u1, const double* v1, size_t count,
+                         double* den, double* inv_den) {
+  HWY_DYNAMIC_DISPATCH(SampsonDenominatorsImpl)(m, w, u0, v0, u1, v1, count, den, inv_den);
 }
 
 const char* SampsonBlockTarget() { return HWY_DYNAMIC_DISPATCH(SampsonTargetNameImpl)(); }

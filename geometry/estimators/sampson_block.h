@@ -20,6 +20,12 @@ void SampsonBlock(const double m[9], const SampsonWeights& w, const double* u0, 
                   const double* u1, const double* v1, size_t count, double cap_sq, double* capped,
                   double* errors);
 
+// den[k], Sampson's denominator of match k (SampsonTermsOf's), and inv_den[k] = 1 / den[k], for
+// k < count: the weights of the reweighted eight-point refit.
+void SampsonDenominators(const double m[9], const SampsonWeights& w, const double* u0,
+                         const double* v0, const double* u1, const double* v1, size_t count,
+                         double* den, double* inv_den);
+
 // Name of the instruction set the dispatcher picked (e.g. "AVX3", "AVX2", "SSE2").
 const char* SampsonBlockTarget();
 

@@ -56,9 +56,9 @@ namespace hn = hwy::HWY_NAMESPACE;
 
 // r: R row-major, rt: R^T row-major, c1 = -R^T t. Returns the counts of the whole vectors;
 // *done is the number of matches they covered.
-InFrontCounts CountInFrontImpl(const double* r, const double* rt, const double* c1,
-                               const double* t, const double* u0, const double* v0,
-                               const double* u1, const double* v1, size_t n, size_t* done) {
+InFrontCounts CountInFrontImpl(const double* r, const double* rt, const double* c1, const double* t,
+                               const double* u0, const double* v0, const double* u1,
+                               const double* v1, size_t n, size_t* done) {
   const hn::ScalableTag<double> d;
   const size_t N = hn::Lanes(d);
   using V = hn::Vec<decltype(d)>;
@@ -93,7 +93,8 @@ InFrontCounts CountInFrontImpl(const double* r, const double* rt, const double* 
     const V Y = hn::Mul(half, hn::Add(hn::Mul(s, y0), hn::Add(c[1], hn::Mul(u, d1y))));
     const V Z = hn::Mul(half, hn::Add(hn::Mul(s, one), hn::Add(c[2], hn::Mul(u, d1z))));
     valid = hn::And(valid, hn::And(hn::IsFinite(X), hn::And(hn::IsFinite(Y), hn::IsFinite(Z))));
-    const V depth1 = hn::Add(hn::Add(hn::Add(hn::Mul(r20, X), hn::Mul(r21, Y)), hn::Mul(r22, Z)), tz);
+    const V depth1 =
+        hn::Add(hn::Add(hn::Add(hn::Mul(r20, X), hn::Mul(r21, Y)), hn::Mul(r22, Z)), tz);
     const auto plus = hn::And(valid, hn::And(hn::Gt(Z, zero), hn::Gt(depth1, zero)));
     const auto minus = hn::And(valid, hn::And(hn::Lt(Z, zero), hn::Lt(depth1, zero)));
     count.plus += static_cast<int>(hn::CountTrue(d, plus));
@@ -120,8 +121,8 @@ InFrontCounts CountInFrontBothSigns(const Eigen::Matrix3d& R, const Eigen::Vecto
   double r[9], rt[9];
   for (int i = 0; i < 9; ++i) r[i] = R(i / 3, i % 3), rt[i] = Rt(i / 3, i % 3);
   size_t done = 0;
-  InFrontCounts count = HWY_DYNAMIC_DISPATCH(CountInFrontImpl)(r, rt, c1.data(), t.data(), u0, v0,
-                                                               u1, v1, n, &done);
+  InFrontCounts count =
+      HWY_DYNAMIC_DISPATCH(CountInFrontImpl)(r, rt, c1.data(), t.data(), u0, v0, u1, v1, n, &done);
   const InFrontCounts tail =
       CountInFrontBothSignsScalar(R, t, u0 + done, v0 + done, u1 + done, v1 + done, n - done);
   count.plus += tail.plus;

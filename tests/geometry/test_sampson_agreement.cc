@@ -135,6 +135,7 @@ void CheckAll(const Motion& mo, const Camera& c0, const Camera& c1, const Normal
     const double w = refit_w[next_refit++];
     const SampsonTerms<double> s =
         SampsonTermsOf(E, m.x0[i].x(), m.x0[i].y(), m.x1[i].x(), m.x1[i].y(), SampsonWeightsOf(m));
+    EXPECT_EQ(w, 1.0 / s.den) << i;  // the refit's weight, bit for bit (vector registers)
     const double rel =
         std::max({RelDiff(e, k_inf), RelDiff(e, s.r * s.r * w), RelDiff(e, residual * residual)});
     EXPECT_LE(rel, 1e-12) << i;
