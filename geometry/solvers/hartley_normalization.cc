@@ -1,8 +1,49 @@
-#include "geometry/solvers/hartley_normalization.h"
+// The distances of the second pass in vector registers (Highway, dispatched at run time;
+// hwy/foreach_target.h re-includes this file for every target), compiled without contraction
+// (geometry/CMakeLists.txt): the same values as the scalar w * (x - centroid).norm(), summed in
+// the same order afterwards, so the same T bit for bit.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "geometry/solvers/hartley_normalization.cc"
+#include "hwy/foreach_target.h"  // IWYU pragma: keep
 
 #include <cmath>
+#include <vector>
 
+#include "geometry/solvers/hartley_normalization.h"
+#include "hwy/highway.h"
+
+HWY_BEFORE_NAMESPACE();
 namespace twoview {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// out[i] = w[i] * |x[i] - c| (w[i] = 1 where w is null) for the whole vectors of points;
+// returns how many points they covered. xy: n points, x and y interleaved.
+size_t WeightedDistancesImpl(const double* xy, size_t n, double cx, double cy, const double* w,
+                             double* out) {
+  const hn::ScalableTag<double> d;
+  const size_t N = hn::Lanes(d);
+  const auto vcx = hn::Set(d, cx), vcy = hn::Set(d, cy);
+  size_t i = 0;
+  for (; i + N <= n; i += N) {
+    hn::Vec<decltype(d)> x, y;
+    hn::LoadInterleaved2(d, xy + 2 * i, x, y);
+    const auto dx = hn::Sub(x, vcx), dy = hn::Sub(y, vcy);
+    auto dist = hn::Sqrt(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)));
+    if (w) dist = hn::Mul(hn::LoadU(d, w + i), dist);
+    hn::StoreU(dist, d, out + i);
+  }
+  return i;
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace twoview
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace twoview {
+
+HWY_EXPORT(WeightedDistancesImpl);
 
 Eigen::Matrix3d HartleyNormalization(const Eigen::Vector2d* x, int n, const double* weights) {
   double wsum = 0;
@@ -15,10 +56,16 @@ Eigen::Matrix3d HartleyNormalization(const Eigen::Vector2d* x, int n, const doub
   Eigen::Matrix3d T = Eigen::Matrix3d::Identity();
   if (!(wsum > 0)) return T;
   centroid /= wsum;
+  // Eigen::Vector2d is two contiguous doubles: the points are interleaved x, y.
+  static_assert(sizeof(Eigen::Vector2d) == 2 * sizeof(double), "Vector2d must be two doubles");
+  const size_t count = n > 0 ? static_cast<size_t>(n) : 0;
+  std::vector<double> dist(count);
+  size_t done = HWY_DYNAMIC_DISPATCH(WeightedDistancesImpl)(x->data(), count, centroid.x(),
+                                                            centroid.y(), weights, dist.data());
+  for (; done < count; ++done)  // the tail
+    dist[done] = (weights ? weights[done] : 1.0) * (x[done] - centroid).norm();
   double mean_distance = 0;
-  for (int i = 0; i < n; ++i) {
-    mean_distance += (weights ? weights[i] : 1.0) * (x[i] - centroid).norm();
-  }
+  for (size_t i = 0; i < count; ++i) mean_distance += dist[i];
   mean_distance /= wsum;
   const bool spread = mean_distance > 0 && std::isfinite(mean_distance);
   const double s = spread ? M_SQRT2 / mean_distance : 1.0;
@@ -27,3 +74,4 @@ Eigen::Matrix3d HartleyNormalization(const Eigen::Vector2d* x, int n, const doub
 }
 
 }  // namespace twoview
+#endif  // HWY_ONCE
