@@ -6,8 +6,8 @@
 #define HWY_TARGET_INCLUDE "geometry/solvers/hartley_normalization.cc"
 #include "hwy/foreach_target.h"  // IWYU pragma: keep
 
+#include <algorithm>
 #include <cmath>
-#include <vector>
 
 #include "geometry/solvers/hartley_normalization.h"
 #include "hwy/highway.h"
@@ -46,26 +46,32 @@ namespace twoview {
 HWY_EXPORT(WeightedDistancesImpl);
 
 Eigen::Matrix3d HartleyNormalization(const Eigen::Vector2d* x, int n, const double* weights) {
-  double wsum = 0;
-  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+  // Three independent sums in registers (as an Eigen::Vector2d sum, GCC kept the weight sum
+  // on the stack, a store and a load in the loop's chain of additions).
+  double wsum = 0, sx = 0, sy = 0;
   for (int i = 0; i < n; ++i) {
     const double w = weights ? weights[i] : 1.0;
-    centroid += w * x[i];
+    sx += w * x[i].x();
+    sy += w * x[i].y();
     wsum += w;
   }
   Eigen::Matrix3d T = Eigen::Matrix3d::Identity();
   if (!(wsum > 0)) return T;
-  centroid /= wsum;
+  const Eigen::Vector2d centroid(sx / wsum, sy / wsum);
   // Eigen::Vector2d is two contiguous doubles: the points are interleaved x, y.
   static_assert(sizeof(Eigen::Vector2d) == 2 * sizeof(double), "Vector2d must be two doubles");
   const size_t count = n > 0 ? static_cast<size_t>(n) : 0;
-  std::vector<double> dist(count);
-  size_t done = HWY_DYNAMIC_DISPATCH(WeightedDistancesImpl)(x->data(), count, centroid.x(),
-                                                            centroid.y(), weights, dist.data());
-  for (; done < count; ++done)  // the tail
-    dist[done] = (weights ? weights[done] : 1.0) * (x[done] - centroid).norm();
-  double mean_distance = 0;
-  for (size_t i = 0; i < count; ++i) mean_distance += dist[i];
+  constexpr size_t kChunk = 256;  // distances taken at a time, summed in order
+  double dist[kChunk], mean_distance = 0;
+  for (size_t start = 0; start < count; start += kChunk) {
+    const size_t m = std::min(kChunk, count - start);
+    const double* w = weights ? weights + start : nullptr;
+    size_t done = HWY_DYNAMIC_DISPATCH(WeightedDistancesImpl)(x[start].data(), m, centroid.x(),
+                                                              centroid.y(), w, dist);
+    for (; done < m; ++done)  // the tail
+      dist[done] = (w ? w[done] : 1.0) * (x[start + done] - centroid).norm();
+    for (size_t i = 0; i < m; ++i) mean_distance += dist[i];
+  }
   mean_distance /= wsum;
   const bool spread = mean_distance > 0 && std::isfinite(mean_distance);
   const double s = spread ? M_SQRT2 / mean_distance : 1.0;

@@ -393,11 +393,12 @@ TEST(HartleyNormalization, CentresAndScalesThePoints) {
 }
 
 // The distances are taken in vector registers: T equals the scalar two-pass formula bit for bit,
-// weighted or not, for counts that leave a tail for every vector width.
+// weighted or not, for counts that leave a tail for every vector width and span several of the
+// chunks the distances are taken in.
 TEST(HartleyNormalization, EqualsTheScalarFormulaBitForBit) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-500.0, 2000.0), w(0.0, 3.0);
-  for (const int n : {1, 7, 8, 203}) {
+  for (const int n : {1, 7, 8, 203, 601}) {
     Vec2List x(n);
     std::vector<double> weights(n);
     for (int i = 0; i < n; ++i) x[i] = Eigen::Vector2d(u(rng), u(rng)), weights[i] = w(rng);
