@@ -17,4 +17,16 @@ NormalizedMatches NormalizeMatches(const Camera& cam0, const Camera& cam1,
   return m;
 }
 
+void GatherCoordinates(const std::vector<Eigen::Vector2d>& x0,
+                       const std::vector<Eigen::Vector2d>& x1, const int* idx, size_t n, double* u0,
+                       double* v0, double* u1, double* v1) {
+  for (size_t k = 0; k < n; ++k) {
+    const size_t i = idx ? static_cast<size_t>(idx[k]) : k;
+    u0[k] = x0[i].x();
+    v0[k] = x0[i].y();
+    u1[k] = x1[i].x();
+    v1[k] = x1[i].y();
+  }
+}
+
 }  // namespace twoview

@@ -22,4 +22,10 @@ NormalizedMatches NormalizeMatches(const Camera& cam0, const Camera& cam1,
                                    const std::vector<Eigen::Vector2d>& px0,
                                    const std::vector<Eigen::Vector2d>& px1);
 
+// Structure-of-arrays copy of the points x0[i], x1[i] with i = idx[k] (i = k where idx is null)
+// for k < n, into u0, v0, u1, v1 (n entries each): what the vector kernels read.
+void GatherCoordinates(const std::vector<Eigen::Vector2d>& x0,
+                       const std::vector<Eigen::Vector2d>& x1, const int* idx, size_t n, double* u0,
+                       double* v0, double* u1, double* v1);
+
 }  // namespace twoview

@@ -10,13 +10,7 @@ void EpipolarScoring::PrepareScoring(const std::vector<int>& order) {
   v0_.resize(n);
   u1_.resize(n);
   v1_.resize(n);
-  for (size_t k = 0; k < n; ++k) {
-    const int i = order[k];
-    u0_[k] = m_.x0[i].x();
-    v0_[k] = m_.x0[i].y();
-    u1_[k] = m_.x1[i].x();
-    v1_[k] = m_.x1[i].y();
-  }
+  GatherCoordinates(m_.x0, m_.x1, order.data(), n, u0_.data(), v0_.data(), u1_.data(), v1_.data());
 }
 
 void EpipolarScoring::RefitWeights(const Eigen::Matrix3d& M, const std::vector<int>& inliers,
@@ -27,16 +21,8 @@ void EpipolarScoring::RefitWeights(const Eigen::Matrix3d& M, const std::vector<i
   std::vector<double> buffer(6 * n);
   double *u0 = buffer.data(), *v0 = u0 + n, *u1 = v0 + n, *v1 = u1 + n, *den = v1 + n,
          *inv = den + n;
-  for (size_t k = 0; k < n; ++k) {
-    const int i = inliers[k];
-    u0[k] = m_.x0[i].x();
-    v0[k] = m_.x0[i].y();
-    u1[k] = m_.x1[i].x();
-    v1[k] = m_.x1[i].y();
-  }
-  double row_major[9];
-  for (int j = 0; j < 9; ++j) row_major[j] = M(j / 3, j % 3);
-  SampsonDenominators(row_major, SampsonWeightsOf(m_), u0, v0, u1, v1, n, den, inv);
+  GatherCoordinates(m_.x0, m_.x1, inliers.data(), n, u0, v0, u1, v1);
+  SampsonDenominators(M, SampsonWeightsOf(m_), u0, v0, u1, v1, n, den, inv);
   idx->clear();
   weights->clear();
   idx->reserve(n);

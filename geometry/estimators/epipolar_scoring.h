@@ -23,9 +23,7 @@ class EpipolarScoring {
   class Kernel {
    public:
     Kernel(const Eigen::Matrix3d& M, const EpipolarScoring& d)
-        : d_(d), M_(M), w_(SampsonWeightsOf(d.m_)) {
-      for (int i = 0; i < 9; ++i) row_major_[i] = M(i / 3, i % 3);
-    }
+        : d_(d), M_(M), w_(SampsonWeightsOf(d.m_)) {}
     // min(Sampson^2, cap_sq) of the k-th datum in scoring order, without a division for
     // data above the cap (and the cap where the error is not measurable: sampson_error.h).
     double operator()(size_t k, double cap_sq) const {
@@ -40,15 +38,14 @@ class EpipolarScoring {
     // Block, and the uncapped errors (SampsonErrorSqPx's values: +infinity where den is not
     // positive) into errors[0, end - begin) unless it is null: the inlier flags come from them.
     void Block(size_t begin, size_t end, double cap_sq, double* out, double* errors) const {
-      SampsonBlock(row_major_, w_, d_.u0_.data() + begin, d_.v0_.data() + begin,
-                   d_.u1_.data() + begin, d_.v1_.data() + begin, end - begin, cap_sq, out, errors);
+      SampsonBlock(M_, w_, d_.u0_.data() + begin, d_.v0_.data() + begin, d_.u1_.data() + begin,
+                   d_.v1_.data() + begin, end - begin, cap_sq, out, errors);
     }
 
    private:
     const EpipolarScoring& d_;
     Eigen::Matrix3d M_;
     SampsonWeights w_;
-    double row_major_[9];  // M_ for SampsonBlock
   };
   Kernel ScoringKernel(const Eigen::Matrix3d& M) const { return Kernel(M, *this); }
 

@@ -12,17 +12,16 @@
 
 namespace twoview {
 
-// For k < count, with the terms of match (u0[k], v0[k]) <-> (u1[k], v1[k]) under the row-major
-// 3 x 3 matrix `m`:
+// For k < count, with the terms of match (u0[k], v0[k]) <-> (u1[k], v1[k]) under M:
 //   capped[k] = r^2 / den where r^2 < cap_sq den, else cap_sq (a zero or NaN den gives the cap);
 //   errors[k] = r^2 / den where den > 0, else +infinity (SampsonErrorSqPx), if errors is not null.
-void SampsonBlock(const double m[9], const SampsonWeights& w, const double* u0, const double* v0,
-                  const double* u1, const double* v1, size_t count, double cap_sq, double* capped,
-                  double* errors);
+void SampsonBlock(const Eigen::Matrix3d& M, const SampsonWeights& w, const double* u0,
+                  const double* v0, const double* u1, const double* v1, size_t count, double cap_sq,
+                  double* capped, double* errors);
 
 // den[k], Sampson's denominator of match k (SampsonTermsOf's), and inv_den[k] = 1 / den[k], for
 // k < count: the weights of the reweighted eight-point refit.
-void SampsonDenominators(const double m[9], const SampsonWeights& w, const double* u0,
+void SampsonDenominators(const Eigen::Matrix3d& M, const SampsonWeights& w, const double* u0,
                          const double* v0, const double* u1, const double* v1, size_t count,
                          double* den, double* inv_den);
 

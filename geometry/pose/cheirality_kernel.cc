@@ -118,11 +118,10 @@ InFrontCounts CountInFrontBothSigns(const Eigen::Matrix3d& R, const Eigen::Vecto
                                     const double* v1, size_t n) {
   const Eigen::Matrix3d Rt = R.transpose();
   const Eigen::Vector3d c1 = -Rt * t;
-  double r[9], rt[9];
-  for (int i = 0; i < 9; ++i) r[i] = R(i / 3, i % 3), rt[i] = Rt(i / 3, i % 3);
+  const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> r = R, rt = Rt;
   size_t done = 0;
-  InFrontCounts count =
-      HWY_DYNAMIC_DISPATCH(CountInFrontImpl)(r, rt, c1.data(), t.data(), u0, v0, u1, v1, n, &done);
+  InFrontCounts count = HWY_DYNAMIC_DISPATCH(CountInFrontImpl)(r.data(), rt.data(), c1.data(),
+                                                               t.data(), u0, v0, u1, v1, n, &done);
   const InFrontCounts tail =
       CountInFrontBothSignsScalar(R, t, u0 + done, v0 + done, u1 + done, v1 + done, n - done);
   count.plus += tail.plus;

@@ -6,6 +6,7 @@
 #include <Eigen/LU>
 #include <Eigen/SVD>
 
+#include "geometry/core/normalized_matches.h"
 #include "geometry/pose/cheirality_kernel.h"
 #include "geometry/solvers/essential_matrix.h"
 
@@ -43,13 +44,7 @@ InFrontCounts CountBothSigns(const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
   const size_t n = idx.empty() ? x0n.size() : idx.size();
   std::vector<double> coords(4 * n);
   double *u0 = coords.data(), *v0 = u0 + n, *u1 = v0 + n, *v1 = u1 + n;
-  for (size_t k = 0; k < n; ++k) {
-    const size_t i = idx.empty() ? k : static_cast<size_t>(idx[k]);
-    u0[k] = x0n[i].x();
-    v0[k] = x0n[i].y();
-    u1[k] = x1n[i].x();
-    v1[k] = x1n[i].y();
-  }
+  GatherCoordinates(x0n, x1n, idx.empty() ? nullptr : idx.data(), n, u0, v0, u1, v1);
   return CountInFrontBothSigns(R, t, u0, v0, u1, v1, n);
 }
 

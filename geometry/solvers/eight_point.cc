@@ -5,6 +5,7 @@
 #include <opengv/relative_pose/methods.hpp>
 #include <vector>
 
+#include "geometry/core/normalized_matches.h"
 #include "geometry/solvers/epipolar_normal_matrix.h"
 #include "geometry/solvers/essential_matrix.h"
 #include "geometry/solvers/essential_solver.h"
@@ -26,13 +27,7 @@ bool EightPointWeighted(const std::vector<Eigen::Vector2d>& x0n,
   const size_t n = idx.size();
   std::vector<double> coords(4 * n);
   double *u0 = coords.data(), *v0 = u0 + n, *u1 = v0 + n, *v1 = u1 + n;
-  for (size_t k = 0; k < n; ++k) {
-    const int i = idx[k];
-    u0[k] = x0n[i].x();
-    v0[k] = x0n[i].y();
-    u1[k] = x1n[i].x();
-    v1[k] = x1n[i].y();
-  }
+  GatherCoordinates(x0n, x1n, idx.data(), n, u0, v0, u1, v1);
   EpipolarNormalMatrix normal;
   normal.AddAll(u0, v0, u1, v1, weights.empty() ? nullptr : weights.data(), n);
   const Eigen::Matrix<double, 9, 9> AtA = normal.Matrix();
