@@ -1,7 +1,7 @@
 # Geometry: Eigen, OpenGV, Ceres (and Highway for the SIMD kernels of the scoring, the
 # eight-point moments, Hartley's normalization and the cheirality count) only. No OpenCV, no
 # image I/O. util/ is the base of every layer (registry, options table, timer, spec parsing) and
-# depends on the C++ library alone.
+# depends on the C++ library alone, but for the choice of the SIMD target (simd_target.h).
 find_package(hwy REQUIRED)
 twoview_library(twoview_geometry
   DIRS util core solvers estimators robust pose refine structure synthetic metrics trajectory

@@ -8,7 +8,9 @@ ground truth, and the time of each call (median of --repeat runs, in the same pr
 two methods' calls alternating).
 
 usage: scripts/compare_fundamental.py --data-root DATA [--sets tum,strecha] [--repeat 5]
-                                      [--threshold 1.0] [--json out.json]
+                                      [--threshold 1.0] [--simd-target best] [--json out.json]
+--simd-target: the best instruction set twoview's kernels may use (twoview.simd_targets(), e.g.
+AVX2 or SSE4 to measure a CPU without AVX-512); the table's first line names the one used.
 Needs the built module on PYTHONPATH (build/python).
 """
 import argparse
@@ -87,8 +89,13 @@ def main(argv=None):
     ap.add_argument("--sets", default="tum,strecha")
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--threshold", type=float, default=1.0)
+    ap.add_argument("--simd-target", default="best")
     ap.add_argument("--json")
     a = ap.parse_args(argv)
+    try:
+        twoview.use_simd_target(a.simd_target)
+    except ValueError as e:
+        raise SystemExit(f"--simd-target: {e}")
     rows = []
     for name in a.sets.split(","):
         if name not in SETS:
@@ -121,6 +128,7 @@ def main(argv=None):
                             "rotation_deg": r, "translation_deg": t}
             rows.append(row)
             print(json.dumps(row), file=sys.stderr)
+    print(f"twoview's SIMD kernels: {twoview.active_simd_target()}")
     print(f"| set | pairs | method | median Sampson px (same matches) | rot deg | trans deg | time ms | time / USAC_MAGSAC |")
     print("|---|---|---|---|---|---|---|---|")
     summary = {}

@@ -11,6 +11,8 @@ bin=${1:-build/bin/twoview}
   echo "3 a pose command whose geometry is degenerate or whose estimate failed (its JSON is written)."
   echo "Every command's JSON has \`schema_version\` and \`command\` and is described by docs/schema/<command>.json;"
   echo "it goes to stdout unless \`--output\` (\`flow\`: \`--json\`) names a file."
+  echo "\`TWOVIEW_SIMD_TARGET=AVX2\` (or SSE4, ..., \`best\`) makes that the best instruction set the"
+  echo "SIMD kernels may use, to measure what another CPU runs (docs/design.md, \"Every instruction set\")."
   echo
   echo '```'
   "$bin" --help | sed "s|$bin|twoview|"

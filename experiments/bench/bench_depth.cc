@@ -16,6 +16,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "baselines/opencv/opencv_sgbm_depth.h"
+#include "geometry/util/simd_target.h"
 #include "learned/depth/plane_sweep_depth.h"
 #include "learned/depth/sweep_kernels.h"
 
@@ -164,6 +165,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
+  twoview::UseSimdTargetFromEnvironment();  // e.g. TWOVIEW_SIMD_TARGET=AVX2
   std::printf("plane sweep kernels: %s; OpenCV threads: %d\n", twoview::SweepKernelTarget(),
               cv::getNumThreads());
   RatioReporter reporter;

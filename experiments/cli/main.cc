@@ -4,9 +4,11 @@
 #include <filesystem>
 #include <iostream>
 #include <new>
+#include <stdexcept>
 
 #include "experiments/cli/cli_messages.h"
 #include "experiments/cli/command.h"
+#include "geometry/util/simd_target.h"
 #include "geometry/util/utf8.h"
 
 namespace twoview::cli {
@@ -46,6 +48,12 @@ int main(int argc, char** argv) {
       std::cerr << "twoview: error: argument " << i << " is not valid UTF-8\n";
       return 2;
     }
+  }
+  try {  // a lower instruction set for the SIMD kernels, to measure what another CPU runs
+    twoview::UseSimdTargetFromEnvironment();
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "twoview: error: TWOVIEW_SIMD_TARGET: " << e.what() << "\n";
+    return 2;
   }
   // The command: the first argument that is not an option (only --help and --version come
   // before it).

@@ -2,6 +2,7 @@
 #include <opencv2/core.hpp>
 
 #include "bindings.h"
+#include "geometry/util/simd_target.h"
 
 PYBIND11_MODULE(_twoview, m) {
   namespace tp = twoview::python;
@@ -35,4 +36,12 @@ PYBIND11_MODULE(_twoview, m) {
   tp::RegisterReports(m);
   tp::RegisterViz(m);
   tp::RegisterRecordKinds(m);  // after every Register* declared its record kinds
+  m.def("simd_targets", &twoview::SimdTargets,
+        "simd_targets() -> list of the SIMD instruction sets the kernels can use here, best first");
+  m.def("active_simd_target", &twoview::ActiveSimdTarget,
+        "active_simd_target() -> the instruction set the SIMD kernels use now");
+  m.def("use_simd_target", &twoview::UseSimdTarget, pybind11::arg("name"),
+        "use_simd_target(name): the best instruction set the SIMD kernels may use, one of\n"
+        "simd_targets() (e.g. 'AVX2', to measure what a CPU without AVX-512 runs), or 'best'.\n"
+        "Process-wide. The geometry kernels give the same results on every target.");
 }

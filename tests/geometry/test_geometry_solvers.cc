@@ -19,6 +19,7 @@
 #include "geometry/solvers/essential_solver.h"
 #include "geometry/structure/triangulation.h"
 #include "geometry/synthetic/synthetic_scene.h"
+#include "tests/support/simd_targets.h"
 
 namespace twoview {
 namespace {
@@ -194,50 +195,52 @@ TEST(PoseFromEssential, CountsOfBothSignsEqualTriangulationPerPose) {
 // matches, matches of points near infinity (rays parallel up to rounding, where det is tiny),
 // exact epipoles, NaN and infinite coordinates; n leaves a tail for every vector width.
 TEST(CheiralityKernel, VectorCountsEqualScalarCounts) {
-  std::mt19937 rng(5);
-  std::normal_distribution<double> g(0, 1);
-  std::uniform_real_distribution<double> u(-0.8, 0.8);
-  const double kNaN = std::numeric_limits<double>::quiet_NaN();
-  const double kInf = std::numeric_limits<double>::infinity();
-  for (int trial = 0; trial < 40; ++trial) {
-    const Eigen::Matrix3d R =
-        Eigen::AngleAxisd(0.3 * g(rng), Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized())
-            .matrix();
-    const Eigen::Vector3d t = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
-    const size_t n = 1001 + trial;
-    std::vector<double> u0(n), v0(n), u1(n), v1(n);
-    for (size_t k = 0; k < n; ++k) {
-      u0[k] = u(rng), v0[k] = u(rng);
-      Eigen::Vector3d x1;
-      switch (k % 5) {
-        case 0:  // a random match
-          x1 = Eigen::Vector3d(u(rng), u(rng), 1.0);
-          break;
-        case 1:  // a point at depth 1e3 .. 1e9: nearly parallel rays
-          x1 = R * (std::pow(10.0, 3 + 6 * (u(rng) + 0.8) / 1.6) *
-                    Eigen::Vector3d(u0[k], v0[k], 1.0)) +
-               t;
-          break;
-        case 2:  // a point at finite depth, in front or behind
-          x1 = R * ((2.0 * u(rng)) * Eigen::Vector3d(u0[k], v0[k], 1.0)) + t;
-          break;
-        case 3:  // the epipole of image 1, and rays exactly parallel
-          x1 = (k % 2 ? t : R * Eigen::Vector3d(u0[k], v0[k], 1.0));
-          break;
-        default:  // not finite
-          x1 = Eigen::Vector3d(k % 3 ? kNaN : kInf, u(rng), 1.0);
+  ForEachSimdTarget([&] {
+    std::mt19937 rng(5);
+    std::normal_distribution<double> g(0, 1);
+    std::uniform_real_distribution<double> u(-0.8, 0.8);
+    const double kNaN = std::numeric_limits<double>::quiet_NaN();
+    const double kInf = std::numeric_limits<double>::infinity();
+    for (int trial = 0; trial < 40; ++trial) {
+      const Eigen::Matrix3d R =
+          Eigen::AngleAxisd(0.3 * g(rng), Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized())
+              .matrix();
+      const Eigen::Vector3d t = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+      const size_t n = 1001 + trial;
+      std::vector<double> u0(n), v0(n), u1(n), v1(n);
+      for (size_t k = 0; k < n; ++k) {
+        u0[k] = u(rng), v0[k] = u(rng);
+        Eigen::Vector3d x1;
+        switch (k % 5) {
+          case 0:  // a random match
+            x1 = Eigen::Vector3d(u(rng), u(rng), 1.0);
+            break;
+          case 1:  // a point at depth 1e3 .. 1e9: nearly parallel rays
+            x1 = R * (std::pow(10.0, 3 + 6 * (u(rng) + 0.8) / 1.6) *
+                      Eigen::Vector3d(u0[k], v0[k], 1.0)) +
+                 t;
+            break;
+          case 2:  // a point at finite depth, in front or behind
+            x1 = R * ((2.0 * u(rng)) * Eigen::Vector3d(u0[k], v0[k], 1.0)) + t;
+            break;
+          case 3:  // the epipole of image 1, and rays exactly parallel
+            x1 = (k % 2 ? t : R * Eigen::Vector3d(u0[k], v0[k], 1.0));
+            break;
+          default:  // not finite
+            x1 = Eigen::Vector3d(k % 3 ? kNaN : kInf, u(rng), 1.0);
+        }
+        u1[k] = x1.x() / x1.z(), v1[k] = x1.y() / x1.z();
       }
-      u1[k] = x1.x() / x1.z(), v1[k] = x1.y() / x1.z();
+      const InFrontCounts a =
+          CountInFrontBothSigns(R, t, u0.data(), v0.data(), u1.data(), v1.data(), n);
+      const InFrontCounts b =
+          CountInFrontBothSignsScalar(R, t, u0.data(), v0.data(), u1.data(), v1.data(), n);
+      EXPECT_EQ(a.plus, b.plus) << trial;
+      EXPECT_EQ(a.minus, b.minus) << trial;
+      EXPECT_GT(a.plus, 50) << trial;
+      EXPECT_GT(a.minus, 50) << trial;
     }
-    const InFrontCounts a =
-        CountInFrontBothSigns(R, t, u0.data(), v0.data(), u1.data(), v1.data(), n);
-    const InFrontCounts b =
-        CountInFrontBothSignsScalar(R, t, u0.data(), v0.data(), u1.data(), v1.data(), n);
-    EXPECT_EQ(a.plus, b.plus) << trial;
-    EXPECT_EQ(a.minus, b.minus) << trial;
-    EXPECT_GT(a.plus, 50) << trial;
-    EXPECT_GT(a.minus, 50) << trial;
-  }
+  });
 }
 
 // The moments' normal matrix against sum w a a^T with a = kron(q, p) written out.
@@ -262,22 +265,24 @@ TEST(EpipolarNormalMatrix, EqualsTheSumOfWeightedOuterProducts) {
 // AddAll (vector registers) gives Add's moments bit for bit, weighted and not, on top of
 // earlier points.
 TEST(EpipolarNormalMatrix, AddAllEqualsAddBitForBit) {
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<double> u(-3.0, 3.0), w(0.1, 3.0);
-  const size_t n = 203;  // not a multiple of any vector width
-  std::vector<double> u0(n), v0(n), u1(n), v1(n), wt(n);
-  for (size_t k = 0; k < n; ++k) {
-    u0[k] = u(rng), v0[k] = u(rng), u1[k] = u(rng), v1[k] = u(rng), wt[k] = w(rng);
-  }
-  for (const bool weighted : {false, true}) {
-    EpipolarNormalMatrix one, all;
-    one.Add(0.3, -0.2, 0.1, 0.7, 2.0);
-    all.Add(0.3, -0.2, 0.1, 0.7, 2.0);
-    for (size_t k = 0; k < n; ++k) one.Add(u0[k], v0[k], u1[k], v1[k], weighted ? wt[k] : 1.0);
-    all.AddAll(u0.data(), v0.data(), u1.data(), v1.data(), weighted ? wt.data() : nullptr, n);
-    const Eigen::Matrix<double, 9, 9> a = one.Matrix(), b = all.Matrix();
-    for (int i = 0; i < 81; ++i) EXPECT_EQ(a(i), b(i)) << weighted << " " << i;
-  }
+  ForEachSimdTarget([&] {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-3.0, 3.0), w(0.1, 3.0);
+    const size_t n = 203;  // not a multiple of any vector width
+    std::vector<double> u0(n), v0(n), u1(n), v1(n), wt(n);
+    for (size_t k = 0; k < n; ++k) {
+      u0[k] = u(rng), v0[k] = u(rng), u1[k] = u(rng), v1[k] = u(rng), wt[k] = w(rng);
+    }
+    for (const bool weighted : {false, true}) {
+      EpipolarNormalMatrix one, all;
+      one.Add(0.3, -0.2, 0.1, 0.7, 2.0);
+      all.Add(0.3, -0.2, 0.1, 0.7, 2.0);
+      for (size_t k = 0; k < n; ++k) one.Add(u0[k], v0[k], u1[k], v1[k], weighted ? wt[k] : 1.0);
+      all.AddAll(u0.data(), v0.data(), u1.data(), v1.data(), weighted ? wt.data() : nullptr, n);
+      const Eigen::Matrix<double, 9, 9> a = one.Matrix(), b = all.Matrix();
+      for (int i = 0; i < 81; ++i) EXPECT_EQ(a(i), b(i)) << weighted << " " << i;
+    }
+  });
 }
 
 TEST(SampsonError, EqualsPixelSampsonOfTheFundamentalMatrix) {

@@ -16,6 +16,7 @@
 #include "geometry/estimators/sampson_error.h"
 #include "geometry/refine/sampson_cost.h"
 #include "geometry/solvers/essential_solver.h"
+#include "tests/support/simd_targets.h"
 
 namespace twoview {
 namespace {
@@ -178,47 +179,49 @@ void CheckAll(const Motion& mo, const Camera& c0, const Camera& c1, const Normal
 }
 
 TEST(SampsonAgreement, KernelMetricRefitAndCeresCostAgreeOnRandomMatches) {
-  std::mt19937_64 rng(20240611);
-  std::uniform_real_distribution<double> focal(300, 1500), coord(-0.8, 0.8);
-  std::normal_distribution<double> n(0, 1);
-  Agreement a;
-  for (int trial = 0; trial < 1000; ++trial) {
-    const Motion mo = RandomMotion(&rng);
-    // Per-axis focal lengths, different in each camera, so that a swapped weight shows.
-    const Camera c0(focal(rng), focal(rng), 320, 240), c1(focal(rng), focal(rng), 300, 250);
-    const Eigen::Matrix3d R = Eigen::Quaterniond(mo.q[3], mo.q[0], mo.q[1], mo.q[2]).matrix();
-    const Eigen::Vector3d t(mo.t[0], mo.t[1], mo.t[2]);
-    NormalizedMatches m = NormalizeMatches(c0, c1, {}, {});
-    for (int k = 0; k < 50; ++k) {  // anywhere: mostly far from their epipolar lines
-      m.x0.push_back(Eigen::Vector2d(coord(rng), coord(rng)));
-      m.x1.push_back(Eigen::Vector2d(coord(rng), coord(rng)));
-    }
-    for (int k = 0; k < 50; ++k) {  // images of a point, up to a few pixels off: near the cap
-      const Eigen::Vector3d X =
-          Eigen::Vector3d(coord(rng), coord(rng), 1) * (2 + 3 * focal(rng) / 1500);
-      const Eigen::Vector3d X1 = R * X + t;
-      m.x0.push_back(X.head<2>() / X.z());
-      m.x1.push_back(X1.head<2>() / X1.z() + 0.002 * Eigen::Vector2d(n(rng), n(rng)));
-    }
-    // Near both epipoles (finite ones): 1e-3 .. 1e-9 away, where den shrinks by 12 orders.
-    const Eigen::Vector3d e0 = R.transpose() * t, e1 = t;
-    if (std::abs(e0.z()) > 0.2 && std::abs(e1.z()) > 0.2) {
-      for (double d : {1e-3, 1e-5, 1e-7, 1e-9}) {
-        m.x0.push_back(Dehomogenize(e0) + d * Eigen::Vector2d(n(rng), n(rng)));
-        m.x1.push_back(Dehomogenize(e1) + d * Eigen::Vector2d(n(rng), n(rng)));
+  ForEachSimdTarget([&] {
+    std::mt19937_64 rng(20240611);
+    std::uniform_real_distribution<double> focal(300, 1500), coord(-0.8, 0.8);
+    std::normal_distribution<double> n(0, 1);
+    Agreement a;
+    for (int trial = 0; trial < 1000; ++trial) {
+      const Motion mo = RandomMotion(&rng);
+      // Per-axis focal lengths, different in each camera, so that a swapped weight shows.
+      const Camera c0(focal(rng), focal(rng), 320, 240), c1(focal(rng), focal(rng), 300, 250);
+      const Eigen::Matrix3d R = Eigen::Quaterniond(mo.q[3], mo.q[0], mo.q[1], mo.q[2]).matrix();
+      const Eigen::Vector3d t(mo.t[0], mo.t[1], mo.t[2]);
+      NormalizedMatches m = NormalizeMatches(c0, c1, {}, {});
+      for (int k = 0; k < 50; ++k) {  // anywhere: mostly far from their epipolar lines
+        m.x0.push_back(Eigen::Vector2d(coord(rng), coord(rng)));
+        m.x1.push_back(Eigen::Vector2d(coord(rng), coord(rng)));
       }
+      for (int k = 0; k < 50; ++k) {  // images of a point, up to a few pixels off: near the cap
+        const Eigen::Vector3d X =
+            Eigen::Vector3d(coord(rng), coord(rng), 1) * (2 + 3 * focal(rng) / 1500);
+        const Eigen::Vector3d X1 = R * X + t;
+        m.x0.push_back(X.head<2>() / X.z());
+        m.x1.push_back(X1.head<2>() / X1.z() + 0.002 * Eigen::Vector2d(n(rng), n(rng)));
+      }
+      // Near both epipoles (finite ones): 1e-3 .. 1e-9 away, where den shrinks by 12 orders.
+      const Eigen::Vector3d e0 = R.transpose() * t, e1 = t;
+      if (std::abs(e0.z()) > 0.2 && std::abs(e1.z()) > 0.2) {
+        for (double d : {1e-3, 1e-5, 1e-7, 1e-9}) {
+          m.x0.push_back(Dehomogenize(e0) + d * Eigen::Vector2d(n(rng), n(rng)));
+          m.x1.push_back(Dehomogenize(e1) + d * Eigen::Vector2d(n(rng), n(rng)));
+        }
+      }
+      CheckAll(mo, c0, c1, m, &a);
     }
-    CheckAll(mo, c0, c1, m, &a);
-  }
-  RecordProperty("max_relative_difference", std::to_string(a.max_rel));
-  RecordProperty("max_relative_difference_to_reference", std::to_string(a.max_rel_ref));
-  std::printf(
-      "max relative difference among implementations %.3g, to the reference %.3g, "
-      "%d matches\n",
-      a.max_rel, a.max_rel_ref, a.measured);
-  EXPECT_GT(a.measured, 100000);
-  EXPECT_GT(a.below_cap, 20000);
-  EXPECT_EQ(a.not_measurable, 0);
+    RecordProperty("max_relative_difference", std::to_string(a.max_rel));
+    RecordProperty("max_relative_difference_to_reference", std::to_string(a.max_rel_ref));
+    std::printf(
+        "max relative difference among implementations %.3g, to the reference %.3g, "
+        "%d matches\n",
+        a.max_rel, a.max_rel_ref, a.measured);
+    EXPECT_GT(a.measured, 100000);
+    EXPECT_GT(a.below_cap, 20000);
+    EXPECT_EQ(a.not_measurable, 0);
+  });
 }
 
 TEST(SampsonAgreement, MatchAtBothEpipolesIsAnOutlierForEveryUser) {
@@ -242,42 +245,44 @@ TEST(SampsonAgreement, MatchAtBothEpipolesIsAnOutlierForEveryUser) {
 }
 
 TEST(SampsonAgreement, ZeroRowsAndNanEAreOutliersForKernelMetricAndRefit) {
-  const Camera c(500, 500, 320, 240);
-  NormalizedMatches m = NormalizeMatches(c, c, {}, {});
-  for (int k = 0; k < 10; ++k) {
-    m.x0.push_back(Eigen::Vector2d(0.1 * k, -0.05 * k));
-    m.x1.push_back(Eigen::Vector2d(0.07 * k, 0.02 * k));
-  }
-  opengv::bearingVectors_t f0, f1;
-  EssentialEstimator est(m, f0, f1, EssentialSolvers().Get("stewenius", "solver"));
-  std::vector<int> all(m.size());
-  for (size_t i = 0; i < m.size(); ++i) all[i] = static_cast<int>(i);
-  est.PrepareScoring(all);
-  Eigen::Matrix3d zero_rows = Eigen::Matrix3d::Zero();
-  zero_rows(2, 2) = 1;  // E x0 = E^T x1 = (0, 0, 1): every x0's line is at infinity, r = 1
-  Eigen::Matrix3d nan_e = Eigen::Matrix3d::Identity();
-  nan_e(1, 1) = std::numeric_limits<double>::quiet_NaN();
-  for (const Eigen::Matrix3d& E : {Eigen::Matrix3d(Eigen::Matrix3d::Zero()), zero_rows, nan_e}) {
-    const EssentialEstimator::Kernel kernel = est.ScoringKernel(E);
-    std::vector<int> idx;
-    std::vector<double> w;
-    est.RefitWeights(E, all, &idx, &w);
-    EXPECT_TRUE(idx.empty());
-    Eigen::Matrix3d refit;
-    EXPECT_FALSE(est.Refit(E, all, &refit));
-    EXPECT_TRUE(IndicesBelow(E, m, 1e6).empty());
-    std::vector<double> block(m.size()), block2(m.size()), block_errors(m.size());
-    kernel.Block(0, m.size(), 9.0, block.data());
-    kernel.Block(0, m.size(), 9.0, block2.data(), block_errors.data());
-    for (size_t i = 0; i < m.size(); ++i) {
-      EXPECT_EQ(SampsonErrorSqPx(E, m, i), kInf);
-      EXPECT_EQ(kernel(i, 9.0), 9.0);
-      EXPECT_EQ(block[i], 9.0);
-      EXPECT_EQ(block2[i], 9.0);
-      EXPECT_EQ(block_errors[i], kInf);
-      EXPECT_EQ(kernel(i, kInf), kInf);
+  ForEachSimdTarget([&] {
+    const Camera c(500, 500, 320, 240);
+    NormalizedMatches m = NormalizeMatches(c, c, {}, {});
+    for (int k = 0; k < 10; ++k) {
+      m.x0.push_back(Eigen::Vector2d(0.1 * k, -0.05 * k));
+      m.x1.push_back(Eigen::Vector2d(0.07 * k, 0.02 * k));
     }
-  }
+    opengv::bearingVectors_t f0, f1;
+    EssentialEstimator est(m, f0, f1, EssentialSolvers().Get("stewenius", "solver"));
+    std::vector<int> all(m.size());
+    for (size_t i = 0; i < m.size(); ++i) all[i] = static_cast<int>(i);
+    est.PrepareScoring(all);
+    Eigen::Matrix3d zero_rows = Eigen::Matrix3d::Zero();
+    zero_rows(2, 2) = 1;  // E x0 = E^T x1 = (0, 0, 1): every x0's line is at infinity, r = 1
+    Eigen::Matrix3d nan_e = Eigen::Matrix3d::Identity();
+    nan_e(1, 1) = std::numeric_limits<double>::quiet_NaN();
+    for (const Eigen::Matrix3d& E : {Eigen::Matrix3d(Eigen::Matrix3d::Zero()), zero_rows, nan_e}) {
+      const EssentialEstimator::Kernel kernel = est.ScoringKernel(E);
+      std::vector<int> idx;
+      std::vector<double> w;
+      est.RefitWeights(E, all, &idx, &w);
+      EXPECT_TRUE(idx.empty());
+      Eigen::Matrix3d refit;
+      EXPECT_FALSE(est.Refit(E, all, &refit));
+      EXPECT_TRUE(IndicesBelow(E, m, 1e6).empty());
+      std::vector<double> block(m.size()), block2(m.size()), block_errors(m.size());
+      kernel.Block(0, m.size(), 9.0, block.data());
+      kernel.Block(0, m.size(), 9.0, block2.data(), block_errors.data());
+      for (size_t i = 0; i < m.size(); ++i) {
+        EXPECT_EQ(SampsonErrorSqPx(E, m, i), kInf);
+        EXPECT_EQ(kernel(i, 9.0), 9.0);
+        EXPECT_EQ(block[i], 9.0);
+        EXPECT_EQ(block2[i], 9.0);
+        EXPECT_EQ(block_errors[i], kInf);
+        EXPECT_EQ(kernel(i, kInf), kInf);
+      }
+    }
+  });
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 #include "geometry/solvers/seven_point.h"
 #include "geometry/solvers/sturm.h"
 #include "geometry/synthetic/minimal_problems.h"
+#include "tests/support/simd_targets.h"
 
 namespace twoview {
 namespace {
@@ -396,28 +397,30 @@ TEST(HartleyNormalization, CentresAndScalesThePoints) {
 // weighted or not, for counts that leave a tail for every vector width and span several of the
 // chunks the distances are taken in.
 TEST(HartleyNormalization, EqualsTheScalarFormulaBitForBit) {
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> u(-500.0, 2000.0), w(0.0, 3.0);
-  for (const int n : {1, 7, 8, 203, 601}) {
-    Vec2List x(n);
-    std::vector<double> weights(n);
-    for (int i = 0; i < n; ++i) x[i] = Eigen::Vector2d(u(rng), u(rng)), weights[i] = w(rng);
-    for (const bool weighted : {false, true}) {
-      const double* wp = weighted ? weights.data() : nullptr;
-      double wsum = 0, mean_distance = 0;
-      Eigen::Vector2d c = Eigen::Vector2d::Zero();
-      for (int i = 0; i < n; ++i) c += (wp ? wp[i] : 1.0) * x[i], wsum += wp ? wp[i] : 1.0;
-      c /= wsum;
-      for (int i = 0; i < n; ++i) mean_distance += (wp ? wp[i] : 1.0) * (x[i] - c).norm();
-      mean_distance /= wsum;
-      const double s = mean_distance > 0 ? std::sqrt(2.0) / mean_distance : 1.0;
-      const Eigen::Matrix3d T = HartleyNormalization(x.data(), n, wp);
-      EXPECT_EQ(T(0, 0), s) << n << " " << weighted;
-      EXPECT_EQ(T(1, 1), s) << n << " " << weighted;
-      EXPECT_EQ(T(0, 2), -s * c.x()) << n << " " << weighted;
-      EXPECT_EQ(T(1, 2), -s * c.y()) << n << " " << weighted;
+  ForEachSimdTarget([&] {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(-500.0, 2000.0), w(0.0, 3.0);
+    for (const int n : {1, 7, 8, 203, 601}) {
+      Vec2List x(n);
+      std::vector<double> weights(n);
+      for (int i = 0; i < n; ++i) x[i] = Eigen::Vector2d(u(rng), u(rng)), weights[i] = w(rng);
+      for (const bool weighted : {false, true}) {
+        const double* wp = weighted ? weights.data() : nullptr;
+        double wsum = 0, mean_distance = 0;
+        Eigen::Vector2d c = Eigen::Vector2d::Zero();
+        for (int i = 0; i < n; ++i) c += (wp ? wp[i] : 1.0) * x[i], wsum += wp ? wp[i] : 1.0;
+        c /= wsum;
+        for (int i = 0; i < n; ++i) mean_distance += (wp ? wp[i] : 1.0) * (x[i] - c).norm();
+        mean_distance /= wsum;
+        const double s = mean_distance > 0 ? std::sqrt(2.0) / mean_distance : 1.0;
+        const Eigen::Matrix3d T = HartleyNormalization(x.data(), n, wp);
+        EXPECT_EQ(T(0, 0), s) << n << " " << weighted;
+        EXPECT_EQ(T(1, 1), s) << n << " " << weighted;
+        EXPECT_EQ(T(0, 2), -s * c.x()) << n << " " << weighted;
+        EXPECT_EQ(T(1, 2), -s * c.y()) << n << " " << weighted;
+      }
     }
-  }
+  });
 }
 
 }  // namespace

@@ -249,3 +249,23 @@ def test_estimate_relative_pose_through_f_and_h():
     # With model F the solver is one of F: a name of an E solver is not one of them.
     with pytest.raises(ValueError, match="no fundamental solver 'stewenius' registered"):
         twoview.estimate_relative_pose(s.x0, s.x1, s.camera0, s.camera1, model="F", solver="stewenius")
+
+
+def test_every_simd_target_gives_the_same_fundamental_fit():
+    # The kernels' instruction set is chosen from Python; the fit does not depend on it.
+    targets = twoview.simd_targets()
+    assert targets and twoview.active_simd_target() == targets[0]
+    s = twoview.synthetic_scene(num_points=400, noise_px=0.7, outlier_ratio=0.35, seed=6)
+    try:
+        fits = {}
+        for t in targets:
+            twoview.use_simd_target(t.lower())
+            assert twoview.active_simd_target() == t
+            r = twoview.find_fundamental(s.x0, s.x1, s.camera0, s.camera1, seed=1)
+            fits[t] = (r.F.tobytes(), np.asarray(r.inliers).tobytes(), r.iterations)
+        assert len(set(fits.values())) == 1, fits.keys()
+        with pytest.raises(ValueError, match="SIMD target 'MMX' is not available"):
+            twoview.use_simd_target("MMX")
+    finally:
+        twoview.use_simd_target("best")
+    assert twoview.active_simd_target() == targets[0]
