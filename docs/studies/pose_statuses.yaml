@@ -20,3 +20,4 @@ methods:
   - {name: "mask sift+fb, no triangulation-angle rule", mask: sift+fb, min_triangulation_angle_deg: 0}
   - {name: "neither rule", min_triangulation_angle_deg: 0, stability_resamples: 0}
   - {name: "mask sift+fb, neither rule", mask: sift+fb, min_triangulation_angle_deg: 0, stability_resamples: 0}
+  - {name: "no rotation-only rule", rotation_inlier_ratio: 1.0}
