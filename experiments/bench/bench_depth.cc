@@ -67,12 +67,14 @@ twoview::DepthInput RectifiedInput(const Pair& p, double max_disparity, int L) {
 
 constexpr double kMaxDisparity640 = 80;  // teddy's 52.75 px at 450 wide, scaled to 640
 
-void SweepAt640x480(benchmark::State& state, int L, const std::string& prior = "dis") {
+void SweepAt640x480(benchmark::State& state, int L, const std::string& prior = "dis",
+                    int lr_down = 0) {
   const Pair p = LoadTeddy(cv::Size(640, 480));
   const twoview::DepthInput in = RectifiedInput(p, kMaxDisparity640, L);
   twoview::PlaneSweepOptions options;
   options.left_right = static_cast<int>(state.range(0));
   options.prior = prior;
+  if (lr_down > 0) options.lr_down = lr_down;
   twoview::PlaneSweepDepth sweep(options);
   for (auto _ : state) {
     const twoview::DepthMap m = sweep.Estimate(in);
@@ -85,6 +87,12 @@ void BM_PlaneSweep_640x480_L64(benchmark::State& state) { SweepAt640x480(state, 
 // The sweep without the flow prior (`plane-sweep:prior=none`).
 void BM_PlaneSweep_640x480_L64_NoPrior(benchmark::State& state) {
   SweepAt640x480(state, 64, "none");
+}
+
+// The second sweep at full resolution and at half (`plane-sweep:lr_down=1|2`), whatever the
+// default.
+void BM_PlaneSweep_640x480_L64_LrDown(benchmark::State& state) {
+  SweepAt640x480(state, 64, "dis", static_cast<int>(state.range(1)));
 }
 
 // `--num-hypotheses 128`, the finer sampling measured in docs/depth.md.
@@ -133,6 +141,11 @@ BENCHMARK(BM_PlaneSweep_640x480_L64)
     ->Arg(2)
     ->Arg(1)
     ->Arg(0)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
+BENCHMARK(BM_PlaneSweep_640x480_L64_LrDown)
+    ->Args({2, 1})
+    ->Args({2, 2})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(2.0);
 BENCHMARK(BM_PlaneSweep_640x480_L64_NoPrior)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(2.0);

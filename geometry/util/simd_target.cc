@@ -57,8 +57,8 @@ void UseSimdTarget(const std::string& name) {
     hwy::DisableTargets(0);
     return;
   }
-  throw std::invalid_argument("SIMD target '" + name + "' is not available (this CPU and build: " +
-                              choices + "or best)");
+  throw std::invalid_argument("SIMD target '" + name +
+                              "' is not available (this CPU and build: " + choices + "or best)");
 }
 
 void UseSimdTargetFromEnvironment() {

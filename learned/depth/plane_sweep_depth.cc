@@ -175,10 +175,36 @@ ViewSweep SweepWithCheck(const SweepSetup& s, const DepthInput& input, const Rel
     return v0;
   }
   const RelativePose inv = pose.Inverse();
-  const std::vector<Eigen::Matrix3d> h1 = Homographies(input.camera1, input.camera0, inv, depths);
+  // The second sweep's images, cameras and prior, at 1/lr_down of the resolution.
+  const int down = std::max(1, o.lr_down);
+  Camera c0 = input.camera0, c1 = input.camera1;
+  cv::Mat g0 = s.g0, g1 = s.g1, prior1 = s.prior1;
+  if (down > 1) {
+    c0 = c0.Scaled(1.0 / down), c1 = c1.Scaled(1.0 / down);
+    const cv::Size small = PriorGridSize(s.g0.size(), down);
+    cv::resize(s.g0, g0, small, 0, 0, cv::INTER_AREA);
+    cv::resize(s.g1, g1, small, 0, 0, cv::INTER_AREA);
+    // The prior is already at this size (ComputeFlowPrior's down1; hypothesis indices are the
+    // same planes at any resolution).
+    CV_Assert(prior1.empty() || prior1.size() == small);
+  }
+  const std::vector<Eigen::Matrix3d> h1 = Homographies(c1, c0, inv, depths);
   ViewSweep v1;
   DepthMap side;  // timings of the second view, written by its thread
   const bool parallel_cost = threads > 2;
+  if (down > 1) {
+    // A quarter of the work (or less) beside image 0's sweep would leave a thread idle: the
+    // sweeps run in turn, each on every thread.
+    v1 = SweepView(g1, g0, h1, o, s.window, false, s.lr_steps, threads > 1, threads, true, prior1,
+                   &ws->view[1], out, "image1_");
+    v0 = SweepView(s.g0, s.g1, s.homographies, o, s.window, false, s.lr_steps, threads > 1, threads,
+                   false, s.prior0, &ws->view[0], out, "");
+    out->timings_ms["sweeps"] = t0.ElapsedMs();
+    ClassifyAgainstSecondSweep(v0.win.index, v1.win.index, v1.status, input.camera0, c1, pose,
+                               input.min_depth, static_cast<int>(depths.size()), s.lr_steps,
+                               v0.status);
+    return v0;
+  }
   auto sweep1 = [&] {
     v1 = SweepView(s.g1, s.g0, h1, o, s.window, false, s.lr_steps, parallel_cost, 1, true, s.prior1,
                    &ws->view[1], &side, "image1_");
@@ -250,7 +276,15 @@ size_t PlaneSweepVolumeBytes(int width, int height, int num_hypotheses,
       (num_hypotheses + kSweepLaneMultiple - 1) / kSweepLaneMultiple * kSweepLaneMultiple;
   const size_t cells = static_cast<size_t>(width) * height * stride;
   // Per view the 8-bit costs and 16-bit sums; the second sweep's view runs at the same time,
-  // a single view's two SGM passes run concurrently into a second 16-bit volume.
+  // a single view's two SGM passes run concurrently into a second 16-bit volume (so do both
+  // views' when the second sweep runs at lower resolution, in turn).
+  if (options.left_right == 2 && options.lr_down > 1) {
+    const size_t w1 =
+                     static_cast<size_t>(std::lround(static_cast<double>(width) / options.lr_down)),
+                 h1 = static_cast<size_t>(
+                     std::lround(static_cast<double>(height) / options.lr_down));
+    return (cells + w1 * h1 * stride) * (sizeof(uint8_t) + sizeof(uint16_t) * (sgm ? 2 : 1));
+  }
   if (options.left_right == 2) return 2 * cells * (sizeof(uint8_t) + sizeof(uint16_t));
   return cells * (sizeof(uint8_t) + sizeof(uint16_t) * (sgm ? 2 : 1));
 }
@@ -295,9 +329,9 @@ DepthMap PlaneSweepDepth::Estimate(const DepthInput& input) {
   setup.homographies = Homographies(input.camera0, input.camera1, pose, out.hypotheses);
   if (o.prior != "none") {
     Stopwatch tp;
-    FlowPrior prior =
-        ComputeFlowPrior(input.image0, input.image1, input.camera0, input.camera1, pose,
-                         input.min_depth, L, o.prior, o.prior_fb, o.left_right == 2);
+    FlowPrior prior = ComputeFlowPrior(input.image0, input.image1, input.camera0, input.camera1,
+                                       pose, input.min_depth, L, o.prior, o.prior_fb,
+                                       o.left_right == 2, o.left_right == 2 ? o.lr_down : 1);
     setup.prior0 = prior.index0;
     setup.prior1 = prior.index1;
     out.counts["prior_pixels"] = prior.kept0;

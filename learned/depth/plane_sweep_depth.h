@@ -42,6 +42,9 @@ struct PlaneSweepOptions {
   // surroundings; 0 = off).
   int left_right = 2;
   double lr_tolerance = 1.0;
+  // lr_down=N: the second sweep (lr=2) at 1/N of the resolution (image 1's winners need only
+  // expose disagreement); the two sweeps then run one after the other, each on every thread.
+  int lr_down = 1;
   int speckle = 100;
   // fill=paths|nearest|none (1 = paths, 0 = none): rejected pixels take the background
   // (occluded, out of view) or the median (mismatches) of the first accepted pixels along

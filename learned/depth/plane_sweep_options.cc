@@ -37,6 +37,8 @@ const OptionTable<PlaneSweepOptions>& PlaneSweepOptions::Table() {
                IntRange(0, 2))
           .Add("lr_tol", &O::lr_tolerance, "left-right disagreement allowed (pixels of motion)",
                Positive())
+          .Add("lr_down", &O::lr_down, "second sweep (lr=2) at 1/N of the resolution",
+               IntRange(1, 4))
           .Add("speckle", &O::speckle, "largest rejected speckle (pixels; 0 = off)", AtLeast(0))
           .AddChoice("fill", &O::fill,
                      {{"paths", SweepFill::kPaths},

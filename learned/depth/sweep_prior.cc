@@ -102,25 +102,44 @@ void AddFlowPrior(const CostVolume& v, const cv::Mat& index, int weight, int cap
 
 namespace {
 
+// With down > 1 only the pixels (down x, down y) inside PriorGridSize are triangulated, and the
+// index is returned at that size.
 cv::Mat ViewPriorIndex(const cv::Mat& forward, const cv::Mat& backward, const Camera& cam_a,
                        const Camera& cam_b, const RelativePose& b_from_a, double d_min, int L,
-                       double max_fb_px, double* kept) {
+                       double max_fb_px, double* kept, int down = 1) {
+  const cv::Size grid = PriorGridSize(forward.size(), down);
   std::function<bool(int, int)> keep;
-  if (max_fb_px > 0)  // NaN (unknown, or leaving the image) fails the check
+  if (max_fb_px > 0 || down > 1)
     keep = [&](int x, int y) {
-      return ForwardBackwardErrorAt(forward, backward, x, y) <= max_fb_px;
+      if (down > 1 && (x % down || y % down || x / down >= grid.width || y / down >= grid.height))
+        return false;
+      // NaN (unknown, or leaving the image) fails the check
+      return max_fb_px <= 0 || ForwardBackwardErrorAt(forward, backward, x, y) <= max_fb_px;
     };
-  const cv::Mat depth = TriangulateFlowDepth(forward, cam_a, cam_b, b_from_a, {}, keep);
+  cv::Mat depth = TriangulateFlowDepth(forward, cam_a, cam_b, b_from_a, {}, keep);
+  if (down > 1) {
+    cv::Mat small(grid, CV_32F);
+    for (int y = 0; y < grid.height; ++y)
+      for (int x = 0; x < grid.width; ++x)
+        small.at<float>(y, x) = depth.at<float>(y * down, x * down);
+    depth = small;
+  }
   *kept = static_cast<double>(CountValidDepth(depth)) / depth.total();
   return DepthToHypothesisIndex(depth, d_min, L);
 }
 
 }  // namespace
 
+cv::Size PriorGridSize(cv::Size full, int down) {
+  if (down <= 1) return full;
+  return {static_cast<int>(std::lround(static_cast<double>(full.width) / down)),
+          static_cast<int>(std::lround(static_cast<double>(full.height) / down))};
+}
+
 FlowPrior ComputeFlowPrior(const cv::Mat& image0, const cv::Mat& image1, const Camera& cam0,
                            const Camera& cam1, const RelativePose& cam1_from_cam0, double d_min,
                            int num_hypotheses, const std::string& flow_spec, double max_fb_px,
-                           bool both_views) {
+                           bool both_views, int down1) {
   // The two flows side by side (a matcher per thread: they keep state between calls); the
   // backward one only when the check or image 1's prior needs it.
   Stopwatch clock;
@@ -154,7 +173,7 @@ FlowPrior ComputeFlowPrior(const cv::Mat& image0, const cv::Mat& image1, const C
                                 max_fb_px, &prior.kept0);
   if (both_views) {
     prior.index1 = ViewPriorIndex(f10, f01, cam1, cam0, cam1_from_cam0.Inverse(), d_min,
-                                  num_hypotheses, max_fb_px, &prior.kept1);
+                                  num_hypotheses, max_fb_px, &prior.kept1, std::max(1, down1));
   }
   prior.triangulation_ms = clock.ElapsedMs();
   return prior;

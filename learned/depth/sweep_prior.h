@@ -30,7 +30,9 @@ void AddFlowPrior(const CostVolume& volume, const cv::Mat& index, int weight, in
 // The prior of image 0 and, with `both_views`, of image 1: the flows 0 -> 1 and 1 -> 0 of
 // `flow_spec`, each triangulated with its pose (unit baseline) where its forward-backward
 // error is at most `max_fb_px` (0 = every match), as hypothesis indices of image 0's planes
-// and of image 1's (the same depths, the second sweep's).
+// and of image 1's (the same depths, the second sweep's). With down1 > 1 image 1's prior is
+// only triangulated at every down1-th pixel of every down1-th row, for a second sweep at
+// 1/down1 of the resolution: index1 is then of that size (PriorGridSize).
 struct FlowPrior {
   cv::Mat index0, index1;                    // index1 empty without both_views
   double kept0 = 0, kept1 = 0;               // fraction of the pixels with a prior
@@ -39,6 +41,9 @@ struct FlowPrior {
 FlowPrior ComputeFlowPrior(const cv::Mat& image0, const cv::Mat& image1, const Camera& cam0,
                            const Camera& cam1, const RelativePose& cam1_from_cam0, double d_min,
                            int num_hypotheses, const std::string& flow_spec, double max_fb_px,
-                           bool both_views);
+                           bool both_views, int down1 = 1);
+
+// The size of an image at 1/down of the resolution (the rounding of Camera::Scaled).
+cv::Size PriorGridSize(cv::Size full, int down);
 
 }  // namespace twoview

@@ -252,11 +252,19 @@ TEST(PlaneSweep, OccludedPixelsAreDetectedAndTakeTheBackground) {
   const double paths = near_wall(m);
   const double nearest = near_wall(MakeDepthEstimator("plane-sweep:fill=nearest")->Estimate(in));
   const double unchecked = near_wall(MakeDepthEstimator("plane-sweep:lr=0")->Estimate(in));
-  std::printf("hidden strip at the wall depth: paths %.3f, nearest %.3f, no check %.3f\n", paths,
-              nearest, unchecked);
+  // The check's second sweep at half resolution still finds the hidden strip.
+  const DepthMap half = MakeDepthEstimator("plane-sweep:lr_down=2")->Estimate(in);
+  EXPECT_GT(half.counts.at("occluded"), 0.5 * cv::countNonZero(s.occluded));
+  const double half_paths = near_wall(half);
+  std::printf(
+      "hidden strip at the wall depth: paths %.3f, nearest %.3f, no check %.3f, "
+      "second sweep at half resolution %.3f\n",
+      paths, nearest, unchecked, half_paths);
   EXPECT_GT(paths, 0.6);
   EXPECT_GT(paths, nearest + 0.1);
   EXPECT_GT(paths, unchecked + 0.1);
+  EXPECT_GT(half_paths, 0.6);
+  EXPECT_GT(half_paths, unchecked + 0.1);
 }
 
 TEST(PlaneSweep, SpecRoundTripAndBadKeys) {
@@ -281,6 +289,11 @@ TEST(PlaneSweep, MemoryBudgetAndBadInput) {
   EXPECT_EQ(PlaneSweepVolumeBytes(120, 90, 64, PlaneSweepOptions{}), 2u * 120 * 90 * 64 * 3);
   EXPECT_EQ(PlaneSweepVolumeBytes(120, 90, 40, PlaneSweepOptions::FromSpec("plane-sweep:lr=0")),
             120u * 90 * 64 * 5);
+  // The second sweep at half resolution, the sweeps in turn with both SGM passes side by side.
+  EXPECT_EQ(
+      PlaneSweepVolumeBytes(120, 90, 64, PlaneSweepOptions::FromSpec("plane-sweep:lr_down=2")),
+      (120u * 90 + 60 * 45) * 64 * 5);
+  EXPECT_THROW(PlaneSweepOptions::FromSpec("plane-sweep:lr_down=5"), std::invalid_argument);
   PlaneSweepOptions tiny;
   tiny.memory_budget_mb = 0.5;
   EXPECT_THROW(PlaneSweepDepth(tiny).Estimate(MakeInput(s, 3.0, 64)), std::invalid_argument);
