@@ -3,7 +3,6 @@
 # libraries costs ~0.1 s per process, so pure-geometry suites link twoview_geometry alone;
 # libtorch is loaded only by the cases that run a TorchScript model).
 include(GoogleTest)
-find_package(hwy REQUIRED)  # the kernel tests run every SIMD target (support/simd_targets.h)
 add_subdirectory(baselines)
 add_subdirectory(cli)
 add_subdirectory(experiments)

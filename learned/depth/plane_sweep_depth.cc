@@ -279,11 +279,9 @@ size_t PlaneSweepVolumeBytes(int width, int height, int num_hypotheses,
   // a single view's two SGM passes run concurrently into a second 16-bit volume (so do both
   // views' when the second sweep runs at lower resolution, in turn).
   if (options.left_right == 2 && options.lr_down > 1) {
-    const size_t w1 =
-                     static_cast<size_t>(std::lround(static_cast<double>(width) / options.lr_down)),
-                 h1 = static_cast<size_t>(
-                     std::lround(static_cast<double>(height) / options.lr_down));
-    return (cells + w1 * h1 * stride) * (sizeof(uint8_t) + sizeof(uint16_t) * (sgm ? 2 : 1));
+    const cv::Size small = PriorGridSize(cv::Size(width, height), options.lr_down);
+    const size_t cells1 = static_cast<size_t>(small.width) * small.height * stride;
+    return (cells + cells1) * (sizeof(uint8_t) + sizeof(uint16_t) * (sgm ? 2 : 1));
   }
   if (options.left_right == 2) return 2 * cells * (sizeof(uint8_t) + sizeof(uint16_t));
   return cells * (sizeof(uint8_t) + sizeof(uint16_t) * (sgm ? 2 : 1));

@@ -6,7 +6,7 @@ twoview_add_test(NAME test_learned_flow SOURCES test_learned_flow.cc LINK twovie
 twoview_add_test(NAME test_learned_masks SOURCES test_learned_masks.cc LINK twoview_learned)
 twoview_add_test(NAME test_learned_torch SOURCES test_learned_torch.cc LINK twoview_learned)
 twoview_add_test(NAME test_dog_locations SOURCES test_dog_locations.cc LINK twoview_learned)
-twoview_add_test(NAME test_depth_kernels SOURCES test_depth_kernels.cc LINK twoview_learned hwy::hwy)
+twoview_add_test(NAME test_depth_kernels SOURCES test_depth_kernels.cc LINK twoview_learned)
 twoview_add_test(NAME test_undistort SOURCES test_undistort.cc LINK twoview_learned)
 twoview_add_test(NAME test_extension_points_learned SOURCES test_extension_points.cc LINK twoview_learned)
 twoview_add_test(NAME test_input_limits SOURCES test_input_limits.cc LINK twoview_learned)

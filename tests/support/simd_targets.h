@@ -1,25 +1,26 @@
 // Runs a test body once for every SIMD target that the libraries' run-time dispatch can pick
-// on this CPU (Highway's targets compiled in and supported), each time as the only target, so
-// that the SSE4 and AVX2 forms are tested on a machine whose best target is AVX-512 too.
+// on this CPU, each time as the best one allowed (geometry/util/simd_target.h), so that the SSE4
+// and AVX2 forms are tested on a machine whose best target is AVX-512 too.
 #pragma once
 
-#include <cstdint>
 #include <string>
 
 #include <gtest/gtest.h>
-#include <hwy/targets.h>
+
+#include "geometry/util/simd_target.h"
 
 namespace twoview {
 
 template <class Body>
 void ForEachSimdTarget(const Body& body) {
   struct Restore {
-    ~Restore() { hwy::SetSupportedTargetsForTest(0); }  // the normal choice again
+    ~Restore() { UseSimdTarget("best"); }
   } restore;
   int tried = 0;
-  for (const int64_t target : hwy::SupportedAndGeneratedTargets()) {
-    hwy::SetSupportedTargetsForTest(target);  // also resets the dispatch tables' choice
-    SCOPED_TRACE(std::string("SIMD target ") + hwy::TargetName(target));
+  for (const std::string& target : SimdTargets()) {
+    UseSimdTarget(target);
+    ASSERT_EQ(ActiveSimdTarget(), target);
+    SCOPED_TRACE("SIMD target " + target);
     body();
     ++tried;
   }
