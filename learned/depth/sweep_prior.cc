@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
-#include <functional>
 #include <limits>
 #include <thread>
 #include <vector>
@@ -12,7 +11,6 @@
 #include "learned/depth/sweep_kernels.h"
 #include "learned/depth/triangulated_flow_depth.h"
 #include "learned/flow/flow_matcher.h"
-#include "learned/flow/flow_sampling.h"
 
 namespace twoview {
 
@@ -107,23 +105,8 @@ namespace {
 cv::Mat ViewPriorIndex(const cv::Mat& forward, const cv::Mat& backward, const Camera& cam_a,
                        const Camera& cam_b, const RelativePose& b_from_a, double d_min, int L,
                        double max_fb_px, double* kept, int down = 1) {
-  const cv::Size grid = PriorGridSize(forward.size(), down);
-  std::function<bool(int, int)> keep;
-  if (max_fb_px > 0 || down > 1)
-    keep = [&](int x, int y) {
-      if (down > 1 && (x % down || y % down || x / down >= grid.width || y / down >= grid.height))
-        return false;
-      // NaN (unknown, or leaving the image) fails the check
-      return max_fb_px <= 0 || ForwardBackwardErrorAt(forward, backward, x, y) <= max_fb_px;
-    };
-  cv::Mat depth = TriangulateFlowDepth(forward, cam_a, cam_b, b_from_a, {}, keep);
-  if (down > 1) {
-    cv::Mat small(grid, CV_32F);
-    for (int y = 0; y < grid.height; ++y)
-      for (int x = 0; x < grid.width; ++x)
-        small.at<float>(y, x) = depth.at<float>(y * down, x * down);
-    depth = small;
-  }
+  const cv::Mat depth = TriangulateFlowDepth(forward, cam_a, cam_b, b_from_a, {}, backward,
+                                             max_fb_px, down, PriorGridSize(forward.size(), down));
   *kept = static_cast<double>(CountValidDepth(depth)) / depth.total();
   return DepthToHypothesisIndex(depth, d_min, L);
 }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 #include <Eigen/Geometry>
 
@@ -14,6 +15,7 @@
 #include "geometry/util/spec_params.h"
 #include "geometry/util/timer.h"
 #include "learned/flow/flow_matcher.h"
+#include "learned/flow/flow_sampling.h"
 #include "learned/matching/min_image_size.h"
 
 namespace twoview {
@@ -29,14 +31,14 @@ struct MatchQuality {
   double CosAngle() const { return dot / std::sqrt(norms_sq); }
 };
 
-// Every pixel's match triangulated with the checks of the method: `on_point(x, y, X, quality)`
-// is called for the matches that pass them (point X in camera 0), `skip(x, y)` drops a pixel
-// before any work. Rows in parallel.
+// The match of every pixel (step gx, step gy), (gx, gy) inside `grid`, triangulated with the
+// checks of the method: `on_point(gx, gy, X, quality)` is called for the matches that pass them
+// (point X in camera 0), `skip(x, y)` drops a pixel before any work. Rows in parallel.
 template <class OnPoint, class Skip>
 void ForEachTriangulatedMatch(const cv::Mat& flow, const Camera& cam0, const Camera& cam1,
                               const RelativePose& cam1_from_cam0,
-                              const TriangulatedFlowOptions& options, const Skip& skip,
-                              const OnPoint& on_point) {
+                              const TriangulatedFlowOptions& options, cv::Size grid, int step,
+                              const Skip& skip, const OnPoint& on_point) {
   if (flow.type() != CV_32FC2) throw std::invalid_argument("flow: expected CV_32FC2");
   const RelativePose pose = NormalizedPose(cam1_from_cam0);
   // Fundamental matrix for the epipolar distance of each match (scale-free).
@@ -52,10 +54,12 @@ void ForEachTriangulatedMatch(const cv::Mat& flow, const Camera& cam0, const Cam
     if (!IsPinholeModel(cam.model)) return cam.PixelToBearing(px);
     return {(px.x() - cam.cx) / cam.fx, (px.y() - cam.cy) / cam.fy, 1.0};
   };
-  cv::parallel_for_(cv::Range(0, flow.rows), [&](const cv::Range& range) {
-    for (int y = range.start; y < range.end; ++y) {
+  cv::parallel_for_(cv::Range(0, grid.height), [&](const cv::Range& range) {
+    for (int gy = range.start; gy < range.end; ++gy) {
+      const int y = gy * step;
       const cv::Vec2f* f = flow.ptr<cv::Vec2f>(y);
-      for (int x = 0; x < flow.cols; ++x) {
+      for (int gx = 0; gx < grid.width; ++gx) {
+        const int x = gx * step;
         if (!std::isfinite(f[x][0]) || !std::isfinite(f[x][1]) || skip(x, y)) continue;
         const Eigen::Vector2d p0(x, y), p1(x + f[x][0], y + f[x][1]);
         const Eigen::Vector3d l = F * p0.homogeneous();
@@ -73,7 +77,7 @@ void ForEachTriangulatedMatch(const cv::Mat& flow, const Camera& cam0, const Cam
         q.dot = X.dot(from1);
         q.norms_sq = X.squaredNorm() * from1.squaredNorm();
         if (q.dot > 0 && q.dot * q.dot > cos_min_sq * q.norms_sq) continue;
-        on_point(x, y, X, q);
+        on_point(gx, gy, X, q);
       }
     }
   });
@@ -91,7 +95,7 @@ DepthMap TriangulateFlow(const cv::Mat& flow, const Camera& cam0, const Camera& 
   out.depth.setTo(std::numeric_limits<float>::quiet_NaN());
   out.confidence = cv::Mat::zeros(flow.size(), CV_32F);
   ForEachTriangulatedMatch(
-      flow, cam0, cam1, cam1_from_cam0, options, [](int, int) { return false; },
+      flow, cam0, cam1, cam1_from_cam0, options, flow.size(), 1, [](int, int) { return false; },
       [&](int x, int y, const Eigen::Vector3d& X, const MatchQuality& q) {
         out.depth.at<float>(y, x) = static_cast<float>(X.z());
         // Gaussian in the epipolar distance (sigma 1 px) times a parallax factor, min(1, angle
@@ -109,13 +113,25 @@ DepthMap TriangulateFlow(const cv::Mat& flow, const Camera& cam0, const Camera& 
 
 cv::Mat TriangulateFlowDepth(const cv::Mat& flow, const Camera& cam0, const Camera& cam1,
                              const RelativePose& cam1_from_cam0,
-                             const TriangulatedFlowOptions& options,
-                             const std::function<bool(int, int)>& keep) {
-  cv::Mat depth(flow.size(), CV_32F, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
+                             const TriangulatedFlowOptions& options, const cv::Mat& backward,
+                             double max_fb_px, int step, cv::Size grid) {
+  if (step < 1) throw std::invalid_argument("flow depth: the step must be at least 1");
+  if (grid.empty()) grid = flow.size();
+  if ((grid.width - 1) * step >= flow.cols || (grid.height - 1) * step >= flow.rows)
+    throw std::invalid_argument("flow depth: the grid leaves the flow");
+  const bool check = max_fb_px > 0;
+  if (check && (backward.type() != CV_32FC2 || backward.size() != flow.size()))
+    throw std::invalid_argument(
+        "flow depth: the backward flow must be CV_32FC2 of the flow's size");
+  cv::Mat depth(grid, CV_32F, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
   ForEachTriangulatedMatch(
-      flow, cam0, cam1, cam1_from_cam0, options, [&](int x, int y) { return keep && !keep(x, y); },
-      [&](int x, int y, const Eigen::Vector3d& X, const MatchQuality&) {
-        depth.at<float>(y, x) = static_cast<float>(X.z());
+      flow, cam0, cam1, cam1_from_cam0, options, grid, step,
+      // NaN (unknown, or leaving the image) fails the check
+      [&](int x, int y) {
+        return check && !(ForwardBackwardErrorAt(flow, backward, x, y) <= max_fb_px);
+      },
+      [&](int gx, int gy, const Eigen::Vector3d& X, const MatchQuality&) {
+        depth.at<float>(gy, gx) = static_cast<float>(X.z());
       });
   return depth;
 }

@@ -3,7 +3,6 @@
 // distance of the match and with a small triangulation angle.
 #pragma once
 
-#include <functional>
 #include <memory>
 #include <string>
 
@@ -49,11 +48,13 @@ DepthMap TriangulateFlow(const cv::Mat& flow, const Camera& cam0, const Camera& 
                          const RelativePose& cam1_from_cam0,
                          const TriangulatedFlowOptions& options = {});
 
-// The depth alone (no confidence) of the matches at pixels where `keep(x, y)` is true (empty:
-// every pixel; called from several threads), with the same checks; NaN elsewhere.
+// The depth alone (no confidence), with the same checks, of the matches whose
+// forward-backward error against `backward` (the flow 1 -> 0) is at most max_fb_px (0: no
+// check), NaN elsewhere; at the pixels (step gx, step gy) of a `grid`-sized map (empty: the
+// flow's size, step 1).
 cv::Mat TriangulateFlowDepth(const cv::Mat& flow, const Camera& cam0, const Camera& cam1,
                              const RelativePose& cam1_from_cam0,
-                             const TriangulatedFlowOptions& options,
-                             const std::function<bool(int, int)>& keep);
+                             const TriangulatedFlowOptions& options, const cv::Mat& backward = {},
+                             double max_fb_px = 0, int step = 1, cv::Size grid = {});
 
 }  // namespace twoview
