@@ -4,6 +4,8 @@
 #include <cmath>
 #include <iterator>
 
+#include <opencv2/core/utility.hpp>
+
 #include "learned/depth/sweep_select.h"
 
 namespace twoview {
@@ -34,18 +36,20 @@ double Calibrated(double r) {
 
 cv::Mat SweepConfidence(const cv::Mat& status, const cv::Mat& peak_ratio, const cv::Mat& depth) {
   cv::Mat conf(status.size(), CV_32F);
-  for (int y = 0; y < status.rows; ++y) {
-    const uint8_t* s = status.ptr<uint8_t>(y);
-    const float* r = peak_ratio.ptr<float>(y);
-    const float* d = depth.ptr<float>(y);
-    float* c = conf.ptr<float>(y);
-    for (int x = 0; x < status.cols; ++x) {
-      if (!std::isfinite(d[x]))
-        c[x] = 0.f;
-      else
-        c[x] = static_cast<float>(s[x] == kSweepValid ? Calibrated(r[x]) : kFilledHit);
+  cv::parallel_for_(cv::Range(0, status.rows), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y) {
+      const uint8_t* s = status.ptr<uint8_t>(y);
+      const float* r = peak_ratio.ptr<float>(y);
+      const float* d = depth.ptr<float>(y);
+      float* c = conf.ptr<float>(y);
+      for (int x = 0; x < status.cols; ++x) {
+        if (!std::isfinite(d[x]))
+          c[x] = 0.f;
+        else
+          c[x] = static_cast<float>(s[x] == kSweepValid ? Calibrated(r[x]) : kFilledHit);
+      }
     }
-  }
+  });
   return conf;
 }
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <opencv2/calib3d.hpp>
+#include <opencv2/core/utility.hpp>
 
 #include "learned/depth/sweep_select.h"
 
@@ -43,56 +44,64 @@ int FillAlongPaths(cv::Mat& index, const cv::Mat& status) {
   static const int kDirs[8][2] = {{1, 0}, {-1, 0},  {0, 1},  {0, -1},
                                   {1, 1}, {-1, -1}, {1, -1}, {-1, 1}};
   // last[k](x, y): the accepted index first met walking from (x, y) against direction k.
+  // The eight walks are independent: one per task (each walk runs in row order).
   std::vector<cv::Mat> last(8);
-  for (int k = 0; k < 8; ++k) {
-    const int dx = kDirs[k][0], dy = kDirs[k][1];
-    cv::Mat& m = last[k];
-    m.create(H, W, CV_32F);
-    for (int i = 0; i < H; ++i) {
-      const int y = dy >= 0 ? i : H - 1 - i;
-      const float* src = index.ptr<float>(y);
+  cv::parallel_for_(cv::Range(0, 8), [&](const cv::Range& walks) {
+    for (int k = walks.start; k < walks.end; ++k) {
+      const int dx = kDirs[k][0], dy = kDirs[k][1];
+      cv::Mat& m = last[k];
+      m.create(H, W, CV_32F);
+      for (int i = 0; i < H; ++i) {
+        const int y = dy >= 0 ? i : H - 1 - i;
+        const float* src = index.ptr<float>(y);
+        const uint8_t* st = status.ptr<uint8_t>(y);
+        float* out = m.ptr<float>(y);
+        const int py = y - dy;
+        const float* prev_row = py >= 0 && py < H ? m.ptr<float>(py) : nullptr;
+        for (int j = 0; j < W; ++j) {
+          const int x = dx >= 0 ? j : W - 1 - j;
+          if (st[x] == kSweepValid) {
+            out[x] = src[x];
+            continue;
+          }
+          const int px = x - dx;
+          if (px < 0 || px >= W || (dy != 0 && !prev_row))
+            out[x] = nan;
+          else
+            out[x] = dy == 0 ? out[px] : prev_row[px];
+        }
+      }
+    }
+  });
+  // Rows in parallel, the count of each row's filled pixels summed after.
+  std::vector<int> filled_in_row(H, 0);
+  cv::parallel_for_(cv::Range(0, H), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y) {
+      float* idx = index.ptr<float>(y);
       const uint8_t* st = status.ptr<uint8_t>(y);
-      float* out = m.ptr<float>(y);
-      const int py = y - dy;
-      const float* prev_row = py >= 0 && py < H ? m.ptr<float>(py) : nullptr;
-      for (int j = 0; j < W; ++j) {
-        const int x = dx >= 0 ? j : W - 1 - j;
-        if (st[x] == kSweepValid) {
-          out[x] = src[x];
+      for (int x = 0; x < W; ++x) {
+        if (st[x] == kSweepValid) continue;
+        float c[8];
+        int n = 0;
+        for (int k = 0; k < 8; ++k) {
+          const float v = last[k].at<float>(y, x);
+          if (std::isfinite(v)) c[n++] = v;
+        }
+        if (n == 0) {
+          idx[x] = nan;
           continue;
         }
-        const int px = x - dx;
-        if (px < 0 || px >= W || (dy != 0 && !prev_row))
-          out[x] = nan;
+        std::sort(c, c + n);
+        if (st[x] == kSweepOccluded || st[x] == kSweepOutOfView)
+          idx[x] = c[n >= 2 ? 1 : 0];  // background
         else
-          out[x] = dy == 0 ? out[px] : prev_row[px];
+          idx[x] = n % 2 ? c[n / 2] : 0.5f * (c[n / 2 - 1] + c[n / 2]);
+        ++filled_in_row[y];
       }
     }
-  }
+  });
   int filled = 0;
-  for (int y = 0; y < H; ++y) {
-    float* idx = index.ptr<float>(y);
-    const uint8_t* st = status.ptr<uint8_t>(y);
-    for (int x = 0; x < W; ++x) {
-      if (st[x] == kSweepValid) continue;
-      float c[8];
-      int n = 0;
-      for (int k = 0; k < 8; ++k) {
-        const float v = last[k].at<float>(y, x);
-        if (std::isfinite(v)) c[n++] = v;
-      }
-      if (n == 0) {
-        idx[x] = nan;
-        continue;
-      }
-      std::sort(c, c + n);
-      if (st[x] == kSweepOccluded || st[x] == kSweepOutOfView)
-        idx[x] = c[n >= 2 ? 1 : 0];  // background
-      else
-        idx[x] = n % 2 ? c[n / 2] : 0.5f * (c[n / 2 - 1] + c[n / 2]);
-      ++filled;
-    }
-  }
+  for (int n : filled_in_row) filled += n;
   return filled;
 }
 
