@@ -109,6 +109,7 @@ nlohmann::json PoseCovarianceToJson(const PoseCovariance& c) {
           {"sigma_translation_deg", c.sigma_translation_deg},
           {"residual_sigma_px", c.residual_sigma_px},
           {"num_matches", c.num_matches},
+          {"systematic_px", c.systematic_px},
           {"covariance", cov},
           {"translation_basis", basis}};
 }

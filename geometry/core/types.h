@@ -54,6 +54,7 @@ struct PoseCovariance {
   double residual_sigma_px = 0;      // the pixel noise it was scaled by
   int num_matches = 0;               // matches it was computed from
   std::string method;                // "analytic" | "cell-bootstrap"
+  double systematic_px = 0;          // the error per spatial cell it includes (analytic)
 };
 
 enum class PoseStatus { kOk, kDegenerate, kFailed };

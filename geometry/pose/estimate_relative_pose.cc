@@ -203,11 +203,11 @@ bool UncertaintyStage(const RelativePoseOptions& options, const Estimate& est, P
   const double gate = options.refine.threshold_factor * options.ransac.threshold_px;
   const std::vector<int> loose =
       RefinementSet(est.m, result->cam1_from_cam0, gate, options.refine.max_matches);
-  result->covariance =
-      uo.method == UncertaintyMethod::kAnalytic
-          ? EstimatePoseCovariance(est.m, loose, result->cam1_from_cam0, gate, options.refine)
-          : CellBootstrapCovariance(est.m, loose, result->cam1_from_cam0, gate, options.refine, uo,
-                                    options.ransac.seed);
+  result->covariance = uo.method == UncertaintyMethod::kAnalytic
+                           ? EstimatePoseCovariance(est.m, loose, result->cam1_from_cam0, gate,
+                                                    options.refine, uo.systematic_px, uo.cells)
+                           : CellBootstrapCovariance(est.m, loose, result->cam1_from_cam0, gate,
+                                                     options.refine, uo, options.ransac.seed);
   // An unresolved two-fold ambiguity: either pose may be the true one, so the bound covers
   // the twin too (the second moment of the two equally likely poses about the estimate).
   if (result->covariance.valid) {

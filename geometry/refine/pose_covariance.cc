@@ -73,11 +73,32 @@ Eigen::Matrix<double, N, N> SymmetricInverse(const Eigen::Matrix<double, N, N>& 
   return eig.eigenvectors() * lambda.asDiagonal() * eig.eigenvectors().transpose();
 }
 
+// The cells x cells spatial cells of image 0 over the extent of the matches idx: the cell of
+// each match, in idx's order.
+std::vector<int> CellsOf(const NormalizedMatches& m, const std::vector<int>& idx, int n) {
+  double x_lo = 1e300, x_hi = -1e300, y_lo = 1e300, y_hi = -1e300;
+  for (int i : idx) {
+    x_lo = std::min(x_lo, m.x0[i].x()), x_hi = std::max(x_hi, m.x0[i].x());
+    y_lo = std::min(y_lo, m.x0[i].y()), y_hi = std::max(y_hi, m.x0[i].y());
+  }
+  std::vector<int> cell;
+  cell.reserve(idx.size());
+  for (int i : idx) {
+    const int cx =
+        std::min(n - 1, static_cast<int>(n * (m.x0[i].x() - x_lo) / (x_hi - x_lo + 1e-12)));
+    const int cy =
+        std::min(n - 1, static_cast<int>(n * (m.x0[i].y() - y_lo) / (y_hi - y_lo + 1e-12)));
+    cell.push_back(cy * n + cx);
+  }
+  return cell;
+}
+
 }  // namespace
 
 PoseCovariance EstimatePoseCovariance(const NormalizedMatches& m, const std::vector<int>& idx,
                                       const RelativePose& pose, double gate_px,
-                                      const RefineOptions& refine) {
+                                      const RefineOptions& refine, double systematic_px,
+                                      int cells) {
   PoseCovariance c;
   if (!(pose.t.norm() > 0) || !pose.R.allFinite()) return c;
   const Eigen::Vector3d t = pose.t.normalized();
@@ -99,6 +120,7 @@ PoseCovariance EstimatePoseCovariance(const NormalizedMatches& m, const std::vec
   const SampsonWeights weights = SampsonWeightsOf(m);
   std::vector<double> abs_r;
   std::vector<Eigen::Matrix<double, 5, 1>> gradients;
+  std::vector<int> used;
   abs_r.reserve(idx.size());
   gradients.reserve(idx.size());
   for (int i : idx) {
@@ -109,6 +131,7 @@ PoseCovariance EstimatePoseCovariance(const NormalizedMatches& m, const std::vec
     if (!(std::abs(r.a) < gate_px)) continue;
     abs_r.push_back(std::abs(r.a));
     gradients.push_back(r.v);
+    used.push_back(i);
   }
   c.num_matches = static_cast<int>(abs_r.size());
   if (c.num_matches < 8) return c;
@@ -140,8 +163,30 @@ PoseCovariance EstimatePoseCovariance(const NormalizedMatches& m, const std::vec
   const double K = 1 + 5 / n * var_dpsi / (mean_dpsi * mean_dpsi);
   const double scale =
       kCalibration * kCalibration * K * K * sum_psi2 / (n - 5) / (mean_dpsi * mean_dpsi);
-  c.covariance = scale * SymmetricInverse<5>(H);
+  const Eigen::Matrix<double, 5, 5> Hinv = SymmetricInverse<5>(H);
+  c.covariance = scale * Hinv;
   c.covariance = 0.5 * (c.covariance + c.covariance.transpose()).eval();
+  if (systematic_px > 0) {
+    // An error of systematic_px shared by the matches of each cell moves the pose by
+    // H^-1 sum_c G_c u_c (G_c the sum of the cell's gradients): covariance s^2 H^-1 S H^-1,
+    // S = sum_c G_c G_c^T, which more matches per cell do not shrink. Its direction is not
+    // trusted (a flow's systematic errors also move the pose in ways no residual shows), so
+    // each block's variance is spread evenly over the block's directions.
+    const std::vector<int> cell = CellsOf(m, used, cells);
+    std::vector<Eigen::Matrix<double, 5, 1>> G(static_cast<size_t>(cells * cells),
+                                               Eigen::Matrix<double, 5, 1>::Zero());
+    for (size_t k = 0; k < used.size(); ++k) G[static_cast<size_t>(cell[k])] += gradients[k];
+    Eigen::Matrix<double, 5, 5> S = Eigen::Matrix<double, 5, 5>::Zero();
+    for (const auto& g : G) S.selfadjointView<Eigen::Lower>().rankUpdate(g);
+    S = S.selfadjointView<Eigen::Lower>();
+    const Eigen::Matrix<double, 5, 5> shift = Hinv * S * Hinv;
+    const double s2 = systematic_px * systematic_px;
+    c.covariance.topLeftCorner<3, 3>() +=
+        s2 * shift.topLeftCorner<3, 3>().trace() / 3 * Eigen::Matrix3d::Identity();
+    c.covariance.bottomRightCorner<2, 2>() +=
+        s2 * shift.bottomRightCorner<2, 2>().trace() / 2 * Eigen::Matrix2d::Identity();
+    c.systematic_px = systematic_px;
+  }
   SetSigmas(&c);
   c.valid = std::isfinite(c.sigma_rotation_deg) && std::isfinite(c.sigma_translation_deg);
   c.method = "analytic";
@@ -191,10 +236,14 @@ const OptionTable<UncertaintyOptions>& UncertaintyOptions::Table() {
                {"none", UncertaintyMethod::kNone}},
               "pose covariance: the refinement's at the optimum, or a bootstrap over spatial "
               "cells of the matches")
-          .Add("uncertainty_cells", &O::cells, "cell bootstrap: cells per image side",
-               IntRange(2, 64))
+          .Add("uncertainty_cells", &O::cells,
+               "cells per image side (cell bootstrap, systematic error)", IntRange(2, 64))
           .Add("uncertainty_resamples", &O::resamples, "cell bootstrap: resamples",
                IntRange(2, 1000))
+          .Add("uncertainty_systematic_px", &O::systematic_px,
+               "analytic: pixel error shared by the matches of each of uncertainty_cells^2 "
+               "cells (correlated flow errors; 0 = independent errors)",
+               NonNegative())
           .Add("max_sigma_rotation_deg", &O::max_sigma_rotation_deg,
                "degenerate when the rotation's 1-sigma bound exceeds this (0 = off)", NonNegative())
           .Add("max_sigma_translation_deg", &O::max_sigma_translation_deg,
@@ -211,20 +260,10 @@ PoseCovariance CellBootstrapCovariance(const NormalizedMatches& m, const std::ve
   c.method = "cell-bootstrap";
   if (!c.valid) return c;
   // Cells of image 0 over the matches' extent; only occupied cells are drawn.
-  double x_lo = 1e300, x_hi = -1e300, y_lo = 1e300, y_hi = -1e300;
-  for (int i : idx) {
-    x_lo = std::min(x_lo, m.x0[i].x()), x_hi = std::max(x_hi, m.x0[i].x());
-    y_lo = std::min(y_lo, m.x0[i].y()), y_hi = std::max(y_hi, m.x0[i].y());
-  }
   const int n = options.cells;
   std::vector<std::vector<int>> cells(static_cast<size_t>(n * n));
-  for (int i : idx) {
-    const int cx =
-        std::min(n - 1, static_cast<int>(n * (m.x0[i].x() - x_lo) / (x_hi - x_lo + 1e-12)));
-    const int cy =
-        std::min(n - 1, static_cast<int>(n * (m.x0[i].y() - y_lo) / (y_hi - y_lo + 1e-12)));
-    cells[static_cast<size_t>(cy * n + cx)].push_back(i);
-  }
+  const std::vector<int> cell_of = CellsOf(m, idx, n);
+  for (size_t k = 0; k < idx.size(); ++k) cells[static_cast<size_t>(cell_of[k])].push_back(idx[k]);
   std::vector<const std::vector<int>*> occupied;
   for (const auto& cell : cells)
     if (!cell.empty()) occupied.push_back(&cell);

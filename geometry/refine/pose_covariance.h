@@ -30,6 +30,10 @@ struct UncertaintyOptions {
   UncertaintyMethod method = UncertaintyMethod::kAnalytic;
   int cells = 8;
   int resamples = 30;
+  // analytic: an error of this many pixels shared by the matches of each cell, for errors
+  // correlated in space (dense flow: its bounds shrink with the matches, its errors do not);
+  // 0 = independent errors. Measured on rendered pairs in docs/uncertainty.md.
+  double systematic_px = 0;
   // A pose whose bound exceeds these is `degenerate` (the data do not determine it); 0 = off.
   double max_sigma_rotation_deg = 0;
   double max_sigma_translation_deg = 0;
@@ -44,10 +48,13 @@ struct UncertaintyOptions {
 // the residuals' own spread sets the scale and a loss narrower than the noise, which makes the
 // estimate less efficient, widens the bound as it should. residual_sigma_px is the MAD of the
 // residuals corrected for the gate's truncation (for display). Invalid with fewer than 8
-// matches.
+// matches. With systematic_px > 0 it adds what an error of that size shared by the matches of
+// each of cells x cells spatial cells of image 0 does to the pose, spread evenly over the
+// directions of the rotation and of the translation (UncertaintyOptions::systematic_px).
 PoseCovariance EstimatePoseCovariance(const NormalizedMatches& m, const std::vector<int>& idx,
                                       const RelativePose& pose, double gate_px,
-                                      const RefineOptions& refine);
+                                      const RefineOptions& refine, double systematic_px = 0,
+                                      int cells = 8);
 
 // The cell bootstrap: the second moment, about `pose`, of the pose refined (`refine`, from
 // `pose`) on resamples of spatial cells of the matches `idx` (cells of image 0's normalized

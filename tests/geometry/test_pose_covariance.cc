@@ -161,6 +161,60 @@ TEST(PoseCovariance, CellBootstrapAgreesWithAnalyticOnIndependentNoise) {
   EXPECT_EQ(boot.cam1_from_cam0.R, analytic.cam1_from_cam0.R);
 }
 
+// The error shared by each cell's matches: an isotropic addition to each block that more
+// matches per cell do not shrink, while the independent-noise part does.
+TEST(PoseCovariance, SystematicCellErrorIsAFloorThatMoreMatchesDoNotShrink) {
+  const SyntheticScene s = Scene(SceneType::kGeneral, 600, 0.5, 0.0, 21);
+  const RelativePose pose = s.gt_cam1_from_cam0;
+  RefineOptions refine;
+  const double gate = 3.0;
+  auto covariances = [&](int copies, double systematic_px) {
+    Correspondences c;
+    for (int k = 0; k < copies; ++k)
+      for (size_t i = 0; i < s.matches.size(); ++i) {
+        c.x0.push_back(s.matches.x0[i]);
+        c.x1.push_back(s.matches.x1[i]);
+      }
+    const NormalizedMatches m = NormalizeMatches(s.camera0, s.camera1, c.x0, c.x1);
+    std::vector<int> idx(c.size());
+    for (size_t i = 0; i < idx.size(); ++i) idx[i] = static_cast<int>(i);
+    return EstimatePoseCovariance(m, idx, pose, gate, refine, systematic_px, 8);
+  };
+  const PoseCovariance plain = covariances(1, 0), with = covariances(1, 0.5);
+  const PoseCovariance plain2 = covariances(2, 0), with2 = covariances(2, 0.5);
+  ASSERT_TRUE(plain.valid && with.valid && plain2.valid && with2.valid);
+  EXPECT_EQ(plain.systematic_px, 0);
+  EXPECT_EQ(with.systematic_px, 0.5);
+  const Eigen::Matrix<double, 5, 5> added = with.covariance - plain.covariance;
+  const Eigen::Matrix<double, 5, 5> added2 = with2.covariance - plain2.covariance;
+  // Isotropic within each block, nothing between the blocks.
+  const double a = added(0, 0), b = added(3, 3);
+  EXPECT_GT(a, 0);
+  EXPECT_GT(b, 0);
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 5; ++j) {
+      const double expected = i != j ? 0 : (i < 3 ? a : b);
+      EXPECT_NEAR(added(i, j), expected, 1e-9 * (a + b)) << i << "," << j;
+    }
+  // Twice the matches: the same addition, half the independent part.
+  EXPECT_NEAR(added2(0, 0), a, 1e-6 * a);
+  EXPECT_NEAR(added2(3, 3), b, 1e-6 * b);
+  EXPECT_NEAR(plain2.covariance(3, 3) / plain.covariance(3, 3), 0.5, 0.02);
+  // Four times the shift in variance for twice the pixel error.
+  const PoseCovariance with_double = covariances(1, 1.0);
+  EXPECT_NEAR((with_double.covariance - plain.covariance)(3, 3), 4 * b, 1e-6 * b);
+  // Through the estimator: reported, wider, and the pose unchanged.
+  RelativePoseOptions o = Options(0.5, 21);
+  o.uncertainty.systematic_px = 0.5;
+  const PoseResult r = EstimateRelativePose(s.camera0, s.camera1, s.matches, o);
+  ASSERT_TRUE(r.covariance.valid);
+  EXPECT_EQ(r.covariance.systematic_px, 0.5);
+  o.uncertainty.systematic_px = 0;
+  const PoseResult r0 = EstimateRelativePose(s.camera0, s.camera1, s.matches, o);
+  EXPECT_GT(r.covariance.sigma_translation_deg, 1.2 * r0.covariance.sigma_translation_deg);
+  EXPECT_EQ(r.cam1_from_cam0.R, r0.cam1_from_cam0.R);  // it only measures
+}
+
 TEST(PoseCovariance, NoneLeavesItInvalid) {
   const SyntheticScene s = Scene(SceneType::kGeneral, 300, 0.5, 0.2, 4);
   RelativePoseOptions o = Options(0.5, 4);
