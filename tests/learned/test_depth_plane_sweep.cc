@@ -324,9 +324,8 @@ TEST(PlaneSweep, RepeatedCallsReuseTheWorkspaceAndAgree) {
   EXPECT_GT(frac, 0.9);
 }
 
-TEST(TriangulatedFlow, ExactFlowGivesExactDepth) {
-  const PlaneScene s = RenderPlane(Eigen::Vector3d(0.1, 0.2, 1), 6.0, 120, 90, 5);
-  // Flow from the ground truth depth: project every pixel's point into image 1.
+// Flow from the ground truth depth: every pixel's point projected into image 1.
+cv::Mat ExactFlow(const PlaneScene& s) {
   cv::Mat flow(s.gt_depth.size(), CV_32FC2);
   for (int y = 0; y < flow.rows; ++y)
     for (int x = 0; x < flow.cols; ++x) {
@@ -335,6 +334,12 @@ TEST(TriangulatedFlow, ExactFlowGivesExactDepth) {
       const Eigen::Vector2d p = s.camera.Project(s.pose.R * X + s.pose.t);
       flow.at<cv::Vec2f>(y, x) = cv::Vec2f(p.x() - x, p.y() - y);
     }
+  return flow;
+}
+
+TEST(TriangulatedFlow, ExactFlowGivesExactDepth) {
+  const PlaneScene s = RenderPlane(Eigen::Vector3d(0.1, 0.2, 1), 6.0, 120, 90, 5);
+  cv::Mat flow = ExactFlow(s);
   flow.at<cv::Vec2f>(0, 0) = cv::Vec2f(NAN, NAN);
   RelativePose scaled = s.pose;
   scaled.t *= 0.25;
@@ -354,14 +359,7 @@ TEST(TriangulatedFlow, ExactFlowGivesExactDepth) {
 // NaN where the forward-backward error exceeds the bound.
 TEST(TriangulatedFlow, DepthOnAGridWithTheForwardBackwardCheck) {
   const PlaneScene s = RenderPlane(Eigen::Vector3d(0.1, 0.2, 1), 6.0, 121, 91, 5);
-  cv::Mat flow(s.gt_depth.size(), CV_32FC2);
-  for (int y = 0; y < flow.rows; ++y)
-    for (int x = 0; x < flow.cols; ++x) {
-      const Eigen::Vector3d X =
-          s.gt_depth.at<float>(y, x) * (s.camera.K().inverse() * Eigen::Vector3d(x, y, 1));
-      const Eigen::Vector2d p = s.camera.Project(s.pose.R * X + s.pose.t);
-      flow.at<cv::Vec2f>(y, x) = cv::Vec2f(p.x() - x, p.y() - y);
-    }
+  cv::Mat flow = ExactFlow(s);
   const cv::Mat full = TriangulateFlow(flow, s.camera, s.camera, s.pose).depth;
   // The exact backward flow (the plane's homography inverted), off by 0.5 px everywhere and by
   // 2 px in a block of image 1: the bound 1 px drops the matches into the block only.
