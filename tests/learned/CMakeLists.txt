@@ -1,5 +1,6 @@
 twoview_add_test(NAME test_depth_io SOURCES test_depth_io.cc LINK twoview_experiments)
 twoview_add_test(NAME test_depth_plane_sweep SOURCES test_depth_plane_sweep.cc LINK twoview_learned)
+twoview_add_test(NAME test_triangulated_flow_depth SOURCES test_triangulated_flow_depth.cc LINK twoview_learned)
 twoview_add_test(NAME test_sweep_prior SOURCES test_sweep_prior.cc LINK twoview_learned)
 twoview_add_test(NAME test_flow_io SOURCES test_flow_io.cc LINK twoview_learned)
 twoview_add_test(NAME test_learned_flow SOURCES test_learned_flow.cc LINK twoview_learned)
