@@ -123,6 +123,7 @@ PoseCovariance EstimatePoseCovariance(const NormalizedMatches& m, const std::vec
   std::vector<int> used;
   abs_r.reserve(idx.size());
   gradients.reserve(idx.size());
+  used.reserve(idx.size());  // the matches kept, for the cells of the systematic error
   for (int i : idx) {
     const SampsonTerms<Jet5> s =
         SampsonTermsOf(E, m.x0[i].x(), m.x0[i].y(), m.x1[i].x(), m.x1[i].y(), weights);
